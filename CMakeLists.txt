@@ -1,0 +1,89 @@
+cmake_minimum_required(VERSION 3.25)
+project(imcbf VERSION 0.1.0 LANGUAGES C DESCRIPTION "Implicit-CBF geofence safety filter for racing drones")
+
+# ---------------------------------------------------------------- options
+option(IMCBF_USE_FLOAT "Build the library with single-precision imcbf_real_t" OFF)
+option(IMCBF_BUILD_TESTS "Build the ctest suite (host only)" ON)
+option(IMCBF_BUILD_TOOLS "Build the host demo programs" ON)
+option(IMCBF_WERROR "Treat warnings as errors" ON)
+option(IMCBF_SANITIZE "Build with ASan and UBSan" OFF)
+option(IMCBF_COVERAGE "Build with gcov instrumentation" OFF)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(IMCBF_WARNINGS -Wall -Wextra -Wconversion -Wdouble-promotion -Wshadow -Wstrict-prototypes
+                   -Wmissing-prototypes -Wcast-qual -Wundef -Wpedantic)
+if(IMCBF_WERROR)
+  list(APPEND IMCBF_WARNINGS -Werror)
+endif()
+
+# ---------------------------------------------------------------- library
+add_library(imcbf STATIC
+  lib/imcbf_error.c
+  lib/imcbf_quad.c
+  lib/imcbf_fence.c
+  lib/imcbf_backup.c
+  lib/imcbf_engine.c
+  lib/imcbf_filter.c
+  lib/imcbf_generic.c
+  lib/imcbf_pendulum.c)
+add_library(imcbf::imcbf ALIAS imcbf)
+target_include_directories(imcbf
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/lib)
+target_compile_options(imcbf PRIVATE ${IMCBF_WARNINGS})
+if(IMCBF_USE_FLOAT)
+  target_compile_definitions(imcbf PUBLIC IMCBF_USE_FLOAT)
+endif()
+if(NOT CMAKE_CROSSCOMPILING)
+  find_library(IMCBF_LIBM m)
+  if(IMCBF_LIBM)
+    target_link_libraries(imcbf PUBLIC ${IMCBF_LIBM})
+  endif()
+endif()
+if(IMCBF_SANITIZE)
+  target_compile_options(imcbf PUBLIC -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(imcbf PUBLIC -fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(IMCBF_COVERAGE)
+  target_compile_options(imcbf PUBLIC --coverage -O0)
+  target_link_options(imcbf PUBLIC --coverage)
+endif()
+
+# ---------------------------------------------------------------- install / export
+install(TARGETS imcbf EXPORT imcbfTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/imcbf DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT imcbfTargets NAMESPACE imcbf:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/imcbf)
+configure_package_config_file(cmake/imcbfConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/imcbfConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/imcbf)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/imcbfConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/imcbfConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/imcbfConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/imcbf)
+if(IMCBF_USE_FLOAT)
+  set(IMCBF_PC_CFLAGS "-DIMCBF_USE_FLOAT")
+else()
+  set(IMCBF_PC_CFLAGS "")
+endif()
+configure_file(cmake/imcbf.pc.in ${CMAKE_CURRENT_BINARY_DIR}/imcbf.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/imcbf.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# ---------------------------------------------------------------- host programs and tests
+if(NOT CMAKE_CROSSCOMPILING)
+  if(IMCBF_BUILD_TOOLS)
+    add_subdirectory(tools)
+  endif()
+  if(IMCBF_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(test)
+  endif()
+endif()

@@ -1,0 +1,149 @@
+/**
+ * @file imcbf_filter.h
+ * @brief The quadrotor geofence safety filter: ImCBF (7) by forward simulation of the backup
+ *        controller, blended with the pilot's input by the regulation function (9), (10), (19).
+ *
+ * Typical use at 400 Hz (see README.md):
+ * @code
+ *   static imcbf_filter_t filter;
+ *   static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
+ *   imcbf_config_t cfg;
+ *   imcbf_default_config(&cfg);
+ *   if (imcbf_filter_init(&filter, &cfg, plan, sizeof plan / sizeof plan[0]) != IMCBF_OK) { ... }
+ *   each navigation packet: imcbf_filter_step(&filter, &state, &pilot, &out, &diag);
+ * @endcode
+ */
+#ifndef IMCBF_FILTER_H
+#define IMCBF_FILTER_H
+
+#include "imcbf/imcbf_types.h"
+#include "imcbf/imcbf_quad.h"
+#include "imcbf/imcbf_fence.h"
+#include "imcbf/imcbf_backup.h"
+#include "imcbf/imcbf_settings.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** @brief Everything that parameterises the quadrotor filter (immutable after init). */
+typedef struct {
+    imcbf_quad_model_t model;      /**< Model and input bounds U. */
+    imcbf_fence_t fence;           /**< Safe set S. */
+    imcbf_backup_config_t backup;  /**< Backup controller pi and backup set S_B. */
+    imcbf_settings_t settings;     /**< Horizon, integrator, modes, regulation. */
+} imcbf_config_t;
+
+/**
+ * @brief Constants of one integrator step of length dt, precomputed at init so that the
+ *        prediction loop has no exp() (private to the library).
+ */
+typedef struct {
+    imcbf_real_t dt;         /**< Step length, s. */
+    imcbf_real_t decay;      /**< exp(-C dt), 1. */
+    imcbf_real_t decay_half; /**< exp(-C dt / 2), 1. */
+    imcbf_real_t lag_integral;      /**< (1 - exp(-C dt)) / C, s. */
+    imcbf_real_t lag_integral_half; /**< (1 - exp(-C dt / 2)) / C, s. */
+    imcbf_real_t dip;        /**< Between-samples margin accel_bound dt^2 / 8, m (distance form). */
+} imcbf_step_coeffs_t;
+
+/**
+ * @brief Filter instance. Caller-allocated; all members are private to the library.
+ */
+typedef struct {
+    imcbf_config_t cfg;             /**< Private: copy of the validated configuration. */
+    imcbf_plan_t plan;              /**< Private: certified plan storage. */
+    imcbf_step_coeffs_t coeff_step; /**< Private: constants of one integrator step (step_dt). */
+    imcbf_step_coeffs_t coeff_ctrl; /**< Private: constants of one control period (certified mode). */
+    imcbf_real_t accel_bound;       /**< Private: a_T(throttle_max) + g, bound on |p''|, m/s^2. */
+    imcbf_real_t tan_tilt;          /**< Private: tan(tilt_max). */
+    imcbf_real_t hover_throttle;    /**< Private: a_T^-1(g). */
+    imcbf_real_t lambda_next;       /**< Private: lambda for the next candidate (certified mode). */
+    imcbf_quad_input_t last_output; /**< Private: last applied input (for hold). */
+    uint32_t magic;                 /**< Private: set by a successful init. */
+} imcbf_filter_t;
+
+/**
+ * @brief Fill the whole configuration with the documented defaults.
+ * @param[out] cfg written in full; ignored if NULL.
+ */
+void imcbf_default_config(imcbf_config_t *cfg);
+
+/**
+ * @brief Validate every part of a configuration, plus the rules that tie them together
+ *        (LAG_EXACT or any integrator; (19) needs the distance form or is applied to m^2 units).
+ * @return IMCBF_OK or the first failing part's error code.
+ */
+imcbf_error_t imcbf_validate_config(const imcbf_config_t *cfg);
+
+/**
+ * @brief Initialise a filter: validate, copy the config, precompute constants, clear the plan.
+ * @param[out] filter instance to initialise (left uninitialised on error).
+ * @param[in] cfg configuration (copied; the caller may discard it).
+ * @param[in] plan_buffer caller-owned storage for the certified plan, kept by the filter.
+ * @param[in] plan_buffer_len length in reals, >= IMCBF_PLAN_BUFFER_LEN(cfg->settings.steps, IMCBF_QUAD_INPUTS).
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_INVALID_* or IMCBF_ERR_BUFFER_TOO_SMALL.
+ */
+imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cfg,
+                                imcbf_real_t *plan_buffer, uint32_t plan_buffer_len);
+
+/**
+ * @brief Forget the certified plan and the blending state (as after init).
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_NOT_INITIALISED.
+ */
+imcbf_error_t imcbf_filter_reset(imcbf_filter_t *filter);
+
+/**
+ * @brief One filter step: call once per control period with the latest state estimate.
+ *
+ * Outputs on the unhappy paths (out is always written when non-NULL, always inside U):
+ * - NULL filter/state/pilot, or filter not initialised: level-hover input (hover throttle
+ *   when the filter is initialised, else throttle 0), zero rates; error returned.
+ * - Non-finite or out-of-domain state: the stored certified plan is followed if there is one,
+ *   otherwise the last output is held; status IMCBF_STATUS_REJECTED_HOLD.
+ * - Non-finite pilot input: the backup is applied (certified plan or fresh pi);
+ *   status IMCBF_STATUS_REJECTED_BACKUP.
+ * - Pilot input outside U: clamped into U, diag->pilot_clamped = 1, no error.
+ * The same instructions run whatever the values (fixed time) for a given configuration.
+ *
+ * @param[in,out] filter initialised instance.
+ * @param[in] state measured state.
+ * @param[in] pilot desired input from the pilot.
+ * @param[out] out input to send to the flight controller (required).
+ * @param[out] diag diagnostics; may be NULL.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_NOT_INITIALISED,
+ *         IMCBF_ERR_NONFINITE_STATE, IMCBF_ERR_STATE_OUT_OF_RANGE or IMCBF_ERR_NONFINITE_INPUT.
+ */
+imcbf_error_t imcbf_filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t *state,
+                                const imcbf_quad_input_t *pilot, imcbf_quad_input_t *out,
+                                imcbf_diagnostics_t *diag);
+
+/**
+ * @brief Evaluate the tightened implicit CBF h_I(x) of the pure backup flow from a state,
+ *        without changing the filter. Used for S_I membership and accuracy studies.
+ * @param[in] filter initialised instance (not modified).
+ * @param[in] state state to evaluate.
+ * @param[out] h_implicit h_I (units of h); -1e30 on error.
+ * @param[out] diag diagnostics of the evaluation (lambda = lambda(h_I)); may be NULL.
+ * @return IMCBF_OK or an error as for imcbf_filter_step.
+ */
+imcbf_error_t imcbf_filter_evaluate(const imcbf_filter_t *filter, const imcbf_quad_state_t *state,
+                                    imcbf_real_t *h_implicit, imcbf_diagnostics_t *diag);
+
+/**
+ * @brief Simulate the backup flow from a state and write the trajectory (for tools and tests).
+ * @param[in] filter initialised instance (not modified).
+ * @param[in] state initial state.
+ * @param[out] traj states x_0..x_steps, caller-owned, length >= steps + 1.
+ * @param[in] traj_len length of traj in states.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_NOT_INITIALISED, IMCBF_ERR_BUFFER_TOO_SMALL
+ *         or a state error.
+ */
+imcbf_error_t imcbf_filter_predict(const imcbf_filter_t *filter, const imcbf_quad_state_t *state,
+                                   imcbf_quad_state_t *traj, uint32_t traj_len);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* IMCBF_FILTER_H */

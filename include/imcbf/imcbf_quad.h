@@ -1,0 +1,105 @@
+/**
+ * @file imcbf_quad.h
+ * @brief Quadrotor-with-rate-controller model of the paper, Sec. IV-A, eq. (15).
+ *
+ * The drone and its flight controller are modelled together: the input is a throttle and
+ * a desired body rate that the flight controller tracks with a first-order lag.
+ *
+ *   p' = v
+ *   q' = 1/2 q (x) [0, w]
+ *   v' = a_T(throttle) R(q) e3 - g e3
+ *   w' = C (w_des - w)
+ */
+#ifndef IMCBF_QUAD_H
+#define IMCBF_QUAD_H
+
+#include "imcbf/imcbf_types.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** @brief Quadrotor state x = [p, q, v, w] (13 numbers). */
+typedef struct {
+    imcbf_real_t p[3]; /**< Position of the body origin in the world frame W, m. */
+    imcbf_real_t q[4]; /**< Attitude, unit quaternion body-to-world, scalar first [w, x, y, z]. */
+    imcbf_real_t v[3]; /**< Velocity in the world frame W, m/s. */
+    imcbf_real_t w[3]; /**< Body angular rate in the body frame B, rad/s. */
+} imcbf_quad_state_t;
+
+/** @brief Quadrotor input u = [throttle, w_des] as sent to the flight controller. */
+typedef struct {
+    imcbf_real_t throttle; /**< Normalised throttle, 1 (0 = idle, 1 = full). */
+    imcbf_real_t rate[3];  /**< Desired body rate [roll, pitch, yaw] in the body frame B, rad/s. */
+} imcbf_quad_input_t;
+
+/**
+ * @brief Model parameters and the admissible input set U (immutable after init).
+ *
+ * Thrust acceleration: a_T(t) = thrust_coeff[0] + thrust_coeff[1] t + thrust_coeff[2] t^2
+ * (m/s^2, t the normalised throttle), which must be increasing on [0, 1].
+ */
+typedef struct {
+    imcbf_real_t rate_lag;        /**< C of eq. (15): rate-tracking bandwidth, 1/s. Default 50. */
+    imcbf_real_t thrust_coeff[3]; /**< a_T polynomial coefficients, m/s^2. Default: the paper's SBUS
+                                       fit a_T = 2.7508e-5 s^2 - 4.7314e-3 s, s = 172 + 1639 t,
+                                       re-expressed in t (hover near t = 0.315, 8.3 g at t = 1). */
+    imcbf_real_t gravity;         /**< g, m/s^2. Default 9.81. */
+    imcbf_real_t throttle_min;    /**< Lower bound of throttle in U, 1. Default 0. */
+    imcbf_real_t throttle_max;    /**< Upper bound of throttle in U, 1. Default 1. */
+    imcbf_real_t rate_max[3];     /**< |w_des_i| <= rate_max[i] in U, rad/s. Default 10 (roll, pitch), 6 (yaw). */
+    imcbf_real_t position_limit;  /**< Domain: |p_i| <= this, m. Default 10000. */
+    imcbf_real_t speed_limit;     /**< Domain: |v| <= this, m/s. Default 100 (360 km/h). */
+    imcbf_real_t body_rate_limit; /**< Domain: |w_i| <= this, rad/s. Default 40. */
+} imcbf_quad_model_t;
+
+/**
+ * @brief Fill a model with the documented defaults.
+ * @param[out] model written in full; ignored if NULL.
+ */
+void imcbf_quad_default_model(imcbf_quad_model_t *model);
+
+/**
+ * @brief Check every model parameter for finiteness and range.
+ * @param[in] model parameters to check.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_INVALID_MODEL.
+ */
+imcbf_error_t imcbf_quad_validate_model(const imcbf_quad_model_t *model);
+
+/**
+ * @brief Thrust acceleration a_T(throttle) along the body z axis.
+ * @param[in] model validated model.
+ * @param[in] throttle normalised throttle, clamped to [throttle_min, throttle_max].
+ * @return thrust acceleration, m/s^2 (0 if model is NULL).
+ */
+imcbf_real_t imcbf_quad_thrust_accel(const imcbf_quad_model_t *model, imcbf_real_t throttle);
+
+/**
+ * @brief Time derivative of the state, eq. (15) and Sec. IV-A.
+ *
+ * The input is used as given (not clamped) so that test plants can apply anything; the
+ * filter itself only ever produces inputs inside U.
+ * @param[in] model validated model.
+ * @param[in] x state (quaternion need not be exactly unit; it is used as given).
+ * @param[in] u input.
+ * @param[out] xdot derivative: p' in m/s, q' in 1/s, v' in m/s^2 (world), w' in rad/s^2 (body).
+ * @return IMCBF_OK or IMCBF_ERR_NULL_POINTER (xdot untouched then).
+ */
+imcbf_error_t imcbf_quad_derivative(const imcbf_quad_model_t *model, const imcbf_quad_state_t *x,
+                                    const imcbf_quad_input_t *u, imcbf_quad_state_t *xdot);
+
+/**
+ * @brief Check a state against the documented domain of the model.
+ * @param[in] model validated model.
+ * @param[in] x state to check.
+ * @return IMCBF_OK; IMCBF_ERR_NONFINITE_STATE if any entry is NaN or Inf;
+ *         IMCBF_ERR_STATE_OUT_OF_RANGE if | |q| - 1 | > 0.1 or a limit of the model is exceeded;
+ *         IMCBF_ERR_NULL_POINTER.
+ */
+imcbf_error_t imcbf_quad_validate_state(const imcbf_quad_model_t *model, const imcbf_quad_state_t *x);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* IMCBF_QUAD_H */

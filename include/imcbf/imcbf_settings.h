@@ -1,0 +1,134 @@
+/**
+ * @file imcbf_settings.h
+ * @brief Settings, diagnostics and certified-plan storage shared by the quadrotor filter
+ *        and the generic engine.
+ *
+ * The implicit CBF (paper eq. (7)) is evaluated by forward simulation of the backup policy
+ * over the horizon T = steps * step_dt. The backup policy is pi sampled with zero-order hold
+ * at the start of every integrator step (the same policy that the reference integration and
+ * the certified plan use). Its tightened value is
+ *
+ *   h_I = min( min_i [ h(x_i) ] - dip_i - integration_margin ,  h_B(x_N) )
+ *
+ * where dip_i bounds how far h can fall below the samples between two grid points
+ * (from a bound on d^2 h / dt^2; see docs/user-guide.md and proofs/theory.md).
+ */
+#ifndef IMCBF_SETTINGS_H
+#define IMCBF_SETTINGS_H
+
+#include "imcbf/imcbf_types.h"
+#include "imcbf/imcbf_fence.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** @brief Integrator of the backup flow. */
+typedef enum {
+    IMCBF_INTEGRATOR_EULER = 0,     /**< Explicit Euler (the paper's: 100 x 30 ms). */
+    IMCBF_INTEGRATOR_RK4 = 1,       /**< Classic Runge-Kutta 4. */
+    IMCBF_INTEGRATOR_LAG_EXACT = 2  /**< Quadrotor only: rate lag solved exactly, rotation by the
+                                         integrated rate, Simpson quadrature of the thrust. */
+} imcbf_integrator_t;
+
+/** @brief How the pilot input is blended with the backup. */
+typedef enum {
+    IMCBF_MODE_CERTIFIED = 0, /**< Default. Sampled-data: the candidate u_k (blend with the lambda
+                                   from the previous check) is simulated for one control period,
+                                   then the backup for the horizon; applied only if safe, else the
+                                   stored certified plan is followed. */
+    IMCBF_MODE_PAPER = 1      /**< The paper's (9): lambda from h_I(x_k), no sampled-data check. */
+} imcbf_mode_t;
+
+/** @brief Regulation function lambda(h_I). */
+typedef enum {
+    IMCBF_REGULATION_EXP = 0,      /**< (10): lambda = 1 - exp(-beta h_I+), beta in 1/(units of h). */
+    IMCBF_REGULATION_EXP_VPERP = 1 /**< (19): lambda = 1 - exp(-beta h_I+ / v_perp), beta in 1/s
+                                        (distance form), v_perp clamped to [v_perp_min, v_perp_max]. */
+} imcbf_regulation_t;
+
+/** @brief Filter settings (immutable after init). */
+typedef struct {
+    imcbf_integrator_t integrator; /**< Backup-flow integrator. Default LAG_EXACT (quadrotor). */
+    uint32_t steps;                /**< Integrator steps over the horizon, 1..IMCBF_MAX_STEPS. Default 60. */
+    imcbf_real_t step_dt;          /**< Integrator step, s; an integer multiple of control_period. Default 0.05. */
+    imcbf_real_t control_period;   /**< Period of imcbf_*_step calls (zero-order hold), s. Default 0.0025 (400 Hz). */
+    imcbf_mode_t mode;             /**< Default IMCBF_MODE_CERTIFIED. */
+    imcbf_regulation_t regulation; /**< Default IMCBF_REGULATION_EXP_VPERP (quadrotor). */
+    imcbf_real_t beta;             /**< Regulation gain (> 0). Default 5 (1/s for (19)). */
+    imcbf_real_t v_perp_min;       /**< Lower clamp of v_perp in (19), m/s (> 0). Default 1. */
+    imcbf_real_t v_perp_max;       /**< Upper clamp of v_perp in (19), m/s. Default 60. */
+    imcbf_real_t passthrough_tol;  /**< lambda is set to exactly 1 when exp(-beta h_I+ / v) < this,
+                                        so that far from the fence the pilot input passes through
+                                        bit for bit. In [0, 0.01]. Default 1e-4. */
+    imcbf_real_t integration_margin; /**< Subtracted from every sample of h: covers the onboard
+                                          integrator's error against the true flow, units of h.
+                                          Default 0.02 m. */
+} imcbf_settings_t;
+
+/** @brief Diagnostics written by every step. All values finite. */
+typedef struct {
+    imcbf_status_t status;         /**< What the filter did. */
+    imcbf_error_t error;           /**< Same as the step's return value. */
+    imcbf_real_t h;                /**< h at the measured state (units of h); -1e30 if rejected. */
+    imcbf_real_t h_implicit;       /**< Tightened h_I from this step's simulation: at x_k (paper mode)
+                                        or at the predicted x_{k+1} (certified mode). */
+    imcbf_real_t lambda;           /**< Blend weight applied this step, in [0, 1]. */
+    imcbf_real_t lambda_next;      /**< Certified mode: weight of the next candidate, in [0, 1]. */
+    imcbf_real_t v_perp;           /**< Speed toward the active constraint used by (19), m/s (clamped). */
+    imcbf_constraint_t active;     /**< Constraint attaining h_I. */
+    imcbf_real_t time_of_min_s;    /**< Time along the simulated trajectory at which h_I is attained, s. */
+    imcbf_real_t time_to_violation_s; /**< First time the tightened h goes negative along the
+                                           simulated trajectory, s; -1 if it never does. */
+    uint32_t certified;            /**< 1 if the applied input is covered by a passed check
+                                        (certified mode) or h_I >= 0 (paper mode). */
+    uint32_t pilot_clamped;        /**< 1 if the pilot input was outside U and was clamped into it. */
+    uint32_t limit_hit;            /**< 1 if the prediction hit a domain limit (counted unsafe). */
+} imcbf_diagnostics_t;
+
+/**
+ * @brief Certified plan: the backup inputs of the last passed check, per integrator step.
+ *
+ * Double buffered in a caller-owned array: the check writes the inactive half, a pass
+ * makes it active. Managed by the library; the caller only provides the buffer.
+ */
+typedef struct {
+    imcbf_real_t *buffer;   /**< Caller-owned, IMCBF_PLAN_BUFFER_LEN(steps, inputs) reals. */
+    uint32_t inputs;        /**< Input dimension m. */
+    uint32_t steps;         /**< Segments per plan. */
+    uint32_t periods_per_step; /**< step_dt / control_period (integer). */
+    uint32_t active_half;   /**< 0 or 1: which half holds the certified plan. */
+    uint32_t elapsed;       /**< Control periods elapsed since the active plan started. */
+    uint32_t valid;         /**< 1 if the active half holds a certified plan. */
+} imcbf_plan_t;
+
+/** @brief Length in reals of the caller-owned plan buffer for a given steps and input dimension. */
+#define IMCBF_PLAN_BUFFER_LEN(steps, inputs) (2U * (uint32_t)(steps) * (uint32_t)(inputs))
+
+/**
+ * @brief Fill settings with the defaults documented above.
+ * @param[out] s written in full; ignored if NULL.
+ */
+void imcbf_default_settings(imcbf_settings_t *s);
+
+/**
+ * @brief Check settings: finite, positive, steps in range, step_dt an integer multiple
+ *        (to 1e-6 relative) of control_period, modes and integrator known.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_INVALID_SETTINGS.
+ */
+imcbf_error_t imcbf_validate_settings(const imcbf_settings_t *s);
+
+/**
+ * @brief The regulation function lambda of (10) or (19) with the pass-through rule.
+ * @param[in] s validated settings.
+ * @param[in] h_implicit h_I (units of h); any value, non-finite gives 0.
+ * @param[in] v_perp speed toward the active constraint, m/s (used by (19) only; clamped).
+ * @return lambda in [0, 1]; exactly 0 when h_implicit <= 0; 0 if s is NULL.
+ */
+imcbf_real_t imcbf_regulation(const imcbf_settings_t *s, imcbf_real_t h_implicit, imcbf_real_t v_perp);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* IMCBF_SETTINGS_H */

@@ -1,0 +1,100 @@
+/**
+ * @file imcbf_types.h
+ * @brief Real type switch, compile-time capacities, error codes and filter status.
+ *
+ * Conventions used by every imcbf header:
+ * - SI units: metres (m), seconds (s), radians (rad).
+ * - World frame W: right-handed, z axis up, gravity is -g * e3.
+ * - Body frame B: z axis along the thrust, x forward, y left.
+ * - Quaternions are stored scalar first: q = [w, x, y, z], body-to-world.
+ */
+#ifndef IMCBF_TYPES_H
+#define IMCBF_TYPES_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/**
+ * @brief The one real type of the library.
+ *
+ * Double precision by default; single precision when the library is built with
+ * the CMake option IMCBF_USE_FLOAT=ON (which defines the macro IMCBF_USE_FLOAT).
+ */
+#ifdef IMCBF_USE_FLOAT
+typedef float imcbf_real_t;
+/** @brief Literal of type imcbf_real_t. */
+#define IMCBF_REAL(x) (x##f)
+#else
+typedef double imcbf_real_t;
+/** @brief Literal of type imcbf_real_t. */
+#define IMCBF_REAL(x) (x)
+#endif
+
+/** @brief Maximum number of half-space faces in a fence (compile-time capacity). */
+#define IMCBF_MAX_HALFSPACES (16U)
+/** @brief Maximum number of keep-out vertical cylinders in a fence. */
+#define IMCBF_MAX_CYLINDERS (8U)
+/** @brief Maximum number of backup-flow integrator steps over the horizon. */
+#define IMCBF_MAX_STEPS (256U)
+/** @brief Maximum state dimension of a model driven by the generic engine. */
+#define IMCBF_GENERIC_MAX_STATES (16U)
+/** @brief Maximum input dimension of a model driven by the generic engine. */
+#define IMCBF_GENERIC_MAX_INPUTS (8U)
+/** @brief Dimension of the quadrotor input u = [throttle, wx, wy, wz]. */
+#define IMCBF_QUAD_INPUTS (4U)
+
+/**
+ * @brief Errors: API misuse, invalid configuration, rejected input.
+ *
+ * Every function that can fail returns one of these. A step that returns an error
+ * still writes a defined, finite output (see the function's documentation).
+ */
+typedef enum {
+    IMCBF_OK = 0,                     /**< Success. */
+    IMCBF_ERR_NULL_POINTER = 1,       /**< A required pointer argument was NULL. */
+    IMCBF_ERR_NOT_INITIALISED = 2,    /**< The instance was not initialised by a successful init. */
+    IMCBF_ERR_INVALID_MODEL = 3,      /**< Model parameters are non-finite or out of range. */
+    IMCBF_ERR_INVALID_FENCE = 4,      /**< Fence geometry is empty, non-finite or out of range. */
+    IMCBF_ERR_INVALID_BACKUP = 5,     /**< Backup controller or backup set parameters are invalid. */
+    IMCBF_ERR_INVALID_SETTINGS = 6,   /**< Filter settings (horizon, steps, gains, modes) are invalid. */
+    IMCBF_ERR_BUFFER_TOO_SMALL = 7,   /**< A caller-owned buffer is shorter than documented. */
+    IMCBF_ERR_NONFINITE_STATE = 8,    /**< The state contains NaN or Inf. */
+    IMCBF_ERR_STATE_OUT_OF_RANGE = 9, /**< State outside the documented domain (e.g. |q| far from 1). */
+    IMCBF_ERR_NONFINITE_INPUT = 10,   /**< The pilot input contains NaN or Inf. */
+    IMCBF_ERR_COUNT = 11              /**< Number of error codes (not an error). */
+} imcbf_error_t;
+
+/**
+ * @brief What the filter did in a step.
+ */
+typedef enum {
+    IMCBF_STATUS_PASSIVE = 0,        /**< lambda = 1: the pilot input passed through bit for bit. */
+    IMCBF_STATUS_BLENDED = 1,        /**< 0 < lambda < 1: mix of pilot and backup input. */
+    IMCBF_STATUS_BACKUP = 2,         /**< Full backup: h_I <= 0 or the candidate failed the check. */
+    IMCBF_STATUS_REJECTED_BACKUP = 3, /**< Pilot input rejected (non-finite): backup applied. */
+    IMCBF_STATUS_REJECTED_HOLD = 4,  /**< State rejected: certified plan followed, or output held. */
+    IMCBF_STATUS_COUNT = 5           /**< Number of status values (not a status). */
+} imcbf_status_t;
+
+/**
+ * @brief Human-readable message for an error code.
+ * @param[in] err any value; values outside the enum give a generic message.
+ * @return a static NUL-terminated string, never NULL.
+ */
+const char *imcbf_error_message(imcbf_error_t err);
+
+/**
+ * @brief Human-readable message for a status value.
+ * @param[in] status any value; values outside the enum give a generic message.
+ * @return a static NUL-terminated string, never NULL.
+ */
+const char *imcbf_status_message(imcbf_status_t status);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* IMCBF_TYPES_H */

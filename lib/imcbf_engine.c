@@ -1,0 +1,158 @@
+/**
+ * @file imcbf_engine.c
+ * @brief Settings, regulation (10)/(19), blending (9) and the certified plan.
+ */
+#include "imcbf/imcbf_settings.h"
+#include "imcbf_engine.h"
+
+/** Relative tolerance on step_dt being an integer multiple of control_period. */
+#define RATIO_TOL (1.0e-6)
+
+void imcbf_default_settings(imcbf_settings_t *s)
+{
+    if (s != NULL) {
+        s->integrator = IMCBF_INTEGRATOR_LAG_EXACT;
+        s->steps = 60U;
+        s->step_dt = IMCBF_REAL(0.05);
+        s->control_period = IMCBF_REAL(0.0025);
+        s->mode = IMCBF_MODE_CERTIFIED;
+        s->regulation = IMCBF_REGULATION_EXP_VPERP;
+        s->beta = IMCBF_REAL(5.0);
+        s->v_perp_min = IMCBF_REAL(1.0);
+        s->v_perp_max = IMCBF_REAL(60.0);
+        s->passthrough_tol = IMCBF_REAL(1.0e-4);
+        s->integration_margin = IMCBF_REAL(0.02);
+    }
+}
+
+static uint32_t in_range(imcbf_real_t x, imcbf_real_t lo, imcbf_real_t hi)
+{
+    return ((imcbf_is_finite(x) != 0U) && (x >= lo) && (x <= hi)) ? 1U : 0U;
+}
+
+imcbf_error_t imcbf_validate_settings(const imcbf_settings_t *s)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if (s != NULL) {
+        uint32_t ok = ((s->steps >= 1U) && (s->steps <= IMCBF_MAX_STEPS)) ? 1U : 0U;
+        ok &= ((s->integrator == IMCBF_INTEGRATOR_EULER) || (s->integrator == IMCBF_INTEGRATOR_RK4) ||
+               (s->integrator == IMCBF_INTEGRATOR_LAG_EXACT)) ? 1U : 0U;
+        ok &= ((s->mode == IMCBF_MODE_CERTIFIED) || (s->mode == IMCBF_MODE_PAPER)) ? 1U : 0U;
+        ok &= ((s->regulation == IMCBF_REGULATION_EXP) || (s->regulation == IMCBF_REGULATION_EXP_VPERP)) ? 1U : 0U;
+        ok &= in_range(s->control_period, IMCBF_REAL(1.0e-5), IMCBF_REAL(1.0));
+        ok &= in_range(s->step_dt, IMCBF_REAL(1.0e-5), IMCBF_REAL(1.0));
+        ok &= in_range(s->beta, IMCBF_REAL(1.0e-6), IMCBF_REAL(1.0e6)) & ((s->beta > IMCBF_REAL(0.0)) ? 1U : 0U);
+        ok &= in_range(s->v_perp_min, IMCBF_REAL(1.0e-3), IMCBF_REAL(1000.0));
+        ok &= in_range(s->v_perp_max, IMCBF_REAL(1.0e-3), IMCBF_REAL(1000.0));
+        ok &= in_range(s->passthrough_tol, IMCBF_REAL(0.0), IMCBF_REAL(0.01));
+        ok &= in_range(s->integration_margin, IMCBF_REAL(0.0), IMCBF_REAL(100.0));
+        if (ok != 0U) {
+            /* The certified plan is followed per control period: step_dt / control_period must
+             * be an integer (computed in double so the check does not depend on the real type). */
+            const double ratio = (double)s->step_dt / (double)s->control_period;
+            const double rounded = (double)(uint32_t)(ratio + 0.5);
+            ok = ((s->v_perp_min <= s->v_perp_max) && (rounded >= 1.0) && (rounded <= 1.0e4) &&
+                  ((ratio - rounded) <= (RATIO_TOL * ratio)) && ((rounded - ratio) <= (RATIO_TOL * ratio)))
+                     ? 1U : 0U;
+        }
+        err = (ok != 0U) ? IMCBF_OK : IMCBF_ERR_INVALID_SETTINGS;
+    }
+    return err;
+}
+
+imcbf_real_t imcbf_regulation(const imcbf_settings_t *s, imcbf_real_t h_implicit, imcbf_real_t v_perp)
+{
+    imcbf_real_t lambda = IMCBF_REAL(0.0);
+    if ((s != NULL) && (imcbf_is_finite(h_implicit) != 0U)) {
+        const imcbf_real_t hp = imcbf_max(h_implicit, IMCBF_REAL(0.0));
+        const imcbf_real_t vp = (imcbf_is_finite(v_perp) != 0U) ? v_perp : s->v_perp_max;
+        const imcbf_real_t scale = (s->regulation == IMCBF_REGULATION_EXP_VPERP)
+                                       ? (IMCBF_REAL(1.0) / imcbf_clamp(vp, s->v_perp_min, s->v_perp_max))
+                                       : IMCBF_REAL(1.0);
+        /* exp of a large negative argument underflows to 0, never to NaN; clamp the argument
+         * anyway so that the float build stays in range. */
+        const imcbf_real_t arg = imcbf_min(s->beta * hp * scale, IMCBF_REAL(80.0));
+        const imcbf_real_t e = IMCBF_EXP(-arg);
+        lambda = (e < s->passthrough_tol) ? IMCBF_REAL(1.0) : (IMCBF_REAL(1.0) - e);
+        lambda = imcbf_clamp(lambda, IMCBF_REAL(0.0), IMCBF_REAL(1.0));
+    }
+    return lambda;
+}
+
+void imcbf_plan_setup(imcbf_plan_t *plan, imcbf_real_t *buffer, uint32_t inputs, uint32_t steps,
+                      uint32_t periods_per_step)
+{
+    plan->buffer = buffer;
+    plan->inputs = inputs;
+    plan->steps = steps;
+    plan->periods_per_step = periods_per_step;
+    imcbf_plan_clear(plan);
+}
+
+void imcbf_plan_clear(imcbf_plan_t *plan)
+{
+    plan->active_half = 0U;
+    plan->elapsed = 0U;
+    plan->valid = 0U;
+}
+
+imcbf_real_t *imcbf_plan_scratch(const imcbf_plan_t *plan)
+{
+    const uint32_t half = (plan->active_half == 0U) ? 1U : 0U;
+    return &plan->buffer[half * plan->steps * plan->inputs];
+}
+
+void imcbf_plan_commit(imcbf_plan_t *plan)
+{
+    plan->active_half = (plan->active_half == 0U) ? 1U : 0U;
+    plan->elapsed = 0U;
+    plan->valid = 1U;
+}
+
+uint32_t imcbf_plan_follow(imcbf_plan_t *plan, imcbf_real_t *u)
+{
+    uint32_t followed = 0U;
+    const uint32_t segment = plan->elapsed / plan->periods_per_step;
+    if ((plan->valid != 0U) && (segment < plan->steps)) {
+        const imcbf_real_t *src = &plan->buffer[((plan->active_half * plan->steps) + segment) * plan->inputs];
+        uint32_t i;
+        for (i = 0U; (i < plan->inputs) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+            u[i] = src[i];
+        }
+        plan->elapsed++;
+        followed = 1U;
+    } else {
+        plan->valid = 0U;
+    }
+    return followed;
+}
+
+void imcbf_blend(imcbf_real_t lambda, const imcbf_real_t *u_des, const imcbf_real_t *u_backup, uint32_t n,
+                 imcbf_real_t *u)
+{
+    uint32_t i;
+    for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+        u[i] = (lambda == IMCBF_REAL(1.0)) ? u_des[i]
+                                           : ((lambda * u_des[i]) + ((IMCBF_REAL(1.0) - lambda) * u_backup[i]));
+    }
+}
+
+imcbf_status_t imcbf_decide_status(uint32_t state_ok, uint32_t pilot_ok, uint32_t candidate_applied,
+                                   imcbf_real_t lambda)
+{
+    imcbf_status_t st = IMCBF_STATUS_BACKUP;
+    if (state_ok == 0U) {
+        st = IMCBF_STATUS_REJECTED_HOLD;
+    } else if (pilot_ok == 0U) {
+        st = IMCBF_STATUS_REJECTED_BACKUP;
+    } else if (candidate_applied == 0U) {
+        st = IMCBF_STATUS_BACKUP;
+    } else if (lambda >= IMCBF_REAL(1.0)) {
+        st = IMCBF_STATUS_PASSIVE;
+    } else if (lambda > IMCBF_REAL(0.0)) {
+        st = IMCBF_STATUS_BLENDED;
+    } else {
+        st = IMCBF_STATUS_BACKUP;
+    }
+    return st;
+}

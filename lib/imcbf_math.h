@@ -1,0 +1,46 @@
+/**
+ * @file imcbf_math.h
+ * @brief Internal: math functions mapped to the real type, and branch-free helpers.
+ *
+ * Only functions with ACSL specifications in Frama-C's libc are used from math.h
+ * (sqrt, exp, tan, fabs); min/max/clamp are written here (see DESIGN.md section 5).
+ */
+#ifndef IMCBF_MATH_H
+#define IMCBF_MATH_H
+
+#include <math.h>
+#include <stddef.h>
+#include "imcbf/imcbf_types.h"
+
+#ifdef IMCBF_USE_FLOAT
+#define IMCBF_SQRT(x) sqrtf(x)
+#define IMCBF_EXP(x) expf(x)
+#define IMCBF_TAN(x) tanf(x)
+#define IMCBF_FABS(x) fabsf(x)
+#else
+#define IMCBF_SQRT(x) sqrt(x)
+#define IMCBF_EXP(x) exp(x)
+#define IMCBF_TAN(x) tan(x)
+#define IMCBF_FABS(x) fabs(x)
+#endif
+
+/** Smallest magnitude used to guard a division or normalisation. */
+#define IMCBF_TINY IMCBF_REAL(1.0e-9)
+/** Value of h reported when it cannot be evaluated (NULL argument, rejected state). */
+#define IMCBF_H_INVALID IMCBF_REAL(-1.0e30)
+
+static inline imcbf_real_t imcbf_min(imcbf_real_t a, imcbf_real_t b) { return (a < b) ? a : b; }
+static inline imcbf_real_t imcbf_max(imcbf_real_t a, imcbf_real_t b) { return (a > b) ? a : b; }
+static inline imcbf_real_t imcbf_clamp(imcbf_real_t x, imcbf_real_t lo, imcbf_real_t hi)
+{
+    return imcbf_min(imcbf_max(x, lo), hi);
+}
+/** 1 if x is neither NaN nor infinite. */
+static inline uint32_t imcbf_is_finite(imcbf_real_t x) { return (isfinite(x) != 0) ? 1U : 0U; }
+
+static inline imcbf_real_t imcbf_dot3(const imcbf_real_t a[3], const imcbf_real_t b[3])
+{
+    return (a[0] * b[0]) + (a[1] * b[1]) + (a[2] * b[2]);
+}
+
+#endif /* IMCBF_MATH_H */

@@ -1,0 +1,303 @@
+/**
+ * @file imcbf_quad_core.h
+ * @brief Internal: the quadrotor hot path (model, fence scan, backup controller) as static
+ *        inline functions, so that the prediction loop in imcbf_filter.c is specialised and
+ *        inlined with no callback. The public functions of imcbf_quad.c, imcbf_fence.c and
+ *        imcbf_backup.c are thin wrappers over these (one implementation of each formula).
+ *
+ * Preconditions (established by validation at init and at the step's entry): model, fence
+ * and backup configuration validated; state finite. Every division is guarded by IMCBF_TINY.
+ */
+#ifndef IMCBF_QUAD_CORE_H
+#define IMCBF_QUAD_CORE_H
+
+#include "imcbf/imcbf_quad.h"
+#include "imcbf/imcbf_fence.h"
+#include "imcbf/imcbf_backup.h"
+#include "imcbf_math.h"
+
+/* ---------------------------------------------------------------- rotations */
+
+/** Third column of R(q): the body z (thrust) axis in W. */
+static inline void quad_body_z(const imcbf_real_t q[4], imcbf_real_t b3[3])
+{
+    b3[0] = IMCBF_REAL(2.0) * ((q[1] * q[3]) + (q[0] * q[2]));
+    b3[1] = IMCBF_REAL(2.0) * ((q[2] * q[3]) - (q[0] * q[1]));
+    b3[2] = IMCBF_REAL(1.0) - (IMCBF_REAL(2.0) * ((q[1] * q[1]) + (q[2] * q[2])));
+}
+
+/** First and second columns of R(q): body x and y axes in W. */
+static inline void quad_body_xy(const imcbf_real_t q[4], imcbf_real_t b1[3], imcbf_real_t b2[3])
+{
+    b1[0] = IMCBF_REAL(1.0) - (IMCBF_REAL(2.0) * ((q[2] * q[2]) + (q[3] * q[3])));
+    b1[1] = IMCBF_REAL(2.0) * ((q[1] * q[2]) + (q[0] * q[3]));
+    b1[2] = IMCBF_REAL(2.0) * ((q[1] * q[3]) - (q[0] * q[2]));
+    b2[0] = IMCBF_REAL(2.0) * ((q[1] * q[2]) - (q[0] * q[3]));
+    b2[1] = IMCBF_REAL(1.0) - (IMCBF_REAL(2.0) * ((q[1] * q[1]) + (q[3] * q[3])));
+    b2[2] = IMCBF_REAL(2.0) * ((q[2] * q[3]) + (q[0] * q[1]));
+}
+
+/**
+ * q_out = q (x) exp([0, theta / 2]) for a body-frame rotation vector theta (rad), by the
+ * Taylor series of cos(a) and sin(a)/a in a^2 = |theta|^2 / 4 (no trigonometry; the error
+ * is below 3e-7 for |theta| <= 2 rad, and the caller renormalises).
+ */
+static inline void quad_rotate(const imcbf_real_t q[4], const imcbf_real_t theta[3], imcbf_real_t q_out[4])
+{
+    const imcbf_real_t a2 = IMCBF_REAL(0.25) * imcbf_dot3(theta, theta);
+    const imcbf_real_t c = IMCBF_REAL(1.0) -
+                           (a2 * (IMCBF_REAL(0.5) -
+                                  (a2 * ((IMCBF_REAL(1.0) / IMCBF_REAL(24.0)) -
+                                         (a2 * ((IMCBF_REAL(1.0) / IMCBF_REAL(720.0)) -
+                                                (a2 / IMCBF_REAL(40320.0))))))));
+    const imcbf_real_t s = IMCBF_REAL(0.5) *
+                           (IMCBF_REAL(1.0) -
+                            (a2 * ((IMCBF_REAL(1.0) / IMCBF_REAL(6.0)) -
+                                   (a2 * ((IMCBF_REAL(1.0) / IMCBF_REAL(120.0)) -
+                                          (a2 * ((IMCBF_REAL(1.0) / IMCBF_REAL(5040.0)) -
+                                                 (a2 / IMCBF_REAL(362880.0)))))))));
+    const imcbf_real_t rx = s * theta[0];
+    const imcbf_real_t ry = s * theta[1];
+    const imcbf_real_t rz = s * theta[2];
+    q_out[0] = (q[0] * c) - (q[1] * rx) - (q[2] * ry) - (q[3] * rz);
+    q_out[1] = (q[0] * rx) + (q[1] * c) + (q[2] * rz) - (q[3] * ry);
+    q_out[2] = (q[0] * ry) - (q[1] * rz) + (q[2] * c) + (q[3] * rx);
+    q_out[3] = (q[0] * rz) + (q[1] * ry) - (q[2] * rx) + (q[3] * c);
+}
+
+/* ---------------------------------------------------------------- model */
+
+static inline imcbf_real_t quad_thrust(const imcbf_quad_model_t *m, imcbf_real_t throttle)
+{
+    return m->thrust_coeff[0] + (throttle * (m->thrust_coeff[1] + (throttle * m->thrust_coeff[2])));
+}
+
+/**
+ * Inverse of the thrust polynomial on its increasing branch, in the cancellation-free form
+ * t = 2 (a - c0) / (c1 + sqrt(c1^2 + 4 c2 (a - c0))); the denominator is >= c1 > 0
+ * (validated), so no guard is needed beyond a - c0 >= 0. Result clamped to U.
+ */
+static inline imcbf_real_t quad_throttle_for(const imcbf_quad_model_t *m, imcbf_real_t accel)
+{
+    const imcbf_real_t da = imcbf_max(accel - m->thrust_coeff[0], IMCBF_REAL(0.0));
+    const imcbf_real_t disc = (m->thrust_coeff[1] * m->thrust_coeff[1]) +
+                              (IMCBF_REAL(4.0) * m->thrust_coeff[2] * da);
+    const imcbf_real_t t = (IMCBF_REAL(2.0) * da) / (m->thrust_coeff[1] + IMCBF_SQRT(disc));
+    return imcbf_clamp(t, m->throttle_min, m->throttle_max);
+}
+
+static inline void quad_derivative(const imcbf_quad_model_t *m, const imcbf_quad_state_t *x,
+                                   const imcbf_quad_input_t *u, imcbf_quad_state_t *xd)
+{
+    imcbf_real_t b3[3];
+    const imcbf_real_t at = quad_thrust(m, u->throttle);
+    uint32_t i;
+    quad_body_z(x->q, b3);
+    for (i = 0U; i < 3U; i++) {
+        xd->p[i] = x->v[i];
+        xd->v[i] = at * b3[i];
+        xd->w[i] = m->rate_lag * (u->rate[i] - x->w[i]);
+    }
+    xd->v[2] -= m->gravity;
+    /* q' = 1/2 q (x) [0, w] */
+    xd->q[0] = IMCBF_REAL(-0.5) * ((x->q[1] * x->w[0]) + (x->q[2] * x->w[1]) + (x->q[3] * x->w[2]));
+    xd->q[1] = IMCBF_REAL(0.5) * ((x->q[0] * x->w[0]) + (x->q[2] * x->w[2]) - (x->q[3] * x->w[1]));
+    xd->q[2] = IMCBF_REAL(0.5) * ((x->q[0] * x->w[1]) + (x->q[3] * x->w[0]) - (x->q[1] * x->w[2]));
+    xd->q[3] = IMCBF_REAL(0.5) * ((x->q[0] * x->w[2]) + (x->q[1] * x->w[1]) - (x->q[2] * x->w[0]));
+}
+
+/** Clamp an input into U. Returns 1 if anything was changed. */
+static inline uint32_t quad_clamp_input(const imcbf_quad_model_t *m, imcbf_quad_input_t *u)
+{
+    uint32_t changed = 0U;
+    uint32_t i;
+    const imcbf_real_t t = imcbf_clamp(u->throttle, m->throttle_min, m->throttle_max);
+    changed |= (t != u->throttle) ? 1U : 0U;
+    u->throttle = t;
+    for (i = 0U; i < 3U; i++) {
+        const imcbf_real_t r = imcbf_clamp(u->rate[i], -m->rate_max[i], m->rate_max[i]);
+        changed |= (r != u->rate[i]) ? 1U : 0U;
+        u->rate[i] = r;
+    }
+    return changed;
+}
+
+/* ---------------------------------------------------------------- fence */
+
+/** Result of scanning the fence at one position. */
+typedef struct {
+    imcbf_real_t h;            /**< min over constraints (units of h). */
+    imcbf_constraint_t active; /**< argmin. */
+    imcbf_real_t v_push[3];    /**< Push-off velocity of (17), saturated, m/s. */
+} quad_fence_scan_t;
+
+static inline void scan_update(quad_fence_scan_t *s, imcbf_real_t hk, imcbf_constraint_kind_t kind, uint32_t idx)
+{
+    if (hk < s->h) {
+        s->h = hk;
+        s->active.kind = kind;
+        s->active.index = idx;
+    }
+}
+
+/**
+ * One pass over the fence: h, the active constraint and the push-off velocity of (17).
+ * The loop bounds are the run-time counts, which validation keeps below the compile-time
+ * capacities IMCBF_MAX_HALFSPACES and IMCBF_MAX_CYLINDERS.
+ */
+static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_config_t *b,
+                                   const imcbf_real_t p[3], quad_fence_scan_t *s)
+{
+    uint32_t i;
+    imcbf_real_t push[3] = {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)};
+    s->h = IMCBF_REAL(1.0e30);
+    s->active.kind = IMCBF_CONSTRAINT_NONE;
+    s->active.index = 0U;
+    if (f->form == IMCBF_FENCE_PAPER_BOX) {
+        for (i = 0U; i < 3U; i++) {
+            const imcbf_real_t d = p[i] - f->box_center[i];
+            const imcbf_real_t hk = (f->box_half_size[i] * f->box_half_size[i]) - (d * d);
+            const imcbf_real_t sgn = (d > IMCBF_REAL(0.0)) ? IMCBF_REAL(1.0)
+                                   : ((d < IMCBF_REAL(0.0)) ? IMCBF_REAL(-1.0) : IMCBF_REAL(0.0));
+            push[i] = -b->push_gain * imcbf_max(b->push_distance - hk, IMCBF_REAL(0.0)) * sgn;
+            scan_update(s, hk, IMCBF_CONSTRAINT_BOX_AXIS, i);
+        }
+    } else {
+        for (i = 0U; (i < f->n_halfspaces) && (i < IMCBF_MAX_HALFSPACES); i++) {
+            const imcbf_halfspace_t *hs = &f->halfspaces[i];
+            const imcbf_real_t hk = hs->offset - imcbf_dot3(hs->normal, p);
+            const imcbf_real_t wgt = b->push_gain * imcbf_max(b->push_distance - hk, IMCBF_REAL(0.0));
+            push[0] -= wgt * hs->normal[0];
+            push[1] -= wgt * hs->normal[1];
+            push[2] -= wgt * hs->normal[2];
+            scan_update(s, hk, IMCBF_CONSTRAINT_HALFSPACE, i);
+        }
+        for (i = 0U; (i < f->n_cylinders) && (i < IMCBF_MAX_CYLINDERS); i++) {
+            const imcbf_cylinder_t *cy = &f->cylinders[i];
+            const imcbf_real_t dx = p[0] - cy->center[0];
+            const imcbf_real_t dy = p[1] - cy->center[1];
+            const imcbf_real_t rho = IMCBF_SQRT((dx * dx) + (dy * dy));
+            const imcbf_real_t hk = rho - cy->radius;
+            const imcbf_real_t wgt = b->push_gain * imcbf_max(b->push_distance - hk, IMCBF_REAL(0.0));
+            const imcbf_real_t inv = IMCBF_REAL(1.0) / imcbf_max(rho, IMCBF_TINY);
+            /* On the axis the outward direction is undefined: push along +x. */
+            const imcbf_real_t nx = (rho > IMCBF_TINY) ? (dx * inv) : IMCBF_REAL(1.0);
+            const imcbf_real_t ny = (rho > IMCBF_TINY) ? (dy * inv) : IMCBF_REAL(0.0);
+            push[0] += wgt * nx;
+            push[1] += wgt * ny;
+            scan_update(s, hk, IMCBF_CONSTRAINT_CYLINDER, i);
+        }
+    }
+    {
+        const imcbf_real_t n = IMCBF_SQRT(imcbf_dot3(push, push));
+        const imcbf_real_t k = imcbf_min(IMCBF_REAL(1.0), b->push_speed_max / imcbf_max(n, IMCBF_TINY));
+        s->v_push[0] = push[0] * k;
+        s->v_push[1] = push[1] * k;
+        s->v_push[2] = push[2] * k;
+    }
+}
+
+/** Unit inward normal of a constraint at p (the direction that increases its h). */
+static inline void quad_inward_normal(const imcbf_fence_t *f, imcbf_constraint_t c, const imcbf_real_t p[3],
+                                      imcbf_real_t n[3])
+{
+    n[0] = IMCBF_REAL(0.0);
+    n[1] = IMCBF_REAL(0.0);
+    n[2] = IMCBF_REAL(0.0);
+    if ((c.kind == IMCBF_CONSTRAINT_HALFSPACE) && (c.index < IMCBF_MAX_HALFSPACES)) {
+        n[0] = -f->halfspaces[c.index].normal[0];
+        n[1] = -f->halfspaces[c.index].normal[1];
+        n[2] = -f->halfspaces[c.index].normal[2];
+    } else if ((c.kind == IMCBF_CONSTRAINT_CYLINDER) && (c.index < IMCBF_MAX_CYLINDERS)) {
+        const imcbf_real_t dx = p[0] - f->cylinders[c.index].center[0];
+        const imcbf_real_t dy = p[1] - f->cylinders[c.index].center[1];
+        const imcbf_real_t rho = IMCBF_SQRT((dx * dx) + (dy * dy));
+        const imcbf_real_t inv = IMCBF_REAL(1.0) / imcbf_max(rho, IMCBF_TINY);
+        n[0] = (rho > IMCBF_TINY) ? (dx * inv) : IMCBF_REAL(1.0);
+        n[1] = (rho > IMCBF_TINY) ? (dy * inv) : IMCBF_REAL(0.0);
+    } else if ((c.kind == IMCBF_CONSTRAINT_BOX_AXIS) && (c.index < 3U)) {
+        const imcbf_real_t d = p[c.index] - f->box_center[c.index];
+        n[c.index] = (d > IMCBF_REAL(0.0)) ? IMCBF_REAL(-1.0) : IMCBF_REAL(1.0);
+    } else {
+        /* Backup set or none: no face; callers use the speed instead. */
+    }
+}
+
+/* ---------------------------------------------------------------- backup */
+
+/** Constants derived from the model and the backup configuration at init. */
+typedef struct {
+    imcbf_real_t accel_max; /**< a_T(throttle_max), m/s^2. */
+    imcbf_real_t tan_tilt;  /**< tan(tilt_max). */
+} quad_backup_consts_t;
+
+/**
+ * The backup controller pi(x) given the push-off velocity v_d (from quad_fence_scan at x).
+ * Geometric velocity tracking without trigonometry; see imcbf_backup.h for the law.
+ */
+static inline void quad_backup(const imcbf_quad_model_t *m, const imcbf_backup_config_t *b,
+                               const quad_backup_consts_t *k, const imcbf_quad_state_t *x,
+                               const imcbf_real_t v_d[3], imcbf_quad_input_t *u)
+{
+    imcbf_real_t a[3];
+    imcbf_real_t b1[3];
+    imcbf_real_t b2[3];
+    imcbf_real_t b3[3];
+    imcbf_real_t e[3];
+    uint32_t i;
+
+    for (i = 0U; i < 3U; i++) {
+        a[i] = -b->velocity_gain * (x->v[i] - v_d[i]);
+    }
+    /* Vertical first (altitude is held), then the tilt and thrust limits on the horizontal. */
+    a[2] = imcbf_clamp(a[2] + m->gravity, b->min_vertical_accel, k->accel_max);
+    {
+        const imcbf_real_t ah = IMCBF_SQRT((a[0] * a[0]) + (a[1] * a[1]));
+        const imcbf_real_t room = imcbf_max((k->accel_max * k->accel_max) - (a[2] * a[2]), IMCBF_REAL(0.0));
+        const imcbf_real_t ah_lim = imcbf_min(a[2] * k->tan_tilt, IMCBF_SQRT(room));
+        const imcbf_real_t sc = imcbf_min(IMCBF_REAL(1.0), ah_lim / imcbf_max(ah, IMCBF_TINY));
+        a[0] *= sc;
+        a[1] *= sc;
+    }
+    quad_body_z(x->q, b3);
+    quad_body_xy(x->q, b1, b2);
+    {
+        /* |a| >= min_vertical_accel > 0 (validated), so the normalisation is safe. */
+        const imcbf_real_t an = IMCBF_SQRT(imcbf_dot3(a, a));
+        const imcbf_real_t inv_an = IMCBF_REAL(1.0) / imcbf_max(an, IMCBF_TINY);
+        const imcbf_real_t d0 = a[0] * inv_an;
+        const imcbf_real_t d1 = a[1] * inv_an;
+        const imcbf_real_t d2 = a[2] * inv_an;
+        imcbf_real_t s;
+        imcbf_real_t dot;
+        imcbf_real_t scale;
+        e[0] = (b3[1] * d2) - (b3[2] * d1);
+        e[1] = (b3[2] * d0) - (b3[0] * d2);
+        e[2] = (b3[0] * d1) - (b3[1] * d0);
+        s = IMCBF_SQRT(imcbf_dot3(e, e));
+        dot = (b3[0] * d0) + (b3[1] * d1) + (b3[2] * d2);
+        /* Beyond 90 degrees of error |b3 x b3_d| shrinks: use the unit axis (full rate). */
+        scale = (dot < IMCBF_REAL(0.0)) ? (IMCBF_REAL(1.0) / imcbf_max(s, IMCBF_TINY)) : IMCBF_REAL(1.0);
+        for (i = 0U; i < 3U; i++) {
+            /* Exactly inverted: the axis is undefined, roll about the body x axis. */
+            e[i] = ((dot < IMCBF_REAL(0.0)) && (s <= IMCBF_TINY)) ? b1[i] : (e[i] * scale);
+        }
+    }
+    /* w_des = R^T (k_att e); e is perpendicular to b3, so the yaw component is zero. */
+    u->rate[0] = imcbf_clamp(b->attitude_gain * imcbf_dot3(b1, e), -m->rate_max[0], m->rate_max[0]);
+    u->rate[1] = imcbf_clamp(b->attitude_gain * imcbf_dot3(b2, e), -m->rate_max[1], m->rate_max[1]);
+    u->rate[2] = IMCBF_REAL(0.0);
+    u->throttle = quad_throttle_for(m, imcbf_min(imcbf_dot3(a, b3), k->accel_max));
+}
+
+/** h_B of (18) with the push-off velocity: weight (eps - |v - v_d|). */
+static inline imcbf_real_t quad_backup_set(const imcbf_backup_config_t *b, const imcbf_real_t v[3],
+                                           const imcbf_real_t v_d[3])
+{
+    const imcbf_real_t dx = v[0] - v_d[0];
+    const imcbf_real_t dy = v[1] - v_d[1];
+    const imcbf_real_t dz = v[2] - v_d[2];
+    return b->backup_set_weight * (b->eps - IMCBF_SQRT((dx * dx) + (dy * dy) + (dz * dz)));
+}
+
+#endif /* IMCBF_QUAD_CORE_H */

@@ -1,0 +1,86 @@
+/**
+ * @file closedloop.h
+ * @brief Host-only closed loop on the library's own quadrotor model: the plant integrates
+ *        imcbf_quad_derivative with RK4 substeps, the filter runs at its control period with
+ *        zero-order hold, and a pilot model provides the desired input. Used by the demo and
+ *        by the invariance tests (not part of the firmware build).
+ */
+#ifndef IMCBF_CLOSEDLOOP_H
+#define IMCBF_CLOSEDLOOP_H
+
+#include <stdint.h>
+#include "imcbf/imcbf.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Plant substeps per control period (RK4): 10 -> 0.25 ms at 400 Hz. */
+#define CL_SUBSTEPS (10U)
+
+/** Pilot kinds. */
+typedef enum {
+    CL_PILOT_VELOCITY = 0,  /**< Tracks a world velocity target with a tilt limit ("keep pushing"). */
+    CL_PILOT_NEUTRAL = 1,   /**< Radio loss: throttle 0, zero rates. */
+    CL_PILOT_RANDOM = 2     /**< Aggressive: full-stick random rates and throttle, switching often. */
+} cl_pilot_kind_t;
+
+/** Pilot model. */
+typedef struct {
+    cl_pilot_kind_t kind;
+    imcbf_real_t v_target[3];  /**< CL_PILOT_VELOCITY: target velocity in W, m/s. */
+    imcbf_real_t tilt_max;     /**< CL_PILOT_VELOCITY: tilt limit, rad. */
+    uint64_t rng;              /**< CL_PILOT_RANDOM: xorshift state (non-zero). */
+    imcbf_quad_input_t held;   /**< CL_PILOT_RANDOM: current stick input. */
+    uint32_t hold_left;        /**< CL_PILOT_RANDOM: control periods until the next switch. */
+} cl_pilot_t;
+
+/** Per-step record for logging. */
+typedef struct {
+    double t;                   /**< s */
+    imcbf_quad_state_t x;       /**< plant state at the step */
+    imcbf_quad_input_t pilot;   /**< desired */
+    imcbf_quad_input_t applied; /**< filtered */
+    imcbf_diagnostics_t diag;
+} cl_record_t;
+
+/** Optional per-step callback. */
+typedef void (*cl_logger_fn)(void *ctx, const cl_record_t *rec);
+
+/** Result of one run. */
+typedef struct {
+    double min_h;              /**< min of h over every plant substep (units of h) */
+    uint32_t violations;       /**< plant substeps with h < 0 */
+    double top_speed;          /**< m/s */
+    double min_lambda;         /**< over steps where the filter was not in its first step */
+    double final_h;
+    uint32_t steps;
+    uint32_t errors;           /**< steps whose return code was not IMCBF_OK */
+    uint32_t status_count[IMCBF_STATUS_COUNT];
+    imcbf_quad_state_t final_state;
+} cl_result_t;
+
+/** xorshift64* random numbers in [0, 1). */
+double cl_uniform(uint64_t *state);
+
+/** One pilot input for the current state. */
+void cl_pilot_input(cl_pilot_t *pilot, const imcbf_quad_model_t *model, const imcbf_quad_state_t *x,
+                    imcbf_quad_input_t *u);
+
+/** Advance the plant one control period dt with u held (RK4, CL_SUBSTEPS substeps); min_h and
+ *  violations are updated at every substep against the fence. */
+void cl_plant_advance(const imcbf_config_t *cfg, imcbf_quad_state_t *x, const imcbf_quad_input_t *u, double dt,
+                      double *min_h, uint32_t *violations);
+
+/** Run a filter (already initialised) in closed loop for `duration` s from x0. */
+void cl_run(imcbf_filter_t *filter, const imcbf_quad_state_t *x0, cl_pilot_t *pilot, double duration,
+            cl_logger_fn logger, void *log_ctx, cl_result_t *res);
+
+/** A level state at rest at position p. */
+void cl_level_state(imcbf_quad_state_t *x, double px, double py, double pz);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
