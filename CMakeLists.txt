@@ -74,6 +74,8 @@ if(IMCBF_USE_FLOAT)
 else()
   set(IMCBF_PC_CFLAGS "")
 endif()
+# Relocatable: the prefix is found from the .pc file location, so `cmake --install --prefix` works.
+file(RELATIVE_PATH IMCBF_PC_RELPREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
 configure_file(cmake/imcbf.pc.in ${CMAKE_CURRENT_BINARY_DIR}/imcbf.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/imcbf.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 

@@ -13,8 +13,13 @@
 #define IMCBF_MAGIC (0x494D4346UL)
 
 /** Wire up a plan over a caller buffer (already length-checked). */
-void imcbf_plan_setup(imcbf_plan_t *plan, imcbf_real_t *buffer, uint32_t inputs, uint32_t steps,
-                      uint32_t periods_per_step);
+void imcbf_plan_setup(imcbf_plan_t *plan, imcbf_real_t *buffer, uint32_t inputs, const imcbf_settings_t *s);
+
+/** Length in s of integrator step i of the schedule (fine steps first). */
+static inline imcbf_real_t imcbf_schedule_dt(const imcbf_settings_t *s, uint32_t i)
+{
+    return (i < s->fine_steps) ? s->fine_step_dt : s->step_dt;
+}
 
 /** Forget the certified plan. */
 void imcbf_plan_clear(imcbf_plan_t *plan);

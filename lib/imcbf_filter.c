@@ -36,7 +36,8 @@ imcbf_error_t imcbf_validate_config(const imcbf_config_t *cfg)
         }
         if (err == IMCBF_OK) {
             /* Rotation series of quad_rotate is accurate for |theta| <= 2 rad per step. */
-            const imcbf_real_t turn = cfg->model.body_rate_limit * cfg->settings.step_dt;
+            const imcbf_real_t turn = cfg->model.body_rate_limit *
+                                      imcbf_max(cfg->settings.step_dt, cfg->settings.fine_step_dt);
             if (turn > IMCBF_REAL(2.0)) {
                 err = IMCBF_ERR_INVALID_SETTINGS;
             }
@@ -74,15 +75,15 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
         }
         if (err == IMCBF_OK) {
             const imcbf_settings_t *s = &cfg->settings;
-            const double ratio = (double)s->step_dt / (double)s->control_period;
             (void)memset(filter, 0, sizeof(*filter));
             filter->cfg = *cfg;
             filter->accel_bound = quad_thrust(&cfg->model, cfg->model.throttle_max) + cfg->model.gravity;
             filter->tan_tilt = IMCBF_TAN(cfg->backup.tilt_max);
             filter->hover_throttle = quad_throttle_for(&cfg->model, cfg->model.gravity);
             step_coeffs(&filter->coeff_step, s->step_dt, cfg->model.rate_lag, filter->accel_bound);
+            step_coeffs(&filter->coeff_fine, s->fine_step_dt, cfg->model.rate_lag, filter->accel_bound);
             step_coeffs(&filter->coeff_ctrl, s->control_period, cfg->model.rate_lag, filter->accel_bound);
-            imcbf_plan_setup(&filter->plan, plan_buffer, IMCBF_QUAD_INPUTS, s->steps, (uint32_t)(ratio + 0.5));
+            imcbf_plan_setup(&filter->plan, plan_buffer, IMCBF_QUAD_INPUTS, s);
             filter->lambda_next = IMCBF_REAL(0.0);
             hover_input(filter, &filter->last_output);
             filter->magic = IMCBF_MAGIC;
@@ -324,18 +325,18 @@ static void quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, 
         traj[0] = x;
     }
     for (i = 0U; (i < set->steps) && (i < IMCBF_MAX_STEPS); i++) {
+        const imcbf_step_coeffs_t *c = (i < set->fine_steps) ? &f->coeff_fine : &f->coeff_step;
         imcbf_quad_input_t u;
         quad_backup(&f->cfg.model, &f->cfg.backup, &k, &x, s.v_push, &u);
         if (plan_out != NULL) {
             input_to_array(&u, &plan_out[i * IMCBF_QUAD_INPUTS]);
         }
-        res->limit_hit |= quad_step(f, &f->coeff_step, &x, &u, &xn);
+        res->limit_hit |= quad_step(f, c, &x, &u, &xn);
         quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xn.p, &sn);
         imcbf_running_min_add(&res->tail,
-                              imcbf_interval_bound(s.h, sn.h, quad_dip(f, &f->coeff_step, &x, &xn),
-                                                   set->integration_margin),
-                              (s.h <= sn.h) ? t : (t + f->coeff_step.dt), (s.h <= sn.h) ? s.active : sn.active);
-        t += f->coeff_step.dt;
+                              imcbf_interval_bound(s.h, sn.h, quad_dip(f, c, &x, &xn), set->integration_margin),
+                              (s.h <= sn.h) ? t : (t + c->dt), (s.h <= sn.h) ? s.active : sn.active);
+        t += c->dt;
         x = xn;
         s = sn;
         if (traj != NULL) {
@@ -354,10 +355,13 @@ static void quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, 
     }
 }
 
-/** Speed toward the active constraint (m/s, >= 0); |v| for the backup-set term. */
+/**
+ * Speed toward the active constraint (m/s, >= 0). The backup-set term is not a face, so the
+ * speed scaling of (19) does not apply to it: it gets v_perp_min (the (10) behaviour).
+ */
 static imcbf_real_t quad_v_perp(const imcbf_filter_t *f, imcbf_constraint_t active, const imcbf_quad_state_t *x)
 {
-    imcbf_real_t vp = IMCBF_SQRT(imcbf_dot3(x->v, x->v));
+    imcbf_real_t vp = f->cfg.settings.v_perp_min;
     if ((active.kind != IMCBF_CONSTRAINT_BACKUP_SET) && (active.kind != IMCBF_CONSTRAINT_NONE)) {
         imcbf_real_t n[3];
         quad_inward_normal(&f->cfg.fence, active, x->p, n);

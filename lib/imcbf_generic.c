@@ -12,10 +12,12 @@ void imcbf_generic_default_settings(imcbf_settings_t *s)
         imcbf_default_settings(s);
         s->integrator = IMCBF_INTEGRATOR_RK4;
         s->steps = 100U;
+        s->fine_steps = 0U;
+        s->fine_step_dt = IMCBF_REAL(0.02);
         s->step_dt = IMCBF_REAL(0.02);
         s->control_period = IMCBF_REAL(0.01);
         s->regulation = IMCBF_REGULATION_EXP;
-        s->beta = IMCBF_REAL(10.0);
+        s->beta = IMCBF_REAL(20.0);
         s->integration_margin = IMCBF_REAL(1.0e-3);
     }
 }
@@ -71,11 +73,10 @@ imcbf_error_t imcbf_generic_init(imcbf_generic_filter_t *filter, const imcbf_gen
             err = IMCBF_ERR_BUFFER_TOO_SMALL;
         }
         if (err == IMCBF_OK) {
-            const double ratio = (double)settings->step_dt / (double)settings->control_period;
             (void)memset(filter, 0, sizeof(*filter));
             filter->model = *model;
             filter->settings = *settings;
-            imcbf_plan_setup(&filter->plan, plan_buffer, model->n_inputs, settings->steps, (uint32_t)(ratio + 0.5));
+            imcbf_plan_setup(&filter->plan, plan_buffer, model->n_inputs, settings);
             filter->lambda_next = IMCBF_REAL(0.0);
             middle_input(model, filter->last_output);
             filter->magic = IMCBF_MAGIC;
@@ -207,7 +208,7 @@ static void generic_predict(const imcbf_generic_filter_t *f, const imcbf_real_t 
         res->start[j] = x[j];
     }
     for (i = 0U; (i < s->steps) && (i < IMCBF_MAX_STEPS); i++) {
-        const imcbf_real_t dt = s->step_dt;
+        const imcbf_real_t dt = imcbf_schedule_dt(s, i);
         imcbf_real_t hn;
         res->failed |= (m->backup(m->ctx, x, u) != 0) ? 1U : 0U;
         clamp_input(m, u, &dummy);

@@ -22,6 +22,7 @@ void imcbf_pendulum_default_params(imcbf_pendulum_params_t *params)
         params->gain[1] = IMCBF_REAL(3.0);
         params->u_max = IMCBF_REAL(4.0);
         params->delta = IMCBF_REAL(0.1);
+        params->backup_set_weight = IMCBF_REAL(50.0);
     }
 }
 
@@ -49,7 +50,7 @@ static imcbf_real_t pend_safe(void *ctx, const imcbf_real_t *x)
 static imcbf_real_t pend_backup_set(void *ctx, const imcbf_real_t *x)
 {
     const imcbf_pendulum_params_t *p = (const imcbf_pendulum_params_t *)ctx;
-    return imcbf_min(PEND_ANGLE_SQ - (x[0] * x[0]), (p->delta * p->delta) - (x[1] * x[1]));
+    return p->backup_set_weight * imcbf_min(PEND_ANGLE_SQ - (x[0] * x[0]), (p->delta * p->delta) - (x[1] * x[1]));
 }
 
 imcbf_error_t imcbf_pendulum_model(imcbf_generic_model_t *model, imcbf_pendulum_params_t *params)
@@ -58,6 +59,9 @@ imcbf_error_t imcbf_pendulum_model(imcbf_generic_model_t *model, imcbf_pendulum_
     if ((model != NULL) && (params != NULL)) {
         const uint32_t ok = imcbf_is_finite(params->gain[0]) & imcbf_is_finite(params->gain[1]) &
                             imcbf_is_finite(params->u_max) & imcbf_is_finite(params->delta) &
+                            imcbf_is_finite(params->backup_set_weight) &
+                            (((params->backup_set_weight > IMCBF_REAL(0.0)) &&
+                              (params->backup_set_weight <= IMCBF_REAL(1.0e4))) ? 1U : 0U) &
                             (((params->gain[0] > IMCBF_REAL(1.0)) && (params->gain[1] > IMCBF_REAL(0.0)) &&
                               (params->u_max > IMCBF_REAL(0.0)) && (params->u_max <= IMCBF_REAL(100.0)) &&
                               (params->delta > IMCBF_REAL(0.0)) && (params->delta < IMCBF_REAL(1.0))) ? 1U : 0U);

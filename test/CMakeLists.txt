@@ -1,1 +1,40 @@
+# ctest suite. cmocka comes from Debian's libcmocka-dev (found through pkg-config).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
+set(IMCBF_TEST_WARNINGS -Wall -Wextra -Werror -Wdouble-promotion)
+
+function(imcbf_test_exe name)
+  add_executable(${name} ${name}.c)
+  target_link_libraries(${name} PRIVATE imcbf_closedloop PkgConfig::CMOCKA m)
+  target_compile_options(${name} PRIVATE ${IMCBF_TEST_WARNINGS})
+  target_compile_definitions(${name} PRIVATE _GNU_SOURCE)
+endfunction()
+
+imcbf_test_exe(test_api)
+add_test(NAME api COMMAND test_api)
+set_tests_properties(api PROPERTIES LABELS "unit")
+
+imcbf_test_exe(test_properties)
+add_test(NAME properties COMMAND test_properties)
+set_tests_properties(properties PROPERTIES LABELS "property")
+
+imcbf_test_exe(test_invariance)
+# 10,000 seeded runs per case; the sanitizer and coverage builds run 1,000 (they are ~10x slower).
+set(IMCBF_INVARIANCE_ENV "")
+if(IMCBF_SANITIZE OR IMCBF_COVERAGE)
+  set(IMCBF_INVARIANCE_ENV "IMCBF_INVARIANCE_RUNS=1000")
+endif()
+foreach(model quad pendulum)
+  foreach(mode certified paper)
+    add_test(NAME invariance_${model}_${mode} COMMAND test_invariance ${model} ${mode} 10000 1)
+    set_tests_properties(invariance_${model}_${mode} PROPERTIES LABELS "invariance" TIMEOUT 1500
+                         ENVIRONMENT "${IMCBF_INVARIANCE_ENV}")
+  endforeach()
+endforeach()
+
+# The demo must run and keep every scenario inside the fence (exit code 1 on a crossing).
+add_test(NAME demo_scenarios COMMAND imcbf_demo)
+set_tests_properties(demo_scenarios PROPERTIES LABELS "scenario")
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)

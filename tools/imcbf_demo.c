@@ -2,7 +2,7 @@
  * @file imcbf_demo.c
  * @brief Closed-loop demo of the paper's test cases on the library's own model.
  *
- * Usage: imcbf_demo [--csv-dir DIR] [--mode certified|paper]
+ * Usage: imcbf_demo [--csv-dir DIR] [--mode certified|paper] [--integrator euler|rk4|lag-exact] [--steps N] [--dt S]
  * Runs paper-horizontal (107+ km/h toward a wall, pilot keeps pushing), horizontal-150 and
  * paper-freefall (radio loss at 70 m, barrier 0.5 m above ground), prints a summary table,
  * and writes one CSV per scenario for tools/plot_demo.py. Exit code 0 if no scenario crossed
@@ -48,9 +48,23 @@ int main(int argc, char **argv)
 {
     const char *csv_dir = NULL;
     imcbf_mode_t mode = IMCBF_MODE_CERTIFIED;
+    long steps = 0;
+    double step_dt = 0.0;
+    long integrator = -1;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--csv-dir") == 0 && i + 1 < argc) {
             csv_dir = argv[++i];
+        } else if (strcmp(argv[i], "--steps") == 0 && i + 1 < argc) {
+            steps = strtol(argv[++i], NULL, 10);
+        } else if (strcmp(argv[i], "--dt") == 0 && i + 1 < argc) {
+            step_dt = strtod(argv[++i], NULL);
+        } else if (strcmp(argv[i], "--integrator") == 0 && i + 1 < argc) {
+            const char *m = argv[++i];
+            integrator = strcmp(m, "euler") == 0 ? 0 : (strcmp(m, "rk4") == 0 ? 1 : (strcmp(m, "lag-exact") == 0 ? 2 : -2));
+            if (integrator == -2) {
+                fprintf(stderr, "imcbf_demo: unknown integrator '%s' (euler|rk4|lag-exact)\n", m);
+                return 2;
+            }
         } else if (strcmp(argv[i], "--mode") == 0 && i + 1 < argc) {
             const char *m = argv[++i];
             if (strcmp(m, "certified") == 0) {
@@ -62,14 +76,14 @@ int main(int argc, char **argv)
                 return 2;
             }
         } else {
-            fprintf(stderr, "usage: imcbf_demo [--csv-dir DIR] [--mode certified|paper]\n");
+            fprintf(stderr, "usage: imcbf_demo [--csv-dir DIR] [--mode certified|paper] [--integrator euler|rk4|lag-exact] [--steps N] [--dt S]\n");
             return 2;
         }
     }
-    /* Fence: x in [-50, 120] m (the wall at +120 m), y in [-50, 50] m, z in [0.5, 150] m. */
+    /* Fence: x in [-250, 120] m (the wall at +120 m), y in [-50, 50] m, z in [0.5, 150] m. */
     const scenario_t sc[] = {
-        {"paper-horizontal", {0.0, 0.0, 20.0}, {32.0, 0.0, 0.0}, CL_PILOT_VELOCITY, 12.0},
-        {"horizontal-150", {-40.0, 0.0, 20.0}, {42.0, 0.0, 0.0}, CL_PILOT_VELOCITY, 12.0},
+        {"paper-horizontal", {-200.0, 0.0, 20.0}, {32.0, 0.0, 0.0}, CL_PILOT_VELOCITY, 16.0},
+        {"horizontal-150", {-240.0, 0.0, 20.0}, {44.0, 0.0, 0.0}, CL_PILOT_VELOCITY, 16.0},
         {"paper-freefall", {0.0, 0.0, 70.0}, {0.0, 0.0, 0.0}, CL_PILOT_NEUTRAL, 10.0},
     };
     static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
@@ -85,10 +99,13 @@ int main(int argc, char **argv)
         cl_pilot_t pilot;
         cl_result_t res;
         log_ctx_t lc = {NULL, 0.0, -1.0, 0};
-        const imcbf_real_t lo[3] = {-50, -50, (imcbf_real_t)0.5};
+        const imcbf_real_t lo[3] = {-250, -50, (imcbf_real_t)0.5};
         const imcbf_real_t hi[3] = {120, 50, 150};
         imcbf_default_config(&cfg);
         cfg.settings.mode = mode;
+        if (steps > 0) cfg.settings.steps = (uint32_t)steps;
+        if (step_dt > 0.0) cfg.settings.step_dt = (imcbf_real_t)step_dt;
+        if (integrator >= 0) cfg.settings.integrator = (imcbf_integrator_t)integrator;
         if (imcbf_fence_set_box(&cfg.fence, lo, hi) != IMCBF_OK ||
             imcbf_filter_init(&filter, &cfg, plan, (uint32_t)(sizeof plan / sizeof plan[0])) != IMCBF_OK) {
             fprintf(stderr, "imcbf_demo: configuration rejected\n");

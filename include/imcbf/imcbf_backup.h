@@ -52,6 +52,7 @@ void imcbf_backup_default_config(imcbf_backup_config_t *cfg);
 
 /**
  * @brief Check the backup parameters (finite, positive, tilt in (0, pi/2), the S_B condition).
+ * @param[in] cfg parameters to check.
  * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_INVALID_BACKUP.
  */
 imcbf_error_t imcbf_backup_validate_config(const imcbf_backup_config_t *cfg);
@@ -73,6 +74,9 @@ imcbf_error_t imcbf_backup_control(const imcbf_quad_model_t *model, const imcbf_
 
 /**
  * @brief Evaluate the backup-set function h_B of (18) (with the push-off velocity).
+ * @param[in] fence validated fence (gives the push-off velocity v_d at x->p).
+ * @param[in] cfg validated backup configuration (eps, weight, push-off).
+ * @param[in] x state (position and velocity are used).
  * @return h_B in the units of h (m or m^2); -1e30 on a NULL argument.
  */
 imcbf_real_t imcbf_backup_set_h(const imcbf_fence_t *fence, const imcbf_backup_config_t *cfg,

@@ -95,6 +95,9 @@ imcbf_error_t imcbf_fence_set_paper_box(imcbf_fence_t *fence, const imcbf_real_t
 
 /**
  * @brief Append a keep-out cylinder (distance form only).
+ * @param[in,out] fence fence to extend.
+ * @param[in] center axis position [x, y] in W, m.
+ * @param[in] radius radius, m, > 0.
  * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_INVALID_FENCE (full, bad radius,
  *         paper form); the fence is untouched on error.
  */
@@ -103,6 +106,7 @@ imcbf_error_t imcbf_fence_add_cylinder(imcbf_fence_t *fence, const imcbf_real_t 
 /**
  * @brief Check a fence: counts within capacity, at least one constraint, finite numbers,
  *        unit normals (to 1e-6), positive radii and half sizes, form-specific rules.
+ * @param[in] fence fence to check.
  * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_INVALID_FENCE.
  */
 imcbf_error_t imcbf_fence_validate(const imcbf_fence_t *fence);

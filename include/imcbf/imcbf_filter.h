@@ -54,6 +54,7 @@ typedef struct {
     imcbf_config_t cfg;             /**< Private: copy of the validated configuration. */
     imcbf_plan_t plan;              /**< Private: certified plan storage. */
     imcbf_step_coeffs_t coeff_step; /**< Private: constants of one integrator step (step_dt). */
+    imcbf_step_coeffs_t coeff_fine; /**< Private: constants of one fine integrator step (fine_step_dt). */
     imcbf_step_coeffs_t coeff_ctrl; /**< Private: constants of one control period (certified mode). */
     imcbf_real_t accel_bound;       /**< Private: a_T(throttle_max) + g, bound on |p''|, m/s^2. */
     imcbf_real_t tan_tilt;          /**< Private: tan(tilt_max). */
@@ -70,8 +71,11 @@ typedef struct {
 void imcbf_default_config(imcbf_config_t *cfg);
 
 /**
- * @brief Validate every part of a configuration, plus the rules that tie them together
- *        (LAG_EXACT or any integrator; (19) needs the distance form or is applied to m^2 units).
+ * @brief Validate every part of a configuration (model, fence, backup, settings, in that
+ *        order), plus the rule that ties them together: body_rate_limit times the longer of
+ *        step_dt and fine_step_dt must not exceed 2 rad (the range of the rotation series
+ *        used by the prediction).
+ * @param[in] cfg configuration to check.
  * @return IMCBF_OK or the first failing part's error code.
  */
 imcbf_error_t imcbf_validate_config(const imcbf_config_t *cfg);
@@ -89,6 +93,7 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
 
 /**
  * @brief Forget the certified plan and the blending state (as after init).
+ * @param[in,out] filter initialised instance.
  * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_NOT_INITIALISED.
  */
 imcbf_error_t imcbf_filter_reset(imcbf_filter_t *filter);

@@ -54,7 +54,7 @@ typedef struct {
 
 /**
  * @brief Default settings for the generic engine: RK4, 100 steps of 0.02 s, control period
- *        0.01 s, certified mode, regulation (10) with beta = 10, margin 1e-3.
+ *        0.01 s, certified mode, regulation (10) with beta = 20, margin 1e-3.
  * @param[out] s written in full; ignored if NULL.
  */
 void imcbf_generic_default_settings(imcbf_settings_t *s);
@@ -90,7 +90,11 @@ imcbf_error_t imcbf_generic_step(imcbf_generic_filter_t *filter, const imcbf_rea
 
 /**
  * @brief h_I of the pure backup flow from x, without changing the filter.
- * @param[out] h_implicit -1e30 on error.
+ * @param[in] filter initialised instance (not modified).
+ * @param[in] x state, n_states values.
+ * @param[out] h_implicit h_I (units of h); -1e30 on error.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_NOT_INITIALISED,
+ *         IMCBF_ERR_NONFINITE_STATE or IMCBF_ERR_STATE_OUT_OF_RANGE.
  */
 imcbf_error_t imcbf_generic_evaluate(const imcbf_generic_filter_t *filter, const imcbf_real_t *x,
                                      imcbf_real_t *h_implicit);

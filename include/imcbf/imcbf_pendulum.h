@@ -5,7 +5,7 @@
  * State x = [theta (rad), theta' (rad/s)], input u = angular acceleration (rad/s^2):
  *   theta'' = sin(theta) + u                                   (11)
  *   pi(x)   = -F x, clamped to [-u_max, u_max]                  (12)
- *   h_B(x)  = min( (pi/12)^2 - x1^2, delta^2 - x2^2 )            (13)
+ *   h_B(x)  = w_B min( (pi/12)^2 - x1^2, delta^2 - x2^2 )        (13), weighted as for the drone
  *   h(x)    = min( 1 - x1^2, 2 - x2^2 )                          (14)
  * The desired input of the paper's Fig. 4 is the constant 2 rad/s^2.
  */
@@ -24,6 +24,8 @@ typedef struct {
     imcbf_real_t gain[2];    /**< F of (12): [rad/s^2 per rad, rad/s^2 per rad/s]. Default [3, 3]. */
     imcbf_real_t u_max;      /**< |u| <= u_max, rad/s^2. Default 4. */
     imcbf_real_t delta;      /**< delta of (13), rad/s. Default 0.1. */
+    imcbf_real_t backup_set_weight; /**< w_B, 1: scales h_B (at most delta^2 unweighted) into the
+                                         range of h so that lambda can reach 1. Default 50. */
 } imcbf_pendulum_params_t;
 
 /**

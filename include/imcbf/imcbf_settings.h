@@ -4,7 +4,7 @@
  *        and the generic engine.
  *
  * The implicit CBF (paper eq. (7)) is evaluated by forward simulation of the backup policy
- * over the horizon T = steps * step_dt. The backup policy is pi sampled with zero-order hold
+ * over the horizon T (a fine schedule first, then longer steps). The backup policy is pi sampled with zero-order hold
  * at the start of every integrator step (the same policy that the reference integration and
  * the certified plan use). Its tightened value is
  *
@@ -49,9 +49,17 @@ typedef enum {
 
 /** @brief Filter settings (immutable after init). */
 typedef struct {
-    imcbf_integrator_t integrator; /**< Backup-flow integrator. Default LAG_EXACT (quadrotor). */
-    uint32_t steps;                /**< Integrator steps over the horizon, 1..IMCBF_MAX_STEPS. Default 60. */
-    imcbf_real_t step_dt;          /**< Integrator step, s; an integer multiple of control_period. Default 0.05. */
+    imcbf_integrator_t integrator; /**< Backup-flow integrator. Default RK4. */
+    uint32_t steps;                /**< Integrator steps over the horizon (fine ones included),
+                                        1..IMCBF_MAX_STEPS. Default 114. */
+    uint32_t fine_steps;           /**< The first fine_steps steps have length fine_step_dt (the fast
+                                        rate and attitude transients), 0..steps. Default 20. */
+    imcbf_real_t fine_step_dt;     /**< Length of a fine step, s; an integer multiple of control_period.
+                                        Default 0.01. */
+    imcbf_real_t step_dt;          /**< Length of the other steps, s; an integer multiple of
+                                        control_period. Default 0.03. The horizon is
+                                        T = fine_steps fine_step_dt + (steps - fine_steps) step_dt
+                                        (default 0.2 s + 2.82 s = 3.02 s). */
     imcbf_real_t control_period;   /**< Period of imcbf_*_step calls (zero-order hold), s. Default 0.0025 (400 Hz). */
     imcbf_mode_t mode;             /**< Default IMCBF_MODE_CERTIFIED. */
     imcbf_regulation_t regulation; /**< Default IMCBF_REGULATION_EXP_VPERP (quadrotor). */
@@ -97,6 +105,8 @@ typedef struct {
     uint32_t inputs;        /**< Input dimension m. */
     uint32_t steps;         /**< Segments per plan. */
     uint32_t periods_per_step; /**< step_dt / control_period (integer). */
+    uint32_t fine_steps;       /**< Segments of the fine schedule at the start of the plan. */
+    uint32_t periods_per_fine_step; /**< fine_step_dt / control_period (integer). */
     uint32_t active_half;   /**< 0 or 1: which half holds the certified plan. */
     uint32_t elapsed;       /**< Control periods elapsed since the active plan started. */
     uint32_t valid;         /**< 1 if the active half holds a certified plan. */
@@ -114,6 +124,7 @@ void imcbf_default_settings(imcbf_settings_t *s);
 /**
  * @brief Check settings: finite, positive, steps in range, step_dt an integer multiple
  *        (to 1e-6 relative) of control_period, modes and integrator known.
+ * @param[in] s settings to check.
  * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_INVALID_SETTINGS.
  */
 imcbf_error_t imcbf_validate_settings(const imcbf_settings_t *s);

@@ -1,0 +1,20 @@
+# Out-of-tree consumer test: install this build into a scratch prefix, then build and run
+# test/consumer against it through find_package(imcbf) and through pkg-config.
+# Included from test/CMakeLists.txt.
+#
+# Skipped for sanitizer and coverage builds: the installed static library would then need
+# the consumer to link with the same -fsanitize / --coverage flags.
+if(IMCBF_SANITIZE OR IMCBF_COVERAGE)
+  message(STATUS "imcbf: consumer_out_of_tree test skipped (IMCBF_SANITIZE or IMCBF_COVERAGE is ON)")
+else()
+  add_test(NAME consumer_out_of_tree
+    COMMAND ${CMAKE_COMMAND}
+      -DIMCBF_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DIMCBF_BINARY_DIR=${PROJECT_BINARY_DIR}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+  set_tests_properties(consumer_out_of_tree PROPERTIES
+    LABELS packaging
+    TIMEOUT 900
+    FAIL_REGULAR_EXPRESSION "CMake Error|CMake Warning")
+endif()

@@ -1,0 +1,55 @@
+/**
+ * @file test_util.h
+ * @brief Shared helpers of the ctest executables (cmocka).
+ */
+#ifndef IMCBF_TEST_UTIL_H
+#define IMCBF_TEST_UTIL_H
+
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+#include "imcbf/imcbf.h"
+#include "closedloop.h"
+
+/** Tolerance for comparisons that depend on the real type. */
+#ifdef IMCBF_USE_FLOAT
+#define TEST_TOL (1e-4)
+#else
+#define TEST_TOL (1e-9)
+#endif
+
+/** Plan buffer big enough for every configuration. */
+#define TEST_PLAN_LEN IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)
+
+static inline int input_in_bounds(const imcbf_quad_model_t *m, const imcbf_quad_input_t *u)
+{
+    int ok = isfinite((double)u->throttle) && u->throttle >= m->throttle_min && u->throttle <= m->throttle_max;
+    for (int i = 0; i < 3; i++) {
+        ok = ok && isfinite((double)u->rate[i]) && fabs((double)u->rate[i]) <= (double)m->rate_max[i];
+    }
+    return ok;
+}
+
+/** Random unit quaternion with tilt (angle of b3 from e3) at most max_tilt rad, any yaw. */
+static inline void random_attitude(uint64_t *rng, double max_tilt, imcbf_real_t q[4])
+{
+    const double yaw = 2.0 * M_PI * cl_uniform(rng);
+    const double tilt = max_tilt * cl_uniform(rng);
+    const double dir = 2.0 * M_PI * cl_uniform(rng);
+    /* q = q_yaw (x) q_tilt(axis in the horizontal plane) */
+    const double cy = cos(0.5 * yaw), sy = sin(0.5 * yaw);
+    const double ct = cos(0.5 * tilt), st = sin(0.5 * tilt);
+    const double ax = cos(dir), ay = sin(dir);
+    const double tw = ct, tx = st * ax, ty = st * ay, tz = 0.0;
+    q[0] = (imcbf_real_t)(cy * tw - sy * tz);
+    q[1] = (imcbf_real_t)(cy * tx - sy * ty);
+    q[2] = (imcbf_real_t)(cy * ty + sy * tx);
+    q[3] = (imcbf_real_t)(cy * tz + sy * tw);
+}
+
+#endif
