@@ -23,7 +23,9 @@ void imcbf_default_settings(imcbf_settings_t *s)
         s->control_period = IMCBF_REAL(0.0025);
         s->mode = IMCBF_MODE_CERTIFIED;
         s->regulation = IMCBF_REGULATION_EXP_VPERP;
-        s->beta = IMCBF_REAL(5.0);
+        /* beta = 2 1/s: on paper-horizontal the closest approach is 8 cm with lambda > 0
+         * throughout (beta 10: 2 cm and lambda = 0 at the wall; beta 1: 25 cm). */
+        s->beta = IMCBF_REAL(2.0);
         s->v_perp_min = IMCBF_REAL(1.0);
         s->v_perp_max = IMCBF_REAL(60.0);
         s->passthrough_tol = IMCBF_REAL(1.0e-4);

@@ -85,4 +85,16 @@ static inline void imcbf_running_min_add(imcbf_running_min_t *r, imcbf_real_t bo
     }
 }
 
+/**
+ * Times reported by a certified check: its trajectory is the candidate's control period, then
+ * the backup tail (both minima carry absolute times from the start of the check).
+ */
+static inline void imcbf_check_times(const imcbf_running_min_t *first, const imcbf_running_min_t *tail,
+                                     imcbf_real_t *time_of_min, imcbf_real_t *time_to_violation)
+{
+    *time_of_min = (first->value < tail->value) ? first->time_of_min : tail->time_of_min;
+    *time_to_violation = (first->time_to_violation >= IMCBF_REAL(0.0)) ? first->time_to_violation
+                                                                       : tail->time_to_violation;
+}
+
 #endif /* IMCBF_ENGINE_H */

@@ -488,14 +488,7 @@ imcbf_error_t imcbf_filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t
             }
             d.h_implicit = pred.tail.value;
             d.active = pred.tail.active;
-            d.time_of_min_s = pred.tail.time_of_min + ((pred.first.value < pred.tail.value) ? IMCBF_REAL(0.0)
-                                                                                            : filter->coeff_ctrl.dt);
-            d.time_to_violation_s = (pred.first.time_to_violation >= IMCBF_REAL(0.0))
-                                        ? pred.first.time_to_violation
-                                        : ((pred.tail.time_to_violation >= IMCBF_REAL(0.0))
-                                               ? (pred.tail.time_to_violation + filter->coeff_ctrl.dt)
-                                               : IMCBF_REAL(-1.0));
-            d.time_of_min_s = (pred.first.value < pred.tail.value) ? pred.first.time_of_min : d.time_of_min_s;
+            imcbf_check_times(&pred.first, &pred.tail, &d.time_of_min_s, &d.time_to_violation_s);
         } else {
             quad_predict(filter, &xs, &s0, NULL, NULL, NULL, &pred);
             d.v_perp = quad_v_perp(filter, pred.tail.active, &xs);

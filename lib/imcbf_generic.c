@@ -323,13 +323,7 @@ imcbf_error_t imcbf_generic_step(imcbf_generic_filter_t *filter, const imcbf_rea
                 lambda = IMCBF_REAL(0.0);
                 filter->lambda_next = IMCBF_REAL(0.0);
             }
-            d.time_of_min_s = (pred.first.value < pred.tail.value) ? pred.first.time_of_min
-                                                                   : (pred.tail.time_of_min + filter->settings.control_period);
-            d.time_to_violation_s = (pred.first.time_to_violation >= IMCBF_REAL(0.0))
-                                        ? pred.first.time_to_violation
-                                        : ((pred.tail.time_to_violation >= IMCBF_REAL(0.0))
-                                               ? (pred.tail.time_to_violation + filter->settings.control_period)
-                                               : IMCBF_REAL(-1.0));
+            imcbf_check_times(&pred.first, &pred.tail, &d.time_of_min_s, &d.time_to_violation_s);
         } else {
             generic_predict(filter, xs, NULL, NULL, &pred);
             lambda = (pilot_ok != 0U) ? imcbf_regulation(&filter->settings, pred.tail.value, IMCBF_REAL(1.0))

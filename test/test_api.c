@@ -390,7 +390,7 @@ static void test_regulation(void **state)
     assert_true(imcbf_regulation(&s, (imcbf_real_t)1e6, (imcbf_real_t)10.0) == (imcbf_real_t)1.0);
     /* (19): 1 - exp(-beta h / v) */
     const double l = (double)imcbf_regulation(&s, (imcbf_real_t)2.0, (imcbf_real_t)20.0);
-    assert_true(fabs(l - (1.0 - exp(-5.0 * 2.0 / 20.0))) < 1e-6);
+    assert_true(fabs(l - (1.0 - exp(-(double)s.beta * 2.0 / 20.0))) < 1e-6);
     /* v_perp clamped to [1, 60] */
     assert_true(imcbf_regulation(&s, (imcbf_real_t)0.1, (imcbf_real_t)0.0) ==
                 imcbf_regulation(&s, (imcbf_real_t)0.1, (imcbf_real_t)1.0));
@@ -400,11 +400,12 @@ static void test_regulation(void **state)
                 imcbf_regulation(&s, (imcbf_real_t)1.0, (imcbf_real_t)60.0));
     /* (10) ignores v_perp */
     s.regulation = IMCBF_REGULATION_EXP;
-    assert_true(fabs((double)imcbf_regulation(&s, (imcbf_real_t)0.2, (imcbf_real_t)33.0) - (1.0 - exp(-1.0))) < 1e-6);
+    assert_true(fabs((double)imcbf_regulation(&s, (imcbf_real_t)0.2, (imcbf_real_t)33.0) - (1.0 - exp(-0.2 * (double)s.beta))) < 1e-6);
     /* pass-through: exactly 1 once exp(-x) < tol */
     s.passthrough_tol = (imcbf_real_t)1e-3;
-    assert_true(imcbf_regulation(&s, (imcbf_real_t)1.4, (imcbf_real_t)1.0) == (imcbf_real_t)1.0);
-    assert_true(imcbf_regulation(&s, (imcbf_real_t)1.3, (imcbf_real_t)1.0) < (imcbf_real_t)1.0);
+    const double h_star = log(1000.0) / (double)s.beta; /* exp(-beta h*) = 1e-3 */
+    assert_true(imcbf_regulation(&s, (imcbf_real_t)(1.01 * h_star), (imcbf_real_t)1.0) == (imcbf_real_t)1.0);
+    assert_true(imcbf_regulation(&s, (imcbf_real_t)(0.99 * h_star), (imcbf_real_t)1.0) < (imcbf_real_t)1.0);
 }
 
 /* ------------------------------------------------------------ filter */

@@ -51,14 +51,18 @@ static int run_quad(imcbf_mode_t mode, unsigned long runs, uint64_t seed, summar
     imcbf_default_config(&cfg);
     cfg.settings.mode = mode;
     if (mode == IMCBF_MODE_PAPER) {
-        /* The paper's configuration: explicit Euler, 100 x 30 ms. */
+        /* The paper's configuration: explicit Euler, 100 x 30 ms. The paper mode has no
+         * sampled-data guarantee; it stays inside the fence only with an integration margin that
+         * covers Euler's error. Measured on this campaign (seed 1, 10,000 runs): margin 0.1 m ->
+         * 2 violating runs (worst h = -0.59 m); 0.3 m -> none (min h 0.059 m). With the accurate
+         * default RK4 schedule and 0.02 m, 130 of 2,000 runs violate (worst -0.16 m): that is
+         * the sampling effect the certified mode removes. IMCBF_PAPER_MARGIN overrides 0.3. */
+        const char *margin = getenv("IMCBF_PAPER_MARGIN");
         cfg.settings.integrator = IMCBF_INTEGRATOR_EULER;
         cfg.settings.steps = 100U;
+        cfg.settings.fine_steps = 0U;
         cfg.settings.step_dt = (imcbf_real_t)0.03;
-        /* Euler at 30 ms misjudges h by decimetres (the 0.02 m default covers the default
-         * LAG_EXACT integrator only), so the paper's configuration needs a larger margin:
-         * with 0.02 m this campaign shows violations of up to 8 cm in 2 runs out of 1,000. */
-        cfg.settings.integration_margin = (imcbf_real_t)0.1;
+        cfg.settings.integration_margin = (imcbf_real_t)((margin != NULL) ? atof(margin) : 0.3);
     }
     if (imcbf_fence_set_box(&cfg.fence, lo, hi) != IMCBF_OK ||
         imcbf_filter_init(&f, &cfg, plan, (uint32_t)(sizeof plan / sizeof plan[0])) != IMCBF_OK) {

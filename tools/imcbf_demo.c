@@ -2,7 +2,7 @@
  * @file imcbf_demo.c
  * @brief Closed-loop demo of the paper's test cases on the library's own model.
  *
- * Usage: imcbf_demo [--csv-dir DIR] [--mode certified|paper] [--integrator euler|rk4|lag-exact] [--steps N] [--dt S]
+ * Usage: imcbf_demo [--csv-dir DIR] [--mode certified|paper] [--integrator euler|rk4|lag-exact] [--steps N] [--dt S] [--beta B]
  * Runs paper-horizontal (107+ km/h toward a wall, pilot keeps pushing), horizontal-150 and
  * paper-freefall (radio loss at 70 m, barrier 0.5 m above ground), prints a summary table,
  * and writes one CSV per scenario for tools/plot_demo.py. Exit code 0 if no scenario crossed
@@ -16,8 +16,9 @@
 
 typedef struct {
     FILE *csv;
-    double closest_wall;
-    double brake_start;
+    int face_axis;      /* axis of the face the scenario flies at */
+    double face_pos;    /* its coordinate, m */
+    double brake_start; /* distance to that face when lambda first drops below 0.99, m */
     int braking;
 } log_ctx_t;
 
@@ -32,7 +33,7 @@ static void logger(void *ctx, const cl_record_t *r)
     }
     if (!lc->braking && r->diag.lambda < (imcbf_real_t)0.99 && r->t > 0.01) {
         lc->braking = 1;
-        lc->brake_start = (double)r->diag.h;
+        lc->brake_start = fabs(lc->face_pos - (double)r->x.p[lc->face_axis]);
     }
 }
 
@@ -42,6 +43,8 @@ typedef struct {
     double v_target[3];
     cl_pilot_kind_t pilot;
     double duration;
+    int face_axis;
+    double face_pos;
 } scenario_t;
 
 int main(int argc, char **argv)
@@ -50,10 +53,13 @@ int main(int argc, char **argv)
     imcbf_mode_t mode = IMCBF_MODE_CERTIFIED;
     long steps = 0;
     double step_dt = 0.0;
+    double beta = 0.0;
     long integrator = -1;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--csv-dir") == 0 && i + 1 < argc) {
             csv_dir = argv[++i];
+        } else if (strcmp(argv[i], "--beta") == 0 && i + 1 < argc) {
+            beta = strtod(argv[++i], NULL);
         } else if (strcmp(argv[i], "--steps") == 0 && i + 1 < argc) {
             steps = strtol(argv[++i], NULL, 10);
         } else if (strcmp(argv[i], "--dt") == 0 && i + 1 < argc) {
@@ -76,15 +82,15 @@ int main(int argc, char **argv)
                 return 2;
             }
         } else {
-            fprintf(stderr, "usage: imcbf_demo [--csv-dir DIR] [--mode certified|paper] [--integrator euler|rk4|lag-exact] [--steps N] [--dt S]\n");
+            fprintf(stderr, "usage: imcbf_demo [--csv-dir DIR] [--mode certified|paper] [--integrator euler|rk4|lag-exact] [--steps N] [--dt S] [--beta B]\n");
             return 2;
         }
     }
     /* Fence: x in [-250, 120] m (the wall at +120 m), y in [-50, 50] m, z in [0.5, 150] m. */
     const scenario_t sc[] = {
-        {"paper-horizontal", {-200.0, 0.0, 20.0}, {32.0, 0.0, 0.0}, CL_PILOT_VELOCITY, 16.0},
-        {"horizontal-150", {-240.0, 0.0, 20.0}, {44.0, 0.0, 0.0}, CL_PILOT_VELOCITY, 16.0},
-        {"paper-freefall", {0.0, 0.0, 70.0}, {0.0, 0.0, 0.0}, CL_PILOT_NEUTRAL, 10.0},
+        {"paper-horizontal", {-200.0, 0.0, 20.0}, {32.0, 0.0, 0.0}, CL_PILOT_VELOCITY, 16.0, 0, 120.0},
+        {"horizontal-150", {-240.0, 0.0, 20.0}, {44.0, 0.0, 0.0}, CL_PILOT_VELOCITY, 16.0, 0, 120.0},
+        {"paper-freefall", {0.0, 0.0, 70.0}, {0.0, 0.0, 0.0}, CL_PILOT_NEUTRAL, 10.0, 2, 0.5},
     };
     static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
     int crossed = 0;
@@ -98,7 +104,7 @@ int main(int argc, char **argv)
         imcbf_quad_state_t x0;
         cl_pilot_t pilot;
         cl_result_t res;
-        log_ctx_t lc = {NULL, 0.0, -1.0, 0};
+        log_ctx_t lc = {NULL, sc[s].face_axis, sc[s].face_pos, -1.0, 0};
         const imcbf_real_t lo[3] = {-250, -50, (imcbf_real_t)0.5};
         const imcbf_real_t hi[3] = {120, 50, 150};
         imcbf_default_config(&cfg);
@@ -106,6 +112,7 @@ int main(int argc, char **argv)
         if (steps > 0) cfg.settings.steps = (uint32_t)steps;
         if (step_dt > 0.0) cfg.settings.step_dt = (imcbf_real_t)step_dt;
         if (integrator >= 0) cfg.settings.integrator = (imcbf_integrator_t)integrator;
+        if (beta > 0.0) cfg.settings.beta = (imcbf_real_t)beta;
         if (imcbf_fence_set_box(&cfg.fence, lo, hi) != IMCBF_OK ||
             imcbf_filter_init(&filter, &cfg, plan, (uint32_t)(sizeof plan / sizeof plan[0])) != IMCBF_OK) {
             fprintf(stderr, "imcbf_demo: configuration rejected\n");
@@ -132,6 +139,6 @@ int main(int argc, char **argv)
                res.min_lambda, res.violations, lc.brake_start, res.final_h);
         if (res.violations > 0U) crossed = 1;
     }
-    printf("closest = min of h over the run (m above the nearest face); brake@ = distance when lambda first < 0.99\n");
+    printf("closest = min of h over the run (m above the nearest face); brake@ = distance to the face when lambda first < 0.99\n");
     return crossed;
 }

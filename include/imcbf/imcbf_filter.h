@@ -82,7 +82,8 @@ imcbf_error_t imcbf_validate_config(const imcbf_config_t *cfg);
 
 /**
  * @brief Initialise a filter: validate, copy the config, precompute constants, clear the plan.
- * @param[out] filter instance to initialise (left uninitialised on error).
+ * @param[out] filter instance to initialise (not written on error: an instance that was
+ *             never initialised stays uninitialised, one that was keeps its old configuration).
  * @param[in] cfg configuration (copied; the caller may discard it).
  * @param[in] plan_buffer caller-owned storage for the certified plan, kept by the filter.
  * @param[in] plan_buffer_len length in reals, >= IMCBF_PLAN_BUFFER_LEN(cfg->settings.steps, IMCBF_QUAD_INPUTS).

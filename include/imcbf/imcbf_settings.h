@@ -63,7 +63,7 @@ typedef struct {
     imcbf_real_t control_period;   /**< Period of imcbf_*_step calls (zero-order hold), s. Default 0.0025 (400 Hz). */
     imcbf_mode_t mode;             /**< Default IMCBF_MODE_CERTIFIED. */
     imcbf_regulation_t regulation; /**< Default IMCBF_REGULATION_EXP_VPERP (quadrotor). */
-    imcbf_real_t beta;             /**< Regulation gain (> 0). Default 5 (1/s for (19)). */
+    imcbf_real_t beta;             /**< Regulation gain (> 0). Default 2 (1/s for (19)). */
     imcbf_real_t v_perp_min;       /**< Lower clamp of v_perp in (19), m/s (> 0). Default 1. */
     imcbf_real_t v_perp_max;       /**< Upper clamp of v_perp in (19), m/s. Default 60. */
     imcbf_real_t passthrough_tol;  /**< lambda is set to exactly 1 when exp(-beta h_I+ / v) < this,
@@ -83,7 +83,9 @@ typedef struct {
                                         or at the predicted x_{k+1} (certified mode). */
     imcbf_real_t lambda;           /**< Blend weight applied this step, in [0, 1]. */
     imcbf_real_t lambda_next;      /**< Certified mode: weight of the next candidate, in [0, 1]. */
-    imcbf_real_t v_perp;           /**< Speed toward the active constraint used by (19), m/s (clamped). */
+    imcbf_real_t v_perp;           /**< Speed toward the active constraint used by (19), m/s, before
+                                        the [v_perp_min, v_perp_max] clamp of imcbf_regulation
+                                        (v_perp_min when the backup-set term is active). */
     imcbf_constraint_t active;     /**< Constraint attaining h_I. */
     imcbf_real_t time_of_min_s;    /**< Time along the simulated trajectory at which h_I is attained, s. */
     imcbf_real_t time_to_violation_s; /**< First time the tightened h goes negative along the

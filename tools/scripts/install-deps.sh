@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Install the Debian 12 packages a job needs (idempotent). Usage: install-deps.sh build|test|main
+set -euo pipefail
+need=(cmake gcc make pkg-config libcmocka-dev)
+case "${1:-build}" in
+  build) ;;
+  test) need+=(gcc-arm-none-eabi libnewlib-arm-none-eabi doxygen cppcheck) ;;
+  main) need+=(python3-matplotlib) ;;
+  *) echo "install-deps.sh: unknown job '$1' (build|test|main)" >&2; exit 2 ;;
+esac
+missing=()
+for p in "${need[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The whole test suite: double, float and ASan+UBSan builds under ctest, the Cortex-M7 cross
+# build with zero warnings, and the heap check. Exits non-zero on any failure.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+bash tools/scripts/install-deps.sh test
+jobs=2
+for preset in default float asan; do
+  echo "=== ${preset}: configure, build, ctest"
+  cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset" -j"$jobs" >/dev/null
+  ctest --preset "$preset"
+done
+echo "=== arm-m7: cross build of libimcbf.a with arm-none-eabi-gcc, warnings are errors"
+cmake --preset arm-m7 >/dev/null
+cmake --build --preset arm-m7 -j"$jobs" 2>&1 | tee build/arm-m7.log >/dev/null
+if grep -qi "warning" build/arm-m7.log; then
+  echo "arm-m7 build printed warnings" >&2
+  exit 1
+fi
+arm-none-eabi-size -t build/arm-m7/libimcbf.a | tail -n 1
+echo "=== no heap in the C library"
+bash tools/scripts/check-no-heap.sh build/arm-m7/libimcbf.a
+echo "all test stages passed"
