@@ -48,7 +48,8 @@ static uint32_t periods_of(imcbf_real_t dt, imcbf_real_t period)
     const double ratio = (double)dt / (double)period;
     uint32_t n = 0U;
     if ((ratio >= 0.5) && (ratio <= 10000.5)) {
-        const double rounded = (double)(uint32_t)(ratio + 0.5);
+        const double half_up = ratio + 0.5;
+        const double rounded = (double)(uint32_t)half_up;
         n = (((ratio - rounded) <= (RATIO_TOL * ratio)) && ((rounded - ratio) <= (RATIO_TOL * ratio)))
                 ? (uint32_t)rounded : 0U;
     }

@@ -4,30 +4,21 @@
  */
 #include "imcbf/imcbf_types.h"
 
-static const char *const error_messages[IMCBF_ERR_COUNT] = {
-    "ok",
-    "a required pointer argument was NULL",
-    "the instance was not initialised",
-    "invalid model parameters (non-finite or out of range)",
-    "invalid fence (empty, non-finite, non-unit normal, bad radius or size, or over capacity)",
-    "invalid backup controller or backup set parameters",
-    "invalid filter settings (horizon, steps, step/control period ratio, gains or modes)",
-    "a caller-owned buffer is shorter than documented",
-    "the state contains NaN or Inf",
-    "the state is outside the documented domain",
-    "the pilot input contains NaN or Inf",
-};
-
-static const char *const status_messages[IMCBF_STATUS_COUNT] = {
-    "passive: pilot input passed through unchanged",
-    "blended: pilot input mixed with the backup",
-    "backup: the backup input was applied",
-    "pilot input rejected: backup applied",
-    "state rejected: certified plan followed or output held",
-};
-
 const char *imcbf_error_message(imcbf_error_t err)
 {
+    static const char *const error_messages[IMCBF_ERR_COUNT] = {
+        "ok",
+        "a required pointer argument was NULL",
+        "the instance was not initialised",
+        "invalid model parameters (non-finite or out of range)",
+        "invalid fence (empty, non-finite, non-unit normal, bad radius or size, or over capacity)",
+        "invalid backup controller or backup set parameters",
+        "invalid filter settings (horizon, steps, step/control period ratio, gains or modes)",
+        "a caller-owned buffer is shorter than documented",
+        "the state contains NaN or Inf",
+        "the state is outside the documented domain",
+        "the pilot input contains NaN or Inf",
+    };
     const char *msg = "unknown error code";
     if (((uint32_t)err) < (uint32_t)IMCBF_ERR_COUNT) {
         msg = error_messages[(uint32_t)err];
@@ -37,6 +28,13 @@ const char *imcbf_error_message(imcbf_error_t err)
 
 const char *imcbf_status_message(imcbf_status_t status)
 {
+    static const char *const status_messages[IMCBF_STATUS_COUNT] = {
+        "passive: pilot input passed through unchanged",
+        "blended: pilot input mixed with the backup",
+        "backup: the backup input was applied",
+        "pilot input rejected: backup applied",
+        "state rejected: certified plan followed or output held",
+    };
     const char *msg = "unknown status";
     if (((uint32_t)status) < (uint32_t)IMCBF_STATUS_COUNT) {
         msg = status_messages[(uint32_t)status];

@@ -124,7 +124,7 @@ imcbf_error_t imcbf_fence_validate(const imcbf_fence_t *fence)
         } else if (fence->form == IMCBF_FENCE_DISTANCE) {
             ok = ((fence->n_halfspaces <= IMCBF_MAX_HALFSPACES) && (fence->n_cylinders <= IMCBF_MAX_CYLINDERS) &&
                   ((fence->n_halfspaces + fence->n_cylinders) > 0U)) ? 1U : 0U;
-            for (i = 0U; (ok != 0U) && (i < fence->n_halfspaces) && (i < IMCBF_MAX_HALFSPACES); i++) {
+            for (i = 0U; (i < fence->n_halfspaces) && (i < IMCBF_MAX_HALFSPACES); i++) {
                 const imcbf_halfspace_t *hs = &fence->halfspaces[i];
                 ok &= coord_ok(hs->normal[0]) & coord_ok(hs->normal[1]) & coord_ok(hs->normal[2]) &
                       coord_ok(hs->offset);
@@ -133,7 +133,7 @@ imcbf_error_t imcbf_fence_validate(const imcbf_fence_t *fence)
                     ok &= (IMCBF_FABS(n - IMCBF_REAL(1.0)) <= FENCE_NORMAL_TOL) ? 1U : 0U;
                 }
             }
-            for (i = 0U; (ok != 0U) && (i < fence->n_cylinders) && (i < IMCBF_MAX_CYLINDERS); i++) {
+            for (i = 0U; (i < fence->n_cylinders) && (i < IMCBF_MAX_CYLINDERS); i++) {
                 const imcbf_cylinder_t *cy = &fence->cylinders[i];
                 ok &= coord_ok(cy->center[0]) & coord_ok(cy->center[1]) & coord_ok(cy->radius) &
                       ((cy->radius > IMCBF_REAL(0.0)) ? 1U : 0U);

@@ -263,7 +263,10 @@ static inline imcbf_real_t quad_dip(const imcbf_filter_t *f, const imcbf_step_co
 
 typedef struct {
     imcbf_running_min_t first; /**< Certified mode: the candidate's control period. */
-    imcbf_running_min_t tail;  /**< The backup flow, including h_B at its end. */
+    imcbf_running_min_t tail;  /**< The backup flow, including h_B at its end: h_I. */
+    imcbf_real_t face_min;     /**< The fence part of h_I (min over the tail's intervals). */
+    imcbf_constraint_t face_active; /**< The face attaining face_min. */
+    imcbf_real_t backup_set_h; /**< h_B at the end of the horizon. */
     imcbf_quad_state_t start;  /**< State where the backup flow starts (x_{k+1} or x_k). */
     uint32_t limit_hit;        /**< 1 if any step hit a domain limit. */
 } quad_prediction_t;
@@ -296,13 +299,14 @@ static void quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, 
 {
     const imcbf_settings_t *set = &f->cfg.settings;
     quad_backup_consts_t k;
-    imcbf_quad_state_t x = *x0;
+    imcbf_quad_state_t x;
     imcbf_quad_state_t xn;
     quad_fence_scan_t s = *s0;
     quad_fence_scan_t sn;
     imcbf_real_t t = IMCBF_REAL(0.0);
     uint32_t i;
 
+    x = *x0;
     k.accel_max = f->accel_bound - f->cfg.model.gravity;
     k.tan_tilt = f->tan_tilt;
     imcbf_running_min_init(&res->first);
@@ -347,7 +351,10 @@ static void quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, 
         imcbf_constraint_t backup_set;
         backup_set.kind = IMCBF_CONSTRAINT_BACKUP_SET;
         backup_set.index = 0U;
-        imcbf_running_min_add(&res->tail, quad_backup_set(&f->cfg.backup, x.v, s.v_push), t, backup_set);
+        res->face_min = res->tail.value;
+        res->face_active = res->tail.active;
+        res->backup_set_h = quad_backup_set(&f->cfg.backup, x.v, s.v_push);
+        imcbf_running_min_add(&res->tail, res->backup_set_h, t, backup_set);
     }
     if (res->limit_hit != 0U) {
         /* A prediction that reaches the edge of the domain is not trusted: count it unsafe. */
@@ -355,10 +362,7 @@ static void quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, 
     }
 }
 
-/**
- * Speed toward the active constraint (m/s, >= 0). The backup-set term is not a face, so the
- * speed scaling of (19) does not apply to it: it gets v_perp_min (the (10) behaviour).
- */
+/** Speed toward a face constraint (m/s, >= 0); v_perp_min for anything that is not a face. */
 static imcbf_real_t quad_v_perp(const imcbf_filter_t *f, imcbf_constraint_t active, const imcbf_quad_state_t *x)
 {
     imcbf_real_t vp = f->cfg.settings.v_perp_min;
@@ -368,6 +372,23 @@ static imcbf_real_t quad_v_perp(const imcbf_filter_t *f, imcbf_constraint_t acti
         vp = imcbf_max(-imcbf_dot3(n, x->v), IMCBF_REAL(0.0));
     }
     return vp;
+}
+
+/**
+ * lambda from a prediction: the minimum of the regulation of the fence part (scaled by the
+ * speed toward its face, (19)) and of the backup-set part (which is not a face, so it is scaled
+ * by v_perp_min). Taking the minimum of the two lambdas (not the lambda of the minimum h) keeps
+ * lambda continuous when the attaining term switches. 0 whenever h_I <= 0.
+ * @param x state whose velocity gives v_perp (x_k in paper mode, the predicted x_{k+1} otherwise).
+ */
+static imcbf_real_t quad_lambda(const imcbf_filter_t *f, const quad_prediction_t *pred, const imcbf_quad_state_t *x,
+                                imcbf_real_t *v_perp)
+{
+    const imcbf_settings_t *s = &f->cfg.settings;
+    const imcbf_real_t lf = imcbf_regulation(s, pred->face_min, quad_v_perp(f, pred->face_active, x));
+    const imcbf_real_t lb = imcbf_regulation(s, pred->backup_set_h, s->v_perp_min);
+    *v_perp = quad_v_perp(f, pred->face_active, x);
+    return (pred->tail.value > IMCBF_REAL(0.0)) ? imcbf_min(lf, lb) : IMCBF_REAL(0.0);
 }
 
 /* ------------------------------------------------------------------ step */
@@ -432,7 +453,13 @@ imcbf_error_t imcbf_filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t
         imcbf_real_t lambda;
         uint32_t candidate_applied;
 
-        err = (state_ok == 0U) ? state_err : ((pilot_ok == 0U) ? IMCBF_ERR_NONFINITE_INPUT : IMCBF_OK);
+        if (state_ok == 0U) {
+            err = state_err;
+        } else if (pilot_ok == 0U) {
+            err = IMCBF_ERR_NONFINITE_INPUT;
+        } else {
+            err = IMCBF_OK;
+        }
         diag_clear(&d, err);
 
         /* Fixed time: a rejected state or input is replaced by a stand-in and the same
@@ -470,8 +497,7 @@ imcbf_error_t imcbf_filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t
             if (candidate_applied != 0U) {
                 applied = cand;
                 imcbf_plan_commit(&filter->plan);
-                d.v_perp = quad_v_perp(filter, pred.tail.active, &pred.start);
-                filter->lambda_next = imcbf_regulation(&filter->cfg.settings, pred.tail.value, d.v_perp);
+                filter->lambda_next = quad_lambda(filter, &pred, &pred.start, &d.v_perp);
                 d.certified = 1U;
             } else {
                 /* Fall back to exactly what the last passed check certified. */
@@ -491,9 +517,8 @@ imcbf_error_t imcbf_filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t
             imcbf_check_times(&pred.first, &pred.tail, &d.time_of_min_s, &d.time_to_violation_s);
         } else {
             quad_predict(filter, &xs, &s0, NULL, NULL, NULL, &pred);
-            d.v_perp = quad_v_perp(filter, pred.tail.active, &xs);
-            lambda = (pilot_ok != 0U) ? imcbf_regulation(&filter->cfg.settings, pred.tail.value, d.v_perp)
-                                      : IMCBF_REAL(0.0);
+            lambda = quad_lambda(filter, &pred, &xs, &d.v_perp);
+            lambda = (pilot_ok != 0U) ? lambda : IMCBF_REAL(0.0);
             imcbf_blend(lambda, a_des, a_pi, IMCBF_QUAD_INPUTS, a_out);
             array_to_input(a_out, &applied);
             if (state_ok == 0U) {
@@ -548,15 +573,13 @@ imcbf_error_t imcbf_filter_evaluate(const imcbf_filter_t *filter, const imcbf_qu
             d.h = s0.h;
             d.h_implicit = pred.tail.value;
             d.active = pred.tail.active;
-            d.v_perp = quad_v_perp(filter, pred.tail.active, state);
-            d.lambda = imcbf_regulation(&filter->cfg.settings, pred.tail.value, d.v_perp);
+            d.lambda = quad_lambda(filter, &pred, state, &d.v_perp);
             d.lambda_next = d.lambda;
             d.time_of_min_s = pred.tail.time_of_min;
             d.time_to_violation_s = pred.tail.time_to_violation;
             d.limit_hit = pred.limit_hit;
             d.certified = (pred.tail.value >= IMCBF_REAL(0.0)) ? 1U : 0U;
-            d.status = (d.lambda >= IMCBF_REAL(1.0)) ? IMCBF_STATUS_PASSIVE
-                     : ((d.lambda > IMCBF_REAL(0.0)) ? IMCBF_STATUS_BLENDED : IMCBF_STATUS_BACKUP);
+            d.status = imcbf_decide_status(1U, 1U, 1U, d.lambda);
         }
     }
     if (diag != NULL) {

@@ -30,7 +30,7 @@ static uint32_t generic_model_ok(const imcbf_generic_model_t *m)
                    (m->h_accel_bound >= IMCBF_REAL(0.0)) && (imcbf_is_finite(m->state_bound) != 0U) &&
                    (m->state_bound > IMCBF_REAL(0.0))) ? 1U : 0U;
     uint32_t i;
-    for (i = 0U; (ok != 0U) && (i < m->n_inputs) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+    for (i = 0U; (i < m->n_inputs) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
         ok &= ((imcbf_is_finite(m->u_min[i]) != 0U) && (imcbf_is_finite(m->u_max[i]) != 0U) &&
                (m->u_min[i] <= m->u_max[i])) ? 1U : 0U;
     }
@@ -105,7 +105,7 @@ imcbf_error_t imcbf_generic_integrate(const imcbf_generic_model_t *model, imcbf_
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if ((model != NULL) && (x != NULL) && (u != NULL) && (x_next != NULL) && (model->dynamics != NULL)) {
-        imcbf_real_t k[4][IMCBF_GENERIC_MAX_STATES] = {{0}};
+        imcbf_real_t k[4][IMCBF_GENERIC_MAX_STATES] = {0};
         imcbf_real_t tmp[IMCBF_GENERIC_MAX_STATES] = {0};
         imcbf_real_t x0[IMCBF_GENERIC_MAX_STATES] = {0};
         const uint32_t n = (model->n_states <= IMCBF_GENERIC_MAX_STATES) ? model->n_states : IMCBF_GENERIC_MAX_STATES;
@@ -283,9 +283,15 @@ imcbf_error_t imcbf_generic_step(imcbf_generic_filter_t *filter, const imcbf_rea
         uint32_t clamped = 0U;
         uint32_t i;
 
-        err = (state_finite == 0U) ? IMCBF_ERR_NONFINITE_STATE
-            : ((state_ok == 0U) ? IMCBF_ERR_STATE_OUT_OF_RANGE
-                                : ((pilot_ok == 0U) ? IMCBF_ERR_NONFINITE_INPUT : IMCBF_OK));
+        if (state_finite == 0U) {
+            err = IMCBF_ERR_NONFINITE_STATE;
+        } else if (state_ok == 0U) {
+            err = IMCBF_ERR_STATE_OUT_OF_RANGE;
+        } else if (pilot_ok == 0U) {
+            err = IMCBF_ERR_NONFINITE_INPUT;
+        } else {
+            err = IMCBF_OK;
+        }
         for (i = 0U; (i < m->n_states) && (i < IMCBF_GENERIC_MAX_STATES); i++) {
             xs[i] = (state_ok != 0U) ? x[i] : IMCBF_REAL(0.0);
         }
@@ -371,9 +377,13 @@ imcbf_error_t imcbf_generic_evaluate(const imcbf_generic_filter_t *filter, const
         *h_implicit = IMCBF_H_INVALID;
         err = IMCBF_ERR_NOT_INITIALISED;
         if (filter->magic == IMCBF_MAGIC) {
-            err = (vector_ok(x, filter->model.n_states, IMCBF_REAL(1.0e30)) == 0U) ? IMCBF_ERR_NONFINITE_STATE
-                : ((vector_ok(x, filter->model.n_states, filter->model.state_bound) == 0U) ? IMCBF_ERR_STATE_OUT_OF_RANGE
-                                                                                        : IMCBF_OK);
+            if (vector_ok(x, filter->model.n_states, IMCBF_REAL(1.0e30)) == 0U) {
+                err = IMCBF_ERR_NONFINITE_STATE;
+            } else if (vector_ok(x, filter->model.n_states, filter->model.state_bound) == 0U) {
+                err = IMCBF_ERR_STATE_OUT_OF_RANGE;
+            } else {
+                err = IMCBF_OK;
+            }
         }
         if (err == IMCBF_OK) {
             generic_prediction_t pred;

@@ -181,8 +181,10 @@ static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_co
             const imcbf_real_t wgt = b->push_gain * imcbf_max(b->push_distance - hk, IMCBF_REAL(0.0));
             const imcbf_real_t inv = IMCBF_REAL(1.0) / imcbf_max(rho, IMCBF_TINY);
             /* On the axis the outward direction is undefined: push along +x. */
-            const imcbf_real_t nx = (rho > IMCBF_TINY) ? (dx * inv) : IMCBF_REAL(1.0);
-            const imcbf_real_t ny = (rho > IMCBF_TINY) ? (dy * inv) : IMCBF_REAL(0.0);
+            const imcbf_real_t ux = dx * inv;
+            const imcbf_real_t uy = dy * inv;
+            const imcbf_real_t nx = (rho > IMCBF_TINY) ? ux : IMCBF_REAL(1.0);
+            const imcbf_real_t ny = (rho > IMCBF_TINY) ? uy : IMCBF_REAL(0.0);
             push[0] += wgt * nx;
             push[1] += wgt * ny;
             scan_update(s, hk, IMCBF_CONSTRAINT_CYLINDER, i);
@@ -213,8 +215,10 @@ static inline void quad_inward_normal(const imcbf_fence_t *f, imcbf_constraint_t
         const imcbf_real_t dy = p[1] - f->cylinders[c.index].center[1];
         const imcbf_real_t rho = IMCBF_SQRT((dx * dx) + (dy * dy));
         const imcbf_real_t inv = IMCBF_REAL(1.0) / imcbf_max(rho, IMCBF_TINY);
-        n[0] = (rho > IMCBF_TINY) ? (dx * inv) : IMCBF_REAL(1.0);
-        n[1] = (rho > IMCBF_TINY) ? (dy * inv) : IMCBF_REAL(0.0);
+        const imcbf_real_t ux = dx * inv;
+        const imcbf_real_t uy = dy * inv;
+        n[0] = (rho > IMCBF_TINY) ? ux : IMCBF_REAL(1.0);
+        n[1] = (rho > IMCBF_TINY) ? uy : IMCBF_REAL(0.0);
     } else if ((c.kind == IMCBF_CONSTRAINT_BOX_AXIS) && (c.index < 3U)) {
         const imcbf_real_t d = p[c.index] - f->box_center[c.index];
         n[c.index] = (d > IMCBF_REAL(0.0)) ? IMCBF_REAL(-1.0) : IMCBF_REAL(1.0);

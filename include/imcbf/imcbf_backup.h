@@ -10,9 +10,9 @@
  *
  * Tracking: an SE(3) geometric velocity controller after Lee et al. The desired thrust
  * acceleration a_d = -kv (v - v_d) + g e3 has its vertical part kept >= min_vertical_accel,
- * its tilt from e3 limited to tilt_max and its norm to a_T(throttle_max). The body rate rotates
+ * * its tilt from e3 limited to tilt_max and its norm to a_T(throttle_max). The body rate rotates
  * the thrust axis b3 = R e3 toward b3_d = a_d / |a_d|: w_world = k_att (b3 x b3_d), saturated
- * to the unit vector beyond 90 degrees of error; w_des = R^T w_world + yaw damping, clamped to U.
+ * to the unit vector beyond 90 degrees of error; w_des = R^T w_world (zero yaw rate), clamped to U.
  * Throttle: a_T^-1(a_d . b3), clamped to U. No trigonometry, every division guarded.
  *
  * Backup set (18), with the push-off velocity included so that S_B is invariant near a face:
@@ -37,7 +37,6 @@ typedef struct {
     imcbf_real_t push_speed_max;    /**< |v_d| <= this, m/s. Default 1. */
     imcbf_real_t velocity_gain;     /**< kv, 1/s. Default 4. */
     imcbf_real_t attitude_gain;     /**< k_att, rad/s per unit of |b3 x b3_d|. Default 12. */
-    imcbf_real_t yaw_damping;       /**< Yaw-rate damping, 1 (w_des_z = -yaw_damping w_z). Default 0.5. */
     imcbf_real_t tilt_max;          /**< Tilt limit of the thrust axis from e3, rad, in (0, pi/2). Default 85 deg. */
     imcbf_real_t min_vertical_accel; /**< Lower bound on the vertical part of a_d, m/s^2 (> 0). Default 2. */
     imcbf_real_t eps;               /**< eps of (18), m/s. Default 0.1. */

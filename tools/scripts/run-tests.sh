@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite: double, float and ASan+UBSan builds under ctest, the Cortex-M7 cross
-# build with zero warnings, and the heap check. Exits non-zero on any failure.
+# build with zero warnings, the heap check and the MISRA check. Exits non-zero on any failure.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh test
@@ -21,4 +21,6 @@ fi
 arm-none-eabi-size -t build/arm-m7/libimcbf.a | tail -n 1
 echo "=== no heap in the C library"
 bash tools/scripts/check-no-heap.sh build/arm-m7/libimcbf.a
+echo "=== MISRA-C:2012 check (cppcheck misra addon, deviations in MISRA.md)"
+bash tools/misra/run_misra.sh
 echo "all test stages passed"
