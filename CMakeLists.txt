@@ -5,6 +5,7 @@ project(imcbf VERSION 0.1.0 LANGUAGES C DESCRIPTION "Implicit-CBF geofence safet
 option(IMCBF_USE_FLOAT "Build the library with single-precision imcbf_real_t" OFF)
 option(IMCBF_BUILD_TESTS "Build the ctest suite (host only)" ON)
 option(IMCBF_BUILD_TOOLS "Build the host demo programs" ON)
+option(IMCBF_BUILD_SIM "Build the C++ truth simulator and the imcbf program (SUNDIALS, Eigen, NLopt)" ON)
 option(IMCBF_WERROR "Treat warnings as errors" ON)
 option(IMCBF_SANITIZE "Build with ASan and UBSan" OFF)
 option(IMCBF_COVERAGE "Build with gcov instrumentation" OFF)

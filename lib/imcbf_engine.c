@@ -11,15 +11,15 @@
 void imcbf_default_settings(imcbf_settings_t *s)
 {
     if (s != NULL) {
-        /* RK4 on 20 x 10 ms (the rate and attitude transients) then 94 x 30 ms: T = 3.02 s.
-         * Chosen by measured accuracy: against RK4 at 0.25 ms on 1,000 states (|v| <= 40 m/s,
-         * tilt <= 60 deg, |w| <= 10 rad/s) the largest position error over the horizon is 7 mm;
-         * LAG_EXACT with 40 x 5 ms + 70 x 40 ms reaches 53 mm, uniform RK4 at 50 ms 5.1 m. */
-        s->integrator = IMCBF_INTEGRATOR_RK4;
-        s->steps = 114U;
-        s->fine_steps = 20U;
-        s->fine_step_dt = IMCBF_REAL(0.01);
-        s->step_dt = IMCBF_REAL(0.03);
+        /* LAG_EXACT on 40 x 5 ms (the rate and attitude transients) then 70 x 40 ms: T = 3.0 s.
+         * Chosen by `imcbf accuracy` (CVODE rtol 1e-10 on the same backup policy, 300 standard
+         * states): max |h_I error| 0.014 m (0.0005 m over the states in S_I), against 0.41 m for
+         * RK4 on 20 x 10 ms + 94 x 30 ms and 11.5 m for the paper's Euler 100 x 30 ms. */
+        s->integrator = IMCBF_INTEGRATOR_LAG_EXACT;
+        s->steps = 110U;
+        s->fine_steps = 40U;
+        s->fine_step_dt = IMCBF_REAL(0.005);
+        s->step_dt = IMCBF_REAL(0.04);
         s->control_period = IMCBF_REAL(0.0025);
         s->mode = IMCBF_MODE_CERTIFIED;
         s->regulation = IMCBF_REGULATION_EXP_VPERP;

@@ -345,7 +345,7 @@ static void test_settings(void **state)
     assert_int_equal(imcbf_validate_settings(&s), IMCBF_OK);
     assert_int_equal(imcbf_validate_settings(NULL), IMCBF_ERR_NULL_POINTER);
     /* about 3 s horizon */
-    assert_true(fabs((double)s.fine_step_dt * s.fine_steps + (double)s.step_dt * (s.steps - s.fine_steps) - 3.02) < 1e-6);
+    assert_true(fabs((double)s.fine_step_dt * s.fine_steps + (double)s.step_dt * (s.steps - s.fine_steps) - 3.0) < 1e-6);
     s.fine_steps = s.steps + 1U;
     assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
     imcbf_default_settings(&s);
@@ -358,7 +358,7 @@ static void test_settings(void **state)
     s.steps = IMCBF_MAX_STEPS + 1U;
     assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
     imcbf_default_settings(&s);
-    s.step_dt = (imcbf_real_t)0.031; /* not a multiple of 2.5 ms */
+    s.step_dt = (imcbf_real_t)0.041; /* not a multiple of 2.5 ms */
     assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
     imcbf_default_settings(&s);
     s.beta = (imcbf_real_t)NAN;

@@ -7,3 +7,31 @@ target_compile_options(imcbf_closedloop PRIVATE -Wall -Wextra -Werror -Wdouble-p
 add_executable(imcbf_demo imcbf_demo.c)
 target_link_libraries(imcbf_demo PRIVATE imcbf_closedloop)
 target_compile_options(imcbf_demo PRIVATE -Wall -Wextra -Werror -Wdouble-promotion)
+
+# The truth simulator and the imcbf program (C++17, SUNDIALS, Eigen, NLopt, CLI11, nlohmann-json).
+if(IMCBF_BUILD_SIM)
+  enable_language(CXX)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  find_package(SUNDIALS REQUIRED)
+  find_package(NLopt REQUIRED)
+  find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  set(IMCBF_CXX_WARNINGS -Wall -Wextra -Werror -Wno-deprecated-declarations)
+
+  add_library(imcbf_truth STATIC truth/truth_plant.cpp truth/truth_sim.cpp truth/braking.cpp truth/accuracy.cpp)
+  target_include_directories(imcbf_truth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/truth)
+  target_link_libraries(imcbf_truth PUBLIC imcbf::imcbf imcbf_closedloop Eigen3::Eigen
+    SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+    ${NLOPT_LIBRARIES})
+  target_compile_options(imcbf_truth PRIVATE ${IMCBF_CXX_WARNINGS})
+
+  add_executable(imcbf_cli cli/imcbf_main.cpp cli/scenario_file.cpp)
+  set_target_properties(imcbf_cli PROPERTIES OUTPUT_NAME imcbf)
+  target_include_directories(imcbf_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+  target_link_libraries(imcbf_cli PRIVATE imcbf_truth CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_options(imcbf_cli PRIVATE ${IMCBF_CXX_WARNINGS})
+  target_compile_definitions(imcbf_cli PRIVATE IMCBF_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/plot_sim.py")
+endif()

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Install the Debian 12 packages a job needs (idempotent). Usage: install-deps.sh build|test|main
 set -euo pipefail
-need=(cmake gcc make pkg-config libcmocka-dev)
+# the C library and its tests; the C++ truth simulator and the imcbf program
+need=(cmake gcc g++ make pkg-config libcmocka-dev
+      libsundials-dev libeigen3-dev libnlopt-cxx-dev libcli11-dev nlohmann-json3-dev)
 case "${1:-build}" in
   build) ;;
-  test) need+=(gcc-arm-none-eabi libnewlib-arm-none-eabi doxygen cppcheck) ;;
+  test) need+=(gcc-arm-none-eabi libnewlib-arm-none-eabi doxygen cppcheck python3-matplotlib) ;;
   main) need+=(python3-matplotlib) ;;
   *) echo "install-deps.sh: unknown job '$1' (build|test|main)" >&2; exit 2 ;;
 esac

@@ -1,0 +1,210 @@
+// The imcbf program: closed-loop simulation on the truth plant and the accuracy study.
+//   imcbf sim <scenario|file.json> [--json F] [--csv F] [--plot F.png] [--disturbed] [--mode M]
+//   imcbf accuracy [--json F] [--states N] [--seed S]
+//   imcbf scenarios
+// Exit codes: 0 success, 1 the run crossed the fence (sim) or a state was overstated
+// (accuracy), 2 bad usage or bad input file.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <unistd.h>
+
+#include "accuracy.hpp"
+#include "scenario_file.hpp"
+#include "truth_sim.hpp"
+
+#ifndef IMCBF_PLOT_SCRIPT
+#define IMCBF_PLOT_SCRIPT "tools/plot/plot_sim.py"
+#endif
+
+using nlohmann::json;
+using namespace imcbf;
+
+namespace {
+
+json state_json(const truth::State& s)
+{
+    return {{"position_m", {s.p.x(), s.p.y(), s.p.z()}},
+            {"quaternion_wxyz", {s.q.w(), s.q.x(), s.q.y(), s.q.z()}},
+            {"velocity_mps", {s.v.x(), s.v.y(), s.v.z()}},
+            {"rates_radps", {s.w.x(), s.w.y(), s.w.z()}}};
+}
+
+void write_csv(const std::string& path, const truth::SimResult& r)
+{
+    std::ofstream out(path);
+    if (!out) throw std::runtime_error("cannot write '" + path + "'");
+    out << "t,px,py,pz,vx,vy,vz,speed,h,thr_pilot,thr_out,roll_pilot,roll_out,pitch_pilot,pitch_out,yaw_pilot,yaw_out,"
+           "lambda,h_implicit,status\n";
+    char line[512];
+    for (const auto& rec : r.log) {
+        std::snprintf(line, sizeof line,
+                      "%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%d\n",
+                      rec.t, rec.x.p.x(), rec.x.p.y(), rec.x.p.z(), rec.x.v.x(), rec.x.v.y(), rec.x.v.z(), rec.x.v.norm(),
+                      rec.h_true, static_cast<double>(rec.pilot.throttle), static_cast<double>(rec.applied.throttle),
+                      static_cast<double>(rec.pilot.rate[0]), static_cast<double>(rec.applied.rate[0]),
+                      static_cast<double>(rec.pilot.rate[1]), static_cast<double>(rec.applied.rate[1]),
+                      static_cast<double>(rec.pilot.rate[2]), static_cast<double>(rec.applied.rate[2]),
+                      static_cast<double>(rec.diag.lambda), static_cast<double>(rec.diag.h_implicit),
+                      static_cast<int>(rec.diag.status));
+        out << line;
+    }
+}
+
+json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_s)
+{
+    json j = {{"scenario", sc.name},
+              {"top_speed_kmh", r.top_speed_kmh},
+              {"peak_descent_kmh", r.peak_descent_kmh},
+              {"min_distance_m", r.min_distance_m},
+              {"min_lambda", r.min_lambda},
+              {"violations", r.violations},
+              {"samples", r.samples},
+              {"braking_start_distance_m", r.braking_start_distance_m},
+              {"braking_start_speed_kmh", 3.6 * r.braking_start_speed_mps},
+              {"braking_distance_m", r.braking_distance_m},
+              {"optimal_stopping_distance_m", r.optimal_stopping_distance_m},
+              {"braking_efficiency", r.braking_efficiency},
+              {"step_errors", r.step_errors},
+              {"final_state", state_json(r.final_state)},
+              {"mode", sc.filter.settings.mode == IMCBF_MODE_CERTIFIED ? "certified" : "paper"},
+              {"plant", {{"drag_linear_per_s", sc.plant.drag_linear},
+                         {"drag_quadratic_per_m", sc.plant.drag_quadratic},
+                         {"latency_s", sc.nav.latency_s},
+                         {"noise_position_m", sc.nav.noise_position_m},
+                         {"rtol", sc.rtol}}},
+              {"wall_time_s", wall_s}};
+    json st;
+    for (int k = 0; k < static_cast<int>(IMCBF_STATUS_COUNT); ++k) {
+        st[imcbf_status_message(static_cast<imcbf_status_t>(k))] = r.status_count[k];
+    }
+    j["status_counts"] = st;
+    return j;
+}
+
+int run_plot(const std::string& csv, const std::string& png, const std::string& title)
+{
+    const std::string cmd = std::string("/usr/bin/python3 '") + IMCBF_PLOT_SCRIPT + "' '" + csv + "' '" + png + "' '" + title + "'";
+    return std::system(cmd.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    CLI::App app{"imcbf: the implicit-CBF geofence filter on the truth plant"};
+    app.require_subcommand(1);
+
+    std::string scenario, json_out, csv_out, plot_out, mode;
+    bool disturbed = false, no_opt = false;
+    double beta = 0.0;
+    auto* sim = app.add_subcommand("sim", "closed-loop run of a built-in scenario or a JSON scenario file");
+    sim->add_option("scenario", scenario, "paper-horizontal, horizontal-150, paper-freefall, or FILE.json")->required();
+    sim->add_option("--json", json_out, "write the summary as JSON");
+    sim->add_option("--csv", csv_out, "write the per-step log as CSV");
+    sim->add_option("--plot", plot_out, "write a PNG plot (needs /usr/bin/python3 with matplotlib)");
+    sim->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
+    sim->add_option("--mode", mode, "override the filter mode")->check(CLI::IsMember({"certified", "paper"}));
+    sim->add_flag("--no-braking-optimum", no_opt, "skip the NLopt time-optimal braking reference");
+    sim->add_option("--beta", beta, "override the regulation gain beta")->check(CLI::PositiveNumber);
+
+    int n_states = 1000;
+    uint64_t seed = 2022;
+    auto* acc = app.add_subcommand("accuracy", "h_I of each onboard integrator against CVODE (rtol 1e-10)");
+    acc->add_option("--json", json_out, "write the table as JSON");
+    acc->add_option("--states", n_states, "size of the standard state set")->check(CLI::Range(1, 1000000));
+    acc->add_option("--seed", seed, "seed of the standard state set");
+
+    auto* list = app.add_subcommand("scenarios", "list the built-in scenarios");
+
+    CLI11_PARSE(app, argc, argv);
+    const bool tty = isatty(fileno(stderr)) != 0;
+    try {
+        if (*list) {
+            for (const auto& n : truth::builtin_names()) std::cout << n << "\n";
+            return 0;
+        }
+        if (*sim) {
+            truth::Scenario sc = cli::resolve_scenario(scenario);
+            if (disturbed) truth::add_disturbances(sc);
+            if (beta > 0.0) sc.filter.settings.beta = static_cast<imcbf_real_t>(beta);
+            if (!mode.empty()) sc.filter.settings.mode = (mode == "paper") ? IMCBF_MODE_PAPER : IMCBF_MODE_CERTIFIED;
+            const auto t0 = std::chrono::steady_clock::now();
+            if (tty) std::cerr << "imcbf sim: " << sc.name << " (" << sc.duration_s << " s of flight)...\n";
+            truth::SimResult r = truth::simulate(sc, !csv_out.empty() || !plot_out.empty());
+            if (!no_opt) {
+                if (tty) std::cerr << "imcbf sim: time-optimal braking reference (NLopt)...\n";
+                truth::compute_braking_efficiency(sc, r);
+            }
+            const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            const json j = sim_json(sc, r, wall);
+            std::cout << j.dump(2) << "\n";
+            if (!json_out.empty()) {
+                std::ofstream(json_out) << j.dump(2) << "\n";
+            }
+            std::string csv = csv_out;
+            if (!plot_out.empty() && csv.empty()) csv = plot_out + ".csv";
+            if (!csv.empty()) write_csv(csv, r);
+            if (!plot_out.empty() && run_plot(csv, plot_out, sc.name) != 0) {
+                std::cerr << "imcbf sim: plotting failed (is python3-matplotlib installed?)\n";
+                return 2;
+            }
+            return r.violations == 0 ? 0 : 1;
+        }
+        if (*acc) {
+            const auto states = truth::standard_states(n_states, seed);
+            json rows = json::array();
+            json def;
+            long overstated = 0;
+            std::printf("%-26s %5s %7s %13s %14s %12s %12s %10s %10s\n", "integrator", "steps", "dt_s", "max_abs_err_m",
+                        "mean_abs_err_m", "max_err_S_I", "face_err_m", "dip_max_m", "overstated");
+            for (const auto& cfg : truth::accuracy_configs()) {
+                if (tty) std::cerr << "imcbf accuracy: " << cfg.name << " on " << n_states << " states...\n";
+                const truth::AccuracyRow r = truth::measure_accuracy(cfg, states);
+                const char* integ = cfg.settings.integrator == IMCBF_INTEGRATOR_EULER ? "euler"
+                                  : cfg.settings.integrator == IMCBF_INTEGRATOR_RK4 ? "rk4" : "lag-exact";
+                json jr = {{"name", r.name},
+                           {"integrator", integ},
+                           {"steps", r.settings.steps},
+                           {"fine_steps", r.settings.fine_steps},
+                           {"fine_step_dt_s", r.settings.fine_step_dt},
+                           {"dt_s", r.settings.step_dt},
+                           {"max_abs_err_m", r.max_abs_err_m},
+                           {"mean_abs_err_m", r.mean_abs_err_m},
+                           {"max_between_samples_m", r.max_between_samples_m},
+                           {"max_face_err_m", r.max_face_err_m},
+                           {"max_backup_set_err_m", r.max_backup_set_err_m},
+                           {"max_abs_err_in_si_m", r.max_abs_err_in_si_m},
+                           {"states_in_si", r.states_in_si},
+                           {"overstated", r.overstated},
+                           {"states", r.states}};
+                std::printf("%-26s %5u %7.4f %13.5f %14.5f %12.5f %12.5f %10.5f %10ld\n", r.name.c_str(), r.settings.steps,
+                            static_cast<double>(r.settings.step_dt), r.max_abs_err_m, r.mean_abs_err_m,
+                            r.max_abs_err_in_si_m, r.max_face_err_m, r.max_between_samples_m, r.overstated);
+                if (r.name == "default") {
+                    def = jr;
+                    overstated = r.overstated;
+                }
+                rows.push_back(jr);
+            }
+            const json j = {{"states", n_states}, {"seed", seed}, {"reference", "CVODE BDF rtol 1e-10 atol 1e-12"},
+                            {"integrators", rows}, {"default", def}};
+            if (!json_out.empty()) std::ofstream(json_out) << j.dump(2) << "\n";
+            return overstated == 0 ? 0 : 1;
+        }
+    } catch (const cli::ScenarioError& e) {
+        std::cerr << "imcbf: " << e.what() << "\n";
+        return 2;
+    } catch (const std::invalid_argument& e) {
+        std::cerr << "imcbf: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "imcbf: " << e.what() << "\n";
+        return 2;
+    }
+    return 0;
+}

@@ -1,0 +1,42 @@
+// Scenario files: JSON, parsed with nlohmann-json. Format (every field optional except where
+// noted; units in the names; unknown fields are errors):
+// {
+//   "name": "my-test",                          (required)
+//   "base": "paper-horizontal",                 built-in to start from (default: paper-freefall's setup)
+//   "duration_s": 16,
+//   "fence": {"box": {"lo": [x,y,z], "hi": [x,y,z]},
+//             "cylinders": [{"center": [x,y], "radius_m": r}]},
+//   "initial": {"position_m": [x,y,z], "velocity_mps": [x,y,z], "quaternion_wxyz": [w,x,y,z],
+//               "rates_radps": [x,y,z]},
+//   "pilot": {"kind": "velocity|neutral|random|aggressive|replay", "target_velocity_mps": [x,y,z],
+//             "tilt_max_deg": 69, "seed": 1, "file": "sticks.csv"},
+//   "plant": {"drag_linear_per_s": 0, "drag_quadratic_per_m": 0, "wind_mps": [x,y,z],
+//             "gust_amplitude_mps": 0, "gust_period_s": 4, "motor_lag_s": 0, "rtol": 1e-8},
+//   "navigation": {"latency_s": 0, "noise_position_m": 0, "noise_velocity_mps": 0,
+//                  "noise_attitude_rad": 0, "noise_rate_radps": 0, "seed": 1},
+//   "filter": {"mode": "certified|paper", "regulation": "exp|exp-vperp", "integrator": "euler|rk4|lag-exact", "steps": 114,
+//              "fine_steps": 20, "fine_step_dt_s": 0.01, "step_dt_s": 0.03, "beta": 2,
+//              "integration_margin_m": 0.02},
+//   "backup": {"velocity_gain_per_s": 4, "attitude_gain": 12, "tilt_max_deg": 85, "push_distance_m": 1,
+//              "push_gain_per_s": 1, "push_speed_max_mps": 1, "eps_mps": 0.1, "backup_set_weight_s": 50}
+// }
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "truth_sim.hpp"
+
+namespace imcbf::cli {
+
+struct ScenarioError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// Load a scenario file; throws ScenarioError with "file: field: problem" messages.
+truth::Scenario load_scenario_file(const std::string& path);
+
+// A built-in name or a path ending in .json.
+truth::Scenario resolve_scenario(const std::string& name_or_file);
+
+}  // namespace imcbf::cli

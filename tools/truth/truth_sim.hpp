@@ -1,0 +1,88 @@
+// Closed loop on the truth plant: the filter (through the library's public C API) runs at its
+// control period with zero-order hold; navigation is the plant state delayed by a latency and
+// corrupted by noise; the pilot sees the true state (the human sees the drone, not the estimate).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "imcbf/imcbf.h"
+#include "truth_plant.hpp"
+
+namespace imcbf::truth {
+
+enum class PilotKind { Velocity, Neutral, Random, Aggressive, Replay };
+
+struct PilotSpec {
+    PilotKind kind = PilotKind::Neutral;
+    Eigen::Vector3d target_velocity = Eigen::Vector3d::Zero();  // m/s, world (Velocity, Aggressive)
+    double tilt_max_rad = 1.2;                                   // Velocity, Aggressive
+    uint64_t seed = 1;                                           // Random
+    std::string replay_file;                                     // Replay: CSV t,throttle,roll,pitch,yaw
+};
+
+struct NavSpec {
+    double latency_s = 0.0;        // delay of the navigation solution, s (0..0.1)
+    double noise_position_m = 0.0; // 1-sigma, per axis
+    double noise_velocity_mps = 0.0;
+    double noise_attitude_rad = 0.0;
+    double noise_rate_radps = 0.0;
+    uint64_t seed = 1;
+};
+
+struct Scenario {
+    std::string name;
+    imcbf_config_t filter{};
+    PlantParams plant;
+    State initial;
+    PilotSpec pilot;
+    NavSpec nav;
+    double duration_s = 10.0;
+    double rtol = 1e-8;           // CVODE relative tolerance (absolute 1e-9)
+    int samples_per_step = 4;     // plant samples per control period for the fence checks
+};
+
+struct Record {
+    double t;
+    State x;                 // true state at the step
+    imcbf_quad_input_t pilot;
+    imcbf_quad_input_t applied;
+    imcbf_diagnostics_t diag;
+    double h_true;           // fence h at the true position
+};
+
+struct SimResult {
+    double top_speed_kmh = 0.0;
+    double peak_descent_kmh = 0.0;
+    double min_distance_m = 1e30;      // min of fence h over all plant samples
+    double min_lambda = 1.0;           // over steps after the first
+    long violations = 0;               // plant samples with h < 0
+    long samples = 0;
+    double braking_start_distance_m = -1.0; // distance to the braking face when lambda first < 0.99
+    double braking_start_speed_mps = 0.0;   // speed toward that face then
+    double braking_distance_m = -1.0;       // travel toward the face from braking start to the stop
+    double braking_efficiency = -1.0;       // braking distance / NLopt minimum (if computed)
+    double optimal_stopping_distance_m = -1.0;
+    int braking_face = -1;                  // half-space index (distance form)
+    State braking_state;                    // true state at braking start
+    State final_state;
+    long step_errors = 0;
+    long status_count[IMCBF_STATUS_COUNT] = {};
+    std::vector<Record> log;
+};
+
+// Built-in scenarios: paper-horizontal, horizontal-150, paper-freefall. Throws
+// std::invalid_argument for an unknown name (the message lists the known ones).
+Scenario builtin_scenario(const std::string& name);
+std::vector<std::string> builtin_names();
+// Drag, 25 ms latency and navigation noise (the --disturbed variant of a scenario).
+void add_disturbances(Scenario& sc);
+
+// Run the closed loop. Throws std::runtime_error on a configuration the library rejects.
+SimResult simulate(const Scenario& sc, bool keep_log);
+
+// Fill braking_efficiency by the NLopt minimum stopping distance from braking_state.
+void compute_braking_efficiency(const Scenario& sc, SimResult& res, int evaluations = 3000);
+
+}  // namespace imcbf::truth
