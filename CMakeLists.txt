@@ -82,6 +82,13 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/imcbf.pc DESTINATION ${CMAKE_INSTALL_L
 
 # ---------------------------------------------------------------- host programs and tests
 if(NOT CMAKE_CROSSCOMPILING)
+  if(IMCBF_BUILD_SIM)
+    # Host C++17 for the truth simulator, the imcbf program and their tests (never the firmware).
+    enable_language(CXX)
+    set(CMAKE_CXX_STANDARD 17)
+    set(CMAKE_CXX_STANDARD_REQUIRED ON)
+    set(CMAKE_CXX_EXTENSIONS OFF)
+  endif()
   if(IMCBF_BUILD_TOOLS)
     add_subdirectory(tools)
   endif()

@@ -33,8 +33,8 @@ foreach(model quad pendulum)
   endforeach()
 endforeach()
 
-# The demo must run and keep every scenario inside the fence (exit code 1 on a crossing).
-add_test(NAME demo_scenarios COMMAND imcbf_demo)
-set_tests_properties(demo_scenarios PROPERTIES LABELS "scenario")
+if(IMCBF_BUILD_SIM AND IMCBF_BUILD_TOOLS)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/truth/truth_tests.cmake)
+endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)

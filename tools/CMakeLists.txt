@@ -1,19 +1,12 @@
 # Host-only programs and support code (never part of the firmware build).
+# closedloop/: the C closed loop on the library's own model, used by the C tests.
 add_library(imcbf_closedloop STATIC closedloop/closedloop.c)
 target_include_directories(imcbf_closedloop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/closedloop)
 target_link_libraries(imcbf_closedloop PUBLIC imcbf::imcbf)
 target_compile_options(imcbf_closedloop PRIVATE -Wall -Wextra -Werror -Wdouble-promotion)
 
-add_executable(imcbf_demo imcbf_demo.c)
-target_link_libraries(imcbf_demo PRIVATE imcbf_closedloop)
-target_compile_options(imcbf_demo PRIVATE -Wall -Wextra -Werror -Wdouble-promotion)
-
 # The truth simulator and the imcbf program (C++17, SUNDIALS, Eigen, NLopt, CLI11, nlohmann-json).
 if(IMCBF_BUILD_SIM)
-  enable_language(CXX)
-  set(CMAKE_CXX_STANDARD 17)
-  set(CMAKE_CXX_STANDARD_REQUIRED ON)
-  set(CMAKE_CXX_EXTENSIONS OFF)
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
   find_package(SUNDIALS REQUIRED)
   find_package(NLopt REQUIRED)

@@ -1,6 +1,7 @@
 // The imcbf program: closed-loop simulation on the truth plant and the accuracy study.
 //   imcbf sim <scenario|file.json> [--json F] [--csv F] [--plot F.png] [--disturbed] [--mode M]
 //   imcbf accuracy [--json F] [--states N] [--seed S]
+//   imcbf paper [--out DIR] [--disturbed]   (the main job: the paper's test cases side by side)
 //   imcbf scenarios
 // Exit codes: 0 success, 1 the run crossed the fence (sim) or a state was overstated
 // (accuracy), 2 bad usage or bad input file.
@@ -92,6 +93,63 @@ int run_plot(const std::string& csv, const std::string& png, const std::string& 
     return std::system(cmd.c_str());
 }
 
+struct PaperRow {
+    std::string metric, paper, target;
+    double value;
+    bool ok;
+};
+
+int run_paper(const std::string& out_dir, bool disturbed, bool tty)
+{
+    if (std::system(("mkdir -p '" + out_dir + "'").c_str()) != 0) throw std::runtime_error("cannot create '" + out_dir + "'");
+    json all = json::array();
+    bool all_ok = true;
+    std::printf("%-26s %-26s %-18s %12s  %-12s %s\n", "scenario", "figure", "paper (sim)", "imcbf", "target", "");
+    for (const std::string name : {"paper-horizontal", "paper-freefall", "horizontal-150"}) {
+        truth::Scenario sc = truth::builtin_scenario(name);
+        if (disturbed) truth::add_disturbances(sc);
+        if (tty) std::cerr << "imcbf paper: " << sc.name << "...\n";
+        const auto t0 = std::chrono::steady_clock::now();
+        truth::SimResult r = truth::simulate(sc, true);
+        if (name != "paper-freefall") truth::compute_braking_efficiency(sc, r);
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const std::string base = out_dir + "/" + sc.name;
+        write_csv(base + ".csv", r);
+        json j = sim_json(sc, r, wall);
+        std::ofstream(base + ".json") << j.dump(2) << "\n";
+        all.push_back(j);
+        std::vector<PaperRow> rows;
+        const bool clear = r.min_distance_m > 0.0 && r.violations == 0;
+        if (name == "paper-freefall") {
+            rows.push_back({"peak descent km/h", "70", ">= 60", r.peak_descent_kmh, r.peak_descent_kmh >= 60.0});
+            rows.push_back({"stop above barrier m", "1.2", "(0, 2]", r.min_distance_m, clear && r.min_distance_m <= 2.0});
+        } else {
+            const double top = name == "paper-horizontal" ? 107.0 : 150.0;
+            rows.push_back({"top speed km/h", name == "paper-horizontal" ? "107" : "-", ">= " + std::to_string(static_cast<int>(top)),
+                            r.top_speed_kmh, r.top_speed_kmh >= top});
+            rows.push_back({"closest approach m", name == "paper-horizontal" ? "0.12" : "-", "(0, 0.5]", r.min_distance_m,
+                            clear && r.min_distance_m <= 0.5});
+            rows.push_back({"braking start m", name == "paper-horizontal" ? "15 (hardware)" : "-", "-", r.braking_start_distance_m, true});
+            rows.push_back({"braking efficiency", "1.4-1.5 (est.)", "<= 1.2", r.braking_efficiency,
+                            r.braking_efficiency > 0.0 && r.braking_efficiency <= 1.2});
+        }
+        rows.push_back({"min lambda", "> 0 (hardware)", "> 0", r.min_lambda, r.min_lambda > 0.0});
+        rows.push_back({"violations", "0", "0", static_cast<double>(r.violations), r.violations == 0});
+        for (const auto& row : rows) {
+            std::printf("%-26s %-26s %-18s %12.3f  %-12s %s\n", sc.name.c_str(), row.metric.c_str(), row.paper.c_str(),
+                        row.value, row.target.c_str(), row.ok ? "ok" : "MISSED");
+            all_ok = all_ok && (row.ok || row.metric == "braking efficiency");
+        }
+        if (run_plot(base + ".csv", base + ".png", sc.name) != 0) {
+            std::cerr << "imcbf paper: plotting failed (is python3-matplotlib installed?)\n";
+            return 2;
+        }
+    }
+    std::ofstream(out_dir + "/summary.json") << all.dump(2) << "\n";
+    std::printf("braking efficiency = braking distance (from lambda < 0.99 to the stop) / NLopt minimum stopping distance\n");
+    return all_ok ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
@@ -120,6 +178,11 @@ int main(int argc, char** argv)
     acc->add_option("--seed", seed, "seed of the standard state set");
 
     auto* list = app.add_subcommand("scenarios", "list the built-in scenarios");
+
+    std::string out_dir = "out";
+    auto* paper = app.add_subcommand("paper", "the paper's two test cases (and horizontal-150): table against the paper, plots");
+    paper->add_option("--out", out_dir, "directory for the JSON, CSV and PNG files");
+    paper->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
 
     CLI11_PARSE(app, argc, argv);
     const bool tty = isatty(fileno(stderr)) != 0;
@@ -154,6 +217,9 @@ int main(int argc, char** argv)
                 return 2;
             }
             return r.violations == 0 ? 0 : 1;
+        }
+        if (*paper) {
+            return run_paper(out_dir, disturbed, tty);
         }
         if (*acc) {
             const auto states = truth::standard_states(n_states, seed);

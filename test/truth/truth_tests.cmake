@@ -1,0 +1,38 @@
+# Tests of the truth simulator and the imcbf program (needs IMCBF_BUILD_SIM).
+add_executable(test_truth_plant ${CMAKE_CURRENT_LIST_DIR}/test_truth_plant.cpp)
+target_link_libraries(test_truth_plant PRIVATE imcbf_truth PkgConfig::CMOCKA)
+add_test(NAME truth_plant COMMAND test_truth_plant)
+set_tests_properties(truth_plant PROPERTIES LABELS "truth" TIMEOUT 600)
+
+add_executable(test_scenarios ${CMAKE_CURRENT_LIST_DIR}/test_scenarios.cpp)
+target_link_libraries(test_scenarios PRIVATE imcbf_truth)
+foreach(sc paper-horizontal paper-freefall horizontal-150)
+  add_test(NAME scenario_${sc} COMMAND test_scenarios ${sc})
+  add_test(NAME scenario_${sc}_disturbed COMMAND test_scenarios ${sc} --disturbed)
+  set_tests_properties(scenario_${sc} scenario_${sc}_disturbed PROPERTIES LABELS "scenario" TIMEOUT 900)
+endforeach()
+
+# CLI error paths: a clear message and exit code 2.
+set(IMCBF_BAD ${CMAKE_CURRENT_SOURCE_DIR}/scenarios)
+function(imcbf_cli_error name regex)
+  string(JOIN " " args ${ARGN})
+  add_test(NAME cli_error_${name} COMMAND sh -c "\"$<TARGET_FILE:imcbf_cli>\" ${args}; test $? -eq 2")
+  set_tests_properties(cli_error_${name} PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+imcbf_cli_error(unknown_scenario "unknown scenario 'no-such-scenario'" sim no-such-scenario)
+imcbf_cli_error(missing_file "cannot open the file" sim ${IMCBF_BAD}/does-not-exist.json)
+imcbf_cli_error(malformed "not valid JSON" sim ${IMCBF_BAD}/malformed.json)
+imcbf_cli_error(missing_name "missing required field 'name'" sim ${IMCBF_BAD}/missing-name.json)
+imcbf_cli_error(unknown_field "plant: unknown field 'dragg_linear_per_s'" sim ${IMCBF_BAD}/unknown-field.json)
+imcbf_cli_error(wrong_type "initial.position_m: must be an array of 3 numbers" sim ${IMCBF_BAD}/wrong-type.json)
+imcbf_cli_error(bad_value "filter: rejected by the library" sim ${IMCBF_BAD}/bad-filter.json)
+imcbf_cli_error(bad_option "--mode: warp not in" sim paper-freefall --mode warp)
+
+# A good scenario file runs and its JSON has the documented fields.
+add_test(NAME cli_scenario_file COMMAND "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/good-short.json --no-braking-optimum)
+set_tests_properties(cli_scenario_file PROPERTIES LABELS "cli"
+  PASS_REGULAR_EXPRESSION "\"braking_efficiency\".*\"final_state\".*\"min_distance_m\".*\"min_lambda\".*\"scenario\": \"good-short\".*\"top_speed_kmh\".*\"violations\": 0")
+
+# Plotting, where python3-matplotlib is present (exit 77 = skipped).
+add_test(NAME cli_plot COMMAND sh -c "/usr/bin/python3 -c 'import matplotlib' 2>/dev/null || { echo 'python3-matplotlib missing: plot test skipped'; exit 77; }; rm -f plot_test.png && \"$<TARGET_FILE:imcbf_cli>\" sim paper-freefall --no-braking-optimum --plot plot_test.png >/dev/null && test -s plot_test.png && echo plot-ok")
+set_tests_properties(cli_plot PROPERTIES LABELS "cli" SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "plot-ok|skipped")
