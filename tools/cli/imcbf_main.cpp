@@ -89,6 +89,7 @@ json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_
 
 int run_plot(const std::string& csv, const std::string& png, const std::string& title)
 {
+    std::fflush(stdout);  // keep our output ahead of the child process's
     const std::string cmd = std::string("/usr/bin/python3 '") + IMCBF_PLOT_SCRIPT + "' '" + csv + "' '" + png + "' '" + title + "'";
     return std::system(cmd.c_str());
 }
