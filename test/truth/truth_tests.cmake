@@ -27,6 +27,12 @@ imcbf_cli_error(unknown_field "plant: unknown field 'dragg_linear_per_s'" sim ${
 imcbf_cli_error(wrong_type "initial.position_m: must be an array of 3 numbers" sim ${IMCBF_BAD}/wrong-type.json)
 imcbf_cli_error(bad_value "filter: rejected by the library" sim ${IMCBF_BAD}/bad-filter.json)
 imcbf_cli_error(bad_option "--mode: warp not in" sim paper-freefall --mode warp)
+imcbf_cli_error(bad_replay "bad-sticks.csv:3: expected 5 numbers" sim ${IMCBF_BAD}/replay-bad.json)
+
+# Replay of stick inputs from CSV runs end to end inside the fence (the parser's error path is
+# cli_error_bad_replay above).
+add_test(NAME cli_replay COMMAND "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/replay-short.json --no-braking-optimum)
+set_tests_properties(cli_replay PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "\"scenario\": \"replay-short\".*\"violations\": 0")
 
 # A good scenario file runs and its JSON has the documented fields.
 add_test(NAME cli_scenario_file COMMAND "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/good-short.json --no-braking-optimum)

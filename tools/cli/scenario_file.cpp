@@ -145,7 +145,14 @@ truth::Scenario load_scenario_file(const std::string& path)
             sc.pilot.tilt_max_rad = d * M_PI / 180.0;
         }
         if (p.contains("seed")) sc.pilot.seed = static_cast<uint64_t>(nonnegative(c, p["seed"], "pilot.seed"));
-        if (p.contains("file")) sc.pilot.replay_file = text(c, p["file"], "pilot.file");
+        if (p.contains("file")) {
+            // relative paths are relative to the scenario file
+            sc.pilot.replay_file = text(c, p["file"], "pilot.file");
+            const size_t slash = path.find_last_of('/');
+            if (!sc.pilot.replay_file.empty() && sc.pilot.replay_file[0] != '/' && slash != std::string::npos) {
+                sc.pilot.replay_file = path.substr(0, slash + 1) + sc.pilot.replay_file;
+            }
+        }
         if (sc.pilot.kind == truth::PilotKind::Replay && sc.pilot.replay_file.empty()) c.fail("pilot", "kind 'replay' needs 'file'");
         if (sc.pilot.kind == truth::PilotKind::Aggressive) {
             // full authority toward the target direction: speed 100 m/s, tilt up to 85 deg

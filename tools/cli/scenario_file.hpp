@@ -10,6 +10,8 @@
 //               "rates_radps": [x,y,z]},
 //   "pilot": {"kind": "velocity|neutral|random|aggressive|replay", "target_velocity_mps": [x,y,z],
 //             "tilt_max_deg": 69, "seed": 1, "file": "sticks.csv"},
+//             (replay CSV: header line, then t_s,throttle,roll,pitch,yaw rows with increasing t;
+//              the file path is relative to the scenario file)
 //   "plant": {"drag_linear_per_s": 0, "drag_quadratic_per_m": 0, "wind_mps": [x,y,z],
 //             "gust_amplitude_mps": 0, "gust_period_s": 4, "motor_lag_s": 0, "rtol": 1e-8},
 //   "navigation": {"latency_s": 0, "noise_position_m": 0, "noise_velocity_mps": 0,
