@@ -54,6 +54,11 @@ static void step_coeffs(imcbf_step_coeffs_t *c, imcbf_real_t dt, imcbf_real_t ra
     c->lag_integral = (IMCBF_REAL(1.0) - c->decay) / rate_lag;
     c->lag_integral_half = (IMCBF_REAL(1.0) - c->decay_half) / rate_lag;
     c->dip = accel_bound * dt * dt * IMCBF_REAL(0.125);
+    c->magnus = (((IMCBF_REAL(2.0) - ((IMCBF_REAL(2.0) + (rate_lag * dt)) * c->decay)) / (rate_lag * rate_lag)) -
+                 (dt / rate_lag));
+    c->magnus_half = (((IMCBF_REAL(2.0) - ((IMCBF_REAL(2.0) + (rate_lag * dt * IMCBF_REAL(0.5))) * c->decay_half)) /
+                       (rate_lag * rate_lag)) -
+                      ((dt * IMCBF_REAL(0.5)) / rate_lag));
 }
 
 static void hover_input(const imcbf_filter_t *f, imcbf_quad_input_t *u)
@@ -191,7 +196,10 @@ static inline void step_rk4(const imcbf_quad_model_t *m, imcbf_real_t dt, const 
 
 /**
  * Lag-exact step with the input held: w(t) = w_d + (w0 - w_d) e^{-Ct} exactly; the attitude
- * is rotated by the exact integral of w (exact when the rate keeps its direction); thrust
+ * is rotated by the second-order Magnus expansion of that rate history, in closed form:
+ * theta = int w + 1/2 (w_d x (w0 - w_d)) [(2 - (2 + C dt) e^{-C dt}) / C^2 - dt / C]
+ * (the commutator term; it cuts the rotation error of a 5 ms step from 5e-5 to 5e-8 for rates
+ * of 10 rad/s, checked against a fine RK4 of q' = 1/2 q (x) w(t)); thrust
  * direction sampled at 0, dt/2 and dt, velocity by Simpson's rule and position by the
  * matching rule for the double integral, dp = dt v0 + dt^2 (a_0 + 2 a_half) / 6.
  */
@@ -208,10 +216,16 @@ static inline void step_lag_exact(const imcbf_quad_model_t *m, const imcbf_step_
     const imcbf_real_t at = quad_thrust(m, u->throttle);
     const imcbf_real_t at6 = at / IMCBF_REAL(6.0);
     uint32_t i;
+    /* w_d x (w0 - w_d) = w_d x w0 */
+    const imcbf_real_t cx = (u->rate[1] * x->w[2]) - (u->rate[2] * x->w[1]);
+    const imcbf_real_t cy = (u->rate[2] * x->w[0]) - (u->rate[0] * x->w[2]);
+    const imcbf_real_t cz = (u->rate[0] * x->w[1]) - (u->rate[1] * x->w[0]);
+    const imcbf_real_t cross[3] = {cx, cy, cz};
     for (i = 0U; i < 3U; i++) {
         const imcbf_real_t dw = x->w[i] - u->rate[i];
-        th_half[i] = (u->rate[i] * dt * IMCBF_REAL(0.5)) + (dw * c->lag_integral_half);
-        th_full[i] = (u->rate[i] * dt) + (dw * c->lag_integral);
+        th_half[i] = (u->rate[i] * dt * IMCBF_REAL(0.5)) + (dw * c->lag_integral_half) +
+                     (IMCBF_REAL(0.5) * c->magnus_half * cross[i]);
+        th_full[i] = (u->rate[i] * dt) + (dw * c->lag_integral) + (IMCBF_REAL(0.5) * c->magnus * cross[i]);
         xn->w[i] = u->rate[i] + (dw * c->decay);
     }
     quad_rotate(x->q, th_half, q_half);
@@ -567,11 +581,20 @@ imcbf_error_t imcbf_filter_evaluate(const imcbf_filter_t *filter, const imcbf_qu
         if (err == IMCBF_OK) {
             quad_fence_scan_t s0;
             quad_prediction_t pred;
+            quad_backup_consts_t k;
+            imcbf_quad_input_t u_pi;
+            const uint32_t certified_mode = (filter->cfg.settings.mode == IMCBF_MODE_CERTIFIED) ? 1U : 0U;
+            k.accel_max = filter->accel_bound - filter->cfg.model.gravity;
+            k.tan_tilt = filter->tan_tilt;
             quad_fence_scan(&filter->cfg.fence, &filter->cfg.backup, state->p, &s0);
-            quad_predict(filter, state, &s0, NULL, NULL, NULL, &pred);
-            *h_implicit = pred.tail.value;
+            quad_backup(&filter->cfg.model, &filter->cfg.backup, &k, state, s0.v_push, &u_pi);
+            /* Certified mode: exactly the check of a step whose candidate is the backup, pi(x)
+             * held for one control period and then the backup flow (a certified plan exists
+             * from x iff this is >= 0). Paper mode: the backup flow from x, eq. (7). */
+            quad_predict(filter, state, &s0, (certified_mode != 0U) ? &u_pi : NULL, NULL, NULL, &pred);
+            *h_implicit = (certified_mode != 0U) ? imcbf_min(pred.first.value, pred.tail.value) : pred.tail.value;
+            d.h_implicit = *h_implicit;
             d.h = s0.h;
-            d.h_implicit = pred.tail.value;
             d.active = pred.tail.active;
             d.lambda = quad_lambda(filter, &pred, state, &d.v_perp);
             d.lambda_next = d.lambda;

@@ -386,9 +386,18 @@ imcbf_error_t imcbf_generic_evaluate(const imcbf_generic_filter_t *filter, const
             }
         }
         if (err == IMCBF_OK) {
+            /* As imcbf_filter_evaluate: in certified mode the check of a step whose candidate
+             * is the backup; in paper mode eq. (7). */
             generic_prediction_t pred;
-            generic_predict(filter, x, NULL, NULL, &pred);
-            *h_implicit = pred.tail.value;
+            imcbf_real_t upi[IMCBF_GENERIC_MAX_INPUTS] = {0};
+            uint32_t clamped = 0U;
+            const uint32_t certified_mode = (filter->settings.mode == IMCBF_MODE_CERTIFIED) ? 1U : 0U;
+            if (filter->model.backup(filter->model.ctx, x, upi) != 0) {
+                middle_input(&filter->model, upi);
+            }
+            clamp_input(&filter->model, upi, &clamped);
+            generic_predict(filter, x, (certified_mode != 0U) ? upi : NULL, NULL, &pred);
+            *h_implicit = (certified_mode != 0U) ? imcbf_min(pred.first.value, pred.tail.value) : pred.tail.value;
         }
     }
     return err;

@@ -7,11 +7,6 @@ target_compile_options(imcbf_closedloop PRIVATE -Wall -Wextra -Werror -Wdouble-p
 
 # The truth simulator and the imcbf program (C++17, SUNDIALS, Eigen, NLopt, CLI11, nlohmann-json).
 if(IMCBF_BUILD_SIM)
-  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-  find_package(SUNDIALS REQUIRED)
-  find_package(NLopt REQUIRED)
-  find_package(CLI11 REQUIRED)
-  find_package(nlohmann_json 3 REQUIRED)
   set(IMCBF_CXX_WARNINGS -Wall -Wextra -Werror -Wno-deprecated-declarations)
 
   add_library(imcbf_truth STATIC truth/truth_plant.cpp truth/truth_sim.cpp truth/braking.cpp truth/accuracy.cpp)
@@ -21,10 +16,17 @@ if(IMCBF_BUILD_SIM)
     ${NLOPT_LIBRARIES})
   target_compile_options(imcbf_truth PRIVATE ${IMCBF_CXX_WARNINGS})
 
-  add_executable(imcbf_cli cli/imcbf_main.cpp cli/scenario_file.cpp)
+  # The backup-set CBF QP baseline (host only).
+  add_library(imcbf_qp STATIC qp/backup_qp.cpp)
+  target_include_directories(imcbf_qp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/qp)
+  target_link_libraries(imcbf_qp PUBLIC Eigen3::Eigen ${NLOPT_LIBRARIES})
+  target_compile_options(imcbf_qp PRIVATE ${IMCBF_CXX_WARNINGS})
+
+  add_executable(imcbf_cli cli/imcbf_main.cpp cli/scenario_file.cpp cli/compare.cpp)
   set_target_properties(imcbf_cli PROPERTIES OUTPUT_NAME imcbf)
   target_include_directories(imcbf_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-  target_link_libraries(imcbf_cli PRIVATE imcbf_truth CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(imcbf_cli PRIVATE imcbf_truth imcbf_qp CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_options(imcbf_cli PRIVATE ${IMCBF_CXX_WARNINGS})
-  target_compile_definitions(imcbf_cli PRIVATE IMCBF_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/plot_sim.py")
+  target_compile_definitions(imcbf_cli PRIVATE IMCBF_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/plot_sim.py"
+                                               IMCBF_COMPARE_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/plot_compare.py")
 endif()

@@ -44,6 +44,8 @@ typedef struct {
     imcbf_real_t decay_half; /**< exp(-C dt / 2), 1. */
     imcbf_real_t lag_integral;      /**< (1 - exp(-C dt)) / C, s. */
     imcbf_real_t lag_integral_half; /**< (1 - exp(-C dt / 2)) / C, s. */
+    imcbf_real_t magnus;     /**< Second-order Magnus coefficient over dt, (2 - (2 + C dt) e^{-C dt}) / C^2 - dt / C, s^2. */
+    imcbf_real_t magnus_half; /**< The same over dt / 2, s^2. */
     imcbf_real_t dip;        /**< Between-samples margin accel_bound dt^2 / 8, m (distance form). */
 } imcbf_step_coeffs_t;
 
@@ -125,8 +127,12 @@ imcbf_error_t imcbf_filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t
                                 imcbf_diagnostics_t *diag);
 
 /**
- * @brief Evaluate the tightened implicit CBF h_I(x) of the pure backup flow from a state,
- *        without changing the filter. Used for S_I membership and accuracy studies.
+ * @brief Evaluate the tightened implicit CBF at a state without changing the filter: the
+ *        membership test of the filter's invariant set.
+ *
+ * Paper mode: h_I(x) of eq. (7), the backup flow from x. Certified mode: the value of the
+ * check that a step with the backup as candidate would run (pi(x) held for one control period,
+ * then the backup flow), so that h_implicit >= 0 exactly when a certified plan exists from x.
  * @param[in] filter initialised instance (not modified).
  * @param[in] state state to evaluate.
  * @param[out] h_implicit h_I (units of h); -1e30 on error.

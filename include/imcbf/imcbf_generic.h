@@ -89,7 +89,9 @@ imcbf_error_t imcbf_generic_step(imcbf_generic_filter_t *filter, const imcbf_rea
                                  imcbf_diagnostics_t *diag);
 
 /**
- * @brief h_I of the pure backup flow from x, without changing the filter.
+ * @brief The tightened implicit CBF at x without changing the filter, with the semantics of
+ *        imcbf_filter_evaluate (certified mode: the check of a step whose candidate is the
+ *        backup; paper mode: eq. (7)).
  * @param[in] filter initialised instance (not modified).
  * @param[in] x state, n_states values.
  * @param[out] h_implicit h_I (units of h); -1e30 on error.

@@ -42,3 +42,10 @@ set_tests_properties(cli_scenario_file PROPERTIES LABELS "cli"
 # Plotting, where python3-matplotlib is present (exit 77 = skipped).
 add_test(NAME cli_plot COMMAND sh -c "/usr/bin/python3 -c 'import matplotlib' 2>/dev/null || { echo 'python3-matplotlib missing: plot test skipped'; exit 77; }; rm -f plot_test.png && \"$<TARGET_FILE:imcbf_cli>\" sim paper-freefall --no-braking-optimum --plot plot_test.png >/dev/null && test -s plot_test.png && echo plot-ok")
 set_tests_properties(cli_plot PROPERTIES LABELS "cli" SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "plot-ok|skipped")
+
+# The backup-set CBF QP baseline and the Fig. 4 comparison.
+add_executable(test_backup_qp ${CMAKE_CURRENT_SOURCE_DIR}/qp/test_backup_qp.cpp ${PROJECT_SOURCE_DIR}/tools/cli/compare.cpp)
+target_include_directories(test_backup_qp PRIVATE ${PROJECT_SOURCE_DIR}/tools/cli)
+target_link_libraries(test_backup_qp PRIVATE imcbf_qp imcbf::imcbf nlohmann_json::nlohmann_json PkgConfig::CMOCKA)
+add_test(NAME backup_qp COMMAND test_backup_qp)
+set_tests_properties(backup_qp PROPERTIES LABELS "qp" TIMEOUT 600)

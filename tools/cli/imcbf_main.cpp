@@ -2,6 +2,7 @@
 //   imcbf sim <scenario|file.json> [--json F] [--csv F] [--plot F.png] [--disturbed] [--mode M]
 //   imcbf accuracy [--json F] [--states N] [--seed S]
 //   imcbf paper [--out DIR] [--disturbed]   (the main job: the paper's test cases side by side)
+//   imcbf compare pendulum [--json F] [--plot F.png]   (the paper's Fig. 4)
 //   imcbf scenarios
 // Exit codes: 0 success, 1 the run crossed the fence (sim) or a state was overstated
 // (accuracy), 2 bad usage or bad input file.
@@ -15,9 +16,13 @@
 #include <unistd.h>
 
 #include "accuracy.hpp"
+#include "compare.hpp"
 #include "scenario_file.hpp"
 #include "truth_sim.hpp"
 
+#ifndef IMCBF_COMPARE_PLOT_SCRIPT
+#define IMCBF_COMPARE_PLOT_SCRIPT "tools/plot/plot_compare.py"
+#endif
 #ifndef IMCBF_PLOT_SCRIPT
 #define IMCBF_PLOT_SCRIPT "tools/plot/plot_sim.py"
 #endif
@@ -180,6 +185,12 @@ int main(int argc, char** argv)
 
     auto* list = app.add_subcommand("scenarios", "list the built-in scenarios");
 
+    std::string compare_model;
+    auto* cmp = app.add_subcommand("compare", "regulation filter against the backup-set CBF QP (paper Fig. 4)");
+    cmp->add_option("model", compare_model, "pendulum")->required()->check(CLI::IsMember({"pendulum"}));
+    cmp->add_option("--json", json_out, "write the metrics as JSON");
+    cmp->add_option("--plot", plot_out, "write a PNG plot");
+
     std::string out_dir = "out";
     auto* paper = app.add_subcommand("paper", "the paper's two test cases (and horizontal-150): table against the paper, plots");
     paper->add_option("--out", out_dir, "directory for the JSON, CSV and PNG files");
@@ -218,6 +229,9 @@ int main(int argc, char** argv)
                 return 2;
             }
             return r.violations == 0 ? 0 : 1;
+        }
+        if (*cmp) {
+            return cli::compare_pendulum(json_out, plot_out, IMCBF_COMPARE_PLOT_SCRIPT);
         }
         if (*paper) {
             return run_paper(out_dir, disturbed, tty);

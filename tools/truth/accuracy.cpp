@@ -76,6 +76,7 @@ AccuracyRow measure_accuracy(const AccuracyConfig& ac, const std::vector<imcbf_q
     imcbf_config_t cfg;
     imcbf_default_config(&cfg);
     cfg.settings = ac.settings;
+    cfg.settings.mode = IMCBF_MODE_PAPER;  // imcbf_filter_evaluate then gives eq. (7) from x0
     std::vector<imcbf_real_t> plan(IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS));
     imcbf_filter_t filter;
     const imcbf_error_t e = imcbf_filter_init(&filter, &cfg, plan.data(), static_cast<uint32_t>(plan.size()));
