@@ -19,7 +19,7 @@ if(IMCBF_BUILD_SIM)
   # The backup-set CBF QP baseline (host only).
   add_library(imcbf_qp STATIC qp/backup_qp.cpp)
   target_include_directories(imcbf_qp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/qp)
-  target_link_libraries(imcbf_qp PUBLIC Eigen3::Eigen ${NLOPT_LIBRARIES})
+  target_link_libraries(imcbf_qp PUBLIC imcbf::imcbf Eigen3::Eigen ${NLOPT_LIBRARIES})
   target_compile_options(imcbf_qp PRIVATE ${IMCBF_CXX_WARNINGS})
 
   add_executable(imcbf_cli cli/imcbf_main.cpp cli/scenario_file.cpp cli/compare.cpp)

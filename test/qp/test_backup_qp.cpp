@@ -109,6 +109,27 @@ void test_fig4_regressions(void**)
     assert_true(j["time_ratio_qp_over_regulation"].get<double>() > 0.0);
 }
 
+void test_quadrotor_regressions(void**)
+{
+    const std::string out = "compare_quadrotor_test.json";
+    assert_int_equal(imcbf::cli::compare_quadrotor(out), 0);
+    std::ifstream in(out);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    double reg_hi = -1.0, qp_hi = -1.0;
+    for (const auto& c : j["controllers"]) {
+        if (c["kind"] == "regulation") {
+            assert_int_equal(c["violations"].get<long>(), 0);
+        } else {
+            /* measured in double: 0 violations, closest 0.0002 m at alpha 20 (tolerance for float) */
+            assert_true(c["max_violation"].get<double>() < 0.05);
+        }
+        if (c["name"] == "regulation beta=10") reg_hi = c["oscillation"].get<double>();
+        if (c["name"] == "cbf-qp alpha=20") qp_hi = c["oscillation"].get<double>();
+    }
+    /* measured: 13 rad/s (beta 10) against 178 rad/s (alpha 20) */
+    assert_true(reg_hi >= 0.0 && qp_hi > 5.0 * reg_hi);
+}
+
 }  // namespace
 
 int main()
@@ -118,6 +139,7 @@ int main()
         cmocka_unit_test(test_sensitivity_matches_finite_differences),
         cmocka_unit_test(test_qp_keeps_the_pendulum_safe_and_falls_back),
         cmocka_unit_test(test_fig4_regressions),
+        cmocka_unit_test(test_quadrotor_regressions),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

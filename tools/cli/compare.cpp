@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "backup_qp.hpp"
+#include "truth_sim.hpp"
 #include "imcbf/imcbf.h"
 
 namespace imcbf::cli {
@@ -181,6 +182,95 @@ int compare_pendulum(const std::string& json_path, const std::string& plot_path,
         const std::string cmd = "/usr/bin/python3 '" + plot_script + "' '" + csv + "' '" + plot_path + "'";
         if (std::system(cmd.c_str()) != 0) return 2;
     }
+    return 0;
+}
+
+int compare_quadrotor(const std::string& json_path)
+{
+    // The approach of paper-horizontal: 60 m from the wall at 115 km/h, the pilot keeps pushing.
+    truth::Scenario sc = truth::builtin_scenario("paper-horizontal");
+    sc.initial.p = Eigen::Vector3d(60.0, 0.0, 20.0);
+    sc.initial.v = Eigen::Vector3d(32.0, 0.0, 0.0);
+    sc.duration_s = 5.0;
+    struct Row {
+        std::string name, kind;
+        double gain;
+        truth::SimResult r;
+        std::vector<double> ns;
+        long infeasible = 0;
+    };
+    std::vector<Row> rows;
+    for (const double beta : {2.0, 10.0}) {
+        Row row{"regulation beta=" + std::to_string(static_cast<int>(beta)), "regulation", beta, {}, {}, 0};
+        truth::Scenario s = sc;
+        s.filter.settings.beta = static_cast<imcbf_real_t>(beta);
+        std::vector<imcbf_real_t> plan(IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS));
+        imcbf_filter_t f;
+        if (imcbf_filter_init(&f, &s.filter, plan.data(), static_cast<uint32_t>(plan.size())) != IMCBF_OK) {
+            throw std::runtime_error("filter rejected");
+        }
+        const truth::ExternalFilter ext = [&](const imcbf_quad_state_t& nav, const imcbf_quad_input_t& pilot) {
+            imcbf_quad_input_t out;
+            const auto t0 = std::chrono::steady_clock::now();
+            (void)imcbf_filter_step(&f, &nav, &pilot, &out, nullptr);
+            row.ns.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
+            return out;
+        };
+        row.r = truth::simulate(s, true, &ext);
+        rows.push_back(std::move(row));
+    }
+    const qp::AffineModel qm = qp::quadrotor_model(sc.filter);
+    for (const double alpha : {1.0, 20.0}) {
+        Row row{"cbf-qp alpha=" + std::to_string(static_cast<int>(alpha)), "qp", alpha, {}, {}, 0};
+        qp::QpSettings qs;
+        qs.alpha = alpha;
+        qs.steps = 100;
+        qs.dt = 0.03;  // 3 s; C dt = 1.5 keeps RK4 on the rate lag well inside its stability region
+        const truth::ExternalFilter ext = [&](const imcbf_quad_state_t& nav, const imcbf_quad_input_t& pilot) {
+            const auto t0 = std::chrono::steady_clock::now();
+            const qp::Vec ud = (qp::Vec(4) << imcbf_quad_thrust_accel(&sc.filter.model, pilot.throttle), pilot.rate[0],
+                                pilot.rate[1], pilot.rate[2]).finished();
+            const qp::QpResult r = qp::backup_cbf_qp(qm, qs, qp::from_quad_state(nav), ud);
+            imcbf_quad_input_t out;
+            out.throttle = static_cast<imcbf_real_t>(qp::throttle_for(sc.filter.model, r.u[0]));
+            for (int i = 0; i < 3; ++i) out.rate[i] = static_cast<imcbf_real_t>(r.u[1 + i]);
+            row.infeasible += r.feasible ? 0 : 1;
+            row.ns.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
+            return out;
+        };
+        row.r = truth::simulate(sc, true, &ext);
+        rows.push_back(std::move(row));
+    }
+    json out = json::array();
+    std::vector<double> reg_ns, qp_ns;
+    std::printf("%-22s %14s %14s %12s %16s %12s %10s\n", "controller", "step_time_ns", "max_violation", "oscillation",
+                "mean|w-w_des|", "closest_m", "infeasible");
+    for (const auto& row : rows) {
+        const auto& log = row.r.log;
+        const size_t n = log.size();
+        const size_t last = n - static_cast<size_t>(std::lround(1.0 / sc.filter.settings.control_period));
+        double tv = 0.0, dev = 0.0;
+        for (size_t k = 0; k < n; ++k) {
+            Eigen::Vector3d d;
+            for (int i = 0; i < 3; ++i) d[i] = log[k].applied.rate[i] - log[k].pilot.rate[i];
+            dev += d.norm();
+            if (k > last) tv += std::fabs(static_cast<double>(log[k].applied.rate[1] - log[k - 1].applied.rate[1]));
+        }
+        const json m = {{"name", row.name}, {"kind", row.kind}, {"gain", row.gain}, {"step_time_ns", median(row.ns)},
+                        {"max_violation", std::max(0.0, -row.r.min_distance_m)}, {"min_distance_m", row.r.min_distance_m},
+                        {"violations", row.r.violations}, {"oscillation", tv},
+                        {"mean_abs_deviation_from_desired", dev / static_cast<double>(n)}, {"infeasible_steps", row.infeasible}};
+        out.push_back(m);
+        (row.kind == "qp" ? qp_ns : reg_ns).insert((row.kind == "qp" ? qp_ns : reg_ns).end(), row.ns.begin(), row.ns.end());
+        std::printf("%-22s %14.0f %14.5f %12.3f %16.4f %12.4f %10ld\n", row.name.c_str(), median(row.ns),
+                    std::max(0.0, -row.r.min_distance_m), tv, dev / static_cast<double>(n), row.r.min_distance_m, row.infeasible);
+    }
+    const double ratio = median(qp_ns) / std::max(1.0, median(reg_ns));
+    std::printf("time_ratio_qp_over_regulation (medians over all steps) = %.1f\n", ratio);
+    std::printf("oscillation = total variation of the applied pitch rate over the last second, rad/s; deviation in rad/s\n");
+    const json j = {{"model", "quadrotor"}, {"scenario", "paper-horizontal approach (60 m, 115 km/h)"},
+                    {"controllers", out}, {"time_ratio_qp_over_regulation", ratio}};
+    if (!json_path.empty()) std::ofstream(json_path) << j.dump(2) << "\n";
     return 0;
 }
 

@@ -2,7 +2,7 @@
 //   imcbf sim <scenario|file.json> [--json F] [--csv F] [--plot F.png] [--disturbed] [--mode M]
 //   imcbf accuracy [--json F] [--states N] [--seed S]
 //   imcbf paper [--out DIR] [--disturbed]   (the main job: the paper's test cases side by side)
-//   imcbf compare pendulum [--json F] [--plot F.png]   (the paper's Fig. 4)
+//   imcbf compare pendulum|quadrotor [--json F] [--plot F.png]   (the paper's Fig. 4; plot: pendulum)
 //   imcbf scenarios
 // Exit codes: 0 success, 1 the run crossed the fence (sim) or a state was overstated
 // (accuracy), 2 bad usage or bad input file.
@@ -187,7 +187,7 @@ int main(int argc, char** argv)
 
     std::string compare_model;
     auto* cmp = app.add_subcommand("compare", "regulation filter against the backup-set CBF QP (paper Fig. 4)");
-    cmp->add_option("model", compare_model, "pendulum")->required()->check(CLI::IsMember({"pendulum"}));
+    cmp->add_option("model", compare_model, "pendulum or quadrotor")->required()->check(CLI::IsMember({"pendulum", "quadrotor"}));
     cmp->add_option("--json", json_out, "write the metrics as JSON");
     cmp->add_option("--plot", plot_out, "write a PNG plot");
 
@@ -231,7 +231,8 @@ int main(int argc, char** argv)
             return r.violations == 0 ? 0 : 1;
         }
         if (*cmp) {
-            return cli::compare_pendulum(json_out, plot_out, IMCBF_COMPARE_PLOT_SCRIPT);
+            return (compare_model == "quadrotor") ? cli::compare_quadrotor(json_out)
+                                                  : cli::compare_pendulum(json_out, plot_out, IMCBF_COMPARE_PLOT_SCRIPT);
         }
         if (*paper) {
             return run_paper(out_dir, disturbed, tty);

@@ -184,4 +184,113 @@ AffineModel pendulum_model()
     return m;
 }
 
+imcbf_quad_state_t to_quad_state(const Vec& x)
+{
+    imcbf_quad_state_t s;
+    for (int i = 0; i < 3; ++i) {
+        s.p[i] = static_cast<imcbf_real_t>(x[i]);
+        s.v[i] = static_cast<imcbf_real_t>(x[7 + i]);
+        s.w[i] = static_cast<imcbf_real_t>(x[10 + i]);
+    }
+    const double qn = std::sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6]);
+    for (int i = 0; i < 4; ++i) s.q[i] = static_cast<imcbf_real_t>(x[3 + i] / qn);
+    return s;
+}
+
+Vec from_quad_state(const imcbf_quad_state_t& s)
+{
+    Vec x(13);
+    for (int i = 0; i < 3; ++i) {
+        x[i] = s.p[i];
+        x[7 + i] = s.v[i];
+        x[10 + i] = s.w[i];
+    }
+    for (int i = 0; i < 4; ++i) x[3 + i] = s.q[i];
+    return x;
+}
+
+double throttle_for(const imcbf_quad_model_t& m, double accel)
+{
+    double lo = m.throttle_min, hi = m.throttle_max;
+    for (int i = 0; i < 50; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (static_cast<double>(imcbf_quad_thrust_accel(&m, static_cast<imcbf_real_t>(mid))) < accel ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+AffineModel quadrotor_model(const imcbf_config_t& cfg)
+{
+    AffineModel m;
+    m.n = 13;
+    m.m = 4;
+    const imcbf_config_t c = cfg;
+    m.f = [c](const Vec& x) {
+        Vec d = Vec::Zero(13);
+        const Eigen::Quaterniond q(x[3], x[4], x[5], x[6]);
+        const Eigen::Quaterniond qd = q * Eigen::Quaterniond(0.0, x[10], x[11], x[12]);
+        d.segment<3>(0) = x.segment<3>(7);
+        d[3] = 0.5 * qd.w();
+        d[4] = 0.5 * qd.x();
+        d[5] = 0.5 * qd.y();
+        d[6] = 0.5 * qd.z();
+        d[9] = -c.model.gravity;
+        d.segment<3>(10) = -static_cast<double>(c.model.rate_lag) * x.segment<3>(10);
+        return d;
+    };
+    m.g = [c](const Vec& x) {
+        Mat g = Mat::Zero(13, 4);
+        const Eigen::Quaterniond q = Eigen::Quaterniond(x[3], x[4], x[5], x[6]).normalized();
+        g.block<3, 1>(7, 0) = q.toRotationMatrix().col(2);
+        g.block<3, 3>(10, 1) = static_cast<double>(c.model.rate_lag) * Eigen::Matrix3d::Identity();
+        return g;
+    };
+    m.backup = [c](const Vec& x) {
+        const imcbf_quad_state_t s = to_quad_state(x);
+        imcbf_quad_input_t u;
+        (void)imcbf_backup_control(&c.model, &c.fence, &c.backup, &s, &u);
+        return Vec((Vec(4) << imcbf_quad_thrust_accel(&c.model, u.throttle), u.rate[0], u.rate[1], u.rate[2]).finished());
+    };
+    m.h = [c](const Vec& x) {
+        const imcbf_real_t p[3] = {static_cast<imcbf_real_t>(x[0]), static_cast<imcbf_real_t>(x[1]), static_cast<imcbf_real_t>(x[2])};
+        return static_cast<double>(imcbf_fence_h(&c.fence, p, nullptr));
+    };
+    m.grad_h = [c](const Vec& x) {
+        const imcbf_real_t p[3] = {static_cast<imcbf_real_t>(x[0]), static_cast<imcbf_real_t>(x[1]), static_cast<imcbf_real_t>(x[2])};
+        imcbf_constraint_t a{};
+        (void)imcbf_fence_h(&c.fence, p, &a);
+        Vec g = Vec::Zero(13);
+        if (a.kind == IMCBF_CONSTRAINT_HALFSPACE) {
+            for (int i = 0; i < 3; ++i) g[i] = -c.fence.halfspaces[a.index].normal[i];
+        } else if (a.kind == IMCBF_CONSTRAINT_CYLINDER) {
+            const double dx = x[0] - c.fence.cylinders[a.index].center[0], dy = x[1] - c.fence.cylinders[a.index].center[1];
+            const double r = std::max(1e-9, std::hypot(dx, dy));
+            g[0] = dx / r;
+            g[1] = dy / r;
+        }
+        return g;
+    };
+    m.h_backup = [c](const Vec& x) {
+        const imcbf_quad_state_t s = to_quad_state(x);
+        return static_cast<double>(imcbf_backup_set_h(&c.fence, &c.backup, &s));
+    };
+    m.grad_h_backup = [c](const Vec& x) {
+        Vec g = Vec::Zero(13);
+        for (int j : {0, 1, 2, 7, 8, 9}) {  // h_B depends on p (through v_d) and v only
+            Vec xp = x, xm = x;
+            xp[j] += 1e-6;
+            xm[j] -= 1e-6;
+            const imcbf_quad_state_t sp = to_quad_state(xp), sm = to_quad_state(xm);
+            g[j] = (static_cast<double>(imcbf_backup_set_h(&c.fence, &c.backup, &sp)) -
+                    static_cast<double>(imcbf_backup_set_h(&c.fence, &c.backup, &sm))) / 2e-6;
+        }
+        return g;
+    };
+    m.u_min = (Vec(4) << imcbf_quad_thrust_accel(&c.model, c.model.throttle_min), -c.model.rate_max[0],
+               -c.model.rate_max[1], -c.model.rate_max[2]).finished();
+    m.u_max = (Vec(4) << imcbf_quad_thrust_accel(&c.model, c.model.throttle_max), c.model.rate_max[0],
+               c.model.rate_max[1], c.model.rate_max[2]).finished();
+    return m;
+}
+
 }  // namespace imcbf::qp

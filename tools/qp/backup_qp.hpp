@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "imcbf/imcbf.h"
+
 namespace imcbf::qp {
 
 using Vec = Eigen::VectorXd;
@@ -61,5 +63,16 @@ QpResult backup_cbf_qp(const AffineModel& mdl, const QpSettings& s, const Vec& x
 // The paper's Example 1 as an affine model (same parameters as imcbf_pendulum.h's defaults:
 // F = [3, 3], |u| <= 4, delta = 0.1, h_B weight 50).
 AffineModel pendulum_model();
+
+// The quadrotor as an affine model in u = [a_T (thrust acceleration, m/s^2), w_des (3, rad/s)]
+// (affine because the thrust polynomial is inverted outside the QP); state as
+// imcbf_quad_state_t in the order p, q, v, w. pi, h and h_B are the library's (the same backup
+// controller, fence and backup set as the regulation filter); the gradients of h are the face
+// normals, that of h_B is by central differences.
+AffineModel quadrotor_model(const imcbf_config_t& cfg);
+imcbf_quad_state_t to_quad_state(const Vec& x);
+Vec from_quad_state(const imcbf_quad_state_t& s);
+// throttle for a thrust acceleration (inverse of the model's polynomial, clamped to U)
+double throttle_for(const imcbf_quad_model_t& m, double accel);
 
 }  // namespace imcbf::qp

@@ -164,7 +164,7 @@ void add_disturbances(Scenario& sc)
     sc.name += "+disturbed";
 }
 
-SimResult simulate(const Scenario& sc, bool keep_log)
+SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* external)
 {
     imcbf_filter_t filter;
     const imcbf_error_t err = imcbf_filter_init(&filter, &sc.filter, plan_storage.data(),
@@ -228,7 +228,11 @@ SimResult simulate(const Scenario& sc, bool keep_log)
         } else {
             cl_pilot_input(&cpilot, &sc.filter.model, &xc, &rec.pilot);
         }
-        if (imcbf_filter_step(&filter, &navc, &rec.pilot, &rec.applied, &rec.diag) != IMCBF_OK) ++res.step_errors;
+        if (external != nullptr) {
+            rec.applied = (*external)(navc, rec.pilot);
+        } else if (imcbf_filter_step(&filter, &navc, &rec.pilot, &rec.applied, &rec.diag) != IMCBF_OK) {
+            ++res.step_errors;
+        }
         if (static_cast<unsigned>(rec.diag.status) < IMCBF_STATUS_COUNT) ++res.status_count[rec.diag.status];
         if (k > 0) res.min_lambda = std::min(res.min_lambda, static_cast<double>(rec.diag.lambda));
         imcbf_constraint_t active{};
@@ -247,7 +251,11 @@ SimResult simulate(const Scenario& sc, bool keep_log)
         x = plant.state();
     }
     res.final_state = x;
-    find_braking(sc, res);
+    if (external != nullptr) {
+        res.min_lambda = -1.0;  // not applicable
+    } else {
+        find_braking(sc, res);
+    }
     if (!keep_log) res.log.clear();
     return res;
 }

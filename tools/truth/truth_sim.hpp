@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -79,8 +80,13 @@ std::vector<std::string> builtin_names();
 // Drag, 25 ms latency and navigation noise (the --disturbed variant of a scenario).
 void add_disturbances(Scenario& sc);
 
+// A replacement for the library's filter (the CBF-QP baseline of `imcbf compare`): the applied
+// input from the navigation state and the pilot's input.
+using ExternalFilter = std::function<imcbf_quad_input_t(const imcbf_quad_state_t& nav, const imcbf_quad_input_t& pilot)>;
+
 // Run the closed loop. Throws std::runtime_error on a configuration the library rejects.
-SimResult simulate(const Scenario& sc, bool keep_log);
+// With `external`, it replaces imcbf_filter_step (diagnostics are then zero and min_lambda -1).
+SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* external = nullptr);
 
 // Fill braking_efficiency by the NLopt minimum stopping distance from braking_state.
 void compute_braking_efficiency(const Scenario& sc, SimResult& res, int evaluations = 3000);
