@@ -35,7 +35,8 @@ add_library(imcbf STATIC
   lib/imcbf_engine.c
   lib/imcbf_filter.c
   lib/imcbf_generic.c
-  lib/imcbf_pendulum.c)
+  lib/imcbf_pendulum.c
+  lib/imcbf_protocol.c)
 add_library(imcbf::imcbf ALIAS imcbf)
 target_include_directories(imcbf
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
@@ -82,6 +83,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/imcbf.pc DESTINATION ${CMAKE_INSTALL_L
 
 # ---------------------------------------------------------------- host programs and tests
 if(NOT CMAKE_CROSSCOMPILING)
+  if(IMCBF_BUILD_TESTS AND NOT IMCBF_BUILD_TOOLS)
+    message(FATAL_ERROR "IMCBF_BUILD_TESTS=ON needs IMCBF_BUILD_TOOLS=ON (the tests use the closed-loop harness in tools/)")
+  endif()
   if(IMCBF_BUILD_SIM)
     # Host C++17 for the truth simulator, the imcbf program and their tests (never the firmware).
     enable_language(CXX)

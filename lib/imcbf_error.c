@@ -18,6 +18,7 @@ const char *imcbf_error_message(imcbf_error_t err)
         "the state contains NaN or Inf",
         "the state is outside the documented domain",
         "the pilot input contains NaN or Inf",
+        "an argument is outside its documented range",
     };
     const char *msg = "unknown error code";
     if (((uint32_t)err) < (uint32_t)IMCBF_ERR_COUNT) {

@@ -15,6 +15,10 @@ imcbf_test_exe(test_api)
 add_test(NAME api COMMAND test_api)
 set_tests_properties(api PROPERTIES LABELS "unit")
 
+imcbf_test_exe(test_protocol)
+add_test(NAME protocol COMMAND test_protocol)
+set_tests_properties(protocol PROPERTIES LABELS "unit")
+
 imcbf_test_exe(test_properties)
 add_test(NAME properties COMMAND test_properties)
 set_tests_properties(properties PROPERTIES LABELS "property")

@@ -16,6 +16,7 @@
 #include "imcbf/imcbf_filter.h"
 #include "imcbf/imcbf_generic.h"
 #include "imcbf/imcbf_pendulum.h"
+#include "imcbf/imcbf_protocol.h"
 
 /** @brief Library version, major.minor.patch. */
 #define IMCBF_VERSION_MAJOR (0)

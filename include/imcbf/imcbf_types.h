@@ -64,7 +64,8 @@ typedef enum {
     IMCBF_ERR_NONFINITE_STATE = 8,    /**< The state contains NaN or Inf. */
     IMCBF_ERR_STATE_OUT_OF_RANGE = 9, /**< State outside the documented domain (e.g. |q| far from 1). */
     IMCBF_ERR_NONFINITE_INPUT = 10,   /**< The pilot input contains NaN or Inf. */
-    IMCBF_ERR_COUNT = 11              /**< Number of error codes (not an error). */
+    IMCBF_ERR_ARGUMENT_OUT_OF_RANGE = 11, /**< An argument is outside its documented range. */
+    IMCBF_ERR_COUNT = 12              /**< Number of error codes (not an error). */
 } imcbf_error_t;
 
 /**

@@ -1,0 +1,288 @@
+/**
+ * @file test_protocol.c
+ * @brief SBUS, CRSF and VectorNav codecs: known vectors, round trips, and garbage, cut frames,
+ *        wrong CRCs, addresses and lengths.
+ */
+#include "test_util.h"
+
+static uint32_t feed_sbus(imcbf_sbus_decoder_t *d, const uint8_t *b, uint32_t n, imcbf_rc_frame_t *out)
+{
+    uint32_t frames = 0U;
+    for (uint32_t i = 0; i < n; i++) {
+        uint32_t ready = 9U;
+        assert_int_equal(imcbf_sbus_push(d, b[i], out, &ready), IMCBF_OK);
+        assert_true(ready <= 1U);
+        frames += ready;
+    }
+    return frames;
+}
+
+static void random_frame(uint64_t *rng, imcbf_rc_frame_t *f)
+{
+    for (uint32_t c = 0; c < IMCBF_RC_CHANNELS; c++) {
+        f->channels[c] = (uint16_t)(cl_uniform(rng) * 2048.0);
+    }
+    f->digital17 = (uint8_t)(cl_uniform(rng) < 0.5);
+    f->digital18 = (uint8_t)(cl_uniform(rng) < 0.5);
+    f->frame_lost = (uint8_t)(cl_uniform(rng) < 0.5);
+    f->failsafe = (uint8_t)(cl_uniform(rng) < 0.5);
+}
+
+static void test_sbus_vectors(void **state)
+{
+    (void)state;
+    imcbf_rc_frame_t f;
+    uint8_t b[IMCBF_SBUS_FRAME_LEN];
+    memset(&f, 0, sizeof f);
+    f.channels[0] = 0x7FF; /* all ones: bytes 1..2 = 0xFF 0x07 */
+    f.channels[1] = 0x001; /* bit 11 of the stream: byte 2 bit 3 */
+    f.failsafe = 1;
+    assert_int_equal(imcbf_sbus_encode(&f, b), IMCBF_OK);
+    assert_int_equal(b[0], 0x0F);
+    assert_int_equal(b[1], 0xFF);
+    assert_int_equal(b[2], 0x0F);
+    assert_int_equal(b[3], 0x00);
+    assert_int_equal(b[23], 0x08);
+    assert_int_equal(b[24], 0x00);
+    /* all channels at the centre 992 */
+    for (uint32_t c = 0; c < 16; c++) f.channels[c] = 992;
+    f.failsafe = 0;
+    assert_int_equal(imcbf_sbus_encode(&f, b), IMCBF_OK);
+    imcbf_sbus_decoder_t d;
+    imcbf_rc_frame_t out;
+    imcbf_sbus_decoder_init(&d);
+    assert_int_equal(feed_sbus(&d, b, 25, &out), 1U);
+    for (uint32_t c = 0; c < 16; c++) assert_int_equal(out.channels[c], 992);
+    /* bad arguments */
+    f.channels[3] = 2048;
+    assert_int_equal(imcbf_sbus_encode(&f, b), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_sbus_encode(NULL, b), IMCBF_ERR_NULL_POINTER);
+    uint32_t ready;
+    assert_int_equal(imcbf_sbus_push(NULL, 0, &out, &ready), IMCBF_ERR_NULL_POINTER);
+    imcbf_sbus_decoder_init(NULL);
+}
+
+static void test_sbus_stream(void **state)
+{
+    (void)state;
+    uint64_t rng = 5;
+    imcbf_sbus_decoder_t d;
+    imcbf_sbus_decoder_init(&d);
+    for (int k = 0; k < 2000; k++) {
+        imcbf_rc_frame_t f, out;
+        uint8_t b[25];
+        random_frame(&rng, &f);
+        assert_int_equal(imcbf_sbus_encode(&f, b), IMCBF_OK);
+        if (k % 7 == 3) {
+            /* garbage between frames, including stray headers, then the inter-frame gap */
+            const uint8_t junk[5] = {0x0F, 0x12, 0x0F, 0xFF, 0x00};
+            (void)feed_sbus(&d, junk, (uint32_t)(k % 5) + 1U, &out);
+            imcbf_sbus_idle(&d);
+        }
+        if (k % 11 == 5) {
+            (void)feed_sbus(&d, b, 12, &out); /* a frame cut in half, the gap, then a whole one */
+            imcbf_sbus_idle(&d);
+        }
+        const uint32_t n = feed_sbus(&d, b, 25, &out);
+        assert_int_equal(n, 1U);
+        {
+            assert_memory_equal(out.channels, f.channels, sizeof f.channels);
+            assert_int_equal(out.failsafe, f.failsafe);
+            assert_int_equal(out.frame_lost, f.frame_lost);
+            assert_int_equal(out.digital17, f.digital17);
+            assert_int_equal(out.digital18, f.digital18);
+        }
+    }
+    /* with the idle-line signal every whole frame decodes */
+    assert_int_equal(d.frames, 2000U);
+    assert_true(d.dropped > 0U);
+    /* SBUS2 footers are accepted, a wrong footer is not */
+    imcbf_rc_frame_t f, out;
+    uint8_t b[25];
+    memset(&f, 0, sizeof f);
+    assert_int_equal(imcbf_sbus_encode(&f, b), IMCBF_OK);
+    imcbf_sbus_decoder_init(&d);
+    b[24] = 0x14;
+    assert_int_equal(feed_sbus(&d, b, 25, &out), 1U);
+    b[24] = 0x55;
+    assert_int_equal(feed_sbus(&d, b, 25, &out), 0U);
+    /* without the gap the decoder still finds the next header: back-to-back frames after a
+     * stray byte decode again within two frames */
+    imcbf_sbus_decoder_init(&d);
+    b[24] = 0x00;
+    const uint8_t stray = 0x0F;
+    (void)feed_sbus(&d, &stray, 1, &out);
+    uint32_t got = 0U;
+    for (int k = 0; k < 4; k++) got += feed_sbus(&d, b, 25, &out);
+    assert_true(got >= 2U);
+    imcbf_sbus_idle(NULL);
+}
+
+static uint32_t feed_crsf(imcbf_crsf_decoder_t *d, const uint8_t *b, uint32_t n, imcbf_rc_frame_t *out)
+{
+    uint32_t frames = 0U;
+    for (uint32_t i = 0; i < n; i++) {
+        uint32_t ready = 9U;
+        assert_int_equal(imcbf_crsf_push(d, b[i], out, &ready), IMCBF_OK);
+        frames += ready;
+    }
+    return frames;
+}
+
+static void test_crsf(void **state)
+{
+    (void)state;
+    const uint8_t check[9] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+    assert_int_equal(imcbf_crc8_dvb_s2(check, 9), 0xBC); /* CRC-8/DVB-S2 check value */
+    assert_int_equal(imcbf_crc8_dvb_s2(NULL, 9), 0);
+    uint64_t rng = 17;
+    imcbf_crsf_decoder_t d;
+    imcbf_crsf_decoder_init(&d);
+    imcbf_rc_frame_t f, out;
+    uint8_t b[IMCBF_CRSF_RC_FRAME_LEN];
+    uint32_t good = 0;
+    for (int k = 0; k < 1000; k++) {
+        random_frame(&rng, &f);
+        assert_int_equal(imcbf_crsf_encode_rc(&f, b), IMCBF_OK);
+        assert_int_equal(b[0], 0xC8);
+        assert_int_equal(b[1], 24);
+        assert_int_equal(b[2], 0x16);
+        if (k % 9 == 4) {
+            const uint8_t junk[4] = {0xC8, 0x63, 0xEE, 0x01}; /* addresses with impossible lengths */
+            (void)feed_crsf(&d, junk, 4, &out);
+        }
+        const uint32_t n = feed_crsf(&d, b, IMCBF_CRSF_RC_FRAME_LEN, &out);
+        if (n == 1U) {
+            good++;
+            assert_memory_equal(out.channels, f.channels, sizeof f.channels);
+        }
+    }
+    assert_true(good >= 1000U - 1000U / 9U - 1U);
+    /* wrong CRC: no output, counted */
+    imcbf_crsf_decoder_init(&d);
+    b[IMCBF_CRSF_RC_FRAME_LEN - 1] ^= 0x5A;
+    assert_int_equal(feed_crsf(&d, b, IMCBF_CRSF_RC_FRAME_LEN, &out), 0U);
+    assert_int_equal(d.crc_errors, 1U);
+    /* wrong address: ignored */
+    imcbf_crsf_decoder_init(&d);
+    assert_int_equal(imcbf_crsf_encode_rc(&f, b), IMCBF_OK);
+    b[0] = 0x42;
+    assert_int_equal(feed_crsf(&d, b, IMCBF_CRSF_RC_FRAME_LEN, &out), 0U);
+    /* another frame type with a good CRC: counted, no channels */
+    imcbf_crsf_decoder_init(&d);
+    uint8_t link[6] = {0xC8, 4, 0x14, 0x11, 0x22, 0};
+    link[5] = imcbf_crc8_dvb_s2(&link[2], 3);
+    assert_int_equal(feed_crsf(&d, link, 6, &out), 0U);
+    assert_int_equal(d.other_frames, 1U);
+    /* an RC frame right after a cut one */
+    assert_int_equal(imcbf_crsf_encode_rc(&f, b), IMCBF_OK);
+    (void)feed_crsf(&d, b, 10, &out);
+    assert_int_equal(feed_crsf(&d, b, IMCBF_CRSF_RC_FRAME_LEN, &out), 1U);
+    /* bad arguments */
+    f.channels[0] = 4000;
+    assert_int_equal(imcbf_crsf_encode_rc(&f, b), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    uint32_t ready;
+    assert_int_equal(imcbf_crsf_push(&d, 0, NULL, &ready), IMCBF_ERR_NULL_POINTER);
+}
+
+static uint32_t feed_vn(imcbf_vn_decoder_t *d, const uint8_t *b, uint32_t n, imcbf_vn_common_t *out)
+{
+    uint32_t packets = 0U;
+    for (uint32_t i = 0; i < n; i++) {
+        uint32_t ready = 9U;
+        assert_int_equal(imcbf_vn_push(d, b[i], out, &ready), IMCBF_OK);
+        packets += ready;
+    }
+    return packets;
+}
+
+static void test_vectornav(void **state)
+{
+    (void)state;
+    const uint8_t check[9] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+    assert_int_equal(imcbf_crc16_xmodem(check, 9), 0x31C3); /* CRC-16/XMODEM check value */
+    imcbf_vn_common_t p, out;
+    memset(&p, 0, sizeof p);
+    p.present = (uint16_t)((1U << IMCBF_VN_TIME_STARTUP) | (1U << IMCBF_VN_QUATERNION) | (1U << IMCBF_VN_ANGULAR_RATE) |
+                           (1U << IMCBF_VN_POSITION) | (1U << IMCBF_VN_VELOCITY) | (1U << IMCBF_VN_INS_STATUS) |
+                           (1U << IMCBF_VN_ACCEL));
+    p.time_startup_ns = 123456789012345ULL;
+    p.quaternion[0] = (imcbf_real_t)0.5;
+    p.quaternion[1] = (imcbf_real_t)-0.5;
+    p.quaternion[2] = (imcbf_real_t)0.5;
+    p.quaternion[3] = (imcbf_real_t)-0.5;
+    p.angular_rate[1] = (imcbf_real_t)1.25;
+    p.position_lla[0] = 34.1377;
+    p.position_lla[1] = -118.1253;
+    p.position_lla[2] = 240.5;
+    p.velocity_ned[0] = (imcbf_real_t)29.75;
+    p.ins_status = 0x0102;
+    uint8_t b[IMCBF_VN_MAX_PACKET];
+    uint32_t n = 0;
+    assert_int_equal(imcbf_vn_encode_common(&p, b, sizeof b, &n), IMCBF_OK);
+    assert_int_equal(n, 4U + 8U + 16U + 12U + 24U + 12U + 12U + 2U + 2U);
+    assert_int_equal(b[0], 0xFA);
+    assert_int_equal(b[1], 0x01);
+    /* quaternion scalar last on the wire: the x component first */
+    float fx;
+    memcpy(&fx, &b[12], 4);
+    assert_true(fx == -0.5f);
+    /* CRC over everything after the sync, including itself, is zero */
+    assert_int_equal(imcbf_crc16_xmodem(&b[1], n - 1U), 0);
+    imcbf_vn_decoder_t d;
+    imcbf_vn_decoder_init(&d);
+    const uint8_t junk[6] = {0xFA, 0x02, 0xFA, 0x01, 0xFF, 0xFF};
+    (void)feed_vn(&d, junk, 6, &out);
+    assert_int_equal(feed_vn(&d, b, n, &out), 1U);
+    assert_int_equal(out.present, p.present);
+    assert_true(out.time_startup_ns == p.time_startup_ns);
+    assert_true(out.quaternion[0] == p.quaternion[0] && out.quaternion[1] == p.quaternion[1]);
+    assert_true(out.angular_rate[1] == p.angular_rate[1]);
+    assert_true(out.position_lla[0] == p.position_lla[0] && out.position_lla[2] == p.position_lla[2]);
+    assert_true(out.velocity_ned[0] == p.velocity_ned[0]);
+    assert_int_equal(out.ins_status, 0x0102);
+    assert_true(d.unsupported >= 1U);
+    /* corrupted byte: CRC error, no packet; the next packet decodes */
+    b[20] ^= 0x01;
+    assert_int_equal(feed_vn(&d, b, n, &out), 0U);
+    assert_true(d.crc_errors >= 1U);
+    b[20] ^= 0x01;
+    assert_int_equal(feed_vn(&d, b, n, &out), 1U);
+    /* cut packet then a whole one */
+    (void)feed_vn(&d, b, n / 2U, &out);
+    assert_int_equal(feed_vn(&d, b, n, &out), 1U);
+    /* encoder errors */
+    assert_int_equal(imcbf_vn_encode_common(&p, b, 10U, &n), IMCBF_ERR_BUFFER_TOO_SMALL);
+    p.present = 0x8000U;
+    assert_int_equal(imcbf_vn_encode_common(&p, b, sizeof b, &n), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_vn_encode_common(NULL, b, sizeof b, &n), IMCBF_ERR_NULL_POINTER);
+    /* random bytes never produce a packet that fails its own CRC, never overrun */
+    uint64_t rng = 3;
+    imcbf_vn_decoder_init(&d);
+    imcbf_crsf_decoder_t cd;
+    imcbf_sbus_decoder_t sd;
+    imcbf_crsf_decoder_init(&cd);
+    imcbf_sbus_decoder_init(&sd);
+    for (int k = 0; k < 200000; k++) {
+        const uint8_t byte = (uint8_t)(cl_uniform(&rng) * 256.0);
+        uint32_t ready;
+        imcbf_rc_frame_t rc;
+        assert_int_equal(imcbf_vn_push(&d, byte, &out, &ready), IMCBF_OK);
+        assert_int_equal(imcbf_crsf_push(&cd, byte, &rc, &ready), IMCBF_OK);
+        if (ready != 0U) {
+            for (uint32_t c = 0; c < 16; c++) assert_true(rc.channels[c] <= 2047U);
+        }
+        assert_int_equal(imcbf_sbus_push(&sd, byte, &rc, &ready), IMCBF_OK);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_sbus_vectors),
+        cmocka_unit_test(test_sbus_stream),
+        cmocka_unit_test(test_crsf),
+        cmocka_unit_test(test_vectornav),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
