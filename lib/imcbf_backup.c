@@ -88,7 +88,9 @@ imcbf_real_t imcbf_backup_set_h(const imcbf_fence_t *fence, const imcbf_backup_c
                                 const imcbf_quad_state_t *x)
 {
     imcbf_real_t h = IMCBF_H_INVALID;
-    if ((fence != NULL) && (cfg != NULL) && (x != NULL)) {
+    if ((fence != NULL) && (cfg != NULL) && (x != NULL) &&
+        ((imcbf_is_finite(x->p[0]) & imcbf_is_finite(x->p[1]) & imcbf_is_finite(x->p[2]) & imcbf_is_finite(x->v[0]) &
+          imcbf_is_finite(x->v[1]) & imcbf_is_finite(x->v[2])) != 0U)) {
         quad_fence_scan_t s;
         quad_fence_scan(fence, cfg, x->p, &s);
         h = quad_backup_set(cfg, x->v, s.v_push);

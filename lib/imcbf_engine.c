@@ -67,7 +67,7 @@ imcbf_error_t imcbf_validate_settings(const imcbf_settings_t *s)
         ok &= ((s->regulation == IMCBF_REGULATION_EXP) || (s->regulation == IMCBF_REGULATION_EXP_VPERP)) ? 1U : 0U;
         ok &= in_range(s->control_period, IMCBF_REAL(1.0e-5), IMCBF_REAL(1.0));
         ok &= in_range(s->step_dt, IMCBF_REAL(1.0e-5), IMCBF_REAL(1.0));
-        ok &= in_range(s->beta, IMCBF_REAL(1.0e-6), IMCBF_REAL(1.0e6)) & ((s->beta > IMCBF_REAL(0.0)) ? 1U : 0U);
+        ok &= in_range(s->beta, IMCBF_REAL(1.0e-6), IMCBF_REAL(1.0e6));
         ok &= in_range(s->v_perp_min, IMCBF_REAL(1.0e-3), IMCBF_REAL(1000.0));
         ok &= in_range(s->v_perp_max, IMCBF_REAL(1.0e-3), IMCBF_REAL(1000.0));
         ok &= in_range(s->passthrough_tol, IMCBF_REAL(0.0), IMCBF_REAL(0.01));

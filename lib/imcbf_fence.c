@@ -31,6 +31,18 @@ static uint32_t coord_ok(imcbf_real_t c)
     return ((imcbf_is_finite(c) != 0U) && (IMCBF_FABS(c) <= FENCE_COORD_MAX)) ? 1U : 0U;
 }
 
+/** Finite, in range and > 0 (short-circuit: no comparison of a non-finite value). */
+static uint32_t positive_coord(imcbf_real_t c)
+{
+    return ((coord_ok(c) != 0U) && (c > IMCBF_REAL(0.0))) ? 1U : 0U;
+}
+
+/** lo < hi, both finite and in range (the comparison only runs on finite values). */
+static uint32_t ordered_coords(imcbf_real_t lo, imcbf_real_t hi)
+{
+    return ((coord_ok(lo) != 0U) && (coord_ok(hi) != 0U) && (hi > lo)) ? 1U : 0U;
+}
+
 imcbf_error_t imcbf_fence_set_box(imcbf_fence_t *fence, const imcbf_real_t lo[3], const imcbf_real_t hi[3])
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
@@ -38,7 +50,7 @@ imcbf_error_t imcbf_fence_set_box(imcbf_fence_t *fence, const imcbf_real_t lo[3]
         uint32_t ok = 1U;
         uint32_t i;
         for (i = 0U; i < 3U; i++) {
-            ok &= coord_ok(lo[i]) & coord_ok(hi[i]) & ((hi[i] > lo[i]) ? 1U : 0U);
+            ok &= ordered_coords(lo[i], hi[i]);
         }
         err = IMCBF_ERR_INVALID_FENCE;
         if (ok != 0U) {
@@ -63,7 +75,7 @@ imcbf_error_t imcbf_fence_set_paper_box(imcbf_fence_t *fence, const imcbf_real_t
         uint32_t ok = 1U;
         uint32_t i;
         for (i = 0U; i < 3U; i++) {
-            ok &= coord_ok(center[i]) & coord_ok(half_size[i]) & ((half_size[i] > IMCBF_REAL(0.0)) ? 1U : 0U);
+            ok &= coord_ok(center[i]) & positive_coord(half_size[i]);
         }
         err = IMCBF_ERR_INVALID_FENCE;
         if (ok != 0U) {
@@ -92,8 +104,7 @@ imcbf_error_t imcbf_fence_add_cylinder(imcbf_fence_t *fence, const imcbf_real_t 
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if ((fence != NULL) && (center != NULL)) {
-        const uint32_t ok = coord_ok(center[0]) & coord_ok(center[1]) & coord_ok(radius) &
-                            ((radius > IMCBF_REAL(0.0)) ? 1U : 0U) &
+        const uint32_t ok = coord_ok(center[0]) & coord_ok(center[1]) & positive_coord(radius) &
                             ((fence->form == IMCBF_FENCE_DISTANCE) ? 1U : 0U) &
                             ((fence->n_cylinders < IMCBF_MAX_CYLINDERS) ? 1U : 0U);
         err = IMCBF_ERR_INVALID_FENCE;
@@ -118,8 +129,7 @@ imcbf_error_t imcbf_fence_validate(const imcbf_fence_t *fence)
         if (fence->form == IMCBF_FENCE_PAPER_BOX) {
             ok = ((fence->n_halfspaces == 0U) && (fence->n_cylinders == 0U)) ? 1U : 0U;
             for (i = 0U; i < 3U; i++) {
-                ok &= coord_ok(fence->box_center[i]) & coord_ok(fence->box_half_size[i]) &
-                      ((fence->box_half_size[i] > IMCBF_REAL(0.0)) ? 1U : 0U);
+                ok &= coord_ok(fence->box_center[i]) & positive_coord(fence->box_half_size[i]);
             }
         } else if (fence->form == IMCBF_FENCE_DISTANCE) {
             ok = ((fence->n_halfspaces <= IMCBF_MAX_HALFSPACES) && (fence->n_cylinders <= IMCBF_MAX_CYLINDERS) &&
@@ -135,8 +145,7 @@ imcbf_error_t imcbf_fence_validate(const imcbf_fence_t *fence)
             }
             for (i = 0U; (i < fence->n_cylinders) && (i < IMCBF_MAX_CYLINDERS); i++) {
                 const imcbf_cylinder_t *cy = &fence->cylinders[i];
-                ok &= coord_ok(cy->center[0]) & coord_ok(cy->center[1]) & coord_ok(cy->radius) &
-                      ((cy->radius > IMCBF_REAL(0.0)) ? 1U : 0U);
+                ok &= coord_ok(cy->center[0]) & coord_ok(cy->center[1]) & positive_coord(cy->radius);
             }
         } else {
             ok = 0U;
@@ -149,7 +158,8 @@ imcbf_error_t imcbf_fence_validate(const imcbf_fence_t *fence)
 imcbf_real_t imcbf_fence_h(const imcbf_fence_t *fence, const imcbf_real_t p[3], imcbf_constraint_t *active)
 {
     imcbf_real_t h = IMCBF_H_INVALID;
-    if ((fence != NULL) && (p != NULL)) {
+    if ((fence != NULL) && (p != NULL) &&
+        ((imcbf_is_finite(p[0]) & imcbf_is_finite(p[1]) & imcbf_is_finite(p[2])) != 0U)) {
         quad_fence_scan_t s;
         imcbf_backup_config_t nopush;
         imcbf_backup_default_config(&nopush);

@@ -10,6 +10,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 #include "imcbf/imcbf_types.h"
 
 #ifdef IMCBF_USE_FLOAT
@@ -35,8 +36,25 @@ static inline imcbf_real_t imcbf_clamp(imcbf_real_t x, imcbf_real_t lo, imcbf_re
 {
     return imcbf_min(imcbf_max(x, lo), hi);
 }
-/** 1 if x is neither NaN nor infinite. */
-static inline uint32_t imcbf_is_finite(imcbf_real_t x) { return (isfinite(x) != 0) ? 1U : 0U; }
+/**
+ * 1 if x is neither NaN nor infinite. Classified by its exponent bits, not by isfinite(): a
+ * floating-point comparison of a signalling NaN raises FE_INVALID, and the API must accept
+ * any bit pattern without raising (found by fuzz_api with FE_INVALID trapped).
+ */
+static inline uint32_t imcbf_is_finite(imcbf_real_t x)
+{
+#ifdef IMCBF_USE_FLOAT
+    uint32_t bits;
+    /* cppcheck-suppress misra-c2012-21.15 ; MISRA.md D6: IEEE-754 bits of a real */
+    (void)memcpy(&bits, &x, sizeof(bits));
+    return (((bits >> 23U) & 0xFFU) != 0xFFU) ? 1U : 0U;
+#else
+    uint64_t bits;
+    /* cppcheck-suppress misra-c2012-21.15 ; MISRA.md D6: IEEE-754 bits of a real */
+    (void)memcpy(&bits, &x, sizeof(bits));
+    return (((bits >> 52U) & 0x7FFU) != 0x7FFU) ? 1U : 0U;
+#endif
+}
 
 static inline imcbf_real_t imcbf_dot3(const imcbf_real_t a[3], const imcbf_real_t b[3])
 {

@@ -57,14 +57,15 @@ imcbf_error_t imcbf_pendulum_model(imcbf_generic_model_t *model, imcbf_pendulum_
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if ((model != NULL) && (params != NULL)) {
-        const uint32_t ok = imcbf_is_finite(params->gain[0]) & imcbf_is_finite(params->gain[1]) &
-                            imcbf_is_finite(params->u_max) & imcbf_is_finite(params->delta) &
-                            imcbf_is_finite(params->backup_set_weight) &
-                            (((params->backup_set_weight > IMCBF_REAL(0.0)) &&
-                              (params->backup_set_weight <= IMCBF_REAL(1.0e4))) ? 1U : 0U) &
-                            (((params->gain[0] > IMCBF_REAL(1.0)) && (params->gain[1] > IMCBF_REAL(0.0)) &&
-                              (params->u_max > IMCBF_REAL(0.0)) && (params->u_max <= IMCBF_REAL(100.0)) &&
-                              (params->delta > IMCBF_REAL(0.0)) && (params->delta < IMCBF_REAL(1.0))) ? 1U : 0U);
+        const uint32_t finite = imcbf_is_finite(params->gain[0]) & imcbf_is_finite(params->gain[1]) &
+                                imcbf_is_finite(params->u_max) & imcbf_is_finite(params->delta) &
+                                imcbf_is_finite(params->backup_set_weight);
+        /* the comparisons run only on finite values (no FE_INVALID from a NaN) */
+        const uint32_t ok = ((finite != 0U) && (params->gain[0] > IMCBF_REAL(1.0)) && (params->gain[1] > IMCBF_REAL(0.0)) &&
+                             (params->u_max > IMCBF_REAL(0.0)) && (params->u_max <= IMCBF_REAL(100.0)) &&
+                             (params->delta > IMCBF_REAL(0.0)) && (params->delta < IMCBF_REAL(1.0)) &&
+                             (params->backup_set_weight > IMCBF_REAL(0.0)) &&
+                             (params->backup_set_weight <= IMCBF_REAL(1.0e4))) ? 1U : 0U;
         err = IMCBF_ERR_INVALID_MODEL;
         if (ok != 0U) {
             const imcbf_real_t acc = IMCBF_REAL(1.0) + params->u_max; /* |theta''| in S */

@@ -56,10 +56,12 @@ imcbf_error_t imcbf_quad_validate_model(const imcbf_quad_model_t *model)
                                        model->rate_max[2], model->position_limit, model->speed_limit};
         uint32_t ok = all_finite(vals, 12U) & imcbf_is_finite(model->body_rate_limit);
         if (ok != 0U) {
-            /* Rate lag in (0, 1000] 1/s; increasing thrust (c1 > 0, c2 >= 0); 0 <= tmin < tmax <= 1;
+            /* Rate lag in [0.1, 1000] 1/s (its square divides: a tiny C would underflow to a
+             * division by zero, found by fuzz_api); increasing thrust (c1 >= 1e-3, c2 >= 0);
+             * 0 <= tmin < tmax <= 1;
              * full throttle must beat gravity; positive rate bounds within the body-rate domain. */
-            ok = ((model->rate_lag > IMCBF_REAL(0.0)) && (model->rate_lag <= IMCBF_REAL(1000.0)) &&
-                  (model->thrust_coeff[1] > IMCBF_REAL(0.0)) && (model->thrust_coeff[2] >= IMCBF_REAL(0.0)) &&
+            ok = ((model->rate_lag >= IMCBF_REAL(0.1)) && (model->rate_lag <= IMCBF_REAL(1000.0)) &&
+                  (model->thrust_coeff[1] >= IMCBF_REAL(1.0e-3)) && (model->thrust_coeff[2] >= IMCBF_REAL(0.0)) &&
                   (model->gravity > IMCBF_REAL(0.0)) && (model->gravity < IMCBF_REAL(100.0)) &&
                   (model->throttle_min >= IMCBF_REAL(0.0)) && (model->throttle_max <= IMCBF_REAL(1.0)) &&
                   (model->throttle_min < model->throttle_max) &&

@@ -76,7 +76,7 @@ imcbf_error_t imcbf_backup_control(const imcbf_quad_model_t *model, const imcbf_
  * @param[in] fence validated fence (gives the push-off velocity v_d at x->p).
  * @param[in] cfg validated backup configuration (eps, weight, push-off).
  * @param[in] x state (position and velocity are used).
- * @return h_B in the units of h (m or m^2); -1e30 on a NULL argument.
+ * @return h_B in the units of h (m or m^2); -1e30 on a NULL argument or a non-finite p or v.
  */
 imcbf_real_t imcbf_backup_set_h(const imcbf_fence_t *fence, const imcbf_backup_config_t *cfg,
                                 const imcbf_quad_state_t *x);

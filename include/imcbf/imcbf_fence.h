@@ -116,7 +116,8 @@ imcbf_error_t imcbf_fence_validate(const imcbf_fence_t *fence);
  * @param[in] fence validated fence.
  * @param[in] p position in W, m.
  * @param[out] active the constraint that attains the minimum; may be NULL.
- * @return h(p): m in distance form, m^2 in paper form; -1e30 if an argument is NULL.
+ * @return h(p): m in distance form, m^2 in paper form; -1e30 if an argument is NULL or p is
+ *         not finite.
  */
 imcbf_real_t imcbf_fence_h(const imcbf_fence_t *fence, const imcbf_real_t p[3], imcbf_constraint_t *active);
 

@@ -110,6 +110,8 @@ void imcbf_crsf_decoder_init(imcbf_crsf_decoder_t *dec);
 
 /**
  * @brief CRC-8/DVB-S2 (polynomial 0xD5, initial 0) over len bytes.
+ * @param[in] data bytes (for CRSF: the type and the payload).
+ * @param[in] len number of bytes.
  * @return the CRC; 0 if data is NULL.
  */
 uint8_t imcbf_crc8_dvb_s2(const uint8_t *data, uint32_t len);
@@ -190,6 +192,8 @@ void imcbf_vn_decoder_init(imcbf_vn_decoder_t *dec);
 /**
  * @brief CRC-16/XMODEM (polynomial 0x1021, initial 0) over len bytes; 0 when run over a packet
  *        body including its big-endian CRC.
+ * @param[in] data bytes (for VectorNav: everything after the sync byte).
+ * @param[in] len number of bytes.
  * @return the CRC; 0 if data is NULL.
  */
 uint16_t imcbf_crc16_xmodem(const uint8_t *data, uint32_t len);

@@ -37,10 +37,10 @@ typedef struct {
  * @brief Model parameters and the admissible input set U (immutable after init).
  *
  * Thrust acceleration: a_T(t) = thrust_coeff[0] + thrust_coeff[1] t + thrust_coeff[2] t^2
- * (m/s^2, t the normalised throttle), which must be increasing on [0, 1].
+ * (m/s^2, t the normalised throttle), which must be increasing on [0, 1]: c1 >= 1e-3, c2 >= 0.
  */
 typedef struct {
-    imcbf_real_t rate_lag;        /**< C of eq. (15): rate-tracking bandwidth, 1/s. Default 50. */
+    imcbf_real_t rate_lag;        /**< C of eq. (15): rate-tracking bandwidth, 1/s, in [0.1, 1000]. Default 50. */
     imcbf_real_t thrust_coeff[3]; /**< a_T polynomial coefficients, m/s^2. Default: the paper's SBUS
                                        fit a_T = 2.7508e-5 s^2 - 4.7314e-3 s, s = 172 + 1639 t,
                                        re-expressed in t (hover near t = 0.315, 8.3 g at t = 1). */

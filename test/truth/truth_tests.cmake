@@ -9,7 +9,9 @@ target_link_libraries(test_scenarios PRIVATE imcbf_truth)
 foreach(sc paper-horizontal paper-freefall horizontal-150)
   add_test(NAME scenario_${sc} COMMAND test_scenarios ${sc})
   add_test(NAME scenario_${sc}_disturbed COMMAND test_scenarios ${sc} --disturbed)
-  set_tests_properties(scenario_${sc} scenario_${sc}_disturbed PROPERTIES LABELS "scenario" TIMEOUT 900)
+  # the undisturbed runs include the NLopt braking optimum: minutes under the sanitizers ("slow")
+  set_tests_properties(scenario_${sc} PROPERTIES LABELS "scenario;slow" TIMEOUT 900)
+  set_tests_properties(scenario_${sc}_disturbed PROPERTIES LABELS "scenario" TIMEOUT 900)
 endforeach()
 
 # CLI error paths: a clear message and exit code 2.

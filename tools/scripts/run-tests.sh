@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite: double, float and ASan+UBSan builds under ctest, the Cortex-M7 cross
-# build with zero warnings, the heap check and the MISRA check. Exits non-zero on any failure.
+# build with zero warnings, the heap check, 60 s of each fuzz target and the MISRA check. Exits non-zero on any failure.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh test
@@ -9,7 +9,8 @@ for preset in default float asan; do
   echo "=== ${preset}: configure, build, ctest"
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset" -j"$jobs" >/dev/null
-  ctest --preset "$preset"
+  # under ASan+UBSan the NLopt braking optimum takes minutes per scenario: skip label "slow"
+  if [ "$preset" = asan ]; then ctest --preset "$preset" -LE slow; else ctest --preset "$preset"; fi
 done
 echo "=== arm-m7: cross build of libimcbf.a with arm-none-eabi-gcc, warnings are errors"
 cmake --preset arm-m7 >/dev/null
@@ -21,6 +22,8 @@ fi
 arm-none-eabi-size -t build/arm-m7/libimcbf.a | tail -n 1
 echo "=== no heap in the C library"
 bash tools/scripts/check-no-heap.sh build/arm-m7/libimcbf.a
+echo "=== libFuzzer: every target for 60 s (clang, ASan+UBSan, FE_INVALID and FE_DIVBYZERO trapped)"
+bash fuzz/run.sh 60
 echo "=== MISRA-C:2012 check (cppcheck misra addon, deviations in MISRA.md)"
 bash tools/misra/run_misra.sh
 echo "all test stages passed"

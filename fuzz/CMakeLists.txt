@@ -1,0 +1,16 @@
+# Fuzz targets. With gcc (the default build) each target is linked to a replay driver so that
+# ctest re-runs every committed corpus and crash input; fuzz/build.sh builds the libFuzzer
+# binaries with clang (-fsanitize=fuzzer,address,undefined) and fuzz/run.sh runs them.
+set(IMCBF_FUZZ_TARGETS fuzz_protocol fuzz_api fuzz_invariance)
+foreach(t ${IMCBF_FUZZ_TARGETS})
+  add_executable(${t}_replay ${t}.c replay_main.c)
+  target_link_libraries(${t}_replay PRIVATE imcbf_closedloop m)
+  target_compile_options(${t}_replay PRIVATE -Wall -Wextra -Werror)
+  target_compile_definitions(${t}_replay PRIVATE _GNU_SOURCE)
+  set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${t})
+    list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${t})  # inputs that once failed
+  endif()
+  add_test(NAME replay_${t} COMMAND ${t}_replay ${inputs})
+  set_tests_properties(replay_${t} PROPERTIES LABELS "fuzz" PASS_REGULAR_EXPRESSION "replayed [1-9][0-9]* inputs")
+endforeach()

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Build the libFuzzer targets (OSS-Fuzz/ClusterFuzzLite style: honours CC, CFLAGS and
+# LIB_FUZZING_ENGINE when set, defaults to clang with ASan+UBSan). Output: $OUT (default
+# build/fuzz/).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+CC="${CC:-clang}"
+OUT="${OUT:-build/fuzz}"
+ENGINE="${LIB_FUZZING_ENGINE:--fsanitize=fuzzer}"
+CFLAGS="${CFLAGS:--O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all}"
+mkdir -p "$OUT"
+LIB_SRC=(lib/*.c tools/closedloop/closedloop.c)
+for t in fuzz_protocol fuzz_api fuzz_invariance; do
+  # shellcheck disable=SC2086
+  $CC $CFLAGS $ENGINE -std=c11 -D_GNU_SOURCE -Iinclude -Ilib -Itools/closedloop "fuzz/$t.c" "${LIB_SRC[@]}" -lm -o "$OUT/$t"
+done
+echo "built: $(ls "$OUT")"

@@ -1,0 +1,92 @@
+/**
+ * @file fuzz_invariance.c
+ * @brief libFuzzer target: bytes become an initial state in a 40 x 40 x 30 m fence (kept only
+ *        if the certified filter can certify it, h_I >= 0) and an adversarial pilot: a stick
+ *        input per 50 ms segment. Closed loop on the library's own model (RK4 plant at 0.25 ms,
+ *        filter at 400 Hz, certified mode) for 2 s; traps if h ever drops below 0.
+ */
+#include <fenv.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include "closedloop.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+int LLVMFuzzerInitialize(int *argc, char ***argv);
+
+/* Invalid operations (NaN from finite operands) and divisions by zero trap (SIGFPE). */
+int LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+    (void)argc;
+    (void)argv;
+    (void)feenableexcept(FE_INVALID | FE_DIVBYZERO);
+    return 0;
+}
+
+static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
+
+/* A value in [lo, hi] from one byte. */
+static double byte_in(const uint8_t *data, size_t size, size_t *pos, double lo, double hi)
+{
+    const double b = (*pos < size) ? (double)data[(*pos)++] : 127.5;
+    return lo + (hi - lo) * b / 255.0;
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    static imcbf_config_t cfg;
+    static imcbf_filter_t f;
+    static int ready = 0;
+    if (!ready) {
+        const imcbf_real_t lo[3] = {-20, -20, (imcbf_real_t)0.5};
+        const imcbf_real_t hi[3] = {20, 20, 30};
+        imcbf_default_config(&cfg);
+        if (imcbf_fence_set_box(&cfg.fence, lo, hi) != IMCBF_OK ||
+            imcbf_filter_init(&f, &cfg, plan, (uint32_t)(sizeof plan / sizeof plan[0])) != IMCBF_OK) {
+            abort();
+        }
+        ready = 1;
+    }
+    size_t pos = 0U;
+    imcbf_quad_state_t x;
+    cl_level_state(&x, byte_in(data, size, &pos, -20, 20), byte_in(data, size, &pos, -20, 20),
+                   byte_in(data, size, &pos, 0.5, 30));
+    {
+        /* attitude: tilt up to 60 deg about a horizontal axis, any yaw */
+        const double tilt = byte_in(data, size, &pos, 0, M_PI / 3.0), dir = byte_in(data, size, &pos, 0, 2 * M_PI);
+        const double yaw = byte_in(data, size, &pos, 0, 2 * M_PI);
+        const double cy = cos(0.5 * yaw), sy = sin(0.5 * yaw), ct = cos(0.5 * tilt), st = sin(0.5 * tilt);
+        const double tx = st * cos(dir), ty = st * sin(dir);
+        x.q[0] = (imcbf_real_t)(cy * ct);
+        x.q[1] = (imcbf_real_t)(cy * tx - sy * ty);
+        x.q[2] = (imcbf_real_t)(cy * ty + sy * tx);
+        x.q[3] = (imcbf_real_t)(sy * ct);
+    }
+    for (int i = 0; i < 3; i++) {
+        x.v[i] = (imcbf_real_t)byte_in(data, size, &pos, -25, 25);
+        x.w[i] = (imcbf_real_t)byte_in(data, size, &pos, -10, 10);
+    }
+    imcbf_real_t h0 = 0;
+    if (imcbf_filter_evaluate(&f, &x, &h0, NULL) != IMCBF_OK || h0 < (imcbf_real_t)0.0) {
+        return 0; /* not in the certified invariant set: nothing is claimed */
+    }
+    (void)imcbf_filter_reset(&f);
+    double min_h = 1e30;
+    uint32_t violations = 0U;
+    imcbf_quad_input_t u = {0};
+    for (uint32_t k = 0U; k < 800U; k++) {
+        if ((k % 20U) == 0U) {
+            u.throttle = (imcbf_real_t)byte_in(data, size, &pos, 0, 1);
+            for (int i = 0; i < 3; i++) {
+                u.rate[i] = (imcbf_real_t)byte_in(data, size, &pos, -(double)cfg.model.rate_max[i], (double)cfg.model.rate_max[i]);
+            }
+        }
+        imcbf_quad_input_t out;
+        (void)imcbf_filter_step(&f, &x, &u, &out, NULL);
+        cl_plant_advance(&cfg, &x, &out, (double)cfg.settings.control_period, &min_h, &violations);
+    }
+    if (violations != 0U) abort(); /* invariance violated on the exact model */
+    return 0;
+}

@@ -1,0 +1,81 @@
+#!/usr/bin/python3
+"""Write the seed corpora of the fuzz targets (deterministic; rerun to regenerate):
+fuzz/corpus/fuzz_protocol: valid SBUS, CRSF and VectorNav frames, alone, back to back and
+with garbage; fuzz/corpus/fuzz_api and fuzz/corpus/fuzz_invariance: seeded random inputs.
+"""
+import os
+import random
+import struct
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def pack11(channels):
+    bits = 0
+    for i, c in enumerate(channels):
+        bits |= (c & 0x7FF) << (11 * i)
+    return bits.to_bytes(22, "little")
+
+
+def sbus(channels, flags=0, footer=0):
+    return bytes([0x0F]) + pack11(channels) + bytes([flags, footer])
+
+
+def crc8_dvb_s2(data):
+    crc = 0
+    for b in data:
+        crc ^= b
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0xD5) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
+    return crc
+
+
+def crsf_rc(channels):
+    body = bytes([0x16]) + pack11(channels)
+    return bytes([0xC8, len(body) + 1]) + body + bytes([crc8_dvb_s2(body)])
+
+
+def crc16_xmodem(data):
+    crc = 0
+    for b in data:
+        crc ^= b << 8
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x1021) & 0xFFFF if crc & 0x8000 else (crc << 1) & 0xFFFF
+    return crc
+
+
+def vn_common(q=(0.0, 0.0, 0.0, 1.0), rate=(0.1, -0.2, 0.3), lla=(34.0, -118.0, 200.0), vel=(1.0, 2.0, -0.5)):
+    mask = (1 << 0) | (1 << 4) | (1 << 5) | (1 << 6) | (1 << 7) | (1 << 12)
+    payload = struct.pack("<Q", 123456789) + struct.pack("<4f", *q) + struct.pack("<3f", *rate)
+    payload += struct.pack("<3d", *lla) + struct.pack("<3f", *vel) + struct.pack("<H", 0x0102)
+    body = bytes([0x01]) + struct.pack("<H", mask) + payload
+    return bytes([0xFA]) + body + struct.pack(">H", crc16_xmodem(body))
+
+
+def write(target, name, data):
+    d = os.path.join(HERE, "corpus", target)
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, name), "wb") as f:
+        f.write(data)
+
+
+def main():
+    rnd = random.Random(2022)
+    centre = [992] * 16
+    write("fuzz_protocol", "sbus-centre", sbus(centre))
+    write("fuzz_protocol", "sbus-failsafe", sbus([172] * 16, flags=0x0C))
+    write("fuzz_protocol", "sbus2-footer", sbus([1811] * 16, footer=0x14))
+    write("fuzz_protocol", "crsf-rc", crsf_rc(centre))
+    write("fuzz_protocol", "vn-common", vn_common())
+    mixed = b"".join([b"\x00\x0f\x13", sbus(centre), crsf_rc([rnd.randrange(2048) for _ in range(16)]),
+                      b"\xfa\x02\xff", vn_common(), sbus(centre)[:12], b"\xff", sbus([rnd.randrange(2048) for _ in range(16)])])
+    write("fuzz_protocol", "mixed-stream", mixed)
+    for i in range(8):
+        write("fuzz_api", f"seed-{i}", bytes(rnd.randrange(256) for _ in range(200)))
+        write("fuzz_invariance", f"seed-{i}", bytes(rnd.randrange(256) for _ in range(80)))
+    # a head-on approach at full speed toward the +x wall (bytes map linearly to ranges)
+    write("fuzz_invariance", "head-on", bytes([200, 128, 128, 0, 0, 0, 255, 128, 128, 128, 128, 128] + [255, 128, 255, 128] * 40))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Run every libFuzzer target for SECONDS (default 60) from its committed corpus; new inputs go
+# to build/fuzz/corpus-<target>/, crashes to build/fuzz/ (artifact_prefix). Non-zero on a crash.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+secs="${1:-60}"
+bash fuzz/build.sh >/dev/null
+for t in fuzz_protocol fuzz_api fuzz_invariance; do
+  work="build/fuzz/corpus-$t"
+  mkdir -p "$work"
+  dict=()
+  [ -f "fuzz/$t.dict" ] && dict=(-dict="fuzz/$t.dict")
+  echo "=== $t for ${secs} s"
+  "build/fuzz/$t" -max_total_time="$secs" -print_final_stats=1 -artifact_prefix="build/fuzz/$t-" \
+    "${dict[@]}" $(cat "fuzz/$t.options" 2>/dev/null || true) "$work" "fuzz/corpus/$t" 2>&1 | grep -E "stat::number_of_executed_units|stat::peak_rss|ERROR|SUMMARY|Done" || true
+  if compgen -G "build/fuzz/$t-[clot][reio][aam]*-*" >/dev/null; then
+    echo "$t: failing input(s): $(compgen -G "build/fuzz/$t-[clot][reio][aam]*-*" | tr '\n' ' ')" >&2
+    exit 1
+  fi
+done
