@@ -4,7 +4,7 @@
  *        inputs, NaN, Inf, denormals and huge values included. Every call must return an error
  *        code or a finite output inside U, with lambda in [0, 1]; traps otherwise.
  */
-#include <fenv.h>
+#include "fuzz_fp_traps.h"
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -13,16 +13,6 @@
 #include "imcbf/imcbf.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-int LLVMFuzzerInitialize(int *argc, char ***argv);
-
-/* Invalid operations (NaN from finite operands) and divisions by zero trap (SIGFPE). */
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    (void)argc;
-    (void)argv;
-    (void)feenableexcept(FE_INVALID | FE_DIVBYZERO);
-    return 0;
-}
 
 static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
 

@@ -5,7 +5,7 @@
  *        input per 50 ms segment. Closed loop on the library's own model (RK4 plant at 0.25 ms,
  *        filter at 400 Hz, certified mode) for 2 s; traps if h ever drops below 0.
  */
-#include <fenv.h>
+#include "fuzz_fp_traps.h"
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -14,16 +14,6 @@
 #include "closedloop.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-int LLVMFuzzerInitialize(int *argc, char ***argv);
-
-/* Invalid operations (NaN from finite operands) and divisions by zero trap (SIGFPE). */
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    (void)argc;
-    (void)argv;
-    (void)feenableexcept(FE_INVALID | FE_DIVBYZERO);
-    return 0;
-}
 
 static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
 

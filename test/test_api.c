@@ -300,7 +300,7 @@ static void test_backup_control(void **state)
     for (int k = 0; k < 2000; k++) {
         cl_level_state(&x, 100.0 * cl_uniform(&rng) - 50.0, 100.0 * cl_uniform(&rng) - 50.0,
                        100.0 * cl_uniform(&rng));
-        random_attitude(&rng, M_PI, x.q);
+        cl_random_attitude(&rng, M_PI, x.q);
         for (int i = 0; i < 3; i++) {
             x.v[i] = (imcbf_real_t)(100.0 * cl_uniform(&rng) - 50.0);
             x.w[i] = (imcbf_real_t)(60.0 * cl_uniform(&rng) - 30.0);

@@ -28,18 +28,6 @@ typedef struct {
     unsigned long status_count[IMCBF_STATUS_COUNT];
 } summary_t;
 
-static void random_attitude(uint64_t *rng, double max_tilt, imcbf_real_t q[4])
-{
-    const double yaw = 2.0 * M_PI * cl_uniform(rng), tilt = max_tilt * cl_uniform(rng);
-    const double dir = 2.0 * M_PI * cl_uniform(rng);
-    const double cy = cos(0.5 * yaw), sy = sin(0.5 * yaw), ct = cos(0.5 * tilt), st = sin(0.5 * tilt);
-    const double tx = st * cos(dir), ty = st * sin(dir);
-    q[0] = (imcbf_real_t)(cy * ct);
-    q[1] = (imcbf_real_t)(cy * tx - sy * ty);
-    q[2] = (imcbf_real_t)(cy * ty + sy * tx);
-    q[3] = (imcbf_real_t)(sy * ct);
-}
-
 static int run_quad(imcbf_mode_t mode, unsigned long runs, uint64_t seed, summary_t *s)
 {
     imcbf_config_t cfg;
@@ -76,7 +64,7 @@ static int run_quad(imcbf_mode_t mode, unsigned long runs, uint64_t seed, summar
         cl_result_t res;
         cl_level_state(&x0, 40.0 * cl_uniform(&rng) - 20.0, 40.0 * cl_uniform(&rng) - 20.0,
                        0.5 + 29.5 * cl_uniform(&rng));
-        random_attitude(&rng, M_PI / 3.0, x0.q);
+        cl_random_attitude(&rng, M_PI / 3.0, x0.q);
         {
             /* speed up to 30 m/s in a random direction; rates up to 10 rad/s */
             const double sp = 30.0 * cl_uniform(&rng), az = 2.0 * M_PI * cl_uniform(&rng);

@@ -44,7 +44,7 @@ static void test_lambda_in_unit_interval(void **state)
 static void far_state(uint64_t *rng, imcbf_quad_state_t *x)
 {
     cl_level_state(x, 200.0 * cl_uniform(rng) - 100.0, 200.0 * cl_uniform(rng) - 100.0, 400.0 + 200.0 * cl_uniform(rng));
-    random_attitude(rng, 1.0, x->q);
+    cl_random_attitude(rng, 1.0, x->q);
     for (int i = 0; i < 3; i++) {
         x->v[i] = (imcbf_real_t)(10.0 * cl_uniform(rng) - 5.0);
         x->w[i] = (imcbf_real_t)(6.0 * cl_uniform(rng) - 3.0);
@@ -93,7 +93,7 @@ static void test_passthrough_far_from_fence(void **state)
 static void doomed_state(uint64_t *rng, imcbf_quad_state_t *x)
 {
     cl_level_state(x, 45.0 + 3.0 * cl_uniform(rng), 20.0 * cl_uniform(rng) - 10.0, 30.0 + 20.0 * cl_uniform(rng));
-    random_attitude(rng, 0.5, x->q);
+    cl_random_attitude(rng, 0.5, x->q);
     x->v[0] = (imcbf_real_t)(25.0 + 10.0 * cl_uniform(rng));
 }
 
@@ -151,7 +151,7 @@ static void test_outputs_always_in_bounds(void **state)
                 xv[i] = (cl_uniform(&rng) < 0.1) ? (imcbf_real_t)special(&rng) : (imcbf_real_t)(60.0 * cl_uniform(&rng) - 30.0);
             }
             if (cl_uniform(&rng) < 0.5) {
-                random_attitude(&rng, M_PI, x.q);
+                cl_random_attitude(&rng, M_PI, x.q);
             }
             u.throttle = (imcbf_real_t)special(&rng);
             for (int i = 0; i < 3; i++) {

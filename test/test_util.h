@@ -35,21 +35,4 @@ static inline int input_in_bounds(const imcbf_quad_model_t *m, const imcbf_quad_
     return ok;
 }
 
-/** Random unit quaternion with tilt (angle of b3 from e3) at most max_tilt rad, any yaw. */
-static inline void random_attitude(uint64_t *rng, double max_tilt, imcbf_real_t q[4])
-{
-    const double yaw = 2.0 * M_PI * cl_uniform(rng);
-    const double tilt = max_tilt * cl_uniform(rng);
-    const double dir = 2.0 * M_PI * cl_uniform(rng);
-    /* q = q_yaw (x) q_tilt(axis in the horizontal plane) */
-    const double cy = cos(0.5 * yaw), sy = sin(0.5 * yaw);
-    const double ct = cos(0.5 * tilt), st = sin(0.5 * tilt);
-    const double ax = cos(dir), ay = sin(dir);
-    const double tw = ct, tx = st * ax, ty = st * ay, tz = 0.0;
-    q[0] = (imcbf_real_t)(cy * tw - sy * tz);
-    q[1] = (imcbf_real_t)(cy * tx - sy * ty);
-    q[2] = (imcbf_real_t)(cy * ty + sy * tx);
-    q[3] = (imcbf_real_t)(cy * tz + sy * tw);
-}
-
 #endif

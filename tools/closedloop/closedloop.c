@@ -6,6 +6,8 @@
 #include <math.h>
 #include <string.h>
 
+#define CL_PI 3.14159265358979323846
+
 double cl_uniform(uint64_t *state)
 {
     uint64_t x = *state;
@@ -14,6 +16,20 @@ double cl_uniform(uint64_t *state)
     x ^= x >> 27U;
     *state = x;
     return (double)((x * 2685821657736338717ULL) >> 11U) * (1.0 / 9007199254740992.0);
+}
+
+void cl_random_attitude(uint64_t *rng, double max_tilt, imcbf_real_t q[4])
+{
+    /* q = q_yaw (x) q_tilt, the tilt about a horizontal axis of random direction */
+    const double yaw = 2.0 * CL_PI * cl_uniform(rng);
+    const double tilt = max_tilt * cl_uniform(rng);
+    const double dir = 2.0 * CL_PI * cl_uniform(rng);
+    const double cy = cos(0.5 * yaw), sy = sin(0.5 * yaw), ct = cos(0.5 * tilt), st = sin(0.5 * tilt);
+    const double tx = st * cos(dir), ty = st * sin(dir);
+    q[0] = (imcbf_real_t)(cy * ct);
+    q[1] = (imcbf_real_t)(cy * tx - sy * ty);
+    q[2] = (imcbf_real_t)(cy * ty + sy * tx);
+    q[3] = (imcbf_real_t)(sy * ct);
 }
 
 void cl_level_state(imcbf_quad_state_t *x, double px, double py, double pz)

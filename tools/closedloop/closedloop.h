@@ -76,6 +76,9 @@ void cl_plant_advance(const imcbf_config_t *cfg, imcbf_quad_state_t *x, const im
 void cl_run(imcbf_filter_t *filter, const imcbf_quad_state_t *x0, cl_pilot_t *pilot, double duration,
             cl_logger_fn logger, void *log_ctx, cl_result_t *res);
 
+/** A random unit quaternion whose thrust axis is tilted at most max_tilt rad from e3, any yaw. */
+void cl_random_attitude(uint64_t *rng, double max_tilt, imcbf_real_t q[4]);
+
 /** A level state at rest at position p. */
 void cl_level_state(imcbf_quad_state_t *x, double px, double py, double pz);
 
