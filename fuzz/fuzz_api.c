@@ -22,40 +22,37 @@ typedef struct {
     size_t pos;
 } reader_t;
 
-/* A double from 8 bytes (any bit pattern), or 0 when the input is exhausted. */
-static double take_double(reader_t *r)
-{
-    double d = 0.0;
-    if (r->pos + sizeof d <= r->size) {
-        memcpy(&d, r->data + r->pos, sizeof d);
-        r->pos += sizeof d;
-    }
-    return d;
-}
-
 static uint8_t take_byte(reader_t *r)
 {
     return (r->pos < r->size) ? r->data[r->pos++] : 0U;
 }
 
-/* Either a plausible value around `typical` or a raw bit pattern. */
+/* Either a plausible value around `typical` or a raw bit pattern of the real type (NaN, Inf,
+ * signalling NaN and denormals included). No floating-point operation touches a raw pattern
+ * here (not even a double-to-float conversion), so only the library can raise the trapped
+ * exceptions. */
 static imcbf_real_t take_value(reader_t *r, double typical)
 {
     const uint8_t sel = take_byte(r);
-    const double raw = take_double(r);
-    uint64_t bits;
-    memcpy(&bits, &raw, sizeof bits);
-    /* classify by the exponent bits: no floating-point operation on a NaN here, so that only
-     * the library can raise the trapped exceptions */
-    const int finite = ((bits >> 52) & 0x7FFU) != 0x7FFU;
-    double v = raw;
-    if ((sel & 3U) != 0U) {
-        v = finite ? typical * (1.0 + 0.5 * sin(fmod(raw, 1000.0))) : typical;
+    imcbf_real_t raw = (imcbf_real_t)0;
+    if (r->pos + sizeof raw <= r->size) {
+        memcpy(&raw, r->data + r->pos, sizeof raw);
+        r->pos += sizeof raw;
     }
 #ifdef IMCBF_USE_FLOAT
-    if (finite && (v > 3.0e38 || v < -3.0e38)) v = typical; /* the conversion would overflow */
+    uint32_t bits;
+    memcpy(&bits, &raw, sizeof bits);
+    const int finite = ((bits >> 23) & 0xFFU) != 0xFFU;
+#else
+    uint64_t bits;
+    memcpy(&bits, &raw, sizeof bits);
+    const int finite = ((bits >> 52) & 0x7FFU) != 0x7FFU;
 #endif
-    return (imcbf_real_t)v;
+    imcbf_real_t v = raw;
+    if ((sel & 3U) != 0U) {
+        v = (imcbf_real_t)(finite ? typical * (1.0 + 0.5 * sin(fmod((double)raw, 1000.0))) : typical);
+    }
+    return v;
 }
 
 static int input_ok(const imcbf_quad_model_t *m, const imcbf_quad_input_t *u)
