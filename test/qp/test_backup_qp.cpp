@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <fstream>
+#include <string>
 
 #include "backup_qp.hpp"
 #include "compare.hpp"
@@ -132,14 +133,19 @@ void test_quadrotor_regressions(void**)
 
 }  // namespace
 
-int main()
+int main(int argc, char** argv)
 {
-    const struct CMUnitTest tests[] = {
+    // "quadrotor": the quadrotor comparison alone (minutes under the sanitizers: label slow)
+    const bool quadrotor = argc > 1 && std::string(argv[1]) == "quadrotor";
+    const struct CMUnitTest pendulum_tests[] = {
         cmocka_unit_test(test_qp_known_solutions),
         cmocka_unit_test(test_sensitivity_matches_finite_differences),
         cmocka_unit_test(test_qp_keeps_the_pendulum_safe_and_falls_back),
         cmocka_unit_test(test_fig4_regressions),
+    };
+    const struct CMUnitTest quadrotor_tests[] = {
         cmocka_unit_test(test_quadrotor_regressions),
     };
-    return cmocka_run_group_tests(tests, nullptr, nullptr);
+    return quadrotor ? cmocka_run_group_tests(quadrotor_tests, nullptr, nullptr)
+                     : cmocka_run_group_tests(pendulum_tests, nullptr, nullptr);
 }

@@ -51,3 +51,5 @@ target_include_directories(test_backup_qp PRIVATE ${PROJECT_SOURCE_DIR}/tools/cl
 target_link_libraries(test_backup_qp PRIVATE imcbf_qp imcbf_truth nlohmann_json::nlohmann_json PkgConfig::CMOCKA)
 add_test(NAME backup_qp COMMAND test_backup_qp)
 set_tests_properties(backup_qp PROPERTIES LABELS "qp" TIMEOUT 600)
+add_test(NAME backup_qp_quadrotor COMMAND test_backup_qp quadrotor)
+set_tests_properties(backup_qp_quadrotor PROPERTIES LABELS "qp;slow" TIMEOUT 900)
