@@ -84,9 +84,8 @@ void test_qp_keeps_the_pendulum_safe_and_falls_back(void**)
     // outside S_I (fast toward the boundary): infeasible -> exactly the backup input
     const Vec x = (Vec(2) << 0.95, 1.4).finished();
     r = backup_cbf_qp(m, s, x, Vec::Constant(1, 4.0));
-    if (!r.feasible) {
-        assert_true(r.u[0] == m.backup(x)[0]);
-    }
+    assert_false(r.feasible);
+    assert_true(r.u[0] == m.backup(x)[0]);
     assert_true(std::fabs(r.u[0]) <= 4.0);
 }
 
