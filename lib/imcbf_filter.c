@@ -313,14 +313,19 @@ static void quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, 
 {
     const imcbf_settings_t *set = &f->cfg.settings;
     quad_backup_consts_t k;
-    imcbf_quad_state_t x;
-    imcbf_quad_state_t xn;
-    quad_fence_scan_t s = *s0;
-    quad_fence_scan_t sn;
+    /* Two slots each for the state and its fence scan; the step writes the other slot and the
+     * pointers swap, so the loop copies no structures (a struct copy is a memcpy call on the M7). */
+    imcbf_quad_state_t xbuf[2];
+    quad_fence_scan_t sbuf[2];
+    imcbf_quad_state_t *x = &xbuf[0];
+    imcbf_quad_state_t *xn = &xbuf[1];
+    quad_fence_scan_t *s = &sbuf[0];
+    quad_fence_scan_t *sn = &sbuf[1];
     imcbf_real_t t = IMCBF_REAL(0.0);
     uint32_t i;
 
-    x = *x0;
+    xbuf[0] = *x0;
+    sbuf[0] = *s0;
     k.accel_max = f->accel_bound - f->cfg.model.gravity;
     k.tan_tilt = f->tan_tilt;
     imcbf_running_min_init(&res->first);
@@ -328,37 +333,43 @@ static void quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, 
     res->limit_hit = 0U;
 
     if (first != NULL) {
-        res->limit_hit |= quad_step(f, &f->coeff_ctrl, &x, first, &xn);
-        quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xn.p, &sn);
+        res->limit_hit |= quad_step(f, &f->coeff_ctrl, x, first, xn);
+        quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xn->p, sn);
         imcbf_running_min_add(&res->first,
-                              imcbf_interval_bound(s.h, sn.h, quad_dip(f, &f->coeff_ctrl, &x, &xn),
+                              imcbf_interval_bound(s->h, sn->h, quad_dip(f, &f->coeff_ctrl, x, xn),
                                                    set->integration_margin),
-                              (s.h <= sn.h) ? t : f->coeff_ctrl.dt, (s.h <= sn.h) ? s.active : sn.active);
+                              (s->h <= sn->h) ? t : f->coeff_ctrl.dt, (s->h <= sn->h) ? s->active : sn->active);
         t = f->coeff_ctrl.dt;
-        x = xn;
-        s = sn;
+        x = &xbuf[1];
+        xn = &xbuf[0];
+        s = &sbuf[1];
+        sn = &sbuf[0];
     }
-    res->start = x;
+    res->start = *x;
     if (traj != NULL) {
-        traj[0] = x;
+        traj[0] = *x;
     }
     for (i = 0U; (i < set->steps) && (i < IMCBF_MAX_STEPS); i++) {
         const imcbf_step_coeffs_t *c = (i < set->fine_steps) ? &f->coeff_fine : &f->coeff_step;
         imcbf_quad_input_t u;
-        quad_backup(&f->cfg.model, &f->cfg.backup, &k, &x, s.v_push, &u);
+        imcbf_quad_state_t *x_swap = x;
+        quad_fence_scan_t *s_swap = s;
+        quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, s->v_push, &u);
         if (plan_out != NULL) {
             input_to_array(&u, &plan_out[i * IMCBF_QUAD_INPUTS]);
         }
-        res->limit_hit |= quad_step(f, c, &x, &u, &xn);
-        quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xn.p, &sn);
+        res->limit_hit |= quad_step(f, c, x, &u, xn);
+        quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xn->p, sn);
         imcbf_running_min_add(&res->tail,
-                              imcbf_interval_bound(s.h, sn.h, quad_dip(f, c, &x, &xn), set->integration_margin),
-                              (s.h <= sn.h) ? t : (t + c->dt), (s.h <= sn.h) ? s.active : sn.active);
+                              imcbf_interval_bound(s->h, sn->h, quad_dip(f, c, x, xn), set->integration_margin),
+                              (s->h <= sn->h) ? t : (t + c->dt), (s->h <= sn->h) ? s->active : sn->active);
         t += c->dt;
         x = xn;
+        xn = x_swap;
         s = sn;
+        sn = s_swap;
         if (traj != NULL) {
-            traj[i + 1U] = x;
+            traj[i + 1U] = *x;
         }
     }
     {
@@ -367,7 +378,7 @@ static void quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, 
         backup_set.index = 0U;
         res->face_min = res->tail.value;
         res->face_active = res->tail.active;
-        res->backup_set_h = quad_backup_set(&f->cfg.backup, x.v, s.v_push);
+        res->backup_set_h = quad_backup_set(&f->cfg.backup, x->v, s->v_push);
         imcbf_running_min_add(&res->tail, res->backup_set_h, t, backup_set);
     }
     if (res->limit_hit != 0U) {

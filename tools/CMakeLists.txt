@@ -12,7 +12,7 @@ if(IMCBF_BUILD_SIM)
   add_library(imcbf_truth STATIC truth/truth_plant.cpp truth/truth_sim.cpp truth/braking.cpp truth/accuracy.cpp)
   target_include_directories(imcbf_truth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/truth)
   target_link_libraries(imcbf_truth PUBLIC imcbf::imcbf imcbf_closedloop Eigen3::Eigen
-    SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+    imcbf_bench_states SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
     ${NLOPT_LIBRARIES})
   target_compile_options(imcbf_truth PRIVATE ${IMCBF_CXX_WARNINGS})
 
@@ -30,3 +30,13 @@ if(IMCBF_BUILD_SIM)
   target_compile_definitions(imcbf_cli PRIVATE IMCBF_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/plot_sim.py"
                                                IMCBF_COMPARE_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/plot_compare.py")
 endif()
+
+# bench/: the host half of the benchmark (BENCHMARKS.md); the state set is shared with the
+# Cortex-M7 benchmark image.
+add_library(imcbf_bench_states STATIC bench/bench_states.c)
+target_include_directories(imcbf_bench_states PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+target_link_libraries(imcbf_bench_states PUBLIC imcbf::imcbf)
+target_compile_options(imcbf_bench_states PRIVATE ${IMCBF_WARNINGS})
+add_executable(imcbf_bench_host bench/bench_host.c)
+target_link_libraries(imcbf_bench_host PRIVATE imcbf_bench_states)
+target_compile_options(imcbf_bench_host PRIVATE -Wall -Wextra -Werror -Wdouble-promotion)

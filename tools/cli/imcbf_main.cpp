@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -182,6 +183,8 @@ int main(int argc, char** argv)
     acc->add_option("--json", json_out, "write the table as JSON");
     acc->add_option("--states", n_states, "size of the standard state set")->check(CLI::Range(1, 1000000));
     acc->add_option("--seed", seed, "seed of the standard state set");
+    std::string only_config;
+    acc->add_option("--config", only_config, "measure only the configuration of this name (see the table)");
 
     auto* list = app.add_subcommand("scenarios", "list the built-in scenarios");
 
@@ -244,7 +247,15 @@ int main(int argc, char** argv)
             long overstated = 0;
             std::printf("%-26s %5s %7s %13s %14s %12s %12s %10s %10s\n", "integrator", "steps", "dt_s", "max_abs_err_m",
                         "mean_abs_err_m", "max_err_S_I", "face_err_m", "dip_max_m", "overstated");
-            for (const auto& cfg : truth::accuracy_configs()) {
+            const auto configs = truth::accuracy_configs();
+            if (!only_config.empty() && std::none_of(configs.begin(), configs.end(), [&](const auto& c) {
+                    return c.name == only_config;
+                })) {
+                std::cerr << "imcbf accuracy: unknown configuration '" << only_config << "'\n";
+                return 2;
+            }
+            for (const auto& cfg : configs) {
+                if (!only_config.empty() && cfg.name != only_config) continue;
                 if (tty) std::cerr << "imcbf accuracy: " << cfg.name << " on " << n_states << " states...\n";
                 const truth::AccuracyRow r = truth::measure_accuracy(cfg, states);
                 const char* integ = cfg.settings.integrator == IMCBF_INTEGRATOR_EULER ? "euler"

@@ -5,6 +5,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "bench_states.h"
 #include "truth_plant.hpp"
 
 namespace imcbf::truth {
@@ -38,27 +39,18 @@ std::vector<imcbf_quad_state_t> standard_states(int n, uint64_t seed)
 
 std::vector<AccuracyConfig> accuracy_configs()
 {
+    // One list of configurations for the accuracy table and the benchmark (tools/bench/):
+    // bench_config(0) is the library default, listed last here.
     std::vector<AccuracyConfig> c;
-    auto add = [&](const std::string& name, imcbf_integrator_t integ, uint32_t steps, uint32_t fine, double fine_dt,
-                   double dt) {
+    for (uint32_t k = 1; k <= BENCH_CONFIG_COUNT; ++k) {
+        const uint32_t i = k % BENCH_CONFIG_COUNT;
+        imcbf_config_t cfg;
+        if (bench_config(i, &cfg) != IMCBF_OK) throw std::logic_error("accuracy: bench configuration does not build");
         AccuracyConfig a;
-        a.name = name;
-        imcbf_default_settings(&a.settings);
-        a.settings.integrator = integ;
-        a.settings.steps = steps;
-        a.settings.fine_steps = fine;
-        a.settings.fine_step_dt = static_cast<imcbf_real_t>(fine_dt);
-        a.settings.step_dt = static_cast<imcbf_real_t>(dt);
+        a.name = bench_config_name(i);
+        a.settings = cfg.settings;
         c.push_back(a);
-    };
-    add("paper-euler-100x30ms", IMCBF_INTEGRATOR_EULER, 100, 0, 0.03, 0.03);
-    add("rk4-100x30ms", IMCBF_INTEGRATOR_RK4, 100, 0, 0.03, 0.03);
-    add("lag-exact-60x50ms", IMCBF_INTEGRATOR_LAG_EXACT, 60, 0, 0.05, 0.05);
-    add("lag-exact-40x5ms+70x40ms", IMCBF_INTEGRATOR_LAG_EXACT, 110, 40, 0.005, 0.04);
-    AccuracyConfig d;
-    d.name = "default";
-    imcbf_default_settings(&d.settings);
-    c.push_back(d);
+    }
     return c;
 }
 
