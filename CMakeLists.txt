@@ -108,3 +108,8 @@ if(NOT CMAKE_CROSSCOMPILING)
     add_subdirectory(fuzz)
   endif()
 endif()
+
+# ---------------------------------------------------------------- firmware (app core, replay, images)
+if(NOT CMAKE_CROSSCOMPILING OR IMCBF_FIRMWARE)
+  add_subdirectory(firmware)
+endif()

@@ -1,0 +1,48 @@
+# Firmware: the portable application core (app/), the stream replay shared by the host and the
+# QEMU image (replay/), and the target images (qemu-m7/, teensy41/, cross builds only, selected
+# with IMCBF_FIRMWARE). See firmware/README.md.
+set(IMCBF_FIRMWARE "" CACHE STRING "Firmware image to cross-build: qemu-m7, teensy41 or empty")
+
+add_library(imcbf_app STATIC app/imcbf_app.c)
+target_include_directories(imcbf_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(imcbf_app PUBLIC imcbf::imcbf)
+target_compile_options(imcbf_app PRIVATE ${IMCBF_WARNINGS})
+if(CMAKE_CROSSCOMPILING)
+  target_link_libraries(imcbf_app PUBLIC m)  # newlib's libm, after libimcbf.a on the link line
+endif()
+
+add_library(imcbf_replay STATIC replay/fw_replay.c)
+target_include_directories(imcbf_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay)
+target_link_libraries(imcbf_replay PUBLIC imcbf_app)
+target_compile_options(imcbf_replay PRIVATE ${IMCBF_WARNINGS})
+
+if(NOT CMAKE_CROSSCOMPILING)
+  if(IMCBF_BUILD_TOOLS)
+    set(IMCBF_FW_HOST_WARNINGS -Wall -Wextra -Werror -Wdouble-promotion)
+    add_executable(gen_stream replay/gen_stream.c)
+    target_link_libraries(gen_stream PRIVATE imcbf_replay imcbf_closedloop m)
+    target_compile_options(gen_stream PRIVATE ${IMCBF_FW_HOST_WARNINGS})
+    add_executable(host_replay replay/host_replay.c)
+    target_link_libraries(host_replay PRIVATE imcbf_replay)
+    target_compile_options(host_replay PRIVATE ${IMCBF_FW_HOST_WARNINGS})
+    add_executable(fw_compare replay/fw_compare.c)
+    target_link_libraries(fw_compare PRIVATE m)
+    target_compile_options(fw_compare PRIVATE ${IMCBF_FW_HOST_WARNINGS})
+    # The recorded stream, generated at build time by the committed generator.
+    set(IMCBF_FW_STREAM ${CMAKE_CURRENT_BINARY_DIR}/stream.bin)
+    add_custom_command(OUTPUT ${IMCBF_FW_STREAM} COMMAND gen_stream ${IMCBF_FW_STREAM} DEPENDS gen_stream
+                       COMMENT "Generating the recorded receiver + navigation stream")
+    add_custom_target(fw_stream ALL DEPENDS ${IMCBF_FW_STREAM})
+  endif()
+  if(IMCBF_BUILD_TESTS)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/qemu-m7/qemu_test.cmake)
+  endif()
+else()
+  find_program(IMCBF_SIZE arm-none-eabi-size REQUIRED)
+  find_program(IMCBF_OBJCOPY arm-none-eabi-objcopy REQUIRED)
+endif()
+if(CMAKE_CROSSCOMPILING AND IMCBF_FIRMWARE STREQUAL "qemu-m7")
+  add_subdirectory(qemu-m7)
+elseif(CMAKE_CROSSCOMPILING AND IMCBF_FIRMWARE STREQUAL "teensy41")
+  add_subdirectory(teensy41)
+endif()

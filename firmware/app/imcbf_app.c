@@ -1,0 +1,444 @@
+/**
+ * @file imcbf_app.c
+ * @brief Portable application core (see imcbf_app.h for the failsafe table and the frames).
+ */
+#include "imcbf_app.h"
+
+#include <string.h>
+#include "imcbf_math.h"
+
+#define APP_MAGIC (0x41505031UL)
+#define APP_STICK_CENTRE IMCBF_REAL(992.0)
+#define APP_STICK_HALF_SPAN IMCBF_REAL(800.0)
+#define APP_THROTTLE_LOW IMCBF_REAL(172.0)
+#define APP_THROTTLE_SPAN IMCBF_REAL(1639.0)
+#define APP_DEG_PER_RAD IMCBF_REAL(57.295779513082320876798)
+#define APP_IDLE_GAP_US (1000U)
+
+void imcbf_app_default_config(imcbf_app_config_t *cfg, imcbf_app_rx_protocol_t protocol)
+{
+    if (cfg != NULL) {
+        uint32_t i;
+        (void)memset(cfg, 0, sizeof(*cfg));
+        cfg->rx_protocol = (protocol == IMCBF_APP_RX_CRSF) ? IMCBF_APP_RX_CRSF : IMCBF_APP_RX_SBUS;
+        cfg->ch_roll = 0U;
+        cfg->ch_pitch = 1U;
+        cfg->ch_throttle = 2U;
+        cfg->ch_yaw = 3U;
+        cfg->ch_arm = 4U;
+        cfg->ch_filter = 5U;
+        cfg->switch_threshold = 1400U;
+        for (i = 0U; i < 3U; i++) {
+            cfg->rates[i].rc_rate = IMCBF_REAL(1.0);
+            cfg->rates[i].super_rate = IMCBF_REAL(0.7);
+        }
+        cfg->rx_timeout_us = 100000U;
+        cfg->nav_stale_us = 3000U;
+        cfg->output_decimation = (cfg->rx_protocol == IMCBF_APP_RX_SBUS) ? 2U : 1U;
+        cfg->ins_mode_mask = 0x04U;
+        cfg->origin_lla[0] = 0.0;
+        cfg->origin_lla[1] = 0.0;
+        cfg->origin_lla[2] = 0.0;
+    }
+}
+
+static uint32_t in_range(imcbf_real_t v, imcbf_real_t lo, imcbf_real_t hi)
+{
+    return ((imcbf_is_finite(v) != 0U) && (v >= lo) && (v <= hi)) ? 1U : 0U;
+}
+
+static uint32_t finite_d(double v)
+{
+    /* |v| <= DBL_MAX is false for NaN and infinities */
+    return ((v >= -1.0e300) && (v <= 1.0e300)) ? 1U : 0U;
+}
+
+imcbf_error_t imcbf_app_validate_config(const imcbf_app_config_t *cfg)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if (cfg != NULL) {
+        uint32_t ok = 1U;
+        uint32_t i;
+        const uint8_t sticks[4] = {cfg->ch_roll, cfg->ch_pitch, cfg->ch_throttle, cfg->ch_yaw};
+        ok &= ((cfg->rx_protocol == IMCBF_APP_RX_SBUS) || (cfg->rx_protocol == IMCBF_APP_RX_CRSF)) ? 1U : 0U;
+        for (i = 0U; i < 4U; i++) {
+            uint32_t j;
+            ok &= (sticks[i] < IMCBF_RC_CHANNELS) ? 1U : 0U;
+            for (j = i + 1U; j < 4U; j++) {
+                ok &= (sticks[i] != sticks[j]) ? 1U : 0U;
+            }
+        }
+        ok &= ((cfg->ch_arm < IMCBF_RC_CHANNELS) && (cfg->ch_filter < IMCBF_RC_CHANNELS)) ? 1U : 0U;
+        ok &= (cfg->switch_threshold <= IMCBF_RC_VALUE_MAX) ? 1U : 0U;
+        for (i = 0U; i < 3U; i++) {
+            ok &= in_range(cfg->rates[i].rc_rate, IMCBF_REAL(0.01), IMCBF_REAL(2.55));
+            ok &= in_range(cfg->rates[i].super_rate, IMCBF_REAL(0.0), IMCBF_REAL(0.95));
+        }
+        ok &= ((cfg->rx_timeout_us >= 1000U) && (cfg->rx_timeout_us <= 10000000U)) ? 1U : 0U;
+        ok &= ((cfg->nav_stale_us >= 1000U) && (cfg->nav_stale_us <= 10000000U)) ? 1U : 0U;
+        ok &= ((cfg->output_decimation >= 1U) && (cfg->output_decimation <= 16U)) ? 1U : 0U;
+        ok &= ((cfg->ins_mode_mask & 0x0FU) != 0U) ? 1U : 0U;
+        ok &= finite_d(cfg->origin_lla[0]) & finite_d(cfg->origin_lla[1]) & finite_d(cfg->origin_lla[2]);
+        ok &= ((cfg->origin_lla[0] >= -89.0) && (cfg->origin_lla[0] <= 89.0)) ? 1U : 0U;
+        err = (ok != 0U) ? IMCBF_OK : IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+    }
+    return err;
+}
+
+/* ------------------------------------------------------------------ sticks and rates */
+
+static imcbf_real_t stick_to_rate(const imcbf_app_axis_rates_t *r, uint16_t value)
+{
+    const imcbf_real_t x =
+        imcbf_clamp(((imcbf_real_t)value - APP_STICK_CENTRE) / APP_STICK_HALF_SPAN, IMCBF_REAL(-1.0), IMCBF_REAL(1.0));
+    /* super_rate <= 0.95 (validated): the denominator is >= 0.05 */
+    const imcbf_real_t deg = (IMCBF_REAL(200.0) * r->rc_rate * x) / (IMCBF_REAL(1.0) - (r->super_rate * IMCBF_FABS(x)));
+    return deg / APP_DEG_PER_RAD;
+}
+
+static uint16_t round_channel(imcbf_real_t v)
+{
+    /* v is clamped to [0, 2047] first, so the conversion is in range */
+    const imcbf_real_t c = imcbf_clamp(v, IMCBF_REAL(0.0), (imcbf_real_t)IMCBF_RC_VALUE_MAX);
+    return (uint16_t)(c + IMCBF_REAL(0.5));
+}
+
+static uint16_t rate_to_stick(const imcbf_app_axis_rates_t *r, imcbf_real_t rate_rad)
+{
+    const imcbf_real_t deg = (imcbf_is_finite(rate_rad) != 0U) ? (rate_rad * APP_DEG_PER_RAD) : IMCBF_REAL(0.0);
+    /* rc_rate >= 0.01 (validated): the denominator is >= 2 */
+    const imcbf_real_t x = imcbf_clamp(deg / ((IMCBF_REAL(200.0) * r->rc_rate) + (r->super_rate * IMCBF_FABS(deg))),
+                                       IMCBF_REAL(-1.0), IMCBF_REAL(1.0));
+    return round_channel(APP_STICK_CENTRE + (APP_STICK_HALF_SPAN * x));
+}
+
+imcbf_error_t imcbf_app_channels_to_input(const imcbf_app_config_t *cfg, const imcbf_rc_frame_t *frame,
+                                          imcbf_quad_input_t *u)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if ((cfg != NULL) && (frame != NULL) && (u != NULL) && (imcbf_app_validate_config(cfg) == IMCBF_OK)) {
+        const imcbf_real_t t = ((imcbf_real_t)frame->channels[cfg->ch_throttle] - APP_THROTTLE_LOW) / APP_THROTTLE_SPAN;
+        u->throttle = imcbf_clamp(t, IMCBF_REAL(0.0), IMCBF_REAL(1.0));
+        u->rate[0] = stick_to_rate(&cfg->rates[0], frame->channels[cfg->ch_roll]);
+        u->rate[1] = stick_to_rate(&cfg->rates[1], frame->channels[cfg->ch_pitch]);
+        u->rate[2] = -stick_to_rate(&cfg->rates[2], frame->channels[cfg->ch_yaw]);
+        err = IMCBF_OK;
+    } else if ((cfg != NULL) && (frame != NULL) && (u != NULL)) {
+        err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+    } else {
+        /* NULL argument */
+    }
+    return err;
+}
+
+imcbf_error_t imcbf_app_input_to_channels(const imcbf_app_config_t *cfg, const imcbf_quad_input_t *u,
+                                          imcbf_rc_frame_t *frame)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if ((cfg != NULL) && (frame != NULL) && (u != NULL) && (imcbf_app_validate_config(cfg) == IMCBF_OK)) {
+        const imcbf_real_t t = (imcbf_is_finite(u->throttle) != 0U) ? u->throttle : IMCBF_REAL(0.0);
+        const imcbf_real_t tc = imcbf_clamp(t, IMCBF_REAL(0.0), IMCBF_REAL(1.0));
+        const imcbf_real_t yaw = (imcbf_is_finite(u->rate[2]) != 0U) ? -u->rate[2] : IMCBF_REAL(0.0);
+        frame->channels[cfg->ch_throttle] = round_channel(APP_THROTTLE_LOW + (APP_THROTTLE_SPAN * tc));
+        frame->channels[cfg->ch_roll] = rate_to_stick(&cfg->rates[0], u->rate[0]);
+        frame->channels[cfg->ch_pitch] = rate_to_stick(&cfg->rates[1], u->rate[1]);
+        frame->channels[cfg->ch_yaw] = rate_to_stick(&cfg->rates[2], yaw);
+        err = IMCBF_OK;
+    } else if ((cfg != NULL) && (frame != NULL) && (u != NULL)) {
+        err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+    } else {
+        /* NULL argument */
+    }
+    return err;
+}
+
+/* ------------------------------------------------------------------ navigation */
+
+imcbf_error_t imcbf_app_nav_to_state(const imcbf_app_config_t *cfg, const imcbf_vn_common_t *nav,
+                                     imcbf_quad_state_t *x)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if ((cfg != NULL) && (nav != NULL) && (x != NULL)) {
+        const uint32_t need = (1UL << (uint32_t)IMCBF_VN_QUATERNION) | (1UL << (uint32_t)IMCBF_VN_ANGULAR_RATE) |
+                              (1UL << (uint32_t)IMCBF_VN_POSITION) | (1UL << (uint32_t)IMCBF_VN_VELOCITY);
+        const uint32_t has_status = (((uint32_t)nav->present & (1UL << (uint32_t)IMCBF_VN_INS_STATUS)) != 0U) ? 1U : 0U;
+        const uint32_t mode = (uint32_t)nav->ins_status & 0x3U;
+        const uint32_t mode_ok = (has_status != 0U) ? ((((uint32_t)cfg->ins_mode_mask >> mode) & 1U))
+                                                    : ((((uint32_t)cfg->ins_mode_mask & 0x0FU) == 0x0FU) ? 1U : 0U);
+        err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+        if ((((uint32_t)nav->present & need) == need) && (mode_ok != 0U)) {
+            const double rad = 3.14159265358979323846 / 180.0;
+            const double north = (nav->position_lla[0] - cfg->origin_lla[0]) * rad * IMCBF_APP_EARTH_RADIUS_M;
+            const double east = (nav->position_lla[1] - cfg->origin_lla[1]) * rad * IMCBF_APP_EARTH_RADIUS_M *
+                                cos(cfg->origin_lla[0] * rad);
+            x->p[0] = (imcbf_real_t)north;
+            x->p[1] = (imcbf_real_t)(-east);
+            x->p[2] = (imcbf_real_t)(nav->position_lla[2] - cfg->origin_lla[2]);
+            /* body FRD -> FLU and NED -> NWU: conjugation by a half turn about x */
+            x->q[0] = nav->quaternion[0];
+            x->q[1] = nav->quaternion[1];
+            x->q[2] = -nav->quaternion[2];
+            x->q[3] = -nav->quaternion[3];
+            x->v[0] = nav->velocity_ned[0];
+            x->v[1] = -nav->velocity_ned[1];
+            x->v[2] = -nav->velocity_ned[2];
+            x->w[0] = nav->angular_rate[0];
+            x->w[1] = -nav->angular_rate[1];
+            x->w[2] = -nav->angular_rate[2];
+            err = IMCBF_OK;
+        }
+    }
+    return err;
+}
+
+/* ------------------------------------------------------------------ the step */
+
+static uint32_t app_ready(const imcbf_app_t *app)
+{
+    return ((app != NULL) && (app->magic == APP_MAGIC)) ? 1U : 0U;
+}
+
+static uint32_t rx_lost(const imcbf_app_t *app, uint32_t now_us)
+{
+    return ((app->rx_have != 0U) && ((now_us - app->rx_time_us) > app->cfg.rx_timeout_us)) ? 1U : 0U;
+}
+
+static uint32_t rx_flagged(const imcbf_rc_frame_t *f)
+{
+    return ((f->failsafe != 0U) || (f->frame_lost != 0U)) ? 1U : 0U;
+}
+
+static uint32_t nav_stale(const imcbf_app_t *app, uint32_t now_us)
+{
+    return ((app->nav_have == 0U) || ((now_us - app->nav_time_us) > app->cfg.nav_stale_us)) ? 1U : 0U;
+}
+
+static void send_frame(imcbf_app_t *app, const imcbf_rc_frame_t *f)
+{
+    uint8_t buf[IMCBF_APP_MAX_FRAME];
+    imcbf_error_t e;
+    uint32_t len;
+    if (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF) {
+        e = imcbf_crsf_encode_rc(f, buf);
+        len = IMCBF_CRSF_RC_FRAME_LEN;
+    } else {
+        e = imcbf_sbus_encode(f, buf);
+        len = IMCBF_SBUS_FRAME_LEN;
+    }
+    /* channels come from a decoded frame or round_channel, so e is IMCBF_OK */
+    if ((e == IMCBF_OK) && (app->io.frame != NULL)) {
+        app->io.frame(app->io.ctx, buf, len);
+        app->count.frames_out++;
+    }
+}
+
+/** One filter step at now_us; x is NULL when navigation is stale. */
+static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t *x)
+{
+    imcbf_quad_state_t xs;
+    imcbf_quad_input_t pilot;
+    imcbf_quad_input_t out;
+    imcbf_diagnostics_t diag;
+    imcbf_app_telemetry_t tel;
+    uint32_t t0 = 0U;
+    uint32_t t1 = 0U;
+    const uint32_t lost = rx_lost(app, now_us);
+    const uint32_t flagged = (app->rx_have != 0U) ? rx_flagged(&app->rx) : 0U;
+    const uint32_t sticks_valid = ((app->rx_have != 0U) && (lost == 0U) && (flagged == 0U)) ? 1U : 0U;
+    const uint32_t enforcing = ((app->rx_have != 0U) && (app->armed != 0U) && (app->filter_on != 0U)) ? 1U : 0U;
+    imcbf_error_t err;
+
+    if (sticks_valid != 0U) {
+        (void)imcbf_app_channels_to_input(&app->cfg, &app->rx, &pilot);
+    } else {
+        /* neutral pilot: throttle 0, zero rates (the paper's radio-loss free fall) */
+        (void)memset(&pilot, 0, sizeof(pilot));
+    }
+    if (x != NULL) {
+        xs = *x;
+    } else {
+        /* no navigation: a zero quaternion is outside the domain, the filter follows its plan */
+        (void)memset(&xs, 0, sizeof(xs));
+    }
+    if (app->io.counter != NULL) {
+        t0 = app->io.counter();
+    }
+    err = imcbf_filter_step(&app->filter, &xs, &pilot, &out, &diag);
+    if (app->io.counter != NULL) {
+        t1 = app->io.counter();
+    }
+
+    if ((app->rx_have != 0U) && ((app->steps % app->cfg.output_decimation) == 0U)) {
+        imcbf_rc_frame_t f = app->rx;
+        if (lost != 0U) {
+            f.frame_lost = 1U;
+            f.failsafe = 1U;
+        }
+        if (enforcing != 0U) {
+            const uint32_t raw = ((sticks_valid != 0U) && (diag.status == (imcbf_status_t)IMCBF_STATUS_PASSIVE) &&
+                                  (diag.pilot_clamped == 0U)) ? 1U : 0U;
+            if (raw == 0U) {
+                (void)imcbf_app_input_to_channels(&app->cfg, &out, &f);
+            }
+        }
+        send_frame(app, &f);
+    }
+
+    tel.time_us = now_us;
+    tel.step = app->steps;
+    tel.h_implicit = diag.h_implicit;
+    tel.lambda = diag.lambda;
+    tel.status = (uint32_t)diag.status;
+    tel.error = (uint32_t)err;
+    tel.flags = ((app->armed != 0U) ? (uint32_t)IMCBF_APP_FLAG_ARMED : 0U) |
+                ((app->filter_on != 0U) ? (uint32_t)IMCBF_APP_FLAG_FILTER_ON : 0U) |
+                ((enforcing != 0U) ? (uint32_t)IMCBF_APP_FLAG_ENFORCING : 0U) |
+                ((flagged != 0U) ? (uint32_t)IMCBF_APP_FLAG_RX_FAILSAFE : 0U) |
+                ((lost != 0U) ? (uint32_t)IMCBF_APP_FLAG_RX_LOST : 0U) |
+                ((x == NULL) ? (uint32_t)IMCBF_APP_FLAG_NAV_STALE : 0U);
+    tel.step_ticks = t1 - t0;
+    tel.applied = out;
+    if (app->io.telemetry != NULL) {
+        app->io.telemetry(app->io.ctx, &tel);
+    }
+    if (x == NULL) {
+        app->count.stale_steps++;
+    }
+    app->steps++;
+    app->step_time_us = now_us;
+    app->stepped = 1U;
+}
+
+/* ------------------------------------------------------------------ API */
+
+imcbf_error_t imcbf_app_init(imcbf_app_t *app, const imcbf_app_config_t *cfg, const imcbf_config_t *filter_cfg,
+                             imcbf_real_t *plan_buffer, uint32_t plan_buffer_len, const imcbf_app_io_t *io)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if ((app != NULL) && (cfg != NULL) && (filter_cfg != NULL) && (plan_buffer != NULL)) {
+        err = imcbf_app_validate_config(cfg);
+        if (err == IMCBF_OK) {
+            (void)memset(app, 0, sizeof(*app));
+            err = imcbf_filter_init(&app->filter, filter_cfg, plan_buffer, plan_buffer_len);
+        }
+        if (err == IMCBF_OK) {
+            app->cfg = *cfg;
+            /* control_period was validated by imcbf_filter_init (positive, at most 1 s) */
+            app->period_us = (uint32_t)((filter_cfg->settings.control_period * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5));
+            if (io != NULL) {
+                app->io = *io;
+            }
+            imcbf_sbus_decoder_init(&app->sbus);
+            imcbf_crsf_decoder_init(&app->crsf);
+            imcbf_vn_decoder_init(&app->vn);
+            app->magic = APP_MAGIC;
+        }
+    }
+    return err;
+}
+
+imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_t len, uint32_t now_us)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if ((app != NULL) && (bytes != NULL)) {
+        err = IMCBF_ERR_NOT_INITIALISED;
+    }
+    if ((app_ready(app) != 0U) && (bytes != NULL)) {
+        uint32_t i;
+        if ((app->rx_bytes_seen != 0U) && ((now_us - app->rx_byte_time_us) > APP_IDLE_GAP_US)) {
+            imcbf_sbus_idle(&app->sbus);
+        }
+        app->rx_bytes_seen = 1U;
+        app->rx_byte_time_us = now_us;
+        for (i = 0U; i < len; i++) {
+            imcbf_rc_frame_t f;
+            uint32_t ready = 0U;
+            if (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF) {
+                (void)imcbf_crsf_push(&app->crsf, bytes[i], &f, &ready);
+            } else {
+                (void)imcbf_sbus_push(&app->sbus, bytes[i], &f, &ready);
+            }
+            if (ready != 0U) {
+                app->rx = f;
+                app->rx_have = 1U;
+                app->rx_time_us = now_us;
+                app->count.rx_frames++;
+                if (rx_flagged(&f) != 0U) {
+                    app->count.rx_flagged++;
+                } else {
+                    app->armed = (f.channels[app->cfg.ch_arm] >= app->cfg.switch_threshold) ? 1U : 0U;
+                    app->filter_on = (f.channels[app->cfg.ch_filter] >= app->cfg.switch_threshold) ? 1U : 0U;
+                }
+            }
+        }
+        err = IMCBF_OK;
+    }
+    return err;
+}
+
+imcbf_error_t imcbf_app_nav_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_t len, uint32_t now_us)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if ((app != NULL) && (bytes != NULL)) {
+        err = IMCBF_ERR_NOT_INITIALISED;
+    }
+    if ((app_ready(app) != 0U) && (bytes != NULL)) {
+        uint32_t i;
+        for (i = 0U; i < len; i++) {
+            imcbf_vn_common_t pkt;
+            uint32_t ready = 0U;
+            (void)imcbf_vn_push(&app->vn, bytes[i], &pkt, &ready);
+            if (ready != 0U) {
+                imcbf_quad_state_t x;
+                if (imcbf_app_nav_to_state(&app->cfg, &pkt, &x) == IMCBF_OK) {
+                    app->nav_have = 1U;
+                    app->nav_time_us = now_us;
+                    app->count.nav_packets++;
+                    run_step(app, now_us, &x);
+                } else {
+                    app->count.nav_rejected++;
+                }
+            }
+        }
+        err = IMCBF_OK;
+    }
+    return err;
+}
+
+imcbf_error_t imcbf_app_poll(imcbf_app_t *app, uint32_t now_us)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if (app != NULL) {
+        err = IMCBF_ERR_NOT_INITIALISED;
+    }
+    if (app_ready(app) != 0U) {
+        const uint32_t period_us = app->period_us;
+        if (nav_stale(app, now_us) != 0U) {
+            if (app->stepped == 0U) {
+                run_step(app, now_us, NULL);
+            } else {
+                uint32_t n;
+                for (n = 0U; (n < IMCBF_APP_MAX_CATCHUP) && ((now_us - app->step_time_us) >= period_us); n++) {
+                    run_step(app, app->step_time_us + period_us, NULL);
+                }
+                if ((now_us - app->step_time_us) >= period_us) {
+                    /* too far behind (the wrapper stalled): restart the grid now */
+                    app->step_time_us = now_us;
+                }
+            }
+        }
+        err = IMCBF_OK;
+    }
+    return err;
+}
+
+void imcbf_app_counters(const imcbf_app_t *app, imcbf_app_counters_t *out)
+{
+    if (out != NULL) {
+        if (app != NULL) {
+            *out = app->count;
+        } else {
+            (void)memset(out, 0, sizeof(*out));
+        }
+    }
+}

@@ -1,0 +1,274 @@
+/**
+ * @file imcbf_app.h
+ * @brief Portable application core of the imcbf firmware (no hardware access): receiver
+ *        input (SBUS or CRSF), VectorNav navigation input, arming and filter switches, the
+ *        Betaflight rate curve and its inverse, the filter step triggered by navigation
+ *        packets, the failsafe table, output frames to the flight controller and telemetry.
+ *
+ * The wrappers (firmware/teensy41, firmware/qemu-m7, the host replay) own every buffer, feed
+ * received bytes with a time stamp in microseconds, call imcbf_app_poll() often (at least every
+ * millisecond) and send what the output callbacks give them.
+ *
+ * Frames and units:
+ * - World frame W of the filter: North-West-Up (z up), origin at imcbf_app_config_t::origin_lla,
+ *   flat-earth tangent plane (radius IMCBF_APP_EARTH_RADIUS_M); the fence is given in W, m.
+ * - Body frame B of the filter: forward-left-up. VectorNav reports body-to-NED attitude and
+ *   rates in its forward-right-down frame; both are turned by 180 deg about the x axis:
+ *   q_W = [qw, qx, -qy, -qz], w_B = [p, -q, -r], v_W = [vn, -ve, -vd].
+ * - Sticks: an 11-bit channel value v; rates use x = (v - 992) / 800 in [-1, 1], throttle
+ *   t = (v - 172) / 1639 in [0, 1] (the model's a_T is fitted to this SBUS scale).
+ * - Betaflight "betaflight" rates without expo, per axis: rate = 200 R x / (1 - s |x|) deg/s,
+ *   inverse x = rate / (200 R + s |rate|). Roll stick right = +w_x, pitch stick up (nose down)
+ *   = +w_y (B is forward-left-up), yaw stick right (nose right) = -w_z.
+ *
+ * Failsafe table (each row is a test in firmware/app/test/test_app.c):
+ * | condition | pilot input to the filter | arm / filter switch | output channels | output flags |
+ * |---|---|---|---|---|
+ * | valid frame, no flag | sticks | from the frame | filtered if armed and on, else the frame unchanged | the frame's |
+ * | frame with failsafe or frame-lost flag | neutral: throttle 0, zero rates | latched from the last frame without flags | as above | the frame's, unchanged |
+ * | no valid frame for rx_timeout_us (after a first one) | neutral | latched | as above, from the last frame | the last frame's, with frame lost and failsafe set |
+ * | no valid frame since start | (no output) | disarmed | nothing is sent | - |
+ * | navigation stale for more than nav_stale_us | as above | as above | the app steps the filter itself every control period with no state: the library follows its last certified plan, then holds the last output (status REJECTED_HOLD) | as above |
+ * | navigation packet with a bad CRC, missing fields or an INS mode not accepted | - | - | packet dropped, counted; it does not refresh the navigation time | - |
+ * | corrupted receiver bytes | - | - | the decoder resynchronises; frames with a bad CRC or framing are dropped | - |
+ */
+#ifndef IMCBF_APP_H
+#define IMCBF_APP_H
+
+#include "imcbf/imcbf.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** @brief Earth radius of the flat-earth conversion from latitude/longitude, m (WGS-84 a). */
+#define IMCBF_APP_EARTH_RADIUS_M (6378137.0)
+/** @brief Largest output frame, bytes (CRSF RC channels; SBUS is 25). */
+#define IMCBF_APP_MAX_FRAME (26U)
+/** @brief Steps the app runs at most in one imcbf_app_poll() while navigation is stale. */
+#define IMCBF_APP_MAX_CATCHUP (8U)
+
+/** @brief Receiver protocol; the output to the flight controller uses the same one. */
+typedef enum {
+    IMCBF_APP_RX_SBUS = 0, /**< SBUS 100000 baud 8E2 inverted, in and out. */
+    IMCBF_APP_RX_CRSF = 1  /**< CRSF 420000 baud 8N1, RC channels frames in and out. */
+} imcbf_app_rx_protocol_t;
+
+/** @brief Betaflight rates of one axis (the "betaflight" rates type, expo 0). */
+typedef struct {
+    imcbf_real_t rc_rate;    /**< R, 1 (Betaflight shows 100 R), in [0.01, 2.55]. Default 1.0. */
+    imcbf_real_t super_rate; /**< s, 1 (Betaflight shows 100 s), in [0, 0.95]. Default 0.7 (the paper's code). */
+} imcbf_app_axis_rates_t;
+
+/** @brief Application configuration (immutable after init). */
+typedef struct {
+    imcbf_app_rx_protocol_t rx_protocol; /**< Receiver and output protocol. Default SBUS. */
+    uint8_t ch_roll;       /**< Channel index (0-based) of roll. Default 0 (AETR). */
+    uint8_t ch_pitch;      /**< Channel index of pitch. Default 1. */
+    uint8_t ch_throttle;   /**< Channel index of throttle. Default 2. */
+    uint8_t ch_yaw;        /**< Channel index of yaw. Default 3. */
+    uint8_t ch_arm;        /**< Channel index of the arm switch. Default 4 (AUX1). */
+    uint8_t ch_filter;     /**< Channel index of the filter on/off switch. Default 5 (AUX2). */
+    uint16_t switch_threshold; /**< A switch is on when its value is >= this (11-bit). Default 1400 (about 1755 us). */
+    imcbf_app_axis_rates_t rates[3]; /**< Roll, pitch, yaw rates. */
+    uint32_t rx_timeout_us;  /**< No valid receiver frame for longer: receiver lost, us. Default 100000. */
+    uint32_t nav_stale_us;   /**< No valid navigation packet for longer: navigation stale, us. Default 20000. */
+    uint32_t output_decimation; /**< One output frame every this many filter steps, 1..16.
+                                     Default 2 for SBUS (a frame takes 3 ms on the wire), 1 for CRSF. */
+    uint8_t ins_mode_mask;   /**< Bit m set: VectorNav INS mode m (status bits 0..1) accepted.
+                                  Default 0x04: mode 2 (tracking) only. */
+    double origin_lla[3];    /**< Origin of W: latitude deg, longitude deg, altitude m. Default 0, 0, 0. */
+} imcbf_app_config_t;
+
+/** @brief Telemetry flags (bits of imcbf_app_telemetry_t::flags). */
+typedef enum {
+    IMCBF_APP_FLAG_ARMED = 1,       /**< Armed (switch or latched). */
+    IMCBF_APP_FLAG_FILTER_ON = 2,   /**< Filter switch on (or latched). */
+    IMCBF_APP_FLAG_ENFORCING = 4,   /**< Output channels come from the filter. */
+    IMCBF_APP_FLAG_RX_FAILSAFE = 8, /**< Last receiver frame had the failsafe or frame-lost flag. */
+    IMCBF_APP_FLAG_RX_LOST = 16,    /**< No valid receiver frame for rx_timeout_us. */
+    IMCBF_APP_FLAG_NAV_STALE = 32   /**< Step run without navigation (stale or never received). */
+} imcbf_app_flag_t;
+
+/** @brief Telemetry of one filter step. */
+typedef struct {
+    uint32_t time_us;       /**< Time of the step, us (the wrapper's clock). */
+    uint32_t step;          /**< Step counter since init. */
+    imcbf_real_t h_implicit; /**< h_I of the step, units of h (m in the distance form). */
+    imcbf_real_t lambda;    /**< Blending factor lambda, 1. */
+    uint32_t status;        /**< imcbf_status_t of the step. */
+    uint32_t error;         /**< imcbf_error_t returned by imcbf_filter_step. */
+    uint32_t flags;         /**< Bits of imcbf_app_flag_t. */
+    uint32_t step_ticks;    /**< Duration of imcbf_filter_step in the wrapper's counter units
+                                 (Teensy: CPU cycles; QEMU: instructions; 0 without a counter). */
+    imcbf_quad_input_t applied; /**< Filter output (throttle 1, rates rad/s in B). */
+} imcbf_app_telemetry_t;
+
+/** @brief Counters of everything the app received and dropped. */
+typedef struct {
+    uint32_t rx_frames;     /**< Valid receiver frames. */
+    uint32_t rx_flagged;    /**< Of which with the failsafe or frame-lost flag. */
+    uint32_t nav_packets;   /**< Valid navigation packets accepted. */
+    uint32_t nav_rejected;  /**< Decoded packets rejected (missing fields, INS mode). */
+    uint32_t stale_steps;   /**< Steps run without navigation. */
+    uint32_t frames_out;    /**< Output frames sent. */
+} imcbf_app_counters_t;
+
+/**
+ * @brief Output of a frame to the flight controller.
+ * @param ctx the wrapper's context (imcbf_app_io_t::ctx).
+ * @param bytes the encoded frame (SBUS 25 or CRSF 26 bytes), valid during the call.
+ * @param len number of bytes.
+ */
+typedef void (*imcbf_app_frame_fn)(void *ctx, const uint8_t *bytes, uint32_t len);
+/**
+ * @brief Telemetry of a step.
+ * @param ctx the wrapper's context.
+ * @param tel telemetry, valid during the call.
+ */
+typedef void (*imcbf_app_telemetry_fn)(void *ctx, const imcbf_app_telemetry_t *tel);
+/**
+ * @brief Free-running 32-bit counter of the wrapper (cycles or instructions); differences are
+ *        taken modulo 2^32.
+ * @return the counter.
+ */
+typedef uint32_t (*imcbf_app_counter_fn)(void);
+
+/** @brief The wrapper's callbacks (any may be NULL). */
+typedef struct {
+    imcbf_app_frame_fn frame;         /**< Frame to the flight controller. */
+    imcbf_app_telemetry_fn telemetry; /**< Telemetry after every step. */
+    imcbf_app_counter_fn counter;     /**< Step timing counter. */
+    void *ctx;                        /**< Passed to frame and telemetry. */
+} imcbf_app_io_t;
+
+/** @brief Application state (caller-allocated; members private). */
+typedef struct {
+    imcbf_app_config_t cfg;       /**< Private: validated configuration. */
+    imcbf_app_io_t io;            /**< Private: callbacks. */
+    imcbf_filter_t filter;        /**< Private: the safety filter. */
+    imcbf_sbus_decoder_t sbus;    /**< Private. */
+    imcbf_crsf_decoder_t crsf;    /**< Private. */
+    imcbf_vn_decoder_t vn;        /**< Private. */
+    imcbf_rc_frame_t rx;          /**< Private: last valid receiver frame. */
+    imcbf_app_counters_t count;   /**< Counters (read with imcbf_app_counters). */
+    uint32_t rx_have;             /**< Private: 1 after the first valid receiver frame. */
+    uint32_t rx_time_us;          /**< Private: time of the last valid receiver frame. */
+    uint32_t rx_byte_time_us;     /**< Private: time of the last receiver byte (idle detection). */
+    uint32_t rx_bytes_seen;       /**< Private: 1 after the first receiver byte. */
+    uint32_t armed;               /**< Private: latched arm switch. */
+    uint32_t filter_on;           /**< Private: latched filter switch. */
+    uint32_t nav_have;            /**< Private: 1 after the first valid navigation packet. */
+    uint32_t nav_time_us;         /**< Private: time of the last valid navigation packet. */
+    uint32_t step_time_us;        /**< Private: time of the last step. */
+    uint32_t stepped;             /**< Private: 1 after the first step. */
+    uint32_t steps;               /**< Private: steps run. */
+    uint32_t period_us;           /**< Private: control period of the filter, us. */
+    uint32_t magic;               /**< Private: set by init. */
+} imcbf_app_t;
+
+/**
+ * @brief Fill a configuration with the documented defaults for a receiver protocol.
+ * @param[out] cfg written in full; ignored if NULL.
+ * @param[in] protocol receiver protocol (unknown values give SBUS).
+ */
+void imcbf_app_default_config(imcbf_app_config_t *cfg, imcbf_app_rx_protocol_t protocol);
+
+/**
+ * @brief Check a configuration: known protocol, channel indices below 16 and distinct for the
+ *        four sticks, rates in range, timeouts in 1 ms..10 s, decimation 1..16, finite origin.
+ * @param[in] cfg configuration.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_ARGUMENT_OUT_OF_RANGE.
+ */
+imcbf_error_t imcbf_app_validate_config(const imcbf_app_config_t *cfg);
+
+/**
+ * @brief Initialise the app and its filter.
+ * @param[out] app instance.
+ * @param[in] cfg application configuration (copied).
+ * @param[in] filter_cfg filter configuration (copied by imcbf_filter_init).
+ * @param[in] plan_buffer caller-owned plan storage for the filter, kept.
+ * @param[in] plan_buffer_len length in reals (see imcbf_filter_init).
+ * @param[in] io callbacks (copied); may be NULL for none.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE or an error of
+ *         imcbf_filter_init.
+ */
+imcbf_error_t imcbf_app_init(imcbf_app_t *app, const imcbf_app_config_t *cfg, const imcbf_config_t *filter_cfg,
+                             imcbf_real_t *plan_buffer, uint32_t plan_buffer_len, const imcbf_app_io_t *io);
+
+/**
+ * @brief Feed bytes received from the receiver UART. A gap of more than 1 ms since the previous
+ *        byte is an idle line (the partial SBUS frame is dropped).
+ * @param[in,out] app initialised instance.
+ * @param[in] bytes received bytes.
+ * @param[in] len number of bytes.
+ * @param[in] now_us time of reception, us (wraps modulo 2^32).
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_NOT_INITIALISED.
+ */
+imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_t len, uint32_t now_us);
+
+/**
+ * @brief Feed bytes from the navigation UART; every valid packet runs one filter step (the
+ *        400 Hz step is triggered by the VN-200's output), which may emit a frame and telemetry.
+ * @param[in,out] app initialised instance.
+ * @param[in] bytes received bytes.
+ * @param[in] len number of bytes.
+ * @param[in] now_us time of reception, us.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_NOT_INITIALISED.
+ */
+imcbf_error_t imcbf_app_nav_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_t len, uint32_t now_us);
+
+/**
+ * @brief Time-driven part of the failsafe table: receiver timeout, and while navigation is
+ *        stale, one filter step per control period (at most IMCBF_APP_MAX_CATCHUP per call).
+ * @param[in,out] app initialised instance.
+ * @param[in] now_us current time, us.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_NOT_INITIALISED.
+ */
+imcbf_error_t imcbf_app_poll(imcbf_app_t *app, uint32_t now_us);
+
+/**
+ * @brief Counters of the app.
+ * @param[in] app instance.
+ * @param[out] out copy of the counters (zeros if app is NULL).
+ */
+void imcbf_app_counters(const imcbf_app_t *app, imcbf_app_counters_t *out);
+
+/**
+ * @brief Pilot input from receiver channels: the stick scales and the forward rate curve.
+ * @param[in] cfg validated configuration.
+ * @param[in] frame receiver channels.
+ * @param[out] u throttle 1 and desired body rates rad/s in B.
+ * @return IMCBF_OK or IMCBF_ERR_NULL_POINTER.
+ */
+imcbf_error_t imcbf_app_channels_to_input(const imcbf_app_config_t *cfg, const imcbf_rc_frame_t *frame,
+                                          imcbf_quad_input_t *u);
+
+/**
+ * @brief Stick channels for an input: the inverse rate curve and the stick scales, rounded to
+ *        the nearest value; sticks saturate at full deflection. Other channels are untouched.
+ * @param[in] cfg validated configuration.
+ * @param[in] u input (non-finite entries give the centre stick, or throttle 0).
+ * @param[in,out] frame the four stick channels are written.
+ * @return IMCBF_OK or IMCBF_ERR_NULL_POINTER.
+ */
+imcbf_error_t imcbf_app_input_to_channels(const imcbf_app_config_t *cfg, const imcbf_quad_input_t *u,
+                                          imcbf_rc_frame_t *frame);
+
+/**
+ * @brief Filter state from a VectorNav common-group packet (frames as documented above).
+ * @param[in] cfg validated configuration.
+ * @param[in] nav packet; needs quaternion, angular rate, position and velocity, and INS status
+ *            if cfg->ins_mode_mask is not 0xF.
+ * @param[out] x state in W and B.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_ARGUMENT_OUT_OF_RANGE (field missing,
+ *         INS mode not accepted; x untouched).
+ */
+imcbf_error_t imcbf_app_nav_to_state(const imcbf_app_config_t *cfg, const imcbf_vn_common_t *nav,
+                                     imcbf_quad_state_t *x);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* IMCBF_APP_H */

@@ -1,0 +1,28 @@
+# Run by the ctest test `qemu` (qemu_test.cmake): host replay and QEMU replay of the same stream,
+# then fw_compare. Writes host.txt, qemu.txt and qemu-compare.txt (the printed figures) to OUT.
+# Tolerance on h_I and lambda: 1e-9 (both builds are IEEE-754 double without contraction;
+# in practice they are bit-identical). Frames and integer telemetry must be equal.
+if(NOT EXISTS "${ELF}")
+  message("qemu: ${ELF} not found; build it with: cmake --preset qemu-m7 && cmake --build --preset qemu-m7")
+  cmake_language(EXIT 77)
+endif()
+execute_process(COMMAND ${HOST_REPLAY} ${STREAM} OUTPUT_FILE ${OUT}/host.txt RESULT_VARIABLE rc_host)
+if(NOT rc_host EQUAL 0)
+  message(FATAL_ERROR "host_replay failed (${rc_host})")
+endif()
+string(TIMESTAMP t0 "%s")
+execute_process(COMMAND ${QEMU} -M mps2-an500 -nographic -monitor none -serial none -icount shift=0
+                        -kernel ${ELF} -semihosting-config enable=on,target=native,arg=imcbf_qemu.elf,arg=${STREAM}
+                OUTPUT_FILE ${OUT}/qemu.txt RESULT_VARIABLE rc_qemu TIMEOUT 240)
+string(TIMESTAMP t1 "%s")
+math(EXPR secs "${t1} - ${t0}")
+if(NOT rc_qemu EQUAL 0)
+  message(FATAL_ERROR "the QEMU image exited with ${rc_qemu} (99: fault; 2, 3: arguments or stream file; 11..14: stream error)")
+endif()
+execute_process(COMMAND ${COMPARE} ${OUT}/host.txt ${OUT}/qemu.txt 1e-9 OUTPUT_VARIABLE report RESULT_VARIABLE rc_cmp)
+string(APPEND report "QEMU run: ${secs} s wall\n")
+file(WRITE ${OUT}/qemu-compare.txt "${report}")
+message("${report}")
+if(NOT rc_cmp EQUAL 0)
+  message(FATAL_ERROR "host and QEMU outputs differ (see ${OUT}/host.txt and ${OUT}/qemu.txt)")
+endif()
