@@ -191,6 +191,37 @@ imcbf_error_t imcbf_app_nav_to_state(const imcbf_app_config_t *cfg, const imcbf_
     return err;
 }
 
+imcbf_error_t imcbf_app_state_to_nav(const imcbf_app_config_t *cfg, const imcbf_quad_state_t *x, uint64_t time_ns,
+                                     uint16_t ins_status, imcbf_vn_common_t *nav)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if ((cfg != NULL) && (x != NULL) && (nav != NULL)) {
+        const double rad = 3.14159265358979323846 / 180.0;
+        (void)memset(nav, 0, sizeof(*nav));
+        nav->present = (uint16_t)((1UL << (uint32_t)IMCBF_VN_TIME_STARTUP) | (1UL << (uint32_t)IMCBF_VN_QUATERNION) |
+                                  (1UL << (uint32_t)IMCBF_VN_ANGULAR_RATE) | (1UL << (uint32_t)IMCBF_VN_POSITION) |
+                                  (1UL << (uint32_t)IMCBF_VN_VELOCITY) | (1UL << (uint32_t)IMCBF_VN_INS_STATUS));
+        nav->time_startup_ns = time_ns;
+        nav->quaternion[0] = x->q[0];
+        nav->quaternion[1] = x->q[1];
+        nav->quaternion[2] = -x->q[2];
+        nav->quaternion[3] = -x->q[3];
+        nav->angular_rate[0] = x->w[0];
+        nav->angular_rate[1] = -x->w[1];
+        nav->angular_rate[2] = -x->w[2];
+        nav->velocity_ned[0] = x->v[0];
+        nav->velocity_ned[1] = -x->v[1];
+        nav->velocity_ned[2] = -x->v[2];
+        nav->position_lla[0] = cfg->origin_lla[0] + ((double)x->p[0] / (IMCBF_APP_EARTH_RADIUS_M * rad));
+        nav->position_lla[1] = cfg->origin_lla[1] + ((-(double)x->p[1]) /
+                                                     (IMCBF_APP_EARTH_RADIUS_M * rad * cos(cfg->origin_lla[0] * rad)));
+        nav->position_lla[2] = cfg->origin_lla[2] + (double)x->p[2];
+        nav->ins_status = ins_status;
+        err = IMCBF_OK;
+    }
+    return err;
+}
+
 /* ------------------------------------------------------------------ the step */
 
 static uint32_t app_ready(const imcbf_app_t *app)

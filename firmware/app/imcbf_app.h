@@ -267,6 +267,20 @@ imcbf_error_t imcbf_app_input_to_channels(const imcbf_app_config_t *cfg, const i
 imcbf_error_t imcbf_app_nav_to_state(const imcbf_app_config_t *cfg, const imcbf_vn_common_t *nav,
                                      imcbf_quad_state_t *x);
 
+/**
+ * @brief The inverse of imcbf_app_nav_to_state, for tests and simulated sensors: a VectorNav
+ *        common-group packet (time, quaternion, angular rate, position, velocity, INS status)
+ *        that describes a state.
+ * @param[in] cfg validated configuration (origin).
+ * @param[in] x state in W and B.
+ * @param[in] time_ns sensor time, ns.
+ * @param[in] ins_status INS status word (bits 0..1: mode).
+ * @param[out] nav packet.
+ * @return IMCBF_OK or IMCBF_ERR_NULL_POINTER.
+ */
+imcbf_error_t imcbf_app_state_to_nav(const imcbf_app_config_t *cfg, const imcbf_quad_state_t *x, uint64_t time_ns,
+                                     uint16_t ins_status, imcbf_vn_common_t *nav);
+
 #ifdef __cplusplus
 }
 #endif

@@ -26,8 +26,6 @@
 #include "closedloop.h"
 #include "fw_replay.h"
 
-#define GEN_PI 3.14159265358979323846
-
 static const double origin[3] = {47.3977, 8.5456, 400.0};
 
 typedef struct {
@@ -88,29 +86,13 @@ static void emit(gen_t *g, fw_replay_t *r, uint32_t t_us, uint8_t port, const ui
     }
 }
 
-/** VectorNav packet of the plant state (frames of imcbf_app.h, inverted). */
-static uint32_t vn_packet(const imcbf_quad_state_t *x, uint64_t t_ns, uint16_t ins, uint8_t *out)
+/** VectorNav packet of the plant state (the app's frames, inverted). */
+static uint32_t vn_packet(const imcbf_app_config_t *acfg, const imcbf_quad_state_t *x, uint64_t t_ns, uint16_t ins,
+                          uint8_t *out)
 {
     imcbf_vn_common_t p;
-    memset(&p, 0, sizeof p);
-    p.present = (uint16_t)((1u << IMCBF_VN_TIME_STARTUP) | (1u << IMCBF_VN_QUATERNION) | (1u << IMCBF_VN_ANGULAR_RATE) |
-                           (1u << IMCBF_VN_POSITION) | (1u << IMCBF_VN_VELOCITY) | (1u << IMCBF_VN_INS_STATUS));
-    p.time_startup_ns = t_ns;
-    p.quaternion[0] = x->q[0];
-    p.quaternion[1] = x->q[1];
-    p.quaternion[2] = -x->q[2];
-    p.quaternion[3] = -x->q[3];
-    for (int i = 0; i < 3; i++) {
-        const double s = (i == 0) ? 1.0 : -1.0;
-        p.angular_rate[i] = (imcbf_real_t)(s * (double)x->w[i]);
-        p.velocity_ned[i] = (imcbf_real_t)(s * (double)x->v[i]);
-    }
-    const double rad = GEN_PI / 180.0;
-    p.position_lla[0] = origin[0] + (double)x->p[0] / (IMCBF_APP_EARTH_RADIUS_M * rad);
-    p.position_lla[1] = origin[1] + (-(double)x->p[1]) / (IMCBF_APP_EARTH_RADIUS_M * rad * cos(origin[0] * rad));
-    p.position_lla[2] = origin[2] + (double)x->p[2];
-    p.ins_status = ins;
     uint32_t n = 0;
+    imcbf_app_state_to_nav(acfg, x, t_ns, ins, &p);
     if (imcbf_vn_encode_common(&p, out, IMCBF_VN_MAX_PACKET, &n) != IMCBF_OK) {
         fprintf(stderr, "gen_stream: VectorNav encode failed\n");
         exit(1);
@@ -182,7 +164,7 @@ int main(int argc, char **argv)
         /* navigation packet of the state at t */
         if (!in_window(t, 6.0, 6.1)) {
             const uint16_t ins = in_window(t, 6.5, 6.52) ? 0x0005 : 0x0006; /* mode | GNSS fix */
-            uint32_t n = vn_packet(&x, (uint64_t)t_us * 1000ull, ins, b);
+            uint32_t n = vn_packet(&acfg, &x, (uint64_t)t_us * 1000ull, ins, b);
             if (in_window(t, 1.0, 1.2) && (k % 4 == 0)) {
                 b[5 + (k / 4) % (n - 8)] ^= (uint8_t)(1u << (k % 8)); /* payload bit flip: CRC error */
                 corrupted++;

@@ -5,6 +5,13 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh test
 jobs=2
+echo "=== qemu-m7: cross build of the QEMU mps2-an500 firmware image (compared by the ctest test qemu)"
+cmake --preset qemu-m7 >/dev/null
+cmake --build --preset qemu-m7 -j"$jobs" 2>&1 | tee build/qemu-m7.log >/dev/null
+if grep -qi "warning" build/qemu-m7.log; then
+  echo "qemu-m7 build printed warnings" >&2
+  exit 1
+fi
 for preset in default float asan; do
   echo "=== ${preset}: configure, build, ctest"
   cmake --preset "$preset" >/dev/null
@@ -12,6 +19,8 @@ for preset in default float asan; do
   # under ASan+UBSan the NLopt braking optimum takes minutes per scenario: skip label "slow"
   if [ "$preset" = asan ]; then ctest --preset "$preset" -LE slow; else ctest --preset "$preset"; fi
 done
+echo "=== qemu: host vs QEMU on the recorded stream (from the ctest test qemu of the default build)"
+cat build/default/firmware/qemu-m7/qemu-compare.txt
 echo "=== arm-m7: cross build of libimcbf.a with arm-none-eabi-gcc, warnings are errors"
 cmake --preset arm-m7 >/dev/null
 cmake --build --preset arm-m7 -j"$jobs" 2>&1 | tee build/arm-m7.log >/dev/null

@@ -1,0 +1,10 @@
+# Host tests of the application core (cmocka; the helpers of test/test_util.h).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+add_executable(test_app test_app.c)
+target_include_directories(test_app PRIVATE ${PROJECT_SOURCE_DIR}/test)
+target_link_libraries(test_app PRIVATE imcbf_app imcbf_closedloop PkgConfig::CMOCKA m)
+target_compile_options(test_app PRIVATE -Wall -Wextra -Werror -Wdouble-promotion)
+target_compile_definitions(test_app PRIVATE _GNU_SOURCE)
+add_test(NAME firmware_app COMMAND test_app)
+set_tests_properties(firmware_app PROPERTIES LABELS "unit;firmware")
