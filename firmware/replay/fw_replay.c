@@ -6,8 +6,8 @@
 
 #include <string.h>
 
-/** Text line buffer: the longest line is a frame (2 + 9 + 26 * 2 + 1 characters). */
-#define LINE_MAX (128U)
+/** Text line buffer: the longest line is a frame (2 + 26 * 2 + 1 characters). */
+#define LINE_MAX FW_LINE_MAX
 
 typedef struct {
     fw_write_fn wr;
@@ -79,9 +79,8 @@ static void on_frame(void *ctx, const uint8_t *bytes, uint32_t len)
     o->wr(o->wctx, l.buf, l.len);
 }
 
-static void on_telemetry(void *ctx, const imcbf_app_telemetry_t *t)
+uint32_t fw_format_telemetry(const imcbf_app_telemetry_t *t, char *buf)
 {
-    const out_ctx_t *o = (const out_ctx_t *)ctx;
     line_t l;
     l.len = 0U;
     put_char(&l, 'T');
@@ -94,7 +93,16 @@ static void on_telemetry(void *ctx, const imcbf_app_telemetry_t *t)
     put_field(&l, real_bits(t->lambda), 16U);
     put_field(&l, t->step_ticks, 8U);
     put_char(&l, '\n');
-    o->wr(o->wctx, l.buf, l.len);
+    (void)memcpy(buf, l.buf, l.len);
+    return l.len;
+}
+
+static void on_telemetry(void *ctx, const imcbf_app_telemetry_t *t)
+{
+    const out_ctx_t *o = (const out_ctx_t *)ctx;
+    char buf[LINE_MAX];
+    const uint32_t n = fw_format_telemetry(t, buf);
+    o->wr(o->wctx, buf, n);
 }
 
 void fw_replay_config(const double origin_lla[3], imcbf_app_config_t *app_cfg, imcbf_config_t *filter_cfg)

@@ -98,6 +98,18 @@ int32_t fw_replay_record(fw_replay_t *r, uint32_t time_us, uint32_t port, const 
 int32_t fw_replay_run(fw_read_fn rd, void *rctx, fw_write_fn wr, void *wctx, imcbf_app_counter_fn counter,
                       imcbf_app_t *app, imcbf_real_t *plan);
 
+/** @brief Longest output line, characters (a CRSF frame line). */
+#define FW_LINE_MAX (128U)
+
+/**
+ * @brief Format the `T` line of a step's telemetry (format above; used by the replay and by the
+ *        Teensy image's telemetry UART).
+ * @param[in] t telemetry.
+ * @param[out] buf at least FW_LINE_MAX characters; not NUL-terminated.
+ * @return characters written.
+ */
+uint32_t fw_format_telemetry(const imcbf_app_telemetry_t *t, char *buf);
+
 /**
  * @brief Little-endian double from 8 bytes (the stream's encoding).
  * @param[in] b 8 bytes.

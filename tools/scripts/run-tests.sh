@@ -29,6 +29,14 @@ if grep -qi "warning" build/arm-m7.log; then
   exit 1
 fi
 arm-none-eabi-size -t build/arm-m7/libimcbf.a | tail -n 1
+echo "=== teensy41: the Teensy 4.1 firmware image (.hex for teensy_loader_cli), warnings are errors; flash and RAM use"
+cmake --preset teensy41 >/dev/null
+cmake --build --preset teensy41 -j"$jobs" 2>&1 | tee build/teensy41.log >/dev/null
+if grep -qi "warning" build/teensy41.log; then
+  echo "teensy41 build printed warnings" >&2
+  exit 1
+fi
+grep "Teensy 4.1 image:" build/teensy41.log
 echo "=== no heap in the C library"
 bash tools/scripts/check-no-heap.sh build/arm-m7/libimcbf.a
 echo "=== libFuzzer: every target for 60 s (clang, ASan+UBSan, FE_INVALID and FE_DIVBYZERO trapped)"

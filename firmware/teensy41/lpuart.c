@@ -1,0 +1,173 @@
+/**
+ * @file lpuart.c
+ * @brief LPUART driver (RM chapter 49) for the three UARTs of the Teensy 4.1 image.
+ */
+#include "lpuart.h"
+
+#include "imxrt1062.h"
+
+#define RING (512U) /* power of two */
+#define UART_CLOCK_HZ (24000000UL)
+
+typedef struct {
+    uint32_t base;
+    uint32_t irq;
+    volatile uint32_t rx_head; /* written by the interrupt */
+    volatile uint32_t rx_tail; /* written by the main loop */
+    volatile uint32_t tx_head; /* written by the main loop */
+    volatile uint32_t tx_tail; /* written by the interrupt */
+    uint8_t rx[RING];
+    uint8_t tx[RING];
+} port_t;
+
+static port_t ports[FW_UART_COUNT] = {
+    {LPUART6_BASE, LPUART6_IRQ, 0U, 0U, 0U, 0U, {0U}, {0U}},
+    {LPUART4_BASE, LPUART4_IRQ, 0U, 0U, 0U, 0U, {0U}, {0U}},
+    {LPUART2_BASE, LPUART2_IRQ, 0U, 0U, 0U, 0U, {0U}, {0U}},
+};
+
+#define STAT_RXINV (1UL << 28)
+#define STAT_TDRE (1UL << 23)
+#define STAT_RDRF (1UL << 21)
+#define STAT_ERRORS ((1UL << 20) | (1UL << 19) | (1UL << 18) | (1UL << 17) | (1UL << 16))
+#define CTRL_TXINV (1UL << 28)
+#define CTRL_TIE (1UL << 23)
+#define CTRL_RIE (1UL << 21)
+#define CTRL_TE (1UL << 19)
+#define CTRL_RE (1UL << 18)
+#define CTRL_M (1UL << 4)
+#define CTRL_PE (1UL << 1)
+#define BAUD_BOTHEDGE (1UL << 17)
+#define BAUD_SBNS (1UL << 13)
+#define FIFO_TXFE (1UL << 7)
+#define FIFO_RXFE (1UL << 3)
+#define FIFO_RXIDEN_1 (1UL << 10)
+
+static void pins(fw_uart_t u)
+{
+    CCM_CCGR4 |= (3UL << 2); /* IOMUXC clock */
+    if (u == FW_UART_RX) {
+        CCM_CCGR3 |= (3UL << 6); /* LPUART6 */
+        IOMUXC_MUX_GPIO_AD_B0_03 = IOMUXC_MUX_ALT2;
+        IOMUXC_PAD_GPIO_AD_B0_03 = IOMUXC_PAD_UART;
+        IOMUXC_LPUART6_RX_SELECT_INPUT = 1U;
+        IOMUXC_MUX_GPIO_AD_B0_02 = IOMUXC_MUX_ALT2;
+        IOMUXC_PAD_GPIO_AD_B0_02 = IOMUXC_PAD_UART;
+        IOMUXC_LPUART6_TX_SELECT_INPUT = 1U;
+    } else if (u == FW_UART_NAV) {
+        CCM_CCGR1 |= (3UL << 24); /* LPUART4 */
+        IOMUXC_MUX_GPIO_B1_01 = IOMUXC_MUX_ALT2;
+        IOMUXC_PAD_GPIO_B1_01 = IOMUXC_PAD_UART;
+        IOMUXC_LPUART4_RX_SELECT_INPUT = 2U;
+        IOMUXC_MUX_GPIO_B1_00 = IOMUXC_MUX_ALT2;
+        IOMUXC_PAD_GPIO_B1_00 = IOMUXC_PAD_UART;
+    } else {
+        CCM_CCGR0 |= (3UL << 28); /* LPUART2 */
+        IOMUXC_MUX_GPIO_AD_B1_02 = IOMUXC_MUX_ALT2;
+        IOMUXC_PAD_GPIO_AD_B1_02 = IOMUXC_PAD_UART;
+    }
+}
+
+/** BAUD register for a rate: oversampling ratio 4..32 and divider with the smallest error. */
+static uint32_t baud_reg(uint32_t baud)
+{
+    uint32_t best_osr = 16U;
+    uint32_t best_sbr = 1U;
+    uint32_t best_err = 0xFFFFFFFFUL;
+    uint32_t osr;
+    for (osr = 4U; osr <= 32U; osr++) {
+        const uint32_t div = osr * baud;
+        uint32_t sbr = (UART_CLOCK_HZ + (div / 2U)) / div;
+        if (sbr < 1U) {
+            sbr = 1U;
+        }
+        if (sbr > 8191U) {
+            sbr = 8191U;
+        }
+        {
+            const uint32_t actual = UART_CLOCK_HZ / (osr * sbr);
+            const uint32_t err = (actual > baud) ? (actual - baud) : (baud - actual);
+            if (err < best_err) {
+                best_err = err;
+                best_osr = osr;
+                best_sbr = sbr;
+            }
+        }
+    }
+    return ((best_osr - 1U) << 24) | best_sbr | ((best_osr < 8U) ? BAUD_BOTHEDGE : 0U);
+}
+
+void lpuart_init(fw_uart_t u, uint32_t baud, uint32_t even_parity_2stop, uint32_t invert)
+{
+    port_t *p = &ports[u];
+    const uint32_t b = p->base;
+    pins(u);
+    LPUART_GLOBAL(b) = (1UL << 1); /* software reset */
+    LPUART_GLOBAL(b) = 0U;
+    LPUART_BAUD(b) = baud_reg(baud) | ((even_parity_2stop != 0U) ? BAUD_SBNS : 0U);
+    LPUART_FIFO(b) = FIFO_TXFE | FIFO_RXFE | FIFO_RXIDEN_1; /* RDRF also after one idle character */
+    LPUART_WATER(b) = 0U;
+    LPUART_STAT(b) = STAT_ERRORS | ((invert != 0U) ? STAT_RXINV : 0U);
+    /* 8E2: 9-bit frames with the parity as the ninth bit (M, PE, PT = 0 even) */
+    LPUART_CTRL(b) = CTRL_TE | CTRL_RE | CTRL_RIE | ((even_parity_2stop != 0U) ? (CTRL_M | CTRL_PE) : 0U) |
+                     ((invert != 0U) ? CTRL_TXINV : 0U);
+    NVIC_IPR_BYTE(p->irq) = 0x40U;
+    NVIC_ISER(p->irq / 32U) = (1UL << (p->irq % 32U));
+}
+
+static void service(port_t *p)
+{
+    const uint32_t b = p->base;
+    uint32_t n;
+    /* bounded: the RX FIFO has 4 entries, the TX FIFO 4 */
+    for (n = 0U; (n < 8U) && ((LPUART_STAT(b) & STAT_RDRF) != 0U); n++) {
+        const uint8_t d = (uint8_t)(LPUART_DATA(b) & 0xFFU);
+        const uint32_t h = p->rx_head;
+        if (((h + 1U) & (RING - 1U)) != p->rx_tail) {
+            p->rx[h] = d;
+            p->rx_head = (h + 1U) & (RING - 1U);
+        }
+    }
+    LPUART_STAT(b) = (LPUART_STAT(b) & STAT_RXINV) | STAT_ERRORS; /* clear error flags, keep RXINV */
+    if ((LPUART_CTRL(b) & CTRL_TIE) != 0U) {
+        for (n = 0U; (n < 8U) && ((LPUART_STAT(b) & STAT_TDRE) != 0U) && (p->tx_tail != p->tx_head); n++) {
+            LPUART_DATA(b) = p->tx[p->tx_tail];
+            p->tx_tail = (p->tx_tail + 1U) & (RING - 1U);
+        }
+        if (p->tx_tail == p->tx_head) {
+            LPUART_CTRL(b) &= ~CTRL_TIE;
+        }
+    }
+}
+
+void lpuart2_irq(void) { service(&ports[FW_UART_TEL]); }
+void lpuart4_irq(void) { service(&ports[FW_UART_NAV]); }
+void lpuart6_irq(void) { service(&ports[FW_UART_RX]); }
+
+uint32_t lpuart_read(fw_uart_t u, uint8_t *buf, uint32_t n)
+{
+    port_t *p = &ports[u];
+    uint32_t k = 0U;
+    while ((k < n) && (p->rx_tail != p->rx_head)) {
+        buf[k] = p->rx[p->rx_tail];
+        p->rx_tail = (p->rx_tail + 1U) & (RING - 1U);
+        k++;
+    }
+    return k;
+}
+
+uint32_t lpuart_write(fw_uart_t u, const uint8_t *buf, uint32_t n)
+{
+    port_t *p = &ports[u];
+    uint32_t k = 0U;
+    while ((k < n) && (((p->tx_head + 1U) & (RING - 1U)) != p->tx_tail)) {
+        p->tx[p->tx_head] = buf[k];
+        p->tx_head = (p->tx_head + 1U) & (RING - 1U);
+        k++;
+    }
+    /* enable the transmit interrupt with interrupts masked (the handler clears TIE) */
+    __asm__ volatile("cpsid i" ::: "memory");
+    LPUART_CTRL(p->base) |= CTRL_TIE;
+    __asm__ volatile("cpsie i" ::: "memory");
+    return k;
+}

@@ -1,0 +1,47 @@
+/**
+ * @file lpuart.h
+ * @brief Interrupt-driven LPUART driver of the Teensy 4.1 image: RX and TX ring buffers,
+ *        8N1 or 8E2, optional RX/TX inversion (SBUS needs no external inverter).
+ */
+#ifndef FW_LPUART_H
+#define FW_LPUART_H
+
+#include <stdint.h>
+
+/** @brief The UARTs the image uses. */
+typedef enum {
+    FW_UART_RX = 0,  /**< LPUART6 (Teensy Serial1): receiver in on pin 0, flight controller out on pin 1. */
+    FW_UART_NAV = 1, /**< LPUART4 (Serial2): VN-200 TX1 on pin 7, VN-200 RX1 on pin 8. */
+    FW_UART_TEL = 2, /**< LPUART2 (Serial3): telemetry out on pin 14. */
+    FW_UART_COUNT = 3
+} fw_uart_t;
+
+/**
+ * @brief Configure a UART (clock gate, pins, baud, framing, interrupt).
+ * @param[in] u the UART.
+ * @param[in] baud baud rate (from the 24 MHz UART clock; the best oversampling is chosen).
+ * @param[in] even_parity_2stop 1: 8E2 (SBUS), 0: 8N1.
+ * @param[in] invert 1: RX and TX inverted (SBUS).
+ */
+void lpuart_init(fw_uart_t u, uint32_t baud, uint32_t even_parity_2stop, uint32_t invert);
+
+/**
+ * @brief Take received bytes.
+ * @return bytes copied to buf (at most n).
+ */
+uint32_t lpuart_read(fw_uart_t u, uint8_t *buf, uint32_t n);
+
+/**
+ * @brief Queue bytes for transmission; drops what does not fit.
+ * @return bytes queued.
+ */
+uint32_t lpuart_write(fw_uart_t u, const uint8_t *buf, uint32_t n);
+
+/** @brief Interrupt handlers (vector table). */
+void lpuart2_irq(void);
+/** @brief Interrupt handler of LPUART4. */
+void lpuart4_irq(void);
+/** @brief Interrupt handler of LPUART6. */
+void lpuart6_irq(void);
+
+#endif

@@ -1,0 +1,115 @@
+/**
+ * @file startup.c
+ * @brief Reset of the Teensy 4.1 image: FlexRAM banks, stack, FPU, watchdog, code and data
+ *        copies, vector table, then main. Runs from flash (section .startup) until the code is in
+ *        ITCM.
+ */
+#include <stdint.h>
+
+#include "imxrt1062.h"
+#include "lpuart.h"
+
+extern uint32_t _stext, _etext, _stext_load, _sdata, _edata, _sdata_load, _sbss, _ebss, _estack;
+int main(void);
+void Reset_Handler(void);
+__attribute__((section(".startup"))) void Default_Handler(void);
+__attribute__((noreturn, section(".startup"))) void reset_continue(void);
+
+/* FlexRAM split (IOMUXC_GPR17 FLEXRAM_BANK_CFG, 2 bits per 32 KiB bank): banks 0-3 ITCM (11),
+ * banks 4-11 DTCM (10), banks 12-15 OCRAM (01) = 0x55AAAAFF. GPR14: CM7_CFGDTCMSZ 9 (256 KiB),
+ * CM7_CFGITCMSZ 8 (128 KiB). GPR16: FLEXRAM_BANK_CFG_SEL (bit 2) makes GPR17 the source, with
+ * INIT_ITCM_EN and INIT_DTCM_EN (bits 0, 1). This must happen before the stack (in DTCM) is used,
+ * so it is written without a stack; the one unavoidable piece of assembly of the image. */
+__attribute__((naked, section(".startup"))) void Reset_Handler(void)
+{
+    __asm__ volatile(
+        "ldr r0, =0x400AC044\n\t" /* IOMUXC_GPR_GPR17 */
+        "ldr r1, =0x55AAAAFF\n\t"
+        "str r1, [r0]\n\t"
+        "ldr r0, =0x400AC040\n\t" /* IOMUXC_GPR_GPR16 */
+        "ldr r1, [r0]\n\t"
+        "orr r1, r1, #7\n\t"
+        "str r1, [r0]\n\t"
+        "ldr r0, =0x400AC038\n\t" /* IOMUXC_GPR_GPR14 */
+        "ldr r1, [r0]\n\t"
+        "bic r1, r1, #0x00FF0000\n\t"
+        "orr r1, r1, #0x00980000\n\t"
+        "str r1, [r0]\n\t"
+        "dsb\n\t"
+        "isb\n\t"
+        "ldr r0, =_estack\n\t"
+        "mov sp, r0\n\t"
+        "b reset_continue\n\t"
+        ".ltorg");
+}
+
+#define IRQ_COUNT (160U)
+#define HANDLER(f) ((uintptr_t)(f))
+
+/** Vector table in flash (1 KiB aligned at 0x60001400): initial SP, system exceptions, IRQs. */
+__attribute__((used, section(".vectors"))) static const uintptr_t vectors[16U + IRQ_COUNT] = {
+    [0] = (uintptr_t)&_estack,
+    [1] = HANDLER(Reset_Handler),
+    [2] = HANDLER(Default_Handler), [3] = HANDLER(Default_Handler), [4] = HANDLER(Default_Handler),
+    [5] = HANDLER(Default_Handler), [6] = HANDLER(Default_Handler), [11] = HANDLER(Default_Handler),
+    [12] = HANDLER(Default_Handler), [14] = HANDLER(Default_Handler), [15] = HANDLER(Default_Handler),
+    [16U + LPUART2_IRQ] = HANDLER(lpuart2_irq),
+    [16U + LPUART4_IRQ] = HANDLER(lpuart4_irq),
+    [16U + LPUART6_IRQ] = HANDLER(lpuart6_irq),
+};
+
+void Default_Handler(void)
+{
+    for (;;) {
+        /* fault or unexpected interrupt: stop here (the flight controller sees no frames and
+           enters its own failsafe) */
+    }
+}
+
+void reset_continue(void)
+{
+    uint32_t n;
+    /* FPU before any floating-point instruction (CPACR CP10/CP11 full access) */
+    SCB_CPACR |= SCB_CPACR_FPU_FULL;
+    __asm__ volatile("dsb\n\tisb" ::: "memory");
+    /* RTWDOG (WDOG3) may be running out of reset: unlock (32-bit command mode), then disable
+       with UPDATE kept so that it can be re-enabled, and the longest timeout */
+    if ((RTWDOG_CS & (1UL << 13)) != 0U) {
+        RTWDOG_CNT = 0xD928C520UL;
+    } else {
+        RTWDOG_CNT = 0xC520UL;
+        RTWDOG_CNT = 0xD928UL;
+    }
+    RTWDOG_TOVAL = 0xFFFFUL;
+    RTWDOG_CS = (RTWDOG_CS & ~(1UL << 7)) | (1UL << 5) | (1UL << 13);
+    /* code and read-only data to ITCM, data to DTCM, bss cleared: word loops through volatile
+       pointers, so that the compiler does not call memcpy (which is not in ITCM yet) */
+    {
+        volatile uint32_t *dst = &_stext;
+        const volatile uint32_t *src = &_stext_load;
+        const uint32_t words = (uint32_t)(((uintptr_t)&_etext - (uintptr_t)&_stext) / 4U);
+        for (n = 0U; n < words; n++) {
+            dst[n] = src[n];
+        }
+    }
+    {
+        volatile uint32_t *dst = &_sdata;
+        const volatile uint32_t *src = &_sdata_load;
+        const uint32_t words = (uint32_t)(((uintptr_t)&_edata - (uintptr_t)&_sdata) / 4U);
+        for (n = 0U; n < words; n++) {
+            dst[n] = src[n];
+        }
+    }
+    {
+        volatile uint32_t *dst = &_sbss;
+        const uint32_t words = (uint32_t)(((uintptr_t)&_ebss - (uintptr_t)&_sbss) / 4U);
+        for (n = 0U; n < words; n++) {
+            dst[n] = 0U;
+        }
+    }
+    SCB_VTOR = (uint32_t)(uintptr_t)vectors;
+    __asm__ volatile("dsb\n\tisb" ::: "memory");
+    (void)main();
+    for (;;) {
+    }
+}

@@ -1,0 +1,71 @@
+/* Linker script of the Teensy 4.1 image (i.MX RT1062).
+ * FLASH: FlexSPI NOR at 0x60000000 (8 MiB; the last 64 KiB are left to the Teensy's EEPROM
+ * emulation and recovery area). Boot header at 0x60000000 (configuration block), 0x60001000
+ * (IVT), 0x60001020 (boot data); the vector table and startup code from 0x60001400.
+ * FlexRAM (512 KiB) is split by the startup (IOMUXC_GPR17): 128 KiB ITCM at 0x00000000 (all code
+ * and read-only data, copied from flash), 256 KiB DTCM at 0x20000000 (data, bss, stack),
+ * 128 KiB OCRAM (unused; OCRAM2 at 0x20200000 is unused too). */
+ENTRY(Reset_Handler)
+
+MEMORY
+{
+  ITCM  (rwx) : ORIGIN = 0x00000000, LENGTH = 128K
+  DTCM  (rwx) : ORIGIN = 0x20000000, LENGTH = 256K
+  FLASH (rx)  : ORIGIN = 0x60000000, LENGTH = 8128K
+}
+
+_stack_size = 0x4000;
+
+SECTIONS
+{
+  .boot :
+  {
+    KEEP(*(.flashconfig))
+    . = 0x1000;
+    KEEP(*(.ivt))
+    . = 0x1020;
+    KEEP(*(.bootdata))
+    . = 0x1400;
+    KEEP(*(.vectors))
+    *(.startup .startup.*)
+    . = ALIGN(8);
+  } > FLASH
+
+  .text : ALIGN(8)
+  {
+    _stext = .;
+    *(.text .text.*)
+    *(.rodata .rodata.*)
+    . = ALIGN(8);
+    _etext = .;
+  } > ITCM AT > FLASH
+  _stext_load = LOADADDR(.text);
+
+  .ARM.exidx : { *(.ARM.exidx* .gnu.linkonce.armexidx.*) } > FLASH
+
+  .data : ALIGN(8)
+  {
+    _sdata = .;
+    *(.data .data.*)
+    . = ALIGN(8);
+    _edata = .;
+  } > DTCM AT > FLASH
+  _sdata_load = LOADADDR(.data);
+
+  .bss (NOLOAD) : ALIGN(8)
+  {
+    _sbss = .;
+    *(.bss .bss.*)
+    *(COMMON)
+    . = ALIGN(8);
+    _ebss = .;
+  } > DTCM
+
+  .stack (NOLOAD) : ALIGN(8)
+  {
+    . = . + _stack_size;
+    _estack = .;
+  } > DTCM
+
+  _flash_image_len = LOADADDR(.data) + SIZEOF(.data) - ORIGIN(FLASH);
+}
