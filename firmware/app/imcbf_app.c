@@ -34,7 +34,11 @@ void imcbf_app_default_config(imcbf_app_config_t *cfg, imcbf_app_rx_protocol_t p
         }
         cfg->rx_timeout_us = 100000U;
         cfg->nav_stale_us = 3000U;
-        cfg->output_decimation = (cfg->rx_protocol == IMCBF_APP_RX_SBUS) ? 2U : 1U;
+        if (cfg->rx_protocol == IMCBF_APP_RX_SBUS) {
+            cfg->output_decimation = 2U; /* a frame takes 3 ms on the wire */
+        } else {
+            cfg->output_decimation = 1U;
+        }
         cfg->ins_mode_mask = 0x04U;
         cfg->origin_lla[0] = 0.0;
         cfg->origin_lla[1] = 0.0;
@@ -42,7 +46,7 @@ void imcbf_app_default_config(imcbf_app_config_t *cfg, imcbf_app_rx_protocol_t p
     }
 }
 
-static uint32_t in_range(imcbf_real_t v, imcbf_real_t lo, imcbf_real_t hi)
+static uint32_t app_in_range(imcbf_real_t v, imcbf_real_t lo, imcbf_real_t hi)
 {
     return ((imcbf_is_finite(v) != 0U) && (v >= lo) && (v <= hi)) ? 1U : 0U;
 }
@@ -71,8 +75,8 @@ imcbf_error_t imcbf_app_validate_config(const imcbf_app_config_t *cfg)
         ok &= ((cfg->ch_arm < IMCBF_RC_CHANNELS) && (cfg->ch_filter < IMCBF_RC_CHANNELS)) ? 1U : 0U;
         ok &= (cfg->switch_threshold <= IMCBF_RC_VALUE_MAX) ? 1U : 0U;
         for (i = 0U; i < 3U; i++) {
-            ok &= in_range(cfg->rates[i].rc_rate, IMCBF_REAL(0.01), IMCBF_REAL(2.55));
-            ok &= in_range(cfg->rates[i].super_rate, IMCBF_REAL(0.0), IMCBF_REAL(0.95));
+            ok &= app_in_range(cfg->rates[i].rc_rate, IMCBF_REAL(0.01), IMCBF_REAL(2.55));
+            ok &= app_in_range(cfg->rates[i].super_rate, IMCBF_REAL(0.0), IMCBF_REAL(0.95));
         }
         ok &= ((cfg->rx_timeout_us >= 1000U) && (cfg->rx_timeout_us <= 10000000U)) ? 1U : 0U;
         ok &= ((cfg->nav_stale_us >= 1000U) && (cfg->nav_stale_us <= 10000000U)) ? 1U : 0U;
@@ -159,9 +163,9 @@ imcbf_error_t imcbf_app_nav_to_state(const imcbf_app_config_t *cfg, const imcbf_
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if ((cfg != NULL) && (nav != NULL) && (x != NULL)) {
-        const uint32_t need = (1UL << (uint32_t)IMCBF_VN_QUATERNION) | (1UL << (uint32_t)IMCBF_VN_ANGULAR_RATE) |
-                              (1UL << (uint32_t)IMCBF_VN_POSITION) | (1UL << (uint32_t)IMCBF_VN_VELOCITY);
-        const uint32_t has_status = (((uint32_t)nav->present & (1UL << (uint32_t)IMCBF_VN_INS_STATUS)) != 0U) ? 1U : 0U;
+        const uint32_t need = ((uint32_t)1U << (uint32_t)IMCBF_VN_QUATERNION) | ((uint32_t)1U << (uint32_t)IMCBF_VN_ANGULAR_RATE) |
+                              ((uint32_t)1U << (uint32_t)IMCBF_VN_POSITION) | ((uint32_t)1U << (uint32_t)IMCBF_VN_VELOCITY);
+        const uint32_t has_status = (((uint32_t)nav->present & ((uint32_t)1U << (uint32_t)IMCBF_VN_INS_STATUS)) != 0U) ? 1U : 0U;
         const uint32_t mode = (uint32_t)nav->ins_status & 0x3U;
         const uint32_t mode_ok = (has_status != 0U) ? ((((uint32_t)cfg->ins_mode_mask >> mode) & 1U))
                                                     : ((((uint32_t)cfg->ins_mode_mask & 0x0FU) == 0x0FU) ? 1U : 0U);
@@ -198,9 +202,10 @@ imcbf_error_t imcbf_app_state_to_nav(const imcbf_app_config_t *cfg, const imcbf_
     if ((cfg != NULL) && (x != NULL) && (nav != NULL)) {
         const double rad = 3.14159265358979323846 / 180.0;
         (void)memset(nav, 0, sizeof(*nav));
-        nav->present = (uint16_t)((1UL << (uint32_t)IMCBF_VN_TIME_STARTUP) | (1UL << (uint32_t)IMCBF_VN_QUATERNION) |
-                                  (1UL << (uint32_t)IMCBF_VN_ANGULAR_RATE) | (1UL << (uint32_t)IMCBF_VN_POSITION) |
-                                  (1UL << (uint32_t)IMCBF_VN_VELOCITY) | (1UL << (uint32_t)IMCBF_VN_INS_STATUS));
+        const uint32_t fields = ((uint32_t)1U << (uint32_t)IMCBF_VN_TIME_STARTUP) | ((uint32_t)1U << (uint32_t)IMCBF_VN_QUATERNION) |
+                                ((uint32_t)1U << (uint32_t)IMCBF_VN_ANGULAR_RATE) | ((uint32_t)1U << (uint32_t)IMCBF_VN_POSITION) |
+                                ((uint32_t)1U << (uint32_t)IMCBF_VN_VELOCITY) | ((uint32_t)1U << (uint32_t)IMCBF_VN_INS_STATUS);
+        nav->present = (uint16_t)fields;
         nav->time_startup_ns = time_ns;
         nav->quaternion[0] = x->q[0];
         nav->quaternion[1] = x->q[1];
@@ -277,6 +282,7 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
     const uint32_t flagged = (app->rx_have != 0U) ? rx_flagged(&app->rx) : 0U;
     const uint32_t sticks_valid = ((app->rx_have != 0U) && (lost == 0U) && (flagged == 0U)) ? 1U : 0U;
     const uint32_t enforcing = ((app->rx_have != 0U) && (app->armed != 0U) && (app->filter_on != 0U)) ? 1U : 0U;
+    const uint32_t stale = (x == NULL) ? 1U : 0U;
     imcbf_error_t err;
 
     if (sticks_valid != 0U) {
@@ -300,7 +306,8 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
     }
 
     if ((app->rx_have != 0U) && ((app->steps % app->cfg.output_decimation) == 0U)) {
-        imcbf_rc_frame_t f = app->rx;
+        imcbf_rc_frame_t f;
+        f = app->rx;
         if (lost != 0U) {
             f.frame_lost = 1U;
             f.failsafe = 1U;
@@ -321,12 +328,10 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
     tel.lambda = diag.lambda;
     tel.status = (uint32_t)diag.status;
     tel.error = (uint32_t)err;
-    tel.flags = ((app->armed != 0U) ? (uint32_t)IMCBF_APP_FLAG_ARMED : 0U) |
-                ((app->filter_on != 0U) ? (uint32_t)IMCBF_APP_FLAG_FILTER_ON : 0U) |
-                ((enforcing != 0U) ? (uint32_t)IMCBF_APP_FLAG_ENFORCING : 0U) |
-                ((flagged != 0U) ? (uint32_t)IMCBF_APP_FLAG_RX_FAILSAFE : 0U) |
-                ((lost != 0U) ? (uint32_t)IMCBF_APP_FLAG_RX_LOST : 0U) |
-                ((x == NULL) ? (uint32_t)IMCBF_APP_FLAG_NAV_STALE : 0U);
+    /* every condition below is 0 or 1 */
+    tel.flags = (app->armed * IMCBF_APP_FLAG_ARMED) | (app->filter_on * IMCBF_APP_FLAG_FILTER_ON) |
+                (enforcing * IMCBF_APP_FLAG_ENFORCING) | (flagged * IMCBF_APP_FLAG_RX_FAILSAFE) |
+                (lost * IMCBF_APP_FLAG_RX_LOST) | (stale * IMCBF_APP_FLAG_NAV_STALE);
     tel.step_ticks = t1 - t0;
     tel.applied = out;
     if (app->io.telemetry != NULL) {
@@ -355,7 +360,8 @@ imcbf_error_t imcbf_app_init(imcbf_app_t *app, const imcbf_app_config_t *cfg, co
         if (err == IMCBF_OK) {
             app->cfg = *cfg;
             /* control_period was validated by imcbf_filter_init (positive, at most 1 s) */
-            app->period_us = (uint32_t)((filter_cfg->settings.control_period * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5));
+            const imcbf_real_t period_us = (filter_cfg->settings.control_period * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5);
+            app->period_us = (uint32_t)period_us;
             if (io != NULL) {
                 app->io = *io;
             }

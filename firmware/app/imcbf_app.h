@@ -35,7 +35,8 @@
 #ifndef IMCBF_APP_H
 #define IMCBF_APP_H
 
-#include "imcbf/imcbf.h"
+#include "imcbf/imcbf_filter.h"
+#include "imcbf/imcbf_protocol.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -80,15 +81,18 @@ typedef struct {
     double origin_lla[3];    /**< Origin of W: latitude deg, longitude deg, altitude m. Default 0, 0, 0. */
 } imcbf_app_config_t;
 
-/** @brief Telemetry flags (bits of imcbf_app_telemetry_t::flags). */
-typedef enum {
-    IMCBF_APP_FLAG_ARMED = 1,       /**< Armed (switch or latched). */
-    IMCBF_APP_FLAG_FILTER_ON = 2,   /**< Filter switch on (or latched). */
-    IMCBF_APP_FLAG_ENFORCING = 4,   /**< Output channels come from the filter. */
-    IMCBF_APP_FLAG_RX_FAILSAFE = 8, /**< Last receiver frame had the failsafe or frame-lost flag. */
-    IMCBF_APP_FLAG_RX_LOST = 16,    /**< No valid receiver frame for rx_timeout_us. */
-    IMCBF_APP_FLAG_NAV_STALE = 32   /**< Step run without navigation (stale or never received). */
-} imcbf_app_flag_t;
+/** @brief Telemetry flag: armed (switch or latched). */
+#define IMCBF_APP_FLAG_ARMED (1U)
+/** @brief Telemetry flag: filter switch on (or latched). */
+#define IMCBF_APP_FLAG_FILTER_ON (2U)
+/** @brief Telemetry flag: the output channels come from the filter. */
+#define IMCBF_APP_FLAG_ENFORCING (4U)
+/** @brief Telemetry flag: the last receiver frame had the failsafe or frame-lost flag. */
+#define IMCBF_APP_FLAG_RX_FAILSAFE (8U)
+/** @brief Telemetry flag: no valid receiver frame for rx_timeout_us. */
+#define IMCBF_APP_FLAG_RX_LOST (16U)
+/** @brief Telemetry flag: step run without navigation (stale or never received). */
+#define IMCBF_APP_FLAG_NAV_STALE (32U)
 
 /** @brief Telemetry of one filter step. */
 typedef struct {
@@ -98,7 +102,7 @@ typedef struct {
     imcbf_real_t lambda;    /**< Blending factor lambda, 1. */
     uint32_t status;        /**< imcbf_status_t of the step. */
     uint32_t error;         /**< imcbf_error_t returned by imcbf_filter_step. */
-    uint32_t flags;         /**< Bits of imcbf_app_flag_t. */
+    uint32_t flags;         /**< IMCBF_APP_FLAG_* bits. */
     uint32_t step_ticks;    /**< Duration of imcbf_filter_step in the wrapper's counter units
                                  (Teensy: CPU cycles; QEMU: instructions; 0 without a counter). */
     imcbf_quad_input_t applied; /**< Filter output (throttle 1, rates rad/s in B). */

@@ -32,7 +32,8 @@ static void put_hex(line_t *l, uint64_t v, uint32_t digits)
     static const char hex[] = "0123456789abcdef";
     uint32_t i;
     for (i = digits; i > 0U; i--) {
-        put_char(l, hex[(uint32_t)((v >> (4U * (i - 1U))) & 0xFU)]);
+        const uint32_t shift = 4U * (i - 1U);
+        put_char(l, hex[(uint32_t)((v >> shift) & 0xFU)]);
     }
 }
 
@@ -57,7 +58,8 @@ double fw_get_f64(const uint8_t *b)
     double d;
     uint32_t i;
     for (i = 0U; i < 8U; i++) {
-        v |= (uint64_t)b[i] << (8U * i);
+        const uint32_t shift = 8U * i;
+        v |= (uint64_t)b[i] << shift;
     }
     /* cppcheck-suppress misra-c2012-21.15 ; MISRA.md D6: IEEE-754 bits of a real */
     (void)memcpy(&d, &v, sizeof(d));
@@ -66,6 +68,7 @@ double fw_get_f64(const uint8_t *b)
 
 static void on_frame(void *ctx, const uint8_t *bytes, uint32_t len)
 {
+    /* cppcheck-suppress misra-c2012-11.5 ; MISRA.md D2: the app's callback context is the out_ctx_t set in fw_replay_run */
     const out_ctx_t *o = (const out_ctx_t *)ctx;
     line_t l;
     uint32_t i;
@@ -99,6 +102,7 @@ uint32_t fw_format_telemetry(const imcbf_app_telemetry_t *t, char *buf)
 
 static void on_telemetry(void *ctx, const imcbf_app_telemetry_t *t)
 {
+    /* cppcheck-suppress misra-c2012-11.5 ; MISRA.md D2: the app's callback context is the out_ctx_t set in fw_replay_run */
     const out_ctx_t *o = (const out_ctx_t *)ctx;
     char buf[LINE_MAX];
     const uint32_t n = fw_format_telemetry(t, buf);
@@ -120,13 +124,12 @@ int32_t fw_replay_record(fw_replay_t *r, uint32_t time_us, uint32_t port, const 
     if ((r->have_prev != 0U) && ((time_us - r->prev_us) > FW_REPLAY_MAX_GAP_US)) {
         rc = -1; /* backwards in time (wraps to a huge gap) or an implausible gap */
     } else {
-        if (r->have_prev != 0U) {
-            uint32_t t = r->prev_us + FW_REPLAY_POLL_US;
+        if ((r->have_prev != 0U) && (time_us != r->prev_us)) {
+            /* polls strictly between the records: at most FW_REPLAY_MAX_GAP_US / FW_REPLAY_POLL_US */
+            const uint32_t polls = ((time_us - r->prev_us) - 1U) / FW_REPLAY_POLL_US;
             uint32_t n;
-            /* at most FW_REPLAY_MAX_GAP_US / FW_REPLAY_POLL_US polls */
-            for (n = 0U; (n < (FW_REPLAY_MAX_GAP_US / FW_REPLAY_POLL_US)) && ((int32_t)(time_us - t) > 0); n++) {
-                (void)imcbf_app_poll(r->app, t);
-                t += FW_REPLAY_POLL_US;
+            for (n = 1U; n <= polls; n++) {
+                (void)imcbf_app_poll(r->app, r->prev_us + (n * FW_REPLAY_POLL_US));
             }
         }
         (void)imcbf_app_poll(r->app, time_us);
@@ -152,8 +155,16 @@ int32_t fw_replay_run(fw_read_fn rd, void *rctx, fw_write_fn wr, void *wctx, imc
     out_ctx_t o;
     o.wr = wr;
     o.wctx = wctx;
-    if ((rd(rctx, hdr, FW_STREAM_HEADER_LEN) != (int32_t)FW_STREAM_HEADER_LEN) ||
-        (memcmp(hdr, FW_STREAM_MAGIC, 8U) != 0)) {
+    static const char magic[] = FW_STREAM_MAGIC;
+    uint32_t magic_ok = 0U;
+    if (rd(rctx, hdr, FW_STREAM_HEADER_LEN) == (int32_t)FW_STREAM_HEADER_LEN) {
+        uint32_t i;
+        magic_ok = 1U;
+        for (i = 0U; i < 8U; i++) {
+            magic_ok &= (hdr[i] == (uint8_t)magic[i]) ? 1U : 0U;
+        }
+    }
+    if (magic_ok == 0U) {
         rc = -1;
     } else {
         const double origin[3] = {fw_get_f64(&hdr[8]), fw_get_f64(&hdr[16]), fw_get_f64(&hdr[24])};
@@ -182,8 +193,10 @@ int32_t fw_replay_run(fw_read_fn rd, void *rctx, fw_write_fn wr, void *wctx, imc
             const int32_t n = rd(rctx, rh, FW_STREAM_RECORD_HEADER_LEN);
             if (n == 0) {
                 done = 1U;
+            } else if (n < 0) {
+                rc = -3;
             } else if (n != (int32_t)FW_STREAM_RECORD_HEADER_LEN) {
-                rc = (n < 0) ? -3 : -2;
+                rc = -2;
             } else {
                 const uint32_t t = (uint32_t)rh[0] | ((uint32_t)rh[1] << 8U) | ((uint32_t)rh[2] << 16U) |
                                    ((uint32_t)rh[3] << 24U);

@@ -68,14 +68,15 @@ static void pins(fw_uart_t u)
     }
 }
 
-/** BAUD register for a rate: oversampling ratio 4..32 and divider with the smallest error. */
+/** BAUD register for a rate: oversampling ratio 4..32 and divider with the smallest error (the
+ *  highest ratio among equals, for the best sampling of each bit). */
 static uint32_t baud_reg(uint32_t baud)
 {
     uint32_t best_osr = 16U;
     uint32_t best_sbr = 1U;
     uint32_t best_err = 0xFFFFFFFFUL;
     uint32_t osr;
-    for (osr = 4U; osr <= 32U; osr++) {
+    for (osr = 32U; osr >= 4U; osr--) {
         const uint32_t div = osr * baud;
         uint32_t sbr = (UART_CLOCK_HZ + (div / 2U)) / div;
         if (sbr < 1U) {

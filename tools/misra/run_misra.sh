@@ -2,7 +2,8 @@
 # run_misra.sh: MISRA C:2012 check of the imcbf C library with cppcheck's MISRA addon.
 #
 # Usage (from anywhere):
-#     tools/misra/run_misra.sh                      check lib/*.c (and the headers they include)
+#     tools/misra/run_misra.sh                      check lib/*.c, firmware/app/*.c and
+#                                                   firmware/replay/fw_replay.c (and their headers)
 #     tools/misra/run_misra.sh --verify-rule-texts  check that rule-texts.txt covers every rule
 #                                                   the addon knows, then exit
 #
@@ -84,7 +85,7 @@ printf '{ "script": "misra.py", "args": [ "--rule-texts=%s" ] }\n' "${rule_texts
 
 cd "${root}"
 shopt -s nullglob
-sources=(lib/*.c)
+sources=(lib/*.c firmware/app/*.c firmware/replay/fw_replay.c)
 if [ "${#sources[@]}" -eq 0 ]; then
     echo "run_misra.sh: no sources in ${root}/lib" >&2
     exit 2
@@ -94,7 +95,7 @@ echo "run_misra.sh: ${version} --addon=misra on ${#sources[@]} files in ${root}/
 rc=0
 "${cppcheck_bin}" \
     --std=c11 --language=c \
-    -I include -I lib \
+    -I include -I lib -I firmware/app -I firmware/replay \
     --addon="${tmp}/misra.json" \
     --suppressions-list="${suppressions}" \
     --inline-suppr \

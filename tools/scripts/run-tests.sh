@@ -20,7 +20,7 @@ for preset in default float asan; do
   if [ "$preset" = asan ]; then ctest --preset "$preset" -LE slow; else ctest --preset "$preset"; fi
 done
 echo "=== qemu: host vs QEMU on the recorded stream (from the ctest test qemu of the default build)"
-cat build/default/firmware/qemu-m7/qemu-compare.txt
+cat build/default/firmware/qemu-compare.txt
 echo "=== arm-m7: cross build of libimcbf.a with arm-none-eabi-gcc, warnings are errors"
 cmake --preset arm-m7 >/dev/null
 cmake --build --preset arm-m7 -j"$jobs" 2>&1 | tee build/arm-m7.log >/dev/null
