@@ -30,7 +30,10 @@
 /** @brief Start SysTick: processor clock, reload 0xFFFFFF, no interrupt. */
 void icount_init(void);
 
-/** @brief Free-running instruction count (ticks x ICOUNT_PER_TICK), modulo 2^32. */
+/**
+ * @brief Free-running instruction count.
+ * @return ticks x ICOUNT_PER_TICK since icount_init(), modulo 2^32.
+ */
 uint32_t icount_now(void);
 
 /**
