@@ -573,6 +573,55 @@ static void test_decimation_and_crsf(void **state)
     assert_int_equal(cap.frames, 3U);
 }
 
+/** Garbage and hostile packets on both UARTs, random time steps: every output stays defined. */
+static void test_random_input(void **state)
+{
+    (void)state;
+    setup_app(IMCBF_APP_RX_SBUS, 1);
+    uint64_t rng = 777;
+    uint32_t t = 1000;
+    uint8_t b[IMCBF_VN_MAX_PACKET];
+    for (uint32_t it = 0; it < 20000; it++) {
+        const double r = cl_uniform(&rng);
+        t += (uint32_t)(cl_uniform(&rng) * 3000.0);
+        assert_int_equal(imcbf_app_poll(&app, t), IMCBF_OK);
+        if (r < 0.15) {
+            /* a valid navigation packet of a random, possibly absurd state */
+            imcbf_quad_state_t x;
+            hover_state(&x);
+            const double pick = cl_uniform(&rng);
+            x.p[0] = (imcbf_real_t)((cl_uniform(&rng) - 0.5) * 200.0);
+            x.v[0] = (imcbf_real_t)((cl_uniform(&rng) - 0.5) * 80.0);
+            if (pick < 0.1) x.v[1] = (imcbf_real_t)NAN;
+            if (pick > 0.9) x.q[0] = (imcbf_real_t)5.0;
+            const uint32_t n = nav_bytes(&x, (uint16_t)(cl_uniform(&rng) < 0.9 ? 6 : 5), b);
+            assert_int_equal(imcbf_app_nav_bytes(&app, b, n, t), IMCBF_OK);
+        } else if (r < 0.3) {
+            /* a valid receiver frame with random channels and flags */
+            imcbf_rc_frame_t f;
+            memset(&f, 0, sizeof f);
+            for (int c = 0; c < 16; c++) f.channels[c] = (uint16_t)(cl_uniform(&rng) * 2048.0);
+            f.failsafe = (uint8_t)(cl_uniform(&rng) < 0.2);
+            f.frame_lost = (uint8_t)(cl_uniform(&rng) < 0.2);
+            send_rx(&f, t);
+        } else {
+            const uint32_t n = 1U + (uint32_t)(cl_uniform(&rng) * 63.0);
+            for (uint32_t i = 0; i < n; i++) b[i] = (uint8_t)(cl_uniform(&rng) * 256.0);
+            if (r < 0.65) {
+                assert_int_equal(imcbf_app_rx_bytes(&app, b, n, t), IMCBF_OK);
+            } else {
+                assert_int_equal(imcbf_app_nav_bytes(&app, b, n, t), IMCBF_OK);
+            }
+        }
+        if (cap.last_len > 0) {
+            imcbf_rc_frame_t out;
+            decode_last(&out); /* every frame sent is a well-formed SBUS frame */
+        }
+        assert_true(cap.tel.lambda >= 0 && cap.tel.lambda <= 1);
+    }
+    assert_true(cap.tels > 1000U && cap.stale_tels > 100U && cap.frames > 1000U);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -589,6 +638,7 @@ int main(void)
         cmocka_unit_test(test_row_bad_nav),
         cmocka_unit_test(test_row_rx_garbage),
         cmocka_unit_test(test_decimation_and_crsf),
+        cmocka_unit_test(test_random_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
