@@ -1,11 +1,26 @@
 # QEMU mps2-an500 image (Cortex-M7, FPv5-D16): the application core replaying a recorded stream
 # over semihosting. Built by `cmake --preset qemu-m7`; run by the ctest test `qemu` of the host
 # build (qemu_test.cmake).
-add_executable(imcbf_qemu startup.c semihost.c icount.c main.c)
-set_target_properties(imcbf_qemu PROPERTIES SUFFIX ".elf")
+#
+# The runtime (startup, semihosting, instruction counter) is a library of its own, and
+# imcbf_qemu_executable() links any program into an mps2-an500 image: a benchmark only needs its
+# own main() (return value = exit code of qemu-system-arm), e.g.
+#   add_executable(bench_step bench_step.c)
+#   imcbf_qemu_executable(bench_step)
+add_library(imcbf_qemu_rt STATIC startup.c semihost.c icount.c)
+target_include_directories(imcbf_qemu_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(imcbf_qemu_rt PRIVATE ${IMCBF_WARNINGS})
+
+function(imcbf_qemu_executable target)
+  set_target_properties(${target} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/mps2_an500.ld)
+  # whole archive: Reset_Handler and the vector table are only referenced by the linker script
+  target_link_libraries(${target} PRIVATE -Wl,--whole-archive imcbf_qemu_rt -Wl,--no-whole-archive)
+  target_compile_options(${target} PRIVATE ${IMCBF_WARNINGS})
+  target_link_options(${target} PRIVATE -T${CMAKE_CURRENT_FUNCTION_LIST_DIR}/mps2_an500.ld -nostartfiles
+                      --specs=nano.specs --specs=nosys.specs -Wl,--gc-sections -Wl,-Map=${target}.map)
+  add_custom_command(TARGET ${target} POST_BUILD COMMAND ${IMCBF_SIZE} ${target}.elf VERBATIM)
+endfunction()
+
+add_executable(imcbf_qemu main.c)
 target_link_libraries(imcbf_qemu PRIVATE imcbf_replay)
-target_compile_options(imcbf_qemu PRIVATE ${IMCBF_WARNINGS})
-target_link_options(imcbf_qemu PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an500.ld -nostartfiles
-                    --specs=nano.specs --specs=nosys.specs -Wl,--gc-sections -Wl,-Map=imcbf_qemu.map)
-set_target_properties(imcbf_qemu PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an500.ld)
-add_custom_command(TARGET imcbf_qemu POST_BUILD COMMAND ${IMCBF_SIZE} imcbf_qemu.elf VERBATIM)
+imcbf_qemu_executable(imcbf_qemu)
