@@ -281,7 +281,9 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
     const uint32_t lost = rx_lost(app, now_us);
     const uint32_t flagged = (app->rx_have != 0U) ? rx_flagged(&app->rx) : 0U;
     const uint32_t sticks_valid = ((app->rx_have != 0U) && (lost == 0U) && (flagged == 0U)) ? 1U : 0U;
-    const uint32_t enforcing = ((app->rx_have != 0U) && (app->armed != 0U) && (app->filter_on != 0U)) ? 1U : 0U;
+    /* no enforcing before the first valid navigation packet: there is no state and no plan yet */
+    const uint32_t enforcing =
+        ((app->rx_have != 0U) && (app->armed != 0U) && (app->filter_on != 0U) && (app->nav_have != 0U)) ? 1U : 0U;
     const uint32_t stale = (x == NULL) ? 1U : 0U;
     imcbf_error_t err;
 

@@ -28,6 +28,7 @@
  * | frame with failsafe or frame-lost flag | neutral: throttle 0, zero rates | latched from the last frame without flags | as above | the frame's, unchanged |
  * | no valid frame for rx_timeout_us (after a first one) | neutral | latched | as above, from the last frame | the last frame's, with frame lost and failsafe set |
  * | no valid frame since start | (no output) | disarmed | nothing is sent | - |
+ * | no valid navigation packet since start | as above | as above | the frame unchanged (no state, no plan: the filter cannot act) | as above |
  * | navigation stale for more than nav_stale_us | as above | as above | the app steps the filter itself every control period with no state: the library follows its last certified plan, then holds the last output (status REJECTED_HOLD) | as above |
  * | navigation packet with a bad CRC, missing fields or an INS mode not accepted | - | - | packet dropped, counted; it does not refresh the navigation time | - |
  * | corrupted receiver bytes | - | - | the decoder resynchronises; frames with a bad CRC or framing are dropped | - |

@@ -450,7 +450,30 @@ static void test_row_no_rx(void **state)
     assert_int_equal(cap.tel.flags & (IMCBF_APP_FLAG_ARMED | IMCBF_APP_FLAG_ENFORCING), 0U);
 }
 
-/** Row 5: navigation stale: the app steps every period without a state; plan followed. */
+/** Row 5: no navigation since start: armed and on, the frame still passes unchanged. */
+static void test_row_no_nav_yet(void **state)
+{
+    (void)state;
+    setup_app(IMCBF_APP_RX_SBUS, 1);
+    imcbf_rc_frame_t f;
+    uint8_t sent[IMCBF_SBUS_FRAME_LEN];
+    sticks(&f, 0.1, 0.0, 0.0, 0.0, 1, 1);
+    assert_int_equal(imcbf_sbus_encode(&f, sent), IMCBF_OK);
+    send_rx(&f, 1000);
+    for (uint32_t t = 1500; t < 20000; t += 500) assert_int_equal(imcbf_app_poll(&app, t), IMCBF_OK);
+    assert_true(cap.frames > 5U);
+    assert_memory_equal(cap.last, sent, IMCBF_SBUS_FRAME_LEN);
+    assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
+    assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_NAV_STALE, 0U);
+    assert_int_equal(cap.tels, cap.stale_tels);
+    /* the first navigation packet starts the enforcing */
+    imcbf_quad_state_t x;
+    hover_state(&x);
+    send_nav(&x, 20100);
+    assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
+}
+
+/** Row 6: navigation stale: the app steps every period without a state; plan followed. */
 static void test_row_nav_stale(void **state)
 {
     (void)state;
@@ -489,7 +512,7 @@ static void test_row_nav_stale(void **state)
     assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_NAV_STALE, 0U);
 }
 
-/** Row 6: bad navigation packets are dropped, counted, and do not refresh the navigation time. */
+/** Row 7: bad navigation packets are dropped, counted, and do not refresh the navigation time. */
 static void test_row_bad_nav(void **state)
 {
     (void)state;
@@ -518,7 +541,7 @@ static void test_row_bad_nav(void **state)
     assert_int_equal(cap.tel.error, IMCBF_ERR_NONFINITE_STATE);
 }
 
-/** Row 7: corrupted receiver bytes: no frame from garbage, resynchronisation after an idle gap. */
+/** Row 8: corrupted receiver bytes: no frame from garbage, resynchronisation after an idle gap. */
 static void test_row_rx_garbage(void **state)
 {
     (void)state;
@@ -634,6 +657,7 @@ int main(void)
         cmocka_unit_test(test_row_rx_failsafe_freefall),
         cmocka_unit_test(test_row_rx_timeout),
         cmocka_unit_test(test_row_no_rx),
+        cmocka_unit_test(test_row_no_nav_yet),
         cmocka_unit_test(test_row_nav_stale),
         cmocka_unit_test(test_row_bad_nav),
         cmocka_unit_test(test_row_rx_garbage),
