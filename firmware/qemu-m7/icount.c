@@ -1,6 +1,6 @@
 /**
  * @file icount.c
- * @brief SysTick-based instruction counter for QEMU -icount shift=0 (see icount.h).
+ * @brief SysTick-based instruction counter for QEMU -icount shift=0,sleep=off (see icount.h).
  */
 #include "icount.h"
 

@@ -5,7 +5,7 @@
  *        the semihosting console, preceded by the icount calibration line
  *        `C <expected instructions> <measured>`. Exit code 0 on success.
  *
- * Run: qemu-system-arm -M mps2-an500 -nographic -icount shift=0 -kernel imcbf_qemu.elf
+ * Run: qemu-system-arm -M mps2-an500 -nographic -icount shift=0,sleep=off -kernel imcbf_qemu.elf
  *      -semihosting-config enable=on,target=native,arg=imcbf_qemu.elf,arg=<stream.bin>
  */
 #include <stdint.h>

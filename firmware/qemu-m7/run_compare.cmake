@@ -11,7 +11,7 @@ if(NOT rc_host EQUAL 0)
   message(FATAL_ERROR "host_replay failed (${rc_host})")
 endif()
 string(TIMESTAMP t0 "%s")
-execute_process(COMMAND ${QEMU} -M mps2-an500 -nographic -monitor none -serial none -icount shift=0
+execute_process(COMMAND ${QEMU} -M mps2-an500 -nographic -monitor none -serial none -icount shift=0,sleep=off
                         -kernel ${ELF} -semihosting-config enable=on,target=native,arg=imcbf_qemu.elf,arg=${STREAM}
                 OUTPUT_FILE ${OUT}/qemu.txt RESULT_VARIABLE rc_qemu TIMEOUT 240)
 string(TIMESTAMP t1 "%s")
