@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite: double, float and ASan+UBSan builds under ctest, the Cortex-M7 cross
 # build with zero warnings, the heap check, 60 s of each fuzz target and the MISRA check. Exits non-zero on any failure.
+# Firmware: the QEMU image (its host comparison is the ctest test qemu) and the Teensy 4.1 image.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh test
@@ -39,6 +40,7 @@ fi
 grep "Teensy 4.1 image:" build/teensy41.log
 echo "=== no heap in the C library"
 bash tools/scripts/check-no-heap.sh build/arm-m7/libimcbf.a
+bash tools/scripts/check-no-heap.sh build/teensy41/firmware/libimcbf_app.a
 echo "=== libFuzzer: every target for 60 s (clang, ASan+UBSan, FE_INVALID and FE_DIVBYZERO trapped)"
 bash fuzz/run.sh 60
 echo "=== MISRA-C:2012 check (cppcheck misra addon, deviations in MISRA.md)"
