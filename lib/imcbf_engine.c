@@ -11,15 +11,17 @@
 void imcbf_default_settings(imcbf_settings_t *s)
 {
     if (s != NULL) {
-        /* LAG_EXACT on 40 x 5 ms (the rate and attitude transients) then 70 x 40 ms: T = 3.0 s.
-         * Chosen by `imcbf accuracy` (CVODE rtol 1e-10 on the same backup policy, 300 standard
-         * states): max |h_I error| 0.014 m (0.0005 m over the states in S_I), against 0.41 m for
-         * RK4 on 20 x 10 ms + 94 x 30 ms and 11.5 m for the paper's Euler 100 x 30 ms. */
+        /* LAG_EXACT on 100 uniform steps of 30 ms: T = 3.0 s. Chosen by `imcbf accuracy` (CVODE
+         * rtol 1e-10 on the same sampled backup policy, 1,000 standard states, seed 2022): max
+         * |h_I error| 0.0084 m (0.0006 m for the fence part), against 0.0130 m for the earlier
+         * 40 x 5 ms + 70 x 40 ms schedule with 10% more steps (seed 7: 0.021 m against 0.036 m),
+         * and 11.5 m for the paper's Euler 100 x 30 ms. The fine start did not pay: the rate lag
+         * is solved exactly, so short steps only resample the backup policy more often. */
         s->integrator = IMCBF_INTEGRATOR_LAG_EXACT;
-        s->steps = 110U;
-        s->fine_steps = 40U;
-        s->fine_step_dt = IMCBF_REAL(0.005);
-        s->step_dt = IMCBF_REAL(0.04);
+        s->steps = 100U;
+        s->fine_steps = 0U;
+        s->fine_step_dt = IMCBF_REAL(0.03);
+        s->step_dt = IMCBF_REAL(0.03);
         s->control_period = IMCBF_REAL(0.0025);
         s->mode = IMCBF_MODE_CERTIFIED;
         s->regulation = IMCBF_REGULATION_EXP_VPERP;

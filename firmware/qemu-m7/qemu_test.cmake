@@ -13,3 +13,25 @@ if(IMCBF_QEMU_SYSTEM_ARM AND IMCBF_BUILD_TOOLS AND NOT IMCBF_USE_FLOAT AND NOT I
     -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_LIST_DIR}/run_compare.cmake)
   set_tests_properties(qemu PROPERTIES LABELS "qemu" TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
+
+# ctest test `qemu_fixed_time` (label qemu): the filter step's instruction count on the M7 is the
+# same (within 5%) for nominal, fence, speed-limit, NaN-input and rejected-state samples.
+set(IMCBF_QEMU_BENCH_ELF "${PROJECT_SOURCE_DIR}/build/qemu-m7/firmware/qemu-m7/imcbf_qemu_bench.elf" CACHE FILEPATH
+    "The QEMU mps2-an500 benchmark image checked by the ctest test qemu_fixed_time")
+find_program(IMCBF_PYTHON3 python3)
+if(IMCBF_QEMU_SYSTEM_ARM AND IMCBF_PYTHON3 AND NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
+  add_test(NAME qemu_fixed_time COMMAND ${CMAKE_COMMAND}
+    -DQEMU=${IMCBF_QEMU_SYSTEM_ARM} -DELF=${IMCBF_QEMU_BENCH_ELF} -DPYTHON=${IMCBF_PYTHON3}
+    -DCHECK=${PROJECT_SOURCE_DIR}/tools/bench/check_fixed_time.py -DOUT=${CMAKE_CURRENT_BINARY_DIR}
+    -P ${CMAKE_CURRENT_LIST_DIR}/run_fixed_time.cmake)
+  set_tests_properties(qemu_fixed_time PROPERTIES LABELS "qemu" TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()
+if(TEST qemu_fixed_time)
+  # The gate can close: the same counts fail a 0.01% bound (the counts do vary by ~2%).
+  add_test(NAME qemu_fixed_time_gate_closes
+           COMMAND ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/bench/check_fixed_time.py
+                   ${CMAKE_CURRENT_BINARY_DIR}/qemu-fixed-time.txt 1.0001)
+  set_tests_properties(qemu_fixed_time PROPERTIES FIXTURES_SETUP qemu_fixed_time_counts)
+  set_tests_properties(qemu_fixed_time_gate_closes PROPERTIES LABELS "qemu" WILL_FAIL TRUE
+                       FIXTURES_REQUIRED qemu_fixed_time_counts)
+endif()

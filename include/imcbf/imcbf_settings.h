@@ -51,15 +51,15 @@ typedef enum {
 typedef struct {
     imcbf_integrator_t integrator; /**< Backup-flow integrator. Default LAG_EXACT. */
     uint32_t steps;                /**< Integrator steps over the horizon (fine ones included),
-                                        1..IMCBF_MAX_STEPS. Default 110. */
-    uint32_t fine_steps;           /**< The first fine_steps steps have length fine_step_dt (the fast
-                                        rate and attitude transients), 0..steps. Default 40. */
+                                        1..IMCBF_MAX_STEPS. Default 100. */
+    uint32_t fine_steps;           /**< The first fine_steps steps have length fine_step_dt (for a fast
+                                        start; unused by default), 0..steps. Default 0. */
     imcbf_real_t fine_step_dt;     /**< Length of a fine step, s; an integer multiple of control_period.
-                                        Default 0.005. */
+                                        Default 0.03. */
     imcbf_real_t step_dt;          /**< Length of the other steps, s; an integer multiple of
-                                        control_period. Default 0.04. The horizon is
+                                        control_period. Default 0.03. The horizon is
                                         T = fine_steps fine_step_dt + (steps - fine_steps) step_dt
-                                        (default 0.2 s + 2.8 s = 3.0 s). */
+                                        (default 100 x 0.03 s = 3.0 s). */
     imcbf_real_t control_period;   /**< Period of imcbf_*_step calls (zero-order hold), s. Default 0.0025 (400 Hz). */
     imcbf_mode_t mode;             /**< Default IMCBF_MODE_CERTIFIED. */
     imcbf_regulation_t regulation; /**< Default IMCBF_REGULATION_EXP_VPERP (quadrotor). */

@@ -2,6 +2,7 @@
 # The whole test suite: double, float and ASan+UBSan builds under ctest, the Cortex-M7 cross
 # build with zero warnings, the heap check, 60 s of each fuzz target and the MISRA check. Exits non-zero on any failure.
 # Firmware: the QEMU image (its host comparison is the ctest test qemu) and the Teensy 4.1 image.
+# The benchmark in its short form (tools/bench/run-bench.sh --short).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh test
@@ -22,6 +23,8 @@ for preset in default float asan; do
 done
 echo "=== qemu: host vs QEMU on the recorded stream (from the ctest test qemu of the default build)"
 cat build/default/firmware/qemu-compare.txt
+echo "=== benchmark, short form (BENCHMARKS.md): every figure is produced (their values are not checked)"
+bash tools/bench/run-bench.sh --short --json build/bench-short.json
 echo "=== arm-m7: cross build of libimcbf.a with arm-none-eabi-gcc, warnings are errors"
 cmake --preset arm-m7 >/dev/null
 cmake --build --preset arm-m7 -j"$jobs" 2>&1 | tee build/arm-m7.log >/dev/null

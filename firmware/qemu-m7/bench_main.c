@@ -1,0 +1,192 @@
+/**
+ * @file bench_main.c
+ * @brief QEMU mps2-an500 benchmark image (issue 8): instructions per imcbf_filter_step for
+ *        every benchmark configuration over the shared state set (tools/bench/bench_states.h),
+ *        and the stack high-water mark of the step. Output over semihosting, one line each:
+ *          `C <expected> <measured>`                 icount calibration (resolution ICOUNT_PER_TICK)
+ *          `S <config> <sample> <kind> <instructions>` one filter step
+ *          `K <config> <stack_bytes> <workspace_bytes>` per configuration
+ *        Run with -icount shift=0 (one instruction per virtual ns). Semihosting arguments:
+ *        `<image> [samples [config]]`: the sample count (default 1000, at most 100000) and one
+ *        configuration index to run alone (default: all of them).
+ *
+ * Run: qemu-system-arm -M mps2-an500 -nographic -monitor none -serial none -icount shift=0
+ *      -kernel imcbf_qemu_bench.elf -semihosting-config enable=on,target=native,arg=x,arg=1000
+ */
+#include <stdint.h>
+#include <string.h>
+
+#include "bench_states.h"
+#include "icount.h"
+#include "semihost.h"
+
+#define OUT_BUF (4096U)
+#define CAL_ITERATIONS (100000U)
+#define MAX_SAMPLES (100000U)
+/** Bytes of stack painted below the caller's frame before each configuration. */
+#define PAINT_BYTES (16384U)
+#define PAINT_WORD (0xA5C3E1F7UL)
+
+static imcbf_filter_t filter;
+static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
+static uint8_t out_buf[OUT_BUF];
+static uint32_t out_len;
+static int32_t console = -1;
+
+static void flush(void)
+{
+    if ((out_len > 0U) && (console >= 0)) {
+        (void)semihost_write(console, out_buf, out_len);
+    }
+    out_len = 0U;
+}
+
+static void put_text(const char *s)
+{
+    const uint32_t n = (uint32_t)strlen(s);
+    if ((out_len + n) > OUT_BUF) {
+        flush();
+    }
+    (void)memcpy(&out_buf[out_len], s, n);
+    out_len += n;
+}
+
+static void put_u(uint32_t v)
+{
+    char tmp[11];
+    uint32_t n = 0U;
+    uint32_t x = v;
+    char s[12];
+    uint32_t k = 0U;
+    do {
+        tmp[n] = (char)('0' + (char)(x % 10U));
+        x /= 10U;
+        n++;
+    } while ((x > 0U) && (n < 10U));
+    while (n > 0U) {
+        n--;
+        s[k] = tmp[n];
+        k++;
+    }
+    s[k] = '\0';
+    put_text(s);
+}
+
+/* Paint the stack from below the current frame down PAINT_BYTES, then find the deepest word
+ * that a call changed. noinline so that their frames do not merge with the measured call. */
+static __attribute__((noinline)) uintptr_t paint_stack(void)
+{
+    volatile uint32_t marker = 0U;
+    uintptr_t top = ((uintptr_t)&marker - 64U) & ~(uintptr_t)7U;
+    volatile uint32_t *p = (volatile uint32_t *)(top - PAINT_BYTES);
+    while ((uintptr_t)p < top) {
+        *p = PAINT_WORD;
+        p++;
+    }
+    return top;
+}
+
+static __attribute__((noinline)) uint32_t stack_used(uintptr_t top)
+{
+    const volatile uint32_t *p = (const volatile uint32_t *)(top - PAINT_BYTES);
+    while (((uintptr_t)p < top) && (*p == PAINT_WORD)) {
+        p++;
+    }
+    return (uint32_t)(top - (uintptr_t)p);
+}
+
+/** The unsigned decimal number of argument `arg` (0 = the image name) of the command line, or
+ *  `fallback` if it is absent, not a number, or outside [lo, hi]. */
+static uint32_t parse_arg(const char *cmd, uint32_t arg, uint32_t lo, uint32_t hi, uint32_t fallback)
+{
+    uint32_t i = 0U;
+    uint32_t a;
+    uint32_t v = 0U;
+    uint32_t digits = 0U;
+    for (a = 0U; a < arg; a++) {
+        while ((cmd[i] != '\0') && (cmd[i] != ' ')) {
+            i++;
+        }
+        while (cmd[i] == ' ') {
+            i++;
+        }
+    }
+    while ((cmd[i] >= '0') && (cmd[i] <= '9') && (digits < 7U)) {
+        v = (v * 10U) + (uint32_t)(cmd[i] - '0');
+        i++;
+        digits++;
+    }
+    return ((digits == 0U) || (v < lo) || (v > hi) || ((cmd[i] != '\0') && (cmd[i] != ' '))) ? fallback : v;
+}
+
+int main(void)
+{
+    static char cmd[256];
+    uint32_t n_samples = 1000U;
+    uint32_t only = BENCH_CONFIG_COUNT;
+    uint32_t c;
+
+    console = semihost_open(":tt", 4U);
+    icount_init();
+    {
+        const uint32_t measured = icount_calibrate(CAL_ITERATIONS);
+        put_text("C ");
+        put_u(2U * CAL_ITERATIONS);
+        put_text(" ");
+        put_u(measured);
+        put_text("\n");
+    }
+    if (semihost_cmdline(cmd, sizeof cmd) == 0) {
+        n_samples = parse_arg(cmd, 1U, 1U, MAX_SAMPLES, 1000U);
+        only = parse_arg(cmd, 2U, 0U, BENCH_CONFIG_COUNT - 1U, BENCH_CONFIG_COUNT);
+    }
+    for (c = 0U; c < BENCH_CONFIG_COUNT; c++) {
+        imcbf_config_t cfg;
+        uint32_t k;
+        uint32_t stack_max = 0U;
+        if ((only != BENCH_CONFIG_COUNT) && (c != only)) {
+            continue;
+        }
+        if ((bench_config(c, &cfg) != IMCBF_OK) ||
+            (imcbf_filter_init(&filter, &cfg, plan, (uint32_t)(sizeof plan / sizeof plan[0])) != IMCBF_OK)) {
+            flush();
+            return 4;
+        }
+        for (k = 0U; k < n_samples; k++) {
+            bench_sample_t smp;
+            imcbf_quad_input_t out;
+            imcbf_diagnostics_t diag;
+            uint32_t t0;
+            uint32_t t1;
+            uintptr_t top;
+            bench_sample(1U, k, &smp);
+            top = paint_stack();
+            t0 = icount_now();
+            (void)imcbf_filter_step(&filter, &smp.state, &smp.pilot, &out, &diag);
+            t1 = icount_now();
+            {
+                const uint32_t used = stack_used(top);
+                stack_max = (used > stack_max) ? used : stack_max;
+            }
+            put_text("S ");
+            put_u(c);
+            put_text(" ");
+            put_u(k);
+            put_text(" ");
+            put_u((uint32_t)smp.kind);
+            put_text(" ");
+            put_u(t1 - t0);
+            put_text("\n");
+        }
+        put_text("K ");
+        put_u(c);
+        put_text(" ");
+        put_u(stack_max);
+        put_text(" ");
+        put_u((uint32_t)(sizeof(imcbf_filter_t) +
+                         (sizeof(imcbf_real_t) * IMCBF_PLAN_BUFFER_LEN(cfg.settings.steps, IMCBF_QUAD_INPUTS))));
+        put_text("\n");
+    }
+    flush();
+    return 0;
+}

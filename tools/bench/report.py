@@ -1,0 +1,179 @@
+#!/usr/bin/env python3
+"""Merge the benchmark's parts into one JSON and print the summary (see BENCHMARKS.md).
+
+Inputs (all written by tools/bench/run-bench.sh): the host benchmark JSON of the double and the
+float build, the QEMU benchmark outputs (`S`/`K` lines of firmware/qemu-m7/bench_main.c) and link
+maps of both precisions, the `imcbf accuracy --json` tables of both precisions, and optionally a
+QEMU exec trace of the default configuration for the per-function breakdown.
+With --check, exits non-zero if any figure the JSON promises is missing (CI's short form)."""
+import argparse
+import collections
+import json
+import re
+import statistics
+import sys
+
+# Objects that are the filter's own flash: the library and what it pulls from libm/libc/libgcc.
+FILTER_OBJECTS = re.compile(r"(libimcbf\.a|libm\.a|libc_nano\.a|libc\.a|libgcc\.a)\(")
+
+
+def qemu_counts(path):
+    """{config: [instructions per step]}, {config: (stack, workspace)}, calibration (expected, measured)."""
+    steps = collections.defaultdict(list)
+    kinds = collections.defaultdict(lambda: collections.defaultdict(list))
+    extra = {}
+    cal = None
+    with open(path) as f:
+        for line in f:
+            p = line.split()
+            if not p:
+                continue
+            if p[0] == "S" and len(p) == 5:
+                c, _, kind, n = map(int, p[1:])
+                steps[c].append(n)
+                kinds[c][kind].append(n)
+            elif p[0] == "K" and len(p) == 4:
+                extra[int(p[1])] = (int(p[2]), int(p[3]))
+            elif p[0] == "C" and len(p) == 3:
+                cal = (int(p[1]), int(p[2]))
+    return steps, kinds, extra, cal
+
+
+def flash_bytes(map_path):
+    """Bytes of .text/.rodata/.data kept from the library and the toolchain's libraries."""
+    text = open(map_path).read()
+    start = text.find("Linker script and memory map")
+    if start < 0:
+        raise SystemExit(f"report.py: {map_path} is not a GNU ld map file")
+    body = text[start:]
+    total = 0
+    pat = re.compile(r"^ (\.(?:text|rodata|data)\S*)\s+0x([0-9a-f]+)\s+0x([0-9a-f]+)\s+(\S+)$", re.M)
+    for m in pat.finditer(re.sub(r"^( \.\S+)\n\s+", r"\1 ", body, flags=re.M)):
+        if FILTER_OBJECTS.search(m.group(4)):
+            total += int(m.group(3), 16)
+    return total
+
+
+def function_counts(trace_path):
+    """Instructions per function from a QEMU `-d in_asm,exec,nochain` log."""
+    per_tb = {}
+    pending = None
+    per_fn = collections.Counter()
+    tr = re.compile(r"^Trace \d+: (0x[0-9a-f]+) \[[0-9a-f]+/[0-9a-f]+/[0-9a-f]+/[0-9a-f]+\] (\S*)")
+    with open(trace_path, errors="replace") as f:
+        for line in f:
+            if line.startswith("IN:"):
+                pending = 0
+            elif pending is not None and line.startswith("0x"):
+                pending += 1
+            else:
+                m = tr.match(line)
+                if m:
+                    if pending is not None:
+                        per_tb[m.group(1)] = pending
+                        pending = None
+                    per_fn[m.group(2) or "?"] += per_tb.get(m.group(1), 0)
+    return per_fn
+
+
+def breakdown(trace_path, base_path, steps, top=12):
+    """Per-step instructions per function: (trace of n + steps filter steps - trace of n steps) / steps,
+    so that initialisation and the harness cancel out exactly."""
+    diff = function_counts(trace_path)
+    diff.subtract(function_counts(base_path))
+    per_step = {k: v / steps for k, v in diff.items() if v > 0}
+    total = sum(per_step.values())
+    ranked = sorted(per_step.items(), key=lambda kv: -kv[1])[:top]
+    return [{"function": k, "instructions": round(v), "share": v / total} for k, v in ranked] if total else []
+
+
+def stats(v):
+    return {"min": min(v), "median": int(statistics.median(v)), "max": max(v)}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    for prec in ("double", "float"):
+        ap.add_argument(f"--host-{prec}", required=True)
+        ap.add_argument(f"--qemu-{prec}", required=True)
+        ap.add_argument(f"--map-{prec}", required=True)
+        ap.add_argument(f"--accuracy-{prec}", required=True)
+    ap.add_argument("--trace", help="QEMU exec trace of the default configuration (per-function breakdown)")
+    ap.add_argument("--trace-base", help="the same with --trace-steps fewer filter steps")
+    ap.add_argument("--trace-steps", type=int, default=1, help="filter steps --trace has beyond --trace-base")
+    ap.add_argument("--json", required=True)
+    ap.add_argument("--check", action="store_true", help="fail if a promised figure is missing")
+    a = ap.parse_args()
+
+    configurations = []
+    calibration = {}
+    for prec in ("double", "float"):
+        host = json.load(open(getattr(a, f"host_{prec}")))
+        acc = json.load(open(getattr(a, f"accuracy_{prec}")))
+        acc_by_name = {r["name"]: r for r in acc["integrators"]}
+        steps, kinds, extra, cal = qemu_counts(getattr(a, f"qemu_{prec}"))
+        calibration[prec] = {"expected": cal[0], "measured": cal[1]} if cal else None
+        flash = flash_bytes(getattr(a, f"map_{prec}"))
+        for i, h in enumerate(host["configurations"]):
+            name = h["name"]
+            ar = acc_by_name.get(name, {})
+            row = {"name": name, "real": prec, "steps": h["steps"],
+                   "host_ns_per_step_median": h["host_ns_per_step_median"],
+                   "host_ns_per_step_min": h["host_ns_per_step_min"],
+                   "host_ns_per_step_max": h["host_ns_per_step_max"],
+                   "host_workspace_bytes": h["workspace_bytes"], "flash_bytes": flash}
+            if i in steps:
+                s = stats(steps[i])
+                row["m7_instructions_per_step"] = s
+                row["m7_max_over_min"] = s["max"] / s["min"]
+                row["m7_median_by_kind"] = {str(k): int(statistics.median(v)) for k, v in sorted(kinds[i].items())}
+                row["m7_states"] = len(steps[i])
+                row["stack_bytes"] = extra[i][0]
+                row["workspace_bytes"] = extra[i][1]  # on the M7 (pointers and padding differ on the host)
+            for key in ("max_abs_err_m", "max_face_err_m", "max_backup_set_err_m", "max_abs_err_in_si_m",
+                        "mean_abs_err_m", "overstated", "states"):
+                if key in ar:
+                    row["accuracy_states" if key == "states" else key] = ar[key]
+            configurations.append(row)
+
+    def pick(prec):
+        return next((r for r in configurations if r["name"] == "default" and r["real"] == prec), {})
+
+    out = {"default": pick("double"), "default_float": pick("float"), "configurations": configurations,
+           "icount_calibration": calibration,
+           "paper_reference": {"m7_instructions_per_step": 204000, "teensy_us_per_step": 350,
+                               "max_abs_err_m": 0.66}}
+    if a.trace and a.trace_base:
+        out["breakdown_default_double"] = {"filter_steps": a.trace_steps,
+                                           "functions": breakdown(a.trace, a.trace_base, a.trace_steps)}
+    with open(a.json, "w") as f:
+        json.dump(out, f, indent=2)
+        f.write("\n")
+
+    hdr = f"{'configuration':<26} {'real':<6} {'steps':>5} {'M7 min':>8} {'M7 med':>8} {'M7 max':>8} {'max/min':>7} " \
+          f"{'host ns':>8} {'err m':>8} {'face m':>8} {'work B':>7} {'stack B':>7} {'flash B':>7}"
+    print(hdr)
+    for r in configurations:
+        m = r.get("m7_instructions_per_step", {})
+        print(f"{r['name']:<26} {r['real']:<6} {r['steps']:>5} {m.get('min', 0):>8} {m.get('median', 0):>8} "
+              f"{m.get('max', 0):>8} {r.get('m7_max_over_min', 0):>7.3f} {r['host_ns_per_step_median']:>8.0f} "
+              f"{r.get('max_abs_err_m', float('nan')):>8.4f} {r.get('max_face_err_m', float('nan')):>8.4f} "
+              f"{r.get('workspace_bytes', 0):>7} {r.get('stack_bytes', 0):>7} {r['flash_bytes']:>7}")
+    if "breakdown_default_double" in out:
+        print("where the default step's M7 instructions go (double):")
+        for b in out["breakdown_default_double"]["functions"]:
+            print(f"  {b['function']:<28} {b['instructions']:>8} per step  {100 * b['share']:5.1f}%")
+    if a.check:
+        need = ["m7_instructions_per_step", "host_ns_per_step_median", "max_abs_err_m", "workspace_bytes",
+                "stack_bytes", "flash_bytes"]
+        missing = [(r["name"], r["real"], k) for r in configurations for k in need if k not in r]
+        for k in ("default", "default_float"):
+            if not out[k]:
+                missing.append((k, "-", "object"))
+        if missing:
+            sys.exit(f"report.py --check: missing figures: {missing}")
+        print("report.py --check: every figure present")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# The benchmark (BENCHMARKS.md): host ns per filter step (double and float builds), Cortex-M7
+# instructions per step on QEMU mps2-an500 with -icount shift=0 (double and float images), the
+# h_I accuracy of each configuration (`imcbf accuracy`), workspace, stack high-water mark and
+# flash on the M7, and where the default step's instructions go. Prints a table and writes JSON.
+#
+# Usage: run-bench.sh [--json FILE] [--short]
+#   --short  CI form: few states, checks that every figure is produced (not their values).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+json=out/bench.json
+short=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --json) [ $# -ge 2 ] || { echo "run-bench.sh: --json needs a file" >&2; exit 2; }; json="$2"; shift 2 ;;
+    --short) short=1; shift ;;
+    *) echo "usage: run-bench.sh [--json FILE] [--short]" >&2; exit 2 ;;
+  esac
+done
+if [ "$short" = 1 ]; then states=50; m7_states=50; acc_states=20; repeat=2; else states=2000; m7_states=1000; acc_states=1000; repeat=5; fi
+bash tools/scripts/install-deps.sh test
+jobs=2
+work=build/bench
+mkdir -p "$work" "$(dirname "$json")"
+for preset in default float qemu-m7 qemu-m7-float; do
+  echo "=== bench: build ${preset}"
+  cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset" -j"$jobs" >/dev/null
+done
+qemu_run() {  # image samples [config] > output
+  qemu-system-arm -M mps2-an500 -nographic -monitor none -serial none -icount shift=0,sleep=off -kernel "$1" \
+    -semihosting-config enable=on,target=native,arg=bench,arg="$2"${3:+,arg=$3}
+}
+for prec in double float; do
+  if [ "$prec" = double ]; then host=build/default; m7=build/qemu-m7; else host=build/float; m7=build/qemu-m7-float; fi
+  echo "=== bench: host ns per step (${prec})"
+  "$host/tools/imcbf_bench_host" --states "$states" --repeat "$repeat" --json "$work/host-$prec.json"
+  echo "=== bench: Cortex-M7 instructions per step on QEMU (${prec}, ${m7_states} states per configuration)"
+  qemu_run "$m7/firmware/qemu-m7/imcbf_qemu_bench.elf" "$m7_states" > "$work/qemu-$prec.txt"
+  echo "=== bench: h_I accuracy (${prec}, ${acc_states} states of the standard set)"
+  "$host/tools/imcbf" accuracy --states "$acc_states" --json "$work/accuracy-$prec.json" >/dev/null
+done
+echo "=== bench: per-function breakdown of the default step (QEMU exec trace, 3 steps minus 1 step)"
+elf=build/qemu-m7/firmware/qemu-m7/imcbf_qemu_bench.elf
+qemu_run "$elf" 3 0 -d in_asm,exec,nochain -D "$work/trace3.log" >/dev/null
+qemu_run "$elf" 1 0 -d in_asm,exec,nochain -D "$work/trace1.log" >/dev/null
+check=()
+[ "$short" = 1 ] && check=(--check)
+/usr/bin/python3 tools/bench/report.py \
+  --host-double "$work/host-double.json" --qemu-double "$work/qemu-double.txt" \
+  --map-double build/qemu-m7/firmware/qemu-m7/imcbf_qemu_bench.map --accuracy-double "$work/accuracy-double.json" \
+  --host-float "$work/host-float.json" --qemu-float "$work/qemu-float.txt" \
+  --map-float build/qemu-m7-float/firmware/qemu-m7/imcbf_qemu_bench.map --accuracy-float "$work/accuracy-float.json" \
+  --trace "$work/trace3.log" --trace-base "$work/trace1.log" --trace-steps 2 --json "$json" "${check[@]}"
+rm -f "$work/trace3.log" "$work/trace1.log"
+echo "wrote $json"
