@@ -36,7 +36,9 @@ add_library(imcbf STATIC
   lib/imcbf_filter.c
   lib/imcbf_generic.c
   lib/imcbf_pendulum.c
-  lib/imcbf_protocol.c)
+  lib/imcbf_protocol.c
+  lib/imcbf_latency.c
+  lib/imcbf_monitor.c)
 add_library(imcbf::imcbf ALIAS imcbf)
 target_include_directories(imcbf
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

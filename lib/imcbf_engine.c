@@ -30,6 +30,10 @@ void imcbf_default_settings(imcbf_settings_t *s)
         s->v_perp_max = IMCBF_REAL(60.0);
         s->passthrough_tol = IMCBF_REAL(1.0e-4);
         s->integration_margin = IMCBF_REAL(0.02);
+        /* issue 9: robust margins off by default (recommended values in docs/user-guide.md) */
+        s->model_error_accel = IMCBF_REAL(0.0);
+        s->position_uncertainty = IMCBF_REAL(0.0);
+        s->velocity_uncertainty = IMCBF_REAL(0.0);
     }
 }
 
@@ -74,6 +78,10 @@ imcbf_error_t imcbf_validate_settings(const imcbf_settings_t *s)
         ok &= in_range(s->integration_margin, IMCBF_REAL(0.0), IMCBF_REAL(100.0));
         ok &= in_range(s->fine_step_dt, IMCBF_REAL(1.0e-5), IMCBF_REAL(1.0));
         ok &= (s->fine_steps <= s->steps) ? 1U : 0U;
+        /* issue 9: robust margins */
+        ok &= in_range(s->model_error_accel, IMCBF_REAL(0.0), IMCBF_REAL(100.0));
+        ok &= in_range(s->position_uncertainty, IMCBF_REAL(0.0), IMCBF_REAL(100.0));
+        ok &= in_range(s->velocity_uncertainty, IMCBF_REAL(0.0), IMCBF_REAL(100.0));
         if (ok != 0U) {
             ok = ((s->v_perp_min <= s->v_perp_max) && (periods_of(s->step_dt, s->control_period) != 0U) &&
                   (periods_of(s->fine_step_dt, s->control_period) != 0U)) ? 1U : 0U;

@@ -7,6 +7,7 @@
 #include "imcbf/imcbf_filter.h"
 #include "imcbf_quad_core.h"
 #include "imcbf_engine.h"
+#include "imcbf_robust.h"
 
 /* ------------------------------------------------------------------ config */
 
@@ -273,6 +274,13 @@ static inline imcbf_real_t quad_dip(const imcbf_filter_t *f, const imcbf_step_co
     return dip;
 }
 
+/* ---- issue 9 hook: margin of an interval ending at t_end (s from the measured state) ---- */
+static inline imcbf_real_t quad_margin(const imcbf_filter_t *f, imcbf_real_t t_end)
+{
+    return f->cfg.settings.integration_margin + imcbf_robust_tube(&f->cfg.settings, &f->cfg.fence, t_end);
+}
+/* ---- end of issue 9 hook ---- */
+
 /* ------------------------------------------------------------------ prediction */
 
 typedef struct {
@@ -332,7 +340,7 @@ static void quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, 
         quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xn.p, &sn);
         imcbf_running_min_add(&res->first,
                               imcbf_interval_bound(s.h, sn.h, quad_dip(f, &f->coeff_ctrl, &x, &xn),
-                                                   set->integration_margin),
+                                                   quad_margin(f, f->coeff_ctrl.dt)),
                               (s.h <= sn.h) ? t : f->coeff_ctrl.dt, (s.h <= sn.h) ? s.active : sn.active);
         t = f->coeff_ctrl.dt;
         x = xn;
@@ -352,7 +360,7 @@ static void quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, 
         res->limit_hit |= quad_step(f, c, &x, &u, &xn);
         quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xn.p, &sn);
         imcbf_running_min_add(&res->tail,
-                              imcbf_interval_bound(s.h, sn.h, quad_dip(f, c, &x, &xn), set->integration_margin),
+                              imcbf_interval_bound(s.h, sn.h, quad_dip(f, c, &x, &xn), quad_margin(f, t + c->dt)),
                               (s.h <= sn.h) ? t : (t + c->dt), (s.h <= sn.h) ? s.active : sn.active);
         t += c->dt;
         x = xn;

@@ -69,6 +69,12 @@ imcbf_error_t imcbf_generic_init(imcbf_generic_filter_t *filter, const imcbf_gen
                                   (settings->regulation != IMCBF_REGULATION_EXP))) {
             err = IMCBF_ERR_INVALID_SETTINGS;
         }
+        /* issue 9: the robust tube is defined for the quadrotor's position and velocity only */
+        if ((err == IMCBF_OK) && ((settings->model_error_accel > IMCBF_REAL(0.0)) ||
+                                  (settings->position_uncertainty > IMCBF_REAL(0.0)) ||
+                                  (settings->velocity_uncertainty > IMCBF_REAL(0.0)))) {
+            err = IMCBF_ERR_INVALID_SETTINGS;
+        }
         if ((err == IMCBF_OK) && (plan_buffer_len < IMCBF_PLAN_BUFFER_LEN(settings->steps, model->n_inputs))) {
             err = IMCBF_ERR_BUFFER_TOO_SMALL;
         }

@@ -17,6 +17,8 @@
 #include "imcbf/imcbf_generic.h"
 #include "imcbf/imcbf_pendulum.h"
 #include "imcbf/imcbf_protocol.h"
+#include "imcbf/imcbf_latency.h"
+#include "imcbf/imcbf_monitor.h"
 
 /** @brief Library version, major.minor.patch. */
 #define IMCBF_VERSION_MAJOR (0)

@@ -72,6 +72,16 @@ typedef struct {
     imcbf_real_t integration_margin; /**< Subtracted from every sample of h: covers the onboard
                                           integrator's error against the true flow, units of h.
                                           Default 0.02 m. */
+    /* Robust margins (issue 9, proofs/theory.md section 7): the tube
+     * e(t) = position_uncertainty + velocity_uncertainty t + model_error_accel t^2 / 2 is added to
+     * integration_margin on every interval of the prediction, t the interval's end time from the
+     * measured state (distance form: in m; paper box form: 2 r e + e^2, r the largest half size).
+     * All 0 (off) by default; the quadrotor filter only (the generic engine rejects non-zero). */
+    imcbf_real_t model_error_accel;   /**< Bound of the unmodelled acceleration (drag, wind, model
+                                           error) that can lower h, m/s^2, in [0, 100]. Default 0. */
+    imcbf_real_t position_uncertainty; /**< Bound of the position error of the state given to the
+                                            filter (estimator, latency compensation), m, in [0, 100]. Default 0. */
+    imcbf_real_t velocity_uncertainty; /**< Bound of its velocity error, m/s, in [0, 100]. Default 0. */
 } imcbf_settings_t;
 
 /** @brief Diagnostics written by every step. All values finite. */

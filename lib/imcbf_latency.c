@@ -1,0 +1,224 @@
+/**
+ * @file imcbf_latency.c
+ * @brief Latency compensation: input history ring and the delay prediction on the library's
+ *        model (imcbf_quad_derivative with fixed-step RK4).
+ */
+#include <string.h>
+#include "imcbf/imcbf_latency.h"
+#include "imcbf_math.h"
+
+/** Value of imcbf_latency_t.magic after a successful init. */
+#define LATENCY_MAGIC (0x4C415459UL)
+/** Largest number of RK4 sub-steps of one held segment: ceil(0.1 s / 1.25 ms). */
+#define LATENCY_MAX_SUBSTEPS (80U)
+/** Largest difference of two times of the clock that is taken as "later", us. */
+#define LATENCY_HALF_RANGE_US (0x80000000UL)
+
+static uint32_t input_finite(const imcbf_quad_input_t *u)
+{
+    return imcbf_is_finite(u->throttle) & imcbf_is_finite(u->rate[0]) & imcbf_is_finite(u->rate[1]) &
+           imcbf_is_finite(u->rate[2]);
+}
+
+static void state_axpy(imcbf_quad_state_t *out, const imcbf_quad_state_t *x, imcbf_real_t a,
+                       const imcbf_quad_state_t *d)
+{
+    uint32_t i;
+    for (i = 0U; i < 3U; i++) {
+        out->p[i] = x->p[i] + (a * d->p[i]);
+        out->v[i] = x->v[i] + (a * d->v[i]);
+        out->w[i] = x->w[i] + (a * d->w[i]);
+    }
+    for (i = 0U; i < 4U; i++) {
+        out->q[i] = x->q[i] + (a * d->q[i]);
+    }
+}
+
+/** x += h/6 (k1 + 2 k2 + 2 k3 + k4), in place. */
+static void rk4_step(const imcbf_quad_model_t *m, imcbf_real_t h, const imcbf_quad_input_t *u, imcbf_quad_state_t *x)
+{
+    imcbf_quad_state_t k1;
+    imcbf_quad_state_t k2;
+    imcbf_quad_state_t k3;
+    imcbf_quad_state_t k4;
+    imcbf_quad_state_t tmp;
+    imcbf_quad_state_t sum;
+    const imcbf_real_t h2 = h * IMCBF_REAL(0.5);
+    uint32_t i;
+    (void)imcbf_quad_derivative(m, x, u, &k1);
+    state_axpy(&tmp, x, h2, &k1);
+    (void)imcbf_quad_derivative(m, &tmp, u, &k2);
+    state_axpy(&tmp, x, h2, &k2);
+    (void)imcbf_quad_derivative(m, &tmp, u, &k3);
+    state_axpy(&tmp, x, h, &k3);
+    (void)imcbf_quad_derivative(m, &tmp, u, &k4);
+    for (i = 0U; i < 3U; i++) {
+        sum.p[i] = k1.p[i] + (IMCBF_REAL(2.0) * (k2.p[i] + k3.p[i])) + k4.p[i];
+        sum.v[i] = k1.v[i] + (IMCBF_REAL(2.0) * (k2.v[i] + k3.v[i])) + k4.v[i];
+        sum.w[i] = k1.w[i] + (IMCBF_REAL(2.0) * (k2.w[i] + k3.w[i])) + k4.w[i];
+    }
+    for (i = 0U; i < 4U; i++) {
+        sum.q[i] = k1.q[i] + (IMCBF_REAL(2.0) * (k2.q[i] + k3.q[i])) + k4.q[i];
+    }
+    state_axpy(x, x, h / IMCBF_REAL(6.0), &sum);
+}
+
+static void normalise_q(imcbf_quad_state_t *x)
+{
+    const imcbf_real_t n2 = (x->q[0] * x->q[0]) + (x->q[1] * x->q[1]) + (x->q[2] * x->q[2]) + (x->q[3] * x->q[3]);
+    const imcbf_real_t inv = IMCBF_REAL(1.0) / IMCBF_SQRT(imcbf_max(n2, IMCBF_TINY));
+    uint32_t i;
+    for (i = 0U; i < 4U; i++) {
+        x->q[i] *= inv;
+    }
+}
+
+/** Hold u for duration (0 <= duration <= IMCBF_LATENCY_MAX_DELAY_S, checked by the callers). */
+static void hold(const imcbf_quad_model_t *m, const imcbf_quad_input_t *u, imcbf_real_t duration, imcbf_quad_state_t *x)
+{
+    const imcbf_real_t ratio = duration / IMCBF_LATENCY_MAX_SUBSTEP_S;
+    uint32_t n = (uint32_t)ratio;
+    uint32_t i;
+    n += (((imcbf_real_t)n) < ratio) ? 1U : 0U;
+    n = (n > LATENCY_MAX_SUBSTEPS) ? LATENCY_MAX_SUBSTEPS : n;
+    if (n > 0U) {
+        const imcbf_real_t h = duration / (imcbf_real_t)n;
+        for (i = 0U; (i < n) && (i < LATENCY_MAX_SUBSTEPS); i++) {
+            rk4_step(m, h, u, x);
+        }
+        normalise_q(x);
+    }
+}
+
+static uint32_t delay_ok(imcbf_real_t d)
+{
+    return ((imcbf_is_finite(d) != 0U) && (d >= IMCBF_REAL(0.0)) && (d <= IMCBF_LATENCY_MAX_DELAY_S)) ? 1U : 0U;
+}
+
+imcbf_error_t imcbf_quad_predict_held(const imcbf_quad_model_t *model, const imcbf_quad_state_t *x,
+                                      const imcbf_quad_input_t *u, imcbf_real_t duration_s,
+                                      imcbf_quad_state_t *x_out)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if ((model != NULL) && (x != NULL) && (u != NULL) && (x_out != NULL)) {
+        *x_out = *x;
+        err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+        if (delay_ok(duration_s) != 0U) {
+            hold(model, u, duration_s, x_out);
+            err = IMCBF_OK;
+        }
+    }
+    return err;
+}
+
+imcbf_error_t imcbf_latency_init(imcbf_latency_t *lat, imcbf_real_t nav_delay_s, imcbf_real_t actuation_delay_s)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if (lat != NULL) {
+        err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+        if ((delay_ok(nav_delay_s) != 0U) && (delay_ok(actuation_delay_s) != 0U) &&
+            (delay_ok(nav_delay_s + actuation_delay_s) != 0U)) {
+            (void)memset(lat, 0, sizeof(*lat));
+            lat->nav_delay_s = nav_delay_s;
+            lat->actuation_delay_s = actuation_delay_s;
+            lat->delay_us = (uint32_t)(((nav_delay_s + actuation_delay_s) * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5));
+            lat->magic = LATENCY_MAGIC;
+            err = IMCBF_OK;
+        }
+    }
+    return err;
+}
+
+imcbf_error_t imcbf_latency_push(imcbf_latency_t *lat, uint32_t t_send_us, const imcbf_quad_input_t *u)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if ((lat != NULL) && (u != NULL)) {
+        err = IMCBF_ERR_NOT_INITIALISED;
+        if ((lat->magic == LATENCY_MAGIC) && (lat->head < IMCBF_LATENCY_CAPACITY) &&
+            (lat->count <= IMCBF_LATENCY_CAPACITY)) {
+            const uint32_t newest = (lat->head + IMCBF_LATENCY_CAPACITY - 1U) % IMCBF_LATENCY_CAPACITY;
+            const uint32_t step = t_send_us - lat->time_us[newest];
+            err = IMCBF_OK;
+            if (input_finite(u) == 0U) {
+                err = IMCBF_ERR_NONFINITE_INPUT;
+            } else if ((lat->count > 0U) && ((step == 0U) || (step >= LATENCY_HALF_RANGE_US))) {
+                err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+            } else {
+                lat->input[lat->head] = *u;
+                lat->time_us[lat->head] = t_send_us;
+                lat->head = (lat->head + 1U) % IMCBF_LATENCY_CAPACITY;
+                lat->count += (lat->count < IMCBF_LATENCY_CAPACITY) ? 1U : 0U;
+            }
+        }
+    }
+    return err;
+}
+
+/** The state put out on error: x_meas if it is valid, else at rest at the origin. */
+static void fallback_state(const imcbf_quad_model_t *model, const imcbf_quad_state_t *x_meas, imcbf_quad_state_t *x_out)
+{
+    if ((x_meas != NULL) && (model != NULL) && (imcbf_quad_validate_state(model, x_meas) == IMCBF_OK)) {
+        *x_out = *x_meas;
+    } else {
+        (void)memset(x_out, 0, sizeof(*x_out));
+        x_out->q[0] = IMCBF_REAL(1.0);
+    }
+}
+
+imcbf_error_t imcbf_latency_predict(const imcbf_latency_t *lat, const imcbf_quad_model_t *model,
+                                    const imcbf_quad_state_t *x_meas, uint32_t t_now_us,
+                                    imcbf_quad_state_t *x_out)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if ((lat != NULL) && (model != NULL) && (x_meas != NULL) && (x_out != NULL)) {
+        err = ((lat->magic == LATENCY_MAGIC) && (lat->count <= IMCBF_LATENCY_CAPACITY) &&
+               (lat->head < IMCBF_LATENCY_CAPACITY)) ? IMCBF_OK : IMCBF_ERR_NOT_INITIALISED;
+        if (err == IMCBF_OK) {
+            err = imcbf_quad_validate_model(model);
+        }
+        if (err == IMCBF_OK) {
+            err = imcbf_quad_validate_state(model, x_meas);
+        }
+        if ((err == IMCBF_OK) && (lat->delay_us > 0U)) {
+            const uint32_t oldest = (lat->head + IMCBF_LATENCY_CAPACITY - lat->count) % IMCBF_LATENCY_CAPACITY;
+            const uint32_t newest = (lat->head + IMCBF_LATENCY_CAPACITY - 1U) % IMCBF_LATENCY_CAPACITY;
+            if (lat->count == 0U) {
+                err = IMCBF_ERR_BUFFER_TOO_SMALL;
+            } else if ((t_now_us - lat->time_us[newest]) >= LATENCY_HALF_RANGE_US) {
+                err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+            } else if ((t_now_us - lat->time_us[oldest]) < lat->delay_us) {
+                err = IMCBF_ERR_BUFFER_TOO_SMALL; /* the window starts before the oldest input */
+            } else {
+                imcbf_quad_state_t x = *x_meas;
+                uint32_t i;
+                /* Entry i holds on ages [age(i+1), age(i)] (ages in us before t_now; the newest
+                 * holds until now); integrate its overlap with the window [0, D], oldest first. */
+                for (i = 0U; (i < lat->count) && (i < IMCBF_LATENCY_CAPACITY); i++) {
+                    const uint32_t idx = (oldest + i) % IMCBF_LATENCY_CAPACITY;
+                    const uint32_t nxt = (idx + 1U) % IMCBF_LATENCY_CAPACITY;
+                    const uint32_t age_start = t_now_us - lat->time_us[idx];
+                    const uint32_t age_end = ((i + 1U) < lat->count) ? (t_now_us - lat->time_us[nxt]) : 0U;
+                    const uint32_t from = (age_start < lat->delay_us) ? age_start : lat->delay_us;
+                    if (from > age_end) {
+                        hold(model, &lat->input[idx], (imcbf_real_t)(from - age_end) * IMCBF_REAL(1.0e-6), &x);
+                    }
+                }
+                err = imcbf_quad_validate_state(model, &x);
+                if (err == IMCBF_OK) {
+                    *x_out = x;
+                }
+            }
+        }
+        if ((err == IMCBF_OK) && (lat->delay_us == 0U)) {
+            *x_out = *x_meas;
+        }
+        if (err != IMCBF_OK) {
+            fallback_state(model, x_meas, x_out);
+        }
+    } else if (x_out != NULL) {
+        fallback_state(model, x_meas, x_out);
+    } else {
+        /* nothing to write */
+    }
+    return err;
+}
