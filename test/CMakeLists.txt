@@ -19,6 +19,10 @@ imcbf_test_exe(test_protocol)
 add_test(NAME protocol COMMAND test_protocol)
 set_tests_properties(protocol PROPERTIES LABELS "unit")
 
+imcbf_test_exe(test_robust)
+add_test(NAME robust COMMAND test_robust)
+set_tests_properties(robust PROPERTIES LABELS "unit")
+
 imcbf_test_exe(test_properties)
 add_test(NAME properties COMMAND test_properties)
 set_tests_properties(properties PROPERTIES LABELS "property")

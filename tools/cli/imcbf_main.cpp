@@ -1,7 +1,7 @@
 // The imcbf program: closed-loop simulation on the truth plant and the accuracy study.
 //   imcbf sim <scenario|file.json> [--json F] [--csv F] [--plot F.png] [--disturbed] [--mode M]
 //   imcbf accuracy [--json F] [--states N] [--seed S]
-//   imcbf paper [--out DIR] [--disturbed]   (the main job: the paper's test cases side by side)
+//   imcbf paper [--out DIR] [--disturbed] [--margins]   (the main job: the paper's test cases side by side)
 //   imcbf compare pendulum|quadrotor [--json F] [--plot F.png]   (the paper's Fig. 4; plot: pendulum)
 //   imcbf scenarios
 // Exit codes: 0 success, 1 the run crossed the fence (sim) or a state was overstated
@@ -89,6 +89,17 @@ json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_
         st[imcbf_status_message(static_cast<imcbf_status_t>(k))] = r.status_count[k];
     }
     j["status_counts"] = st;
+    // issue 9: the robust margins the filter used and what the monitor saw
+    j["robust"] = {{"latency_compensation_s", sc.robust.compensate_latency ? sc.robust.nav_delay_s : 0.0},
+                   {"position_uncertainty_m", sc.filter.settings.position_uncertainty},
+                   {"velocity_uncertainty_mps", sc.filter.settings.velocity_uncertainty},
+                   {"model_error_accel_mps2", sc.filter.settings.model_error_accel},
+                   {"monitor_comparisons", r.monitor_comparisons},
+                   {"monitor_exceedances", r.monitor_exceedances},
+                   {"monitor_accel_flags", r.monitor_accel_flags},
+                   {"monitor_position_error_max_m", r.monitor_position_error_max_m},
+                   {"monitor_velocity_error_max_mps", r.monitor_velocity_error_max_mps},
+                   {"monitor_accel_residual_max_mps2", r.monitor_accel_residual_max_mps2}};
     return j;
 }
 
@@ -105,7 +116,7 @@ struct PaperRow {
     bool ok;
 };
 
-int run_paper(const std::string& out_dir, bool disturbed, bool tty)
+int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty)
 {
     if (std::system(("mkdir -p '" + out_dir + "'").c_str()) != 0) throw std::runtime_error("cannot create '" + out_dir + "'");
     json all = json::array();
@@ -114,6 +125,7 @@ int run_paper(const std::string& out_dir, bool disturbed, bool tty)
     for (const std::string name : {"paper-horizontal", "paper-freefall", "horizontal-150"}) {
         truth::Scenario sc = truth::builtin_scenario(name);
         if (disturbed) truth::add_disturbances(sc);
+        if (margins) truth::add_robust_margins(sc);
         if (tty) std::cerr << "imcbf paper: " << sc.name << "...\n";
         const auto t0 = std::chrono::steady_clock::now();
         truth::SimResult r = truth::simulate(sc, true);
@@ -133,8 +145,9 @@ int run_paper(const std::string& out_dir, bool disturbed, bool tty)
             const double top = name == "paper-horizontal" ? 107.0 : 150.0;
             rows.push_back({"top speed km/h", name == "paper-horizontal" ? "107" : "-", ">= " + std::to_string(static_cast<int>(top)),
                             r.top_speed_kmh, r.top_speed_kmh >= top});
-            rows.push_back({"closest approach m", name == "paper-horizontal" ? "0.12" : "-", "(0, 0.5]", r.min_distance_m,
-                            clear && r.min_distance_m <= 0.5});
+            const double closest_max = margins ? 1.0 : 0.5;  // issue 9: the margins may cost up to 1 m
+            rows.push_back({"closest approach m", name == "paper-horizontal" ? "0.12" : "-", margins ? "(0, 1.0]" : "(0, 0.5]",
+                            r.min_distance_m, clear && r.min_distance_m <= closest_max});
             rows.push_back({"braking start m", name == "paper-horizontal" ? "15 (hardware)" : "-", "-", r.braking_start_distance_m, true});
             rows.push_back({"braking efficiency", "1.4-1.5 (est.)", "<= 1.2", r.braking_efficiency,
                             r.braking_efficiency > 0.0 && r.braking_efficiency <= 1.2});
@@ -164,7 +177,7 @@ int main(int argc, char** argv)
     app.require_subcommand(1);
 
     std::string scenario, json_out, csv_out, plot_out, mode;
-    bool disturbed = false, no_opt = false;
+    bool disturbed = false, no_opt = false, margins = false;
     double beta = 0.0;
     auto* sim = app.add_subcommand("sim", "closed-loop run of a built-in scenario or a JSON scenario file");
     sim->add_option("scenario", scenario, "paper-horizontal, horizontal-150, paper-freefall, or FILE.json")->required();
@@ -172,6 +185,7 @@ int main(int argc, char** argv)
     sim->add_option("--csv", csv_out, "write the per-step log as CSV");
     sim->add_option("--plot", plot_out, "write a PNG plot (needs /usr/bin/python3 with matplotlib)");
     sim->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
+    sim->add_flag("--margins", margins, "latency compensation and the recommended robust margins (issue 9)");
     sim->add_option("--mode", mode, "override the filter mode")->check(CLI::IsMember({"certified", "paper"}));
     sim->add_flag("--no-braking-optimum", no_opt, "skip the NLopt time-optimal braking reference");
     sim->add_option("--beta", beta, "override the regulation gain beta")->check(CLI::PositiveNumber);
@@ -195,6 +209,7 @@ int main(int argc, char** argv)
     auto* paper = app.add_subcommand("paper", "the paper's two test cases (and horizontal-150): table against the paper, plots");
     paper->add_option("--out", out_dir, "directory for the JSON, CSV and PNG files");
     paper->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
+    paper->add_flag("--margins", margins, "latency compensation and the recommended robust margins (issue 9)");
 
     CLI11_PARSE(app, argc, argv);
     const bool tty = isatty(fileno(stderr)) != 0;
@@ -206,6 +221,7 @@ int main(int argc, char** argv)
         if (*sim) {
             truth::Scenario sc = cli::resolve_scenario(scenario);
             if (disturbed) truth::add_disturbances(sc);
+            if (margins) truth::add_robust_margins(sc);
             if (beta > 0.0) sc.filter.settings.beta = static_cast<imcbf_real_t>(beta);
             if (!mode.empty()) sc.filter.settings.mode = (mode == "paper") ? IMCBF_MODE_PAPER : IMCBF_MODE_CERTIFIED;
             const auto t0 = std::chrono::steady_clock::now();
@@ -235,7 +251,7 @@ int main(int argc, char** argv)
                                                   : cli::compare_pendulum(json_out, plot_out, IMCBF_COMPARE_PLOT_SCRIPT);
         }
         if (*paper) {
-            return run_paper(out_dir, disturbed, tty);
+            return run_paper(out_dir, disturbed, margins, tty);
         }
         if (*acc) {
             const auto states = truth::standard_states(n_states, seed);

@@ -14,6 +14,13 @@ namespace imcbf::truth {
 
 namespace {
 
+// Issue 9: recommended robust margins for the disturbances of add_disturbances (derivation in
+// docs/user-guide.md, "Robust margins"): 3 sigma of the navigation noise, and the measured
+// adverse (h-lowering) model error of the truth plant along the backup flow.
+constexpr double ROBUST_POSITION_UNCERTAINTY_M = 0.06;
+constexpr double ROBUST_VELOCITY_UNCERTAINTY_MPS = 0.15;
+constexpr double ROBUST_MODEL_ERROR_ACCEL_MPS2 = 0.3;
+
 std::vector<imcbf_real_t> plan_storage(IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS));
 
 Scenario horizontal(const std::string& name, double x0, double v_target)
@@ -164,6 +171,17 @@ void add_disturbances(Scenario& sc)
     sc.name += "+disturbed";
 }
 
+void add_robust_margins(Scenario& sc)
+{
+    sc.robust.compensate_latency = true;
+    sc.robust.nav_delay_s = sc.nav.latency_s;
+    imcbf_settings_t& s = sc.filter.settings;
+    s.position_uncertainty = static_cast<imcbf_real_t>(ROBUST_POSITION_UNCERTAINTY_M);
+    s.velocity_uncertainty = static_cast<imcbf_real_t>(ROBUST_VELOCITY_UNCERTAINTY_MPS);
+    s.model_error_accel = static_cast<imcbf_real_t>(ROBUST_MODEL_ERROR_ACCEL_MPS2);
+    sc.name += "+margins";
+}
+
 SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* external)
 {
     imcbf_filter_t filter;
@@ -174,6 +192,15 @@ SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* exte
     }
     const double dt = sc.filter.settings.control_period;
     const long n_steps = std::lround(sc.duration_s / dt);
+    // issue 9: latency compensation and the monitor
+    imcbf_latency_t latency;
+    imcbf_monitor_t monitor;
+    if (imcbf_latency_init(&latency, static_cast<imcbf_real_t>(sc.robust.compensate_latency ? sc.robust.nav_delay_s : 0.0),
+                           0) != IMCBF_OK ||
+        imcbf_monitor_init(&monitor, &sc.filter) != IMCBF_OK) {
+        throw std::runtime_error("latency compensation or monitor configuration rejected");
+    }
+    const uint32_t dt_us = static_cast<uint32_t>(std::lround(dt * 1e6));
     TruthPlant plant(sc.plant, sc.rtol, 1e-9);
     plant.reset(sc.initial, 0.0);
 
@@ -219,7 +246,12 @@ SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* exte
             nav.q = (nav.q * Eigen::Quaterniond(Eigen::AngleAxisd(th.norm(), th.normalized()))).normalized();
         }
         const imcbf_quad_state_t xc = x.to_c();
-        const imcbf_quad_state_t navc = nav.to_c();
+        imcbf_quad_state_t navc = nav.to_c();
+        const uint32_t t_us = static_cast<uint32_t>(k) * dt_us;
+        if (sc.robust.compensate_latency) {
+            imcbf_quad_state_t comp;
+            if (imcbf_latency_predict(&latency, &sc.filter.model, &navc, t_us, &comp) == IMCBF_OK) navc = comp;
+        }
         Record rec{};
         rec.t = t;
         rec.x = x;
@@ -232,6 +264,16 @@ SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* exte
             rec.applied = (*external)(navc, rec.pilot);
         } else if (imcbf_filter_step(&filter, &navc, &rec.pilot, &rec.applied, &rec.diag) != IMCBF_OK) {
             ++res.step_errors;
+        }
+        (void)imcbf_latency_push(&latency, t_us, &rec.applied);
+        if (imcbf_monitor_update(&monitor, &navc, &rec.applied) == IMCBF_OK && monitor.comparisons > 0) {
+            res.monitor_comparisons = monitor.comparisons;
+            res.monitor_exceedances = monitor.exceedances;
+            res.monitor_accel_flags += (monitor.flags & IMCBF_MONITOR_ACCELERATION) != 0U ? 1 : 0;
+            res.monitor_position_error_max_m = monitor.position_error_max_m;
+            res.monitor_velocity_error_max_mps = monitor.velocity_error_max_mps;
+            res.monitor_accel_residual_max_mps2 = std::max(res.monitor_accel_residual_max_mps2,
+                                                           static_cast<double>(monitor.accel_residual_mps2));
         }
         if (static_cast<unsigned>(rec.diag.status) < IMCBF_STATUS_COUNT) ++res.status_count[rec.diag.status];
         if (k > 0) res.min_lambda = std::min(res.min_lambda, static_cast<double>(rec.diag.lambda));

@@ -32,6 +32,13 @@ struct NavSpec {
     uint64_t seed = 1;
 };
 
+// Issue 9, on the filter's side of the link: latency compensation (imcbf_latency.h) of the
+// navigation state before the filter step, with the inputs already sent.
+struct RobustSpec {
+    bool compensate_latency = false;
+    double nav_delay_s = IMCBF_LATENCY_DEFAULT_NAV_DELAY_S;  // delay the compensation assumes, s
+};
+
 struct Scenario {
     std::string name;
     imcbf_config_t filter{};
@@ -42,6 +49,7 @@ struct Scenario {
     double duration_s = 10.0;
     double rtol = 1e-8;           // CVODE relative tolerance (absolute 1e-9)
     int samples_per_step = 4;     // plant samples per control period for the fence checks
+    RobustSpec robust;            // issue 9: latency compensation (the margins are in filter.settings)
 };
 
 struct Record {
@@ -70,6 +78,13 @@ struct SimResult {
     State final_state;
     long step_errors = 0;
     long status_count[IMCBF_STATUS_COUNT] = {};
+    // issue 9: the online monitor (imcbf_monitor.h) on the state given to the filter
+    long monitor_comparisons = 0;
+    long monitor_exceedances = 0;            // steps with any monitor flag
+    long monitor_accel_flags = 0;            // steps with IMCBF_MONITOR_ACCELERATION
+    double monitor_position_error_max_m = 0.0;
+    double monitor_velocity_error_max_mps = 0.0;
+    double monitor_accel_residual_max_mps2 = 0.0;
     std::vector<Record> log;
 };
 
@@ -79,6 +94,9 @@ Scenario builtin_scenario(const std::string& name);
 std::vector<std::string> builtin_names();
 // Drag, 25 ms latency and navigation noise (the --disturbed variant of a scenario).
 void add_disturbances(Scenario& sc);
+// Issue 9: latency compensation over sc.nav.latency_s and the recommended robust margins for the
+// disturbances of add_disturbances (values and their derivation in docs/user-guide.md).
+void add_robust_margins(Scenario& sc);
 
 // A replacement for the library's filter (the CBF-QP baseline of `imcbf compare`): the applied
 // input from the navigation state and the pilot's input.

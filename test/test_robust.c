@@ -1,0 +1,489 @@
+/**
+ * @file test_robust.c
+ * @brief Issue 9 on the library's own model: latency compensation against an exactly delayed
+ *        plant, the robust tube against measured errors of a plant with bounded extra
+ *        acceleration, the monitor on plants inside and outside the assumed bounds, and the
+ *        unhappy paths.
+ */
+#include "test_util.h"
+
+static imcbf_real_t plan[TEST_PLAN_LEN];
+
+#ifdef IMCBF_USE_FLOAT
+#define DELAY_TOL_P (2e-3)
+#define DELAY_TOL_V (2e-3)
+#else
+#define DELAY_TOL_P (1e-7)
+#define DELAY_TOL_V (1e-7)
+#endif
+
+/* ------------------------------------------------------------ reference plant */
+
+/** Library model plus a world-frame extra acceleration a_extra(v) = a_const - k2 |v| v. */
+typedef struct {
+    imcbf_quad_model_t model;
+    double a_const[3]; /* m/s^2 */
+    double drag_q;     /* 1/m */
+} test_plant_t;
+
+static void plant_deriv(const test_plant_t *pl, const imcbf_quad_state_t *x, const imcbf_quad_input_t *u,
+                        imcbf_quad_state_t *d)
+{
+    assert_int_equal(imcbf_quad_derivative(&pl->model, x, u, d), IMCBF_OK);
+    const double sp = sqrt((double)x->v[0] * (double)x->v[0] + (double)x->v[1] * (double)x->v[1] + (double)x->v[2] * (double)x->v[2]);
+    for (int i = 0; i < 3; i++) {
+        d->v[i] += (imcbf_real_t)(pl->a_const[i] - pl->drag_q * sp * (double)x->v[i]);
+    }
+}
+
+static void axpy(imcbf_quad_state_t *o, const imcbf_quad_state_t *x, double a, const imcbf_quad_state_t *d)
+{
+    for (int i = 0; i < 3; i++) {
+        o->p[i] = (imcbf_real_t)((double)x->p[i] + a * (double)d->p[i]);
+        o->v[i] = (imcbf_real_t)((double)x->v[i] + a * (double)d->v[i]);
+        o->w[i] = (imcbf_real_t)((double)x->w[i] + a * (double)d->w[i]);
+    }
+    for (int i = 0; i < 4; i++) o->q[i] = (imcbf_real_t)((double)x->q[i] + a * (double)d->q[i]);
+}
+
+/** Fine RK4 (0.05 ms steps), independent of the library's sub-step choice. */
+static void plant_hold(const test_plant_t *pl, imcbf_quad_state_t *x, const imcbf_quad_input_t *u, double dur)
+{
+    const int n = (int)ceil(dur / 5e-5);
+    const double h = dur / n;
+    for (int s = 0; s < n; s++) {
+        imcbf_quad_state_t k1, k2, k3, k4, t;
+        plant_deriv(pl, x, u, &k1);
+        axpy(&t, x, h / 2, &k1);
+        plant_deriv(pl, &t, u, &k2);
+        axpy(&t, x, h / 2, &k2);
+        plant_deriv(pl, &t, u, &k3);
+        axpy(&t, x, h, &k3);
+        plant_deriv(pl, &t, u, &k4);
+        for (int i = 0; i < 3; i++) {
+            x->p[i] += (imcbf_real_t)(h / 6 * ((double)k1.p[i] + 2 * ((double)k2.p[i] + (double)k3.p[i]) + (double)k4.p[i]));
+            x->v[i] += (imcbf_real_t)(h / 6 * ((double)k1.v[i] + 2 * ((double)k2.v[i] + (double)k3.v[i]) + (double)k4.v[i]));
+            x->w[i] += (imcbf_real_t)(h / 6 * ((double)k1.w[i] + 2 * ((double)k2.w[i] + (double)k3.w[i]) + (double)k4.w[i]));
+        }
+        for (int i = 0; i < 4; i++)
+            x->q[i] += (imcbf_real_t)(h / 6 * ((double)k1.q[i] + 2 * ((double)k2.q[i] + (double)k3.q[i]) + (double)k4.q[i]));
+    }
+    double n2 = 0;
+    for (int i = 0; i < 4; i++) n2 += (double)x->q[i] * (double)x->q[i];
+    for (int i = 0; i < 4; i++) x->q[i] = (imcbf_real_t)((double)x->q[i] / sqrt(n2));
+}
+
+static uint64_t rng_state = 0x12345678ULL;
+static double urand(void)
+{
+    rng_state = rng_state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(rng_state >> 11) / 9007199254740992.0;
+}
+
+static void random_input(const imcbf_quad_model_t *m, imcbf_quad_input_t *u)
+{
+    u->throttle = (imcbf_real_t)(0.15 + 0.6 * urand());
+    for (int i = 0; i < 3; i++) u->rate[i] = (imcbf_real_t)((2.0 * urand() - 1.0) * 0.6 * (double)m->rate_max[i]);
+}
+
+static void start_state(imcbf_quad_state_t *x)
+{
+    memset(x, 0, sizeof(*x));
+    x->q[0] = 1;
+    x->p[2] = 50;
+    x->v[0] = 30; /* 108 km/h */
+    x->v[1] = -5;
+}
+
+static double dist3(const imcbf_real_t *a, const imcbf_real_t *b)
+{
+    double s = 0;
+    for (int i = 0; i < 3; i++) s += ((double)a[i] - (double)b[i]) * ((double)a[i] - (double)b[i]);
+    return sqrt(s);
+}
+
+/* ------------------------------------------------------------ latency */
+
+#define TICK_US 2500U
+#define TICKS 400
+
+/* Plant with a 25 ms navigation delay and an actuation delay of `act_ticks` control periods;
+ * the compensated state must match the plant at the time the next input takes effect. */
+static void run_delayed_plant(uint32_t act_ticks, uint32_t t0_us)
+{
+    static imcbf_quad_state_t X[TICKS + 8];
+    static imcbf_quad_input_t U[TICKS + 8];
+    test_plant_t pl;
+    memset(&pl, 0, sizeof(pl));
+    imcbf_quad_default_model(&pl.model);
+    const uint32_t nav_ticks = 10U; /* 25 ms */
+    imcbf_latency_t lat;
+    assert_int_equal(imcbf_latency_init(&lat, (imcbf_real_t)0.025, (imcbf_real_t)(0.0025 * act_ticks)), IMCBF_OK);
+    start_state(&X[0]);
+    imcbf_quad_input_t hover = {(imcbf_real_t)0.315, {0, 0, 0}};
+    for (int k = 0; k < TICKS + 4; k++) {
+        random_input(&pl.model, &U[k]);
+        /* the input in effect on [k, k+1] was sent at k - act_ticks */
+        const imcbf_quad_input_t *eff = (k >= (int)act_ticks) ? &U[k - (int)act_ticks] : &hover;
+        X[k + 1] = X[k];
+        plant_hold(&pl, &X[k + 1], eff, 0.0025);
+    }
+    /* the hover inputs in effect before k = act_ticks were "sent" before t0 */
+    double worst_p = 0, worst_v = 0, worst_raw = 0;
+    int compared = 0;
+    for (int k = 0; k < TICKS - 4; k++) {
+        const uint32_t now = t0_us + (uint32_t)k * TICK_US;
+        if (k >= (int)(nav_ticks + act_ticks)) {
+            imcbf_quad_state_t xc;
+            const imcbf_quad_state_t *nav = &X[k - (int)nav_ticks];
+            assert_int_equal(imcbf_latency_predict(&lat, &pl.model, nav, now, &xc), IMCBF_OK);
+            const imcbf_quad_state_t *truth = &X[k + (int)act_ticks];
+            worst_p = fmax(worst_p, dist3(xc.p, truth->p));
+            worst_v = fmax(worst_v, dist3(xc.v, truth->v));
+            worst_raw = fmax(worst_raw, dist3(nav->p, truth->p));
+            compared++;
+        }
+        assert_int_equal(imcbf_latency_push(&lat, now, &U[k]), IMCBF_OK);
+    }
+    print_message("  delayed plant (act %u ticks, t0 %u us): %d states, compensated |dp| max %.3g m, |dv| max %.3g m/s; raw %.3g m\n",
+                  act_ticks, t0_us, compared, worst_p, worst_v, worst_raw);
+    assert_true(compared > 300);
+    assert_true(worst_p < DELAY_TOL_P);
+    assert_true(worst_v < DELAY_TOL_V);
+    assert_true(worst_raw > 0.5); /* without compensation the error is metres: the test can fail */
+}
+
+static void test_latency_exact_delayed_plant(void **state)
+{
+    (void)state;
+    run_delayed_plant(0U, 1000000U);
+    run_delayed_plant(2U, 1000000U);
+    /* the microsecond clock wraps during the run */
+    run_delayed_plant(0U, 0xFFFFFFFFU - 200000U);
+}
+
+static void test_latency_unhappy(void **state)
+{
+    (void)state;
+    imcbf_latency_t lat;
+    imcbf_quad_model_t m;
+    imcbf_quad_state_t x, out;
+    imcbf_quad_input_t u = {(imcbf_real_t)0.3, {0, 0, 0}};
+    imcbf_quad_default_model(&m);
+    start_state(&x);
+    /* init: delay range, NaN, NULL */
+    assert_int_equal(imcbf_latency_init(NULL, (imcbf_real_t)0.025, 0), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_latency_init(&lat, (imcbf_real_t)-0.001, 0), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_latency_init(&lat, 0, (imcbf_real_t)-0.001), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_latency_init(&lat, (imcbf_real_t)NAN, 0), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_latency_init(&lat, (imcbf_real_t)INFINITY, 0), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_latency_init(&lat, (imcbf_real_t)0.11, 0), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_latency_init(&lat, (imcbf_real_t)0.06, (imcbf_real_t)0.06), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    /* not initialised */
+    memset(&lat, 0, sizeof(lat));
+    assert_int_equal(imcbf_latency_push(&lat, 10U, &u), IMCBF_ERR_NOT_INITIALISED);
+    assert_int_equal(imcbf_latency_predict(&lat, &m, &x, 10U, &out), IMCBF_ERR_NOT_INITIALISED);
+    assert_true(dist3(out.p, x.p) == 0.0); /* valid measurement passed through */
+    /* zero delay: identity, no history needed */
+    assert_int_equal(imcbf_latency_init(&lat, 0, 0), IMCBF_OK);
+    assert_int_equal(imcbf_latency_predict(&lat, &m, &x, 10U, &out), IMCBF_OK);
+    assert_memory_equal(&out, &x, sizeof(x));
+    /* default delay, empty history */
+    assert_int_equal(imcbf_latency_init(&lat, IMCBF_LATENCY_DEFAULT_NAV_DELAY_S, IMCBF_LATENCY_DEFAULT_ACTUATION_DELAY_S), IMCBF_OK);
+    assert_int_equal(lat.delay_us, 25000U);
+    assert_int_equal(imcbf_latency_predict(&lat, &m, &x, 100000U, &out), IMCBF_ERR_BUFFER_TOO_SMALL);
+    assert_memory_equal(&out, &x, sizeof(x));
+    /* push: NULL, NaN, time not advancing */
+    assert_int_equal(imcbf_latency_push(NULL, 1U, &u), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_latency_push(&lat, 1U, NULL), IMCBF_ERR_NULL_POINTER);
+    imcbf_quad_input_t bad = u;
+    bad.rate[1] = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_latency_push(&lat, 1000U, &bad), IMCBF_ERR_NONFINITE_INPUT);
+    assert_int_equal(lat.count, 0U);
+    assert_int_equal(imcbf_latency_push(&lat, 1000U, &u), IMCBF_OK);
+    assert_int_equal(imcbf_latency_push(&lat, 1000U, &u), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_latency_push(&lat, 999U, &u), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(lat.count, 1U);
+    /* history shorter than the delay */
+    assert_int_equal(imcbf_latency_predict(&lat, &m, &x, 1000U + 24999U, &out), IMCBF_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(imcbf_latency_predict(&lat, &m, &x, 1000U + 25000U, &out), IMCBF_OK);
+    /* now before the newest push */
+    assert_int_equal(imcbf_latency_predict(&lat, &m, &x, 999U, &out), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_memory_equal(&out, &x, sizeof(x));
+    /* full ring: 64 pushes 100 us apart hold 6.4 ms, not 25 ms; the oldest are overwritten */
+    for (uint32_t i = 1U; i <= 2U * IMCBF_LATENCY_CAPACITY; i++) {
+        assert_int_equal(imcbf_latency_push(&lat, 1000U + 100U * i, &u), IMCBF_OK);
+    }
+    assert_int_equal(lat.count, IMCBF_LATENCY_CAPACITY);
+    assert_int_equal(imcbf_latency_predict(&lat, &m, &x, 1000U + 100U * 128U + 10U, &out), IMCBF_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(imcbf_latency_predict(&lat, &m, &x, 1000U + 100U * 65U + 25000U, &out), IMCBF_OK);
+    /* bad state and model: error, a finite output */
+    imcbf_quad_state_t xn = x;
+    xn.v[0] = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_latency_predict(&lat, &m, &xn, 40000U, &out), IMCBF_ERR_NONFINITE_STATE);
+    for (int i = 0; i < 3; i++) assert_true(isfinite((double)out.p[i]) && isfinite((double)out.v[i]));
+    assert_true(out.q[0] == 1);
+    imcbf_quad_model_t mb = m;
+    mb.rate_lag = (imcbf_real_t)-1;
+    assert_int_equal(imcbf_latency_predict(&lat, &mb, &x, 40000U, &out), IMCBF_ERR_INVALID_MODEL);
+    assert_int_equal(imcbf_latency_predict(NULL, &m, &x, 40000U, &out), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_latency_predict(&lat, &m, NULL, 40000U, &out), IMCBF_ERR_NULL_POINTER);
+    assert_true(out.q[0] == 1);
+    assert_int_equal(imcbf_latency_predict(&lat, &m, &x, 40000U, NULL), IMCBF_ERR_NULL_POINTER);
+    /* predict_held */
+    assert_int_equal(imcbf_quad_predict_held(&m, &x, &u, (imcbf_real_t)-0.001, &out), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_memory_equal(&out, &x, sizeof(x));
+    assert_int_equal(imcbf_quad_predict_held(&m, &x, &u, (imcbf_real_t)NAN, &out), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_quad_predict_held(&m, &x, &u, (imcbf_real_t)0.2, &out), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_quad_predict_held(NULL, &x, &u, (imcbf_real_t)0.01, &out), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_quad_predict_held(&m, &x, &u, 0, &out), IMCBF_OK);
+    assert_memory_equal(&out, &x, sizeof(x));
+}
+
+/* ------------------------------------------------------------ robust tube */
+
+static void test_tube_settings(void **state)
+{
+    (void)state;
+    imcbf_settings_t s;
+    imcbf_default_settings(&s);
+    assert_true(s.model_error_accel == 0 && s.position_uncertainty == 0 && s.velocity_uncertainty == 0);
+    const imcbf_real_t bad[] = {(imcbf_real_t)-0.1, (imcbf_real_t)NAN, (imcbf_real_t)INFINITY, (imcbf_real_t)101};
+    for (int f = 0; f < 3; f++) {
+        for (int b = 0; b < 4; b++) {
+            imcbf_settings_t t = s;
+            imcbf_real_t *fld = (f == 0) ? &t.model_error_accel : (f == 1) ? &t.position_uncertainty : &t.velocity_uncertainty;
+            *fld = bad[b];
+            assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
+            *fld = (imcbf_real_t)0.5;
+            assert_int_equal(imcbf_validate_settings(&t), IMCBF_OK);
+        }
+    }
+    /* the generic engine has no position and velocity: it rejects the tube */
+    imcbf_pendulum_params_t pp;
+    imcbf_generic_model_t gm;
+    imcbf_generic_filter_t gf;
+    static imcbf_real_t gplan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, 1U)];
+    imcbf_pendulum_default_params(&pp);
+    assert_int_equal(imcbf_pendulum_model(&gm, &pp), IMCBF_OK);
+    imcbf_generic_default_settings(&s);
+    assert_int_equal(imcbf_generic_init(&gf, &gm, &s, gplan, IMCBF_PLAN_BUFFER_LEN(s.steps, 1U)), IMCBF_OK);
+    s.velocity_uncertainty = (imcbf_real_t)0.1;
+    assert_int_equal(imcbf_generic_init(&gf, &gm, &s, gplan, IMCBF_PLAN_BUFFER_LEN(s.steps, 1U)), IMCBF_ERR_INVALID_SETTINGS);
+    /* the margin: distance form and paper box */
+    imcbf_config_t cfg;
+    imcbf_default_config(&cfg);
+    cfg.settings.position_uncertainty = (imcbf_real_t)0.1;
+    cfg.settings.velocity_uncertainty = (imcbf_real_t)0.2;
+    cfg.settings.model_error_accel = (imcbf_real_t)0.5;
+    assert_true(fabs((double)imcbf_robust_margin(&cfg.settings, &cfg.fence, 2) - (0.1 + 0.4 + 1.0)) < TEST_TOL);
+    assert_true(fabs((double)imcbf_robust_margin(&cfg.settings, &cfg.fence, -1) - 0.1) < TEST_TOL);
+    assert_true(fabs((double)imcbf_robust_margin(&cfg.settings, &cfg.fence, (imcbf_real_t)NAN) - 0.1) < TEST_TOL);
+    assert_true(isfinite((double)imcbf_robust_margin(&cfg.settings, &cfg.fence, (imcbf_real_t)INFINITY)));
+    assert_true(imcbf_robust_margin(NULL, &cfg.fence, 1) == 0);
+    assert_true(imcbf_robust_margin(&cfg.settings, NULL, 1) == 0);
+    const imcbf_real_t c[3] = {0, 0, 20};
+    const imcbf_real_t r[3] = {10, 20, 15};
+    assert_int_equal(imcbf_fence_set_paper_box(&cfg.fence, c, r), IMCBF_OK);
+    assert_true(fabs((double)imcbf_robust_margin(&cfg.settings, &cfg.fence, 2) - (2 * 20 * 1.5 + 1.5 * 1.5)) < 1e3 * TEST_TOL);
+}
+
+/* The tube e_p + e_v t + d t^2 / 2 against the measured position error of a plant whose extra
+ * acceleration is bounded by d (constant, and quadratic drag capped by d on the run), under
+ * the same open-loop inputs, from a start state off by e_p and e_v. */
+static void test_tube_bound_vs_measured(void **state)
+{
+    (void)state;
+    const double ep = 0.05, ev = 0.2, d = 1.5;
+    double worst_ratio = 0, final_ratio = 0;
+    for (int trial = 0; trial < 40; trial++) {
+        test_plant_t model_pl, plant;
+        memset(&model_pl, 0, sizeof(model_pl));
+        imcbf_quad_default_model(&model_pl.model);
+        plant = model_pl;
+        /* random direction; half the trials constant, half drag (capped speed keeps |a| <= d) */
+        double dir[3] = {urand() - 0.5, urand() - 0.5, urand() - 0.5};
+        const double n = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+        imcbf_quad_state_t xm, xp;
+        start_state(&xm);
+        xm.v[0] = (imcbf_real_t)(trial % 2 == 0 ? 12.0 : 3.0);
+        if (trial % 2 == 0) {
+            for (int i = 0; i < 3; i++) plant.a_const[i] = d * dir[i] / n;
+        } else {
+            plant.drag_q = d / (6.0 * 6.0); /* |drag| <= d while |v| <= 6 m/s (checked below) */
+        }
+        xp = xm;
+        for (int i = 0; i < 3; i++) {
+            xp.p[i] += (imcbf_real_t)(ep * dir[i] / n);
+            xp.v[i] += (imcbf_real_t)(ev * dir[i] / n);
+        }
+        double t = 0;
+        for (int k = 0; k < 60; k++) { /* 3 s in 50 ms segments of random inputs, near hover */
+            imcbf_quad_input_t u;
+            u.throttle = (imcbf_real_t)(0.28 + 0.07 * urand());
+            for (int i = 0; i < 3; i++) u.rate[i] = (imcbf_real_t)((urand() - 0.5) * 0.4);
+            plant_hold(&model_pl, &xm, &u, 0.05);
+            plant_hold(&plant, &xp, &u, 0.05);
+            t += 0.05;
+            if (trial % 2 == 1) assert_true(dist3(xp.v, (imcbf_real_t[3]){0, 0, 0}) <= 6.0);
+            const double err = dist3(xm.p, xp.p);
+            const double tube = ep + ev * t + 0.5 * d * t * t;
+            worst_ratio = fmax(worst_ratio, err / tube);
+            if (k == 59 && trial % 2 == 0) final_ratio = fmax(final_ratio, err / tube);
+        }
+    }
+    print_message("  tube vs measured: worst error / tube %.4f, constant-acceleration trials at 3 s up to %.4f\n",
+                  worst_ratio, final_ratio);
+    assert_true(worst_ratio <= 1.0 + 1e-6);
+    assert_true(final_ratio > 0.99); /* tight for the aligned constant case */
+}
+
+/* The filter subtracts the tube: h_I falls by e_p exactly for a position uncertainty alone, and
+ * by the tube at the time of the minimum for d_max. */
+static void test_tube_in_filter(void **state)
+{
+    (void)state;
+    imcbf_config_t cfg;
+    imcbf_filter_t f;
+    imcbf_diagnostics_t d0, d1, d2;
+    imcbf_real_t h0, h1, h2;
+    imcbf_default_config(&cfg);
+    const imcbf_real_t lo[3] = {-200, -50, (imcbf_real_t)0.5};
+    const imcbf_real_t hi[3] = {100, 50, 150};
+    assert_int_equal(imcbf_fence_set_box(&cfg.fence, lo, hi), IMCBF_OK);
+    imcbf_quad_state_t x;
+    memset(&x, 0, sizeof(x));
+    x.q[0] = 1;
+    x.p[2] = 20;
+    x.p[0] = 97;
+    x.v[0] = 6; /* 3 m from the wall at 6 m/s: the face attains h_I, not the backup set */
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+    assert_int_equal(imcbf_filter_evaluate(&f, &x, &h0, &d0), IMCBF_OK);
+    cfg.settings.position_uncertainty = (imcbf_real_t)0.3;
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+    assert_int_equal(imcbf_filter_evaluate(&f, &x, &h1, &d1), IMCBF_OK);
+    assert_int_equal(d0.active.kind, IMCBF_CONSTRAINT_HALFSPACE);
+    assert_true(fabs((double)(h0 - h1) - 0.3) < 1e3 * TEST_TOL);
+    cfg.settings.position_uncertainty = 0;
+    cfg.settings.model_error_accel = (imcbf_real_t)0.5;
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+    assert_int_equal(imcbf_filter_evaluate(&f, &x, &h2, &d2), IMCBF_OK);
+    const double tm = (double)d2.time_of_min_s;
+    const double lo_t = 0.25 * (tm - 0.04) * (tm - 0.04), hi_t = 0.25 * (tm + 0.04) * (tm + 0.04);
+    print_message("  h_I %.4f, with e_p 0.3: %.4f, with d_max 0.5: %.4f (min at %.3f s)\n", (double)h0, (double)h1,
+                  (double)h2, tm);
+    assert_true(tm > 0.1);
+    assert_int_equal(d2.active.kind, IMCBF_CONSTRAINT_HALFSPACE);
+    assert_true((double)(h0 - h2) >= lo_t - 1e-3 && (double)(h0 - h2) <= hi_t + 1e-3);
+}
+
+/* ------------------------------------------------------------ monitor */
+
+static void run_monitor(const test_plant_t *plant, const imcbf_config_t *cfg, int steps, imcbf_monitor_t *mon,
+                        uint32_t *flag_union, uint32_t *late_accel_flags)
+{
+    imcbf_quad_state_t x;
+    memset(&x, 0, sizeof(x));
+    x.q[0] = 1;
+    x.p[2] = 50;
+    x.v[0] = 20;
+    assert_int_equal(imcbf_monitor_init(mon, cfg), IMCBF_OK);
+    *flag_union = 0U;
+    *late_accel_flags = 0U;
+    for (int k = 0; k < steps; k++) {
+        imcbf_quad_input_t u;
+        u.throttle = (imcbf_real_t)(0.3 + 0.05 * sin(0.01 * k));
+        u.rate[0] = (imcbf_real_t)(0.3 * sin(0.013 * k));
+        u.rate[1] = (imcbf_real_t)(0.3 * cos(0.011 * k));
+        u.rate[2] = 0;
+        assert_int_equal(imcbf_monitor_update(mon, &x, &u), IMCBF_OK);
+        *flag_union |= mon->flags;
+        if (k > steps / 2 && (mon->flags & IMCBF_MONITOR_ACCELERATION) != 0U) (*late_accel_flags)++;
+        plant_hold(plant, &x, &u, (double)cfg->settings.control_period);
+    }
+}
+
+static void test_monitor(void **state)
+{
+    (void)state;
+    imcbf_config_t cfg;
+    imcbf_monitor_t mon;
+    test_plant_t pl;
+    uint32_t fu, late;
+    imcbf_default_config(&cfg);
+    memset(&pl, 0, sizeof(pl));
+    pl.model = cfg.model;
+    /* the model itself, margins off: no flag, errors at rounding level */
+    run_monitor(&pl, &cfg, 800, &mon, &fu, &late);
+    print_message("  exact plant: max |dp| %.3g m, |dv| %.3g m/s, flags %u\n", (double)mon.position_error_max_m,
+                  (double)mon.velocity_error_max_mps, fu);
+    assert_int_equal(fu, 0U);
+    assert_int_equal(mon.comparisons, 799U);
+    assert_int_equal(mon.exceedances, 0U);
+    assert_true((double)mon.velocity_error_max_mps < 1e-3);
+    /* a constant 1 m/s^2 push inside d_max = 2: no acceleration flag; outside d_max = 0.5: flagged */
+    pl.a_const[1] = 1.0;
+    cfg.settings.model_error_accel = 2;
+    run_monitor(&pl, &cfg, 800, &mon, &fu, &late);
+    assert_int_equal(fu & IMCBF_MONITOR_ACCELERATION, 0U);
+    assert_true(fabs((double)mon.accel_residual_mps2 - 1.0) < 0.05);
+    cfg.settings.model_error_accel = (imcbf_real_t)0.5;
+    run_monitor(&pl, &cfg, 800, &mon, &fu, &late);
+    assert_true(late > 350U);
+    /* heavy quadratic drag (0.05 1/m: 20 m/s^2 at 20 m/s) far outside d_max = 1 */
+    pl.a_const[1] = 0;
+    pl.drag_q = 0.05;
+    cfg.settings.model_error_accel = 1;
+    cfg.settings.velocity_uncertainty = (imcbf_real_t)0.05;
+    run_monitor(&pl, &cfg, 800, &mon, &fu, &late);
+    print_message("  heavy drag: averaged residual %.2f m/s^2 (bound %.2f), exceedances %u of %u\n",
+                  (double)mon.accel_residual_mps2, (double)mon.accel_bound_mps2, mon.exceedances, mon.comparisons);
+    assert_true((fu & IMCBF_MONITOR_ACCELERATION) != 0U);
+    assert_true(late > 350U);
+    assert_true(mon.accel_residual_mps2 > mon.accel_bound_mps2);
+    /* unhappy paths */
+    imcbf_quad_state_t x;
+    imcbf_quad_input_t u = {(imcbf_real_t)0.3, {0, 0, 0}};
+    start_state(&x);
+    assert_int_equal(imcbf_monitor_init(NULL, &cfg), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_monitor_init(&mon, NULL), IMCBF_ERR_NULL_POINTER);
+    imcbf_config_t bad = cfg;
+    bad.settings.model_error_accel = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_monitor_init(&mon, &bad), IMCBF_ERR_INVALID_SETTINGS);
+    memset(&mon, 0, sizeof(mon));
+    assert_int_equal(imcbf_monitor_update(&mon, &x, &u), IMCBF_ERR_NOT_INITIALISED);
+    assert_int_equal(imcbf_monitor_init(&mon, &cfg), IMCBF_OK);
+    assert_int_equal(imcbf_monitor_update(&mon, &x, &u), IMCBF_OK);
+    assert_int_equal(mon.has_prediction, 1U);
+    imcbf_quad_state_t xn = x;
+    xn.p[0] = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_monitor_update(&mon, &xn, &u), IMCBF_ERR_NONFINITE_STATE);
+    assert_int_equal(mon.has_prediction, 0U);
+    assert_int_equal(mon.flags, 0U);
+    assert_int_equal(mon.comparisons, 0U);
+    imcbf_quad_input_t ub = u;
+    ub.throttle = (imcbf_real_t)INFINITY;
+    assert_int_equal(imcbf_monitor_update(&mon, &x, &ub), IMCBF_ERR_NONFINITE_INPUT);
+    assert_int_equal(imcbf_monitor_update(NULL, &x, &u), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_monitor_update(&mon, NULL, &u), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_monitor_update(&mon, &x, NULL), IMCBF_ERR_NULL_POINTER);
+    /* a jump of the state is flagged at once */
+    assert_int_equal(imcbf_monitor_update(&mon, &x, &u), IMCBF_OK);
+    x.p[0] += 1;
+    assert_int_equal(imcbf_monitor_update(&mon, &x, &u), IMCBF_OK);
+    assert_true((mon.flags & IMCBF_MONITOR_POSITION) != 0U);
+    for (int i = 0; i < 3; i++) assert_true(isfinite((double)mon.accel_residual[i]));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_latency_exact_delayed_plant),
+        cmocka_unit_test(test_latency_unhappy),
+        cmocka_unit_test(test_tube_settings),
+        cmocka_unit_test(test_tube_bound_vs_measured),
+        cmocka_unit_test(test_tube_in_filter),
+        cmocka_unit_test(test_monitor),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
