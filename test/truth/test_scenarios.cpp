@@ -1,5 +1,5 @@
 // Scenario regressions on the truth plant: the figures of issue 3, with tolerances.
-// Usage: test_scenarios NAME [--disturbed]
+// Usage: test_scenarios NAME [--disturbed] [--margins]
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -24,9 +24,14 @@ int main(int argc, char** argv)
         return 2;
     }
     const std::string name = argv[1];
-    const bool disturbed = argc > 2 && std::strcmp(argv[2], "--disturbed") == 0;
+    bool disturbed = false, margins = false;
+    for (int i = 2; i < argc; ++i) {
+        disturbed = disturbed || std::strcmp(argv[i], "--disturbed") == 0;
+        margins = margins || std::strcmp(argv[i], "--margins") == 0;  // issue 9
+    }
     Scenario sc = builtin_scenario(name);
     if (disturbed) add_disturbances(sc);
+    if (margins) add_robust_margins(sc);
     SimResult r = simulate(sc, false);
     const bool horizontal = name != "paper-freefall";
     if (horizontal && !disturbed) compute_braking_efficiency(sc, r);
@@ -34,6 +39,16 @@ int main(int argc, char** argv)
     check(r.violations == 0, "violations == 0", static_cast<double>(r.violations));
     check(r.min_distance_m > 0.0, "min_distance_m > 0", r.min_distance_m);
     check(r.step_errors == 0, "step errors == 0", static_cast<double>(r.step_errors));
+    if (margins) {
+        // issue 9: the cost of the margins: a drone held at the fence keeps the tube at the horizon
+        // (proofs/theory.md section 7); the closest approach is a regression around it
+        const imcbf_settings_t& s = sc.filter.settings;
+        const double T = s.fine_steps * s.fine_step_dt + (s.steps - s.fine_steps) * s.step_dt;
+        const double tube_T = s.position_uncertainty + s.velocity_uncertainty * T + 0.5 * s.model_error_accel * T * T;
+        std::printf("  tube at the horizon %.3f m\n", tube_T);
+        check(r.min_distance_m >= s.position_uncertainty, "closest approach >= e_p (the margin is used)", r.min_distance_m);
+        check(r.min_distance_m <= tube_T + 0.5, "closest approach <= tube(T) + 0.5 m (regression)", r.min_distance_m);
+    }
     if (!disturbed) {
         check(r.min_lambda > 0.0, "min_lambda > 0", r.min_lambda);
         if (horizontal) {

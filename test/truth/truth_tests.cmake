@@ -12,7 +12,21 @@ foreach(sc paper-horizontal paper-freefall horizontal-150)
   # the undisturbed runs include the NLopt braking optimum: minutes under the sanitizers ("slow")
   set_tests_properties(scenario_${sc} PROPERTIES LABELS "scenario;slow" TIMEOUT 900)
   set_tests_properties(scenario_${sc}_disturbed PROPERTIES LABELS "scenario" TIMEOUT 900)
+  # issue 9: disturbed with latency compensation and the robust margins
+  add_test(NAME scenario_${sc}_disturbed_margins COMMAND test_scenarios ${sc} --disturbed --margins)
+  set_tests_properties(scenario_${sc}_disturbed_margins PROPERTIES LABELS "scenario;robust" TIMEOUT 900)
 endforeach()
+
+# issue 9 on the truth plant: the tube against measured model error, the monitor, a small campaign
+add_executable(test_robust_truth ${CMAKE_CURRENT_LIST_DIR}/test_robust_truth.cpp)
+target_link_libraries(test_robust_truth PRIVATE imcbf_truth)
+foreach(mode tube monitor)
+  add_test(NAME robust_truth_${mode} COMMAND test_robust_truth ${mode})
+  set_tests_properties(robust_truth_${mode} PROPERTIES LABELS "truth;robust" TIMEOUT 900)
+endforeach()
+add_test(NAME robust_campaign_margins COMMAND "$<TARGET_FILE:imcbf_cli>" robust-campaign --runs 10 --margins)
+set_tests_properties(robust_campaign_margins PROPERTIES LABELS "robust;slow" TIMEOUT 900
+  PASS_REGULAR_EXPRESSION "\"runs_with_violation\": 0")
 
 # CLI error paths: a clear message and exit code 2.
 set(IMCBF_BAD ${CMAKE_CURRENT_SOURCE_DIR}/scenarios)

@@ -1,7 +1,8 @@
 // The imcbf program: closed-loop simulation on the truth plant and the accuracy study.
 //   imcbf sim <scenario|file.json> [--json F] [--csv F] [--plot F.png] [--disturbed] [--mode M]
 //   imcbf accuracy [--json F] [--states N] [--seed S]
-//   imcbf paper [--out DIR] [--disturbed] [--margins]   (the main job: the paper's test cases side by side)
+//   imcbf paper [--out DIR] [--disturbed] [--margins]
+//   imcbf robust-campaign [--runs N] [--seed S] [--margins] [--json F]   (issue 9)   (the main job: the paper's test cases side by side)
 //   imcbf compare pendulum|quadrotor [--json F] [--plot F.png]   (the paper's Fig. 4; plot: pendulum)
 //   imcbf scenarios
 // Exit codes: 0 success, 1 the run crossed the fence (sim) or a state was overstated
@@ -17,6 +18,7 @@
 
 #include "accuracy.hpp"
 #include "compare.hpp"
+#include "robust_campaign.hpp"
 #include "scenario_file.hpp"
 #include "truth_sim.hpp"
 
@@ -211,6 +213,14 @@ int main(int argc, char** argv)
     paper->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
     paper->add_flag("--margins", margins, "latency compensation and the recommended robust margins (issue 9)");
 
+    // issue 9: margins off/on on the disturbed truth plant (to move to `imcbf campaign`, issue 4)
+    truth::RobustCampaignSpec rc;
+    auto* rob = app.add_subcommand("robust-campaign", "Monte-Carlo approaches on the disturbed truth plant, robust margins off or on");
+    rob->add_option("--runs", rc.runs, "number of runs")->check(CLI::Range(1L, 10000000L));
+    rob->add_option("--seed", rc.seed, "seed of the population");
+    rob->add_flag("--margins", rc.margins, "latency compensation and the recommended robust margins");
+    rob->add_option("--json", json_out, "write the summary as JSON");
+
     CLI11_PARSE(app, argc, argv);
     const bool tty = isatty(fileno(stderr)) != 0;
     try {
@@ -245,6 +255,17 @@ int main(int argc, char** argv)
                 return 2;
             }
             return r.violations == 0 ? 0 : 1;
+        }
+        if (*rob) {
+            const truth::RobustCampaignResult r = truth::run_robust_campaign(rc);
+            const json j = {{"runs", r.runs}, {"seed", rc.seed}, {"margins", rc.margins}, {"duration_s", rc.duration_s},
+                            {"runs_with_violation", r.runs_with_violation}, {"violation_samples", r.violation_samples},
+                            {"samples", r.samples}, {"min_distance_m", r.min_distance_m},
+                            {"mean_min_distance_m", r.mean_min_distance_m}, {"step_errors", r.step_errors},
+                            {"runs_monitor_accel_flag", r.runs_monitor_accel_flag}, {"wall_time_s", r.wall_s}};
+            std::cout << j.dump(2) << "\n";
+            if (!json_out.empty()) std::ofstream(json_out) << j.dump(2) << "\n";
+            return r.runs_with_violation == 0 ? 0 : 1;
         }
         if (*cmp) {
             return (compare_model == "quadrotor") ? cli::compare_quadrotor(json_out)

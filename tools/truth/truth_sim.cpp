@@ -14,12 +14,9 @@ namespace imcbf::truth {
 
 namespace {
 
-// Issue 9: recommended robust margins for the disturbances of add_disturbances (derivation in
-// docs/user-guide.md, "Robust margins"): 3 sigma of the navigation noise, and the measured
-// adverse (h-lowering) model error of the truth plant along the backup flow.
+// Issue 9: recommended estimation bounds for the noise of add_disturbances: 3 sigma per axis.
 constexpr double ROBUST_POSITION_UNCERTAINTY_M = 0.06;
 constexpr double ROBUST_VELOCITY_UNCERTAINTY_MPS = 0.15;
-constexpr double ROBUST_MODEL_ERROR_ACCEL_MPS2 = 0.3;
 
 std::vector<imcbf_real_t> plan_storage(IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS));
 
@@ -171,14 +168,21 @@ void add_disturbances(Scenario& sc)
     sc.name += "+disturbed";
 }
 
-void add_robust_margins(Scenario& sc)
+double robust_drag_bound(const PlantParams& plant, double wind_bound_mps, double push_speed_mps)
+{
+    const double w = wind_bound_mps + push_speed_mps;
+    return plant.drag_linear * w + plant.drag_quadratic * w * w;
+}
+
+void add_robust_margins(Scenario& sc, double wind_bound_mps)
 {
     sc.robust.compensate_latency = true;
     sc.robust.nav_delay_s = sc.nav.latency_s;
+    const double wind = wind_bound_mps >= 0.0 ? wind_bound_mps : sc.plant.wind.norm() + sc.plant.gust_amplitude;
     imcbf_settings_t& s = sc.filter.settings;
     s.position_uncertainty = static_cast<imcbf_real_t>(ROBUST_POSITION_UNCERTAINTY_M);
     s.velocity_uncertainty = static_cast<imcbf_real_t>(ROBUST_VELOCITY_UNCERTAINTY_MPS);
-    s.model_error_accel = static_cast<imcbf_real_t>(ROBUST_MODEL_ERROR_ACCEL_MPS2);
+    s.model_error_accel = static_cast<imcbf_real_t>(robust_drag_bound(sc.plant, wind, sc.filter.backup.push_speed_max));
     sc.name += "+margins";
 }
 

@@ -94,9 +94,15 @@ Scenario builtin_scenario(const std::string& name);
 std::vector<std::string> builtin_names();
 // Drag, 25 ms latency and navigation noise (the --disturbed variant of a scenario).
 void add_disturbances(Scenario& sc);
-// Issue 9: latency compensation over sc.nav.latency_s and the recommended robust margins for the
-// disturbances of add_disturbances (values and their derivation in docs/user-guide.md).
-void add_robust_margins(Scenario& sc);
+// Issue 9: latency compensation over sc.nav.latency_s and the recommended robust margins
+// (derivation in proofs/theory.md section 7): e_p, e_v = 3 sigma of the noise of add_disturbances,
+// d_max = robust_drag_bound(plant, wind bound, backup push-off speed). The wind bound defaults to
+// |mean wind| + gust amplitude of sc.plant.
+void add_robust_margins(Scenario& sc, double wind_bound_mps = -1.0);
+// The h-lowering part of the drag a_d = -k1 v_air - k2 |v_air| v_air: it pushes toward a face only
+// when the air-relative velocity points away from it, i.e. in the phases of a backup flow after the
+// stop (push-off at <= push_speed, hover), where |v_air| <= wind + push_speed. m/s^2.
+double robust_drag_bound(const PlantParams& plant, double wind_bound_mps, double push_speed_mps);
 
 // A replacement for the library's filter (the CBF-QP baseline of `imcbf compare`): the applied
 // input from the navigation state and the pilot's input.
