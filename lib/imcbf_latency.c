@@ -6,6 +6,7 @@
 #include <string.h>
 #include "imcbf/imcbf_latency.h"
 #include "imcbf_math.h"
+#include "imcbf_robust.h"
 
 /** Value of imcbf_latency_t.magic after a successful init. */
 #define LATENCY_MAGIC (0x4C415459UL)
@@ -14,13 +15,7 @@
 /** Largest difference of two times of the clock that is taken as "later", us. */
 #define LATENCY_HALF_RANGE_US (0x80000000UL)
 
-static uint32_t input_finite(const imcbf_quad_input_t *u)
-{
-    return imcbf_is_finite(u->throttle) & imcbf_is_finite(u->rate[0]) & imcbf_is_finite(u->rate[1]) &
-           imcbf_is_finite(u->rate[2]);
-}
-
-static void state_axpy(imcbf_quad_state_t *out, const imcbf_quad_state_t *x, imcbf_real_t a,
+static void latency_axpy(imcbf_quad_state_t *out, const imcbf_quad_state_t *x, imcbf_real_t a,
                        const imcbf_quad_state_t *d)
 {
     uint32_t i;
@@ -46,11 +41,11 @@ static void rk4_step(const imcbf_quad_model_t *m, imcbf_real_t h, const imcbf_qu
     const imcbf_real_t h2 = h * IMCBF_REAL(0.5);
     uint32_t i;
     (void)imcbf_quad_derivative(m, x, u, &k1);
-    state_axpy(&tmp, x, h2, &k1);
+    latency_axpy(&tmp, x, h2, &k1);
     (void)imcbf_quad_derivative(m, &tmp, u, &k2);
-    state_axpy(&tmp, x, h2, &k2);
+    latency_axpy(&tmp, x, h2, &k2);
     (void)imcbf_quad_derivative(m, &tmp, u, &k3);
-    state_axpy(&tmp, x, h, &k3);
+    latency_axpy(&tmp, x, h, &k3);
     (void)imcbf_quad_derivative(m, &tmp, u, &k4);
     for (i = 0U; i < 3U; i++) {
         sum.p[i] = k1.p[i] + (IMCBF_REAL(2.0) * (k2.p[i] + k3.p[i])) + k4.p[i];
@@ -60,7 +55,7 @@ static void rk4_step(const imcbf_quad_model_t *m, imcbf_real_t h, const imcbf_qu
     for (i = 0U; i < 4U; i++) {
         sum.q[i] = k1.q[i] + (IMCBF_REAL(2.0) * (k2.q[i] + k3.q[i])) + k4.q[i];
     }
-    state_axpy(x, x, h / IMCBF_REAL(6.0), &sum);
+    latency_axpy(x, x, h / IMCBF_REAL(6.0), &sum);
 }
 
 static void normalise_q(imcbf_quad_state_t *x)
@@ -121,12 +116,18 @@ imcbf_error_t imcbf_latency_init(imcbf_latency_t *lat, imcbf_real_t nav_delay_s,
             (void)memset(lat, 0, sizeof(*lat));
             lat->nav_delay_s = nav_delay_s;
             lat->actuation_delay_s = actuation_delay_s;
-            lat->delay_us = (uint32_t)(((nav_delay_s + actuation_delay_s) * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5));
+            const imcbf_real_t delay_us = ((nav_delay_s + actuation_delay_s) * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5);
+            lat->delay_us = (uint32_t)delay_us;
             lat->magic = LATENCY_MAGIC;
             err = IMCBF_OK;
         }
     }
     return err;
+}
+
+imcbf_error_t imcbf_latency_init_default(imcbf_latency_t *lat)
+{
+    return imcbf_latency_init(lat, IMCBF_LATENCY_DEFAULT_NAV_DELAY_S, IMCBF_LATENCY_DEFAULT_ACTUATION_DELAY_S);
 }
 
 imcbf_error_t imcbf_latency_push(imcbf_latency_t *lat, uint32_t t_send_us, const imcbf_quad_input_t *u)
@@ -139,7 +140,7 @@ imcbf_error_t imcbf_latency_push(imcbf_latency_t *lat, uint32_t t_send_us, const
             const uint32_t newest = (lat->head + IMCBF_LATENCY_CAPACITY - 1U) % IMCBF_LATENCY_CAPACITY;
             const uint32_t step = t_send_us - lat->time_us[newest];
             err = IMCBF_OK;
-            if (input_finite(u) == 0U) {
+            if (imcbf_robust_input_finite(u) == 0U) {
                 err = IMCBF_ERR_NONFINITE_INPUT;
             } else if ((lat->count > 0U) && ((step == 0U) || (step >= LATENCY_HALF_RANGE_US))) {
                 err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
@@ -189,8 +190,9 @@ imcbf_error_t imcbf_latency_predict(const imcbf_latency_t *lat, const imcbf_quad
             } else if ((t_now_us - lat->time_us[oldest]) < lat->delay_us) {
                 err = IMCBF_ERR_BUFFER_TOO_SMALL; /* the window starts before the oldest input */
             } else {
-                imcbf_quad_state_t x = *x_meas;
+                imcbf_quad_state_t x;
                 uint32_t i;
+                x = *x_meas;
                 /* Entry i holds on ages [age(i+1), age(i)] (ages in us before t_now; the newest
                  * holds until now); integrate its overlap with the window [0, D], oldest first. */
                 for (i = 0U; (i < lat->count) && (i < IMCBF_LATENCY_CAPACITY); i++) {
@@ -200,7 +202,8 @@ imcbf_error_t imcbf_latency_predict(const imcbf_latency_t *lat, const imcbf_quad
                     const uint32_t age_end = ((i + 1U) < lat->count) ? (t_now_us - lat->time_us[nxt]) : 0U;
                     const uint32_t from = (age_start < lat->delay_us) ? age_start : lat->delay_us;
                     if (from > age_end) {
-                        hold(model, &lat->input[idx], (imcbf_real_t)(from - age_end) * IMCBF_REAL(1.0e-6), &x);
+                        const uint32_t span_us = from - age_end;
+                        hold(model, &lat->input[idx], ((imcbf_real_t)span_us) * IMCBF_REAL(1.0e-6), &x);
                     }
                 }
                 err = imcbf_quad_validate_state(model, &x);

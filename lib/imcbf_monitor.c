@@ -40,12 +40,6 @@ imcbf_error_t imcbf_monitor_init(imcbf_monitor_t *mon, const imcbf_config_t *cfg
     return err;
 }
 
-static uint32_t input_finite(const imcbf_quad_input_t *u)
-{
-    return imcbf_is_finite(u->throttle) & imcbf_is_finite(u->rate[0]) & imcbf_is_finite(u->rate[1]) &
-           imcbf_is_finite(u->rate[2]);
-}
-
 static imcbf_real_t ema(imcbf_real_t avg, imcbf_real_t sample, imcbf_real_t alpha)
 {
     return avg + (alpha * (sample - avg));
@@ -57,7 +51,7 @@ static void monitor_compare(imcbf_monitor_t *mon, const imcbf_quad_state_t *x)
     imcbf_real_t dp[3];
     imcbf_real_t dv[3];
     uint32_t i;
-    uint32_t flags = IMCBF_MONITOR_OK;
+    uint32_t flags = 0U;
     for (i = 0U; i < 3U; i++) {
         dp[i] = x->p[i] - mon->predicted.p[i];
         dv[i] = x->v[i] - mon->predicted.v[i];
@@ -70,9 +64,9 @@ static void monitor_compare(imcbf_monitor_t *mon, const imcbf_quad_state_t *x)
     mon->velocity_error_max_mps = imcbf_max(mon->velocity_error_max_mps, mon->velocity_error_mps);
     mon->position_error_avg_m = ema(mon->position_error_avg_m, mon->position_error_m, mon->alpha);
     mon->velocity_error_avg_mps = ema(mon->velocity_error_avg_mps, mon->velocity_error_mps, mon->alpha);
-    flags |= (mon->position_error_m > mon->position_bound_m) ? (uint32_t)IMCBF_MONITOR_POSITION : 0U;
-    flags |= (mon->velocity_error_mps > mon->velocity_bound_mps) ? (uint32_t)IMCBF_MONITOR_VELOCITY : 0U;
-    flags |= (mon->accel_residual_mps2 > mon->accel_bound_mps2) ? (uint32_t)IMCBF_MONITOR_ACCELERATION : 0U;
+    flags |= (mon->position_error_m > mon->position_bound_m) ? IMCBF_MONITOR_POSITION : 0U;
+    flags |= (mon->velocity_error_mps > mon->velocity_bound_mps) ? IMCBF_MONITOR_VELOCITY : 0U;
+    flags |= (mon->accel_residual_mps2 > mon->accel_bound_mps2) ? IMCBF_MONITOR_ACCELERATION : 0U;
     mon->flags = flags;
     mon->comparisons += (mon->comparisons < UINT32_MAX) ? 1U : 0U;
     mon->exceedances += ((flags != 0U) && (mon->exceedances < UINT32_MAX)) ? 1U : 0U;
@@ -86,10 +80,10 @@ imcbf_error_t imcbf_monitor_update(imcbf_monitor_t *mon, const imcbf_quad_state_
         err = IMCBF_ERR_NOT_INITIALISED;
         if (mon->magic == MONITOR_MAGIC) {
             err = imcbf_quad_validate_state(&mon->model, x);
-            if ((err == IMCBF_OK) && (input_finite(applied) == 0U)) {
+            if ((err == IMCBF_OK) && (imcbf_robust_input_finite(applied) == 0U)) {
                 err = IMCBF_ERR_NONFINITE_INPUT;
             }
-            mon->flags = IMCBF_MONITOR_OK;
+            mon->flags = 0U;
             if (err == IMCBF_OK) {
                 if (mon->has_prediction != 0U) {
                     monitor_compare(mon, x);

@@ -8,6 +8,7 @@
 
 #include "imcbf/imcbf_settings.h"
 #include "imcbf/imcbf_fence.h"
+#include "imcbf/imcbf_quad.h"
 #include "imcbf_math.h"
 
 /**
@@ -26,6 +27,13 @@ static inline imcbf_real_t imcbf_robust_tube(const imcbf_settings_t *s, const im
         m = (IMCBF_REAL(2.0) * r * e) + (e * e);
     }
     return m;
+}
+
+/** 1 if every component of a quadrotor input is finite (latency history and monitor). */
+static inline uint32_t imcbf_robust_input_finite(const imcbf_quad_input_t *u)
+{
+    return imcbf_is_finite(u->throttle) & imcbf_is_finite(u->rate[0]) & imcbf_is_finite(u->rate[1]) &
+           imcbf_is_finite(u->rate[2]);
 }
 
 #endif /* IMCBF_ROBUST_H */

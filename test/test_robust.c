@@ -189,7 +189,8 @@ static void test_latency_unhappy(void **state)
     assert_int_equal(imcbf_latency_predict(&lat, &m, &x, 10U, &out), IMCBF_OK);
     assert_memory_equal(&out, &x, sizeof(x));
     /* default delay, empty history */
-    assert_int_equal(imcbf_latency_init(&lat, IMCBF_LATENCY_DEFAULT_NAV_DELAY_S, IMCBF_LATENCY_DEFAULT_ACTUATION_DELAY_S), IMCBF_OK);
+    assert_int_equal(imcbf_latency_init_default(NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_latency_init_default(&lat), IMCBF_OK);
     assert_int_equal(lat.delay_us, 25000U);
     assert_int_equal(imcbf_latency_predict(&lat, &m, &x, 100000U, &out), IMCBF_ERR_BUFFER_TOO_SMALL);
     assert_memory_equal(&out, &x, sizeof(x));

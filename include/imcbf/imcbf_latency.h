@@ -67,6 +67,14 @@ typedef struct {
 imcbf_error_t imcbf_latency_init(imcbf_latency_t *lat, imcbf_real_t nav_delay_s, imcbf_real_t actuation_delay_s);
 
 /**
+ * @brief imcbf_latency_init with IMCBF_LATENCY_DEFAULT_NAV_DELAY_S and
+ *        IMCBF_LATENCY_DEFAULT_ACTUATION_DELAY_S (the paper's setup).
+ * @param[out] lat instance (caller-owned).
+ * @return IMCBF_OK or IMCBF_ERR_NULL_POINTER.
+ */
+imcbf_error_t imcbf_latency_init_default(imcbf_latency_t *lat);
+
+/**
  * @brief Record an input at its send time. When the ring is full the oldest entry is dropped.
  * @param[in,out] lat initialised instance.
  * @param[in] t_send_us send time, us; strictly after the previous push (modulo 2^32, by less than 2^31 us).

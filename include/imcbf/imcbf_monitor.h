@@ -42,13 +42,12 @@ extern "C" {
 /** @brief Time constant of the running (exponential) averages, s. */
 #define IMCBF_MONITOR_TIME_CONSTANT_S IMCBF_REAL(0.25)
 
-/** @brief Flags of imcbf_monitor_t.flags (bitwise or). */
-typedef enum {
-    IMCBF_MONITOR_OK = 0U,              /**< Within the assumed bounds (or no comparison yet). */
-    IMCBF_MONITOR_POSITION = 1U,        /**< This period's position residual exceeds its bound. */
-    IMCBF_MONITOR_VELOCITY = 2U,        /**< This period's velocity residual exceeds its bound. */
-    IMCBF_MONITOR_ACCELERATION = 4U     /**< The averaged unmodelled acceleration exceeds d_max. */
-} imcbf_monitor_flag_t;
+/** @brief Flag of imcbf_monitor_t.flags: this period's position residual exceeds its bound. */
+#define IMCBF_MONITOR_POSITION (1U)
+/** @brief Flag of imcbf_monitor_t.flags: this period's velocity residual exceeds its bound. */
+#define IMCBF_MONITOR_VELOCITY (2U)
+/** @brief Flag of imcbf_monitor_t.flags: the averaged unmodelled acceleration exceeds its bound. */
+#define IMCBF_MONITOR_ACCELERATION (4U)
 
 /** @brief Caller-owned monitor state and its running figures (read them after each update). */
 typedef struct {
@@ -70,7 +69,7 @@ typedef struct {
     imcbf_real_t accel_residual_mps2;   /**< Its norm, m/s^2. */
     uint32_t comparisons;          /**< Updates that compared a prediction. */
     uint32_t exceedances;          /**< Of those, how many raised a flag. */
-    uint32_t flags;                /**< imcbf_monitor_flag_t bits of the last update. */
+    uint32_t flags;                /**< IMCBF_MONITOR_* bits of the last update; 0 = within the bounds. */
     uint32_t magic;                /**< Set by a successful init. */
 } imcbf_monitor_t;
 

@@ -259,7 +259,7 @@ int main(int argc, char** argv)
         if (*rob) {
             const truth::RobustCampaignResult r = truth::run_robust_campaign(rc);
             const json j = {{"runs", r.runs}, {"seed", rc.seed}, {"margins", rc.margins}, {"duration_s", rc.duration_s},
-                            {"runs_with_violation", r.runs_with_violation}, {"violation_samples", r.violation_samples},
+                            {"starts_outside", r.starts_outside}, {"runs_with_violation", r.runs_with_violation}, {"violation_samples", r.violation_samples},
                             {"samples", r.samples}, {"min_distance_m", r.min_distance_m},
                             {"mean_min_distance_m", r.mean_min_distance_m}, {"step_errors", r.step_errors},
                             {"runs_monitor_accel_flag", r.runs_monitor_accel_flag}, {"wall_time_s", r.wall_s}};

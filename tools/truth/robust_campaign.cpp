@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <vector>
 
 namespace imcbf::truth {
 
@@ -26,11 +27,13 @@ Scenario robust_campaign_scenario(const RobustCampaignSpec& spec, long i)
     const double speed = (face == 3) ? 5.0 + 20.0 * U(rng) : 5.0 + 39.0 * U(rng);
     const double t_reach = 2.0 + 2.0 * U(rng);  // s at constant speed to the face (room to brake)
     const Eigen::Vector3d d = dirs[face];
+    // start inside the box: at most 90 m from the face (the box is 100 m wide in y, 149.5 m high)
+    const double dist = std::clamp(speed * t_reach, 5.0, 90.0);
     Eigen::Vector3d p(0.0, 0.0, 40.0);
-    if (face == 0) p.x() = 120.0 - speed * t_reach;
-    if (face == 1) p.y() = 50.0 - speed * t_reach;
-    if (face == 2) p.y() = -50.0 + speed * t_reach;
-    if (face == 3) p.z() = 0.5 + std::max(5.0, speed * t_reach);
+    if (face == 0) p.x() = 120.0 - dist;
+    if (face == 1) p.y() = 50.0 - dist;
+    if (face == 2) p.y() = -50.0 + dist;
+    if (face == 3) p.z() = 0.5 + dist;
     // a random sideways offset and velocity component, so that faces are approached at angles
     const Eigen::Vector3d side = (face == 3) ? Eigen::Vector3d(1, 0, 0) : Eigen::Vector3d(-d.y(), d.x(), 0.0);
     p += side * (20.0 * (U(rng) - 0.5));
@@ -58,6 +61,16 @@ RobustCampaignResult run_robust_campaign(const RobustCampaignSpec& spec)
     double sum_min = 0.0;
     for (long i = 0; i < spec.runs; ++i) {
         const Scenario sc = robust_campaign_scenario(spec, i);
+        // only runs that start where the filter can certify (its own S_I, margins included) count
+        imcbf_filter_t f;
+        std::vector<imcbf_real_t> buf(IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS));
+        imcbf_real_t h0 = -1.0;
+        const imcbf_quad_state_t x0 = sc.initial.to_c();
+        if (imcbf_filter_init(&f, &sc.filter, buf.data(), static_cast<uint32_t>(buf.size())) != IMCBF_OK ||
+            imcbf_filter_evaluate(&f, &x0, &h0, nullptr) != IMCBF_OK || h0 < 0.0) {
+            ++res.starts_outside;
+            continue;
+        }
         const SimResult r = simulate(sc, false);
         ++res.runs;
         res.runs_with_violation += (r.violations > 0) ? 1 : 0;

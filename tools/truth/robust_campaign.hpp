@@ -17,7 +17,8 @@ struct RobustCampaignSpec {
 };
 
 struct RobustCampaignResult {
-    long runs = 0;
+    long runs = 0;                         // runs flown (starts inside the filter's certified set)
+    long starts_outside = 0;               // drawn starts where the filter's check fails: not flown
     long runs_with_violation = 0;
     long violation_samples = 0;
     long samples = 0;
