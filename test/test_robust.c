@@ -12,9 +12,11 @@ static imcbf_real_t plan[TEST_PLAN_LEN];
 #ifdef IMCBF_USE_FLOAT
 #define DELAY_TOL_P (2e-3)
 #define DELAY_TOL_V (2e-3)
+#define TUBE_ABS_TOL (0.03) /* float rounding of the two 60,000-step reference integrations */
 #else
 #define DELAY_TOL_P (1e-7)
 #define DELAY_TOL_V (1e-7)
+#define TUBE_ABS_TOL (1e-9)
 #endif
 
 /* ------------------------------------------------------------ reference plant */
@@ -296,7 +298,7 @@ static void test_tube_bound_vs_measured(void **state)
 {
     (void)state;
     const double ep = 0.05, ev = 0.2, d = 1.5;
-    double worst_ratio = 0, final_ratio = 0;
+    double worst_ratio = 0, final_ratio = 0, worst_excess = -1e30;
     for (int trial = 0; trial < 40; trial++) {
         test_plant_t model_pl, plant;
         memset(&model_pl, 0, sizeof(model_pl));
@@ -330,12 +332,13 @@ static void test_tube_bound_vs_measured(void **state)
             const double err = dist3(xm.p, xp.p);
             const double tube = ep + ev * t + 0.5 * d * t * t;
             worst_ratio = fmax(worst_ratio, err / tube);
+            worst_excess = fmax(worst_excess, err - tube);
             if (k == 59 && trial % 2 == 0) final_ratio = fmax(final_ratio, err / tube);
         }
     }
-    print_message("  tube vs measured: worst error / tube %.4f, constant-acceleration trials at 3 s up to %.4f\n",
-                  worst_ratio, final_ratio);
-    assert_true(worst_ratio <= 1.0 + 1e-6);
+    print_message("  tube vs measured: worst error / tube %.4f (error - tube at most %.2g m), constant-acceleration trials at 3 s up to %.4f\n",
+                  worst_ratio, worst_excess, final_ratio);
+    assert_true(worst_excess <= TUBE_ABS_TOL);
     assert_true(final_ratio > 0.99); /* tight for the aligned constant case */
 }
 

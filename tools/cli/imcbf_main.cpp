@@ -1,8 +1,8 @@
 // The imcbf program: closed-loop simulation on the truth plant and the accuracy study.
 //   imcbf sim <scenario|file.json> [--json F] [--csv F] [--plot F.png] [--disturbed] [--mode M]
 //   imcbf accuracy [--json F] [--states N] [--seed S]
-//   imcbf paper [--out DIR] [--disturbed] [--margins]
-//   imcbf robust-campaign [--runs N] [--seed S] [--margins] [--json F]   (issue 9)   (the main job: the paper's test cases side by side)
+//   imcbf paper [--out DIR] [--disturbed] [--margins]   (the main job: the paper's test cases side by side)
+//   imcbf robust-campaign [--runs N] [--seed S] [--margins] [--stress] [--json F]   (issue 9)
 //   imcbf compare pendulum|quadrotor [--json F] [--plot F.png]   (the paper's Fig. 4; plot: pendulum)
 //   imcbf scenarios
 // Exit codes: 0 success, 1 the run crossed the fence (sim) or a state was overstated
@@ -219,6 +219,7 @@ int main(int argc, char** argv)
     rob->add_option("--runs", rc.runs, "number of runs")->check(CLI::Range(1L, 10000000L));
     rob->add_option("--seed", rc.seed, "seed of the population");
     rob->add_flag("--margins", rc.margins, "latency compensation and the recommended robust margins");
+    rob->add_flag("--stress", rc.stress, "harsher population: 50 ms latency, low drag, 8 m/s wind, twice the noise");
     rob->add_option("--json", json_out, "write the summary as JSON");
 
     CLI11_PARSE(app, argc, argv);
@@ -258,7 +259,7 @@ int main(int argc, char** argv)
         }
         if (*rob) {
             const truth::RobustCampaignResult r = truth::run_robust_campaign(rc);
-            const json j = {{"runs", r.runs}, {"seed", rc.seed}, {"margins", rc.margins}, {"duration_s", rc.duration_s},
+            const json j = {{"runs", r.runs}, {"seed", rc.seed}, {"margins", rc.margins}, {"stress", rc.stress}, {"duration_s", rc.duration_s},
                             {"starts_outside", r.starts_outside}, {"runs_with_violation", r.runs_with_violation}, {"violation_samples", r.violation_samples},
                             {"samples", r.samples}, {"min_distance_m", r.min_distance_m},
                             {"mean_min_distance_m", r.mean_min_distance_m}, {"step_errors", r.step_errors},

@@ -11,7 +11,8 @@ namespace imcbf::truth {
 namespace {
 constexpr double ROBUST_CAMPAIGN_WIND_MAX_MPS = 4.0;   // mean wind, m/s
 constexpr double ROBUST_CAMPAIGN_GUST_MAX_MPS = 2.0;   // gust amplitude, m/s
-constexpr double ROBUST_CAMPAIGN_WIND_BOUND_MPS = ROBUST_CAMPAIGN_WIND_MAX_MPS + ROBUST_CAMPAIGN_GUST_MAX_MPS;
+constexpr double ROBUST_CAMPAIGN_STRESS_WIND_MAX_MPS = 8.0;
+constexpr double ROBUST_CAMPAIGN_STRESS_GUST_MAX_MPS = 3.0;
 }  // namespace
 
 Scenario robust_campaign_scenario(const RobustCampaignSpec& spec, long i)
@@ -43,14 +44,25 @@ Scenario robust_campaign_scenario(const RobustCampaignSpec& spec, long i)
     sc.pilot.kind = PilotKind::Velocity;
     sc.pilot.target_velocity = (speed + 5.0 * U(rng)) * d + side * (4.0 * (U(rng) - 0.5));
     sc.pilot.tilt_max_rad = 0.8 + 0.4 * U(rng);
+    const double wind_max = spec.stress ? ROBUST_CAMPAIGN_STRESS_WIND_MAX_MPS : ROBUST_CAMPAIGN_WIND_MAX_MPS;
+    const double gust_max = spec.stress ? ROBUST_CAMPAIGN_STRESS_GUST_MAX_MPS : ROBUST_CAMPAIGN_GUST_MAX_MPS;
     const double wa = 2.0 * M_PI * U(rng);
-    const double wm = ROBUST_CAMPAIGN_WIND_MAX_MPS * U(rng);
+    const double wm = wind_max * U(rng);
     sc.plant.wind = Eigen::Vector3d(wm * std::cos(wa), wm * std::sin(wa), 0.0);
-    sc.plant.gust_amplitude = ROBUST_CAMPAIGN_GUST_MAX_MPS * U(rng);
+    sc.plant.gust_amplitude = gust_max * U(rng);
+    if (spec.stress) {
+        sc.nav.latency_s = 0.05;
+        sc.plant.drag_linear = 0.01;
+        sc.plant.drag_quadratic = 0.002;
+        sc.nav.noise_position_m *= 2.0;
+        sc.nav.noise_velocity_mps *= 2.0;
+        sc.nav.noise_attitude_rad *= 2.0;
+        sc.nav.noise_rate_radps *= 2.0;
+    }
     sc.plant.gust_period_s = 2.0 + 4.0 * U(rng);
     sc.nav.seed = rng();
     // the margins are set for the worst wind of the population (what a user knows), not this run's
-    if (spec.margins) add_robust_margins(sc, ROBUST_CAMPAIGN_WIND_BOUND_MPS);
+    if (spec.margins) add_robust_margins(sc, wind_max + gust_max);
     return sc;
 }
 

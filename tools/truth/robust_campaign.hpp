@@ -14,6 +14,8 @@ struct RobustCampaignSpec {
     uint64_t seed = 9;
     bool margins = false;      // latency compensation and the recommended margins (add_robust_margins)
     double duration_s = 6.0;   // per run, s
+    bool stress = false;       // a harsher population: 50 ms latency, a low-drag airframe (k1 0.01 1/s,
+                               // k2 0.002 1/m), wind to 8 m/s with 3 m/s gusts, twice the noise
 };
 
 struct RobustCampaignResult {

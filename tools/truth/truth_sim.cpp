@@ -14,9 +14,8 @@ namespace imcbf::truth {
 
 namespace {
 
-// Issue 9: recommended estimation bounds for the noise of add_disturbances: 3 sigma per axis.
-constexpr double ROBUST_POSITION_UNCERTAINTY_M = 0.06;
-constexpr double ROBUST_VELOCITY_UNCERTAINTY_MPS = 0.15;
+// Issue 9: the estimation bounds the margins assume: 3 sigma of the navigation noise per axis.
+constexpr double ROBUST_NOISE_SIGMAS = 3.0;
 
 std::vector<imcbf_real_t> plan_storage(IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS));
 
@@ -180,8 +179,8 @@ void add_robust_margins(Scenario& sc, double wind_bound_mps)
     sc.robust.nav_delay_s = sc.nav.latency_s;
     const double wind = wind_bound_mps >= 0.0 ? wind_bound_mps : sc.plant.wind.norm() + sc.plant.gust_amplitude;
     imcbf_settings_t& s = sc.filter.settings;
-    s.position_uncertainty = static_cast<imcbf_real_t>(ROBUST_POSITION_UNCERTAINTY_M);
-    s.velocity_uncertainty = static_cast<imcbf_real_t>(ROBUST_VELOCITY_UNCERTAINTY_MPS);
+    s.position_uncertainty = static_cast<imcbf_real_t>(ROBUST_NOISE_SIGMAS * sc.nav.noise_position_m);
+    s.velocity_uncertainty = static_cast<imcbf_real_t>(ROBUST_NOISE_SIGMAS * sc.nav.noise_velocity_mps);
     s.model_error_accel = static_cast<imcbf_real_t>(robust_drag_bound(sc.plant, wind, sc.filter.backup.push_speed_max));
     sc.name += "+margins";
 }

@@ -95,7 +95,7 @@ std::vector<std::string> builtin_names();
 // Drag, 25 ms latency and navigation noise (the --disturbed variant of a scenario).
 void add_disturbances(Scenario& sc);
 // Issue 9: latency compensation over sc.nav.latency_s and the recommended robust margins
-// (derivation in proofs/theory.md section 7): e_p, e_v = 3 sigma of the noise of add_disturbances,
+// (derivation in proofs/theory.md section 7): e_p, e_v = 3 sigma of the navigation noise of sc.nav,
 // d_max = robust_drag_bound(plant, wind bound, backup push-off speed). The wind bound defaults to
 // |mean wind| + gust amplitude of sc.plant.
 void add_robust_margins(Scenario& sc, double wind_bound_mps = -1.0);
