@@ -23,6 +23,9 @@ target_link_libraries(test_robust_truth PRIVATE imcbf_truth)
 foreach(mode tube monitor)
   add_test(NAME robust_truth_${mode} COMMAND test_robust_truth ${mode})
   set_tests_properties(robust_truth_${mode} PROPERTIES LABELS "truth;robust" TIMEOUT 900)
+  if(mode STREQUAL "tube")
+    set_tests_properties(robust_truth_${mode} PROPERTIES LABELS "truth;robust;slow")  # 417 CVODE replays: minutes under ASan
+  endif()
 endforeach()
 add_test(NAME robust_campaign_margins COMMAND "$<TARGET_FILE:imcbf_cli>" robust-campaign --runs 10 --margins)
 set_tests_properties(robust_campaign_margins PROPERTIES LABELS "robust;slow" TIMEOUT 900
