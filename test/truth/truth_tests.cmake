@@ -47,6 +47,13 @@ imcbf_cli_error(wrong_type "initial.position_m: must be an array of 3 numbers" s
 imcbf_cli_error(bad_value "filter: rejected by the library" sim ${IMCBF_BAD}/bad-filter.json)
 imcbf_cli_error(bad_option "--mode: warp not in" sim paper-freefall --mode warp)
 imcbf_cli_error(bad_replay "bad-sticks.csv:3: expected 5 numbers" sim ${IMCBF_BAD}/replay-bad.json)
+imcbf_cli_error(bad_robust "filter.model_error_accel_mps2: must be >= 0" sim ${IMCBF_BAD}/bad-robust.json)
+
+# issue 9: robust margins from a scenario file (estimation bounds only, latency compensation) on the
+# disturbed plant: inside the fence, and the JSON reports the margins used
+add_test(NAME cli_robust_scenario_file COMMAND "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/robust-estimation-only.json --disturbed --no-braking-optimum)
+set_tests_properties(cli_robust_scenario_file PROPERTIES LABELS "cli;robust"
+  PASS_REGULAR_EXPRESSION "\"latency_compensation_s\": 0.025.*\"position_uncertainty_m\": 0.06.*\"scenario\": \"robust-estimation-only.disturbed\".*\"violations\": 0")
 
 # Replay of stick inputs from CSV runs end to end inside the fence (the parser's error path is
 # cli_error_bad_replay above).

@@ -193,7 +193,8 @@ truth::Scenario load_scenario_file(const std::string& path)
     if (j.contains("filter")) {
         const json& f = j["filter"];
         imcbf_settings_t& s = sc.filter.settings;
-        only_keys(c, f, "filter", {"mode", "regulation", "integrator", "steps", "fine_steps", "fine_step_dt_s", "step_dt_s", "beta", "integration_margin_m"});
+        only_keys(c, f, "filter", {"mode", "regulation", "integrator", "steps", "fine_steps", "fine_step_dt_s", "step_dt_s", "beta", "integration_margin_m",
+                                 "position_uncertainty_m", "velocity_uncertainty_mps", "model_error_accel_mps2", "latency_compensation_s"});
         if (f.contains("mode")) {
             const std::string m = text(c, f["mode"], "filter.mode");
             if (m == "certified") s.mode = IMCBF_MODE_CERTIFIED;
@@ -219,6 +220,14 @@ truth::Scenario load_scenario_file(const std::string& path)
         if (f.contains("step_dt_s")) s.step_dt = static_cast<imcbf_real_t>(positive(c, f["step_dt_s"], "filter.step_dt_s"));
         if (f.contains("beta")) s.beta = static_cast<imcbf_real_t>(positive(c, f["beta"], "filter.beta"));
         if (f.contains("integration_margin_m")) s.integration_margin = static_cast<imcbf_real_t>(nonnegative(c, f["integration_margin_m"], "filter.integration_margin_m"));
+        // issue 9: robust margins and latency compensation
+        if (f.contains("position_uncertainty_m")) s.position_uncertainty = static_cast<imcbf_real_t>(nonnegative(c, f["position_uncertainty_m"], "filter.position_uncertainty_m"));
+        if (f.contains("velocity_uncertainty_mps")) s.velocity_uncertainty = static_cast<imcbf_real_t>(nonnegative(c, f["velocity_uncertainty_mps"], "filter.velocity_uncertainty_mps"));
+        if (f.contains("model_error_accel_mps2")) s.model_error_accel = static_cast<imcbf_real_t>(nonnegative(c, f["model_error_accel_mps2"], "filter.model_error_accel_mps2"));
+        if (f.contains("latency_compensation_s")) {
+            sc.robust.nav_delay_s = nonnegative(c, f["latency_compensation_s"], "filter.latency_compensation_s");
+            sc.robust.compensate_latency = sc.robust.nav_delay_s > 0.0;
+        }
     }
     if (j.contains("backup")) {
         const json& b = j["backup"];
