@@ -14,6 +14,9 @@ namespace imcbf::truth {
 
 namespace {
 
+// Issue 9: the estimation bounds the margins assume: 3 sigma of the navigation noise per axis.
+constexpr double ROBUST_NOISE_SIGMAS = 3.0;
+
 std::vector<imcbf_real_t> plan_storage(IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS));
 
 Scenario horizontal(const std::string& name, double x0, double v_target)
@@ -164,6 +167,24 @@ void add_disturbances(Scenario& sc)
     sc.name += "+disturbed";
 }
 
+double robust_drag_bound(const PlantParams& plant, double wind_bound_mps, double push_speed_mps)
+{
+    const double w = wind_bound_mps + push_speed_mps;
+    return plant.drag_linear * w + plant.drag_quadratic * w * w;
+}
+
+void add_robust_margins(Scenario& sc, double wind_bound_mps)
+{
+    sc.robust.compensate_latency = true;
+    sc.robust.nav_delay_s = sc.nav.latency_s;
+    const double wind = wind_bound_mps >= 0.0 ? wind_bound_mps : sc.plant.wind.norm() + sc.plant.gust_amplitude;
+    imcbf_settings_t& s = sc.filter.settings;
+    s.position_uncertainty = static_cast<imcbf_real_t>(ROBUST_NOISE_SIGMAS * sc.nav.noise_position_m);
+    s.velocity_uncertainty = static_cast<imcbf_real_t>(ROBUST_NOISE_SIGMAS * sc.nav.noise_velocity_mps);
+    s.model_error_accel = static_cast<imcbf_real_t>(robust_drag_bound(sc.plant, wind, sc.filter.backup.push_speed_max));
+    sc.name += "+margins";
+}
+
 SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* external)
 {
     imcbf_filter_t filter;
@@ -174,6 +195,15 @@ SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* exte
     }
     const double dt = sc.filter.settings.control_period;
     const long n_steps = std::lround(sc.duration_s / dt);
+    // issue 9: latency compensation and the monitor
+    imcbf_latency_t latency;
+    imcbf_monitor_t monitor;
+    if (imcbf_latency_init(&latency, static_cast<imcbf_real_t>(sc.robust.compensate_latency ? sc.robust.nav_delay_s : 0.0),
+                           0) != IMCBF_OK ||
+        imcbf_monitor_init(&monitor, &sc.filter) != IMCBF_OK) {
+        throw std::runtime_error("latency compensation or monitor configuration rejected");
+    }
+    const uint32_t dt_us = static_cast<uint32_t>(std::lround(dt * 1e6));
     TruthPlant plant(sc.plant, sc.rtol, 1e-9);
     plant.reset(sc.initial, 0.0);
 
@@ -219,7 +249,12 @@ SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* exte
             nav.q = (nav.q * Eigen::Quaterniond(Eigen::AngleAxisd(th.norm(), th.normalized()))).normalized();
         }
         const imcbf_quad_state_t xc = x.to_c();
-        const imcbf_quad_state_t navc = nav.to_c();
+        imcbf_quad_state_t navc = nav.to_c();
+        const uint32_t t_us = static_cast<uint32_t>(k) * dt_us;
+        if (sc.robust.compensate_latency) {
+            imcbf_quad_state_t comp;
+            if (imcbf_latency_predict(&latency, &sc.filter.model, &navc, t_us, &comp) == IMCBF_OK) navc = comp;
+        }
         Record rec{};
         rec.t = t;
         rec.x = x;
@@ -232,6 +267,16 @@ SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* exte
             rec.applied = (*external)(navc, rec.pilot);
         } else if (imcbf_filter_step(&filter, &navc, &rec.pilot, &rec.applied, &rec.diag) != IMCBF_OK) {
             ++res.step_errors;
+        }
+        (void)imcbf_latency_push(&latency, t_us, &rec.applied);
+        if (imcbf_monitor_update(&monitor, &navc, &rec.applied) == IMCBF_OK && monitor.comparisons > 0) {
+            res.monitor_comparisons = monitor.comparisons;
+            res.monitor_exceedances = monitor.exceedances;
+            res.monitor_accel_flags += (monitor.flags & IMCBF_MONITOR_ACCELERATION) != 0U ? 1 : 0;
+            res.monitor_position_error_max_m = monitor.position_error_max_m;
+            res.monitor_velocity_error_max_mps = monitor.velocity_error_max_mps;
+            res.monitor_accel_residual_max_mps2 = std::max(res.monitor_accel_residual_max_mps2,
+                                                           static_cast<double>(monitor.accel_residual_mps2));
         }
         if (static_cast<unsigned>(rec.diag.status) < IMCBF_STATUS_COUNT) ++res.status_count[rec.diag.status];
         if (k > 0) res.min_lambda = std::min(res.min_lambda, static_cast<double>(rec.diag.lambda));
