@@ -54,6 +54,14 @@ def flash_bytes(map_path):
     return total
 
 
+# Functions of the benchmark image (bench_main.c, bench_states.c, the QEMU runtime), not of the filter.
+HARNESS = ("paint_stack", "stack_used", "bench_sample", "put_u", "put_text", "flush", "parse_arg", "mix64", "uni",
+           "sym", "root", "main", "icount_now", "icount_init", "icount_calibrate", "semihost_write", "semihost_open",
+           "semihost_cmdline", "semihost_exit", "strlen",
+           # bench_states.c's 64-bit integer to double conversion (libgcc), not used by the library
+           "__aeabi_ul2d", "__floatdidf", "__adddf3", "__aeabi_dadd")
+
+
 def function_counts(trace_path):
     """Instructions per function from a QEMU `-d in_asm,exec,nochain` log."""
     per_tb = {}
@@ -81,6 +89,8 @@ def breakdown(trace_path, base_path, steps, top=12):
     so that initialisation and the harness cancel out exactly."""
     diff = function_counts(trace_path)
     diff.subtract(function_counts(base_path))
+    for harness in HARNESS:  # the benchmark's own code around each step is not the filter's cost
+        diff.pop(harness, None)
     per_step = {k: v / steps for k, v in diff.items() if v > 0}
     total = sum(per_step.values())
     ranked = sorted(per_step.items(), key=lambda kv: -kv[1])[:top]

@@ -27,16 +27,18 @@ for preset in default float qemu-m7 qemu-m7-float; do
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset" -j"$jobs" >/dev/null
 done
-qemu_run() {  # image samples [config] > output
-  qemu-system-arm -M mps2-an500 -nographic -monitor none -serial none -icount shift=0,sleep=off -kernel "$1" \
-    -semihosting-config enable=on,target=native,arg=bench,arg="$2"${3:+,arg=$3}
+qemu_run() {  # image samples config|"" [qemu options...] > output
+  local image="$1" samples="$2" config="$3"
+  shift 3
+  qemu-system-arm -M mps2-an500 -nographic -monitor none -serial none -icount shift=0,sleep=off -kernel "$image" \
+    -semihosting-config enable=on,target=native,arg=bench,arg="$samples"${config:+,arg=$config} "$@"
 }
 for prec in double float; do
   if [ "$prec" = double ]; then host=build/default; m7=build/qemu-m7; else host=build/float; m7=build/qemu-m7-float; fi
   echo "=== bench: host ns per step (${prec})"
   "$host/tools/imcbf_bench_host" --states "$states" --repeat "$repeat" --json "$work/host-$prec.json"
   echo "=== bench: Cortex-M7 instructions per step on QEMU (${prec}, ${m7_states} states per configuration)"
-  qemu_run "$m7/firmware/qemu-m7/imcbf_qemu_bench.elf" "$m7_states" > "$work/qemu-$prec.txt"
+  qemu_run "$m7/firmware/qemu-m7/imcbf_qemu_bench.elf" "$m7_states" "" > "$work/qemu-$prec.txt"
   echo "=== bench: h_I accuracy (${prec}, ${acc_states} states of the standard set)"
   "$host/tools/imcbf" accuracy --states "$acc_states" --json "$work/accuracy-$prec.json" >/dev/null
 done
