@@ -32,9 +32,6 @@ static int run_quad(imcbf_mode_t mode, unsigned long runs, uint64_t seed, summar
 {
     imcbf_config_t cfg;
     imcbf_filter_t f;
-    /* A small fence so that the walls are always within reach. */
-    const imcbf_real_t lo[3] = {-20, -20, (imcbf_real_t)0.5};
-    const imcbf_real_t hi[3] = {20, 20, 30};
     uint64_t rng = seed * 2654435761ULL + 1ULL;
     imcbf_default_config(&cfg);
     cfg.settings.mode = mode;
@@ -52,7 +49,8 @@ static int run_quad(imcbf_mode_t mode, unsigned long runs, uint64_t seed, summar
         cfg.settings.step_dt = (imcbf_real_t)0.03;
         cfg.settings.integration_margin = (imcbf_real_t)((margin != NULL) ? atof(margin) : 0.3);
     }
-    if (imcbf_fence_set_box(&cfg.fence, lo, hi) != IMCBF_OK ||
+    /* A small fence so that the walls are always within reach. */
+    if (cl_envelope_fence(&cfg.fence) != IMCBF_OK ||
         imcbf_filter_init(&f, &cfg, plan, (uint32_t)(sizeof plan / sizeof plan[0])) != IMCBF_OK) {
         fprintf(stderr, "configuration rejected\n");
         return 2;
@@ -62,18 +60,8 @@ static int run_quad(imcbf_mode_t mode, unsigned long runs, uint64_t seed, summar
         imcbf_real_t hI = 0;
         cl_pilot_t pilot;
         cl_result_t res;
-        cl_level_state(&x0, 40.0 * cl_uniform(&rng) - 20.0, 40.0 * cl_uniform(&rng) - 20.0,
-                       0.5 + 29.5 * cl_uniform(&rng));
-        cl_random_attitude(&rng, M_PI / 3.0, x0.q);
-        {
-            /* speed up to 30 m/s in a random direction; rates up to 10 rad/s */
-            const double sp = 30.0 * cl_uniform(&rng), az = 2.0 * M_PI * cl_uniform(&rng);
-            const double el = asin(2.0 * cl_uniform(&rng) - 1.0);
-            x0.v[0] = (imcbf_real_t)(sp * cos(el) * cos(az));
-            x0.v[1] = (imcbf_real_t)(sp * cos(el) * sin(az));
-            x0.v[2] = (imcbf_real_t)(sp * sin(el));
-            for (int i = 0; i < 3; i++) x0.w[i] = (imcbf_real_t)(20.0 * cl_uniform(&rng) - 10.0);
-        }
+        /* the envelope: anywhere in the box, tilt <= 60 deg, speed <= 30 m/s, rates <= 10 rad/s */
+        cl_sample_state(&rng, &x0);
         if (imcbf_filter_evaluate(&f, &x0, &hI, NULL) != IMCBF_OK || hI < (imcbf_real_t)0.0) {
             s->rejected_initial++;
             continue;

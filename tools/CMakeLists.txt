@@ -22,10 +22,25 @@ if(IMCBF_BUILD_SIM)
   target_link_libraries(imcbf_qp PUBLIC imcbf::imcbf Eigen3::Eigen ${NLOPT_LIBRARIES})
   target_compile_options(imcbf_qp PRIVATE ${IMCBF_CXX_WARNINGS})
 
-  add_executable(imcbf_cli cli/imcbf_main.cpp cli/scenario_file.cpp cli/compare.cpp)
+  # Invariance campaigns and NLopt falsification (tools/campaign); MPI scale-out when OpenMPI is found.
+  add_library(imcbf_campaign STATIC campaign/campaign.cpp campaign/campaign_mpi.cpp campaign/falsify.cpp)
+  target_include_directories(imcbf_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/campaign)
+  target_link_libraries(imcbf_campaign PUBLIC imcbf_truth nlohmann_json::nlohmann_json)
+  target_compile_options(imcbf_campaign PRIVATE ${IMCBF_CXX_WARNINGS})
+  find_package(MPI COMPONENTS C QUIET)
+  if(MPI_C_FOUND)
+    # the C API from C++: keep mpi.h from pulling in the removed C++ bindings
+    target_compile_definitions(imcbf_campaign PRIVATE IMCBF_HAVE_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+    target_link_libraries(imcbf_campaign PRIVATE MPI::MPI_C)
+    message(STATUS "imcbf campaign: MPI found (${MPI_C_LIBRARIES}): mpirun -np N imcbf campaign shards the runs")
+  else()
+    message(STATUS "imcbf campaign: MPI not found (Debian: libopenmpi-dev openmpi-bin): campaigns run on one rank, MPI tests off")
+  endif()
+
+  add_executable(imcbf_cli cli/imcbf_main.cpp cli/scenario_file.cpp cli/compare.cpp cli/campaign_cmd.cpp)
   set_target_properties(imcbf_cli PROPERTIES OUTPUT_NAME imcbf)
   target_include_directories(imcbf_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-  target_link_libraries(imcbf_cli PRIVATE imcbf_truth imcbf_qp CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(imcbf_cli PRIVATE imcbf_truth imcbf_qp imcbf_campaign CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_options(imcbf_cli PRIVATE ${IMCBF_CXX_WARNINGS})
   target_compile_definitions(imcbf_cli PRIVATE IMCBF_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/plot_sim.py"
                                                IMCBF_COMPARE_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/plot_compare.py")

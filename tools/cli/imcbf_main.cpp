@@ -4,6 +4,10 @@
 //   imcbf paper [--out DIR] [--disturbed]   (the main job: the paper's test cases side by side)
 //   imcbf compare pendulum|quadrotor [--json F] [--plot F.png]   (the paper's Fig. 4; plot: pendulum)
 //   imcbf scenarios
+//   imcbf sim --replay FILE [--json F]   (rerun a campaign/falsify reproducer exactly)
+//   [mpirun -np N] imcbf campaign [--plant model|truth] [--runs N] [--seed S] [--duration T] [--json F]
+//                  [--reproducers DIR] [--worst FILE]
+//   imcbf falsify [--plant model|truth] [--evaluations N] [--seed S] [--segments K] [--json F] [--worst FILE]
 // Exit codes: 0 success, 1 the run crossed the fence (sim) or a state was overstated
 // (accuracy), 2 bad usage or bad input file.
 #include <CLI/CLI.hpp>
@@ -16,6 +20,7 @@
 #include <unistd.h>
 
 #include "accuracy.hpp"
+#include "campaign_cmd.hpp"
 #include "compare.hpp"
 #include "scenario_file.hpp"
 #include "truth_sim.hpp"
@@ -167,7 +172,10 @@ int main(int argc, char** argv)
     bool disturbed = false, no_opt = false;
     double beta = 0.0;
     auto* sim = app.add_subcommand("sim", "closed-loop run of a built-in scenario or a JSON scenario file");
-    sim->add_option("scenario", scenario, "paper-horizontal, horizontal-150, paper-freefall, or FILE.json")->required();
+    std::string replay_file;
+    sim->add_option("scenario", scenario, "paper-horizontal, horizontal-150, paper-freefall, or FILE.json");
+    sim->add_option("--replay", replay_file, "rerun a reproducer written by imcbf campaign or imcbf falsify")
+        ->excludes("scenario");
     sim->add_option("--json", json_out, "write the summary as JSON");
     sim->add_option("--csv", csv_out, "write the per-step log as CSV");
     sim->add_option("--plot", plot_out, "write a PNG plot (needs /usr/bin/python3 with matplotlib)");
@@ -196,6 +204,34 @@ int main(int argc, char** argv)
     paper->add_option("--out", out_dir, "directory for the JSON, CSV and PNG files");
     paper->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
 
+    cli::CampaignArgs camp;
+    std::string plant = "model";
+    auto* cam = app.add_subcommand("campaign", "invariance campaign: seeded runs over the envelope (mpirun -np N shards them)");
+    cam->add_option("--plant", plant, "model (the filter's own model) or truth (SUNDIALS plant with mismatch)")
+        ->check(CLI::IsMember({"model", "truth"}));
+    cam->add_option("--runs", camp.opts.runs, "number of runs (run indices 0..N-1)")->check(CLI::Range(1.0, 1e12));
+    cam->add_option("--seed", camp.opts.seed, "campaign seed");
+    cam->add_option("--duration", camp.opts.duration_s, "flight per run, s")->check(CLI::Range(0.0025, 60.0));
+    cam->add_option("--latency", camp.opts.latency_s, "truth plant: navigation latency, s")->check(CLI::Range(0.0, 0.1));
+    cam->add_option("--json", camp.json_out, "write the merged summary as JSON");
+    cam->add_option("--reproducers", camp.reproducer_dir, "write each violating run as a reproducer into DIR");
+    cam->add_option("--max-reproducers", camp.max_reproducers, "at most this many reproducers per rank")->check(CLI::NonNegativeNumber);
+    cam->add_option("--worst", camp.worst_out, "write the run with the smallest min h as a reproducer");
+    cam->add_flag("--progress,!--no-progress", camp.progress, "progress bar on stderr (default: when stderr is a terminal)");
+
+    cli::FalsifyArgs fal;
+    auto* fz = app.add_subcommand("falsify", "NLopt (GN_CRS2_LM then LN_BOBYQA) minimises min_t h over initial state and stick attack");
+    fz->add_option("--plant", plant, "model or truth (with drag, wind, latency and noise)")->check(CLI::IsMember({"model", "truth"}));
+    fz->add_option("--evaluations", fal.opts.evaluations, "closed-loop runs to spend")->check(CLI::Range(1L, 100000000L));
+    fz->add_option("--seed", fal.opts.seed, "seed of NLopt's random search");
+    fz->add_option("--segments", fal.opts.segments, "stick segments of the attack")->check(CLI::Range(1, 64));
+    fz->add_option("--duration", fal.opts.duration_s, "flight per evaluation, s")->check(CLI::Range(0.0025, 60.0));
+    fz->add_option("--latency", fal.opts.latency_s, "truth plant: navigation latency, s")->check(CLI::Range(0.0, 0.1));
+    fz->add_option("--json", fal.json_out, "write the result as JSON");
+    fz->add_option("--worst", fal.worst_out, "write the worst case as a reproducer (worst_case_file)");
+    fz->add_flag("--progress,!--no-progress", fal.progress, "progress bar on stderr (default: when stderr is a terminal)");
+
+    camp.progress = fal.progress = isatty(fileno(stderr)) != 0;
     CLI11_PARSE(app, argc, argv);
     const bool tty = isatty(fileno(stderr)) != 0;
     try {
@@ -203,7 +239,28 @@ int main(int argc, char** argv)
             for (const auto& n : truth::builtin_names()) std::cout << n << "\n";
             return 0;
         }
+        if (*cam) {
+            camp.opts.plant = campaign::parse_plant(plant);
+            campaign::mpi_init(&argc, &argv);
+            int rc = 2;
+            try {
+                rc = cli::run_campaign(camp);
+            } catch (...) {
+                campaign::mpi_finalize();
+                throw;
+            }
+            campaign::mpi_finalize();
+            return rc;
+        }
+        if (*fz) {
+            fal.opts.plant = campaign::parse_plant(plant);
+            return cli::run_falsify(fal);
+        }
+        if (*sim && !replay_file.empty()) {
+            return cli::run_replay(replay_file, json_out);
+        }
         if (*sim) {
+            if (scenario.empty()) throw std::invalid_argument("sim: give a scenario or --replay FILE");
             truth::Scenario sc = cli::resolve_scenario(scenario);
             if (disturbed) truth::add_disturbances(sc);
             if (beta > 0.0) sc.filter.settings.beta = static_cast<imcbf_real_t>(beta);

@@ -18,18 +18,51 @@ double cl_uniform(uint64_t *state)
     return (double)((x * 2685821657736338717ULL) >> 11U) * (1.0 / 9007199254740992.0);
 }
 
-void cl_random_attitude(uint64_t *rng, double max_tilt, imcbf_real_t q[4])
+/* q = q_yaw (x) q_tilt, the tilt about a horizontal axis of direction dir */
+static void attitude(double yaw, double tilt, double dir, imcbf_real_t q[4])
 {
-    /* q = q_yaw (x) q_tilt, the tilt about a horizontal axis of random direction */
-    const double yaw = 2.0 * CL_PI * cl_uniform(rng);
-    const double tilt = max_tilt * cl_uniform(rng);
-    const double dir = 2.0 * CL_PI * cl_uniform(rng);
     const double cy = cos(0.5 * yaw), sy = sin(0.5 * yaw), ct = cos(0.5 * tilt), st = sin(0.5 * tilt);
     const double tx = st * cos(dir), ty = st * sin(dir);
     q[0] = (imcbf_real_t)(cy * ct);
     q[1] = (imcbf_real_t)(cy * tx - sy * ty);
     q[2] = (imcbf_real_t)(cy * ty + sy * tx);
     q[3] = (imcbf_real_t)(sy * ct);
+}
+
+void cl_random_attitude(uint64_t *rng, double max_tilt, imcbf_real_t q[4])
+{
+    const double yaw = 2.0 * CL_PI * cl_uniform(rng);
+    const double tilt = max_tilt * cl_uniform(rng);
+    const double dir = 2.0 * CL_PI * cl_uniform(rng);
+    attitude(yaw, tilt, dir, q);
+}
+
+imcbf_error_t cl_envelope_fence(imcbf_fence_t *fence)
+{
+    const imcbf_real_t lo[3] = {-20, -20, (imcbf_real_t)0.5};
+    const imcbf_real_t hi[3] = {20, 20, 30};
+    return imcbf_fence_set_box(fence, lo, hi);
+}
+
+void cl_state_from_unit(const double u[CL_STATE_UNITS], imcbf_quad_state_t *x)
+{
+    cl_level_state(x, 40.0 * u[0] - 20.0, 40.0 * u[1] - 20.0, 0.5 + 29.5 * u[2]);
+    attitude(2.0 * CL_PI * u[3], (CL_PI / 3.0) * u[4], 2.0 * CL_PI * u[5], x->q);
+    {
+        const double sp = 30.0 * u[6], az = 2.0 * CL_PI * u[7];
+        const double el = asin(2.0 * u[8] - 1.0);
+        x->v[0] = (imcbf_real_t)(sp * cos(el) * cos(az));
+        x->v[1] = (imcbf_real_t)(sp * cos(el) * sin(az));
+        x->v[2] = (imcbf_real_t)(sp * sin(el));
+    }
+    for (int i = 0; i < 3; i++) x->w[i] = (imcbf_real_t)(20.0 * u[9 + i] - 10.0);
+}
+
+void cl_sample_state(uint64_t *rng, imcbf_quad_state_t *x)
+{
+    double u[CL_STATE_UNITS];
+    for (unsigned i = 0U; i < CL_STATE_UNITS; i++) u[i] = cl_uniform(rng);
+    cl_state_from_unit(u, x);
 }
 
 void cl_level_state(imcbf_quad_state_t *x, double px, double py, double pz)
@@ -116,6 +149,17 @@ void cl_pilot_input(cl_pilot_t *pilot, const imcbf_quad_model_t *model, const im
         pilot->hold_left--;
         *u = pilot->held;
         break;
+    case CL_PILOT_SEGMENTS: {
+        uint32_t k = (pilot->segment_steps > 0U) ? pilot->step / pilot->segment_steps : 0U;
+        if (pilot->segments == NULL || pilot->n_segments == 0U) {
+            memset(u, 0, sizeof(*u));
+            break;
+        }
+        if (k >= pilot->n_segments) k = pilot->n_segments - 1U;
+        *u = pilot->segments[k];
+        pilot->step++;
+        break;
+    }
     case CL_PILOT_NEUTRAL:
     default:
         memset(u, 0, sizeof(*u));

@@ -22,7 +22,9 @@ extern "C" {
 typedef enum {
     CL_PILOT_VELOCITY = 0,  /**< Tracks a world velocity target with a tilt limit ("keep pushing"). */
     CL_PILOT_NEUTRAL = 1,   /**< Radio loss: throttle 0, zero rates. */
-    CL_PILOT_RANDOM = 2     /**< Aggressive: full-stick random rates and throttle, switching often. */
+    CL_PILOT_RANDOM = 2,    /**< Aggressive: full-stick random rates and throttle, switching often. */
+    CL_PILOT_SEGMENTS = 3   /**< Piecewise-constant sticks: `segments[k]` held for `segment_steps` periods
+                                 (the last one to the end); the falsifier's parametrised attack. */
 } cl_pilot_kind_t;
 
 /** Pilot model. */
@@ -33,6 +35,10 @@ typedef struct {
     uint64_t rng;              /**< CL_PILOT_RANDOM: xorshift state (non-zero). */
     imcbf_quad_input_t held;   /**< CL_PILOT_RANDOM: current stick input. */
     uint32_t hold_left;        /**< CL_PILOT_RANDOM: control periods until the next switch. */
+    const imcbf_quad_input_t *segments; /**< CL_PILOT_SEGMENTS: n_segments inputs (caller-owned). */
+    uint32_t n_segments;       /**< CL_PILOT_SEGMENTS: >= 1 */
+    uint32_t segment_steps;    /**< CL_PILOT_SEGMENTS: control periods per segment, >= 1 */
+    uint32_t step;             /**< CL_PILOT_SEGMENTS: calls so far (start at 0) */
 } cl_pilot_t;
 
 /** Per-step record for logging. */
@@ -78,6 +84,22 @@ void cl_run(imcbf_filter_t *filter, const imcbf_quad_state_t *x0, cl_pilot_t *pi
 
 /** A random unit quaternion whose thrust axis is tilted at most max_tilt rad from e3, any yaw. */
 void cl_random_attitude(uint64_t *rng, double max_tilt, imcbf_real_t q[4]);
+
+/** Uniform numbers per state of the test envelope (cl_state_from_unit). */
+#define CL_STATE_UNITS (12U)
+
+/** The fence of the invariance tests and campaigns: the box x, y in [-20, 20] m, z in [0.5, 30] m. */
+imcbf_error_t cl_envelope_fence(imcbf_fence_t *fence);
+
+/** A state of the test envelope from 12 numbers in [0, 1], in this order: position (uniform in
+ *  the envelope box), attitude (yaw, tilt <= 60 deg, tilt direction: as cl_random_attitude),
+ *  velocity (speed <= 30 m/s, azimuth, elevation uniform on the sphere), body rates (each in
+ *  [-10, 10] rad/s). The same map serves random sampling and the falsifier's parameters. Whether
+ *  the state is in S_I (h_I >= 0) is the caller's check. */
+void cl_state_from_unit(const double u[CL_STATE_UNITS], imcbf_quad_state_t *x);
+
+/** A random state of the test envelope: CL_STATE_UNITS draws of cl_uniform, then cl_state_from_unit. */
+void cl_sample_state(uint64_t *rng, imcbf_quad_state_t *x);
 
 /** A level state at rest at position p. */
 void cl_level_state(imcbf_quad_state_t *x, double px, double py, double pz);

@@ -181,7 +181,11 @@ SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* exte
     if (sc.pilot.kind == PilotKind::Replay) replay = std::make_unique<Replay>(sc.pilot.replay_file);
     cl_pilot_t cpilot{};
     cpilot.kind = (sc.pilot.kind == PilotKind::Random) ? CL_PILOT_RANDOM
-                : (sc.pilot.kind == PilotKind::Neutral) ? CL_PILOT_NEUTRAL : CL_PILOT_VELOCITY;
+                : (sc.pilot.kind == PilotKind::Neutral) ? CL_PILOT_NEUTRAL
+                : (sc.pilot.kind == PilotKind::Segments) ? CL_PILOT_SEGMENTS : CL_PILOT_VELOCITY;
+    cpilot.segments = sc.pilot.segments.data();
+    cpilot.n_segments = static_cast<uint32_t>(sc.pilot.segments.size());
+    cpilot.segment_steps = sc.pilot.segment_steps;
     cpilot.rng = sc.pilot.seed * 0x9E3779B97F4A7C15ULL + 1ULL;
     for (int i = 0; i < 3; ++i) cpilot.v_target[i] = static_cast<imcbf_real_t>(sc.pilot.target_velocity[i]);
     cpilot.tilt_max = static_cast<imcbf_real_t>(sc.pilot.tilt_max_rad);

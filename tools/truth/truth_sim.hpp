@@ -13,7 +13,7 @@
 
 namespace imcbf::truth {
 
-enum class PilotKind { Velocity, Neutral, Random, Aggressive, Replay };
+enum class PilotKind { Velocity, Neutral, Random, Aggressive, Replay, Segments };
 
 struct PilotSpec {
     PilotKind kind = PilotKind::Neutral;
@@ -21,6 +21,8 @@ struct PilotSpec {
     double tilt_max_rad = 1.2;                                   // Velocity, Aggressive
     uint64_t seed = 1;                                           // Random
     std::string replay_file;                                     // Replay: CSV t,throttle,roll,pitch,yaw
+    std::vector<imcbf_quad_input_t> segments;                    // Segments: held segment_steps periods each
+    uint32_t segment_steps = 1;                                  // Segments: control periods per segment
 };
 
 struct NavSpec {

@@ -1,0 +1,390 @@
+// Campaign engine: per-run sampling, the two plants, reproducers, shards (see campaign.hpp).
+#include "campaign.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include "truth_sim.hpp"
+
+using nlohmann::json;
+
+namespace imcbf::campaign {
+
+namespace {
+
+std::vector<imcbf_real_t>& plan_storage()
+{
+    static std::vector<imcbf_real_t> plan(IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS));
+    return plan;
+}
+
+uint64_t splitmix64(uint64_t x)
+{
+    x += 0x9E3779B97F4A7C15ULL;
+    x = (x ^ (x >> 30U)) * 0xBF58476D1CE4E5B9ULL;
+    x = (x ^ (x >> 27U)) * 0x94D049BB133111EBULL;
+    return x ^ (x >> 31U);
+}
+
+// The random stream of run `index`: a hash of (seed, index), never zero (xorshift).
+uint64_t run_stream(uint64_t seed, uint64_t index)
+{
+    const uint64_t s = splitmix64(splitmix64(seed) ^ index);
+    return (s == 0U) ? 1U : s;
+}
+
+uint64_t draw_u64(uint64_t* rng)
+{
+    (void)cl_uniform(rng);
+    return splitmix64(*rng);
+}
+
+json state_json(const imcbf_quad_state_t& x)
+{
+    auto arr = [](const imcbf_real_t* v, int n) {
+        json a = json::array();
+        for (int i = 0; i < n; ++i) a.push_back(static_cast<double>(v[i]));
+        return a;
+    };
+    return {{"position_m", arr(x.p, 3)}, {"quaternion_wxyz", arr(x.q, 4)}, {"velocity_mps", arr(x.v, 3)},
+            {"rates_radps", arr(x.w, 3)}};
+}
+
+void read_array(const json& j, const char* key, imcbf_real_t* out, size_t n)
+{
+    if (!j.contains(key) || !j.at(key).is_array() || j.at(key).size() != n) {
+        throw std::invalid_argument(std::string("reproducer: '") + key + "' must be an array of " + std::to_string(n) +
+                                    " numbers");
+    }
+    for (size_t i = 0; i < n; ++i) {
+        if (!j.at(key)[i].is_number()) throw std::invalid_argument(std::string("reproducer: '") + key + "' must hold numbers");
+        out[i] = static_cast<imcbf_real_t>(j.at(key)[i].get<double>());
+    }
+}
+
+template <typename T>
+T need(const json& j, const char* key)
+{
+    if (!j.contains(key)) throw std::invalid_argument(std::string("reproducer: missing field '") + key + "'");
+    try {
+        return j.at(key).get<T>();
+    } catch (const json::exception&) {
+        throw std::invalid_argument(std::string("reproducer: field '") + key + "' has the wrong type");
+    }
+}
+
+const char* pilot_kind_name(cl_pilot_kind_t k)
+{
+    switch (k) {
+    case CL_PILOT_VELOCITY: return "velocity";
+    case CL_PILOT_RANDOM: return "random";
+    case CL_PILOT_SEGMENTS: return "segments";
+    case CL_PILOT_NEUTRAL:
+    default: return "neutral";
+    }
+}
+
+RunResult run_model(const RunSpec& spec)
+{
+    const imcbf_config_t cfg = run_config();
+    imcbf_filter_t f;
+    if (imcbf_filter_init(&f, &cfg, plan_storage().data(), static_cast<uint32_t>(plan_storage().size())) != IMCBF_OK) {
+        throw std::runtime_error("campaign: filter configuration rejected");
+    }
+    cl_pilot_t pilot{};
+    pilot.kind = spec.pilot.kind;
+    for (int i = 0; i < 3; ++i) pilot.v_target[i] = static_cast<imcbf_real_t>(spec.pilot.target_velocity_mps[i]);
+    pilot.tilt_max = static_cast<imcbf_real_t>(spec.pilot.tilt_max_rad);
+    pilot.rng = spec.pilot.seed * 0x9E3779B97F4A7C15ULL + 1ULL;  // as truth::simulate seeds it
+    pilot.segments = spec.pilot.segments.data();
+    pilot.n_segments = static_cast<uint32_t>(spec.pilot.segments.size());
+    pilot.segment_steps = spec.pilot.segment_steps;
+    cl_result_t r;
+    cl_run(&f, &spec.initial, &pilot, spec.duration_s, nullptr, nullptr, &r);
+    RunResult out;
+    out.min_h = r.min_h;
+    out.violations = r.violations;
+    out.step_errors = r.errors;
+    for (size_t k = 0; k < out.status.size(); ++k) out.status[k] = r.status_count[k];
+    return out;
+}
+
+RunResult run_truth(const RunSpec& spec)
+{
+    truth::Scenario sc;
+    sc.name = "campaign";
+    sc.filter = run_config();
+    sc.plant = truth::PlantParams::from_model(sc.filter.model);
+    const Mismatch& m = spec.mismatch;
+    sc.plant.drag_linear = m.drag_linear_per_s;
+    sc.plant.drag_quadratic = m.drag_quadratic_per_m;
+    sc.plant.wind = Eigen::Vector3d(m.wind_mps[0], m.wind_mps[1], m.wind_mps[2]);
+    sc.plant.gust_amplitude = m.gust_amplitude_mps;
+    sc.nav.latency_s = m.latency_s;
+    sc.nav.noise_position_m = m.noise_position_m;
+    sc.nav.noise_velocity_mps = m.noise_velocity_mps;
+    sc.nav.noise_attitude_rad = m.noise_attitude_rad;
+    sc.nav.noise_rate_radps = m.noise_rate_radps;
+    sc.nav.seed = m.nav_seed;
+    sc.initial = truth::State::from_c(spec.initial);
+    sc.duration_s = spec.duration_s;
+    switch (spec.pilot.kind) {
+    case CL_PILOT_VELOCITY: sc.pilot.kind = truth::PilotKind::Velocity; break;
+    case CL_PILOT_RANDOM: sc.pilot.kind = truth::PilotKind::Random; break;
+    case CL_PILOT_SEGMENTS: sc.pilot.kind = truth::PilotKind::Segments; break;
+    case CL_PILOT_NEUTRAL:
+    default: sc.pilot.kind = truth::PilotKind::Neutral; break;
+    }
+    sc.pilot.target_velocity = Eigen::Vector3d(spec.pilot.target_velocity_mps[0], spec.pilot.target_velocity_mps[1],
+                                               spec.pilot.target_velocity_mps[2]);
+    sc.pilot.tilt_max_rad = spec.pilot.tilt_max_rad;
+    sc.pilot.seed = spec.pilot.seed;
+    sc.pilot.segments = spec.pilot.segments;
+    sc.pilot.segment_steps = spec.pilot.segment_steps;
+    const truth::SimResult r = truth::simulate(sc, false);
+    RunResult out;
+    out.min_h = r.min_distance_m;
+    out.violations = static_cast<uint64_t>(r.violations);
+    out.step_errors = static_cast<uint64_t>(r.step_errors);
+    for (size_t k = 0; k < out.status.size(); ++k) out.status[k] = static_cast<uint64_t>(r.status_count[k]);
+    return out;
+}
+
+}  // namespace
+
+const char* plant_name(Plant p) { return p == Plant::Truth ? "truth" : "model"; }
+
+Plant parse_plant(const std::string& s)
+{
+    if (s == "model") return Plant::Model;
+    if (s == "truth") return Plant::Truth;
+    throw std::invalid_argument("unknown plant '" + s + "' (model or truth)");
+}
+
+imcbf_config_t run_config()
+{
+    imcbf_config_t cfg;
+    imcbf_default_config(&cfg);
+    if (cl_envelope_fence(&cfg.fence) != IMCBF_OK) throw std::runtime_error("campaign: envelope fence rejected");
+    return cfg;
+}
+
+double implicit_h(const imcbf_quad_state_t& x)
+{
+    const imcbf_config_t cfg = run_config();
+    imcbf_filter_t f;
+    imcbf_real_t h = 0;
+    if (imcbf_filter_init(&f, &cfg, plan_storage().data(), static_cast<uint32_t>(plan_storage().size())) != IMCBF_OK ||
+        imcbf_filter_evaluate(&f, &x, &h, nullptr) != IMCBF_OK) {
+        return -1e30;
+    }
+    return static_cast<double>(h);
+}
+
+RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* in_si)
+{
+    constexpr uint32_t kMaxDraws = 4096;
+    uint64_t rng = run_stream(opts.seed, index);
+    RunSpec s;
+    s.plant = opts.plant;
+    s.seed = opts.seed;
+    s.index = index;
+    s.duration_s = opts.duration_s;
+    uint32_t n = 0;
+    bool ok = false;
+    while (!ok && n < kMaxDraws) {
+        cl_sample_state(&rng, &s.initial);
+        ++n;
+        ok = implicit_h(s.initial) >= 0.0;
+    }
+    if (draws != nullptr) *draws = n;
+    if (in_si != nullptr) *in_si = ok;
+    // pilot: 60 % random full-stick sticks, 30 % velocity tracking (up to 35 m/s, any direction), 10 % radio loss
+    const double r = cl_uniform(&rng);
+    if (r < 0.6) {
+        s.pilot.kind = CL_PILOT_RANDOM;
+        s.pilot.seed = draw_u64(&rng);
+    } else if (r < 0.9) {
+        const double sp = 5.0 + 30.0 * cl_uniform(&rng), az = 2.0 * M_PI * cl_uniform(&rng);
+        const double el = std::asin(2.0 * cl_uniform(&rng) - 1.0);
+        s.pilot.kind = CL_PILOT_VELOCITY;
+        s.pilot.target_velocity_mps = {sp * std::cos(el) * std::cos(az), sp * std::cos(el) * std::sin(az), sp * std::sin(el)};
+        s.pilot.tilt_max_rad = 0.5 + 0.7 * cl_uniform(&rng);
+    } else {
+        s.pilot.kind = CL_PILOT_NEUTRAL;
+    }
+    if (opts.plant == Plant::Truth) {
+        // mismatch: drag up to twice the --disturbed values, wind up to 3 m/s with gusts, the
+        // given latency, the --disturbed noise levels
+        Mismatch& m = s.mismatch;
+        m.drag_linear_per_s = 0.1 * cl_uniform(&rng);
+        m.drag_quadratic_per_m = 0.02 * cl_uniform(&rng);
+        const double ws = 3.0 * cl_uniform(&rng), wd = 2.0 * M_PI * cl_uniform(&rng);
+        m.wind_mps = {ws * std::cos(wd), ws * std::sin(wd), 0.0};
+        m.gust_amplitude_mps = 2.0 * cl_uniform(&rng);
+        m.latency_s = opts.latency_s;
+        m.noise_position_m = 0.02;
+        m.noise_velocity_mps = 0.05;
+        m.noise_attitude_rad = 0.005;
+        m.noise_rate_radps = 0.02;
+        m.nav_seed = draw_u64(&rng);
+    }
+    return s;
+}
+
+RunResult run(const RunSpec& spec) { return spec.plant == Plant::Truth ? run_truth(spec) : run_model(spec); }
+
+// Reproducer format (version 1): everything to rerun one run; doubles round-trip exactly.
+// {"imcbf_reproducer": 1, "plant": "model|truth", "seed": S, "index": I, "duration_s": D,
+//  "config": {"mode": "certified", "fence": "envelope box [-20,20]x[-20,20]x[0.5,30] m", ...},
+//  "initial": {"position_m", "quaternion_wxyz", "velocity_mps", "rates_radps"},
+//  "pilot": {"kind": "random|velocity|neutral|segments", "seed", "target_velocity_mps",
+//            "tilt_max_rad", "segment_steps", "segments": [[throttle, roll, pitch, yaw], ...]},
+//  "mismatch": {...} (truth plant), "min_robustness_m": recorded min h, "violations": samples}
+json reproducer_json(const RunSpec& spec, const RunResult& res)
+{
+    json pilot = {{"kind", pilot_kind_name(spec.pilot.kind)}};
+    if (spec.pilot.kind == CL_PILOT_RANDOM) pilot["seed"] = spec.pilot.seed;
+    if (spec.pilot.kind == CL_PILOT_VELOCITY) {
+        pilot["target_velocity_mps"] = spec.pilot.target_velocity_mps;
+        pilot["tilt_max_rad"] = spec.pilot.tilt_max_rad;
+    }
+    if (spec.pilot.kind == CL_PILOT_SEGMENTS) {
+        pilot["segment_steps"] = spec.pilot.segment_steps;
+        json segs = json::array();
+        for (const auto& u : spec.pilot.segments) {
+            segs.push_back({static_cast<double>(u.throttle), static_cast<double>(u.rate[0]), static_cast<double>(u.rate[1]),
+                            static_cast<double>(u.rate[2])});
+        }
+        pilot["segments"] = segs;
+    }
+    const imcbf_config_t cfg = run_config();
+    json j = {{"imcbf_reproducer", 1},
+              {"plant", plant_name(spec.plant)},
+              {"seed", spec.seed},
+              {"index", spec.index},
+              {"duration_s", spec.duration_s},
+              {"config", {{"mode", "certified"},
+                          {"fence", "envelope box x,y in [-20,20] m, z in [0.5,30] m (cl_envelope_fence)"},
+                          {"control_period_s", static_cast<double>(cfg.settings.control_period)},
+                          {"library_defaults", true},
+                          {"real_type", sizeof(imcbf_real_t) == sizeof(float) ? "float" : "double"}}},
+              {"initial", state_json(spec.initial)},
+              {"pilot", pilot},
+              {"min_robustness_m", res.min_h},
+              {"violations", res.violations}};
+    if (spec.plant == Plant::Truth) {
+        const Mismatch& m = spec.mismatch;
+        j["mismatch"] = {{"drag_linear_per_s", m.drag_linear_per_s}, {"drag_quadratic_per_m", m.drag_quadratic_per_m},
+                         {"wind_mps", m.wind_mps}, {"gust_amplitude_mps", m.gust_amplitude_mps},
+                         {"latency_s", m.latency_s}, {"noise_position_m", m.noise_position_m},
+                         {"noise_velocity_mps", m.noise_velocity_mps}, {"noise_attitude_rad", m.noise_attitude_rad},
+                         {"noise_rate_radps", m.noise_rate_radps}, {"nav_seed", m.nav_seed}};
+    }
+    return j;
+}
+
+RunSpec reproducer_from_json(const json& j)
+{
+    if (!j.is_object() || !j.contains("imcbf_reproducer") || j.at("imcbf_reproducer") != 1) {
+        throw std::invalid_argument("reproducer: not an imcbf reproducer file (field 'imcbf_reproducer': 1 missing)");
+    }
+    RunSpec s;
+    s.plant = parse_plant(need<std::string>(j, "plant"));
+    s.seed = need<uint64_t>(j, "seed");
+    s.index = need<uint64_t>(j, "index");
+    s.duration_s = need<double>(j, "duration_s");
+    if (!(s.duration_s > 0.0 && s.duration_s <= 600.0)) throw std::invalid_argument("reproducer: duration_s out of (0, 600]");
+    const json& cfg = j.at("config");
+    if (need<std::string>(cfg, "real_type") != (sizeof(imcbf_real_t) == sizeof(float) ? "float" : "double")) {
+        throw std::invalid_argument("reproducer: written by a build with another real type");
+    }
+    if (!j.contains("initial")) throw std::invalid_argument("reproducer: missing field 'initial'");
+    const json& ini = j.at("initial");
+    read_array(ini, "position_m", s.initial.p, 3);
+    read_array(ini, "quaternion_wxyz", s.initial.q, 4);
+    read_array(ini, "velocity_mps", s.initial.v, 3);
+    read_array(ini, "rates_radps", s.initial.w, 3);
+    if (!j.contains("pilot")) throw std::invalid_argument("reproducer: missing field 'pilot'");
+    const json& p = j.at("pilot");
+    const std::string kind = need<std::string>(p, "kind");
+    if (kind == "random") {
+        s.pilot.kind = CL_PILOT_RANDOM;
+        s.pilot.seed = need<uint64_t>(p, "seed");
+    } else if (kind == "velocity") {
+        s.pilot.kind = CL_PILOT_VELOCITY;
+        s.pilot.target_velocity_mps = need<std::array<double, 3>>(p, "target_velocity_mps");
+        s.pilot.tilt_max_rad = need<double>(p, "tilt_max_rad");
+    } else if (kind == "neutral") {
+        s.pilot.kind = CL_PILOT_NEUTRAL;
+    } else if (kind == "segments") {
+        s.pilot.kind = CL_PILOT_SEGMENTS;
+        s.pilot.segment_steps = need<uint32_t>(p, "segment_steps");
+        const auto segs = need<std::vector<std::array<double, 4>>>(p, "segments");
+        if (segs.empty() || s.pilot.segment_steps == 0U) throw std::invalid_argument("reproducer: empty stick segments");
+        for (const auto& a : segs) {
+            imcbf_quad_input_t u;
+            u.throttle = static_cast<imcbf_real_t>(a[0]);
+            for (int i = 0; i < 3; ++i) u.rate[i] = static_cast<imcbf_real_t>(a[1 + i]);
+            s.pilot.segments.push_back(u);
+        }
+    } else {
+        throw std::invalid_argument("reproducer: unknown pilot kind '" + kind + "'");
+    }
+    if (s.plant == Plant::Truth) {
+        if (!j.contains("mismatch")) throw std::invalid_argument("reproducer: missing field 'mismatch'");
+        const json& m = j.at("mismatch");
+        Mismatch& o = s.mismatch;
+        o.drag_linear_per_s = need<double>(m, "drag_linear_per_s");
+        o.drag_quadratic_per_m = need<double>(m, "drag_quadratic_per_m");
+        o.wind_mps = need<std::array<double, 3>>(m, "wind_mps");
+        o.gust_amplitude_mps = need<double>(m, "gust_amplitude_mps");
+        o.latency_s = need<double>(m, "latency_s");
+        o.noise_position_m = need<double>(m, "noise_position_m");
+        o.noise_velocity_mps = need<double>(m, "noise_velocity_mps");
+        o.noise_attitude_rad = need<double>(m, "noise_attitude_rad");
+        o.noise_rate_radps = need<double>(m, "noise_rate_radps");
+        o.nav_seed = need<uint64_t>(m, "nav_seed");
+        if (!(o.latency_s >= 0.0 && o.latency_s <= 0.1)) throw std::invalid_argument("reproducer: latency_s out of [0, 0.1]");
+    }
+    return s;
+}
+
+void write_reproducer(const std::string& path, const RunSpec& spec, const RunResult& res)
+{
+    std::ofstream out(path);
+    if (!out) throw std::runtime_error("cannot write '" + path + "'");
+    out << reproducer_json(spec, res).dump(2) << "\n";
+}
+
+Summary run_shard(const Options& opts, int rank, int size,
+                  const std::function<void(const RunSpec&, const RunResult&)>& on_run)
+{
+    Summary s;
+    const uint64_t step = static_cast<uint64_t>(size > 0 ? size : 1);
+    for (uint64_t i = static_cast<uint64_t>(rank); i < opts.runs; i += step) {
+        uint32_t draws = 0;
+        bool in_si = false;
+        const RunSpec spec = sample_run(opts, i, &draws, &in_si);
+        s.draws += draws;
+        if (!in_si) {
+            ++s.not_in_si;
+            continue;
+        }
+        const RunResult r = run(spec);
+        ++s.runs;
+        s.violating_runs += (r.violations > 0U) ? 1U : 0U;
+        s.violation_samples += r.violations;
+        s.step_errors += r.step_errors;
+        for (size_t k = 0; k < s.status.size(); ++k) s.status[k] += r.status[k];
+        if (r.min_h < s.min_h || (r.min_h == s.min_h && i < s.min_index)) {
+            s.min_h = r.min_h;
+            s.min_index = i;
+        }
+        if (on_run) on_run(spec, r);
+    }
+    return s;
+}
+
+}  // namespace imcbf::campaign

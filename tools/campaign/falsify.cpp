@@ -1,0 +1,143 @@
+// Falsification: NLopt minimises the closed-loop robustness min_t h(x(t)) over the initial state
+// (the 12 numbers of cl_state_from_unit) and a piecewise-constant stick attack (throttle and three
+// rates per segment), all scaled to [0, 1]. GN_CRS2_LM searches globally, LN_BOBYQA refines the
+// best point. Initial states outside S_I (h_I < 0: the filter claims nothing there) are
+// penalised, not projected: the objective is 50 m + |h_I|, above any robustness reachable in the
+// envelope box (at most 14.75 m, the half height), so the search is pushed back into S_I.
+#include <nlopt.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "campaign.hpp"
+
+namespace imcbf::campaign {
+
+namespace {
+
+constexpr double kPenalty = 50.0;  // m
+
+struct Problem {
+    const FalsifyOptions* opts;
+    FalsifyResult* res;
+    std::vector<double> best_z;  // parameters of the worst case so far
+};
+
+double objective(unsigned n, const double* z, double*, void* data)
+{
+    auto* pb = static_cast<Problem*>(data);
+    FalsifyResult& res = *pb->res;
+    const RunSpec spec = attack_spec(*pb->opts, std::vector<double>(z, z + n));
+    ++res.evaluations;
+    double value;
+    const double hI = implicit_h(spec.initial);
+    if (!(hI >= 0.0)) {
+        ++res.infeasible;
+        value = kPenalty + std::fmin(std::fabs(hI), 1e3);
+    } else {
+        RunSpec s = spec;
+        s.index = static_cast<uint64_t>(res.evaluations);
+        const RunResult r = run(s);
+        value = r.min_h;
+        if (r.min_h < res.min_robustness_m) {
+            res.min_robustness_m = r.min_h;
+            res.worst = s;
+            res.worst_result = r;
+            pb->best_z.assign(z, z + n);
+        }
+    }
+    if (pb->opts->progress) pb->opts->progress(res.evaluations, res.min_robustness_m);
+    if (res.evaluations >= pb->opts->evaluations) throw nlopt::forced_stop();
+    return value;
+}
+
+void optimise(nlopt::algorithm alg, unsigned dim, long maxeval, Problem& pb, std::vector<double>& z)
+{
+    if (maxeval <= 0) return;
+    nlopt::opt o(alg, dim);
+    o.set_lower_bounds(std::vector<double>(dim, 0.0));
+    o.set_upper_bounds(std::vector<double>(dim, 1.0));
+    o.set_min_objective(objective, &pb);
+    o.set_maxeval(static_cast<int>(maxeval));
+    if (alg == nlopt::GN_CRS2_LM) o.set_population(10 * (dim + 1));
+    if (alg == nlopt::LN_BOBYQA) o.set_initial_step(0.05);
+    double f = 0.0;
+    try {
+        o.optimize(z, f);
+    } catch (const nlopt::forced_stop&) {
+    } catch (const nlopt::roundoff_limited&) {
+    }
+}
+
+}  // namespace
+
+RunSpec attack_spec(const FalsifyOptions& opts, const std::vector<double>& z)
+{
+    RunSpec s;
+    s.plant = opts.plant;
+    s.seed = opts.seed;
+    s.duration_s = opts.duration_s;
+    double u[CL_STATE_UNITS];
+    for (unsigned i = 0; i < CL_STATE_UNITS; ++i) u[i] = std::fmin(1.0, std::fmax(0.0, z.at(i)));
+    cl_state_from_unit(u, &s.initial);
+    const imcbf_config_t cfg = run_config();
+    const double dt = static_cast<double>(cfg.settings.control_period);
+    const uint32_t n_steps = static_cast<uint32_t>(std::lround(opts.duration_s / dt));
+    s.pilot.kind = CL_PILOT_SEGMENTS;
+    s.pilot.segment_steps = std::max(1U, (n_steps + opts.segments - 1U) / opts.segments);
+    for (uint32_t k = 0; k < opts.segments; ++k) {
+        const double* a = &z.at(CL_STATE_UNITS + 4U * k);
+        imcbf_quad_input_t in;
+        in.throttle = static_cast<imcbf_real_t>(std::fmin(1.0, std::fmax(0.0, a[0])));
+        for (int i = 0; i < 3; ++i) {
+            const double rm = static_cast<double>(cfg.model.rate_max[i]);
+            in.rate[i] = static_cast<imcbf_real_t>(rm * (2.0 * std::fmin(1.0, std::fmax(0.0, a[1 + i])) - 1.0));
+        }
+        s.pilot.segments.push_back(in);
+    }
+    if (opts.plant == Plant::Truth) {
+        // the --disturbed plant of `imcbf sim`: drag, wind with gusts, latency, noise
+        Mismatch& m = s.mismatch;
+        m.drag_linear_per_s = 0.05;
+        m.drag_quadratic_per_m = 0.01;
+        m.wind_mps = {2.0, 1.0, 0.0};
+        m.gust_amplitude_mps = 1.5;
+        m.latency_s = opts.latency_s;
+        m.noise_position_m = 0.02;
+        m.noise_velocity_mps = 0.05;
+        m.noise_attitude_rad = 0.005;
+        m.noise_rate_radps = 0.02;
+        m.nav_seed = opts.seed;
+    }
+    return s;
+}
+
+FalsifyResult falsify(const FalsifyOptions& opts)
+{
+    if (opts.segments < 1U || opts.segments > 64U) throw std::invalid_argument("falsify: segments must be in [1, 64]");
+    if (opts.evaluations < 1) throw std::invalid_argument("falsify: evaluations must be >= 1");
+    FalsifyResult res;
+    Problem pb{&opts, &res, {}};
+    const unsigned dim = CL_STATE_UNITS + 4U * opts.segments;
+    // start: mid-box, level, at rest, hover-ish sticks (in S_I)
+    std::vector<double> z(dim, 0.5);
+    z[4] = 0.0;
+    z[6] = 0.0;
+    nlopt::srand(opts.seed);
+    const long global = static_cast<long>(opts.global_fraction * static_cast<double>(opts.evaluations));
+    optimise(nlopt::GN_CRS2_LM, dim, global, pb, z);
+    // refine the worst case found; if BOBYQA converges before the budget, restart it from
+    // seeded random points
+    if (!pb.best_z.empty()) z = pb.best_z;
+    std::mt19937_64 rng(opts.seed);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    while (res.evaluations < opts.evaluations) {
+        const long before = res.evaluations;
+        optimise(nlopt::LN_BOBYQA, dim, opts.evaluations - res.evaluations, pb, z);
+        if (res.evaluations == before) break;
+        for (auto& v : z) v = unit(rng);
+    }
+    return res;
+}
+
+}  // namespace imcbf::campaign

@@ -1,0 +1,207 @@
+#include "campaign_cmd.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+
+using nlohmann::json;
+
+namespace imcbf::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// "[#########           ]  45%  45000/100000  1234/s" on stderr, at most every 0.25 s.
+class ProgressBar {
+public:
+    ProgressBar(bool on, uint64_t total, const char* what) : on_(on), total_(total), what_(what), t0_(Clock::now()) {}
+    void update(uint64_t done, const std::string& extra = "")
+    {
+        if (!on_) return;
+        const auto now = Clock::now();
+        if (done < total_ && now - last_ < std::chrono::milliseconds(250)) return;
+        last_ = now;
+        const double el = std::chrono::duration<double>(now - t0_).count();
+        const double frac = total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
+        const int width = 30, fill = static_cast<int>(frac * width + 0.5);
+        std::fprintf(stderr, "\r[%.*s%*s] %3d%% %llu/%llu %s %.0f/s%s", fill, "##############################",
+                     width - fill, "", static_cast<int>(100.0 * frac), static_cast<unsigned long long>(done),
+                     static_cast<unsigned long long>(total_), what_, el > 0 ? static_cast<double>(done) / el : 0.0,
+                     extra.c_str());
+        if (done >= total_) std::fprintf(stderr, "\n");
+        std::fflush(stderr);
+    }
+
+private:
+    bool on_;
+    uint64_t total_;
+    const char* what_;
+    Clock::time_point t0_, last_{};
+};
+
+json status_json(const std::array<uint64_t, IMCBF_STATUS_COUNT>& st)
+{
+    json j;
+    for (size_t k = 0; k < st.size(); ++k) j[imcbf_status_message(static_cast<imcbf_status_t>(k))] = st[k];
+    return j;
+}
+
+}  // namespace
+
+int run_campaign(const CampaignArgs& a)
+{
+    const int rank = campaign::mpi_rank(), size = campaign::mpi_size();
+    if (a.opts.runs > (1ULL << 40)) throw std::invalid_argument("--runs: at most 2^40");
+    if (!a.reproducer_dir.empty() && rank == 0) {
+        if (std::system(("mkdir -p '" + a.reproducer_dir + "'").c_str()) != 0) {
+            throw std::runtime_error("cannot create '" + a.reproducer_dir + "'");
+        }
+    }
+    const uint64_t mine = a.opts.runs > static_cast<uint64_t>(rank)
+                              ? (a.opts.runs - static_cast<uint64_t>(rank) + static_cast<uint64_t>(size) - 1U) / static_cast<uint64_t>(size)
+                              : 0U;
+    ProgressBar bar(a.progress && rank == 0, mine, size > 1 ? "runs (rank 0)" : "runs");
+    uint64_t done = 0, violating = 0;
+    long written = 0;
+    const auto t0 = Clock::now();
+    campaign::Summary s = campaign::run_shard(a.opts, rank, size, [&](const campaign::RunSpec& spec, const campaign::RunResult& r) {
+        ++done;
+        if (r.violations > 0U) {
+            ++violating;
+            if (!a.reproducer_dir.empty() && written < a.max_reproducers) {
+                campaign::write_reproducer(a.reproducer_dir + "/violation-" + campaign::plant_name(spec.plant) + "-s" +
+                                               std::to_string(spec.seed) + "-i" + std::to_string(spec.index) + ".json",
+                                           spec, r);
+                ++written;
+            }
+        }
+        bar.update(done, violating > 0 ? "  violating runs: " + std::to_string(violating) : "");
+    });
+    bar.update(mine);
+    const double wall_local = std::chrono::duration<double>(Clock::now() - t0).count();
+    const uint64_t local_runs = s.runs;
+    campaign::merge_ranks(s);
+    // the worst run: its owner flies it again (a determinism check) and writes the reproducer
+    std::string worst_file;
+    if (!a.worst_out.empty() && s.min_index != UINT64_MAX) {
+        worst_file = a.worst_out;
+        if (s.min_index % static_cast<uint64_t>(size) == static_cast<uint64_t>(rank)) {
+            const campaign::RunSpec spec = campaign::sample_run(a.opts, s.min_index, nullptr, nullptr);
+            const campaign::RunResult r = campaign::run(spec);
+            if (r.min_h != s.min_h) throw std::runtime_error("campaign: rerun of the worst run is not deterministic");
+            campaign::write_reproducer(a.worst_out, spec, r);
+        }
+    }
+    if (rank != 0) return s.violating_runs == 0 ? 0 : 1;
+    const double wall = wall_local;  // rank 0's wall time (the ranks run in parallel)
+    const double rps = wall > 0 ? static_cast<double>(s.runs) / wall : 0.0;
+    json j = {{"runs", s.runs},
+              {"violations", s.violating_runs},
+              {"violation_samples", s.violation_samples},
+              {"min_robustness_m", s.min_h},
+              {"min_robustness_index", s.min_index == UINT64_MAX ? json(nullptr) : json(s.min_index)},
+              {"runs_requested", a.opts.runs},
+              {"not_in_si", s.not_in_si},
+              {"initial_draws", s.draws},
+              {"step_errors", s.step_errors},
+              {"status_counts", status_json(s.status)},
+              {"seed", a.opts.seed},
+              {"plant", campaign::plant_name(a.opts.plant)},
+              {"duration_s", a.opts.duration_s},
+              {"latency_s", a.opts.plant == campaign::Plant::Truth ? json(a.opts.latency_s) : json(nullptr)},
+              {"ranks", size},
+              {"wall_time_s", wall},
+              {"runs_per_s", rps},
+              {"runs_per_s_per_rank", size > 0 ? rps / size : rps},
+              {"rank0_runs", local_runs},
+              {"worst_case_file", worst_file.empty() ? json(nullptr) : json(worst_file)},
+              {"reproducer_dir", a.reproducer_dir.empty() ? json(nullptr) : json(a.reproducer_dir)}};
+    std::printf("campaign %s: %llu runs (seed %llu, %d rank%s), violations %llu, min robustness %.6f m (run %lld), "
+                "%.0f runs/s (%.0f per rank), %.1f s\n",
+                campaign::plant_name(a.opts.plant), static_cast<unsigned long long>(s.runs),
+                static_cast<unsigned long long>(a.opts.seed), size, size == 1 ? "" : "s",
+                static_cast<unsigned long long>(s.violating_runs), s.min_h,
+                s.min_index == UINT64_MAX ? -1LL : static_cast<long long>(s.min_index), rps, rps / size, wall);
+    std::fflush(stdout);
+    if (!a.json_out.empty()) {
+        std::ofstream out(a.json_out);
+        if (!out) throw std::runtime_error("cannot write '" + a.json_out + "'");
+        out << j.dump(2) << "\n";
+    }
+    return s.violating_runs == 0 ? 0 : 1;
+}
+
+int run_falsify(FalsifyArgs a)
+{
+    ProgressBar bar(a.progress, static_cast<uint64_t>(a.opts.evaluations), "evaluations");
+    a.opts.progress = [&bar](long done, double best) {
+        char extra[64];
+        std::snprintf(extra, sizeof extra, "  min robustness %.4f m", best);
+        bar.update(static_cast<uint64_t>(done), extra);
+    };
+    const auto t0 = Clock::now();
+    const campaign::FalsifyResult r = campaign::falsify(a.opts);
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    bar.update(static_cast<uint64_t>(a.opts.evaluations));
+    const bool found = r.min_robustness_m < 1e29;
+    if (!a.worst_out.empty() && found) campaign::write_reproducer(a.worst_out, r.worst, r.worst_result);
+    const json j = {{"evaluations", r.evaluations},
+                    {"infeasible_evaluations", r.infeasible},
+                    {"min_robustness_m", found ? json(r.min_robustness_m) : json(nullptr)},
+                    {"worst_case_file", (!a.worst_out.empty() && found) ? json(a.worst_out) : json(nullptr)},
+                    {"plant", campaign::plant_name(a.opts.plant)},
+                    {"seed", a.opts.seed},
+                    {"segments", a.opts.segments},
+                    {"duration_s", a.opts.duration_s},
+                    {"algorithms", "GN_CRS2_LM then LN_BOBYQA"},
+                    {"global_fraction", a.opts.global_fraction},
+                    {"wall_time_s", wall},
+                    {"evaluations_per_s", wall > 0 ? static_cast<double>(r.evaluations) / wall : 0.0}};
+    std::printf("falsify %s: %ld evaluations (%ld with h_I < 0, penalised), min robustness %.6f m, %.1f s\n",
+                campaign::plant_name(a.opts.plant), r.evaluations, r.infeasible, found ? r.min_robustness_m : std::nan(""),
+                wall);
+    std::fflush(stdout);
+    if (!a.json_out.empty()) {
+        std::ofstream out(a.json_out);
+        if (!out) throw std::runtime_error("cannot write '" + a.json_out + "'");
+        out << j.dump(2) << "\n";
+    }
+    return (found && r.min_robustness_m >= 0.0) ? 0 : 1;
+}
+
+int run_replay(const std::string& path, const std::string& json_out)
+{
+    std::ifstream in(path);
+    if (!in) throw std::invalid_argument("replay: cannot open '" + path + "'");
+    json f;
+    try {
+        f = json::parse(in);
+    } catch (const json::parse_error& e) {
+        throw std::invalid_argument("replay: " + path + ": not valid JSON (" + e.what() + ")");
+    }
+    const campaign::RunSpec spec = campaign::reproducer_from_json(f);
+    const campaign::RunResult r = campaign::run(spec);
+    const bool recorded = f.contains("min_robustness_m") && f.at("min_robustness_m").is_number();
+    const bool same = recorded && f.at("min_robustness_m").get<double>() == r.min_h;
+    const json j = {{"replay", path},
+                    {"plant", campaign::plant_name(spec.plant)},
+                    {"seed", spec.seed},
+                    {"index", spec.index},
+                    {"min_robustness_m", r.min_h},
+                    {"recorded_min_robustness_m", recorded ? f.at("min_robustness_m") : json(nullptr)},
+                    {"reproduced", same},
+                    {"violations", r.violations},
+                    {"step_errors", r.step_errors},
+                    {"status_counts", status_json(r.status)}};
+    std::cout << j.dump(2) << "\n";
+    if (!json_out.empty()) std::ofstream(json_out) << j.dump(2) << "\n";
+    return (same && r.violations == 0U) ? 0 : 1;
+}
+
+}  // namespace imcbf::cli

@@ -1,0 +1,34 @@
+// imcbf campaign, imcbf falsify and imcbf sim --replay (tools/campaign is the engine).
+#pragma once
+
+#include <string>
+
+#include "campaign.hpp"
+
+namespace imcbf::cli {
+
+struct CampaignArgs {
+    campaign::Options opts;
+    std::string json_out;         // --json
+    std::string reproducer_dir;   // --reproducers: one file per violating run
+    std::string worst_out;        // --worst: reproducer of the run with the smallest min h
+    long max_reproducers = 1000;  // per rank
+    bool progress = false;        // progress bar on stderr (rank 0)
+};
+// Exit code 0 when no run violated, 1 otherwise.
+int run_campaign(const CampaignArgs& a);
+
+struct FalsifyArgs {
+    campaign::FalsifyOptions opts;
+    std::string json_out;
+    std::string worst_out;        // worst_case_file
+    bool progress = false;
+};
+// Exit code 0 when min robustness >= 0, 1 otherwise.
+int run_falsify(FalsifyArgs a);
+
+// Rerun a reproducer; exit 0 when it reproduces the recorded min h exactly and stays inside the
+// fence, 1 otherwise (the JSON says which), 2 for a bad file.
+int run_replay(const std::string& path, const std::string& json_out);
+
+}  // namespace imcbf::cli
