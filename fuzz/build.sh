@@ -10,7 +10,7 @@ ENGINE="${LIB_FUZZING_ENGINE:--fsanitize=fuzzer}"
 CFLAGS="${CFLAGS:--O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all}"
 mkdir -p "$OUT"
 LIB_SRC=(lib/*.c tools/closedloop/closedloop.c)
-for t in fuzz_protocol fuzz_api fuzz_invariance; do
+for t in ${FUZZ_TARGETS:-fuzz_protocol fuzz_api fuzz_invariance}; do
   # shellcheck disable=SC2086
   $CC $CFLAGS $ENGINE -std=c11 -D_GNU_SOURCE -Iinclude -Ilib -Itools/closedloop "fuzz/$t.c" "${LIB_SRC[@]}" -lm -o "$OUT/$t"
 done

@@ -27,7 +27,6 @@ if(IMCBF_BUILD_SIM)
   target_include_directories(imcbf_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/campaign)
   target_link_libraries(imcbf_campaign PUBLIC imcbf_truth nlohmann_json::nlohmann_json)
   target_compile_options(imcbf_campaign PRIVATE ${IMCBF_CXX_WARNINGS})
-  find_package(MPI COMPONENTS C QUIET)
   if(MPI_C_FOUND)
     # the C API from C++: keep mpi.h from pulling in the removed C++ bindings
     target_compile_definitions(imcbf_campaign PRIVATE IMCBF_HAVE_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)

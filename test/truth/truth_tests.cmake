@@ -53,3 +53,6 @@ add_test(NAME backup_qp COMMAND test_backup_qp)
 set_tests_properties(backup_qp PROPERTIES LABELS "qp" TIMEOUT 600)
 add_test(NAME backup_qp_quadrotor COMMAND test_backup_qp quadrotor)
 set_tests_properties(backup_qp_quadrotor PROPERTIES LABELS "qp;slow" TIMEOUT 900)
+
+# imcbf campaign, falsify and sim --replay.
+include(${CMAKE_CURRENT_LIST_DIR}/../campaign/campaign_tests.cmake)

@@ -296,18 +296,12 @@ RunSpec reproducer_from_json(const json& j)
     s.index = need<uint64_t>(j, "index");
     s.duration_s = need<double>(j, "duration_s");
     if (!(s.duration_s > 0.0 && s.duration_s <= 600.0)) throw std::invalid_argument("reproducer: duration_s out of (0, 600]");
-    const json& cfg = j.at("config");
-    if (need<std::string>(cfg, "real_type") != (sizeof(imcbf_real_t) == sizeof(float) ? "float" : "double")) {
-        throw std::invalid_argument("reproducer: written by a build with another real type");
-    }
-    if (!j.contains("initial")) throw std::invalid_argument("reproducer: missing field 'initial'");
-    const json& ini = j.at("initial");
+    const json ini = need<json>(j, "initial");
     read_array(ini, "position_m", s.initial.p, 3);
     read_array(ini, "quaternion_wxyz", s.initial.q, 4);
     read_array(ini, "velocity_mps", s.initial.v, 3);
     read_array(ini, "rates_radps", s.initial.w, 3);
-    if (!j.contains("pilot")) throw std::invalid_argument("reproducer: missing field 'pilot'");
-    const json& p = j.at("pilot");
+    const json p = need<json>(j, "pilot");
     const std::string kind = need<std::string>(p, "kind");
     if (kind == "random") {
         s.pilot.kind = CL_PILOT_RANDOM;
@@ -333,8 +327,7 @@ RunSpec reproducer_from_json(const json& j)
         throw std::invalid_argument("reproducer: unknown pilot kind '" + kind + "'");
     }
     if (s.plant == Plant::Truth) {
-        if (!j.contains("mismatch")) throw std::invalid_argument("reproducer: missing field 'mismatch'");
-        const json& m = j.at("mismatch");
+        const json m = need<json>(j, "mismatch");
         Mismatch& o = s.mismatch;
         o.drag_linear_per_s = need<double>(m, "drag_linear_per_s");
         o.drag_quadratic_per_m = need<double>(m, "drag_quadratic_per_m");
@@ -347,6 +340,10 @@ RunSpec reproducer_from_json(const json& j)
         o.noise_rate_radps = need<double>(m, "noise_rate_radps");
         o.nav_seed = need<uint64_t>(m, "nav_seed");
         if (!(o.latency_s >= 0.0 && o.latency_s <= 0.1)) throw std::invalid_argument("reproducer: latency_s out of [0, 0.1]");
+    }
+    const json cfg = need<json>(j, "config");
+    if (need<std::string>(cfg, "real_type") != (sizeof(imcbf_real_t) == sizeof(float) ? "float" : "double")) {
+        throw std::invalid_argument("reproducer: written by a build with another real type (imcbf_real_t)");
     }
     return s;
 }
