@@ -365,6 +365,13 @@ static void quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, 
         imcbf_constraint_t backup_set;
         backup_set.kind = IMCBF_CONSTRAINT_BACKUP_SET;
         backup_set.index = 0U;
+#if defined(IMCBF_PLANTED_BUG)
+        /* TEST ONLY (CMake option IMCBF_PLANTED_BUG, off by default, never in firmware): the
+         * prediction over-states the distance to the fence by 0.5 m, so the campaign and the
+         * invariance fuzzer must report violations (tools/scripts/planted-bug.sh). */
+        res->first.value += IMCBF_REAL(0.5);
+        res->tail.value += IMCBF_REAL(0.5);
+#endif
         res->face_min = res->tail.value;
         res->face_active = res->tail.active;
         res->backup_set_h = quad_backup_set(&f->cfg.backup, x.v, s.v_push);

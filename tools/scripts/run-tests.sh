@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite: double, float and ASan+UBSan builds under ctest, the Cortex-M7 cross
-# build with zero warnings, the heap check, 60 s of each fuzz target and the MISRA check. Exits non-zero on any failure.
+# build with zero warnings, the heap check, 60 s of each fuzz target, the planted-bug check and the MISRA check. Exits non-zero on any failure.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh test
@@ -24,6 +24,8 @@ echo "=== no heap in the C library"
 bash tools/scripts/check-no-heap.sh build/arm-m7/libimcbf.a
 echo "=== libFuzzer: every target for 60 s (clang, ASan+UBSan, FE_INVALID and FE_DIVBYZERO trapped)"
 bash fuzz/run.sh 60
+echo "=== planted bug (IMCBF_PLANTED_BUG): the campaign and the invariance fuzzer must catch it"
+bash tools/scripts/planted-bug.sh
 echo "=== MISRA-C:2012 check (cppcheck misra addon, deviations in MISRA.md)"
 bash tools/misra/run_misra.sh
 echo "all test stages passed"
