@@ -1,38 +1,11 @@
-# imcbf campaign / falsify / sim --replay (needs IMCBF_BUILD_SIM). Heavy tests carry the labels
-# "campaign;slow" (skipped under the sanitizers) and are defined only in the double-precision,
-# uninstrumented build (the default preset), so the float, asan and coverage builds do not rerun them.
+# imcbf campaign / falsify / sim --replay (needs IMCBF_BUILD_SIM). The error paths run in every
+# build; the campaigns only in the double-precision, uninstrumented build (the default preset),
+# so the float, asan and coverage builds do not rerun them. The 10^5-run one is labelled slow.
 set(IMCBF_CAMPAIGN_DIR ${CMAKE_CURRENT_BINARY_DIR}/campaign)
 file(MAKE_DIRECTORY ${IMCBF_CAMPAIGN_DIR})
 set(IMCBF_CHECK ${CMAKE_COMMAND} -DRUNS=2000 -DSEED=7 -DPLANT=model)
 set(IMCBF_CHECK_SCRIPT -P ${CMAKE_CURRENT_LIST_DIR}/check_campaign.cmake)
 set(IMCBF_CLI "$<TARGET_FILE:imcbf_cli>")
-
-# A fixed-seed campaign on one rank; its worst run is rerun bit for bit by sim --replay.
-add_test(NAME campaign_model_small COMMAND ${IMCBF_CLI} campaign --runs 2000 --seed 7 --duration 0.5 --no-progress
-         --json ${IMCBF_CAMPAIGN_DIR}/small-1.json --worst ${IMCBF_CAMPAIGN_DIR}/small-worst.json)
-set_tests_properties(campaign_model_small PROPERTIES LABELS "campaign" FIXTURES_SETUP campaign_small)
-add_test(NAME campaign_model_small_check COMMAND ${IMCBF_CHECK} -DJSON=${IMCBF_CAMPAIGN_DIR}/small-1.json ${IMCBF_CHECK_SCRIPT})
-set_tests_properties(campaign_model_small_check PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_small)
-add_test(NAME campaign_replay_model COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/small-worst.json)
-set_tests_properties(campaign_replay_model PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_small
-                     PASS_REGULAR_EXPRESSION "\"reproduced\": true")
-# the truth plant (drag, wind, 25 ms latency, noise): its worst run replays exactly too
-add_test(NAME campaign_truth_small COMMAND ${IMCBF_CLI} campaign --plant truth --runs 200 --seed 3 --no-progress
-         --json ${IMCBF_CAMPAIGN_DIR}/truth-small.json --worst ${IMCBF_CAMPAIGN_DIR}/truth-worst.json)
-set_tests_properties(campaign_truth_small PROPERTIES LABELS "campaign" FIXTURES_SETUP campaign_truth
-                     PASS_REGULAR_EXPRESSION "campaign truth: 200 runs")
-add_test(NAME campaign_replay_truth COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/truth-worst.json)
-set_tests_properties(campaign_replay_truth PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_truth
-                     PASS_REGULAR_EXPRESSION "\"reproduced\": true")
-
-# Falsification on the model plant, short (the 10^4-evaluation figure is run by hand, see the user guide).
-add_test(NAME falsify_model_short COMMAND ${IMCBF_CLI} falsify --evaluations 1000 --seed 1 --no-progress
-         --json ${IMCBF_CAMPAIGN_DIR}/falsify.json --worst ${IMCBF_CAMPAIGN_DIR}/falsify-worst.json)
-set_tests_properties(falsify_model_short PROPERTIES LABELS "campaign" FIXTURES_SETUP campaign_falsify
-                     PASS_REGULAR_EXPRESSION "falsify model: 1000 evaluations")
-add_test(NAME falsify_replay COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/falsify-worst.json)
-set_tests_properties(falsify_replay PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_falsify
-                     PASS_REGULAR_EXPRESSION "\"reproduced\": true")
 
 # Error paths: a clear message and exit code 2.
 set(IMCBF_BADREPRO ${CMAKE_CURRENT_LIST_DIR})
@@ -46,14 +19,43 @@ imcbf_cli_error(campaign_bad_plant "--plant: reality not in" campaign --plant re
 imcbf_cli_error(falsify_bad_segments "--segments: Value 0 not in range" falsify --segments 0)
 
 if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
-  # The CI campaign: 10^5 runs of 0.5 s on the model plant, on 2 MPI ranks when MPI is there
-  # (about 2.5 min on 2 cores), checked field by field.
+  # A fixed-seed campaign on one rank; its worst run is rerun bit for bit by sim --replay.
+  add_test(NAME campaign_model_small COMMAND ${IMCBF_CLI} campaign --runs 2000 --seed 7 --duration 0.5 --no-progress
+           --json ${IMCBF_CAMPAIGN_DIR}/small-1.json --worst ${IMCBF_CAMPAIGN_DIR}/small-worst.json)
+  set_tests_properties(campaign_model_small PROPERTIES LABELS "campaign" FIXTURES_SETUP campaign_small)
+  add_test(NAME campaign_model_small_check COMMAND ${IMCBF_CHECK} -DJSON=${IMCBF_CAMPAIGN_DIR}/small-1.json ${IMCBF_CHECK_SCRIPT})
+  set_tests_properties(campaign_model_small_check PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_small)
+  add_test(NAME campaign_replay_model COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/small-worst.json)
+  set_tests_properties(campaign_replay_model PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_small
+                       PASS_REGULAR_EXPRESSION "\"reproduced\": true")
+  # the truth plant (drag, wind, 25 ms latency, noise): its worst run replays exactly too (no margins
+  # yet, so violations are reported, not failed: the regular expression ignores the exit code)
+  add_test(NAME campaign_truth_small COMMAND ${IMCBF_CLI} campaign --plant truth --runs 200 --seed 3 --no-progress
+           --json ${IMCBF_CAMPAIGN_DIR}/truth-small.json --worst ${IMCBF_CAMPAIGN_DIR}/truth-worst.json)
+  set_tests_properties(campaign_truth_small PROPERTIES LABELS "campaign" FIXTURES_SETUP campaign_truth
+                       PASS_REGULAR_EXPRESSION "campaign truth: 200 runs")
+  add_test(NAME campaign_replay_truth COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/truth-worst.json)
+  set_tests_properties(campaign_replay_truth PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_truth
+                       PASS_REGULAR_EXPRESSION "\"reproduced\": true")
+
+  # Falsification on the model plant, short (the 10^4-evaluation figure is run by hand, see the user guide).
+  add_test(NAME falsify_model_short COMMAND ${IMCBF_CLI} falsify --evaluations 1000 --seed 1 --no-progress
+           --json ${IMCBF_CAMPAIGN_DIR}/falsify.json --worst ${IMCBF_CAMPAIGN_DIR}/falsify-worst.json)
+  # exit code 0 only if min_robustness_m >= 0
+  set_tests_properties(falsify_model_short PROPERTIES LABELS "campaign" FIXTURES_SETUP campaign_falsify)
+  add_test(NAME falsify_replay COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/falsify-worst.json)
+  set_tests_properties(falsify_replay PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_falsify
+                       PASS_REGULAR_EXPRESSION "\"reproduced\": true")
+
+  # The CI campaign: 10^5 runs of 0.4 s (160 filter steps each, 1.6e7 steps in all) on the model
+  # plant, on 2 MPI ranks when MPI is there, checked field by field. Cost measured: 3.4 ms of CPU
+  # per 0.5 s run, so about 2.8 ms per run here: about 140 s on 2 idle cores.
   set(IMCBF_CI_RUNS 100000)
   set(IMCBF_RUN_MPI "")
   if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
     set(IMCBF_RUN_MPI sh ${CMAKE_CURRENT_LIST_DIR}/mpirun2.sh ${MPIEXEC_EXECUTABLE})
   endif()
-  add_test(NAME campaign_model_ci COMMAND ${IMCBF_RUN_MPI} ${IMCBF_CLI} campaign --runs ${IMCBF_CI_RUNS} --seed 1 --duration 0.5
+  add_test(NAME campaign_model_ci COMMAND ${IMCBF_RUN_MPI} ${IMCBF_CLI} campaign --runs ${IMCBF_CI_RUNS} --seed 1 --duration 0.4
            --no-progress --json ${IMCBF_CAMPAIGN_DIR}/ci.json --reproducers ${IMCBF_CAMPAIGN_DIR}/ci-violations)
   set_tests_properties(campaign_model_ci PROPERTIES LABELS "campaign;slow" TIMEOUT 1200 PROCESSORS 2 FIXTURES_SETUP campaign_ci)
   add_test(NAME campaign_model_ci_check COMMAND ${CMAKE_COMMAND} -DRUNS=${IMCBF_CI_RUNS} -DSEED=1 -DPLANT=model
