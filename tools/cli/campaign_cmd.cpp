@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
@@ -58,10 +59,10 @@ int run_campaign(const CampaignArgs& a)
 {
     const int rank = campaign::mpi_rank(), size = campaign::mpi_size();
     if (a.opts.runs > (1ULL << 40)) throw std::invalid_argument("--runs: at most 2^40");
-    if (!a.reproducer_dir.empty() && rank == 0) {
-        if (std::system(("mkdir -p '" + a.reproducer_dir + "'").c_str()) != 0) {
-            throw std::runtime_error("cannot create '" + a.reproducer_dir + "'");
-        }
+    if (!a.reproducer_dir.empty()) {  // every rank: a rank may find a violation before rank 0 gets here
+        std::error_code ec;
+        std::filesystem::create_directories(a.reproducer_dir, ec);
+        if (ec) throw std::runtime_error("cannot create '" + a.reproducer_dir + "': " + ec.message());
     }
     const uint64_t mine = a.opts.runs > static_cast<uint64_t>(rank)
                               ? (a.opts.runs - static_cast<uint64_t>(rank) + static_cast<uint64_t>(size) - 1U) / static_cast<uint64_t>(size)
