@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite: double, float and ASan+UBSan builds under ctest, the Cortex-M7 cross
-# build with zero warnings, the heap check, 60 s of each fuzz target and the MISRA check. Exits non-zero on any failure.
+# build with zero warnings, the heap check, 60 s of each fuzz target, the planted-bug check and the MISRA check. Exits non-zero on any failure.
 # Firmware: the QEMU image (its host comparison is the ctest test qemu) and the Teensy 4.1 image.
 # The benchmark in its short form (tools/bench/run-bench.sh --short).
 set -euo pipefail
@@ -46,6 +46,8 @@ bash tools/scripts/check-no-heap.sh build/arm-m7/libimcbf.a
 bash tools/scripts/check-no-heap.sh build/teensy41/firmware/libimcbf_app.a
 echo "=== libFuzzer: every target for 60 s (clang, ASan+UBSan, FE_INVALID and FE_DIVBYZERO trapped)"
 bash fuzz/run.sh 60
+echo "=== planted bug (IMCBF_PLANTED_BUG): the campaign and the invariance fuzzer must catch it"
+bash tools/scripts/planted-bug.sh
 echo "=== MISRA-C:2012 check (cppcheck misra addon, deviations in MISRA.md)"
 bash tools/misra/run_misra.sh
 echo "all test stages passed"
