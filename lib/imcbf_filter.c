@@ -450,12 +450,6 @@ static void standin_state(imcbf_quad_state_t *x)
     x->q[0] = IMCBF_REAL(1.0);
 }
 
-static uint32_t input_finite(const imcbf_quad_input_t *u)
-{
-    return imcbf_is_finite(u->throttle) & imcbf_is_finite(u->rate[0]) & imcbf_is_finite(u->rate[1]) &
-           imcbf_is_finite(u->rate[2]);
-}
-
 imcbf_error_t imcbf_filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t *state,
                                 const imcbf_quad_input_t *pilot, imcbf_quad_input_t *out,
                                 imcbf_diagnostics_t *diag)
@@ -478,7 +472,7 @@ imcbf_error_t imcbf_filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t
     } else {
         const imcbf_error_t state_err = imcbf_quad_validate_state(&filter->cfg.model, state);
         const uint32_t state_ok = (state_err == IMCBF_OK) ? 1U : 0U;
-        const uint32_t pilot_ok = input_finite(pilot);
+        const uint32_t pilot_ok = quad_input_finite(pilot);
         const uint32_t certified_mode = (filter->cfg.settings.mode == IMCBF_MODE_CERTIFIED) ? 1U : 0U;
         imcbf_quad_state_t xs;
         imcbf_quad_input_t pilot_c;

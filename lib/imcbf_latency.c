@@ -6,7 +6,7 @@
 #include <string.h>
 #include "imcbf/imcbf_latency.h"
 #include "imcbf_math.h"
-#include "imcbf_robust.h"
+#include "imcbf_quad_core.h"
 
 /** Value of imcbf_latency_t.magic after a successful init. */
 #define LATENCY_MAGIC (0x4C415459UL)
@@ -140,7 +140,7 @@ imcbf_error_t imcbf_latency_push(imcbf_latency_t *lat, uint32_t t_send_us, const
             const uint32_t newest = (lat->head + IMCBF_LATENCY_CAPACITY - 1U) % IMCBF_LATENCY_CAPACITY;
             const uint32_t step = t_send_us - lat->time_us[newest];
             err = IMCBF_OK;
-            if (imcbf_robust_input_finite(u) == 0U) {
+            if (quad_input_finite(u) == 0U) {
                 err = IMCBF_ERR_NONFINITE_INPUT;
             } else if ((lat->count > 0U) && ((step == 0U) || (step >= LATENCY_HALF_RANGE_US))) {
                 err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;

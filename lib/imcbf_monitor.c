@@ -6,6 +6,7 @@
 #include "imcbf/imcbf_monitor.h"
 #include "imcbf/imcbf_latency.h"
 #include "imcbf_robust.h"
+#include "imcbf_quad_core.h"
 
 /** Value of imcbf_monitor_t.magic after a successful init. */
 #define MONITOR_MAGIC (0x4D4F4E49UL)
@@ -80,7 +81,7 @@ imcbf_error_t imcbf_monitor_update(imcbf_monitor_t *mon, const imcbf_quad_state_
         err = IMCBF_ERR_NOT_INITIALISED;
         if (mon->magic == MONITOR_MAGIC) {
             err = imcbf_quad_validate_state(&mon->model, x);
-            if ((err == IMCBF_OK) && (imcbf_robust_input_finite(applied) == 0U)) {
+            if ((err == IMCBF_OK) && (quad_input_finite(applied) == 0U)) {
                 err = IMCBF_ERR_NONFINITE_INPUT;
             }
             mon->flags = 0U;

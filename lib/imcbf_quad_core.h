@@ -106,6 +106,13 @@ static inline void quad_derivative(const imcbf_quad_model_t *m, const imcbf_quad
     xd->q[3] = IMCBF_REAL(0.5) * ((x->q[0] * x->w[2]) + (x->q[1] * x->w[1]) - (x->q[2] * x->w[0]));
 }
 
+/** 1 if every component of an input is finite (exponent bits; no FP exception on any pattern). */
+static inline uint32_t quad_input_finite(const imcbf_quad_input_t *u)
+{
+    return imcbf_is_finite(u->throttle) & imcbf_is_finite(u->rate[0]) & imcbf_is_finite(u->rate[1]) &
+           imcbf_is_finite(u->rate[2]);
+}
+
 /** Clamp an input into U. Returns 1 if anything was changed. */
 static inline uint32_t quad_clamp_input(const imcbf_quad_model_t *m, imcbf_quad_input_t *u)
 {

@@ -29,11 +29,4 @@ static inline imcbf_real_t imcbf_robust_tube(const imcbf_settings_t *s, const im
     return m;
 }
 
-/** 1 if every component of a quadrotor input is finite (latency history and monitor). */
-static inline uint32_t imcbf_robust_input_finite(const imcbf_quad_input_t *u)
-{
-    return imcbf_is_finite(u->throttle) & imcbf_is_finite(u->rate[0]) & imcbf_is_finite(u->rate[1]) &
-           imcbf_is_finite(u->rate[2]);
-}
-
 #endif /* IMCBF_ROBUST_H */
