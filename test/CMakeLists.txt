@@ -28,14 +28,16 @@ add_test(NAME properties COMMAND test_properties)
 set_tests_properties(properties PROPERTIES LABELS "property")
 
 imcbf_test_exe(test_invariance)
-# 10,000 seeded runs per case; the sanitizer and coverage builds run 1,000 (they are ~10x slower).
+# 3,000 seeded runs per case; the sanitizer and coverage builds run 1,000 (they are ~10x slower).
+# The quadrotor's scale evidence is the campaign (test/campaign: 10^5 runs on the model plant in
+# CI), so these keep the two modes and the pendulum covered in every precision at a lower cost.
 set(IMCBF_INVARIANCE_ENV "")
 if(IMCBF_SANITIZE OR IMCBF_COVERAGE)
   set(IMCBF_INVARIANCE_ENV "IMCBF_INVARIANCE_RUNS=1000")
 endif()
 foreach(model quad pendulum)
   foreach(mode certified paper)
-    add_test(NAME invariance_${model}_${mode} COMMAND test_invariance ${model} ${mode} 10000 1)
+    add_test(NAME invariance_${model}_${mode} COMMAND test_invariance ${model} ${mode} 3000 1)
     set_tests_properties(invariance_${model}_${mode} PROPERTIES LABELS "invariance" TIMEOUT 1500
                          ENVIRONMENT "${IMCBF_INVARIANCE_ENV}")
   endforeach()

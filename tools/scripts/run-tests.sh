@@ -18,7 +18,8 @@ for preset in default float asan; do
   echo "=== ${preset}: configure, build, ctest"
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset" -j"$jobs" >/dev/null
-  # under ASan+UBSan the NLopt braking optimum takes minutes per scenario: skip label "slow"
+  # the asan preset builds the C library, its C tests and the firmware core (no C++ host tools);
+  # under ASan+UBSan skip label "slow"
   if [ "$preset" = asan ]; then ctest --preset "$preset" -LE slow; else ctest --preset "$preset"; fi
 done
 echo "=== qemu: host vs QEMU on the recorded stream (from the ctest test qemu of the default build)"
