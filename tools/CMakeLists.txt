@@ -9,8 +9,7 @@ target_compile_options(imcbf_closedloop PRIVATE -Wall -Wextra -Werror -Wdouble-p
 if(IMCBF_BUILD_SIM)
   set(IMCBF_CXX_WARNINGS -Wall -Wextra -Werror -Wno-deprecated-declarations)
 
-  add_library(imcbf_truth STATIC truth/truth_plant.cpp truth/truth_sim.cpp truth/braking.cpp truth/accuracy.cpp
-    truth/robust_campaign.cpp)
+  add_library(imcbf_truth STATIC truth/truth_plant.cpp truth/truth_sim.cpp truth/braking.cpp truth/accuracy.cpp)
   target_include_directories(imcbf_truth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/truth)
   target_link_libraries(imcbf_truth PUBLIC imcbf::imcbf imcbf_closedloop Eigen3::Eigen
     imcbf_bench_states SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared

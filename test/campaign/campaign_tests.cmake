@@ -17,6 +17,10 @@ imcbf_cli_error(replay_bad_pilot "unknown pilot kind 'joystick'" sim --replay ${
 imcbf_cli_error(sim_nothing "give a scenario or --replay" sim)
 imcbf_cli_error(campaign_bad_plant "--plant: reality not in" campaign --plant reality)
 imcbf_cli_error(falsify_bad_segments "--segments: Value 0 not in range" falsify --segments 0)
+# --margins is for the truth plant only (the model plant has no latency, noise or drag to cover)
+imcbf_cli_error(campaign_margins_model "--margins: only with --plant truth" campaign --margins --runs 1 --no-progress)
+imcbf_cli_error(falsify_margins_model "--margins: only with --plant truth" falsify --margins --evaluations 1 --no-progress)
+imcbf_cli_error(replay_margins_model "'margins' only with plant 'truth'" sim --replay ${IMCBF_BADREPRO}/bad-margins-model.json)
 
 if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   # A fixed-seed campaign on one rank; its worst run is rerun bit for bit by sim --replay.
@@ -37,6 +41,19 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   add_test(NAME campaign_replay_truth COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/truth-worst.json)
   set_tests_properties(campaign_replay_truth PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_truth
                        PASS_REGULAR_EXPRESSION "\"reproduced\": true")
+
+  # issue 9: the same truth-plant population with latency compensation and the robust margins
+  # (--margins): no violating run (exit 0 and the field checks), and its worst run replays exactly
+  # with the margins (the reproducer records them)
+  add_test(NAME campaign_truth_margins COMMAND ${IMCBF_CLI} campaign --plant truth --margins --runs 200 --seed 3 --no-progress
+           --json ${IMCBF_CAMPAIGN_DIR}/truth-margins.json --worst ${IMCBF_CAMPAIGN_DIR}/truth-margins-worst.json)
+  set_tests_properties(campaign_truth_margins PROPERTIES LABELS "campaign" FIXTURES_SETUP campaign_truth_margins)
+  add_test(NAME campaign_truth_margins_check COMMAND ${CMAKE_COMMAND} -DRUNS=200 -DSEED=3 -DPLANT=truth
+           -DJSON=${IMCBF_CAMPAIGN_DIR}/truth-margins.json ${IMCBF_CHECK_SCRIPT})
+  set_tests_properties(campaign_truth_margins_check PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_truth_margins)
+  add_test(NAME campaign_replay_truth_margins COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/truth-margins-worst.json)
+  set_tests_properties(campaign_replay_truth_margins PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_truth_margins
+                       PASS_REGULAR_EXPRESSION "\"margins\": true.*\"reproduced\": true")
 
   # Falsification on the model plant, short (the 10^4-evaluation figure is run by hand, see the user guide).
   add_test(NAME falsify_model_short COMMAND ${IMCBF_CLI} falsify --evaluations 1000 --seed 1 --no-progress

@@ -27,9 +27,7 @@ foreach(mode tube monitor)
     set_tests_properties(robust_truth_${mode} PROPERTIES LABELS "truth;robust;slow")  # 417 CVODE replays: minutes under ASan
   endif()
 endforeach()
-add_test(NAME robust_campaign_margins COMMAND "$<TARGET_FILE:imcbf_cli>" robust-campaign --runs 10 --margins)
-set_tests_properties(robust_campaign_margins PROPERTIES LABELS "robust;slow" TIMEOUT 900
-  PASS_REGULAR_EXPRESSION "\"runs_with_violation\": 0")
+# (the margins campaign on the truth plant is campaign_truth_margins in test/campaign/campaign_tests.cmake)
 
 # CLI error paths: a clear message and exit code 2.
 set(IMCBF_BAD ${CMAKE_CURRENT_SOURCE_DIR}/scenarios)

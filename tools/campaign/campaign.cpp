@@ -87,7 +87,7 @@ const char* pilot_kind_name(cl_pilot_kind_t k)
 
 RunResult run_model(const RunSpec& spec)
 {
-    const imcbf_config_t cfg = run_config();
+    const imcbf_config_t cfg = run_config(spec);
     imcbf_filter_t f;
     if (imcbf_filter_init(&f, &cfg, plan_storage().data(), static_cast<uint32_t>(plan_storage().size())) != IMCBF_OK) {
         throw std::runtime_error("campaign: filter configuration rejected");
@@ -110,7 +110,9 @@ RunResult run_model(const RunSpec& spec)
     return out;
 }
 
-RunResult run_truth(const RunSpec& spec)
+// The truth-plant scenario of a run (with the margins of spec.margins: add_robust_margins, as
+// `imcbf sim --margins`).
+truth::Scenario truth_scenario(const RunSpec& spec)
 {
     truth::Scenario sc;
     sc.name = "campaign";
@@ -142,6 +144,13 @@ RunResult run_truth(const RunSpec& spec)
     sc.pilot.seed = spec.pilot.seed;
     sc.pilot.segments = spec.pilot.segments;
     sc.pilot.segment_steps = spec.pilot.segment_steps;
+    if (spec.margins.on) truth::add_robust_margins(sc, spec.margins.wind_bound_mps);
+    return sc;
+}
+
+RunResult run_truth(const RunSpec& spec)
+{
+    const truth::Scenario sc = truth_scenario(spec);
     const truth::SimResult r = truth::simulate(sc, false);
     RunResult out;
     out.min_h = r.min_distance_m;
@@ -170,9 +179,18 @@ imcbf_config_t run_config()
     return cfg;
 }
 
-double implicit_h(const imcbf_quad_state_t& x)
+imcbf_config_t run_config(const RunSpec& spec)
 {
-    const imcbf_config_t cfg = run_config();
+    if (spec.margins.on && spec.plant != Plant::Truth) {
+        throw std::invalid_argument("--margins: only with --plant truth (the model plant has no latency, noise or drag to cover)");
+    }
+    return spec.plant == Plant::Truth ? truth_scenario(spec).filter : run_config();
+}
+
+double implicit_h(const imcbf_quad_state_t& x) { return implicit_h(x, run_config()); }
+
+double implicit_h(const imcbf_quad_state_t& x, const imcbf_config_t& cfg)
+{
     imcbf_filter_t f;
     imcbf_real_t h = 0;
     if (imcbf_filter_init(&f, &cfg, plan_storage().data(), static_cast<uint32_t>(plan_storage().size())) != IMCBF_OK ||
@@ -182,8 +200,9 @@ double implicit_h(const imcbf_quad_state_t& x)
     return static_cast<double>(h);
 }
 
-RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* in_si)
+RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* in_si, bool* redrawn_out)
 {
+    if (redrawn_out != nullptr) *redrawn_out = false;
     constexpr uint32_t kMaxDraws = 4096;
     uint64_t rng = run_stream(opts.seed, index);
     RunSpec s;
@@ -220,15 +239,33 @@ RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* i
         Mismatch& m = s.mismatch;
         m.drag_linear_per_s = 0.1 * cl_uniform(&rng);
         m.drag_quadratic_per_m = 0.02 * cl_uniform(&rng);
-        const double ws = 3.0 * cl_uniform(&rng), wd = 2.0 * M_PI * cl_uniform(&rng);
+        const double ws = opts.wind_max_mps * cl_uniform(&rng), wd = 2.0 * M_PI * cl_uniform(&rng);
         m.wind_mps = {ws * std::cos(wd), ws * std::sin(wd), 0.0};
-        m.gust_amplitude_mps = 2.0 * cl_uniform(&rng);
+        m.gust_amplitude_mps = opts.gust_max_mps * cl_uniform(&rng);
         m.latency_s = opts.latency_s;
-        m.noise_position_m = 0.02;
-        m.noise_velocity_mps = 0.05;
-        m.noise_attitude_rad = 0.005;
-        m.noise_rate_radps = 0.02;
+        m.noise_position_m = 0.02 * opts.noise_scale;
+        m.noise_velocity_mps = 0.05 * opts.noise_scale;
+        m.noise_attitude_rad = 0.005 * opts.noise_scale;
+        m.noise_rate_radps = 0.02 * opts.noise_scale;
         m.nav_seed = draw_u64(&rng);
+    }
+    if (opts.margins) {
+        // the same run with the margined filter; a start outside its (smaller) S_I is redrawn from
+        // the run's stream, so the other runs stay paired with the campaign without --margins
+        s.margins.on = true;
+        s.margins.wind_bound_mps = opts.wind_max_mps + opts.gust_max_mps;
+        const imcbf_config_t cfg = run_config(s);
+        bool redrawn = false;
+        ok = ok && implicit_h(s.initial, cfg) >= 0.0;
+        while (!ok && n < 2U * kMaxDraws) {
+            cl_sample_state(&rng, &s.initial);
+            ++n;
+            redrawn = true;
+            ok = implicit_h(s.initial, cfg) >= 0.0;
+        }
+        if (draws != nullptr) *draws = n;
+        if (in_si != nullptr) *in_si = ok;
+        if (redrawn_out != nullptr) *redrawn_out = redrawn;
     }
     return s;
 }
@@ -241,7 +278,8 @@ RunResult run(const RunSpec& spec) { return spec.plant == Plant::Truth ? run_tru
 //  "initial": {"position_m", "quaternion_wxyz", "velocity_mps", "rates_radps"},
 //  "pilot": {"kind": "random|velocity|neutral|segments", "seed", "target_velocity_mps",
 //            "tilt_max_rad", "segment_steps", "segments": [[throttle, roll, pitch, yaw], ...]},
-//  "mismatch": {...} (truth plant), "min_robustness_m": recorded min h, "violations": samples}
+//  "mismatch": {...} (truth plant), "min_robustness_m": recorded min h, "violations": samples,
+//  "margins": {"wind_bound_mps": W} (truth plant with --margins only; absent: no margins)}
 json reproducer_json(const RunSpec& spec, const RunResult& res)
 {
     json pilot = {{"kind", pilot_kind_name(spec.pilot.kind)}};
@@ -259,7 +297,7 @@ json reproducer_json(const RunSpec& spec, const RunResult& res)
         }
         pilot["segments"] = segs;
     }
-    const imcbf_config_t cfg = run_config();
+    const imcbf_config_t cfg = run_config(spec);
     json j = {{"imcbf_reproducer", 1},
               {"plant", plant_name(spec.plant)},
               {"seed", spec.seed},
@@ -269,7 +307,11 @@ json reproducer_json(const RunSpec& spec, const RunResult& res)
                           {"fence", "envelope box x,y in [-20,20] m, z in [0.5,30] m (cl_envelope_fence)"},
                           {"control_period_s", static_cast<double>(cfg.settings.control_period)},
                           {"library_defaults", true},
-                          {"real_type", sizeof(imcbf_real_t) == sizeof(float) ? "float" : "double"}}},
+                          {"real_type", sizeof(imcbf_real_t) == sizeof(float) ? "float" : "double"},
+                          // informational (recomputed from "margins" and "mismatch" on replay)
+                          {"position_uncertainty_m", static_cast<double>(cfg.settings.position_uncertainty)},
+                          {"velocity_uncertainty_mps", static_cast<double>(cfg.settings.velocity_uncertainty)},
+                          {"model_error_accel_mps2", static_cast<double>(cfg.settings.model_error_accel)}}},
               {"initial", state_json(spec.initial)},
               {"pilot", pilot},
               {"min_robustness_m", res.min_h},
@@ -282,6 +324,7 @@ json reproducer_json(const RunSpec& spec, const RunResult& res)
                          {"noise_velocity_mps", m.noise_velocity_mps}, {"noise_attitude_rad", m.noise_attitude_rad},
                          {"noise_rate_radps", m.noise_rate_radps}, {"nav_seed", m.nav_seed}};
     }
+    if (spec.margins.on) j["margins"] = {{"wind_bound_mps", spec.margins.wind_bound_mps}};
     return j;
 }
 
@@ -341,6 +384,14 @@ RunSpec reproducer_from_json(const json& j)
         o.nav_seed = need<uint64_t>(m, "nav_seed");
         if (!(o.latency_s >= 0.0 && o.latency_s <= 0.1)) throw std::invalid_argument("reproducer: latency_s out of [0, 0.1]");
     }
+    if (j.contains("margins")) {
+        if (s.plant != Plant::Truth) throw std::invalid_argument("reproducer: 'margins' only with plant 'truth'");
+        s.margins.on = true;
+        s.margins.wind_bound_mps = need<double>(need<json>(j, "margins"), "wind_bound_mps");
+        if (!(s.margins.wind_bound_mps >= 0.0 && s.margins.wind_bound_mps <= 100.0)) {
+            throw std::invalid_argument("reproducer: margins.wind_bound_mps out of [0, 100]");
+        }
+    }
     const json cfg = need<json>(j, "config");
     if (need<std::string>(cfg, "real_type") != (sizeof(imcbf_real_t) == sizeof(float) ? "float" : "double")) {
         throw std::invalid_argument("reproducer: written by a build with another real type (imcbf_real_t)");
@@ -358,13 +409,20 @@ void write_reproducer(const std::string& path, const RunSpec& spec, const RunRes
 Summary run_shard(const Options& opts, int rank, int size,
                   const std::function<void(const RunSpec&, const RunResult&)>& on_run)
 {
+    if (opts.margins && opts.plant != Plant::Truth) {
+        throw std::invalid_argument("--margins: only with --plant truth (the model plant has no latency, noise or drag to cover)");
+    }
+    if (!(opts.wind_max_mps >= 0.0 && opts.gust_max_mps >= 0.0 && opts.noise_scale >= 0.0)) {
+        throw std::invalid_argument("campaign: wind, gust and noise scale must be >= 0");
+    }
     Summary s;
     const uint64_t step = static_cast<uint64_t>(size > 0 ? size : 1);
     for (uint64_t i = static_cast<uint64_t>(rank); i < opts.runs; i += step) {
         uint32_t draws = 0;
-        bool in_si = false;
-        const RunSpec spec = sample_run(opts, i, &draws, &in_si);
+        bool in_si = false, redrawn = false;
+        const RunSpec spec = sample_run(opts, i, &draws, &in_si, &redrawn);
         s.draws += draws;
+        s.margin_redrawn += redrawn ? 1U : 0U;
         if (!in_si) {
             ++s.not_in_si;
             continue;

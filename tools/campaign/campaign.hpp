@@ -55,6 +55,15 @@ struct PilotParams {
     std::vector<imcbf_quad_input_t> segments;
 };
 
+// Issue 9 on the truth plant (--margins): latency compensation over the run's latency and the
+// recommended robust margins, applied by truth::add_robust_margins (what `imcbf sim --margins`
+// applies) with this wind bound. The model plant has no latency, noise or drag: margins there
+// are rejected (std::invalid_argument).
+struct Margins {
+    bool on = false;
+    double wind_bound_mps = 0.0;  // |mean wind| + gust amplitude the margins are sized for, m/s
+};
+
 // Everything one run needs: the reproducer's content.
 struct RunSpec {
     Plant plant = Plant::Model;
@@ -64,6 +73,7 @@ struct RunSpec {
     imcbf_quad_state_t initial{};
     PilotParams pilot;
     Mismatch mismatch;
+    Margins margins;
 };
 
 struct RunResult {
@@ -79,19 +89,34 @@ struct Options {
     uint64_t runs = 1000;
     double duration_s = 0.5;      // flight per run, s
     double latency_s = 0.025;     // truth plant: navigation latency
+    // truth plant: the mismatch population (defaults: the documented campaign; the harsher
+    // population of theory.md section 7 is --latency 0.05 --wind-max 8 --gust-max 3 --noise-scale 2)
+    double wind_max_mps = 3.0;    // mean wind speed drawn in [0, wind_max], m/s
+    double gust_max_mps = 2.0;    // gust amplitude drawn in [0, gust_max], m/s
+    double noise_scale = 1.0;     // factor on the navigation noise levels (0.02 m, 0.05 m/s, ...)
+    // truth plant: latency compensation and robust margins sized for wind_max + gust_max (the
+    // population's worst wind, what a user knows; the run's own drag). Starts outside the
+    // margined filter's S_I are redrawn (counted in Summary::margin_redrawn).
+    bool margins = false;
 };
 
 // The filter configuration of every run: the library defaults with the envelope fence
 // (cl_envelope_fence). Throws std::runtime_error if the library rejects it.
 imcbf_config_t run_config();
+// The filter configuration of one run: run_config(), with the robust margins when spec.margins.on.
+// Throws std::invalid_argument for margins on the model plant.
+imcbf_config_t run_config(const RunSpec& spec);
 
-// h_I of a state under run_config() (certified mode: the check of imcbf_filter_evaluate).
+// h_I of a state under run_config() or under cfg (certified mode: the check of
+// imcbf_filter_evaluate); -1e30 if the library rejects the configuration or the state.
 double implicit_h(const imcbf_quad_state_t& x);
+double implicit_h(const imcbf_quad_state_t& x, const imcbf_config_t& cfg);
 
-// The sample of run `index`: a pure function of (opts.seed, opts.plant, opts.duration_s,
-// opts.latency_s, index). Initial states outside S_I are redrawn (at most 4096 draws; then the
+// The sample of run `index`: a pure function of (opts, index). Initial states outside S_I are redrawn (at most 4096 draws; then the
 // last state is used and the run is counted in the summary as rejected: it claims nothing).
-RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* in_si);
+// With opts.margins the start must also lie in the margined filter's S_I; if the first one does
+// not, it is redrawn from the run's stream (*redrawn true), the pilot and mismatch are kept.
+RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* in_si, bool* redrawn = nullptr);
 
 // Fly one run. Deterministic: the same spec gives the same result bit for bit.
 RunResult run(const RunSpec& spec);
@@ -108,6 +133,7 @@ struct Summary {
     uint64_t not_in_si = 0;        // runs whose sampler found no state in S_I (not counted as runs)
     uint64_t draws = 0;            // initial states drawn (acceptance = runs / draws)
     uint64_t step_errors = 0;
+    uint64_t margin_redrawn = 0;   // --margins: runs whose start was redrawn into the margined S_I
     double min_h = 1e30;
     uint64_t min_index = UINT64_MAX;  // run attaining min_h (lowest index on ties)
     std::array<uint64_t, IMCBF_STATUS_COUNT> status{};
@@ -136,6 +162,7 @@ struct FalsifyOptions {
     uint32_t segments = 8;         // stick segments of the attack
     double duration_s = 1.0;
     double latency_s = 0.025;
+    bool margins = false;          // truth plant: as Options::margins (wind bound: the plant's wind)
     std::function<void(long done, double best)> progress;
 };
 

@@ -30,7 +30,7 @@ double objective(unsigned n, const double* z, double*, void* data)
     const RunSpec spec = attack_spec(*pb->opts, std::vector<double>(z, z + n));
     ++res.evaluations;
     double value;
-    const double hI = implicit_h(spec.initial);
+    const double hI = implicit_h(spec.initial, run_config(spec));  // the margined S_I with --margins
     if (!(hI >= 0.0)) {
         ++res.infeasible;
         value = kPenalty + std::fmin(std::fabs(hI), 1e3);
@@ -108,6 +108,9 @@ RunSpec attack_spec(const FalsifyOptions& opts, const std::vector<double>& z)
         m.noise_attitude_rad = 0.005;
         m.noise_rate_radps = 0.02;
         m.nav_seed = opts.seed;
+        // --margins: add_robust_margins with its default wind bound, this plant's |wind| + gust
+        s.margins.on = opts.margins;
+        s.margins.wind_bound_mps = std::hypot(m.wind_mps[0], m.wind_mps[1], m.wind_mps[2]) + m.gust_amplitude_mps;
     }
     return s;
 }
@@ -116,6 +119,9 @@ FalsifyResult falsify(const FalsifyOptions& opts)
 {
     if (opts.segments < 1U || opts.segments > 64U) throw std::invalid_argument("falsify: segments must be in [1, 64]");
     if (opts.evaluations < 1) throw std::invalid_argument("falsify: evaluations must be >= 1");
+    if (opts.margins && opts.plant != Plant::Truth) {
+        throw std::invalid_argument("--margins: only with --plant truth (the model plant has no latency, noise or drag to cover)");
+    }
     FalsifyResult res;
     Problem pb{&opts, &res, {}};
     const unsigned dim = CL_STATE_UNITS + 4U * opts.segments;

@@ -2,13 +2,14 @@
 //   imcbf sim <scenario|file.json> [--json F] [--csv F] [--plot F.png] [--disturbed] [--mode M]
 //   imcbf accuracy [--json F] [--states N] [--seed S]
 //   imcbf paper [--out DIR] [--disturbed] [--margins]   (the main job: the paper's test cases side by side)
-//   imcbf robust-campaign [--runs N] [--seed S] [--margins] [--stress] [--json F]   (issue 9)
 //   imcbf compare pendulum|quadrotor [--json F] [--plot F.png]   (the paper's Fig. 4; plot: pendulum)
 //   imcbf scenarios
 //   imcbf sim --replay FILE [--json F]   (rerun a campaign/falsify reproducer exactly)
 //   [mpirun -np N] imcbf campaign [--plant model|truth] [--runs N] [--seed S] [--duration T] [--json F]
-//                  [--reproducers DIR] [--worst FILE]
+//                  [--reproducers DIR] [--worst FILE] [--margins] [--latency S] [--wind-max W]
+//                  [--gust-max G] [--noise-scale K]
 //   imcbf falsify [--plant model|truth] [--evaluations N] [--seed S] [--segments K] [--json F] [--worst FILE]
+//                 [--margins]
 // Exit codes: 0 success, 1 the run crossed the fence (sim) or a state was overstated
 // (accuracy), 2 bad usage or bad input file.
 #include <CLI/CLI.hpp>
@@ -24,7 +25,6 @@
 #include "accuracy.hpp"
 #include "campaign_cmd.hpp"
 #include "compare.hpp"
-#include "robust_campaign.hpp"
 #include "scenario_file.hpp"
 #include "truth_sim.hpp"
 
@@ -224,15 +224,6 @@ int main(int argc, char** argv)
     paper->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
     paper->add_flag("--margins", margins, "latency compensation and the recommended robust margins (issue 9)");
 
-    // issue 9: margins off/on on the disturbed truth plant (to move to `imcbf campaign`, issue 4)
-    truth::RobustCampaignSpec rc;
-    auto* rob = app.add_subcommand("robust-campaign", "Monte-Carlo approaches on the disturbed truth plant, robust margins off or on");
-    rob->add_option("--runs", rc.runs, "number of runs")->check(CLI::Range(1L, 10000000L));
-    rob->add_option("--seed", rc.seed, "seed of the population");
-    rob->add_flag("--margins", rc.margins, "latency compensation and the recommended robust margins");
-    rob->add_flag("--stress", rc.stress, "harsher population: 50 ms latency, low drag, 8 m/s wind, twice the noise");
-    rob->add_option("--json", json_out, "write the summary as JSON");
-
     cli::CampaignArgs camp;
     std::string plant = "model";
     auto* cam = app.add_subcommand("campaign", "invariance campaign: seeded runs over the envelope (mpirun -np N shards them)");
@@ -242,6 +233,12 @@ int main(int argc, char** argv)
     cam->add_option("--seed", camp.opts.seed, "campaign seed");
     cam->add_option("--duration", camp.opts.duration_s, "flight per run, s")->check(CLI::Range(0.0025, 60.0));
     cam->add_option("--latency", camp.opts.latency_s, "truth plant: navigation latency, s")->check(CLI::Range(0.0, 0.1));
+    cam->add_option("--wind-max", camp.opts.wind_max_mps, "truth plant: mean wind drawn up to this, m/s")->check(CLI::Range(0.0, 30.0));
+    cam->add_option("--gust-max", camp.opts.gust_max_mps, "truth plant: gust amplitude drawn up to this, m/s")->check(CLI::Range(0.0, 30.0));
+    cam->add_option("--noise-scale", camp.opts.noise_scale, "truth plant: factor on the navigation noise levels")->check(CLI::Range(0.0, 10.0));
+    cam->add_flag("--margins", camp.opts.margins,
+                  "truth plant: latency compensation and the recommended robust margins (as sim --margins), sized for "
+                  "wind-max + gust-max");
     cam->add_option("--json", camp.json_out, "write the merged summary as JSON");
     cam->add_option("--reproducers", camp.reproducer_dir, "write each violating run as a reproducer into DIR");
     cam->add_option("--max-reproducers", camp.max_reproducers, "at most this many reproducers per rank")->check(CLI::NonNegativeNumber);
@@ -256,6 +253,7 @@ int main(int argc, char** argv)
     fz->add_option("--segments", fal.opts.segments, "stick segments of the attack")->check(CLI::Range(1, 64));
     fz->add_option("--duration", fal.opts.duration_s, "flight per evaluation, s")->check(CLI::Range(0.0025, 60.0));
     fz->add_option("--latency", fal.opts.latency_s, "truth plant: navigation latency, s")->check(CLI::Range(0.0, 0.1));
+    fz->add_flag("--margins", fal.opts.margins, "truth plant: latency compensation and the recommended robust margins (as sim --margins)");
     fz->add_option("--json", fal.json_out, "write the result as JSON");
     fz->add_option("--worst", fal.worst_out, "write the worst case as a reproducer (worst_case_file)");
     fz->add_flag("--progress,!--no-progress", fal.progress, "progress bar on stderr (default: when stderr is a terminal)");
@@ -316,17 +314,6 @@ int main(int argc, char** argv)
                 return 2;
             }
             return r.violations == 0 ? 0 : 1;
-        }
-        if (*rob) {
-            const truth::RobustCampaignResult r = truth::run_robust_campaign(rc);
-            const json j = {{"runs", r.runs}, {"seed", rc.seed}, {"margins", rc.margins}, {"stress", rc.stress}, {"duration_s", rc.duration_s},
-                            {"starts_outside", r.starts_outside}, {"runs_with_violation", r.runs_with_violation}, {"violation_samples", r.violation_samples},
-                            {"samples", r.samples}, {"min_distance_m", r.min_distance_m},
-                            {"mean_min_distance_m", r.mean_min_distance_m}, {"step_errors", r.step_errors},
-                            {"runs_monitor_accel_flag", r.runs_monitor_accel_flag}, {"wall_time_s", r.wall_s}};
-            std::cout << j.dump(2) << "\n";
-            if (!json_out.empty()) std::ofstream(json_out) << j.dump(2) << "\n";
-            return r.runs_with_violation == 0 ? 0 : 1;
         }
         if (*cmp) {
             return (compare_model == "quadrotor") ? cli::compare_quadrotor(json_out)
