@@ -179,11 +179,16 @@ imcbf_config_t run_config()
     return cfg;
 }
 
-imcbf_config_t run_config(const RunSpec& spec)
+void require_truth_for_margins(Plant plant, bool margins)
 {
-    if (spec.margins.on && spec.plant != Plant::Truth) {
+    if (margins && plant != Plant::Truth) {
         throw std::invalid_argument("--margins: only with --plant truth (the model plant has no latency, noise or drag to cover)");
     }
+}
+
+imcbf_config_t run_config(const RunSpec& spec)
+{
+    require_truth_for_margins(spec.plant, spec.margins.on);
     return spec.plant == Plant::Truth ? truth_scenario(spec).filter : run_config();
 }
 
@@ -409,9 +414,7 @@ void write_reproducer(const std::string& path, const RunSpec& spec, const RunRes
 Summary run_shard(const Options& opts, int rank, int size,
                   const std::function<void(const RunSpec&, const RunResult&)>& on_run)
 {
-    if (opts.margins && opts.plant != Plant::Truth) {
-        throw std::invalid_argument("--margins: only with --plant truth (the model plant has no latency, noise or drag to cover)");
-    }
+    require_truth_for_margins(opts.plant, opts.margins);
     if (!(opts.wind_max_mps >= 0.0 && opts.gust_max_mps >= 0.0 && opts.noise_scale >= 0.0)) {
         throw std::invalid_argument("campaign: wind, gust and noise scale must be >= 0");
     }

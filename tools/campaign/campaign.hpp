@@ -103,6 +103,8 @@ struct Options {
 // The filter configuration of every run: the library defaults with the envelope fence
 // (cl_envelope_fence). Throws std::runtime_error if the library rejects it.
 imcbf_config_t run_config();
+// Throws std::invalid_argument ("--margins: only with --plant truth ...") for margins on the model plant.
+void require_truth_for_margins(Plant plant, bool margins);
 // The filter configuration of one run: run_config(), with the robust margins when spec.margins.on.
 // Throws std::invalid_argument for margins on the model plant.
 imcbf_config_t run_config(const RunSpec& spec);

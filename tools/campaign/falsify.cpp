@@ -119,9 +119,7 @@ FalsifyResult falsify(const FalsifyOptions& opts)
 {
     if (opts.segments < 1U || opts.segments > 64U) throw std::invalid_argument("falsify: segments must be in [1, 64]");
     if (opts.evaluations < 1) throw std::invalid_argument("falsify: evaluations must be >= 1");
-    if (opts.margins && opts.plant != Plant::Truth) {
-        throw std::invalid_argument("--margins: only with --plant truth (the model plant has no latency, noise or drag to cover)");
-    }
+    require_truth_for_margins(opts.plant, opts.margins);
     FalsifyResult res;
     Problem pb{&opts, &res, {}};
     const unsigned dim = CL_STATE_UNITS + 4U * opts.segments;
