@@ -83,7 +83,9 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
             (void)memset(filter, 0, sizeof(*filter));
             filter->cfg = *cfg;
             filter->accel_bound = quad_thrust(&cfg->model, cfg->model.throttle_max) + cfg->model.gravity;
-            filter->tan_tilt = IMCBF_TAN(cfg->backup.tilt_max);
+            /* tilt_max <= 89 deg (validated): tan <= 57.29. The clamp is a no-op that gives the
+             * bound to an analysis that only knows tan() returns a finite value (Frama-C's libc). */
+            filter->tan_tilt = imcbf_clamp(IMCBF_TAN(cfg->backup.tilt_max), IMCBF_REAL(0.0), IMCBF_REAL(57.3));
             filter->hover_throttle = quad_throttle_for(&cfg->model, cfg->model.gravity);
             step_coeffs(&filter->coeff_step, s->step_dt, cfg->model.rate_lag, filter->accel_bound);
             step_coeffs(&filter->coeff_fine, s->fine_step_dt, cfg->model.rate_lag, filter->accel_bound);
@@ -130,8 +132,14 @@ static inline uint32_t quad_rebound(const imcbf_quad_model_t *m, imcbf_quad_stat
     const imcbf_real_t speed = IMCBF_SQRT(imcbf_dot3(x->v, x->v));
     const imcbf_real_t vscale = imcbf_min(IMCBF_REAL(1.0), m->speed_limit / imcbf_max(speed, IMCBF_TINY));
     hit |= (speed > m->speed_limit) ? 1U : 0U;
+    /* After the normalisation |q_i| <= 1 and |v_i| <= speed_limit; the clamps are no-ops on
+     * those values and give a non-relational analysis (Frama-C Eva) the bounds of the box. */
     for (i = 0U; i < 4U; i++) {
-        x->q[i] *= qinv;
+#ifndef IMCBF_PROOF_BROKEN_REBOUND
+        x->q[i] = imcbf_clamp(x->q[i] * qinv, IMCBF_REAL(-1.0), IMCBF_REAL(1.0));
+#else
+        x->q[i] *= qinv; /* proofs/eva/run_eva.sh --broken only: Eva must then raise alarms */
+#endif
     }
     for (i = 0U; i < 3U; i++) {
         const imcbf_real_t p = imcbf_clamp(x->p[i], -m->position_limit, m->position_limit);
@@ -139,7 +147,7 @@ static inline uint32_t quad_rebound(const imcbf_quad_model_t *m, imcbf_quad_stat
         hit |= ((p != x->p[i]) || (w != x->w[i])) ? 1U : 0U;
         x->p[i] = p;
         x->w[i] = w;
-        x->v[i] *= vscale;
+        x->v[i] = imcbf_clamp(x->v[i] * vscale, -m->speed_limit, m->speed_limit);
     }
     return hit;
 }

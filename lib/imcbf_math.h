@@ -14,12 +14,12 @@
 #include "imcbf/imcbf_types.h"
 
 #ifdef IMCBF_USE_FLOAT
-#define IMCBF_SQRT(x) sqrtf(x)
+#define IMCBF_SQRT(x) imcbf_sqrt(x)
 #define IMCBF_EXP(x) expf(x)
 #define IMCBF_TAN(x) tanf(x)
 #define IMCBF_FABS(x) fabsf(x)
 #else
-#define IMCBF_SQRT(x) sqrt(x)
+#define IMCBF_SQRT(x) imcbf_sqrt(x)
 #define IMCBF_EXP(x) exp(x)
 #define IMCBF_TAN(x) tan(x)
 #define IMCBF_FABS(x) fabs(x)
@@ -29,6 +29,21 @@
 #define IMCBF_TINY IMCBF_REAL(1.0e-9)
 /** Value of h reported when it cannot be evaluated (NULL argument, rejected state). */
 #define IMCBF_H_INVALID IMCBF_REAL(-1.0e30)
+
+/**
+ * Square root of a sum of squares. Such a sum is never negative in floating point either, but
+ * a non-relational analysis (Frama-C Eva) cannot see that a[0]*b[0] with a == b is a square:
+ * the explicit lower cut at 0 gives it the bound, and is a no-op on every value the library
+ * computes (a NaN argument still gives NaN, it is not masked).
+ */
+static inline imcbf_real_t imcbf_sqrt(imcbf_real_t x)
+{
+#ifdef IMCBF_USE_FLOAT
+    return sqrtf((x < IMCBF_REAL(0.0)) ? IMCBF_REAL(0.0) : x);
+#else
+    return sqrt((x < IMCBF_REAL(0.0)) ? IMCBF_REAL(0.0) : x);
+#endif
+}
 
 static inline imcbf_real_t imcbf_min(imcbf_real_t a, imcbf_real_t b) { return (a < b) ? a : b; }
 static inline imcbf_real_t imcbf_max(imcbf_real_t a, imcbf_real_t b) { return (a > b) ? a : b; }

@@ -9,6 +9,7 @@
  */
 #include <string.h>
 #include "imcbf/imcbf_protocol.h"
+#include "imcbf_math.h"
 
 #define SBUS_HEADER (0x0FU)
 #define SBUS_FLAGS_INDEX (23U)
@@ -28,7 +29,9 @@ static void shift_left(uint8_t *buf, uint32_t *len, uint32_t n, uint32_t capacit
     for (i = 0U; ((i + k) < *len) && ((i + k) < capacity); i++) {
         buf[i] = buf[i + k];
     }
-    *len -= k;
+    /* k <= *len; written as a comparison so that a non-relational analysis (Frama-C Eva) sees
+     * that the difference cannot wrap */
+    *len = (*len > k) ? (*len - k) : 0U;
 }
 
 /* ------------------------------------------------------------------ 11-bit channel packing */
@@ -196,12 +199,15 @@ imcbf_error_t imcbf_crsf_push(imcbf_crsf_decoder_t *dec, uint8_t byte, imcbf_rc_
         dec->len++;
         for (pass = 0U; (pass < IMCBF_CRSF_MAX_FRAME) && (dec->len > 0U); pass++) {
             uint32_t drop = 0U;
+            const uint32_t flen = (uint32_t)dec->buf[1]; /* meaningful once len >= 2 */
             if (crsf_address_ok(dec->buf[0]) == 0U) {
                 drop = 1U;
-            } else if ((dec->len >= 2U) && ((dec->buf[1] < CRSF_MIN_LEN) || (dec->buf[1] > CRSF_MAX_LEN))) {
+            } else if (dec->len < 2U) {
+                /* a possible frame start, length byte not yet received */
+            } else if ((flen < CRSF_MIN_LEN) || (flen > CRSF_MAX_LEN)) {
                 drop = 1U;
-            } else if ((dec->len >= 2U) && (dec->len == ((uint32_t)dec->buf[1] + 2U))) {
-                const uint32_t body = (uint32_t)dec->buf[1] - 1U; /* type + payload */
+            } else if (dec->len == (flen + 2U)) {
+                const uint32_t body = flen - 1U; /* type + payload */
                 if (imcbf_crc8_dvb_s2(&dec->buf[2], body) == dec->buf[dec->len - 1U]) {
                     if ((dec->buf[2] == IMCBF_CRSF_TYPE_RC_CHANNELS) && (body == (IMCBF_CRSF_RC_PAYLOAD_LEN + 1U))) {
                         unpack_channels(&dec->buf[3], frame->channels);
@@ -306,54 +312,71 @@ static uint64_t le_u64(const uint8_t *p)
     return (uint64_t)le_u32(p) | ((uint64_t)le_u32(&p[4]) << 32U);
 }
 
-static imcbf_real_t le_f32(const uint8_t *p)
+/*
+ * Wire floats are classified by their bits before they become values: a packet with a NaN or
+ * Inf field is dropped (never passed on). The tests are plain comparisons of the bit pattern
+ * (finite positive below the +Inf pattern, finite negative from the sign bit to below -Inf),
+ * so that Frama-C Eva bounds the value it reinterprets (proofs/eva/).
+ */
+static imcbf_real_t le_f32(const uint8_t *p, uint32_t *finite)
 {
     const uint32_t bits = le_u32(p);
-    float f;
-    /* cppcheck-suppress misra-c2012-21.15 ; MISRA.md D6: IEEE-754 bits from the wire */
-    (void)memcpy(&f, &bits, sizeof(f));
-    /* a non-finite field is passed on as is: the filter rejects non-finite states */
+    float f = 0.0F;
+    if ((bits < 0x7F800000U) || ((bits >= 0x80000000U) && (bits < 0xFF800000U))) {
+        /* cppcheck-suppress misra-c2012-21.15 ; MISRA.md D6: IEEE-754 bits from the wire */
+        (void)memcpy(&f, &bits, sizeof(f));
+    } else {
+        *finite = 0U;
+    }
     return (imcbf_real_t)f;
 }
 
-static double le_f64(const uint8_t *p)
+static double le_f64(const uint8_t *p, uint32_t *finite)
 {
     const uint64_t bits = le_u64(p);
-    double d;
-    /* cppcheck-suppress misra-c2012-21.15 ; MISRA.md D6: IEEE-754 bits from the wire */
-    (void)memcpy(&d, &bits, sizeof(d));
+    double d = 0.0;
+    if ((bits < 0x7FF0000000000000ULL) || ((bits >= 0x8000000000000000ULL) && (bits < 0xFFF0000000000000ULL))) {
+        /* cppcheck-suppress misra-c2012-21.15 ; MISRA.md D6: IEEE-754 bits from the wire */
+        (void)memcpy(&d, &bits, sizeof(d));
+    } else {
+        *finite = 0U;
+    }
     return d;
 }
 
-static void vn_decode_common(const uint8_t *payload, uint32_t mask, imcbf_vn_common_t *pk)
+/** Decode the payload into pk; returns 0 if a float field is NaN or Inf. */
+static uint32_t vn_decode_common(const uint8_t *payload, uint32_t payload_len, uint32_t mask, imcbf_vn_common_t *pk)
 {
+    uint32_t finite = 1U;
     uint32_t off = 0U;
     uint32_t bit;
     uint32_t i;
     (void)memset(pk, 0, sizeof(*pk));
     pk->present = (uint16_t)mask;
     for (bit = 0U; bit < 15U; bit++) {
-        if (((mask >> bit) & 1U) != 0U) {
+        /* payload_len is the sum of the field sizes of mask, so the second test always holds;
+         * it bounds the reads for Frama-C Eva, which cannot relate off to mask */
+        if ((((mask >> bit) & 1U) != 0U) && ((off + (uint32_t)vn_common_size[bit]) <= payload_len)) {
             const uint8_t *f = &payload[off];
             if (bit == (uint32_t)IMCBF_VN_TIME_STARTUP) {
                 pk->time_startup_ns = le_u64(f);
             } else if (bit == (uint32_t)IMCBF_VN_QUATERNION) {
                 /* wire order x, y, z, w (scalar last) -> [w, x, y, z] */
-                pk->quaternion[0] = le_f32(&f[12]);
+                pk->quaternion[0] = le_f32(&f[12], &finite);
                 for (i = 0U; i < 3U; i++) {
-                    pk->quaternion[i + 1U] = le_f32(&f[4U * i]);
+                    pk->quaternion[i + 1U] = le_f32(&f[4U * i], &finite);
                 }
             } else if (bit == (uint32_t)IMCBF_VN_ANGULAR_RATE) {
                 for (i = 0U; i < 3U; i++) {
-                    pk->angular_rate[i] = le_f32(&f[4U * i]);
+                    pk->angular_rate[i] = le_f32(&f[4U * i], &finite);
                 }
             } else if (bit == (uint32_t)IMCBF_VN_POSITION) {
                 for (i = 0U; i < 3U; i++) {
-                    pk->position_lla[i] = le_f64(&f[8U * i]);
+                    pk->position_lla[i] = le_f64(&f[8U * i], &finite);
                 }
             } else if (bit == (uint32_t)IMCBF_VN_VELOCITY) {
                 for (i = 0U; i < 3U; i++) {
-                    pk->velocity_ned[i] = le_f32(&f[4U * i]);
+                    pk->velocity_ned[i] = le_f32(&f[4U * i], &finite);
                 }
             } else if (bit == (uint32_t)IMCBF_VN_INS_STATUS) {
                 pk->ins_status = (uint16_t)((uint32_t)f[0] | ((uint32_t)f[1] << 8U));
@@ -363,6 +386,7 @@ static void vn_decode_common(const uint8_t *payload, uint32_t mask, imcbf_vn_com
             off += (uint32_t)vn_common_size[bit];
         }
     }
+    return finite;
 }
 
 imcbf_error_t imcbf_vn_push(imcbf_vn_decoder_t *dec, uint8_t byte, imcbf_vn_common_t *packet, uint32_t *ready)
@@ -393,10 +417,15 @@ imcbf_error_t imcbf_vn_push(imcbf_vn_decoder_t *dec, uint8_t byte, imcbf_vn_comm
                     drop = 1U;
                 } else if (dec->len == expected) {
                     if (imcbf_crc16_xmodem(&dec->buf[1], expected - 1U) == 0U) {
-                        vn_decode_common(&dec->buf[VN_HEADER_LEN], mask, packet);
-                        dec->packets++;
+                        imcbf_vn_common_t pk;
+                        if (vn_decode_common(&dec->buf[VN_HEADER_LEN], payload, mask, &pk) != 0U) {
+                            *packet = pk;
+                            dec->packets++;
+                            *ready = 1U;
+                        } else {
+                            dec->nonfinite++;
+                        }
                         dec->len = 0U;
-                        *ready = 1U;
                     } else {
                         dec->crc_errors++;
                         drop = 1U;
@@ -427,9 +456,40 @@ static void put_u32(uint8_t *p, uint32_t v)
     p[3] = (uint8_t)((v >> 24U) & 0xFFU);
 }
 
+/** 1 if v is finite and within the float range (so that the conversion is defined). */
+static uint32_t f32_ok(imcbf_real_t v)
+{
+    return ((imcbf_is_finite(v) != 0U) && (v >= IMCBF_REAL(-3.4028234663852886e38)) &&
+            (v <= IMCBF_REAL(3.4028234663852886e38))) ? 1U : 0U;
+}
+
+/** 1 if every float field named in mask passes f32_ok and every double field is finite. */
+static uint32_t vn_fields_ok(const imcbf_vn_common_t *pk, uint32_t mask)
+{
+    uint32_t ok = 1U;
+    uint32_t i;
+    if (((mask >> (uint32_t)IMCBF_VN_QUATERNION) & 1U) != 0U) {
+        for (i = 0U; i < 4U; i++) {
+            ok &= f32_ok(pk->quaternion[i]);
+        }
+    }
+    if (((mask >> (uint32_t)IMCBF_VN_ANGULAR_RATE) & 1U) != 0U) {
+        for (i = 0U; i < 3U; i++) {
+            ok &= f32_ok(pk->angular_rate[i]);
+        }
+    }
+    if (((mask >> (uint32_t)IMCBF_VN_VELOCITY) & 1U) != 0U) {
+        for (i = 0U; i < 3U; i++) {
+            ok &= f32_ok(pk->velocity_ned[i]);
+        }
+    }
+    return ok;
+}
+
 static void put_f32(uint8_t *p, imcbf_real_t v)
 {
-    const float f = (float)v;
+    /* the clamp is a no-op after vn_fields_ok; it bounds the conversion for Frama-C Eva */
+    const float f = (float)imcbf_clamp(v, IMCBF_REAL(-3.4028234663852886e38), IMCBF_REAL(3.4028234663852886e38));
     uint32_t bits;
     /* cppcheck-suppress misra-c2012-21.15 ; MISRA.md D6: IEEE-754 bits to the wire */
     (void)memcpy(&bits, &f, sizeof(bits));
@@ -445,7 +505,7 @@ imcbf_error_t imcbf_vn_encode_common(const imcbf_vn_common_t *packet, uint8_t *o
         const uint32_t payload = vn_payload_len(mask);
         const uint32_t total = VN_HEADER_LEN + payload + VN_CRC_LEN;
         *written = 0U;
-        if (payload == 0U) {
+        if ((payload == 0U) || (vn_fields_ok(packet, mask) == 0U)) {
             err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
         } else if ((total > out_len) || (total > IMCBF_VN_MAX_PACKET)) {
             err = IMCBF_ERR_BUFFER_TOO_SMALL;

@@ -251,6 +251,53 @@ static void test_vectornav(void **state)
     /* cut packet then a whole one */
     (void)feed_vn(&d, b, n / 2U, &out);
     assert_int_equal(feed_vn(&d, b, n, &out), 1U);
+    /* a NaN or Inf float field on the wire (good CRC): the packet is dropped and counted, the
+     * caller's packet is untouched; the next good packet decodes */
+    {
+        static const uint32_t patterns[4] = {0x7FC00000U, 0xFF800000U, 0x7F800001U, 0x7F800000U};
+        for (uint32_t k = 0; k < 4U; k++) {
+            uint8_t bad[IMCBF_VN_MAX_PACKET];
+            memcpy(bad, b, n);
+            /* first float of the quaternion field: after the 8-byte time field */
+            bad[12] = (uint8_t)(patterns[k] & 0xFFU);
+            bad[13] = (uint8_t)((patterns[k] >> 8) & 0xFFU);
+            bad[14] = (uint8_t)((patterns[k] >> 16) & 0xFFU);
+            bad[15] = (uint8_t)(patterns[k] >> 24);
+            const uint16_t crc = imcbf_crc16_xmodem(&bad[1], n - 3U);
+            bad[n - 2U] = (uint8_t)(crc >> 8);
+            bad[n - 1U] = (uint8_t)(crc & 0xFFU);
+            const uint32_t before = d.nonfinite;
+            out.ins_status = 0xBEEF;
+            assert_int_equal(feed_vn(&d, bad, n, &out), 0U);
+            assert_int_equal(d.nonfinite, before + 1U);
+            assert_int_equal(out.ins_status, 0xBEEF);
+        }
+        assert_int_equal(feed_vn(&d, b, n, &out), 1U);
+        /* a non-finite double (position) is dropped as well */
+        uint8_t bad[IMCBF_VN_MAX_PACKET];
+        memcpy(bad, b, n);
+        const uint32_t pos = 4U + 8U + 16U + 12U; /* header, time, quaternion, rate */
+        bad[pos + 6U] = 0xF0;
+        bad[pos + 7U] = 0x7F; /* +Inf exponent */
+        const uint16_t crc = imcbf_crc16_xmodem(&bad[1], n - 3U);
+        bad[n - 2U] = (uint8_t)(crc >> 8);
+        bad[n - 1U] = (uint8_t)(crc & 0xFFU);
+        assert_int_equal(feed_vn(&d, bad, n, &out), 0U);
+    }
+    /* encoder: a float field that is not finite or outside the float range is refused */
+    {
+        imcbf_vn_common_t q = p;
+        q.quaternion[2] = (imcbf_real_t)NAN;
+        assert_int_equal(imcbf_vn_encode_common(&q, b, sizeof b, &n), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+        assert_int_equal(n, 0U);
+        q = p;
+        q.velocity_ned[1] = (imcbf_real_t)INFINITY;
+        assert_int_equal(imcbf_vn_encode_common(&q, b, sizeof b, &n), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+        q = p;
+        q.angular_rate[0] = (imcbf_real_t)-1.0e300;
+        assert_int_equal(imcbf_vn_encode_common(&q, b, sizeof b, &n), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+        assert_int_equal(imcbf_vn_encode_common(&p, b, sizeof b, &n), IMCBF_OK);
+    }
     /* encoder errors */
     assert_int_equal(imcbf_vn_encode_common(&p, b, 10U, &n), IMCBF_ERR_BUFFER_TOO_SMALL);
     p.present = 0x8000U;

@@ -180,6 +180,7 @@ typedef struct {
     uint32_t packets;                 /**< Packets decoded. */
     uint32_t crc_errors;              /**< Packets dropped for a wrong CRC. */
     uint32_t unsupported;             /**< Packets with groups other than common (dropped). */
+    uint32_t nonfinite;               /**< Packets dropped for a NaN or Inf float field (good CRC). */
     uint32_t dropped;                 /**< Bytes discarded while resynchronising. */
 } imcbf_vn_decoder_t;
 
@@ -204,7 +205,8 @@ uint16_t imcbf_crc16_xmodem(const uint8_t *data, uint32_t len);
  *        order, and the big-endian CRC-16/XMODEM over everything after the sync byte.
  * @param[in,out] dec initialised decoder.
  * @param[in] byte received byte.
- * @param[out] packet written only when a packet completes with a good CRC.
+ * @param[out] packet written only when a packet completes with a good CRC and every float
+ *             field finite (a packet with a NaN or Inf field is dropped and counted in nonfinite).
  * @param[out] ready 1 when packet was written, else 0.
  * @return IMCBF_OK or IMCBF_ERR_NULL_POINTER.
  */
@@ -217,8 +219,9 @@ imcbf_error_t imcbf_vn_push(imcbf_vn_decoder_t *dec, uint8_t byte, imcbf_vn_comm
  * @param[out] out caller-owned, at least IMCBF_VN_MAX_PACKET bytes.
  * @param[in] out_len length of out.
  * @param[out] written bytes written.
- * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE (bit 15 set) or
- *         IMCBF_ERR_BUFFER_TOO_SMALL.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE (bit 15 set, or a
+ *         float field that is not finite or outside the float range, +-3.4e38; nothing is
+ *         written then) or IMCBF_ERR_BUFFER_TOO_SMALL.
  */
 imcbf_error_t imcbf_vn_encode_common(const imcbf_vn_common_t *packet, uint8_t *out, uint32_t out_len,
                                      uint32_t *written);
