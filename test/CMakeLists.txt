@@ -19,6 +19,10 @@ imcbf_test_exe(test_protocol)
 add_test(NAME protocol COMMAND test_protocol)
 set_tests_properties(protocol PROPERTIES LABELS "unit")
 
+imcbf_test_exe(test_paths)
+add_test(NAME paths COMMAND test_paths)
+set_tests_properties(paths PROPERTIES LABELS "unit")
+
 imcbf_test_exe(test_properties)
 add_test(NAME properties COMMAND test_properties)
 set_tests_properties(properties PROPERTIES LABELS "property")

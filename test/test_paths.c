@@ -1,0 +1,523 @@
+/**
+ * @file test_paths.c
+ * @brief Unit tests of library paths the other suites do not reach (found by
+ *        tools/scripts/coverage.sh): the Euler and RK4 integrators of the quadrotor filter,
+ *        the paper box and keep-out cylinder fences through the filter, the domain-limit path of
+ *        the prediction, the decoders' buffer guards, and the generic engine's failing
+ *        callbacks and rejected states.
+ */
+#include "test_util.h"
+
+static imcbf_real_t plan[TEST_PLAN_LEN];
+static imcbf_real_t gplan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_GENERIC_MAX_INPUTS)];
+
+static void level_state(imcbf_quad_state_t *x, double px, double py, double pz, double vx)
+{
+    memset(x, 0, sizeof *x);
+    x->q[0] = (imcbf_real_t)1.0;
+    x->p[0] = (imcbf_real_t)px;
+    x->p[1] = (imcbf_real_t)py;
+    x->p[2] = (imcbf_real_t)pz;
+    x->v[0] = (imcbf_real_t)vx;
+}
+
+static void hover_pilot(const imcbf_filter_t *f, imcbf_quad_input_t *u)
+{
+    memset(u, 0, sizeof *u);
+    u->throttle = imcbf_quad_thrust_accel(&f->cfg.model, (imcbf_real_t)0.0) > (imcbf_real_t)9.81
+                      ? (imcbf_real_t)0.0 : (imcbf_real_t)0.3156;
+}
+
+/* ------------------------------------------------------------ integrators */
+
+/** Euler, RK4 and LAG_EXACT predictions of the same backup flow agree over a short horizon,
+ *  and every step of a filter on each integrator gives an input in U with lambda in [0, 1]. */
+static void test_integrators(void **state)
+{
+    (void)state;
+    static imcbf_filter_t f[3];
+    static imcbf_quad_state_t traj[3][IMCBF_MAX_STEPS + 1U];
+    const imcbf_integrator_t integ[3] = {IMCBF_INTEGRATOR_LAG_EXACT, IMCBF_INTEGRATOR_RK4, IMCBF_INTEGRATOR_EULER};
+    imcbf_quad_state_t x;
+    level_state(&x, 20.0, 0.0, 10.0, 8.0);
+    x.w[0] = (imcbf_real_t)2.0;
+    for (int k = 0; k < 3; k++) {
+        imcbf_config_t cfg;
+        imcbf_default_config(&cfg);
+        cfg.settings.integrator = integ[k];
+        cfg.settings.steps = 40U;
+        cfg.settings.fine_steps = 40U; /* 40 x 5 ms = 0.2 s */
+        assert_int_equal(imcbf_filter_init(&f[k], &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+        assert_int_equal(imcbf_filter_predict(&f[k], &x, traj[k], IMCBF_MAX_STEPS + 1U), IMCBF_OK);
+    }
+    /* after 0.2 s the three agree to centimetres (Euler: first order, 5 ms steps) */
+    for (int i = 0; i < 3; i++) {
+        assert_true(fabs((double)traj[1][40].p[i] - (double)traj[0][40].p[i]) < 1e-3);
+        assert_true(fabs((double)traj[2][40].p[i] - (double)traj[0][40].p[i]) < 0.05);
+        assert_true(fabs((double)traj[1][40].v[i] - (double)traj[0][40].v[i]) < 1e-2);
+    }
+    /* and the backup brakes: the speed along x falls */
+    assert_true(traj[1][40].v[0] < x.v[0]);
+    for (int k = 1; k < 3; k++) {
+        for (int mode = 0; mode < 2; mode++) {
+            imcbf_config_t cfg;
+            imcbf_default_config(&cfg);
+            cfg.settings.integrator = integ[k];
+            cfg.settings.mode = (mode == 0) ? IMCBF_MODE_CERTIFIED : IMCBF_MODE_PAPER;
+            assert_int_equal(imcbf_filter_init(&f[k], &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+            imcbf_quad_input_t pilot;
+            imcbf_quad_input_t out;
+            imcbf_diagnostics_t d;
+            imcbf_quad_state_t s = x;
+            hover_pilot(&f[k], &pilot);
+            pilot.rate[1] = (imcbf_real_t)3.0;
+            for (int n = 0; n < 5; n++) {
+                assert_int_equal(imcbf_filter_step(&f[k], &s, &pilot, &out, &d), IMCBF_OK);
+                assert_true(input_in_bounds(&cfg.model, &out));
+                assert_true(d.lambda >= (imcbf_real_t)0.0 && d.lambda <= (imcbf_real_t)1.0);
+                assert_true(isfinite((double)d.h_implicit));
+            }
+            /* far inside the fence, slow: the pilot passes through unchanged */
+            assert_int_equal(d.status, IMCBF_STATUS_PASSIVE);
+            assert_true(out.rate[1] == pilot.rate[1]);
+        }
+    }
+}
+
+/* ------------------------------------------------------------ fences */
+
+/** Paper box (eq. (16), m^2): h at the state is min r^2 - d^2; heading for the +x wall fast
+ *  lambda is smaller than at the centre and the filter intervenes. */
+static void test_paper_box_filter(void **state)
+{
+    (void)state;
+    static imcbf_filter_t f;
+    imcbf_config_t cfg;
+    imcbf_default_config(&cfg);
+    const imcbf_real_t c[3] = {(imcbf_real_t)0.0, (imcbf_real_t)0.0, (imcbf_real_t)20.0};
+    const imcbf_real_t r[3] = {(imcbf_real_t)30.0, (imcbf_real_t)30.0, (imcbf_real_t)19.0};
+    assert_int_equal(imcbf_fence_set_paper_box(&cfg.fence, c, r), IMCBF_OK);
+    cfg.settings.regulation = IMCBF_REGULATION_EXP;
+    cfg.settings.beta = (imcbf_real_t)0.05;
+    for (int mode = 0; mode < 2; mode++) {
+        cfg.settings.mode = (mode == 0) ? IMCBF_MODE_CERTIFIED : IMCBF_MODE_PAPER;
+        assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+        imcbf_quad_state_t x;
+        level_state(&x, 0.0, 0.0, 20.0, 0.0);
+        imcbf_real_t h;
+        imcbf_diagnostics_t d;
+        assert_int_equal(imcbf_filter_evaluate(&f, &x, &h, &d), IMCBF_OK);
+        assert_true(fabs((double)d.h - 361.0) < 1e-6); /* z axis: 19^2 - 0 */
+        assert_true(h > (imcbf_real_t)0.0);
+        const imcbf_real_t lambda_centre = d.lambda;
+        level_state(&x, 24.0, 0.0, 20.0, 20.0);
+        assert_int_equal(imcbf_filter_evaluate(&f, &x, &h, &d), IMCBF_OK);
+        assert_true(fabs((double)d.h - (900.0 - 576.0)) < 1e-6);
+        assert_true(d.lambda < lambda_centre);
+        imcbf_quad_input_t pilot;
+        imcbf_quad_input_t out;
+        hover_pilot(&f, &pilot);
+        assert_int_equal(imcbf_filter_step(&f, &x, &pilot, &out, &d), IMCBF_OK);
+        assert_true(input_in_bounds(&cfg.model, &out));
+        assert_true(d.status != IMCBF_STATUS_PASSIVE);
+    }
+}
+
+/** A keep-out cylinder: h is the distance to its surface, the active constraint is the
+ *  cylinder, and flying at it the filter brakes (lambda < 1, then backup). */
+static void test_cylinder_filter(void **state)
+{
+    (void)state;
+    static imcbf_filter_t f;
+    imcbf_config_t cfg;
+    imcbf_default_config(&cfg);
+    const imcbf_real_t axis[2] = {(imcbf_real_t)10.0, (imcbf_real_t)0.0};
+    assert_int_equal(imcbf_fence_add_cylinder(&cfg.fence, axis, (imcbf_real_t)2.0), IMCBF_OK);
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+    imcbf_quad_state_t x;
+    level_state(&x, 4.0, 0.0, 10.0, 10.0);
+    imcbf_real_t h;
+    imcbf_diagnostics_t d;
+    assert_int_equal(imcbf_filter_evaluate(&f, &x, &h, &d), IMCBF_OK);
+    assert_true(fabs((double)d.h - 4.0) < 1e-9);
+    assert_int_equal(d.active.kind, IMCBF_CONSTRAINT_CYLINDER);
+    assert_true(d.lambda < (imcbf_real_t)1.0);
+    assert_true(d.v_perp > (imcbf_real_t)9.0); /* speed toward the cylinder's surface */
+    /* on the axis the outward direction is undefined: still finite, push along +x */
+    level_state(&x, 10.0, 0.0, 10.0, 0.0);
+    assert_int_equal(imcbf_filter_evaluate(&f, &x, &h, &d), IMCBF_OK);
+    assert_true(h < (imcbf_real_t)0.0);
+    assert_true(isfinite((double)d.v_perp));
+    imcbf_quad_input_t pilot;
+    imcbf_quad_input_t out;
+    hover_pilot(&f, &pilot);
+    level_state(&x, 6.5, 0.0, 10.0, 12.0);
+    assert_int_equal(imcbf_filter_step(&f, &x, &pilot, &out, &d), IMCBF_OK);
+    assert_true(input_in_bounds(&cfg.model, &out));
+    assert_true(d.status == IMCBF_STATUS_BACKUP || d.status == IMCBF_STATUS_BLENDED);
+}
+
+/** A prediction that reaches the model's position limit is not trusted: h_I <= -1. */
+static void test_domain_limit(void **state)
+{
+    (void)state;
+    static imcbf_filter_t f;
+    imcbf_config_t cfg;
+    imcbf_default_config(&cfg);
+    cfg.model.position_limit = (imcbf_real_t)45.0; /* inside the 50 m fence */
+    cfg.settings.mode = IMCBF_MODE_PAPER;
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+    imcbf_quad_state_t x;
+    level_state(&x, 40.0, 0.0, 10.0, 30.0);
+    imcbf_real_t h;
+    imcbf_diagnostics_t d;
+    assert_int_equal(imcbf_filter_evaluate(&f, &x, &h, &d), IMCBF_OK);
+    assert_int_equal(d.limit_hit, 1U);
+    assert_true(h <= (imcbf_real_t)-1.0);
+    assert_true(d.lambda == (imcbf_real_t)0.0);
+}
+
+/* ------------------------------------------------------------ decoder guards */
+
+/** The decoders' length guards: a decoder whose private length was corrupted by the caller
+ *  restarts its buffer instead of writing past it. */
+static void test_decoder_guards(void **state)
+{
+    (void)state;
+    imcbf_sbus_decoder_t sd;
+    imcbf_vn_decoder_t vd;
+    imcbf_crsf_decoder_t cd;
+    imcbf_rc_frame_t rc;
+    imcbf_vn_common_t pk;
+    uint32_t ready = 7U;
+    imcbf_sbus_decoder_init(&sd);
+    sd.len = 1000U;
+    assert_int_equal(imcbf_sbus_push(&sd, 0x0F, &rc, &ready), IMCBF_OK);
+    assert_int_equal(sd.len, 1U);
+    assert_int_equal(ready, 0U);
+    imcbf_vn_decoder_init(&vd);
+    vd.len = IMCBF_VN_MAX_PACKET;
+    assert_int_equal(imcbf_vn_push(&vd, 0xFA, &pk, &ready), IMCBF_OK);
+    assert_int_equal(vd.len, 1U);
+    imcbf_crsf_decoder_init(&cd);
+    cd.len = IMCBF_CRSF_MAX_FRAME;
+    assert_int_equal(imcbf_crsf_push(&cd, 0xC8, &rc, &ready), IMCBF_OK);
+    assert_int_equal(cd.len, 1U);
+}
+
+/* ------------------------------------------------------------ generic engine */
+
+typedef struct {
+    int fail_dynamics;
+    int fail_backup;
+} toy_ctx_t;
+
+/* double integrator x'' = u on a line, safe while x <= 10 */
+static int32_t toy_dyn(void *ctx, const imcbf_real_t *x, const imcbf_real_t *u, imcbf_real_t *xd)
+{
+    const toy_ctx_t *c = (const toy_ctx_t *)ctx;
+    xd[0] = x[1];
+    xd[1] = u[0];
+    return c->fail_dynamics;
+}
+static int32_t toy_backup(void *ctx, const imcbf_real_t *x, imcbf_real_t *u)
+{
+    const toy_ctx_t *c = (const toy_ctx_t *)ctx;
+    u[0] = (imcbf_real_t)(-2.0 * (double)x[1]);
+    return c->fail_backup;
+}
+static imcbf_real_t toy_h(void *ctx, const imcbf_real_t *x)
+{
+    (void)ctx;
+    return (imcbf_real_t)10.0 - x[0];
+}
+static imcbf_real_t toy_hb(void *ctx, const imcbf_real_t *x)
+{
+    (void)ctx;
+    return (imcbf_real_t)(0.5 - fabs((double)x[1]));
+}
+
+static void toy_model(imcbf_generic_model_t *m, toy_ctx_t *c)
+{
+    memset(m, 0, sizeof *m);
+    m->n_states = 2U;
+    m->n_inputs = 1U;
+    m->dynamics = toy_dyn;
+    m->backup = toy_backup;
+    m->safe_set = toy_h;
+    m->backup_set = toy_hb;
+    m->u_min[0] = (imcbf_real_t)-5.0;
+    m->u_max[0] = (imcbf_real_t)5.0;
+    m->h_accel_bound = (imcbf_real_t)5.0;
+    m->state_bound = (imcbf_real_t)100.0;
+    m->ctx = c;
+}
+
+static void test_generic_failures(void **state)
+{
+    (void)state;
+    static imcbf_generic_filter_t f;
+    toy_ctx_t c = {0, 0};
+    imcbf_generic_model_t m;
+    imcbf_settings_t s;
+    toy_model(&m, &c);
+    imcbf_generic_default_settings(&s);
+    s.integrator = IMCBF_INTEGRATOR_RK4;
+    const uint32_t len = IMCBF_PLAN_BUFFER_LEN(s.steps, 1U);
+    assert_int_equal(imcbf_generic_init(&f, &m, &s, gplan, len), IMCBF_OK);
+    const imcbf_real_t x_ok[2] = {(imcbf_real_t)0.0, (imcbf_real_t)0.0};
+    const imcbf_real_t x_far[2] = {(imcbf_real_t)500.0, (imcbf_real_t)0.0};
+    const imcbf_real_t u_des[1] = {(imcbf_real_t)1.0};
+    imcbf_real_t u[1];
+    imcbf_real_t h;
+    imcbf_diagnostics_t d;
+    /* a failing dynamics callback: integrate reports it and keeps x; the prediction fails */
+    c.fail_dynamics = 1;
+    imcbf_real_t xn[2];
+    assert_int_equal(imcbf_generic_integrate(&m, IMCBF_INTEGRATOR_RK4, x_ok, u_des, (imcbf_real_t)0.01, xn),
+                     IMCBF_ERR_INVALID_MODEL);
+    assert_true(xn[0] == x_ok[0] && xn[1] == x_ok[1]);
+    assert_int_equal(imcbf_generic_evaluate(&f, x_ok, &h), IMCBF_OK);
+    assert_true(h <= (imcbf_real_t)-1.0);
+    c.fail_dynamics = 0;
+    /* a failing backup callback: the middle of U is used instead */
+    c.fail_backup = 1;
+    assert_int_equal(imcbf_generic_evaluate(&f, x_ok, &h), IMCBF_OK);
+    assert_true(isfinite((double)h));
+    assert_int_equal(imcbf_generic_step(&f, x_ok, u_des, u, &d), IMCBF_OK);
+    assert_true(u[0] >= (imcbf_real_t)-5.0 && u[0] <= (imcbf_real_t)5.0);
+    c.fail_backup = 0;
+    /* out-of-domain state: evaluate reports it; certified step with no plan holds the last output */
+    assert_int_equal(imcbf_generic_evaluate(&f, x_far, &h), IMCBF_ERR_STATE_OUT_OF_RANGE);
+    assert_true(h == (imcbf_real_t)-1.0e30);
+    assert_int_equal(imcbf_generic_init(&f, &m, &s, gplan, len), IMCBF_OK);
+    assert_int_equal(imcbf_generic_step(&f, x_far, u_des, u, &d), IMCBF_ERR_STATE_OUT_OF_RANGE);
+    assert_int_equal(d.status, IMCBF_STATUS_REJECTED_HOLD);
+    assert_true(u[0] == f.last_output[0]);
+    /* paper mode: a rejected state holds the last output too */
+    s.mode = IMCBF_MODE_PAPER;
+    assert_int_equal(imcbf_generic_init(&f, &m, &s, gplan, len), IMCBF_OK);
+    assert_int_equal(imcbf_generic_step(&f, x_ok, u_des, u, &d), IMCBF_OK);
+    const imcbf_real_t held = u[0];
+    assert_int_equal(imcbf_generic_step(&f, x_far, u_des, u, &d), IMCBF_ERR_STATE_OUT_OF_RANGE);
+    assert_true(u[0] == held);
+    assert_true(d.lambda == (imcbf_real_t)0.0);
+    /* initialised filter, NULL state: the middle of U is written */
+    u[0] = (imcbf_real_t)3.0;
+    assert_int_equal(imcbf_generic_step(&f, NULL, u_des, u, &d), IMCBF_ERR_NULL_POINTER);
+    assert_true(u[0] == (imcbf_real_t)0.0);
+}
+
+/* ------------------------------------------------------------ validation, one field at a time */
+
+/** Every condition of each validation chain rejects on its own: each row breaks one field of a
+ *  valid object (NaN, too small, too large) and the validator must refuse exactly that. */
+static void test_validation_tables(void **state)
+{
+    (void)state;
+    const imcbf_real_t nan = (imcbf_real_t)NAN;
+    /* model */
+    {
+        imcbf_quad_model_t ok;
+        imcbf_quad_default_model(&ok);
+        imcbf_real_t *field[] = {&ok.rate_lag, &ok.rate_lag, &ok.rate_lag, &ok.thrust_coeff[1], &ok.thrust_coeff[2],
+                                 &ok.gravity, &ok.gravity, &ok.throttle_min, &ok.throttle_max, &ok.throttle_min,
+                                 &ok.thrust_coeff[2], &ok.thrust_coeff[2], &ok.position_limit, &ok.position_limit,
+                                 &ok.speed_limit, &ok.speed_limit, &ok.body_rate_limit, &ok.body_rate_limit,
+                                 &ok.rate_max[0], &ok.rate_max[1], &ok.rate_max[2], &ok.body_rate_limit};
+        const double bad[] = {0.01, 2000.0, NAN, 1e-4, -1.0, 0.0, 200.0, -0.1, 1.5, 1.0, -45.0, 1000.0, 0.0, 2e6,
+                              0.0, 5000.0, 0.0, 500.0, 0.0, 50.0, -1.0, NAN};
+        for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+            imcbf_quad_model_t m = ok;
+            const ptrdiff_t off = (const char *)field[k] - (const char *)&ok;
+            *(imcbf_real_t *)((char *)&m + off) = (imcbf_real_t)bad[k];
+            assert_int_equal(imcbf_quad_validate_model(&m), IMCBF_ERR_INVALID_MODEL);
+        }
+        assert_int_equal(imcbf_quad_validate_model(&ok), IMCBF_OK);
+    }
+    /* backup */
+    {
+        imcbf_backup_config_t ok;
+        imcbf_backup_default_config(&ok);
+        imcbf_real_t *field[] = {&ok.push_distance, &ok.push_gain, &ok.push_speed_max, &ok.velocity_gain,
+                                 &ok.attitude_gain, &ok.tilt_max, &ok.min_vertical_accel, &ok.eps,
+                                 &ok.backup_set_weight, &ok.tilt_max, &ok.eps, &ok.push_speed_max, &ok.eps};
+        const double bad[] = {0.0, -1.0, NAN, 2e4, 0.0, -0.1, 0.0, 0.0, NAN, 1.56, 1.5, 0.05, 1.0};
+        for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+            imcbf_backup_config_t b = ok;
+            const ptrdiff_t off = (const char *)field[k] - (const char *)&ok;
+            *(imcbf_real_t *)((char *)&b + off) = (imcbf_real_t)bad[k];
+            assert_int_equal(imcbf_backup_validate_config(&b), IMCBF_ERR_INVALID_BACKUP);
+        }
+        assert_int_equal(imcbf_backup_validate_config(&ok), IMCBF_OK);
+    }
+    /* settings */
+    {
+        imcbf_settings_t ok;
+        imcbf_default_settings(&ok);
+        imcbf_real_t *field[] = {&ok.control_period, &ok.step_dt, &ok.beta, &ok.v_perp_min, &ok.v_perp_max,
+                                 &ok.passthrough_tol, &ok.integration_margin, &ok.fine_step_dt, &ok.v_perp_min,
+                                 &ok.step_dt, &ok.fine_step_dt, &ok.step_dt, &ok.control_period};
+        const double bad[] = {2.0, NAN, 0.0, 1e-4, 2000.0, 0.5, -1.0, 0.0, 100.0, 0.0413, 0.0061, 50.0, 1e-6};
+        for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+            imcbf_settings_t t = ok;
+            const ptrdiff_t off = (const char *)field[k] - (const char *)&ok;
+            *(imcbf_real_t *)((char *)&t + off) = (imcbf_real_t)bad[k];
+            assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
+        }
+        imcbf_settings_t t = ok;
+        t.steps = 0U;
+        assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
+        t = ok;
+        t.steps = IMCBF_MAX_STEPS + 1U;
+        assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
+        t = ok;
+        t.fine_steps = t.steps + 1U;
+        assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
+        t = ok;
+        t.integrator = (imcbf_integrator_t)7;
+        assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
+        t = ok;
+        t.mode = (imcbf_mode_t)7;
+        assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
+        t = ok;
+        t.regulation = (imcbf_regulation_t)7;
+        assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
+        /* the other regulation and integrators are valid */
+        t = ok;
+        t.regulation = IMCBF_REGULATION_EXP;
+        t.integrator = IMCBF_INTEGRATOR_EULER;
+        assert_int_equal(imcbf_validate_settings(&t), IMCBF_OK);
+        assert_int_equal(imcbf_validate_settings(&ok), IMCBF_OK);
+    }
+    /* fence: each form's rules */
+    {
+        imcbf_fence_t ok;
+        imcbf_fence_default(&ok);
+        imcbf_fence_t f = ok;
+        f.halfspaces[2].normal[1] = nan;
+        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        f = ok;
+        f.halfspaces[1].offset = (imcbf_real_t)2e6;
+        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        f = ok;
+        f.halfspaces[0].normal[0] = (imcbf_real_t)0.9;
+        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        f = ok;
+        f.n_halfspaces = IMCBF_MAX_HALFSPACES + 1U;
+        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        f = ok;
+        f.n_cylinders = IMCBF_MAX_CYLINDERS + 1U;
+        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        f = ok;
+        f.n_halfspaces = 0U;
+        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        f = ok;
+        const imcbf_real_t axis[2] = {(imcbf_real_t)1.0, (imcbf_real_t)1.0};
+        assert_int_equal(imcbf_fence_add_cylinder(&f, axis, (imcbf_real_t)1.0), IMCBF_OK);
+        f.cylinders[0].radius = (imcbf_real_t)-1.0;
+        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        f.cylinders[0].radius = (imcbf_real_t)1.0;
+        f.cylinders[0].center[1] = nan;
+        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        f = ok;
+        f.form = (imcbf_fence_form_t)9;
+        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        const imcbf_real_t c[3] = {(imcbf_real_t)0.0, (imcbf_real_t)0.0, (imcbf_real_t)0.0};
+        const imcbf_real_t r[3] = {(imcbf_real_t)1.0, (imcbf_real_t)1.0, (imcbf_real_t)1.0};
+        assert_int_equal(imcbf_fence_set_paper_box(&f, c, r), IMCBF_OK);
+        assert_int_equal(imcbf_fence_validate(&f), IMCBF_OK);
+        imcbf_fence_t g = f;
+        g.box_half_size[1] = (imcbf_real_t)0.0;
+        assert_int_equal(imcbf_fence_validate(&g), IMCBF_ERR_INVALID_FENCE);
+        g = f;
+        g.box_center[2] = nan;
+        assert_int_equal(imcbf_fence_validate(&g), IMCBF_ERR_INVALID_FENCE);
+        g = f;
+        g.n_halfspaces = 1U;
+        assert_int_equal(imcbf_fence_validate(&g), IMCBF_ERR_INVALID_FENCE);
+        g = f;
+        g.n_cylinders = 1U;
+        assert_int_equal(imcbf_fence_validate(&g), IMCBF_ERR_INVALID_FENCE);
+        /* a cylinder cannot be added to the paper form, nor past the capacity */
+        assert_int_equal(imcbf_fence_add_cylinder(&f, axis, (imcbf_real_t)1.0), IMCBF_ERR_INVALID_FENCE);
+        g = ok;
+        for (uint32_t k = 0; k < IMCBF_MAX_CYLINDERS; k++) {
+            assert_int_equal(imcbf_fence_add_cylinder(&g, axis, (imcbf_real_t)1.0), IMCBF_OK);
+        }
+        assert_int_equal(imcbf_fence_add_cylinder(&g, axis, (imcbf_real_t)1.0), IMCBF_ERR_INVALID_FENCE);
+        const imcbf_real_t badc[2] = {nan, (imcbf_real_t)0.0};
+        g = ok;
+        assert_int_equal(imcbf_fence_add_cylinder(&g, badc, (imcbf_real_t)1.0), IMCBF_ERR_INVALID_FENCE);
+        assert_int_equal(imcbf_fence_add_cylinder(&g, axis, nan), IMCBF_ERR_INVALID_FENCE);
+        const imcbf_real_t lo[3] = {(imcbf_real_t)0.0, (imcbf_real_t)0.0, (imcbf_real_t)0.0};
+        const imcbf_real_t hi_bad[3] = {(imcbf_real_t)1.0, (imcbf_real_t)0.0, (imcbf_real_t)1.0};
+        assert_int_equal(imcbf_fence_set_box(&g, lo, hi_bad), IMCBF_ERR_INVALID_FENCE);
+        const imcbf_real_t r_bad[3] = {(imcbf_real_t)1.0, (imcbf_real_t)-1.0, (imcbf_real_t)1.0};
+        assert_int_equal(imcbf_fence_set_paper_box(&g, c, r_bad), IMCBF_ERR_INVALID_FENCE);
+        const imcbf_real_t c_bad[3] = {(imcbf_real_t)0.0, nan, (imcbf_real_t)0.0};
+        assert_int_equal(imcbf_fence_set_paper_box(&g, c_bad, r), IMCBF_ERR_INVALID_FENCE);
+    }
+    /* pendulum parameters */
+    {
+        imcbf_pendulum_params_t ok;
+        imcbf_pendulum_default_params(&ok);
+        imcbf_real_t *field[] = {&ok.gain[0], &ok.gain[1], &ok.u_max, &ok.u_max, &ok.delta, &ok.delta,
+                                 &ok.backup_set_weight, &ok.backup_set_weight, &ok.gain[1], &ok.delta};
+        const double bad[] = {0.5, 0.0, 0.0, 200.0, 0.0, 1.5, 0.0, 2e4, NAN, NAN};
+        imcbf_generic_model_t m;
+        for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+            imcbf_pendulum_params_t p = ok;
+            const ptrdiff_t off = (const char *)field[k] - (const char *)&ok;
+            *(imcbf_real_t *)((char *)&p + off) = (imcbf_real_t)bad[k];
+            assert_int_equal(imcbf_pendulum_model(&m, &p), IMCBF_ERR_INVALID_MODEL);
+        }
+        assert_int_equal(imcbf_pendulum_model(&m, &ok), IMCBF_OK);
+    }
+    /* generic model */
+    {
+        static imcbf_generic_filter_t f;
+        toy_ctx_t c = {0, 0};
+        imcbf_generic_model_t ok;
+        imcbf_settings_t s;
+        toy_model(&ok, &c);
+        imcbf_generic_default_settings(&s);
+        for (int k = 0; k < 16; k++) {
+            imcbf_generic_model_t m = ok;
+            switch (k) {
+            case 0: m.n_states = 0U; break;
+            case 1: m.n_states = IMCBF_GENERIC_MAX_STATES + 1U; break;
+            case 2: m.n_inputs = 0U; break;
+            case 3: m.n_inputs = IMCBF_GENERIC_MAX_INPUTS + 1U; break;
+            case 4: m.dynamics = NULL; break;
+            case 5: m.backup = NULL; break;
+            case 6: m.safe_set = NULL; break;
+            case 7: m.backup_set = NULL; break;
+            case 8: m.h_accel_bound = nan; break;
+            case 9: m.h_accel_bound = (imcbf_real_t)-1.0; break;
+            case 10: m.state_bound = nan; break;
+            case 11: m.state_bound = (imcbf_real_t)0.0; break;
+            case 12: m.u_min[0] = nan; break;
+            case 13: m.u_max[0] = nan; break;
+            case 14: m.u_min[0] = (imcbf_real_t)6.0; break;
+            default: m.u_max[0] = (imcbf_real_t)-6.0; break;
+            }
+            assert_int_equal(imcbf_generic_init(&f, &m, &s, gplan, 400U), IMCBF_ERR_INVALID_MODEL);
+        }
+        assert_int_equal(imcbf_generic_init(&f, &ok, &s, gplan, 400U), IMCBF_OK);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_integrators),
+        cmocka_unit_test(test_paper_box_filter),
+        cmocka_unit_test(test_cylinder_filter),
+        cmocka_unit_test(test_domain_limit),
+        cmocka_unit_test(test_decoder_guards),
+        cmocka_unit_test(test_generic_failures),
+        cmocka_unit_test(test_validation_tables),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
