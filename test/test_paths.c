@@ -508,6 +508,222 @@ static void test_validation_tables(void **state)
     }
 }
 
+/* ------------------------------------------------------------ NULL arguments, one at a time */
+
+static void test_null_arguments(void **state)
+{
+    (void)state;
+    imcbf_sbus_decoder_t sd;
+    imcbf_crsf_decoder_t cd;
+    imcbf_vn_decoder_t vd;
+    imcbf_rc_frame_t rc;
+    imcbf_vn_common_t pk;
+    uint8_t buf[IMCBF_VN_MAX_PACKET];
+    uint32_t ready;
+    uint32_t n;
+    imcbf_sbus_decoder_init(&sd);
+    imcbf_crsf_decoder_init(&cd);
+    imcbf_vn_decoder_init(&vd);
+    imcbf_sbus_decoder_init(NULL);
+    imcbf_crsf_decoder_init(NULL);
+    imcbf_vn_decoder_init(NULL);
+    imcbf_sbus_idle(NULL);
+    memset(&rc, 0, sizeof rc);
+    memset(&pk, 0, sizeof pk);
+    assert_int_equal(imcbf_sbus_push(&sd, 0U, NULL, &ready), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_sbus_push(&sd, 0U, &rc, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_crsf_push(NULL, 0U, &rc, &ready), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_crsf_push(&cd, 0U, &rc, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_vn_push(NULL, 0U, &pk, &ready), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_vn_push(&vd, 0U, NULL, &ready), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_sbus_encode(&rc, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_crsf_encode_rc(NULL, buf), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_crsf_encode_rc(&rc, NULL), IMCBF_ERR_NULL_POINTER);
+    pk.present = 1U;
+    assert_int_equal(imcbf_vn_encode_common(&pk, NULL, sizeof buf, &n), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_vn_encode_common(&pk, buf, sizeof buf, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_crc8_dvb_s2(NULL, 3U), 0U);
+    assert_int_equal(imcbf_crc16_xmodem(NULL, 3U), 0U);
+    /* SBUS encoder: every flag must be 0 or 1 */
+    uint8_t sb[IMCBF_SBUS_FRAME_LEN];
+    assert_int_equal(imcbf_sbus_encode(&rc, sb), IMCBF_OK);
+    for (int k = 0; k < 4; k++) {
+        imcbf_rc_frame_t bad = rc;
+        if (k == 0) bad.digital17 = 2U;
+        if (k == 1) bad.digital18 = 2U;
+        if (k == 2) bad.frame_lost = 2U;
+        if (k == 3) bad.failsafe = 2U;
+        assert_int_equal(imcbf_sbus_encode(&bad, sb), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    }
+    /* CRSF: a valid frame of another type, and an RC-type frame of the wrong length, are counted
+     * as other frames and give no channels */
+    {
+        uint8_t fr[8] = {0xC8, 4U, 0x08, 0x11, 0x22, 0U};
+        fr[5] = imcbf_crc8_dvb_s2(&fr[2], 3U);
+        imcbf_crsf_decoder_init(&cd);
+        for (uint32_t i = 0; i < 6U; i++) {
+            assert_int_equal(imcbf_crsf_push(&cd, fr[i], &rc, &ready), IMCBF_OK);
+            assert_int_equal(ready, 0U);
+        }
+        fr[2] = IMCBF_CRSF_TYPE_RC_CHANNELS;
+        fr[5] = imcbf_crc8_dvb_s2(&fr[2], 3U);
+        for (uint32_t i = 0; i < 6U; i++) {
+            assert_int_equal(imcbf_crsf_push(&cd, fr[i], &rc, &ready), IMCBF_OK);
+            assert_int_equal(ready, 0U);
+        }
+        assert_int_equal(cd.other_frames, 2U);
+    }
+    /* VectorNav: a mask with bit 15 or an over-long payload is unsupported; a packet with only
+     * the time field round-trips (no float field to check) */
+    {
+        const uint8_t hdr15[4] = {0xFA, 0x01, 0x00, 0x80};
+        const uint8_t hdr_long[4] = {0xFA, 0x01, 0xFF, 0x7F};
+        imcbf_vn_decoder_init(&vd);
+        for (uint32_t i = 0; i < 4U; i++) {
+            (void)imcbf_vn_push(&vd, hdr15[i], &pk, &ready);
+        }
+        for (uint32_t i = 0; i < 4U; i++) {
+            (void)imcbf_vn_push(&vd, hdr_long[i], &pk, &ready);
+        }
+        assert_int_equal(vd.unsupported, 2U);
+        imcbf_vn_common_t t;
+        memset(&t, 0, sizeof t);
+        t.present = (uint16_t)(1U << IMCBF_VN_TIME_STARTUP);
+        t.time_startup_ns = 42U;
+        assert_int_equal(imcbf_vn_encode_common(&t, buf, sizeof buf, &n), IMCBF_OK);
+        uint32_t got = 0U;
+        for (uint32_t i = 0; i < n; i++) {
+            assert_int_equal(imcbf_vn_push(&vd, buf[i], &pk, &ready), IMCBF_OK);
+            got += ready;
+        }
+        assert_int_equal(got, 1U);
+        assert_true(pk.time_startup_ns == 42U);
+        /* every field: a packet larger than IMCBF_VN_MAX_PACKET cannot be encoded */
+        t.present = 0x7FFFU;
+        assert_int_equal(imcbf_vn_encode_common(&t, buf, 100000U, &n), IMCBF_ERR_BUFFER_TOO_SMALL);
+    }
+    /* backup controller wrappers */
+    {
+        imcbf_quad_model_t m;
+        imcbf_fence_t f;
+        imcbf_backup_config_t b;
+        imcbf_quad_state_t x;
+        imcbf_quad_input_t u;
+        imcbf_quad_default_model(&m);
+        imcbf_fence_default(&f);
+        imcbf_backup_default_config(&b);
+        level_state(&x, 0.0, 0.0, 10.0, 1.0);
+        assert_int_equal(imcbf_backup_control(&m, &f, &b, &x, &u), IMCBF_OK);
+        assert_int_equal(imcbf_backup_control(NULL, &f, &b, &x, &u), IMCBF_ERR_NULL_POINTER);
+        assert_int_equal(imcbf_backup_control(&m, NULL, &b, &x, &u), IMCBF_ERR_NULL_POINTER);
+        assert_int_equal(imcbf_backup_control(&m, &f, NULL, &x, &u), IMCBF_ERR_NULL_POINTER);
+        assert_int_equal(imcbf_backup_control(&m, &f, &b, NULL, &u), IMCBF_ERR_NULL_POINTER);
+        assert_int_equal(imcbf_backup_control(&m, &f, &b, &x, NULL), IMCBF_ERR_NULL_POINTER);
+        imcbf_fence_t fb = f;
+        fb.n_halfspaces = 0U;
+        assert_int_equal(imcbf_backup_control(&m, &fb, &b, &x, &u), IMCBF_ERR_INVALID_FENCE);
+        assert_true(u.throttle > (imcbf_real_t)0.0 && u.rate[0] == (imcbf_real_t)0.0); /* level hover */
+        imcbf_backup_config_t bb = b;
+        bb.eps = (imcbf_real_t)-1.0;
+        assert_int_equal(imcbf_backup_control(&m, &f, &bb, &x, &u), IMCBF_ERR_INVALID_BACKUP);
+        imcbf_quad_state_t xb = x;
+        xb.v[2] = (imcbf_real_t)NAN;
+        assert_int_equal(imcbf_backup_control(&m, &f, &b, &xb, &u), IMCBF_ERR_NONFINITE_STATE);
+        imcbf_quad_model_t mb = m;
+        mb.gravity = (imcbf_real_t)-1.0;
+        assert_int_equal(imcbf_backup_control(&mb, &f, &b, &x, &u), IMCBF_ERR_INVALID_MODEL);
+        assert_true(u.throttle == (imcbf_real_t)0.0); /* idle: the model is unusable */
+        assert_true(imcbf_backup_set_h(NULL, &b, &x) == (imcbf_real_t)-1.0e30);
+        assert_true(imcbf_backup_set_h(&f, NULL, &x) == (imcbf_real_t)-1.0e30);
+        assert_true(imcbf_backup_set_h(&f, &b, NULL) == (imcbf_real_t)-1.0e30);
+        for (int k = 0; k < 6; k++) {
+            imcbf_quad_state_t xn = x;
+            if (k < 3) xn.p[k] = (imcbf_real_t)INFINITY; else xn.v[k - 3] = (imcbf_real_t)NAN;
+            assert_true(imcbf_backup_set_h(&f, &b, &xn) == (imcbf_real_t)-1.0e30);
+        }
+        assert_true(isfinite((double)imcbf_backup_set_h(&f, &b, &x)));
+    }
+}
+
+/** NULL arguments of the filter, fence and generic-engine entry points, one at a time, and the
+ *  generic step and evaluate on an instance that was never initialised. */
+static void test_null_arguments_engines(void **state)
+{
+    (void)state;
+    static imcbf_filter_t f;
+    static imcbf_generic_filter_t g;
+    static imcbf_generic_filter_t blank;
+    static imcbf_quad_state_t traj[IMCBF_MAX_STEPS + 1U];
+    imcbf_config_t cfg;
+    imcbf_default_config(&cfg);
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+    imcbf_quad_state_t x;
+    level_state(&x, 0.0, 0.0, 10.0, 0.0);
+    imcbf_real_t h;
+    assert_int_equal(imcbf_filter_evaluate(&f, NULL, &h, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_filter_evaluate(&f, &x, NULL, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_filter_predict(&f, NULL, traj, 4U), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_filter_predict(&f, &x, NULL, 4U), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_filter_predict(&f, &x, traj, 4U), IMCBF_ERR_BUFFER_TOO_SMALL);
+    x.v[0] = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_filter_evaluate(&f, &x, &h, NULL), IMCBF_ERR_NONFINITE_STATE);
+    assert_true(h == (imcbf_real_t)-1.0e30);
+    /* fence builders */
+    const imcbf_real_t v3[3] = {(imcbf_real_t)0.0, (imcbf_real_t)0.0, (imcbf_real_t)1.0};
+    const imcbf_real_t v2[2] = {(imcbf_real_t)0.0, (imcbf_real_t)0.0};
+    imcbf_fence_t fe;
+    imcbf_fence_default(&fe);
+    assert_int_equal(imcbf_fence_set_box(NULL, v3, v3), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_fence_set_box(&fe, NULL, v3), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_fence_set_box(&fe, v3, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_fence_set_paper_box(NULL, v3, v3), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_fence_set_paper_box(&fe, NULL, v3), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_fence_set_paper_box(&fe, v3, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_fence_add_cylinder(NULL, v2, (imcbf_real_t)1.0), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_fence_add_cylinder(&fe, NULL, (imcbf_real_t)1.0), IMCBF_ERR_NULL_POINTER);
+    for (int k = 0; k < 3; k++) {
+        imcbf_real_t p[3] = {(imcbf_real_t)0.0, (imcbf_real_t)0.0, (imcbf_real_t)10.0};
+        p[k] = (imcbf_real_t)NAN;
+        assert_true(imcbf_fence_h(&fe, p, NULL) == (imcbf_real_t)-1.0e30);
+    }
+    assert_true(imcbf_fence_h(&fe, NULL, NULL) == (imcbf_real_t)-1.0e30);
+    /* generic engine */
+    toy_ctx_t c = {0, 0};
+    imcbf_generic_model_t m;
+    imcbf_settings_t s;
+    toy_model(&m, &c);
+    imcbf_generic_default_settings(&s);
+    assert_int_equal(imcbf_generic_init(&g, NULL, &s, gplan, 400U), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_init(&g, &m, NULL, gplan, 400U), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_init(&g, &m, &s, NULL, 400U), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_init(&g, &m, &s, gplan, 400U), IMCBF_OK);
+    const imcbf_real_t xg[2] = {(imcbf_real_t)0.0, (imcbf_real_t)0.0};
+    const imcbf_real_t ud[1] = {(imcbf_real_t)0.0};
+    imcbf_real_t u[1];
+    imcbf_diagnostics_t d;
+    assert_int_equal(imcbf_generic_step(&g, xg, NULL, u, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_step(&g, xg, ud, NULL, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_step(NULL, xg, ud, u, &d), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_step(&blank, xg, ud, u, &d), IMCBF_ERR_NOT_INITIALISED);
+    assert_int_equal(imcbf_generic_evaluate(&blank, xg, &h), IMCBF_ERR_NOT_INITIALISED);
+    assert_int_equal(imcbf_generic_evaluate(NULL, xg, &h), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_evaluate(&g, NULL, &h), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_evaluate(&g, xg, NULL), IMCBF_ERR_NULL_POINTER);
+    imcbf_real_t xn[2];
+    assert_int_equal(imcbf_generic_integrate(NULL, IMCBF_INTEGRATOR_RK4, xg, ud, (imcbf_real_t)0.01, xn),
+                     IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_integrate(&m, IMCBF_INTEGRATOR_RK4, NULL, ud, (imcbf_real_t)0.01, xn),
+                     IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_integrate(&m, IMCBF_INTEGRATOR_RK4, xg, NULL, (imcbf_real_t)0.01, xn),
+                     IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_integrate(&m, IMCBF_INTEGRATOR_RK4, xg, ud, (imcbf_real_t)0.01, NULL),
+                     IMCBF_ERR_NULL_POINTER);
+    imcbf_generic_model_t mnull = m;
+    mnull.dynamics = NULL;
+    assert_int_equal(imcbf_generic_integrate(&mnull, IMCBF_INTEGRATOR_RK4, xg, ud, (imcbf_real_t)0.01, xn),
+                     IMCBF_ERR_NULL_POINTER);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -518,6 +734,8 @@ int main(void)
         cmocka_unit_test(test_decoder_guards),
         cmocka_unit_test(test_generic_failures),
         cmocka_unit_test(test_validation_tables),
+        cmocka_unit_test(test_null_arguments),
+        cmocka_unit_test(test_null_arguments_engines),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

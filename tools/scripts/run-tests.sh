@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite: double, float and ASan+UBSan builds under ctest, the Cortex-M7 cross
-# build with zero warnings, the heap check, 60 s of each fuzz target and the MISRA check. Exits non-zero on any failure.
+# build with zero warnings, the heap check, 60 s of each fuzz target, the MISRA check and the
+# coverage gates; the Frama-C Eva gates run in the default preset's ctest (label proofs).
+# Exits non-zero on any failure.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh test
@@ -26,4 +28,6 @@ echo "=== libFuzzer: every target for 60 s (clang, ASan+UBSan, FE_INVALID and FE
 bash fuzz/run.sh 60
 echo "=== MISRA-C:2012 check (cppcheck misra addon, deviations in MISRA.md)"
 bash tools/misra/run_misra.sh
+echo "=== coverage of lib/ by the C tests: gcovr, 100% lines, >= 95% branches (tools/scripts/coverage.sh)"
+bash tools/scripts/coverage.sh
 echo "all test stages passed"
