@@ -170,9 +170,15 @@ uint8_t imcbf_crc8_dvb_s2(const uint8_t *data, uint32_t len)
     uint32_t crc = 0U;
     if (data != NULL) {
         uint32_t i;
+        /*@ loop invariant bound: 0 <= i <= len;
+            loop assigns i, crc;
+            loop variant len - i; */
         for (i = 0U; i < len; i++) {
             uint32_t b;
             crc ^= (uint32_t)data[i];
+            /*@ loop invariant bound: 0 <= b <= 8;
+                loop assigns b, crc;
+                loop variant 8 - b; */
             for (b = 0U; b < 8U; b++) {
                 crc = ((crc & 0x80U) != 0U) ? (((crc << 1U) ^ 0xD5U) & 0xFFU) : ((crc << 1U) & 0xFFU);
             }
@@ -273,9 +279,15 @@ uint16_t imcbf_crc16_xmodem(const uint8_t *data, uint32_t len)
     uint32_t crc = 0U;
     if (data != NULL) {
         uint32_t i;
+        /*@ loop invariant bound: 0 <= i <= len;
+            loop assigns i, crc;
+            loop variant len - i; */
         for (i = 0U; i < len; i++) {
             uint32_t b;
             crc ^= ((uint32_t)data[i] << 8U);
+            /*@ loop invariant bound: 0 <= b <= 8;
+                loop assigns b, crc;
+                loop variant 8 - b; */
             for (b = 0U; b < 8U; b++) {
                 crc = ((crc & 0x8000U) != 0U) ? (((crc << 1U) ^ 0x1021U) & 0xFFFFU) : ((crc << 1U) & 0xFFFFU);
             }

@@ -11,3 +11,8 @@ add_test(NAME eva_broken_variant COMMAND bash ${IMCBF_EVA} --broken filter)
 set_tests_properties(eva_filter eva_codecs eva_broken_variant PROPERTIES
   LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 900
   ENVIRONMENT "EVA_OUT=${CMAKE_BINARY_DIR}/proofs/eva")
+# WP: the ACSL contracts of include/imcbf/*.h; gated goals must prove, and no goal that
+# proofs/wp/results.txt lists as Valid may stop proving.
+add_test(NAME wp_contracts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/wp/run_wp.sh)
+set_tests_properties(wp_contracts PROPERTIES LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 900
+  ENVIRONMENT "WP_OUT=${CMAKE_BINARY_DIR}/proofs/wp")

@@ -114,6 +114,16 @@ void imcbf_crsf_decoder_init(imcbf_crsf_decoder_t *dec);
  * @param[in] len number of bytes.
  * @return the CRC; 0 if data is NULL.
  */
+/*@ requires valid_data: data == \null || \valid_read(data + (0 .. len - 1));
+    assigns \nothing;
+    behavior null_data:
+      assumes data == \null;
+      ensures zero: \result == 0;
+    behavior bytes:
+      assumes data != \null;
+    complete behaviors;
+    disjoint behaviors;
+*/
 uint8_t imcbf_crc8_dvb_s2(const uint8_t *data, uint32_t len);
 
 /**
@@ -197,6 +207,16 @@ void imcbf_vn_decoder_init(imcbf_vn_decoder_t *dec);
  * @param[in] len number of bytes.
  * @return the CRC; 0 if data is NULL.
  */
+/*@ requires valid_data: data == \null || \valid_read(data + (0 .. len - 1));
+    assigns \nothing;
+    behavior null_data:
+      assumes data == \null;
+      ensures zero: \result == 0;
+    behavior bytes:
+      assumes data != \null;
+    complete behaviors;
+    disjoint behaviors;
+*/
 uint16_t imcbf_crc16_xmodem(const uint8_t *data, uint32_t len);
 
 /**

@@ -138,6 +138,16 @@ imcbf_error_t imcbf_validate_settings(const imcbf_settings_t *s);
  * @param[in] v_perp speed toward the active constraint, m/s (used by (19) only; clamped).
  * @return lambda in [0, 1]; exactly 0 when h_implicit <= 0; 0 if s is NULL.
  */
+/*@ requires valid_settings: s == \null || \valid_read(s);
+    assigns \nothing;
+    ensures lambda_range: 0.0 <= \result <= 1.0;
+    behavior null_settings:
+      assumes s == \null;
+      ensures zero: \result == 0.0;
+    behavior full_backup:
+      assumes s != \null && \is_finite(h_implicit) && h_implicit <= 0.0;
+      ensures zero: \result == 0.0;
+*/
 imcbf_real_t imcbf_regulation(const imcbf_settings_t *s, imcbf_real_t h_implicit, imcbf_real_t v_perp);
 
 #ifdef __cplusplus

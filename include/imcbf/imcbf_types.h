@@ -85,6 +85,8 @@ typedef enum {
  * @param[in] err any value; values outside the enum give a generic message.
  * @return a static NUL-terminated string, never NULL.
  */
+/*@ assigns \nothing;
+    ensures non_null: \result != \null; */
 const char *imcbf_error_message(imcbf_error_t err);
 
 /**
@@ -92,6 +94,8 @@ const char *imcbf_error_message(imcbf_error_t err);
  * @param[in] status any value; values outside the enum give a generic message.
  * @return a static NUL-terminated string, never NULL.
  */
+/*@ assigns \nothing;
+    ensures non_null: \result != \null; */
 const char *imcbf_status_message(imcbf_status_t status);
 
 #ifdef __cplusplus

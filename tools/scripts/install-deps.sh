@@ -7,7 +7,7 @@ need=(cmake gcc g++ make pkg-config libcmocka-dev
 case "${1:-build}" in
   build) ;;
   test) need+=(gcc-arm-none-eabi libnewlib-arm-none-eabi doxygen cppcheck python3-matplotlib clang libclang-rt-14-dev
-              frama-c-base gcovr) ;;  # proofs/ (Frama-C Eva), tools/scripts/coverage.sh
+              frama-c-base why3 z3 gcovr) ;;  # proofs/ (Frama-C Eva, WP), tools/scripts/coverage.sh
   main) need+=(python3-matplotlib) ;;
   *) echo "install-deps.sh: unknown job '$1' (build|test|main)" >&2; exit 2 ;;
 esac
