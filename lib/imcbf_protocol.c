@@ -31,7 +31,7 @@ static void shift_left(uint8_t *buf, uint32_t *len, uint32_t n, uint32_t capacit
     }
     /* k <= *len; written as a comparison so that a non-relational analysis (Frama-C Eva) sees
      * that the difference cannot wrap */
-    *len = (*len > k) ? (*len - k) : 0U;
+    *len = (k < *len) ? ((*len) - k) : 0U;
 }
 
 /* ------------------------------------------------------------------ 11-bit channel packing */
