@@ -59,7 +59,11 @@ for entry in "$@"; do
     reached=$(grep -o '[0-9]* statements reached (out of [0-9]*): [0-9]*% coverage' "$log" | tail -n 1 || true)
     eva_warn=$(sed -n 's/.*by the Eva analyzer: *\([0-9]*\) errors *\([0-9]*\) warnings.*/\1 \2/p' "$log" | tail -n 1)
     # properties that are not proved valid: every csv row except the header (-report-no-proven)
-    open_props=$(( $(wc -l <"$csv") - 1 ))
+    # Contracts written in the public headers (include/imcbf) are WP's to prove: proofs/wp/run_wp.sh
+    # gates or records them; Eva's own unknowns on them are listed, not counted.
+    open_props=$(sed -n '2,$p' "$csv" | awk -F'\t' '$1 != "include/imcbf"' | wc -l)
+    header_props=$(sed -n '2,$p' "$csv" | awk -F'\t' '$1 == "include/imcbf"' | wc -l)
+    [ "$header_props" -gt 0 ] && echo "eva $tag: $header_props header contract clause(s) not proved by Eva (WP's, see proofs/wp/results.txt)"
     [ -z "$alarms" ] && alarms=unparsed
     echo "eva $tag: alarms=$alarms open_properties=$open_props eva_errors_warnings=${eva_warn:-unparsed} ($reached) ${secs}s"
     if [ "$broken" -eq 1 ]; then
