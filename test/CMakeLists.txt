@@ -23,6 +23,10 @@ imcbf_test_exe(test_robust)
 add_test(NAME robust COMMAND test_robust)
 set_tests_properties(robust PROPERTIES LABELS "unit")
 
+imcbf_test_exe(test_paths)
+add_test(NAME paths COMMAND test_paths)
+set_tests_properties(paths PROPERTIES LABELS "unit")
+
 imcbf_test_exe(test_properties)
 add_test(NAME properties COMMAND test_properties)
 set_tests_properties(properties PROPERTIES LABELS "property")

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite: double, float and ASan+UBSan builds under ctest, the Cortex-M7 cross
-# build with zero warnings, the heap check, 60 s of each fuzz target, the planted-bug check and the MISRA check. Exits non-zero on any failure.
+# build with zero warnings, the heap check, 60 s of each fuzz target, the planted-bug check, the
+# MISRA check and the coverage gates; the Frama-C Eva and WP gates run in the default preset's
+# ctest (label proofs). Exits non-zero on any failure.
 # Firmware: the QEMU image (its host comparison is the ctest test qemu) and the Teensy 4.1 image.
 # The benchmark in its short form (tools/bench/run-bench.sh --short).
 set -euo pipefail
@@ -51,4 +53,6 @@ echo "=== planted bug (IMCBF_PLANTED_BUG): the campaign and the invariance fuzze
 bash tools/scripts/planted-bug.sh
 echo "=== MISRA-C:2012 check (cppcheck misra addon, deviations in MISRA.md)"
 bash tools/misra/run_misra.sh
+echo "=== coverage of lib/ by the C tests: gcovr, 100% lines, >= 95% branches (tools/scripts/coverage.sh)"
+bash tools/scripts/coverage.sh
 echo "all test stages passed"
