@@ -317,6 +317,31 @@ static inline void array_to_input(const imcbf_real_t a[IMCBF_QUAD_INPUTS], imcbf
     u->rate[2] = a[3];
 }
 
+/** dst = src, field by field (see quad_predict for why not a struct assignment). */
+static inline void quad_state_copy(imcbf_quad_state_t *dst, const imcbf_quad_state_t *src)
+{
+    uint32_t i;
+    for (i = 0U; i < 3U; i++) {
+        dst->p[i] = src->p[i];
+        dst->v[i] = src->v[i];
+        dst->w[i] = src->w[i];
+    }
+    for (i = 0U; i < 4U; i++) {
+        dst->q[i] = src->q[i];
+    }
+}
+
+/** dst = src, field by field. */
+static inline void quad_scan_copy(quad_fence_scan_t *dst, const quad_fence_scan_t *src)
+{
+    dst->h = src->h;
+    dst->active.kind = src->active.kind;
+    dst->active.index = src->active.index;
+    dst->v_push[0] = src->v_push[0];
+    dst->v_push[1] = src->v_push[1];
+    dst->v_push[2] = src->v_push[2];
+}
+
 /**
  * Simulate from x0 (whose fence scan is s0): optionally one control period with `first`
  * held, then the backup policy (pi with zero-order hold per integrator step) for `steps`
@@ -329,19 +354,22 @@ static void quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, 
 {
     const imcbf_settings_t *set = &f->cfg.settings;
     quad_backup_consts_t k;
-    /* Two slots each for the state and its fence scan; the step writes the other slot and the
-     * pointers swap, so the loop copies no structures (a struct copy is a memcpy call on the M7). */
-    imcbf_quad_state_t xbuf[2];
-    quad_fence_scan_t sbuf[2];
-    imcbf_quad_state_t *x = &xbuf[0];
-    imcbf_quad_state_t *xn = &xbuf[1];
-    quad_fence_scan_t *s = &sbuf[0];
-    quad_fence_scan_t *sn = &sbuf[1];
+    /* The step writes xn/sn, then they are copied field by field into x/s: a struct assignment
+     * is a memcpy call on the M7 (8% of the step), and swapping pointers between two slots
+     * makes Frama-C Eva merge the slots (weak updates), which loses every bound it proves. */
+    imcbf_quad_state_t x_now;
+    imcbf_quad_state_t x_next;
+    quad_fence_scan_t s_now;
+    quad_fence_scan_t s_next;
+    imcbf_quad_state_t *x = &x_now;
+    imcbf_quad_state_t *xn = &x_next;
+    quad_fence_scan_t *s = &s_now;
+    quad_fence_scan_t *sn = &s_next;
     imcbf_real_t t = IMCBF_REAL(0.0);
     uint32_t i;
 
-    xbuf[0] = *x0;
-    sbuf[0] = *s0;
+    quad_state_copy(x, x0);
+    quad_scan_copy(s, s0);
     k.accel_max = f->accel_bound - f->cfg.model.gravity;
     k.tan_tilt = f->tan_tilt;
     imcbf_running_min_init(&res->first);
@@ -356,10 +384,8 @@ static void quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, 
                                                    quad_margin(f, f->coeff_ctrl.dt)),
                               (s->h <= sn->h) ? t : f->coeff_ctrl.dt, (s->h <= sn->h) ? s->active : sn->active);
         t = f->coeff_ctrl.dt;
-        x = &xbuf[1];
-        xn = &xbuf[0];
-        s = &sbuf[1];
-        sn = &sbuf[0];
+        quad_state_copy(x, xn);
+        quad_scan_copy(s, sn);
     }
     res->start = *x;
     if (traj != NULL) {
@@ -368,8 +394,6 @@ static void quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, 
     for (i = 0U; (i < set->steps) && (i < IMCBF_MAX_STEPS); i++) {
         const imcbf_step_coeffs_t *c = (i < set->fine_steps) ? &f->coeff_fine : &f->coeff_step;
         imcbf_quad_input_t u;
-        imcbf_quad_state_t *x_swap = x;
-        quad_fence_scan_t *s_swap = s;
         quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, s->v_push, &u);
         if (plan_out != NULL) {
             input_to_array(&u, &plan_out[i * IMCBF_QUAD_INPUTS]);
@@ -380,10 +404,8 @@ static void quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, 
                               imcbf_interval_bound(s->h, sn->h, quad_dip(f, c, x, xn), quad_margin(f, t + c->dt)),
                               (s->h <= sn->h) ? t : (t + c->dt), (s->h <= sn->h) ? s->active : sn->active);
         t += c->dt;
-        x = xn;
-        xn = x_swap;
-        s = sn;
-        sn = s_swap;
+        quad_state_copy(x, xn);
+        quad_scan_copy(s, sn);
         if (traj != NULL) {
             traj[i + 1U] = *x;
         }

@@ -47,6 +47,7 @@ static void test_integrators(void **state)
         cfg.settings.integrator = integ[k];
         cfg.settings.steps = 40U;
         cfg.settings.fine_steps = 40U; /* 40 x 5 ms = 0.2 s */
+        cfg.settings.fine_step_dt = (imcbf_real_t)0.005;
         assert_int_equal(imcbf_filter_init(&f[k], &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
         assert_int_equal(imcbf_filter_predict(&f[k], &x, traj[k], IMCBF_MAX_STEPS + 1U), IMCBF_OK);
     }

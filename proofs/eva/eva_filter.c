@@ -114,7 +114,10 @@ void eva_filter_misuse(void)
     any_input(&pilot);
     (void)imcbf_validate_config(NULL);
     (void)imcbf_filter_init(NULL, &cfg, plan, 8U);
-    (void)imcbf_filter_init(&blank, &cfg, plan, (uint32_t)Frama_C_interval(0, 879));
+    /* every length shorter than the default configuration needs: init fails, blank stays blank */
+    (void)imcbf_filter_init(&blank, &cfg, plan,
+                            (uint32_t)Frama_C_interval(0, (int)IMCBF_PLAN_BUFFER_LEN(cfg.settings.steps,
+                                                                                     IMCBF_QUAD_INPUTS) - 1));
     (void)imcbf_filter_step(&blank, &x, &pilot, &out, &diag);
     (void)imcbf_filter_step(NULL, &x, &pilot, &out, NULL);
     (void)imcbf_filter_step(&blank, NULL, &pilot, NULL, &diag);

@@ -92,6 +92,31 @@ static uint32_t nav_bytes(const imcbf_quad_state_t *x, uint16_t ins, uint8_t *b)
     return n;
 }
 
+/** A navigation packet whose east velocity is a NaN on the wire, with a correct CRC: the encoder
+ *  refuses non-finite fields, so a sentinel is encoded and its bytes are replaced. */
+static uint32_t nav_bytes_nan_velocity(const imcbf_quad_state_t *x0, uint16_t ins, uint8_t *b)
+{
+    imcbf_quad_state_t x = *x0;
+    const float sentinel = 12345.0f;
+    const uint32_t nan_bits = 0x7FC00000UL;
+    uint8_t pat[4];
+    uint32_t k;
+    x.v[0] = (imcbf_real_t)sentinel;
+    const uint32_t n = nav_bytes(&x, ins, b);
+    memcpy(pat, &sentinel, sizeof pat);
+    for (k = 1U; (k + 4U) <= (n - 2U); k++) {
+        if (memcmp(&b[k], pat, sizeof pat) == 0) {
+            break;
+        }
+    }
+    assert_true((k + 4U) <= (n - 2U));
+    memcpy(&b[k], &nan_bits, sizeof nan_bits);
+    const uint16_t crc = imcbf_crc16_xmodem(&b[1], n - 3U);
+    b[n - 2U] = (uint8_t)(crc >> 8);
+    b[n - 1U] = (uint8_t)(crc & 0xFFU);
+    return n;
+}
+
 static void send_nav(const imcbf_quad_state_t *x, uint32_t t_us)
 {
     uint8_t b[IMCBF_VN_MAX_PACKET];
@@ -534,11 +559,14 @@ static void test_row_bad_nav(void **state)
     assert_int_equal(k.nav_rejected, 1U);
     assert_int_equal(imcbf_app_poll(&app, 1000 + acfg.nav_stale_us + 1), IMCBF_OK);
     assert_int_equal(cap.stale_tels, 1U);
-    /* a non-finite state from the sensor: the library rejects it (hold), the app stays defined */
-    x.v[0] = (imcbf_real_t)NAN;
-    send_nav(&x, 6000);
-    assert_int_equal(cap.tel.status, IMCBF_STATUS_REJECTED_HOLD);
-    assert_int_equal(cap.tel.error, IMCBF_ERR_NONFINITE_STATE);
+    /* a NaN velocity on the wire (correct CRC): the decoder drops the packet, so no step runs on
+     * it and the app stays defined (the filter never sees a non-finite measurement) */
+    const uint32_t tels_before = cap.tels;
+    n = nav_bytes_nan_velocity(&x, 0x0006, b);
+    assert_int_equal(imcbf_app_nav_bytes(&app, b, n, 6000), IMCBF_OK);
+    assert_int_equal(cap.tels, tels_before);
+    imcbf_app_counters(&app, &k);
+    assert_int_equal(k.nav_packets, 1U);
 }
 
 /** Row 8: corrupted receiver bytes: no frame from garbage, resynchronisation after an idle gap. */
@@ -615,9 +643,9 @@ static void test_random_input(void **state)
             const double pick = cl_uniform(&rng);
             x.p[0] = (imcbf_real_t)((cl_uniform(&rng) - 0.5) * 200.0);
             x.v[0] = (imcbf_real_t)((cl_uniform(&rng) - 0.5) * 80.0);
-            if (pick < 0.1) x.v[1] = (imcbf_real_t)NAN;
             if (pick > 0.9) x.q[0] = (imcbf_real_t)5.0;
-            const uint32_t n = nav_bytes(&x, (uint16_t)(cl_uniform(&rng) < 0.9 ? 6 : 5), b);
+            const uint16_t ins = (uint16_t)(cl_uniform(&rng) < 0.9 ? 6 : 5);
+            const uint32_t n = (pick < 0.1) ? nav_bytes_nan_velocity(&x, ins, b) : nav_bytes(&x, ins, b);
             assert_int_equal(imcbf_app_nav_bytes(&app, b, n, t), IMCBF_OK);
         } else if (r < 0.3) {
             /* a valid receiver frame with random channels and flags */
