@@ -28,6 +28,38 @@ static void hover_pilot(const imcbf_filter_t *f, imcbf_quad_input_t *u)
                       ? (imcbf_real_t)0.0 : (imcbf_real_t)0.3156;
 }
 
+/* ------------------------------------------------------------ plan following */
+
+/** A fine-then-coarse schedule (not the default since the 100 x 30 ms schedule): when the
+ *  check fails right after a passed one, the stored plan is followed from its fine part. */
+static void test_plan_follow_fine_schedule(void **state)
+{
+    (void)state;
+    static imcbf_filter_t f;
+    imcbf_config_t cfg;
+    imcbf_quad_state_t x;
+    imcbf_quad_input_t pilot;
+    imcbf_quad_input_t out;
+    imcbf_diagnostics_t d;
+    imcbf_default_config(&cfg);
+    cfg.settings.steps = 110U;
+    cfg.settings.fine_steps = 40U;
+    cfg.settings.fine_step_dt = (imcbf_real_t)0.005;
+    cfg.settings.step_dt = (imcbf_real_t)0.04;
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+    level_state(&x, 0.0, 0.0, 50.0, 0.0);
+    hover_pilot(&f, &pilot);
+    assert_int_equal(imcbf_filter_step(&f, &x, &pilot, &out, &d), IMCBF_OK);
+    assert_int_equal(d.certified, 1U);
+    /* the measurement jumps to 1 m from the +x wall at 40 m/s: no candidate can pass */
+    level_state(&x, 49.0, 0.0, 50.0, 40.0);
+    assert_int_equal(imcbf_filter_step(&f, &x, &pilot, &out, &d), IMCBF_OK);
+    assert_true(d.h_implicit < (imcbf_real_t)0.0);
+    assert_int_equal(d.certified, 1U); /* the plan of the first step, its second control period */
+    assert_true(d.lambda == (imcbf_real_t)0.0);
+    assert_true((out.throttle >= cfg.model.throttle_min) && (out.throttle <= cfg.model.throttle_max));
+}
+
 /* ------------------------------------------------------------ integrators */
 
 /** Euler, RK4 and LAG_EXACT predictions of the same backup flow agree over a short horizon,
@@ -728,6 +760,7 @@ static void test_null_arguments_engines(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_plan_follow_fine_schedule),
         cmocka_unit_test(test_integrators),
         cmocka_unit_test(test_paper_box_filter),
         cmocka_unit_test(test_cylinder_filter),

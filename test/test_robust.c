@@ -454,6 +454,17 @@ static void test_monitor(void **state)
     imcbf_config_t bad = cfg;
     bad.settings.model_error_accel = (imcbf_real_t)NAN;
     assert_int_equal(imcbf_monitor_init(&mon, &bad), IMCBF_ERR_INVALID_SETTINGS);
+    /* a valid configuration whose control period (0.2 s) is longer than the one-period
+     * prediction allows (IMCBF_LATENCY_MAX_DELAY_S) */
+    imcbf_config_t slow = cfg;
+    slow.settings.control_period = (imcbf_real_t)0.2;
+    slow.settings.step_dt = (imcbf_real_t)0.2;
+    slow.settings.fine_step_dt = (imcbf_real_t)0.2;
+    slow.settings.fine_steps = 0U;
+    slow.settings.steps = 15U;
+    slow.model.body_rate_limit = (imcbf_real_t)10.0;
+    assert_int_equal(imcbf_validate_config(&slow), IMCBF_OK);
+    assert_int_equal(imcbf_monitor_init(&mon, &slow), IMCBF_ERR_INVALID_SETTINGS);
     memset(&mon, 0, sizeof(mon));
     assert_int_equal(imcbf_monitor_update(&mon, &x, &u), IMCBF_ERR_NOT_INITIALISED);
     assert_int_equal(imcbf_monitor_init(&mon, &cfg), IMCBF_OK);
