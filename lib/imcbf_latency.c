@@ -15,49 +15,6 @@
 /** Largest difference of two times of the clock that is taken as "later", us. */
 #define LATENCY_HALF_RANGE_US (0x80000000UL)
 
-static void latency_axpy(imcbf_quad_state_t *out, const imcbf_quad_state_t *x, imcbf_real_t a,
-                       const imcbf_quad_state_t *d)
-{
-    uint32_t i;
-    for (i = 0U; i < 3U; i++) {
-        out->p[i] = x->p[i] + (a * d->p[i]);
-        out->v[i] = x->v[i] + (a * d->v[i]);
-        out->w[i] = x->w[i] + (a * d->w[i]);
-    }
-    for (i = 0U; i < 4U; i++) {
-        out->q[i] = x->q[i] + (a * d->q[i]);
-    }
-}
-
-/** x += h/6 (k1 + 2 k2 + 2 k3 + k4), in place. */
-static void rk4_step(const imcbf_quad_model_t *m, imcbf_real_t h, const imcbf_quad_input_t *u, imcbf_quad_state_t *x)
-{
-    imcbf_quad_state_t k1;
-    imcbf_quad_state_t k2;
-    imcbf_quad_state_t k3;
-    imcbf_quad_state_t k4;
-    imcbf_quad_state_t tmp;
-    imcbf_quad_state_t sum;
-    const imcbf_real_t h2 = h * IMCBF_REAL(0.5);
-    uint32_t i;
-    (void)imcbf_quad_derivative(m, x, u, &k1);
-    latency_axpy(&tmp, x, h2, &k1);
-    (void)imcbf_quad_derivative(m, &tmp, u, &k2);
-    latency_axpy(&tmp, x, h2, &k2);
-    (void)imcbf_quad_derivative(m, &tmp, u, &k3);
-    latency_axpy(&tmp, x, h, &k3);
-    (void)imcbf_quad_derivative(m, &tmp, u, &k4);
-    for (i = 0U; i < 3U; i++) {
-        sum.p[i] = k1.p[i] + (IMCBF_REAL(2.0) * (k2.p[i] + k3.p[i])) + k4.p[i];
-        sum.v[i] = k1.v[i] + (IMCBF_REAL(2.0) * (k2.v[i] + k3.v[i])) + k4.v[i];
-        sum.w[i] = k1.w[i] + (IMCBF_REAL(2.0) * (k2.w[i] + k3.w[i])) + k4.w[i];
-    }
-    for (i = 0U; i < 4U; i++) {
-        sum.q[i] = k1.q[i] + (IMCBF_REAL(2.0) * (k2.q[i] + k3.q[i])) + k4.q[i];
-    }
-    latency_axpy(x, x, h / IMCBF_REAL(6.0), &sum);
-}
-
 static void normalise_q(imcbf_quad_state_t *x)
 {
     const imcbf_real_t n2 = (x->q[0] * x->q[0]) + (x->q[1] * x->q[1]) + (x->q[2] * x->q[2]) + (x->q[3] * x->q[3]);
@@ -79,7 +36,9 @@ static void hold(const imcbf_quad_model_t *m, const imcbf_quad_input_t *u, imcbf
     if (n > 0U) {
         const imcbf_real_t h = duration / (imcbf_real_t)n;
         for (i = 0U; (i < n) && (i < LATENCY_MAX_SUBSTEPS); i++) {
-            rk4_step(m, h, u, x);
+            imcbf_quad_state_t xn;
+            quad_step_rk4(m, h, x, u, &xn);
+            *x = xn;
         }
         normalise_q(x);
     }
