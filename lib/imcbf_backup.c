@@ -16,8 +16,12 @@ void imcbf_backup_default_config(imcbf_backup_config_t *cfg)
         cfg->push_distance = IMCBF_REAL(1.0);
         cfg->push_gain = IMCBF_REAL(1.0);
         cfg->push_speed_max = IMCBF_REAL(1.0);
-        cfg->velocity_gain = IMCBF_REAL(4.0);
-        cfg->attitude_gain = IMCBF_REAL(12.0);
+        /* kv = 8 1/s, k_att = 18: the stop from 32 m/s takes ~0.5 s after the flip and ends
+         * within the 1.8 s horizon; the paper-like kv = 4, k_att = 12 braked ~30% longer.
+         * k_att above ~20 costs onboard accuracy (0.024 m at 25 against 0.012 m at 18, max
+         * |h_I error| on the standard states) for no shorter stop. */
+        cfg->velocity_gain = IMCBF_REAL(8.0);
+        cfg->attitude_gain = IMCBF_REAL(18.0);
         cfg->tilt_max = IMCBF_REAL(1.4835298641951802); /* 85 deg */
         cfg->min_vertical_accel = IMCBF_REAL(2.0);
         cfg->eps = IMCBF_REAL(0.1);

@@ -11,23 +11,28 @@
 void imcbf_default_settings(imcbf_settings_t *s)
 {
     if (s != NULL) {
-        /* LAG_EXACT on 100 uniform steps of 30 ms: T = 3.0 s. Chosen by `imcbf accuracy` (CVODE
-         * rtol 1e-10 on the same sampled backup policy, 1,000 standard states, seed 2022): max
-         * |h_I error| 0.0084 m (0.0006 m for the fence part), against 0.0130 m for the earlier
-         * 40 x 5 ms + 70 x 40 ms schedule with 10% more steps (seed 7: 0.021 m against 0.036 m),
-         * and 11.5 m for the paper's Euler 100 x 30 ms. The fine start did not pay: the rate lag
-         * is solved exactly, so short steps only resample the backup policy more often. */
+        /* LAG_EXACT on 60 uniform steps of 30 ms: T = 1.8 s. The horizon only has to cover the
+         * backup's stop (about 1.2 s from 44 m/s with the default gains); a shorter one both halves
+         * the step's cost and keeps the robust tube (issue 9), which grows with the horizon, small:
+         * on paper-horizontal with the truth plant and margins the closest approach is 0.41 m
+         * against 2.38 m with T = 3 s. Accuracy from `imcbf accuracy` (CVODE rtol 1e-10 on the
+         * same sampled backup policy, standard states): see docs/user-guide.md and the commit
+         * that set these defaults. The rate lag is solved exactly, so short steps would only
+         * resample the backup policy more often; a fine start did not pay. */
         s->integrator = IMCBF_INTEGRATOR_LAG_EXACT;
-        s->steps = 100U;
+        s->steps = 60U;
         s->fine_steps = 0U;
         s->fine_step_dt = IMCBF_REAL(0.03);
         s->step_dt = IMCBF_REAL(0.03);
         s->control_period = IMCBF_REAL(0.0025);
         s->mode = IMCBF_MODE_CERTIFIED;
-        s->regulation = IMCBF_REGULATION_EXP_VPERP;
-        /* beta = 2 1/s: on paper-horizontal the closest approach is 8 cm with lambda > 0
-         * throughout (beta 10: 2 cm and lambda = 0 at the wall; beta 1: 25 cm). */
-        s->beta = IMCBF_REAL(2.0);
+        /* (10) with beta = 10 1/m: lambda stays above 0.99 until h_I < 0.46 m, then the backup
+         * takes over within a few periods. On paper-horizontal the braking distance is 1.46 times
+         * the time-optimal one, against 3.95 for (19) with beta = 2 1/s, which starts blending
+         * ~34 m out at 115 km/h (h_I / v_perp is small at speed). Cost: lambda reaches 0 during
+         * the flip (the filter takes full authority), where (19) kept lambda >= 0.11. */
+        s->regulation = IMCBF_REGULATION_EXP;
+        s->beta = IMCBF_REAL(10.0);
         s->v_perp_min = IMCBF_REAL(1.0);
         s->v_perp_max = IMCBF_REAL(60.0);
         s->passthrough_tol = IMCBF_REAL(1.0e-4);

@@ -313,12 +313,18 @@ static inline void quad_backup(const imcbf_quad_model_t *m, const imcbf_backup_c
     for (i = 0U; i < 3U; i++) {
         a[i] = -b->velocity_gain * (x->v[i] - v_d[i]);
     }
-    /* Vertical first (altitude is held), then the tilt and thrust limits on the horizontal. */
+    /* Vertical first (altitude is held), then the tilt and thrust limits on the horizontal.
+     * The tilt limit is taken on max(a_z, g), not on a_z: while the vertical loop asks for less
+     * than gravity (killing a climb) the horizontal part keeps g tan(tilt_max), so braking keeps
+     * the thrust left after the vertical part instead of collapsing to min_vertical_accel
+     * tan(tilt_max). The thrust axis may then tilt beyond tilt_max, up to
+     * atan(accel_max / min_vertical_accel), and gravity brakes the climb. On paper-horizontal
+     * this shortens the backup's stop from 32 m/s from 12.2 m to 10.0 m (time-optimal: 8.6 m). */
     a[2] = imcbf_clamp(a[2] + m->gravity, b->min_vertical_accel, k->accel_max);
     {
         const imcbf_real_t ah = IMCBF_SQRT((a[0] * a[0]) + (a[1] * a[1]));
         const imcbf_real_t room = imcbf_max((k->accel_max * k->accel_max) - (a[2] * a[2]), IMCBF_REAL(0.0));
-        const imcbf_real_t ah_lim = imcbf_min(a[2] * k->tan_tilt, IMCBF_SQRT(room));
+        const imcbf_real_t ah_lim = imcbf_min(imcbf_max(a[2], m->gravity) * k->tan_tilt, IMCBF_SQRT(room));
         const imcbf_real_t sc = imcbf_min(IMCBF_REAL(1.0), ah_lim / imcbf_max(ah, IMCBF_TINY));
         a[0] *= sc;
         a[1] *= sc;

@@ -344,8 +344,9 @@ static void test_settings(void **state)
     imcbf_default_settings(NULL);
     assert_int_equal(imcbf_validate_settings(&s), IMCBF_OK);
     assert_int_equal(imcbf_validate_settings(NULL), IMCBF_ERR_NULL_POINTER);
-    /* about 3 s horizon */
-    assert_true(fabs((double)s.fine_step_dt * s.fine_steps + (double)s.step_dt * (s.steps - s.fine_steps) - 3.0) < 1e-6);
+    /* 1.8 s horizon (60 x 30 ms) */
+    assert_true(fabs((double)s.fine_step_dt * s.fine_steps + (double)s.step_dt * (s.steps - s.fine_steps) - 1.8) < 1e-6);
+    assert_true(s.regulation == IMCBF_REGULATION_EXP);
     s.fine_steps = s.steps + 1U;
     assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
     imcbf_default_settings(&s);
@@ -388,7 +389,9 @@ static void test_regulation(void **state)
     assert_true(imcbf_regulation(&s, (imcbf_real_t)INFINITY, (imcbf_real_t)10.0) == (imcbf_real_t)0.0);
     assert_true(imcbf_regulation(NULL, (imcbf_real_t)1.0, (imcbf_real_t)1.0) == (imcbf_real_t)0.0);
     assert_true(imcbf_regulation(&s, (imcbf_real_t)1e6, (imcbf_real_t)10.0) == (imcbf_real_t)1.0);
-    /* (19): 1 - exp(-beta h / v) */
+    /* (19): 1 - exp(-beta h / v), with the paper-like beta = 2 1/s */
+    s.regulation = IMCBF_REGULATION_EXP_VPERP;
+    s.beta = (imcbf_real_t)2.0;
     const double l = (double)imcbf_regulation(&s, (imcbf_real_t)2.0, (imcbf_real_t)20.0);
     assert_true(fabs(l - (1.0 - exp(-(double)s.beta * 2.0 / 20.0))) < 1e-6);
     /* v_perp clamped to [1, 60] */
@@ -398,8 +401,10 @@ static void test_regulation(void **state)
                 imcbf_regulation(&s, (imcbf_real_t)1.0, (imcbf_real_t)60.0));
     assert_true(imcbf_regulation(&s, (imcbf_real_t)1.0, (imcbf_real_t)NAN) ==
                 imcbf_regulation(&s, (imcbf_real_t)1.0, (imcbf_real_t)60.0));
-    /* (10) ignores v_perp */
-    s.regulation = IMCBF_REGULATION_EXP;
+    /* (10), the default, ignores v_perp */
+    imcbf_default_settings(&s);
+    assert_true(imcbf_regulation(&s, (imcbf_real_t)0.2, (imcbf_real_t)33.0) ==
+                imcbf_regulation(&s, (imcbf_real_t)0.2, (imcbf_real_t)3.0));
     assert_true(fabs((double)imcbf_regulation(&s, (imcbf_real_t)0.2, (imcbf_real_t)33.0) - (1.0 - exp(-0.2 * (double)s.beta))) < 1e-6);
     /* pass-through: exactly 1 once exp(-x) < tol */
     s.passthrough_tol = (imcbf_real_t)1e-3;

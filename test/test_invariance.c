@@ -36,18 +36,22 @@ static int run_quad(imcbf_mode_t mode, unsigned long runs, uint64_t seed, summar
     imcbf_default_config(&cfg);
     cfg.settings.mode = mode;
     if (mode == IMCBF_MODE_PAPER) {
-        /* The paper's configuration: explicit Euler, 100 x 30 ms. The paper mode has no
+        /* The paper's configuration: explicit Euler, 100 x 30 ms, regulation (19). The paper mode has no
          * sampled-data guarantee; it stays inside the fence only with an integration margin that
-         * covers Euler's error. Measured on this campaign (seed 1, 10,000 runs): margin 0.1 m ->
-         * 2 violating runs (worst h = -0.59 m); 0.3 m -> none (min h 0.059 m). With the accurate
-         * default RK4 schedule and 0.02 m, 130 of 2,000 runs violate (worst -0.16 m): that is
-         * the sampling effect the certified mode removes. IMCBF_PAPER_MARGIN overrides 0.3. */
+         * covers Euler's error. Measured on this campaign (seed 1, 3,000 runs) with the default
+         * backup (kv = 8, k_att = 18, tilt beyond tilt_max while braking a climb): margin 0.3 m ->
+         * 1 violating run (worst h = -0.12 m); 0.5 m -> 3 runs (-0.17 m); 0.8 m -> none (min h
+         * 0.17 m). (With the earlier kv = 4, k_att = 12 backup 0.3 m sufficed on 10,000 runs.)
+         * That is the sampling and integration effect the certified mode removes.
+         * IMCBF_PAPER_MARGIN overrides 0.8. */
         const char *margin = getenv("IMCBF_PAPER_MARGIN");
         cfg.settings.integrator = IMCBF_INTEGRATOR_EULER;
+        cfg.settings.regulation = IMCBF_REGULATION_EXP_VPERP; /* (19) with beta = 2 1/s */
+        cfg.settings.beta = (imcbf_real_t)2.0;
         cfg.settings.steps = 100U;
         cfg.settings.fine_steps = 0U;
         cfg.settings.step_dt = (imcbf_real_t)0.03;
-        cfg.settings.integration_margin = (imcbf_real_t)((margin != NULL) ? atof(margin) : 0.3);
+        cfg.settings.integration_margin = (imcbf_real_t)((margin != NULL) ? atof(margin) : 0.8);
     }
     /* A small fence so that the walls are always within reach. */
     if (cl_envelope_fence(&cfg.fence) != IMCBF_OK ||

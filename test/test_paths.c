@@ -168,7 +168,7 @@ static void test_cylinder_filter(void **state)
     assert_int_equal(imcbf_fence_add_cylinder(&cfg.fence, axis, (imcbf_real_t)2.0), IMCBF_OK);
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
     imcbf_quad_state_t x;
-    level_state(&x, 4.0, 0.0, 10.0, 10.0);
+    level_state(&x, 4.0, 0.0, 10.0, 15.0); /* 4 m out at 15 m/s: the stop takes ~4.4 m */
     imcbf_real_t h;
     imcbf_diagnostics_t d;
     assert_int_equal(imcbf_filter_evaluate(&f, &x, &h, &d), IMCBF_OK);

@@ -9,8 +9,10 @@
  * units: v_d,i = -push_gain (delta - h_i) sign(p_i - c_i).
  *
  * Tracking: an SE(3) geometric velocity controller after Lee et al. The desired thrust
- * acceleration a_d = -kv (v - v_d) + g e3 has its vertical part kept >= min_vertical_accel,
- * * its tilt from e3 limited to tilt_max and its norm to a_T(throttle_max). The body rate rotates
+ * acceleration a_d = -kv (v - v_d) + g e3 has its vertical part a_z kept >= min_vertical_accel,
+ * its horizontal part limited to max(a_z, g) tan(tilt_max) (so the tilt from e3 is <= tilt_max
+ * unless the vertical loop asks for less than g, i.e. is braking a climb) and its norm to
+ * a_T(throttle_max). The body rate rotates
  * the thrust axis b3 = R e3 toward b3_d = a_d / |a_d|: w_world = k_att (b3 x b3_d), saturated
  * to the unit vector beyond 90 degrees of error; w_des = R^T w_world (zero yaw rate), clamped to U.
  * Throttle: a_T^-1(a_d . b3), clamped to U. No trigonometry, every division guarded.
@@ -35,9 +37,9 @@ typedef struct {
     imcbf_real_t push_gain;         /**< Push-off gain, 1/s. Default 1. Must satisfy
                                          push_gain * push_distance > eps (S_B invariance). */
     imcbf_real_t push_speed_max;    /**< |v_d| <= this, m/s. Default 1. */
-    imcbf_real_t velocity_gain;     /**< kv, 1/s. Default 4. */
-    imcbf_real_t attitude_gain;     /**< k_att, rad/s per unit of |b3 x b3_d|. Default 12. */
-    imcbf_real_t tilt_max;          /**< Tilt limit of the thrust axis from e3, rad, in (0, pi/2). Default 85 deg. */
+    imcbf_real_t velocity_gain;     /**< kv, 1/s. Default 8. */
+    imcbf_real_t attitude_gain;     /**< k_att, rad/s per unit of |b3 x b3_d|. Default 18. */
+    imcbf_real_t tilt_max;          /**< Tilt limit of a_d from e3 while a_z >= g, rad, in (0, pi/2). Default 85 deg. */
     imcbf_real_t min_vertical_accel; /**< Lower bound on the vertical part of a_d, m/s^2 (> 0). Default 2. */
     imcbf_real_t eps;               /**< eps of (18), m/s. Default 0.1. */
     imcbf_real_t backup_set_weight; /**< Weight of h_B, s (units of h per m/s). Default 50. */

@@ -51,7 +51,7 @@ typedef enum {
 typedef struct {
     imcbf_integrator_t integrator; /**< Backup-flow integrator. Default LAG_EXACT. */
     uint32_t steps;                /**< Integrator steps over the horizon (fine ones included),
-                                        1..IMCBF_MAX_STEPS. Default 100. */
+                                        1..IMCBF_MAX_STEPS. Default 60. */
     uint32_t fine_steps;           /**< The first fine_steps steps have length fine_step_dt (for a fast
                                         start; unused by default), 0..steps. Default 0. */
     imcbf_real_t fine_step_dt;     /**< Length of a fine step, s; an integer multiple of control_period.
@@ -59,11 +59,11 @@ typedef struct {
     imcbf_real_t step_dt;          /**< Length of the other steps, s; an integer multiple of
                                         control_period. Default 0.03. The horizon is
                                         T = fine_steps fine_step_dt + (steps - fine_steps) step_dt
-                                        (default 100 x 0.03 s = 3.0 s). */
+                                        (default 60 x 0.03 s = 1.8 s). */
     imcbf_real_t control_period;   /**< Period of imcbf_*_step calls (zero-order hold), s. Default 0.0025 (400 Hz). */
     imcbf_mode_t mode;             /**< Default IMCBF_MODE_CERTIFIED. */
-    imcbf_regulation_t regulation; /**< Default IMCBF_REGULATION_EXP_VPERP (quadrotor). */
-    imcbf_real_t beta;             /**< Regulation gain (> 0). Default 2 (1/s for (19)). */
+    imcbf_regulation_t regulation; /**< Default IMCBF_REGULATION_EXP. */
+    imcbf_real_t beta;             /**< Regulation gain (> 0). Default 10 (1/m for (10) on a distance-form fence). */
     imcbf_real_t v_perp_min;       /**< Lower clamp of v_perp in (19), m/s (> 0). Default 1. */
     imcbf_real_t v_perp_max;       /**< Upper clamp of v_perp in (19), m/s. Default 60. */
     imcbf_real_t passthrough_tol;  /**< lambda is set to exactly 1 when exp(-beta h_I+ / v) < this,

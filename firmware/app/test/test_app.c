@@ -417,8 +417,8 @@ static void test_row_rx_failsafe_freefall(void **state)
     setup_app(IMCBF_APP_RX_SBUS, 1);
     imcbf_rc_frame_t f, out;
     imcbf_quad_state_t x;
-    cl_level_state(&x, 0.0, 0.0, 3.0);
-    x.v[2] = (imcbf_real_t)-12.0; /* falling toward the 0.5 m floor */
+    cl_level_state(&x, 0.0, 0.0, 1.5);
+    x.v[2] = (imcbf_real_t)-12.0; /* 1 m above the 0.5 m floor at 12 m/s: the stop needs ~1 m */
     sticks(&f, 0.3, 0.0, 0.0, 0.0, 1, 1);
     send_rx(&f, 1000);
     f.failsafe = 1;
