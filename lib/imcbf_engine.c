@@ -133,7 +133,7 @@ void imcbf_plan_clear(imcbf_plan_t *plan)
 imcbf_real_t *imcbf_plan_scratch(const imcbf_plan_t *plan)
 {
     const uint32_t half = (plan->active_half == 0U) ? 1U : 0U;
-    return &plan->buffer[half * plan->steps * plan->inputs];
+    return &plan->buffer[(size_t)half * plan->steps * plan->inputs];
 }
 
 void imcbf_plan_commit(imcbf_plan_t *plan)
@@ -153,7 +153,7 @@ uint32_t imcbf_plan_follow(imcbf_plan_t *plan, imcbf_real_t *u)
                                  : (plan->fine_steps + ((plan->elapsed - fine_periods) /
                                                         ((plan->periods_per_step > 0U) ? plan->periods_per_step : 1U)));
     if ((plan->valid != 0U) && (segment < plan->steps)) {
-        const imcbf_real_t *src = &plan->buffer[((plan->active_half * plan->steps) + segment) * plan->inputs];
+        const imcbf_real_t *src = &plan->buffer[(((size_t)plan->active_half * plan->steps) + segment) * plan->inputs];
         uint32_t i;
         for (i = 0U; (i < plan->inputs) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
             u[i] = src[i];
@@ -184,14 +184,12 @@ imcbf_status_t imcbf_decide_status(uint32_t state_ok, uint32_t pilot_ok, uint32_
         st = IMCBF_STATUS_REJECTED_HOLD;
     } else if (pilot_ok == 0U) {
         st = IMCBF_STATUS_REJECTED_BACKUP;
-    } else if (candidate_applied == 0U) {
-        st = IMCBF_STATUS_BACKUP;
-    } else if (lambda >= IMCBF_REAL(1.0)) {
+    } else if ((candidate_applied != 0U) && (lambda >= IMCBF_REAL(1.0))) {
         st = IMCBF_STATUS_PASSIVE;
-    } else if (lambda > IMCBF_REAL(0.0)) {
+    } else if ((candidate_applied != 0U) && (lambda > IMCBF_REAL(0.0))) {
         st = IMCBF_STATUS_BLENDED;
     } else {
-        st = IMCBF_STATUS_BACKUP;
+        st = IMCBF_STATUS_BACKUP; /* the candidate was not applied, or lambda <= 0 */
     }
     return st;
 }

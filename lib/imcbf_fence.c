@@ -57,8 +57,8 @@ imcbf_error_t imcbf_fence_set_box(imcbf_fence_t *fence, const imcbf_real_t lo[3]
             fence_clear(fence);
             for (i = 0U; i < 3U; i++) {
                 /* +axis face: p_i <= hi_i ; -axis face: -p_i <= -lo_i */
-                set_halfspace(&fence->halfspaces[2U * i], i, IMCBF_REAL(1.0), hi[i]);
-                set_halfspace(&fence->halfspaces[(2U * i) + 1U], i, IMCBF_REAL(-1.0), -lo[i]);
+                set_halfspace(&fence->halfspaces[(size_t)2U * i], i, IMCBF_REAL(1.0), hi[i]);
+                set_halfspace(&fence->halfspaces[((size_t)2U * i) + 1U], i, IMCBF_REAL(-1.0), -lo[i]);
             }
             fence->n_halfspaces = 6U;
             err = IMCBF_OK;

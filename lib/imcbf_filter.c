@@ -346,7 +346,7 @@ static void quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, 
         imcbf_quad_input_t u;
         quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, s->v_push, &u);
         if (plan_out != NULL) {
-            input_to_array(&u, &plan_out[i * IMCBF_QUAD_INPUTS]);
+            input_to_array(&u, &plan_out[(size_t)i * IMCBF_QUAD_INPUTS]);
         }
         res->limit_hit |= quad_step(f, c, x, &u, xn);
         quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xn->p, sn);

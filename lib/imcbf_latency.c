@@ -142,7 +142,7 @@ imcbf_error_t imcbf_latency_predict(const imcbf_latency_t *lat, const imcbf_quad
         if ((err == IMCBF_OK) && (lat->delay_us > 0U)) {
             const uint32_t oldest = (lat->head + IMCBF_LATENCY_CAPACITY - lat->count) % IMCBF_LATENCY_CAPACITY;
             const uint32_t newest = (lat->head + IMCBF_LATENCY_CAPACITY - 1U) % IMCBF_LATENCY_CAPACITY;
-            if (lat->count == 0U) {
+            if (lat->count == 0U) { /* NOLINT(bugprone-branch-clone): MISRA.md T3 */
                 err = IMCBF_ERR_BUFFER_TOO_SMALL;
             } else if ((t_now_us - lat->time_us[newest]) >= LATENCY_HALF_RANGE_US) {
                 err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;

@@ -206,9 +206,9 @@ imcbf_error_t imcbf_crsf_push(imcbf_crsf_decoder_t *dec, uint8_t byte, imcbf_rc_
         for (pass = 0U; (pass < IMCBF_CRSF_MAX_FRAME) && (dec->len > 0U); pass++) {
             uint32_t drop = 0U;
             const uint32_t flen = (uint32_t)dec->buf[1]; /* meaningful once len >= 2 */
-            if (crsf_address_ok(dec->buf[0]) == 0U) {
+            if (crsf_address_ok(dec->buf[0]) == 0U) { /* NOLINT(bugprone-branch-clone): MISRA.md T3 */
                 drop = 1U;
-            } else if (dec->len < 2U) {
+            } else if (dec->len < 2U) { /* NOLINT(bugprone-branch-clone): MISRA.md T3 */
                 /* a possible frame start, length byte not yet received */
             } else if ((flen < CRSF_MIN_LEN) || (flen > CRSF_MAX_LEN)) {
                 drop = 1U;
@@ -376,19 +376,19 @@ static uint32_t vn_decode_common(const uint8_t *payload, uint32_t payload_len, u
                 /* wire order x, y, z, w (scalar last) -> [w, x, y, z] */
                 pk->quaternion[0] = le_f32(&f[12], &finite);
                 for (i = 0U; i < 3U; i++) {
-                    pk->quaternion[i + 1U] = le_f32(&f[4U * i], &finite);
+                    pk->quaternion[i + 1U] = le_f32(&f[(size_t)4U * i], &finite);
                 }
             } else if (bit == (uint32_t)IMCBF_VN_ANGULAR_RATE) {
                 for (i = 0U; i < 3U; i++) {
-                    pk->angular_rate[i] = le_f32(&f[4U * i], &finite);
+                    pk->angular_rate[i] = le_f32(&f[(size_t)4U * i], &finite);
                 }
             } else if (bit == (uint32_t)IMCBF_VN_POSITION) {
                 for (i = 0U; i < 3U; i++) {
-                    pk->position_lla[i] = le_f64(&f[8U * i], &finite);
+                    pk->position_lla[i] = le_f64(&f[(size_t)8U * i], &finite);
                 }
             } else if (bit == (uint32_t)IMCBF_VN_VELOCITY) {
                 for (i = 0U; i < 3U; i++) {
-                    pk->velocity_ned[i] = le_f32(&f[4U * i], &finite);
+                    pk->velocity_ned[i] = le_f32(&f[(size_t)4U * i], &finite);
                 }
             } else if (bit == (uint32_t)IMCBF_VN_INS_STATUS) {
                 pk->ins_status = (uint16_t)((uint32_t)f[0] | ((uint32_t)f[1] << 8U));
@@ -544,24 +544,24 @@ imcbf_error_t imcbf_vn_encode_common(const imcbf_vn_common_t *packet, uint8_t *o
                         put_u32(&f[4], (uint32_t)(packet->time_startup_ns >> 32U));
                     } else if (bit == (uint32_t)IMCBF_VN_QUATERNION) {
                         for (i = 0U; i < 3U; i++) {
-                            put_f32(&f[4U * i], packet->quaternion[i + 1U]);
+                            put_f32(&f[(size_t)4U * i], packet->quaternion[i + 1U]);
                         }
                         put_f32(&f[12], packet->quaternion[0]);
                     } else if (bit == (uint32_t)IMCBF_VN_ANGULAR_RATE) {
                         for (i = 0U; i < 3U; i++) {
-                            put_f32(&f[4U * i], packet->angular_rate[i]);
+                            put_f32(&f[(size_t)4U * i], packet->angular_rate[i]);
                         }
                     } else if (bit == (uint32_t)IMCBF_VN_POSITION) {
                         for (i = 0U; i < 3U; i++) {
                             uint64_t bits;
                             /* cppcheck-suppress misra-c2012-21.15 ; MISRA.md D6: IEEE-754 bits to the wire */
                             (void)memcpy(&bits, &packet->position_lla[i], sizeof(bits));
-                            put_u32(&f[8U * i], (uint32_t)(bits & 0xFFFFFFFFU));
-                            put_u32(&f[(8U * i) + 4U], (uint32_t)(bits >> 32U));
+                            put_u32(&f[(size_t)8U * i], (uint32_t)(bits & 0xFFFFFFFFU));
+                            put_u32(&f[((size_t)8U * i) + 4U], (uint32_t)(bits >> 32U));
                         }
                     } else if (bit == (uint32_t)IMCBF_VN_VELOCITY) {
                         for (i = 0U; i < 3U; i++) {
-                            put_f32(&f[4U * i], packet->velocity_ned[i]);
+                            put_f32(&f[(size_t)4U * i], packet->velocity_ned[i]);
                         }
                     } else if (bit == (uint32_t)IMCBF_VN_INS_STATUS) {
                         f[0] = (uint8_t)(packet->ins_status & 0xFFU);

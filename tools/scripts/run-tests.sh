@@ -5,6 +5,7 @@
 # ctest (label proofs). Exits non-zero on any failure.
 # Firmware: the QEMU image (its host comparison is the ctest test qemu) and the Teensy 4.1 image.
 # The benchmark in its short form (tools/bench/run-bench.sh --short).
+# The clang-tidy gate (tools/scripts/run-clang-tidy.sh, .clang-tidy; deviations T1.. in MISRA.md).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh test
@@ -53,6 +54,8 @@ echo "=== planted bug (IMCBF_PLANTED_BUG): the campaign and the invariance fuzze
 bash tools/scripts/planted-bug.sh
 echo "=== MISRA-C:2012 check (cppcheck misra addon, deviations in MISRA.md)"
 bash tools/misra/run_misra.sh
+echo "=== clang-tidy: bugprone, cert, clang-analyzer on lib/ and firmware/app/, double and float, any finding fails (deviations T1-T3 in MISRA.md)"
+bash tools/scripts/run-clang-tidy.sh
 echo "=== coverage of lib/ by the C tests: gcovr, 100% lines, >= 95% branches (tools/scripts/coverage.sh)"
 bash tools/scripts/coverage.sh
 echo "all test stages passed"
