@@ -358,8 +358,8 @@ static void test_validation_tables(void **state)
                                  &ok.thrust_coeff[2], &ok.thrust_coeff[2], &ok.position_limit, &ok.position_limit,
                                  &ok.speed_limit, &ok.speed_limit, &ok.body_rate_limit, &ok.body_rate_limit,
                                  &ok.rate_max[0], &ok.rate_max[1], &ok.rate_max[2], &ok.body_rate_limit};
-        const double bad[] = {0.01, 2000.0, NAN, 1e-4, -1.0, 0.0, 200.0, -0.1, 1.5, 1.0, -45.0, 1000.0, 0.0, 2e6,
-                              0.0, 5000.0, 0.0, 500.0, 0.0, 50.0, -1.0, NAN};
+        const double bad[] = {0.01, 2000.0, (double)NAN, 1e-4, -1.0, 0.0, 200.0, -0.1, 1.5, 1.0, -45.0, 1000.0, 0.0, 2e6,
+                              0.0, 5000.0, 0.0, 500.0, 0.0, 50.0, -1.0, (double)NAN};
         for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
             imcbf_quad_model_t m = ok;
             const ptrdiff_t off = (const char *)field[k] - (const char *)&ok;
@@ -375,7 +375,7 @@ static void test_validation_tables(void **state)
         imcbf_real_t *field[] = {&ok.push_distance, &ok.push_gain, &ok.push_speed_max, &ok.velocity_gain,
                                  &ok.attitude_gain, &ok.tilt_max, &ok.min_vertical_accel, &ok.eps,
                                  &ok.backup_set_weight, &ok.tilt_max, &ok.eps, &ok.push_speed_max, &ok.eps};
-        const double bad[] = {0.0, -1.0, NAN, 2e4, 0.0, -0.1, 0.0, 0.0, NAN, 1.56, 1.5, 0.05, 1.0};
+        const double bad[] = {0.0, -1.0, (double)NAN, 2e4, 0.0, -0.1, 0.0, 0.0, (double)NAN, 1.56, 1.5, 0.05, 1.0};
         for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
             imcbf_backup_config_t b = ok;
             const ptrdiff_t off = (const char *)field[k] - (const char *)&ok;
@@ -391,7 +391,7 @@ static void test_validation_tables(void **state)
         imcbf_real_t *field[] = {&ok.control_period, &ok.step_dt, &ok.beta, &ok.v_perp_min, &ok.v_perp_max,
                                  &ok.passthrough_tol, &ok.integration_margin, &ok.fine_step_dt, &ok.v_perp_min,
                                  &ok.step_dt, &ok.fine_step_dt, &ok.step_dt, &ok.control_period};
-        const double bad[] = {2.0, NAN, 0.0, 1e-4, 2000.0, 0.5, -1.0, 0.0, 100.0, 0.0413, 0.0061, 50.0, 1e-6};
+        const double bad[] = {2.0, (double)NAN, 0.0, 1e-4, 2000.0, 0.5, -1.0, 0.0, 100.0, 0.0413, 0.0061, 50.0, 1e-6};
         for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
             imcbf_settings_t t = ok;
             const ptrdiff_t off = (const char *)field[k] - (const char *)&ok;
@@ -497,7 +497,7 @@ static void test_validation_tables(void **state)
         imcbf_pendulum_default_params(&ok);
         imcbf_real_t *field[] = {&ok.gain[0], &ok.gain[1], &ok.u_max, &ok.u_max, &ok.delta, &ok.delta,
                                  &ok.backup_set_weight, &ok.backup_set_weight, &ok.gain[1], &ok.delta};
-        const double bad[] = {0.5, 0.0, 0.0, 200.0, 0.0, 1.5, 0.0, 2e4, NAN, NAN};
+        const double bad[] = {0.5, 0.0, 0.0, 200.0, 0.0, 1.5, 0.0, 2e4, (double)NAN, (double)NAN};
         imcbf_generic_model_t m;
         for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
             imcbf_pendulum_params_t p = ok;

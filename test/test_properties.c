@@ -10,7 +10,7 @@ static imcbf_real_t plan[TEST_PLAN_LEN];
 static double special(uint64_t *rng)
 {
     const double r = cl_uniform(rng);
-    const double vals[] = {NAN, INFINITY, -INFINITY, 0.0, -0.0, 1e-310, 1e300, -1e300};
+    const double vals[] = {(double)NAN, (double)INFINITY, -(double)INFINITY, 0.0, -0.0, 1e-310, 1e300, -1e300};
     return (r < 0.2) ? vals[(size_t)(cl_uniform(rng) * 8.0) % 8U] : (cl_uniform(rng) - 0.5) * 1e3 * cl_uniform(rng);
 }
 

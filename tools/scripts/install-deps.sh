@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Install the Debian 12 packages a job needs (idempotent). Usage: install-deps.sh build|test|main
+# Install the Debian 12 packages a job needs (idempotent). Usage: install-deps.sh build|test|main|mcdc
 set -euo pipefail
 # the C library and its tests; the C++ truth simulator and the imcbf program
 need=(cmake gcc g++ make pkg-config libcmocka-dev
@@ -11,7 +11,8 @@ case "${1:-build}" in
         need+=(frama-c-base why3 z3 gcovr)  # proofs/ (Frama-C Eva, WP), tools/scripts/coverage.sh
         need+=(clang-tidy) ;;  # tools/scripts/run-clang-tidy.sh (Debian 12: clang-tidy 14)
   main) need+=(python3-matplotlib) ;;
-  *) echo "install-deps.sh: unknown job '$1' (build|test|main)" >&2; exit 2 ;;
+  mcdc) need+=(clang-19 llvm-19 libclang-rt-19-dev) ;;  # tools/scripts/mcdc.sh (MC/DC, -fcoverage-mcdc)
+  *) echo "install-deps.sh: unknown job '$1' (build|test|main|mcdc)" >&2; exit 2 ;;
 esac
 missing=()
 for p in "${need[@]}"; do

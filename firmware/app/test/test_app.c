@@ -175,7 +175,7 @@ static void test_config(void **state)
         case 6: c.output_decimation = 17; break;
         case 7: c.rx_timeout_us = 999; break;
         case 8: c.nav_stale_us = 10000001; break;
-        case 9: c.origin_lla[1] = NAN; break;
+        case 9: c.origin_lla[1] = (double)NAN; break;
         default: c.ins_mode_mask = 0x30; break;
         }
         assert_int_equal(imcbf_app_validate_config(&c), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
