@@ -241,6 +241,24 @@ static void test_latency_unhappy(void **state)
     assert_int_equal(imcbf_quad_predict_held(NULL, &x, &u, (imcbf_real_t)0.01, &out), IMCBF_ERR_NULL_POINTER);
     assert_int_equal(imcbf_quad_predict_held(&m, &x, &u, 0, &out), IMCBF_OK);
     assert_memory_equal(&out, &x, sizeof(x));
+    /* each pointer NULL on its own (MC/DC of the argument checks) */
+    assert_int_equal(imcbf_quad_predict_held(&m, NULL, &u, (imcbf_real_t)0.01, &out), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_quad_predict_held(&m, &x, NULL, (imcbf_real_t)0.01, &out), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_quad_predict_held(&m, &x, &u, (imcbf_real_t)0.01, NULL), IMCBF_ERR_NULL_POINTER);
+    out.p[0] = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_latency_predict(&lat, NULL, &x, 40000U, &out), IMCBF_ERR_NULL_POINTER);
+    assert_true((out.p[0] == 0) && (out.v[0] == 0) && (out.q[0] == 1)); /* no model: at rest at the origin */
+    /* a corrupted ring (head or count beyond the capacity) is treated as not initialised */
+    imcbf_latency_t broken = lat;
+    broken.head = IMCBF_LATENCY_CAPACITY;
+    assert_int_equal(imcbf_latency_push(&broken, 90000U, &u), IMCBF_ERR_NOT_INITIALISED);
+    assert_int_equal(imcbf_latency_predict(&broken, &m, &x, 90000U, &out), IMCBF_ERR_NOT_INITIALISED);
+    assert_memory_equal(&out, &x, sizeof(x));
+    broken = lat;
+    broken.count = IMCBF_LATENCY_CAPACITY + 1U;
+    assert_int_equal(imcbf_latency_push(&broken, 90000U, &u), IMCBF_ERR_NOT_INITIALISED);
+    assert_int_equal(imcbf_latency_predict(&broken, &m, &x, 90000U, &out), IMCBF_ERR_NOT_INITIALISED);
+    assert_memory_equal(&out, &x, sizeof(x));
 }
 
 /* ------------------------------------------------------------ robust tube */

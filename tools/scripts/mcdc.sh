@@ -11,6 +11,8 @@
 # llvm-profdata-19 and writes, for lib/ only:
 #   build/mcdc/report.txt          llvm-cov-19 report --show-mcdc-summary (per file and total)
 #   build/mcdc/html/index.html     llvm-cov-19 show --show-mcdc, per line and decision
+#   build/mcdc/missed.txt          every condition not shown independent, with its source line;
+#                                  the union figures (below) go to the output
 #   build/mcdc/skipped.txt         decisions clang 19 did not instrument (its compiler warnings;
 #                                  clang 19 has no 6-condition limit any more, see below)
 #   build/mcdc/over6.txt           decisions with more than 6 conditions (clang 18's limit, which
@@ -52,6 +54,56 @@ cov=(-instr-profile="$build/imcbf.profdata" "${objs[@]}")
 llvm-cov-19 report "${cov[@]}" --show-mcdc-summary --show-region-summary=false \
   "$PWD/lib" >"$build/report.txt"
 llvm-cov-19 show "${cov[@]}" --show-mcdc --format=html --output-dir="$build/html" "$PWD/lib"
+# Union over the copies of each decision (a header's static inline functions have one copy per
+# translation unit): a condition counts as shown independent if it is in any copy. Also lists
+# every condition not shown independent, marking loop guards against a compile-time capacity
+# (`i < IMCBF_MAX_...`: their false outcome cannot be reached, see coverage.sh).
+llvm-cov-19 show "${cov[@]}" --show-mcdc "$PWD/lib" >"$build/show.txt"
+python3 - "$build/show.txt" "$PWD/" >"$build/missed.txt" <<'PY'
+import re, sys
+show, root = sys.argv[1], sys.argv[2]
+dec, cur, lines = {}, None, {}
+for s in open(show, encoding='utf-8', errors='replace'):
+    if s.startswith('/') and s.rstrip().endswith(':'):
+        cur = s.rstrip()[:-1].replace(root, '')
+        continue
+    m = re.search(r'MC/DC Decision Region \((\d+):(\d+)\) to', s)
+    if m:
+        key = (cur, int(m.group(1)), int(m.group(2)))
+        d = dec.setdefault(key, {'n': 0, 'cov': set(), 'pos': {}})
+        continue
+    m = re.search(r'Number of Conditions: (\d+)', s)
+    if m:
+        d['n'] = int(m.group(1))
+    m = re.search(r'Condition C(\d+) --> \((\d+):(\d+)\)', s)
+    if m:
+        d['pos'][int(m.group(1))] = (int(m.group(2)), int(m.group(3)))
+    m = re.search(r'C(\d+)-Pair: covered', s)
+    if m:
+        d['cov'].add(int(m.group(1)))
+def text(f, l):
+    if f not in lines:
+        lines[f] = open(root + f, encoding='utf-8').read().split('\n')
+    return lines[f][l - 1]
+per, guard = {}, 0
+for (f, l, c), d in sorted(dec.items()):
+    t = per.setdefault(f, [0, 0])
+    t[0] += d['n']; t[1] += len(d['cov'])
+    for k in range(1, d['n'] + 1):
+        if k in d['cov']:
+            continue
+        cl, cc = d['pos'].get(k, (l, c))
+        cond = text(f, cl)[cc - 1:].lstrip('(')
+        g = re.match(r'\w+ < [A-Z][A-Z0-9_]*\)', cond) is not None
+        guard += 1 if g else 0
+        print(f'{f}:{cl}:{cc}: C{k} of {d["n"]}{" (capacity guard)" if g else ""}: {text(f, cl).strip()}')
+tot = [sum(v[0] for v in per.values()), sum(v[1] for v in per.values())]
+print('MC/DC, union over copies: file conditions covered %', file=sys.stderr)
+for f, (n, k) in sorted(per.items()):
+    print(f'  {f:28s} {n:4d} {k:4d} {100.0 * k / n:7.2f}', file=sys.stderr)
+print(f'  {"TOTAL":28s} {tot[0]:4d} {tot[1]:4d} {100.0 * tot[1] / tot[0]:7.2f}', file=sys.stderr)
+print(f'conditions not shown independent: {tot[0] - tot[1]}, of which {guard} capacity guards', file=sys.stderr)
+PY
 cat "$build/report.txt"
 echo "decisions clang 19 did not instrument: $(wc -l <"$build/skipped.txt") ($build/skipped.txt)"
 echo "decisions with more than 6 conditions (measured by clang 19, skipped by clang 18): $(wc -l <"$build/over6.txt") ($build/over6.txt)"
