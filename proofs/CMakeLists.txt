@@ -16,3 +16,29 @@ set_tests_properties(eva_filter eva_codecs eva_broken_variant PROPERTIES
 add_test(NAME wp_contracts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/wp/run_wp.sh)
 set_tests_properties(wp_contracts PROPERTIES LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 900
   ENVIRONMENT "WP_OUT=${CMAKE_BINARY_DIR}/proofs/wp")
+# Validated enclosure of the backup flow (proofs/enclosure/README.md): Arb ball arithmetic
+# (Debian libflint-arb-dev). Without Arb both tests exit 77 with a message (ctest SKIP).
+find_path(IMCBF_ARB_INCLUDE_DIR arb.h)
+find_library(IMCBF_ARB_LIBRARY NAMES flint-arb arb)
+find_library(IMCBF_FLINT_LIBRARY NAMES flint)
+if(IMCBF_ARB_INCLUDE_DIR AND IMCBF_ARB_LIBRARY AND IMCBF_FLINT_LIBRARY AND TARGET imcbf_bench_states)
+  if(NOT CMAKE_CXX_COMPILER_LOADED)
+    enable_language(CXX)
+  endif()
+  add_executable(imcbf_enclosure enclosure/enclosure.cpp)
+  set_target_properties(imcbf_enclosure PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_include_directories(imcbf_enclosure PRIVATE ${IMCBF_ARB_INCLUDE_DIR})
+  target_link_libraries(imcbf_enclosure PRIVATE imcbf_bench_states ${IMCBF_ARB_LIBRARY} ${IMCBF_FLINT_LIBRARY})
+  target_compile_options(imcbf_enclosure PRIVATE -Wall -Wextra -Werror)
+  add_test(NAME enclosure_sample COMMAND imcbf_enclosure --states 20)
+  # The gate can close: with both margins dropped the checker must report "claim violated"
+  # (exit 1); a crash or an enclosure failure (exit 3) does not pass.
+  add_test(NAME enclosure_broken_variant
+           COMMAND sh -c "\"$0\" --states 20 --broken; test $? -eq 1" $<TARGET_FILE:imcbf_enclosure>)
+else()
+  foreach(t enclosure_sample enclosure_broken_variant)
+    add_test(NAME ${t} COMMAND sh -c "echo '${t}: Arb (Debian libflint-arb-dev) not found; skipping' >&2; exit 77")
+  endforeach()
+endif()
+set_tests_properties(enclosure_sample enclosure_broken_variant PROPERTIES
+  LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 300)
