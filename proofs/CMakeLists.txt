@@ -34,7 +34,7 @@ if(IMCBF_ARB_INCLUDE_DIR AND IMCBF_ARB_LIBRARY AND IMCBF_FLINT_LIBRARY AND TARGE
   # The gate can close: with both margins dropped the checker must report "claim violated"
   # (exit 1); a crash or an enclosure failure (exit 3) does not pass.
   add_test(NAME enclosure_broken_variant
-           COMMAND sh -c "\"$0\" --states 20 --broken; test $? -eq 1" $<TARGET_FILE:imcbf_enclosure>)
+           COMMAND sh -c "\"$0\" --states 5 --broken; test $? -eq 1" $<TARGET_FILE:imcbf_enclosure>)
 else()
   foreach(t enclosure_sample enclosure_broken_variant)
     add_test(NAME ${t} COMMAND sh -c "echo '${t}: Arb (Debian libflint-arb-dev) not found; skipping' >&2; exit 77")

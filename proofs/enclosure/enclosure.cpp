@@ -268,9 +268,20 @@ struct Setup {
     double accel_bound = 0.0;
 };
 
-int setup(Setup& s, uint32_t config_index, std::string& why)
+int setup(Setup& s, uint32_t config_index, const std::string& fence, std::string& why)
 {
     if (bench_config(config_index, &s.cfg) != IMCBF_OK) { why = "no such configuration"; return 2; }
+    if (fence == "paper-box") {
+        // the paper's squared form (eq. (16)) of the same box, h in m^2
+        const imcbf_real_t c[3] = {0.0, 0.0, 50.25}, r[3] = {50.0, 50.0, 49.75};
+        if (imcbf_fence_set_paper_box(&s.cfg.fence, c, r) != IMCBF_OK) { why = "paper box rejected"; return 3; }
+    } else if (fence == "box+cylinder") {
+        const imcbf_real_t c[2] = {0.0, 0.0};
+        if (imcbf_fence_add_cylinder(&s.cfg.fence, c, 5.0) != IMCBF_OK) { why = "cylinder rejected"; return 3; }
+    } else if (fence != "box") {
+        why = "unknown fence '" + fence + "' (box, paper-box, box+cylinder)";
+        return 2;
+    }
     const imcbf_quad_model_t& m = s.cfg.model;
     s.plan1.resize(IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS));
     s.plan2 = s.plan1;
@@ -386,7 +397,7 @@ struct Radii {
 };
 
 struct Options {
-    int order = 12;      // Taylor order K
+    int order = 16;      // Taylor order K
     int substeps = 4;    // sub-steps per 30 ms (per onboard interval: ceil(dt / (30 ms / substeps)) rounded to 2^k)
     int pieces = 8;      // pieces per sub-step for the continuous minimum
 };
@@ -563,7 +574,8 @@ void usage()
     std::fprintf(stderr,
                  "usage: imcbf_enclosure [--states N] [--first I] [--seed S] [--config C] [--csv FILE]\n"
                  "                       [--radius-p M] [--radius-v MPS] [--radius-q Q] [--radius-w RADPS]\n"
-                 "                       [--order K] [--substeps N] [--pieces N] [--broken]\n"
+                 "                       [--order K] [--substeps N] [--pieces N] [--fence box|paper-box|box+cylinder]\n"
+                 "                       [--broken]\n"
                  "  boxes around bench_sample(seed, first .. first + N - 1) of tools/bench/bench_states.h,\n"
                  "  configuration C of bench_config (0 = the library default); --broken drops the\n"
                  "  integration and between-samples margins (the gate must then fail, exit 1).\n");
@@ -580,6 +592,7 @@ int main(int argc, char** argv)
     Radii r;
     Options o;
     bool broken = false;
+    std::string fence = "box";
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto val = [&]() -> const char* {
@@ -599,6 +612,7 @@ int main(int argc, char** argv)
         else if (a == "--substeps") o.substeps = std::atoi(val());
         else if (a == "--pieces") o.pieces = std::atoi(val());
         else if (a == "--broken") broken = true;
+        else if (a == "--fence") fence = val();
         else { usage(); return 2; }
     }
     if (n_states < 1 || first < 0 || o.order < 2 || o.order > 40 || o.substeps < 1 || o.pieces < 1 ||
@@ -608,7 +622,7 @@ int main(int argc, char** argv)
     }
     Setup s;
     std::string why;
-    if (const int e = setup(s, config, why); e != 0) {
+    if (const int e = setup(s, config, fence, why); e != 0) {
         std::fprintf(stderr, "imcbf_enclosure: %s\n", why.c_str());
         return e;
     }
@@ -621,9 +635,9 @@ int main(int argc, char** argv)
         for (int i = 0; i < argc; ++i) std::fprintf(out, " %s", argv[i]);
         std::fprintf(out, "\n# arb %s, flint %s, precision %ld bits, Taylor order %d, %d sub-steps per 30 ms, %d pieces\n",
                      arb_version, FLINT_VERSION, static_cast<long>(g_prec), o.order, o.substeps, o.pieces);
-        std::fprintf(out, "# configuration %u (%s), states bench_sample(seed %llu, %d..%d); box half-widths p %g m, "
+        std::fprintf(out, "# configuration %u (%s), fence %s, states bench_sample(seed %llu, %d..%d); box half-widths p %g m, "
                           "v %g m/s, q %g, w %g rad/s per component\n",
-                     config, bench_config_name(config), static_cast<unsigned long long>(seed), first,
+                     config, bench_config_name(config), fence.c_str(), static_cast<unsigned long long>(seed), first,
                      first + n_states - 1, r.p, r.v, r.q, r.w);
         std::fprintf(out, "# columns: index kind status | h_grid: onboard untightened grid minimum of h (m) | "
                           "h_face_tight: fence part of the onboard tightened h_I (m) | margin = h_grid - h_face_tight (m) | "
@@ -638,10 +652,11 @@ int main(int argc, char** argv)
                           "t_interval_slack,hb_onboard,hb_lo,hb_slack,width_centre,dev_p,onboard_pos_err,substeps\n");
     }
     const auto t0 = std::chrono::steady_clock::now();
-    long checked = 0, violated = 0, failed = 0, skipped = 0, hb_over = 0;
+    long checked = 0, violated = 0, failed = 0, skipped = 0, hb_over = 0, hb_cert_neg = 0, in_si = 0;
     double worst = 1e30, worst_iv = 1e30, worst_hb = 1e30, max_width = 0.0, max_dev = 0.0, max_err = 0.0;
     int worst_idx = -1;
-    double min_margin = 1e30;
+    double min_margin = 1e30, max_used = -1e30;
+    int used_idx = -1;
     for (int k = first; k < first + n_states; ++k) {
         bench_sample_t smp;
         bench_sample(seed, static_cast<uint32_t>(k), &smp);
@@ -676,6 +691,8 @@ int main(int argc, char** argv)
         const bool bad = !(slack >= 0.0);
         violated += bad ? 1 : 0;
         hb_over += (hb_slack < 0.0) ? 1 : 0;
+        hb_cert_neg += (ob.h_i >= 0.0 && res.hb_lo < 0.0) ? 1 : 0;
+        in_si += (ob.h_i >= 0.0) ? 1 : 0;
         if (slack < worst) { worst = slack; worst_idx = k; }
         worst_iv = std::min(worst_iv, res.worst_interval_slack);
         worst_hb = std::min(worst_hb, hb_slack);
@@ -683,6 +700,7 @@ int main(int argc, char** argv)
         max_dev = std::max(max_dev, res.dev_p);
         max_err = std::max(max_err, res.onboard_pos_err);
         min_margin = std::min(min_margin, ob.grid_min - ob.face_tight);
+        if (ob.grid_min - res.true_min_lo > max_used) { max_used = ob.grid_min - res.true_min_lo; used_idx = k; }
         if (bad) std::fprintf(stderr, "state %d: claim VIOLATED: slack %.6g m\n", k, slack);
         if (out) {
             std::fprintf(out, "%d,%d,%s,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.4f,%.9f,%.9f,%.9f,%.3e,%.3e,%.3e,%ld\n", k,
@@ -693,12 +711,16 @@ int main(int argc, char** argv)
         }
     }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("imcbf_enclosure: configuration %s%s, %ld boxes checked, %ld skipped (outside the domain or limit hit)\n",
-                bench_config_name(config), broken ? " [BROKEN: margins dropped]" : "", checked, skipped);
+    std::printf("imcbf_enclosure: configuration %s, fence %s%s, %ld boxes checked, %ld skipped (outside the domain or limit hit)\n",
+                bench_config_name(config), fence.c_str(), broken ? " [BROKEN: margins dropped]" : "", checked, skipped);
     std::printf("  claim violated: %ld, enclosure failures: %ld\n", violated, failed);
     std::printf("  worst slack %.6g m (state %d); worst per-interval slack %.6g m; smallest onboard margin %.6g m\n",
                 worst, worst_idx, worst_iv, min_margin);
-    std::printf("  h_B: worst hb_lo - hb_onboard %.6g m (%ld boxes below the onboard h_B)\n", worst_hb, hb_over);
+    std::printf("  largest h_grid - true_min_lo (margin consumed by integration error, between-samples dip and box) "
+                "%.6g m (state %d)\n", max_used, used_idx);
+    std::printf("  h_B: worst hb_lo - hb_onboard %.6g m (%ld boxes below the onboard h_B); onboard h_I >= 0 in %ld boxes, "
+                "of which %ld have a certified h_B lower bound < 0\n",
+                worst_hb, hb_over, in_si, hb_cert_neg);
     std::printf("  widths: centre enclosure radius <= %.3e, box deviation of p at T <= %.3e m; onboard |p error| <= %.3e m\n",
                 max_width, max_dev, max_err);
     std::printf("  wall time %.2f s\n", secs);
