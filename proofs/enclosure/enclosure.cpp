@@ -5,8 +5,8 @@
 // minimum of h. The method and its justification: proofs/enclosure/README.md.
 //
 // Exit status: 0 every box certified; 1 the claim is violated for some box (slack < 0);
-// 2 usage error; 3 an enclosure failed to validate or the plan reconstruction did not match the
-// library (a failure of the checker, never a skip).
+// 2 usage error; 3 an enclosure failed to validate, the plan reconstruction did not match the
+// library, or no box was checked (a failure of the checker, never a skip).
 #include <arb.h>
 #include <flint/flint.h>
 
@@ -367,7 +367,12 @@ int onboard(const Setup& s, const imcbf_quad_state_t& x0, double broken_extra, O
     }
     for (uint32_t i = 0; i < st.steps; ++i) {
         const double dt = (i < st.fine_steps) ? st.fine_step_dt : st.step_dt;
-        if (!add(dt, t + dt, traj[i], traj[i + 1U])) { why = "backup input rejected"; return 3; }
+        if (!add(dt, t + dt, traj[i], traj[i + 1U])) {
+            // a predicted state at the domain's edge (re-bounded onto a limit): the onboard check
+            // then fails (h_I <= -1) and certifies nothing; otherwise it is a checker failure
+            why = "backup input rejected at a predicted state";
+            return (d.limit_hit != 0U) ? 4 : 3;
+        }
         t += dt;
     }
     ob.hb = imcbf_backup_set_h(&f, &s.cfg.backup, &traj[st.steps]);
@@ -652,7 +657,7 @@ int main(int argc, char** argv)
                           "t_interval_slack,hb_onboard,hb_lo,hb_slack,width_centre,dev_p,onboard_pos_err,substeps\n");
     }
     const auto t0 = std::chrono::steady_clock::now();
-    long checked = 0, violated = 0, failed = 0, skipped = 0, hb_over = 0, hb_cert_neg = 0, in_si = 0;
+    long checked = 0, violated = 0, failed = 0, skipped = 0, skipped_limit = 0, hb_over = 0, hb_cert_neg = 0, in_si = 0;
     double worst = 1e30, worst_iv = 1e30, worst_hb = 1e30, max_width = 0.0, max_dev = 0.0, max_err = 0.0;
     int worst_idx = -1;
     double min_margin = 1e30, max_used = -1e30;
@@ -664,6 +669,7 @@ int main(int argc, char** argv)
         const int e = onboard(s, smp.state, 0.0, ob, why);
         if (e == 2 || e == 4) {  // state outside the domain (the set's bad-state kind), or limit hit
             ++skipped;
+            skipped_limit += (e == 4) ? 1 : 0;
             if (out) std::fprintf(out, "%d,%d,skipped (%s),,,,,,,,,,,,,,,\n", k, static_cast<int>(smp.kind), why.c_str());
             continue;
         }
@@ -711,8 +717,10 @@ int main(int argc, char** argv)
         }
     }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("imcbf_enclosure: configuration %s, fence %s%s, %ld boxes checked, %ld skipped (outside the domain or limit hit)\n",
-                bench_config_name(config), fence.c_str(), broken ? " [BROKEN: margins dropped]" : "", checked, skipped);
+    std::printf("imcbf_enclosure: configuration %s, fence %s%s, %ld boxes checked, %ld skipped (%ld states outside the "
+                "domain, %ld whose onboard prediction hits a domain limit: h_I <= -1, nothing certified)\n",
+                bench_config_name(config), fence.c_str(), broken ? " [BROKEN: margins dropped]" : "", checked, skipped,
+                skipped - skipped_limit, skipped_limit);
     std::printf("  claim violated: %ld, enclosure failures: %ld\n", violated, failed);
     std::printf("  worst slack %.6g m (state %d); worst per-interval slack %.6g m; smallest onboard margin %.6g m\n",
                 worst, worst_idx, worst_iv, min_margin);
@@ -726,6 +734,10 @@ int main(int argc, char** argv)
     std::printf("  wall time %.2f s\n", secs);
     if (out) std::fclose(out);
     if (failed > 0) return 3;
+    if (checked == 0) {
+        std::fprintf(stderr, "imcbf_enclosure: no box was checked\n");
+        return 3;
+    }
     if (violated > 0) return 1;
     return 0;
 }
