@@ -657,7 +657,7 @@ int main(int argc, char** argv)
                           "t_interval_slack,hb_onboard,hb_lo,hb_slack,width_centre,dev_p,onboard_pos_err,substeps\n");
     }
     const auto t0 = std::chrono::steady_clock::now();
-    long checked = 0, violated = 0, failed = 0, skipped = 0, skipped_limit = 0, hb_over = 0, hb_cert_neg = 0, in_si = 0;
+    long checked = 0, violated = 0, violated_si = 0, failed = 0, skipped = 0, skipped_limit = 0, hb_over = 0, hb_cert_neg = 0, in_si = 0;
     double worst = 1e30, worst_iv = 1e30, worst_hb = 1e30, max_width = 0.0, max_dev = 0.0, max_err = 0.0;
     int worst_idx = -1;
     double min_margin = 1e30, max_used = -1e30;
@@ -696,6 +696,7 @@ int main(int argc, char** argv)
         const double hb_slack = res.hb_lo - ob.hb;
         const bool bad = !(slack >= 0.0);
         violated += bad ? 1 : 0;
+        violated_si += (bad && ob.h_i >= 0.0) ? 1 : 0;
         hb_over += (hb_slack < 0.0) ? 1 : 0;
         hb_cert_neg += (ob.h_i >= 0.0 && res.hb_lo < 0.0) ? 1 : 0;
         in_si += (ob.h_i >= 0.0) ? 1 : 0;
@@ -721,7 +722,8 @@ int main(int argc, char** argv)
                 "domain, %ld whose onboard prediction hits a domain limit: h_I <= -1, nothing certified)\n",
                 bench_config_name(config), fence.c_str(), broken ? " [BROKEN: margins dropped]" : "", checked, skipped,
                 skipped - skipped_limit, skipped_limit);
-    std::printf("  claim violated: %ld, enclosure failures: %ld\n", violated, failed);
+    std::printf("  claim violated: %ld (%ld of them with onboard h_I >= 0, i.e. certified onboard), enclosure failures: %ld\n",
+                violated, violated_si, failed);
     std::printf("  worst slack %.6g m (state %d); worst per-interval slack %.6g m; smallest onboard margin %.6g m\n",
                 worst, worst_idx, worst_iv, min_margin);
     std::printf("  largest h_grid - true_min_lo (margin consumed by integration error, between-samples dip and box) "
