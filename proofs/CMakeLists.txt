@@ -37,10 +37,13 @@ if(IMCBF_ARB_INCLUDE_DIR AND IMCBF_ARB_LIBRARY AND IMCBF_FLINT_LIBRARY AND TARGE
            COMMAND sh -c "\"$0\" --states 5 --broken; test $? -eq 1" $<TARGET_FILE:imcbf_enclosure>)
   # unhappy paths: an unknown option is a usage error (2); a run that checks no box is a failure (3)
   add_test(NAME enclosure_usage COMMAND sh -c "\"$0\" --fence nope; test $? -eq 2 || exit 1; \"$0\" --first 9 --states 1; test $? -eq 3" $<TARGET_FILE:imcbf_enclosure>)
+  # the checker's own model is cross-checked against the library's (fine RK4 of
+  # imcbf_quad_derivative): with its gravity off by 1e-3 m/s^2 it must stop with exit 3
+  add_test(NAME enclosure_model_check COMMAND sh -c "\"$0\" --states 1 --broken-model; test $? -eq 3" $<TARGET_FILE:imcbf_enclosure>)
 else()
-  foreach(t enclosure_sample enclosure_broken_variant enclosure_usage)
+  foreach(t enclosure_sample enclosure_broken_variant enclosure_usage enclosure_model_check)
     add_test(NAME ${t} COMMAND sh -c "echo '${t}: Arb (Debian libflint-arb-dev) not found; skipping' >&2; exit 77")
   endforeach()
 endif()
-set_tests_properties(enclosure_sample enclosure_broken_variant enclosure_usage PROPERTIES
+set_tests_properties(enclosure_sample enclosure_broken_variant enclosure_usage enclosure_model_check PROPERTIES
   LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 300)

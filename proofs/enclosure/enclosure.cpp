@@ -405,6 +405,7 @@ struct Options {
     int order = 16;      // Taylor order K
     int substeps = 4;    // sub-steps per 30 ms (per onboard interval: ceil(dt / (30 ms / substeps)) rounded to 2^k)
     int pieces = 8;      // pieces per sub-step for the continuous minimum
+    double model_gravity_error = 0.0;  // --broken-model only: the checker's own model made wrong
 };
 
 struct Result {
@@ -415,9 +416,46 @@ struct Result {
     double width_centre = 0.0;   // largest radius of the final centre enclosure (any component)
     double dev_p = 0.0;          // box deviation bound of the position at T, m
     double onboard_pos_err = 0.0;  // max over the grid of |onboard p - true centre p| (upper bound), m
+    double ref_excess = 0.0;     // max over the grid of the distance of a fine RK4 of the library's
+                                 // model (imcbf_quad_derivative) outside the centre enclosure
     long substeps = 0;
     std::string fail;            // non-empty: the enclosure did not validate
 };
+
+// Guard against an error in the checker's own model: the library's derivative, fine RK4 (a
+// non-rigorous reference, accurate to ~1e-9 here) over one held interval.
+void reference_interval(const imcbf_quad_model_t& m, const imcbf_quad_input_t& u, double dt, imcbf_quad_state_t& x)
+{
+    int n = 1;
+    while (dt / n > 1.0e-4) n *= 2;
+    const double h = dt / n;
+    auto axpy = [](const imcbf_quad_state_t& a, double k, const imcbf_quad_state_t& d) {
+        imcbf_quad_state_t r;
+        for (int i = 0; i < 3; ++i) {
+            r.p[i] = a.p[i] + k * d.p[i];
+            r.v[i] = a.v[i] + k * d.v[i];
+            r.w[i] = a.w[i] + k * d.w[i];
+        }
+        for (int i = 0; i < 4; ++i) r.q[i] = a.q[i] + k * d.q[i];
+        return r;
+    };
+    for (int s = 0; s < n; ++s) {
+        imcbf_quad_state_t k1, k2, k3, k4;
+        (void)imcbf_quad_derivative(&m, &x, &u, &k1);
+        const imcbf_quad_state_t x2 = axpy(x, 0.5 * h, k1);
+        (void)imcbf_quad_derivative(&m, &x2, &u, &k2);
+        const imcbf_quad_state_t x3 = axpy(x, 0.5 * h, k2);
+        (void)imcbf_quad_derivative(&m, &x3, &u, &k3);
+        const imcbf_quad_state_t x4 = axpy(x, h, k3);
+        (void)imcbf_quad_derivative(&m, &x4, &u, &k4);
+        imcbf_quad_state_t sum = axpy(k1, 2.0, k2);
+        sum = axpy(sum, 2.0, k3);
+        sum = axpy(sum, 1.0, k4);
+        x = axpy(x, h / 6.0, sum);
+    }
+}
+
+constexpr double kRefTolerance = 1.0e-6;  // m, m/s, 1, rad/s: far above the RK4 error, far below a model error
 
 bool picard(const Model& md, const Held& u, const Vec& x0, double h, Vec& B)
 {
@@ -446,7 +484,7 @@ Result enclose(const Setup& s, const imcbf_quad_state_t& xc, const Onboard& ob, 
     const imcbf_quad_model_t& m = s.cfg.model;
     Model md;
     md.c = R(m.rate_lag);
-    md.g = R(m.gravity);
+    md.g = R(m.gravity + o.model_gravity_error);
     FenceEval fe{&s.cfg.fence};
     const int nk = fe.count();
 
@@ -486,6 +524,7 @@ Result enclose(const Setup& s, const imcbf_quad_state_t& xc, const Onboard& ob, 
         res.onboard_pos_err = std::max(res.onboard_pos_err, std::sqrt(e2) * (1.0 + 1e-12));
     };
     grid_err(ob.iv.front().xa, X);
+    imcbf_quad_state_t xref = xc;
     for (size_t j = 0; j < ob.iv.size(); ++j) {
         const Interval& iv = ob.iv[j];
         const Held& u = held[j];
@@ -556,6 +595,16 @@ Result enclose(const Setup& s, const imcbf_quad_state_t& xc, const Onboard& ob, 
             ++res.substeps;
         }
         grid_err(iv.xb, X);
+        reference_interval(m, iv.u, iv.dt, xref);
+        for (int i = 0; i < NX; ++i) {
+            const double xr = (i < 3) ? xref.p[i] : (i < 7) ? xref.q[i - 3] : (i < 10) ? xref.v[i - 7] : xref.w[i - 10];
+            res.ref_excess = std::max(res.ref_excess, std::fabs(xr - mid(X[i])) - rad(X[i]));
+        }
+        if (!(res.ref_excess <= kRefTolerance)) {
+            res.fail = "the enclosure disagrees with the library's model (fine RK4 of imcbf_quad_derivative) by " +
+                       std::to_string(res.ref_excess) + " at t = " + std::to_string(t);
+            return res;
+        }
         res.true_min_lo = std::min(res.true_min_lo, iv_lo);
         const double sl = iv_lo - iv.bound;
         if (sl < res.worst_interval_slack) {
@@ -580,10 +629,12 @@ void usage()
                  "usage: imcbf_enclosure [--states N] [--first I] [--seed S] [--config C] [--csv FILE]\n"
                  "                       [--radius-p M] [--radius-v MPS] [--radius-q Q] [--radius-w RADPS]\n"
                  "                       [--order K] [--substeps N] [--pieces N] [--fence box|paper-box|box+cylinder]\n"
-                 "                       [--broken]\n"
+                 "                       [--broken] [--broken-model]\n"
                  "  boxes around bench_sample(seed, first .. first + N - 1) of tools/bench/bench_states.h,\n"
                  "  configuration C of bench_config (0 = the library default); --broken drops the\n"
-                 "  integration and between-samples margins (the gate must then fail, exit 1).\n");
+                 "  integration and between-samples margins (the gate must then fail, exit 1);\n"
+                 "  --broken-model adds 1e-3 m/s^2 to the checker's gravity (the model cross-check must\n"
+                 "  then fail, exit 3).\n");
 }
 
 }  // namespace
@@ -617,6 +668,7 @@ int main(int argc, char** argv)
         else if (a == "--substeps") o.substeps = std::atoi(val());
         else if (a == "--pieces") o.pieces = std::atoi(val());
         else if (a == "--broken") broken = true;
+        else if (a == "--broken-model") o.model_gravity_error = 1.0e-3;
         else if (a == "--fence") fence = val();
         else { usage(); return 2; }
     }
@@ -652,13 +704,14 @@ int main(int argc, char** argv)
                           "t_interval_slack (s) | hb_onboard, hb_lo: onboard h_B and certified lower bound (m) | "
                           "hb_slack = hb_lo - hb_onboard (m; h_B is not tightened onboard) | width_centre: largest "
                           "radius of the final centre enclosure | dev_p: box deviation bound of p at T (m) | "
-                          "onboard_pos_err: bound on |onboard p - true p| over the grid (m) | substeps\n");
+                          "onboard_pos_err: bound on |onboard p - true p| over the grid (m) | ref_excess: distance of a fine RK4 of "
+                          "imcbf_quad_derivative outside the centre enclosure (model cross-check, must be <= 1e-6) | substeps\n");
         std::fprintf(out, "index,kind,status,h_grid,h_face_tight,margin,h_I,true_min_lo,slack,interval_slack,"
-                          "t_interval_slack,hb_onboard,hb_lo,hb_slack,width_centre,dev_p,onboard_pos_err,substeps\n");
+                          "t_interval_slack,hb_onboard,hb_lo,hb_slack,width_centre,dev_p,onboard_pos_err,ref_excess,substeps\n");
     }
     const auto t0 = std::chrono::steady_clock::now();
     long checked = 0, violated = 0, violated_si = 0, failed = 0, skipped = 0, skipped_limit = 0, hb_over = 0, hb_cert_neg = 0, in_si = 0;
-    double worst = 1e30, worst_iv = 1e30, worst_hb = 1e30, max_width = 0.0, max_dev = 0.0, max_err = 0.0;
+    double worst = 1e30, worst_iv = 1e30, worst_hb = 1e30, max_width = 0.0, max_dev = 0.0, max_err = 0.0, max_ref = 0.0;
     int worst_idx = -1;
     double min_margin = 1e30, max_used = -1e30;
     int used_idx = -1;
@@ -670,13 +723,13 @@ int main(int argc, char** argv)
         if (e == 2 || e == 4) {  // state outside the domain (the set's bad-state kind), or limit hit
             ++skipped;
             skipped_limit += (e == 4) ? 1 : 0;
-            if (out) std::fprintf(out, "%d,%d,skipped (%s),,,,,,,,,,,,,,,\n", k, static_cast<int>(smp.kind), why.c_str());
+            if (out) std::fprintf(out, "%d,%d,skipped (%s),,,,,,,,,,,,,,,,\n", k, static_cast<int>(smp.kind), why.c_str());
             continue;
         }
         if (e != 0) {
             ++failed;
             std::fprintf(stderr, "state %d: %s\n", k, why.c_str());
-            if (out) std::fprintf(out, "%d,%d,failed (%s),,,,,,,,,,,,,,,\n", k, static_cast<int>(smp.kind), why.c_str());
+            if (out) std::fprintf(out, "%d,%d,failed (%s),,,,,,,,,,,,,,,,\n", k, static_cast<int>(smp.kind), why.c_str());
             continue;
         }
         if (broken) {
@@ -689,7 +742,7 @@ int main(int argc, char** argv)
         if (!res.fail.empty()) {
             ++failed;
             std::fprintf(stderr, "state %d: enclosure failed: %s\n", k, res.fail.c_str());
-            if (out) std::fprintf(out, "%d,%d,failed (%s),,,,,,,,,,,,,,,\n", k, static_cast<int>(smp.kind), res.fail.c_str());
+            if (out) std::fprintf(out, "%d,%d,failed (%s),,,,,,,,,,,,,,,,\n", k, static_cast<int>(smp.kind), res.fail.c_str());
             continue;
         }
         const double slack = res.true_min_lo - ob.face_tight;
@@ -706,15 +759,16 @@ int main(int argc, char** argv)
         max_width = std::max(max_width, res.width_centre);
         max_dev = std::max(max_dev, res.dev_p);
         max_err = std::max(max_err, res.onboard_pos_err);
+        max_ref = std::max(max_ref, res.ref_excess);
         min_margin = std::min(min_margin, ob.grid_min - ob.face_tight);
         if (ob.grid_min - res.true_min_lo > max_used) { max_used = ob.grid_min - res.true_min_lo; used_idx = k; }
         if (bad) std::fprintf(stderr, "state %d: claim VIOLATED: slack %.6g m\n", k, slack);
         if (out) {
-            std::fprintf(out, "%d,%d,%s,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.4f,%.9f,%.9f,%.9f,%.3e,%.3e,%.3e,%ld\n", k,
+            std::fprintf(out, "%d,%d,%s,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.4f,%.9f,%.9f,%.9f,%.3e,%.3e,%.3e,%.3e,%ld\n", k,
                          static_cast<int>(smp.kind), bad ? "VIOLATED" : "certified", ob.grid_min, ob.face_tight,
                          ob.grid_min - ob.face_tight, ob.h_i, res.true_min_lo, slack, res.worst_interval_slack,
                          res.t_worst, ob.hb, res.hb_lo, hb_slack, res.width_centre, res.dev_p, res.onboard_pos_err,
-                         res.substeps);
+                         res.ref_excess, res.substeps);
         }
     }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -724,6 +778,9 @@ int main(int argc, char** argv)
                 skipped - skipped_limit, skipped_limit);
     std::printf("  claim violated: %ld (%ld of them with onboard h_I >= 0, i.e. certified onboard), enclosure failures: %ld\n",
                 violated, violated_si, failed);
+    if (checked == failed) {
+        std::printf("  no box was certified\n");
+    } else {
     std::printf("  worst slack %.6g m (state %d); worst per-interval slack %.6g m; smallest onboard margin %.6g m\n",
                 worst, worst_idx, worst_iv, min_margin);
     std::printf("  largest h_grid - true_min_lo (margin consumed by integration error, between-samples dip and box) "
@@ -733,6 +790,9 @@ int main(int argc, char** argv)
                 worst_hb, hb_over, in_si, hb_cert_neg);
     std::printf("  widths: centre enclosure radius <= %.3e, box deviation of p at T <= %.3e m; onboard |p error| <= %.3e m\n",
                 max_width, max_dev, max_err);
+    std::printf("  model cross-check: a fine RK4 of imcbf_quad_derivative lies within %.3e of the enclosures (tolerance %.0e)\n",
+                max_ref, kRefTolerance);
+    }
     std::printf("  wall time %.2f s\n", secs);
     if (out) std::fclose(out);
     if (failed > 0) return 3;
