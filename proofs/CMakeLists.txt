@@ -31,6 +31,8 @@ if(IMCBF_ARB_INCLUDE_DIR AND IMCBF_ARB_LIBRARY AND IMCBF_FLINT_LIBRARY AND TARGE
   target_link_libraries(imcbf_enclosure PRIVATE imcbf_bench_states ${IMCBF_ARB_LIBRARY} ${IMCBF_FLINT_LIBRARY})
   target_compile_options(imcbf_enclosure PRIVATE -Wall -Wextra -Werror)
   add_test(NAME enclosure_sample COMMAND imcbf_enclosure --states 20)
+  # the other constraint kinds: keep-out cylinder, the paper's squared box
+  add_test(NAME enclosure_sample_fences COMMAND sh -c "\"$0\" --states 4 --fence box+cylinder && \"$0\" --states 4 --fence paper-box" $<TARGET_FILE:imcbf_enclosure>)
   # The gate can close: with both margins dropped the checker must report "claim violated"
   # (exit 1); a crash or an enclosure failure (exit 3) does not pass.
   add_test(NAME enclosure_broken_variant
@@ -41,9 +43,10 @@ if(IMCBF_ARB_INCLUDE_DIR AND IMCBF_ARB_LIBRARY AND IMCBF_FLINT_LIBRARY AND TARGE
   # imcbf_quad_derivative): with its gravity off by 1e-3 m/s^2 it must stop with exit 3
   add_test(NAME enclosure_model_check COMMAND sh -c "\"$0\" --states 1 --broken-model; test $? -eq 3" $<TARGET_FILE:imcbf_enclosure>)
 else()
-  foreach(t enclosure_sample enclosure_broken_variant enclosure_usage enclosure_model_check)
+  foreach(t enclosure_sample enclosure_sample_fences enclosure_broken_variant enclosure_usage enclosure_model_check)
     add_test(NAME ${t} COMMAND sh -c "echo '${t}: Arb (Debian libflint-arb-dev) not found; skipping' >&2; exit 77")
   endforeach()
 endif()
-set_tests_properties(enclosure_sample enclosure_broken_variant enclosure_usage enclosure_model_check PROPERTIES
+set_tests_properties(enclosure_sample enclosure_sample_fences enclosure_broken_variant enclosure_usage
+  enclosure_model_check PROPERTIES
   LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 300)
