@@ -173,7 +173,11 @@ uint8_t imcbf_crc8_dvb_s2(const uint8_t *data, uint32_t len)
         /*@ loop invariant bound: 0 <= i <= len;
             loop assigns i, crc;
             loop variant len - i; */
+#ifndef IMCBF_PROOF_BROKEN_WP
         for (i = 0U; i < len; i++) {
+#else
+        for (i = 0U; i <= len; i++) { /* proofs/wp/run_wp.sh --broken only: WP must then fail */
+#endif
             uint32_t b;
             crc ^= (uint32_t)data[i];
             /*@ loop invariant bound: 0 <= b <= 8;

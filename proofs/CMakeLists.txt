@@ -16,3 +16,9 @@ set_tests_properties(eva_filter eva_codecs eva_broken_variant PROPERTIES
 add_test(NAME wp_contracts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/wp/run_wp.sh)
 set_tests_properties(wp_contracts PROPERTIES LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 900
   ENVIRONMENT "WP_OUT=${CMAKE_BINARY_DIR}/proofs/wp")
+# The WP gate can close: with -DIMCBF_PROOF_BROKEN_WP (the CRC-8 byte loop reads one byte past
+# the buffer) run_wp.sh --broken succeeds only if that goal is reported not proved (exit 3 on a
+# frama-c failure, 77 skip without the tools).
+add_test(NAME wp_broken_variant COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/wp/run_wp.sh --broken)
+set_tests_properties(wp_broken_variant PROPERTIES LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 300
+  ENVIRONMENT "WP_OUT=${CMAKE_BINARY_DIR}/proofs/wp")

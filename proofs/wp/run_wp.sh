@@ -2,7 +2,7 @@
 # run_wp.sh: Frama-C WP proofs of the ACSL contracts in include/imcbf/*.h (Frama-C 25, Why3 1.5,
 # Z3 4.8.12 from Debian 12; Alt-Ergo is not packaged there).
 #
-# Usage: proofs/wp/run_wp.sh [--update]
+# Usage: proofs/wp/run_wp.sh [--update | --broken]
 # Runs WP with -wp-rte (run-time error goals added) on
 #   gated:    imcbf_crc8_dvb_s2, imcbf_crc16_xmodem, imcbf_error_message, imcbf_status_message
 #             (integer, memory and loop goals: valid reads, assigns, loop invariants, variants)
@@ -12,26 +12,54 @@
 # Every goal's status (Valid or NotProved: Z3's Unknown/Failed/Timeout vary from run to run) goes to build/proofs/wp/results.txt; proofs/wp/results.txt is the committed
 # copy. The run fails if any gated goal is not Valid, or if any goal that the committed copy
 # lists as Valid is not Valid now. --update rewrites the committed copy.
-# Exit status: 0 pass, 1 fail, 77 frama-c or why3 missing (ctest SKIP).
+# --broken: the gate-closes check. WP on imcbf_crc8_dvb_s2 built with -DIMCBF_PROOF_BROKEN_WP
+# (the byte loop runs to i <= len: one read past the buffer); succeeds only if WP ran and reports
+# exactly the goal that this bug breaks, typed_imcbf_crc8_dvb_s2_assert_rte_mem_access, NotProved.
+# Exit status: 0 pass, 1 a gated goal is not proved (with --broken: the broken goal proved),
+# 2 usage, 3 frama-c failed or produced no goals (crash, parse error, prover missing),
+# 77 frama-c, why3 or Z3 missing (ctest SKIP).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "${here}/../.." && pwd)"
 out="${WP_OUT:-${root}/build/proofs/wp}"
+mode="${1:-}"
+case "$mode" in ""|--update|--broken) ;; *) echo "usage: run_wp.sh [--update | --broken]" >&2; exit 2 ;; esac
 if ! command -v frama-c >/dev/null 2>&1 || ! command -v why3 >/dev/null 2>&1; then
     echo "run_wp.sh: frama-c or why3 not found (Debian: frama-c-base why3 z3); skipping" >&2
     exit 77
 fi
 mkdir -p "$out"
-[ -f "$HOME/.why3.conf" ] || why3 config detect >/dev/null 2>&1
+[ -f "$HOME/.why3.conf" ] || why3 config detect >/dev/null 2>&1 || true
+if ! why3 config list-provers 2>/dev/null | grep -q '^Z3 '; then
+    echo "run_wp.sh: why3 knows no Z3 prover (Debian: z3, then why3 config detect); skipping" >&2
+    exit 77
+fi
 gated=imcbf_crc8_dvb_s2,imcbf_crc16_xmodem,imcbf_error_message,imcbf_status_message
 common=(-machdep x86_64 -cpp-extra-args="-Iinclude -Ilib" -wp -wp-prover z3 -wp-par 1)
 cd "$root"
+# run_fc <log> <frama-c args...>: exit 3 if frama-c fails or WP scheduled no goal
+run_fc() {
+    local log="$1"; shift
+    if ! frama-c "$@" >"$log" 2>&1; then echo "FAIL: frama-c exited non-zero (see $log)"; exit 3; fi
+    grep -q '^\[wp\] Proved goals: *[0-9]* / [1-9]' "$log" || { echo "FAIL: WP proved nothing / no goal (see $log)"; exit 3; }
+}
+if [ "$mode" = --broken ]; then
+    goal=typed_imcbf_crc8_dvb_s2_assert_rte_mem_access
+    start=$(date +%s)
+    run_fc "$out/broken.log" "${common[@]/-Iinclude/-DIMCBF_PROOF_BROKEN_WP -Iinclude}" lib/imcbf_protocol.c \
+        -wp-rte -wp-fct imcbf_crc8_dvb_s2 -wp-timeout 10
+    st=$(sed -n "s/^\[wp\] \[[^]]*\] Goal ${goal} : \([A-Za-z]*\).*/\1/p" "$out/broken.log" | head -n 1)
+    echo "wp broken variant ($(( $(date +%s) - start ))s): $goal ${st:-absent}"
+    case "$st" in
+        Unknown|Failed|Timeout) echo "ok   the broken variant is caught"; exit 0 ;;
+        "") echo "FAIL: goal $goal not generated (see $out/broken.log)"; exit 3 ;;
+        *) echo "FAIL: the broken variant proves $goal: the gate cannot close"; exit 1 ;;
+    esac
+fi
 start=$(date +%s)
-frama-c "${common[@]}" lib/imcbf_protocol.c lib/imcbf_error.c -wp-rte -wp-fct "$gated" -wp-timeout 10 \
-    >"$out/gated.log" 2>&1
-frama-c "${common[@]}" lib/imcbf_engine.c -wp-fct imcbf_regulation -wp-timeout 2 >"$out/regulation_float.log" 2>&1
-frama-c "${common[@]}" lib/imcbf_engine.c -wp-fct imcbf_regulation -wp-model typed+real -wp-timeout 2 \
-    >"$out/regulation_real.log" 2>&1
+run_fc "$out/gated.log" "${common[@]}" lib/imcbf_protocol.c lib/imcbf_error.c -wp-rte -wp-fct "$gated" -wp-timeout 10
+run_fc "$out/regulation_float.log" "${common[@]}" lib/imcbf_engine.c -wp-fct imcbf_regulation -wp-timeout 2
+run_fc "$out/regulation_real.log" "${common[@]}" lib/imcbf_engine.c -wp-fct imcbf_regulation -wp-model typed+real -wp-timeout 2
 secs=$(( $(date +%s) - start ))
 # "goal status" per line, prover timings stripped, sorted: a change of status shows in a diff
 cat "$out/gated.log" "$out/regulation_float.log" "$out/regulation_real.log" |
@@ -46,7 +74,7 @@ for m in typed typed_real; do
     t=$(grep -c "^${m}_imcbf_regulation_" "$out/results.txt" || true); v=$(grep -c "^${m}_imcbf_regulation_.* Valid$" "$out/results.txt" || true)
     echo "  imcbf_regulation ($([ $m = typed ] && echo float || echo real) model, recorded): $v / $t"
 done
-if [ "${1:-}" = "--update" ]; then cp "$out/results.txt" "$here/results.txt"; echo "updated $here/results.txt"; fi
+if [ "$mode" = "--update" ]; then cp "$out/results.txt" "$here/results.txt"; echo "updated $here/results.txt"; fi
 status=0
 IFS=, read -r -a fns <<<"$gated"
 for f in "${fns[@]}"; do
