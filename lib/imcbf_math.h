@@ -45,17 +45,34 @@ static inline imcbf_real_t imcbf_sqrt(imcbf_real_t x)
 #endif
 }
 
+/* WP (proofs/wp/run_wp.sh) inlines min, max and clamp (-inline-calls): no contract needed. */
 static inline imcbf_real_t imcbf_min(imcbf_real_t a, imcbf_real_t b) { return (a < b) ? a : b; }
 static inline imcbf_real_t imcbf_max(imcbf_real_t a, imcbf_real_t b) { return (a > b) ? a : b; }
 static inline imcbf_real_t imcbf_clamp(imcbf_real_t x, imcbf_real_t lo, imcbf_real_t hi)
 {
     return imcbf_min(imcbf_max(x, lo), hi);
 }
+
+/**
+ * exp(-x) for x in [0, 80]. The contract is the libm property assumed in proofs/theory.md
+ * section 6 (exp on [-80, 0] is positive, at most 1 and at most 2 ulp above the real
+ * exponential; no errno, no exception: exp(-80) = 1.8e-35 is a normal float), checked over the
+ * domain in both builds by test_api (test_exp_assumption); WP uses it, Eva checks libm_range.
+ */
+/*@ requires arg_range: 0.0 <= x <= 80.0;
+    assigns \nothing;
+    ensures libm_range: 0.0 < \result <= 1.0;
+    ensures libm_value: \result <= imcbf_exp_neg_r(x) * (1.0 + imcbf_exp_rel_err); */
+static inline imcbf_real_t imcbf_exp_neg(imcbf_real_t x) { return IMCBF_EXP(-x); }
 /**
  * 1 if x is neither NaN nor infinite. Classified by its exponent bits, not by isfinite(): a
  * floating-point comparison of a signalling NaN raises FE_INVALID, and the API must accept
- * any bit pattern without raising (found by fuzz_api with FE_INVALID trapped).
+ * any bit pattern without raising (found by fuzz_api with FE_INVALID trapped). The contract is
+ * the IEEE-754 encoding fact assumed in proofs/theory.md section 6 (WP cannot read bits of a
+ * real; tested by test_api on every class of value in both builds).
  */
+/*@ assigns \nothing;
+    ensures ieee_finite: \result != 0 <==> \is_finite(x); */
 static inline uint32_t imcbf_is_finite(imcbf_real_t x)
 {
 #ifdef IMCBF_USE_FLOAT

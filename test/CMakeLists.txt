@@ -12,6 +12,8 @@ function(imcbf_test_exe name)
 endfunction()
 
 imcbf_test_exe(test_api)
+# test_api checks the contracts the proofs assume of two internal helpers (lib/imcbf_math.h)
+target_include_directories(test_api PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 add_test(NAME api COMMAND test_api)
 set_tests_properties(api PROPERTIES LABELS "unit")
 

@@ -2,7 +2,10 @@
  * @file test_api.c
  * @brief Unit tests of every public function, happy and unhappy paths.
  */
+#include <errno.h>
+#include <fenv.h>
 #include "test_util.h"
+#include "imcbf_math.h" /* internal: the helpers whose contracts the proofs assume */
 
 static imcbf_real_t plan[TEST_PLAN_LEN];
 
@@ -408,6 +411,98 @@ static void test_regulation(void **state)
     assert_true(imcbf_regulation(&s, (imcbf_real_t)(0.99 * h_star), (imcbf_real_t)1.0) < (imcbf_real_t)1.0);
 }
 
+/* ------------------------------------------------------------ proof assumptions */
+
+/* The libm property that imcbf_exp_neg's contract states (proofs/theory.md section 6): on
+ * [0, 80], 0 < exp(-x) <= 1, at most EXP_REL_ERR (2 ulp) above the exact value (long
+ * double reference), and no errno or FE_INVALID/OVERFLOW/UNDERFLOW/DIVBYZERO. */
+#ifdef IMCBF_USE_FLOAT
+#define EXP_REL_ERR 0x1p-22L /* imcbf_exp_rel_err of include/imcbf/imcbf_types.h (ACSL) */
+#else
+#define EXP_REL_ERR 0x1p-51L
+#endif
+
+static void check_exp_neg(imcbf_real_t x)
+{
+    const int raised = FE_INVALID | FE_OVERFLOW | FE_UNDERFLOW | FE_DIVBYZERO;
+    errno = 0;
+    (void)feclearexcept(FE_ALL_EXCEPT);
+    const imcbf_real_t e = imcbf_exp_neg(x);
+    assert_int_equal(fetestexcept(raised), 0);
+    assert_int_equal(errno, 0);
+    assert_true((e > (imcbf_real_t)0.0) && (e <= (imcbf_real_t)1.0));
+    assert_true((long double)e <= expl(-(long double)x) * (1.0L + EXP_REL_ERR));
+}
+
+static void test_exp_assumption(void **state)
+{
+    (void)state;
+    uint32_t k;
+    /* a uniform grid of [0, 80] with both ends */
+    for (k = 0U; k <= 400000U; k++) {
+        check_exp_neg((imcbf_real_t)(80.0 * (double)k / 400000.0));
+    }
+    /* every binade near 0 (x down to the smallest subnormal) */
+    for (imcbf_real_t x = (imcbf_real_t)1.0; x > (imcbf_real_t)0.0; x *= (imcbf_real_t)0.5) {
+        check_exp_neg(x);
+    }
+    /* a stride through the bit patterns of [0, 80] (every 2^k-th value of the real type) */
+#ifdef IMCBF_USE_FLOAT
+    for (uint32_t b = 0U; b <= 0x42A00000U; b += 251U) { /* 0x42A00000 = 80.0f */
+        float x;
+        (void)memcpy(&x, &b, sizeof(x));
+        check_exp_neg(x);
+    }
+#else
+    for (uint64_t b = 0U; b <= 0x4054000000000000ULL; b += 0x1000000000ULL + 7U) { /* 80.0 */
+        double x;
+        (void)memcpy(&x, &b, sizeof(x));
+        check_exp_neg(x);
+    }
+#endif
+    /* the edges of the domain the contract does not cover are not called by the library */
+    assert_true(imcbf_exp_neg((imcbf_real_t)0.0) == (imcbf_real_t)1.0);
+}
+
+/* The IEEE-754 encoding fact of imcbf_is_finite's contract: the result is non-zero exactly for
+ * the finite values, on every exponent, both signs, several mantissas (signalling NaNs too),
+ * without raising FE_INVALID. */
+static void test_is_finite_assumption(void **state)
+{
+    (void)state;
+#ifdef IMCBF_USE_FLOAT
+    typedef uint32_t bits_t;
+    const uint32_t mant_bits = 23U;
+    const uint32_t exp_max = 0xFFU;
+#else
+    typedef uint64_t bits_t;
+    const uint32_t mant_bits = 52U;
+    const uint32_t exp_max = 0x7FFU;
+#endif
+    const bits_t one = 1U;
+    const bits_t mant_mask = (one << mant_bits) - 1U;
+    const bits_t mantissas[5] = {0U, 1U, one << (mant_bits - 1U), (one << (mant_bits - 1U)) - 1U, mant_mask};
+    uint32_t ex;
+    for (ex = 0U; ex <= exp_max; ex++) {
+        for (uint32_t sign = 0U; sign < 2U; sign++) {
+            for (uint32_t m = 0U; m < 5U; m++) {
+                const bits_t b = ((bits_t)sign << (mant_bits + (exp_max == 0xFFU ? 8U : 11U))) |
+                                 ((bits_t)ex << mant_bits) | mantissas[m];
+                imcbf_real_t x;
+                (void)memcpy(&x, &b, sizeof(x));
+                (void)feclearexcept(FE_ALL_EXCEPT);
+                const uint32_t f = imcbf_is_finite(x);
+                assert_int_equal(fetestexcept(FE_INVALID), 0);
+                assert_int_equal(f != 0U, ex != exp_max);
+                assert_int_equal(f != 0U, isfinite(x) != 0);
+            }
+        }
+    }
+    assert_true(imcbf_is_finite((imcbf_real_t)NAN) == 0U);
+    assert_true(imcbf_is_finite((imcbf_real_t)-INFINITY) == 0U);
+    assert_true(imcbf_is_finite((imcbf_real_t)0.0) == 1U);
+}
+
 /* ------------------------------------------------------------ filter */
 
 static void test_filter_init(void **state)
@@ -672,6 +767,8 @@ int main(void)
         cmocka_unit_test(test_backup_set),
         cmocka_unit_test(test_settings),
         cmocka_unit_test(test_regulation),
+        cmocka_unit_test(test_exp_assumption),
+        cmocka_unit_test(test_is_finite_assumption),
         cmocka_unit_test(test_filter_init),
         cmocka_unit_test(test_filter_step_happy),
         cmocka_unit_test(test_filter_step_unhappy),

@@ -33,6 +33,20 @@ typedef double imcbf_real_t;
 #define IMCBF_REAL(x) (x)
 #endif
 
+/*@ axiomatic imcbf_libm {
+      // exp(-x) of real analysis, for the ACSL contracts (proofs/wp): declared, not defined; the
+      // proofs use it only through the libm bound of imcbf_exp_neg (lib/imcbf_math.h). ACSL's own
+      // \exp brings Why3's theory of exp, which sends Z3 out of memory on these goals.
+      logic real imcbf_exp_neg_r(real x);
+    }
+*/
+/* The relative error bound (2 ulp) that imcbf_exp_neg's contract assumes of exp/expf on [-80, 0]. */
+#ifdef IMCBF_USE_FLOAT
+/*@ logic real imcbf_exp_rel_err = 0x1p-22; */
+#else
+/*@ logic real imcbf_exp_rel_err = 0x1p-51; */
+#endif
+
 /** @brief Maximum number of half-space faces in a fence (compile-time capacity). */
 #define IMCBF_MAX_HALFSPACES (16U)
 /** @brief Maximum number of keep-out vertical cylinders in a fence. */

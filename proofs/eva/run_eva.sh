@@ -61,9 +61,15 @@ for entry in "$@"; do
     # properties that are not proved valid: every csv row except the header (-report-no-proven)
     # Contracts written in the public headers (include/imcbf) are WP's to prove: proofs/wp/run_wp.sh
     # gates or records them; Eva's own unknowns on them are listed, not counted.
-    open_props=$(sed -n '2,$p' "$csv" | awk -F'\t' '$1 != "include/imcbf"' | wc -l)
+    # The stated assumptions (proofs/theory.md section 6) are postconditions named libm_* and
+    # ieee_* in lib/imcbf_math.h (the value bound of exp, the exponent-bit finiteness test): Eva
+    # cannot decide them, WP takes them as given, test_api checks them; listed, not counted.
+    is_assumption='$2 == "imcbf_math.h" && $5 == "postcondition" && $7 ~ /^(libm|ieee)_/'
+    open_props=$(sed -n '2,$p' "$csv" | awk -F'\t' "\$1 != \"include/imcbf\" && !(${is_assumption})" | wc -l)
     header_props=$(sed -n '2,$p' "$csv" | awk -F'\t' '$1 == "include/imcbf"' | wc -l)
+    assumed=$(sed -n '2,$p' "$csv" | awk -F'\t' "${is_assumption}" | wc -l)
     [ "$header_props" -gt 0 ] && echo "eva $tag: $header_props header contract clause(s) not proved by Eva (WP's, see proofs/wp/results.txt)"
+    [ "$assumed" -gt 0 ] && echo "eva $tag: $assumed assumption clause(s) (libm_*, ieee_* in lib/imcbf_math.h) not decided by Eva"
     [ -z "$alarms" ] && alarms=unparsed
     echo "eva $tag: alarms=$alarms open_properties=$open_props eva_errors_warnings=${eva_warn:-unparsed} ($reached) ${secs}s"
     if [ "$broken" -eq 1 ]; then

@@ -6,9 +6,13 @@
 # Runs WP with -wp-rte (run-time error goals added) on
 #   gated:    imcbf_crc8_dvb_s2, imcbf_crc16_xmodem, imcbf_error_message, imcbf_status_message
 #             (integer, memory and loop goals: valid reads, assigns, loop invariants, variants)
-#   recorded: imcbf_regulation (lambda in [0, 1], lambda = 0 when h_I <= 0), in the float model
-#             and in the real model (-wp-model typed+real); these goals do not prove with Z3 today
-#             (exp() has no usable value spec, errno assigns): they are listed, not gated.
+#   gated:    imcbf_regulation in the real model (-wp-model typed+real): lambda in [0, 1],
+#             lambda = 0 when h_I <= 0, lambda = 1 (pass-through) when exp(-arg) < tol, assigns,
+#             the domain of imcbf_exp_neg; uses the contracts of imcbf_exp_neg (libm assumption)
+#             and imcbf_is_finite (IEEE-754 assumption), proofs/theory.md section 6
+#   recorded: imcbf_regulation in the float model (WP's default): the clauses that Z3 does not
+#             prove there (it runs out of memory in the floating-point theory) are listed, not gated.
+# imcbf_min, imcbf_max and imcbf_clamp are inlined (-inline-calls): they carry no contract.
 # Every goal's status (Valid or NotProved: Z3's Unknown/Failed/Timeout vary from run to run) goes to build/proofs/wp/results.txt; proofs/wp/results.txt is the committed
 # copy. The run fails if any gated goal is not Valid, or if any goal that the committed copy
 # lists as Valid is not Valid now. --update rewrites the committed copy.
@@ -57,9 +61,10 @@ if [ "$mode" = --broken ]; then
     esac
 fi
 start=$(date +%s)
-run_fc "$out/gated.log" "${common[@]}" lib/imcbf_protocol.c lib/imcbf_error.c -wp-rte -wp-fct "$gated" -wp-timeout 10
-run_fc "$out/regulation_float.log" "${common[@]}" lib/imcbf_engine.c -wp-fct imcbf_regulation -wp-timeout 2
-run_fc "$out/regulation_real.log" "${common[@]}" lib/imcbf_engine.c -wp-fct imcbf_regulation -wp-model typed+real -wp-timeout 2
+run_fc "$out/gated.log" "${common[@]}" lib/imcbf_protocol.c lib/imcbf_error.c -wp-rte -wp-fct "$gated" -wp-timeout 30
+inl=(-inline-calls imcbf_min,imcbf_max,imcbf_clamp)
+run_fc "$out/regulation_float.log" "${common[@]}" lib/imcbf_engine.c "${inl[@]}" -wp-fct imcbf_regulation -wp-timeout 2
+run_fc "$out/regulation_real.log" "${common[@]}" lib/imcbf_engine.c "${inl[@]}" -wp-fct imcbf_regulation -wp-model typed+real -wp-timeout 5
 secs=$(( $(date +%s) - start ))
 # "goal status" per line, prover timings stripped, sorted: a change of status shows in a diff
 cat "$out/gated.log" "$out/regulation_float.log" "$out/regulation_real.log" |
@@ -72,7 +77,7 @@ for f in imcbf_crc8_dvb_s2 imcbf_crc16_xmodem imcbf_error_message imcbf_status_m
 done
 for m in typed typed_real; do
     t=$(grep -c "^${m}_imcbf_regulation_" "$out/results.txt" || true); v=$(grep -c "^${m}_imcbf_regulation_.* Valid$" "$out/results.txt" || true)
-    echo "  imcbf_regulation ($([ $m = typed ] && echo float || echo real) model, recorded): $v / $t"
+    echo "  imcbf_regulation ($([ $m = typed ] && echo "float model, recorded" || echo "real model, gated")): $v / $t"
 done
 if [ "$mode" = "--update" ]; then cp "$out/results.txt" "$here/results.txt"; echo "updated $here/results.txt"; fi
 status=0
@@ -81,6 +86,8 @@ for f in "${fns[@]}"; do
     if [ "$(grep -c "^typed_${f}_" "$out/results.txt" || true)" -eq 0 ]; then echo "FAIL: no goal for $f"; status=1; fi
     if grep "^typed_${f}_" "$out/results.txt" | grep -v " Valid$"; then echo "FAIL: gated goals of $f not proved"; status=1; fi
 done
+if [ "$(grep -c "^typed_real_imcbf_regulation_" "$out/results.txt" || true)" -eq 0 ]; then echo "FAIL: no real-model goal for imcbf_regulation"; status=1; fi
+if grep "^typed_real_imcbf_regulation_" "$out/results.txt" | grep -v " Valid$"; then echo "FAIL: gated real-model goals of imcbf_regulation not proved"; status=1; fi
 while read -r goal st; do
     [ "$st" = Valid ] || continue
     grep -qx "$goal Valid" "$out/results.txt" || { echo "FAIL: $goal was Valid (proofs/wp/results.txt), is not now"; status=1; }
