@@ -170,6 +170,16 @@ void imcbf_blend(imcbf_real_t lambda, const imcbf_real_t *u_des, const imcbf_rea
                  imcbf_real_t *u)
 {
     uint32_t i;
+#ifdef IMCBF_PROOF_WP
+    /*@ loop invariant bound: 0 <= i <= n;
+        loop invariant pass_through: lambda == 1.0 ==> (\forall integer j; 0 <= j < i ==> u[j] == \at(u_des[j], Pre));
+        loop invariant full_backup: lambda == 0.0 ==> (\forall integer j; 0 <= j < i ==> u[j] == \at(u_backup[j], Pre));
+        loop invariant between: \forall integer j; 0 <= j < i ==>
+                                  \min(\at(u_des[j], Pre), \at(u_backup[j], Pre)) <= u[j] <=
+                                  \max(\at(u_des[j], Pre), \at(u_backup[j], Pre));
+        loop assigns i, u[0 .. n - 1];
+        loop variant n - i; */
+#endif
     for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
         u[i] = (lambda == IMCBF_REAL(1.0)) ? u_des[i]
                                            : ((lambda * u_des[i]) + ((IMCBF_REAL(1.0) - lambda) * u_backup[i]));

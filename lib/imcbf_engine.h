@@ -39,8 +39,23 @@ uint32_t imcbf_plan_follow(imcbf_plan_t *plan, imcbf_real_t *u);
 
 /**
  * u = lambda u_des + (1 - lambda) u_backup, elementwise over n values; when lambda == 1
- * exactly, u_des is copied bit for bit.
+ * exactly, u_des is copied bit for bit. Contract: WP (proofs/wp/run_wp.sh), real model;
+ * `between` holds up to rounding in floating point (the filter clamps its output into U).
  */
+#ifdef IMCBF_PROOF_WP /* WP only (proofs/wp/run_wp.sh): real-model properties Eva must not assume */
+/*@ requires n_range: n <= IMCBF_GENERIC_MAX_INPUTS;
+    requires lambda_range: 0.0 <= lambda <= 1.0;
+    requires valid: \valid_read(u_des + (0 .. n - 1)) && \valid_read(u_backup + (0 .. n - 1)) &&
+                    \valid(u + (0 .. n - 1));
+    requires separated: \separated(u + (0 .. n - 1), u_des + (0 .. n - 1)) &&
+                        \separated(u + (0 .. n - 1), u_backup + (0 .. n - 1));
+    assigns u[0 .. n - 1];
+    ensures pass_through: lambda == 1.0 ==> (\forall integer j; 0 <= j < n ==> u[j] == \old(u_des[j]));
+    ensures full_backup: lambda == 0.0 ==> (\forall integer j; 0 <= j < n ==> u[j] == \old(u_backup[j]));
+    ensures between: \forall integer j; 0 <= j < n ==>
+                       \min(\old(u_des[j]), \old(u_backup[j])) <= u[j] <= \max(\old(u_des[j]), \old(u_backup[j]));
+*/
+#endif
 void imcbf_blend(imcbf_real_t lambda, const imcbf_real_t *u_des, const imcbf_real_t *u_backup, uint32_t n,
                  imcbf_real_t *u);
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# run_wp.sh: Frama-C WP proofs of the ACSL contracts in include/imcbf/*.h (Frama-C 25, Why3 1.5,
-# Z3 4.8.12 from Debian 12; Alt-Ergo is not packaged there).
+# run_wp.sh: Frama-C WP proofs of the ACSL contracts in include/imcbf/*.h and of the filter step's
+# input functions (Frama-C 25, Why3 1.5, Z3 4.8.12, CVC4 1.8 from Debian 12; Alt-Ergo is not packaged there).
 #
 # Usage: proofs/wp/run_wp.sh [--update | --broken]
 # Runs WP with -wp-rte (run-time error goals added) on
@@ -12,6 +12,12 @@
 #             and imcbf_is_finite (IEEE-754 assumption), proofs/theory.md section 6
 #   recorded: imcbf_regulation in the float model (WP's default): the clauses that Z3 does not
 #             prove there (it runs out of memory in the floating-point theory) are listed, not gated.
+#   gated:    the filter step's input functions in the real model, with CVC4 (Z3 alone
+#             times out on their heap goals): imcbf_blend (lib/imcbf_engine.h: u = lambda u_des +
+#             (1 - lambda) u_backup; pass-through at lambda = 1, full backup at lambda = 0, u
+#             between the two, assigns, loop invariants and variant, valid accesses) and
+#             quad_clamp_input (lib/imcbf_quad_core.h: output in U, an input in U passes
+#             unchanged, assigns, loop invariants and variant, valid accesses)
 # imcbf_min, imcbf_max and imcbf_clamp are inlined (-inline-calls): they carry no contract.
 # Every goal's status (Valid or NotProved: Z3's Unknown/Failed/Timeout vary from run to run) goes to build/proofs/wp/results.txt; proofs/wp/results.txt is the committed
 # copy. The run fails if any gated goal is not Valid, or if any goal that the committed copy
@@ -34,12 +40,21 @@ if ! command -v frama-c >/dev/null 2>&1 || ! command -v why3 >/dev/null 2>&1; th
 fi
 mkdir -p "$out"
 [ -f "$HOME/.why3.conf" ] || why3 config detect >/dev/null 2>&1 || true
-if ! why3 config list-provers 2>/dev/null | grep -q '^Z3 '; then
-    echo "run_wp.sh: why3 knows no Z3 prover (Debian: z3, then why3 config detect); skipping" >&2
-    exit 77
+# a configuration written before z3 or cvc4 was installed: detect again
+provers=$(why3 config list-provers 2>/dev/null || true)
+if command -v z3 >/dev/null 2>&1 && command -v cvc4 >/dev/null 2>&1 &&
+   ! { grep -q '^Z3 ' <<<"$provers" && grep -q '^CVC4 ' <<<"$provers"; }; then
+    why3 config detect >/dev/null 2>&1 || true
 fi
+for p in Z3 CVC4; do
+    if ! why3 config list-provers 2>/dev/null | grep -q "^$p "; then
+        echo "run_wp.sh: why3 knows no $p prover (Debian: z3 cvc4, then why3 config detect); skipping" >&2
+        exit 77
+    fi
+done
 gated=imcbf_crc8_dvb_s2,imcbf_crc16_xmodem,imcbf_error_message,imcbf_status_message
-common=(-machdep x86_64 -cpp-extra-args="-Iinclude -Ilib" -wp -wp-prover z3 -wp-par 1)
+common=(-machdep x86_64 -cpp-extra-args="-Iinclude -Ilib" -wp -wp-par 1)
+step_fns=imcbf_blend,quad_clamp_input
 cd "$root"
 # run_fc <log> <frama-c args...>: exit 3 if frama-c fails or WP scheduled no goal
 run_fc() {
@@ -51,7 +66,7 @@ if [ "$mode" = --broken ]; then
     goal=typed_imcbf_crc8_dvb_s2_assert_rte_mem_access
     start=$(date +%s)
     run_fc "$out/broken.log" "${common[@]/-Iinclude/-DIMCBF_PROOF_BROKEN_WP -Iinclude}" lib/imcbf_protocol.c \
-        -wp-rte -wp-fct imcbf_crc8_dvb_s2 -wp-timeout 10
+        -wp-prover z3 -wp-rte -wp-fct imcbf_crc8_dvb_s2 -wp-timeout 10
     st=$(sed -n "s/^\[wp\] \[[^]]*\] Goal ${goal} : \([A-Za-z]*\).*/\1/p" "$out/broken.log" | head -n 1)
     echo "wp broken variant ($(( $(date +%s) - start ))s): $goal ${st:-absent}"
     case "$st" in
@@ -61,14 +76,19 @@ if [ "$mode" = --broken ]; then
     esac
 fi
 start=$(date +%s)
-run_fc "$out/gated.log" "${common[@]}" lib/imcbf_protocol.c lib/imcbf_error.c -wp-rte -wp-fct "$gated" -wp-timeout 30
+run_fc "$out/gated.log" "${common[@]}" lib/imcbf_protocol.c lib/imcbf_error.c -wp-prover z3 -wp-rte -wp-fct "$gated" -wp-timeout 30
 inl=(-inline-calls imcbf_min,imcbf_max,imcbf_clamp)
-run_fc "$out/regulation_float.log" "${common[@]}" lib/imcbf_engine.c "${inl[@]}" -wp-fct imcbf_regulation -wp-timeout 2
-run_fc "$out/regulation_real.log" "${common[@]}" lib/imcbf_engine.c "${inl[@]}" -wp-fct imcbf_regulation -wp-model typed+real -wp-timeout 5
+run_fc "$out/regulation_float.log" "${common[@]}" lib/imcbf_engine.c "${inl[@]}" -wp-prover z3 -wp-fct imcbf_regulation -wp-timeout 2
+run_fc "$out/regulation_real.log" "${common[@]}" lib/imcbf_engine.c "${inl[@]}" -wp-prover z3 -wp-fct imcbf_regulation -wp-model typed+real -wp-timeout 5
+# the step functions' annotations are compiled in with -DIMCBF_PROOF_WP only: real-model
+# properties (between does not hold under rounding) that Eva, which sees the C semantics, must not assume
+run_fc "$out/step_real.log" "${common[@]/-Iinclude/-DIMCBF_PROOF_WP -Iinclude}" lib/imcbf_engine.c lib/imcbf_filter.c \
+    "${inl[@]}" -wp-prover cvc4 -wp-rte -warn-special-float none -wp-fct "$step_fns" -wp-model typed+real -wp-timeout 10
 secs=$(( $(date +%s) - start ))
 # "goal status" per line, prover timings stripped, sorted: a change of status shows in a diff
-cat "$out/gated.log" "$out/regulation_float.log" "$out/regulation_real.log" |
-    sed -n 's/^\[wp\] \[[^]]*\] Goal \([A-Za-z0-9_]*\) : \([A-Za-z]*\).*/\1 \2/p' |
+cat "$out/gated.log" "$out/regulation_float.log" "$out/regulation_real.log" "$out/step_real.log" |
+    sed -n -e 's/^\[wp\] \[[^]]*\] Goal \([A-Za-z0-9_]*\) : \([A-Za-z]*\).*/\1 \2/p' \
+           -e 's/^\[wp\] \[\(Failed\|Unknown\|Timeout\)\] Goal \([A-Za-z0-9_]*\)$/\2 \1/p' |
     sed 's/ \(Unknown\|Failed\|Timeout\)$/ NotProved/' | sort -u >"$out/results.txt"
 echo "WP goals proved / total, per function (${secs}s):"
 for f in imcbf_crc8_dvb_s2 imcbf_crc16_xmodem imcbf_error_message imcbf_status_message; do
@@ -79,6 +99,10 @@ for m in typed typed_real; do
     t=$(grep -c "^${m}_imcbf_regulation_" "$out/results.txt" || true); v=$(grep -c "^${m}_imcbf_regulation_.* Valid$" "$out/results.txt" || true)
     echo "  imcbf_regulation ($([ $m = typed ] && echo "float model, recorded" || echo "real model, gated")): $v / $t"
 done
+for f in imcbf_blend quad_clamp_input; do
+    t=$(grep -c "^typed_real_${f}_" "$out/results.txt" || true); v=$(grep -c "^typed_real_${f}_.* Valid$" "$out/results.txt" || true)
+    echo "  $f (real model, gated): $v / $t"
+done
 if [ "$mode" = "--update" ]; then cp "$out/results.txt" "$here/results.txt"; echo "updated $here/results.txt"; fi
 status=0
 IFS=, read -r -a fns <<<"$gated"
@@ -86,8 +110,11 @@ for f in "${fns[@]}"; do
     if [ "$(grep -c "^typed_${f}_" "$out/results.txt" || true)" -eq 0 ]; then echo "FAIL: no goal for $f"; status=1; fi
     if grep "^typed_${f}_" "$out/results.txt" | grep -v " Valid$"; then echo "FAIL: gated goals of $f not proved"; status=1; fi
 done
-if [ "$(grep -c "^typed_real_imcbf_regulation_" "$out/results.txt" || true)" -eq 0 ]; then echo "FAIL: no real-model goal for imcbf_regulation"; status=1; fi
-if grep "^typed_real_imcbf_regulation_" "$out/results.txt" | grep -v " Valid$"; then echo "FAIL: gated real-model goals of imcbf_regulation not proved"; status=1; fi
+IFS=, read -r -a real_fns <<<"imcbf_regulation,$step_fns"
+for f in "${real_fns[@]}"; do
+    if [ "$(grep -c "^typed_real_${f}_" "$out/results.txt" || true)" -eq 0 ]; then echo "FAIL: no real-model goal for $f"; status=1; fi
+    if grep "^typed_real_${f}_" "$out/results.txt" | grep -v " Valid$"; then echo "FAIL: gated real-model goals of $f not proved"; status=1; fi
+done
 while read -r goal st; do
     [ "$st" = Valid ] || continue
     grep -qx "$goal Valid" "$out/results.txt" || { echo "FAIL: $goal was Valid (proofs/wp/results.txt), is not now"; status=1; }

@@ -8,7 +8,7 @@ case "${1:-build}" in
   build) ;;
   test) need+=(gcc-arm-none-eabi libnewlib-arm-none-eabi doxygen cppcheck python3-matplotlib clang libclang-rt-14-dev qemu-system-arm)
         need+=(libopenmpi-dev openmpi-bin)  # optional for builds: MPI scale-out of imcbf campaign and its ctest tests
-        need+=(frama-c-base why3 z3 gcovr) ;;  # proofs/ (Frama-C Eva, WP), tools/scripts/coverage.sh
+        need+=(frama-c-base why3 z3 cvc4 gcovr) ;;  # proofs/ (Frama-C Eva, WP: Z3 and CVC4), tools/scripts/coverage.sh
   main) need+=(python3-matplotlib) ;;
   *) echo "install-deps.sh: unknown job '$1' (build|test|main)" >&2; exit 2 ;;
 esac
