@@ -50,3 +50,9 @@ endif()
 set_tests_properties(enclosure_sample enclosure_sample_fences enclosure_broken_variant enclosure_usage
   enclosure_model_check PROPERTIES
   LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 300)
+# The WP gate can close: with -DIMCBF_PROOF_BROKEN_WP (the CRC-8 byte loop reads one byte past
+# the buffer) run_wp.sh --broken succeeds only if that goal is reported not proved (exit 3 on a
+# frama-c failure, 77 skip without the tools).
+add_test(NAME wp_broken_variant COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/wp/run_wp.sh --broken)
+set_tests_properties(wp_broken_variant PROPERTIES LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 300
+  ENVIRONMENT "WP_OUT=${CMAKE_BINARY_DIR}/proofs/wp")
