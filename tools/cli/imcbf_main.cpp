@@ -165,7 +165,10 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
         for (const auto& row : rows) {
             std::printf("%-26s %-26s %-18s %12.3f  %-12s %s\n", sc.name.c_str(), row.metric.c_str(), row.paper.c_str(),
                         row.value, row.target.c_str(), row.ok ? "ok" : "MISSED");
-            all_ok = all_ok && (row.ok || row.metric == "braking efficiency");
+            // "min lambda > 0" is the one target the default gives up on purpose: the sharp
+            // regulation (10) hands the flip to the backup (lambda = 0) to brake near the
+            // time-optimal distance (docs/user-guide.md section 8); it is printed, not gated.
+            all_ok = all_ok && (row.ok || row.metric == "min lambda");
         }
         if (run_plot(base + ".csv", base + ".png", sc.name) != 0) {
             std::cerr << "imcbf paper: plotting failed (is python3-matplotlib installed?)\n";
@@ -174,6 +177,8 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
     }
     std::ofstream(out_dir + "/summary.json") << all.dump(2) << "\n";
     std::printf("braking efficiency = braking distance (from lambda < 0.99 to the stop) / NLopt minimum stopping distance\n");
+    std::printf("min lambda = 0 by design of the default regulation (10), beta 10 1/m: the backup takes the flip; "
+                "(19) with beta 2 keeps lambda > 0 at a braking efficiency of 3.4 (user guide section 8)\n");
     return all_ok ? 0 : 1;
 }
 
