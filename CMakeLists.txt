@@ -35,19 +35,40 @@ add_library(imcbf STATIC
   lib/imcbf_backup.c
   lib/imcbf_engine.c
   lib/imcbf_filter.c
+  lib/imcbf_quad_predict.c
   lib/imcbf_generic.c
   lib/imcbf_pendulum.c
-  lib/imcbf_protocol.c
   lib/imcbf_latency.c
   lib/imcbf_monitor.c)
 add_library(imcbf::imcbf ALIAS imcbf)
-target_include_directories(imcbf
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_compile_options(imcbf PRIVATE ${IMCBF_WARNINGS})
-if(IMCBF_USE_FLOAT)
-  target_compile_definitions(imcbf PUBLIC IMCBF_USE_FLOAT)
-endif()
+# The wire codecs (SBUS, CRSF, VectorNav), a library of their own: the filter does not need them.
+add_library(imcbf_protocol STATIC
+  lib/imcbf_codec.c
+  lib/imcbf_sbus.c
+  lib/imcbf_crsf.c
+  lib/imcbf_vn.c)
+add_library(imcbf::protocol ALIAS imcbf_protocol)
+
+# What both flight libraries share: headers, warnings, the real type, sanitizers, coverage.
+function(imcbf_flight_library target)
+  target_include_directories(${target}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/lib)
+  target_compile_options(${target} PRIVATE ${IMCBF_WARNINGS})
+  if(IMCBF_USE_FLOAT)
+    target_compile_definitions(${target} PUBLIC IMCBF_USE_FLOAT)
+  endif()
+  if(IMCBF_SANITIZE)
+    target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    target_link_options(${target} PUBLIC -fsanitize=address,undefined -fno-sanitize-recover=all)
+  endif()
+  if(IMCBF_COVERAGE)
+    target_compile_options(${target} PUBLIC --coverage -O0)
+    target_link_options(${target} PUBLIC --coverage)
+  endif()
+endfunction()
+imcbf_flight_library(imcbf)
+imcbf_flight_library(imcbf_protocol)
 if(NOT CMAKE_CROSSCOMPILING)
   find_library(IMCBF_LIBM m)
   if(IMCBF_LIBM)
@@ -58,17 +79,9 @@ if(IMCBF_PLANTED_BUG)
   message(WARNING "IMCBF_PLANTED_BUG=ON: the filter is broken on purpose (test builds only)")
   target_compile_definitions(imcbf PRIVATE IMCBF_PLANTED_BUG)
 endif()
-if(IMCBF_SANITIZE)
-  target_compile_options(imcbf PUBLIC -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  target_link_options(imcbf PUBLIC -fsanitize=address,undefined -fno-sanitize-recover=all)
-endif()
-if(IMCBF_COVERAGE)
-  target_compile_options(imcbf PUBLIC --coverage -O0)
-  target_link_options(imcbf PUBLIC --coverage)
-endif()
 
 # ---------------------------------------------------------------- install / export
-install(TARGETS imcbf EXPORT imcbfTargets
+install(TARGETS imcbf imcbf_protocol EXPORT imcbfTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/imcbf DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -2,6 +2,7 @@
  * @file imcbf_engine.c
  * @brief Settings, regulation (10)/(19), blending (9) and the certified plan.
  */
+#include <string.h>
 #include "imcbf/imcbf_settings.h"
 #include "imcbf_engine.h"
 
@@ -207,4 +208,192 @@ imcbf_status_t imcbf_decide_status(uint32_t state_ok, uint32_t pilot_ok, uint32_
         st = IMCBF_STATUS_BACKUP; /* the candidate was not applied, or lambda <= 0 */
     }
     return st;
+}
+
+/* ---------------------------------------------------------------- the step */
+
+void imcbf_diag_clear(imcbf_diagnostics_t *d, imcbf_error_t err)
+{
+    (void)memset(d, 0, sizeof(*d));
+    d->status = IMCBF_STATUS_REJECTED_HOLD;
+    d->error = err;
+    d->h = IMCBF_H_INVALID;
+    d->h_implicit = IMCBF_H_INVALID;
+    d->time_to_violation_s = IMCBF_REAL(-1.0);
+}
+
+/** dst[0 .. n-1] = src[0 .. n-1], n bounded by the generic capacity. */
+static void copy_inputs(imcbf_real_t *dst, const imcbf_real_t *src, uint32_t n)
+{
+    uint32_t i;
+    for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+        dst[i] = src[i];
+    }
+}
+
+void imcbf_core_setup(imcbf_core_t *core, imcbf_real_t *plan_buffer, uint32_t n_inputs, const imcbf_settings_t *s,
+                      const imcbf_real_t *rest_input)
+{
+    (void)memset(core, 0, sizeof(*core));
+    core->n_inputs = (n_inputs <= IMCBF_GENERIC_MAX_INPUTS) ? n_inputs : IMCBF_GENERIC_MAX_INPUTS;
+    core->mode = s->mode;
+    copy_inputs(core->rest_input, rest_input, core->n_inputs);
+    imcbf_plan_setup(&core->plan, plan_buffer, core->n_inputs, s);
+    imcbf_core_reset(core);
+    core->magic = IMCBF_MAGIC;
+}
+
+void imcbf_core_reset(imcbf_core_t *core)
+{
+    imcbf_plan_clear(&core->plan);
+    core->lambda_next = IMCBF_REAL(0.0);
+    copy_inputs(core->last_output, core->rest_input, core->n_inputs);
+}
+
+/** Error of a call that cannot be admitted (precedence: NULL, not initialised, short output). */
+static imcbf_error_t entry_error(const imcbf_core_t *core, uint32_t args_present, const imcbf_real_t *u_des,
+                                 const imcbf_real_t *u_out, uint32_t u_out_len)
+{
+    imcbf_error_t err = IMCBF_OK;
+    if ((core == NULL) || (args_present == 0U) || (u_des == NULL) || (u_out == NULL)) {
+        err = IMCBF_ERR_NULL_POINTER;
+    } else if (core->magic != IMCBF_MAGIC) {
+        err = IMCBF_ERR_NOT_INITIALISED;
+    } else if (u_out_len < core->n_inputs) {
+        err = IMCBF_ERR_BUFFER_TOO_SMALL;
+    } else {
+        err = IMCBF_OK;
+    }
+    return err;
+}
+
+imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops, void *ctx, uint32_t args_present,
+                                const imcbf_real_t *u_des, imcbf_real_t *u_out, uint32_t u_out_len,
+                                imcbf_diagnostics_t *d)
+{
+    imcbf_error_t err = entry_error(core, args_present, u_des, u_out, u_out_len);
+    if (err != IMCBF_OK) {
+        imcbf_diag_clear(d, err);
+        if (u_out != NULL) {
+            const uint32_t initialised = ((core != NULL) && (core->magic == IMCBF_MAGIC)) ? 1U : 0U;
+            uint32_t i;
+            for (i = 0U; (i < u_out_len) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+                u_out[i] = ((initialised != 0U) && (i < core->n_inputs)) ? core->rest_input[i] : IMCBF_REAL(0.0);
+            }
+        }
+    } else {
+        const uint32_t n = core->n_inputs;
+        const uint32_t certified_mode = (core->mode == IMCBF_MODE_CERTIFIED) ? 1U : 0U;
+        imcbf_real_t a_des[IMCBF_GENERIC_MAX_INPUTS] = {0};
+        imcbf_real_t a_pi[IMCBF_GENERIC_MAX_INPUTS] = {0};
+        imcbf_real_t a_cand[IMCBF_GENERIC_MAX_INPUTS] = {0};
+        imcbf_real_t a_out[IMCBF_GENERIC_MAX_INPUTS] = {0};
+        imcbf_prediction_t pred;
+        imcbf_real_t lambda;
+        uint32_t candidate_applied;
+        uint32_t pilot_ok = 1U;
+        uint32_t i;
+        /* Fixed time: a rejected state is replaced by a stand-in (prepare) and a rejected pilot
+         * input by the rest input, and the same computation runs; the selections below discard
+         * what must not reach the output. */
+        const imcbf_error_t state_err = ops->prepare(ctx, a_pi);
+        const uint32_t state_ok = (state_err == IMCBF_OK) ? 1U : 0U;
+        for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+            pilot_ok &= imcbf_is_finite(u_des[i]);
+        }
+        for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+            a_des[i] = (pilot_ok != 0U) ? u_des[i] : core->rest_input[i];
+        }
+        if (state_ok == 0U) {
+            err = state_err;
+        } else if (pilot_ok == 0U) {
+            err = IMCBF_ERR_NONFINITE_INPUT;
+        } else {
+            err = IMCBF_OK;
+        }
+        imcbf_diag_clear(d, err);
+        d->pilot_clamped = ops->clamp(ctx, a_des) & pilot_ok;
+
+        if (certified_mode != 0U) {
+            /* Candidate: blend with the lambda certified by the previous step's tail. */
+            lambda = (pilot_ok != 0U) ? core->lambda_next : IMCBF_REAL(0.0);
+            imcbf_blend(lambda, a_des, a_pi, n, a_cand);
+            ops->predict(ctx, a_cand, imcbf_plan_scratch(&core->plan), &pred);
+            candidate_applied = ((state_ok != 0U) && (pred.first.value >= IMCBF_REAL(0.0)) &&
+                                 (pred.tail.value >= IMCBF_REAL(0.0)) && (pred.limit_hit == 0U)) ? 1U : 0U;
+            if (candidate_applied != 0U) {
+                copy_inputs(a_out, a_cand, n);
+                imcbf_plan_commit(&core->plan);
+                core->lambda_next = pred.lambda;
+                d->v_perp = pred.v_perp;
+                d->certified = 1U;
+            } else {
+                /* Fall back to exactly what the last passed check certified. */
+                d->certified = imcbf_plan_follow(&core->plan, a_out);
+                if (d->certified == 0U) {
+                    /* No plan (first step, or the plan ran out): a fresh backup, or, with nothing
+                     * known about the state, hold. */
+                    copy_inputs(a_out, (state_ok != 0U) ? a_pi : core->last_output, n);
+                }
+                lambda = IMCBF_REAL(0.0);
+                core->lambda_next = IMCBF_REAL(0.0);
+            }
+            imcbf_check_times(&pred.first, &pred.tail, &d->time_of_min_s, &d->time_to_violation_s);
+        } else {
+            ops->predict(ctx, NULL, NULL, &pred);
+            lambda = (pilot_ok != 0U) ? pred.lambda : IMCBF_REAL(0.0);
+            d->v_perp = pred.v_perp;
+            imcbf_blend(lambda, a_des, a_pi, n, a_out);
+            if (state_ok == 0U) {
+                copy_inputs(a_out, core->last_output, n);
+                lambda = IMCBF_REAL(0.0);
+            }
+            candidate_applied = state_ok;
+            d->certified = ((state_ok != 0U) && (pred.tail.value >= IMCBF_REAL(0.0))) ? 1U : 0U;
+            d->time_of_min_s = pred.tail.time_of_min;
+            d->time_to_violation_s = pred.tail.time_to_violation;
+        }
+        /* Blends of two inputs in U stay in U; clamp anyway so that rounding cannot leave it. */
+        (void)ops->clamp(ctx, a_out);
+        copy_inputs(u_out, a_out, n);
+        copy_inputs(core->last_output, a_out, n);
+
+        d->lambda = lambda;
+        d->lambda_next = core->lambda_next;
+        d->limit_hit = pred.limit_hit;
+        d->active = pred.tail.active;
+        d->h = (state_ok != 0U) ? pred.h_start : IMCBF_H_INVALID;
+        d->h_implicit = (state_ok != 0U) ? pred.tail.value : IMCBF_H_INVALID;
+        d->status = imcbf_decide_status(state_ok, pilot_ok, candidate_applied, lambda);
+    }
+    return err;
+}
+
+imcbf_error_t imcbf_engine_evaluate(const imcbf_core_t *core, const imcbf_model_ops_t *ops, void *ctx,
+                                    imcbf_real_t *h_implicit, imcbf_diagnostics_t *d)
+{
+    imcbf_real_t a_pi[IMCBF_GENERIC_MAX_INPUTS] = {0};
+    const imcbf_error_t err = ops->prepare(ctx, a_pi);
+    imcbf_diag_clear(d, err);
+    *h_implicit = IMCBF_H_INVALID;
+    if (err == IMCBF_OK) {
+        imcbf_prediction_t pred;
+        const uint32_t certified_mode = (core->mode == IMCBF_MODE_CERTIFIED) ? 1U : 0U;
+        /* Certified mode: exactly the check of a step whose candidate is the backup (a certified
+         * plan exists from x iff this is >= 0). Paper mode: the backup flow from x, eq. (7). */
+        ops->predict(ctx, (certified_mode != 0U) ? a_pi : NULL, NULL, &pred);
+        *h_implicit = (certified_mode != 0U) ? imcbf_min(pred.first.value, pred.tail.value) : pred.tail.value;
+        d->h_implicit = *h_implicit;
+        d->h = pred.h_start;
+        d->active = pred.tail.active;
+        d->lambda = pred.lambda;
+        d->lambda_next = pred.lambda;
+        d->v_perp = pred.v_perp;
+        d->time_of_min_s = pred.tail.time_of_min;
+        d->time_to_violation_s = pred.tail.time_to_violation;
+        d->limit_hit = pred.limit_hit;
+        d->certified = (pred.tail.value >= IMCBF_REAL(0.0)) ? 1U : 0U;
+        d->status = imcbf_decide_status(1U, 1U, 1U, d->lambda);
+    }
+    return err;
 }

@@ -1,7 +1,8 @@
 /**
  * @file imcbf_engine.h
- * @brief Internal: the parts of a filter step shared by the quadrotor filter and the generic
- *        engine: regulation, blending, the certified plan and the status decision.
+ * @brief Internal: the filter step shared by the quadrotor filter and the generic engine:
+ *        regulation, blending, the certified plan, the status decision and the step itself,
+ *        over model-specific operations (prediction, admission, clamp into U).
  */
 #ifndef IMCBF_ENGINE_H
 #define IMCBF_ENGINE_H
@@ -101,6 +102,22 @@ static inline void imcbf_running_min_add(imcbf_running_min_t *r, imcbf_real_t bo
 }
 
 /**
+ * Add one interval [t_a, t_b] of a prediction, with samples h_a at its start and h_b at its end,
+ * to a running minimum: the tightened bound of the interval, credited to the time and the
+ * constraint of the lower sample (the start on a tie). Every model's prediction uses this, so
+ * the reported times mean the same for every model.
+ */
+static inline void imcbf_running_min_interval(imcbf_running_min_t *r, imcbf_real_t h_a, imcbf_real_t h_b,
+                                              imcbf_real_t dip, imcbf_real_t margin, imcbf_real_t t_a,
+                                              imcbf_real_t t_b, imcbf_constraint_t active_a,
+                                              imcbf_constraint_t active_b)
+{
+    const uint32_t at_start = (h_a <= h_b) ? 1U : 0U;
+    imcbf_running_min_add(r, imcbf_interval_bound(h_a, h_b, dip, margin), (at_start != 0U) ? t_a : t_b,
+                          (at_start != 0U) ? active_a : active_b);
+}
+
+/**
  * Times reported by a certified check: its trajectory is the candidate's control period, then
  * the backup tail (both minima carry absolute times from the start of the check).
  */
@@ -111,5 +128,69 @@ static inline void imcbf_check_times(const imcbf_running_min_t *first, const imc
     *time_to_violation = (first->time_to_violation >= IMCBF_REAL(0.0)) ? first->time_to_violation
                                                                        : tail->time_to_violation;
 }
+
+/* ---------------------------------------------------------------- the step, once for every model */
+
+/** What a model's prediction reports to the engine. */
+typedef struct {
+    imcbf_running_min_t first; /**< Certified mode: the candidate's control period (else untouched, +1e30). */
+    imcbf_running_min_t tail;  /**< The backup flow, h_B at its end included: h_I. <= -1 when the
+                                    prediction hit a domain limit or a callback failed. */
+    imcbf_real_t h_start;      /**< h at the working state (the measured state, or the stand-in). */
+    imcbf_real_t lambda;       /**< The regulation of this prediction, in [0, 1]; 0 when h_I <= 0. */
+    imcbf_real_t v_perp;       /**< Speed toward the active constraint used by lambda, m/s. */
+    uint32_t limit_hit;        /**< 1 if a domain limit was hit or a model callback failed. */
+} imcbf_prediction_t;
+
+/**
+ * The model-specific operations of a step, over an opaque context that the model's step
+ * function sets up (the filter, the measured state, the working state). Inputs are arrays of
+ * n_inputs reals.
+ */
+typedef struct {
+    /** Admit the measured state: returns IMCBF_OK or its error (non-finite, out of range). Either
+     *  way it leaves a finite working state in ctx (the measured state, or a stand-in) and writes
+     *  the backup input pi at the working state, inside U, to u_backup. */
+    imcbf_error_t (*prepare)(void *ctx, imcbf_real_t *u_backup);
+    /** Clamp an input into U in place; returns 1 if anything changed. */
+    uint32_t (*clamp)(const void *ctx, imcbf_real_t *u);
+    /** Predict from the working state: one control period with `first` held (NULL: none, the
+     *  paper mode), then the backup flow, whose inputs go to plan_out (steps * n_inputs reals)
+     *  when it is not NULL. */
+    void (*predict)(void *ctx, const imcbf_real_t *first, imcbf_real_t *plan_out, imcbf_prediction_t *res);
+} imcbf_model_ops_t;
+
+/** Set up a core after a validated init: plan over the caller's buffer, rest input, mode. */
+void imcbf_core_setup(imcbf_core_t *core, imcbf_real_t *plan_buffer, uint32_t n_inputs, const imcbf_settings_t *s,
+                      const imcbf_real_t *rest_input);
+
+/** Forget the plan and the blending state, as after init (the output held is the rest input). */
+void imcbf_core_reset(imcbf_core_t *core);
+
+/**
+ * One filter step for any model (admission and error precedence, the certified or paper
+ * decision, plan commit/follow/backup/hold, lambda_next, diagnostics and status).
+ * @param core the filter's core; NULL or not initialised gives an error with a defined output.
+ * @param args_present 0 if the model's own required arguments (the state) were NULL.
+ * @param u_des desired input (n_inputs values) or NULL.
+ * @param u_out output, u_out_len values, or NULL: always written when not NULL (the rest input of
+ *        an initialised core, zeros otherwise, on errors before admission).
+ * @param u_out_len capacity of u_out in reals.
+ * @param d diagnostics, always written in full.
+ */
+imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops, void *ctx, uint32_t args_present,
+                                const imcbf_real_t *u_des, imcbf_real_t *u_out, uint32_t u_out_len,
+                                imcbf_diagnostics_t *d);
+
+/**
+ * h_I at the admitted state without changing the filter: in certified mode the check of a step
+ * whose candidate is the backup (pi held for one control period, then the backup flow), in paper
+ * mode eq. (7). The caller has checked core and its arguments; d is always written in full.
+ */
+imcbf_error_t imcbf_engine_evaluate(const imcbf_core_t *core, const imcbf_model_ops_t *ops, void *ctx,
+                                    imcbf_real_t *h_implicit, imcbf_diagnostics_t *d);
+
+/** Diagnostics of a step that did nothing: status REJECTED_HOLD, h and h_I invalid, error err. */
+void imcbf_diag_clear(imcbf_diagnostics_t *d, imcbf_error_t err);
 
 #endif /* IMCBF_ENGINE_H */

@@ -79,13 +79,12 @@ imcbf_error_t imcbf_generic_init(imcbf_generic_filter_t *filter, const imcbf_gen
             err = IMCBF_ERR_BUFFER_TOO_SMALL;
         }
         if (err == IMCBF_OK) {
+            imcbf_real_t middle[IMCBF_GENERIC_MAX_INPUTS] = {0};
             (void)memset(filter, 0, sizeof(*filter));
             filter->model = *model;
             filter->settings = *settings;
-            imcbf_plan_setup(&filter->plan, plan_buffer, model->n_inputs, settings);
-            filter->lambda_next = IMCBF_REAL(0.0);
-            middle_input(model, filter->last_output);
-            filter->magic = IMCBF_MAGIC;
+            middle_input(model, middle);
+            imcbf_core_setup(&filter->core, plan_buffer, model->n_inputs, settings, middle);
         }
     }
     return err;
@@ -159,16 +158,63 @@ imcbf_error_t imcbf_generic_integrate(const imcbf_generic_model_t *model, imcbf_
     return err;
 }
 
+/** What the generic operations share within one step or evaluation. */
 typedef struct {
-    imcbf_running_min_t first;
-    imcbf_running_min_t tail;
-    imcbf_real_t start[IMCBF_GENERIC_MAX_STATES];
-    uint32_t failed; /**< A limit was hit or a callback failed. */
-} generic_prediction_t;
+    const imcbf_generic_filter_t *filter;
+    const imcbf_real_t *state;                   /**< The measured state, n_states values. */
+    imcbf_real_t working[IMCBF_GENERIC_MAX_STATES]; /**< The measured state once admitted, else zeros. */
+} generic_step_ctx_t;
 
-static void generic_predict(const imcbf_generic_filter_t *f, const imcbf_real_t *x0, const imcbf_real_t *first,
-                            imcbf_real_t *plan_out, generic_prediction_t *res)
+/** 1 if the n values are finite and |v_i| <= bound. */
+static uint32_t vector_ok(const imcbf_real_t *v, uint32_t n, imcbf_real_t bound)
 {
+    uint32_t ok = 1U;
+    uint32_t i;
+    for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_STATES); i++) {
+        ok &= ((imcbf_is_finite(v[i]) != 0U) && (IMCBF_FABS(v[i]) <= bound)) ? 1U : 0U;
+    }
+    return ok;
+}
+
+static imcbf_error_t generic_prepare(void *ctx, imcbf_real_t *u_backup)
+{
+    /* cppcheck-suppress misra-c2012-11.5 ; MISRA.md D2: the engine passes back the context set up by this file */
+    generic_step_ctx_t *c = (generic_step_ctx_t *)ctx;
+    const imcbf_generic_model_t *m = &c->filter->model;
+    imcbf_error_t err = IMCBF_OK;
+    uint32_t clamped = 0U;
+    uint32_t i;
+    if (vector_ok(c->state, m->n_states, IMCBF_REAL(1.0e30)) == 0U) {
+        err = IMCBF_ERR_NONFINITE_STATE;
+    } else if (vector_ok(c->state, m->n_states, m->state_bound) == 0U) {
+        err = IMCBF_ERR_STATE_OUT_OF_RANGE;
+    } else {
+        err = IMCBF_OK;
+    }
+    for (i = 0U; (i < m->n_states) && (i < IMCBF_GENERIC_MAX_STATES); i++) {
+        c->working[i] = (err == IMCBF_OK) ? c->state[i] : IMCBF_REAL(0.0);
+    }
+    if (m->backup(m->ctx, c->working, u_backup) != 0) {
+        middle_input(m, u_backup);
+    }
+    clamp_input(m, u_backup, &clamped);
+    return err;
+}
+
+static uint32_t generic_clamp(const void *ctx, imcbf_real_t *u)
+{
+    /* cppcheck-suppress misra-c2012-11.5 ; MISRA.md D2 */
+    const generic_step_ctx_t *c = (const generic_step_ctx_t *)ctx;
+    uint32_t changed = 0U;
+    clamp_input(&c->filter->model, u, &changed);
+    return changed;
+}
+
+static void generic_predict(void *ctx, const imcbf_real_t *first, imcbf_real_t *plan_out, imcbf_prediction_t *res)
+{
+    /* cppcheck-suppress misra-c2012-11.5 ; MISRA.md D2 */
+    const generic_step_ctx_t *c = (const generic_step_ctx_t *)ctx;
+    const imcbf_generic_filter_t *f = c->filter;
     const imcbf_generic_model_t *m = &f->model;
     const imcbf_settings_t *s = &f->settings;
     const uint32_t n = m->n_states;
@@ -189,47 +235,42 @@ static void generic_predict(const imcbf_generic_filter_t *f, const imcbf_real_t 
     bset.index = 0U;
     imcbf_running_min_init(&res->first);
     imcbf_running_min_init(&res->tail);
-    res->failed = 0U;
+    res->limit_hit = 0U;
+    res->v_perp = IMCBF_REAL(1.0);
     for (j = 0U; (j < n) && (j < IMCBF_GENERIC_MAX_STATES); j++) {
-        x[j] = x0[j];
+        x[j] = c->working[j];
     }
     h = m->safe_set(m->ctx, x);
+    res->h_start = h;
     if (first != NULL) {
         const imcbf_real_t dt = s->control_period;
         imcbf_real_t hn;
-        res->failed |= (imcbf_generic_integrate(m, s->integrator, x, first, dt, xn) != IMCBF_OK) ? 1U : 0U;
-        res->failed |= generic_rebound(m, xn);
+        res->limit_hit |= (imcbf_generic_integrate(m, s->integrator, x, first, dt, xn) != IMCBF_OK) ? 1U : 0U;
+        res->limit_hit |= generic_rebound(m, xn);
         hn = m->safe_set(m->ctx, xn);
-        imcbf_running_min_add(&res->first,
-                              imcbf_interval_bound(h, hn, m->h_accel_bound * dt * dt * IMCBF_REAL(0.125),
-                                                   s->integration_margin),
-                              t, safe);
+        imcbf_running_min_interval(&res->first, h, hn, m->h_accel_bound * dt * dt * IMCBF_REAL(0.125),
+                                   s->integration_margin, t, dt, safe, safe);
         t = dt;
         h = hn;
         for (j = 0U; (j < n) && (j < IMCBF_GENERIC_MAX_STATES); j++) {
             x[j] = xn[j];
         }
     }
-    for (j = 0U; (j < n) && (j < IMCBF_GENERIC_MAX_STATES); j++) {
-        res->start[j] = x[j];
-    }
     for (i = 0U; (i < s->steps) && (i < IMCBF_MAX_STEPS); i++) {
         const imcbf_real_t dt = imcbf_schedule_dt(s, i);
         imcbf_real_t hn;
-        res->failed |= (m->backup(m->ctx, x, u) != 0) ? 1U : 0U;
+        res->limit_hit |= (m->backup(m->ctx, x, u) != 0) ? 1U : 0U;
         clamp_input(m, u, &dummy);
         if (plan_out != NULL) {
             for (j = 0U; (j < m->n_inputs) && (j < IMCBF_GENERIC_MAX_INPUTS); j++) {
-                plan_out[(i * m->n_inputs) + j] = u[j];
+                plan_out[((size_t)i * m->n_inputs) + j] = u[j];
             }
         }
-        res->failed |= (imcbf_generic_integrate(m, s->integrator, x, u, dt, xn) != IMCBF_OK) ? 1U : 0U;
-        res->failed |= generic_rebound(m, xn);
+        res->limit_hit |= (imcbf_generic_integrate(m, s->integrator, x, u, dt, xn) != IMCBF_OK) ? 1U : 0U;
+        res->limit_hit |= generic_rebound(m, xn);
         hn = m->safe_set(m->ctx, xn);
-        imcbf_running_min_add(&res->tail,
-                              imcbf_interval_bound(h, hn, m->h_accel_bound * dt * dt * IMCBF_REAL(0.125),
-                                                   s->integration_margin),
-                              t, safe);
+        imcbf_running_min_interval(&res->tail, h, hn, m->h_accel_bound * dt * dt * IMCBF_REAL(0.125),
+                                   s->integration_margin, t, t + dt, safe, safe);
         t += dt;
         h = hn;
         for (j = 0U; (j < n) && (j < IMCBF_GENERIC_MAX_STATES); j++) {
@@ -237,174 +278,57 @@ static void generic_predict(const imcbf_generic_filter_t *f, const imcbf_real_t 
         }
     }
     imcbf_running_min_add(&res->tail, m->backup_set(m->ctx, x), t, bset);
-    if ((res->failed != 0U) || (imcbf_is_finite(res->tail.value) == 0U) || (imcbf_is_finite(res->first.value) == 0U)) {
+    if ((res->limit_hit != 0U) || (imcbf_is_finite(res->tail.value) == 0U) ||
+        (imcbf_is_finite(res->first.value) == 0U)) {
+        /* A failed callback, a domain limit or a non-finite h: the prediction is not trusted. */
         res->tail.value = IMCBF_REAL(-1.0);
         res->first.value = imcbf_min(res->first.value, IMCBF_REAL(-1.0));
-        res->failed = 1U;
+        res->limit_hit = 1U;
     }
+    res->h_start = (imcbf_is_finite(res->h_start) != 0U) ? res->h_start : IMCBF_H_INVALID;
+    res->lambda = imcbf_regulation(s, res->tail.value, IMCBF_REAL(1.0));
 }
 
-static uint32_t vector_ok(const imcbf_real_t *v, uint32_t n, imcbf_real_t bound)
-{
-    uint32_t ok = 1U;
-    uint32_t i;
-    for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_STATES); i++) {
-        ok &= ((imcbf_is_finite(v[i]) != 0U) && (IMCBF_FABS(v[i]) <= bound)) ? 1U : 0U;
-    }
-    return ok;
-}
+static const imcbf_model_ops_t generic_ops = {generic_prepare, generic_clamp, generic_predict};
 
 imcbf_error_t imcbf_generic_step(imcbf_generic_filter_t *filter, const imcbf_real_t *x,
-                                 const imcbf_real_t *u_des, imcbf_real_t *u_out,
+                                 const imcbf_real_t *u_des, imcbf_real_t *u_out, uint32_t u_out_len,
                                  imcbf_diagnostics_t *diag)
 {
-    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     imcbf_diagnostics_t d;
-    (void)memset(&d, 0, sizeof(d));
-    d.status = IMCBF_STATUS_REJECTED_HOLD;
-    d.h = IMCBF_H_INVALID;
-    d.h_implicit = IMCBF_H_INVALID;
-    d.time_to_violation_s = IMCBF_REAL(-1.0);
-    if ((filter == NULL) || (x == NULL) || (u_des == NULL) || (u_out == NULL) || (filter->magic != IMCBF_MAGIC)) {
-        err = ((filter != NULL) && (x != NULL) && (u_des != NULL) && (u_out != NULL)) ? IMCBF_ERR_NOT_INITIALISED
-                                                                                      : IMCBF_ERR_NULL_POINTER;
-        if ((u_out != NULL) && (filter != NULL) && (filter->magic == IMCBF_MAGIC)) {
-            middle_input(&filter->model, u_out);
-        }
-    } else {
-        const imcbf_generic_model_t *m = &filter->model;
-        const uint32_t nu = m->n_inputs;
-        const uint32_t state_finite = vector_ok(x, m->n_states, IMCBF_REAL(1.0e30));
-        const uint32_t state_ok = vector_ok(x, m->n_states, m->state_bound);
-        const uint32_t pilot_ok = vector_ok(u_des, nu, IMCBF_REAL(1.0e30));
-        const uint32_t certified_mode = (filter->settings.mode == IMCBF_MODE_CERTIFIED) ? 1U : 0U;
-        imcbf_real_t xs[IMCBF_GENERIC_MAX_STATES] = {0};
-        imcbf_real_t ud[IMCBF_GENERIC_MAX_INPUTS] = {0};
-        imcbf_real_t upi[IMCBF_GENERIC_MAX_INPUTS] = {0};
-        imcbf_real_t cand[IMCBF_GENERIC_MAX_INPUTS] = {0};
-        imcbf_real_t applied[IMCBF_GENERIC_MAX_INPUTS] = {0};
-        generic_prediction_t pred;
-        imcbf_real_t lambda;
-        uint32_t applied_cand;
-        uint32_t clamped = 0U;
-        uint32_t i;
-
-        if (state_finite == 0U) {
-            err = IMCBF_ERR_NONFINITE_STATE;
-        } else if (state_ok == 0U) {
-            err = IMCBF_ERR_STATE_OUT_OF_RANGE;
-        } else if (pilot_ok == 0U) {
-            err = IMCBF_ERR_NONFINITE_INPUT;
-        } else {
-            err = IMCBF_OK;
-        }
-        for (i = 0U; (i < m->n_states) && (i < IMCBF_GENERIC_MAX_STATES); i++) {
-            xs[i] = (state_ok != 0U) ? x[i] : IMCBF_REAL(0.0);
-        }
-        for (i = 0U; (i < nu) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
-            ud[i] = (pilot_ok != 0U) ? u_des[i] : IMCBF_REAL(0.0);
-        }
-        clamp_input(m, ud, &clamped);
-        d.pilot_clamped = clamped & pilot_ok;
-        if (m->backup(m->ctx, xs, upi) != 0) {
-            middle_input(m, upi);
-        }
-        clamped = 0U;
-        clamp_input(m, upi, &clamped);
-
-        if (certified_mode != 0U) {
-            lambda = (pilot_ok != 0U) ? filter->lambda_next : IMCBF_REAL(0.0);
-            imcbf_blend(lambda, ud, upi, nu, cand);
-            generic_predict(filter, xs, cand, imcbf_plan_scratch(&filter->plan), &pred);
-            applied_cand = ((state_ok != 0U) && (pred.failed == 0U) && (pred.first.value >= IMCBF_REAL(0.0)) &&
-                            (pred.tail.value >= IMCBF_REAL(0.0))) ? 1U : 0U;
-            if (applied_cand != 0U) {
-                for (i = 0U; (i < nu) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
-                    applied[i] = cand[i];
-                }
-                imcbf_plan_commit(&filter->plan);
-                filter->lambda_next = imcbf_regulation(&filter->settings, pred.tail.value, IMCBF_REAL(1.0));
-                d.certified = 1U;
-            } else {
-                d.certified = imcbf_plan_follow(&filter->plan, applied);
-                if (d.certified == 0U) {
-                    for (i = 0U; (i < nu) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
-                        applied[i] = (state_ok != 0U) ? upi[i] : filter->last_output[i];
-                    }
-                }
-                lambda = IMCBF_REAL(0.0);
-                filter->lambda_next = IMCBF_REAL(0.0);
-            }
-            imcbf_check_times(&pred.first, &pred.tail, &d.time_of_min_s, &d.time_to_violation_s);
-        } else {
-            generic_predict(filter, xs, NULL, NULL, &pred);
-            lambda = (pilot_ok != 0U) ? imcbf_regulation(&filter->settings, pred.tail.value, IMCBF_REAL(1.0))
-                                      : IMCBF_REAL(0.0);
-            imcbf_blend(lambda, ud, upi, nu, applied);
-            if (state_ok == 0U) {
-                for (i = 0U; (i < nu) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
-                    applied[i] = filter->last_output[i];
-                }
-                lambda = IMCBF_REAL(0.0);
-            }
-            applied_cand = state_ok;
-            d.certified = ((state_ok != 0U) && (pred.tail.value >= IMCBF_REAL(0.0))) ? 1U : 0U;
-            d.time_of_min_s = pred.tail.time_of_min;
-            d.time_to_violation_s = pred.tail.time_to_violation;
-        }
-        clamped = 0U;
-        clamp_input(m, applied, &clamped);
-        for (i = 0U; (i < nu) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
-            u_out[i] = applied[i];
-            filter->last_output[i] = applied[i];
-        }
-        d.error = err;
-        d.lambda = lambda;
-        d.lambda_next = filter->lambda_next;
-        d.h = (state_ok != 0U) ? m->safe_set(m->ctx, xs) : IMCBF_H_INVALID;
-        d.h_implicit = (state_ok != 0U) ? pred.tail.value : IMCBF_H_INVALID;
-        d.active = pred.tail.active;
-        d.limit_hit = pred.failed;
-        d.v_perp = IMCBF_REAL(1.0);
-        d.status = imcbf_decide_status(state_ok, pilot_ok, applied_cand, lambda);
-    }
+    generic_step_ctx_t ctx;
+    imcbf_error_t err;
+    (void)memset(&ctx, 0, sizeof(ctx));
+    ctx.filter = filter;
+    ctx.state = x;
+    err = imcbf_engine_step((filter != NULL) ? &filter->core : NULL, &generic_ops, &ctx, (x != NULL) ? 1U : 0U, u_des,
+                            u_out, u_out_len, &d);
     if (diag != NULL) {
-        d.error = err;
         *diag = d;
     }
     return err;
 }
 
 imcbf_error_t imcbf_generic_evaluate(const imcbf_generic_filter_t *filter, const imcbf_real_t *x,
-                                     imcbf_real_t *h_implicit)
+                                     imcbf_real_t *h_implicit, imcbf_diagnostics_t *diag)
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    imcbf_diagnostics_t d;
+    imcbf_diag_clear(&d, err);
     if ((filter != NULL) && (x != NULL) && (h_implicit != NULL)) {
         *h_implicit = IMCBF_H_INVALID;
         err = IMCBF_ERR_NOT_INITIALISED;
-        if (filter->magic == IMCBF_MAGIC) {
-            if (vector_ok(x, filter->model.n_states, IMCBF_REAL(1.0e30)) == 0U) {
-                err = IMCBF_ERR_NONFINITE_STATE;
-            } else if (vector_ok(x, filter->model.n_states, filter->model.state_bound) == 0U) {
-                err = IMCBF_ERR_STATE_OUT_OF_RANGE;
-            } else {
-                err = IMCBF_OK;
-            }
+        d.error = err;
+        if (filter->core.magic == IMCBF_MAGIC) {
+            generic_step_ctx_t ctx;
+            (void)memset(&ctx, 0, sizeof(ctx));
+            ctx.filter = filter;
+            ctx.state = x;
+            err = imcbf_engine_evaluate(&filter->core, &generic_ops, &ctx, h_implicit, &d);
         }
-        if (err == IMCBF_OK) {
-            /* As imcbf_filter_evaluate: in certified mode the check of a step whose candidate
-             * is the backup; in paper mode eq. (7). */
-            generic_prediction_t pred;
-            imcbf_real_t upi[IMCBF_GENERIC_MAX_INPUTS] = {0};
-            uint32_t clamped = 0U;
-            const uint32_t certified_mode = (filter->settings.mode == IMCBF_MODE_CERTIFIED) ? 1U : 0U;
-            if (filter->model.backup(filter->model.ctx, x, upi) != 0) {
-                middle_input(&filter->model, upi);
-            }
-            clamp_input(&filter->model, upi, &clamped);
-            generic_predict(filter, x, (certified_mode != 0U) ? upi : NULL, NULL, &pred);
-            *h_implicit = (certified_mode != 0U) ? imcbf_min(pred.first.value, pred.tail.value) : pred.tail.value;
-        }
+    }
+    if (diag != NULL) {
+        *diag = d;
     }
     return err;
 }

@@ -10,59 +10,12 @@
 
 /** Value of imcbf_latency_t.magic after a successful init. */
 #define LATENCY_MAGIC (0x4C415459UL)
-/** Largest number of RK4 sub-steps of one held segment: ceil(0.1 s / 1.25 ms). */
-#define LATENCY_MAX_SUBSTEPS (80U)
 /** Largest difference of two times of the clock that is taken as "later", us. */
 #define LATENCY_HALF_RANGE_US (0x80000000UL)
-
-static void normalise_q(imcbf_quad_state_t *x)
-{
-    const imcbf_real_t n2 = (x->q[0] * x->q[0]) + (x->q[1] * x->q[1]) + (x->q[2] * x->q[2]) + (x->q[3] * x->q[3]);
-    const imcbf_real_t inv = IMCBF_REAL(1.0) / IMCBF_SQRT(imcbf_max(n2, IMCBF_TINY));
-    uint32_t i;
-    for (i = 0U; i < 4U; i++) {
-        x->q[i] *= inv;
-    }
-}
-
-/** Hold u for duration (0 <= duration <= IMCBF_LATENCY_MAX_DELAY_S, checked by the callers). */
-static void hold(const imcbf_quad_model_t *m, const imcbf_quad_input_t *u, imcbf_real_t duration, imcbf_quad_state_t *x)
-{
-    const imcbf_real_t ratio = duration / IMCBF_LATENCY_MAX_SUBSTEP_S;
-    uint32_t n = (uint32_t)ratio;
-    uint32_t i;
-    n += (((imcbf_real_t)n) < ratio) ? 1U : 0U;
-    n = (n > LATENCY_MAX_SUBSTEPS) ? LATENCY_MAX_SUBSTEPS : n;
-    if (n > 0U) {
-        const imcbf_real_t h = duration / (imcbf_real_t)n;
-        for (i = 0U; (i < n) && (i < LATENCY_MAX_SUBSTEPS); i++) {
-            imcbf_quad_state_t xn;
-            quad_step_rk4(m, h, x, u, &xn);
-            *x = xn;
-        }
-        normalise_q(x);
-    }
-}
 
 static uint32_t delay_ok(imcbf_real_t d)
 {
     return ((imcbf_is_finite(d) != 0U) && (d >= IMCBF_REAL(0.0)) && (d <= IMCBF_LATENCY_MAX_DELAY_S)) ? 1U : 0U;
-}
-
-imcbf_error_t imcbf_quad_predict_held(const imcbf_quad_model_t *model, const imcbf_quad_state_t *x,
-                                      const imcbf_quad_input_t *u, imcbf_real_t duration_s,
-                                      imcbf_quad_state_t *x_out)
-{
-    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
-    if ((model != NULL) && (x != NULL) && (u != NULL) && (x_out != NULL)) {
-        *x_out = *x;
-        err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
-        if (delay_ok(duration_s) != 0U) {
-            hold(model, u, duration_s, x_out);
-            err = IMCBF_OK;
-        }
-    }
-    return err;
 }
 
 imcbf_error_t imcbf_latency_init(imcbf_latency_t *lat, imcbf_real_t nav_delay_s, imcbf_real_t actuation_delay_s)
@@ -162,7 +115,11 @@ imcbf_error_t imcbf_latency_predict(const imcbf_latency_t *lat, const imcbf_quad
                     const uint32_t from = (age_start < lat->delay_us) ? age_start : lat->delay_us;
                     if (from > age_end) {
                         const uint32_t span_us = from - age_end;
-                        hold(model, &lat->input[idx], ((imcbf_real_t)span_us) * IMCBF_REAL(1.0e-6), &x);
+                        /* span <= the validated delay <= IMCBF_QUAD_HOLD_MAX_S; the min keeps the
+                         * rounding of the conversion inside the accepted range */
+                        const imcbf_real_t span_s = imcbf_min(((imcbf_real_t)span_us) * IMCBF_REAL(1.0e-6),
+                                                              IMCBF_QUAD_HOLD_MAX_S);
+                        (void)imcbf_quad_predict_held(model, &x, &lat->input[idx], span_s, &x);
                     }
                 }
                 err = imcbf_quad_validate_state(model, &x);

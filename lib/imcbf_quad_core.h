@@ -161,59 +161,6 @@ static inline uint32_t quad_clamp_input(const imcbf_quad_model_t *m, imcbf_quad_
     return changed;
 }
 
-/* ---------------------------------------------------------------- fixed-step integration, input held
- * (the filter's Euler and RK4 integrators and the latency predictor) */
-
-static inline void quad_state_axpy(imcbf_quad_state_t *out, const imcbf_quad_state_t *x, imcbf_real_t a,
-                              const imcbf_quad_state_t *d)
-{
-    uint32_t i;
-    for (i = 0U; i < 3U; i++) {
-        out->p[i] = x->p[i] + (a * d->p[i]);
-        out->v[i] = x->v[i] + (a * d->v[i]);
-        out->w[i] = x->w[i] + (a * d->w[i]);
-    }
-    for (i = 0U; i < 4U; i++) {
-        out->q[i] = x->q[i] + (a * d->q[i]);
-    }
-}
-
-static inline void quad_step_euler(const imcbf_quad_model_t *m, imcbf_real_t dt, const imcbf_quad_state_t *x,
-                              const imcbf_quad_input_t *u, imcbf_quad_state_t *xn)
-{
-    imcbf_quad_state_t d;
-    quad_derivative(m, x, u, &d);
-    quad_state_axpy(xn, x, dt, &d);
-}
-
-static inline void quad_step_rk4(const imcbf_quad_model_t *m, imcbf_real_t dt, const imcbf_quad_state_t *x,
-                            const imcbf_quad_input_t *u, imcbf_quad_state_t *xn)
-{
-    imcbf_quad_state_t k1;
-    imcbf_quad_state_t k2;
-    imcbf_quad_state_t k3;
-    imcbf_quad_state_t k4;
-    imcbf_quad_state_t tmp;
-    const imcbf_real_t h2 = dt * IMCBF_REAL(0.5);
-    const imcbf_real_t h6 = dt / IMCBF_REAL(6.0);
-    uint32_t i;
-    quad_derivative(m, x, u, &k1);
-    quad_state_axpy(&tmp, x, h2, &k1);
-    quad_derivative(m, &tmp, u, &k2);
-    quad_state_axpy(&tmp, x, h2, &k2);
-    quad_derivative(m, &tmp, u, &k3);
-    quad_state_axpy(&tmp, x, dt, &k3);
-    quad_derivative(m, &tmp, u, &k4);
-    for (i = 0U; i < 3U; i++) {
-        xn->p[i] = x->p[i] + (h6 * (k1.p[i] + (IMCBF_REAL(2.0) * (k2.p[i] + k3.p[i])) + k4.p[i]));
-        xn->v[i] = x->v[i] + (h6 * (k1.v[i] + (IMCBF_REAL(2.0) * (k2.v[i] + k3.v[i])) + k4.v[i]));
-        xn->w[i] = x->w[i] + (h6 * (k1.w[i] + (IMCBF_REAL(2.0) * (k2.w[i] + k3.w[i])) + k4.w[i]));
-    }
-    for (i = 0U; i < 4U; i++) {
-        xn->q[i] = x->q[i] + (h6 * (k1.q[i] + (IMCBF_REAL(2.0) * (k2.q[i] + k3.q[i])) + k4.q[i]));
-    }
-}
-
 /* ---------------------------------------------------------------- fence */
 
 /** Result of scanning the fence at one position. */

@@ -17,6 +17,10 @@ target_include_directories(test_api PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 add_test(NAME api COMMAND test_api)
 set_tests_properties(api PROPERTIES LABELS "unit")
 
+imcbf_test_exe(test_engine)
+add_test(NAME engine COMMAND test_engine)
+set_tests_properties(engine PROPERTIES LABELS "unit")
+
 imcbf_test_exe(test_protocol)
 add_test(NAME protocol COMMAND test_protocol)
 set_tests_properties(protocol PROPERTIES LABELS "unit")

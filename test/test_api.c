@@ -726,34 +726,34 @@ static void test_pendulum_and_generic(void **state)
     imcbf_real_t ud[1] = {2};
     imcbf_real_t uo[1];
     imcbf_diagnostics_t d;
-    assert_int_equal(imcbf_generic_step(&f, x, ud, uo, &d), IMCBF_OK);
-    assert_int_equal(imcbf_generic_step(&f, x, ud, uo, &d), IMCBF_OK);
+    assert_int_equal(imcbf_generic_step(&f, x, ud, uo, (uint32_t)(sizeof uo / sizeof uo[0]), &d), IMCBF_OK);
+    assert_int_equal(imcbf_generic_step(&f, x, ud, uo, (uint32_t)(sizeof uo / sizeof uo[0]), &d), IMCBF_OK);
     assert_int_equal(d.status, IMCBF_STATUS_PASSIVE);
     assert_true(uo[0] == ud[0]);
     imcbf_real_t hI;
-    assert_int_equal(imcbf_generic_evaluate(&f, x, &hI), IMCBF_OK);
+    assert_int_equal(imcbf_generic_evaluate(&f, x, &hI, NULL), IMCBF_OK);
     assert_true(hI > (imcbf_real_t)0.0);
     x[1] = (imcbf_real_t)NAN;
-    assert_int_equal(imcbf_generic_step(&f, x, ud, uo, &d), IMCBF_ERR_NONFINITE_STATE);
+    assert_int_equal(imcbf_generic_step(&f, x, ud, uo, (uint32_t)(sizeof uo / sizeof uo[0]), &d), IMCBF_ERR_NONFINITE_STATE);
     assert_int_equal(d.status, IMCBF_STATUS_REJECTED_HOLD);
     assert_true(isfinite((double)uo[0]) && fabs((double)uo[0]) <= 4.0);
-    assert_int_equal(imcbf_generic_evaluate(&f, x, &hI), IMCBF_ERR_NONFINITE_STATE);
+    assert_int_equal(imcbf_generic_evaluate(&f, x, &hI, NULL), IMCBF_ERR_NONFINITE_STATE);
     x[1] = (imcbf_real_t)50.0;
-    assert_int_equal(imcbf_generic_step(&f, x, ud, uo, &d), IMCBF_ERR_STATE_OUT_OF_RANGE);
+    assert_int_equal(imcbf_generic_step(&f, x, ud, uo, (uint32_t)(sizeof uo / sizeof uo[0]), &d), IMCBF_ERR_STATE_OUT_OF_RANGE);
     x[1] = 0;
     ud[0] = (imcbf_real_t)INFINITY;
-    assert_int_equal(imcbf_generic_step(&f, x, ud, uo, &d), IMCBF_ERR_NONFINITE_INPUT);
+    assert_int_equal(imcbf_generic_step(&f, x, ud, uo, (uint32_t)(sizeof uo / sizeof uo[0]), &d), IMCBF_ERR_NONFINITE_INPUT);
     assert_int_equal(d.status, IMCBF_STATUS_REJECTED_BACKUP);
     assert_true(isfinite((double)uo[0]));
     ud[0] = (imcbf_real_t)9.0;
-    assert_int_equal(imcbf_generic_step(&f, x, ud, uo, &d), IMCBF_OK);
+    assert_int_equal(imcbf_generic_step(&f, x, ud, uo, (uint32_t)(sizeof uo / sizeof uo[0]), &d), IMCBF_OK);
     assert_int_equal(d.pilot_clamped, 1U);
     assert_true(fabs((double)uo[0]) <= 4.0);
-    assert_int_equal(imcbf_generic_step(NULL, x, ud, uo, &d), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_step(NULL, x, ud, uo, (uint32_t)(sizeof uo / sizeof uo[0]), &d), IMCBF_ERR_NULL_POINTER);
     imcbf_generic_filter_t raw;
     memset(&raw, 0, sizeof raw);
-    assert_int_equal(imcbf_generic_step(&raw, x, ud, uo, &d), IMCBF_ERR_NOT_INITIALISED);
-    assert_int_equal(imcbf_generic_evaluate(&raw, x, &hI), IMCBF_ERR_NOT_INITIALISED);
+    assert_int_equal(imcbf_generic_step(&raw, x, ud, uo, (uint32_t)(sizeof uo / sizeof uo[0]), &d), IMCBF_ERR_NOT_INITIALISED);
+    assert_int_equal(imcbf_generic_evaluate(&raw, x, &hI, NULL), IMCBF_ERR_NOT_INITIALISED);
 }
 
 int main(void)

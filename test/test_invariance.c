@@ -112,7 +112,7 @@ static int run_pendulum(imcbf_mode_t mode, unsigned long runs, uint64_t seed, su
     while (s->runs < runs) {
         imcbf_real_t x[2] = {(imcbf_real_t)(2.0 * cl_uniform(&rng) - 1.0), (imcbf_real_t)(2.8 * cl_uniform(&rng) - 1.4)};
         imcbf_real_t hI = 0;
-        if (imcbf_generic_evaluate(&f, x, &hI) != IMCBF_OK || hI < (imcbf_real_t)0.0) {
+        if (imcbf_generic_evaluate(&f, x, &hI, NULL) != IMCBF_OK || hI < (imcbf_real_t)0.0) {
             s->rejected_initial++;
             continue;
         }
@@ -130,7 +130,7 @@ static int run_pendulum(imcbf_mode_t mode, unsigned long runs, uint64_t seed, su
                 hold = 5U + (unsigned)(cl_uniform(&rng) * 60.0);
             }
             hold--;
-            if (imcbf_generic_step(&g, x, ud, uo, &d) != IMCBF_OK) s->errors++;
+            if (imcbf_generic_step(&g, x, ud, uo, (uint32_t)(sizeof uo / sizeof uo[0]), &d) != IMCBF_OK) s->errors++;
             if ((uint32_t)d.status < (uint32_t)IMCBF_STATUS_COUNT) s->status_count[d.status]++;
             if (k > 0U && (double)d.lambda < s->min_lambda) s->min_lambda = (double)d.lambda;
             for (int sub = 0; sub < 10; sub++) {

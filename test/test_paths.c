@@ -7,6 +7,7 @@
  *        callbacks and rejected states.
  */
 #include "test_util.h"
+#include "imcbf_vn_encode.h"
 
 static imcbf_real_t plan[TEST_PLAN_LEN];
 static imcbf_real_t gplan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_GENERIC_MAX_INPUTS)];
@@ -310,34 +311,34 @@ static void test_generic_failures(void **state)
     assert_int_equal(imcbf_generic_integrate(&m, IMCBF_INTEGRATOR_RK4, x_ok, u_des, (imcbf_real_t)0.01, xn),
                      IMCBF_ERR_INVALID_MODEL);
     assert_true(xn[0] == x_ok[0] && xn[1] == x_ok[1]);
-    assert_int_equal(imcbf_generic_evaluate(&f, x_ok, &h), IMCBF_OK);
+    assert_int_equal(imcbf_generic_evaluate(&f, x_ok, &h, NULL), IMCBF_OK);
     assert_true(h <= (imcbf_real_t)-1.0);
     c.fail_dynamics = 0;
     /* a failing backup callback: the middle of U is used instead */
     c.fail_backup = 1;
-    assert_int_equal(imcbf_generic_evaluate(&f, x_ok, &h), IMCBF_OK);
+    assert_int_equal(imcbf_generic_evaluate(&f, x_ok, &h, NULL), IMCBF_OK);
     assert_true(isfinite((double)h));
-    assert_int_equal(imcbf_generic_step(&f, x_ok, u_des, u, &d), IMCBF_OK);
+    assert_int_equal(imcbf_generic_step(&f, x_ok, u_des, u, (uint32_t)(sizeof u / sizeof u[0]), &d), IMCBF_OK);
     assert_true(u[0] >= (imcbf_real_t)-5.0 && u[0] <= (imcbf_real_t)5.0);
     c.fail_backup = 0;
     /* out-of-domain state: evaluate reports it; certified step with no plan holds the last output */
-    assert_int_equal(imcbf_generic_evaluate(&f, x_far, &h), IMCBF_ERR_STATE_OUT_OF_RANGE);
+    assert_int_equal(imcbf_generic_evaluate(&f, x_far, &h, NULL), IMCBF_ERR_STATE_OUT_OF_RANGE);
     assert_true(h == (imcbf_real_t)-1.0e30);
     assert_int_equal(imcbf_generic_init(&f, &m, &s, gplan, len), IMCBF_OK);
-    assert_int_equal(imcbf_generic_step(&f, x_far, u_des, u, &d), IMCBF_ERR_STATE_OUT_OF_RANGE);
+    assert_int_equal(imcbf_generic_step(&f, x_far, u_des, u, (uint32_t)(sizeof u / sizeof u[0]), &d), IMCBF_ERR_STATE_OUT_OF_RANGE);
     assert_int_equal(d.status, IMCBF_STATUS_REJECTED_HOLD);
-    assert_true(u[0] == f.last_output[0]);
+    assert_true(u[0] == f.core.last_output[0]);
     /* paper mode: a rejected state holds the last output too */
     s.mode = IMCBF_MODE_PAPER;
     assert_int_equal(imcbf_generic_init(&f, &m, &s, gplan, len), IMCBF_OK);
-    assert_int_equal(imcbf_generic_step(&f, x_ok, u_des, u, &d), IMCBF_OK);
+    assert_int_equal(imcbf_generic_step(&f, x_ok, u_des, u, (uint32_t)(sizeof u / sizeof u[0]), &d), IMCBF_OK);
     const imcbf_real_t held = u[0];
-    assert_int_equal(imcbf_generic_step(&f, x_far, u_des, u, &d), IMCBF_ERR_STATE_OUT_OF_RANGE);
+    assert_int_equal(imcbf_generic_step(&f, x_far, u_des, u, (uint32_t)(sizeof u / sizeof u[0]), &d), IMCBF_ERR_STATE_OUT_OF_RANGE);
     assert_true(u[0] == held);
     assert_true(d.lambda == (imcbf_real_t)0.0);
     /* initialised filter, NULL state: the middle of U is written */
     u[0] = (imcbf_real_t)3.0;
-    assert_int_equal(imcbf_generic_step(&f, NULL, u_des, u, &d), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_step(&f, NULL, u_des, u, (uint32_t)(sizeof u / sizeof u[0]), &d), IMCBF_ERR_NULL_POINTER);
     assert_true(u[0] == (imcbf_real_t)0.0);
 }
 
@@ -734,14 +735,14 @@ static void test_null_arguments_engines(void **state)
     const imcbf_real_t ud[1] = {(imcbf_real_t)0.0};
     imcbf_real_t u[1];
     imcbf_diagnostics_t d;
-    assert_int_equal(imcbf_generic_step(&g, xg, NULL, u, NULL), IMCBF_ERR_NULL_POINTER);
-    assert_int_equal(imcbf_generic_step(&g, xg, ud, NULL, NULL), IMCBF_ERR_NULL_POINTER);
-    assert_int_equal(imcbf_generic_step(NULL, xg, ud, u, &d), IMCBF_ERR_NULL_POINTER);
-    assert_int_equal(imcbf_generic_step(&blank, xg, ud, u, &d), IMCBF_ERR_NOT_INITIALISED);
-    assert_int_equal(imcbf_generic_evaluate(&blank, xg, &h), IMCBF_ERR_NOT_INITIALISED);
-    assert_int_equal(imcbf_generic_evaluate(NULL, xg, &h), IMCBF_ERR_NULL_POINTER);
-    assert_int_equal(imcbf_generic_evaluate(&g, NULL, &h), IMCBF_ERR_NULL_POINTER);
-    assert_int_equal(imcbf_generic_evaluate(&g, xg, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_step(&g, xg, NULL, u, (uint32_t)(sizeof u / sizeof u[0]), NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_step(&g, xg, ud, NULL, 0U, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_step(NULL, xg, ud, u, (uint32_t)(sizeof u / sizeof u[0]), &d), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_step(&blank, xg, ud, u, (uint32_t)(sizeof u / sizeof u[0]), &d), IMCBF_ERR_NOT_INITIALISED);
+    assert_int_equal(imcbf_generic_evaluate(&blank, xg, &h, NULL), IMCBF_ERR_NOT_INITIALISED);
+    assert_int_equal(imcbf_generic_evaluate(NULL, xg, &h, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_evaluate(&g, NULL, &h, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_generic_evaluate(&g, xg, NULL, NULL), IMCBF_ERR_NULL_POINTER);
     imcbf_real_t xn[2];
     assert_int_equal(imcbf_generic_integrate(NULL, IMCBF_INTEGRATOR_RK4, xg, ud, (imcbf_real_t)0.01, xn),
                      IMCBF_ERR_NULL_POINTER);

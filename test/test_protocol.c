@@ -4,6 +4,7 @@
  *        wrong CRCs, addresses and lengths.
  */
 #include "test_util.h"
+#include "imcbf_vn_encode.h"
 
 static uint32_t feed_sbus(imcbf_sbus_decoder_t *d, const uint8_t *b, uint32_t n, imcbf_rc_frame_t *out)
 {

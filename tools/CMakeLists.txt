@@ -2,8 +2,13 @@
 # closedloop/: the C closed loop on the library's own model, used by the C tests.
 add_library(imcbf_closedloop STATIC closedloop/closedloop.c)
 target_include_directories(imcbf_closedloop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/closedloop)
-target_link_libraries(imcbf_closedloop PUBLIC imcbf::imcbf)
+target_link_libraries(imcbf_closedloop PUBLIC imcbf::imcbf imcbf_testkit)
 target_compile_options(imcbf_closedloop PRIVATE -Wall -Wextra -Werror -Wdouble-promotion)
+# testkit/: support code for tests, fuzz targets and the firmware replay (the VectorNav encoder).
+add_library(imcbf_testkit STATIC ${PROJECT_SOURCE_DIR}/testkit/imcbf_vn_encode.c)
+target_include_directories(imcbf_testkit PUBLIC ${PROJECT_SOURCE_DIR}/testkit)
+target_link_libraries(imcbf_testkit PUBLIC imcbf::protocol)
+target_compile_options(imcbf_testkit PRIVATE -Wall -Wextra -Werror -Wdouble-promotion -Wconversion)
 
 # The truth simulator and the imcbf program (C++17, SUNDIALS, Eigen, NLopt, CLI11, nlohmann-json).
 if(IMCBF_BUILD_SIM)

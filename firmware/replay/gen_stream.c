@@ -25,6 +25,7 @@
 
 #include "closedloop.h"
 #include "fw_replay.h"
+#include "imcbf_vn_encode.h"
 
 static const double origin[3] = {47.3977, 8.5456, 400.0};
 

@@ -53,17 +53,14 @@ typedef struct {
  * @brief Filter instance. Caller-allocated; all members are private to the library.
  */
 typedef struct {
+    imcbf_core_t core;              /**< Private: the step's state (plan, lambda_next, last output). */
     imcbf_config_t cfg;             /**< Private: copy of the validated configuration. */
-    imcbf_plan_t plan;              /**< Private: certified plan storage. */
     imcbf_step_coeffs_t coeff_step; /**< Private: constants of one integrator step (step_dt). */
     imcbf_step_coeffs_t coeff_fine; /**< Private: constants of one fine integrator step (fine_step_dt). */
     imcbf_step_coeffs_t coeff_ctrl; /**< Private: constants of one control period (certified mode). */
     imcbf_real_t accel_bound;       /**< Private: a_T(throttle_max) + g, bound on |p''|, m/s^2. */
     imcbf_real_t tan_tilt;          /**< Private: tan(tilt_max). */
     imcbf_real_t hover_throttle;    /**< Private: a_T^-1(g). */
-    imcbf_real_t lambda_next;       /**< Private: lambda for the next candidate (certified mode). */
-    imcbf_quad_input_t last_output; /**< Private: last applied input (for hold). */
-    uint32_t magic;                 /**< Private: set by a successful init. */
 } imcbf_filter_t;
 
 /**

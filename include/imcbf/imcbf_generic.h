@@ -2,7 +2,8 @@
  * @file imcbf_generic.h
  * @brief Generic ImCBF engine for any model given by callbacks (n <= IMCBF_GENERIC_MAX_STATES,
  *        m <= IMCBF_GENERIC_MAX_INPUTS), with the same modes and regulation as the quadrotor
- *        filter. The quadrotor filter does not use this engine (its path is specialised).
+ *        filter: both run the same step (lib/imcbf_engine.c); only the prediction differs (here
+ *        over the callbacks, for the quadrotor specialised and inlined).
  *
  * Callbacks return 0 on success; any other value makes the step treat the prediction as
  * unsafe (and the output falls back as documented for imcbf_generic_step).
@@ -44,12 +45,9 @@ typedef struct {
 
 /** @brief Generic filter instance; caller-allocated; members private. */
 typedef struct {
+    imcbf_core_t core;            /**< Private: the step's state (plan, lambda_next, last output). */
     imcbf_generic_model_t model;  /**< Private. */
     imcbf_settings_t settings;    /**< Private. */
-    imcbf_plan_t plan;            /**< Private. */
-    imcbf_real_t lambda_next;     /**< Private. */
-    imcbf_real_t last_output[IMCBF_GENERIC_MAX_INPUTS]; /**< Private. */
-    uint32_t magic;               /**< Private. */
 } imcbf_generic_filter_t;
 
 /**
@@ -74,18 +72,22 @@ imcbf_error_t imcbf_generic_init(imcbf_generic_filter_t *filter, const imcbf_gen
                                  uint32_t plan_buffer_len);
 
 /**
- * @brief One step. Same semantics and unhappy-path outputs as imcbf_filter_step: non-finite
- *        state -> certified plan or hold (REJECTED_HOLD); non-finite desired input -> backup
- *        (REJECTED_BACKUP); out-of-bounds desired input clamped.
+ * @brief One step, with exactly the semantics and unhappy-path outputs of imcbf_filter_step:
+ *        non-finite or out-of-domain state -> certified plan or hold (REJECTED_HOLD); non-finite
+ *        desired input -> backup (REJECTED_BACKUP); a finite desired input outside U (however
+ *        large) is clamped (diag->pilot_clamped = 1, no error).
  * @param[in,out] filter initialised instance.
  * @param[in] x state, n_states values.
  * @param[in] u_des desired input, n_inputs values.
- * @param[out] u_out applied input, n_inputs values, inside U (required).
+ * @param[out] u_out applied input, inside U (required). On an error before admission (NULL
+ *             argument, instance not initialised, u_out too short) the first u_out_len values are
+ *             written: the middle of U when the instance is initialised, else zeros.
+ * @param[in] u_out_len capacity of u_out in reals, >= n_inputs.
  * @param[out] diag may be NULL.
- * @return as imcbf_filter_step.
+ * @return as imcbf_filter_step, or IMCBF_ERR_BUFFER_TOO_SMALL if u_out_len < n_inputs.
  */
 imcbf_error_t imcbf_generic_step(imcbf_generic_filter_t *filter, const imcbf_real_t *x,
-                                 const imcbf_real_t *u_des, imcbf_real_t *u_out,
+                                 const imcbf_real_t *u_des, imcbf_real_t *u_out, uint32_t u_out_len,
                                  imcbf_diagnostics_t *diag);
 
 /**
@@ -95,11 +97,12 @@ imcbf_error_t imcbf_generic_step(imcbf_generic_filter_t *filter, const imcbf_rea
  * @param[in] filter initialised instance (not modified).
  * @param[in] x state, n_states values.
  * @param[out] h_implicit h_I (units of h); -1e30 on error.
+ * @param[out] diag diagnostics of the evaluation (lambda = lambda(h_I)); may be NULL.
  * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_NOT_INITIALISED,
  *         IMCBF_ERR_NONFINITE_STATE or IMCBF_ERR_STATE_OUT_OF_RANGE.
  */
 imcbf_error_t imcbf_generic_evaluate(const imcbf_generic_filter_t *filter, const imcbf_real_t *x,
-                                     imcbf_real_t *h_implicit);
+                                     imcbf_real_t *h_implicit, imcbf_diagnostics_t *diag);
 
 /**
  * @brief Integrate the model one step of length dt with input held, with the settings'

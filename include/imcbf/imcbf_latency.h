@@ -35,9 +35,7 @@ extern "C" {
 /** @brief Capacity of the input history (entries): 64 = 160 ms of inputs at 400 Hz. */
 #define IMCBF_LATENCY_CAPACITY (64U)
 /** @brief Largest total delay nav_delay + actuation_delay accepted, s. */
-#define IMCBF_LATENCY_MAX_DELAY_S IMCBF_REAL(0.1)
-/** @brief Longest RK4 sub-step of the delay prediction, s (segments are split into equal sub-steps). */
-#define IMCBF_LATENCY_MAX_SUBSTEP_S IMCBF_REAL(0.00125)
+#define IMCBF_LATENCY_MAX_DELAY_S IMCBF_QUAD_HOLD_MAX_S
 /** @brief Default navigation delay, s: the 25 ms navigation latency of the paper's setup. */
 #define IMCBF_LATENCY_DEFAULT_NAV_DELAY_S IMCBF_REAL(0.025)
 /** @brief Default actuation delay, s: 0 (the flight controller's rate-tracking delay is part of
@@ -88,7 +86,7 @@ imcbf_error_t imcbf_latency_push(imcbf_latency_t *lat, uint32_t t_send_us, const
  * @brief Predict the measured state forward over the total delay with the recorded inputs.
  *
  * Fixed work: at most IMCBF_LATENCY_CAPACITY segments, each split into at most
- * ceil(IMCBF_LATENCY_MAX_DELAY_S / IMCBF_LATENCY_MAX_SUBSTEP_S) RK4 sub-steps. The quaternion of
+ * ceil(IMCBF_LATENCY_MAX_DELAY_S / IMCBF_QUAD_HOLD_MAX_SUBSTEP_S) RK4 sub-steps. The quaternion of
  * the result is renormalised. With a zero total delay x_out = x_meas (no history needed).
  * @param[in] lat initialised instance.
  * @param[in] model validated model (the filter's).
@@ -106,21 +104,6 @@ imcbf_error_t imcbf_latency_push(imcbf_latency_t *lat, uint32_t t_send_us, const
 imcbf_error_t imcbf_latency_predict(const imcbf_latency_t *lat, const imcbf_quad_model_t *model,
                                     const imcbf_quad_state_t *x_meas, uint32_t t_now_us,
                                     imcbf_quad_state_t *x_out);
-
-/**
- * @brief State after holding u for a duration on the library's model (RK4, equal sub-steps of at
- *        most IMCBF_LATENCY_MAX_SUBSTEP_S; quaternion renormalised). Used by the delay prediction
- *        and by the monitor (imcbf_monitor.h).
- * @param[in] model validated model.
- * @param[in] x start state (finite).
- * @param[in] u input held (used as given).
- * @param[in] duration_s in [0, IMCBF_LATENCY_MAX_DELAY_S].
- * @param[out] x_out state at the end; x when the call fails.
- * @return IMCBF_OK; IMCBF_ERR_NULL_POINTER; IMCBF_ERR_ARGUMENT_OUT_OF_RANGE (duration).
- */
-imcbf_error_t imcbf_quad_predict_held(const imcbf_quad_model_t *model, const imcbf_quad_state_t *x,
-                                      const imcbf_quad_input_t *u, imcbf_real_t duration_s,
-                                      imcbf_quad_state_t *x_out);
 
 #ifdef __cplusplus
 }

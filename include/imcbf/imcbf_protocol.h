@@ -1,7 +1,9 @@
 /**
  * @file imcbf_protocol.h
  * @brief Byte-at-a-time codecs for the filter's wire protocols: SBUS and CRSF RC channels
- *        (receiver in, flight controller out) and VectorNav binary output (navigation in).
+ *        (receiver in, flight controller out) and VectorNav binary output (navigation in), in
+ *        the library imcbf_protocol (lib/imcbf_sbus.c, lib/imcbf_crsf.c, lib/imcbf_vn.c), apart
+ *        from the filter, which does not need them.
  *
  * Every decoder is a state machine fed one byte at a time; it survives garbage, resynchronises
  * on the next frame start and counts what it dropped. Decoders never read past their own
@@ -149,6 +151,14 @@ imcbf_error_t imcbf_crsf_encode_rc(const imcbf_rc_frame_t *frame, uint8_t out[IM
 
 /* ------------------------------------------------------------------------------ VectorNav */
 
+/** @brief VectorNav binary sync byte. */
+#define IMCBF_VN_SYNC (0xFAU)
+/** @brief Bit of the common group in the groups byte. */
+#define IMCBF_VN_GROUP_COMMON (0x01U)
+/** @brief Bytes before the payload: sync, groups, 16-bit field mask. */
+#define IMCBF_VN_HEADER_LEN (4U)
+/** @brief Bytes of the CRC-16 after the payload. */
+#define IMCBF_VN_CRC_LEN (2U)
 /** @brief Largest VectorNav packet accepted, bytes (sync to CRC). */
 #define IMCBF_VN_MAX_PACKET (160U)
 
@@ -233,18 +243,18 @@ uint16_t imcbf_crc16_xmodem(const uint8_t *data, uint32_t len);
 imcbf_error_t imcbf_vn_push(imcbf_vn_decoder_t *dec, uint8_t byte, imcbf_vn_common_t *packet, uint32_t *ready);
 
 /**
- * @brief Encode a common-group packet with the fields in packet->present (the decoder's
- *        counterpart, for tests and simulated sensors).
- * @param[in] packet values; present must only name fields this codec decodes or skips.
- * @param[out] out caller-owned, at least IMCBF_VN_MAX_PACKET bytes.
- * @param[in] out_len length of out.
- * @param[out] written bytes written.
- * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE (bit 15 set, or a
- *         float field that is not finite or outside the float range, +-3.4e38; nothing is
- *         written then) or IMCBF_ERR_BUFFER_TOO_SMALL.
+ * @brief Payload bytes of one common-group field (the VectorNav binary protocol's field sizes).
+ * @param[in] field any value.
+ * @return bytes; 0 for a value outside the 15 fields.
  */
-imcbf_error_t imcbf_vn_encode_common(const imcbf_vn_common_t *packet, uint8_t *out, uint32_t out_len,
-                                     uint32_t *written);
+uint32_t imcbf_vn_field_size(imcbf_vn_common_field_t field);
+
+/**
+ * @brief Payload length of a common-group packet with the fields of a field mask.
+ * @param[in] mask common-group field mask (bit i: field i).
+ * @return bytes; 0 if bit 15 is set or the mask is empty.
+ */
+uint32_t imcbf_vn_payload_len(uint32_t mask);
 
 #ifdef __cplusplus
 }

@@ -98,6 +98,26 @@ imcbf_error_t imcbf_quad_derivative(const imcbf_quad_model_t *model, const imcbf
  */
 imcbf_error_t imcbf_quad_validate_state(const imcbf_quad_model_t *model, const imcbf_quad_state_t *x);
 
+/** @brief Longest duration imcbf_quad_predict_held accepts, s. */
+#define IMCBF_QUAD_HOLD_MAX_S IMCBF_REAL(0.1)
+/** @brief Longest RK4 sub-step of imcbf_quad_predict_held, s (the duration is split into equal sub-steps). */
+#define IMCBF_QUAD_HOLD_MAX_SUBSTEP_S IMCBF_REAL(0.00125)
+
+/**
+ * @brief State after holding u for a duration on the library's model (RK4, equal sub-steps of at
+ *        most IMCBF_QUAD_HOLD_MAX_SUBSTEP_S; quaternion renormalised). Used by the latency
+ *        compensation (imcbf_latency.h) and the monitor (imcbf_monitor.h).
+ * @param[in] model validated model.
+ * @param[in] x start state (finite).
+ * @param[in] u input held (used as given).
+ * @param[in] duration_s in [0, IMCBF_QUAD_HOLD_MAX_S].
+ * @param[out] x_out state at the end; x when the call fails; may be x itself.
+ * @return IMCBF_OK; IMCBF_ERR_NULL_POINTER; IMCBF_ERR_ARGUMENT_OUT_OF_RANGE (duration).
+ */
+imcbf_error_t imcbf_quad_predict_held(const imcbf_quad_model_t *model, const imcbf_quad_state_t *x,
+                                      const imcbf_quad_input_t *u, imcbf_real_t duration_s,
+                                      imcbf_quad_state_t *x_out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -124,6 +124,23 @@ typedef struct {
     uint32_t valid;         /**< 1 if the active half holds a certified plan. */
 } imcbf_plan_t;
 
+/**
+ * @brief The state of the step that every filter shares (the quadrotor filter and the generic
+ *        engine embed one): the certified plan, the blend weight for the next candidate, the
+ *        last output and the rest input. Managed by the library; all members are private.
+ */
+typedef struct {
+    imcbf_plan_t plan;        /**< Certified plan storage. */
+    imcbf_real_t last_output[IMCBF_GENERIC_MAX_INPUTS]; /**< Last applied input (for hold), n_inputs values. */
+    imcbf_real_t rest_input[IMCBF_GENERIC_MAX_INPUTS];  /**< Input stood in for a rejected pilot input and
+                                                             written before the first step: level hover for
+                                                             the quadrotor, the middle of U otherwise. */
+    imcbf_real_t lambda_next; /**< Certified mode: lambda of the next candidate, in [0, 1]. */
+    imcbf_mode_t mode;        /**< Certified or paper mode. */
+    uint32_t n_inputs;        /**< Input dimension m, 1..IMCBF_GENERIC_MAX_INPUTS. */
+    uint32_t magic;           /**< Set by a successful init. */
+} imcbf_core_t;
+
 /** @brief Length in reals of the caller-owned plan buffer for a given steps and input dimension. */
 #define IMCBF_PLAN_BUFFER_LEN(steps, inputs) (2U * (uint32_t)(steps) * (uint32_t)(inputs))
 

@@ -65,7 +65,7 @@ run_fc() {
 if [ "$mode" = --broken ]; then
     goal=typed_imcbf_crc8_dvb_s2_assert_rte_mem_access
     start=$(date +%s)
-    run_fc "$out/broken.log" "${common[@]/-Iinclude/-DIMCBF_PROOF_BROKEN_WP -Iinclude}" lib/imcbf_protocol.c \
+    run_fc "$out/broken.log" "${common[@]/-Iinclude/-DIMCBF_PROOF_BROKEN_WP -Iinclude}" lib/imcbf_crsf.c \
         -wp-prover z3 -wp-rte -wp-fct imcbf_crc8_dvb_s2 -wp-timeout 10
     st=$(sed -n "s/^\[wp\] \[[^]]*\] Goal ${goal} : \([A-Za-z]*\).*/\1/p" "$out/broken.log" | head -n 1)
     echo "wp broken variant ($(( $(date +%s) - start ))s): $goal ${st:-absent}"
@@ -76,7 +76,7 @@ if [ "$mode" = --broken ]; then
     esac
 fi
 start=$(date +%s)
-run_fc "$out/gated.log" "${common[@]}" lib/imcbf_protocol.c lib/imcbf_error.c -wp-prover z3 -wp-rte -wp-fct "$gated" -wp-timeout 30
+run_fc "$out/gated.log" "${common[@]}" lib/imcbf_crsf.c lib/imcbf_vn.c lib/imcbf_error.c -wp-prover z3 -wp-rte -wp-fct "$gated" -wp-timeout 30
 inl=(-inline-calls imcbf_min,imcbf_max,imcbf_clamp)
 run_fc "$out/regulation_float.log" "${common[@]}" lib/imcbf_engine.c "${inl[@]}" -wp-prover z3 -wp-fct imcbf_regulation -wp-timeout 2
 run_fc "$out/regulation_real.log" "${common[@]}" lib/imcbf_engine.c "${inl[@]}" -wp-prover z3 -wp-fct imcbf_regulation -wp-model typed+real -wp-timeout 5

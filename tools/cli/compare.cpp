@@ -130,7 +130,7 @@ int compare_pendulum(const std::string& json_path, const std::string& plot_path,
                                  const imcbf_real_t x[2] = {static_cast<imcbf_real_t>(th), static_cast<imcbf_real_t>(om)};
                                  const imcbf_real_t ud[1] = {static_cast<imcbf_real_t>(kDesired)};
                                  imcbf_real_t uo[1] = {0};
-                                 (void)imcbf_generic_step(&f, x, ud, uo, nullptr);
+                                 (void)imcbf_generic_step(&f, x, ud, uo, (uint32_t)(sizeof uo / sizeof uo[0]), nullptr);
                                  return static_cast<double>(uo[0]);
                              }));
     }

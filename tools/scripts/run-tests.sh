@@ -29,7 +29,7 @@ echo "=== qemu: host vs QEMU on the recorded stream (from the ctest test qemu of
 cat build/default/firmware/qemu-compare.txt
 echo "=== benchmark, short form (BENCHMARKS.md): every figure is produced (their values are not checked)"
 bash tools/bench/run-bench.sh --short --json build/bench-short.json
-echo "=== arm-m7: cross build of libimcbf.a with arm-none-eabi-gcc, warnings are errors"
+echo "=== arm-m7: cross build of libimcbf.a and libimcbf_protocol.a with arm-none-eabi-gcc, warnings are errors"
 cmake --preset arm-m7 >/dev/null
 cmake --build --preset arm-m7 -j"$jobs" 2>&1 | tee build/arm-m7.log >/dev/null
 if grep -qi "warning" build/arm-m7.log; then
@@ -37,6 +37,7 @@ if grep -qi "warning" build/arm-m7.log; then
   exit 1
 fi
 arm-none-eabi-size -t build/arm-m7/libimcbf.a | tail -n 1
+arm-none-eabi-size -t build/arm-m7/libimcbf_protocol.a | tail -n 1
 echo "=== teensy41: the Teensy 4.1 firmware image (.hex for teensy_loader_cli), warnings are errors; flash and RAM use"
 cmake --preset teensy41 >/dev/null
 cmake --build --preset teensy41 -j"$jobs" 2>&1 | tee build/teensy41.log >/dev/null
@@ -47,6 +48,7 @@ fi
 grep "Teensy 4.1 image:" build/teensy41.log
 echo "=== no heap in the C library"
 bash tools/scripts/check-no-heap.sh build/arm-m7/libimcbf.a
+bash tools/scripts/check-no-heap.sh build/arm-m7/libimcbf_protocol.a
 bash tools/scripts/check-no-heap.sh build/teensy41/firmware/libimcbf_app.a
 echo "=== libFuzzer: every target for 60 s (clang, ASan+UBSan, FE_INVALID and FE_DIVBYZERO trapped)"
 bash fuzz/run.sh 60

@@ -5,6 +5,7 @@
  */
 #include "test_util.h"
 #include "imcbf_app.h"
+#include "imcbf_vn_encode.h"
 
 #define MAX_FRAMES 4096
 

@@ -1,0 +1,394 @@
+/**
+ * @file imcbf_quad_predict.c
+ * @brief The quadrotor's backup-flow prediction and all its integrators: the lag-exact step,
+ *        explicit Euler and RK4 with the input held, the state re-bounding, the between-samples
+ *        margin, the prediction that the step checks, and the held-input RK4 of the latency
+ *        predictor and the monitor. Everything in the prediction loop is inlined here, with no
+ *        callback.
+ */
+#include "imcbf/imcbf_quad.h"
+#include "imcbf_quad_predict.h"
+#include "imcbf_robust.h"
+
+/** Largest number of RK4 sub-steps of one held segment: ceil(IMCBF_QUAD_HOLD_MAX_S / IMCBF_QUAD_HOLD_MAX_SUBSTEP_S). */
+#define HOLD_MAX_SUBSTEPS (80U)
+
+/* ---------------------------------------------------------------- integrator constants */
+
+void imcbf_quad_step_coeffs(imcbf_step_coeffs_t *c, imcbf_real_t dt, imcbf_real_t rate_lag, imcbf_real_t accel_bound)
+{
+    c->dt = dt;
+    c->decay = IMCBF_EXP(-rate_lag * dt);
+    c->decay_half = IMCBF_EXP(-rate_lag * dt * IMCBF_REAL(0.5));
+    c->lag_integral = (IMCBF_REAL(1.0) - c->decay) / rate_lag;
+    c->lag_integral_half = (IMCBF_REAL(1.0) - c->decay_half) / rate_lag;
+    c->dip = accel_bound * dt * dt * IMCBF_REAL(0.125);
+    c->magnus = (((IMCBF_REAL(2.0) - ((IMCBF_REAL(2.0) + (rate_lag * dt)) * c->decay)) / (rate_lag * rate_lag)) -
+                 (dt / rate_lag));
+    c->magnus_half = (((IMCBF_REAL(2.0) - ((IMCBF_REAL(2.0) + (rate_lag * dt * IMCBF_REAL(0.5))) * c->decay_half)) /
+                       (rate_lag * rate_lag)) -
+                      ((dt * IMCBF_REAL(0.5)) / rate_lag));
+}
+
+/* ---------------------------------------------------------------- Euler and RK4, input held */
+
+
+static inline void quad_state_axpy(imcbf_quad_state_t *out, const imcbf_quad_state_t *x, imcbf_real_t a,
+                              const imcbf_quad_state_t *d)
+{
+    uint32_t i;
+    for (i = 0U; i < 3U; i++) {
+        out->p[i] = x->p[i] + (a * d->p[i]);
+        out->v[i] = x->v[i] + (a * d->v[i]);
+        out->w[i] = x->w[i] + (a * d->w[i]);
+    }
+    for (i = 0U; i < 4U; i++) {
+        out->q[i] = x->q[i] + (a * d->q[i]);
+    }
+}
+
+static inline void quad_step_euler(const imcbf_quad_model_t *m, imcbf_real_t dt, const imcbf_quad_state_t *x,
+                              const imcbf_quad_input_t *u, imcbf_quad_state_t *xn)
+{
+    imcbf_quad_state_t d;
+    quad_derivative(m, x, u, &d);
+    quad_state_axpy(xn, x, dt, &d);
+}
+
+static inline void quad_step_rk4(const imcbf_quad_model_t *m, imcbf_real_t dt, const imcbf_quad_state_t *x,
+                            const imcbf_quad_input_t *u, imcbf_quad_state_t *xn)
+{
+    imcbf_quad_state_t k1;
+    imcbf_quad_state_t k2;
+    imcbf_quad_state_t k3;
+    imcbf_quad_state_t k4;
+    imcbf_quad_state_t tmp;
+    const imcbf_real_t h2 = dt * IMCBF_REAL(0.5);
+    const imcbf_real_t h6 = dt / IMCBF_REAL(6.0);
+    uint32_t i;
+    quad_derivative(m, x, u, &k1);
+    quad_state_axpy(&tmp, x, h2, &k1);
+    quad_derivative(m, &tmp, u, &k2);
+    quad_state_axpy(&tmp, x, h2, &k2);
+    quad_derivative(m, &tmp, u, &k3);
+    quad_state_axpy(&tmp, x, dt, &k3);
+    quad_derivative(m, &tmp, u, &k4);
+    for (i = 0U; i < 3U; i++) {
+        xn->p[i] = x->p[i] + (h6 * (k1.p[i] + (IMCBF_REAL(2.0) * (k2.p[i] + k3.p[i])) + k4.p[i]));
+        xn->v[i] = x->v[i] + (h6 * (k1.v[i] + (IMCBF_REAL(2.0) * (k2.v[i] + k3.v[i])) + k4.v[i]));
+        xn->w[i] = x->w[i] + (h6 * (k1.w[i] + (IMCBF_REAL(2.0) * (k2.w[i] + k3.w[i])) + k4.w[i]));
+    }
+    for (i = 0U; i < 4U; i++) {
+        xn->q[i] = x->q[i] + (h6 * (k1.q[i] + (IMCBF_REAL(2.0) * (k2.q[i] + k3.q[i])) + k4.q[i]));
+    }
+}
+
+/* ---------------------------------------------------------------- the lag-exact step and the prediction */
+
+
+/**
+ * Re-bound a predicted state so that every step starts from a box the analysis can bound:
+ * quaternion renormalised (guarded norm), speed, position and body rate saturated at the
+ * model's domain limits. Returns 1 if a limit was hit (the prediction then counts as unsafe).
+ */
+static inline uint32_t quad_rebound(const imcbf_quad_model_t *m, imcbf_quad_state_t *x)
+{
+    uint32_t hit = 0U;
+    uint32_t i;
+    const imcbf_real_t qn = IMCBF_SQRT(imcbf_max((x->q[0] * x->q[0]) + (x->q[1] * x->q[1]) +
+                                                     (x->q[2] * x->q[2]) + (x->q[3] * x->q[3]),
+                                                 IMCBF_TINY));
+    const imcbf_real_t qinv = IMCBF_REAL(1.0) / qn;
+    const imcbf_real_t speed = IMCBF_SQRT(imcbf_dot3(x->v, x->v));
+    const imcbf_real_t vscale = imcbf_min(IMCBF_REAL(1.0), m->speed_limit / imcbf_max(speed, IMCBF_TINY));
+    hit |= (speed > m->speed_limit) ? 1U : 0U;
+    /* After the normalisation |q_i| <= 1 and |v_i| <= speed_limit; the clamps are no-ops on
+     * those values and give a non-relational analysis (Frama-C Eva) the bounds of the box. */
+    for (i = 0U; i < 4U; i++) {
+#ifndef IMCBF_PROOF_BROKEN_REBOUND
+        x->q[i] = imcbf_clamp(x->q[i] * qinv, IMCBF_REAL(-1.0), IMCBF_REAL(1.0));
+#else
+        x->q[i] *= qinv; /* proofs/eva/run_eva.sh --broken only: Eva must then raise alarms */
+#endif
+    }
+    for (i = 0U; i < 3U; i++) {
+        const imcbf_real_t p = imcbf_clamp(x->p[i], -m->position_limit, m->position_limit);
+        const imcbf_real_t w = imcbf_clamp(x->w[i], -m->body_rate_limit, m->body_rate_limit);
+        hit |= ((p != x->p[i]) || (w != x->w[i])) ? 1U : 0U;
+        x->p[i] = p;
+        x->w[i] = w;
+        x->v[i] = imcbf_clamp(x->v[i] * vscale, -m->speed_limit, m->speed_limit);
+    }
+    return hit;
+}
+
+/**
+ * Lag-exact step with the input held: w(t) = w_d + (w0 - w_d) e^{-Ct} exactly; the attitude
+ * is rotated by the second-order Magnus expansion of that rate history, in closed form:
+ * theta = int w + 1/2 (w_d x (w0 - w_d)) [(2 - (2 + C dt) e^{-C dt}) / C^2 - dt / C]
+ * (the commutator term; it cuts the rotation error of a 5 ms step from 5e-5 to 5e-8 for rates
+ * of 10 rad/s, checked against a fine RK4 of q' = 1/2 q (x) w(t)); thrust
+ * direction sampled at 0, dt/2 and dt, velocity by Simpson's rule and position by the
+ * matching rule for the double integral, dp = dt v0 + dt^2 (a_0 + 2 a_half) / 6.
+ */
+static inline void step_lag_exact(const imcbf_quad_model_t *m, const imcbf_step_coeffs_t *c,
+                                  const imcbf_quad_state_t *x, const imcbf_quad_input_t *u, imcbf_quad_state_t *xn)
+{
+    imcbf_real_t th_half[3];
+    imcbf_real_t th_full[3];
+    imcbf_real_t q_half[4];
+    imcbf_real_t b0[3];
+    imcbf_real_t bh[3];
+    imcbf_real_t b1[3];
+    const imcbf_real_t dt = c->dt;
+    const imcbf_real_t at = quad_thrust(m, u->throttle);
+    const imcbf_real_t at6 = at / IMCBF_REAL(6.0);
+    uint32_t i;
+    /* w_d x (w0 - w_d) = w_d x w0 */
+    const imcbf_real_t cx = (u->rate[1] * x->w[2]) - (u->rate[2] * x->w[1]);
+    const imcbf_real_t cy = (u->rate[2] * x->w[0]) - (u->rate[0] * x->w[2]);
+    const imcbf_real_t cz = (u->rate[0] * x->w[1]) - (u->rate[1] * x->w[0]);
+    const imcbf_real_t cross[3] = {cx, cy, cz};
+    for (i = 0U; i < 3U; i++) {
+        const imcbf_real_t dw = x->w[i] - u->rate[i];
+        th_half[i] = (u->rate[i] * dt * IMCBF_REAL(0.5)) + (dw * c->lag_integral_half) +
+                     (IMCBF_REAL(0.5) * c->magnus_half * cross[i]);
+        th_full[i] = (u->rate[i] * dt) + (dw * c->lag_integral) + (IMCBF_REAL(0.5) * c->magnus * cross[i]);
+        xn->w[i] = u->rate[i] + (dw * c->decay);
+    }
+    quad_rotate(x->q, th_half, q_half);
+    quad_rotate(x->q, th_full, xn->q);
+    quad_body_z(x->q, b0);
+    quad_body_z(q_half, bh);
+    quad_body_z(xn->q, b1);
+    for (i = 0U; i < 3U; i++) {
+        const imcbf_real_t g = (i == 2U) ? m->gravity : IMCBF_REAL(0.0);
+        xn->v[i] = x->v[i] + (dt * ((at6 * (b0[i] + (IMCBF_REAL(4.0) * bh[i]) + b1[i])) - g));
+        xn->p[i] = x->p[i] + (dt * x->v[i]) +
+                   (dt * dt * ((at6 * (b0[i] + (IMCBF_REAL(2.0) * bh[i]))) - (IMCBF_REAL(0.5) * g)));
+    }
+}
+
+/** One step of the configured integrator with u held, then re-bounding. Returns the limit flag. */
+static inline uint32_t quad_step(const imcbf_filter_t *f, const imcbf_step_coeffs_t *c, const imcbf_quad_state_t *x,
+                                 const imcbf_quad_input_t *u, imcbf_quad_state_t *xn)
+{
+    const imcbf_quad_model_t *m = &f->cfg.model;
+    if (f->cfg.settings.integrator == IMCBF_INTEGRATOR_EULER) {
+        quad_step_euler(m, c->dt, x, u, xn);
+    } else if (f->cfg.settings.integrator == IMCBF_INTEGRATOR_RK4) {
+        quad_step_rk4(m, c->dt, x, u, xn);
+    } else {
+        step_lag_exact(m, c, x, u, xn);
+    }
+    return quad_rebound(m, xn);
+}
+
+/** Between-samples margin of one interval. Distance form: constant; paper form: from speed. */
+static inline imcbf_real_t quad_dip(const imcbf_filter_t *f, const imcbf_step_coeffs_t *c,
+                                    const imcbf_quad_state_t *xa, const imcbf_quad_state_t *xb)
+{
+    imcbf_real_t dip = c->dip;
+    if (f->cfg.fence.form == IMCBF_FENCE_PAPER_BOX) {
+        /* h_i = r^2 - d^2: h'' = -2 d'^2 - 2 d d'' >= -2 (v^2 + r a). */
+        const imcbf_real_t sa = IMCBF_SQRT(imcbf_dot3(xa->v, xa->v));
+        const imcbf_real_t sb = IMCBF_SQRT(imcbf_dot3(xb->v, xb->v));
+        const imcbf_real_t vb = imcbf_max(sa, sb) + (f->accel_bound * c->dt * IMCBF_REAL(0.5));
+        const imcbf_real_t r = imcbf_max(imcbf_max(f->cfg.fence.box_half_size[0], f->cfg.fence.box_half_size[1]),
+                                         f->cfg.fence.box_half_size[2]);
+        dip = IMCBF_REAL(2.0) * ((vb * vb) + (r * f->accel_bound)) * c->dt * c->dt * IMCBF_REAL(0.125);
+    }
+    return dip;
+}
+
+/** Margin of an interval ending at t_end (s from the measured state): integration margin and robust tube. */
+static inline imcbf_real_t quad_margin(const imcbf_filter_t *f, imcbf_real_t t_end)
+{
+    return f->cfg.settings.integration_margin + imcbf_robust_tube(&f->cfg.settings, &f->cfg.fence, t_end);
+}
+
+/* ------------------------------------------------------------------ prediction */
+
+
+/** dst = src, field by field (see quad_predict for why not a struct assignment). */
+static inline void quad_state_copy(imcbf_quad_state_t *dst, const imcbf_quad_state_t *src)
+{
+    uint32_t i;
+    for (i = 0U; i < 3U; i++) {
+        dst->p[i] = src->p[i];
+        dst->v[i] = src->v[i];
+        dst->w[i] = src->w[i];
+    }
+    for (i = 0U; i < 4U; i++) {
+        dst->q[i] = src->q[i];
+    }
+}
+
+/** dst = src, field by field. */
+static inline void quad_scan_copy(quad_fence_scan_t *dst, const quad_fence_scan_t *src)
+{
+    dst->h = src->h;
+    dst->active.kind = src->active.kind;
+    dst->active.index = src->active.index;
+    dst->v_push[0] = src->v_push[0];
+    dst->v_push[1] = src->v_push[1];
+    dst->v_push[2] = src->v_push[2];
+}
+
+/** Speed toward a face constraint (m/s, >= 0); v_perp_min for anything that is not a face. */
+static inline imcbf_real_t quad_v_perp(const imcbf_filter_t *f, imcbf_constraint_t active, const imcbf_quad_state_t *x)
+{
+    imcbf_real_t vp = f->cfg.settings.v_perp_min;
+    if ((active.kind != IMCBF_CONSTRAINT_BACKUP_SET) && (active.kind != IMCBF_CONSTRAINT_NONE)) {
+        imcbf_real_t n[3];
+        quad_inward_normal(&f->cfg.fence, active, x->p, n);
+        vp = imcbf_max(-imcbf_dot3(n, x->v), IMCBF_REAL(0.0));
+    }
+    return vp;
+}
+
+void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, const quad_fence_scan_t *s0,
+                        const imcbf_quad_input_t *first, imcbf_real_t *plan_out, imcbf_quad_state_t *traj,
+                        imcbf_prediction_t *res)
+{
+    const imcbf_settings_t *set = &f->cfg.settings;
+    quad_backup_consts_t k;
+    /* The step writes xn/sn, then they are copied field by field into x/s: a struct assignment
+     * is a memcpy call on the M7 (8% of the step), and swapping pointers between two slots
+     * makes Frama-C Eva merge the slots (weak updates), which loses every bound it proves. */
+    imcbf_quad_state_t x_now;
+    imcbf_quad_state_t x_next;
+    imcbf_quad_state_t x_start;
+    quad_fence_scan_t s_now;
+    quad_fence_scan_t s_next;
+    imcbf_quad_state_t *x = &x_now;
+    imcbf_quad_state_t *xn = &x_next;
+    quad_fence_scan_t *s = &s_now;
+    quad_fence_scan_t *sn = &s_next;
+    imcbf_real_t t = IMCBF_REAL(0.0);
+    imcbf_real_t face_min;
+    imcbf_real_t backup_set_h;
+    imcbf_constraint_t face_active;
+    uint32_t i;
+
+    quad_state_copy(x, x0);
+    quad_scan_copy(s, s0);
+    k.accel_max = f->accel_bound - f->cfg.model.gravity;
+    k.tan_tilt = f->tan_tilt;
+    imcbf_running_min_init(&res->first);
+    imcbf_running_min_init(&res->tail);
+    res->limit_hit = 0U;
+    res->h_start = s0->h;
+
+    if (first != NULL) {
+        res->limit_hit |= quad_step(f, &f->coeff_ctrl, x, first, xn);
+        quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xn->p, sn);
+        imcbf_running_min_interval(&res->first, s->h, sn->h, quad_dip(f, &f->coeff_ctrl, x, xn),
+                                   quad_margin(f, f->coeff_ctrl.dt), t, f->coeff_ctrl.dt, s->active, sn->active);
+        t = f->coeff_ctrl.dt;
+        quad_state_copy(x, xn);
+        quad_scan_copy(s, sn);
+    }
+    quad_state_copy(&x_start, x);
+    if (traj != NULL) {
+        traj[0] = *x;
+    }
+    for (i = 0U; (i < set->steps) && (i < IMCBF_MAX_STEPS); i++) {
+        const imcbf_step_coeffs_t *c = (i < set->fine_steps) ? &f->coeff_fine : &f->coeff_step;
+        imcbf_quad_input_t u;
+        quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, s->v_push, &u);
+        if (plan_out != NULL) {
+            quad_input_to_array(&u, &plan_out[(size_t)i * IMCBF_QUAD_INPUTS]);
+        }
+        res->limit_hit |= quad_step(f, c, x, &u, xn);
+        quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xn->p, sn);
+        imcbf_running_min_interval(&res->tail, s->h, sn->h, quad_dip(f, c, x, xn), quad_margin(f, t + c->dt), t,
+                                   t + c->dt, s->active, sn->active);
+        t += c->dt;
+        quad_state_copy(x, xn);
+        quad_scan_copy(s, sn);
+        if (traj != NULL) {
+            traj[i + 1U] = *x;
+        }
+    }
+    {
+        imcbf_constraint_t backup_set;
+        backup_set.kind = IMCBF_CONSTRAINT_BACKUP_SET;
+        backup_set.index = 0U;
+#if defined(IMCBF_PLANTED_BUG)
+        /* TEST ONLY (CMake option IMCBF_PLANTED_BUG, off by default, never in firmware): the
+         * prediction over-states the distance to the fence by 0.5 m, so the campaign and the
+         * invariance fuzzer must report violations (tools/scripts/planted-bug.sh). */
+        res->first.value += IMCBF_REAL(0.5);
+        res->tail.value += IMCBF_REAL(0.5);
+#endif
+        face_min = res->tail.value;
+        face_active = res->tail.active;
+        backup_set_h = quad_backup_set(&f->cfg.backup, x->v, s->v_push);
+        imcbf_running_min_add(&res->tail, backup_set_h, t, backup_set);
+    }
+    if (res->limit_hit != 0U) {
+        /* A prediction that reaches the edge of the domain is not trusted: count it unsafe. */
+        res->tail.value = imcbf_min(res->tail.value, IMCBF_REAL(-1.0));
+    }
+    {
+        /* lambda: the minimum of the regulation of the fence part (scaled by the speed toward its
+         * face at the start of the backup flow, (19)) and of the backup-set part (not a face, so
+         * scaled by v_perp_min). The minimum of the two lambdas, not the lambda of the minimum h,
+         * keeps lambda continuous when the attaining term switches. 0 whenever h_I <= 0. */
+        const imcbf_real_t vp = quad_v_perp(f, face_active, &x_start);
+        const imcbf_real_t lf = imcbf_regulation(set, face_min, vp);
+        const imcbf_real_t lb = imcbf_regulation(set, backup_set_h, set->v_perp_min);
+        res->v_perp = vp;
+        res->lambda = (res->tail.value > IMCBF_REAL(0.0)) ? imcbf_min(lf, lb) : IMCBF_REAL(0.0);
+    }
+}
+
+/* ---------------------------------------------------------------- held input over a duration */
+
+static void normalise_q(imcbf_quad_state_t *x)
+{
+    const imcbf_real_t n2 = (x->q[0] * x->q[0]) + (x->q[1] * x->q[1]) + (x->q[2] * x->q[2]) + (x->q[3] * x->q[3]);
+    const imcbf_real_t inv = IMCBF_REAL(1.0) / IMCBF_SQRT(imcbf_max(n2, IMCBF_TINY));
+    uint32_t i;
+    for (i = 0U; i < 4U; i++) {
+        x->q[i] *= inv;
+    }
+}
+
+/** Hold u for duration (0 <= duration <= IMCBF_LATENCY_MAX_DELAY_S, checked by the caller). */
+static void hold(const imcbf_quad_model_t *m, const imcbf_quad_input_t *u, imcbf_real_t duration, imcbf_quad_state_t *x)
+{
+    const imcbf_real_t ratio = duration / IMCBF_QUAD_HOLD_MAX_SUBSTEP_S;
+    uint32_t n = (uint32_t)ratio;
+    uint32_t i;
+    n += (((imcbf_real_t)n) < ratio) ? 1U : 0U;
+    n = (n > HOLD_MAX_SUBSTEPS) ? HOLD_MAX_SUBSTEPS : n;
+    if (n > 0U) {
+        const imcbf_real_t h = duration / (imcbf_real_t)n;
+        for (i = 0U; (i < n) && (i < HOLD_MAX_SUBSTEPS); i++) {
+            imcbf_quad_state_t xn;
+            quad_step_rk4(m, h, x, u, &xn);
+            *x = xn;
+        }
+        normalise_q(x);
+    }
+}
+
+imcbf_error_t imcbf_quad_predict_held(const imcbf_quad_model_t *model, const imcbf_quad_state_t *x,
+                                      const imcbf_quad_input_t *u, imcbf_real_t duration_s,
+                                      imcbf_quad_state_t *x_out)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if ((model != NULL) && (x != NULL) && (u != NULL) && (x_out != NULL)) {
+        *x_out = *x;
+        err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+        if ((imcbf_is_finite(duration_s) != 0U) && (duration_s >= IMCBF_REAL(0.0)) &&
+            (duration_s <= IMCBF_QUAD_HOLD_MAX_S)) {
+            hold(model, u, duration_s, x_out);
+            err = IMCBF_OK;
+        }
+    }
+    return err;
+}
+

@@ -1,0 +1,46 @@
+/**
+ * @file imcbf_quad_predict.h
+ * @brief Internal: the quadrotor's backup-flow prediction (lib/imcbf_quad_predict.c), shared by
+ *        the filter's step, evaluate and predict (lib/imcbf_filter.c).
+ */
+#ifndef IMCBF_QUAD_PREDICT_H
+#define IMCBF_QUAD_PREDICT_H
+
+#include "imcbf/imcbf_filter.h"
+#include "imcbf_quad_core.h"
+#include "imcbf_engine.h"
+
+/** Precompute the constants of one integrator step of length dt (s) for rate lag C (1/s) and
+ *  the acceleration bound (m/s^2) of the between-samples margin. */
+void imcbf_quad_step_coeffs(imcbf_step_coeffs_t *c, imcbf_real_t dt, imcbf_real_t rate_lag, imcbf_real_t accel_bound);
+
+/**
+ * Simulate from x0 (whose fence scan is s0): optionally one control period with `first` held,
+ * then the backup policy (pi with zero-order hold per integrator step) for the settings' steps.
+ * Writes the backup inputs to plan_out (steps * IMCBF_QUAD_INPUTS reals) and the states to traj
+ * (steps + 1 states, from the start of the backup flow) when those are not NULL, and the tightened
+ * minima, h at x0, lambda (from the velocity at the start of the backup flow) and v_perp to res.
+ */
+void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, const quad_fence_scan_t *s0,
+                        const imcbf_quad_input_t *first, imcbf_real_t *plan_out, imcbf_quad_state_t *traj,
+                        imcbf_prediction_t *res);
+
+/** The input as the engine's array [throttle, wx, wy, wz]. */
+static inline void quad_input_to_array(const imcbf_quad_input_t *u, imcbf_real_t a[IMCBF_QUAD_INPUTS])
+{
+    a[0] = u->throttle;
+    a[1] = u->rate[0];
+    a[2] = u->rate[1];
+    a[3] = u->rate[2];
+}
+
+/** The engine's array [throttle, wx, wy, wz] as an input. */
+static inline void quad_array_to_input(const imcbf_real_t a[IMCBF_QUAD_INPUTS], imcbf_quad_input_t *u)
+{
+    u->throttle = a[0];
+    u->rate[0] = a[1];
+    u->rate[1] = a[2];
+    u->rate[2] = a[3];
+}
+
+#endif /* IMCBF_QUAD_PREDICT_H */

@@ -1,0 +1,239 @@
+/**
+ * @file test_engine.c
+ * @brief The step shared by every model (lib/imcbf_engine.c): the quadrotor filter and the
+ *        generic engine (here with the pendulum) are held to one unhappy-path contract. Each
+ *        case runs on both and its observable outcome (return value, status, diag.error, which
+ *        output was written, h_I, the clamp flag) must be the expected one for both.
+ */
+#include "test_util.h"
+
+/** The unhappy (and one happy) paths of a step. */
+typedef enum {
+    CASE_OK = 0,           /* nominal state, pilot input inside U */
+    CASE_NULL_FILTER,      /* filter NULL */
+    CASE_UNINITIALISED,    /* an instance that never passed init */
+    CASE_NULL_STATE,       /* state NULL */
+    CASE_NULL_PILOT,       /* pilot input NULL */
+    CASE_NAN_STATE,        /* a NaN in the state */
+    CASE_INF_STATE,        /* an infinity in the state */
+    CASE_FAR_STATE,        /* finite, outside the model's domain */
+    CASE_NAN_PILOT,        /* a NaN in the pilot input */
+    CASE_HUGE_PILOT,       /* finite but far beyond U (1e35): clamped, not rejected */
+    CASE_COUNT
+} step_case_t;
+
+/** What a case shows from outside. */
+typedef struct {
+    imcbf_error_t err;
+    imcbf_status_t status;
+    imcbf_error_t diag_error;
+    int out_in_u;       /* the output is finite and inside U */
+    int out_is_rest;    /* the output is the rest input (hover / middle of U) */
+    int out_is_zero;    /* the output is all zeros */
+    int h_invalid;      /* diag.h_implicit and diag.h are the invalid marker */
+    uint32_t clamped;   /* diag.pilot_clamped */
+} outcome_t;
+
+static const imcbf_real_t invalid_h = (imcbf_real_t)-1.0e30;
+
+/* ------------------------------------------------------------------ quadrotor */
+
+static imcbf_filter_t quad_filter;
+static imcbf_real_t quad_plan[TEST_PLAN_LEN];
+
+static void quad_run(step_case_t c, outcome_t *o)
+{
+    imcbf_config_t cfg;
+    imcbf_filter_t blank;
+    imcbf_quad_state_t x;
+    imcbf_quad_input_t pilot = {(imcbf_real_t)0.4, {(imcbf_real_t)0.1, (imcbf_real_t)-0.2, (imcbf_real_t)0.0}};
+    imcbf_quad_input_t out;
+    imcbf_diagnostics_t d;
+    imcbf_default_config(&cfg);
+    assert_int_equal(imcbf_filter_init(&quad_filter, &cfg, quad_plan, TEST_PLAN_LEN), IMCBF_OK);
+    memset(&blank, 0, sizeof blank);
+    memset(&x, 0, sizeof x);
+    x.p[2] = (imcbf_real_t)10.0;
+    x.q[0] = (imcbf_real_t)1.0;
+    if (c == CASE_NAN_STATE) x.v[1] = (imcbf_real_t)NAN;
+    if (c == CASE_INF_STATE) x.w[0] = (imcbf_real_t)INFINITY;
+    if (c == CASE_FAR_STATE) x.p[0] = (imcbf_real_t)1.0e6;
+    if (c == CASE_NAN_PILOT) pilot.rate[2] = (imcbf_real_t)NAN;
+    if (c == CASE_HUGE_PILOT) pilot.rate[0] = (imcbf_real_t)1.0e35;
+    memset(&out, 0x5A, sizeof out); /* a pattern no path writes */
+    o->err = imcbf_filter_step((c == CASE_NULL_FILTER) ? NULL : ((c == CASE_UNINITIALISED) ? &blank : &quad_filter),
+                               (c == CASE_NULL_STATE) ? NULL : &x, (c == CASE_NULL_PILOT) ? NULL : &pilot, &out, &d);
+    o->status = d.status;
+    o->diag_error = d.error;
+    o->out_in_u = input_in_bounds(&cfg.model, &out);
+    o->out_is_rest = (out.throttle == quad_filter.hover_throttle) && (out.rate[0] == 0) && (out.rate[1] == 0) &&
+                     (out.rate[2] == 0);
+    o->out_is_zero = (out.throttle == 0) && (out.rate[0] == 0) && (out.rate[1] == 0) && (out.rate[2] == 0);
+    o->h_invalid = (d.h_implicit == invalid_h) && (d.h == invalid_h);
+    o->clamped = d.pilot_clamped;
+}
+
+/* ------------------------------------------------------------------ generic engine (pendulum) */
+
+static imcbf_generic_filter_t gen_filter;
+static imcbf_pendulum_params_t gen_params;
+static imcbf_real_t gen_plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, 1U)];
+
+static void generic_run(step_case_t c, outcome_t *o)
+{
+    imcbf_generic_model_t m;
+    imcbf_settings_t s;
+    imcbf_generic_filter_t blank;
+    imcbf_real_t x[2] = {(imcbf_real_t)0.1, (imcbf_real_t)0.0};
+    imcbf_real_t ud[1] = {(imcbf_real_t)1.0};
+    imcbf_real_t uo[1];
+    imcbf_diagnostics_t d;
+    imcbf_pendulum_default_params(&gen_params);
+    assert_int_equal(imcbf_pendulum_model(&m, &gen_params), IMCBF_OK);
+    imcbf_generic_default_settings(&s);
+    assert_int_equal(imcbf_generic_init(&gen_filter, &m, &s, gen_plan, (uint32_t)(sizeof gen_plan / sizeof gen_plan[0])),
+                     IMCBF_OK);
+    memset(&blank, 0, sizeof blank);
+    if (c == CASE_NAN_STATE) x[1] = (imcbf_real_t)NAN;
+    if (c == CASE_INF_STATE) x[0] = (imcbf_real_t)INFINITY;
+    if (c == CASE_FAR_STATE) x[0] = (imcbf_real_t)1.0e6;
+    if (c == CASE_NAN_PILOT) ud[0] = (imcbf_real_t)NAN;
+    if (c == CASE_HUGE_PILOT) ud[0] = (imcbf_real_t)1.0e35;
+    memset(uo, 0x5A, sizeof uo);
+    o->err = imcbf_generic_step((c == CASE_NULL_FILTER) ? NULL : ((c == CASE_UNINITIALISED) ? &blank : &gen_filter),
+                                (c == CASE_NULL_STATE) ? NULL : x, (c == CASE_NULL_PILOT) ? NULL : ud, uo, 1U, &d);
+    o->status = d.status;
+    o->diag_error = d.error;
+    o->out_in_u = isfinite((double)uo[0]) && (uo[0] >= m.u_min[0]) && (uo[0] <= m.u_max[0]);
+    o->out_is_rest = (uo[0] == (imcbf_real_t)0.5 * (m.u_min[0] + m.u_max[0]));
+    o->out_is_zero = (uo[0] == 0);
+    o->h_invalid = (d.h_implicit == invalid_h) && (d.h == invalid_h);
+    o->clamped = d.pilot_clamped;
+}
+
+/* ------------------------------------------------------------------ the contract */
+
+typedef struct {
+    imcbf_error_t err;
+    imcbf_status_t status; /* IMCBF_STATUS_COUNT: any status of a passed step */
+    int out_rest_or_zero;  /* 1: rest input, 2: zeros, 0: any output in U */
+    int h_invalid;
+    uint32_t clamped;
+} expect_t;
+
+static const expect_t contract[CASE_COUNT] = {
+    [CASE_OK] = {IMCBF_OK, IMCBF_STATUS_COUNT, 0, 0, 0U},
+    [CASE_NULL_FILTER] = {IMCBF_ERR_NULL_POINTER, IMCBF_STATUS_REJECTED_HOLD, 2, 1, 0U},
+    [CASE_UNINITIALISED] = {IMCBF_ERR_NOT_INITIALISED, IMCBF_STATUS_REJECTED_HOLD, 2, 1, 0U},
+    [CASE_NULL_STATE] = {IMCBF_ERR_NULL_POINTER, IMCBF_STATUS_REJECTED_HOLD, 1, 1, 0U},
+    [CASE_NULL_PILOT] = {IMCBF_ERR_NULL_POINTER, IMCBF_STATUS_REJECTED_HOLD, 1, 1, 0U},
+    [CASE_NAN_STATE] = {IMCBF_ERR_NONFINITE_STATE, IMCBF_STATUS_REJECTED_HOLD, 0, 1, 0U},
+    [CASE_INF_STATE] = {IMCBF_ERR_NONFINITE_STATE, IMCBF_STATUS_REJECTED_HOLD, 0, 1, 0U},
+    [CASE_FAR_STATE] = {IMCBF_ERR_STATE_OUT_OF_RANGE, IMCBF_STATUS_REJECTED_HOLD, 0, 1, 0U},
+    [CASE_NAN_PILOT] = {IMCBF_ERR_NONFINITE_INPUT, IMCBF_STATUS_REJECTED_BACKUP, 0, 0, 0U},
+    [CASE_HUGE_PILOT] = {IMCBF_OK, IMCBF_STATUS_COUNT, 0, 0, 1U},
+};
+
+static void check(const char *who, step_case_t c, const outcome_t *o)
+{
+    const expect_t *e = &contract[c];
+    if (o->err != e->err || o->diag_error != o->err || !o->out_in_u ||
+        (e->status != IMCBF_STATUS_COUNT && o->status != e->status) ||
+        (e->status == IMCBF_STATUS_COUNT && o->status > IMCBF_STATUS_BACKUP) ||
+        (e->out_rest_or_zero == 1 && !o->out_is_rest) || (e->out_rest_or_zero == 2 && !o->out_is_zero) ||
+        o->h_invalid != e->h_invalid || o->clamped != e->clamped) {
+        print_error("%s, case %d: err %d (diag %d) status %d in_U %d rest %d zero %d h_invalid %d clamped %u\n", who,
+                    (int)c, (int)o->err, (int)o->diag_error, (int)o->status, o->out_in_u, o->out_is_rest,
+                    o->out_is_zero, o->h_invalid, o->clamped);
+        fail();
+    }
+}
+
+static void test_one_contract_for_both_filters(void **state)
+{
+    (void)state;
+    for (int c = 0; c < (int)CASE_COUNT; c++) {
+        outcome_t q;
+        outcome_t g;
+        quad_run((step_case_t)c, &q);
+        generic_run((step_case_t)c, &g);
+        check("quadrotor", (step_case_t)c, &q);
+        check("generic", (step_case_t)c, &g);
+    }
+}
+
+/* The generic step's output length is part of its contract (the quadrotor's is fixed). */
+static void test_generic_output_length(void **state)
+{
+    (void)state;
+    imcbf_generic_model_t m;
+    imcbf_settings_t s;
+    imcbf_real_t x[2] = {(imcbf_real_t)0.1, (imcbf_real_t)0.0};
+    imcbf_real_t ud[1] = {(imcbf_real_t)1.0};
+    imcbf_real_t uo[2] = {(imcbf_real_t)7.0, (imcbf_real_t)7.0};
+    imcbf_diagnostics_t d;
+    imcbf_pendulum_default_params(&gen_params);
+    assert_int_equal(imcbf_pendulum_model(&m, &gen_params), IMCBF_OK);
+    imcbf_generic_default_settings(&s);
+    assert_int_equal(imcbf_generic_init(&gen_filter, &m, &s, gen_plan, (uint32_t)(sizeof gen_plan / sizeof gen_plan[0])),
+                     IMCBF_OK);
+    assert_int_equal(imcbf_generic_step(&gen_filter, x, ud, uo, 0U, &d), IMCBF_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(d.error, IMCBF_ERR_BUFFER_TOO_SMALL);
+    assert_true(uo[0] == (imcbf_real_t)7.0); /* nothing is written beyond the stated length */
+    /* an uninitialised instance writes zeros over exactly the stated length */
+    imcbf_generic_filter_t blank;
+    memset(&blank, 0, sizeof blank);
+    assert_int_equal(imcbf_generic_step(&blank, x, ud, uo, 1U, &d), IMCBF_ERR_NOT_INITIALISED);
+    assert_true(uo[0] == (imcbf_real_t)0.0 && uo[1] == (imcbf_real_t)7.0);
+}
+
+/* Evaluate has the same diagnostics contract for both: error and diag.error agree, h_I invalid on error. */
+static void test_evaluate_diagnostics(void **state)
+{
+    (void)state;
+    imcbf_config_t cfg;
+    imcbf_quad_state_t xq;
+    imcbf_diagnostics_t d;
+    imcbf_real_t h;
+    imcbf_default_config(&cfg);
+    assert_int_equal(imcbf_filter_init(&quad_filter, &cfg, quad_plan, TEST_PLAN_LEN), IMCBF_OK);
+    memset(&xq, 0, sizeof xq);
+    xq.p[2] = (imcbf_real_t)10.0;
+    xq.q[0] = (imcbf_real_t)1.0;
+    assert_int_equal(imcbf_filter_evaluate(&quad_filter, &xq, &h, &d), IMCBF_OK);
+    assert_int_equal(d.error, IMCBF_OK);
+    assert_true(d.h_implicit == h && h > (imcbf_real_t)0.0);
+    xq.v[0] = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_filter_evaluate(&quad_filter, &xq, &h, &d), IMCBF_ERR_NONFINITE_STATE);
+    assert_int_equal(d.error, IMCBF_ERR_NONFINITE_STATE);
+    assert_true(h == invalid_h && d.h_implicit == invalid_h);
+
+    imcbf_generic_model_t m;
+    imcbf_settings_t s;
+    imcbf_real_t x[2] = {(imcbf_real_t)0.1, (imcbf_real_t)0.0};
+    imcbf_pendulum_default_params(&gen_params);
+    assert_int_equal(imcbf_pendulum_model(&m, &gen_params), IMCBF_OK);
+    imcbf_generic_default_settings(&s);
+    assert_int_equal(imcbf_generic_init(&gen_filter, &m, &s, gen_plan, (uint32_t)(sizeof gen_plan / sizeof gen_plan[0])),
+                     IMCBF_OK);
+    assert_int_equal(imcbf_generic_evaluate(&gen_filter, x, &h, &d), IMCBF_OK);
+    assert_int_equal(d.error, IMCBF_OK);
+    assert_true(d.h_implicit == h && h > (imcbf_real_t)0.0);
+    assert_true(d.lambda >= (imcbf_real_t)0.0 && d.lambda <= (imcbf_real_t)1.0);
+    x[1] = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_generic_evaluate(&gen_filter, x, &h, &d), IMCBF_ERR_NONFINITE_STATE);
+    assert_int_equal(d.error, IMCBF_ERR_NONFINITE_STATE);
+    assert_true(h == invalid_h && d.h_implicit == invalid_h);
+    assert_int_equal(imcbf_generic_evaluate(NULL, x, &h, &d), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(d.error, IMCBF_ERR_NULL_POINTER);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_one_contract_for_both_filters),
+        cmocka_unit_test(test_generic_output_length),
+        cmocka_unit_test(test_evaluate_diagnostics),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
