@@ -27,6 +27,7 @@ void imcbf_default_settings(imcbf_settings_t *s)
         s->step_dt = IMCBF_REAL(0.03);
         s->control_period = IMCBF_REAL(0.0025);
         s->mode = IMCBF_MODE_CERTIFIED;
+        s->fallback = IMCBF_FALLBACK_TRACK;
         /* (10) with beta = 10 1/m: lambda stays above 0.99 until h_I < 0.46 m, then the backup
          * takes over within a few periods. On paper-horizontal the braking distance is 1.46 times
          * the time-optimal one, against 3.95 for (19) with beta = 2 1/s, which starts blending
@@ -76,6 +77,7 @@ imcbf_error_t imcbf_validate_settings(const imcbf_settings_t *s)
         ok &= ((s->integrator == IMCBF_INTEGRATOR_EULER) || (s->integrator == IMCBF_INTEGRATOR_RK4) ||
                (s->integrator == IMCBF_INTEGRATOR_LAG_EXACT)) ? 1U : 0U;
         ok &= ((s->mode == IMCBF_MODE_CERTIFIED) || (s->mode == IMCBF_MODE_PAPER)) ? 1U : 0U;
+        ok &= ((s->fallback == IMCBF_FALLBACK_TRACK) || (s->fallback == IMCBF_FALLBACK_PLAN)) ? 1U : 0U;
         ok &= ((s->regulation == IMCBF_REGULATION_EXP) || (s->regulation == IMCBF_REGULATION_EXP_VPERP)) ? 1U : 0U;
         ok &= in_range(s->control_period, IMCBF_REAL(1.0e-5), IMCBF_REAL(1.0));
         ok &= in_range(s->step_dt, IMCBF_REAL(1.0e-5), IMCBF_REAL(1.0));
@@ -149,9 +151,9 @@ void imcbf_plan_commit(imcbf_plan_t *plan)
     plan->valid = 1U;
 }
 
-uint32_t imcbf_plan_follow(imcbf_plan_t *plan, imcbf_real_t *u)
+uint32_t imcbf_plan_input(const imcbf_plan_t *plan, imcbf_real_t *u)
 {
-    uint32_t followed = 0U;
+    uint32_t covered = 0U;
     const uint32_t fine_periods = plan->fine_steps * plan->periods_per_fine_step;
     /* Validated settings make both period counts >= 1; the guards keep the divisions safe. */
     const uint32_t segment = (plan->elapsed < fine_periods)
@@ -164,8 +166,16 @@ uint32_t imcbf_plan_follow(imcbf_plan_t *plan, imcbf_real_t *u)
         for (i = 0U; (i < plan->inputs) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
             u[i] = src[i];
         }
+        covered = 1U;
+    }
+    return covered;
+}
+
+uint32_t imcbf_plan_follow(imcbf_plan_t *plan, imcbf_real_t *u)
+{
+    const uint32_t followed = imcbf_plan_input(plan, u);
+    if (followed != 0U) {
         plan->elapsed++;
-        followed = 1U;
     } else {
         plan->valid = 0U;
     }
@@ -231,12 +241,23 @@ static void copy_inputs(imcbf_real_t *dst, const imcbf_real_t *src, uint32_t n)
     }
 }
 
-void imcbf_core_setup(imcbf_core_t *core, imcbf_real_t *plan_buffer, uint32_t n_inputs, const imcbf_settings_t *s,
-                      const imcbf_real_t *rest_input)
+/** dst[0 .. n-1] = src[0 .. n-1], n bounded by the generic state capacity. */
+static void copy_states(imcbf_real_t *dst, const imcbf_real_t *src, uint32_t n)
+{
+    uint32_t i;
+    for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_STATES); i++) {
+        dst[i] = src[i];
+    }
+}
+
+void imcbf_core_setup(imcbf_core_t *core, imcbf_real_t *plan_buffer, uint32_t n_states, uint32_t n_inputs,
+                      const imcbf_settings_t *s, const imcbf_real_t *rest_input)
 {
     (void)memset(core, 0, sizeof(*core));
     core->n_inputs = (n_inputs <= IMCBF_GENERIC_MAX_INPUTS) ? n_inputs : IMCBF_GENERIC_MAX_INPUTS;
+    core->n_states = (n_states <= IMCBF_GENERIC_MAX_STATES) ? n_states : IMCBF_GENERIC_MAX_STATES;
     core->mode = s->mode;
+    core->fallback = s->fallback;
     copy_inputs(core->rest_input, rest_input, core->n_inputs);
     imcbf_plan_setup(&core->plan, plan_buffer, core->n_inputs, s);
     imcbf_core_reset(core);
@@ -288,6 +309,9 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
         imcbf_real_t a_pi[IMCBF_GENERIC_MAX_INPUTS] = {0};
         imcbf_real_t a_cand[IMCBF_GENERIC_MAX_INPUTS] = {0};
         imcbf_real_t a_out[IMCBF_GENERIC_MAX_INPUTS] = {0};
+        imcbf_real_t a_plan[IMCBF_GENERIC_MAX_INPUTS] = {0};
+        imcbf_real_t a_track[IMCBF_GENERIC_MAX_INPUTS] = {0};
+        imcbf_real_t x_plan_next[IMCBF_GENERIC_MAX_STATES] = {0};
         imcbf_prediction_t pred;
         imcbf_real_t lambda;
         uint32_t candidate_applied;
@@ -319,17 +343,30 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
             lambda = (pilot_ok != 0U) ? core->lambda_next : IMCBF_REAL(0.0);
             imcbf_blend(lambda, a_des, a_pi, n, a_cand);
             ops->predict(ctx, a_cand, imcbf_plan_scratch(&core->plan), &pred);
+            /* Fixed time: the tracking input of the stored plan's current period is computed on
+             * every step, and used only when the plan is followed. */
+            (void)imcbf_plan_input(&core->plan, a_plan);
+            ops->track(ctx, core->plan_state, a_plan, a_track, x_plan_next);
             candidate_applied = ((state_ok != 0U) && (pred.first.value >= IMCBF_REAL(0.0)) &&
                                  (pred.tail.value >= IMCBF_REAL(0.0)) && (pred.limit_hit == 0U)) ? 1U : 0U;
             if (candidate_applied != 0U) {
                 copy_inputs(a_out, a_cand, n);
                 imcbf_plan_commit(&core->plan);
+                copy_states(core->plan_state, pred.start, core->n_states);
                 core->lambda_next = pred.lambda;
                 d->v_perp = pred.v_perp;
                 d->certified = 1U;
             } else {
-                /* Fall back to exactly what the last passed check certified. */
+                /* Fall back to the plan that the last passed check certified: with the feedback
+                 * around its predicted state (x = x_plan gives exactly the plan), or open loop as
+                 * configured, and open loop whenever the measured state was rejected. */
                 d->certified = imcbf_plan_follow(&core->plan, a_out);
+                if ((d->certified != 0U) && (state_ok != 0U) && (core->fallback == IMCBF_FALLBACK_TRACK)) {
+                    copy_inputs(a_out, a_track, n);
+                }
+                if (d->certified != 0U) {
+                    copy_states(core->plan_state, x_plan_next, core->n_states);
+                }
                 if (d->certified == 0U) {
                     /* No plan (first step, or the plan ran out): a fresh backup, or, with nothing
                      * known about the state, hold. */

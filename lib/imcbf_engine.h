@@ -32,6 +32,13 @@ imcbf_real_t *imcbf_plan_scratch(const imcbf_plan_t *plan);
 void imcbf_plan_commit(imcbf_plan_t *plan);
 
 /**
+ * Write the certified plan's input for the current control period into u (inputs values),
+ * without advancing. Returns 1 if the plan covers this period, 0 if there is no plan or it has
+ * run out (u untouched).
+ */
+uint32_t imcbf_plan_input(const imcbf_plan_t *plan, imcbf_real_t *u);
+
+/**
  * Write the certified plan's input for the current control period into u (inputs values)
  * and advance one period. Returns 1 if the plan covered this period, 0 if there is no plan
  * or it has run out (u untouched, plan invalidated).
@@ -137,6 +144,9 @@ typedef struct {
     imcbf_running_min_t tail;  /**< The backup flow, h_B at its end included: h_I. <= -1 when the
                                     prediction hit a domain limit or a callback failed. */
     imcbf_real_t h_start;      /**< h at the working state (the measured state, or the stand-in). */
+    imcbf_real_t start[IMCBF_GENERIC_MAX_STATES]; /**< The state where the backup flow starts
+                                                       (n_states values): a plan committed from
+                                                       this prediction starts there. */
     imcbf_real_t lambda;       /**< The regulation of this prediction, in [0, 1]; 0 when h_I <= 0. */
     imcbf_real_t v_perp;       /**< Speed toward the active constraint used by lambda, m/s. */
     uint32_t limit_hit;        /**< 1 if a domain limit was hit or a model callback failed. */
@@ -158,11 +168,17 @@ typedef struct {
      *  paper mode), then the backup flow, whose inputs go to plan_out (steps * n_inputs reals)
      *  when it is not NULL. */
     void (*predict)(void *ctx, const imcbf_real_t *first, imcbf_real_t *plan_out, imcbf_prediction_t *res);
+    /** Follow a plan with feedback: u_track = u_plan + pi(x) - pi(x_plan), clamped into U (x the
+     *  working state; u_track = u_plan bit for bit when x = x_plan), and x_plan_next = x_plan
+     *  advanced one control period with u_plan held (the plan's own prediction, on the control
+     *  period's grid). */
+    void (*track)(void *ctx, const imcbf_real_t *x_plan, const imcbf_real_t *u_plan, imcbf_real_t *u_track,
+                  imcbf_real_t *x_plan_next);
 } imcbf_model_ops_t;
 
 /** Set up a core after a validated init: plan over the caller's buffer, rest input, mode. */
-void imcbf_core_setup(imcbf_core_t *core, imcbf_real_t *plan_buffer, uint32_t n_inputs, const imcbf_settings_t *s,
-                      const imcbf_real_t *rest_input);
+void imcbf_core_setup(imcbf_core_t *core, imcbf_real_t *plan_buffer, uint32_t n_states, uint32_t n_inputs,
+                      const imcbf_settings_t *s, const imcbf_real_t *rest_input);
 
 /** Forget the plan and the blending state, as after init (the output held is the rest input). */
 void imcbf_core_reset(imcbf_core_t *core);

@@ -78,7 +78,7 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
             imcbf_quad_step_coeffs(&filter->coeff_fine, s->fine_step_dt, cfg->model.rate_lag, filter->accel_bound);
             imcbf_quad_step_coeffs(&filter->coeff_ctrl, s->control_period, cfg->model.rate_lag, filter->accel_bound);
             hover_array(filter, hover);
-            imcbf_core_setup(&filter->core, plan_buffer, IMCBF_QUAD_INPUTS, s, hover);
+            imcbf_core_setup(&filter->core, plan_buffer, QUAD_STATE_REALS, IMCBF_QUAD_INPUTS, s, hover);
         }
     }
     return err;
@@ -105,7 +105,18 @@ typedef struct {
     const imcbf_quad_state_t *state; /**< The measured state. */
     imcbf_quad_state_t working;      /**< The measured state once admitted, else a stand-in. */
     quad_fence_scan_t scan;          /**< The fence at the working state. */
+    imcbf_quad_input_t backup;       /**< pi at the working state. */
 } quad_step_ctx_t;
+
+/** pi(x) for the fence scan s at x. */
+static void quad_pi(const imcbf_filter_t *f, const imcbf_quad_state_t *x, const quad_fence_scan_t *s,
+                    imcbf_quad_input_t *u)
+{
+    quad_backup_consts_t k;
+    k.accel_max = f->accel_bound - f->cfg.model.gravity;
+    k.tan_tilt = f->tan_tilt;
+    quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, s->v_push, u);
+}
 
 static imcbf_error_t quad_prepare(void *ctx, imcbf_real_t *u_backup)
 {
@@ -113,8 +124,6 @@ static imcbf_error_t quad_prepare(void *ctx, imcbf_real_t *u_backup)
     quad_step_ctx_t *c = (quad_step_ctx_t *)ctx;
     const imcbf_filter_t *f = c->filter;
     const imcbf_error_t err = imcbf_quad_validate_state(&f->cfg.model, c->state);
-    quad_backup_consts_t k;
-    imcbf_quad_input_t u;
     if (err == IMCBF_OK) {
         c->working = *c->state;
     } else {
@@ -123,10 +132,8 @@ static imcbf_error_t quad_prepare(void *ctx, imcbf_real_t *u_backup)
         c->working.q[0] = IMCBF_REAL(1.0);
     }
     quad_fence_scan(&f->cfg.fence, &f->cfg.backup, c->working.p, &c->scan);
-    k.accel_max = f->accel_bound - f->cfg.model.gravity;
-    k.tan_tilt = f->tan_tilt;
-    quad_backup(&f->cfg.model, &f->cfg.backup, &k, &c->working, c->scan.v_push, &u);
-    quad_input_to_array(&u, u_backup);
+    quad_pi(f, &c->working, &c->scan, &c->backup);
+    quad_input_to_array(&c->backup, u_backup);
     return err;
 }
 
@@ -153,7 +160,34 @@ static void quad_predict_op(void *ctx, const imcbf_real_t *first, imcbf_real_t *
     imcbf_quad_predict(c->filter, &c->working, &c->scan, (first != NULL) ? &u : NULL, plan_out, NULL, res);
 }
 
-static const imcbf_model_ops_t quad_ops = {quad_prepare, quad_clamp, quad_predict_op};
+static void quad_track(void *ctx, const imcbf_real_t *x_plan, const imcbf_real_t *u_plan, imcbf_real_t *u_track,
+                       imcbf_real_t *x_plan_next)
+{
+    /* cppcheck-suppress misra-c2012-11.5 ; MISRA.md D2 */
+    const quad_step_ctx_t *c = (const quad_step_ctx_t *)ctx;
+    const imcbf_filter_t *f = c->filter;
+    imcbf_quad_state_t xp;
+    imcbf_quad_state_t xp_next;
+    imcbf_quad_input_t up;
+    imcbf_quad_input_t pi_plan;
+    imcbf_quad_input_t u;
+    quad_fence_scan_t sp;
+    quad_array_to_state(x_plan, &xp);
+    quad_array_to_input(u_plan, &up);
+    quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xp.p, &sp);
+    quad_pi(f, &xp, &sp, &pi_plan);
+    /* u_plan + (pi(x) - pi(x_plan)): the difference is exactly 0 when x = x_plan */
+    u.throttle = up.throttle + (c->backup.throttle - pi_plan.throttle);
+    u.rate[0] = up.rate[0] + (c->backup.rate[0] - pi_plan.rate[0]);
+    u.rate[1] = up.rate[1] + (c->backup.rate[1] - pi_plan.rate[1]);
+    u.rate[2] = up.rate[2] + (c->backup.rate[2] - pi_plan.rate[2]);
+    (void)quad_clamp_input(&f->cfg.model, &u);
+    quad_input_to_array(&u, u_track);
+    imcbf_quad_advance(f, &xp, &up, &xp_next);
+    quad_state_to_array(&xp_next, x_plan_next);
+}
+
+static const imcbf_model_ops_t quad_ops = {quad_prepare, quad_clamp, quad_predict_op, quad_track};
 
 /* ------------------------------------------------------------------ step, evaluate, predict */
 

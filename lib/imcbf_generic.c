@@ -84,7 +84,7 @@ imcbf_error_t imcbf_generic_init(imcbf_generic_filter_t *filter, const imcbf_gen
             filter->model = *model;
             filter->settings = *settings;
             middle_input(model, middle);
-            imcbf_core_setup(&filter->core, plan_buffer, model->n_inputs, settings, middle);
+            imcbf_core_setup(&filter->core, plan_buffer, model->n_states, model->n_inputs, settings, middle);
         }
     }
     return err;
@@ -163,7 +163,18 @@ typedef struct {
     const imcbf_generic_filter_t *filter;
     const imcbf_real_t *state;                   /**< The measured state, n_states values. */
     imcbf_real_t working[IMCBF_GENERIC_MAX_STATES]; /**< The measured state once admitted, else zeros. */
+    imcbf_real_t backup[IMCBF_GENERIC_MAX_INPUTS];  /**< pi at the working state, in U. */
 } generic_step_ctx_t;
+
+/** pi(x) clamped into U; the middle of U if the callback fails. */
+static void generic_pi(const imcbf_generic_model_t *m, const imcbf_real_t *x, imcbf_real_t *u)
+{
+    uint32_t clamped = 0U;
+    if (m->backup(m->ctx, x, u) != 0) {
+        middle_input(m, u);
+    }
+    clamp_input(m, u, &clamped);
+}
 
 /** 1 if the n values are finite and |v_i| <= bound. */
 static uint32_t vector_ok(const imcbf_real_t *v, uint32_t n, imcbf_real_t bound)
@@ -182,7 +193,6 @@ static imcbf_error_t generic_prepare(void *ctx, imcbf_real_t *u_backup)
     generic_step_ctx_t *c = (generic_step_ctx_t *)ctx;
     const imcbf_generic_model_t *m = &c->filter->model;
     imcbf_error_t err = IMCBF_OK;
-    uint32_t clamped = 0U;
     uint32_t i;
     if (vector_ok(c->state, m->n_states, IMCBF_REAL(1.0e30)) == 0U) {
         err = IMCBF_ERR_NONFINITE_STATE;
@@ -194,10 +204,10 @@ static imcbf_error_t generic_prepare(void *ctx, imcbf_real_t *u_backup)
     for (i = 0U; (i < m->n_states) && (i < IMCBF_GENERIC_MAX_STATES); i++) {
         c->working[i] = (err == IMCBF_OK) ? c->state[i] : IMCBF_REAL(0.0);
     }
-    if (m->backup(m->ctx, c->working, u_backup) != 0) {
-        middle_input(m, u_backup);
+    generic_pi(m, c->working, c->backup);
+    for (i = 0U; (i < m->n_inputs) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+        u_backup[i] = c->backup[i];
     }
-    clamp_input(m, u_backup, &clamped);
     return err;
 }
 
@@ -256,6 +266,9 @@ static void generic_predict(void *ctx, const imcbf_real_t *first, imcbf_real_t *
             x[j] = xn[j];
         }
     }
+    for (j = 0U; (j < n) && (j < IMCBF_GENERIC_MAX_STATES); j++) {
+        res->start[j] = x[j];
+    }
     for (i = 0U; (i < s->steps) && (i < IMCBF_MAX_STEPS); i++) {
         const imcbf_real_t dt = imcbf_schedule_dt(s, i);
         imcbf_real_t hn;
@@ -289,7 +302,35 @@ static void generic_predict(void *ctx, const imcbf_real_t *first, imcbf_real_t *
     res->lambda = imcbf_regulation(s, res->tail.value, IMCBF_REAL(1.0));
 }
 
-static const imcbf_model_ops_t generic_ops = {generic_prepare, generic_clamp, generic_predict};
+static void generic_track(void *ctx, const imcbf_real_t *x_plan, const imcbf_real_t *u_plan, imcbf_real_t *u_track,
+                          imcbf_real_t *x_plan_next)
+{
+    /* cppcheck-suppress misra-c2012-11.5 ; MISRA.md D2 */
+    const generic_step_ctx_t *c = (const generic_step_ctx_t *)ctx;
+    const imcbf_generic_model_t *m = &c->filter->model;
+    imcbf_real_t xp[IMCBF_GENERIC_MAX_STATES] = {0};
+    imcbf_real_t pi_plan[IMCBF_GENERIC_MAX_INPUTS] = {0};
+    uint32_t clamped = 0U;
+    uint32_t i;
+    for (i = 0U; (i < m->n_states) && (i < IMCBF_GENERIC_MAX_STATES); i++) {
+        xp[i] = x_plan[i];
+    }
+    generic_pi(m, xp, pi_plan);
+    for (i = 0U; (i < m->n_inputs) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+        /* u_plan + (pi(x) - pi(x_plan)): the difference is exactly 0 when x = x_plan */
+        u_track[i] = u_plan[i] + (c->backup[i] - pi_plan[i]);
+    }
+    clamp_input(m, u_track, &clamped);
+    if (imcbf_generic_integrate(m, c->filter->settings.integrator, xp, u_plan, c->filter->settings.control_period,
+                                x_plan_next) != IMCBF_OK) {
+        for (i = 0U; (i < m->n_states) && (i < IMCBF_GENERIC_MAX_STATES); i++) {
+            x_plan_next[i] = xp[i];
+        }
+    }
+    (void)generic_rebound(m, x_plan_next);
+}
+
+static const imcbf_model_ops_t generic_ops = {generic_prepare, generic_clamp, generic_predict, generic_track};
 
 imcbf_error_t imcbf_generic_step(imcbf_generic_filter_t *filter, const imcbf_real_t *x,
                                  const imcbf_real_t *u_des, imcbf_real_t *u_out, uint32_t u_out_len,

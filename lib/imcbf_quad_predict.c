@@ -290,6 +290,7 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
         quad_scan_copy(s, sn);
     }
     quad_state_copy(&x_start, x);
+    quad_state_to_array(x, res->start);
     if (traj != NULL) {
         traj[0] = *x;
     }
@@ -342,6 +343,12 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
         res->v_perp = vp;
         res->lambda = (res->tail.value > IMCBF_REAL(0.0)) ? imcbf_min(lf, lb) : IMCBF_REAL(0.0);
     }
+}
+
+void imcbf_quad_advance(const imcbf_filter_t *f, const imcbf_quad_state_t *x, const imcbf_quad_input_t *u,
+                        imcbf_quad_state_t *xn)
+{
+    (void)quad_step(f, &f->coeff_ctrl, x, u, xn);
 }
 
 /* ---------------------------------------------------------------- held input over a duration */

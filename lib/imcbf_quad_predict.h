@@ -25,6 +25,42 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
                         const imcbf_quad_input_t *first, imcbf_real_t *plan_out, imcbf_quad_state_t *traj,
                         imcbf_prediction_t *res);
 
+/** Advance a state by one control period with u held (the configured integrator, re-bounded):
+ *  the plan's predicted state on the control period's grid. */
+void imcbf_quad_advance(const imcbf_filter_t *f, const imcbf_quad_state_t *x, const imcbf_quad_input_t *u,
+                        imcbf_quad_state_t *xn);
+
+/** Number of reals in the engine's array form of a quadrotor state. */
+#define QUAD_STATE_REALS (13U)
+
+/** The state as the engine's array [p(3), q(4), v(3), w(3)]. */
+static inline void quad_state_to_array(const imcbf_quad_state_t *x, imcbf_real_t a[QUAD_STATE_REALS])
+{
+    uint32_t i;
+    for (i = 0U; i < 3U; i++) {
+        a[i] = x->p[i];
+        a[7U + i] = x->v[i];
+        a[10U + i] = x->w[i];
+    }
+    for (i = 0U; i < 4U; i++) {
+        a[3U + i] = x->q[i];
+    }
+}
+
+/** The engine's array [p(3), q(4), v(3), w(3)] as a state. */
+static inline void quad_array_to_state(const imcbf_real_t a[QUAD_STATE_REALS], imcbf_quad_state_t *x)
+{
+    uint32_t i;
+    for (i = 0U; i < 3U; i++) {
+        x->p[i] = a[i];
+        x->v[i] = a[7U + i];
+        x->w[i] = a[10U + i];
+    }
+    for (i = 0U; i < 4U; i++) {
+        x->q[i] = a[3U + i];
+    }
+}
+
 /** The input as the engine's array [throttle, wx, wy, wz]. */
 static inline void quad_input_to_array(const imcbf_quad_input_t *u, imcbf_real_t a[IMCBF_QUAD_INPUTS])
 {

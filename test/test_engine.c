@@ -228,12 +228,159 @@ static void test_evaluate_diagnostics(void **state)
     assert_int_equal(d.error, IMCBF_ERR_NULL_POINTER);
 }
 
+/* ------------------------------------------------------------------ following a plan */
+
+/** A pendulum closed loop with a hostile pilot (bang-bang +-4 rad/s^2, seeded); the plant is the
+ *  engine's own integrator over one control period (so x = x_plan exactly) plus a constant extra
+ *  acceleration `push` (rad/s^2) on the rate. Returns the number of steps that followed a stored
+ *  plan; writes the outputs and the smallest h of the run. */
+static unsigned pendulum_run(imcbf_fallback_t fallback, double push, imcbf_real_t *outputs, unsigned n_steps,
+                             double *min_h)
+{
+    imcbf_generic_model_t m;
+    imcbf_settings_t s;
+    imcbf_real_t x[2] = {(imcbf_real_t)0.0, (imcbf_real_t)0.5};
+    imcbf_real_t ud[1] = {(imcbf_real_t)4.0};
+    unsigned followed = 0;
+    uint64_t rng = 12345U;
+    unsigned hold = 0U;
+    imcbf_pendulum_default_params(&gen_params);
+    assert_int_equal(imcbf_pendulum_model(&m, &gen_params), IMCBF_OK);
+    imcbf_generic_default_settings(&s);
+    s.fallback = fallback;
+    s.beta = (imcbf_real_t)1.0e4; /* a sharp regulation: the pilot keeps authority until checks fail */
+    assert_int_equal(imcbf_generic_init(&gen_filter, &m, &s, gen_plan, (uint32_t)(sizeof gen_plan / sizeof gen_plan[0])),
+                     IMCBF_OK);
+    *min_h = 1e30;
+    for (unsigned k = 0; k < n_steps; k++) {
+        imcbf_real_t uo[1];
+        imcbf_diagnostics_t d;
+        if (hold == 0U) { /* bang-bang sticks held 5..65 periods: checks fail after each switch */
+            const double r = cl_uniform(&rng);
+            ud[0] = (imcbf_real_t)((r < 0.5) ? 4.0 : -4.0);
+            hold = 5U + (unsigned)(cl_uniform(&rng) * 60.0);
+        }
+        hold--;
+        assert_int_equal(imcbf_generic_step(&gen_filter, x, ud, uo, 1U, &d), IMCBF_OK);
+        outputs[k] = uo[0];
+        followed += (d.status == IMCBF_STATUS_BACKUP && d.certified == 1U) ? 1U : 0U;
+        assert_int_equal(imcbf_generic_integrate(&m, s.integrator, x, uo, s.control_period, x), IMCBF_OK);
+        x[1] += (imcbf_real_t)(push * (double)s.control_period);
+        const double h = fmin(1.0 - (double)(x[0] * x[0]), 2.0 - (double)(x[1] * x[1]));
+        *min_h = fmin(*min_h, h);
+    }
+    return followed;
+}
+
+/* On the engine's own model the tracked plan is the plan, bit for bit, step for step: the
+ * feedback pi(x) - pi(x_plan) is exactly 0 when the plant is the prediction. */
+static void test_tracking_is_the_plan_on_the_model(void **state)
+{
+    (void)state;
+    enum { N = 400 };
+    imcbf_real_t track[N];
+    imcbf_real_t plan[N];
+    double h_track;
+    double h_plan;
+    const unsigned f_track = pendulum_run(IMCBF_FALLBACK_TRACK, 0.0, track, N, &h_track);
+    const unsigned f_plan = pendulum_run(IMCBF_FALLBACK_PLAN, 0.0, plan, N, &h_plan);
+    assert_true(f_track > 10U); /* the run does follow plans */
+    assert_int_equal(f_track, f_plan);
+    assert_memory_equal(track, plan, sizeof track);
+    assert_true(h_track >= 0.0);
+}
+
+/* Off the model the feedback keeps the pendulum on its plan where the open-loop plan drifts. Every
+ * check fails from step 20 on (the safe-set callback reports "unsafe" to every prediction), so
+ * the filter follows the plan committed at step 19 for the rest of the run; the plant has an
+ * extra constant acceleration of 0.6 rad/s^2 that the model does not have. The reference is the
+ * same run without the extra acceleration, where tracking and the plan coincide. */
+static imcbf_generic_scalar_fn pend_safe_set;
+static int checks_fail;
+static imcbf_real_t safe_set_or_fail(void *ctx, const imcbf_real_t *x)
+{
+    return checks_fail ? (imcbf_real_t)-1.0 : pend_safe_set(ctx, x);
+}
+
+static double follow_error(imcbf_fallback_t fallback, double push, imcbf_real_t traj[][2], unsigned n_steps,
+                           const imcbf_real_t ref[][2])
+{
+    imcbf_generic_model_t m;
+    imcbf_settings_t s;
+    imcbf_real_t x[2] = {(imcbf_real_t)0.0, (imcbf_real_t)0.0};
+    imcbf_real_t ud[1] = {(imcbf_real_t)2.0};
+    double worst = 0.0;
+    imcbf_pendulum_default_params(&gen_params);
+    assert_int_equal(imcbf_pendulum_model(&m, &gen_params), IMCBF_OK);
+    pend_safe_set = m.safe_set;
+    m.safe_set = safe_set_or_fail;
+    imcbf_generic_default_settings(&s);
+    s.fallback = fallback;
+    assert_int_equal(imcbf_generic_init(&gen_filter, &m, &s, gen_plan, (uint32_t)(sizeof gen_plan / sizeof gen_plan[0])),
+                     IMCBF_OK);
+    for (unsigned k = 0; k < n_steps; k++) {
+        imcbf_real_t uo[1];
+        imcbf_diagnostics_t d;
+        checks_fail = (k >= 20U);
+        assert_int_equal(imcbf_generic_step(&gen_filter, x, ud, uo, 1U, &d), IMCBF_OK);
+        if (k >= 20U) { /* the plan of step 19 is followed: 100 steps of 0.02 s, 2 s */
+            if (d.status != IMCBF_STATUS_BACKUP || d.certified != 1U) {
+                print_error("step %u: status %d certified %u\n", k, (int)d.status, d.certified);
+                fail();
+            }
+        }
+        assert_int_equal(imcbf_generic_integrate(&m, s.integrator, x, uo, s.control_period, x), IMCBF_OK);
+        x[1] += (imcbf_real_t)(push * (double)s.control_period);
+        traj[k][0] = x[0];
+        traj[k][1] = x[1];
+        if (ref != NULL) {
+            worst = fmax(worst, fmax(fabs((double)(x[0] - ref[k][0])), fabs((double)(x[1] - ref[k][1]))));
+        }
+    }
+    checks_fail = 0;
+    return worst;
+}
+
+static void test_tracking_rejects_a_disturbance(void **state)
+{
+    (void)state;
+    enum { N = 190 };
+    static imcbf_real_t ref[N][2];
+    static imcbf_real_t run[N][2];
+    (void)follow_error(IMCBF_FALLBACK_PLAN, 0.0, ref, N, NULL);
+    const double e_track_exact = follow_error(IMCBF_FALLBACK_TRACK, 0.0, run, N, ref);
+    const double e_plan = follow_error(IMCBF_FALLBACK_PLAN, 0.6, run, N, ref);
+    const double e_track = follow_error(IMCBF_FALLBACK_TRACK, 0.6, run, N, ref);
+    print_message("largest state error against the undisturbed run while following: open-loop plan %.4f, "
+                  "tracked plan %.4f (exact model: %.2g)\n", e_plan, e_track, e_track_exact);
+    assert_true(e_track_exact == 0.0);
+    assert_true(e_plan > 0.1);           /* the push matters open loop */
+    assert_true(e_track < 0.5 * e_plan); /* and the feedback takes most of it out */
+}
+
+/* The fallback is a validated setting. */
+static void test_fallback_setting_validated(void **state)
+{
+    (void)state;
+    imcbf_settings_t s;
+    imcbf_default_settings(&s);
+    assert_int_equal(s.fallback, IMCBF_FALLBACK_TRACK);
+    assert_int_equal(imcbf_validate_settings(&s), IMCBF_OK);
+    s.fallback = IMCBF_FALLBACK_PLAN;
+    assert_int_equal(imcbf_validate_settings(&s), IMCBF_OK);
+    s.fallback = (imcbf_fallback_t)7;
+    assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_one_contract_for_both_filters),
         cmocka_unit_test(test_generic_output_length),
         cmocka_unit_test(test_evaluate_diagnostics),
+        cmocka_unit_test(test_tracking_is_the_plan_on_the_model),
+        cmocka_unit_test(test_tracking_rejects_a_disturbance),
+        cmocka_unit_test(test_fallback_setting_validated),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

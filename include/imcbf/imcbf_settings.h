@@ -40,6 +40,17 @@ typedef enum {
     IMCBF_MODE_PAPER = 1      /**< The paper's (9): lambda from h_I(x_k), no sampled-data check. */
 } imcbf_mode_t;
 
+/** @brief What the certified mode applies when a check fails and a certified plan is stored. */
+typedef enum {
+    IMCBF_FALLBACK_TRACK = 0, /**< Default. The plan with an ancillary feedback around its predicted
+                                   states: u = u_plan + pi(x) - pi(x_plan), clamped into U, where
+                                   x_plan is the plan's predicted state, advanced one control period
+                                   per followed step. When x = x_plan it is exactly the plan; off
+                                   the model the backup's own velocity and attitude loops keep the
+                                   drone on the plan instead of letting the error grow open loop. */
+    IMCBF_FALLBACK_PLAN = 1   /**< The stored plan's inputs open loop (exactly what was certified). */
+} imcbf_fallback_t;
+
 /** @brief Regulation function lambda(h_I). */
 typedef enum {
     IMCBF_REGULATION_EXP = 0,      /**< (10): lambda = 1 - exp(-beta h_I+), beta in 1/(units of h). */
@@ -62,6 +73,8 @@ typedef struct {
                                         (default 60 x 0.03 s = 1.8 s). */
     imcbf_real_t control_period;   /**< Period of imcbf_*_step calls (zero-order hold), s. Default 0.0025 (400 Hz). */
     imcbf_mode_t mode;             /**< Default IMCBF_MODE_CERTIFIED. */
+    imcbf_fallback_t fallback;     /**< Certified mode: how the stored plan is followed. Default
+                                        IMCBF_FALLBACK_TRACK. */
     imcbf_regulation_t regulation; /**< Default IMCBF_REGULATION_EXP. */
     imcbf_real_t beta;             /**< Regulation gain (> 0). Default 10 (1/m for (10) on a distance-form fence). */
     imcbf_real_t v_perp_min;       /**< Lower clamp of v_perp in (19), m/s (> 0). Default 1. */
@@ -135,9 +148,13 @@ typedef struct {
     imcbf_real_t rest_input[IMCBF_GENERIC_MAX_INPUTS];  /**< Input stood in for a rejected pilot input and
                                                              written before the first step: level hover for
                                                              the quadrotor, the middle of U otherwise. */
+    imcbf_real_t plan_state[IMCBF_GENERIC_MAX_STATES]; /**< The plan's predicted state for the current
+                                                            control period (n_states values). */
     imcbf_real_t lambda_next; /**< Certified mode: lambda of the next candidate, in [0, 1]. */
     imcbf_mode_t mode;        /**< Certified or paper mode. */
+    imcbf_fallback_t fallback; /**< How a stored plan is followed. */
     uint32_t n_inputs;        /**< Input dimension m, 1..IMCBF_GENERIC_MAX_INPUTS. */
+    uint32_t n_states;        /**< State dimension n, 1..IMCBF_GENERIC_MAX_STATES. */
     uint32_t magic;           /**< Set by a successful init. */
 } imcbf_core_t;
 
