@@ -34,7 +34,8 @@ void imcbf_default_settings(imcbf_settings_t *s)
          * ~34 m out at 115 km/h (h_I / v_perp is small at speed). Cost: lambda reaches 0 during
          * the flip (the filter takes full authority), where (19) kept lambda >= 0.11. */
         s->regulation = IMCBF_REGULATION_EXP;
-        s->beta = IMCBF_REAL(10.0);
+        s->beta = IMCBF_REAL(2.0);
+        s->beta_speed_ref = IMCBF_REAL(2.0);
         s->v_perp_min = IMCBF_REAL(1.0);
         s->v_perp_max = IMCBF_REAL(60.0);
         s->passthrough_tol = IMCBF_REAL(1.0e-4);
@@ -82,6 +83,8 @@ imcbf_error_t imcbf_validate_settings(const imcbf_settings_t *s)
         ok &= in_range(s->control_period, IMCBF_REAL(1.0e-5), IMCBF_REAL(1.0));
         ok &= in_range(s->step_dt, IMCBF_REAL(1.0e-5), IMCBF_REAL(1.0));
         ok &= in_range(s->beta, IMCBF_REAL(1.0e-6), IMCBF_REAL(1.0e6));
+        ok &= ((s->beta_speed_ref == IMCBF_REAL(0.0)) || (in_range(s->beta_speed_ref, IMCBF_REAL(0.01), IMCBF_REAL(1000.0)) != 0U))
+                  ? 1U : 0U;
         ok &= in_range(s->v_perp_min, IMCBF_REAL(1.0e-3), IMCBF_REAL(1000.0));
         ok &= in_range(s->v_perp_max, IMCBF_REAL(1.0e-3), IMCBF_REAL(1000.0));
         ok &= in_range(s->passthrough_tol, IMCBF_REAL(0.0), IMCBF_REAL(0.01));

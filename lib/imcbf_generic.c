@@ -18,6 +18,7 @@ void imcbf_generic_default_settings(imcbf_settings_t *s)
         s->control_period = IMCBF_REAL(0.01);
         s->regulation = IMCBF_REGULATION_EXP;
         s->beta = IMCBF_REAL(20.0);
+        s->beta_speed_ref = IMCBF_REAL(0.0); /* no faces: the speed sharpening is the quadrotor's */
         s->integration_margin = IMCBF_REAL(1.0e-3);
     }
 }

@@ -338,7 +338,12 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
          * scaled by v_perp_min). The minimum of the two lambdas, not the lambda of the minimum h,
          * keeps lambda continuous when the attaining term switches. 0 whenever h_I <= 0. */
         const imcbf_real_t vp = quad_v_perp(f, face_active, &x_start);
-        const imcbf_real_t lf = imcbf_regulation(set, face_min, vp);
+        /* (10) sharpened with the approach speed: the fence part enters as h_I (1 + v_perp / v_ref) */
+        const imcbf_real_t sharpen = ((set->regulation == IMCBF_REGULATION_EXP) && (set->beta_speed_ref > IMCBF_REAL(0.0)))
+                                         ? (IMCBF_REAL(1.0) + (imcbf_min(vp, set->v_perp_max) /
+                                                               imcbf_max(set->beta_speed_ref, IMCBF_TINY)))
+                                         : IMCBF_REAL(1.0);
+        const imcbf_real_t lf = imcbf_regulation(set, face_min * sharpen, vp);
         const imcbf_real_t lb = imcbf_regulation(set, backup_set_h, set->v_perp_min);
         res->v_perp = vp;
         res->lambda = (res->tail.value > IMCBF_REAL(0.0)) ? imcbf_min(lf, lb) : IMCBF_REAL(0.0);

@@ -76,7 +76,13 @@ typedef struct {
     imcbf_fallback_t fallback;     /**< Certified mode: how the stored plan is followed. Default
                                         IMCBF_FALLBACK_TRACK. */
     imcbf_regulation_t regulation; /**< Default IMCBF_REGULATION_EXP. */
-    imcbf_real_t beta;             /**< Regulation gain (> 0). Default 10 (1/m for (10) on a distance-form fence). */
+    imcbf_real_t beta;             /**< Regulation gain (> 0). Default 2 (1/m for (10) on a distance-form fence). */
+    imcbf_real_t beta_speed_ref;   /**< Regulation (10), quadrotor filter: the gain grows with the speed
+                                        toward the active face, beta (1 + v_perp / beta_speed_ref), so
+                                        that lambda is sharp while the drone approaches fast (h_I already
+                                        holds the braking distance) and gentle while it is held at the
+                                        face (no limit cycle with a pilot who keeps pushing), m/s; 0 turns
+                                        it off (plain (10)), else in [0.01, 1000]. Default 2. */
     imcbf_real_t v_perp_min;       /**< Lower clamp of v_perp in (19), m/s (> 0). Default 1. */
     imcbf_real_t v_perp_max;       /**< Upper clamp of v_perp in (19), m/s. Default 60. */
     imcbf_real_t passthrough_tol;  /**< lambda is set to exactly 1 when exp(-beta h_I+ / v) < this,
