@@ -39,7 +39,9 @@ add_library(imcbf STATIC
   lib/imcbf_pendulum.c
   lib/imcbf_protocol.c
   lib/imcbf_latency.c
-  lib/imcbf_monitor.c)
+  lib/imcbf_monitor.c
+  lib/imcbf_robust.c
+  lib/imcbf_airframe.c)
 add_library(imcbf::imcbf ALIAS imcbf)
 target_include_directories(imcbf
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

@@ -3,6 +3,7 @@
  * @brief Settings, regulation (10)/(19), blending (9) and the certified plan.
  */
 #include "imcbf/imcbf_settings.h"
+#include "imcbf/imcbf_robust.h"
 #include "imcbf_engine.h"
 
 /** Relative tolerance on step_dt being an integer multiple of control_period. */
@@ -37,10 +38,7 @@ void imcbf_default_settings(imcbf_settings_t *s)
         s->v_perp_max = IMCBF_REAL(60.0);
         s->passthrough_tol = IMCBF_REAL(1.0e-4);
         s->integration_margin = IMCBF_REAL(0.02);
-        /* issue 9: robust margins off by default (recommended values in docs/user-guide.md) */
-        s->model_error_accel = IMCBF_REAL(0.0);
-        s->position_uncertainty = IMCBF_REAL(0.0);
-        s->velocity_uncertainty = IMCBF_REAL(0.0);
+        imcbf_default_uncertainty(s);
     }
 }
 
@@ -89,6 +87,17 @@ imcbf_error_t imcbf_validate_settings(const imcbf_settings_t *s)
         ok &= in_range(s->model_error_accel, IMCBF_REAL(0.0), IMCBF_REAL(100.0));
         ok &= in_range(s->position_uncertainty, IMCBF_REAL(0.0), IMCBF_REAL(100.0));
         ok &= in_range(s->velocity_uncertainty, IMCBF_REAL(0.0), IMCBF_REAL(100.0));
+        ok &= in_range(s->latency_s, IMCBF_REAL(0.0), IMCBF_REAL(0.1));
+        ok &= in_range(s->latency_uncertainty_s, IMCBF_REAL(0.0), IMCBF_REAL(0.1));
+        ok &= in_range(s->speed_bound, IMCBF_REAL(0.0), IMCBF_REAL(1000.0));
+        ok &= in_range(s->attitude_uncertainty, IMCBF_REAL(0.0), IMCBF_REAL(0.5));
+        ok &= in_range(s->rate_uncertainty, IMCBF_REAL(0.0), IMCBF_REAL(20.0));
+        ok &= in_range(s->thrust_uncertainty, IMCBF_REAL(0.0), IMCBF_REAL(0.5));
+        ok &= in_range(s->rate_lag_min, IMCBF_REAL(0.0), IMCBF_REAL(1000.0));
+        ok &= in_range(s->rate_lag_max, IMCBF_REAL(0.0), IMCBF_REAL(1000.0));
+        ok &= in_range(s->drag_linear_max, IMCBF_REAL(0.0), IMCBF_REAL(10.0));
+        ok &= in_range(s->drag_quadratic_max, IMCBF_REAL(0.0), IMCBF_REAL(1.0));
+        ok &= in_range(s->wind_speed_max, IMCBF_REAL(0.0), IMCBF_REAL(50.0));
         if (ok != 0U) {
             ok = ((s->v_perp_min <= s->v_perp_max) && (periods_of(s->step_dt, s->control_period) != 0U) &&
                   (periods_of(s->fine_step_dt, s->control_period) != 0U)) ? 1U : 0U;

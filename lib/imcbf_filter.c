@@ -83,6 +83,7 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
             const imcbf_settings_t *s = &cfg->settings;
             (void)memset(filter, 0, sizeof(*filter));
             filter->cfg = *cfg;
+            err = imcbf_robust_tube_derive(&cfg->model, &cfg->backup, s, &filter->robust);
             filter->accel_bound = quad_thrust(&cfg->model, cfg->model.throttle_max) + cfg->model.gravity;
             /* tilt_max <= 89 deg (validated): tan <= 57.29. The clamp is a no-op that gives the
              * bound to an analysis that only knows tan() returns a finite value (Frama-C's libc). */
@@ -94,7 +95,7 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
             imcbf_plan_setup(&filter->plan, plan_buffer, IMCBF_QUAD_INPUTS, s);
             filter->lambda_next = IMCBF_REAL(0.0);
             hover_input(filter, &filter->last_output);
-            filter->magic = IMCBF_MAGIC;
+            filter->magic = (err == IMCBF_OK) ? IMCBF_MAGIC : 0U;
         }
     }
     return err;
@@ -235,7 +236,7 @@ static inline imcbf_real_t quad_dip(const imcbf_filter_t *f, const imcbf_step_co
 /* ---- issue 9 hook: margin of an interval ending at t_end (s from the measured state) ---- */
 static inline imcbf_real_t quad_margin(const imcbf_filter_t *f, imcbf_real_t t_end)
 {
-    return f->cfg.settings.integration_margin + imcbf_robust_tube(&f->cfg.settings, &f->cfg.fence, t_end);
+    return f->cfg.settings.integration_margin + imcbf_robust_tube(&f->robust, &f->cfg.fence, t_end);
 }
 /* ---- end of issue 9 hook ---- */
 

@@ -268,17 +268,34 @@ static void test_tube_settings(void **state)
     (void)state;
     imcbf_settings_t s;
     imcbf_default_settings(&s);
+    /* default: the latency may be off by one control period, nothing else is assumed */
     assert_true(s.model_error_accel == 0 && s.position_uncertainty == 0 && s.velocity_uncertainty == 0);
-    const imcbf_real_t bad[] = {(imcbf_real_t)-0.1, (imcbf_real_t)NAN, (imcbf_real_t)INFINITY, (imcbf_real_t)101};
-    for (int f = 0; f < 3; f++) {
+    assert_true(s.latency_uncertainty_s == s.control_period && s.latency_s == 0);
+    assert_true(s.attitude_uncertainty == 0 && s.rate_uncertainty == 0 && s.thrust_uncertainty == 0);
+    assert_true(s.rate_lag_min == 0 && s.rate_lag_max == 0 && s.speed_bound == 0);
+    assert_true(s.drag_linear_max == 0 && s.drag_quadratic_max == 0 && s.wind_speed_max == 0);
+    /* every bound: negative, NaN, Inf and above its range are rejected, a value inside accepted */
+    struct {
+        imcbf_real_t *field;
+        double above;
+        double inside;
+    } fields[] = {
+        {&s.model_error_accel, 101, 0.5},   {&s.position_uncertainty, 101, 0.5}, {&s.velocity_uncertainty, 101, 0.5},
+        {&s.latency_s, 0.11, 0.02},         {&s.latency_uncertainty_s, 0.11, 0.01}, {&s.speed_bound, 1001, 40},
+        {&s.attitude_uncertainty, 0.51, 0.01}, {&s.rate_uncertainty, 21, 0.1},  {&s.thrust_uncertainty, 0.51, 0.05},
+        {&s.rate_lag_min, 1001, 40},        {&s.rate_lag_max, 1001, 60},        {&s.drag_linear_max, 11, 0.1},
+        {&s.drag_quadratic_max, 1.1, 0.02}, {&s.wind_speed_max, 51, 5},
+    };
+    const imcbf_settings_t s0 = s;
+    for (size_t f = 0; f < sizeof(fields) / sizeof(fields[0]); f++) {
+        const double bad[] = {-0.1, (double)NAN, (double)INFINITY, fields[f].above};
         for (int b = 0; b < 4; b++) {
-            imcbf_settings_t t = s;
-            imcbf_real_t *fld = (f == 0) ? &t.model_error_accel : (f == 1) ? &t.position_uncertainty : &t.velocity_uncertainty;
-            *fld = bad[b];
-            assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
-            *fld = (imcbf_real_t)0.5;
-            assert_int_equal(imcbf_validate_settings(&t), IMCBF_OK);
+            *fields[f].field = (imcbf_real_t)bad[b];
+            assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
+            *fields[f].field = (imcbf_real_t)fields[f].inside;
+            assert_int_equal(imcbf_validate_settings(&s), IMCBF_OK);
         }
+        s = s0;
     }
     /* the generic engine has no position and velocity: it rejects the tube */
     imcbf_pendulum_params_t pp;
@@ -291,22 +308,119 @@ static void test_tube_settings(void **state)
     assert_int_equal(imcbf_generic_init(&gf, &gm, &s, gplan, IMCBF_PLAN_BUFFER_LEN(s.steps, 1U)), IMCBF_OK);
     s.velocity_uncertainty = (imcbf_real_t)0.1;
     assert_int_equal(imcbf_generic_init(&gf, &gm, &s, gplan, IMCBF_PLAN_BUFFER_LEN(s.steps, 1U)), IMCBF_ERR_INVALID_SETTINGS);
-    /* the margin: distance form and paper box */
+    /* the margin: distance form and paper box (latency known exactly, so only e_p, e_v, d) */
     imcbf_config_t cfg;
     imcbf_default_config(&cfg);
+    cfg.settings.latency_uncertainty_s = 0;
     cfg.settings.position_uncertainty = (imcbf_real_t)0.1;
     cfg.settings.velocity_uncertainty = (imcbf_real_t)0.2;
     cfg.settings.model_error_accel = (imcbf_real_t)0.5;
-    assert_true(fabs((double)imcbf_robust_margin(&cfg.settings, &cfg.fence, 2) - (0.1 + 0.4 + 1.0)) < TEST_TOL);
-    assert_true(fabs((double)imcbf_robust_margin(&cfg.settings, &cfg.fence, -1) - 0.1) < TEST_TOL);
-    assert_true(fabs((double)imcbf_robust_margin(&cfg.settings, &cfg.fence, (imcbf_real_t)NAN) - 0.1) < TEST_TOL);
-    assert_true(isfinite((double)imcbf_robust_margin(&cfg.settings, &cfg.fence, (imcbf_real_t)INFINITY)));
-    assert_true(imcbf_robust_margin(NULL, &cfg.fence, 1) == 0);
-    assert_true(imcbf_robust_margin(&cfg.settings, NULL, 1) == 0);
+    assert_true(fabs((double)imcbf_robust_margin(&cfg, 2) - (0.1 + 0.4 + 1.0)) < TEST_TOL);
+    assert_true(fabs((double)imcbf_robust_margin(&cfg, -1) - 0.1) < TEST_TOL);
+    assert_true(fabs((double)imcbf_robust_margin(&cfg, (imcbf_real_t)NAN) - 0.1) < TEST_TOL);
+    assert_true(isfinite((double)imcbf_robust_margin(&cfg, (imcbf_real_t)INFINITY)));
+    assert_true(imcbf_robust_margin(NULL, 1) == 0);
     const imcbf_real_t c[3] = {0, 0, 20};
     const imcbf_real_t r[3] = {10, 20, 15};
     assert_int_equal(imcbf_fence_set_paper_box(&cfg.fence, c, r), IMCBF_OK);
-    assert_true(fabs((double)imcbf_robust_margin(&cfg.settings, &cfg.fence, 2) - (2 * 20 * 1.5 + 1.5 * 1.5)) < 1e3 * TEST_TOL);
+    assert_true(fabs((double)imcbf_robust_margin(&cfg, 2) - (2 * 20 * 1.5 + 1.5 * 1.5)) < 1e3 * TEST_TOL);
+}
+
+/* Each bound of the uncertainty model alone, against its rule (imcbf_robust.h) recomputed here
+ * from the model's numbers; then all together (the rules add up). */
+static void test_tube_derive(void **state)
+{
+    (void)state;
+    imcbf_config_t cfg;
+    imcbf_robust_tube_t t;
+    imcbf_default_config(&cfg);
+    const imcbf_quad_model_t *m = &cfg.model;
+    const double a_max = (double)imcbf_quad_thrust_accel(m, m->throttle_max);
+    const double a_p = a_max + (double)m->gravity;
+    const double w_r = fmax((double)m->rate_max[0], (double)m->rate_max[1]);
+    const double c = (double)m->rate_lag;
+    const double tol = 1e3 * TEST_TOL;
+    imcbf_settings_t zero = cfg.settings;
+    zero.latency_uncertainty_s = 0;
+    /* nothing assumed: no tube */
+    assert_int_equal(imcbf_robust_tube_derive(m, &cfg.backup, &zero, &t), IMCBF_OK);
+    assert_true(t.position_m == 0 && t.velocity_mps == 0 && t.accel_mps2 == 0 && t.attitude_rad == 0);
+    assert_true(t.rate_lag_lo == m->rate_lag && t.rate_lag_hi == m->rate_lag && t.speed_bound_mps == m->speed_limit);
+    /* latency: one control period by default; position v_b dL + a dL^2 / 2, velocity a dL, tilt sqrt 2 w_r dL */
+    const double dl = 0.0025;
+    assert_int_equal(imcbf_robust_tube_derive(m, &cfg.backup, &cfg.settings, &t), IMCBF_OK);
+    const double th_l = sqrt(2.0) * w_r * dl;
+    print_message("  default tube: e_p %.4f m, e_v %.4f m/s, d %.3f m/s^2 (tilt %.4f rad)\n", (double)t.position_m,
+                  (double)t.velocity_mps, (double)t.accel_mps2, (double)t.attitude_rad);
+    assert_true(fabs((double)t.position_m - ((double)m->speed_limit * dl + 0.5 * a_p * dl * dl)) < tol);
+    assert_true(fabs((double)t.velocity_mps - a_p * dl) < tol);
+    assert_true(fabs((double)t.attitude_rad - th_l) < tol);
+    assert_true(fabs((double)t.accel_mps2 - a_max * th_l) < tol);
+    imcbf_settings_t s = cfg.settings;
+    s.speed_bound = 40;
+    assert_int_equal(imcbf_robust_tube_derive(m, &cfg.backup, &s, &t), IMCBF_OK);
+    assert_true(fabs((double)t.position_m - (40 * dl + 0.5 * a_p * dl * dl)) < tol);
+    /* attitude error: a_max theta */
+    s = zero;
+    s.attitude_uncertainty = (imcbf_real_t)0.01;
+    assert_int_equal(imcbf_robust_tube_derive(m, &cfg.backup, &s, &t), IMCBF_OK);
+    assert_true(fabs((double)t.accel_mps2 - a_max * 0.01) < tol && t.position_m == 0 && t.velocity_mps == 0);
+    /* the chord bound saturates: a tilt error beyond 2 rad costs at most 2 a_max */
+    s.attitude_uncertainty = (imcbf_real_t)0.5;
+    s.rate_uncertainty = 20;
+    s.rate_lag_min = (imcbf_real_t)1.0;
+    assert_int_equal(imcbf_robust_tube_derive(m, &cfg.backup, &s, &t), IMCBF_OK);
+    assert_true(t.attitude_rad > 2 && fabs((double)t.accel_mps2 - 2 * a_max) < tol);
+    /* body-rate error: rate_uncertainty / C_lo of tilt */
+    s = zero;
+    s.rate_uncertainty = (imcbf_real_t)0.2;
+    assert_int_equal(imcbf_robust_tube_derive(m, &cfg.backup, &s, &t), IMCBF_OK);
+    assert_true(fabs((double)t.attitude_rad - 0.2 / c) < tol);
+    /* rate-lag range: sqrt 2 2 w_r max |1/C - 1/C'|, the range widened to contain C */
+    s = zero;
+    s.rate_lag_min = 40;
+    s.rate_lag_max = 45; /* below C = 50: the range used is [40, 50] */
+    assert_int_equal(imcbf_robust_tube_derive(m, &cfg.backup, &s, &t), IMCBF_OK);
+    assert_true(t.rate_lag_lo == 40 && t.rate_lag_hi == m->rate_lag);
+    assert_true(fabs((double)t.attitude_rad - sqrt(2.0) * 2 * w_r * (1.0 / 40 - 1.0 / c)) < tol);
+    s.rate_lag_max = 70;
+    assert_int_equal(imcbf_robust_tube_derive(m, &cfg.backup, &s, &t), IMCBF_OK);
+    assert_true(fabs((double)t.attitude_rad - sqrt(2.0) * 2 * w_r * fmax(1.0 / 40 - 1.0 / c, 1.0 / c - 1.0 / 70)) < tol);
+    /* thrust curve: f a_max */
+    s = zero;
+    s.thrust_uncertainty = (imcbf_real_t)0.05;
+    assert_int_equal(imcbf_robust_tube_derive(m, &cfg.backup, &s, &t), IMCBF_OK);
+    assert_true(fabs((double)t.accel_mps2 - 0.05 * a_max) < tol);
+    /* drag and wind: k1 (W + v_push) + k2 (W + v_push)^2 */
+    s = zero;
+    s.drag_linear_max = (imcbf_real_t)0.05;
+    s.drag_quadratic_max = (imcbf_real_t)0.01;
+    s.wind_speed_max = 4;
+    assert_int_equal(imcbf_robust_tube_derive(m, &cfg.backup, &s, &t), IMCBF_OK);
+    const double air = 4 + (double)cfg.backup.push_speed_max;
+    assert_true(fabs((double)t.accel_mps2 - (0.05 * air + 0.01 * air * air)) < tol);
+    /* all together: the terms add (tilt scaled by 1 + f) */
+    s = cfg.settings;
+    s.position_uncertainty = (imcbf_real_t)0.06;
+    s.velocity_uncertainty = (imcbf_real_t)0.15;
+    s.attitude_uncertainty = (imcbf_real_t)0.01;
+    s.thrust_uncertainty = (imcbf_real_t)0.05;
+    s.drag_linear_max = (imcbf_real_t)0.05;
+    s.model_error_accel = (imcbf_real_t)0.3;
+    assert_int_equal(imcbf_robust_tube_derive(m, &cfg.backup, &s, &t), IMCBF_OK);
+    const double th = 0.01 + th_l;
+    const double d_all = 0.3 + 0.05 * (double)cfg.backup.push_speed_max + 0.05 * a_max + 1.05 * a_max * th;
+    assert_true(fabs((double)t.accel_mps2 - d_all) < tol);
+    assert_true(fabs((double)t.position_m - (0.06 + (double)m->speed_limit * dl + 0.5 * a_p * dl * dl)) < tol);
+    assert_true(fabs((double)t.velocity_mps - (0.15 + a_p * dl)) < tol);
+    /* unhappy paths: NULL arguments zero the tube */
+    t.position_m = 1;
+    assert_int_equal(imcbf_robust_tube_derive(NULL, &cfg.backup, &s, &t), IMCBF_ERR_NULL_POINTER);
+    assert_true(t.position_m == 0);
+    assert_int_equal(imcbf_robust_tube_derive(m, NULL, &s, &t), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_robust_tube_derive(m, &cfg.backup, NULL, &t), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_robust_tube_derive(m, &cfg.backup, &s, NULL), IMCBF_ERR_NULL_POINTER);
+    imcbf_default_uncertainty(NULL);
 }
 
 /* The tube e_p + e_v t + d t^2 / 2 against the measured position error of a plant whose extra
@@ -379,6 +493,7 @@ static void test_tube_in_filter(void **state)
     x.p[2] = 20;
     x.p[0] = 97;
     x.v[0] = 6; /* 3 m from the wall at 6 m/s: the face attains h_I, not the backup set */
+    cfg.settings.latency_uncertainty_s = 0; /* one bound at a time */
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
     assert_int_equal(imcbf_filter_evaluate(&f, &x, &h0, &d0), IMCBF_OK);
     cfg.settings.position_uncertainty = (imcbf_real_t)0.3;
@@ -433,6 +548,7 @@ static void test_monitor(void **state)
     test_plant_t pl;
     uint32_t fu, late;
     imcbf_default_config(&cfg);
+    cfg.settings.latency_uncertainty_s = 0; /* margins off */
     memset(&pl, 0, sizeof(pl));
     pl.model = cfg.model;
     /* the model itself, margins off: no flag, errors at rounding level */
@@ -508,15 +624,139 @@ static void test_monitor(void **state)
     for (int i = 0; i < 3; i++) assert_true(isfinite((double)mon.accel_residual[i]));
 }
 
+/* Square-wave rate commands (+-2 rad/s roll and pitch, 0.1 s half period) on a plant; returns the
+ * union of the monitor's flags over the second half of the run. */
+static uint32_t run_monitor_square(const test_plant_t *plant, const imcbf_config_t *cfg, int steps, imcbf_monitor_t *mon)
+{
+    imcbf_quad_state_t x;
+    uint32_t late = 0U;
+    memset(&x, 0, sizeof(x));
+    x.q[0] = 1;
+    x.p[2] = 50;
+    x.v[0] = 5;
+    assert_int_equal(imcbf_monitor_init(mon, cfg), IMCBF_OK);
+    for (int k = 0; k < steps; k++) {
+        imcbf_quad_input_t u;
+        const double sq = ((k / 40) % 2 == 0) ? 2.0 : -2.0;
+        u.throttle = (imcbf_real_t)0.32;
+        u.rate[0] = (imcbf_real_t)sq;
+        u.rate[1] = (imcbf_real_t)(-sq);
+        u.rate[2] = 0;
+        assert_int_equal(imcbf_monitor_update(mon, &x, &u), IMCBF_OK);
+        if (k > steps / 2) late |= mon->flags;
+        plant_hold(plant, &x, &u, (double)cfg->settings.control_period);
+    }
+    return late;
+}
+
+/* Each bound of the uncertainty model is checked online: a plant or a state inside the bound
+ * raises no flag, one outside it raises the bound's flag. */
+static void test_monitor_bounds(void **state)
+{
+    (void)state;
+    imcbf_config_t cfg;
+    imcbf_monitor_t mon;
+    test_plant_t pl;
+    imcbf_default_config(&cfg);
+    memset(&pl, 0, sizeof(pl));
+    pl.model = cfg.model;
+    /* the exact plant with the default (latency) bounds: no flag, the fitted lag is the model's */
+    assert_int_equal(run_monitor_square(&pl, &cfg, 800, &mon), 0U);
+    print_message("  exact plant: fitted rate lag %.3f 1/s (model %.1f)\n", (double)mon.rate_lag_fit, (double)cfg.model.rate_lag);
+    assert_true(fabs((double)mon.rate_lag_fit - (double)cfg.model.rate_lag) < 0.5);
+    /* rate lag 30 1/s against the model's 50: outside the default range [50, 50] -> RATE_LAG
+     * (and the rate residual); inside a declared range [25, 55] -> no RATE_LAG flag */
+    pl.model.rate_lag = 30;
+    uint32_t late = run_monitor_square(&pl, &cfg, 800, &mon);
+    print_message("  plant C = 30: fitted %.2f 1/s, flags 0x%x\n", (double)mon.rate_lag_fit, late);
+    assert_true((late & IMCBF_MONITOR_RATE_LAG) != 0U);
+    assert_true(fabs((double)mon.rate_lag_fit - 30.0) < 3.0);
+    cfg.settings.rate_lag_min = 25;
+    cfg.settings.rate_lag_max = 55;
+    late = run_monitor_square(&pl, &cfg, 800, &mon);
+    assert_int_equal(late & (IMCBF_MONITOR_RATE_LAG | IMCBF_MONITOR_RATE | IMCBF_MONITOR_ATTITUDE), 0U);
+    cfg.settings.rate_lag_min = 0;
+    cfg.settings.rate_lag_max = 0;
+    pl.model.rate_lag = cfg.model.rate_lag;
+    /* thrust 10 % above the model's curve: flagged with f = 0, not with f = 0.15 (latency exact:
+     * the velocity term of the latency would hide 1 m/s^2 in the averaged residual) */
+    cfg.settings.latency_uncertainty_s = 0;
+    for (int i = 0; i < 3; i++) pl.model.thrust_coeff[i] = (imcbf_real_t)(1.1 * (double)cfg.model.thrust_coeff[i]);
+    late = run_monitor_square(&pl, &cfg, 800, &mon);
+    print_message("  thrust +10 %%: averaged residual along b3 %.2f m/s^2 (bound %.2f)\n", (double)mon.thrust_residual_mps2,
+                  (double)mon.thrust_bound_mps2);
+    assert_true((late & IMCBF_MONITOR_THRUST) != 0U);
+    cfg.settings.thrust_uncertainty = (imcbf_real_t)0.15;
+    late = run_monitor_square(&pl, &cfg, 800, &mon);
+    assert_int_equal(late & IMCBF_MONITOR_THRUST, 0U);
+    cfg.settings.thrust_uncertainty = 0;
+    cfg.settings.latency_uncertainty_s = cfg.settings.control_period;
+    pl.model = cfg.model;
+    /* a tilt jump of 0.1 rad and a rate jump of 1 rad/s are flagged at once; inside declared
+     * bounds they are not */
+    imcbf_quad_state_t x;
+    imcbf_quad_input_t u = {(imcbf_real_t)0.315, {0, 0, 0}};
+    start_state(&x);
+    for (int pass = 0; pass < 2; pass++) {
+        imcbf_config_t c = cfg;
+        c.settings.latency_uncertainty_s = 0; /* the latency term alone allows 2 C w_r dL of rate error */
+        if (pass == 1) {
+            c.settings.attitude_uncertainty = (imcbf_real_t)0.06;
+            c.settings.rate_uncertainty = (imcbf_real_t)0.6;
+        }
+        assert_int_equal(imcbf_monitor_init(&mon, &c), IMCBF_OK);
+        assert_int_equal(imcbf_monitor_update(&mon, &x, &u), IMCBF_OK);
+        imcbf_quad_state_t xt;
+        assert_int_equal(imcbf_quad_predict_held(&c.model, &x, &u, c.settings.control_period, &xt), IMCBF_OK);
+        const double h = 0.05; /* rotate by 0.1 rad about the body x axis */
+        const double q0 = (double)xt.q[0], q1 = (double)xt.q[1], q2 = (double)xt.q[2], q3 = (double)xt.q[3];
+        const double cw = cos(h), sw = sin(h);
+        xt.q[0] = (imcbf_real_t)(q0 * cw - q1 * sw);
+        xt.q[1] = (imcbf_real_t)(q1 * cw + q0 * sw);
+        xt.q[2] = (imcbf_real_t)(q2 * cw + q3 * sw);
+        xt.q[3] = (imcbf_real_t)(q3 * cw - q2 * sw);
+        xt.w[1] += 1;
+        assert_int_equal(imcbf_monitor_update(&mon, &xt, &u), IMCBF_OK);
+        print_message("  jump: tilt %.4f (bound %.4f), rate %.3f rad/s (bound %.3f)\n", (double)mon.attitude_error_rad,
+                      (double)mon.attitude_bound_rad, (double)mon.rate_error_radps, (double)mon.rate_bound_radps);
+        const uint32_t want = (pass == 0) ? (IMCBF_MONITOR_ATTITUDE | IMCBF_MONITOR_RATE) : 0U;
+        assert_int_equal(mon.flags & (IMCBF_MONITOR_ATTITUDE | IMCBF_MONITOR_RATE), want);
+    }
+    /* speed above the speed bound of the latency term */
+    cfg.settings.speed_bound = 10;
+    assert_int_equal(imcbf_monitor_init(&mon, &cfg), IMCBF_OK);
+    x.v[0] = 12;
+    assert_int_equal(imcbf_monitor_update(&mon, &x, &u), IMCBF_OK);
+    assert_int_equal(imcbf_monitor_update(&mon, &x, &u), IMCBF_OK);
+    assert_true((mon.flags & IMCBF_MONITOR_SPEED) != 0U);
+    /* a measured latency outside latency_s +- latency_uncertainty_s */
+    cfg.settings.latency_s = (imcbf_real_t)0.02;
+    cfg.settings.latency_uncertainty_s = (imcbf_real_t)0.0025;
+    assert_int_equal(imcbf_monitor_init(&mon, &cfg), IMCBF_OK);
+    assert_int_equal(imcbf_monitor_latency(&mon, (imcbf_real_t)0.022), IMCBF_OK);
+    assert_int_equal(mon.flags & IMCBF_MONITOR_LATENCY, 0U);
+    assert_int_equal(imcbf_monitor_latency(&mon, (imcbf_real_t)0.0174), IMCBF_OK);
+    assert_true((mon.flags & IMCBF_MONITOR_LATENCY) != 0U);
+    assert_int_equal(mon.exceedances, 1U);
+    mon.flags = 0U;
+    assert_int_equal(imcbf_monitor_latency(&mon, (imcbf_real_t)NAN), IMCBF_OK);
+    assert_true((mon.flags & IMCBF_MONITOR_LATENCY) != 0U);
+    assert_int_equal(imcbf_monitor_latency(NULL, 0), IMCBF_ERR_NULL_POINTER);
+    memset(&mon, 0, sizeof(mon));
+    assert_int_equal(imcbf_monitor_latency(&mon, 0), IMCBF_ERR_NOT_INITIALISED);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_latency_exact_delayed_plant),
         cmocka_unit_test(test_latency_unhappy),
         cmocka_unit_test(test_tube_settings),
+        cmocka_unit_test(test_tube_derive),
         cmocka_unit_test(test_tube_bound_vs_measured),
         cmocka_unit_test(test_tube_in_filter),
         cmocka_unit_test(test_monitor),
+        cmocka_unit_test(test_monitor_bounds),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -19,6 +19,8 @@
 #include "imcbf/imcbf_protocol.h"
 #include "imcbf/imcbf_latency.h"
 #include "imcbf/imcbf_monitor.h"
+#include "imcbf/imcbf_robust.h"
+#include "imcbf/imcbf_airframe.h"
 
 /** @brief Library version, major.minor.patch. */
 #define IMCBF_VERSION_MAJOR (0)

@@ -21,6 +21,7 @@
 #include "imcbf/imcbf_fence.h"
 #include "imcbf/imcbf_backup.h"
 #include "imcbf/imcbf_settings.h"
+#include "imcbf/imcbf_robust.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -61,6 +62,7 @@ typedef struct {
     imcbf_real_t accel_bound;       /**< Private: a_T(throttle_max) + g, bound on |p''|, m/s^2. */
     imcbf_real_t tan_tilt;          /**< Private: tan(tilt_max). */
     imcbf_real_t hover_throttle;    /**< Private: a_T^-1(g). */
+    imcbf_robust_tube_t robust;     /**< Private: the robust tube derived from the settings' uncertainty model. */
     imcbf_real_t lambda_next;       /**< Private: lambda for the next candidate (certified mode). */
     imcbf_quad_input_t last_output; /**< Private: last applied input (for hold). */
     uint32_t magic;                 /**< Private: set by a successful init. */

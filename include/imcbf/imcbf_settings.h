@@ -72,16 +72,51 @@ typedef struct {
     imcbf_real_t integration_margin; /**< Subtracted from every sample of h: covers the onboard
                                           integrator's error against the true flow, units of h.
                                           Default 0.02 m. */
-    /* Robust margins (issue 9, proofs/theory.md section 7): the tube
-     * e(t) = position_uncertainty + velocity_uncertainty t + model_error_accel t^2 / 2 is added to
-     * integration_margin on every interval of the prediction, t the interval's end time from the
-     * measured state (distance form: in m; paper box form: 2 r e + e^2, r the largest half size).
-     * All 0 (off) by default; the quadrotor filter only (the generic engine rejects non-zero). */
-    imcbf_real_t model_error_accel;   /**< Bound of the unmodelled acceleration (drag, wind, model
-                                           error) that can lower h, m/s^2, in [0, 100]. Default 0. */
+    /* The uncertainty model: bounds of everything the filter's model and the state given to it
+     * can get wrong. imcbf_robust_tube_derive (imcbf_robust.h, proofs/theory.md section 7,
+     * "uncertainty model") maps them to the tube e(t) = e_p + e_v t + d t^2 / 2 that the quadrotor
+     * filter adds to integration_margin on every interval of the prediction (t the interval's end
+     * time from the measured state; distance form: in m; paper box form: 2 r e + e^2, r the
+     * largest half size), and imcbf_monitor checks each bound online. The quadrotor filter only:
+     * the generic engine rejects non-zero position, velocity and acceleration bounds. */
+    imcbf_real_t model_error_accel;   /**< Bound of the unmodelled acceleration not covered by the
+                                           drag, wind, thrust and attitude terms below, m/s^2, in
+                                           [0, 100]; added to d as is. Default 0. */
     imcbf_real_t position_uncertainty; /**< Bound of the position error of the state given to the
-                                            filter (estimator, latency compensation), m, in [0, 100]. Default 0. */
-    imcbf_real_t velocity_uncertainty; /**< Bound of its velocity error, m/s, in [0, 100]. Default 0. */
+                                            filter (estimator), m, in [0, 100]; added to e_p. Default 0. */
+    imcbf_real_t velocity_uncertainty; /**< Bound of its velocity error, m/s, in [0, 100]; added to
+                                            e_v. Default 0. */
+    imcbf_real_t latency_s;            /**< Nominal latency of the state given to the filter, the delay
+                                            the caller's compensation (imcbf_latency.h) predicts over,
+                                            s, in [0, 0.1]. Not a margin by itself (only its
+                                            uncertainty is); the monitor checks a measured latency
+                                            against latency_s +- latency_uncertainty_s. Default 0. */
+    imcbf_real_t latency_uncertainty_s; /**< Bound of |true latency - latency_s|, jitter included, s,
+                                             in [0, 0.1]. Adds v_b dL + (a_max + g) dL^2 / 2 to e_p,
+                                             (a_max + g) dL to e_v and sqrt(2) w_r dL to the attitude
+                                             error. Default 0.0025 (one default control period). */
+    imcbf_real_t speed_bound;          /**< Speed the latency term is sized for (v_b), m/s, in [0, 1000];
+                                            0 = the model's speed_limit. The monitor flags faster
+                                            states. Default 0. */
+    imcbf_real_t attitude_uncertainty; /**< Bound of the tilt error of the state's thrust axis, rad,
+                                            in [0, 0.5]. Added to the attitude error. Default 0. */
+    imcbf_real_t rate_uncertainty;     /**< Bound of the body-rate error, rad/s, in [0, 20]. Adds
+                                            rate_uncertainty / C_lo to the attitude error. Default 0. */
+    imcbf_real_t thrust_uncertainty;   /**< Bound of the thrust-curve error as a fraction of a_T, in
+                                            [0, 0.5]. Adds f a_max to d (and scales the tilt term by
+                                            1 + f). Default 0. */
+    imcbf_real_t rate_lag_min;         /**< Lower end of the true rate lag C, 1/s, in [0, 1000]; 0 = the
+                                            model's rate_lag. Default 0. */
+    imcbf_real_t rate_lag_max;         /**< Upper end of the true rate lag C, 1/s, in [0, 1000]; 0 = the
+                                            model's rate_lag. The range used is widened to contain the
+                                            model's C. Default 0. */
+    imcbf_real_t drag_linear_max;      /**< Bound of the linear drag coefficient k1 (a = -k1 v_air),
+                                            1/s, in [0, 10]. Default 0. */
+    imcbf_real_t drag_quadratic_max;   /**< Bound of the quadratic drag coefficient k2
+                                            (a = -k2 |v_air| v_air), 1/m, in [0, 1]. Default 0. */
+    imcbf_real_t wind_speed_max;       /**< Bound of the wind speed, mean plus gusts, m/s, in [0, 50].
+                                            Drag and wind add k1 (W + v_push) + k2 (W + v_push)^2 to d.
+                                            Default 0. */
 } imcbf_settings_t;
 
 /** @brief Diagnostics written by every step. All values finite. */

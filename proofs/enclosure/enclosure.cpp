@@ -345,7 +345,7 @@ int onboard(const Setup& s, const imcbf_quad_state_t& x0, double broken_extra, O
         if (imcbf_backup_control(&s.cfg.model, &f, &s.cfg.backup, &a, &iv.u) != IMCBF_OK) return false;
         const double ha = imcbf_fence_h(&f, a.p, nullptr), hb = imcbf_fence_h(&f, b.p, nullptr);
         iv.grid_min = std::min(ha, hb);
-        iv.bound = std::min(ha, hb) - onboard_dip(s, dt, a, b) - (m_int + imcbf_robust_margin(&st, &f, t_end));
+        iv.bound = std::min(ha, hb) - onboard_dip(s, dt, a, b) - (m_int + imcbf_robust_margin(&s.cfg, t_end));
         iv.xa = a;
         iv.xb = b;
         ob.iv.push_back(iv);

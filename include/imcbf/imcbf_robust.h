@@ -1,0 +1,72 @@
+/**
+ * @file imcbf_robust.h
+ * @brief The robust tube: from the uncertainty model of imcbf_settings_t to the margin the
+ *        quadrotor filter subtracts from h (proofs/theory.md section 7, "uncertainty model").
+ *
+ * One function, imcbf_robust_tube_derive, maps every bound of the uncertainty model to the three
+ * coefficients of the tube e(t) = e_p + e_v t + d t^2 / 2 (m). The rules, with a_max the model's
+ * thrust acceleration at throttle_max, g gravity, w_r the larger roll/pitch rate bound of U,
+ * C the model's rate lag, [C_lo, C_hi] the rate-lag range (widened to contain C), dL the latency
+ * uncertainty and v_b the speed bound:
+ *
+ *   e_p = position_uncertainty + v_b dL + (a_max + g) dL^2 / 2          (m)
+ *   e_v = velocity_uncertainty + (a_max + g) dL                          (m/s)
+ *   theta = attitude_uncertainty                                         (rad, tilt of the thrust axis)
+ *         + sqrt(2) w_r dL                                               (latency: attitude and rate lag)
+ *         + rate_uncertainty / C_lo                                      (rate error, decays at C)
+ *         + sqrt(2) 2 w_r max(1/C_lo - 1/C, 1/C - 1/C_hi)                (rate-lag range)
+ *   d   = model_error_accel
+ *         + k1 (W + v_push) + k2 (W + v_push)^2                          (drag and wind)
+ *         + thrust_uncertainty a_max                                     (thrust curve)
+ *         + (1 + thrust_uncertainty) a_max min(theta, 2)                 (tilt of the thrust vector)
+ *
+ * (k1, k2 the drag bounds, W the wind bound, v_push the backup's push_speed_max). The attitude
+ * error theta is a bound over the whole horizon, not a rate: every source above settles to a
+ * constant (the rate-lag state carries it), so it enters d as a constant acceleration error.
+ */
+#ifndef IMCBF_ROBUST_PUBLIC_H
+#define IMCBF_ROBUST_PUBLIC_H
+
+#include "imcbf/imcbf_types.h"
+#include "imcbf/imcbf_quad.h"
+#include "imcbf/imcbf_backup.h"
+#include "imcbf/imcbf_settings.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** @brief Coefficients of the robust tube, derived from the uncertainty model. All >= 0, finite. */
+typedef struct {
+    imcbf_real_t position_m;       /**< e_p: position error at the measured state, m. */
+    imcbf_real_t velocity_mps;     /**< e_v: velocity error at the measured state, m/s. */
+    imcbf_real_t accel_mps2;       /**< d: bound of the acceleration error along the horizon, m/s^2. */
+    imcbf_real_t attitude_rad;     /**< theta: bound of the thrust-axis tilt error (part of d), rad. */
+    imcbf_real_t rate_lag_lo;      /**< C_lo: lower end of the rate-lag range used, 1/s. */
+    imcbf_real_t rate_lag_hi;      /**< C_hi: upper end of the rate-lag range used, 1/s. */
+    imcbf_real_t speed_bound_mps;  /**< v_b: the speed the latency term is sized for, m/s. */
+} imcbf_robust_tube_t;
+
+/**
+ * @brief The mapping from the uncertainty model to the tube (the rules in the file comment).
+ * @param[in] model validated model (a_max, g, rate bounds, rate lag, speed limit).
+ * @param[in] backup validated backup configuration (push_speed_max).
+ * @param[in] s validated settings (the uncertainty model).
+ * @param[out] tube written in full; all zero on an error.
+ * @return IMCBF_OK; IMCBF_ERR_NULL_POINTER; IMCBF_ERR_INVALID_SETTINGS if a result is not finite.
+ */
+imcbf_error_t imcbf_robust_tube_derive(const imcbf_quad_model_t *model, const imcbf_backup_config_t *backup,
+                                       const imcbf_settings_t *s, imcbf_robust_tube_t *tube);
+
+/**
+ * @brief Fill the uncertainty-model fields of s with their documented defaults (the other
+ *        fields are left as they are). Called by imcbf_default_settings.
+ * @param[out] s settings; ignored if NULL.
+ */
+void imcbf_default_uncertainty(imcbf_settings_t *s);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* IMCBF_ROBUST_PUBLIC_H */

@@ -1,0 +1,95 @@
+/**
+ * @file imcbf_airframe.c
+ * @brief The airframe description and the one function that derives the configuration from it.
+ */
+#include "imcbf/imcbf_airframe.h"
+#include "imcbf_math.h"
+
+void imcbf_default_airframe(imcbf_airframe_t *af)
+{
+    if (af != NULL) {
+        af->latency_s = IMCBF_REAL(0.025);
+        af->latency_bound_s = IMCBF_REAL(0.0025);
+        af->drag_linear_max = IMCBF_REAL(0.06);
+        af->drag_quadratic_max = IMCBF_REAL(0.012);
+        af->wind_max_mps = IMCBF_REAL(5.0);
+        af->position_3sigma_m = IMCBF_REAL(0.06);
+        af->velocity_3sigma_mps = IMCBF_REAL(0.15);
+        af->attitude_3sigma_rad = IMCBF_REAL(0.015);
+        af->rate_3sigma_radps = IMCBF_REAL(0.06);
+        af->thrust_error = IMCBF_REAL(0.05);
+        af->rate_lag_min = IMCBF_REAL(45.0);
+        af->rate_lag_max = IMCBF_REAL(55.0);
+        af->speed_max_mps = IMCBF_REAL(45.0);
+    }
+}
+
+static uint32_t in_range(imcbf_real_t x, imcbf_real_t lo, imcbf_real_t hi)
+{
+    return ((imcbf_is_finite(x) != 0U) && (x >= lo) && (x <= hi)) ? 1U : 0U;
+}
+
+imcbf_error_t imcbf_airframe_validate(const imcbf_airframe_t *af)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if (af != NULL) {
+        uint32_t ok = in_range(af->latency_s, IMCBF_REAL(0.0), IMCBF_REAL(0.1));
+        ok &= in_range(af->latency_bound_s, IMCBF_REAL(0.0), IMCBF_REAL(0.1));
+        ok &= in_range(af->drag_linear_max, IMCBF_REAL(0.0), IMCBF_REAL(10.0));
+        ok &= in_range(af->drag_quadratic_max, IMCBF_REAL(0.0), IMCBF_REAL(1.0));
+        ok &= in_range(af->wind_max_mps, IMCBF_REAL(0.0), IMCBF_REAL(50.0));
+        ok &= in_range(af->position_3sigma_m, IMCBF_REAL(0.0), IMCBF_REAL(10.0));
+        ok &= in_range(af->velocity_3sigma_mps, IMCBF_REAL(0.0), IMCBF_REAL(10.0));
+        ok &= in_range(af->attitude_3sigma_rad, IMCBF_REAL(0.0), IMCBF_REAL(0.5));
+        ok &= in_range(af->rate_3sigma_radps, IMCBF_REAL(0.0), IMCBF_REAL(20.0));
+        ok &= in_range(af->thrust_error, IMCBF_REAL(0.0), IMCBF_REAL(0.5));
+        ok &= in_range(af->rate_lag_min, IMCBF_REAL(0.1), IMCBF_REAL(1000.0));
+        ok &= in_range(af->rate_lag_max, IMCBF_REAL(0.1), IMCBF_REAL(1000.0));
+        ok &= in_range(af->speed_max_mps, IMCBF_REAL(0.001), IMCBF_REAL(100.0));
+        if (ok != 0U) {
+            ok = (af->rate_lag_min <= af->rate_lag_max) ? 1U : 0U;
+        }
+        err = (ok != 0U) ? IMCBF_OK : IMCBF_ERR_INVALID_SETTINGS;
+    }
+    return err;
+}
+
+imcbf_error_t imcbf_airframe_config(const imcbf_airframe_t *af, imcbf_config_t *cfg, imcbf_real_t *nav_delay_s)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if (cfg != NULL) {
+        imcbf_default_config(cfg);
+        err = imcbf_airframe_validate(af);
+    }
+    if (nav_delay_s != NULL) {
+        *nav_delay_s = IMCBF_REAL(0.0);
+    }
+    if (err == IMCBF_OK) {
+        imcbf_settings_t *s = &cfg->settings;
+        /* 1/C midway between 1/C_min and 1/C_max: the tube's rate-lag term is 2 w_r |1/C - 1/C'| */
+        cfg->model.rate_lag = (IMCBF_REAL(2.0) * af->rate_lag_min * af->rate_lag_max) /
+                              (af->rate_lag_min + af->rate_lag_max);
+        s->latency_s = af->latency_s;
+        s->latency_uncertainty_s = af->latency_bound_s;
+        s->speed_bound = af->speed_max_mps;
+        s->position_uncertainty = af->position_3sigma_m;
+        s->velocity_uncertainty = af->velocity_3sigma_mps;
+        s->attitude_uncertainty = af->attitude_3sigma_rad;
+        s->rate_uncertainty = af->rate_3sigma_radps;
+        s->thrust_uncertainty = af->thrust_error;
+        s->rate_lag_min = af->rate_lag_min;
+        s->rate_lag_max = af->rate_lag_max;
+        s->drag_linear_max = af->drag_linear_max;
+        s->drag_quadratic_max = af->drag_quadratic_max;
+        s->wind_speed_max = af->wind_max_mps;
+        s->model_error_accel = IMCBF_REAL(0.0);
+        err = imcbf_validate_config(cfg);
+        if ((err == IMCBF_OK) && (nav_delay_s != NULL)) {
+            *nav_delay_s = af->latency_s;
+        }
+        if (err != IMCBF_OK) {
+            imcbf_default_config(cfg);
+        }
+    }
+    return err;
+}
