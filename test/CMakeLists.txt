@@ -25,6 +25,10 @@ imcbf_test_exe(test_robust)
 add_test(NAME robust COMMAND test_robust)
 set_tests_properties(robust PROPERTIES LABELS "unit")
 
+imcbf_test_exe(test_airframe)
+add_test(NAME airframe COMMAND test_airframe)
+set_tests_properties(airframe PROPERTIES LABELS "unit")
+
 imcbf_test_exe(test_paths)
 add_test(NAME paths COMMAND test_paths)
 set_tests_properties(paths PROPERTIES LABELS "unit")

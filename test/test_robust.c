@@ -411,6 +411,8 @@ static void test_tube_derive(void **state)
     const double th = 0.01 + th_l;
     const double d_all = 0.3 + 0.05 * (double)cfg.backup.push_speed_max + 0.05 * a_max + 1.05 * a_max * th;
     assert_true(fabs((double)t.accel_mps2 - d_all) < tol);
+    assert_true(fabs((double)t.accel_const_mps2 - (0.3 + 0.05 * (double)cfg.backup.push_speed_max)) < tol);
+    assert_true(fabs((double)t.accel_per_thrust - (0.05 + 1.05 * th)) < tol);
     assert_true(fabs((double)t.position_m - (0.06 + (double)m->speed_limit * dl + 0.5 * a_p * dl * dl)) < tol);
     assert_true(fabs((double)t.velocity_mps - (0.15 + a_p * dl)) < tol);
     /* unhappy paths: NULL arguments zero the tube */

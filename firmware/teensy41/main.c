@@ -44,8 +44,11 @@ static int32_t setup(void)
     acfg.origin_lla[0] = FW_ORIGIN_LAT_DEG;
     acfg.origin_lla[1] = FW_ORIGIN_LON_DEG;
     acfg.origin_lla[2] = FW_ORIGIN_ALT_M;
-    imcbf_default_config(&fcfg);
-    if (imcbf_fence_set_box(&fcfg.fence, lo, hi) != IMCBF_OK) {
+    imcbf_airframe_t af;
+    imcbf_default_airframe(&af);
+    af.latency_s = (imcbf_real_t)FW_AIRFRAME_LATENCY_S;
+    af.latency_bound_s = (imcbf_real_t)FW_AIRFRAME_LATENCY_BOUND_S;
+    if ((imcbf_airframe_config(&af, &fcfg, NULL) != IMCBF_OK) || (imcbf_fence_set_box(&fcfg.fence, lo, hi) != IMCBF_OK)) {
         rc = -1;
     }
     io.frame = to_flight_controller;

@@ -55,7 +55,9 @@ void measure_flows(const Scenario& sc, TubeStats& st)
     }
     const uint32_t n = cfg.settings.steps;
     std::vector<imcbf_quad_state_t> traj(n + 1U);
-    const double d = cfg.settings.model_error_accel;
+    imcbf_robust_tube_t tube;
+    (void)imcbf_robust_tube_derive(&cfg.model, &cfg.backup, &cfg.settings, &tube);
+    const double d = tube.accel_mps2;
     const double m_int = cfg.settings.integration_margin;
     for (size_t k = 40; k < r.log.size(); k += 40) {  // every 0.1 s of flight
         const imcbf_quad_state_t x0 = r.log[k].x.to_c();
@@ -91,8 +93,19 @@ int run_tube()
         // the worst wind of the campaign population: straight at the wall the pilot flies to
         sc.plant.wind = Eigen::Vector3d(4.0, 0.0, 0.0);
         sc.plant.gust_amplitude = 2.0;
-        add_robust_margins(sc);
-        d_max = sc.filter.settings.model_error_accel;
+        // the drag and wind term of the uncertainty model alone (the flows start from true states,
+        // so latency and estimation error do not enter): k1, k2 of this plant, wind 4 + 2 m/s
+        imcbf_settings_t& s = sc.filter.settings;
+        s.latency_uncertainty_s = 0;
+        s.drag_linear_max = static_cast<imcbf_real_t>(sc.plant.drag_linear);
+        s.drag_quadratic_max = static_cast<imcbf_real_t>(sc.plant.drag_quadratic);
+        s.wind_speed_max = 6;
+        imcbf_robust_tube_t tube;
+        if (imcbf_robust_tube_derive(&sc.filter.model, &sc.filter.backup, &s, &tube) != IMCBF_OK) {
+            check(false, "tube derivation", 0.0);
+            return 1;
+        }
+        d_max = tube.accel_mps2;
         measure_flows(sc, st);
     }
     std::printf("truth-plant model error along %ld backup flows (drag, 4 m/s wind + 2 m/s gusts), d_max %.3f m/s^2\n",

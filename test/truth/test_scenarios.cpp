@@ -27,11 +27,15 @@ int main(int argc, char** argv)
     bool disturbed = false, margins = false;
     for (int i = 2; i < argc; ++i) {
         disturbed = disturbed || std::strcmp(argv[i], "--disturbed") == 0;
-        margins = margins || std::strcmp(argv[i], "--margins") == 0;  // issue 9
+        margins = margins || std::strcmp(argv[i], "--margins") == 0;
     }
     Scenario sc = builtin_scenario(name);
     if (disturbed) add_disturbances(sc);
-    if (margins) add_robust_margins(sc);
+    if (margins) {
+        imcbf_airframe_t af;
+        imcbf_default_airframe(&af);
+        apply_airframe(sc, af);
+    }
     SimResult r = simulate(sc, false);
     const bool horizontal = name != "paper-freefall";
     if (horizontal && !disturbed) compute_braking_efficiency(sc, r);
@@ -49,13 +53,14 @@ int main(int argc, char** argv)
         check(r.min_distance_m > 0.0, "min_distance_m > 0", r.min_distance_m);
     }
     if (margins) {
-        // issue 9: the cost of the margins: a drone held at the fence keeps the tube at the horizon
+        // the cost of the margins: a drone held at the fence keeps the tube at the horizon
         // (proofs/theory.md section 7); the closest approach is a regression around it
         const imcbf_settings_t& s = sc.filter.settings;
         const double T = s.fine_steps * s.fine_step_dt + (s.steps - s.fine_steps) * s.step_dt;
-        const double tube_T = s.position_uncertainty + s.velocity_uncertainty * T + 0.5 * s.model_error_accel * T * T;
+        const double tube_0 = imcbf_robust_margin(&sc.filter, 0);
+        const double tube_T = imcbf_robust_margin(&sc.filter, static_cast<imcbf_real_t>(T));
         std::printf("  tube at the horizon %.3f m\n", tube_T);
-        check(r.min_distance_m >= s.position_uncertainty, "closest approach >= e_p (the margin is used)", r.min_distance_m);
+        check(r.min_distance_m >= tube_0, "closest approach >= e_p (the margin is used)", r.min_distance_m);
         check(r.min_distance_m <= tube_T + 0.5, "closest approach <= tube(T) + 0.5 m (regression)", r.min_distance_m);
     }
     if (!disturbed) {

@@ -12,12 +12,12 @@ foreach(sc paper-horizontal paper-freefall horizontal-150)
   # the undisturbed runs include the NLopt braking optimum: minutes under the sanitizers ("slow")
   set_tests_properties(scenario_${sc} PROPERTIES LABELS "scenario;slow" TIMEOUT 900)
   set_tests_properties(scenario_${sc}_disturbed PROPERTIES LABELS "scenario" TIMEOUT 900)
-  # issue 9: disturbed with latency compensation and the robust margins
+  # disturbed, with the filter and latency compensation of the default airframe
   add_test(NAME scenario_${sc}_disturbed_margins COMMAND test_scenarios ${sc} --disturbed --margins)
   set_tests_properties(scenario_${sc}_disturbed_margins PROPERTIES LABELS "scenario;robust" TIMEOUT 900)
 endforeach()
 
-# issue 9 on the truth plant: the tube against measured model error, the monitor, a small campaign
+# the robust layer on the truth plant: the tube against measured model error, the monitor
 add_executable(test_robust_truth ${CMAKE_CURRENT_LIST_DIR}/test_robust_truth.cpp)
 target_link_libraries(test_robust_truth PRIVATE imcbf_truth)
 foreach(mode tube monitor)
@@ -27,7 +27,13 @@ foreach(mode tube monitor)
     set_tests_properties(robust_truth_${mode} PROPERTIES LABELS "truth;robust;slow")  # 417 CVODE replays: minutes under ASan
   endif()
 endforeach()
-# (the margins campaign on the truth plant is campaign_truth_margins in test/campaign/campaign_tests.cmake)
+# The latency sweep: one configuration for 12.5 +- 12.5 ms against true latencies 0..25 ms
+# (aggressive and random pilots on the disturbed truth plant): no crossing.
+add_executable(test_latency_sweep ${CMAKE_CURRENT_LIST_DIR}/test_latency_sweep.cpp)
+target_link_libraries(test_latency_sweep PRIVATE imcbf_truth imcbf_closedloop)
+add_test(NAME latency_sweep COMMAND test_latency_sweep)
+set_tests_properties(latency_sweep PROPERTIES LABELS "truth;robust" TIMEOUT 1800)
+# (the population campaign on the truth plant is campaign_truth_population in test/campaign/campaign_tests.cmake)
 
 # CLI error paths: a clear message and exit code 2.
 set(IMCBF_BAD ${CMAKE_CURRENT_SOURCE_DIR}/scenarios)
@@ -47,7 +53,7 @@ imcbf_cli_error(bad_option "--mode: warp not in" sim paper-freefall --mode warp)
 imcbf_cli_error(bad_replay "bad-sticks.csv:3: expected 5 numbers" sim ${IMCBF_BAD}/replay-bad.json)
 imcbf_cli_error(bad_robust "filter.model_error_accel_mps2: must be >= 0" sim ${IMCBF_BAD}/bad-robust.json)
 
-# issue 9: robust margins from a scenario file (estimation bounds only, latency compensation) on the
+# robust margins from a scenario file (estimation bounds only, latency compensation) on the
 # disturbed plant: inside the fence, and the JSON reports the margins used
 add_test(NAME cli_robust_scenario_file COMMAND "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/robust-estimation-only.json --disturbed --no-braking-optimum)
 set_tests_properties(cli_robust_scenario_file PROPERTIES LABELS "cli;robust"

@@ -110,20 +110,24 @@ RunResult run_model(const RunSpec& spec)
     return out;
 }
 
-// The truth-plant scenario of a run (with the margins of spec.margins: add_robust_margins, as
-// `imcbf sim --margins`).
+// The truth-plant scenario of a run: the plant of its draw, the filter and the latency
+// compensation of its airframe (truth::apply_airframe, as `imcbf sim --margins`).
 truth::Scenario truth_scenario(const RunSpec& spec)
 {
     truth::Scenario sc;
     sc.name = "campaign";
     sc.filter = run_config();
+    truth::apply_airframe(sc, spec.airframe);
     sc.plant = truth::PlantParams::from_model(sc.filter.model);
     const Mismatch& m = spec.mismatch;
     sc.plant.drag_linear = m.drag_linear_per_s;
     sc.plant.drag_quadratic = m.drag_quadratic_per_m;
     sc.plant.wind = Eigen::Vector3d(m.wind_mps[0], m.wind_mps[1], m.wind_mps[2]);
     sc.plant.gust_amplitude = m.gust_amplitude_mps;
+    sc.plant.rate_lag = m.rate_lag_per_s;
+    sc.plant.thrust_scale = m.thrust_scale;
     sc.nav.latency_s = m.latency_s;
+    sc.nav.latency_jitter_s = m.latency_jitter_s;
     sc.nav.noise_position_m = m.noise_position_m;
     sc.nav.noise_velocity_mps = m.noise_velocity_mps;
     sc.nav.noise_attitude_rad = m.noise_attitude_rad;
@@ -144,7 +148,6 @@ truth::Scenario truth_scenario(const RunSpec& spec)
     sc.pilot.seed = spec.pilot.seed;
     sc.pilot.segments = spec.pilot.segments;
     sc.pilot.segment_steps = spec.pilot.segment_steps;
-    if (spec.margins.on) truth::add_robust_margins(sc, spec.margins.wind_bound_mps);
     return sc;
 }
 
@@ -179,17 +182,85 @@ imcbf_config_t run_config()
     return cfg;
 }
 
-void require_truth_for_margins(Plant plant, bool margins)
-{
-    if (margins && plant != Plant::Truth) {
-        throw std::invalid_argument("--margins: only with --plant truth (the model plant has no latency, noise or drag to cover)");
-    }
-}
-
 imcbf_config_t run_config(const RunSpec& spec)
 {
-    require_truth_for_margins(spec.plant, spec.margins.on);
     return spec.plant == Plant::Truth ? truth_scenario(spec).filter : run_config();
+}
+
+imcbf_config_t population_config(const Population& pop)
+{
+    RunSpec s;
+    s.plant = Plant::Truth;
+    s.airframe = pop.airframe();
+    return run_config(s);
+}
+
+imcbf_airframe_t Population::airframe() const
+{
+    imcbf_airframe_t af;
+    imcbf_default_airframe(&af);
+    af.latency_s = static_cast<imcbf_real_t>(latency_s);
+    af.latency_bound_s = static_cast<imcbf_real_t>(latency_offset_max_s + latency_jitter_max_s);
+    af.drag_linear_max = static_cast<imcbf_real_t>(drag_linear_max);
+    af.drag_quadratic_max = static_cast<imcbf_real_t>(drag_quadratic_max);
+    af.wind_max_mps = static_cast<imcbf_real_t>(wind_max_mps + gust_max_mps);
+    af.position_3sigma_m = static_cast<imcbf_real_t>(3.0 * 0.02 * noise_scale);
+    af.velocity_3sigma_mps = static_cast<imcbf_real_t>(3.0 * 0.05 * noise_scale);
+    af.attitude_3sigma_rad = static_cast<imcbf_real_t>(3.0 * 0.005 * noise_scale);
+    af.rate_3sigma_radps = static_cast<imcbf_real_t>(3.0 * 0.02 * noise_scale);
+    af.thrust_error = static_cast<imcbf_real_t>(thrust_error_max);
+    af.rate_lag_min = static_cast<imcbf_real_t>(rate_lag_min);
+    af.rate_lag_max = static_cast<imcbf_real_t>(rate_lag_max);
+    return af;
+}
+
+void Population::validate() const
+{
+    auto check = [](bool ok, const char* what) {
+        if (!ok) throw std::invalid_argument(std::string("population: ") + what);
+    };
+    check(drag_linear_max >= 0.0 && drag_quadratic_max >= 0.0, "drag bounds must be >= 0");
+    check(wind_max_mps >= 0.0 && gust_max_mps >= 0.0, "wind and gust must be >= 0");
+    check(latency_offset_max_s >= 0.0 && latency_jitter_max_s >= 0.0, "latency offset and jitter must be >= 0");
+    check(latency_s - latency_offset_max_s - latency_jitter_max_s >= 0.0 &&
+              latency_s + latency_offset_max_s + latency_jitter_max_s <= 0.1,
+          "latency +- (offset + jitter) must stay in [0, 0.1] s");
+    check(rate_lag_min > 0.0 && rate_lag_min <= rate_lag_max, "rate lag range must satisfy 0 < min <= max");
+    check(thrust_error_max >= 0.0 && thrust_error_max < 0.5, "thrust error must be in [0, 0.5)");
+    check(noise_scale >= 0.0, "noise scale must be >= 0");
+    const imcbf_airframe_t af = airframe();
+    check(imcbf_airframe_validate(&af) == IMCBF_OK, "its airframe is out of the ranges of imcbf_airframe.h");
+}
+
+Mismatch population_draw(const Population& pop, const double u[kPopulationUnits], uint64_t nav_seed)
+{
+    Mismatch m;
+    m.drag_linear_per_s = pop.drag_linear_max * u[0];
+    m.drag_quadratic_per_m = pop.drag_quadratic_max * u[1];
+    const double ws = pop.wind_max_mps * u[2], wd = 2.0 * M_PI * u[3];
+    m.wind_mps = {ws * std::cos(wd), ws * std::sin(wd), 0.0};
+    m.gust_amplitude_mps = pop.gust_max_mps * u[4];
+    m.latency_s = pop.latency_s + pop.latency_offset_max_s * (2.0 * u[5] - 1.0);
+    m.latency_jitter_s = pop.latency_jitter_max_s * u[6];
+    m.rate_lag_per_s = pop.rate_lag_min + (pop.rate_lag_max - pop.rate_lag_min) * u[7];
+    m.thrust_scale = 1.0 + pop.thrust_error_max * (2.0 * u[8] - 1.0);
+    const double noise = pop.noise_scale * (0.5 + 0.5 * u[9]);
+    const double rot = pop.noise_scale * (0.5 + 0.5 * u[10]);
+    m.noise_position_m = 0.02 * noise;
+    m.noise_velocity_mps = 0.05 * noise;
+    m.noise_attitude_rad = 0.005 * rot;
+    m.noise_rate_radps = 0.02 * (pop.noise_scale * (0.5 + 0.5 * u[11]));
+    m.nav_seed = nav_seed;
+    return m;
+}
+
+nlohmann::json population_json(const Population& p)
+{
+    return {{"drag_linear_max", p.drag_linear_max}, {"drag_quadratic_max", p.drag_quadratic_max},
+            {"wind_max_mps", p.wind_max_mps}, {"gust_max_mps", p.gust_max_mps}, {"latency_s", p.latency_s},
+            {"latency_offset_max_s", p.latency_offset_max_s}, {"latency_jitter_max_s", p.latency_jitter_max_s},
+            {"rate_lag_min", p.rate_lag_min}, {"rate_lag_max", p.rate_lag_max},
+            {"thrust_error_max", p.thrust_error_max}, {"noise_scale", p.noise_scale}};
 }
 
 double implicit_h(const imcbf_quad_state_t& x) { return implicit_h(x, run_config()); }
@@ -205,9 +276,8 @@ double implicit_h(const imcbf_quad_state_t& x, const imcbf_config_t& cfg)
     return static_cast<double>(h);
 }
 
-RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* in_si, bool* redrawn_out)
+RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* in_si)
 {
-    if (redrawn_out != nullptr) *redrawn_out = false;
     constexpr uint32_t kMaxDraws = 4096;
     uint64_t rng = run_stream(opts.seed, index);
     RunSpec s;
@@ -215,12 +285,14 @@ RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* i
     s.seed = opts.seed;
     s.index = index;
     s.duration_s = opts.duration_s;
+    if (opts.plant == Plant::Truth) s.airframe = opts.population.airframe();
+    const imcbf_config_t cfg = run_config(s);
     uint32_t n = 0;
     bool ok = false;
     while (!ok && n < kMaxDraws) {
         cl_sample_state(&rng, &s.initial);
         ++n;
-        ok = implicit_h(s.initial) >= 0.0;
+        ok = implicit_h(s.initial, cfg) >= 0.0;
     }
     if (draws != nullptr) *draws = n;
     if (in_si != nullptr) *in_si = ok;
@@ -239,38 +311,9 @@ RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* i
         s.pilot.kind = CL_PILOT_NEUTRAL;
     }
     if (opts.plant == Plant::Truth) {
-        // mismatch: drag up to twice the --disturbed values, wind up to 3 m/s with gusts, the
-        // given latency, the --disturbed noise levels
-        Mismatch& m = s.mismatch;
-        m.drag_linear_per_s = 0.1 * cl_uniform(&rng);
-        m.drag_quadratic_per_m = 0.02 * cl_uniform(&rng);
-        const double ws = opts.wind_max_mps * cl_uniform(&rng), wd = 2.0 * M_PI * cl_uniform(&rng);
-        m.wind_mps = {ws * std::cos(wd), ws * std::sin(wd), 0.0};
-        m.gust_amplitude_mps = opts.gust_max_mps * cl_uniform(&rng);
-        m.latency_s = opts.latency_s;
-        m.noise_position_m = 0.02 * opts.noise_scale;
-        m.noise_velocity_mps = 0.05 * opts.noise_scale;
-        m.noise_attitude_rad = 0.005 * opts.noise_scale;
-        m.noise_rate_radps = 0.02 * opts.noise_scale;
-        m.nav_seed = draw_u64(&rng);
-    }
-    if (opts.margins) {
-        // the same run with the margined filter; a start outside its (smaller) S_I is redrawn from
-        // the run's stream, so the other runs stay paired with the campaign without --margins
-        s.margins.on = true;
-        s.margins.wind_bound_mps = opts.wind_max_mps + opts.gust_max_mps;
-        const imcbf_config_t cfg = run_config(s);
-        bool redrawn = false;
-        ok = ok && implicit_h(s.initial, cfg) >= 0.0;
-        while (!ok && n < 2U * kMaxDraws) {
-            cl_sample_state(&rng, &s.initial);
-            ++n;
-            redrawn = true;
-            ok = implicit_h(s.initial, cfg) >= 0.0;
-        }
-        if (draws != nullptr) *draws = n;
-        if (in_si != nullptr) *in_si = ok;
-        if (redrawn_out != nullptr) *redrawn_out = redrawn;
+        double u[kPopulationUnits];
+        for (double& v : u) v = cl_uniform(&rng);
+        s.mismatch = population_draw(opts.population, u, draw_u64(&rng));
     }
     return s;
 }
@@ -283,8 +326,9 @@ RunResult run(const RunSpec& spec) { return spec.plant == Plant::Truth ? run_tru
 //  "initial": {"position_m", "quaternion_wxyz", "velocity_mps", "rates_radps"},
 //  "pilot": {"kind": "random|velocity|neutral|segments", "seed", "target_velocity_mps",
 //            "tilt_max_rad", "segment_steps", "segments": [[throttle, roll, pitch, yaw], ...]},
-//  "mismatch": {...} (truth plant), "min_robustness_m": recorded min h, "violations": samples,
-//  "margins": {"wind_bound_mps": W} (truth plant with --margins only; absent: no margins)}
+//  "mismatch": {...} (truth plant: the run's population draw),
+//  "airframe": {...} (truth plant: the fields of imcbf_airframe_t the filter is configured from),
+//  "min_robustness_m": recorded min h, "violations": samples}
 json reproducer_json(const RunSpec& spec, const RunResult& res)
 {
     json pilot = {{"kind", pilot_kind_name(spec.pilot.kind)}};
@@ -311,12 +355,16 @@ json reproducer_json(const RunSpec& spec, const RunResult& res)
               {"config", {{"mode", "certified"},
                           {"fence", "envelope box x,y in [-20,20] m, z in [0.5,30] m (cl_envelope_fence)"},
                           {"control_period_s", static_cast<double>(cfg.settings.control_period)},
-                          {"library_defaults", true},
+                          {"library_defaults", spec.plant != Plant::Truth},
                           {"real_type", sizeof(imcbf_real_t) == sizeof(float) ? "float" : "double"},
-                          // informational (recomputed from "margins" and "mismatch" on replay)
-                          {"position_uncertainty_m", static_cast<double>(cfg.settings.position_uncertainty)},
-                          {"velocity_uncertainty_mps", static_cast<double>(cfg.settings.velocity_uncertainty)},
-                          {"model_error_accel_mps2", static_cast<double>(cfg.settings.model_error_accel)}}},
+                          // informational (recomputed from "airframe" on replay)
+                          {"rate_lag_per_s", static_cast<double>(cfg.model.rate_lag)},
+                          {"latency_s", static_cast<double>(cfg.settings.latency_s)},
+                          {"latency_uncertainty_s", static_cast<double>(cfg.settings.latency_uncertainty_s)},
+                          {"tube_position_m", static_cast<double>(imcbf_robust_margin(&cfg, 0))},
+                          {"tube_at_horizon_m", static_cast<double>(imcbf_robust_margin(&cfg, static_cast<imcbf_real_t>(
+                                                    static_cast<double>(cfg.settings.steps) *
+                                                    static_cast<double>(cfg.settings.step_dt))))}}},
               {"initial", state_json(spec.initial)},
               {"pilot", pilot},
               {"min_robustness_m", res.min_h},
@@ -325,11 +373,17 @@ json reproducer_json(const RunSpec& spec, const RunResult& res)
         const Mismatch& m = spec.mismatch;
         j["mismatch"] = {{"drag_linear_per_s", m.drag_linear_per_s}, {"drag_quadratic_per_m", m.drag_quadratic_per_m},
                          {"wind_mps", m.wind_mps}, {"gust_amplitude_mps", m.gust_amplitude_mps},
-                         {"latency_s", m.latency_s}, {"noise_position_m", m.noise_position_m},
+                         {"latency_s", m.latency_s}, {"latency_jitter_s", m.latency_jitter_s},
+                         {"rate_lag_per_s", m.rate_lag_per_s}, {"thrust_scale", m.thrust_scale},
+                         {"noise_position_m", m.noise_position_m},
                          {"noise_velocity_mps", m.noise_velocity_mps}, {"noise_attitude_rad", m.noise_attitude_rad},
                          {"noise_rate_radps", m.noise_rate_radps}, {"nav_seed", m.nav_seed}};
     }
-    if (spec.margins.on) j["margins"] = {{"wind_bound_mps", spec.margins.wind_bound_mps}};
+    if (spec.plant == Plant::Truth) {
+        json af = json::object();
+        for (const auto& [name, field] : truth::airframe_fields()) af[name] = static_cast<double>(spec.airframe.*field);
+        j["airframe"] = af;
+    }
     return j;
 }
 
@@ -382,20 +436,27 @@ RunSpec reproducer_from_json(const json& j)
         o.wind_mps = need<std::array<double, 3>>(m, "wind_mps");
         o.gust_amplitude_mps = need<double>(m, "gust_amplitude_mps");
         o.latency_s = need<double>(m, "latency_s");
+        o.latency_jitter_s = need<double>(m, "latency_jitter_s");
+        o.rate_lag_per_s = need<double>(m, "rate_lag_per_s");
+        o.thrust_scale = need<double>(m, "thrust_scale");
         o.noise_position_m = need<double>(m, "noise_position_m");
         o.noise_velocity_mps = need<double>(m, "noise_velocity_mps");
         o.noise_attitude_rad = need<double>(m, "noise_attitude_rad");
         o.noise_rate_radps = need<double>(m, "noise_rate_radps");
         o.nav_seed = need<uint64_t>(m, "nav_seed");
         if (!(o.latency_s >= 0.0 && o.latency_s <= 0.1)) throw std::invalid_argument("reproducer: latency_s out of [0, 0.1]");
-    }
-    if (j.contains("margins")) {
-        if (s.plant != Plant::Truth) throw std::invalid_argument("reproducer: 'margins' only with plant 'truth'");
-        s.margins.on = true;
-        s.margins.wind_bound_mps = need<double>(need<json>(j, "margins"), "wind_bound_mps");
-        if (!(s.margins.wind_bound_mps >= 0.0 && s.margins.wind_bound_mps <= 100.0)) {
-            throw std::invalid_argument("reproducer: margins.wind_bound_mps out of [0, 100]");
+        if (!(o.latency_jitter_s >= 0.0 && o.latency_jitter_s <= 0.1)) {
+            throw std::invalid_argument("reproducer: latency_jitter_s out of [0, 0.1]");
         }
+        if (!(o.rate_lag_per_s >= 0.1 && o.rate_lag_per_s <= 1000.0)) {
+            throw std::invalid_argument("reproducer: rate_lag_per_s out of [0.1, 1000]");
+        }
+        if (!(o.thrust_scale >= 0.5 && o.thrust_scale <= 1.5)) throw std::invalid_argument("reproducer: thrust_scale out of [0.5, 1.5]");
+        const json af = need<json>(j, "airframe");
+        for (const auto& [name, field] : truth::airframe_fields()) s.airframe.*field = static_cast<imcbf_real_t>(need<double>(af, name));
+        if (imcbf_airframe_validate(&s.airframe) != IMCBF_OK) throw std::invalid_argument("reproducer: airframe out of range");
+    } else if (j.contains("airframe")) {
+        throw std::invalid_argument("reproducer: 'airframe' only with plant 'truth'");
     }
     const json cfg = need<json>(j, "config");
     if (need<std::string>(cfg, "real_type") != (sizeof(imcbf_real_t) == sizeof(float) ? "float" : "double")) {
@@ -414,18 +475,16 @@ void write_reproducer(const std::string& path, const RunSpec& spec, const RunRes
 Summary run_shard(const Options& opts, int rank, int size,
                   const std::function<void(const RunSpec&, const RunResult&)>& on_run)
 {
-    require_truth_for_margins(opts.plant, opts.margins);
-    if (!(opts.wind_max_mps >= 0.0 && opts.gust_max_mps >= 0.0 && opts.noise_scale >= 0.0)) {
-        throw std::invalid_argument("campaign: wind, gust and noise scale must be >= 0");
-    }
+    if (opts.plant == Plant::Truth) opts.population.validate();
+    if (opts.first_run > UINT64_MAX - opts.runs) throw std::invalid_argument("campaign: first run + runs overflows");
     Summary s;
     const uint64_t step = static_cast<uint64_t>(size > 0 ? size : 1);
-    for (uint64_t i = static_cast<uint64_t>(rank); i < opts.runs; i += step) {
+    const uint64_t end = opts.first_run + opts.runs;
+    for (uint64_t i = opts.first_run + static_cast<uint64_t>(rank); i < end; i += step) {
         uint32_t draws = 0;
-        bool in_si = false, redrawn = false;
-        const RunSpec spec = sample_run(opts, i, &draws, &in_si, &redrawn);
+        bool in_si = false;
+        const RunSpec spec = sample_run(opts, i, &draws, &in_si);
         s.draws += draws;
-        s.margin_redrawn += redrawn ? 1U : 0U;
         if (!in_si) {
             ++s.not_in_si;
             continue;

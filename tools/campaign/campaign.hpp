@@ -2,13 +2,15 @@
 //
 // A campaign flies `runs` closed-loop runs on the library's own model (`Plant::Model`: the RK4
 // plant of tools/closedloop at 0.25 ms, h checked at every substep) or on the truth plant
-// (`Plant::Truth`: SUNDIALS CVODE with drag, wind, navigation latency and noise). Run i's sample
-// (initial state in S_I, pilot, plant mismatch) is a pure function of (seed, i), so a campaign
-// sharded over MPI ranks gives exactly the result of one rank; merging is a sum of counts and a
-// minimum of robustness with the lowest run index as tie-break.
+// (`Plant::Truth`: SUNDIALS CVODE, each run's plant drawn from a Population: drag, wind and gusts,
+// latency with jitter, rate lag, thrust-curve error, navigation noise). Run i's sample (initial
+// state in S_I, pilot, plant draw) is a pure function of (seed, i), so a campaign sharded over MPI
+// ranks or over run-index ranges (--first-run) gives exactly the result of one rank; merging is a
+// sum of counts and a minimum of robustness with the lowest run index as tie-break.
 //
 // The falsifier minimises the closed-loop robustness min_t h(x(t)) with NLopt (GN_CRS2_LM, then
-// LN_BOBYQA) over the initial state and a piecewise-constant stick attack.
+// LN_BOBYQA) over the initial state, a piecewise-constant stick attack and (truth plant) the
+// population's parameters.
 //
 // Every run can be written as a reproducer (JSON) that `imcbf sim --replay FILE` reruns.
 #pragma once
@@ -30,19 +32,59 @@ enum class Plant { Model, Truth };
 const char* plant_name(Plant p);
 Plant parse_plant(const std::string& s);  // "model" | "truth"; throws std::invalid_argument
 
-// Truth-plant mismatch against the filter's model (ignored on the model plant).
+// Truth-plant mismatch against the filter's model (ignored on the model plant): one run's draw
+// from the Population.
 struct Mismatch {
     double drag_linear_per_s = 0.0;
     double drag_quadratic_per_m = 0.0;
     std::array<double, 3> wind_mps{};
     double gust_amplitude_mps = 0.0;
-    double latency_s = 0.0;
+    double latency_s = 0.0;          // mean navigation latency, s
+    double latency_jitter_s = 0.0;   // each step's latency is latency_s + U(-jitter, jitter), s
+    double rate_lag_per_s = 50.0;    // the plant's rate lag C, 1/s
+    double thrust_scale = 1.0;       // the plant's thrust / the model's a_T, 1
     double noise_position_m = 0.0;
     double noise_velocity_mps = 0.0;
     double noise_attitude_rad = 0.0;
     double noise_rate_radps = 0.0;
     uint64_t nav_seed = 1;
 };
+
+// The truth-plant population. Each run draws, independently and uniformly:
+//   drag k1 in [0, drag_linear_max] (1/s), k2 in [0, drag_quadratic_max] (1/m);
+//   mean wind speed in [0, wind_max_mps], horizontal direction in [0, 2 pi); gust amplitude in
+//   [0, gust_max_mps] (horizontal sinusoids, period 4 s);
+//   mean latency in latency_s +- latency_offset_max_s, jitter amplitude in [0, latency_jitter_max_s]
+//   (each control period's latency is the mean + U(-jitter, jitter));
+//   rate lag C in [rate_lag_min, rate_lag_max] (1/s); thrust scale 1 + [-thrust_error_max, thrust_error_max];
+//   navigation noise (Gaussian, per axis) with each sigma in [0.5, 1] x its maximum: 0.02 m,
+//   0.05 m/s, 0.005 rad, 0.02 rad/s times noise_scale.
+// The filter gets ONE configuration for the whole population: airframe() (its bounds) through
+// imcbf_airframe_config, with the envelope fence; nothing of a run's draw reaches the filter.
+struct Population {
+    double drag_linear_max = 0.1;
+    double drag_quadratic_max = 0.02;
+    double wind_max_mps = 3.0;
+    double gust_max_mps = 2.0;
+    double latency_s = 0.025;
+    double latency_offset_max_s = 0.00125;
+    double latency_jitter_max_s = 0.00125;
+    double rate_lag_min = 45.0;
+    double rate_lag_max = 55.0;
+    double thrust_error_max = 0.05;
+    double noise_scale = 1.0;
+    // The airframe of the population's bounds: latency latency_s +- (offset + jitter), the drag
+    // maxima, wind wind_max + gust_max, 3 sigma of the largest noise, the thrust and rate-lag
+    // ranges; the top speed of imcbf_default_airframe.
+    imcbf_airframe_t airframe() const;
+    // Throws std::invalid_argument for a bound out of range (the message names it).
+    void validate() const;
+};
+// Units a draw needs (the falsifier searches over them, the campaign draws them uniformly).
+constexpr unsigned kPopulationUnits = 12;
+// The draw of a unit vector u in [0, 1]^kPopulationUnits (the mapping documented above).
+Mismatch population_draw(const Population& pop, const double u[kPopulationUnits], uint64_t nav_seed);
+nlohmann::json population_json(const Population& pop);
 
 // Pilot of one run: random sticks (seed), velocity tracking (target, tilt limit), radio loss
 // (neutral) or a piecewise-constant stick sequence (segments).
@@ -55,15 +97,6 @@ struct PilotParams {
     std::vector<imcbf_quad_input_t> segments;
 };
 
-// Issue 9 on the truth plant (--margins): latency compensation over the run's latency and the
-// recommended robust margins, applied by truth::add_robust_margins (what `imcbf sim --margins`
-// applies) with this wind bound. The model plant has no latency, noise or drag: margins there
-// are rejected (std::invalid_argument).
-struct Margins {
-    bool on = false;
-    double wind_bound_mps = 0.0;  // |mean wind| + gust amplitude the margins are sized for, m/s
-};
-
 // Everything one run needs: the reproducer's content.
 struct RunSpec {
     Plant plant = Plant::Model;
@@ -72,8 +105,8 @@ struct RunSpec {
     double duration_s = 0.5;
     imcbf_quad_state_t initial{};
     PilotParams pilot;
-    Mismatch mismatch;
-    Margins margins;
+    Mismatch mismatch;          // truth plant: the run's draw
+    imcbf_airframe_t airframe{}; // truth plant: what the filter is configured from (the population's)
 };
 
 struct RunResult {
@@ -86,39 +119,31 @@ struct RunResult {
 struct Options {
     Plant plant = Plant::Model;
     uint64_t seed = 1;
+    uint64_t first_run = 0;       // run indices first_run .. first_run + runs - 1
     uint64_t runs = 1000;
     double duration_s = 0.5;      // flight per run, s
-    double latency_s = 0.025;     // truth plant: navigation latency
-    // truth plant: the mismatch population (defaults: the documented campaign; the harsher
-    // population of theory.md section 7 is --latency 0.05 --wind-max 8 --gust-max 3 --noise-scale 2)
-    double wind_max_mps = 3.0;    // mean wind speed drawn in [0, wind_max], m/s
-    double gust_max_mps = 2.0;    // gust amplitude drawn in [0, gust_max], m/s
-    double noise_scale = 1.0;     // factor on the navigation noise levels (0.02 m, 0.05 m/s, ...)
-    // truth plant: latency compensation and robust margins sized for wind_max + gust_max (the
-    // population's worst wind, what a user knows; the run's own drag). Starts outside the
-    // margined filter's S_I are redrawn (counted in Summary::margin_redrawn).
-    bool margins = false;
+    Population population;        // truth plant
 };
 
-// The filter configuration of every run: the library defaults with the envelope fence
-// (cl_envelope_fence). Throws std::runtime_error if the library rejects it.
+// The filter configuration of the model plant's runs: the library defaults with the envelope
+// fence (cl_envelope_fence). Throws std::runtime_error if the library rejects it.
 imcbf_config_t run_config();
-// Throws std::invalid_argument ("--margins: only with --plant truth ...") for margins on the model plant.
-void require_truth_for_margins(Plant plant, bool margins);
-// The filter configuration of one run: run_config(), with the robust margins when spec.margins.on.
-// Throws std::invalid_argument for margins on the model plant.
+// The filter configuration of one run: run_config() on the model plant; on the truth plant
+// imcbf_airframe_config(spec.airframe) with the envelope fence. Throws std::runtime_error if the
+// library rejects it.
 imcbf_config_t run_config(const RunSpec& spec);
+// The truth plant's configuration of a population (the same for every run).
+imcbf_config_t population_config(const Population& pop);
 
 // h_I of a state under run_config() or under cfg (certified mode: the check of
 // imcbf_filter_evaluate); -1e30 if the library rejects the configuration or the state.
 double implicit_h(const imcbf_quad_state_t& x);
 double implicit_h(const imcbf_quad_state_t& x, const imcbf_config_t& cfg);
 
-// The sample of run `index`: a pure function of (opts, index). Initial states outside S_I are redrawn (at most 4096 draws; then the
-// last state is used and the run is counted in the summary as rejected: it claims nothing).
-// With opts.margins the start must also lie in the margined filter's S_I; if the first one does
-// not, it is redrawn from the run's stream (*redrawn true), the pilot and mismatch are kept.
-RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* in_si, bool* redrawn = nullptr);
+// The sample of run `index`: a pure function of (opts, index), whatever the shard or first_run.
+// Initial states outside S_I of the run's filter configuration are redrawn (at most 4096 draws;
+// then the last state is used and the run is counted in the summary as rejected: it claims nothing).
+RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* in_si);
 
 // Fly one run. Deterministic: the same spec gives the same result bit for bit.
 RunResult run(const RunSpec& spec);
@@ -135,13 +160,12 @@ struct Summary {
     uint64_t not_in_si = 0;        // runs whose sampler found no state in S_I (not counted as runs)
     uint64_t draws = 0;            // initial states drawn (acceptance = runs / draws)
     uint64_t step_errors = 0;
-    uint64_t margin_redrawn = 0;   // --margins: runs whose start was redrawn into the margined S_I
     double min_h = 1e30;
     uint64_t min_index = UINT64_MAX;  // run attaining min_h (lowest index on ties)
     std::array<uint64_t, IMCBF_STATUS_COUNT> status{};
 };
 
-// Runs index = rank, rank + size, ... < opts.runs. on_run is called after every run (progress,
+// Runs index = first_run + rank, first_run + rank + size, ... < first_run + runs. on_run is called after every run (progress,
 // reproducers).
 Summary run_shard(const Options& opts, int rank, int size,
                   const std::function<void(const RunSpec&, const RunResult&)>& on_run);
@@ -163,8 +187,7 @@ struct FalsifyOptions {
     double global_fraction = 0.7;  // share of the evaluations for GN_CRS2_LM, the rest LN_BOBYQA
     uint32_t segments = 8;         // stick segments of the attack
     double duration_s = 1.0;
-    double latency_s = 0.025;
-    bool margins = false;          // truth plant: as Options::margins (wind bound: the plant's wind)
+    Population population;         // truth plant: searched over (the filter gets its one configuration)
     std::function<void(long done, double best)> progress;
 };
 
@@ -176,7 +199,9 @@ struct FalsifyResult {
     RunResult worst_result;
 };
 
-// The attack of a parameter vector in [0, 1]^n, n = CL_STATE_UNITS + 4 segments.
+// The attack of a parameter vector in [0, 1]^n, n = attack_dimension(opts): CL_STATE_UNITS, then
+// 4 per stick segment, then (truth plant) kPopulationUnits of the population draw.
+unsigned attack_dimension(const FalsifyOptions& opts);
 RunSpec attack_spec(const FalsifyOptions& opts, const std::vector<double>& z);
 FalsifyResult falsify(const FalsifyOptions& opts);
 

@@ -46,9 +46,9 @@ int mpi_size()
 void merge_ranks(Summary& s)
 {
     if (mpi_size() <= 1) return;
-    constexpr size_t kN = 7;  // counts before the status histogram
+    constexpr size_t kN = 6;  // counts before the status histogram
     uint64_t counts[kN + IMCBF_STATUS_COUNT] = {s.runs, s.violating_runs, s.violation_samples, s.not_in_si, s.draws,
-                                                s.step_errors, s.margin_redrawn};
+                                                s.step_errors};
     for (size_t k = 0; k < IMCBF_STATUS_COUNT; ++k) counts[kN + k] = s.status[k];
     uint64_t sums[kN + IMCBF_STATUS_COUNT] = {};
     MPI_Allreduce(counts, sums, kN + IMCBF_STATUS_COUNT, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
@@ -64,7 +64,6 @@ void merge_ranks(Summary& s)
     s.not_in_si = sums[3];
     s.draws = sums[4];
     s.step_errors = sums[5];
-    s.margin_redrawn = sums[6];
     for (size_t k = 0; k < IMCBF_STATUS_COUNT; ++k) s.status[k] = sums[kN + k];
     s.min_h = min_h;
     s.min_index = index;

@@ -1,6 +1,7 @@
 // Falsification: NLopt minimises the closed-loop robustness min_t h(x(t)) over the initial state
-// (the 12 numbers of cl_state_from_unit) and a piecewise-constant stick attack (throttle and three
-// rates per segment), all scaled to [0, 1]. GN_CRS2_LM searches globally, LN_BOBYQA refines the
+// (the 12 numbers of cl_state_from_unit), a piecewise-constant stick attack (throttle and three
+// rates per segment) and, on the truth plant, the population draw (population_draw), all scaled to
+// [0, 1]. GN_CRS2_LM searches globally, LN_BOBYQA refines the
 // best point. Initial states outside S_I (h_I < 0: the filter claims nothing there) are
 // penalised, not projected: the objective is 50 m + |h_I|, above any robustness reachable in the
 // envelope box (at most 14.75 m, the half height), so the search is pushed back into S_I.
@@ -30,7 +31,7 @@ double objective(unsigned n, const double* z, double*, void* data)
     const RunSpec spec = attack_spec(*pb->opts, std::vector<double>(z, z + n));
     ++res.evaluations;
     double value;
-    const double hI = implicit_h(spec.initial, run_config(spec));  // the margined S_I with --margins
+    const double hI = implicit_h(spec.initial, run_config(spec));
     if (!(hI >= 0.0)) {
         ++res.infeasible;
         value = kPenalty + std::fmin(std::fabs(hI), 1e3);
@@ -71,6 +72,11 @@ void optimise(nlopt::algorithm alg, unsigned dim, long maxeval, Problem& pb, std
 
 }  // namespace
 
+unsigned attack_dimension(const FalsifyOptions& opts)
+{
+    return CL_STATE_UNITS + 4U * opts.segments + (opts.plant == Plant::Truth ? kPopulationUnits : 0U);
+}
+
 RunSpec attack_spec(const FalsifyOptions& opts, const std::vector<double>& z)
 {
     RunSpec s;
@@ -96,21 +102,12 @@ RunSpec attack_spec(const FalsifyOptions& opts, const std::vector<double>& z)
         s.pilot.segments.push_back(in);
     }
     if (opts.plant == Plant::Truth) {
-        // the --disturbed plant of `imcbf sim`: drag, wind with gusts, latency, noise
-        Mismatch& m = s.mismatch;
-        m.drag_linear_per_s = 0.05;
-        m.drag_quadratic_per_m = 0.01;
-        m.wind_mps = {2.0, 1.0, 0.0};
-        m.gust_amplitude_mps = 1.5;
-        m.latency_s = opts.latency_s;
-        m.noise_position_m = 0.02;
-        m.noise_velocity_mps = 0.05;
-        m.noise_attitude_rad = 0.005;
-        m.noise_rate_radps = 0.02;
-        m.nav_seed = opts.seed;
-        // --margins: add_robust_margins with its default wind bound, this plant's |wind| + gust
-        s.margins.on = opts.margins;
-        s.margins.wind_bound_mps = std::hypot(m.wind_mps[0], m.wind_mps[1], m.wind_mps[2]) + m.gust_amplitude_mps;
+        // the plant: a point of the population (searched over); the filter: its one configuration
+        const unsigned off = CL_STATE_UNITS + 4U * opts.segments;
+        double u[kPopulationUnits];
+        for (unsigned i = 0; i < kPopulationUnits; ++i) u[i] = std::fmin(1.0, std::fmax(0.0, z.at(off + i)));
+        s.mismatch = population_draw(opts.population, u, opts.seed);
+        s.airframe = opts.population.airframe();
     }
     return s;
 }
@@ -119,10 +116,10 @@ FalsifyResult falsify(const FalsifyOptions& opts)
 {
     if (opts.segments < 1U || opts.segments > 64U) throw std::invalid_argument("falsify: segments must be in [1, 64]");
     if (opts.evaluations < 1) throw std::invalid_argument("falsify: evaluations must be >= 1");
-    require_truth_for_margins(opts.plant, opts.margins);
+    if (opts.plant == Plant::Truth) opts.population.validate();
     FalsifyResult res;
     Problem pb{&opts, &res, {}};
-    const unsigned dim = CL_STATE_UNITS + 4U * opts.segments;
+    const unsigned dim = attack_dimension(opts);
     // start: mid-box, level, at rest, hover-ish sticks (in S_I)
     std::vector<double> z(dim, 0.5);
     z[4] = 0.0;

@@ -115,12 +115,8 @@ int run_campaign(const CampaignArgs& a)
               {"seed", a.opts.seed},
               {"plant", campaign::plant_name(a.opts.plant)},
               {"duration_s", a.opts.duration_s},
-              {"latency_s", a.opts.plant == campaign::Plant::Truth ? json(a.opts.latency_s) : json(nullptr)},
-              {"wind_max_mps", a.opts.plant == campaign::Plant::Truth ? json(a.opts.wind_max_mps) : json(nullptr)},
-              {"gust_max_mps", a.opts.plant == campaign::Plant::Truth ? json(a.opts.gust_max_mps) : json(nullptr)},
-              {"noise_scale", a.opts.plant == campaign::Plant::Truth ? json(a.opts.noise_scale) : json(nullptr)},
-              {"margins", a.opts.margins},
-              {"margin_redrawn", s.margin_redrawn},
+              {"first_run", a.opts.first_run},
+              {"population", a.opts.plant == campaign::Plant::Truth ? campaign::population_json(a.opts.population) : json(nullptr)},
               {"ranks", size},
               {"wall_time_s", wall},
               {"runs_per_s", rps},
@@ -128,9 +124,9 @@ int run_campaign(const CampaignArgs& a)
               {"rank0_runs", local_runs},
               {"worst_case_file", worst_file.empty() ? json(nullptr) : json(worst_file)},
               {"reproducer_dir", a.reproducer_dir.empty() ? json(nullptr) : json(a.reproducer_dir)}};
-    std::printf("campaign %s%s: %llu runs (seed %llu, %d rank%s), violations %llu, min robustness %.6f m (run %lld), "
+    std::printf("campaign %s: %llu runs (seed %llu, %d rank%s), violations %llu, min robustness %.6f m (run %lld), "
                 "%.0f runs/s (%.0f per rank), %.1f s\n",
-                campaign::plant_name(a.opts.plant), a.opts.margins ? " --margins" : "", static_cast<unsigned long long>(s.runs),
+                campaign::plant_name(a.opts.plant), static_cast<unsigned long long>(s.runs),
                 static_cast<unsigned long long>(a.opts.seed), size, size == 1 ? "" : "s",
                 static_cast<unsigned long long>(s.violating_runs), s.min_h,
                 s.min_index == UINT64_MAX ? -1LL : static_cast<long long>(s.min_index), rps, rps / size, wall);
@@ -162,7 +158,7 @@ int run_falsify(FalsifyArgs a)
                     {"min_robustness_m", found ? json(r.min_robustness_m) : json(nullptr)},
                     {"worst_case_file", (!a.worst_out.empty() && found) ? json(a.worst_out) : json(nullptr)},
                     {"plant", campaign::plant_name(a.opts.plant)},
-                    {"margins", a.opts.margins},
+                    {"population", a.opts.plant == campaign::Plant::Truth ? campaign::population_json(a.opts.population) : json(nullptr)},
                     {"seed", a.opts.seed},
                     {"segments", a.opts.segments},
                     {"duration_s", a.opts.duration_s},
@@ -170,8 +166,8 @@ int run_falsify(FalsifyArgs a)
                     {"global_fraction", a.opts.global_fraction},
                     {"wall_time_s", wall},
                     {"evaluations_per_s", wall > 0 ? static_cast<double>(r.evaluations) / wall : 0.0}};
-    std::printf("falsify %s%s: %ld evaluations (%ld with h_I < 0, penalised), min robustness %.6f m, %.1f s\n",
-                campaign::plant_name(a.opts.plant), a.opts.margins ? " --margins" : "", r.evaluations, r.infeasible, found ? r.min_robustness_m : std::nan(""),
+    std::printf("falsify %s: %ld evaluations (%ld with h_I < 0, penalised), min robustness %.6f m, %.1f s\n",
+                campaign::plant_name(a.opts.plant), r.evaluations, r.infeasible, found ? r.min_robustness_m : std::nan(""),
                 wall);
     std::fflush(stdout);
     if (!a.json_out.empty()) {
@@ -198,7 +194,7 @@ int run_replay(const std::string& path, const std::string& json_out)
     const bool same = recorded && f.at("min_robustness_m").get<double>() == r.min_h;
     const json j = {{"replay", path},
                     {"plant", campaign::plant_name(spec.plant)},
-                    {"margins", spec.margins.on},
+                    {"airframe", spec.plant == campaign::Plant::Truth},
                     {"seed", spec.seed},
                     {"index", spec.index},
                     {"min_robustness_m", r.min_h},

@@ -5,11 +5,14 @@
 //   imcbf compare pendulum|quadrotor [--json F] [--plot F.png]   (the paper's Fig. 4; plot: pendulum)
 //   imcbf scenarios
 //   imcbf sim --replay FILE [--json F]   (rerun a campaign/falsify reproducer exactly)
-//   [mpirun -np N] imcbf campaign [--plant model|truth] [--runs N] [--seed S] [--duration T] [--json F]
-//                  [--reproducers DIR] [--worst FILE] [--margins] [--latency S] [--wind-max W]
-//                  [--gust-max G] [--noise-scale K]
+//   [mpirun -np N] imcbf campaign [--plant model|truth] [--runs N] [--first-run K] [--seed S] [--duration T]
+//                  [--json F] [--reproducers DIR] [--worst FILE] [population options]
 //   imcbf falsify [--plant model|truth] [--evaluations N] [--seed S] [--segments K] [--json F] [--worst FILE]
-//                 [--margins]
+//                 [population options]
+//   population options (truth plant; campaign.hpp Population): --latency --latency-offset
+//     --latency-jitter --wind-max --gust-max --drag-linear-max --drag-quadratic-max --rate-lag-min
+//     --rate-lag-max --thrust-error --noise-scale. The filter gets the one configuration derived
+//     from the population's bounds (imcbf_airframe_config).
 // Exit codes: 0 success, 1 the run crossed the fence (sim) or a state was overstated
 // (accuracy), 2 bad usage or bad input file.
 #include <CLI/CLI.hpp>
@@ -97,11 +100,19 @@ json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_
         st[imcbf_status_message(static_cast<imcbf_status_t>(k))] = r.status_count[k];
     }
     j["status_counts"] = st;
-    // issue 9: the robust margins the filter used and what the monitor saw
+    // the robust margins the filter used (its uncertainty model and the derived tube) and what
+    // the monitor saw
+    imcbf_robust_tube_t tube{};
+    (void)imcbf_robust_tube_derive(&sc.filter.model, &sc.filter.backup, &sc.filter.settings, &tube);
     j["robust"] = {{"latency_compensation_s", sc.robust.compensate_latency ? sc.robust.nav_delay_s : 0.0},
                    {"position_uncertainty_m", sc.filter.settings.position_uncertainty},
                    {"velocity_uncertainty_mps", sc.filter.settings.velocity_uncertainty},
                    {"model_error_accel_mps2", sc.filter.settings.model_error_accel},
+                   {"latency_uncertainty_s", sc.filter.settings.latency_uncertainty_s},
+                   {"tube_position_m", tube.position_m},
+                   {"tube_velocity_mps", tube.velocity_mps},
+                   {"tube_accel_mps2", tube.accel_mps2},
+                   {"tube_attitude_rad", tube.attitude_rad},
                    {"monitor_comparisons", r.monitor_comparisons},
                    {"monitor_exceedances", r.monitor_exceedances},
                    {"monitor_accel_flags", r.monitor_accel_flags},
@@ -109,6 +120,15 @@ json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_
                    {"monitor_velocity_error_max_mps", r.monitor_velocity_error_max_mps},
                    {"monitor_accel_residual_max_mps2", r.monitor_accel_residual_max_mps2}};
     return j;
+}
+
+// --margins: the filter and the latency compensation of the default airframe (imcbf_airframe.h).
+void apply_default_airframe(truth::Scenario& sc)
+{
+    imcbf_airframe_t af;
+    imcbf_default_airframe(&af);
+    truth::apply_airframe(sc, af);
+    sc.name += "+margins";
 }
 
 int run_plot(const std::string& csv, const std::string& png, const std::string& title)
@@ -133,7 +153,7 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
     for (const std::string name : {"paper-horizontal", "paper-freefall", "horizontal-150"}) {
         truth::Scenario sc = truth::builtin_scenario(name);
         if (disturbed) truth::add_disturbances(sc);
-        if (margins) truth::add_robust_margins(sc);
+        if (margins) apply_default_airframe(sc);
         if (tty) std::cerr << "imcbf paper: " << sc.name << "...\n";
         const auto t0 = std::chrono::steady_clock::now();
         truth::SimResult r = truth::simulate(sc, true);
@@ -234,16 +254,28 @@ int main(int argc, char** argv)
     auto* cam = app.add_subcommand("campaign", "invariance campaign: seeded runs over the envelope (mpirun -np N shards them)");
     cam->add_option("--plant", plant, "model (the filter's own model) or truth (SUNDIALS plant with mismatch)")
         ->check(CLI::IsMember({"model", "truth"}));
-    cam->add_option("--runs", camp.opts.runs, "number of runs (run indices 0..N-1)")->check(CLI::Range(1.0, 1e12));
+    cam->add_option("--runs", camp.opts.runs, "number of runs (run indices K..K+N-1, K of --first-run)")->check(CLI::Range(1.0, 1e12));
+    cam->add_option("--first-run", camp.opts.first_run,
+                    "index of the first run (shards by run-index range merge exactly: a run is a pure function of seed and index)")
+        ->check(CLI::Range(0.0, 1e15));
     cam->add_option("--seed", camp.opts.seed, "campaign seed");
     cam->add_option("--duration", camp.opts.duration_s, "flight per run, s")->check(CLI::Range(0.0025, 60.0));
-    cam->add_option("--latency", camp.opts.latency_s, "truth plant: navigation latency, s")->check(CLI::Range(0.0, 0.1));
-    cam->add_option("--wind-max", camp.opts.wind_max_mps, "truth plant: mean wind drawn up to this, m/s")->check(CLI::Range(0.0, 30.0));
-    cam->add_option("--gust-max", camp.opts.gust_max_mps, "truth plant: gust amplitude drawn up to this, m/s")->check(CLI::Range(0.0, 30.0));
-    cam->add_option("--noise-scale", camp.opts.noise_scale, "truth plant: factor on the navigation noise levels")->check(CLI::Range(0.0, 10.0));
-    cam->add_flag("--margins", camp.opts.margins,
-                  "truth plant: latency compensation and the recommended robust margins (as sim --margins), sized for "
-                  "wind-max + gust-max");
+    auto population_options = [](CLI::App* sub, campaign::Population& pop) {
+        sub->add_option("--latency", pop.latency_s, "truth plant: nominal navigation latency, s")->check(CLI::Range(0.0, 0.1));
+        sub->add_option("--latency-offset", pop.latency_offset_max_s, "truth plant: a run's mean latency within nominal +- this, s")
+            ->check(CLI::Range(0.0, 0.05));
+        sub->add_option("--latency-jitter", pop.latency_jitter_max_s, "truth plant: jitter amplitude drawn up to this, s")
+            ->check(CLI::Range(0.0, 0.05));
+        sub->add_option("--wind-max", pop.wind_max_mps, "truth plant: mean wind drawn up to this, m/s")->check(CLI::Range(0.0, 30.0));
+        sub->add_option("--gust-max", pop.gust_max_mps, "truth plant: gust amplitude drawn up to this, m/s")->check(CLI::Range(0.0, 30.0));
+        sub->add_option("--drag-linear-max", pop.drag_linear_max, "truth plant: k1 drawn up to this, 1/s")->check(CLI::Range(0.0, 10.0));
+        sub->add_option("--drag-quadratic-max", pop.drag_quadratic_max, "truth plant: k2 drawn up to this, 1/m")->check(CLI::Range(0.0, 1.0));
+        sub->add_option("--rate-lag-min", pop.rate_lag_min, "truth plant: rate lag C drawn from this, 1/s")->check(CLI::Range(0.1, 1000.0));
+        sub->add_option("--rate-lag-max", pop.rate_lag_max, "truth plant: ... up to this, 1/s")->check(CLI::Range(0.1, 1000.0));
+        sub->add_option("--thrust-error", pop.thrust_error_max, "truth plant: thrust scale drawn in 1 +- this")->check(CLI::Range(0.0, 0.49));
+        sub->add_option("--noise-scale", pop.noise_scale, "truth plant: factor on the navigation noise levels")->check(CLI::Range(0.0, 10.0));
+    };
+    population_options(cam, camp.opts.population);
     cam->add_option("--json", camp.json_out, "write the merged summary as JSON");
     cam->add_option("--reproducers", camp.reproducer_dir, "write each violating run as a reproducer into DIR");
     cam->add_option("--max-reproducers", camp.max_reproducers, "at most this many reproducers per rank")->check(CLI::NonNegativeNumber);
@@ -257,8 +289,7 @@ int main(int argc, char** argv)
     fz->add_option("--seed", fal.opts.seed, "seed of NLopt's random search");
     fz->add_option("--segments", fal.opts.segments, "stick segments of the attack")->check(CLI::Range(1, 64));
     fz->add_option("--duration", fal.opts.duration_s, "flight per evaluation, s")->check(CLI::Range(0.0025, 60.0));
-    fz->add_option("--latency", fal.opts.latency_s, "truth plant: navigation latency, s")->check(CLI::Range(0.0, 0.1));
-    fz->add_flag("--margins", fal.opts.margins, "truth plant: latency compensation and the recommended robust margins (as sim --margins)");
+    population_options(fz, fal.opts.population);
     fz->add_option("--json", fal.json_out, "write the result as JSON");
     fz->add_option("--worst", fal.worst_out, "write the worst case as a reproducer (worst_case_file)");
     fz->add_flag("--progress,!--no-progress", fal.progress, "progress bar on stderr (default: when stderr is a terminal)");
@@ -295,7 +326,7 @@ int main(int argc, char** argv)
             if (scenario.empty()) throw std::invalid_argument("sim: give a scenario or --replay FILE");
             truth::Scenario sc = cli::resolve_scenario(scenario);
             if (disturbed) truth::add_disturbances(sc);
-            if (margins) truth::add_robust_margins(sc);
+            if (margins) apply_default_airframe(sc);
             if (beta > 0.0) sc.filter.settings.beta = static_cast<imcbf_real_t>(beta);
             if (!mode.empty()) sc.filter.settings.mode = (mode == "paper") ? IMCBF_MODE_PAPER : IMCBF_MODE_CERTIFIED;
             const auto t0 = std::chrono::steady_clock::now();

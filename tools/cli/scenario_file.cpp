@@ -78,7 +78,7 @@ truth::Scenario load_scenario_file(const std::string& path)
     } catch (const json::parse_error& e) {
         throw ScenarioError(path + ": not valid JSON: " + e.what());
     }
-    only_keys(c, j, "top level", {"name", "base", "duration_s", "fence", "initial", "pilot", "plant", "navigation", "filter", "backup"});
+    only_keys(c, j, "top level", {"name", "base", "duration_s", "fence", "initial", "pilot", "plant", "navigation", "airframe", "filter", "backup"});
     if (!j.contains("name")) c.fail("top level", "missing required field 'name'");
     truth::Scenario sc = truth::builtin_scenario(j.contains("base") ? text(c, j["base"], "base") : "paper-freefall");
     sc.name = text(c, j["name"], "name");
@@ -190,6 +190,21 @@ truth::Scenario load_scenario_file(const std::string& path)
         if (n.contains("noise_rate_radps")) sc.nav.noise_rate_radps = nonnegative(c, n["noise_rate_radps"], "navigation.noise_rate_radps");
         if (n.contains("seed")) sc.nav.seed = static_cast<uint64_t>(nonnegative(c, n["seed"], "navigation.seed"));
     }
+    if (j.contains("airframe")) {
+        // the whole filter configuration and the latency compensation from imcbf_airframe_config;
+        // "filter" and "backup" below still override single settings
+        const json& a = j["airframe"];
+        std::set<std::string> keys;
+        for (const auto& [name, field] : truth::airframe_fields()) keys.emplace(name);
+        only_keys(c, a, "airframe", keys);
+        imcbf_airframe_t af;
+        imcbf_default_airframe(&af);
+        for (const auto& [name, field] : truth::airframe_fields()) {
+            if (a.contains(name)) af.*field = static_cast<imcbf_real_t>(nonnegative(c, a[name], std::string("airframe.") + name));
+        }
+        if (imcbf_airframe_validate(&af) != IMCBF_OK) c.fail("airframe", "out of the ranges of imcbf_airframe.h");
+        truth::apply_airframe(sc, af);
+    }
     if (j.contains("filter")) {
         const json& f = j["filter"];
         imcbf_settings_t& s = sc.filter.settings;
@@ -220,7 +235,7 @@ truth::Scenario load_scenario_file(const std::string& path)
         if (f.contains("step_dt_s")) s.step_dt = static_cast<imcbf_real_t>(positive(c, f["step_dt_s"], "filter.step_dt_s"));
         if (f.contains("beta")) s.beta = static_cast<imcbf_real_t>(positive(c, f["beta"], "filter.beta"));
         if (f.contains("integration_margin_m")) s.integration_margin = static_cast<imcbf_real_t>(nonnegative(c, f["integration_margin_m"], "filter.integration_margin_m"));
-        // issue 9: robust margins and latency compensation
+        // robust margins and latency compensation
         if (f.contains("position_uncertainty_m")) s.position_uncertainty = static_cast<imcbf_real_t>(nonnegative(c, f["position_uncertainty_m"], "filter.position_uncertainty_m"));
         if (f.contains("velocity_uncertainty_mps")) s.velocity_uncertainty = static_cast<imcbf_real_t>(nonnegative(c, f["velocity_uncertainty_mps"], "filter.velocity_uncertainty_mps"));
         if (f.contains("model_error_accel_mps2")) s.model_error_accel = static_cast<imcbf_real_t>(nonnegative(c, f["model_error_accel_mps2"], "filter.model_error_accel_mps2"));

@@ -19,7 +19,15 @@
 //   "filter": {"mode": "certified|paper", "regulation": "exp|exp-vperp", "integrator": "euler|rk4|lag-exact", "steps": 114,
 //              "fine_steps": 20, "fine_step_dt_s": 0.01, "step_dt_s": 0.03, "beta": 2,
 //              "integration_margin_m": 0.02, "position_uncertainty_m": 0, "velocity_uncertainty_mps": 0,
-//              "model_error_accel_mps2": 0, "latency_compensation_s": 0},   (the last four: issue 9)
+//              "model_error_accel_mps2": 0, "latency_compensation_s": 0},
+//   "airframe": {"latency_s": 0.025, "latency_bound_s": 0.0025, "drag_linear_max": 0.06,
+//                "drag_quadratic_max": 0.012, "wind_max_mps": 5, "position_3sigma_m": 0.06,
+//                "velocity_3sigma_mps": 0.15, "attitude_3sigma_rad": 0.015, "rate_3sigma_radps": 0.06,
+//                "thrust_error": 0.05, "rate_lag_min": 45, "rate_lag_max": 55, "speed_max_mps": 45},
+//              (imcbf_airframe_t, units in imcbf_airframe.h; missing fields: imcbf_default_airframe.
+//               The filter configuration and the latency compensation are derived from it by
+//               imcbf_airframe_config, the fence kept; "filter" and "backup" then override single
+//               settings)
 //   "backup": {"velocity_gain_per_s": 4, "attitude_gain": 12, "tilt_max_deg": 85, "push_distance_m": 1,
 //              "push_gain_per_s": 1, "push_speed_max_mps": 1, "eps_mps": 0.1, "backup_set_weight_s": 50}
 // }

@@ -60,7 +60,7 @@ PlantParams PlantParams::from_model(const imcbf_quad_model_t& m)
 double PlantParams::thrust(double throttle) const
 {
     const double t = std::clamp(throttle, throttle_min, throttle_max);
-    return thrust_coeff[0] + t * (thrust_coeff[1] + t * thrust_coeff[2]);
+    return thrust_scale * (thrust_coeff[0] + t * (thrust_coeff[1] + t * thrust_coeff[2]));
 }
 
 Eigen::Vector3d PlantParams::wind_at(double t) const

@@ -36,6 +36,7 @@ struct PlantParams {
     std::array<double, 3> thrust_coeff{};     // a_T(t) = c0 + c1 t + c2 t^2, m/s^2
     double gravity = 9.81;                    // m/s^2
     double throttle_min = 0.0, throttle_max = 1.0;
+    double thrust_scale = 1.0;                // true thrust / model's a_T (thrust-curve mismatch), 1
     double motor_lag_s = 0.0;                 // thrust first-order lag time constant, s (0: none)
     double drag_linear = 0.0;                 // a_drag = -k1 v_air, 1/s
     double drag_quadratic = 0.0;              // a_drag = -k2 |v_air| v_air, 1/m

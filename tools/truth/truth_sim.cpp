@@ -14,9 +14,6 @@ namespace imcbf::truth {
 
 namespace {
 
-// Issue 9: the estimation bounds the margins assume: 3 sigma of the navigation noise per axis.
-constexpr double ROBUST_NOISE_SIGMAS = 3.0;
-
 std::vector<imcbf_real_t> plan_storage(IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS));
 
 Scenario horizontal(const std::string& name, double x0, double v_target)
@@ -167,22 +164,35 @@ void add_disturbances(Scenario& sc)
     sc.name += "+disturbed";
 }
 
-double robust_drag_bound(const PlantParams& plant, double wind_bound_mps, double push_speed_mps)
+void apply_airframe(Scenario& sc, const imcbf_airframe_t& af)
 {
-    const double w = wind_bound_mps + push_speed_mps;
-    return plant.drag_linear * w + plant.drag_quadratic * w * w;
+    const imcbf_fence_t fence = sc.filter.fence;
+    imcbf_real_t nav_delay = 0;
+    const imcbf_error_t err = imcbf_airframe_config(&af, &sc.filter, &nav_delay);
+    if (err != IMCBF_OK) throw std::invalid_argument(std::string("airframe rejected: ") + imcbf_error_message(err));
+    sc.filter.fence = fence;
+    sc.robust.compensate_latency = true;
+    sc.robust.nav_delay_s = static_cast<double>(nav_delay);
 }
 
-void add_robust_margins(Scenario& sc, double wind_bound_mps)
+const std::array<AirframeField, 13>& airframe_fields()
 {
-    sc.robust.compensate_latency = true;
-    sc.robust.nav_delay_s = sc.nav.latency_s;
-    const double wind = wind_bound_mps >= 0.0 ? wind_bound_mps : sc.plant.wind.norm() + sc.plant.gust_amplitude;
-    imcbf_settings_t& s = sc.filter.settings;
-    s.position_uncertainty = static_cast<imcbf_real_t>(ROBUST_NOISE_SIGMAS * sc.nav.noise_position_m);
-    s.velocity_uncertainty = static_cast<imcbf_real_t>(ROBUST_NOISE_SIGMAS * sc.nav.noise_velocity_mps);
-    s.model_error_accel = static_cast<imcbf_real_t>(robust_drag_bound(sc.plant, wind, sc.filter.backup.push_speed_max));
-    sc.name += "+margins";
+    static const std::array<AirframeField, 13> f{{
+        {"latency_s", &imcbf_airframe_t::latency_s},
+        {"latency_bound_s", &imcbf_airframe_t::latency_bound_s},
+        {"drag_linear_max", &imcbf_airframe_t::drag_linear_max},
+        {"drag_quadratic_max", &imcbf_airframe_t::drag_quadratic_max},
+        {"wind_max_mps", &imcbf_airframe_t::wind_max_mps},
+        {"position_3sigma_m", &imcbf_airframe_t::position_3sigma_m},
+        {"velocity_3sigma_mps", &imcbf_airframe_t::velocity_3sigma_mps},
+        {"attitude_3sigma_rad", &imcbf_airframe_t::attitude_3sigma_rad},
+        {"rate_3sigma_radps", &imcbf_airframe_t::rate_3sigma_radps},
+        {"thrust_error", &imcbf_airframe_t::thrust_error},
+        {"rate_lag_min", &imcbf_airframe_t::rate_lag_min},
+        {"rate_lag_max", &imcbf_airframe_t::rate_lag_max},
+        {"speed_max_mps", &imcbf_airframe_t::speed_max_mps},
+    }};
+    return f;
 }
 
 SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* external)
@@ -195,7 +205,7 @@ SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* exte
     }
     const double dt = sc.filter.settings.control_period;
     const long n_steps = std::lround(sc.duration_s / dt);
-    // issue 9: latency compensation and the monitor
+    // latency compensation and the monitor
     imcbf_latency_t latency;
     imcbf_monitor_t monitor;
     if (imcbf_latency_init(&latency, static_cast<imcbf_real_t>(sc.robust.compensate_latency ? sc.robust.nav_delay_s : 0.0),
@@ -222,8 +232,9 @@ SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* exte
 
     std::mt19937_64 rng(sc.nav.seed);
     std::normal_distribution<double> gauss(0.0, 1.0);
-    const int delay_ticks = static_cast<int>(std::floor(sc.nav.latency_s / dt));
-    const double delay_frac = sc.nav.latency_s / dt - delay_ticks;
+    const double max_delay = std::clamp(sc.nav.latency_s + std::abs(sc.nav.latency_jitter_s), 0.0, 0.1);
+    const size_t history_len = static_cast<size_t>(std::floor(max_delay / dt)) + 2U;
+    std::uniform_real_distribution<double> jitter(-1.0, 1.0);
     std::deque<State> history;  // true states at past ticks, newest at the back
 
     SimResult res;
@@ -232,8 +243,14 @@ SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* exte
     for (long k = 0; k < n_steps; ++k) {
         const double t = k * dt;
         history.push_back(x);
-        if (history.size() > static_cast<size_t>(delay_ticks + 2)) history.pop_front();
-        // navigation: the state latency_s ago (linear/slerp between ticks), plus noise
+        if (history.size() > history_len) history.pop_front();
+        // navigation: the state latency ago (linear/slerp between ticks), plus noise; the jitter
+        // is drawn only when it is on, so a run without it keeps its noise sequence
+        const double nav_latency = (sc.nav.latency_jitter_s > 0.0)
+                                   ? std::clamp(sc.nav.latency_s + sc.nav.latency_jitter_s * jitter(rng), 0.0, 0.1)
+                                   : sc.nav.latency_s;
+        const int delay_ticks = static_cast<int>(std::floor(nav_latency / dt));
+        const double delay_frac = nav_latency / dt - delay_ticks;
         State nav;
         {
             const long hn = static_cast<long>(history.size());

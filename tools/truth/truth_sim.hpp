@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "imcbf/imcbf.h"
@@ -27,6 +28,7 @@ struct PilotSpec {
 
 struct NavSpec {
     double latency_s = 0.0;        // delay of the navigation solution, s (0..0.1)
+    double latency_jitter_s = 0.0; // each step's delay is latency_s + U(-jitter, jitter), clamped to [0, 0.1]
     double noise_position_m = 0.0; // 1-sigma, per axis
     double noise_velocity_mps = 0.0;
     double noise_attitude_rad = 0.0;
@@ -34,8 +36,8 @@ struct NavSpec {
     uint64_t seed = 1;
 };
 
-// Issue 9, on the filter's side of the link: latency compensation (imcbf_latency.h) of the
-// navigation state before the filter step, with the inputs already sent.
+// On the filter's side of the link: latency compensation (imcbf_latency.h) of the navigation
+// state before the filter step, with the inputs already sent.
 struct RobustSpec {
     bool compensate_latency = false;
     double nav_delay_s = IMCBF_LATENCY_DEFAULT_NAV_DELAY_S;  // delay the compensation assumes, s
@@ -51,7 +53,7 @@ struct Scenario {
     double duration_s = 10.0;
     double rtol = 1e-8;           // CVODE relative tolerance (absolute 1e-9)
     int samples_per_step = 4;     // plant samples per control period for the fence checks
-    RobustSpec robust;            // issue 9: latency compensation (the margins are in filter.settings)
+    RobustSpec robust;            // latency compensation (the margins are in filter.settings)
 };
 
 struct Record {
@@ -80,7 +82,7 @@ struct SimResult {
     State final_state;
     long step_errors = 0;
     long status_count[IMCBF_STATUS_COUNT] = {};
-    // issue 9: the online monitor (imcbf_monitor.h) on the state given to the filter
+    // the online monitor (imcbf_monitor.h) on the state given to the filter
     long monitor_comparisons = 0;
     long monitor_exceedances = 0;            // steps with any monitor flag
     long monitor_accel_flags = 0;            // steps with IMCBF_MONITOR_ACCELERATION
@@ -96,15 +98,15 @@ Scenario builtin_scenario(const std::string& name);
 std::vector<std::string> builtin_names();
 // Drag, 25 ms latency and navigation noise (the --disturbed variant of a scenario).
 void add_disturbances(Scenario& sc);
-// Issue 9: latency compensation over sc.nav.latency_s and the recommended robust margins
-// (derivation in proofs/theory.md section 7): e_p, e_v = 3 sigma of the navigation noise of sc.nav,
-// d_max = robust_drag_bound(plant, wind bound, backup push-off speed). The wind bound defaults to
-// |mean wind| + gust amplitude of sc.plant.
-void add_robust_margins(Scenario& sc, double wind_bound_mps = -1.0);
-// The h-lowering part of the drag a_d = -k1 v_air - k2 |v_air| v_air: it pushes toward a face only
-// when the air-relative velocity points away from it, i.e. in the phases of a backup flow after the
-// stop (push-off at <= push_speed, hover), where |v_air| <= wind + push_speed. m/s^2.
-double robust_drag_bound(const PlantParams& plant, double wind_bound_mps, double push_speed_mps);
+// The filter configuration derived from an airframe by imcbf_airframe_config (the scenario's
+// fence kept) and latency compensation over the airframe's nominal latency: the one way a
+// scenario, `imcbf sim --margins` (the default airframe) and the campaigns configure the robust
+// layer. Throws std::invalid_argument if the library rejects the airframe.
+void apply_airframe(Scenario& sc, const imcbf_airframe_t& af);
+// The fields of imcbf_airframe_t by their JSON names (scenario files, reproducers): the C field
+// names; units as documented in imcbf_airframe.h.
+using AirframeField = std::pair<const char*, imcbf_real_t imcbf_airframe_t::*>;
+const std::array<AirframeField, 13>& airframe_fields();
 
 // A replacement for the library's filter (the CBF-QP baseline of `imcbf compare`): the applied
 // input from the navigation state and the pilot's input.

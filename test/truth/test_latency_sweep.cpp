@@ -1,0 +1,82 @@
+// The latency sweep: the filter is configured ONCE, for a latency of 12.5 +- 12.5 ms (the default
+// airframe otherwise, imcbf_airframe_config, latency compensation over 12.5 ms), and flown on the
+// disturbed truth plant (drag, wind and gusts, navigation noise) whose true latency is 0, 2.5, 5,
+// 10 and 25 ms, by aggressive pilots (full authority toward six faces and two diagonals) and
+// random pilots (eight seeds), in the campaign's envelope box. Gate: no crossing at any latency.
+// Printed per latency: runs, crossing runs, min h, and the share of periods in full backup (how
+// much authority the configuration leaves the pilot).
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "closedloop.h"
+#include "truth_sim.hpp"
+
+using namespace imcbf::truth;
+
+namespace {
+
+Scenario base(double true_latency_s)
+{
+    Scenario sc;
+    sc.name = "latency-sweep";
+    imcbf_default_config(&sc.filter);
+    if (cl_envelope_fence(&sc.filter.fence) != IMCBF_OK) throw std::runtime_error("envelope fence rejected");
+    imcbf_airframe_t af;
+    imcbf_default_airframe(&af);
+    af.latency_s = 0.0125;
+    af.latency_bound_s = 0.0125;
+    apply_airframe(sc, af);
+    sc.plant = PlantParams::from_model(sc.filter.model);
+    add_disturbances(sc);           // drag, wind, gusts, 25 ms latency, noise
+    sc.nav.latency_s = true_latency_s;
+    sc.initial.p = Eigen::Vector3d(0.0, 0.0, 15.0);
+    sc.duration_s = 8.0;
+    return sc;
+}
+
+}  // namespace
+
+int main()
+{
+    const std::vector<double> latencies = {0.0, 0.0025, 0.005, 0.010, 0.025};
+    const std::vector<Eigen::Vector3d> directions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1},
+                                                     {0, 0, -1}, {1, 1, 0}, {1, 0, -1}};
+    long total_crossing = 0;
+    std::printf("%-12s %6s %10s %12s %14s\n", "latency ms", "runs", "crossing", "min h m", "backup share");
+    for (const double lat : latencies) {
+        long runs = 0, crossing = 0, backup = 0, steps = 0;
+        double min_h = 1e30;
+        auto fly = [&](Scenario sc) {
+            const SimResult r = simulate(sc, false);
+            ++runs;
+            crossing += (r.violations > 0) ? 1 : 0;
+            min_h = std::min(min_h, r.min_distance_m);
+            backup += r.status_count[IMCBF_STATUS_BACKUP];
+            for (long c : r.status_count) steps += c;
+            if (r.step_errors != 0) {
+                std::printf("  step errors in a run: %ld\n", r.step_errors);
+                ++crossing;
+            }
+        };
+        for (const auto& d : directions) {
+            Scenario sc = base(lat);
+            sc.pilot.kind = PilotKind::Velocity;  // the scenario files' "aggressive" pilot
+            sc.pilot.target_velocity = 100.0 * d.normalized();
+            sc.pilot.tilt_max_rad = 85.0 * M_PI / 180.0;
+            fly(sc);
+        }
+        for (uint64_t seed = 1; seed <= 8; ++seed) {
+            Scenario sc = base(lat);
+            sc.pilot.kind = PilotKind::Random;
+            sc.pilot.seed = seed;
+            sc.nav.seed = seed;
+            fly(sc);
+        }
+        std::printf("%-12.1f %6ld %10ld %12.4f %13.1f%%\n", 1e3 * lat, runs, crossing, min_h,
+                    steps > 0 ? 100.0 * static_cast<double>(backup) / static_cast<double>(steps) : 0.0);
+        total_crossing += crossing;
+    }
+    std::printf("latency sweep (filter for 12.5 +- 12.5 ms): %ld crossing runs in total\n", total_crossing);
+    return total_crossing == 0 ? 0 : 1;
+}
