@@ -24,28 +24,23 @@ void imcbf_default_airframe(imcbf_airframe_t *af)
     }
 }
 
-static uint32_t in_range(imcbf_real_t x, imcbf_real_t lo, imcbf_real_t hi)
-{
-    return ((imcbf_is_finite(x) != 0U) && (x >= lo) && (x <= hi)) ? 1U : 0U;
-}
-
 imcbf_error_t imcbf_airframe_validate(const imcbf_airframe_t *af)
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if (af != NULL) {
-        uint32_t ok = in_range(af->latency_s, IMCBF_REAL(0.0), IMCBF_REAL(0.1));
-        ok &= in_range(af->latency_bound_s, IMCBF_REAL(0.0), IMCBF_REAL(0.1));
-        ok &= in_range(af->drag_linear_max, IMCBF_REAL(0.0), IMCBF_REAL(10.0));
-        ok &= in_range(af->drag_quadratic_max, IMCBF_REAL(0.0), IMCBF_REAL(1.0));
-        ok &= in_range(af->wind_max_mps, IMCBF_REAL(0.0), IMCBF_REAL(50.0));
-        ok &= in_range(af->position_3sigma_m, IMCBF_REAL(0.0), IMCBF_REAL(10.0));
-        ok &= in_range(af->velocity_3sigma_mps, IMCBF_REAL(0.0), IMCBF_REAL(10.0));
-        ok &= in_range(af->attitude_3sigma_rad, IMCBF_REAL(0.0), IMCBF_REAL(0.5));
-        ok &= in_range(af->rate_3sigma_radps, IMCBF_REAL(0.0), IMCBF_REAL(20.0));
-        ok &= in_range(af->thrust_error, IMCBF_REAL(0.0), IMCBF_REAL(0.5));
-        ok &= in_range(af->rate_lag_min, IMCBF_REAL(0.1), IMCBF_REAL(1000.0));
-        ok &= in_range(af->rate_lag_max, IMCBF_REAL(0.1), IMCBF_REAL(1000.0));
-        ok &= in_range(af->speed_max_mps, IMCBF_REAL(0.001), IMCBF_REAL(100.0));
+        uint32_t ok = imcbf_in_range(af->latency_s, IMCBF_REAL(0.0), IMCBF_REAL(0.1));
+        ok &= imcbf_in_range(af->latency_bound_s, IMCBF_REAL(0.0), IMCBF_REAL(0.1));
+        ok &= imcbf_in_range(af->drag_linear_max, IMCBF_REAL(0.0), IMCBF_REAL(10.0));
+        ok &= imcbf_in_range(af->drag_quadratic_max, IMCBF_REAL(0.0), IMCBF_REAL(1.0));
+        ok &= imcbf_in_range(af->wind_max_mps, IMCBF_REAL(0.0), IMCBF_REAL(50.0));
+        ok &= imcbf_in_range(af->position_3sigma_m, IMCBF_REAL(0.0), IMCBF_REAL(10.0));
+        ok &= imcbf_in_range(af->velocity_3sigma_mps, IMCBF_REAL(0.0), IMCBF_REAL(10.0));
+        ok &= imcbf_in_range(af->attitude_3sigma_rad, IMCBF_REAL(0.0), IMCBF_REAL(0.5));
+        ok &= imcbf_in_range(af->rate_3sigma_radps, IMCBF_REAL(0.0), IMCBF_REAL(20.0));
+        ok &= imcbf_in_range(af->thrust_error, IMCBF_REAL(0.0), IMCBF_REAL(0.5));
+        ok &= imcbf_in_range(af->rate_lag_min, IMCBF_REAL(0.1), IMCBF_REAL(1000.0));
+        ok &= imcbf_in_range(af->rate_lag_max, IMCBF_REAL(0.1), IMCBF_REAL(1000.0));
+        ok &= imcbf_in_range(af->speed_max_mps, IMCBF_REAL(0.001), IMCBF_REAL(100.0));
         if (ok != 0U) {
             ok = (af->rate_lag_min <= af->rate_lag_max) ? 1U : 0U;
         }

@@ -88,6 +88,12 @@ static inline uint32_t imcbf_is_finite(imcbf_real_t x)
 #endif
 }
 
+/** 1 if x is finite and in [lo, hi]: the range check of the validators. */
+static inline uint32_t imcbf_in_range(imcbf_real_t x, imcbf_real_t lo, imcbf_real_t hi)
+{
+    return ((imcbf_is_finite(x) != 0U) && (x >= lo) && (x <= hi)) ? 1U : 0U;
+}
+
 static inline imcbf_real_t imcbf_dot3(const imcbf_real_t a[3], const imcbf_real_t b[3])
 {
     return (a[0] * b[0]) + (a[1] * b[1]) + (a[2] * b[2]);

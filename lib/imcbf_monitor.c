@@ -79,10 +79,12 @@ static uint32_t monitor_rate_lag(imcbf_monitor_t *mon, const imcbf_real_t dw[3])
     mon->lag_num = ema(mon->lag_num, imcbf_dot3(dw, mon->lag_drive), mon->alpha);
     mon->lag_den = ema(mon->lag_den, imcbf_dot3(mon->lag_drive, mon->lag_drive), mon->alpha);
     if (mon->lag_den > IMCBF_MONITOR_RATE_LAG_EXCITATION) {
+        const imcbf_real_t lo = mon->tube.rate_lag_lo * (IMCBF_REAL(1.0) - IMCBF_MONITOR_RATE_LAG_TOL);
+        const imcbf_real_t hi = mon->tube.rate_lag_hi * (IMCBF_REAL(1.0) + IMCBF_MONITOR_RATE_LAG_TOL);
         mon->rate_lag_fit = mon->model.rate_lag + (mon->lag_num / mon->lag_den);
-        flag = ((mon->rate_lag_fit < (mon->tube.rate_lag_lo * (IMCBF_REAL(1.0) - IMCBF_MONITOR_RATE_LAG_TOL))) ||
-                (mon->rate_lag_fit > (mon->tube.rate_lag_hi * (IMCBF_REAL(1.0) + IMCBF_MONITOR_RATE_LAG_TOL))))
-                   ? IMCBF_MONITOR_RATE_LAG : 0U;
+        if ((mon->rate_lag_fit < lo) || (mon->rate_lag_fit > hi)) {
+            flag = IMCBF_MONITOR_RATE_LAG;
+        }
     }
     return flag;
 }

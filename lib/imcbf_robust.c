@@ -69,8 +69,9 @@ imcbf_error_t imcbf_robust_tube_derive(const imcbf_quad_model_t *model, const im
         tube->velocity_mps = s->velocity_uncertainty + (a_p * dl);
         tube->attitude_rad = theta;
         /* |R1 a e3 - R2 a e3| = 2 a sin(theta / 2) <= a min(theta, 2) */
-        tube->accel_mps2 = s->model_error_accel + (s->drag_linear_max * air) + (s->drag_quadratic_max * air * air) +
-                           (f * a_max) + ((IMCBF_REAL(1.0) + f) * a_max * imcbf_min(theta, IMCBF_REAL(2.0)));
+        tube->accel_const_mps2 = s->model_error_accel + (s->drag_linear_max * air) + (s->drag_quadratic_max * air * air);
+        tube->accel_per_thrust = f + ((IMCBF_REAL(1.0) + f) * imcbf_min(theta, IMCBF_REAL(2.0)));
+        tube->accel_mps2 = tube->accel_const_mps2 + (tube->accel_per_thrust * a_max);
         tube->rate_lag_lo = c_lo;
         tube->rate_lag_hi = c_hi;
         tube->speed_bound_mps = v_b;

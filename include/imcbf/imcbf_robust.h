@@ -20,7 +20,9 @@
  *         + thrust_uncertainty a_max                                     (thrust curve)
  *         + (1 + thrust_uncertainty) a_max min(theta, 2)                 (tilt of the thrust vector)
  *
- * (k1, k2 the drag bounds, W the wind bound, v_push the backup's push_speed_max). The attitude
+ * (k1, k2 the drag bounds, W the wind bound, v_push the backup's push_speed_max). The thrust
+ * and tilt terms are a_max times a factor: the open-loop plan may hold full thrust over the whole
+ * horizon, so a bound that depends on t alone must take a_max. The attitude
  * error theta is a bound over the whole horizon, not a rate: every source above settles to a
  * constant (the rate-lag state carries it), so it enters d as a constant acceleration error.
  */
@@ -40,7 +42,13 @@ extern "C" {
 typedef struct {
     imcbf_real_t position_m;       /**< e_p: position error at the measured state, m. */
     imcbf_real_t velocity_mps;     /**< e_v: velocity error at the measured state, m/s. */
-    imcbf_real_t accel_mps2;       /**< d: bound of the acceleration error along the horizon, m/s^2. */
+    imcbf_real_t accel_mps2;       /**< d: bound of the acceleration error along the horizon, m/s^2:
+                                        accel_const_mps2 + accel_per_thrust a_max. */
+    imcbf_real_t accel_const_mps2; /**< The part of d that does not scale with thrust (model error,
+                                        drag and wind), m/s^2. */
+    imcbf_real_t accel_per_thrust; /**< The part per unit of thrust acceleration a_T (thrust curve and
+                                        tilt: f + (1 + f) min(theta, 2)), 1. A tube along a prediction
+                                        may use accel_const + accel_per_thrust a_T(throttle(t)). */
     imcbf_real_t attitude_rad;     /**< theta: bound of the thrust-axis tilt error (part of d), rad. */
     imcbf_real_t rate_lag_lo;      /**< C_lo: lower end of the rate-lag range used, 1/s. */
     imcbf_real_t rate_lag_hi;      /**< C_hi: upper end of the rate-lag range used, 1/s. */

@@ -82,7 +82,7 @@ run_fc "$out/regulation_float.log" "${common[@]}" lib/imcbf_engine.c "${inl[@]}"
 run_fc "$out/regulation_real.log" "${common[@]}" lib/imcbf_engine.c "${inl[@]}" -wp-prover z3 -wp-fct imcbf_regulation -wp-model typed+real -wp-timeout 5
 # the step functions' annotations are compiled in with -DIMCBF_PROOF_WP only: real-model
 # properties (between does not hold under rounding) that Eva, which sees the C semantics, must not assume
-run_fc "$out/step_real.log" "${common[@]/-Iinclude/-DIMCBF_PROOF_WP -Iinclude}" lib/imcbf_engine.c lib/imcbf_filter.c \
+run_fc "$out/step_real.log" "${common[@]/-Iinclude/-DIMCBF_PROOF_WP -Iinclude}" lib/imcbf_engine.c lib/imcbf_robust.c lib/imcbf_filter.c \
     "${inl[@]}" -wp-prover cvc4 -wp-rte -warn-special-float none -wp-fct "$step_fns" -wp-model typed+real -wp-timeout 10
 secs=$(( $(date +%s) - start ))
 # "goal status" per line, prover timings stripped, sorted: a change of status shows in a diff

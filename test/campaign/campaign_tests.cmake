@@ -17,10 +17,13 @@ imcbf_cli_error(replay_bad_pilot "unknown pilot kind 'joystick'" sim --replay ${
 imcbf_cli_error(sim_nothing "give a scenario or --replay" sim)
 imcbf_cli_error(campaign_bad_plant "--plant: reality not in" campaign --plant reality)
 imcbf_cli_error(falsify_bad_segments "--segments: Value 0 not in range" falsify --segments 0)
-# --margins is for the truth plant only (the model plant has no latency, noise or drag to cover)
-imcbf_cli_error(campaign_margins_model "--margins: only with --plant truth" campaign --margins --runs 1 --no-progress)
-imcbf_cli_error(falsify_margins_model "--margins: only with --plant truth" falsify --margins --evaluations 1 --no-progress)
-imcbf_cli_error(replay_margins_model "'margins' only with plant 'truth'" sim --replay ${IMCBF_BADREPRO}/bad-margins-model.json)
+# the truth population is validated; an airframe (the filter's configuration of a truth run) has no
+# meaning on the model plant, whose runs fly the library defaults
+imcbf_cli_error(campaign_population_bad "population: rate lag range must satisfy 0 < min <= max"
+                campaign --plant truth --rate-lag-min 60 --rate-lag-max 40 --runs 1 --no-progress)
+imcbf_cli_error(falsify_population_bad "population: latency \\+- \\(offset \\+ jitter\\) must stay in"
+                falsify --plant truth --latency 0.001 --latency-offset 0.01 --evaluations 1 --no-progress)
+imcbf_cli_error(replay_airframe_model "'airframe' only with plant 'truth'" sim --replay ${IMCBF_BADREPRO}/bad-airframe-model.json)
 
 if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   # A fixed-seed campaign on one rank; its worst run is rerun bit for bit by sim --replay.
@@ -32,28 +35,39 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   add_test(NAME campaign_replay_model COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/small-worst.json)
   set_tests_properties(campaign_replay_model PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_small
                        PASS_REGULAR_EXPRESSION "\"reproduced\": true")
-  # the truth plant (drag, wind, 25 ms latency, noise): its worst run replays exactly too (no margins
-  # yet, so violations are reported, not failed: the regular expression ignores the exit code)
-  add_test(NAME campaign_truth_small COMMAND ${IMCBF_CLI} campaign --plant truth --runs 200 --seed 3 --no-progress
-           --json ${IMCBF_CAMPAIGN_DIR}/truth-small.json --worst ${IMCBF_CAMPAIGN_DIR}/truth-worst.json)
-  set_tests_properties(campaign_truth_small PROPERTIES LABELS "campaign" FIXTURES_SETUP campaign_truth
-                       PASS_REGULAR_EXPRESSION "campaign truth: 200 runs")
-  add_test(NAME campaign_replay_truth COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/truth-worst.json)
-  set_tests_properties(campaign_replay_truth PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_truth
-                       PASS_REGULAR_EXPRESSION "\"reproduced\": true")
+  # Shards by run-index range (--first-run) merge exactly into the campaign above
+  foreach(shard 0 1000)
+    add_test(NAME campaign_model_shard_${shard} COMMAND ${IMCBF_CLI} campaign --runs 1000 --first-run ${shard} --seed 7
+             --duration 0.5 --no-progress --json ${IMCBF_CAMPAIGN_DIR}/shard-${shard}.json)
+    set_tests_properties(campaign_model_shard_${shard} PROPERTIES LABELS "campaign" FIXTURES_SETUP campaign_shards)
+  endforeach()
+  add_test(NAME campaign_model_shards_merge COMMAND ${CMAKE_COMMAND} -DA=${IMCBF_CAMPAIGN_DIR}/shard-0.json
+           -DB=${IMCBF_CAMPAIGN_DIR}/shard-1000.json -DWHOLE=${IMCBF_CAMPAIGN_DIR}/small-1.json
+           -P ${CMAKE_CURRENT_LIST_DIR}/check_shards.cmake)
+  set_tests_properties(campaign_model_shards_merge PROPERTIES LABELS "campaign" FIXTURES_REQUIRED "campaign_small;campaign_shards")
 
-  # issue 9: the same truth-plant population with latency compensation and the robust margins
-  # (--margins): no violating run (exit 0 and the field checks), and its worst run replays exactly
-  # with the margins (the reproducer records them)
-  add_test(NAME campaign_truth_margins COMMAND ${IMCBF_CLI} campaign --plant truth --margins --runs 200 --seed 3 --no-progress
-           --json ${IMCBF_CAMPAIGN_DIR}/truth-margins.json --worst ${IMCBF_CAMPAIGN_DIR}/truth-margins-worst.json)
-  set_tests_properties(campaign_truth_margins PROPERTIES LABELS "campaign" FIXTURES_SETUP campaign_truth_margins)
-  add_test(NAME campaign_truth_margins_check COMMAND ${CMAKE_COMMAND} -DRUNS=200 -DSEED=3 -DPLANT=truth
-           -DJSON=${IMCBF_CAMPAIGN_DIR}/truth-margins.json ${IMCBF_CHECK_SCRIPT})
-  set_tests_properties(campaign_truth_margins_check PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_truth_margins)
-  add_test(NAME campaign_replay_truth_margins COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/truth-margins-worst.json)
-  set_tests_properties(campaign_replay_truth_margins PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_truth_margins
-                       PASS_REGULAR_EXPRESSION "\"margins\": true.*\"reproduced\": true")
+  # The truth-plant population (campaign.hpp Population: drag, wind and gusts, latency with jitter,
+  # rate lag, thrust-curve error, noise) with the ONE configuration of its bounds: no violating run,
+  # every run started in S_I (exit code and the field checks).
+  add_test(NAME campaign_truth_small COMMAND ${IMCBF_CLI} campaign --plant truth --runs 200 --seed 3 --no-progress
+           --json ${IMCBF_CAMPAIGN_DIR}/truth-small.json)
+  set_tests_properties(campaign_truth_small PROPERTIES LABELS "campaign;robust" FIXTURES_SETUP campaign_truth)
+  add_test(NAME campaign_truth_small_check COMMAND ${CMAKE_COMMAND} -DRUNS=200 -DSEED=3 -DPLANT=truth
+           -DJSON=${IMCBF_CAMPAIGN_DIR}/truth-small.json ${IMCBF_CHECK_SCRIPT})
+  set_tests_properties(campaign_truth_small_check PROPERTIES LABELS "campaign;robust" FIXTURES_REQUIRED campaign_truth)
+  # A population without rate-lag spread and thrust-curve error (its derived tube leaves an S_I in
+  # the envelope box): its worst run replays exactly from the reproducer, which records the draw
+  # and the airframe.
+  add_test(NAME campaign_truth_narrow COMMAND ${IMCBF_CLI} campaign --plant truth --runs 100 --seed 3 --no-progress
+           --rate-lag-min 50 --rate-lag-max 50 --thrust-error 0
+           --json ${IMCBF_CAMPAIGN_DIR}/truth-narrow.json --worst ${IMCBF_CAMPAIGN_DIR}/truth-narrow-worst.json)
+  set_tests_properties(campaign_truth_narrow PROPERTIES LABELS "campaign;robust" FIXTURES_SETUP campaign_truth_narrow)
+  add_test(NAME campaign_truth_narrow_check COMMAND ${CMAKE_COMMAND} -DRUNS=100 -DSEED=3 -DPLANT=truth
+           -DJSON=${IMCBF_CAMPAIGN_DIR}/truth-narrow.json ${IMCBF_CHECK_SCRIPT})
+  set_tests_properties(campaign_truth_narrow_check PROPERTIES LABELS "campaign;robust" FIXTURES_REQUIRED campaign_truth_narrow)
+  add_test(NAME campaign_replay_truth COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/truth-narrow-worst.json)
+  set_tests_properties(campaign_replay_truth PROPERTIES LABELS "campaign;robust" FIXTURES_REQUIRED campaign_truth_narrow
+                       PASS_REGULAR_EXPRESSION "\"airframe\": true.*\"reproduced\": true")
 
   # Falsification on the model plant, short (the 10^4-evaluation figure is run by hand, see the user guide).
   add_test(NAME falsify_model_short COMMAND ${IMCBF_CLI} falsify --evaluations 1000 --seed 1 --no-progress
@@ -93,4 +107,17 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   else()
     message(STATUS "imcbf campaign: no MPI, the MPI equivalence test is not defined")
   endif()
+
+  # The CI gate of the truth population: 30,000 runs of 0.5 s (enough to see a 1e-4 rate) with
+  # the one configuration of the population's bounds, on 2 MPI ranks when MPI is there, checked
+  # field by field. Cost measured on this machine: about 26 runs/s per core when the starts are
+  # in S_I, so about 10 minutes on 2 idle cores.
+  set(IMCBF_CI_TRUTH_RUNS 30000)
+  add_test(NAME campaign_truth_ci COMMAND ${IMCBF_RUN_MPI} ${IMCBF_CLI} campaign --plant truth --runs ${IMCBF_CI_TRUTH_RUNS}
+           --seed 1 --no-progress --json ${IMCBF_CAMPAIGN_DIR}/truth-ci.json --reproducers ${IMCBF_CAMPAIGN_DIR}/truth-ci-violations)
+  set_tests_properties(campaign_truth_ci PROPERTIES LABELS "campaign;robust;slow" TIMEOUT 3600 PROCESSORS 2
+                       FIXTURES_SETUP campaign_truth_ci)
+  add_test(NAME campaign_truth_ci_check COMMAND ${CMAKE_COMMAND} -DRUNS=${IMCBF_CI_TRUTH_RUNS} -DSEED=1 -DPLANT=truth
+           -DJSON=${IMCBF_CAMPAIGN_DIR}/truth-ci.json -P ${CMAKE_CURRENT_LIST_DIR}/check_campaign.cmake)
+  set_tests_properties(campaign_truth_ci_check PROPERTIES LABELS "campaign;robust;slow" FIXTURES_REQUIRED campaign_truth_ci)
 endif()

@@ -2,9 +2,12 @@
 // airframe otherwise, imcbf_airframe_config, latency compensation over 12.5 ms), and flown on the
 // disturbed truth plant (drag, wind and gusts, navigation noise) whose true latency is 0, 2.5, 5,
 // 10 and 25 ms, by aggressive pilots (full authority toward six faces and two diagonals) and
-// random pilots (eight seeds), in the campaign's envelope box. Gate: no crossing at any latency.
-// Printed per latency: runs, crossing runs, min h, and the share of periods in full backup (how
-// much authority the configuration leaves the pilot).
+// random pilots (eight seeds), in the campaign's envelope box. Gate: no crossing at any latency,
+// and no lock-out: every aggressive pilot gets to within 1 m of the face it pushes into (a filter
+// that never lets the pilot near a face passes the first condition trivially). Printed per
+// latency: runs, crossing runs, min h, the aggressive pilots' farthest closest approach and the
+// share of periods in full backup.
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -42,13 +45,19 @@ int main()
     const std::vector<double> latencies = {0.0, 0.0025, 0.005, 0.010, 0.025};
     const std::vector<Eigen::Vector3d> directions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1},
                                                      {0, 0, -1}, {1, 1, 0}, {1, 0, -1}};
-    long total_crossing = 0;
-    std::printf("%-12s %6s %10s %12s %14s\n", "latency ms", "runs", "crossing", "min h m", "backup share");
+    constexpr double kApproachM = 1.0;
+    long total_crossing = 0, locked_out = 0;
+    std::printf("%-12s %6s %10s %12s %18s %14s\n", "latency ms", "runs", "crossing", "min h m", "aggr. closest m",
+                "backup share");
     for (const double lat : latencies) {
         long runs = 0, crossing = 0, backup = 0, steps = 0;
-        double min_h = 1e30;
+        double min_h = 1e30, worst_approach = 0.0;
         auto fly = [&](Scenario sc) {
             const SimResult r = simulate(sc, false);
+            if (sc.pilot.kind == PilotKind::Velocity) {
+                worst_approach = std::max(worst_approach, r.min_distance_m);
+                locked_out += (r.min_distance_m > kApproachM) ? 1 : 0;
+            }
             ++runs;
             crossing += (r.violations > 0) ? 1 : 0;
             min_h = std::min(min_h, r.min_distance_m);
@@ -73,10 +82,12 @@ int main()
             sc.nav.seed = seed;
             fly(sc);
         }
-        std::printf("%-12.1f %6ld %10ld %12.4f %13.1f%%\n", 1e3 * lat, runs, crossing, min_h,
+        std::printf("%-12.1f %6ld %10ld %12.4f %18.4f %13.1f%%\n", 1e3 * lat, runs, crossing, min_h, worst_approach,
                     steps > 0 ? 100.0 * static_cast<double>(backup) / static_cast<double>(steps) : 0.0);
         total_crossing += crossing;
     }
-    std::printf("latency sweep (filter for 12.5 +- 12.5 ms): %ld crossing runs in total\n", total_crossing);
-    return total_crossing == 0 ? 0 : 1;
+    std::printf("latency sweep (filter for 12.5 +- 12.5 ms): %ld crossing runs in total, %ld aggressive runs held "
+                "farther than %.1f m from the face (lock-out)\n",
+                total_crossing, locked_out, kApproachM);
+    return (total_crossing == 0 && locked_out == 0) ? 0 : 1;
 }

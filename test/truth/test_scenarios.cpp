@@ -41,17 +41,10 @@ int main(int argc, char** argv)
     if (horizontal && !disturbed) compute_braking_efficiency(sc, r);
     std::printf("%s\n", sc.name.c_str());
     check(r.step_errors == 0, "step errors == 0", static_cast<double>(r.step_errors));
-    if (disturbed && !margins && !horizontal) {
-        // Without latency compensation and margins the late, sharp default regulation (10) meets
-        // the 25 ms navigation latency at ~35 m/s of descent: the drone crosses the floor
-        // (measured -0.24 m). The same run with --margins must not (next test); this one keeps
-        // the benefit visible and fails if the crossing silently disappears or grows.
-        check(r.violations > 0, "violations > 0 (no margins: latency uncompensated)", static_cast<double>(r.violations));
-        check(r.min_distance_m > -0.5, "min_distance_m > -0.5 (regression)", r.min_distance_m);
-    } else {
-        check(r.violations == 0, "violations == 0", static_cast<double>(r.violations));
-        check(r.min_distance_m > 0.0, "min_distance_m > 0", r.min_distance_m);
-    }
+    // every case, disturbed or not, with or without the airframe: inside the fence (the default
+    // configuration's tube covers one control period of latency error)
+    check(r.violations == 0, "violations == 0", static_cast<double>(r.violations));
+    check(r.min_distance_m > 0.0, "min_distance_m > 0", r.min_distance_m);
     if (margins) {
         // the cost of the margins: a drone held at the fence keeps the tube at the horizon
         // (proofs/theory.md section 7); the closest approach is a regression around it
