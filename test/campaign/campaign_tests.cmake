@@ -110,8 +110,10 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
 
   # The CI gate of the truth population: 30,000 runs of 0.5 s (enough to see a 1e-4 rate) with
   # the one configuration of the population's bounds, on 2 MPI ranks when MPI is there, checked
-  # field by field. Cost measured on this machine: about 26 runs/s per core when the starts are
-  # in S_I, so about 10 minutes on 2 idle cores.
+  # field by field. Cost measured (CPU time, 0.5 s runs): 54 runs per CPU-second when the starts
+  # are in S_I (5.6 s for 300 runs of a population whose tube leaves an S_I), so about 560 CPU-s,
+  # under 5 minutes on 2 idle cores; 30 run indices per CPU-second when no start is in S_I (4096
+  # rejected draws each), about 1,000 CPU-s.
   set(IMCBF_CI_TRUTH_RUNS 30000)
   add_test(NAME campaign_truth_ci COMMAND ${IMCBF_RUN_MPI} ${IMCBF_CLI} campaign --plant truth --runs ${IMCBF_CI_TRUTH_RUNS}
            --seed 1 --no-progress --json ${IMCBF_CAMPAIGN_DIR}/truth-ci.json --reproducers ${IMCBF_CAMPAIGN_DIR}/truth-ci-violations)
