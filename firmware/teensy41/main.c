@@ -9,6 +9,7 @@
 #include "clock.h"
 #include "fw_config.h"
 #include "fw_replay.h"
+#include "imcbf/imcbf_airframe.h"
 #include "imcbf_app.h"
 #include "lpuart.h"
 
