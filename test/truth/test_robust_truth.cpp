@@ -1,4 +1,11 @@
-// Issue 9 on the truth plant.
+// The robust layer on the truth plant.
+//   test_robust_truth terms    every model-mismatch term of the uncertainty model alone (attitude
+//                              error, body-rate error, latency, rate-lag range, thrust-curve
+//                              error): from true states of a run, the backup-flow prediction from
+//                              the state the filter would see is replayed open loop on the truth
+//                              plant with that mismatch at its bound; the h-lowering error must stay
+//                              inside integration_margin + the tube imcbf_robust_tube_derive gives
+//                              for that bound alone, and must be felt (the test can fail).
 //   test_robust_truth tube     the robust tube's d_max against the measured model error: from true
 //                              states of disturbed runs, the library's backup-flow prediction is
 //                              replayed open loop (the certified plan's inputs) on the disturbed
@@ -10,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -118,6 +126,104 @@ int run_tube()
     return failures == 0 ? 0 : 1;
 }
 
+// One term of the uncertainty model at its bound: what the filter is told (settings), how the
+// plant differs (params) and how the state the filter sees differs from the plant's (seen).
+struct Term {
+    const char* name;
+    std::function<void(imcbf_settings_t&)> settings;
+    std::function<void(PlantParams&, const imcbf_quad_model_t&)> plant;
+    std::function<State(const State&, const imcbf_quad_state_t&)> seen;  // (true state, true state as C)
+};
+
+Eigen::Quaterniond tilt(double angle, const Eigen::Vector3d& axis)
+{
+    return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized()));
+}
+
+int run_terms()
+{
+    // true states every 0.1 s of an undisturbed paper-horizontal run (flip and stop at the wall)
+    Scenario sc = builtin_scenario("paper-horizontal");
+    sc.duration_s = 12.0;
+    imcbf_default_config(&sc.filter);
+    const imcbf_real_t lo[3] = {-250.0, -50.0, 0.5};
+    const imcbf_real_t hi[3] = {120.0, 50.0, 150.0};
+    (void)imcbf_fence_set_box(&sc.filter.fence, lo, hi);
+    const SimResult run = simulate(sc, true);
+    const double dl = 0.0025;
+    const std::vector<Term> terms = {
+        {"attitude error 0.02 rad", [](imcbf_settings_t& s) { s.attitude_uncertainty = 0.02; },
+         [](PlantParams&, const imcbf_quad_model_t&) {},
+         [](const State& x, const imcbf_quad_state_t&) {
+             State y = x;  // the filter sees the attitude tilted by 0.02 rad about a horizontal axis
+             y.q = (x.q * tilt(0.02, Eigen::Vector3d(0.0, 1.0, 0.0))).normalized();
+             return y;
+         }},
+        {"body-rate error 1 rad/s", [](imcbf_settings_t& s) { s.rate_uncertainty = 1.0; },
+         [](PlantParams&, const imcbf_quad_model_t&) {},
+         [](const State& x, const imcbf_quad_state_t&) {
+             State y = x;
+             y.w.y() += 1.0;
+             return y;
+         }},
+        {"latency error 2.5 ms", [dl](imcbf_settings_t& s) { s.latency_uncertainty_s = static_cast<imcbf_real_t>(dl); },
+         [](PlantParams&, const imcbf_quad_model_t&) {}, nullptr},
+        {"rate lag 40 1/s against 50", [](imcbf_settings_t& s) { s.rate_lag_min = 40; },
+         [](PlantParams& p, const imcbf_quad_model_t&) { p.rate_lag = 40.0; }, nullptr},
+        {"rate lag 62.5 1/s against 50", [](imcbf_settings_t& s) { s.rate_lag_max = 62.5; },
+         [](PlantParams& p, const imcbf_quad_model_t&) { p.rate_lag = 62.5; }, nullptr},
+        {"thrust 5 % low", [](imcbf_settings_t& s) { s.thrust_uncertainty = 0.05; },
+         [](PlantParams& p, const imcbf_quad_model_t&) { p.thrust_scale = 0.95; }, nullptr},
+    };
+    for (const Term& term : terms) {
+        imcbf_config_t cfg = sc.filter;
+        cfg.settings.latency_uncertainty_s = 0;  // each term alone
+        term.settings(cfg.settings);
+        PlantParams prm = PlantParams::from_model(cfg.model);
+        term.plant(prm, cfg.model);
+        imcbf_filter_t f;
+        if (imcbf_filter_init(&f, &cfg, plan.data(), static_cast<uint32_t>(plan.size())) != IMCBF_OK) {
+            check(false, "filter init", 0.0);
+            continue;
+        }
+        const uint32_t n = cfg.settings.steps;
+        std::vector<imcbf_quad_state_t> traj(n + 1U);
+        const double m_int = cfg.settings.integration_margin;
+        double max_excess = -1e30, max_adverse = 0.0, tube_T = 0.0;
+        long flows = 0;
+        for (size_t k = 40; k + 1 < run.log.size(); k += 40) {
+            const State& xt0 = run.log[k].x;
+            State seen = term.seen ? term.seen(xt0, xt0.to_c()) : xt0;
+            if (std::strncmp(term.name, "latency", 7) == 0) seen = run.log[k - 1].x;  // one period old
+            const imcbf_quad_state_t x0 = seen.to_c();
+            if (imcbf_filter_predict(&f, &x0, traj.data(), n + 1U) != IMCBF_OK) continue;
+            TruthPlant plant(prm, 1e-8, 1e-9);
+            plant.reset(xt0, run.log[k].t);
+            double t = 0.0;
+            for (uint32_t i = 0; i < n; ++i) {
+                imcbf_quad_input_t u;
+                (void)imcbf_backup_control(&cfg.model, &cfg.fence, &cfg.backup, &traj[i], &u);
+                const double dt = (i < cfg.settings.fine_steps) ? cfg.settings.fine_step_dt : cfg.settings.step_dt;
+                t += dt;
+                plant.advance(Input::from_c(u), run.log[k].t + t, 1);
+                const State xm = State::from_c(traj[i + 1U]);
+                const double adverse = fence_h(cfg.fence, xm.p) - fence_h(cfg.fence, plant.state().p);
+                const double tube = static_cast<double>(imcbf_robust_margin(&cfg, static_cast<imcbf_real_t>(t)));
+                max_adverse = std::max(max_adverse, adverse);
+                max_excess = std::max(max_excess, adverse - (m_int + tube));
+                tube_T = tube;
+            }
+            ++flows;
+        }
+        std::printf("%s: %ld flows, largest h-lowering error %.3f m, tube at the horizon %.3f m\n", term.name, flows,
+                    max_adverse, tube_T);
+        check(flows > 50, "flows compared > 50", static_cast<double>(flows));
+        check(max_excess <= 0.0, "h error - (m_int + tube(t)) <= 0 (the term's tube holds)", max_excess);
+        check(max_adverse > 0.02, "the mismatch is felt: h error > 2 cm (test can fail)", max_adverse);
+    }
+    return failures == 0 ? 0 : 1;
+}
+
 SimResult monitored(double drag_q, double noise_scale)
 {
     Scenario sc = builtin_scenario("paper-horizontal");
@@ -156,6 +262,7 @@ int main(int argc, char** argv)
     const std::string mode = argc > 1 ? argv[1] : "";
     if (mode == "tube") return run_tube();
     if (mode == "monitor") return run_monitor();
-    std::fprintf(stderr, "usage: test_robust_truth tube|monitor\n");
+    if (mode == "terms") return run_terms();
+    std::fprintf(stderr, "usage: test_robust_truth tube|monitor|terms\n");
     return 2;
 }

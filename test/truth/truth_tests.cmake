@@ -20,10 +20,10 @@ endforeach()
 # the robust layer on the truth plant: the tube against measured model error, the monitor
 add_executable(test_robust_truth ${CMAKE_CURRENT_LIST_DIR}/test_robust_truth.cpp)
 target_link_libraries(test_robust_truth PRIVATE imcbf_truth)
-foreach(mode tube monitor)
+foreach(mode tube monitor terms)
   add_test(NAME robust_truth_${mode} COMMAND test_robust_truth ${mode})
   set_tests_properties(robust_truth_${mode} PROPERTIES LABELS "truth;robust" TIMEOUT 900)
-  if(mode STREQUAL "tube")
+  if(mode STREQUAL "tube" OR mode STREQUAL "terms")
     set_tests_properties(robust_truth_${mode} PROPERTIES LABELS "truth;robust;slow")  # 417 CVODE replays: minutes under ASan
   endif()
 endforeach()
