@@ -116,6 +116,10 @@ json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_
                    {"monitor_comparisons", r.monitor_comparisons},
                    {"monitor_exceedances", r.monitor_exceedances},
                    {"monitor_accel_flags", r.monitor_accel_flags},
+                   {"monitor_latency_flags", r.monitor_latency_flags},
+                   {"monitor_flags_seen", r.monitor_flags_seen},
+                   {"monitor_rate_lag_fit_min", r.monitor_rate_lag_fit_min},
+                   {"monitor_rate_lag_fit_max", r.monitor_rate_lag_fit_max},
                    {"monitor_position_error_max_m", r.monitor_position_error_max_m},
                    {"monitor_velocity_error_max_mps", r.monitor_velocity_error_max_mps},
                    {"monitor_accel_residual_max_mps2", r.monitor_accel_residual_max_mps2}};

@@ -290,7 +290,14 @@ SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* exte
             ++res.step_errors;
         }
         (void)imcbf_latency_push(&latency, t_us, &rec.applied);
-        if (imcbf_monitor_update(&monitor, &navc, &rec.applied) == IMCBF_OK && monitor.comparisons > 0) {
+        // the latency check: the simulator knows this period's true latency (a drone measures it
+        // from the navigation solution's timestamp)
+        if (imcbf_monitor_update(&monitor, &navc, &rec.applied) == IMCBF_OK &&
+            imcbf_monitor_latency(&monitor, static_cast<imcbf_real_t>(nav_latency)) == IMCBF_OK && monitor.comparisons > 0) {
+            res.monitor_latency_flags += (monitor.flags & IMCBF_MONITOR_LATENCY) != 0U ? 1 : 0;
+            res.monitor_flags_seen |= monitor.flags;
+            res.monitor_rate_lag_fit_min = std::min(res.monitor_rate_lag_fit_min, static_cast<double>(monitor.rate_lag_fit));
+            res.monitor_rate_lag_fit_max = std::max(res.monitor_rate_lag_fit_max, static_cast<double>(monitor.rate_lag_fit));
             res.monitor_comparisons = monitor.comparisons;
             res.monitor_exceedances = monitor.exceedances;
             res.monitor_accel_flags += (monitor.flags & IMCBF_MONITOR_ACCELERATION) != 0U ? 1 : 0;

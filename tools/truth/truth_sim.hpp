@@ -86,6 +86,10 @@ struct SimResult {
     long monitor_comparisons = 0;
     long monitor_exceedances = 0;            // steps with any monitor flag
     long monitor_accel_flags = 0;            // steps with IMCBF_MONITOR_ACCELERATION
+    long monitor_latency_flags = 0;          // steps whose true latency is outside latency_s +- its bound
+    uint32_t monitor_flags_seen = 0;         // union of the IMCBF_MONITOR_* flags over the run
+    double monitor_rate_lag_fit_min = 1e30;  // range of the monitor's fitted rate lag, 1/s
+    double monitor_rate_lag_fit_max = -1e30;
     double monitor_position_error_max_m = 0.0;
     double monitor_velocity_error_max_mps = 0.0;
     double monitor_accel_residual_max_mps2 = 0.0;
