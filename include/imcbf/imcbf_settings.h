@@ -78,7 +78,8 @@ typedef struct {
      * filter adds to integration_margin on every interval of the prediction (t the interval's end
      * time from the measured state; distance form: in m; paper box form: 2 r e + e^2, r the
      * largest half size), and imcbf_monitor checks each bound online. The quadrotor filter only:
-     * the generic engine rejects non-zero position, velocity and acceleration bounds. */
+     * the generic engine rejects non-zero position, velocity and acceleration bounds and ignores
+     * the others (its models have no latency compensation, attitude or rate loop). */
     imcbf_real_t model_error_accel;   /**< Bound of the unmodelled acceleration not covered by the
                                            drag, wind, thrust and attitude terms below, m/s^2, in
                                            [0, 100]; added to d as is. Default 0. */
