@@ -39,7 +39,9 @@ add_library(imcbf STATIC
   lib/imcbf_generic.c
   lib/imcbf_pendulum.c
   lib/imcbf_latency.c
-  lib/imcbf_monitor.c)
+  lib/imcbf_monitor.c
+  lib/imcbf_robust.c
+  lib/imcbf_airframe.c)
 add_library(imcbf::imcbf ALIAS imcbf)
 # The wire codecs (SBUS, CRSF, VectorNav), a library of their own: the filter does not need them.
 add_library(imcbf_protocol STATIC

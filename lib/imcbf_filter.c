@@ -69,6 +69,7 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
             imcbf_real_t hover[IMCBF_QUAD_INPUTS];
             (void)memset(filter, 0, sizeof(*filter));
             filter->cfg = *cfg;
+            err = imcbf_robust_tube_derive(&cfg->model, &cfg->backup, s, &filter->robust);
             filter->accel_bound = quad_thrust(&cfg->model, cfg->model.throttle_max) + cfg->model.gravity;
             /* tilt_max <= 89 deg (validated): tan <= 57.29. The clamp is a no-op that gives the
              * bound to an analysis that only knows tan() returns a finite value (Frama-C's libc). */
@@ -79,6 +80,9 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
             imcbf_quad_step_coeffs(&filter->coeff_ctrl, s->control_period, cfg->model.rate_lag, filter->accel_bound);
             hover_array(filter, hover);
             imcbf_core_setup(&filter->core, plan_buffer, QUAD_STATE_REALS, IMCBF_QUAD_INPUTS, s, hover);
+            if (err != IMCBF_OK) {
+                filter->core.magic = 0U; /* the tube could not be derived: not initialised */
+            }
         }
     }
     return err;
