@@ -52,6 +52,14 @@ imcbf_cli_error(bad_value "filter: rejected by the library" sim ${IMCBF_BAD}/bad
 imcbf_cli_error(bad_option "--mode: warp not in" sim paper-freefall --mode warp)
 imcbf_cli_error(bad_replay "bad-sticks.csv:3: expected 5 numbers" sim ${IMCBF_BAD}/replay-bad.json)
 imcbf_cli_error(bad_robust "filter.model_error_accel_mps2: must be >= 0" sim ${IMCBF_BAD}/bad-robust.json)
+imcbf_cli_error(bad_airframe "airframe: out of the ranges of imcbf_airframe.h" sim ${IMCBF_BAD}/bad-airframe.json)
+imcbf_cli_error(unknown_airframe_field "airframe: unknown field 'latency_ms'" sim ${IMCBF_BAD}/unknown-airframe-field.json)
+
+# A scenario file's "airframe" object configures the filter and the latency compensation through
+# imcbf_airframe_config: the JSON reports the derived compensation, latency bound and tube.
+add_test(NAME cli_airframe_scenario_file COMMAND "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/airframe-short.json --no-braking-optimum)
+set_tests_properties(cli_airframe_scenario_file PROPERTIES LABELS "cli;robust"
+  PASS_REGULAR_EXPRESSION "\"latency_compensation_s\": 0.02,.*\"latency_uncertainty_s\": 0.005,.*\"tube_accel_mps2\": [1-9].*\"scenario\": \"airframe-short\".*\"violations\": 0")
 
 # robust margins from a scenario file (estimation bounds only, latency compensation) on the
 # disturbed plant: inside the fence, and the JSON reports the margins used
