@@ -204,7 +204,7 @@ static inline imcbf_real_t quad_dip(const imcbf_filter_t *f, const imcbf_step_co
 /** Margin of an interval ending at t_end (s from the measured state): integration margin and robust tube. */
 static inline imcbf_real_t quad_margin(const imcbf_filter_t *f, imcbf_real_t t_end)
 {
-    return f->cfg.settings.integration_margin + imcbf_robust_tube(&f->cfg.settings, &f->cfg.fence, t_end);
+    return f->cfg.settings.integration_margin + imcbf_robust_tube(&f->robust, &f->cfg.fence, t_end);
 }
 
 /* ------------------------------------------------------------------ prediction */
