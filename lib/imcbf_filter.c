@@ -75,9 +75,12 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
              * bound to an analysis that only knows tan() returns a finite value (Frama-C's libc). */
             filter->tan_tilt = imcbf_clamp(IMCBF_TAN(cfg->backup.tilt_max), IMCBF_REAL(0.0), IMCBF_REAL(57.3));
             filter->hover_throttle = quad_throttle_for(&cfg->model, cfg->model.gravity);
-            imcbf_quad_step_coeffs(&filter->coeff_step, s->step_dt, cfg->model.rate_lag, filter->accel_bound);
-            imcbf_quad_step_coeffs(&filter->coeff_fine, s->fine_step_dt, cfg->model.rate_lag, filter->accel_bound);
-            imcbf_quad_step_coeffs(&filter->coeff_ctrl, s->control_period, cfg->model.rate_lag, filter->accel_bound);
+            imcbf_quad_step_coeffs(&filter->coeff_step, s->step_dt, cfg->model.rate_lag, filter->accel_bound,
+                                   filter->robust.feedback_rate_per_s);
+            imcbf_quad_step_coeffs(&filter->coeff_fine, s->fine_step_dt, cfg->model.rate_lag, filter->accel_bound,
+                                   filter->robust.feedback_rate_per_s);
+            imcbf_quad_step_coeffs(&filter->coeff_ctrl, s->control_period, cfg->model.rate_lag, filter->accel_bound,
+                                   filter->robust.feedback_rate_per_s);
             hover_array(filter, hover);
             imcbf_core_setup(&filter->core, plan_buffer, QUAD_STATE_REALS, IMCBF_QUAD_INPUTS, s, hover);
             if (err != IMCBF_OK) {

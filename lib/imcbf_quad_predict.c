@@ -15,7 +15,8 @@
 
 /* ---------------------------------------------------------------- integrator constants */
 
-void imcbf_quad_step_coeffs(imcbf_step_coeffs_t *c, imcbf_real_t dt, imcbf_real_t rate_lag, imcbf_real_t accel_bound)
+void imcbf_quad_step_coeffs(imcbf_step_coeffs_t *c, imcbf_real_t dt, imcbf_real_t rate_lag, imcbf_real_t accel_bound,
+                            imcbf_real_t tube_rate)
 {
     c->dt = dt;
     c->decay = IMCBF_EXP(-rate_lag * dt);
@@ -28,6 +29,13 @@ void imcbf_quad_step_coeffs(imcbf_step_coeffs_t *c, imcbf_real_t dt, imcbf_real_
     c->magnus_half = (((IMCBF_REAL(2.0) - ((IMCBF_REAL(2.0) + (rate_lag * dt * IMCBF_REAL(0.5))) * c->decay_half)) /
                        (rate_lag * rate_lag)) -
                       ((dt * IMCBF_REAL(0.5)) / rate_lag));
+    {
+        imcbf_tube_coeffs_t t;
+        imcbf_tube_coeffs(tube_rate, dt, &t);
+        c->tube_rho = t.rho;
+        c->tube_g1 = t.g1;
+        c->tube_g2 = t.g2;
+    }
 }
 
 /* ---------------------------------------------------------------- Euler and RK4, input held */
@@ -201,10 +209,21 @@ static inline imcbf_real_t quad_dip(const imcbf_filter_t *f, const imcbf_step_co
     return dip;
 }
 
-/** Margin of an interval ending at t_end (s from the measured state): integration margin and robust tube. */
-static inline imcbf_real_t quad_margin(const imcbf_filter_t *f, imcbf_real_t t_end)
+/**
+ * Margin of the interval that ends now (integration margin and robust tube, units of h): the tube
+ * is advanced over the interval with the acceleration error bound for the thrust of the input u
+ * held on it (proofs/theory.md section 7.2).
+ */
+static inline imcbf_real_t quad_margin(const imcbf_filter_t *f, const imcbf_step_coeffs_t *c, imcbf_tube_state_t *e,
+                                       const imcbf_quad_input_t *u)
 {
-    return f->cfg.settings.integration_margin + imcbf_robust_tube(&f->robust, &f->cfg.fence, t_end);
+    imcbf_tube_coeffs_t tc;
+    tc.rho = c->tube_rho;
+    tc.g1 = c->tube_g1;
+    tc.g2 = c->tube_g2;
+    return f->cfg.settings.integration_margin +
+           imcbf_robust_tube_h(&f->cfg.fence,
+                               imcbf_tube_advance(e, &tc, imcbf_tube_accel(&f->robust, quad_thrust(&f->cfg.model, u->throttle))));
 }
 
 /* ------------------------------------------------------------------ prediction */
@@ -266,6 +285,7 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
     quad_fence_scan_t *s = &s_now;
     quad_fence_scan_t *sn = &s_next;
     imcbf_real_t t = IMCBF_REAL(0.0);
+    imcbf_tube_state_t tube;
     imcbf_real_t face_min;
     imcbf_real_t backup_set_h;
     imcbf_constraint_t face_active;
@@ -279,12 +299,14 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
     imcbf_running_min_init(&res->tail);
     res->limit_hit = 0U;
     res->h_start = s0->h;
+    imcbf_tube_start(&f->robust, IMCBF_SQRT(imcbf_dot3(x0->v, x0->v)), &tube);
 
     if (first != NULL) {
         res->limit_hit |= quad_step(f, &f->coeff_ctrl, x, first, xn);
         quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xn->p, sn);
         imcbf_running_min_interval(&res->first, s->h, sn->h, quad_dip(f, &f->coeff_ctrl, x, xn),
-                                   quad_margin(f, f->coeff_ctrl.dt), t, f->coeff_ctrl.dt, s->active, sn->active);
+                                   quad_margin(f, &f->coeff_ctrl, &tube, first), t, f->coeff_ctrl.dt, s->active,
+                                   sn->active);
         t = f->coeff_ctrl.dt;
         quad_state_copy(x, xn);
         quad_scan_copy(s, sn);
@@ -303,7 +325,7 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
         }
         res->limit_hit |= quad_step(f, c, x, &u, xn);
         quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xn->p, sn);
-        imcbf_running_min_interval(&res->tail, s->h, sn->h, quad_dip(f, c, x, xn), quad_margin(f, t + c->dt), t,
+        imcbf_running_min_interval(&res->tail, s->h, sn->h, quad_dip(f, c, x, xn), quad_margin(f, c, &tube, &u), t,
                                    t + c->dt, s->active, sn->active);
         t += c->dt;
         quad_state_copy(x, xn);

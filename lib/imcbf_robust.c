@@ -75,6 +75,26 @@ imcbf_error_t imcbf_robust_tube_derive(const imcbf_quad_model_t *model, const im
         tube->rate_lag_lo = c_lo;
         tube->rate_lag_hi = c_hi;
         tube->speed_bound_mps = v_b;
+        {
+            /* The tracked fallback feeds pi(x) - pi(x_plan) back: a velocity error decays through the
+             * velocity loop (kv), the attitude loop (k_att) and the rate lag (C) in cascade, taken as
+             * one first-order lag with the sum of their time constants (section 7.2). */
+            const imcbf_real_t k_v = IMCBF_REAL(1.0) / ((IMCBF_REAL(1.0) / imcbf_max(backup->velocity_gain, IMCBF_TINY)) +
+                                                        (IMCBF_REAL(1.0) / imcbf_max(backup->attitude_gain, IMCBF_TINY)) +
+                                                        (IMCBF_REAL(1.0) / c_lo));
+            const imcbf_real_t k_a = IMCBF_REAL(1.0) / ((IMCBF_REAL(1.0) / imcbf_max(backup->attitude_gain, IMCBF_TINY)) +
+                                                        (IMCBF_REAL(1.0) / c_lo));
+            const imcbf_real_t theta0 = theta - (ROBUST_SQRT2 * lag);
+            tube->thrust_accel_max_mps2 = a_max;
+            tube->latency_bound_s = dl;
+            tube->accel_bound_mps2 = a_p;
+            tube->attitude_transient_rad = theta0;
+            tube->attitude_persistent_rad = ROBUST_SQRT2 * lag;
+            tube->feedback_rate_per_s = (s->fallback == IMCBF_FALLBACK_TRACK) ? k_v : IMCBF_REAL(0.0);
+            tube->track_velocity_mps = tube->velocity_mps +
+                                       (((IMCBF_REAL(1.0) + f) * a_max * imcbf_min(theta0, IMCBF_REAL(2.0))) / k_a);
+            tube->track_accel_per_thrust = f + ((IMCBF_REAL(1.0) + f) * imcbf_min(ROBUST_SQRT2 * lag, IMCBF_REAL(2.0)));
+        }
         err = IMCBF_OK;
         if ((imcbf_is_finite(tube->position_m) == 0U) || (imcbf_is_finite(tube->velocity_mps) == 0U) ||
             (imcbf_is_finite(tube->accel_mps2) == 0U) || (c_lo <= IMCBF_REAL(0.0))) {

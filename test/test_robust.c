@@ -315,6 +315,18 @@ static void test_tube_settings(void **state)
     cfg.settings.position_uncertainty = (imcbf_real_t)0.1;
     cfg.settings.velocity_uncertainty = (imcbf_real_t)0.2;
     cfg.settings.model_error_accel = (imcbf_real_t)0.5;
+    {
+        /* the tracked fallback (default): e_v decays at k = 1 / (1/kv + 1/k_att + 1/C), so
+         * e(t) = e_p + e_v (1 - e^{-kt}) / k + d (t - (1 - e^{-kt}) / k) / k */
+        const double k = 1.0 / (1.0 / (double)cfg.backup.velocity_gain + 1.0 / (double)cfg.backup.attitude_gain +
+                                1.0 / (double)cfg.model.rate_lag);
+        const double g1 = (1.0 - exp(-2.0 * k)) / k;
+        const double want = 0.1 + 0.2 * g1 + 0.5 * (2.0 - g1) / k;
+        assert_int_equal(cfg.settings.fallback, IMCBF_FALLBACK_TRACK);
+        assert_true(fabs((double)imcbf_robust_margin(&cfg, 2) - want) < 1e2 * TEST_TOL);
+        assert_true(want < 0.1 + 0.4 + 1.0); /* tighter than the open-loop tube */
+    }
+    cfg.settings.fallback = IMCBF_FALLBACK_PLAN; /* the open-loop plan: e_p + e_v t + d t^2 / 2 */
     assert_true(fabs((double)imcbf_robust_margin(&cfg, 2) - (0.1 + 0.4 + 1.0)) < TEST_TOL);
     assert_true(fabs((double)imcbf_robust_margin(&cfg, -1) - 0.1) < TEST_TOL);
     assert_true(fabs((double)imcbf_robust_margin(&cfg, (imcbf_real_t)NAN) - 0.1) < TEST_TOL);
@@ -496,6 +508,7 @@ static void test_tube_in_filter(void **state)
     x.p[0] = 97;
     x.v[0] = 6; /* 3 m from the wall at 6 m/s: the face attains h_I, not the backup set */
     cfg.settings.latency_uncertainty_s = 0; /* one bound at a time */
+    cfg.settings.fallback = IMCBF_FALLBACK_PLAN; /* the open-loop tube; the tracked one below */
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
     assert_int_equal(imcbf_filter_evaluate(&f, &x, &h0, &d0), IMCBF_OK);
     cfg.settings.position_uncertainty = (imcbf_real_t)0.3;
@@ -514,6 +527,21 @@ static void test_tube_in_filter(void **state)
     assert_true(tm > 0.1);
     assert_int_equal(d2.active.kind, IMCBF_CONSTRAINT_HALFSPACE);
     assert_true((double)(h0 - h2) >= lo_t - 1e-3 && (double)(h0 - h2) <= hi_t + 1e-3);
+    /* the tracked tube along the prediction: d (t - g1) / k at the time of the minimum (thrust-
+     * independent here: model_error_accel is the only term) */
+    cfg.settings.fallback = IMCBF_FALLBACK_TRACK;
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+    assert_int_equal(imcbf_filter_evaluate(&f, &x, &h2, &d2), IMCBF_OK);
+    {
+        const double k = 1.0 / (1.0 / (double)cfg.backup.velocity_gain + 1.0 / (double)cfg.backup.attitude_gain +
+                                1.0 / (double)cfg.model.rate_lag);
+        const double t2 = (double)d2.time_of_min_s;
+        const double lo2 = 0.5 * ((t2 - 0.04) - (1.0 - exp(-k * (t2 - 0.04))) / k) / k;
+        const double hi2 = 0.5 * ((t2 + 0.04) - (1.0 - exp(-k * (t2 + 0.04))) / k) / k;
+        print_message("  tracked tube: h_I with d_max 0.5: %.4f (min at %.3f s)\n", (double)h2, t2);
+        assert_true((double)(h0 - h2) >= lo2 - 1e-3 && (double)(h0 - h2) <= hi2 + 1e-3);
+        assert_true(hi2 < lo_t); /* much less than the open-loop d t^2 / 2 */
+    }
 }
 
 /* ------------------------------------------------------------ monitor */

@@ -48,6 +48,9 @@ typedef struct {
     imcbf_real_t magnus;     /**< Second-order Magnus coefficient over dt, (2 - (2 + C dt) e^{-C dt}) / C^2 - dt / C, s^2. */
     imcbf_real_t magnus_half; /**< The same over dt / 2, s^2. */
     imcbf_real_t dip;        /**< Between-samples margin accel_bound dt^2 / 8, m (distance form). */
+    imcbf_real_t tube_rho;   /**< Robust tube over dt: e^{-k dt} (k the tube's feedback rate), 1. */
+    imcbf_real_t tube_g1;    /**< Robust tube over dt: (1 - e^{-k dt}) / k (dt when k = 0), s. */
+    imcbf_real_t tube_g2;    /**< Robust tube over dt: (dt - g1) / k (dt^2 / 2 when k = 0), s^2. */
 } imcbf_step_coeffs_t;
 
 /**

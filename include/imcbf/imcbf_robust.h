@@ -53,6 +53,26 @@ typedef struct {
     imcbf_real_t rate_lag_lo;      /**< C_lo: lower end of the rate-lag range used, 1/s. */
     imcbf_real_t rate_lag_hi;      /**< C_hi: upper end of the rate-lag range used, 1/s. */
     imcbf_real_t speed_bound_mps;  /**< v_b: the speed the latency term is sized for, m/s. */
+    /* The tube of the tracked fallback (IMCBF_FALLBACK_TRACK), proofs/theory.md section 7.2. */
+    imcbf_real_t attitude_transient_rad;  /**< theta_0: the part of theta present at the measured state
+                                               (attitude estimate, latency, rate error), which the
+                                               backup's attitude loop removes, rad. */
+    imcbf_real_t attitude_persistent_rad; /**< theta_lag: the part the rate-lag range keeps regenerating
+                                               while the commanded rates change, rad. */
+    imcbf_real_t feedback_rate_per_s;     /**< k: the rate at which the tracked fallback removes a velocity
+                                               error, 1 / (1/kv + 1/k_att + 1/C), 1/s; 0 for the open-loop
+                                               fallback (then the tube is e_p + e_v t + d t^2 / 2). */
+    imcbf_real_t track_velocity_mps;      /**< e_v of the tracked tube: e_v + (1 + f) a_max min(theta_0, 2) /
+                                               k_a with k_a = 1 / (1/k_att + 1/C) (the velocity that the
+                                               transient tilt adds before the attitude loop removes it), m/s. */
+    imcbf_real_t track_accel_per_thrust;  /**< The per-thrust acceleration error of the tracked tube:
+                                               f + (1 + f) min(theta_lag, 2), 1. */
+    imcbf_real_t thrust_accel_max_mps2;   /**< a_max, the thrust acceleration at throttle_max, m/s^2. */
+    imcbf_real_t latency_bound_s;         /**< dL, the latency uncertainty the position term is sized for, s:
+                                               the prediction replaces v_b dL of e_p by
+                                               min(|v| + (a_max + g) dL, v_b) dL, |v| the speed of the state
+                                               it starts from (the speed over the uncertain latency window). */
+    imcbf_real_t accel_bound_mps2;        /**< a_max + g, the bound of |p''|, m/s^2. */
 } imcbf_robust_tube_t;
 
 /**
