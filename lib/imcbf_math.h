@@ -3,7 +3,13 @@
  * @brief Internal: math functions mapped to the real type, and branch-free helpers.
  *
  * Only functions with ACSL specifications in Frama-C's libc are used from math.h
- * (sqrt, exp, tan, fabs); min/max/clamp are written here (see DESIGN.md section 5).
+ * (sqrt, exp, tan, fabs); min/max/clamp are written here, branch-free, so that the analyses
+ * see the same operations whatever the values.
+ *
+ * Every library source includes this header, so it also holds the firmware guard: the test-only
+ * sabotage switches (IMCBF_PLANTED_BUG for the campaign and fuzzer checks, IMCBF_PROOF_BROKEN_*
+ * for the proof gates) stop the build of any firmware (an ARM target, or a build that CMake marks
+ * with IMCBF_FIRMWARE_BUILD).
  */
 #ifndef IMCBF_MATH_H
 #define IMCBF_MATH_H
@@ -12,6 +18,12 @@
 #include <stddef.h>
 #include <string.h>
 #include "imcbf/imcbf_types.h"
+
+#if defined(__arm__) || defined(IMCBF_FIRMWARE_BUILD)
+#if defined(IMCBF_PLANTED_BUG) || defined(IMCBF_PROOF_BROKEN_REBOUND) || defined(IMCBF_PROOF_BROKEN_WP)
+#error "test-only sabotage (IMCBF_PLANTED_BUG / IMCBF_PROOF_BROKEN_*) cannot be compiled into a firmware build"
+#endif
+#endif
 
 #ifdef IMCBF_USE_FLOAT
 #define IMCBF_SQRT(x) imcbf_sqrt(x)
@@ -67,7 +79,7 @@ static inline imcbf_real_t imcbf_exp_neg(imcbf_real_t x) { return IMCBF_EXP(-x);
 /**
  * 1 if x is neither NaN nor infinite. Classified by its exponent bits, not by isfinite(): a
  * floating-point comparison of a signalling NaN raises FE_INVALID, and the API must accept
- * any bit pattern without raising (found by fuzz_api with FE_INVALID trapped). The contract is
+ * any bit pattern without raising (fuzz_api runs with FE_INVALID trapped). The contract is
  * the IEEE-754 encoding fact assumed in proofs/theory.md section 6 (WP cannot read bits of a
  * real; tested by test_api on every class of value in both builds).
  */

@@ -1,6 +1,7 @@
 /**
  * @file imcbf_robust.h
- * @brief Internal: the robust tube of issue 9 (proofs/theory.md section 7), shared by the
+ * @brief Internal: the robust tube of the margins for latency, estimation
+ *        error and model mismatch (proofs/theory.md section 7), shared by the
  *        quadrotor prediction (imcbf_filter.c) and the public imcbf_robust_margin.
  */
 #ifndef IMCBF_ROBUST_H

@@ -54,3 +54,34 @@ if(IMCBF_BUILD_SIM AND IMCBF_BUILD_TOOLS)
 endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
+
+# Build guards (test/build_guard): mixing the real types fails at link time on a type-named
+# symbol, and the test-only sabotage switches do not compile in a firmware build.
+if(IMCBF_USE_FLOAT)
+  set(IMCBF_WRONG_REAL "-UIMCBF_USE_FLOAT")
+  set(IMCBF_RIGHT_REAL "-DIMCBF_USE_FLOAT")
+  set(IMCBF_WRONG_SUFFIX "f64")
+else()
+  set(IMCBF_WRONG_REAL "-DIMCBF_USE_FLOAT")
+  set(IMCBF_RIGHT_REAL "-UIMCBF_USE_FLOAT")
+  set(IMCBF_WRONG_SUFFIX "f32")
+endif()
+set(IMCBF_GUARD_DIR ${CMAKE_CURRENT_SOURCE_DIR}/build_guard)
+set(IMCBF_GUARD_LINK "${CMAKE_C_COMPILER}|-std=c11|-I${PROJECT_SOURCE_DIR}/include|${IMCBF_GUARD_DIR}/real_type_user.c|$<TARGET_FILE:imcbf>|-lm")
+add_test(NAME build_guard_real_type
+  COMMAND ${CMAKE_COMMAND}
+    "-DFAIL_CMD=${IMCBF_GUARD_LINK}|${IMCBF_WRONG_REAL}|-o|${CMAKE_CURRENT_BINARY_DIR}/real_type_wrong"
+    "-DCONTROL_CMD=${IMCBF_GUARD_LINK}|${IMCBF_RIGHT_REAL}|-o|${CMAKE_CURRENT_BINARY_DIR}/real_type_right"
+    "-DEXPECT=undefined reference to .imcbf_filter_init_${IMCBF_WRONG_SUFFIX}"
+    -P ${IMCBF_GUARD_DIR}/expect_failure.cmake)
+set_tests_properties(build_guard_real_type PROPERTIES LABELS "unit")
+set(IMCBF_GUARD_FW "${CMAKE_C_COMPILER}|-std=c11|-fsyntax-only|-I${PROJECT_SOURCE_DIR}/include|-I${PROJECT_SOURCE_DIR}/lib|${PROJECT_SOURCE_DIR}/lib/imcbf_filter.c")
+foreach(sabotage IMCBF_PLANTED_BUG IMCBF_PROOF_BROKEN_REBOUND IMCBF_PROOF_BROKEN_WP)
+  add_test(NAME build_guard_firmware_${sabotage}
+    COMMAND ${CMAKE_COMMAND}
+      "-DFAIL_CMD=${IMCBF_GUARD_FW}|-DIMCBF_FIRMWARE_BUILD|-D${sabotage}"
+      "-DCONTROL_CMD=${IMCBF_GUARD_FW}|-D${sabotage}"
+      "-DEXPECT=error: #error \"test-only sabotage"
+      -P ${IMCBF_GUARD_DIR}/expect_failure.cmake)
+  set_tests_properties(build_guard_firmware_${sabotage} PROPERTIES LABELS "unit")
+endforeach()

@@ -1,7 +1,7 @@
 /**
  * @file test_paths.c
- * @brief Unit tests of library paths the other suites do not reach (found by
- *        tools/scripts/coverage.sh): the Euler and RK4 integrators of the quadrotor filter,
+ * @brief Unit tests of library paths the other suites do not reach (tools/scripts/coverage.sh
+ *        measures them): the Euler and RK4 integrators of the quadrotor filter,
  *        the paper box and keep-out cylinder fences through the filter, the domain-limit path of
  *        the prediction, the decoders' buffer guards, and the generic engine's failing
  *        callbacks and rejected states.

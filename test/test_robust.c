@@ -1,6 +1,6 @@
 /**
  * @file test_robust.c
- * @brief Issue 9 on the library's own model: latency compensation against an exactly delayed
+ * @brief The robust margins on the library's own model: latency compensation against an exactly delayed
  *        plant, the robust tube against measured errors of a plant with bounded extra
  *        acceleration, the monitor on plants inside and outside the assumed bounds, and the
  *        unhappy paths.

@@ -1,6 +1,6 @@
 /**
  * @file bench_main.c
- * @brief QEMU mps2-an500 benchmark image (issue 8): instructions per imcbf_filter_step for
+ * @brief QEMU mps2-an500 benchmark image: instructions per imcbf_filter_step for
  *        every benchmark configuration over the shared state set (tools/bench/bench_states.h),
  *        and the stack high-water mark of the step. Output over semihosting, one line each:
  *          `C <expected> <measured>`                 icount calibration (resolution ICOUNT_PER_TICK)

@@ -4,7 +4,7 @@
  *        state given to the filter and the input applied) with the next state given to the
  *        filter, and flags when the error exceeds what the robust margins assume.
  *
- * The margins of imcbf_settings_t (issue 9, proofs/theory.md section 7) assume that the state
+ * The margins of imcbf_settings_t (proofs/theory.md section 7) assume that the state
  * given to the filter is within e_p (m) and e_v (m/s) of the plant's, and that the plant differs
  * from the model by an acceleration of at most d_max (m/s^2). Over one period dt those give
  *

@@ -72,7 +72,7 @@ typedef struct {
     imcbf_real_t integration_margin; /**< Subtracted from every sample of h: covers the onboard
                                           integrator's error against the true flow, units of h.
                                           Default 0.02 m. */
-    /* Robust margins (issue 9, proofs/theory.md section 7): the tube
+    /* Robust margins (proofs/theory.md section 7): the tube
      * e(t) = position_uncertainty + velocity_uncertainty t + model_error_accel t^2 / 2 is added to
      * integration_margin on every interval of the prediction, t the interval's end time from the
      * measured state (distance form: in m; paper box form: 2 r e + e^2, r the largest half size).

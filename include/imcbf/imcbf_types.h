@@ -33,6 +33,27 @@ typedef double imcbf_real_t;
 #define IMCBF_REAL(x) (x)
 #endif
 
+/*
+ * Type-named link symbols. The entry points that take a configuration, a model or settings
+ * (structures of imcbf_real_t) are linked under a name that carries the real type: a program
+ * compiled with one IMCBF_USE_FLOAT setting that links against the library built with the other
+ * fails at link time (undefined reference to, e.g., imcbf_filter_init_f32), instead of handing
+ * structures of the wrong layout to the library. Callers keep writing the plain names.
+ */
+#ifdef IMCBF_USE_FLOAT
+#define imcbf_validate_config imcbf_validate_config_f32
+#define imcbf_filter_init imcbf_filter_init_f32
+#define imcbf_generic_init imcbf_generic_init_f32
+#define imcbf_latency_init imcbf_latency_init_f32
+#define imcbf_monitor_init imcbf_monitor_init_f32
+#else
+#define imcbf_validate_config imcbf_validate_config_f64
+#define imcbf_filter_init imcbf_filter_init_f64
+#define imcbf_generic_init imcbf_generic_init_f64
+#define imcbf_latency_init imcbf_latency_init_f64
+#define imcbf_monitor_init imcbf_monitor_init_f64
+#endif
+
 /*@ axiomatic imcbf_libm {
       // exp(-x) of real analysis, for the ACSL contracts (proofs/wp): declared, not defined; the
       // proofs use it only through the libm bound of imcbf_exp_neg (lib/imcbf_math.h). ACSL's own

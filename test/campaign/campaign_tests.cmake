@@ -42,7 +42,7 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   set_tests_properties(campaign_replay_truth PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_truth
                        PASS_REGULAR_EXPRESSION "\"reproduced\": true")
 
-  # issue 9: the same truth-plant population with latency compensation and the robust margins
+  # the same truth-plant population with latency compensation and the robust margins
   # (--margins): no violating run (exit 0 and the field checks), and its worst run replays exactly
   # with the margins (the reproducer records them)
   add_test(NAME campaign_truth_margins COMMAND ${IMCBF_CLI} campaign --plant truth --margins --runs 200 --seed 3 --no-progress

@@ -1,4 +1,4 @@
-// Issue 9 on the truth plant.
+// The robust margins (latency compensation, tube, monitor) on the truth plant.
 //   test_robust_truth tube     the robust tube's d_max against the measured model error: from true
 //                              states of disturbed runs, the library's backup-flow prediction is
 //                              replayed open loop (the certified plan's inputs) on the disturbed

@@ -1,4 +1,5 @@
-// Scenario regressions on the truth plant: the figures of issue 3, with tolerances.
+// Scenario regressions on the truth plant: each built-in scenario's figures (violations, closest
+// approach, top speed, braking efficiency) against their targets, with tolerances.
 // Usage: test_scenarios NAME [--disturbed] [--margins]
 #include <cstdio>
 #include <cstring>
@@ -27,7 +28,7 @@ int main(int argc, char** argv)
     bool disturbed = false, margins = false;
     for (int i = 2; i < argc; ++i) {
         disturbed = disturbed || std::strcmp(argv[i], "--disturbed") == 0;
-        margins = margins || std::strcmp(argv[i], "--margins") == 0;  // issue 9
+        margins = margins || std::strcmp(argv[i], "--margins") == 0;  // latency compensation and robust margins
     }
     Scenario sc = builtin_scenario(name);
     if (disturbed) add_disturbances(sc);
@@ -49,7 +50,7 @@ int main(int argc, char** argv)
         check(r.min_distance_m > 0.0, "min_distance_m > 0", r.min_distance_m);
     }
     if (margins) {
-        // issue 9: the cost of the margins: a drone held at the fence keeps the tube at the horizon
+        // the cost of the margins: a drone held at the fence keeps the tube at the horizon
         // (proofs/theory.md section 7); the closest approach is a regression around it
         const imcbf_settings_t& s = sc.filter.settings;
         const double T = s.fine_steps * s.fine_step_dt + (s.steps - s.fine_steps) * s.step_dt;

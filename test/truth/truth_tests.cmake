@@ -12,12 +12,12 @@ foreach(sc paper-horizontal paper-freefall horizontal-150)
   # the undisturbed runs include the NLopt braking optimum: minutes under the sanitizers ("slow")
   set_tests_properties(scenario_${sc} PROPERTIES LABELS "scenario;slow" TIMEOUT 900)
   set_tests_properties(scenario_${sc}_disturbed PROPERTIES LABELS "scenario" TIMEOUT 900)
-  # issue 9: disturbed with latency compensation and the robust margins
+  # disturbed, with latency compensation and the robust margins
   add_test(NAME scenario_${sc}_disturbed_margins COMMAND test_scenarios ${sc} --disturbed --margins)
   set_tests_properties(scenario_${sc}_disturbed_margins PROPERTIES LABELS "scenario;robust" TIMEOUT 900)
 endforeach()
 
-# issue 9 on the truth plant: the tube against measured model error, the monitor, a small campaign
+# the robust margins on the truth plant: the tube against measured model error, the monitor, a small campaign
 add_executable(test_robust_truth ${CMAKE_CURRENT_LIST_DIR}/test_robust_truth.cpp)
 target_link_libraries(test_robust_truth PRIVATE imcbf_truth)
 foreach(mode tube monitor)
@@ -47,7 +47,7 @@ imcbf_cli_error(bad_option "--mode: warp not in" sim paper-freefall --mode warp)
 imcbf_cli_error(bad_replay "bad-sticks.csv:3: expected 5 numbers" sim ${IMCBF_BAD}/replay-bad.json)
 imcbf_cli_error(bad_robust "filter.model_error_accel_mps2: must be >= 0" sim ${IMCBF_BAD}/bad-robust.json)
 
-# issue 9: robust margins from a scenario file (estimation bounds only, latency compensation) on the
+# robust margins from a scenario file (estimation bounds only, latency compensation) on the
 # disturbed plant: inside the fence, and the JSON reports the margins used
 add_test(NAME cli_robust_scenario_file COMMAND "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/robust-estimation-only.json --disturbed --no-braking-optimum)
 set_tests_properties(cli_robust_scenario_file PROPERTIES LABELS "cli;robust"

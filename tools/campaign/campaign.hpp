@@ -55,7 +55,7 @@ struct PilotParams {
     std::vector<imcbf_quad_input_t> segments;
 };
 
-// Issue 9 on the truth plant (--margins): latency compensation over the run's latency and the
+// Robust margins on the truth plant (--margins): latency compensation over the run's latency and the
 // recommended robust margins, applied by truth::add_robust_margins (what `imcbf sim --margins`
 // applies) with this wind bound. The model plant has no latency, noise or drag: margins there
 // are rejected (std::invalid_argument).

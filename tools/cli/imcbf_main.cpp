@@ -97,7 +97,7 @@ json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_
         st[imcbf_status_message(static_cast<imcbf_status_t>(k))] = r.status_count[k];
     }
     j["status_counts"] = st;
-    // issue 9: the robust margins the filter used and what the monitor saw
+    // the robust margins the filter used and what the monitor saw
     j["robust"] = {{"latency_compensation_s", sc.robust.compensate_latency ? sc.robust.nav_delay_s : 0.0},
                    {"position_uncertainty_m", sc.filter.settings.position_uncertainty},
                    {"velocity_uncertainty_mps", sc.filter.settings.velocity_uncertainty},
@@ -153,7 +153,7 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
             const double top = name == "paper-horizontal" ? 107.0 : 150.0;
             rows.push_back({"top speed km/h", name == "paper-horizontal" ? "107" : "-", ">= " + std::to_string(static_cast<int>(top)),
                             r.top_speed_kmh, r.top_speed_kmh >= top});
-            const double closest_max = margins ? 1.0 : 0.5;  // issue 9: the margins may cost up to 1 m
+            const double closest_max = margins ? 1.0 : 0.5;  // the margins keep the drone up to 1 m away
             rows.push_back({"closest approach m", name == "paper-horizontal" ? "0.12" : "-", margins ? "(0, 1.0]" : "(0, 0.5]",
                             r.min_distance_m, clear && r.min_distance_m <= closest_max});
             rows.push_back({"braking start m", name == "paper-horizontal" ? "15 (hardware)" : "-", "-", r.braking_start_distance_m, true});
@@ -201,7 +201,7 @@ int main(int argc, char** argv)
     sim->add_option("--csv", csv_out, "write the per-step log as CSV");
     sim->add_option("--plot", plot_out, "write a PNG plot (needs /usr/bin/python3 with matplotlib)");
     sim->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
-    sim->add_flag("--margins", margins, "latency compensation and the recommended robust margins (issue 9)");
+    sim->add_flag("--margins", margins, "latency compensation and the recommended robust margins");
     sim->add_option("--mode", mode, "override the filter mode")->check(CLI::IsMember({"certified", "paper"}));
     sim->add_flag("--no-braking-optimum", no_opt, "skip the NLopt time-optimal braking reference");
     sim->add_option("--beta", beta, "override the regulation gain beta")->check(CLI::PositiveNumber);
@@ -227,7 +227,7 @@ int main(int argc, char** argv)
     auto* paper = app.add_subcommand("paper", "the paper's two test cases (and horizontal-150): table against the paper, plots");
     paper->add_option("--out", out_dir, "directory for the JSON, CSV and PNG files");
     paper->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
-    paper->add_flag("--margins", margins, "latency compensation and the recommended robust margins (issue 9)");
+    paper->add_flag("--margins", margins, "latency compensation and the recommended robust margins");
 
     cli::CampaignArgs camp;
     std::string plant = "model";

@@ -220,7 +220,7 @@ truth::Scenario load_scenario_file(const std::string& path)
         if (f.contains("step_dt_s")) s.step_dt = static_cast<imcbf_real_t>(positive(c, f["step_dt_s"], "filter.step_dt_s"));
         if (f.contains("beta")) s.beta = static_cast<imcbf_real_t>(positive(c, f["beta"], "filter.beta"));
         if (f.contains("integration_margin_m")) s.integration_margin = static_cast<imcbf_real_t>(nonnegative(c, f["integration_margin_m"], "filter.integration_margin_m"));
-        // issue 9: robust margins and latency compensation
+        // robust margins and latency compensation
         if (f.contains("position_uncertainty_m")) s.position_uncertainty = static_cast<imcbf_real_t>(nonnegative(c, f["position_uncertainty_m"], "filter.position_uncertainty_m"));
         if (f.contains("velocity_uncertainty_mps")) s.velocity_uncertainty = static_cast<imcbf_real_t>(nonnegative(c, f["velocity_uncertainty_mps"], "filter.velocity_uncertainty_mps"));
         if (f.contains("model_error_accel_mps2")) s.model_error_accel = static_cast<imcbf_real_t>(nonnegative(c, f["model_error_accel_mps2"], "filter.model_error_accel_mps2"));

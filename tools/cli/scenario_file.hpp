@@ -19,7 +19,7 @@
 //   "filter": {"mode": "certified|paper", "regulation": "exp|exp-vperp", "integrator": "euler|rk4|lag-exact", "steps": 114,
 //              "fine_steps": 20, "fine_step_dt_s": 0.01, "step_dt_s": 0.03, "beta": 2,
 //              "integration_margin_m": 0.02, "position_uncertainty_m": 0, "velocity_uncertainty_mps": 0,
-//              "model_error_accel_mps2": 0, "latency_compensation_s": 0},   (the last four: issue 9)
+//              "model_error_accel_mps2": 0, "latency_compensation_s": 0},   (the last four: robust margins)
 //   "backup": {"velocity_gain_per_s": 4, "attitude_gain": 12, "tilt_max_deg": 85, "push_distance_m": 1,
 //              "push_gain_per_s": 1, "push_speed_max_mps": 1, "eps_mps": 0.1, "backup_set_weight_s": 50}
 // }

@@ -31,7 +31,7 @@ struct AccuracyRow {
     long states = 0;
 };
 
-// The standard state set of DESIGN.md section 4: seeded, inside the default fence box
+// The standard state set of the accuracy and benchmark figures: seeded, inside the default fence box
 // [-50, 50] x [-50, 50] x [0.5, 100] m, |v| <= 40 m/s, tilt <= 60 deg, |w| <= 10 rad/s.
 std::vector<imcbf_quad_state_t> standard_states(int n, uint64_t seed);
 

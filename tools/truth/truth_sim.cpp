@@ -14,7 +14,7 @@ namespace imcbf::truth {
 
 namespace {
 
-// Issue 9: the estimation bounds the margins assume: 3 sigma of the navigation noise per axis.
+// The estimation bounds the robust margins assume: 3 sigma of the navigation noise per axis.
 constexpr double ROBUST_NOISE_SIGMAS = 3.0;
 
 std::vector<imcbf_real_t> plan_storage(IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS));
@@ -195,7 +195,7 @@ SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* exte
     }
     const double dt = sc.filter.settings.control_period;
     const long n_steps = std::lround(sc.duration_s / dt);
-    // issue 9: latency compensation and the monitor
+    // latency compensation and the monitor
     imcbf_latency_t latency;
     imcbf_monitor_t monitor;
     if (imcbf_latency_init(&latency, static_cast<imcbf_real_t>(sc.robust.compensate_latency ? sc.robust.nav_delay_s : 0.0),

@@ -34,7 +34,7 @@ struct NavSpec {
     uint64_t seed = 1;
 };
 
-// Issue 9, on the filter's side of the link: latency compensation (imcbf_latency.h) of the
+// On the filter's side of the link: latency compensation (imcbf_latency.h) of the
 // navigation state before the filter step, with the inputs already sent.
 struct RobustSpec {
     bool compensate_latency = false;
@@ -51,7 +51,7 @@ struct Scenario {
     double duration_s = 10.0;
     double rtol = 1e-8;           // CVODE relative tolerance (absolute 1e-9)
     int samples_per_step = 4;     // plant samples per control period for the fence checks
-    RobustSpec robust;            // issue 9: latency compensation (the margins are in filter.settings)
+    RobustSpec robust;            // latency compensation (the margins are in filter.settings)
 };
 
 struct Record {
@@ -80,7 +80,7 @@ struct SimResult {
     State final_state;
     long step_errors = 0;
     long status_count[IMCBF_STATUS_COUNT] = {};
-    // issue 9: the online monitor (imcbf_monitor.h) on the state given to the filter
+    // the online monitor (imcbf_monitor.h) on the state given to the filter
     long monitor_comparisons = 0;
     long monitor_exceedances = 0;            // steps with any monitor flag
     long monitor_accel_flags = 0;            // steps with IMCBF_MONITOR_ACCELERATION
@@ -96,7 +96,7 @@ Scenario builtin_scenario(const std::string& name);
 std::vector<std::string> builtin_names();
 // Drag, 25 ms latency and navigation noise (the --disturbed variant of a scenario).
 void add_disturbances(Scenario& sc);
-// Issue 9: latency compensation over sc.nav.latency_s and the recommended robust margins
+// Latency compensation over sc.nav.latency_s and the recommended robust margins
 // (derivation in proofs/theory.md section 7): e_p, e_v = 3 sigma of the navigation noise of sc.nav,
 // d_max = robust_drag_bound(plant, wind bound, backup push-off speed). The wind bound defaults to
 // |mean wind| + gust amplitude of sc.plant.
