@@ -30,6 +30,7 @@ endif()
 # ---------------------------------------------------------------- library
 add_library(imcbf STATIC
   lib/imcbf_error.c
+  lib/imcbf_validation.c
   lib/imcbf_quad.c
   lib/imcbf_fence.c
   lib/imcbf_backup.c

@@ -3,54 +3,58 @@
  * @brief Backup controller configuration and the public wrappers of quad_backup().
  */
 #include "imcbf/imcbf_backup.h"
+#include "imcbf/imcbf_defaults.h"
 #include "imcbf_quad_core.h"
+#include "imcbf_check.h"
 
 /** Largest accepted tilt limit, rad (just under pi/2 so that tan stays finite). */
 #define TILT_MAX_LIMIT IMCBF_REAL(1.5533430342749532) /* 89 deg */
 /** Largest accepted gain or weight. */
 #define GAIN_LIMIT IMCBF_REAL(1.0e4)
+/** Smallest value accepted where a parameter must be > 0. */
+#define BACKUP_POSITIVE IMCBF_REAL(1.0e-9)
 
 void imcbf_backup_default_config(imcbf_backup_config_t *cfg)
 {
     if (cfg != NULL) {
-        cfg->push_distance = IMCBF_REAL(1.0);
-        cfg->push_gain = IMCBF_REAL(1.0);
-        cfg->push_speed_max = IMCBF_REAL(1.0);
-        /* kv = 8 1/s, k_att = 18: the stop from 32 m/s takes ~0.5 s after the flip and ends
-         * within the 1.8 s horizon; the paper-like kv = 4, k_att = 12 braked ~30% longer.
-         * k_att above ~20 costs onboard accuracy (0.024 m at 25 against 0.012 m at 18, max
-         * |h_I error| on the standard states) for no shorter stop. */
-        cfg->velocity_gain = IMCBF_REAL(8.0);
-        cfg->attitude_gain = IMCBF_REAL(18.0);
-        cfg->tilt_max = IMCBF_REAL(1.4835298641951802); /* 85 deg */
-        cfg->min_vertical_accel = IMCBF_REAL(2.0);
-        cfg->eps = IMCBF_REAL(0.1);
-        cfg->backup_set_weight = IMCBF_REAL(50.0);
+        cfg->push_distance = IMCBF_DEFAULT_PUSH_DISTANCE_M;
+        cfg->push_gain = IMCBF_DEFAULT_PUSH_GAIN_PER_S;
+        cfg->push_speed_max = IMCBF_DEFAULT_PUSH_SPEED_MAX_MPS;
+        cfg->velocity_gain = IMCBF_DEFAULT_VELOCITY_GAIN_PER_S;
+        cfg->attitude_gain = IMCBF_DEFAULT_ATTITUDE_GAIN;
+        cfg->tilt_max = IMCBF_DEFAULT_TILT_MAX_RAD;
+        cfg->min_vertical_accel = IMCBF_DEFAULT_MIN_VERTICAL_ACCEL_MPS2;
+        cfg->eps = IMCBF_DEFAULT_BACKUP_EPS_MPS;
+        cfg->backup_set_weight = IMCBF_DEFAULT_BACKUP_SET_WEIGHT_S;
     }
 }
 
-static uint32_t positive_finite(imcbf_real_t x)
+imcbf_error_t imcbf_backup_validate_config(const imcbf_backup_config_t *cfg, imcbf_validation_t *report)
 {
-    return ((imcbf_is_finite(x) != 0U) && (x > IMCBF_REAL(0.0)) && (x <= GAIN_LIMIT)) ? 1U : 0U;
-}
-
-imcbf_error_t imcbf_backup_validate_config(const imcbf_backup_config_t *cfg)
-{
-    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
-    if (cfg != NULL) {
-        uint32_t ok = positive_finite(cfg->push_distance) & positive_finite(cfg->push_gain) &
-                      positive_finite(cfg->push_speed_max) & positive_finite(cfg->velocity_gain) &
-                      positive_finite(cfg->attitude_gain) & positive_finite(cfg->tilt_max) &
-                      positive_finite(cfg->min_vertical_accel) & positive_finite(cfg->eps) &
-                      positive_finite(cfg->backup_set_weight);
-        if (ok != 0U) {
+    imcbf_check_t c;
+    imcbf_check_begin(&c, IMCBF_PART_BACKUP, IMCBF_ERR_INVALID_BACKUP);
+    if (cfg == NULL) {
+        imcbf_check_null(&c, "");
+    } else {
+        imcbf_check_range(&c, "push_distance", "", cfg->push_distance, BACKUP_POSITIVE, GAIN_LIMIT);
+        imcbf_check_range(&c, "push_gain", "1/s", cfg->push_gain, BACKUP_POSITIVE, GAIN_LIMIT);
+        imcbf_check_range(&c, "push_speed_max", "m/s", cfg->push_speed_max, BACKUP_POSITIVE, GAIN_LIMIT);
+        imcbf_check_range(&c, "velocity_gain", "1/s", cfg->velocity_gain, BACKUP_POSITIVE, GAIN_LIMIT);
+        imcbf_check_range(&c, "attitude_gain", "", cfg->attitude_gain, BACKUP_POSITIVE, GAIN_LIMIT);
+        imcbf_check_range(&c, "tilt_max", "rad", cfg->tilt_max, BACKUP_POSITIVE, TILT_MAX_LIMIT);
+        imcbf_check_range(&c, "min_vertical_accel", "m/s^2", cfg->min_vertical_accel, BACKUP_POSITIVE, GAIN_LIMIT);
+        imcbf_check_range(&c, "eps", "m/s", cfg->eps, BACKUP_POSITIVE, GAIN_LIMIT);
+        imcbf_check_range(&c, "backup_set_weight", "s", cfg->backup_set_weight, BACKUP_POSITIVE, GAIN_LIMIT);
+        if (imcbf_check_ok(&c) != 0U) {
             /* S_B invariance near a face: the push-off must beat the allowed speed error eps. */
-            ok = ((cfg->tilt_max <= TILT_MAX_LIMIT) && ((cfg->push_gain * cfg->push_distance) > cfg->eps) &&
-                  (cfg->push_speed_max > cfg->eps)) ? 1U : 0U;
+            imcbf_check_rule(&c, ((cfg->push_gain * cfg->push_distance) > cfg->eps) ? 1U : 0U, "push_gain",
+                             IMCBF_VALIDATION_NO_INDEX, IMCBF_RULE_NOT_ABOVE, "backup.eps / backup.push_distance",
+                             "1/s", cfg->push_gain, cfg->eps / cfg->push_distance);
+            imcbf_check_rule(&c, (cfg->push_speed_max > cfg->eps) ? 1U : 0U, "push_speed_max", IMCBF_VALIDATION_NO_INDEX,
+                             IMCBF_RULE_NOT_ABOVE, "backup.eps", "m/s", cfg->push_speed_max, cfg->eps);
         }
-        err = (ok != 0U) ? IMCBF_OK : IMCBF_ERR_INVALID_BACKUP;
     }
-    return err;
+    return imcbf_check_end(&c, report);
 }
 
 imcbf_error_t imcbf_backup_control(const imcbf_quad_model_t *model, const imcbf_fence_t *fence,
@@ -59,12 +63,12 @@ imcbf_error_t imcbf_backup_control(const imcbf_quad_model_t *model, const imcbf_
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if ((model != NULL) && (fence != NULL) && (cfg != NULL) && (x != NULL) && (u != NULL)) {
-        err = imcbf_quad_validate_model(model);
+        err = imcbf_quad_validate_model(model, NULL);
         if (err == IMCBF_OK) {
-            err = imcbf_fence_validate(fence);
+            err = imcbf_fence_validate(fence, NULL);
         }
         if (err == IMCBF_OK) {
-            err = imcbf_backup_validate_config(cfg);
+            err = imcbf_backup_validate_config(cfg, NULL);
         }
         if (err == IMCBF_OK) {
             err = imcbf_quad_validate_state(model, x);
@@ -78,7 +82,7 @@ imcbf_error_t imcbf_backup_control(const imcbf_quad_model_t *model, const imcbf_
             quad_backup(model, cfg, &k, x, s.v_push, u);
         } else {
             /* Level hover when the model is usable, else idle throttle. */
-            u->throttle = (imcbf_quad_validate_model(model) == IMCBF_OK) ? quad_throttle_for(model, model->gravity)
+            u->throttle = (imcbf_quad_validate_model(model, NULL) == IMCBF_OK) ? quad_throttle_for(model, model->gravity)
                                                                          : IMCBF_REAL(0.0);
             u->rate[0] = IMCBF_REAL(0.0);
             u->rate[1] = IMCBF_REAL(0.0);

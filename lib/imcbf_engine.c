@@ -3,7 +3,9 @@
  * @brief Settings, regulation (10)/(19), blending (9) and the certified plan.
  */
 #include "imcbf/imcbf_settings.h"
+#include "imcbf/imcbf_defaults.h"
 #include "imcbf_engine.h"
+#include "imcbf_check.h"
 
 /** Relative tolerance on step_dt being an integer multiple of control_period. */
 #define RATIO_TOL (1.0e-6)
@@ -11,42 +13,23 @@
 void imcbf_default_settings(imcbf_settings_t *s)
 {
     if (s != NULL) {
-        /* LAG_EXACT on 60 uniform steps of 30 ms: T = 1.8 s. The horizon only has to cover the
-         * backup's stop (about 1.2 s from 44 m/s with the default gains); a shorter one both halves
-         * the step's cost and keeps the robust tube (issue 9), which grows with the horizon, small:
-         * on paper-horizontal with the truth plant and margins the closest approach is 0.41 m
-         * against 2.38 m with T = 3 s. Accuracy from `imcbf accuracy` (CVODE rtol 1e-10 on the
-         * same sampled backup policy, standard states): see docs/user-guide.md and the commit
-         * that set these defaults. The rate lag is solved exactly, so short steps would only
-         * resample the backup policy more often; a fine start did not pay. */
         s->integrator = IMCBF_INTEGRATOR_LAG_EXACT;
-        s->steps = 60U;
-        s->fine_steps = 0U;
-        s->fine_step_dt = IMCBF_REAL(0.03);
-        s->step_dt = IMCBF_REAL(0.03);
-        s->control_period = IMCBF_REAL(0.0025);
+        s->steps = IMCBF_DEFAULT_STEPS;
+        s->fine_steps = IMCBF_DEFAULT_FINE_STEPS;
+        s->fine_step_dt = IMCBF_DEFAULT_FINE_STEP_DT_S;
+        s->step_dt = IMCBF_DEFAULT_STEP_DT_S;
+        s->control_period = IMCBF_DEFAULT_CONTROL_PERIOD_S;
         s->mode = IMCBF_MODE_CERTIFIED;
-        /* (10) with beta = 10 1/m: lambda stays above 0.99 until h_I < 0.46 m, then the backup
-         * takes over within a few periods. On paper-horizontal the braking distance is 1.46 times
-         * the time-optimal one, against 3.95 for (19) with beta = 2 1/s, which starts blending
-         * ~34 m out at 115 km/h (h_I / v_perp is small at speed). Cost: lambda reaches 0 during
-         * the flip (the filter takes full authority), where (19) kept lambda >= 0.11. */
         s->regulation = IMCBF_REGULATION_EXP;
-        s->beta = IMCBF_REAL(10.0);
-        s->v_perp_min = IMCBF_REAL(1.0);
-        s->v_perp_max = IMCBF_REAL(60.0);
-        s->passthrough_tol = IMCBF_REAL(1.0e-4);
-        s->integration_margin = IMCBF_REAL(0.02);
-        /* issue 9: robust margins off by default (recommended values in docs/user-guide.md) */
-        s->model_error_accel = IMCBF_REAL(0.0);
-        s->position_uncertainty = IMCBF_REAL(0.0);
-        s->velocity_uncertainty = IMCBF_REAL(0.0);
+        s->beta = IMCBF_DEFAULT_BETA;
+        s->v_perp_min = IMCBF_DEFAULT_V_PERP_MIN_MPS;
+        s->v_perp_max = IMCBF_DEFAULT_V_PERP_MAX_MPS;
+        s->passthrough_tol = IMCBF_DEFAULT_PASSTHROUGH_TOL;
+        s->integration_margin = IMCBF_DEFAULT_INTEGRATION_MARGIN_M;
+        s->model_error_accel = IMCBF_DEFAULT_MODEL_ERROR_ACCEL_MPS2;
+        s->position_uncertainty = IMCBF_DEFAULT_POSITION_UNCERTAINTY_M;
+        s->velocity_uncertainty = IMCBF_DEFAULT_VELOCITY_UNCERTAINTY_MPS;
     }
-}
-
-static uint32_t in_range(imcbf_real_t x, imcbf_real_t lo, imcbf_real_t hi)
-{
-    return ((imcbf_is_finite(x) != 0U) && (x >= lo) && (x <= hi)) ? 1U : 0U;
 }
 
 /**
@@ -67,35 +50,45 @@ static uint32_t periods_of(imcbf_real_t dt, imcbf_real_t period)
     return n;
 }
 
-imcbf_error_t imcbf_validate_settings(const imcbf_settings_t *s)
+imcbf_error_t imcbf_validate_settings(const imcbf_settings_t *s, imcbf_validation_t *report)
 {
-    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
-    if (s != NULL) {
-        uint32_t ok = ((s->steps >= 1U) && (s->steps <= IMCBF_MAX_STEPS)) ? 1U : 0U;
-        ok &= ((s->integrator == IMCBF_INTEGRATOR_EULER) || (s->integrator == IMCBF_INTEGRATOR_RK4) ||
-               (s->integrator == IMCBF_INTEGRATOR_LAG_EXACT)) ? 1U : 0U;
-        ok &= ((s->mode == IMCBF_MODE_CERTIFIED) || (s->mode == IMCBF_MODE_PAPER)) ? 1U : 0U;
-        ok &= ((s->regulation == IMCBF_REGULATION_EXP) || (s->regulation == IMCBF_REGULATION_EXP_VPERP)) ? 1U : 0U;
-        ok &= in_range(s->control_period, IMCBF_REAL(1.0e-5), IMCBF_REAL(1.0));
-        ok &= in_range(s->step_dt, IMCBF_REAL(1.0e-5), IMCBF_REAL(1.0));
-        ok &= in_range(s->beta, IMCBF_REAL(1.0e-6), IMCBF_REAL(1.0e6));
-        ok &= in_range(s->v_perp_min, IMCBF_REAL(1.0e-3), IMCBF_REAL(1000.0));
-        ok &= in_range(s->v_perp_max, IMCBF_REAL(1.0e-3), IMCBF_REAL(1000.0));
-        ok &= in_range(s->passthrough_tol, IMCBF_REAL(0.0), IMCBF_REAL(0.01));
-        ok &= in_range(s->integration_margin, IMCBF_REAL(0.0), IMCBF_REAL(100.0));
-        ok &= in_range(s->fine_step_dt, IMCBF_REAL(1.0e-5), IMCBF_REAL(1.0));
-        ok &= (s->fine_steps <= s->steps) ? 1U : 0U;
-        /* issue 9: robust margins */
-        ok &= in_range(s->model_error_accel, IMCBF_REAL(0.0), IMCBF_REAL(100.0));
-        ok &= in_range(s->position_uncertainty, IMCBF_REAL(0.0), IMCBF_REAL(100.0));
-        ok &= in_range(s->velocity_uncertainty, IMCBF_REAL(0.0), IMCBF_REAL(100.0));
-        if (ok != 0U) {
-            ok = ((s->v_perp_min <= s->v_perp_max) && (periods_of(s->step_dt, s->control_period) != 0U) &&
-                  (periods_of(s->fine_step_dt, s->control_period) != 0U)) ? 1U : 0U;
+    imcbf_check_t c;
+    imcbf_check_begin(&c, IMCBF_PART_SETTINGS, IMCBF_ERR_INVALID_SETTINGS);
+    if (s == NULL) {
+        imcbf_check_null(&c, "");
+    } else {
+        /* One line per field, in the order of imcbf_settings_t; the first failure is reported. */
+        imcbf_check_enum(&c, ((s->integrator == IMCBF_INTEGRATOR_EULER) || (s->integrator == IMCBF_INTEGRATOR_RK4) ||
+                              (s->integrator == IMCBF_INTEGRATOR_LAG_EXACT)) ? 1U : 0U, "integrator");
+        imcbf_check_count(&c, "steps", s->steps, 1U, IMCBF_MAX_STEPS);
+        imcbf_check_count(&c, "fine_steps", s->fine_steps, 0U, s->steps);
+        imcbf_check_range(&c, "fine_step_dt", "s", s->fine_step_dt, IMCBF_REAL(1.0e-5), IMCBF_REAL(1.0));
+        imcbf_check_range(&c, "step_dt", "s", s->step_dt, IMCBF_REAL(1.0e-5), IMCBF_REAL(1.0));
+        imcbf_check_range(&c, "control_period", "s", s->control_period, IMCBF_REAL(1.0e-5), IMCBF_REAL(1.0));
+        imcbf_check_enum(&c, ((s->mode == IMCBF_MODE_CERTIFIED) || (s->mode == IMCBF_MODE_PAPER)) ? 1U : 0U, "mode");
+        imcbf_check_enum(&c, ((s->regulation == IMCBF_REGULATION_EXP) ||
+                              (s->regulation == IMCBF_REGULATION_EXP_VPERP)) ? 1U : 0U, "regulation");
+        imcbf_check_range(&c, "beta", "", s->beta, IMCBF_REAL(1.0e-6), IMCBF_REAL(1.0e6));
+        imcbf_check_range(&c, "v_perp_min", "m/s", s->v_perp_min, IMCBF_REAL(1.0e-3), IMCBF_REAL(1000.0));
+        imcbf_check_range(&c, "v_perp_max", "m/s", s->v_perp_max, IMCBF_REAL(1.0e-3), IMCBF_REAL(1000.0));
+        imcbf_check_range(&c, "passthrough_tol", "", s->passthrough_tol, IMCBF_REAL(0.0), IMCBF_REAL(0.01));
+        imcbf_check_range(&c, "integration_margin", "", s->integration_margin, IMCBF_REAL(0.0), IMCBF_REAL(100.0));
+        imcbf_check_range(&c, "model_error_accel", "m/s^2", s->model_error_accel, IMCBF_REAL(0.0), IMCBF_REAL(100.0));
+        imcbf_check_range(&c, "position_uncertainty", "m", s->position_uncertainty, IMCBF_REAL(0.0), IMCBF_REAL(100.0));
+        imcbf_check_range(&c, "velocity_uncertainty", "m/s", s->velocity_uncertainty, IMCBF_REAL(0.0), IMCBF_REAL(100.0));
+        /* Rules between fields, once every field is finite and in range. */
+        if (imcbf_check_ok(&c) != 0U) {
+            imcbf_check_rule(&c, (s->v_perp_min <= s->v_perp_max) ? 1U : 0U, "v_perp_min", IMCBF_VALIDATION_NO_INDEX,
+                             IMCBF_RULE_ABOVE_LIMIT, "settings.v_perp_max", "m/s", s->v_perp_min, s->v_perp_max);
+            imcbf_check_rule(&c, (periods_of(s->step_dt, s->control_period) != 0U) ? 1U : 0U, "step_dt",
+                             IMCBF_VALIDATION_NO_INDEX, IMCBF_RULE_NOT_MULTIPLE, "settings.control_period", "s",
+                             s->step_dt, s->control_period);
+            imcbf_check_rule(&c, (periods_of(s->fine_step_dt, s->control_period) != 0U) ? 1U : 0U, "fine_step_dt",
+                             IMCBF_VALIDATION_NO_INDEX, IMCBF_RULE_NOT_MULTIPLE, "settings.control_period", "s",
+                             s->fine_step_dt, s->control_period);
         }
-        err = (ok != 0U) ? IMCBF_OK : IMCBF_ERR_INVALID_SETTINGS;
     }
-    return err;
+    return imcbf_check_end(&c, report);
 }
 
 imcbf_real_t imcbf_regulation(const imcbf_settings_t *s, imcbf_real_t h_implicit, imcbf_real_t v_perp)

@@ -19,6 +19,9 @@ const char *imcbf_error_message(imcbf_error_t err)
         "the state is outside the documented domain",
         "the pilot input contains NaN or Inf",
         "an argument is outside its documented range",
+        "the fence leaves no safe position (empty safe set)",
+        "the fence allows positions outside the model's domain (position_limit)",
+        "the fence is too small to hold the backup set with the stopping margin",
     };
     const char *msg = "unknown error code";
     if (((uint32_t)err) < (uint32_t)IMCBF_ERR_COUNT) {

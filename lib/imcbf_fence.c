@@ -4,12 +4,16 @@
  */
 #include <string.h>
 #include "imcbf/imcbf_fence.h"
+#include "imcbf/imcbf_defaults.h"
 #include "imcbf_quad_core.h"
+#include "imcbf_check.h"
 
 /** Largest coordinate accepted in a fence, m. */
-#define FENCE_COORD_MAX IMCBF_REAL(1.0e6)
+#define FENCE_COORD_MAX IMCBF_FENCE_COORD_MAX
 /** Tolerance on |normal| = 1. */
 #define FENCE_NORMAL_TOL IMCBF_REAL(1.0e-6)
+/** Smallest radius or half size accepted, m. */
+#define FENCE_POSITIVE IMCBF_REAL(1.0e-9)
 
 static void fence_clear(imcbf_fence_t *fence)
 {
@@ -94,8 +98,10 @@ imcbf_error_t imcbf_fence_set_paper_box(imcbf_fence_t *fence, const imcbf_real_t
 void imcbf_fence_default(imcbf_fence_t *fence)
 {
     if (fence != NULL) {
-        const imcbf_real_t lo[3] = {IMCBF_REAL(-50.0), IMCBF_REAL(-50.0), IMCBF_REAL(0.5)};
-        const imcbf_real_t hi[3] = {IMCBF_REAL(50.0), IMCBF_REAL(50.0), IMCBF_REAL(100.0)};
+        const imcbf_real_t lo[3] = {-IMCBF_DEFAULT_FENCE_HALF_WIDTH_M, -IMCBF_DEFAULT_FENCE_HALF_WIDTH_M,
+                                    IMCBF_DEFAULT_FENCE_FLOOR_M};
+        const imcbf_real_t hi[3] = {IMCBF_DEFAULT_FENCE_HALF_WIDTH_M, IMCBF_DEFAULT_FENCE_HALF_WIDTH_M,
+                                    IMCBF_DEFAULT_FENCE_CEILING_M};
         (void)imcbf_fence_set_box(fence, lo, hi);
     }
 }
@@ -120,39 +126,191 @@ imcbf_error_t imcbf_fence_add_cylinder(imcbf_fence_t *fence, const imcbf_real_t 
     return err;
 }
 
-imcbf_error_t imcbf_fence_validate(const imcbf_fence_t *fence)
+static double imcbf_max_d(double a, double b) { return (a > b) ? a : b; }
+static double imcbf_min_d(double a, double b) { return (a < b) ? a : b; }
+
+/** Planes of the room computation: the half-spaces and the six faces of the bounding box. */
+#define ROOM_MAX_PLANES (IMCBF_MAX_HALFSPACES + 6U)
+/** Smallest |det| of three planes that meet in one point. */
+#define ROOM_DET_MIN (1.0e-9)
+
+/**
+ * Intersection point of planes i, j, k (a . p = b), or 0 if they do not meet in one point.
+ * Cramer's rule: p = (b_i (a_j x a_k) + b_j (a_k x a_i) + b_k (a_i x a_j)) / det.
+ */
+typedef struct {
+    double a[ROOM_MAX_PLANES][3]; /**< Unit normals. */
+    double b[ROOM_MAX_PLANES];    /**< Offsets: a . p <= b. */
+} room_planes_t;
+
+static uint32_t room_vertex(const room_planes_t *pl, uint32_t i, uint32_t j, uint32_t k, double p[3])
 {
-    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
-    if (fence != NULL) {
-        uint32_t ok = 0U;
-        uint32_t i;
-        if (fence->form == IMCBF_FENCE_PAPER_BOX) {
-            ok = ((fence->n_halfspaces == 0U) && (fence->n_cylinders == 0U)) ? 1U : 0U;
-            for (i = 0U; i < 3U; i++) {
-                ok &= coord_ok(fence->box_center[i]) & positive_coord(fence->box_half_size[i]);
-            }
-        } else if (fence->form == IMCBF_FENCE_DISTANCE) {
-            ok = ((fence->n_halfspaces <= IMCBF_MAX_HALFSPACES) && (fence->n_cylinders <= IMCBF_MAX_CYLINDERS) &&
-                  ((fence->n_halfspaces + fence->n_cylinders) > 0U)) ? 1U : 0U;
-            for (i = 0U; (i < fence->n_halfspaces) && (i < IMCBF_MAX_HALFSPACES); i++) {
-                const imcbf_halfspace_t *hs = &fence->halfspaces[i];
-                ok &= coord_ok(hs->normal[0]) & coord_ok(hs->normal[1]) & coord_ok(hs->normal[2]) &
-                      coord_ok(hs->offset);
-                if (ok != 0U) {
-                    const imcbf_real_t n = IMCBF_SQRT(imcbf_dot3(hs->normal, hs->normal));
-                    ok &= (IMCBF_FABS(n - IMCBF_REAL(1.0)) <= FENCE_NORMAL_TOL) ? 1U : 0U;
+    const double (*a)[3] = pl->a;
+    const double *b = pl->b;
+    const double jk[3] = {(a[j][1] * a[k][2]) - (a[j][2] * a[k][1]), (a[j][2] * a[k][0]) - (a[j][0] * a[k][2]),
+                          (a[j][0] * a[k][1]) - (a[j][1] * a[k][0])};
+    const double ki[3] = {(a[k][1] * a[i][2]) - (a[k][2] * a[i][1]), (a[k][2] * a[i][0]) - (a[k][0] * a[i][2]),
+                          (a[k][0] * a[i][1]) - (a[k][1] * a[i][0])};
+    const double ij[3] = {(a[i][1] * a[j][2]) - (a[i][2] * a[j][1]), (a[i][2] * a[j][0]) - (a[i][0] * a[j][2]),
+                          (a[i][0] * a[j][1]) - (a[i][1] * a[j][0])};
+    const double det = (a[i][0] * jk[0]) + (a[i][1] * jk[1]) + (a[i][2] * jk[2]);
+    double inv = 0.0;
+    uint32_t met = 0U;
+    uint32_t m;
+    /* two branches so that the division only ever sees |det| >= ROOM_DET_MIN */
+    if (det > ROOM_DET_MIN) {
+        inv = 1.0 / det;
+        met = 1U;
+    } else if (det < -ROOM_DET_MIN) {
+        inv = 1.0 / det;
+        met = 1U;
+    } else {
+        met = 0U;
+    }
+    for (m = 0U; m < 3U; m++) {
+        p[m] = ((b[i] * jk[m]) + (b[j] * ki[m]) + (b[k] * ij[m])) * inv;
+    }
+    return met;
+}
+
+void imcbf_fence_room(const imcbf_fence_t *fence, imcbf_real_t clearance, imcbf_real_t bound, imcbf_fence_room_t *room)
+{
+    room_planes_t pl;
+    double (*a)[3] = pl.a;
+    double *b = pl.b;
+    uint32_t covered[IMCBF_MAX_CYLINDERS];
+    uint32_t n = 0U;
+    uint32_t i;
+    uint32_t j;
+    uint32_t k;
+    const double c = (double)clearance;
+    const double lim = (double)bound;
+    double tol = 1.0e-9 * (1.0 + lim);
+    room->has_room = 0U;
+    room->extent = IMCBF_REAL(0.0);
+    if (fence->form == IMCBF_FENCE_PAPER_BOX) {
+        /* h = min_i r_i^2 - (p_i - c_i)^2: the most room is at the centre, h = min_i r_i^2 */
+        double extent = 0.0;
+        double h_centre = 1.0e30;
+        uint32_t inside = 1U;
+        for (i = 0U; i < 3U; i++) {
+            const double r = (double)fence->box_half_size[i];
+            const double ctr = (double)fence->box_center[i];
+            extent = imcbf_max_d(extent, imcbf_max_d(ctr + r, r - ctr));
+            h_centre = imcbf_min_d(h_centre, r * r);
+            inside &= ((ctr <= lim) && (ctr >= -lim)) ? 1U : 0U;
+        }
+        room->has_room = ((h_centre >= c) && (inside != 0U)) ? 1U : 0U;
+        room->extent = (imcbf_real_t)extent;
+    } else {
+        for (i = 0U; (i < fence->n_halfspaces) && (i < IMCBF_MAX_HALFSPACES); i++) {
+            a[n][0] = (double)fence->halfspaces[i].normal[0];
+            a[n][1] = (double)fence->halfspaces[i].normal[1];
+            a[n][2] = (double)fence->halfspaces[i].normal[2];
+            b[n] = (double)fence->halfspaces[i].offset - c;
+            tol = imcbf_max_d(tol, 1.0e-9 * (1.0 + imcbf_max_d(b[n], -b[n])));
+            n++;
+        }
+        for (i = 0U; i < 3U; i++) {
+            a[n][0] = 0.0;
+            a[n][1] = 0.0;
+            a[n][2] = 0.0;
+            a[n][i] = 1.0;
+            b[n] = lim;
+            a[n + 1U][0] = 0.0;
+            a[n + 1U][1] = 0.0;
+            a[n + 1U][2] = 0.0;
+            a[n + 1U][i] = -1.0;
+            b[n + 1U] = lim;
+            n += 2U;
+        }
+        for (k = 0U; k < IMCBF_MAX_CYLINDERS; k++) {
+            covered[k] = 1U;
+        }
+        /* Every vertex of the polytope {a . p <= b - clearance, |p_i| <= bound} (bounded, so it is
+         * empty exactly when it has no vertex); each cylinder, inflated by the clearance, covers
+         * the polytope exactly when it holds every vertex (both sets are convex). */
+        for (i = 0U; i < ROOM_MAX_PLANES; i++) {
+            for (j = i + 1U; j < ROOM_MAX_PLANES; j++) {
+                for (k = j + 1U; k < ROOM_MAX_PLANES; k++) {
+                    double p[3];
+                    uint32_t feasible = ((k < n) && (room_vertex(&pl, i, j, k, p) != 0U)) ? 1U : 0U;
+                    uint32_t m;
+                    for (m = 0U; (m < n) && (feasible != 0U); m++) {
+                        feasible = ((((a[m][0] * p[0]) + (a[m][1] * p[1]) + (a[m][2] * p[2])) - b[m]) <= tol) ? 1U : 0U;
+                    }
+                    if (feasible != 0U) {
+                        room->has_room = 1U;
+                        room->extent = imcbf_max(room->extent,
+                                                 (imcbf_real_t)imcbf_max_d(imcbf_max_d(imcbf_max_d(p[0], -p[0]),
+                                                                                       imcbf_max_d(p[1], -p[1])),
+                                                                           imcbf_max_d(p[2], -p[2])));
+                        for (m = 0U; (m < fence->n_cylinders) && (m < IMCBF_MAX_CYLINDERS); m++) {
+                            const double dx = p[0] - (double)fence->cylinders[m].center[0];
+                            const double dy = p[1] - (double)fence->cylinders[m].center[1];
+                            const double r = (double)fence->cylinders[m].radius + c;
+                            covered[m] &= (((dx * dx) + (dy * dy)) <= ((r * r) + tol)) ? 1U : 0U;
+                        }
+                    }
                 }
             }
-            for (i = 0U; (i < fence->n_cylinders) && (i < IMCBF_MAX_CYLINDERS); i++) {
-                const imcbf_cylinder_t *cy = &fence->cylinders[i];
-                ok &= coord_ok(cy->center[0]) & coord_ok(cy->center[1]) & positive_coord(cy->radius);
-            }
-        } else {
-            ok = 0U;
         }
-        err = (ok != 0U) ? IMCBF_OK : IMCBF_ERR_INVALID_FENCE;
+        for (k = 0U; (k < fence->n_cylinders) && (k < IMCBF_MAX_CYLINDERS); k++) {
+            room->has_room &= (covered[k] == 0U) ? 1U : 0U;
+        }
     }
-    return err;
+}
+
+imcbf_error_t imcbf_fence_validate(const imcbf_fence_t *fence, imcbf_validation_t *report)
+{
+    imcbf_check_t c;
+    uint32_t i;
+    imcbf_check_begin(&c, IMCBF_PART_FENCE, IMCBF_ERR_INVALID_FENCE);
+    if (fence == NULL) {
+        imcbf_check_null(&c, "");
+    } else if (fence->form == IMCBF_FENCE_PAPER_BOX) {
+        imcbf_check_rule(&c, (fence->n_halfspaces == 0U) ? 1U : 0U, "n_halfspaces", IMCBF_VALIDATION_NO_INDEX,
+                         IMCBF_RULE_WRONG_FORM, "", "", IMCBF_REAL(0.0), IMCBF_REAL(0.0));
+        imcbf_check_rule(&c, (fence->n_cylinders == 0U) ? 1U : 0U, "n_cylinders", IMCBF_VALIDATION_NO_INDEX,
+                         IMCBF_RULE_WRONG_FORM, "", "", IMCBF_REAL(0.0), IMCBF_REAL(0.0));
+        for (i = 0U; i < 3U; i++) {
+            imcbf_check_range_at(&c, "box_center", i, "m", fence->box_center[i], -FENCE_COORD_MAX, FENCE_COORD_MAX);
+            imcbf_check_range_at(&c, "box_half_size", i, "m", fence->box_half_size[i], FENCE_POSITIVE, FENCE_COORD_MAX);
+        }
+    } else if (fence->form == IMCBF_FENCE_DISTANCE) {
+        imcbf_check_count(&c, "n_halfspaces", fence->n_halfspaces, 0U, IMCBF_MAX_HALFSPACES);
+        imcbf_check_count(&c, "n_cylinders", fence->n_cylinders, 0U, IMCBF_MAX_CYLINDERS);
+        imcbf_check_rule(&c, ((fence->n_halfspaces + fence->n_cylinders) > 0U) ? 1U : 0U, "", IMCBF_VALIDATION_NO_INDEX,
+                         IMCBF_RULE_NO_CONSTRAINT, "", "", IMCBF_REAL(0.0), IMCBF_REAL(0.0));
+        for (i = 0U; (i < fence->n_halfspaces) && (i < IMCBF_MAX_HALFSPACES); i++) {
+            const imcbf_halfspace_t *hs = &fence->halfspaces[i];
+            imcbf_check_range_at(&c, "halfspaces[].normal", i, "", hs->normal[0], -FENCE_COORD_MAX, FENCE_COORD_MAX);
+            imcbf_check_range_at(&c, "halfspaces[].normal", i, "", hs->normal[1], -FENCE_COORD_MAX, FENCE_COORD_MAX);
+            imcbf_check_range_at(&c, "halfspaces[].normal", i, "", hs->normal[2], -FENCE_COORD_MAX, FENCE_COORD_MAX);
+            imcbf_check_range_at(&c, "halfspaces[].offset", i, "m", hs->offset, -FENCE_COORD_MAX, FENCE_COORD_MAX);
+            if (imcbf_check_ok(&c) != 0U) {
+                const imcbf_real_t n = IMCBF_SQRT(imcbf_dot3(hs->normal, hs->normal));
+                imcbf_check_rule(&c, (IMCBF_FABS(n - IMCBF_REAL(1.0)) <= FENCE_NORMAL_TOL) ? 1U : 0U,
+                                 "halfspaces[].normal", i, IMCBF_RULE_NOT_UNIT, "", "", n, IMCBF_REAL(1.0));
+            }
+        }
+        for (i = 0U; (i < fence->n_cylinders) && (i < IMCBF_MAX_CYLINDERS); i++) {
+            const imcbf_cylinder_t *cy = &fence->cylinders[i];
+            imcbf_check_range_at(&c, "cylinders[].center", i, "m", cy->center[0], -FENCE_COORD_MAX, FENCE_COORD_MAX);
+            imcbf_check_range_at(&c, "cylinders[].center", i, "m", cy->center[1], -FENCE_COORD_MAX, FENCE_COORD_MAX);
+            imcbf_check_range_at(&c, "cylinders[].radius", i, "m", cy->radius, FENCE_POSITIVE, FENCE_COORD_MAX);
+        }
+        if (imcbf_check_ok(&c) != 0U) {
+            /* Some position within the coordinate range must satisfy every constraint. */
+            imcbf_fence_room_t room;
+            imcbf_fence_room(fence, IMCBF_REAL(0.0), FENCE_COORD_MAX, &room);
+            imcbf_check_rule(&c, room.has_room, "", IMCBF_VALIDATION_NO_INDEX, IMCBF_RULE_EMPTY_SAFE_SET, "", "",
+                             IMCBF_REAL(0.0), IMCBF_REAL(0.0));
+        }
+    } else {
+        imcbf_check_enum(&c, 0U, "form");
+    }
+    return imcbf_check_end(&c, report);
 }
 
 imcbf_real_t imcbf_fence_h(const imcbf_fence_t *fence, const imcbf_real_t p[3], imcbf_constraint_t *active)

@@ -8,6 +8,7 @@
 #include "imcbf_quad_core.h"
 #include "imcbf_engine.h"
 #include "imcbf_robust.h"
+#include "imcbf_check.h"
 
 /* ------------------------------------------------------------------ config */
 
@@ -21,28 +22,90 @@ void imcbf_default_config(imcbf_config_t *cfg)
     }
 }
 
-imcbf_error_t imcbf_validate_config(const imcbf_config_t *cfg)
+/**
+ * The stopping margin: the least value of h at which a drone hovering at rest can be certified.
+ * On the model the backup holds such a state where it is (no push-off once every constraint is
+ * delta away; opposite push-offs balance in a narrower box), so along its prediction h stays
+ * h(p) and the last interval's bound is h(p) - dip - integration_margin - tube(t_end), t_end the
+ * end of the horizon (after the candidate's control period in certified mode). A fence with no
+ * position where h reaches this margin has no certifiable state: the filter could only stay in
+ * backup. dip is the between-samples margin of the last step at rest (paper form: speed
+ * a dt / 2 within the step).
+ */
+static imcbf_real_t stopping_margin(const imcbf_config_t *cfg)
+{
+    const imcbf_settings_t *s = &cfg->settings;
+    const imcbf_real_t dt = (s->fine_steps < s->steps) ? s->step_dt : s->fine_step_dt;
+    const imcbf_real_t horizon = ((imcbf_real_t)s->fine_steps * s->fine_step_dt) +
+                                 ((imcbf_real_t)(s->steps - s->fine_steps) * s->step_dt);
+    const imcbf_real_t t_end = horizon + ((s->mode == IMCBF_MODE_CERTIFIED) ? s->control_period : IMCBF_REAL(0.0));
+    const imcbf_real_t accel = quad_thrust(&cfg->model, cfg->model.throttle_max) + cfg->model.gravity;
+    imcbf_real_t dip = accel * dt * dt * IMCBF_REAL(0.125);
+    if (cfg->fence.form == IMCBF_FENCE_PAPER_BOX) {
+        const imcbf_real_t r = imcbf_max(imcbf_max(cfg->fence.box_half_size[0], cfg->fence.box_half_size[1]),
+                                         cfg->fence.box_half_size[2]);
+        const imcbf_real_t vb = accel * dt * IMCBF_REAL(0.5);
+        dip = IMCBF_REAL(2.0) * ((vb * vb) + (r * accel)) * dt * dt * IMCBF_REAL(0.125);
+    }
+    return s->integration_margin + dip + imcbf_robust_tube(s, &cfg->fence, t_end);
+}
+
+/** The rules between the parts of a configuration whose parts are valid each. */
+static imcbf_error_t config_rules(const imcbf_config_t *cfg, imcbf_validation_t *report)
+{
+    imcbf_check_t c;
+    const imcbf_settings_t *s = &cfg->settings;
+    const imcbf_real_t longest = imcbf_max(s->step_dt, s->fine_step_dt);
+    const imcbf_real_t limit = cfg->model.position_limit;
+    imcbf_fence_room_t room;
+    imcbf_check_begin(&c, IMCBF_PART_SETTINGS, IMCBF_ERR_INVALID_SETTINGS);
+    /* The rotation series of quad_rotate is accurate for |theta| <= 2 rad per step. */
+    imcbf_check_rule(&c, ((cfg->model.body_rate_limit * longest) <= IMCBF_REAL(2.0)) ? 1U : 0U,
+                     (s->step_dt >= s->fine_step_dt) ? "step_dt" : "fine_step_dt", IMCBF_VALIDATION_NO_INDEX,
+                     IMCBF_RULE_ROTATION_PER_STEP, "model.body_rate_limit", "s", longest,
+                     IMCBF_REAL(2.0) / cfg->model.body_rate_limit);
+    imcbf_check_part(&c, IMCBF_PART_FENCE, IMCBF_ERR_INVALID_FENCE);
+    if (imcbf_check_ok(&c) != 0U) {
+        /* Every position the fence allows must be a state the filter accepts. */
+        imcbf_fence_room(&cfg->fence, IMCBF_REAL(0.0), IMCBF_FENCE_COORD_MAX, &room);
+        imcbf_check_rule(&c, (room.extent <= limit) ? 1U : 0U, "", IMCBF_VALIDATION_NO_INDEX,
+                         IMCBF_RULE_OUTSIDE_DOMAIN, "model.position_limit", "m", room.extent, limit);
+    }
+    if (imcbf_check_ok(&c) != 0U) {
+        const imcbf_real_t margin = stopping_margin(cfg);
+        imcbf_fence_room(&cfg->fence, margin, limit, &room);
+        imcbf_check_rule(&c, room.has_room, "", IMCBF_VALIDATION_NO_INDEX, IMCBF_RULE_TOO_SMALL, "",
+                         (cfg->fence.form == IMCBF_FENCE_PAPER_BOX) ? "m^2" : "m", IMCBF_REAL(0.0), margin);
+    }
+    return imcbf_check_end(&c, report);
+}
+
+imcbf_error_t imcbf_validate_config(const imcbf_config_t *cfg, imcbf_validation_t *report)
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
-    if (cfg != NULL) {
-        err = imcbf_quad_validate_model(&cfg->model);
+    imcbf_validation_t part;
+    if (cfg == NULL) {
+        imcbf_check_t c;
+        imcbf_check_begin(&c, IMCBF_PART_INIT, IMCBF_ERR_NULL_POINTER);
+        imcbf_check_null(&c, "cfg");
+        err = imcbf_check_end(&c, &part);
+    } else {
+        err = imcbf_quad_validate_model(&cfg->model, &part);
         if (err == IMCBF_OK) {
-            err = imcbf_fence_validate(&cfg->fence);
+            err = imcbf_fence_validate(&cfg->fence, &part);
         }
         if (err == IMCBF_OK) {
-            err = imcbf_backup_validate_config(&cfg->backup);
+            err = imcbf_backup_validate_config(&cfg->backup, &part);
         }
         if (err == IMCBF_OK) {
-            err = imcbf_validate_settings(&cfg->settings);
+            err = imcbf_validate_settings(&cfg->settings, &part);
         }
         if (err == IMCBF_OK) {
-            /* Rotation series of quad_rotate is accurate for |theta| <= 2 rad per step. */
-            const imcbf_real_t turn = cfg->model.body_rate_limit *
-                                      imcbf_max(cfg->settings.step_dt, cfg->settings.fine_step_dt);
-            if (turn > IMCBF_REAL(2.0)) {
-                err = IMCBF_ERR_INVALID_SETTINGS;
-            }
+            err = config_rules(cfg, &part);
         }
+    }
+    if (report != NULL) {
+        *report = part;
     }
     return err;
 }
@@ -75,7 +138,7 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if ((filter != NULL) && (cfg != NULL) && (plan_buffer != NULL)) {
-        err = imcbf_validate_config(cfg);
+        err = imcbf_validate_config(cfg, NULL);
         if ((err == IMCBF_OK) && (plan_buffer_len < IMCBF_PLAN_BUFFER_LEN(cfg->settings.steps, IMCBF_QUAD_INPUTS))) {
             err = IMCBF_ERR_BUFFER_TOO_SMALL;
         }

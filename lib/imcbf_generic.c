@@ -4,37 +4,89 @@
  */
 #include <string.h>
 #include "imcbf/imcbf_generic.h"
+#include "imcbf/imcbf_defaults.h"
 #include "imcbf_engine.h"
+#include "imcbf_check.h"
+
+/** Bound on the magnitude of a model number (a finiteness check that keeps the arithmetic finite). */
+#define GENERIC_BIG IMCBF_REAL(1.0e30)
+/** Smallest value accepted where a number must be > 0. */
+#define GENERIC_POSITIVE IMCBF_REAL(1.0e-9)
 
 void imcbf_generic_default_settings(imcbf_settings_t *s)
 {
     if (s != NULL) {
         imcbf_default_settings(s);
         s->integrator = IMCBF_INTEGRATOR_RK4;
-        s->steps = 100U;
+        s->steps = IMCBF_GENERIC_DEFAULT_STEPS;
         s->fine_steps = 0U;
-        s->fine_step_dt = IMCBF_REAL(0.02);
-        s->step_dt = IMCBF_REAL(0.02);
-        s->control_period = IMCBF_REAL(0.01);
+        s->fine_step_dt = IMCBF_GENERIC_DEFAULT_STEP_DT_S;
+        s->step_dt = IMCBF_GENERIC_DEFAULT_STEP_DT_S;
+        s->control_period = IMCBF_GENERIC_DEFAULT_CONTROL_PERIOD_S;
         s->regulation = IMCBF_REGULATION_EXP;
-        s->beta = IMCBF_REAL(20.0);
-        s->integration_margin = IMCBF_REAL(1.0e-3);
+        s->beta = IMCBF_GENERIC_DEFAULT_BETA;
+        s->integration_margin = IMCBF_GENERIC_DEFAULT_INTEGRATION_MARGIN;
     }
 }
 
-static uint32_t generic_model_ok(const imcbf_generic_model_t *m)
+imcbf_error_t imcbf_generic_validate(const imcbf_generic_model_t *m, const imcbf_settings_t *settings,
+                                     imcbf_validation_t *report)
 {
-    uint32_t ok = ((m->n_states >= 1U) && (m->n_states <= IMCBF_GENERIC_MAX_STATES) && (m->n_inputs >= 1U) &&
-                   (m->n_inputs <= IMCBF_GENERIC_MAX_INPUTS) && (m->dynamics != NULL) && (m->backup != NULL) &&
-                   (m->safe_set != NULL) && (m->backup_set != NULL) && (imcbf_is_finite(m->h_accel_bound) != 0U) &&
-                   (m->h_accel_bound >= IMCBF_REAL(0.0)) && (imcbf_is_finite(m->state_bound) != 0U) &&
-                   (m->state_bound > IMCBF_REAL(0.0))) ? 1U : 0U;
-    uint32_t i;
-    for (i = 0U; (i < m->n_inputs) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
-        ok &= ((imcbf_is_finite(m->u_min[i]) != 0U) && (imcbf_is_finite(m->u_max[i]) != 0U) &&
-               (m->u_min[i] <= m->u_max[i])) ? 1U : 0U;
+    imcbf_check_t c;
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    imcbf_check_begin(&c, IMCBF_PART_GENERIC_MODEL, IMCBF_ERR_INVALID_MODEL);
+    if (m == NULL) {
+        imcbf_check_null(&c, "");
+    } else {
+        uint32_t i;
+        imcbf_check_count(&c, "n_states", m->n_states, 1U, IMCBF_GENERIC_MAX_STATES);
+        imcbf_check_count(&c, "n_inputs", m->n_inputs, 1U, IMCBF_GENERIC_MAX_INPUTS);
+        imcbf_check_rule(&c, (m->dynamics != NULL) ? 1U : 0U, "dynamics", IMCBF_VALIDATION_NO_INDEX,
+                         IMCBF_RULE_NULL_POINTER, "", "", IMCBF_REAL(0.0), IMCBF_REAL(0.0));
+        imcbf_check_rule(&c, (m->backup != NULL) ? 1U : 0U, "backup", IMCBF_VALIDATION_NO_INDEX,
+                         IMCBF_RULE_NULL_POINTER, "", "", IMCBF_REAL(0.0), IMCBF_REAL(0.0));
+        imcbf_check_rule(&c, (m->safe_set != NULL) ? 1U : 0U, "safe_set", IMCBF_VALIDATION_NO_INDEX,
+                         IMCBF_RULE_NULL_POINTER, "", "", IMCBF_REAL(0.0), IMCBF_REAL(0.0));
+        imcbf_check_rule(&c, (m->backup_set != NULL) ? 1U : 0U, "backup_set", IMCBF_VALIDATION_NO_INDEX,
+                         IMCBF_RULE_NULL_POINTER, "", "", IMCBF_REAL(0.0), IMCBF_REAL(0.0));
+        imcbf_check_range(&c, "h_accel_bound", "", m->h_accel_bound, IMCBF_REAL(0.0), GENERIC_BIG);
+        imcbf_check_range(&c, "state_bound", "", m->state_bound, GENERIC_POSITIVE, GENERIC_BIG);
+        for (i = 0U; (i < m->n_inputs) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+            imcbf_check_range_at(&c, "u_min", i, "", m->u_min[i], -GENERIC_BIG, GENERIC_BIG);
+            imcbf_check_range_at(&c, "u_max", i, "", m->u_max[i], -GENERIC_BIG, GENERIC_BIG);
+            if (imcbf_check_ok(&c) != 0U) {
+                imcbf_check_rule(&c, (m->u_min[i] <= m->u_max[i]) ? 1U : 0U, "u_min", i, IMCBF_RULE_ABOVE_LIMIT,
+                                 "generic_model.u_max", "", m->u_min[i], m->u_max[i]);
+            }
+        }
+        err = imcbf_check_end(&c, report);
+        if (err == IMCBF_OK) {
+            err = imcbf_validate_settings(settings, report);
+        }
+        if (err == IMCBF_OK) {
+            imcbf_check_begin(&c, IMCBF_PART_SETTINGS, IMCBF_ERR_INVALID_SETTINGS);
+            /* The engine integrates with Euler or RK4 and regulates with (10) only; the robust tube
+             * is defined for the quadrotor's position and velocity only. */
+            imcbf_check_rule(&c, (settings->integrator != IMCBF_INTEGRATOR_LAG_EXACT) ? 1U : 0U, "integrator",
+                             IMCBF_VALIDATION_NO_INDEX, IMCBF_RULE_UNSUPPORTED, "", "", IMCBF_REAL(0.0), IMCBF_REAL(0.0));
+            imcbf_check_rule(&c, (settings->regulation == IMCBF_REGULATION_EXP) ? 1U : 0U, "regulation",
+                             IMCBF_VALIDATION_NO_INDEX, IMCBF_RULE_UNSUPPORTED, "", "", IMCBF_REAL(0.0), IMCBF_REAL(0.0));
+            imcbf_check_rule(&c, (settings->model_error_accel <= IMCBF_REAL(0.0)) ? 1U : 0U, "model_error_accel",
+                             IMCBF_VALIDATION_NO_INDEX, IMCBF_RULE_UNSUPPORTED, "", "m/s^2", settings->model_error_accel,
+                             IMCBF_REAL(0.0));
+            imcbf_check_rule(&c, (settings->position_uncertainty <= IMCBF_REAL(0.0)) ? 1U : 0U, "position_uncertainty",
+                             IMCBF_VALIDATION_NO_INDEX, IMCBF_RULE_UNSUPPORTED, "", "m", settings->position_uncertainty,
+                             IMCBF_REAL(0.0));
+            imcbf_check_rule(&c, (settings->velocity_uncertainty <= IMCBF_REAL(0.0)) ? 1U : 0U, "velocity_uncertainty",
+                             IMCBF_VALIDATION_NO_INDEX, IMCBF_RULE_UNSUPPORTED, "", "m/s", settings->velocity_uncertainty,
+                             IMCBF_REAL(0.0));
+            err = imcbf_check_end(&c, report);
+        }
     }
-    return ok;
+    if (m == NULL) {
+        err = imcbf_check_end(&c, report);
+    }
+    return err;
 }
 
 static void clamp_input(const imcbf_generic_model_t *m, imcbf_real_t *u, uint32_t *changed)
@@ -61,20 +113,7 @@ imcbf_error_t imcbf_generic_init(imcbf_generic_filter_t *filter, const imcbf_gen
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if ((filter != NULL) && (model != NULL) && (settings != NULL) && (plan_buffer != NULL)) {
-        err = (generic_model_ok(model) != 0U) ? IMCBF_OK : IMCBF_ERR_INVALID_MODEL;
-        if (err == IMCBF_OK) {
-            err = imcbf_validate_settings(settings);
-        }
-        if ((err == IMCBF_OK) && ((settings->integrator == IMCBF_INTEGRATOR_LAG_EXACT) ||
-                                  (settings->regulation != IMCBF_REGULATION_EXP))) {
-            err = IMCBF_ERR_INVALID_SETTINGS;
-        }
-        /* issue 9: the robust tube is defined for the quadrotor's position and velocity only */
-        if ((err == IMCBF_OK) && ((settings->model_error_accel > IMCBF_REAL(0.0)) ||
-                                  (settings->position_uncertainty > IMCBF_REAL(0.0)) ||
-                                  (settings->velocity_uncertainty > IMCBF_REAL(0.0)))) {
-            err = IMCBF_ERR_INVALID_SETTINGS;
-        }
+        err = imcbf_generic_validate(model, settings, NULL);
         if ((err == IMCBF_OK) && (plan_buffer_len < IMCBF_PLAN_BUFFER_LEN(settings->steps, model->n_inputs))) {
             err = IMCBF_ERR_BUFFER_TOO_SMALL;
         }

@@ -7,6 +7,7 @@
 #include "imcbf/imcbf_latency.h"
 #include "imcbf_math.h"
 #include "imcbf_quad_core.h"
+#include "imcbf_check.h"
 
 /** Value of imcbf_latency_t.magic after a successful init. */
 #define LATENCY_MAGIC (0x4C415459UL)
@@ -65,13 +66,27 @@ imcbf_error_t imcbf_quad_predict_held(const imcbf_quad_model_t *model, const imc
     return err;
 }
 
+imcbf_error_t imcbf_latency_validate_delays(imcbf_real_t nav_delay_s, imcbf_real_t actuation_delay_s,
+                                            imcbf_validation_t *report)
+{
+    imcbf_check_t c;
+    imcbf_check_begin(&c, IMCBF_PART_LATENCY, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    imcbf_check_range(&c, "nav_delay_s", "s", nav_delay_s, IMCBF_REAL(0.0), IMCBF_LATENCY_MAX_DELAY_S);
+    imcbf_check_range(&c, "actuation_delay_s", "s", actuation_delay_s, IMCBF_REAL(0.0), IMCBF_LATENCY_MAX_DELAY_S);
+    if (imcbf_check_ok(&c) != 0U) {
+        imcbf_check_rule(&c, delay_ok(nav_delay_s + actuation_delay_s), "actuation_delay_s", IMCBF_VALIDATION_NO_INDEX,
+                         IMCBF_RULE_ABOVE_LIMIT, "IMCBF_LATENCY_MAX_DELAY_S - latency.nav_delay_s", "s",
+                         actuation_delay_s, IMCBF_LATENCY_MAX_DELAY_S - nav_delay_s);
+    }
+    return imcbf_check_end(&c, report);
+}
+
 imcbf_error_t imcbf_latency_init(imcbf_latency_t *lat, imcbf_real_t nav_delay_s, imcbf_real_t actuation_delay_s)
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if (lat != NULL) {
-        err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
-        if ((delay_ok(nav_delay_s) != 0U) && (delay_ok(actuation_delay_s) != 0U) &&
-            (delay_ok(nav_delay_s + actuation_delay_s) != 0U)) {
+        err = imcbf_latency_validate_delays(nav_delay_s, actuation_delay_s, NULL);
+        if (err == IMCBF_OK) {
             (void)memset(lat, 0, sizeof(*lat));
             lat->nav_delay_s = nav_delay_s;
             lat->actuation_delay_s = actuation_delay_s;
@@ -134,7 +149,7 @@ imcbf_error_t imcbf_latency_predict(const imcbf_latency_t *lat, const imcbf_quad
         err = ((lat->magic == LATENCY_MAGIC) && (lat->count <= IMCBF_LATENCY_CAPACITY) &&
                (lat->head < IMCBF_LATENCY_CAPACITY)) ? IMCBF_OK : IMCBF_ERR_NOT_INITIALISED;
         if (err == IMCBF_OK) {
-            err = imcbf_quad_validate_model(model);
+            err = imcbf_quad_validate_model(model, NULL);
         }
         if (err == IMCBF_OK) {
             err = imcbf_quad_validate_state(model, x_meas);

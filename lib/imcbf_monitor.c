@@ -7,19 +7,31 @@
 #include "imcbf/imcbf_latency.h"
 #include "imcbf_robust.h"
 #include "imcbf_quad_core.h"
+#include "imcbf_check.h"
 
 /** Value of imcbf_monitor_t.magic after a successful init. */
 #define MONITOR_MAGIC (0x4D4F4E49UL)
+
+imcbf_error_t imcbf_monitor_validate_config(const imcbf_config_t *cfg, imcbf_validation_t *report)
+{
+    imcbf_error_t err = imcbf_validate_config(cfg, report);
+    if (err == IMCBF_OK) {
+        /* the one-period prediction holds the input over the control period */
+        imcbf_check_t c;
+        imcbf_check_begin(&c, IMCBF_PART_SETTINGS, IMCBF_ERR_INVALID_SETTINGS);
+        imcbf_check_rule(&c, (cfg->settings.control_period <= IMCBF_LATENCY_MAX_DELAY_S) ? 1U : 0U, "control_period",
+                         IMCBF_VALIDATION_NO_INDEX, IMCBF_RULE_ABOVE_LIMIT, "IMCBF_LATENCY_MAX_DELAY_S (monitor)", "s",
+                         cfg->settings.control_period, IMCBF_LATENCY_MAX_DELAY_S);
+        err = imcbf_check_end(&c, report);
+    }
+    return err;
+}
 
 imcbf_error_t imcbf_monitor_init(imcbf_monitor_t *mon, const imcbf_config_t *cfg)
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if ((mon != NULL) && (cfg != NULL)) {
-        err = imcbf_validate_config(cfg);
-        /* the one-period prediction holds the input over the control period */
-        if ((err == IMCBF_OK) && (cfg->settings.control_period > IMCBF_LATENCY_MAX_DELAY_S)) {
-            err = IMCBF_ERR_INVALID_SETTINGS;
-        }
+        err = imcbf_monitor_validate_config(cfg, NULL);
         if (err == IMCBF_OK) {
             const imcbf_settings_t *s = &cfg->settings;
             const imcbf_real_t dt = s->control_period;

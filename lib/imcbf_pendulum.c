@@ -4,6 +4,7 @@
  */
 #include <math.h>
 #include "imcbf/imcbf_pendulum.h"
+#include "imcbf/imcbf_defaults.h"
 #include "imcbf_math.h"
 
 #ifdef IMCBF_USE_FLOAT
@@ -18,11 +19,11 @@
 void imcbf_pendulum_default_params(imcbf_pendulum_params_t *params)
 {
     if (params != NULL) {
-        params->gain[0] = IMCBF_REAL(3.0);
-        params->gain[1] = IMCBF_REAL(3.0);
-        params->u_max = IMCBF_REAL(4.0);
-        params->delta = IMCBF_REAL(0.1);
-        params->backup_set_weight = IMCBF_REAL(50.0);
+        params->gain[0] = IMCBF_PENDULUM_DEFAULT_GAIN_ANGLE;
+        params->gain[1] = IMCBF_PENDULUM_DEFAULT_GAIN_RATE;
+        params->u_max = IMCBF_PENDULUM_DEFAULT_U_MAX;
+        params->delta = IMCBF_PENDULUM_DEFAULT_DELTA;
+        params->backup_set_weight = IMCBF_PENDULUM_DEFAULT_BACKUP_SET_WEIGHT;
     }
 }
 

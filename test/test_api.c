@@ -41,7 +41,7 @@ static void test_model_defaults_and_thrust(void **state)
     imcbf_quad_model_t m;
     imcbf_quad_default_model(&m);
     imcbf_quad_default_model(NULL);
-    assert_int_equal(imcbf_quad_validate_model(&m), IMCBF_OK);
+    assert_int_equal(imcbf_quad_validate_model(&m, NULL), IMCBF_OK);
     /* The paper's fit: hover near throttle 0.315, about 8.3 g at full throttle. */
     const double a_full = (double)imcbf_quad_thrust_accel(&m, (imcbf_real_t)1.0);
     assert_true(a_full > 8.2 * 9.81 && a_full < 8.4 * 9.81);
@@ -61,7 +61,7 @@ static void test_model_validation(void **state)
 {
     (void)state;
     imcbf_quad_model_t m;
-    assert_int_equal(imcbf_quad_validate_model(NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_quad_validate_model(NULL, NULL), IMCBF_ERR_NULL_POINTER);
     imcbf_real_t *fields[] = {&m.rate_lag, &m.thrust_coeff[1], &m.gravity, &m.throttle_max, &m.rate_max[0],
                               &m.rate_max[2], &m.position_limit, &m.speed_limit, &m.body_rate_limit};
     for (size_t i = 0; i < sizeof fields / sizeof fields[0]; i++) {
@@ -69,19 +69,19 @@ static void test_model_validation(void **state)
         for (size_t j = 0; j < 4; j++) {
             imcbf_quad_default_model(&m);
             *fields[i] = bad[j];
-            assert_int_equal(imcbf_quad_validate_model(&m), IMCBF_ERR_INVALID_MODEL);
+            assert_int_equal(imcbf_quad_validate_model(&m, NULL), IMCBF_ERR_INVALID_MODEL);
         }
     }
     imcbf_quad_default_model(&m);
     m.throttle_min = (imcbf_real_t)0.9;
     m.throttle_max = (imcbf_real_t)0.2;
-    assert_int_equal(imcbf_quad_validate_model(&m), IMCBF_ERR_INVALID_MODEL);
+    assert_int_equal(imcbf_quad_validate_model(&m, NULL), IMCBF_ERR_INVALID_MODEL);
     imcbf_quad_default_model(&m);
     m.throttle_max = (imcbf_real_t)0.2; /* cannot lift off */
-    assert_int_equal(imcbf_quad_validate_model(&m), IMCBF_ERR_INVALID_MODEL);
+    assert_int_equal(imcbf_quad_validate_model(&m, NULL), IMCBF_ERR_INVALID_MODEL);
     imcbf_quad_default_model(&m);
     m.rate_max[1] = m.body_rate_limit * (imcbf_real_t)2.0;
-    assert_int_equal(imcbf_quad_validate_model(&m), IMCBF_ERR_INVALID_MODEL);
+    assert_int_equal(imcbf_quad_validate_model(&m, NULL), IMCBF_ERR_INVALID_MODEL);
 }
 
 static void test_model_derivative(void **state)
@@ -153,7 +153,7 @@ static void test_fence_box_and_h(void **state)
     imcbf_constraint_t c;
     imcbf_fence_default(&f);
     imcbf_fence_default(NULL);
-    assert_int_equal(imcbf_fence_validate(&f), IMCBF_OK);
+    assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_OK);
     const imcbf_real_t lo[3] = {-10, -20, 1};
     const imcbf_real_t hi[3] = {10, 20, 31};
     assert_int_equal(imcbf_fence_set_box(&f, lo, hi), IMCBF_OK);
@@ -188,7 +188,7 @@ static void test_fence_paper_box(void **state)
     const imcbf_real_t ctr[3] = {0, 0, 20};
     const imcbf_real_t r[3] = {10, 10, 19.5};
     assert_int_equal(imcbf_fence_set_paper_box(&f, ctr, r), IMCBF_OK);
-    assert_int_equal(imcbf_fence_validate(&f), IMCBF_OK);
+    assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_OK);
     const imcbf_real_t p[3] = {8, 0, 20};
     /* (16): r^2 - (x - c)^2 = 100 - 64 */
     assert_true(fabs((double)imcbf_fence_h(&f, p, &c) - 36.0) < 1e-3);
@@ -201,7 +201,7 @@ static void test_fence_paper_box(void **state)
     const imcbf_real_t cc[2] = {0, 0};
     assert_int_equal(imcbf_fence_add_cylinder(&f, cc, 1), IMCBF_ERR_INVALID_FENCE);
     f.n_halfspaces = 1U;
-    assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+    assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_ERR_INVALID_FENCE);
 }
 
 static void test_fence_cylinders_and_validation(void **state)
@@ -224,24 +224,24 @@ static void test_fence_cylinders_and_validation(void **state)
         assert_int_equal(imcbf_fence_add_cylinder(&f, cc, 1), IMCBF_OK);
     }
     assert_int_equal(imcbf_fence_add_cylinder(&f, cc, 1), IMCBF_ERR_INVALID_FENCE);
-    assert_int_equal(imcbf_fence_validate(&f), IMCBF_OK);
+    assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_OK);
     /* validation */
-    assert_int_equal(imcbf_fence_validate(NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_fence_validate(NULL, NULL), IMCBF_ERR_NULL_POINTER);
     imcbf_fence_default(&f);
     f.halfspaces[2].normal[0] = (imcbf_real_t)0.5; /* not unit */
-    assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+    assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_ERR_INVALID_FENCE);
     imcbf_fence_default(&f);
     f.halfspaces[0].offset = (imcbf_real_t)INFINITY;
-    assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+    assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_ERR_INVALID_FENCE);
     imcbf_fence_default(&f);
     f.n_halfspaces = IMCBF_MAX_HALFSPACES + 1U;
-    assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+    assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_ERR_INVALID_FENCE);
     imcbf_fence_default(&f);
     f.n_halfspaces = 0U;
-    assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+    assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_ERR_INVALID_FENCE);
     imcbf_fence_default(&f);
     f.form = (imcbf_fence_form_t)7;
-    assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+    assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_ERR_INVALID_FENCE);
 }
 
 /* ------------------------------------------------------------ backup */
@@ -252,22 +252,22 @@ static void test_backup_config(void **state)
     imcbf_backup_config_t b;
     imcbf_backup_default_config(&b);
     imcbf_backup_default_config(NULL);
-    assert_int_equal(imcbf_backup_validate_config(&b), IMCBF_OK);
-    assert_int_equal(imcbf_backup_validate_config(NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_backup_validate_config(&b, NULL), IMCBF_OK);
+    assert_int_equal(imcbf_backup_validate_config(NULL, NULL), IMCBF_ERR_NULL_POINTER);
     b.push_gain = (imcbf_real_t)0.05; /* push_gain * delta <= eps: S_B not invariant */
-    assert_int_equal(imcbf_backup_validate_config(&b), IMCBF_ERR_INVALID_BACKUP);
+    assert_int_equal(imcbf_backup_validate_config(&b, NULL), IMCBF_ERR_INVALID_BACKUP);
     imcbf_backup_default_config(&b);
     b.tilt_max = (imcbf_real_t)1.6;
-    assert_int_equal(imcbf_backup_validate_config(&b), IMCBF_ERR_INVALID_BACKUP);
+    assert_int_equal(imcbf_backup_validate_config(&b, NULL), IMCBF_ERR_INVALID_BACKUP);
     imcbf_backup_default_config(&b);
     b.eps = (imcbf_real_t)NAN;
-    assert_int_equal(imcbf_backup_validate_config(&b), IMCBF_ERR_INVALID_BACKUP);
+    assert_int_equal(imcbf_backup_validate_config(&b, NULL), IMCBF_ERR_INVALID_BACKUP);
     imcbf_backup_default_config(&b);
     b.min_vertical_accel = (imcbf_real_t)0.0;
-    assert_int_equal(imcbf_backup_validate_config(&b), IMCBF_ERR_INVALID_BACKUP);
+    assert_int_equal(imcbf_backup_validate_config(&b, NULL), IMCBF_ERR_INVALID_BACKUP);
     imcbf_backup_default_config(&b);
     b.push_speed_max = (imcbf_real_t)0.05;
-    assert_int_equal(imcbf_backup_validate_config(&b), IMCBF_ERR_INVALID_BACKUP);
+    assert_int_equal(imcbf_backup_validate_config(&b, NULL), IMCBF_ERR_INVALID_BACKUP);
 }
 
 static void test_backup_control(void **state)
@@ -345,40 +345,40 @@ static void test_settings(void **state)
     imcbf_settings_t s;
     imcbf_default_settings(&s);
     imcbf_default_settings(NULL);
-    assert_int_equal(imcbf_validate_settings(&s), IMCBF_OK);
-    assert_int_equal(imcbf_validate_settings(NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_OK);
+    assert_int_equal(imcbf_validate_settings(NULL, NULL), IMCBF_ERR_NULL_POINTER);
     /* 1.8 s horizon (60 x 30 ms) */
     assert_true(fabs((double)s.fine_step_dt * s.fine_steps + (double)s.step_dt * (s.steps - s.fine_steps) - 1.8) < 1e-6);
     assert_true(s.regulation == IMCBF_REGULATION_EXP);
     s.fine_steps = s.steps + 1U;
-    assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
     imcbf_default_settings(&s);
     s.fine_step_dt = (imcbf_real_t)0.004; /* not a multiple of 2.5 ms */
-    assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
     imcbf_default_settings(&s);
     s.steps = 0U;
-    assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
     imcbf_default_settings(&s);
     s.steps = IMCBF_MAX_STEPS + 1U;
-    assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
     imcbf_default_settings(&s);
     s.step_dt = (imcbf_real_t)0.041; /* not a multiple of 2.5 ms */
-    assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
     imcbf_default_settings(&s);
     s.beta = (imcbf_real_t)NAN;
-    assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
     imcbf_default_settings(&s);
     s.v_perp_min = (imcbf_real_t)100.0; /* above v_perp_max */
-    assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
     imcbf_default_settings(&s);
     s.mode = (imcbf_mode_t)9;
-    assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
     imcbf_default_settings(&s);
     s.integrator = (imcbf_integrator_t)9;
-    assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
     imcbf_default_settings(&s);
     s.passthrough_tol = (imcbf_real_t)0.5;
-    assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
 }
 
 static void test_regulation(void **state)
@@ -517,8 +517,8 @@ static void test_filter_init(void **state)
     imcbf_filter_t f;
     imcbf_default_config(&cfg);
     imcbf_default_config(NULL);
-    assert_int_equal(imcbf_validate_config(&cfg), IMCBF_OK);
-    assert_int_equal(imcbf_validate_config(NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_validate_config(&cfg, NULL), IMCBF_OK);
+    assert_int_equal(imcbf_validate_config(NULL, NULL), IMCBF_ERR_NULL_POINTER);
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
     assert_int_equal(imcbf_filter_init(NULL, &cfg, plan, TEST_PLAN_LEN), IMCBF_ERR_NULL_POINTER);
     assert_int_equal(imcbf_filter_init(&f, NULL, plan, TEST_PLAN_LEN), IMCBF_ERR_NULL_POINTER);
@@ -539,7 +539,7 @@ static void test_filter_init(void **state)
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_ERR_INVALID_SETTINGS);
     imcbf_default_config(&cfg);
     cfg.settings.step_dt = (imcbf_real_t)0.1; /* 40 rad/s x 0.1 s > 2 rad per step */
-    assert_int_equal(imcbf_validate_config(&cfg), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(imcbf_validate_config(&cfg, NULL), IMCBF_ERR_INVALID_SETTINGS);
     /* reset */
     imcbf_default_config(&cfg);
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);

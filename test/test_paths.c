@@ -197,11 +197,14 @@ static void test_domain_limit(void **state)
     static imcbf_filter_t f;
     imcbf_config_t cfg;
     imcbf_default_config(&cfg);
-    cfg.model.position_limit = (imcbf_real_t)45.0; /* inside the 50 m fence */
+    const imcbf_real_t lo[3] = {(imcbf_real_t)-50.0, (imcbf_real_t)-50.0, (imcbf_real_t)0.5};
+    const imcbf_real_t hi[3] = {(imcbf_real_t)50.0, (imcbf_real_t)50.0, (imcbf_real_t)50.0};
+    assert_int_equal(imcbf_fence_set_box(&cfg.fence, lo, hi), IMCBF_OK);
+    cfg.model.position_limit = (imcbf_real_t)51.0; /* just outside the fence */
     cfg.settings.mode = IMCBF_MODE_PAPER;
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
     imcbf_quad_state_t x;
-    level_state(&x, 40.0, 0.0, 10.0, 30.0);
+    level_state(&x, 46.0, 0.0, 10.0, 40.0); /* the backup's stop overshoots x = 51 m */
     imcbf_real_t h;
     imcbf_diagnostics_t d;
     assert_int_equal(imcbf_filter_evaluate(&f, &x, &h, &d), IMCBF_OK);
@@ -364,9 +367,9 @@ static void test_validation_tables(void **state)
             imcbf_quad_model_t m = ok;
             const ptrdiff_t off = (const char *)field[k] - (const char *)&ok;
             *(imcbf_real_t *)((char *)&m + off) = (imcbf_real_t)bad[k];
-            assert_int_equal(imcbf_quad_validate_model(&m), IMCBF_ERR_INVALID_MODEL);
+            assert_int_equal(imcbf_quad_validate_model(&m, NULL), IMCBF_ERR_INVALID_MODEL);
         }
-        assert_int_equal(imcbf_quad_validate_model(&ok), IMCBF_OK);
+        assert_int_equal(imcbf_quad_validate_model(&ok, NULL), IMCBF_OK);
     }
     /* backup */
     {
@@ -380,9 +383,9 @@ static void test_validation_tables(void **state)
             imcbf_backup_config_t b = ok;
             const ptrdiff_t off = (const char *)field[k] - (const char *)&ok;
             *(imcbf_real_t *)((char *)&b + off) = (imcbf_real_t)bad[k];
-            assert_int_equal(imcbf_backup_validate_config(&b), IMCBF_ERR_INVALID_BACKUP);
+            assert_int_equal(imcbf_backup_validate_config(&b, NULL), IMCBF_ERR_INVALID_BACKUP);
         }
-        assert_int_equal(imcbf_backup_validate_config(&ok), IMCBF_OK);
+        assert_int_equal(imcbf_backup_validate_config(&ok, NULL), IMCBF_OK);
     }
     /* settings */
     {
@@ -396,32 +399,32 @@ static void test_validation_tables(void **state)
             imcbf_settings_t t = ok;
             const ptrdiff_t off = (const char *)field[k] - (const char *)&ok;
             *(imcbf_real_t *)((char *)&t + off) = (imcbf_real_t)bad[k];
-            assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
+            assert_int_equal(imcbf_validate_settings(&t, NULL), IMCBF_ERR_INVALID_SETTINGS);
         }
         imcbf_settings_t t = ok;
         t.steps = 0U;
-        assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
+        assert_int_equal(imcbf_validate_settings(&t, NULL), IMCBF_ERR_INVALID_SETTINGS);
         t = ok;
         t.steps = IMCBF_MAX_STEPS + 1U;
-        assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
+        assert_int_equal(imcbf_validate_settings(&t, NULL), IMCBF_ERR_INVALID_SETTINGS);
         t = ok;
         t.fine_steps = t.steps + 1U;
-        assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
+        assert_int_equal(imcbf_validate_settings(&t, NULL), IMCBF_ERR_INVALID_SETTINGS);
         t = ok;
         t.integrator = (imcbf_integrator_t)7;
-        assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
+        assert_int_equal(imcbf_validate_settings(&t, NULL), IMCBF_ERR_INVALID_SETTINGS);
         t = ok;
         t.mode = (imcbf_mode_t)7;
-        assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
+        assert_int_equal(imcbf_validate_settings(&t, NULL), IMCBF_ERR_INVALID_SETTINGS);
         t = ok;
         t.regulation = (imcbf_regulation_t)7;
-        assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
+        assert_int_equal(imcbf_validate_settings(&t, NULL), IMCBF_ERR_INVALID_SETTINGS);
         /* the other regulation and integrators are valid */
         t = ok;
         t.regulation = IMCBF_REGULATION_EXP;
         t.integrator = IMCBF_INTEGRATOR_EULER;
-        assert_int_equal(imcbf_validate_settings(&t), IMCBF_OK);
-        assert_int_equal(imcbf_validate_settings(&ok), IMCBF_OK);
+        assert_int_equal(imcbf_validate_settings(&t, NULL), IMCBF_OK);
+        assert_int_equal(imcbf_validate_settings(&ok, NULL), IMCBF_OK);
     }
     /* fence: each form's rules */
     {
@@ -429,49 +432,49 @@ static void test_validation_tables(void **state)
         imcbf_fence_default(&ok);
         imcbf_fence_t f = ok;
         f.halfspaces[2].normal[1] = nan;
-        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_ERR_INVALID_FENCE);
         f = ok;
         f.halfspaces[1].offset = (imcbf_real_t)2e6;
-        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_ERR_INVALID_FENCE);
         f = ok;
         f.halfspaces[0].normal[0] = (imcbf_real_t)0.9;
-        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_ERR_INVALID_FENCE);
         f = ok;
         f.n_halfspaces = IMCBF_MAX_HALFSPACES + 1U;
-        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_ERR_INVALID_FENCE);
         f = ok;
         f.n_cylinders = IMCBF_MAX_CYLINDERS + 1U;
-        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_ERR_INVALID_FENCE);
         f = ok;
         f.n_halfspaces = 0U;
-        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_ERR_INVALID_FENCE);
         f = ok;
         const imcbf_real_t axis[2] = {(imcbf_real_t)1.0, (imcbf_real_t)1.0};
         assert_int_equal(imcbf_fence_add_cylinder(&f, axis, (imcbf_real_t)1.0), IMCBF_OK);
         f.cylinders[0].radius = (imcbf_real_t)-1.0;
-        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_ERR_INVALID_FENCE);
         f.cylinders[0].radius = (imcbf_real_t)1.0;
         f.cylinders[0].center[1] = nan;
-        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_ERR_INVALID_FENCE);
         f = ok;
         f.form = (imcbf_fence_form_t)9;
-        assert_int_equal(imcbf_fence_validate(&f), IMCBF_ERR_INVALID_FENCE);
+        assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_ERR_INVALID_FENCE);
         const imcbf_real_t c[3] = {(imcbf_real_t)0.0, (imcbf_real_t)0.0, (imcbf_real_t)0.0};
         const imcbf_real_t r[3] = {(imcbf_real_t)1.0, (imcbf_real_t)1.0, (imcbf_real_t)1.0};
         assert_int_equal(imcbf_fence_set_paper_box(&f, c, r), IMCBF_OK);
-        assert_int_equal(imcbf_fence_validate(&f), IMCBF_OK);
+        assert_int_equal(imcbf_fence_validate(&f, NULL), IMCBF_OK);
         imcbf_fence_t g = f;
         g.box_half_size[1] = (imcbf_real_t)0.0;
-        assert_int_equal(imcbf_fence_validate(&g), IMCBF_ERR_INVALID_FENCE);
+        assert_int_equal(imcbf_fence_validate(&g, NULL), IMCBF_ERR_INVALID_FENCE);
         g = f;
         g.box_center[2] = nan;
-        assert_int_equal(imcbf_fence_validate(&g), IMCBF_ERR_INVALID_FENCE);
+        assert_int_equal(imcbf_fence_validate(&g, NULL), IMCBF_ERR_INVALID_FENCE);
         g = f;
         g.n_halfspaces = 1U;
-        assert_int_equal(imcbf_fence_validate(&g), IMCBF_ERR_INVALID_FENCE);
+        assert_int_equal(imcbf_fence_validate(&g, NULL), IMCBF_ERR_INVALID_FENCE);
         g = f;
         g.n_cylinders = 1U;
-        assert_int_equal(imcbf_fence_validate(&g), IMCBF_ERR_INVALID_FENCE);
+        assert_int_equal(imcbf_fence_validate(&g, NULL), IMCBF_ERR_INVALID_FENCE);
         /* a cylinder cannot be added to the paper form, nor past the capacity */
         assert_int_equal(imcbf_fence_add_cylinder(&f, axis, (imcbf_real_t)1.0), IMCBF_ERR_INVALID_FENCE);
         g = ok;

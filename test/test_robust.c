@@ -275,9 +275,9 @@ static void test_tube_settings(void **state)
             imcbf_settings_t t = s;
             imcbf_real_t *fld = (f == 0) ? &t.model_error_accel : (f == 1) ? &t.position_uncertainty : &t.velocity_uncertainty;
             *fld = bad[b];
-            assert_int_equal(imcbf_validate_settings(&t), IMCBF_ERR_INVALID_SETTINGS);
+            assert_int_equal(imcbf_validate_settings(&t, NULL), IMCBF_ERR_INVALID_SETTINGS);
             *fld = (imcbf_real_t)0.5;
-            assert_int_equal(imcbf_validate_settings(&t), IMCBF_OK);
+            assert_int_equal(imcbf_validate_settings(&t, NULL), IMCBF_OK);
         }
     }
     /* the generic engine has no position and velocity: it rejects the tube */
@@ -481,7 +481,7 @@ static void test_monitor(void **state)
     slow.settings.fine_steps = 0U;
     slow.settings.steps = 15U;
     slow.model.body_rate_limit = (imcbf_real_t)10.0;
-    assert_int_equal(imcbf_validate_config(&slow), IMCBF_OK);
+    assert_int_equal(imcbf_validate_config(&slow, NULL), IMCBF_OK);
     assert_int_equal(imcbf_monitor_init(&mon, &slow), IMCBF_ERR_INVALID_SETTINGS);
     memset(&mon, 0, sizeof(mon));
     assert_int_equal(imcbf_monitor_update(&mon, &x, &u), IMCBF_ERR_NOT_INITIALISED);

@@ -46,7 +46,7 @@ typedef struct {
 } imcbf_backup_config_t;
 
 /**
- * @brief Fill with the documented defaults.
+ * @brief Fill with the documented defaults (imcbf_defaults.h).
  * @param[out] cfg written in full; ignored if NULL.
  */
 void imcbf_backup_default_config(imcbf_backup_config_t *cfg);
@@ -54,9 +54,10 @@ void imcbf_backup_default_config(imcbf_backup_config_t *cfg);
 /**
  * @brief Check the backup parameters (finite, positive, tilt in (0, pi/2), the S_B condition).
  * @param[in] cfg parameters to check.
+ * @param[out] report the first failed check (part IMCBF_PART_BACKUP); may be NULL.
  * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_INVALID_BACKUP.
  */
-imcbf_error_t imcbf_backup_validate_config(const imcbf_backup_config_t *cfg);
+imcbf_error_t imcbf_backup_validate_config(const imcbf_backup_config_t *cfg, imcbf_validation_t *report);
 
 /**
  * @brief Evaluate the backup controller pi(x).

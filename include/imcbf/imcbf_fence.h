@@ -16,10 +16,14 @@
 #define IMCBF_FENCE_H
 
 #include "imcbf/imcbf_types.h"
+#include "imcbf/imcbf_validation.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/** @brief Largest coordinate (|p_i|, offsets, centres, radii) a fence may use, m. */
+#define IMCBF_FENCE_COORD_MAX IMCBF_REAL(1.0e6)
 
 /** @brief Units and shape of the barrier function h. */
 typedef enum {
@@ -68,7 +72,7 @@ typedef struct {
 
 /**
  * @brief Default fence: the distance-form box 100 m x 100 m, from z = 0.5 m to z = 100 m,
- *        centred on the origin horizontally (six half-spaces, no cylinder).
+ *        centred on the origin horizontally (six half-spaces, no cylinder; imcbf_defaults.h).
  * @param[out] fence written in full; ignored if NULL.
  */
 void imcbf_fence_default(imcbf_fence_t *fence);
@@ -105,11 +109,41 @@ imcbf_error_t imcbf_fence_add_cylinder(imcbf_fence_t *fence, const imcbf_real_t 
 
 /**
  * @brief Check a fence: counts within capacity, at least one constraint, finite numbers,
- *        unit normals (to 1e-6), positive radii and half sizes, form-specific rules.
+ *        coordinates within 1e6 m, unit normals (to 1e-6), positive radii and half sizes,
+ *        form-specific rules, and a non-empty safe set: some position with |p_i| <= 1e6 m
+ *        satisfies every half-space and lies outside every cylinder.
+ *
+ * The emptiness test is exact for the half-spaces; for cylinders it refuses a safe set that
+ * one cylinder covers (a keep-out cylinder over the whole box). A set that only several
+ * cylinders cover together is not detected here (the filter then stays in backup).
  * @param[in] fence fence to check.
- * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_INVALID_FENCE.
+ * @param[out] report the first failed check (part IMCBF_PART_FENCE); may be NULL.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_INVALID_FENCE or IMCBF_ERR_EMPTY_SAFE_SET.
  */
-imcbf_error_t imcbf_fence_validate(const imcbf_fence_t *fence);
+imcbf_error_t imcbf_fence_validate(const imcbf_fence_t *fence, imcbf_validation_t *report);
+
+/** @brief Room in a fence, from imcbf_fence_room. */
+typedef struct {
+    uint32_t has_room;   /**< 1 if some position with |p_i| <= bound is at least the clearance from
+                              every constraint (within 1e-9 relative). */
+    imcbf_real_t extent; /**< Largest |p_i| of that region, m (its bounding box; 0 if no room). */
+} imcbf_fence_room_t;
+
+/**
+ * @brief How much room a fence leaves: the region of positions within |p_i| <= bound that are
+ *        at least the clearance from every constraint (distance form: every face and cylinder
+ *        surface; paper form: h >= clearance in m^2, extent of the whole box).
+ *
+ * Distance form: the half-spaces moved inward by the clearance and the bounding box form a
+ * polytope, found from its vertices (every triple of planes, computed in double); a cylinder
+ * widened by the clearance that holds every vertex covers it. Fixed work (at most
+ * (IMCBF_MAX_HALFSPACES + 6) choose 3 vertices), for validation, not for the step.
+ * @param[in] fence validated fence (imcbf_fence_validate up to the room rule).
+ * @param[in] clearance distance from every constraint, units of h, >= 0.
+ * @param[in] bound box |p_i| <= bound, m, > 0.
+ * @param[out] room result (required).
+ */
+void imcbf_fence_room(const imcbf_fence_t *fence, imcbf_real_t clearance, imcbf_real_t bound, imcbf_fence_room_t *room);
 
 /**
  * @brief Evaluate h at a position.

@@ -74,13 +74,25 @@ void imcbf_default_config(imcbf_config_t *cfg);
 
 /**
  * @brief Validate every part of a configuration (model, fence, backup, settings, in that
- *        order), plus the rule that ties them together: body_rate_limit times the longer of
- *        step_dt and fine_step_dt must not exceed 2 rad (the range of the rotation series
- *        used by the prediction).
+ *        order), then the rules that tie them together, in this order:
+ *        - body_rate_limit times the longer of step_dt and fine_step_dt must not exceed 2 rad
+ *          (the range of the rotation series used by the prediction): IMCBF_ERR_INVALID_SETTINGS;
+ *        - every position the fence allows lies in the model's domain, |p_i| <= position_limit
+ *          (so a fence reaching outside it, or bounded by cylinders or a floor only, is refused):
+ *          IMCBF_ERR_FENCE_OUTSIDE_DOMAIN;
+ *        - the fence holds the backup set: some position is at least the stopping margin from
+ *          every constraint, the least h at which a drone hovering at rest is certified
+ *          (integration_margin + the between-samples margin of the last step at rest + the
+ *          robust tube at the end of the horizon; docs/user-guide.md, "Configurations that
+ *          cannot work"): IMCBF_ERR_FENCE_TOO_SMALL.
+ *
+ * imcbf_filter_init runs this check: after a failed init, call it with a report to learn
+ * which field failed.
  * @param[in] cfg configuration to check.
- * @return IMCBF_OK or the first failing part's error code.
+ * @param[out] report the first failed check; may be NULL.
+ * @return IMCBF_OK or the first failing check's error code.
  */
-imcbf_error_t imcbf_validate_config(const imcbf_config_t *cfg);
+imcbf_error_t imcbf_validate_config(const imcbf_config_t *cfg, imcbf_validation_t *report);
 
 /**
  * @brief Initialise a filter: validate, copy the config, precompute constants, clear the plan.
@@ -89,7 +101,8 @@ imcbf_error_t imcbf_validate_config(const imcbf_config_t *cfg);
  * @param[in] cfg configuration (copied; the caller may discard it).
  * @param[in] plan_buffer caller-owned storage for the certified plan, kept by the filter.
  * @param[in] plan_buffer_len length in reals, >= IMCBF_PLAN_BUFFER_LEN(cfg->settings.steps, IMCBF_QUAD_INPUTS).
- * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_INVALID_* or IMCBF_ERR_BUFFER_TOO_SMALL.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, the errors of imcbf_validate_config (which tells the
+ *         field that failed) or IMCBF_ERR_BUFFER_TOO_SMALL.
  */
 imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cfg,
                                 imcbf_real_t *plan_buffer, uint32_t plan_buffer_len);

@@ -54,13 +54,26 @@ typedef struct {
 
 /**
  * @brief Default settings for the generic engine: RK4, 100 steps of 0.02 s, control period
- *        0.01 s, certified mode, regulation (10) with beta = 20, margin 1e-3.
+ *        0.01 s, certified mode, regulation (10) with beta = 20, margin 1e-3 (imcbf_defaults.h).
  * @param[out] s written in full; ignored if NULL.
  */
 void imcbf_generic_default_settings(imcbf_settings_t *s);
 
 /**
- * @brief Initialise. The integrator must be EULER or RK4; regulation must be (10).
+ * @brief Check a model and settings for the generic engine (the check imcbf_generic_init runs):
+ *        counts in range, callbacks non-NULL, bounds finite with u_min <= u_max, valid settings
+ *        (imcbf_validate_settings), integrator EULER or RK4, regulation (10), robust margins 0.
+ * @param[in] model model to check.
+ * @param[in] settings settings to check (checked once the model passes).
+ * @param[out] report the first failed check (part IMCBF_PART_GENERIC_MODEL or IMCBF_PART_SETTINGS); may be NULL.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_INVALID_MODEL or IMCBF_ERR_INVALID_SETTINGS.
+ */
+imcbf_error_t imcbf_generic_validate(const imcbf_generic_model_t *model, const imcbf_settings_t *settings,
+                                     imcbf_validation_t *report);
+
+/**
+ * @brief Initialise (runs imcbf_generic_validate, which tells the field that failed). The
+ *        integrator must be EULER or RK4; regulation must be (10).
  * @param[out] filter instance.
  * @param[in] model copied; callbacks non-NULL; bounds finite with u_min <= u_max.
  * @param[in] settings copied.

@@ -27,6 +27,8 @@
 
 #include "imcbf/imcbf_types.h"
 #include "imcbf/imcbf_quad.h"
+#include "imcbf/imcbf_defaults.h"
+#include "imcbf/imcbf_validation.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -38,11 +40,6 @@ extern "C" {
 #define IMCBF_LATENCY_MAX_DELAY_S IMCBF_REAL(0.1)
 /** @brief Longest RK4 sub-step of the delay prediction, s (segments are split into equal sub-steps). */
 #define IMCBF_LATENCY_MAX_SUBSTEP_S IMCBF_REAL(0.00125)
-/** @brief Default navigation delay, s: the 25 ms navigation latency of the paper's setup. */
-#define IMCBF_LATENCY_DEFAULT_NAV_DELAY_S IMCBF_REAL(0.025)
-/** @brief Default actuation delay, s: 0 (the flight controller's rate-tracking delay is part of
- *         the model's rate lag C, paper Sec. IV-A). */
-#define IMCBF_LATENCY_DEFAULT_ACTUATION_DELAY_S IMCBF_REAL(0.0)
 
 /** @brief Caller-owned latency compensator: the delays and a ring of the inputs sent. */
 typedef struct {
@@ -55,6 +52,17 @@ typedef struct {
     imcbf_real_t actuation_delay_s; /**< From sending an input to its taking effect, s. */
     uint32_t magic;               /**< Set by a successful imcbf_latency_init. */
 } imcbf_latency_t;
+
+/**
+ * @brief Check the delays of imcbf_latency_init (the check it runs): each finite, in
+ *        [0, IMCBF_LATENCY_MAX_DELAY_S], and their sum at most IMCBF_LATENCY_MAX_DELAY_S.
+ * @param[in] nav_delay_s navigation delay, s.
+ * @param[in] actuation_delay_s actuation delay, s.
+ * @param[out] report the first failed check (part IMCBF_PART_LATENCY); may be NULL.
+ * @return IMCBF_OK or IMCBF_ERR_ARGUMENT_OUT_OF_RANGE.
+ */
+imcbf_error_t imcbf_latency_validate_delays(imcbf_real_t nav_delay_s, imcbf_real_t actuation_delay_s,
+                                            imcbf_validation_t *report);
 
 /**
  * @brief Initialise a compensator with empty history.

@@ -74,11 +74,20 @@ typedef struct {
 } imcbf_monitor_t;
 
 /**
+ * @brief Check a configuration for the monitor (the check imcbf_monitor_init runs):
+ *        imcbf_validate_config, and a control period of at most IMCBF_LATENCY_MAX_DELAY_S.
+ * @param[in] cfg configuration the filter was initialised with.
+ * @param[out] report the first failed check; may be NULL.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or the error of the failed check.
+ */
+imcbf_error_t imcbf_monitor_validate_config(const imcbf_config_t *cfg, imcbf_validation_t *report);
+
+/**
  * @brief Initialise from the filter's configuration (model, control period and the robust
  *        margins e_p, e_v, d_max of its settings).
  * @param[out] mon caller-owned monitor.
  * @param[in] cfg configuration the filter was initialised with.
- * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, or the error of imcbf_validate_config.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, or the error of imcbf_monitor_validate_config.
  */
 imcbf_error_t imcbf_monitor_init(imcbf_monitor_t *mon, const imcbf_config_t *cfg);
 

@@ -14,6 +14,7 @@
 #define IMCBF_QUAD_H
 
 #include "imcbf/imcbf_types.h"
+#include "imcbf/imcbf_validation.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -62,9 +63,10 @@ void imcbf_quad_default_model(imcbf_quad_model_t *model);
 /**
  * @brief Check every model parameter for finiteness and range.
  * @param[in] model parameters to check.
+ * @param[out] report the first failed check (part IMCBF_PART_MODEL); may be NULL.
  * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_INVALID_MODEL.
  */
-imcbf_error_t imcbf_quad_validate_model(const imcbf_quad_model_t *model);
+imcbf_error_t imcbf_quad_validate_model(const imcbf_quad_model_t *model, imcbf_validation_t *report);
 
 /**
  * @brief Thrust acceleration a_T(throttle) along the body z axis.

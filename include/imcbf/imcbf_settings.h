@@ -18,6 +18,7 @@
 
 #include "imcbf/imcbf_types.h"
 #include "imcbf/imcbf_fence.h"
+#include "imcbf/imcbf_validation.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -128,7 +129,7 @@ typedef struct {
 #define IMCBF_PLAN_BUFFER_LEN(steps, inputs) (2U * (uint32_t)(steps) * (uint32_t)(inputs))
 
 /**
- * @brief Fill settings with the defaults documented above.
+ * @brief Fill settings with the defaults documented above (imcbf_defaults.h).
  * @param[out] s written in full; ignored if NULL.
  */
 void imcbf_default_settings(imcbf_settings_t *s);
@@ -137,9 +138,10 @@ void imcbf_default_settings(imcbf_settings_t *s);
  * @brief Check settings: finite, positive, steps in range, step_dt an integer multiple
  *        (to 1e-6 relative) of control_period, modes and integrator known.
  * @param[in] s settings to check.
+ * @param[out] report the first failed check (part IMCBF_PART_SETTINGS); may be NULL.
  * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_INVALID_SETTINGS.
  */
-imcbf_error_t imcbf_validate_settings(const imcbf_settings_t *s);
+imcbf_error_t imcbf_validate_settings(const imcbf_settings_t *s, imcbf_validation_t *report);
 
 /**
  * @brief The regulation function lambda of (10) or (19) with the pass-through rule.

@@ -100,7 +100,12 @@ typedef enum {
     IMCBF_ERR_STATE_OUT_OF_RANGE = 9, /**< State outside the documented domain (e.g. |q| far from 1). */
     IMCBF_ERR_NONFINITE_INPUT = 10,   /**< The pilot input contains NaN or Inf. */
     IMCBF_ERR_ARGUMENT_OUT_OF_RANGE = 11, /**< An argument is outside its documented range. */
-    IMCBF_ERR_COUNT = 12              /**< Number of error codes (not an error). */
+    IMCBF_ERR_EMPTY_SAFE_SET = 12,    /**< The fence's constraints leave no safe position. */
+    IMCBF_ERR_FENCE_OUTSIDE_DOMAIN = 13, /**< The fence allows positions outside the model's domain
+                                              (|p_i| <= position_limit). */
+    IMCBF_ERR_FENCE_TOO_SMALL = 14,   /**< No position in the fence is as far from every constraint as
+                                           the stopping margin: no state can be certified. */
+    IMCBF_ERR_COUNT = 15              /**< Number of error codes (not an error). */
 } imcbf_error_t;
 
 /**

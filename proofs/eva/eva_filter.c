@@ -112,7 +112,7 @@ void eva_filter_misuse(void)
     imcbf_default_config(NULL);
     domain_state(&x);
     any_input(&pilot);
-    (void)imcbf_validate_config(NULL);
+    (void)imcbf_validate_config(NULL, NULL);
     (void)imcbf_filter_init(NULL, &cfg, plan, 8U);
     /* every length shorter than the default configuration needs: init fails, blank stays blank */
     (void)imcbf_filter_init(&blank, &cfg, plan,

@@ -1,9 +1,11 @@
 #include "scenario_file.hpp"
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 namespace imcbf::cli {
 
@@ -243,8 +245,20 @@ truth::Scenario load_scenario_file(const std::string& path)
         if (b.contains("eps_mps")) bc.eps = static_cast<imcbf_real_t>(positive(c, b["eps_mps"], "backup.eps_mps"));
         if (b.contains("backup_set_weight_s")) bc.backup_set_weight = static_cast<imcbf_real_t>(positive(c, b["backup_set_weight_s"], "backup.backup_set_weight_s"));
     }
-    const imcbf_error_t e = imcbf_validate_config(&sc.filter);
-    if (e != IMCBF_OK) c.fail("filter", std::string("rejected by the library: ") + imcbf_error_message(e));
+    imcbf_validation_t report;
+    if (imcbf_validate_config(&sc.filter, &report) != IMCBF_OK) {
+        // "file: settings.step_dt: must be an integer multiple of settings.control_period (0.0025 s)"
+        std::array<char, 160> msg{};
+        (void)imcbf_validation_message(&report, msg.data(), static_cast<uint32_t>(msg.size()));
+        std::ostringstream why;
+        why << msg.data();
+        const std::string unit = report.unit[0] != '\0' ? std::string(" ") + report.unit : std::string();
+        if (report.limits == IMCBF_LIMITS_RANGE)
+            why << " [" << report.limit_lo << ", " << report.limit_hi << "]" << unit << ", is " << report.value;
+        else if (report.limits == IMCBF_LIMITS_BOUND)
+            why << " (" << report.limit_lo << unit << ")";
+        throw ScenarioError(path + ": " + why.str() + " (" + imcbf_error_message(report.error) + ")");
+    }
     return sc;
 }
 
