@@ -29,6 +29,10 @@ imcbf_test_exe(test_paths)
 add_test(NAME paths COMMAND test_paths)
 set_tests_properties(paths PROPERTIES LABELS "unit")
 
+imcbf_test_exe(test_validation)
+add_test(NAME validation COMMAND test_validation)
+set_tests_properties(validation PROPERTIES LABELS "unit")
+
 imcbf_test_exe(test_properties)
 add_test(NAME properties COMMAND test_properties)
 set_tests_properties(properties PROPERTIES LABELS "property")

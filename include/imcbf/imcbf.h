@@ -9,6 +9,8 @@
 #define IMCBF_H
 
 #include "imcbf/imcbf_types.h"
+#include "imcbf/imcbf_defaults.h"
+#include "imcbf/imcbf_validation.h"
 #include "imcbf/imcbf_quad.h"
 #include "imcbf/imcbf_fence.h"
 #include "imcbf/imcbf_backup.h"
