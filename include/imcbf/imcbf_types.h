@@ -41,16 +41,26 @@ typedef double imcbf_real_t;
  * structures of the wrong layout to the library. Callers keep writing the plain names.
  */
 #ifdef IMCBF_USE_FLOAT
+/** @brief Link name of imcbf_validate_config in the single-precision build. */
 #define imcbf_validate_config imcbf_validate_config_f32
+/** @brief Link name of imcbf_filter_init in the single-precision build. */
 #define imcbf_filter_init imcbf_filter_init_f32
+/** @brief Link name of imcbf_generic_init in the single-precision build. */
 #define imcbf_generic_init imcbf_generic_init_f32
+/** @brief Link name of imcbf_latency_init in the single-precision build. */
 #define imcbf_latency_init imcbf_latency_init_f32
+/** @brief Link name of imcbf_monitor_init in the single-precision build. */
 #define imcbf_monitor_init imcbf_monitor_init_f32
 #else
+/** @brief Link name of imcbf_validate_config in the double-precision build. */
 #define imcbf_validate_config imcbf_validate_config_f64
+/** @brief Link name of imcbf_filter_init in the double-precision build. */
 #define imcbf_filter_init imcbf_filter_init_f64
+/** @brief Link name of imcbf_generic_init in the double-precision build. */
 #define imcbf_generic_init imcbf_generic_init_f64
+/** @brief Link name of imcbf_latency_init in the double-precision build. */
 #define imcbf_latency_init imcbf_latency_init_f64
+/** @brief Link name of imcbf_monitor_init in the double-precision build. */
 #define imcbf_monitor_init imcbf_monitor_init_f64
 #endif
 
