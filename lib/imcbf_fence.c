@@ -154,18 +154,14 @@ static uint32_t room_vertex(const room_planes_t *pl, uint32_t i, uint32_t j, uin
     const double ij[3] = {(a[i][1] * a[j][2]) - (a[i][2] * a[j][1]), (a[i][2] * a[j][0]) - (a[i][0] * a[j][2]),
                           (a[i][0] * a[j][1]) - (a[i][1] * a[j][0])};
     const double det = (a[i][0] * jk[0]) + (a[i][1] * jk[1]) + (a[i][2] * jk[2]);
+    const double adet = fabs(det);
     double inv = 0.0;
     uint32_t met = 0U;
     uint32_t m;
-    /* two branches so that the division only ever sees |det| >= ROOM_DET_MIN */
-    if (det > ROOM_DET_MIN) {
-        inv = 1.0 / det;
+    /* the division only ever sees |det| >= ROOM_DET_MIN */
+    if (adet > ROOM_DET_MIN) {
+        inv = ((det < 0.0) ? -1.0 : 1.0) / adet;
         met = 1U;
-    } else if (det < -ROOM_DET_MIN) {
-        inv = 1.0 / det;
-        met = 1U;
-    } else {
-        met = 0U;
     }
     for (m = 0U; m < 3U; m++) {
         p[m] = ((b[i] * jk[m]) + (b[j] * ki[m]) + (b[k] * ij[m])) * inv;

@@ -5,32 +5,11 @@
 #include "imcbf_check.h"
 #include "imcbf_math.h"
 
-static const char *const part_names[IMCBF_PART_COUNT] = {
-    "", "model", "fence", "backup", "settings", "generic_model", "latency", "init",
-};
-
-static const char *const rule_texts[IMCBF_RULE_COUNT] = {
-    "ok",
-    "must not be NULL",
-    "must be finite",
-    "is outside its documented range",
-    "is not one of the documented values",
-    "must be an integer multiple of",
-    "must be greater than",
-    "must not exceed",
-    "must be a unit vector",
-    "must hold at least one constraint",
-    "is not allowed in this fence form",
-    "leaves no safe position (the safe set is empty)",
-    "allows positions outside the domain",
-    "has no position as far from every constraint as the stopping margin",
-    "times the body-rate limit must not exceed 2 rad per step:",
-    "is not supported by this engine",
-    "is shorter than required",
-};
-
 const char *imcbf_part_name(imcbf_part_t part)
 {
+    static const char *const part_names[IMCBF_PART_COUNT] = {
+        "", "model", "fence", "backup", "settings", "generic_model", "latency", "init",
+    };
     const char *name = "unknown part";
     if (((uint32_t)part) < (uint32_t)IMCBF_PART_COUNT) {
         name = part_names[(uint32_t)part];
@@ -40,11 +19,36 @@ const char *imcbf_part_name(imcbf_part_t part)
 
 const char *imcbf_rule_text(imcbf_rule_t rule)
 {
+    static const char *const rule_texts[IMCBF_RULE_COUNT] = {
+        "ok",
+        "must not be NULL",
+        "must be finite",
+        "is outside its documented range",
+        "is not one of the documented values",
+        "must be an integer multiple of",
+        "must be greater than",
+        "must not exceed",
+        "must be a unit vector",
+        "must hold at least one constraint",
+        "is not allowed in this fence form",
+        "leaves no safe position (the safe set is empty)",
+        "allows positions outside the domain",
+        "has no position as far from every constraint as the stopping margin",
+        "times the body-rate limit must not exceed 2 rad per step:",
+        "is not supported by this engine",
+        "is shorter than required",
+    };
     const char *text = "unknown rule";
     if (((uint32_t)rule) < (uint32_t)IMCBF_RULE_COUNT) {
         text = rule_texts[(uint32_t)rule];
     }
     return text;
+}
+
+/** 1 if s is NULL or the empty string. */
+static uint32_t is_empty(const char *s)
+{
+    return ((s == NULL) || (s[0] == '\0')) ? 1U : 0U;
 }
 
 /** Append the NUL-terminated src at buf[*pos], keeping room for the final NUL. */
@@ -62,13 +66,14 @@ static void append(char *buf, uint32_t len, uint32_t *pos, const char *src)
 /** Append an unsigned integer in decimal. */
 static void append_uint(char *buf, uint32_t len, uint32_t *pos, uint32_t value)
 {
+    static const char decimal[11] = "0123456789";
     char digits[11];
     uint32_t n = 0U;
     uint32_t v = value;
     char text[11];
     uint32_t i;
     do {
-        digits[n] = (char)('0' + (char)(v % 10U));
+        digits[n] = decimal[v % 10U];
         v /= 10U;
         n++;
     } while ((v != 0U) && (n < 10U));
@@ -119,13 +124,13 @@ uint32_t imcbf_validation_message(const imcbf_validation_t *report, char *buf, u
             append(buf, len, &pos, "ok");
         } else {
             append(buf, len, &pos, imcbf_part_name(report->part));
-            if ((report->field != NULL) && (report->field[0] != '\0')) {
+            if (is_empty(report->field) == 0U) {
                 append(buf, len, &pos, ".");
             }
             append_field(buf, len, &pos, report->field, report->index);
             append(buf, len, &pos, ": ");
             append(buf, len, &pos, imcbf_rule_text(report->rule));
-            if ((report->related != NULL) && (report->related[0] != '\0')) {
+            if (is_empty(report->related) == 0U) {
                 append(buf, len, &pos, " ");
                 append(buf, len, &pos, report->related);
             }
@@ -191,7 +196,7 @@ static imcbf_error_t rule_error(const imcbf_check_t *c, imcbf_rule_t rule)
     } else if (rule == IMCBF_RULE_TOO_SHORT) {
         err = IMCBF_ERR_BUFFER_TOO_SMALL;
     } else {
-        err = c->part_error;
+        /* the part's error code */
     }
     return err;
 }
