@@ -174,6 +174,7 @@ void imcbf_fence_room(const imcbf_fence_t *fence, imcbf_real_t clearance, imcbf_
     room_planes_t pl;
     double (*a)[3] = pl.a;
     double *b = pl.b;
+    (void)memset(&pl, 0, sizeof(pl));
     uint32_t covered[IMCBF_MAX_CYLINDERS];
     uint32_t n = 0U;
     uint32_t i;
@@ -199,6 +200,7 @@ void imcbf_fence_room(const imcbf_fence_t *fence, imcbf_real_t clearance, imcbf_
         room->has_room = ((h_centre >= c) && (inside != 0U)) ? 1U : 0U;
         room->extent = (imcbf_real_t)extent;
     } else {
+        /*@ loop unroll 16; */
         for (i = 0U; (i < fence->n_halfspaces) && (i < IMCBF_MAX_HALFSPACES); i++) {
             a[n][0] = (double)fence->halfspaces[i].normal[0];
             a[n][1] = (double)fence->halfspaces[i].normal[1];
@@ -225,14 +227,20 @@ void imcbf_fence_room(const imcbf_fence_t *fence, imcbf_real_t clearance, imcbf_
         }
         /* Every vertex of the polytope {a . p <= b - clearance, |p_i| <= bound} (bounded, so it is
          * empty exactly when it has no vertex); each cylinder, inflated by the clearance, covers
-         * the polytope exactly when it holds every vertex (both sets are convex). */
-        for (i = 0U; i < ROOM_MAX_PLANES; i++) {
-            for (j = i + 1U; j < ROOM_MAX_PLANES; j++) {
-                for (k = j + 1U; k < ROOM_MAX_PLANES; k++) {
-                    double p[3];
-                    uint32_t feasible = ((k < n) && (room_vertex(&pl, i, j, k, p) != 0U)) ? 1U : 0U;
+         * the polytope exactly when it holds every vertex (both sets are convex). The loop
+         * annotations let Eva follow the (fixed, configuration-only) iterations exactly, so that
+         * a concrete configuration validates to one verdict. */
+        /*@ loop unroll 22; */
+        for (i = 0U; (i < n) && (i < ROOM_MAX_PLANES); i++) {
+            /*@ loop unroll 22; */
+            for (j = i + 1U; (j < n) && (j < ROOM_MAX_PLANES); j++) {
+                /*@ loop unroll 22; */
+                for (k = j + 1U; (k < n) && (k < ROOM_MAX_PLANES); k++) {
+                    double p[3] = {0.0, 0.0, 0.0};
+                    uint32_t feasible = room_vertex(&pl, i, j, k, p);
                     uint32_t m;
-                    for (m = 0U; (m < n) && (feasible != 0U); m++) {
+                    /*@ loop unroll 22; */
+                    for (m = 0U; (m < n) && (m < ROOM_MAX_PLANES) && (feasible != 0U); m++) {
                         feasible = ((((a[m][0] * p[0]) + (a[m][1] * p[1]) + (a[m][2] * p[2])) - b[m]) <= tol) ? 1U : 0U;
                     }
                     if (feasible != 0U) {
@@ -241,6 +249,7 @@ void imcbf_fence_room(const imcbf_fence_t *fence, imcbf_real_t clearance, imcbf_
                                                  (imcbf_real_t)imcbf_max_d(imcbf_max_d(imcbf_max_d(p[0], -p[0]),
                                                                                        imcbf_max_d(p[1], -p[1])),
                                                                            imcbf_max_d(p[2], -p[2])));
+                        /*@ loop unroll 8; */
                         for (m = 0U; (m < fence->n_cylinders) && (m < IMCBF_MAX_CYLINDERS); m++) {
                             const double dx = p[0] - (double)fence->cylinders[m].center[0];
                             const double dy = p[1] - (double)fence->cylinders[m].center[1];
