@@ -134,15 +134,16 @@ static double imcbf_min_d(double a, double b) { return (a < b) ? a : b; }
 /** Smallest |det| of three planes that meet in one point. */
 #define ROOM_DET_MIN (1.0e-9)
 
+/** The planes a . p <= b of the room computation. */
+typedef struct {
+    double a[ROOM_MAX_PLANES][3]; /**< Unit normals. */
+    double b[ROOM_MAX_PLANES];    /**< Offsets. */
+} room_planes_t;
+
 /**
  * Intersection point of planes i, j, k (a . p = b), or 0 if they do not meet in one point.
  * Cramer's rule: p = (b_i (a_j x a_k) + b_j (a_k x a_i) + b_k (a_i x a_j)) / det.
  */
-typedef struct {
-    double a[ROOM_MAX_PLANES][3]; /**< Unit normals. */
-    double b[ROOM_MAX_PLANES];    /**< Offsets: a . p <= b. */
-} room_planes_t;
-
 static uint32_t room_vertex(const room_planes_t *pl, uint32_t i, uint32_t j, uint32_t k, double p[3])
 {
     const double (*a)[3] = pl->a;
@@ -174,7 +175,6 @@ void imcbf_fence_room(const imcbf_fence_t *fence, imcbf_real_t clearance, imcbf_
     room_planes_t pl;
     double (*a)[3] = pl.a;
     double *b = pl.b;
-    (void)memset(&pl, 0, sizeof(pl));
     uint32_t covered[IMCBF_MAX_CYLINDERS];
     uint32_t n = 0U;
     uint32_t i;
@@ -183,6 +183,7 @@ void imcbf_fence_room(const imcbf_fence_t *fence, imcbf_real_t clearance, imcbf_
     const double c = (double)clearance;
     const double lim = (double)bound;
     double tol = 1.0e-9 * (1.0 + lim);
+    (void)memset(&pl, 0, sizeof(pl));
     room->has_room = 0U;
     room->extent = IMCBF_REAL(0.0);
     if (fence->form == IMCBF_FENCE_PAPER_BOX) {

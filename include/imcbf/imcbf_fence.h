@@ -126,7 +126,9 @@ imcbf_error_t imcbf_fence_validate(const imcbf_fence_t *fence, imcbf_validation_
 typedef struct {
     uint32_t has_room;   /**< 1 if some position with |p_i| <= bound is at least the clearance from
                               every constraint (within 1e-9 relative). */
-    imcbf_real_t extent; /**< Largest |p_i| of that region, m (its bounding box; 0 if no room). */
+    imcbf_real_t extent; /**< Largest |p_i| over the vertices of the polytope of the half-spaces and
+                              the bounding box, m (the cylinders are not subtracted, so a part of
+                              the polytope inside a cylinder counts too); 0 if no room. */
 } imcbf_fence_room_t;
 
 /**
