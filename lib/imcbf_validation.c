@@ -32,9 +32,9 @@ const char *imcbf_rule_text(imcbf_rule_t rule)
         "must hold at least one constraint",
         "is not allowed in this fence form",
         "leaves no safe position (the safe set is empty)",
-        "allows positions outside the domain",
+        "allows positions beyond",
         "has no position as far from every constraint as the stopping margin",
-        "times the body-rate limit must not exceed 2 rad per step:",
+        "must not exceed 2 rad divided by",
         "is not supported by this engine",
         "is shorter than required",
     };

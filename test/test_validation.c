@@ -282,7 +282,7 @@ static void test_fence_outside_domain(void **state)
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_ERR_FENCE_OUTSIDE_DOMAIN);
     assert_int_equal(imcbf_validate_config(&cfg, &r), IMCBF_ERR_FENCE_OUTSIDE_DOMAIN);
     assert_int_equal(r.part, IMCBF_PART_FENCE);
-    assert_string_equal(message(&r), "fence: allows positions outside the domain model.position_limit");
+    assert_string_equal(message(&r), "fence: allows positions beyond model.position_limit");
     assert_true(r.limit_lo == cfg.model.position_limit);
     assert_true(fabs((double)r.value - 20100.0) < 1e-3);
     /* partly outside */
@@ -382,7 +382,7 @@ static void test_cross_generic_latency_monitor_reports(void **state)
     imcbf_default_config(&cfg);
     cfg.settings.step_dt = (imcbf_real_t)0.1; /* 40 rad/s x 0.1 s > 2 rad */
     assert_int_equal(imcbf_validate_config(&cfg, &r), IMCBF_ERR_INVALID_SETTINGS);
-    assert_string_equal(message(&r), "settings.step_dt: times the body-rate limit must not exceed 2 rad per step: model.body_rate_limit");
+    assert_string_equal(message(&r), "settings.step_dt: must not exceed 2 rad divided by model.body_rate_limit");
     assert_true(fabs((double)r.limit_lo - 0.05) < TEST_TOL);
     assert_int_equal(imcbf_validate_config(NULL, &r), IMCBF_ERR_NULL_POINTER);
     assert_string_equal(message(&r), "init.cfg: must not be NULL");

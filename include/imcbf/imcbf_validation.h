@@ -51,9 +51,9 @@ typedef enum {
     IMCBF_RULE_NO_CONSTRAINT = 9,  /**< A fence with no constraint. */
     IMCBF_RULE_WRONG_FORM = 10,    /**< Not allowed in this fence form. */
     IMCBF_RULE_EMPTY_SAFE_SET = 11, /**< The constraints leave no safe position. */
-    IMCBF_RULE_OUTSIDE_DOMAIN = 12, /**< The fence allows positions outside the model's domain. */
+    IMCBF_RULE_OUTSIDE_DOMAIN = 12, /**< The fence allows positions beyond model.position_limit (limit_lo). */
     IMCBF_RULE_TOO_SMALL = 13,     /**< No position is as far from every constraint as the stopping margin (limit_lo). */
-    IMCBF_RULE_ROTATION_PER_STEP = 14, /**< Step length times model.body_rate_limit above 2 rad (limit_lo: longest step). */
+    IMCBF_RULE_ROTATION_PER_STEP = 14, /**< Step longer than 2 rad / model.body_rate_limit (limit_lo: that longest step). */
     IMCBF_RULE_UNSUPPORTED = 15,   /**< A value this engine does not support. */
     IMCBF_RULE_TOO_SHORT = 16,     /**< A caller-owned buffer shorter than required (limit_lo). */
     IMCBF_RULE_COUNT = 17          /**< Number of rules (not a rule). */
