@@ -30,6 +30,7 @@ endif()
 # ---------------------------------------------------------------- library
 add_library(imcbf STATIC
   lib/imcbf_error.c
+  lib/imcbf_validation.c
   lib/imcbf_quad.c
   lib/imcbf_fence.c
   lib/imcbf_backup.c
@@ -75,6 +76,14 @@ if(NOT CMAKE_CROSSCOMPILING)
   find_library(IMCBF_LIBM m)
   if(IMCBF_LIBM)
     target_link_libraries(imcbf PUBLIC ${IMCBF_LIBM})
+  endif()
+endif()
+# A firmware build (cross-compiled library or a firmware image) holds flight code only:
+# lib/imcbf_math.h turns the test-only sabotage switches into an #error there.
+if(CMAKE_CROSSCOMPILING OR IMCBF_FIRMWARE)
+  target_compile_definitions(imcbf PRIVATE IMCBF_FIRMWARE_BUILD)
+  if(IMCBF_PLANTED_BUG)
+    message(FATAL_ERROR "IMCBF_PLANTED_BUG=ON is for host test builds only, never for a firmware or cross build")
   endif()
 endif()
 if(IMCBF_PLANTED_BUG)

@@ -78,7 +78,7 @@ imcbf_error_t imcbf_airframe_config(const imcbf_airframe_t *af, imcbf_config_t *
         s->drag_quadratic_max = af->drag_quadratic_max;
         s->wind_speed_max = af->wind_max_mps;
         s->model_error_accel = IMCBF_REAL(0.0);
-        err = imcbf_validate_config(cfg);
+        err = imcbf_validate_config(cfg, NULL);
         if ((err == IMCBF_OK) && (nav_delay_s != NULL)) {
             *nav_delay_s = af->latency_s;
         }

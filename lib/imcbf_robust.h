@@ -1,7 +1,7 @@
 /**
  * @file imcbf_robust.h
  * @brief Internal: evaluation of the robust tube (proofs/theory.md section 7), shared by the
- *        quadrotor prediction (imcbf_filter.c) and the public imcbf_robust_margin. The tube's
+ *        quadrotor prediction (imcbf_quad_predict.c) and the public imcbf_robust_margin. The tube's
  *        coefficients come from imcbf_robust_tube_derive (imcbf/imcbf_robust.h).
  */
 #ifndef IMCBF_ROBUST_H

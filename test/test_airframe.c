@@ -31,7 +31,7 @@ static void test_default_airframe(void **state)
     imcbf_default_airframe(&af);
     assert_int_equal(imcbf_airframe_validate(&af), IMCBF_OK);
     assert_int_equal(imcbf_airframe_config(&af, &cfg, &delay), IMCBF_OK);
-    assert_int_equal(imcbf_validate_config(&cfg), IMCBF_OK);
+    assert_int_equal(imcbf_validate_config(&cfg, NULL), IMCBF_OK);
     /* the latency compensation's delay is the nominal latency; the filter knows its bound */
     assert_true(delay == af.latency_s);
     assert_true(cfg.settings.latency_s == af.latency_s && cfg.settings.latency_uncertainty_s == af.latency_bound_s);

@@ -365,11 +365,11 @@ static void test_fallback_setting_validated(void **state)
     imcbf_settings_t s;
     imcbf_default_settings(&s);
     assert_int_equal(s.fallback, IMCBF_FALLBACK_TRACK);
-    assert_int_equal(imcbf_validate_settings(&s), IMCBF_OK);
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_OK);
     s.fallback = IMCBF_FALLBACK_PLAN;
-    assert_int_equal(imcbf_validate_settings(&s), IMCBF_OK);
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_OK);
     s.fallback = (imcbf_fallback_t)7;
-    assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
 }
 
 int main(void)

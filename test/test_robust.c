@@ -1,6 +1,6 @@
 /**
  * @file test_robust.c
- * @brief Issue 9 on the library's own model: latency compensation against an exactly delayed
+ * @brief The robust margins on the library's own model: latency compensation against an exactly delayed
  *        plant, the robust tube against measured errors of a plant with bounded extra
  *        acceleration, the monitor on plants inside and outside the assumed bounds, and the
  *        unhappy paths.
@@ -291,9 +291,9 @@ static void test_tube_settings(void **state)
         const double bad[] = {-0.1, (double)NAN, (double)INFINITY, fields[f].above};
         for (int b = 0; b < 4; b++) {
             *fields[f].field = (imcbf_real_t)bad[b];
-            assert_int_equal(imcbf_validate_settings(&s), IMCBF_ERR_INVALID_SETTINGS);
+            assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
             *fields[f].field = (imcbf_real_t)fields[f].inside;
-            assert_int_equal(imcbf_validate_settings(&s), IMCBF_OK);
+            assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_OK);
         }
         s = s0;
     }
@@ -627,7 +627,7 @@ static void test_monitor(void **state)
     slow.settings.fine_steps = 0U;
     slow.settings.steps = 15U;
     slow.model.body_rate_limit = (imcbf_real_t)10.0;
-    assert_int_equal(imcbf_validate_config(&slow), IMCBF_OK);
+    assert_int_equal(imcbf_validate_config(&slow, NULL), IMCBF_OK);
     assert_int_equal(imcbf_monitor_init(&mon, &slow), IMCBF_ERR_INVALID_SETTINGS);
     memset(&mon, 0, sizeof(mon));
     assert_int_equal(imcbf_monitor_update(&mon, &x, &u), IMCBF_ERR_NOT_INITIALISED);

@@ -33,6 +33,37 @@ typedef double imcbf_real_t;
 #define IMCBF_REAL(x) (x)
 #endif
 
+/*
+ * Type-named link symbols. The entry points that take a configuration, a model or settings
+ * (structures of imcbf_real_t) are linked under a name that carries the real type: a program
+ * compiled with one IMCBF_USE_FLOAT setting that links against the library built with the other
+ * fails at link time (undefined reference to, e.g., imcbf_filter_init_f32), instead of handing
+ * structures of the wrong layout to the library. Callers keep writing the plain names.
+ */
+#ifdef IMCBF_USE_FLOAT
+/** @brief Link name of imcbf_validate_config in the single-precision build. */
+#define imcbf_validate_config imcbf_validate_config_f32
+/** @brief Link name of imcbf_filter_init in the single-precision build. */
+#define imcbf_filter_init imcbf_filter_init_f32
+/** @brief Link name of imcbf_generic_init in the single-precision build. */
+#define imcbf_generic_init imcbf_generic_init_f32
+/** @brief Link name of imcbf_latency_init in the single-precision build. */
+#define imcbf_latency_init imcbf_latency_init_f32
+/** @brief Link name of imcbf_monitor_init in the single-precision build. */
+#define imcbf_monitor_init imcbf_monitor_init_f32
+#else
+/** @brief Link name of imcbf_validate_config in the double-precision build. */
+#define imcbf_validate_config imcbf_validate_config_f64
+/** @brief Link name of imcbf_filter_init in the double-precision build. */
+#define imcbf_filter_init imcbf_filter_init_f64
+/** @brief Link name of imcbf_generic_init in the double-precision build. */
+#define imcbf_generic_init imcbf_generic_init_f64
+/** @brief Link name of imcbf_latency_init in the double-precision build. */
+#define imcbf_latency_init imcbf_latency_init_f64
+/** @brief Link name of imcbf_monitor_init in the double-precision build. */
+#define imcbf_monitor_init imcbf_monitor_init_f64
+#endif
+
 /*@ axiomatic imcbf_libm {
       // exp(-x) of real analysis, for the ACSL contracts (proofs/wp): declared, not defined; the
       // proofs use it only through the libm bound of imcbf_exp_neg (lib/imcbf_math.h). ACSL's own
@@ -79,7 +110,12 @@ typedef enum {
     IMCBF_ERR_STATE_OUT_OF_RANGE = 9, /**< State outside the documented domain (e.g. |q| far from 1). */
     IMCBF_ERR_NONFINITE_INPUT = 10,   /**< The pilot input contains NaN or Inf. */
     IMCBF_ERR_ARGUMENT_OUT_OF_RANGE = 11, /**< An argument is outside its documented range. */
-    IMCBF_ERR_COUNT = 12              /**< Number of error codes (not an error). */
+    IMCBF_ERR_EMPTY_SAFE_SET = 12,    /**< The fence's constraints leave no safe position. */
+    IMCBF_ERR_FENCE_OUTSIDE_DOMAIN = 13, /**< The fence allows positions outside the model's domain
+                                              (|p_i| <= position_limit). */
+    IMCBF_ERR_FENCE_TOO_SMALL = 14,   /**< No position in the fence is as far from every constraint as
+                                           the stopping margin: no state can be certified. */
+    IMCBF_ERR_COUNT = 15              /**< Number of error codes (not an error). */
 } imcbf_error_t;
 
 /**

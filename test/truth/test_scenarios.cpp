@@ -1,4 +1,5 @@
-// Scenario regressions on the truth plant: the figures of issue 3, with tolerances.
+// Scenario regressions on the truth plant: each built-in scenario's figures (violations, closest
+// approach, top speed, braking efficiency) against their targets, with tolerances.
 // Usage: test_scenarios NAME [--disturbed] [--margins]
 #include <cstdio>
 #include <cstring>
