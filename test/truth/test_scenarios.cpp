@@ -1,6 +1,8 @@
 // Scenario regressions on the truth plant: each built-in scenario's figures (violations, closest
 // approach, top speed, braking efficiency) against their targets, with tolerances.
 // Usage: test_scenarios NAME [--disturbed] [--margins]
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -32,12 +34,15 @@ int main(int argc, char** argv)
     }
     Scenario sc = builtin_scenario(name);
     if (disturbed) add_disturbances(sc);
+    // the robust layer is the default: a disturbed plant (25 ms of latency among the rest) is flown
+    // with the default airframe's latency compensation and tube, as the firmware flies it
+    margins = margins || disturbed;
     if (margins) {
         imcbf_airframe_t af;
         imcbf_default_airframe(&af);
         apply_airframe(sc, af);
     }
-    SimResult r = simulate(sc, false);
+    SimResult r = simulate(sc, true);
     const bool horizontal = name != "paper-freefall";
     if (horizontal && !disturbed) compute_braking_efficiency(sc, r);
     std::printf("%s\n", sc.name.c_str());
@@ -58,16 +63,29 @@ int main(int argc, char** argv)
         check(r.min_distance_m <= tube_T + 0.5, "closest approach <= tube(T) + 0.5 m (regression)", r.min_distance_m);
     }
     if (!disturbed) {
-        // lambda reaches 0 during the flip with the default (10), beta = 10 1/m: the filter takes
-        // full authority to brake (with (19), beta = 2 1/s, lambda stayed >= 0.11 but the braking
-        // took 3.95 times the time-optimal distance)
+        // lambda reaches 0 during the flip: the filter takes full authority to brake
         std::printf("  min_lambda %.4f\n", r.min_lambda);
         if (horizontal) {
+            // no chatter at the wall while the pilot keeps pushing: the total variation of the
+            // applied pitch rate over the last second and the peak-to-peak h over the last 2 s
+            const double t_end = r.log.back().t;
+            double tv = 0.0, h_lo = 1e30, h_hi = -1e30;
+            for (size_t k = 1; k < r.log.size(); ++k) {
+                if (r.log[k].t >= t_end - 1.0) {
+                    tv += std::fabs(static_cast<double>(r.log[k].applied.rate[1] - r.log[k - 1].applied.rate[1]));
+                }
+                if (r.log[k].t >= t_end - 2.0) {
+                    h_lo = std::min(h_lo, r.log[k].h_true);
+                    h_hi = std::max(h_hi, r.log[k].h_true);
+                }
+            }
+            check(tv <= 5.0, "pitch-rate total variation over the last 1 s <= 5 rad/s", tv);
+            check(h_hi - h_lo <= 0.05, "peak-to-peak h over the last 2 s <= 0.05 m", h_hi - h_lo);
             const double top = name == "paper-horizontal" ? 107.0 : 150.0;
             check(r.top_speed_kmh >= top, "top_speed_kmh >= target", r.top_speed_kmh);
             check(r.min_distance_m <= 0.5, "min_distance_m <= 0.5", r.min_distance_m);
             /* The filter cannot beat the time-optimal stop (2 % slack for the optimiser); the
-             * target is 1.2 (measured 1.12 on paper-horizontal, 1.14 on horizontal-150). */
+             * target is 1.2. */
             check(r.braking_efficiency >= 0.98, "braking_efficiency >= 0.98 (optimum is a bound)", r.braking_efficiency);
             check(r.braking_efficiency <= 1.2, "braking_efficiency <= 1.2 (target)", r.braking_efficiency);
         } else {

@@ -8,13 +8,11 @@ add_executable(test_scenarios ${CMAKE_CURRENT_LIST_DIR}/test_scenarios.cpp)
 target_link_libraries(test_scenarios PRIVATE imcbf_truth)
 foreach(sc paper-horizontal paper-freefall horizontal-150)
   add_test(NAME scenario_${sc} COMMAND test_scenarios ${sc})
+  # disturbed plant, flown with the robust layer of the default airframe (the default)
   add_test(NAME scenario_${sc}_disturbed COMMAND test_scenarios ${sc} --disturbed)
   # the undisturbed runs include the NLopt braking optimum: minutes under the sanitizers ("slow")
   set_tests_properties(scenario_${sc} PROPERTIES LABELS "scenario;slow" TIMEOUT 900)
   set_tests_properties(scenario_${sc}_disturbed PROPERTIES LABELS "scenario" TIMEOUT 900)
-  # disturbed, with the filter and latency compensation of the default airframe
-  add_test(NAME scenario_${sc}_disturbed_margins COMMAND test_scenarios ${sc} --disturbed --margins)
-  set_tests_properties(scenario_${sc}_disturbed_margins PROPERTIES LABELS "scenario;robust" TIMEOUT 900)
 endforeach()
 
 # the robust layer on the truth plant: the tube against measured model error, the monitor
