@@ -56,9 +56,10 @@ static imcbf_real_t stopping_margin(const imcbf_config_t *cfg)
         imcbf_real_t tube_h = IMCBF_REAL(1.0e30); /* an underivable tube leaves no room */
         if (imcbf_robust_tube_derive(&cfg->model, &cfg->backup, s, &tube) == IMCBF_OK) {
             imcbf_tube_coeffs(tube.feedback_rate_per_s, t_end, &tc);
-            imcbf_tube_start(&tube, IMCBF_REAL(0.0), &e);
+            imcbf_tube_start(&tube, IMCBF_REAL(0.0), IMCBF_REAL(0.0), &e);
             tube_h = imcbf_robust_tube_h(&cfg->fence,
-                                         imcbf_tube_advance(&e, &tc, imcbf_tube_accel(&tube, cfg->model.gravity)));
+                                         imcbf_tube_advance(&e, &tc, imcbf_tube_accel(&tube, &e, cfg->model.gravity),
+                                                            IMCBF_REAL(1.0)));
         }
         return s->integration_margin + dip + tube_h;
     }
@@ -154,11 +155,11 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
             filter->tan_tilt = imcbf_clamp(IMCBF_TAN(cfg->backup.tilt_max), IMCBF_REAL(0.0), IMCBF_REAL(57.3));
             filter->hover_throttle = quad_throttle_for(&cfg->model, cfg->model.gravity);
             imcbf_quad_step_coeffs(&filter->coeff_step, s->step_dt, cfg->model.rate_lag, filter->accel_bound,
-                                   filter->robust.feedback_rate_per_s);
+                                   filter->robust.feedback_rate_per_s, filter->robust.attitude_rate_per_s);
             imcbf_quad_step_coeffs(&filter->coeff_fine, s->fine_step_dt, cfg->model.rate_lag, filter->accel_bound,
-                                   filter->robust.feedback_rate_per_s);
+                                   filter->robust.feedback_rate_per_s, filter->robust.attitude_rate_per_s);
             imcbf_quad_step_coeffs(&filter->coeff_ctrl, s->control_period, cfg->model.rate_lag, filter->accel_bound,
-                                   filter->robust.feedback_rate_per_s);
+                                   filter->robust.feedback_rate_per_s, filter->robust.attitude_rate_per_s);
             hover_array(filter, hover);
             imcbf_core_setup(&filter->core, plan_buffer, QUAD_STATE_REALS, IMCBF_QUAD_INPUTS, s, hover);
             if (err != IMCBF_OK) {

@@ -16,7 +16,7 @@
 /* ---------------------------------------------------------------- integrator constants */
 
 void imcbf_quad_step_coeffs(imcbf_step_coeffs_t *c, imcbf_real_t dt, imcbf_real_t rate_lag, imcbf_real_t accel_bound,
-                            imcbf_real_t tube_rate)
+                            imcbf_real_t tube_rate, imcbf_real_t tilt_rate)
 {
     c->dt = dt;
     c->decay = IMCBF_EXP(-rate_lag * dt);
@@ -35,6 +35,7 @@ void imcbf_quad_step_coeffs(imcbf_step_coeffs_t *c, imcbf_real_t dt, imcbf_real_
         c->tube_rho = t.rho;
         c->tube_g1 = t.g1;
         c->tube_g2 = t.g2;
+        c->tube_tilt_decay = IMCBF_EXP(-tilt_rate * dt);
     }
 }
 
@@ -223,7 +224,8 @@ static inline imcbf_real_t quad_margin(const imcbf_filter_t *f, const imcbf_step
     tc.g2 = c->tube_g2;
     return f->cfg.settings.integration_margin +
            imcbf_robust_tube_h(&f->cfg.fence,
-                               imcbf_tube_advance(e, &tc, imcbf_tube_accel(&f->robust, quad_thrust(&f->cfg.model, u->throttle))));
+                               imcbf_tube_advance(e, &tc, imcbf_tube_accel(&f->robust, e, quad_thrust(&f->cfg.model, u->throttle)),
+                                                  c->tube_tilt_decay));
 }
 
 /* ------------------------------------------------------------------ prediction */
@@ -299,7 +301,8 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
     imcbf_running_min_init(&res->tail);
     res->limit_hit = 0U;
     res->h_start = s0->h;
-    imcbf_tube_start(&f->robust, IMCBF_SQRT(imcbf_dot3(x0->v, x0->v)), &tube);
+    imcbf_tube_start(&f->robust, IMCBF_SQRT(imcbf_dot3(x0->v, x0->v)),
+                     imcbf_max(IMCBF_FABS(x0->w[0]), IMCBF_FABS(x0->w[1])), &tube);
 
     if (first != NULL) {
         res->limit_hit |= quad_step(f, &f->coeff_ctrl, x, first, xn);

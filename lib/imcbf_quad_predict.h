@@ -11,10 +11,10 @@
 #include "imcbf_engine.h"
 
 /** Precompute the constants of one integrator step of length dt (s) for rate lag C (1/s), the
- *  acceleration bound (m/s^2) of the between-samples margin and the robust tube's feedback rate
- *  (1/s, 0 for the open-loop tube). */
+ *  acceleration bound (m/s^2) of the between-samples margin, the robust tube's feedback rate
+ *  (1/s, 0 for the open-loop tube) and the decay rate of its transient tilt (1/s). */
 void imcbf_quad_step_coeffs(imcbf_step_coeffs_t *c, imcbf_real_t dt, imcbf_real_t rate_lag, imcbf_real_t accel_bound,
-                            imcbf_real_t tube_rate);
+                            imcbf_real_t tube_rate, imcbf_real_t tilt_rate);
 
 /**
  * Simulate from x0 (whose fence scan is s0): optionally one control period with `first` held,

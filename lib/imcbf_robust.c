@@ -88,11 +88,15 @@ imcbf_error_t imcbf_robust_tube_derive(const imcbf_quad_model_t *model, const im
             tube->thrust_accel_max_mps2 = a_max;
             tube->latency_bound_s = dl;
             tube->accel_bound_mps2 = a_p;
+            tube->attitude_static_rad = s->attitude_uncertainty + (s->rate_uncertainty / c_lo);
+            tube->rate_bound_radps = w_r;
+            tube->latency_lag_s = imcbf_max(dl - ((IMCBF_REAL(1.0) - IMCBF_EXP(-c_lo * dl)) / c_lo), IMCBF_REAL(0.0));
+            tube->attitude_rate_per_s = k_a;
+            tube->thrust_error = f;
             tube->attitude_transient_rad = theta0;
             tube->attitude_persistent_rad = ROBUST_SQRT2 * lag;
             tube->feedback_rate_per_s = (s->fallback == IMCBF_FALLBACK_TRACK) ? k_v : IMCBF_REAL(0.0);
-            tube->track_velocity_mps = tube->velocity_mps +
-                                       (((IMCBF_REAL(1.0) + f) * a_max * imcbf_min(theta0, IMCBF_REAL(2.0))) / k_a);
+            tube->track_velocity_mps = tube->velocity_mps;
             tube->track_accel_per_thrust = f + ((IMCBF_REAL(1.0) + f) * imcbf_min(ROBUST_SQRT2 * lag, IMCBF_REAL(2.0)));
         }
         err = IMCBF_OK;

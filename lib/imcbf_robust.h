@@ -50,38 +50,55 @@ static inline void imcbf_tube_coeffs(imcbf_real_t k, imcbf_real_t dt, imcbf_tube
     }
 }
 
-/** The tube's state along a prediction: position and velocity error bounds (m, m/s). */
+/** The tube's state along a prediction: position and velocity error bounds (m, m/s) and, for the
+ *  tracked fallback, the transient tilt still to be removed by the attitude loop (rad). */
 typedef struct {
     imcbf_real_t e_p;
     imcbf_real_t e_v;
+    imcbf_real_t tilt;
 } imcbf_tube_state_t;
 
-/** The tube at the measured state: the open-loop or the tracked coefficients; speed_mps is the
- *  speed of the state the prediction starts from (a value >= the speed bound gives the tube of
- *  imcbf_robust_tube_derive). */
-static inline void imcbf_tube_start(const imcbf_robust_tube_t *tube, imcbf_real_t speed_mps, imcbf_tube_state_t *e)
+/** The tube at the measured state: the open-loop or the tracked coefficients. speed_mps and
+ *  rate_radps are the speed and the larger roll/pitch rate magnitude of the state the prediction
+ *  starts from (values at or above the bounds give the tube of imcbf_robust_tube_derive): the
+ *  latency terms are what that state can fly in the uncertain window dL. */
+static inline void imcbf_tube_start(const imcbf_robust_tube_t *tube, imcbf_real_t speed_mps, imcbf_real_t rate_radps,
+                                    imcbf_tube_state_t *e)
 {
     const imcbf_real_t v_window = imcbf_min(imcbf_max(speed_mps, IMCBF_REAL(0.0)) +
                                                 (tube->accel_bound_mps2 * tube->latency_bound_s),
                                             tube->speed_bound_mps);
+    const imcbf_real_t w0 = imcbf_min(imcbf_max(rate_radps, IMCBF_REAL(0.0)), tube->rate_bound_radps);
+    const imcbf_real_t tilt = tube->attitude_static_rad +
+                              (IMCBF_REAL(1.41421356237) *
+                               ((w0 * tube->latency_bound_s) + ((tube->rate_bound_radps + w0) * tube->latency_lag_s)));
     e->e_p = tube->position_m - ((tube->speed_bound_mps - v_window) * tube->latency_bound_s);
-    e->e_v = (tube->feedback_rate_per_s > IMCBF_REAL(0.0)) ? tube->track_velocity_mps : tube->velocity_mps;
+    e->e_v = tube->velocity_mps;
+    e->tilt = (tube->feedback_rate_per_s > IMCBF_REAL(0.0)) ? imcbf_min(tilt, tube->attitude_transient_rad)
+                                                            : IMCBF_REAL(0.0);
 }
 
-/** The acceleration error bound while the thrust acceleration is a_T (m/s^2, >= 0). */
-static inline imcbf_real_t imcbf_tube_accel(const imcbf_robust_tube_t *tube, imcbf_real_t a_t)
+/** The acceleration error bound while the thrust acceleration is a_T (m/s^2, >= 0), with the
+ *  transient tilt of the tracked tube at its current value. */
+static inline imcbf_real_t imcbf_tube_accel(const imcbf_robust_tube_t *tube, const imcbf_tube_state_t *e,
+                                            imcbf_real_t a_t)
 {
+    const imcbf_real_t a = imcbf_max(a_t, IMCBF_REAL(0.0));
     const imcbf_real_t per = (tube->feedback_rate_per_s > IMCBF_REAL(0.0)) ? tube->track_accel_per_thrust
                                                                           : tube->accel_per_thrust;
-    return tube->accel_const_mps2 + (per * imcbf_max(a_t, IMCBF_REAL(0.0)));
+    return tube->accel_const_mps2 + (per * a) +
+           ((IMCBF_REAL(1.0) + tube->thrust_error) * a * imcbf_min(e->tilt, IMCBF_REAL(2.0)));
 }
 
-/** Advance the tube over one interval with acceleration error bound a; returns e_p at its end, m. */
-static inline imcbf_real_t imcbf_tube_advance(imcbf_tube_state_t *e, const imcbf_tube_coeffs_t *c, imcbf_real_t a)
+/** Advance the tube over one interval with acceleration error bound a (taken at the interval's
+ *  start, the transient tilt decaying by tilt_decay = e^{-k_a dt} over it); returns e_p at its end, m. */
+static inline imcbf_real_t imcbf_tube_advance(imcbf_tube_state_t *e, const imcbf_tube_coeffs_t *c, imcbf_real_t a,
+                                              imcbf_real_t tilt_decay)
 {
     const imcbf_real_t e_v = e->e_v;
     e->e_p = e->e_p + (e_v * c->g1) + (a * c->g2);
     e->e_v = (e_v * c->rho) + (a * c->g1);
+    e->tilt = e->tilt * tilt_decay;
     return e->e_p;
 }
 
@@ -95,8 +112,10 @@ static inline imcbf_real_t imcbf_robust_tube(const imcbf_robust_tube_t *tube, co
     imcbf_tube_coeffs_t c;
     imcbf_tube_state_t e;
     imcbf_tube_coeffs(tube->feedback_rate_per_s, t, &c);
-    imcbf_tube_start(tube, tube->speed_bound_mps, &e);
-    return imcbf_robust_tube_h(f, imcbf_tube_advance(&e, &c, imcbf_tube_accel(tube, tube->thrust_accel_max_mps2)));
+    imcbf_tube_start(tube, tube->speed_bound_mps, tube->rate_bound_radps, &e);
+    /* one interval of length t: the transient tilt held at its start value (an upper bound) */
+    return imcbf_robust_tube_h(f, imcbf_tube_advance(&e, &c, imcbf_tube_accel(tube, &e, tube->thrust_accel_max_mps2),
+                                                     IMCBF_REAL(1.0)));
 }
 
 #endif /* IMCBF_ROBUST_H */

@@ -315,18 +315,20 @@ static double stopping_margin(const imcbf_config_t *cfg)
     double tube = (double)s->position_uncertainty + (double)s->velocity_uncertainty * t +
                   0.5 * (double)s->model_error_accel * t * t;
     if (s->fallback == IMCBF_FALLBACK_TRACK) {
-        /* the tracked tube at rest (proofs/theory.md 7.2), latency bound dL the only other term:
-         * e_p0 = a dL^2 + a dL^2 / 2, e_v0 = e_v + a dL + a_max theta_0 / k_a, theta_0 = sqrt(2) w_r dL */
-        const double a_max = a - (double)cfg->model.gravity;
+        /* the tracked tube at rest and hovering (proofs/theory.md 7.2), latency bound dL the only
+         * other term: e_p0 = a dL^2 + a dL^2 / 2, e_v0 = e_v + a dL, and the transient tilt
+         * theta_0 = sqrt(2) w_r (dL - (1 - e^{-C dL}) / C) as an acceleration error g theta_0, held
+         * over the horizon (the validator's upper bound) */
         const double dl = (double)s->latency_uncertainty_s;
         const double c = (double)cfg->model.rate_lag;
         const double k = 1.0 / (1.0 / (double)cfg->backup.velocity_gain + 1.0 / (double)cfg->backup.attitude_gain + 1.0 / c);
-        const double k_a = 1.0 / (1.0 / (double)cfg->backup.attitude_gain + 1.0 / c);
         const double w_r = fmax((double)cfg->model.rate_max[0], (double)cfg->model.rate_max[1]);
+        const double theta0 = sqrt(2.0) * w_r * (dl - (1.0 - exp(-c * dl)) / c);
         const double e_p0 = (double)s->position_uncertainty + a * dl * dl + 0.5 * a * dl * dl;
-        const double e_v0 = (double)s->velocity_uncertainty + a * dl + a_max * sqrt(2.0) * w_r * dl / k_a;
+        const double e_v0 = (double)s->velocity_uncertainty + a * dl;
+        const double acc = (double)s->model_error_accel + (double)cfg->model.gravity * theta0;
         const double g1 = (1.0 - exp(-k * t)) / k;
-        tube = e_p0 + e_v0 * g1 + (double)s->model_error_accel * (t - g1) / k;
+        tube = e_p0 + e_v0 * g1 + acc * (t - g1) / k;
     }
     return (double)s->integration_margin + a * dt * dt / 8.0 + tube;
 }

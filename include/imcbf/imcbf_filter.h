@@ -51,6 +51,7 @@ typedef struct {
     imcbf_real_t tube_rho;   /**< Robust tube over dt: e^{-k dt} (k the tube's feedback rate), 1. */
     imcbf_real_t tube_g1;    /**< Robust tube over dt: (1 - e^{-k dt}) / k (dt when k = 0), s. */
     imcbf_real_t tube_g2;    /**< Robust tube over dt: (dt - g1) / k (dt^2 / 2 when k = 0), s^2. */
+    imcbf_real_t tube_tilt_decay; /**< Robust tube over dt: e^{-k_a dt}, the decay of the transient tilt, 1. */
 } imcbf_step_coeffs_t;
 
 /**

@@ -62,9 +62,9 @@ typedef struct {
     imcbf_real_t feedback_rate_per_s;     /**< k: the rate at which the tracked fallback removes a velocity
                                                error, 1 / (1/kv + 1/k_att + 1/C), 1/s; 0 for the open-loop
                                                fallback (then the tube is e_p + e_v t + d t^2 / 2). */
-    imcbf_real_t track_velocity_mps;      /**< e_v of the tracked tube: e_v + (1 + f) a_max min(theta_0, 2) /
-                                               k_a with k_a = 1 / (1/k_att + 1/C) (the velocity that the
-                                               transient tilt adds before the attitude loop removes it), m/s. */
+    imcbf_real_t track_velocity_mps;      /**< e_v of the tracked tube at the measured state, m/s (the
+                                               transient tilt theta_0 enters as an acceleration error
+                                               (1 + f) a_T theta_0 e^{-k_a t} along the prediction instead). */
     imcbf_real_t track_accel_per_thrust;  /**< The per-thrust acceleration error of the tracked tube:
                                                f + (1 + f) min(theta_lag, 2), 1. */
     imcbf_real_t thrust_accel_max_mps2;   /**< a_max, the thrust acceleration at throttle_max, m/s^2. */
@@ -73,6 +73,15 @@ typedef struct {
                                                min(|v| + (a_max + g) dL, v_b) dL, |v| the speed of the state
                                                it starts from (the speed over the uncertain latency window). */
     imcbf_real_t accel_bound_mps2;        /**< a_max + g, the bound of |p''|, m/s^2. */
+    imcbf_real_t attitude_static_rad;     /**< The part of theta_0 that does not depend on the state: attitude
+                                               estimate and rate error, rad. */
+    imcbf_real_t rate_bound_radps;        /**< w_r, the larger roll/pitch rate bound of U, rad/s. */
+    imcbf_real_t latency_lag_s;           /**< dL - (1 - e^{-C_lo dL}) / C_lo, s: with |w_des| <= w_r the body
+                                               rate moves from w_0 by at most (w_r + |w_0|)(1 - e^{-C t}), so
+                                               the tilt flown in a window of dL is at most
+                                               sqrt(2) (|w_0| dL + (w_r + |w_0|) latency_lag_s). */
+    imcbf_real_t attitude_rate_per_s;     /**< k_a = 1 / (1/k_att + 1/C_lo), 1/s. */
+    imcbf_real_t thrust_error;            /**< f, the thrust-curve error fraction, 1. */
 } imcbf_robust_tube_t;
 
 /**
