@@ -373,9 +373,17 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
                 if ((d->certified != 0U) && (state_ok != 0U) && (core->fallback == IMCBF_FALLBACK_TRACK)) {
                     copy_inputs(a_out, a_track, n);
                 }
+#if !defined(IMCBF_PLANTED_BUG_TRACK)
                 if (d->certified != 0U) {
                     copy_states(core->plan_state, x_plan_next, core->n_states);
                 }
+#else
+                /* TEST ONLY (CMake option IMCBF_PLANTED_BUG_TRACK, off by default, refused in
+                 * firmware builds): the tracked plan's predicted state is not advanced, so the
+                 * feedback pulls toward where the plan started; the campaign and the invariance
+                 * fuzzer must report violations (tools/scripts/planted-bug.sh). */
+                (void)x_plan_next;
+#endif
                 if (d->certified == 0U) {
                     /* No plan (first step, or the plan ran out): a fresh backup, or, with nothing
                      * known about the state, hold. */

@@ -1,35 +1,40 @@
 #!/usr/bin/env bash
-# The planted bug must be caught: builds the library with IMCBF_PLANTED_BUG (the prediction
-# over-states the distance to the fence by 0.5 m; test only, off by default) in build/planted-bug
-# and asserts that (1) imcbf campaign on the model plant reports violating runs, whose
-# reproducer replays exactly, and (2) the invariance fuzzer (clang, libFuzzer) crashes within
-# 60 s from an empty corpus. Exits non-zero if either misses the bug.
+# The planted bugs must be caught. For each of the two test-only defects, off by default and
+# refused in firmware builds:
+#   IMCBF_PLANTED_BUG        the prediction over-states the distance to the fence by 0.5 m
+#   IMCBF_PLANTED_BUG_TRACK  the tracked fallback does not advance the plan's predicted state
+# the library is built with it in build/planted-bug-<name> and the script asserts that (1) imcbf
+# campaign on the model plant reports violating runs, whose reproducer replays exactly, and (2)
+# the invariance fuzzer (clang, libFuzzer) crashes within 60 s from an empty corpus. Exits non-zero
+# if either misses a bug.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-b=build/planted-bug
+for bug in IMCBF_PLANTED_BUG IMCBF_PLANTED_BUG_TRACK; do
+b=build/planted-bug-$bug
 rm -rf "$b/repro" "$b/fuzz"
-cmake -S . -B "$b" -DCMAKE_BUILD_TYPE=Release -DIMCBF_PLANTED_BUG=ON -DIMCBF_BUILD_TESTS=OFF >/dev/null 2>&1
+cmake -S . -B "$b" -DCMAKE_BUILD_TYPE=Release -D$bug=ON -DIMCBF_BUILD_TESTS=OFF >/dev/null 2>&1
 cmake --build "$b" -j2 --target imcbf_cli >/dev/null
 rc=0
 "$b/tools/imcbf" campaign --runs 500 --seed 1 --duration 0.5 --no-progress --json "$b/campaign.json" \
   --reproducers "$b/repro" --max-reproducers 1 || rc=$?
 cmake -DRUNS=500 -DSEED=1 -DPLANT=model -DVIOLATIONS=some -DJSON="$b/campaign.json" -P test/campaign/check_campaign.cmake
-if [ "$rc" -ne 1 ]; then echo "planted bug: campaign exit code $rc, expected 1" >&2; exit 1; fi
+if [ "$rc" -ne 1 ]; then echo "planted bug $bug: campaign exit code $rc, expected 1" >&2; exit 1; fi
 repro=$(ls "$b"/repro/*.json | head -n 1)
 rc=0
 "$b/tools/imcbf" sim --replay "$repro" > "$b/replay.json" || rc=$?
 if [ "$rc" -ne 1 ] || ! grep -q '"reproduced": true' "$b/replay.json"; then
-  echo "planted bug: the reproducer $repro did not replay the violation exactly" >&2
+  echo "planted bug $bug: the reproducer $repro did not replay the violation exactly" >&2
   exit 1
 fi
-echo "planted bug: campaign caught it; $repro replays exactly"
+echo "planted bug $bug: campaign caught it; $repro replays exactly"
 OUT="$b/fuzz" FUZZ_TARGETS=fuzz_invariance \
-  CFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -DIMCBF_PLANTED_BUG" bash fuzz/build.sh >/dev/null
+  CFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -D$bug" bash fuzz/build.sh >/dev/null
 mkdir -p "$b/fuzz/empty"
 "$b/fuzz/fuzz_invariance" -max_total_time=60 -seed=1 -max_len=256 -artifact_prefix="$b/fuzz/" "$b/fuzz/empty" \
   > "$b/fuzz/log.txt" 2>&1 || true
 if ! compgen -G "$b/fuzz/crash-*" >/dev/null; then
-  echo "planted bug: the invariance fuzzer found no crash in 60 s" >&2
+  echo "planted bug $bug: the invariance fuzzer found no crash in 60 s" >&2
   exit 1
 fi
-echo "planted bug: fuzz_invariance crashed after $(grep -Eo '^#[0-9]+' "$b/fuzz/log.txt" | tail -n 1 | tr -d '#') inputs"
+echo "planted bug $bug: fuzz_invariance crashed after $(grep -Eo '^#[0-9]+' "$b/fuzz/log.txt" | tail -n 1 | tr -d '#') inputs"
+done
