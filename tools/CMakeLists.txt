@@ -36,7 +36,7 @@ if(IMCBF_BUILD_SIM)
     message(STATUS "imcbf campaign: MPI not found (Debian: libopenmpi-dev openmpi-bin): campaigns run on one rank, MPI tests off")
   endif()
 
-  add_executable(imcbf_cli cli/imcbf_main.cpp cli/scenario_file.cpp cli/compare.cpp cli/campaign_cmd.cpp)
+  add_executable(imcbf_cli cli/imcbf_main.cpp cli/scenario_file.cpp cli/compare.cpp cli/campaign_cmd.cpp cli/cli_io.cpp)
   set_target_properties(imcbf_cli PROPERTIES OUTPUT_NAME imcbf)
   target_include_directories(imcbf_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
   target_link_libraries(imcbf_cli PRIVATE imcbf_truth imcbf_qp imcbf_campaign CLI11::CLI11 nlohmann_json::nlohmann_json)

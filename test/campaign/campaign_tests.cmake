@@ -16,7 +16,7 @@ imcbf_cli_error(replay_bad_state "'velocity_mps' must be an array of 3 numbers" 
 imcbf_cli_error(replay_bad_pilot "unknown pilot kind 'joystick'" sim --replay ${IMCBF_BADREPRO}/bad-pilot.json)
 imcbf_cli_error(sim_nothing "give a scenario or --replay" sim)
 imcbf_cli_error(campaign_bad_plant "--plant: reality not in" campaign --plant reality)
-imcbf_cli_error(falsify_bad_segments "--segments: Value 0 not in range" falsify --segments 0)
+imcbf_cli_error(falsify_bad_segments "--segments: 0 is not in [[]1, 64[]]" falsify --segments 0)
 # --margins is for the truth plant only (the model plant has no latency, noise or drag to cover)
 imcbf_cli_error(campaign_margins_model "--margins: only with --plant truth" campaign --margins --runs 1 --no-progress)
 imcbf_cli_error(falsify_margins_model "--margins: only with --plant truth" falsify --margins --evaluations 1 --no-progress)

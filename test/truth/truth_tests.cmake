@@ -29,12 +29,13 @@ foreach(mode tube monitor)
 endforeach()
 # (the margins campaign on the truth plant is campaign_truth_margins in test/campaign/campaign_tests.cmake)
 
-# CLI error paths: a clear message and exit code 2.
+# CLI error paths: a clear message and exit code 2 (both checked by check_cli.cmake).
 set(IMCBF_BAD ${CMAKE_CURRENT_SOURCE_DIR}/scenarios)
+set(IMCBF_CHECK_CLI ${CMAKE_CURRENT_LIST_DIR}/check_cli.cmake)
 function(imcbf_cli_error name regex)
-  string(JOIN " " args ${ARGN})
-  add_test(NAME cli_error_${name} COMMAND sh -c "\"$<TARGET_FILE:imcbf_cli>\" ${args}; test $? -eq 2")
-  set_tests_properties(cli_error_${name} PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "${regex}")
+  add_test(NAME cli_error_${name} COMMAND ${CMAKE_COMMAND} -DRC=2 "-DREGEX=${regex}" -P ${IMCBF_CHECK_CLI}
+           "$<TARGET_FILE:imcbf_cli>" ${ARGN})
+  set_tests_properties(cli_error_${name} PROPERTIES LABELS "cli")
 endfunction()
 imcbf_cli_error(unknown_scenario "unknown scenario 'no-such-scenario'" sim no-such-scenario)
 imcbf_cli_error(missing_file "cannot open the file" sim ${IMCBF_BAD}/does-not-exist.json)
@@ -46,6 +47,32 @@ imcbf_cli_error(bad_value "filter: rejected by the library" sim ${IMCBF_BAD}/bad
 imcbf_cli_error(bad_option "--mode: warp not in" sim paper-freefall --mode warp)
 imcbf_cli_error(bad_replay "bad-sticks.csv:3: expected 5 numbers" sim ${IMCBF_BAD}/replay-bad.json)
 imcbf_cli_error(bad_robust "filter.model_error_accel_mps2: must be >= 0" sim ${IMCBF_BAD}/bad-robust.json)
+# every option and field checked: finiteness, whole numbers, seeds, duplicate keys, physical range,
+# the start in the domain and inside the fence; every usage error is exit code 2
+imcbf_cli_error(usage_unknown_option "--bogus" sim paper-freefall --bogus)
+imcbf_cli_error(option_beta_nan "--beta: 'nan' is not finite" sim paper-freefall --beta nan)
+imcbf_cli_error(option_duration_nan "--duration: 'nan' is not finite" campaign --duration nan --runs 1 --no-progress)
+imcbf_cli_error(option_seed_negative "--seed: '-1' is not a whole number" campaign --seed -1 --runs 1 --no-progress)
+imcbf_cli_error(option_states_fraction "--states: '2.5' is not a whole number" accuracy --states 2.5)
+imcbf_cli_error(field_seed_float "pilot.seed: must be a whole number" sim ${IMCBF_BAD}/bad-seed-float.json)
+imcbf_cli_error(field_steps_fraction "filter.steps: must be a whole number" sim ${IMCBF_BAD}/bad-steps-fraction.json)
+imcbf_cli_error(field_duplicate_key "duplicate-key.json: duplicate field 'duration_s'" sim ${IMCBF_BAD}/duplicate-key.json)
+imcbf_cli_error(field_speed "initial.velocity_mps: speed 200 m/s is above the model's speed_limit 100 m/s" sim ${IMCBF_BAD}/bad-speed.json)
+imcbf_cli_error(field_speed_huge "initial.velocity_mps: speed 1e[+]308 m/s is above" sim ${IMCBF_BAD}/bad-speed-huge.json)
+imcbf_cli_error(field_wind "plant.wind_mps: [|]wind[|] must be <= 30" sim ${IMCBF_BAD}/bad-wind.json)
+imcbf_cli_error(field_outside_fence "initial.position_m: [[]130, 0, 20[]] is not inside the fence" sim ${IMCBF_BAD}/outside-fence.json)
+imcbf_cli_error(replay_duplicate_key "duplicate field 'seed'" sim --replay ${IMCBF_BAD}/duplicate-key-replay.json)
+# every output write checked: exit 2 with the path
+imcbf_cli_error(output_sim_json "cannot write '/nonexistent/x.json'" sim paper-freefall --no-braking-optimum --json /nonexistent/x.json)
+imcbf_cli_error(output_sim_csv "cannot write '/nonexistent/x.csv'" sim paper-freefall --no-braking-optimum --csv /nonexistent/x.csv)
+imcbf_cli_error(output_accuracy_json "cannot write '/nonexistent/acc.json'" accuracy --states 1 --config default --json /nonexistent/acc.json)
+imcbf_cli_error(output_compare_json "cannot write '/nonexistent/cmp.json'" compare pendulum --json /nonexistent/cmp.json)
+imcbf_cli_error(output_paper_dir "cannot create '/proc/imcbf-paper'" paper --out /proc/imcbf-paper)
+imcbf_cli_error(output_campaign_json "cannot write '/nonexistent/c.json'" campaign --runs 1 --no-progress --json /nonexistent/c.json)
+# --help: the exit-code table, every default, exit 0
+add_test(NAME cli_help COMMAND ${CMAKE_COMMAND} -DRC=0 "-DREGEX=--duration FLOAT:FINITE in [[]0.0025, 60[]]=0.5.*Exit codes:.*130  interrupted"
+         -P ${IMCBF_CHECK_CLI} "$<TARGET_FILE:imcbf_cli>" campaign --help)
+set_tests_properties(cli_help PROPERTIES LABELS "cli")
 
 # issue 9: robust margins from a scenario file (estimation bounds only, latency compensation) on the
 # disturbed plant: inside the fence, and the JSON reports the margins used
@@ -68,7 +95,8 @@ add_test(NAME cli_plot COMMAND sh -c "/usr/bin/python3 -c 'import matplotlib' 2>
 set_tests_properties(cli_plot PROPERTIES LABELS "cli" SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "plot-ok|skipped")
 
 # The backup-set CBF QP baseline and the Fig. 4 comparison.
-add_executable(test_backup_qp ${CMAKE_CURRENT_SOURCE_DIR}/qp/test_backup_qp.cpp ${PROJECT_SOURCE_DIR}/tools/cli/compare.cpp)
+add_executable(test_backup_qp ${CMAKE_CURRENT_SOURCE_DIR}/qp/test_backup_qp.cpp ${PROJECT_SOURCE_DIR}/tools/cli/compare.cpp
+  ${PROJECT_SOURCE_DIR}/tools/cli/cli_io.cpp)
 target_include_directories(test_backup_qp PRIVATE ${PROJECT_SOURCE_DIR}/tools/cli)
 target_link_libraries(test_backup_qp PRIVATE imcbf_qp imcbf_truth nlohmann_json::nlohmann_json PkgConfig::CMOCKA)
 add_test(NAME backup_qp COMMAND test_backup_qp)
@@ -78,3 +106,10 @@ set_tests_properties(backup_qp_quadrotor PROPERTIES LABELS "qp;slow" TIMEOUT 900
 
 # imcbf campaign, falsify and sim --replay.
 include(${CMAKE_CURRENT_LIST_DIR}/../campaign/campaign_tests.cmake)
+
+# No shell anywhere: a hostile scenario name and hostile output paths (quotes, ';', '$()',
+# backquotes, newlines, spaces) go to the plot scripts and to the folders as data; no command in
+# them runs (sim --plot, compare --plot, paper --out).
+add_test(NAME cli_no_shell COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/check_no_shell.py "$<TARGET_FILE:imcbf_cli>"
+         ${CMAKE_CURRENT_BINARY_DIR}/no_shell --paper)
+set_tests_properties(cli_no_shell PROPERTIES LABELS "cli" TIMEOUT 300)

@@ -2,10 +2,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_io.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
@@ -46,23 +47,26 @@ private:
     Clock::time_point t0_, last_{};
 };
 
-json status_json(const std::array<uint64_t, IMCBF_STATUS_COUNT>& st)
-{
-    json j;
-    for (size_t k = 0; k < st.size(); ++k) j[imcbf_status_message(static_cast<imcbf_status_t>(k))] = st[k];
-    return j;
-}
-
 }  // namespace
+
+const char* status_key(imcbf_status_t s)
+{
+    switch (s) {
+    case IMCBF_STATUS_PASSIVE: return "passive";
+    case IMCBF_STATUS_BLENDED: return "blended";
+    case IMCBF_STATUS_BACKUP: return "backup";
+    case IMCBF_STATUS_REJECTED_BACKUP: return "rejected_backup";
+    case IMCBF_STATUS_REJECTED_HOLD: return "rejected_hold";
+    default: return "unknown";
+    }
+}
 
 int run_campaign(const CampaignArgs& a)
 {
     const int rank = campaign::mpi_rank(), size = campaign::mpi_size();
     if (a.opts.runs > (1ULL << 40)) throw std::invalid_argument("--runs: at most 2^40");
     if (!a.reproducer_dir.empty()) {  // every rank: a rank may find a violation before rank 0 gets here
-        std::error_code ec;
-        std::filesystem::create_directories(a.reproducer_dir, ec);
-        if (ec) throw std::runtime_error("cannot create '" + a.reproducer_dir + "': " + ec.message());
+        make_directories(a.reproducer_dir);
     }
     const uint64_t mine = a.opts.runs > static_cast<uint64_t>(rank)
                               ? (a.opts.runs - static_cast<uint64_t>(rank) + static_cast<uint64_t>(size) - 1U) / static_cast<uint64_t>(size)
@@ -111,7 +115,7 @@ int run_campaign(const CampaignArgs& a)
               {"not_in_si", s.not_in_si},
               {"initial_draws", s.draws},
               {"step_errors", s.step_errors},
-              {"status_counts", status_json(s.status)},
+              {"status_counts", status_counts_json(s.status)},
               {"seed", a.opts.seed},
               {"plant", campaign::plant_name(a.opts.plant)},
               {"duration_s", a.opts.duration_s},
@@ -135,11 +139,7 @@ int run_campaign(const CampaignArgs& a)
                 static_cast<unsigned long long>(s.violating_runs), s.min_h,
                 s.min_index == UINT64_MAX ? -1LL : static_cast<long long>(s.min_index), rps, rps / size, wall);
     std::fflush(stdout);
-    if (!a.json_out.empty()) {
-        std::ofstream out(a.json_out);
-        if (!out) throw std::runtime_error("cannot write '" + a.json_out + "'");
-        out << j.dump(2) << "\n";
-    }
+    if (!a.json_out.empty()) write_text(a.json_out, j.dump(2) + "\n");
     return s.violating_runs == 0 ? 0 : 1;
 }
 
@@ -174,11 +174,7 @@ int run_falsify(FalsifyArgs a)
                 campaign::plant_name(a.opts.plant), a.opts.margins ? " --margins" : "", r.evaluations, r.infeasible, found ? r.min_robustness_m : std::nan(""),
                 wall);
     std::fflush(stdout);
-    if (!a.json_out.empty()) {
-        std::ofstream out(a.json_out);
-        if (!out) throw std::runtime_error("cannot write '" + a.json_out + "'");
-        out << j.dump(2) << "\n";
-    }
+    if (!a.json_out.empty()) write_text(a.json_out, j.dump(2) + "\n");
     return (found && r.min_robustness_m >= 0.0) ? 0 : 1;
 }
 
@@ -186,12 +182,7 @@ int run_replay(const std::string& path, const std::string& json_out)
 {
     std::ifstream in(path);
     if (!in) throw std::invalid_argument("replay: cannot open '" + path + "'");
-    json f;
-    try {
-        f = json::parse(in);
-    } catch (const json::parse_error& e) {
-        throw std::invalid_argument("replay: " + path + ": not valid JSON (" + e.what() + ")");
-    }
+    const json f = parse_json_strict(in, "replay: " + path);
     const campaign::RunSpec spec = campaign::reproducer_from_json(f);
     const campaign::RunResult r = campaign::run(spec);
     const bool recorded = f.contains("min_robustness_m") && f.at("min_robustness_m").is_number();
@@ -206,9 +197,9 @@ int run_replay(const std::string& path, const std::string& json_out)
                     {"reproduced", same},
                     {"violations", r.violations},
                     {"step_errors", r.step_errors},
-                    {"status_counts", status_json(r.status)}};
+                    {"status_counts", status_counts_json(r.status)}};
     std::cout << j.dump(2) << "\n";
-    if (!json_out.empty()) std::ofstream(json_out) << j.dump(2) << "\n";
+    if (!json_out.empty()) write_text(json_out, j.dump(2) + "\n");
     return (same && r.violations == 0U) ? 0 : 1;
 }
 

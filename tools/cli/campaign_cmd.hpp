@@ -7,6 +7,19 @@
 
 namespace imcbf::cli {
 
+// The JSON key of a filter status, a stable identifier: passive, blended, backup, rejected_backup,
+// rejected_hold ("unknown" outside the enumeration).
+const char* status_key(imcbf_status_t s);
+
+// {"passive": n, "blended": n, ...} from counts indexed by imcbf_status_t.
+template <typename Counts>
+nlohmann::json status_counts_json(const Counts& counts)
+{
+    nlohmann::json j = nlohmann::json::object();
+    for (size_t k = 0; k < static_cast<size_t>(IMCBF_STATUS_COUNT); ++k) j[status_key(static_cast<imcbf_status_t>(k))] = counts[k];
+    return j;
+}
+
 struct CampaignArgs {
     campaign::Options opts;
     std::string json_out;         // --json

@@ -6,11 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "backup_qp.hpp"
+#include "cli_io.hpp"
 #include "truth_sim.hpp"
 #include "imcbf/imcbf.h"
 
@@ -167,20 +168,21 @@ int compare_pendulum(const std::string& json_path, const std::string& plot_path,
     std::printf("oscillation = total variation of the applied input over the last second, rad/s^2\n");
     const json j = {{"model", "pendulum"}, {"duration_s", kDuration}, {"control_period_s", kPeriod},
                     {"desired_input", kDesired}, {"controllers", rows}, {"time_ratio_qp_over_regulation", ratio}};
-    if (!json_path.empty()) std::ofstream(json_path) << j.dump(2) << "\n";
+    if (!json_path.empty()) write_text(json_path, j.dump(2) + "\n");
     if (!plot_path.empty()) {
         const std::string csv = plot_path + ".csv";
-        std::ofstream out(csv);
+        std::ostringstream out;
         out << "controller,t,theta,omega,u\n";
         for (const auto& tr : traces) {
             for (size_t k = 0; k < tr.t.size(); ++k) {
                 out << tr.name << "," << tr.t[k] << "," << tr.theta[k] << "," << tr.omega[k] << "," << tr.u[k] << "\n";
             }
         }
-        out.close();
-        std::fflush(stdout);
-        const std::string cmd = "/usr/bin/python3 '" + plot_script + "' '" + csv + "' '" + plot_path + "'";
-        if (std::system(cmd.c_str()) != 0) return 2;
+        write_text(csv, out.str());
+        if (run_program({"/usr/bin/python3", plot_script, csv, plot_path}) != 0) {
+            std::fprintf(stderr, "imcbf compare: plotting failed (is python3-matplotlib installed?)\n");
+            return 2;
+        }
     }
     return 0;
 }
@@ -270,7 +272,7 @@ int compare_quadrotor(const std::string& json_path)
     std::printf("oscillation = total variation of the applied pitch rate over the last second, rad/s; deviation in rad/s\n");
     const json j = {{"model", "quadrotor"}, {"scenario", "paper-horizontal approach (60 m, 115 km/h)"},
                     {"controllers", out}, {"time_ratio_qp_over_regulation", ratio}};
-    if (!json_path.empty()) std::ofstream(json_path) << j.dump(2) << "\n";
+    if (!json_path.empty()) write_text(json_path, j.dump(2) + "\n");
     return 0;
 }
 

@@ -10,20 +10,22 @@
 //                  [--gust-max G] [--noise-scale K]
 //   imcbf falsify [--plant model|truth] [--evaluations N] [--seed S] [--segments K] [--json F] [--worst FILE]
 //                 [--margins]
-// Exit codes: 0 success, 1 the run crossed the fence (sim) or a state was overstated
-// (accuracy), 2 bad usage or bad input file.
+// Exit codes: see kExitCodes below (printed by --help).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <cstdlib>
 #include <iostream>
+#include <sstream>
 #include <unistd.h>
 
 #include "accuracy.hpp"
 #include "campaign_cmd.hpp"
+#include "cli_io.hpp"
 #include "compare.hpp"
 #include "scenario_file.hpp"
 #include "truth_sim.hpp"
@@ -48,10 +50,56 @@ json state_json(const truth::State& s)
             {"rates_radps", {s.w.x(), s.w.y(), s.w.z()}}};
 }
 
+constexpr const char* kExitCodes =
+    "Exit codes:\n"
+    "  0    success\n"
+    "  1    a violation or a missed target: the run crossed the fence (sim, campaign, replay), a state\n"
+    "       was overstated (accuracy), min robustness < 0 (falsify), a paper target was missed\n"
+    "  2    bad usage, bad input (option or file) or an output that could not be written\n"
+    "  130  interrupted (SIGINT or SIGTERM; campaign and falsify print a partial summary first)";
+
+// A finite number in [lo, hi] (CLI11's Range lets NaN through).
+CLI::Validator finite_in(double lo, double hi)
+{
+    std::ostringstream desc;
+    desc << "FINITE in [" << lo << ", " << hi << "]";
+    return CLI::Validator(
+        [lo, hi](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            if (text.empty() || end == nullptr || *end != '\0') return "'" + text + "' is not a number";
+            if (!std::isfinite(v)) return "'" + text + "' is not finite";
+            if (v < lo || v > hi) {
+                std::ostringstream m;
+                m << text << " is not in [" << lo << ", " << hi << "]";
+                return m.str();
+            }
+            return std::string();
+        },
+        desc.str());
+}
+
+// A whole number written in decimal digits, in [lo, hi] (no sign, no exponent, no wrap-around).
+CLI::Validator whole_in(unsigned long long lo, unsigned long long hi)
+{
+    return CLI::Validator(
+        [lo, hi](std::string& text) -> std::string {
+            if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
+                return "'" + text + "' is not a whole number (decimal digits)";
+            }
+            errno = 0;
+            const unsigned long long v = std::strtoull(text.c_str(), nullptr, 10);
+            if (errno == ERANGE || v < lo || v > hi) {
+                return text + " is not in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+            }
+            return std::string();
+        },
+        "WHOLE in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
 void write_csv(const std::string& path, const truth::SimResult& r)
 {
-    std::ofstream out(path);
-    if (!out) throw std::runtime_error("cannot write '" + path + "'");
+    std::ostringstream out;
     out << "t,px,py,pz,vx,vy,vz,speed,h,thr_pilot,thr_out,roll_pilot,roll_out,pitch_pilot,pitch_out,yaw_pilot,yaw_out,"
            "lambda,h_implicit,status\n";
     char line[512];
@@ -67,6 +115,7 @@ void write_csv(const std::string& path, const truth::SimResult& r)
                       static_cast<int>(rec.diag.status));
         out << line;
     }
+    cli::write_text(path, out.str());
 }
 
 json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_s)
@@ -92,11 +141,7 @@ json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_
                          {"noise_position_m", sc.nav.noise_position_m},
                          {"rtol", sc.rtol}}},
               {"wall_time_s", wall_s}};
-    json st;
-    for (int k = 0; k < static_cast<int>(IMCBF_STATUS_COUNT); ++k) {
-        st[imcbf_status_message(static_cast<imcbf_status_t>(k))] = r.status_count[k];
-    }
-    j["status_counts"] = st;
+    j["status_counts"] = cli::status_counts_json(r.status_count);
     // issue 9: the robust margins the filter used and what the monitor saw
     j["robust"] = {{"latency_compensation_s", sc.robust.compensate_latency ? sc.robust.nav_delay_s : 0.0},
                    {"position_uncertainty_m", sc.filter.settings.position_uncertainty},
@@ -113,9 +158,7 @@ json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_
 
 int run_plot(const std::string& csv, const std::string& png, const std::string& title)
 {
-    std::fflush(stdout);  // keep our output ahead of the child process's
-    const std::string cmd = std::string("/usr/bin/python3 '") + IMCBF_PLOT_SCRIPT + "' '" + csv + "' '" + png + "' '" + title + "'";
-    return std::system(cmd.c_str());
+    return cli::run_program({"/usr/bin/python3", IMCBF_PLOT_SCRIPT, csv, png, title});
 }
 
 struct PaperRow {
@@ -126,7 +169,7 @@ struct PaperRow {
 
 int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty)
 {
-    if (std::system(("mkdir -p '" + out_dir + "'").c_str()) != 0) throw std::runtime_error("cannot create '" + out_dir + "'");
+    cli::make_directories(out_dir);
     json all = json::array();
     bool all_ok = true;
     std::printf("%-26s %-26s %-18s %12s  %-12s %s\n", "scenario", "figure", "paper (sim)", "imcbf", "target", "");
@@ -142,7 +185,7 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
         const std::string base = out_dir + "/" + sc.name;
         write_csv(base + ".csv", r);
         json j = sim_json(sc, r, wall);
-        std::ofstream(base + ".json") << j.dump(2) << "\n";
+        cli::write_text(base + ".json", j.dump(2) + "\n");
         all.push_back(j);
         std::vector<PaperRow> rows;
         const bool clear = r.min_distance_m > 0.0 && r.violations == 0;
@@ -175,7 +218,7 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
             return 2;
         }
     }
-    std::ofstream(out_dir + "/summary.json") << all.dump(2) << "\n";
+    cli::write_text(out_dir + "/summary.json", all.dump(2) + "\n");
     std::printf("braking efficiency = braking distance (from lambda < 0.99 to the stop) / NLopt minimum stopping distance\n");
     std::printf("min lambda = 0 by design of the default regulation (10), beta 10 1/m: the backup takes the flip; "
                 "(19) with beta 2 keeps lambda > 0 at a braking efficiency of 3.4 (user guide section 8)\n");
@@ -188,6 +231,8 @@ int main(int argc, char** argv)
 {
     CLI::App app{"imcbf: the implicit-CBF geofence filter on the truth plant"};
     app.require_subcommand(1);
+    app.option_defaults()->always_capture_default();
+    app.footer(kExitCodes);
 
     std::string scenario, json_out, csv_out, plot_out, mode;
     bool disturbed = false, no_opt = false, margins = false;
@@ -204,14 +249,14 @@ int main(int argc, char** argv)
     sim->add_flag("--margins", margins, "latency compensation and the recommended robust margins (issue 9)");
     sim->add_option("--mode", mode, "override the filter mode")->check(CLI::IsMember({"certified", "paper"}));
     sim->add_flag("--no-braking-optimum", no_opt, "skip the NLopt time-optimal braking reference");
-    sim->add_option("--beta", beta, "override the regulation gain beta")->check(CLI::PositiveNumber);
+    sim->add_option("--beta", beta, "override the regulation gain beta, 1/m")->default_str("the scenario's")->check(finite_in(1e-6, 1e6));
 
     int n_states = 1000;
     uint64_t seed = 2022;
     auto* acc = app.add_subcommand("accuracy", "h_I of each onboard integrator against CVODE (rtol 1e-10)");
     acc->add_option("--json", json_out, "write the table as JSON");
-    acc->add_option("--states", n_states, "size of the standard state set")->check(CLI::Range(1, 1000000));
-    acc->add_option("--seed", seed, "seed of the standard state set");
+    acc->add_option("--states", n_states, "size of the standard state set")->check(whole_in(1, 1000000));
+    acc->add_option("--seed", seed, "seed of the standard state set")->check(whole_in(0, UINT64_MAX));
     std::string only_config;
     acc->add_option("--config", only_config, "measure only the configuration of this name (see the table)");
 
@@ -234,37 +279,42 @@ int main(int argc, char** argv)
     auto* cam = app.add_subcommand("campaign", "invariance campaign: seeded runs over the envelope (mpirun -np N shards them)");
     cam->add_option("--plant", plant, "model (the filter's own model) or truth (SUNDIALS plant with mismatch)")
         ->check(CLI::IsMember({"model", "truth"}));
-    cam->add_option("--runs", camp.opts.runs, "number of runs (run indices 0..N-1)")->check(CLI::Range(1.0, 1e12));
-    cam->add_option("--seed", camp.opts.seed, "campaign seed");
-    cam->add_option("--duration", camp.opts.duration_s, "flight per run, s")->check(CLI::Range(0.0025, 60.0));
-    cam->add_option("--latency", camp.opts.latency_s, "truth plant: navigation latency, s")->check(CLI::Range(0.0, 0.1));
-    cam->add_option("--wind-max", camp.opts.wind_max_mps, "truth plant: mean wind drawn up to this, m/s")->check(CLI::Range(0.0, 30.0));
-    cam->add_option("--gust-max", camp.opts.gust_max_mps, "truth plant: gust amplitude drawn up to this, m/s")->check(CLI::Range(0.0, 30.0));
-    cam->add_option("--noise-scale", camp.opts.noise_scale, "truth plant: factor on the navigation noise levels")->check(CLI::Range(0.0, 10.0));
+    cam->add_option("--runs", camp.opts.runs, "number of runs (run indices 0..N-1)")->check(whole_in(1, 1ULL << 40));
+    cam->add_option("--seed", camp.opts.seed, "campaign seed")->check(whole_in(0, UINT64_MAX));
+    cam->add_option("--duration", camp.opts.duration_s, "flight per run, s")->check(finite_in(0.0025, 60.0));
+    cam->add_option("--latency", camp.opts.latency_s, "truth plant: navigation latency, s")->check(finite_in(0.0, 0.1));
+    cam->add_option("--wind-max", camp.opts.wind_max_mps, "truth plant: mean wind drawn up to this, m/s")->check(finite_in(0.0, 30.0));
+    cam->add_option("--gust-max", camp.opts.gust_max_mps, "truth plant: gust amplitude drawn up to this, m/s")->check(finite_in(0.0, 30.0));
+    cam->add_option("--noise-scale", camp.opts.noise_scale, "truth plant: factor on the navigation noise levels")->check(finite_in(0.0, 10.0));
     cam->add_flag("--margins", camp.opts.margins,
                   "truth plant: latency compensation and the recommended robust margins (as sim --margins), sized for "
                   "wind-max + gust-max");
     cam->add_option("--json", camp.json_out, "write the merged summary as JSON");
     cam->add_option("--reproducers", camp.reproducer_dir, "write each violating run as a reproducer into DIR");
-    cam->add_option("--max-reproducers", camp.max_reproducers, "at most this many reproducers per rank")->check(CLI::NonNegativeNumber);
+    cam->add_option("--max-reproducers", camp.max_reproducers, "at most this many reproducers per rank")->check(whole_in(0, 1000000000));
     cam->add_option("--worst", camp.worst_out, "write the run with the smallest min h as a reproducer");
     cam->add_flag("--progress,!--no-progress", camp.progress, "progress bar on stderr (default: when stderr is a terminal)");
 
     cli::FalsifyArgs fal;
     auto* fz = app.add_subcommand("falsify", "NLopt (GN_CRS2_LM then LN_BOBYQA) minimises min_t h over initial state and stick attack");
     fz->add_option("--plant", plant, "model or truth (with drag, wind, latency and noise)")->check(CLI::IsMember({"model", "truth"}));
-    fz->add_option("--evaluations", fal.opts.evaluations, "closed-loop runs to spend")->check(CLI::Range(1L, 100000000L));
-    fz->add_option("--seed", fal.opts.seed, "seed of NLopt's random search");
-    fz->add_option("--segments", fal.opts.segments, "stick segments of the attack")->check(CLI::Range(1, 64));
-    fz->add_option("--duration", fal.opts.duration_s, "flight per evaluation, s")->check(CLI::Range(0.0025, 60.0));
-    fz->add_option("--latency", fal.opts.latency_s, "truth plant: navigation latency, s")->check(CLI::Range(0.0, 0.1));
+    fz->add_option("--evaluations", fal.opts.evaluations, "closed-loop runs to spend")->check(whole_in(1, 100000000));
+    fz->add_option("--seed", fal.opts.seed, "seed of NLopt's random search")->check(whole_in(0, UINT64_MAX));
+    fz->add_option("--segments", fal.opts.segments, "stick segments of the attack")->check(whole_in(1, 64));
+    fz->add_option("--duration", fal.opts.duration_s, "flight per evaluation, s")->check(finite_in(0.0025, 60.0));
+    fz->add_option("--latency", fal.opts.latency_s, "truth plant: navigation latency, s")->check(finite_in(0.0, 0.1));
     fz->add_flag("--margins", fal.opts.margins, "truth plant: latency compensation and the recommended robust margins (as sim --margins)");
     fz->add_option("--json", fal.json_out, "write the result as JSON");
     fz->add_option("--worst", fal.worst_out, "write the worst case as a reproducer (worst_case_file)");
     fz->add_flag("--progress,!--no-progress", fal.progress, "progress bar on stderr (default: when stderr is a terminal)");
 
     camp.progress = fal.progress = isatty(fileno(stderr)) != 0;
-    CLI11_PARSE(app, argc, argv);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        // --help and --version exit 0; every usage error is exit code 2 (CLI11's own codes are not used)
+        return app.exit(e) == 0 ? 0 : 2;
+    }
     const bool tty = isatty(fileno(stderr)) != 0;
     try {
         if (*list) {
@@ -298,6 +348,11 @@ int main(int argc, char** argv)
             if (margins) truth::add_robust_margins(sc);
             if (beta > 0.0) sc.filter.settings.beta = static_cast<imcbf_real_t>(beta);
             if (!mode.empty()) sc.filter.settings.mode = (mode == "paper") ? IMCBF_MODE_PAPER : IMCBF_MODE_CERTIFIED;
+            const imcbf_error_t cfg_err = imcbf_validate_config(&sc.filter);
+            if (cfg_err != IMCBF_OK) {
+                throw std::invalid_argument(std::string("sim: the configuration with --beta/--mode is rejected by the library: ") +
+                                            imcbf_error_message(cfg_err));
+            }
             const auto t0 = std::chrono::steady_clock::now();
             if (tty) std::cerr << "imcbf sim: " << sc.name << " (" << sc.duration_s << " s of flight)...\n";
             truth::SimResult r = truth::simulate(sc, !csv_out.empty() || !plot_out.empty());
@@ -308,9 +363,7 @@ int main(int argc, char** argv)
             const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             const json j = sim_json(sc, r, wall);
             std::cout << j.dump(2) << "\n";
-            if (!json_out.empty()) {
-                std::ofstream(json_out) << j.dump(2) << "\n";
-            }
+            if (!json_out.empty()) cli::write_text(json_out, j.dump(2) + "\n");
             std::string csv = csv_out;
             if (!plot_out.empty() && csv.empty()) csv = plot_out + ".csv";
             if (!csv.empty()) write_csv(csv, r);
@@ -373,7 +426,7 @@ int main(int argc, char** argv)
             }
             const json j = {{"states", n_states}, {"seed", seed}, {"reference", "CVODE BDF rtol 1e-10 atol 1e-12"},
                             {"integrators", rows}, {"default", def}};
-            if (!json_out.empty()) std::ofstream(json_out) << j.dump(2) << "\n";
+            if (!json_out.empty()) cli::write_text(json_out, j.dump(2) + "\n");
             return overstated == 0 ? 0 : 1;
         }
     } catch (const cli::ScenarioError& e) {

@@ -1,9 +1,12 @@
 #include "scenario_file.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+
+#include "cli_io.hpp"
 
 namespace imcbf::cli {
 
@@ -36,6 +39,31 @@ double number(const Ctx& c, const json& j, const std::string& where)
     return v;
 }
 
+// A finite number in [lo, hi].
+double in_range(const Ctx& c, const json& j, const std::string& where, double lo, double hi)
+{
+    const double v = number(c, j, where);
+    if (v < lo || v > hi) {
+        char m[96];
+        std::snprintf(m, sizeof m, "must be in [%g, %g] (got %g)", lo, hi, v);
+        c.fail(where, m);
+    }
+    return v;
+}
+
+// A whole number written as an integer (no fraction, no exponent) in [lo, hi].
+uint64_t whole(const Ctx& c, const json& j, const std::string& where, uint64_t lo, uint64_t hi)
+{
+    if (!j.is_number_integer()) c.fail(where, "must be a whole number (an integer without fraction or exponent)");
+    if (!j.is_number_unsigned()) c.fail(where, "must be >= " + std::to_string(lo));
+    const uint64_t v = j.get<uint64_t>();
+    if (v < lo || v > hi) c.fail(where, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+}
+
+// A seed: a whole number in [0, 2^64 - 1].
+uint64_t seed(const Ctx& c, const json& j, const std::string& where) { return whole(c, j, where, 0U, UINT64_MAX); }
+
 double positive(const Ctx& c, const json& j, const std::string& where)
 {
     const double v = number(c, j, where);
@@ -65,6 +93,46 @@ std::string text(const Ctx& c, const json& j, const std::string& where)
     return j.get<std::string>();
 }
 
+// Physical bounds of the truth plant's mismatch fields (beyond these the plant is not a drone).
+constexpr double kWindMax = 30.0;        // |mean wind|, gust amplitude, m/s
+constexpr double kDragLinearMax = 10.0;  // 1/s
+constexpr double kDragQuadMax = 1.0;     // 1/m
+constexpr double kMotorLagMax = 1.0;     // s
+
+// The start must lie in the model's domain (the filter rejects every state outside it) and strictly
+// inside the fence.
+void check_start(const Ctx& c, const truth::Scenario& sc)
+{
+    const imcbf_quad_model_t& m = sc.filter.model;
+    const double lim = static_cast<double>(m.position_limit);
+    for (int i = 0; i < 3; ++i) {
+        if (std::fabs(sc.initial.p[i]) > lim) {
+            c.fail("initial.position_m", "outside the model's domain (|p_i| <= " + std::to_string(lim) + " m)");
+        }
+    }
+    const double speed = sc.initial.v.stableNorm();
+    if (speed > static_cast<double>(m.speed_limit)) {
+        char msg[128];
+        std::snprintf(msg, sizeof msg, "speed %g m/s is above the model's speed_limit %g m/s", speed, static_cast<double>(m.speed_limit));
+        c.fail("initial.velocity_mps", msg);
+    }
+    for (int i = 0; i < 3; ++i) {
+        if (std::fabs(sc.initial.w[i]) > static_cast<double>(m.body_rate_limit)) {
+            c.fail("initial.rates_radps", "above the model's body_rate_limit (" + std::to_string(m.body_rate_limit) + " rad/s)");
+        }
+    }
+    const imcbf_quad_state_t x = sc.initial.to_c();
+    const imcbf_error_t e = imcbf_quad_validate_state(&m, &x);
+    if (e != IMCBF_OK) c.fail("initial", std::string("rejected by the library: ") + imcbf_error_message(e));
+    const double h = static_cast<double>(imcbf_fence_h(&sc.filter.fence, x.p, nullptr));
+    if (!(h > 0.0)) {
+        char msg[160];
+        std::snprintf(msg, sizeof msg, "[%g, %g, %g] is not inside the fence (distance to the fence %g m)", sc.initial.p.x(),
+                      sc.initial.p.y(), sc.initial.p.z(), h);
+        c.fail("initial.position_m", msg);
+    }
+}
+
 }  // namespace
 
 truth::Scenario load_scenario_file(const std::string& path)
@@ -74,9 +142,9 @@ truth::Scenario load_scenario_file(const std::string& path)
     if (!in) throw ScenarioError(path + ": cannot open the file");
     json j;
     try {
-        j = json::parse(in);
-    } catch (const json::parse_error& e) {
-        throw ScenarioError(path + ": not valid JSON: " + e.what());
+        j = parse_json_strict(in, path);
+    } catch (const std::invalid_argument& e) {
+        throw ScenarioError(e.what());
     }
     only_keys(c, j, "top level", {"name", "base", "duration_s", "fence", "initial", "pilot", "plant", "navigation", "filter", "backup"});
     if (!j.contains("name")) c.fail("top level", "missing required field 'name'");
@@ -138,13 +206,18 @@ truth::Scenario load_scenario_file(const std::string& path)
             else if (k == "replay") sc.pilot.kind = truth::PilotKind::Replay;
             else c.fail("pilot.kind", "unknown kind '" + k + "' (velocity, neutral, random, aggressive, replay)");
         }
-        if (p.contains("target_velocity_mps")) sc.pilot.target_velocity = vec<3>(c, p["target_velocity_mps"], "pilot.target_velocity_mps");
+        if (p.contains("target_velocity_mps")) {
+            sc.pilot.target_velocity = vec<3>(c, p["target_velocity_mps"], "pilot.target_velocity_mps");
+            if (sc.pilot.target_velocity.norm() > static_cast<double>(sc.filter.model.speed_limit)) {
+                c.fail("pilot.target_velocity_mps", "above the model's speed_limit (" + std::to_string(sc.filter.model.speed_limit) + " m/s)");
+            }
+        }
         if (p.contains("tilt_max_deg")) {
             const double d = positive(c, p["tilt_max_deg"], "pilot.tilt_max_deg");
             if (d >= 89.0) c.fail("pilot.tilt_max_deg", "must be < 89");
             sc.pilot.tilt_max_rad = d * M_PI / 180.0;
         }
-        if (p.contains("seed")) sc.pilot.seed = static_cast<uint64_t>(nonnegative(c, p["seed"], "pilot.seed"));
+        if (p.contains("seed")) sc.pilot.seed = seed(c, p["seed"], "pilot.seed");
         if (p.contains("file")) {
             // relative paths are relative to the scenario file
             sc.pilot.replay_file = text(c, p["file"], "pilot.file");
@@ -166,12 +239,15 @@ truth::Scenario load_scenario_file(const std::string& path)
     if (j.contains("plant")) {
         const json& p = j["plant"];
         only_keys(c, p, "plant", {"drag_linear_per_s", "drag_quadratic_per_m", "wind_mps", "gust_amplitude_mps", "gust_period_s", "motor_lag_s", "rtol"});
-        if (p.contains("drag_linear_per_s")) sc.plant.drag_linear = nonnegative(c, p["drag_linear_per_s"], "plant.drag_linear_per_s");
-        if (p.contains("drag_quadratic_per_m")) sc.plant.drag_quadratic = nonnegative(c, p["drag_quadratic_per_m"], "plant.drag_quadratic_per_m");
-        if (p.contains("wind_mps")) sc.plant.wind = vec<3>(c, p["wind_mps"], "plant.wind_mps");
-        if (p.contains("gust_amplitude_mps")) sc.plant.gust_amplitude = nonnegative(c, p["gust_amplitude_mps"], "plant.gust_amplitude_mps");
-        if (p.contains("gust_period_s")) sc.plant.gust_period_s = positive(c, p["gust_period_s"], "plant.gust_period_s");
-        if (p.contains("motor_lag_s")) sc.plant.motor_lag_s = nonnegative(c, p["motor_lag_s"], "plant.motor_lag_s");
+        if (p.contains("drag_linear_per_s")) sc.plant.drag_linear = in_range(c, p["drag_linear_per_s"], "plant.drag_linear_per_s", 0.0, kDragLinearMax);
+        if (p.contains("drag_quadratic_per_m")) sc.plant.drag_quadratic = in_range(c, p["drag_quadratic_per_m"], "plant.drag_quadratic_per_m", 0.0, kDragQuadMax);
+        if (p.contains("wind_mps")) {
+            sc.plant.wind = vec<3>(c, p["wind_mps"], "plant.wind_mps");
+            if (sc.plant.wind.norm() > kWindMax) c.fail("plant.wind_mps", "|wind| must be <= " + std::to_string(kWindMax) + " m/s");
+        }
+        if (p.contains("gust_amplitude_mps")) sc.plant.gust_amplitude = in_range(c, p["gust_amplitude_mps"], "plant.gust_amplitude_mps", 0.0, kWindMax);
+        if (p.contains("gust_period_s")) sc.plant.gust_period_s = in_range(c, p["gust_period_s"], "plant.gust_period_s", 0.01, 3600.0);
+        if (p.contains("motor_lag_s")) sc.plant.motor_lag_s = in_range(c, p["motor_lag_s"], "plant.motor_lag_s", 0.0, kMotorLagMax);
         if (p.contains("rtol")) {
             sc.rtol = positive(c, p["rtol"], "plant.rtol");
             if (sc.rtol > 1e-8) c.fail("plant.rtol", "must be <= 1e-8 (the truth plant is a reference)");
@@ -184,11 +260,11 @@ truth::Scenario load_scenario_file(const std::string& path)
             sc.nav.latency_s = nonnegative(c, n["latency_s"], "navigation.latency_s");
             if (sc.nav.latency_s > 0.1) c.fail("navigation.latency_s", "must be <= 0.1");
         }
-        if (n.contains("noise_position_m")) sc.nav.noise_position_m = nonnegative(c, n["noise_position_m"], "navigation.noise_position_m");
-        if (n.contains("noise_velocity_mps")) sc.nav.noise_velocity_mps = nonnegative(c, n["noise_velocity_mps"], "navigation.noise_velocity_mps");
-        if (n.contains("noise_attitude_rad")) sc.nav.noise_attitude_rad = nonnegative(c, n["noise_attitude_rad"], "navigation.noise_attitude_rad");
-        if (n.contains("noise_rate_radps")) sc.nav.noise_rate_radps = nonnegative(c, n["noise_rate_radps"], "navigation.noise_rate_radps");
-        if (n.contains("seed")) sc.nav.seed = static_cast<uint64_t>(nonnegative(c, n["seed"], "navigation.seed"));
+        if (n.contains("noise_position_m")) sc.nav.noise_position_m = in_range(c, n["noise_position_m"], "navigation.noise_position_m", 0.0, 10.0);
+        if (n.contains("noise_velocity_mps")) sc.nav.noise_velocity_mps = in_range(c, n["noise_velocity_mps"], "navigation.noise_velocity_mps", 0.0, 10.0);
+        if (n.contains("noise_attitude_rad")) sc.nav.noise_attitude_rad = in_range(c, n["noise_attitude_rad"], "navigation.noise_attitude_rad", 0.0, 1.0);
+        if (n.contains("noise_rate_radps")) sc.nav.noise_rate_radps = in_range(c, n["noise_rate_radps"], "navigation.noise_rate_radps", 0.0, 10.0);
+        if (n.contains("seed")) sc.nav.seed = seed(c, n["seed"], "navigation.seed");
     }
     if (j.contains("filter")) {
         const json& f = j["filter"];
@@ -214,8 +290,8 @@ truth::Scenario load_scenario_file(const std::string& path)
             else if (m == "lag-exact") s.integrator = IMCBF_INTEGRATOR_LAG_EXACT;
             else c.fail("filter.integrator", "unknown integrator '" + m + "' (euler, rk4, lag-exact)");
         }
-        if (f.contains("steps")) s.steps = static_cast<uint32_t>(positive(c, f["steps"], "filter.steps"));
-        if (f.contains("fine_steps")) s.fine_steps = static_cast<uint32_t>(nonnegative(c, f["fine_steps"], "filter.fine_steps"));
+        if (f.contains("steps")) s.steps = static_cast<uint32_t>(whole(c, f["steps"], "filter.steps", 1U, IMCBF_MAX_STEPS));
+        if (f.contains("fine_steps")) s.fine_steps = static_cast<uint32_t>(whole(c, f["fine_steps"], "filter.fine_steps", 0U, IMCBF_MAX_STEPS));
         if (f.contains("fine_step_dt_s")) s.fine_step_dt = static_cast<imcbf_real_t>(positive(c, f["fine_step_dt_s"], "filter.fine_step_dt_s"));
         if (f.contains("step_dt_s")) s.step_dt = static_cast<imcbf_real_t>(positive(c, f["step_dt_s"], "filter.step_dt_s"));
         if (f.contains("beta")) s.beta = static_cast<imcbf_real_t>(positive(c, f["beta"], "filter.beta"));
@@ -245,6 +321,7 @@ truth::Scenario load_scenario_file(const std::string& path)
     }
     const imcbf_error_t e = imcbf_validate_config(&sc.filter);
     if (e != IMCBF_OK) c.fail("filter", std::string("rejected by the library: ") + imcbf_error_message(e));
+    check_start(c, sc);
     return sc;
 }
 
