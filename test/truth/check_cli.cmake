@@ -1,19 +1,15 @@
 # Run the imcbf program and require both an exit code and a message:
-#   cmake -DRC=<exit code> -DREGEX=<regular expression> -P check_cli.cmake <imcbf> <arguments...>
+#   cmake -DRC=<exit code> -DREGEX=<regular expression> -P check_cli.cmake -- <imcbf> <arguments...>
 # The regular expression is matched against stderr followed by stdout.
 cmake_minimum_required(VERSION 3.25)
 set(cmd "")
-set(after_script OFF)
+set(after_separator OFF)
 math(EXPR last "${CMAKE_ARGC} - 1")
 foreach(i RANGE 1 ${last})
-  if(after_script)
+  if(after_separator)
     list(APPEND cmd "${CMAKE_ARGV${i}}")
-  elseif(CMAKE_ARGV${i} STREQUAL "-P")
-    math(EXPR next "${i} + 1")
-    set(skip ${next})
-  endif()
-  if(DEFINED skip AND i EQUAL skip)
-    set(after_script ON)
+  elseif(CMAKE_ARGV${i} STREQUAL "--")
+    set(after_separator ON)
   endif()
 endforeach()
 execute_process(COMMAND ${cmd} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

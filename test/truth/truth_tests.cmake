@@ -34,7 +34,7 @@ set(IMCBF_BAD ${CMAKE_CURRENT_SOURCE_DIR}/scenarios)
 set(IMCBF_CHECK_CLI ${CMAKE_CURRENT_LIST_DIR}/check_cli.cmake)
 function(imcbf_cli_error name regex)
   add_test(NAME cli_error_${name} COMMAND ${CMAKE_COMMAND} -DRC=2 "-DREGEX=${regex}" -P ${IMCBF_CHECK_CLI}
-           "$<TARGET_FILE:imcbf_cli>" ${ARGN})
+           -- "$<TARGET_FILE:imcbf_cli>" ${ARGN})
   set_tests_properties(cli_error_${name} PROPERTIES LABELS "cli")
 endfunction()
 imcbf_cli_error(unknown_scenario "unknown scenario 'no-such-scenario'" sim no-such-scenario)
@@ -71,7 +71,7 @@ imcbf_cli_error(output_paper_dir "cannot create '/proc/imcbf-paper'" paper --out
 imcbf_cli_error(output_campaign_json "cannot write '/nonexistent/c.json'" campaign --runs 1 --no-progress --json /nonexistent/c.json)
 # --help: the exit-code table, every default, exit 0
 add_test(NAME cli_help COMMAND ${CMAKE_COMMAND} -DRC=0 "-DREGEX=--duration FLOAT:FINITE in [[]0.0025, 60[]]=0.5.*Exit codes:.*130  interrupted"
-         -P ${IMCBF_CHECK_CLI} "$<TARGET_FILE:imcbf_cli>" campaign --help)
+         -P ${IMCBF_CHECK_CLI} -- "$<TARGET_FILE:imcbf_cli>" campaign --help)
 set_tests_properties(cli_help PROPERTIES LABELS "cli")
 
 # issue 9: robust margins from a scenario file (estimation bounds only, latency compensation) on the
