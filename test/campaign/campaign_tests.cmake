@@ -22,6 +22,12 @@ imcbf_cli_error(campaign_margins_model "--margins: only with --plant truth" camp
 imcbf_cli_error(falsify_margins_model "--margins: only with --plant truth" falsify --margins --evaluations 1 --no-progress)
 imcbf_cli_error(replay_margins_model "'margins' only with plant 'truth'" sim --replay ${IMCBF_BADREPRO}/bad-margins-model.json)
 
+# Long jobs: ETA in the progress line (100 % printed once), the warning above an hour of estimated
+# run time, SIGINT (campaign) and SIGTERM (falsify) give a partial summary, JSON marked partial, exit 130.
+add_test(NAME campaign_interrupt COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/check_interrupt.py ${IMCBF_CLI}
+         ${IMCBF_CAMPAIGN_DIR}/interrupt)
+set_tests_properties(campaign_interrupt PROPERTIES LABELS "campaign;cli" TIMEOUT 600)
+
 if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   # A fixed-seed campaign on one rank; its worst run is rerun bit for bit by sim --replay.
   add_test(NAME campaign_model_small COMMAND ${IMCBF_CLI} campaign --runs 2000 --seed 7 --duration 0.5 --no-progress

@@ -421,6 +421,7 @@ Summary run_shard(const Options& opts, int rank, int size,
     Summary s;
     const uint64_t step = static_cast<uint64_t>(size > 0 ? size : 1);
     for (uint64_t i = static_cast<uint64_t>(rank); i < opts.runs; i += step) {
+        if (opts.stop && opts.stop()) break;
         uint32_t draws = 0;
         bool in_si = false, redrawn = false;
         const RunSpec spec = sample_run(opts, i, &draws, &in_si, &redrawn);

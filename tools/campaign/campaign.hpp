@@ -98,6 +98,8 @@ struct Options {
     // population's worst wind, what a user knows; the run's own drag). Starts outside the
     // margined filter's S_I are redrawn (counted in Summary::margin_redrawn).
     bool margins = false;
+    // Polled before every run: true stops the shard early (the summary then holds the runs done).
+    std::function<bool()> stop;
 };
 
 // The filter configuration of every run: the library defaults with the envelope fence
@@ -166,12 +168,15 @@ struct FalsifyOptions {
     double latency_s = 0.025;
     bool margins = false;          // truth plant: as Options::margins (wind bound: the plant's wind)
     std::function<void(long done, double best)> progress;
+    // Polled after every evaluation: true ends the search early (FalsifyResult::stopped).
+    std::function<bool()> stop;
 };
 
 struct FalsifyResult {
     long evaluations = 0;
     long infeasible = 0;           // evaluations whose initial state had h_I < 0 (penalised)
     double min_robustness_m = 1e30;
+    bool stopped = false;          // FalsifyOptions::stop ended the search before the budget
     RunSpec worst;
     RunResult worst_result;
 };

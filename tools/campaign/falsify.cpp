@@ -47,7 +47,8 @@ double objective(unsigned n, const double* z, double*, void* data)
         }
     }
     if (pb->opts->progress) pb->opts->progress(res.evaluations, res.min_robustness_m);
-    if (res.evaluations >= pb->opts->evaluations) throw nlopt::forced_stop();
+    if (pb->opts->stop && pb->opts->stop()) res.stopped = true;
+    if (res.stopped || res.evaluations >= pb->opts->evaluations) throw nlopt::forced_stop();
     return value;
 }
 
@@ -133,9 +134,10 @@ FalsifyResult falsify(const FalsifyOptions& opts)
     // refine the worst case found; if BOBYQA converges before the budget, restart it from
     // seeded random points
     if (!pb.best_z.empty()) z = pb.best_z;
+    if (res.stopped) return res;
     std::mt19937_64 rng(opts.seed);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
-    while (res.evaluations < opts.evaluations) {
+    while (res.evaluations < opts.evaluations && !res.stopped) {
         const long before = res.evaluations;
         optimise(nlopt::LN_BOBYQA, dim, opts.evaluations - res.evaluations, pb, z);
         if (res.evaluations == before) break;

@@ -4,12 +4,16 @@
 
 #include "cli_io.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
+
+#include <signal.h>
 
 using nlohmann::json;
 
@@ -19,32 +23,101 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// "[#########           ]  45%  45000/100000  1234/s" on stderr, at most every 0.25 s.
-class ProgressBar {
+// A duration for people: "45 s", "12 min", "3.4 h", "2.1 days", "130 years".
+std::string human_duration(double s)
+{
+    char b[48];
+    if (s < 90.0) std::snprintf(b, sizeof b, "%.0f s", s);
+    else if (s < 5400.0) std::snprintf(b, sizeof b, "%.0f min", s / 60.0);
+    else if (s < 172800.0) std::snprintf(b, sizeof b, "%.1f h", s / 3600.0);
+    else if (s < 3.0 * 365.25 * 86400.0) std::snprintf(b, sizeof b, "%.1f days", s / 86400.0);
+    else std::snprintf(b, sizeof b, "%.0f years", s / (365.25 * 86400.0));
+    return b;
+}
+
+constexpr double kLongRunWarning_s = 3600.0;
+
+// Progress of a long job on stderr: "[#########       ]  45% 45000/100000 runs 1234/s ETA 44 s ...",
+// at most every 0.25 s while on and the final line once. On or off, one warning as soon as the
+// estimated run time (after 2 s or 1 % of the work) is above an hour.
+class Progress {
 public:
-    ProgressBar(bool on, uint64_t total, const char* what) : on_(on), total_(total), what_(what), t0_(Clock::now()) {}
+    Progress(bool bar, uint64_t total, const char* what, const char* command)
+        : bar_(bar), total_(total), what_(what), command_(command), t0_(Clock::now())
+    {
+    }
     void update(uint64_t done, const std::string& extra = "")
     {
-        if (!on_) return;
         const auto now = Clock::now();
+        const double el = std::chrono::duration<double>(now - t0_).count();
+        const double rate = el > 0.0 ? static_cast<double>(done) / el : 0.0;
+        if (!warned_ && done > 0U && (el >= 2.0 || 100U * done >= total_)) {
+            warned_ = true;
+            const double estimate = el * static_cast<double>(total_) / static_cast<double>(done);
+            if (estimate > kLongRunWarning_s) {
+                std::fprintf(stderr, "%simcbf %s: warning: estimated run time %s (%llu %s at %.1f/s); Ctrl-C stops it "
+                             "with a partial summary\n", drawn_ ? "\n" : "", command_, human_duration(estimate).c_str(),
+                             static_cast<unsigned long long>(total_), what_, rate);
+            }
+        }
+        if (!bar_ || finished_) return;
         if (done < total_ && now - last_ < std::chrono::milliseconds(250)) return;
         last_ = now;
-        const double el = std::chrono::duration<double>(now - t0_).count();
-        const double frac = total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
+        const double frac = total_ > 0 ? std::min(1.0, static_cast<double>(done) / static_cast<double>(total_)) : 1.0;
         const int width = 30, fill = static_cast<int>(frac * width + 0.5);
-        std::fprintf(stderr, "\r[%.*s%*s] %3d%% %llu/%llu %s %.0f/s%s", fill, "##############################",
-                     width - fill, "", static_cast<int>(100.0 * frac), static_cast<unsigned long long>(done),
-                     static_cast<unsigned long long>(total_), what_, el > 0 ? static_cast<double>(done) / el : 0.0,
-                     extra.c_str());
-        if (done >= total_) std::fprintf(stderr, "\n");
+        const std::string eta = (done >= total_) ? "done" : (rate > 0.0 ? "ETA " + human_duration(static_cast<double>(total_ - done) / rate) : "ETA -");
+        std::fprintf(stderr, "\r[%.*s%*s] %3d%% %llu/%llu %s %.0f/s %s%s", fill, "##############################", width - fill, "",
+                     static_cast<int>(100.0 * frac), static_cast<unsigned long long>(done),
+                     static_cast<unsigned long long>(total_), what_, rate, eta.c_str(), extra.c_str());
+        drawn_ = true;
+        if (done >= total_) finish();
         std::fflush(stderr);
+    }
+    // End the bar's line (once).
+    void finish()
+    {
+        if (bar_ && drawn_ && !finished_) std::fprintf(stderr, "\n");
+        finished_ = true;
     }
 
 private:
-    bool on_;
+    bool bar_;
     uint64_t total_;
     const char* what_;
+    const char* command_;
     Clock::time_point t0_, last_{};
+    bool drawn_ = false, finished_ = false, warned_ = false;
+};
+
+// SIGINT and SIGTERM ask the running campaign or falsification to stop; a second one ends the
+// program at once (SA_RESETHAND).
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_stop_signal(int sig) { g_signal = sig; }
+
+class StopOnSignal {
+public:
+    StopOnSignal()
+    {
+        g_signal = 0;
+        struct sigaction sa {};
+        sa.sa_handler = on_stop_signal;
+        sigemptyset(&sa.sa_mask);
+        sa.sa_flags = SA_RESETHAND;
+        (void)sigaction(SIGINT, &sa, &old_int_);
+        (void)sigaction(SIGTERM, &sa, &old_term_);
+    }
+    ~StopOnSignal()
+    {
+        (void)sigaction(SIGINT, &old_int_, nullptr);
+        (void)sigaction(SIGTERM, &old_term_, nullptr);
+    }
+    StopOnSignal(const StopOnSignal&) = delete;
+    StopOnSignal& operator=(const StopOnSignal&) = delete;
+    static bool requested() { return g_signal != 0; }
+    static const char* name() { return g_signal == SIGTERM ? "SIGTERM" : "SIGINT"; }
+
+private:
+    struct sigaction old_int_ {}, old_term_ {};
 };
 
 }  // namespace
@@ -71,11 +144,14 @@ int run_campaign(const CampaignArgs& a)
     const uint64_t mine = a.opts.runs > static_cast<uint64_t>(rank)
                               ? (a.opts.runs - static_cast<uint64_t>(rank) + static_cast<uint64_t>(size) - 1U) / static_cast<uint64_t>(size)
                               : 0U;
-    ProgressBar bar(a.progress && rank == 0, mine, size > 1 ? "runs (rank 0)" : "runs");
+    Progress bar(a.progress && rank == 0, mine, size > 1 ? "runs (rank 0)" : "runs", rank == 0 ? "campaign" : nullptr);
     uint64_t done = 0, violating = 0;
     long written = 0;
+    const StopOnSignal stop;
+    campaign::Options opts = a.opts;
+    opts.stop = &StopOnSignal::requested;
     const auto t0 = Clock::now();
-    campaign::Summary s = campaign::run_shard(a.opts, rank, size, [&](const campaign::RunSpec& spec, const campaign::RunResult& r) {
+    campaign::Summary s = campaign::run_shard(opts, rank, size, [&](const campaign::RunSpec& spec, const campaign::RunResult& r) {
         ++done;
         if (r.violations > 0U) {
             ++violating;
@@ -88,7 +164,12 @@ int run_campaign(const CampaignArgs& a)
         }
         bar.update(done, violating > 0 ? "  violating runs: " + std::to_string(violating) : "");
     });
-    bar.update(mine);
+    const bool partial = StopOnSignal::requested();
+    if (partial) {
+        bar.finish();
+    } else {
+        bar.update(mine);
+    }
     const double wall_local = std::chrono::duration<double>(Clock::now() - t0).count();
     const uint64_t local_runs = s.runs;
     campaign::merge_ranks(s);
@@ -103,10 +184,12 @@ int run_campaign(const CampaignArgs& a)
             campaign::write_reproducer(a.worst_out, spec, r);
         }
     }
-    if (rank != 0) return s.violating_runs == 0 ? 0 : 1;
+    if (rank != 0) return partial ? kExitInterrupted : (s.violating_runs == 0 ? 0 : 1);
     const double wall = wall_local;  // rank 0's wall time (the ranks run in parallel)
     const double rps = wall > 0 ? static_cast<double>(s.runs) / wall : 0.0;
     json j = {{"runs", s.runs},
+              {"partial", partial},
+              {"interrupted_by", partial ? json(StopOnSignal::name()) : json(nullptr)},
               {"violations", s.violating_runs},
               {"violation_samples", s.violation_samples},
               {"min_robustness_m", s.min_h},
@@ -132,6 +215,10 @@ int run_campaign(const CampaignArgs& a)
               {"rank0_runs", local_runs},
               {"worst_case_file", worst_file.empty() ? json(nullptr) : json(worst_file)},
               {"reproducer_dir", a.reproducer_dir.empty() ? json(nullptr) : json(a.reproducer_dir)}};
+    if (partial) {
+        std::printf("campaign %s: interrupted by %s: partial summary of the runs completed\n", campaign::plant_name(a.opts.plant),
+                    StopOnSignal::name());
+    }
     std::printf("campaign %s%s: %llu runs (seed %llu, %d rank%s), violations %llu, min robustness %.6f m (run %lld), "
                 "%.0f runs/s (%.0f per rank), %.1f s\n",
                 campaign::plant_name(a.opts.plant), a.opts.margins ? " --margins" : "", static_cast<unsigned long long>(s.runs),
@@ -140,12 +227,15 @@ int run_campaign(const CampaignArgs& a)
                 s.min_index == UINT64_MAX ? -1LL : static_cast<long long>(s.min_index), rps, rps / size, wall);
     std::fflush(stdout);
     if (!a.json_out.empty()) write_text(a.json_out, j.dump(2) + "\n");
+    if (partial) return kExitInterrupted;
     return s.violating_runs == 0 ? 0 : 1;
 }
 
 int run_falsify(FalsifyArgs a)
 {
-    ProgressBar bar(a.progress, static_cast<uint64_t>(a.opts.evaluations), "evaluations");
+    Progress bar(a.progress, static_cast<uint64_t>(a.opts.evaluations), "evaluations", "falsify");
+    const StopOnSignal stop;
+    a.opts.stop = &StopOnSignal::requested;
     a.opts.progress = [&bar](long done, double best) {
         char extra[64];
         std::snprintf(extra, sizeof extra, "  min robustness %.4f m", best);
@@ -154,10 +244,17 @@ int run_falsify(FalsifyArgs a)
     const auto t0 = Clock::now();
     const campaign::FalsifyResult r = campaign::falsify(a.opts);
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-    bar.update(static_cast<uint64_t>(a.opts.evaluations));
+    if (r.stopped) {
+        bar.finish();
+    } else {
+        bar.update(static_cast<uint64_t>(a.opts.evaluations));
+    }
     const bool found = r.min_robustness_m < 1e29;
     if (!a.worst_out.empty() && found) campaign::write_reproducer(a.worst_out, r.worst, r.worst_result);
     const json j = {{"evaluations", r.evaluations},
+                    {"evaluations_requested", a.opts.evaluations},
+                    {"partial", r.stopped},
+                    {"interrupted_by", r.stopped ? json(StopOnSignal::name()) : json(nullptr)},
                     {"infeasible_evaluations", r.infeasible},
                     {"min_robustness_m", found ? json(r.min_robustness_m) : json(nullptr)},
                     {"worst_case_file", (!a.worst_out.empty() && found) ? json(a.worst_out) : json(nullptr)},
@@ -170,11 +267,16 @@ int run_falsify(FalsifyArgs a)
                     {"global_fraction", a.opts.global_fraction},
                     {"wall_time_s", wall},
                     {"evaluations_per_s", wall > 0 ? static_cast<double>(r.evaluations) / wall : 0.0}};
+    if (r.stopped) {
+        std::printf("falsify %s: interrupted by %s: partial result of the evaluations completed\n",
+                    campaign::plant_name(a.opts.plant), StopOnSignal::name());
+    }
     std::printf("falsify %s%s: %ld evaluations (%ld with h_I < 0, penalised), min robustness %.6f m, %.1f s\n",
                 campaign::plant_name(a.opts.plant), a.opts.margins ? " --margins" : "", r.evaluations, r.infeasible, found ? r.min_robustness_m : std::nan(""),
                 wall);
     std::fflush(stdout);
     if (!a.json_out.empty()) write_text(a.json_out, j.dump(2) + "\n");
+    if (r.stopped) return kExitInterrupted;
     return (found && r.min_robustness_m >= 0.0) ? 0 : 1;
 }
 

@@ -20,6 +20,9 @@ nlohmann::json status_counts_json(const Counts& counts)
     return j;
 }
 
+// Exit code of a campaign or falsification stopped by SIGINT or SIGTERM (after its partial summary).
+constexpr int kExitInterrupted = 130;
+
 struct CampaignArgs {
     campaign::Options opts;
     std::string json_out;         // --json
@@ -28,7 +31,8 @@ struct CampaignArgs {
     long max_reproducers = 1000;  // per rank
     bool progress = false;        // progress bar on stderr (rank 0)
 };
-// Exit code 0 when no run violated, 1 otherwise.
+// Exit code 0 when no run violated, 1 otherwise, kExitInterrupted when a signal stopped it (the
+// summary and JSON then cover the runs completed and say "partial": true).
 int run_campaign(const CampaignArgs& a);
 
 struct FalsifyArgs {
@@ -37,7 +41,7 @@ struct FalsifyArgs {
     std::string worst_out;        // worst_case_file
     bool progress = false;
 };
-// Exit code 0 when min robustness >= 0, 1 otherwise.
+// Exit code 0 when min robustness >= 0, 1 otherwise, kExitInterrupted when a signal stopped it.
 int run_falsify(FalsifyArgs a);
 
 // Rerun a reproducer; exit 0 when it reproduces the recorded min h exactly and stays inside the
