@@ -7,9 +7,6 @@ add_library(imcbf_app STATIC app/imcbf_app.c)
 target_include_directories(imcbf_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(imcbf_app PUBLIC imcbf::imcbf)
 target_compile_options(imcbf_app PRIVATE ${IMCBF_WARNINGS})
-if(CMAKE_CROSSCOMPILING)
-  target_link_libraries(imcbf_app PUBLIC m)  # newlib's libm, after libimcbf.a on the link line
-endif()
 
 add_library(imcbf_replay STATIC replay/fw_replay.c)
 target_include_directories(imcbf_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay)

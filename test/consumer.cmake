@@ -18,3 +18,14 @@ else()
     TIMEOUT 900
     FAIL_REGULAR_EXPRESSION "CMake Error|CMake Warning")
 endif()
+
+# The same against an installed Cortex-M7 package, cross-built with the toolchain file (a
+# firmware project's find_package(imcbf) must link, libm included). Skipped with a message
+# without arm-none-eabi-gcc, except under CI=true.
+add_test(NAME consumer_arm_m7
+  COMMAND ${CMAKE_COMMAND}
+    -DIMCBF_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_arm_work
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_arm_consumer_test.cmake)
+set_tests_properties(consumer_arm_m7 PROPERTIES LABELS packaging TIMEOUT 900
+  SKIP_REGULAR_EXPRESSION "arm consumer test: SKIPPED")

@@ -36,13 +36,24 @@ if(IMCBF_BUILD_SIM)
     message(STATUS "imcbf campaign: MPI not found (Debian: libopenmpi-dev openmpi-bin): campaigns run on one rank, MPI tests off")
   endif()
 
-  add_executable(imcbf_cli cli/imcbf_main.cpp cli/scenario_file.cpp cli/compare.cpp cli/campaign_cmd.cpp cli/cli_io.cpp)
+  # Files, folders, child processes and strict JSON input of the imcbf program (no shell).
+  add_library(imcbf_cli_io STATIC cli/cli_io.cpp)
+  target_include_directories(imcbf_cli_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+  target_link_libraries(imcbf_cli_io PUBLIC nlohmann_json::nlohmann_json)
+  target_compile_options(imcbf_cli_io PRIVATE ${IMCBF_CXX_WARNINGS})
+
+  add_executable(imcbf_cli cli/imcbf_main.cpp cli/scenario_file.cpp cli/compare.cpp cli/campaign_cmd.cpp)
   set_target_properties(imcbf_cli PROPERTIES OUTPUT_NAME imcbf)
   target_include_directories(imcbf_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-  target_link_libraries(imcbf_cli PRIVATE imcbf_truth imcbf_qp imcbf_campaign CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(imcbf_cli PRIVATE imcbf_truth imcbf_qp imcbf_campaign imcbf_cli_io CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_options(imcbf_cli PRIVATE ${IMCBF_CXX_WARNINGS})
-  target_compile_definitions(imcbf_cli PRIVATE IMCBF_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/plot_sim.py"
-                                               IMCBF_COMPARE_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/plot_compare.py")
+  # The plot scripts: next to an installed program (bin/../share/imcbf/plot), else in the source tree.
+  set(IMCBF_PLOT_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/imcbf/plot)
+  file(RELATIVE_PATH IMCBF_PLOT_FROM_BIN "/${CMAKE_INSTALL_BINDIR}" "/${IMCBF_PLOT_INSTALL_DIR}")
+  target_compile_definitions(imcbf_cli_io PRIVATE IMCBF_PLOT_DIR_INSTALLED="${IMCBF_PLOT_FROM_BIN}"
+                                               IMCBF_PLOT_DIR_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/plot")
+  install(TARGETS imcbf_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(PROGRAMS plot/plot_sim.py plot/plot_compare.py DESTINATION ${IMCBF_PLOT_INSTALL_DIR})
 endif()
 
 # bench/: the host half of the benchmark (BENCHMARKS.md); the state set is shared with the

@@ -2,10 +2,8 @@
 # then fw_compare. Writes host.txt, qemu.txt and qemu-compare.txt (the printed figures) to OUT.
 # Tolerance on h_I and lambda: 1e-9 (both builds are IEEE-754 double without contraction;
 # in practice they are bit-identical). Frames and integer telemetry must be equal.
-if(NOT EXISTS "${ELF}")
-  message("qemu: ${ELF} not found; build it with: cmake --preset qemu-m7 && cmake --build --preset qemu-m7")
-  cmake_language(EXIT 77)
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/require_image.cmake)
+imcbf_require_qemu(qemu)
 execute_process(COMMAND ${HOST_REPLAY} ${STREAM} OUTPUT_FILE ${OUT}/host.txt RESULT_VARIABLE rc_host)
 if(NOT rc_host EQUAL 0)
   message(FATAL_ERROR "host_replay failed (${rc_host})")

@@ -1,10 +1,8 @@
 # Run by the ctest test `qemu_fixed_time` (qemu_test.cmake): the benchmark image over a small
 # adversarial set (40 samples per configuration: nominal, on the fence, at the speed limit, NaN
 # input, rejected state), then tools/bench/check_fixed_time.py (instructions per step within 5%).
-if(NOT EXISTS "${ELF}")
-  message("qemu_fixed_time: ${ELF} not found; build it with: cmake --preset qemu-m7 && cmake --build --preset qemu-m7")
-  cmake_language(EXIT 77)
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/require_image.cmake)
+imcbf_require_qemu(qemu_fixed_time)
 execute_process(COMMAND ${QEMU} -M mps2-an500 -nographic -monitor none -serial none -icount shift=0,sleep=off
                         -kernel ${ELF} -semihosting-config enable=on,target=native,arg=bench,arg=40
                 OUTPUT_FILE ${OUT}/qemu-fixed-time.txt RESULT_VARIABLE rc_qemu TIMEOUT 240)

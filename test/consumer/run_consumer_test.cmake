@@ -59,9 +59,35 @@ function(consumer_run what)
   set(CONSUMER_LAST_OUTPUT "${out}" PARENT_SCOPE)
 endfunction()
 
-# ---------------------------------------------------------------- 1. install
-consumer_run("install of ${IMCBF_BINARY_DIR} into ${PREFIX}"
-  "${CMAKE_COMMAND}" --install "${IMCBF_BINARY_DIR}" --prefix "${PREFIX}" ${CONFIG_ARGS})
+# ---------------------------------------------------------------- 1. install, then move the prefix
+# The package must be relocatable: it is installed into one folder and used from another.
+set(STAGING "${WORK_DIR}/staging")
+file(REMOVE_RECURSE "${STAGING}")
+consumer_run("install of ${IMCBF_BINARY_DIR} into ${STAGING}"
+  "${CMAKE_COMMAND}" --install "${IMCBF_BINARY_DIR}" --prefix "${STAGING}" ${CONFIG_ARGS})
+file(RENAME "${STAGING}" "${PREFIX}")
+file(GLOB_RECURSE TARGET_FILES LIST_DIRECTORIES false "${PREFIX}/*/imcbfTargets*.cmake")
+foreach(f IN LISTS TARGET_FILES)
+  file(READ "${f}" text)
+  foreach(bad IN ITEMS "${STAGING}" "${IMCBF_BINARY_DIR}" "${IMCBF_SOURCE_DIR}" "/usr/lib")
+    string(FIND "${text}" "${bad}" at)
+    if(NOT at EQUAL -1)
+      message(FATAL_ERROR "consumer test: ${f} names the absolute path ${bad}: the package is not relocatable")
+    endif()
+  endforeach()
+endforeach()
+# With the imcbf program built: it and its plot scripts are installed, and it runs from the prefix.
+if(EXISTS "${IMCBF_BINARY_DIR}/tools/imcbf")
+  foreach(f IN ITEMS bin/imcbf share/imcbf/plot/plot_sim.py share/imcbf/plot/plot_compare.py)
+    if(NOT EXISTS "${PREFIX}/${f}")
+      message(FATAL_ERROR "consumer test: ${PREFIX}/${f} not installed")
+    endif()
+  endforeach()
+  consumer_run("run of the installed imcbf program" "${PREFIX}/bin/imcbf" scenarios)
+  if(NOT CONSUMER_LAST_OUTPUT MATCHES "paper-horizontal")
+    message(FATAL_ERROR "consumer test: the installed imcbf did not list its scenarios: ${CONSUMER_LAST_OUTPUT}")
+  endif()
+endif()
 
 # GNUInstallDirs libdir may be lib, lib64 or lib/<multiarch>: locate the installed files.
 file(GLOB_RECURSE PC_FILES LIST_DIRECTORIES false "${PREFIX}/*/imcbf.pc")

@@ -95,10 +95,9 @@ add_test(NAME cli_plot COMMAND sh -c "/usr/bin/python3 -c 'import matplotlib' 2>
 set_tests_properties(cli_plot PROPERTIES LABELS "cli" SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "plot-ok|skipped")
 
 # The backup-set CBF QP baseline and the Fig. 4 comparison.
-add_executable(test_backup_qp ${CMAKE_CURRENT_SOURCE_DIR}/qp/test_backup_qp.cpp ${PROJECT_SOURCE_DIR}/tools/cli/compare.cpp
-  ${PROJECT_SOURCE_DIR}/tools/cli/cli_io.cpp)
+add_executable(test_backup_qp ${CMAKE_CURRENT_SOURCE_DIR}/qp/test_backup_qp.cpp ${PROJECT_SOURCE_DIR}/tools/cli/compare.cpp)
 target_include_directories(test_backup_qp PRIVATE ${PROJECT_SOURCE_DIR}/tools/cli)
-target_link_libraries(test_backup_qp PRIVATE imcbf_qp imcbf_truth nlohmann_json::nlohmann_json PkgConfig::CMOCKA)
+target_link_libraries(test_backup_qp PRIVATE imcbf_qp imcbf_truth imcbf_cli_io nlohmann_json::nlohmann_json PkgConfig::CMOCKA)
 add_test(NAME backup_qp COMMAND test_backup_qp)
 set_tests_properties(backup_qp PROPERTIES LABELS "qp" TIMEOUT 600)
 add_test(NAME backup_qp_quadrotor COMMAND test_backup_qp quadrotor)

@@ -56,6 +56,17 @@ int run_program(const std::vector<std::string>& argv)
     return 127;
 }
 
+std::string plot_script(const std::string& name)
+{
+    std::error_code ec;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        const std::filesystem::path installed = exe.parent_path() / IMCBF_PLOT_DIR_INSTALLED / name;
+        if (std::filesystem::is_regular_file(installed, ec)) return installed.lexically_normal().string();
+    }
+    return std::string(IMCBF_PLOT_DIR_SOURCE) + "/" + name;
+}
+
 nlohmann::json parse_json_strict(std::istream& in, const std::string& file)
 {
     using nlohmann::json;

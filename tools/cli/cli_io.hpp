@@ -28,6 +28,11 @@ void make_directories(const std::string& dir);
 // first so that our output stays ahead of the child's.
 int run_program(const std::vector<std::string>& argv);
 
+// The path of a plot script (plot_sim.py, plot_compare.py): beside an installed program
+// (<bindir>/IMCBF_PLOT_DIR_INSTALLED/name, found from /proc/self/exe) if it is there, else in the
+// source tree the program was built from.
+std::string plot_script(const std::string& name);
+
 // Parse a JSON document; duplicate keys in an object are an error. Throws std::invalid_argument
 // "file: not valid JSON: ..." or "file: duplicate field 'k'" (file is the name used in messages).
 nlohmann::json parse_json_strict(std::istream& in, const std::string& file);

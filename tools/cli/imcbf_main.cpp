@@ -30,12 +30,6 @@
 #include "scenario_file.hpp"
 #include "truth_sim.hpp"
 
-#ifndef IMCBF_COMPARE_PLOT_SCRIPT
-#define IMCBF_COMPARE_PLOT_SCRIPT "tools/plot/plot_compare.py"
-#endif
-#ifndef IMCBF_PLOT_SCRIPT
-#define IMCBF_PLOT_SCRIPT "tools/plot/plot_sim.py"
-#endif
 
 using nlohmann::json;
 using namespace imcbf;
@@ -158,7 +152,7 @@ json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_
 
 int run_plot(const std::string& csv, const std::string& png, const std::string& title)
 {
-    return cli::run_program({"/usr/bin/python3", IMCBF_PLOT_SCRIPT, csv, png, title});
+    return cli::run_program({"/usr/bin/python3", cli::plot_script("plot_sim.py"), csv, png, title});
 }
 
 struct PaperRow {
@@ -375,7 +369,7 @@ int main(int argc, char** argv)
         }
         if (*cmp) {
             return (compare_model == "quadrotor") ? cli::compare_quadrotor(json_out)
-                                                  : cli::compare_pendulum(json_out, plot_out, IMCBF_COMPARE_PLOT_SCRIPT);
+                                                  : cli::compare_pendulum(json_out, plot_out, cli::plot_script("plot_compare.py"));
         }
         if (*paper) {
             return run_paper(out_dir, disturbed, margins, tty);

@@ -1,0 +1,19 @@
+# include()d by the qemu test scripts (run_compare.cmake, run_fixed_time.cmake).
+# imcbf_require_qemu(<test>) stops the calling script when qemu-system-arm (${QEMU}) or the image
+# (${ELF}) is missing: outside CI the test is skipped with a message saying how to get it (the
+# message matches the tests' SKIP_REGULAR_EXPRESSION); under CI=true a missing tool or image fails.
+macro(imcbf_require_qemu test)
+  set(_imcbf_missing "")
+  if(NOT QEMU OR NOT EXISTS "${QEMU}")
+    set(_imcbf_missing "qemu-system-arm not found (Debian: qemu-system-arm)")
+  elseif(NOT EXISTS "${ELF}")
+    set(_imcbf_missing "${ELF} not found; build it with: cmake --preset qemu-m7 && cmake --build --preset qemu-m7")
+  endif()
+  if(NOT _imcbf_missing STREQUAL "")
+    if("$ENV{CI}" STREQUAL "true")
+      message(FATAL_ERROR "${test}: ${_imcbf_missing} (CI=true: a missing tool or image fails the test)")
+    endif()
+    message("${test}: SKIPPED: ${_imcbf_missing}")
+    return()
+  endif()
+endmacro()
