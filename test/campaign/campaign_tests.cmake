@@ -14,6 +14,7 @@ imcbf_cli_error(replay_not_json "not valid JSON" sim --replay ${CMAKE_CURRENT_SO
 imcbf_cli_error(replay_not_reproducer "not an imcbf reproducer file" sim --replay ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/good-short.json)
 imcbf_cli_error(replay_bad_state "'velocity_mps' must be an array of 3 numbers" sim --replay ${IMCBF_BADREPRO}/bad-reproducer.json)
 imcbf_cli_error(replay_bad_pilot "unknown pilot kind 'joystick'" sim --replay ${IMCBF_BADREPRO}/bad-pilot.json)
+imcbf_cli_error(replay_plot "sim --replay: only --json applies" sim --replay ${IMCBF_BADREPRO}/bad-pilot.json --plot x.png)
 imcbf_cli_error(sim_nothing "give a scenario or --replay" sim)
 imcbf_cli_error(campaign_bad_plant "--plant: reality not in" campaign --plant reality)
 imcbf_cli_error(falsify_bad_segments "--segments: 0 is not in [[]1, 64[]]" falsify --segments 0)

@@ -112,3 +112,9 @@ include(${CMAKE_CURRENT_LIST_DIR}/../campaign/campaign_tests.cmake)
 add_test(NAME cli_no_shell COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/check_no_shell.py "$<TARGET_FILE:imcbf_cli>"
          ${CMAKE_CURRENT_BINARY_DIR}/no_shell --paper)
 set_tests_properties(cli_no_shell PROPERTIES LABELS "cli" TIMEOUT 300)
+
+# The plot: top-down view with the fence, h as the distance to the fence, labelled stick panels,
+# stdout of sim --plot parseable JSON (needs /usr/bin/python3 with matplotlib, as the plots do).
+add_test(NAME cli_plot_content COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/check_plot.py "$<TARGET_FILE:imcbf_cli>"
+         ${PROJECT_SOURCE_DIR}/tools/plot/plot_sim.py ${CMAKE_CURRENT_BINARY_DIR}/plot_content)
+set_tests_properties(cli_plot_content PROPERTIES LABELS "cli" TIMEOUT 300)

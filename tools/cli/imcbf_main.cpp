@@ -112,6 +112,21 @@ void write_csv(const std::string& path, const truth::SimResult& r)
     cli::write_text(path, out.str());
 }
 
+// The fence as plot_sim.py and readers take it: faces {normal . p <= offset_m} and keep-out cylinders.
+json fence_json(const imcbf_fence_t& f)
+{
+    json hs = json::array(), cy = json::array();
+    for (uint32_t i = 0; i < f.n_halfspaces; ++i) {
+        const imcbf_halfspace_t& h = f.halfspaces[i];
+        hs.push_back({{"normal", {h.normal[0], h.normal[1], h.normal[2]}}, {"offset_m", h.offset}});
+    }
+    for (uint32_t i = 0; i < f.n_cylinders; ++i) {
+        const imcbf_cylinder_t& c = f.cylinders[i];
+        cy.push_back({{"center_m", {c.center[0], c.center[1]}}, {"radius_m", c.radius}});
+    }
+    return {{"form", f.form == IMCBF_FENCE_PAPER_BOX ? "paper_box" : "distance"}, {"halfspaces", hs}, {"cylinders", cy}};
+}
+
 json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_s)
 {
     json j = {{"scenario", sc.name},
@@ -134,6 +149,7 @@ json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_
                          {"latency_s", sc.nav.latency_s},
                          {"noise_position_m", sc.nav.noise_position_m},
                          {"rtol", sc.rtol}}},
+              {"fence", fence_json(sc.filter.fence)},
               {"wall_time_s", wall_s}};
     j["status_counts"] = cli::status_counts_json(r.status_count);
     // issue 9: the robust margins the filter used and what the monitor saw
@@ -150,9 +166,9 @@ json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_
     return j;
 }
 
-int run_plot(const std::string& csv, const std::string& png, const std::string& title)
+int run_plot(const std::string& csv, const std::string& png, const truth::Scenario& sc)
 {
-    return cli::run_program({"/usr/bin/python3", cli::plot_script("plot_sim.py"), csv, png, title});
+    return cli::run_program({"/usr/bin/python3", cli::plot_script("plot_sim.py"), csv, png, sc.name, fence_json(sc.filter.fence).dump()});
 }
 
 struct PaperRow {
@@ -207,7 +223,7 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
             // time-optimal distance (docs/user-guide.md section 8); it is printed, not gated.
             all_ok = all_ok && (row.ok || row.metric == "min lambda");
         }
-        if (run_plot(base + ".csv", base + ".png", sc.name) != 0) {
+        if (run_plot(base + ".csv", base + ".png", sc) != 0) {
             std::cerr << "imcbf paper: plotting failed (is python3-matplotlib installed?)\n";
             return 2;
         }
@@ -333,6 +349,10 @@ int main(int argc, char** argv)
             return cli::run_falsify(fal);
         }
         if (*sim && !replay_file.empty()) {
+            if (!plot_out.empty() || !csv_out.empty() || disturbed || margins || !mode.empty() || beta > 0.0) {
+                throw std::invalid_argument("sim --replay: only --json applies (a reproducer fixes the plant, the margins and "
+                                            "the filter; the campaign runner keeps no per-step log to plot)");
+            }
             return cli::run_replay(replay_file, json_out);
         }
         if (*sim) {
@@ -361,7 +381,7 @@ int main(int argc, char** argv)
             std::string csv = csv_out;
             if (!plot_out.empty() && csv.empty()) csv = plot_out + ".csv";
             if (!csv.empty()) write_csv(csv, r);
-            if (!plot_out.empty() && run_plot(csv, plot_out, sc.name) != 0) {
+            if (!plot_out.empty() && run_plot(csv, plot_out, sc) != 0) {
                 std::cerr << "imcbf sim: plotting failed (is python3-matplotlib installed?)\n";
                 return 2;
             }

@@ -47,7 +47,7 @@ def main(argv):
     fig.suptitle("Inverted pendulum, desired u = 2 rad/s^2: regulation filter vs backup-set CBF QP")
     fig.tight_layout()
     fig.savefig(argv[2], dpi=90)
-    print(f"wrote {argv[2]}")
+    print(f"wrote {argv[2]}", file=sys.stderr)
     return 0
 
 
