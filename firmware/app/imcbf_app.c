@@ -33,7 +33,7 @@ void imcbf_app_default_config(imcbf_app_config_t *cfg, imcbf_app_rx_protocol_t p
             cfg->rates[i].super_rate = IMCBF_REAL(0.7);
         }
         cfg->rx_timeout_us = 100000U;
-        cfg->nav_stale_us = 3000U;
+        cfg->nav_stale_us = IMCBF_APP_NAV_STALE_DEFAULT_US;
         if (cfg->rx_protocol == IMCBF_APP_RX_SBUS) {
             cfg->output_decimation = 2U; /* a frame takes 3 ms on the wire */
         } else {
@@ -244,6 +244,12 @@ static uint32_t rx_flagged(const imcbf_rc_frame_t *f)
     return ((f->failsafe != 0U) || (f->frame_lost != 0U)) ? 1U : 0U;
 }
 
+/** 1 when the frame in use is a frame-lost repeat of the last frame without flags. */
+static uint32_t rx_repeat(const imcbf_app_t *app)
+{
+    return ((app->rx.failsafe == 0U) && (app->rx.frame_lost != 0U) && (app->rx_clean_have != 0U)) ? 1U : 0U;
+}
+
 static uint32_t nav_stale(const imcbf_app_t *app, uint32_t now_us)
 {
     return ((app->nav_have == 0U) || ((now_us - app->nav_time_us) > app->cfg.nav_stale_us)) ? 1U : 0U;
@@ -279,7 +285,10 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
     uint32_t t0 = 0U;
     uint32_t t1 = 0U;
     const uint32_t lost = rx_lost(app, now_us);
-    const uint32_t flagged = (app->rx_have != 0U) ? rx_flagged(&app->rx) : 0U;
+    const uint32_t repeat = (app->rx_have != 0U) ? rx_repeat(app) : 0U;
+    const uint32_t flagged = ((app->rx_have != 0U) && (repeat == 0U)) ? rx_flagged(&app->rx) : 0U;
+    /* CRSF has no failsafe flag: after the receiver timeout the output stops */
+    const uint32_t silent = ((lost != 0U) && (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF)) ? 1U : 0U;
     const uint32_t sticks_valid = ((app->rx_have != 0U) && (lost == 0U) && (flagged == 0U)) ? 1U : 0U;
     /* no enforcing before the first valid navigation packet: there is no state and no plan yet */
     const uint32_t enforcing =
@@ -307,7 +316,7 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
         t1 = app->io.counter();
     }
 
-    if ((app->rx_have != 0U) && ((app->steps % app->cfg.output_decimation) == 0U)) {
+    if ((app->rx_have != 0U) && (silent == 0U) && ((app->steps % app->cfg.output_decimation) == 0U)) {
         imcbf_rc_frame_t f;
         f = app->rx;
         if (lost != 0U) {
@@ -333,7 +342,7 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
     /* every condition below is 0 or 1 */
     tel.flags = (app->armed * IMCBF_APP_FLAG_ARMED) | (app->filter_on * IMCBF_APP_FLAG_FILTER_ON) |
                 (enforcing * IMCBF_APP_FLAG_ENFORCING) | (flagged * IMCBF_APP_FLAG_RX_FAILSAFE) |
-                (lost * IMCBF_APP_FLAG_RX_LOST) | (stale * IMCBF_APP_FLAG_NAV_STALE);
+                (lost * IMCBF_APP_FLAG_RX_LOST) | (stale * IMCBF_APP_FLAG_NAV_STALE) | (repeat * IMCBF_APP_FLAG_RX_FRAME_LOST);
     tel.step_ticks = t1 - t0;
     tel.applied = out;
     if (app->io.telemetry != NULL) {
@@ -386,6 +395,7 @@ imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_
         uint32_t i;
         if ((app->rx_bytes_seen != 0U) && ((now_us - app->rx_byte_time_us) > APP_IDLE_GAP_US)) {
             imcbf_sbus_idle(&app->sbus);
+            app->rx_discard = 0U;
         }
         app->rx_bytes_seen = 1U;
         app->rx_byte_time_us = now_us;
@@ -394,22 +404,55 @@ imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_
             uint32_t ready = 0U;
             if (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF) {
                 (void)imcbf_crsf_push(&app->crsf, bytes[i], &f, &ready);
-            } else {
+            } else if (app->rx_discard == 0U) {
                 (void)imcbf_sbus_push(&app->sbus, bytes[i], &f, &ready);
+            } else {
+                /* after a byte error: the rest of the SBUS frame is dropped up to the idle gap */
             }
             if (ready != 0U) {
-                app->rx = f;
                 app->rx_have = 1U;
                 app->rx_time_us = now_us;
                 app->count.rx_frames++;
                 if (rx_flagged(&f) != 0U) {
                     app->count.rx_flagged++;
-                } else {
+                }
+                if (rx_flagged(&f) == 0U) {
+                    app->rx = f;
+                    app->rx_clean = f;
+                    app->rx_clean_have = 1U;
                     app->armed = (f.channels[app->cfg.ch_arm] >= app->cfg.switch_threshold) ? 1U : 0U;
                     app->filter_on = (f.channels[app->cfg.ch_filter] >= app->cfg.switch_threshold) ? 1U : 0U;
+                } else if ((f.failsafe == 0U) && (app->rx_clean_have != 0U)) {
+                    /* frame lost only: the receiver repeats the last valid data */
+                    app->rx = app->rx_clean;
+                    app->rx.frame_lost = 1U;
+                } else {
+                    app->rx = f;
                 }
             }
         }
+        err = IMCBF_OK;
+    }
+    return err;
+}
+
+imcbf_error_t imcbf_app_rx_error(imcbf_app_t *app, uint32_t now_us)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if (app != NULL) {
+        err = IMCBF_ERR_NOT_INITIALISED;
+    }
+    if (app_ready(app) != 0U) {
+        app->count.rx_errors++;
+        if (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF) {
+            /* CRSF frames carry a CRC: restarting the decoder drops the frame in progress */
+            imcbf_crsf_decoder_init(&app->crsf);
+        } else {
+            imcbf_sbus_idle(&app->sbus);
+            app->rx_discard = 1U;
+        }
+        app->rx_bytes_seen = 1U;
+        app->rx_byte_time_us = now_us;
         err = IMCBF_OK;
     }
     return err;

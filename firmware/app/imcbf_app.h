@@ -25,8 +25,11 @@
  * | condition | pilot input to the filter | arm / filter switch | output channels | output flags |
  * |---|---|---|---|---|
  * | valid frame, no flag | sticks | from the frame | filtered if armed and on, else the frame unchanged | the frame's |
- * | frame with failsafe or frame-lost flag | neutral: throttle 0, zero rates | latched from the last frame without flags | as above | the frame's, unchanged |
- * | no valid frame for rx_timeout_us (after a first one) | neutral | latched | as above, from the last frame | the last frame's, with frame lost and failsafe set |
+ * | SBUS frame with only the frame-lost flag (one radio packet missed) | the sticks of the last frame without flags (a repeat of the last valid data, as Betaflight treats it) | latched | as above, from the last frame without flags | frame lost set |
+ * | frame with the failsafe flag (or frame-lost before any frame without flags) | neutral: throttle 0, zero rates | latched from the last frame without flags | as above | the frame's, unchanged |
+ * | a receiver byte with a parity, framing or noise error (imcbf_app_rx_error) | - | - | the frame in progress is dropped (SBUS: every byte up to the next idle gap; SBUS has no checksum, parity is its only check) | - |
+ * | no valid frame for rx_timeout_us (after a first one), SBUS | neutral | latched | as above, from the last frame | the last frame's, with frame lost and failsafe set |
+ * | no valid frame for rx_timeout_us (after a first one), CRSF | neutral | latched | nothing is sent: a CRSF RC frame has no failsafe flag, so the output stops (as ExpressLRS does) and the flight controller's own receiver-loss failsafe fires | - |
  * | no valid frame since start | (no output) | disarmed | nothing is sent | - |
  * | no valid navigation packet since start | as above | as above | the frame unchanged (no state, no plan: the filter cannot act) | as above |
  * | navigation stale for more than nav_stale_us | as above | as above | the app steps the filter itself every control period with no state: the library follows its last certified plan, then holds the last output (status REJECTED_HOLD) | as above |
@@ -47,6 +50,8 @@ extern "C" {
 #define IMCBF_APP_EARTH_RADIUS_M (6378137.0)
 /** @brief Largest output frame, bytes (CRSF RC channels; SBUS is 25). */
 #define IMCBF_APP_MAX_FRAME (26U)
+/** @brief Default navigation-stale timeout, us: one 2.5 ms period of the VN-200 at 400 Hz and a margin. */
+#define IMCBF_APP_NAV_STALE_DEFAULT_US (3000U)
 /** @brief Steps the app runs at most in one imcbf_app_poll() while navigation is stale. */
 #define IMCBF_APP_MAX_CATCHUP (8U)
 
@@ -74,7 +79,7 @@ typedef struct {
     uint16_t switch_threshold; /**< A switch is on when its value is >= this (11-bit). Default 1400 (about 1755 us). */
     imcbf_app_axis_rates_t rates[3]; /**< Roll, pitch, yaw rates. */
     uint32_t rx_timeout_us;  /**< No valid receiver frame for longer: receiver lost, us. Default 100000. */
-    uint32_t nav_stale_us;   /**< No valid navigation packet for longer: navigation stale, us. Default 20000. */
+    uint32_t nav_stale_us;   /**< No valid navigation packet for longer: navigation stale, us. Default IMCBF_APP_NAV_STALE_DEFAULT_US (3000). */
     uint32_t output_decimation; /**< One output frame every this many filter steps, 1..16.
                                      Default 2 for SBUS (a frame takes 3 ms on the wire), 1 for CRSF. */
     uint8_t ins_mode_mask;   /**< Bit m set: VectorNav INS mode m (status bits 0..1) accepted.
@@ -88,12 +93,15 @@ typedef struct {
 #define IMCBF_APP_FLAG_FILTER_ON (2U)
 /** @brief Telemetry flag: the output channels come from the filter. */
 #define IMCBF_APP_FLAG_ENFORCING (4U)
-/** @brief Telemetry flag: the last receiver frame had the failsafe or frame-lost flag. */
+/** @brief Telemetry flag: the last receiver frame had the failsafe flag. */
 #define IMCBF_APP_FLAG_RX_FAILSAFE (8U)
 /** @brief Telemetry flag: no valid receiver frame for rx_timeout_us. */
 #define IMCBF_APP_FLAG_RX_LOST (16U)
 /** @brief Telemetry flag: step run without navigation (stale or never received). */
 #define IMCBF_APP_FLAG_NAV_STALE (32U)
+/** @brief Telemetry flag: the last receiver frame had only the frame-lost flag (SBUS); the sticks
+ *         of the last frame without flags are used. */
+#define IMCBF_APP_FLAG_RX_FRAME_LOST (64U)
 
 /** @brief Telemetry of one filter step. */
 typedef struct {
@@ -113,6 +121,7 @@ typedef struct {
 typedef struct {
     uint32_t rx_frames;     /**< Valid receiver frames. */
     uint32_t rx_flagged;    /**< Of which with the failsafe or frame-lost flag. */
+    uint32_t rx_errors;     /**< Receiver bytes with a parity, framing or noise error (imcbf_app_rx_error). */
     uint32_t nav_packets;   /**< Valid navigation packets accepted. */
     uint32_t nav_rejected;  /**< Decoded packets rejected (missing fields, INS mode). */
     uint32_t stale_steps;   /**< Steps run without navigation. */
@@ -155,7 +164,10 @@ typedef struct {
     imcbf_sbus_decoder_t sbus;    /**< Private. */
     imcbf_crsf_decoder_t crsf;    /**< Private. */
     imcbf_vn_decoder_t vn;        /**< Private. */
-    imcbf_rc_frame_t rx;          /**< Private: last valid receiver frame. */
+    imcbf_rc_frame_t rx;          /**< Private: last receiver frame in use (a frame-lost frame is the last frame without flags, marked frame lost). */
+    imcbf_rc_frame_t rx_clean;    /**< Private: last receiver frame without flags. */
+    uint32_t rx_clean_have;       /**< Private: 1 after the first frame without flags. */
+    uint32_t rx_discard;          /**< Private: 1 from a receiver byte error to the next idle gap (SBUS). */
     imcbf_app_counters_t count;   /**< Counters (read with imcbf_app_counters). */
     uint32_t rx_have;             /**< Private: 1 after the first valid receiver frame. */
     uint32_t rx_time_us;          /**< Private: time of the last valid receiver frame. */
@@ -211,6 +223,16 @@ imcbf_error_t imcbf_app_init(imcbf_app_t *app, const imcbf_app_config_t *cfg, co
  * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_NOT_INITIALISED.
  */
 imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_t len, uint32_t now_us);
+
+/**
+ * @brief Report a receiver byte received with a parity, framing or noise error (in stream order,
+ *        after the bytes before it were fed with imcbf_app_rx_bytes; the byte itself is not fed).
+ *        The frame in progress is dropped; with SBUS every byte up to the next idle gap too.
+ * @param[in,out] app initialised instance.
+ * @param[in] now_us time of reception, us.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_NOT_INITIALISED.
+ */
+imcbf_error_t imcbf_app_rx_error(imcbf_app_t *app, uint32_t now_us);
 
 /**
  * @brief Feed bytes from the navigation UART; every valid packet runs one filter step (the

@@ -376,7 +376,8 @@ static void test_row_enforcing(void **state)
     assert_int_equal(cap.tel.step_ticks, 7U);     /* the counter is read around the step */
 }
 
-/** Row 2: failsafe / frame-lost flags: flags out unchanged, neutral pilot, switches latched. */
+/** Row 3: the failsafe flag (with or without frame lost): flags out unchanged, neutral pilot,
+ *  switches latched. */
 static void test_row_rx_failsafe(void **state)
 {
     (void)state;
@@ -390,13 +391,13 @@ static void test_row_rx_failsafe(void **state)
         send_nav(&x, 2000);
         /* the receiver's failsafe frame: preset channels with the switches low */
         sticks(&f, 0.8, 1.0, 1.0, 1.0, 0, 0);
-        f.failsafe = (uint8_t)(flag == 0);
-        f.frame_lost = 1;
+        f.failsafe = 1;
+        f.frame_lost = (uint8_t)(flag == 0);
         send_rx(&f, 3000);
         send_nav(&x, 4500);
         decode_last(&out);
-        assert_int_equal(out.failsafe, f.failsafe);
-        assert_int_equal(out.frame_lost, 1);
+        assert_int_equal(out.failsafe, 1);
+        assert_int_equal(out.frame_lost, f.frame_lost);
         assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_RX_FAILSAFE, 0U);
         assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ARMED, 0U);     /* latched */
         assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U); /* latched */
@@ -410,7 +411,44 @@ static void test_row_rx_failsafe(void **state)
     }
 }
 
-/** Row 2 at the fence: in receiver failsafe the filter keeps enforcing (free fall to the floor). */
+/** Row 2: SBUS frame lost only (one missed radio packet): a repeat of the last valid data, not a
+ *  failsafe: the sticks and switches of the last frame without flags, frame lost passed on. */
+static void test_row_rx_frame_lost(void **state)
+{
+    (void)state;
+    setup_app(IMCBF_APP_RX_SBUS, 1);
+    imcbf_rc_frame_t f, lost, out;
+    imcbf_quad_state_t x;
+    hover_state(&x);
+    sticks(&f, 0.5, 0.2, -0.1, 0.0, 1, 1);
+    send_rx(&f, 1000);
+    send_nav(&x, 2000);
+    send_nav(&x, 4500);
+    assert_int_equal(cap.tel.status, IMCBF_STATUS_PASSIVE);
+    /* a frame-lost frame with other channels: the last valid data is used */
+    sticks(&lost, 0.9, 1.0, 1.0, 1.0, 0, 0);
+    lost.frame_lost = 1;
+    send_rx(&lost, 5000);
+    send_nav(&x, 7000);
+    decode_last(&out);
+    assert_int_equal(out.frame_lost, 1);
+    assert_int_equal(out.failsafe, 0);
+    assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_RX_FAILSAFE, 0U);
+    assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_RX_FRAME_LOST, 0U);
+    assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
+    assert_int_equal(cap.tel.status, IMCBF_STATUS_PASSIVE);
+    for (int c = 0; c < 16; c++) assert_int_equal(out.channels[c], f.channels[c]);
+    assert_true(out.channels[2] > 172); /* not the neutral throttle of a failsafe */
+    /* frame lost before any frame without flags: nothing to repeat, neutral */
+    setup_app(IMCBF_APP_RX_SBUS, 1);
+    send_rx(&lost, 1000);
+    send_nav(&x, 2000);
+    decode_last(&out);
+    assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_RX_FAILSAFE, 0U);
+    assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_ARMED, 0U);
+}
+
+/** Row 3 at the fence: in receiver failsafe the filter keeps enforcing (free fall to the floor). */
 static void test_row_rx_failsafe_freefall(void **state)
 {
     (void)state;
@@ -618,10 +656,58 @@ static void test_decimation_and_crsf(void **state)
     uint8_t expect[IMCBF_CRSF_RC_FRAME_LEN];
     assert_int_equal(imcbf_crsf_encode_rc(&f, expect), IMCBF_OK);
     assert_memory_equal(cap.last, expect, IMCBF_CRSF_RC_FRAME_LEN);
-    /* CRSF timeout: the frame still goes out (CRSF carries no flags; the channels are neutral) */
+    /* CRSF timeout: the output stops (a CRSF RC frame has no failsafe flag), so that the flight
+       controller's own receiver-loss failsafe fires; a valid frame starts it again */
     send_nav(&x, 500 + acfg.rx_timeout_us + 1000);
     assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_RX_LOST, 0U);
+    for (uint32_t k = 1; k <= 20; k++) send_nav(&x, 500 + acfg.rx_timeout_us + 1000 + 2500 * k);
+    for (uint32_t t = 200000; t <= 400000; t += 500) assert_int_equal(imcbf_app_poll(&app, t), IMCBF_OK);
+    assert_int_equal(cap.frames, 2U);
+    send_rx(&f, 400100);
+    send_nav(&x, 400500);
+    assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_RX_LOST, 0U);
     assert_int_equal(cap.frames, 3U);
+    assert_int_equal(cap.last_len, IMCBF_CRSF_RC_FRAME_LEN);
+}
+
+/** Receiver byte errors (parity, framing, noise): the frame in progress is dropped; SBUS drops
+ *  every byte up to the next idle gap; CRSF restarts its decoder. */
+static void test_row_rx_byte_error(void **state)
+{
+    (void)state;
+    imcbf_rc_frame_t f;
+    imcbf_app_counters_t k;
+    uint8_t b[IMCBF_CRSF_RC_FRAME_LEN];
+    setup_app(IMCBF_APP_RX_SBUS, 1);
+    sticks(&f, 0.4, 0.0, 0.0, 0.0, 1, 1);
+    assert_int_equal(imcbf_sbus_encode(&f, b), IMCBF_OK);
+    assert_int_equal(imcbf_app_rx_bytes(&app, b, 10, 1000), IMCBF_OK);
+    assert_int_equal(imcbf_app_rx_error(&app, 1000), IMCBF_OK);
+    assert_int_equal(imcbf_app_rx_bytes(&app, &b[11], IMCBF_SBUS_FRAME_LEN - 11U, 1000), IMCBF_OK);
+    /* the same frame again without an idle gap: still dropped */
+    assert_int_equal(imcbf_app_rx_bytes(&app, b, IMCBF_SBUS_FRAME_LEN, 1500), IMCBF_OK);
+    imcbf_app_counters(&app, &k);
+    assert_int_equal(k.rx_frames, 0U);
+    assert_int_equal(k.rx_errors, 1U);
+    /* after the idle gap the next frame is taken */
+    assert_int_equal(imcbf_app_rx_bytes(&app, b, IMCBF_SBUS_FRAME_LEN, 8500), IMCBF_OK);
+    imcbf_app_counters(&app, &k);
+    assert_int_equal(k.rx_frames, 1U);
+    /* CRSF: an error in the middle of a frame drops it; the next frame is taken at once */
+    setup_app(IMCBF_APP_RX_CRSF, 1);
+    assert_int_equal(imcbf_crsf_encode_rc(&f, b), IMCBF_OK);
+    assert_int_equal(imcbf_app_rx_bytes(&app, b, 12, 1000), IMCBF_OK);
+    assert_int_equal(imcbf_app_rx_error(&app, 1000), IMCBF_OK);
+    assert_int_equal(imcbf_app_rx_bytes(&app, &b[13], IMCBF_CRSF_RC_FRAME_LEN - 13U, 1000), IMCBF_OK);
+    imcbf_app_counters(&app, &k);
+    assert_int_equal(k.rx_frames, 0U);
+    assert_int_equal(imcbf_app_rx_bytes(&app, b, IMCBF_CRSF_RC_FRAME_LEN, 1100), IMCBF_OK);
+    imcbf_app_counters(&app, &k);
+    assert_int_equal(k.rx_frames, 1U);
+    assert_int_equal(imcbf_app_rx_error(NULL, 0), IMCBF_ERR_NULL_POINTER);
+    static imcbf_app_t fresh;
+    memset(&fresh, 0, sizeof fresh);
+    assert_int_equal(imcbf_app_rx_error(&fresh, 0), IMCBF_ERR_NOT_INITIALISED);
 }
 
 /** Garbage and hostile packets on both UARTs, random time steps: every output stays defined. */
@@ -682,6 +768,8 @@ int main(void)
         cmocka_unit_test(test_row_passthrough),
         cmocka_unit_test(test_row_enforcing),
         cmocka_unit_test(test_row_rx_failsafe),
+        cmocka_unit_test(test_row_rx_frame_lost),
+        cmocka_unit_test(test_row_rx_byte_error),
         cmocka_unit_test(test_row_rx_failsafe_freefall),
         cmocka_unit_test(test_row_rx_timeout),
         cmocka_unit_test(test_row_no_rx),
