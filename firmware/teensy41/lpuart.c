@@ -4,6 +4,8 @@
  */
 #include "lpuart.h"
 
+#include <stddef.h>
+
 #include "imxrt1062.h"
 
 #define RING (512U) /* power of two */
@@ -16,7 +18,7 @@ typedef struct {
     volatile uint32_t rx_tail; /* written by the main loop */
     volatile uint32_t tx_head; /* written by the main loop */
     volatile uint32_t tx_tail; /* written by the interrupt */
-    uint8_t rx[RING];
+    uint16_t rx[RING]; /* the byte, and RX_BYTE_ERROR when it came with a parity, framing or noise error */
     uint8_t tx[RING];
 } port_t;
 
@@ -26,6 +28,9 @@ static port_t ports[FW_UART_COUNT] = {
     {LPUART2_BASE, LPUART2_IRQ, 0U, 0U, 0U, 0U, {0U}, {0U}},
 };
 
+#define RX_BYTE_ERROR (0x100U)
+/* LPUART DATA: NOISY (15), PARITYE (14), FRETSC (13: framing error on a read) of the word read */
+#define DATA_ERRORS ((1UL << 15) | (1UL << 14) | (1UL << 13))
 #define STAT_RXINV (1UL << 28)
 #define STAT_TDRE (1UL << 23)
 #define STAT_RDRF (1UL << 21)
@@ -122,7 +127,8 @@ static void service(port_t *p)
     uint32_t n;
     /* bounded: the RX FIFO has 4 entries, the TX FIFO 4 */
     for (n = 0U; (n < 8U) && ((LPUART_STAT(b) & STAT_RDRF) != 0U); n++) {
-        const uint8_t d = (uint8_t)(LPUART_DATA(b) & 0xFFU);
+        const uint32_t w = LPUART_DATA(b);
+        const uint16_t d = (uint16_t)((w & 0xFFU) | (((w & DATA_ERRORS) != 0U) ? RX_BYTE_ERROR : 0U));
         const uint32_t h = p->rx_head;
         if (((h + 1U) & (RING - 1U)) != p->rx_tail) {
             p->rx[h] = d;
@@ -145,14 +151,27 @@ void lpuart2_irq(void) { service(&ports[FW_UART_TEL]); }
 void lpuart4_irq(void) { service(&ports[FW_UART_NAV]); }
 void lpuart6_irq(void) { service(&ports[FW_UART_RX]); }
 
-uint32_t lpuart_read(fw_uart_t u, uint8_t *buf, uint32_t n)
+uint32_t lpuart_read(fw_uart_t u, uint8_t *buf, uint32_t n, uint32_t *byte_error)
 {
     port_t *p = &ports[u];
     uint32_t k = 0U;
-    while ((k < n) && (p->rx_tail != p->rx_head)) {
-        buf[k] = p->rx[p->rx_tail];
+    uint32_t stop = 0U;
+    if (byte_error != NULL) {
+        *byte_error = 0U;
+    }
+    while ((k < n) && (stop == 0U) && (p->rx_tail != p->rx_head)) {
+        const uint16_t d = p->rx[p->rx_tail];
         p->rx_tail = (p->rx_tail + 1U) & (RING - 1U);
-        k++;
+        if ((d & RX_BYTE_ERROR) != 0U) {
+            /* the errored byte is consumed, not returned */
+            if (byte_error != NULL) {
+                *byte_error = 1U;
+            }
+            stop = 1U;
+        } else {
+            buf[k] = (uint8_t)(d & 0xFFU);
+            k++;
+        }
     }
     return k;
 }

@@ -26,10 +26,15 @@ typedef enum {
 void lpuart_init(fw_uart_t u, uint32_t baud, uint32_t even_parity_2stop, uint32_t invert);
 
 /**
- * @brief Take received bytes.
+ * @brief Take received bytes, in order, up to the first byte received with a parity, framing or
+ *        noise error: that byte is consumed, not copied, and *byte_error is set to 1 (0 otherwise).
+ * @param[in] u the UART.
+ * @param[out] buf received bytes.
+ * @param[in] n capacity of buf.
+ * @param[out] byte_error 1 when the read stopped at an errored byte; may be NULL.
  * @return bytes copied to buf (at most n).
  */
-uint32_t lpuart_read(fw_uart_t u, uint8_t *buf, uint32_t n);
+uint32_t lpuart_read(fw_uart_t u, uint8_t *buf, uint32_t n, uint32_t *byte_error);
 
 /**
  * @brief Queue bytes for transmission; drops what does not fit.

@@ -78,11 +78,17 @@ int main(void)
     for (;;) {
         uint8_t buf[64];
         const uint32_t now = clock_now_us();
-        uint32_t n = lpuart_read(FW_UART_RX, buf, sizeof buf);
+        uint32_t byte_error = 0U;
+        uint32_t n = lpuart_read(FW_UART_RX, buf, sizeof buf, &byte_error);
         if (n > 0U) {
             (void)imcbf_app_rx_bytes(&app, buf, n, now);
         }
-        n = lpuart_read(FW_UART_NAV, buf, sizeof buf);
+        if (byte_error != 0U) {
+            /* SBUS has no checksum: parity is its only check, the frame is dropped */
+            (void)imcbf_app_rx_error(&app, now);
+        }
+        /* navigation packets carry a CRC: an errored byte only makes its packet fail the check */
+        n = lpuart_read(FW_UART_NAV, buf, sizeof buf, NULL);
         if (n > 0U) {
             (void)imcbf_app_nav_bytes(&app, buf, n, now);
         }

@@ -1,6 +1,6 @@
 /* Linker script of the Teensy 4.1 image (i.MX RT1062).
- * FLASH: FlexSPI NOR at 0x60000000 (8 MiB; the last 64 KiB are left to the Teensy's EEPROM
- * emulation and recovery area). Boot header at 0x60000000 (configuration block), 0x60001000
+ * FLASH: FlexSPI NOR at 0x60000000 (8 MiB; the top 256 KiB are PJRC's EEPROM emulation and
+ * the recovery image, so the program may use 7936 KiB). Boot header at 0x60000000 (configuration block), 0x60001000
  * (IVT), 0x60001020 (boot data); the vector table and startup code from 0x60001400.
  * FlexRAM (512 KiB) is split by the startup (IOMUXC_GPR17): 128 KiB ITCM at 0x00000000 (all code
  * and read-only data, copied from flash), 256 KiB DTCM at 0x20000000 (data, bss, stack),
@@ -11,7 +11,7 @@ MEMORY
 {
   ITCM  (rwx) : ORIGIN = 0x00000000, LENGTH = 128K
   DTCM  (rwx) : ORIGIN = 0x20000000, LENGTH = 256K
-  FLASH (rx)  : ORIGIN = 0x60000000, LENGTH = 8128K
+  FLASH (rx)  : ORIGIN = 0x60000000, LENGTH = 7936K
 }
 
 _stack_size = 0x4000;
