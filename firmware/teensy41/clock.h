@@ -10,8 +10,14 @@
 /** @brief Core clock after clock_init_600mhz(), MHz. */
 #define CLOCK_CORE_MHZ (600U)
 
-/** @brief ARM PLL to 1200 MHz, core and AHB at 600 MHz, IPG at 150 MHz, VDD_SOC 1.25 V; UART clock 24 MHz. */
-void clock_init_600mhz(void);
+/**
+ * @brief VDD_SOC 1.25 V, then the ARM PLL to 1200 MHz (bypassed while reprogrammed), core and AHB
+ *        at 600 MHz, IPG at 150 MHz; UART clock 24 MHz in every case. Every wait is bounded.
+ * @return 0 at 600 MHz; -1 when a wait timed out: the core then stays at a low clock (its boot
+ *         clock if VDD_SOC did not come up, the 24 MHz oscillator after that) and the time base
+ *         of clock_now_us() is not valid.
+ */
+int32_t clock_init_600mhz(void);
 /** @brief Start the DWT cycle counter. */
 void clock_dwt_init(void);
 /** @brief DWT cycle counter (600 MHz, wraps every 7.2 s): the step timing counter of the app. */

@@ -17,6 +17,11 @@
 #define SCB_CPACR REG32(0xE000ED88UL) /**< Coprocessor access: CP10/CP11 at bits 20..23 (0xF = full access). */
 #define SCB_CPACR_FPU_FULL (0xFUL << 20)
 #define NVIC_ISER(n) REG32(0xE000E100UL + (4UL * (n))) /**< Interrupt set-enable, 32 IRQs per word. */
+#define NVIC_ICER(n) REG32(0xE000E180UL + (4UL * (n))) /**< Interrupt clear-enable, 32 IRQs per word. */
+#define NVIC_ICPR(n) REG32(0xE000E280UL + (4UL * (n))) /**< Interrupt clear-pending, 32 IRQs per word. */
+#define SCB_ICSR REG32(0xE000ED04UL)  /**< PENDSTCLR bit 25: clear a pending SysTick. */
+#define SCB_ICSR_PENDSTCLR (1UL << 25)
+#define SYST_CSR REG32(0xE000E010UL)  /**< SysTick control: ENABLE bit 0, TICKINT bit 1 (0: stopped). */
 #define NVIC_IPR_BYTE(irq) (*(volatile uint8_t *)(0xE000E400UL + (irq))) /**< Priority, upper 4 bits used. */
 /* DWT cycle counter (ARMv7-M ARM C1.8): DEMCR.TRCENA enables the DWT, DWT_CTRL.CYCCNTENA the
  * counter; the Cortex-M7 also needs its lock access register unlocked with 0xC5ACCE55. */
@@ -61,12 +66,36 @@
 #define CCM_CCGR1 REG32(0x400FC06CUL)  /**< CG12 bits 25..24: LPUART4. */
 #define CCM_CCGR3 REG32(0x400FC074UL)  /**< CG3 bits 7..6: LPUART6. */
 #define CCM_CCGR4 REG32(0x400FC078UL)  /**< CG1 bits 3..2: IOMUXC. */
-#define CCM_ANALOG_PLL_ARM REG32(0x400D8000UL) /**< LOCK bit 31, ENABLE bit 13, POWERDOWN bit 12, DIV_SELECT bits 6..0 (Fout = 24 MHz x DIV_SELECT / 2). */
+#define CCM_CCGR6 REG32(0x400FC080UL)  /**< CG3 bits 7..6: DCDC. */
+#define CCM_CCGR1_PIT (3UL << 12)      /**< CCGR1 CG6: PIT. */
+#define CCM_CCGR6_DCDC (3UL << 6)      /**< CCGR6 CG3: DCDC. */
+#define CCM_CDHIPR_PERIPH2_CLK_SEL_BUSY (1UL << 3)
+#define CCM_CDHIPR_PERIPH_CLK_SEL_BUSY (1UL << 5)
+#define CCM_ANALOG_PLL_ARM REG32(0x400D8000UL) /**< LOCK bit 31, BYPASS bit 16, ENABLE bit 13, POWERDOWN bit 12, DIV_SELECT bits 6..0 (Fout = 24 MHz x DIV_SELECT / 2). */
+#define PLL_ARM_LOCK (1UL << 31)
+#define PLL_ARM_BYPASS (1UL << 16)
+#define PLL_ARM_ENABLE (1UL << 13)
+#define PLL_ARM_POWERDOWN (1UL << 12)
+
+/* ---- PIT (RM chapter 53): may be left running by the boot ROM ---- */
+#define PIT_MCR REG32(0x40084000UL)                           /**< MDIS bit 1 (module disabled). */
+#define PIT_TCTRL(n) REG32(0x40084108UL + (0x10UL * (n)))     /**< TEN bit 0, TIE bit 1. */
+#define PIT_TFLG(n) REG32(0x4008410CUL + (0x10UL * (n)))      /**< TIF bit 0 (w1c). */
+#define PIT_CHANNELS (4U)
 #define DCDC_REG0 REG32(0x40080000UL) /**< STS_DC_OK bit 31. */
 #define DCDC_REG3 REG32(0x4008000CUL) /**< TRG bits 4..0: VDD_SOC = 0.8 V + 25 mV x TRG. */
 
 /* ---- RTWDOG (WDOG3, RM chapter 57): may be enabled out of reset ---- */
-#define RTWDOG_CS REG32(0x400BC000UL)    /**< EN bit 7, UPDATE bit 5, CMD32EN bit 13. */
+#define RTWDOG_CS REG32(0x400BC000UL)    /**< EN bit 7, UPDATE bit 5, CLK bits 9..8 (1: LPO 32 kHz), RCS bit 10, ULK bit 11, CMD32EN bit 13. */
+#define RTWDOG_CS_EN (1UL << 7)
+#define RTWDOG_CS_UPDATE (1UL << 5)
+#define RTWDOG_CS_CLK_LPO (1UL << 8)
+#define RTWDOG_CS_RCS (1UL << 10)
+#define RTWDOG_CS_ULK (1UL << 11)
+#define RTWDOG_CS_CMD32EN (1UL << 13)
+#define RTWDOG_UNLOCK (0xD928C520UL)
+#define RTWDOG_REFRESH (0xB480A602UL)
+#define RTWDOG_LPO_HZ (32000UL)
 #define RTWDOG_CNT REG32(0x400BC004UL)   /**< Unlock: 0xD928C520 in 32-bit command mode. */
 #define RTWDOG_TOVAL REG32(0x400BC008UL) /**< Timeout value. */
 

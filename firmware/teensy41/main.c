@@ -11,6 +11,7 @@
 #include "fw_replay.h"
 #include "imcbf_app.h"
 #include "lpuart.h"
+#include "watchdog.h"
 
 static imcbf_app_t app;
 static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
@@ -68,14 +69,17 @@ static int32_t setup(void)
 
 int main(void)
 {
-    clock_init_600mhz();
+    const int32_t clock_rc = clock_init_600mhz();
     clock_dwt_init();
-    if (setup() != 0) {
-        /* invalid compile-time configuration: send nothing (the flight controller fails safe) */
+    if ((clock_rc != 0) || (setup() != 0)) {
+        /* no 600 MHz clock (no time base) or an invalid compile-time configuration: send nothing
+           (the flight controller fails safe) */
         for (;;) {
         }
     }
+    (void)watchdog_start();
     for (;;) {
+        watchdog_refresh();
         uint8_t buf[64];
         const uint32_t now = clock_now_us();
         uint32_t byte_error = 0U;

@@ -45,18 +45,29 @@ __attribute__((naked, section(".startup"))) void Reset_Handler(void)
 
 #define IRQ_COUNT (160U)
 #define HANDLER(f) ((uintptr_t)(f))
+#define D HANDLER(Default_Handler)
+#define D2 D, D
+#define D4 D2, D2
+#define D8 D4, D4
+#define D16 D8, D8
+#define D32 D16, D16
+#define D64 D32, D32
 
-/** Vector table in flash (1 KiB aligned at 0x60001400): initial SP, system exceptions, IRQs. */
-__attribute__((used, section(".vectors"))) static const uintptr_t vectors[16U + IRQ_COUNT] = {
-    [0] = (uintptr_t)&_estack,
-    [1] = HANDLER(Reset_Handler),
-    [2] = HANDLER(Default_Handler), [3] = HANDLER(Default_Handler), [4] = HANDLER(Default_Handler),
-    [5] = HANDLER(Default_Handler), [6] = HANDLER(Default_Handler), [11] = HANDLER(Default_Handler),
-    [12] = HANDLER(Default_Handler), [14] = HANDLER(Default_Handler), [15] = HANDLER(Default_Handler),
-    [16U + LPUART2_IRQ] = HANDLER(lpuart2_irq),
-    [16U + LPUART4_IRQ] = HANDLER(lpuart4_irq),
-    [16U + LPUART6_IRQ] = HANDLER(lpuart6_irq),
+_Static_assert((LPUART2_IRQ == 21U) && (LPUART4_IRQ == 23U) && (LPUART6_IRQ == 25U),
+               "the vector table below places the LPUART handlers at IRQs 21, 23 and 25");
+
+/** Vector table in flash (1 KiB aligned at 0x60001400): initial SP, the 15 system exceptions and
+ *  160 IRQs, every one with a handler (Default_Handler for all but the three UARTs). */
+__attribute__((used, section(".vectors"))) static const uintptr_t vectors[] = {
+    (uintptr_t)&_estack, HANDLER(Reset_Handler),
+    D2, D2, D,  /* 2..6: NMI, HardFault, MemManage, BusFault, UsageFault */
+    D4,         /* 7..10: reserved */
+    D4, D,      /* 11..15: SVCall, DebugMonitor, reserved, PendSV, SysTick */
+    D16, D4, D, /* IRQ 0..20 */
+    HANDLER(lpuart2_irq), D, HANDLER(lpuart4_irq), D, HANDLER(lpuart6_irq), /* IRQ 21..25 */
+    D64, D64, D4, D2, /* IRQ 26..159 */
 };
+_Static_assert(sizeof(vectors) == ((16U + IRQ_COUNT) * sizeof(uintptr_t)), "one vector for every exception and IRQ");
 
 void Default_Handler(void)
 {
@@ -82,6 +93,20 @@ void reset_continue(void)
     }
     RTWDOG_TOVAL = 0xFFFFUL;
     RTWDOG_CS = (RTWDOG_CS & ~(1UL << 7)) | (1UL << 5) | (1UL << 13);
+    /* what the boot ROM may leave running: SysTick, the PIT (clock gate on first: a gated
+       peripheral faults on access), and any enabled or pending interrupt */
+    SYST_CSR = 0U;
+    SCB_ICSR = SCB_ICSR_PENDSTCLR;
+    CCM_CCGR1 |= CCM_CCGR1_PIT;
+    for (n = 0U; n < PIT_CHANNELS; n++) {
+        PIT_TCTRL(n) = 0U;
+        PIT_TFLG(n) = 1U;
+    }
+    PIT_MCR = (1UL << 1);
+    for (n = 0U; n < (IRQ_COUNT / 32U); n++) {
+        NVIC_ICER(n) = 0xFFFFFFFFUL;
+        NVIC_ICPR(n) = 0xFFFFFFFFUL;
+    }
     /* code and read-only data to ITCM, data to DTCM, bss cleared: word loops through volatile
        pointers, so that the compiler does not call memcpy (which is not in ITCM yet) */
     {
