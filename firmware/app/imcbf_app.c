@@ -40,9 +40,9 @@ void imcbf_app_default_config(imcbf_app_config_t *cfg, imcbf_app_rx_protocol_t p
             cfg->output_decimation = 1U;
         }
         cfg->ins_mode_mask = 0x04U;
-        cfg->origin_lla[0] = 0.0;
-        cfg->origin_lla[1] = 0.0;
-        cfg->origin_lla[2] = 0.0;
+        cfg->origin_lla[0] = IMCBF_APP_ORIGIN_UNSET;
+        cfg->origin_lla[1] = IMCBF_APP_ORIGIN_UNSET;
+        cfg->origin_lla[2] = IMCBF_APP_ORIGIN_UNSET;
     }
 }
 
@@ -57,34 +57,110 @@ static uint32_t finite_d(double v)
     return ((v >= -1.0e300) && (v <= 1.0e300)) ? 1U : 0U;
 }
 
+/** The first invalid field of the receiver protocol and channel map, NULL if they are valid. */
+static const char *app_channels_problem(const imcbf_app_config_t *cfg)
+{
+    const char *field = NULL;
+    uint32_t ok = 1U;
+    uint32_t i;
+    const uint8_t sticks[4] = {cfg->ch_roll, cfg->ch_pitch, cfg->ch_throttle, cfg->ch_yaw};
+    if ((cfg->rx_protocol != IMCBF_APP_RX_SBUS) && (cfg->rx_protocol != IMCBF_APP_RX_CRSF)) {
+        field = "rx_protocol";
+    }
+    for (i = 0U; i < 4U; i++) {
+        uint32_t j;
+        ok &= (sticks[i] < IMCBF_RC_CHANNELS) ? 1U : 0U;
+        for (j = i + 1U; j < 4U; j++) {
+            ok &= (sticks[i] != sticks[j]) ? 1U : 0U;
+        }
+    }
+    if ((field == NULL) && (ok == 0U)) {
+        field = "ch_roll, ch_pitch, ch_throttle, ch_yaw (distinct, below 16)";
+    }
+    if ((field == NULL) && ((cfg->ch_arm >= IMCBF_RC_CHANNELS) || (cfg->ch_filter >= IMCBF_RC_CHANNELS))) {
+        field = "ch_arm, ch_filter (below 16)";
+    }
+    if ((field == NULL) && (cfg->switch_threshold > IMCBF_RC_VALUE_MAX)) {
+        field = "switch_threshold";
+    }
+    return field;
+}
+
+/** The first invalid field of an application configuration, NULL if it is valid. */
+static const char *app_problem(const imcbf_app_config_t *cfg)
+{
+    static const char *const rc_rate[3] = {"rates[0].rc_rate", "rates[1].rc_rate", "rates[2].rc_rate"};
+    static const char *const super_rate[3] = {"rates[0].super_rate", "rates[1].super_rate", "rates[2].super_rate"};
+    const char *field = app_channels_problem(cfg);
+    uint32_t i;
+    for (i = 0U; i < 3U; i++) {
+        if ((field == NULL) && (app_in_range(cfg->rates[i].rc_rate, IMCBF_REAL(0.01), IMCBF_REAL(2.55)) == 0U)) {
+            field = rc_rate[i];
+        }
+        if ((field == NULL) && (app_in_range(cfg->rates[i].super_rate, IMCBF_REAL(0.0), IMCBF_REAL(0.95)) == 0U)) {
+            field = super_rate[i];
+        }
+    }
+    if ((field == NULL) && ((cfg->rx_timeout_us < 1000U) || (cfg->rx_timeout_us > 10000000U))) {
+        field = "rx_timeout_us";
+    }
+    if ((field == NULL) && ((cfg->nav_stale_us < 1000U) || (cfg->nav_stale_us > 10000000U))) {
+        field = "nav_stale_us";
+    }
+    if ((field == NULL) && ((cfg->output_decimation < 1U) || (cfg->output_decimation > 16U))) {
+        field = "output_decimation";
+    }
+    if ((field == NULL) && ((cfg->ins_mode_mask & 0x0FU) == 0U)) {
+        field = "ins_mode_mask";
+    }
+    if ((field == NULL) && ((finite_d(cfg->origin_lla[0]) == 0U) || (cfg->origin_lla[0] < -89.0) || (cfg->origin_lla[0] > 89.0))) {
+        field = "origin_lla[0] (latitude, deg: not set or outside [-89, 89])";
+    }
+    if ((field == NULL) && ((finite_d(cfg->origin_lla[1]) == 0U) || (cfg->origin_lla[1] < -180.0) || (cfg->origin_lla[1] > 180.0))) {
+        field = "origin_lla[1] (longitude, deg: not set or outside [-180, 180])";
+    }
+    if ((field == NULL) &&
+        ((finite_d(cfg->origin_lla[2]) == 0U) || (cfg->origin_lla[2] < -1000.0) || (cfg->origin_lla[2] > 10000.0))) {
+        field = "origin_lla[2] (height above the WGS-84 ellipsoid, m: not set or outside [-1000, 10000])";
+    }
+    return field;
+}
+
 imcbf_error_t imcbf_app_validate_config(const imcbf_app_config_t *cfg)
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if (cfg != NULL) {
-        uint32_t ok = 1U;
-        uint32_t i;
-        const uint8_t sticks[4] = {cfg->ch_roll, cfg->ch_pitch, cfg->ch_throttle, cfg->ch_yaw};
-        ok &= ((cfg->rx_protocol == IMCBF_APP_RX_SBUS) || (cfg->rx_protocol == IMCBF_APP_RX_CRSF)) ? 1U : 0U;
-        for (i = 0U; i < 4U; i++) {
-            uint32_t j;
-            ok &= (sticks[i] < IMCBF_RC_CHANNELS) ? 1U : 0U;
-            for (j = i + 1U; j < 4U; j++) {
-                ok &= (sticks[i] != sticks[j]) ? 1U : 0U;
-            }
+        err = (app_problem(cfg) == NULL) ? IMCBF_OK : IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+    }
+    return err;
+}
+
+imcbf_error_t imcbf_app_check_config(const imcbf_app_config_t *cfg, const imcbf_config_t *filter_cfg, const char **field)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    const char *bad = "configuration";
+    if ((cfg != NULL) && (filter_cfg != NULL)) {
+        bad = app_problem(cfg);
+        err = (bad == NULL) ? IMCBF_OK : IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+        if (err == IMCBF_OK) {
+            err = imcbf_fence_validate(&filter_cfg->fence);
+            bad = (err == IMCBF_OK) ? NULL : "fence";
         }
-        ok &= ((cfg->ch_arm < IMCBF_RC_CHANNELS) && (cfg->ch_filter < IMCBF_RC_CHANNELS)) ? 1U : 0U;
-        ok &= (cfg->switch_threshold <= IMCBF_RC_VALUE_MAX) ? 1U : 0U;
-        for (i = 0U; i < 3U; i++) {
-            ok &= app_in_range(cfg->rates[i].rc_rate, IMCBF_REAL(0.01), IMCBF_REAL(2.55));
-            ok &= app_in_range(cfg->rates[i].super_rate, IMCBF_REAL(0.0), IMCBF_REAL(0.95));
+        if (err == IMCBF_OK) {
+            err = imcbf_quad_validate_model(&filter_cfg->model);
+            bad = (err == IMCBF_OK) ? NULL : "model";
         }
-        ok &= ((cfg->rx_timeout_us >= 1000U) && (cfg->rx_timeout_us <= 10000000U)) ? 1U : 0U;
-        ok &= ((cfg->nav_stale_us >= 1000U) && (cfg->nav_stale_us <= 10000000U)) ? 1U : 0U;
-        ok &= ((cfg->output_decimation >= 1U) && (cfg->output_decimation <= 16U)) ? 1U : 0U;
-        ok &= ((cfg->ins_mode_mask & 0x0FU) != 0U) ? 1U : 0U;
-        ok &= finite_d(cfg->origin_lla[0]) & finite_d(cfg->origin_lla[1]) & finite_d(cfg->origin_lla[2]);
-        ok &= ((cfg->origin_lla[0] >= -89.0) && (cfg->origin_lla[0] <= 89.0)) ? 1U : 0U;
-        err = (ok != 0U) ? IMCBF_OK : IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+        if (err == IMCBF_OK) {
+            err = imcbf_validate_settings(&filter_cfg->settings);
+            bad = (err == IMCBF_OK) ? NULL : "settings";
+        }
+        if (err == IMCBF_OK) {
+            err = imcbf_validate_config(filter_cfg);
+            bad = (err == IMCBF_OK) ? NULL : "filter (backup controller or the combination)";
+        }
+    }
+    if (field != NULL) {
+        *field = bad;
     }
     return err;
 }
@@ -385,6 +461,39 @@ imcbf_error_t imcbf_app_init(imcbf_app_t *app, const imcbf_app_config_t *cfg, co
     return err;
 }
 
+imcbf_error_t imcbf_app_init_prearm_failure(imcbf_app_t *app, const imcbf_app_config_t *cfg, const imcbf_app_io_t *io,
+                                            const char *field, imcbf_error_t reason)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if ((app != NULL) && (cfg != NULL)) {
+        (void)memset(app, 0, sizeof(*app));
+        if (app_channels_problem(cfg) == NULL) {
+            imcbf_app_default_config(&app->cfg, cfg->rx_protocol);
+            app->cfg.ch_roll = cfg->ch_roll;
+            app->cfg.ch_pitch = cfg->ch_pitch;
+            app->cfg.ch_throttle = cfg->ch_throttle;
+            app->cfg.ch_yaw = cfg->ch_yaw;
+            app->cfg.ch_arm = cfg->ch_arm;
+            app->cfg.ch_filter = cfg->ch_filter;
+            app->cfg.switch_threshold = cfg->switch_threshold;
+        } else {
+            imcbf_app_default_config(&app->cfg, IMCBF_APP_RX_SBUS);
+        }
+        if (io != NULL) {
+            app->io = *io;
+        }
+        app->prearm_failure = 1U;
+        app->error_field = (field != NULL) ? field : "configuration";
+        app->error_reason = reason;
+        imcbf_sbus_decoder_init(&app->sbus);
+        imcbf_crsf_decoder_init(&app->crsf);
+        imcbf_vn_decoder_init(&app->vn);
+        app->magic = APP_MAGIC;
+        err = IMCBF_OK;
+    }
+    return err;
+}
+
 imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_t len, uint32_t now_us)
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
@@ -409,7 +518,12 @@ imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_
             } else {
                 /* after a byte error: the rest of the SBUS frame is dropped up to the idle gap */
             }
-            if (ready != 0U) {
+            if ((ready != 0U) && (app->prearm_failure != 0U)) {
+                /* pre-arm failure: the frame passes at once with the arm channel disarmed */
+                f.channels[app->cfg.ch_arm] = (uint16_t)IMCBF_APP_DISARMED_VALUE;
+                app->count.rx_frames++;
+                send_frame(app, &f);
+            } else if (ready != 0U) {
                 app->rx_have = 1U;
                 app->rx_time_us = now_us;
                 app->count.rx_frames++;
@@ -464,7 +578,9 @@ imcbf_error_t imcbf_app_nav_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32
     if ((app != NULL) && (bytes != NULL)) {
         err = IMCBF_ERR_NOT_INITIALISED;
     }
-    if ((app_ready(app) != 0U) && (bytes != NULL)) {
+    if ((app_ready(app) != 0U) && (bytes != NULL) && (app->prearm_failure != 0U)) {
+        err = IMCBF_OK; /* pre-arm failure: no filter, navigation ignored */
+    } else if ((app_ready(app) != 0U) && (bytes != NULL)) {
         uint32_t i;
         for (i = 0U; i < len; i++) {
             imcbf_vn_common_t pkt;
@@ -493,7 +609,16 @@ imcbf_error_t imcbf_app_poll(imcbf_app_t *app, uint32_t now_us)
     if (app != NULL) {
         err = IMCBF_ERR_NOT_INITIALISED;
     }
-    if (app_ready(app) != 0U) {
+    if ((app_ready(app) != 0U) && (app->prearm_failure != 0U)) {
+        if ((app->error_reported == 0U) || ((now_us - app->error_time_us) >= IMCBF_APP_ERROR_PERIOD_US)) {
+            app->error_reported = 1U;
+            app->error_time_us = now_us;
+            if (app->io.error != NULL) {
+                app->io.error(app->io.ctx, app->error_field, app->error_reason);
+            }
+        }
+        err = IMCBF_OK;
+    } else if (app_ready(app) != 0U) {
         const uint32_t period_us = app->period_us;
         if (nav_stale(app, now_us) != 0U) {
             if (app->stepped == 0U) {

@@ -52,6 +52,14 @@ extern "C" {
 #define IMCBF_APP_MAX_FRAME (26U)
 /** @brief Default navigation-stale timeout, us: one 2.5 ms period of the VN-200 at 400 Hz and a margin. */
 #define IMCBF_APP_NAV_STALE_DEFAULT_US (3000U)
+/** @brief Value of an origin coordinate that is not set (imcbf_app_default_config): the
+ *         configuration is then invalid, so that an image cannot run about a built-in site. */
+#define IMCBF_APP_ORIGIN_UNSET (1.0e6)
+/** @brief Arm channel value sent to the flight controller in the pre-arm failure state (the
+ *         lowest stick value, below any switch threshold). */
+#define IMCBF_APP_DISARMED_VALUE (172U)
+/** @brief Period of the configuration error report in the pre-arm failure state, us. */
+#define IMCBF_APP_ERROR_PERIOD_US (1000000U)
 /** @brief Steps the app runs at most in one imcbf_app_poll() while navigation is stale. */
 #define IMCBF_APP_MAX_CATCHUP (8U)
 
@@ -84,7 +92,10 @@ typedef struct {
                                      Default 2 for SBUS (a frame takes 3 ms on the wire), 1 for CRSF. */
     uint8_t ins_mode_mask;   /**< Bit m set: VectorNav INS mode m (status bits 0..1) accepted.
                                   Default 0x04: mode 2 (tracking) only. */
-    double origin_lla[3];    /**< Origin of W: latitude deg, longitude deg, altitude m. Default 0, 0, 0. */
+    double origin_lla[3];    /**< Origin of W: latitude deg in [-89, 89], longitude deg in [-180, 180], altitude m
+                                  above the WGS-84 ellipsoid (what the VN-200 reports in its LLA position; not
+                                  above sea level), in [-1000, 10000]. Default IMCBF_APP_ORIGIN_UNSET: not set,
+                                  the configuration is invalid until the site is given. */
 } imcbf_app_config_t;
 
 /** @brief Telemetry flag: armed (switch or latched). */
@@ -148,12 +159,22 @@ typedef void (*imcbf_app_telemetry_fn)(void *ctx, const imcbf_app_telemetry_t *t
  */
 typedef uint32_t (*imcbf_app_counter_fn)(void);
 
+/**
+ * @brief Configuration error report of the pre-arm failure state (imcbf_app_init_prearm_failure),
+ *        once every IMCBF_APP_ERROR_PERIOD_US.
+ * @param ctx the wrapper's context.
+ * @param field the configuration field found invalid (a string constant, e.g. "origin_lla[0]").
+ * @param reason the error of the validation (imcbf_error_message gives its text).
+ */
+typedef void (*imcbf_app_error_fn)(void *ctx, const char *field, imcbf_error_t reason);
+
 /** @brief The wrapper's callbacks (any may be NULL). */
 typedef struct {
     imcbf_app_frame_fn frame;         /**< Frame to the flight controller. */
     imcbf_app_telemetry_fn telemetry; /**< Telemetry after every step. */
     imcbf_app_counter_fn counter;     /**< Step timing counter. */
-    void *ctx;                        /**< Passed to frame and telemetry. */
+    void *ctx;                        /**< Passed to frame, telemetry and error. */
+    imcbf_app_error_fn error;         /**< Configuration error report (pre-arm failure state). */
 } imcbf_app_io_t;
 
 /** @brief Application state (caller-allocated; members private). */
@@ -181,6 +202,11 @@ typedef struct {
     uint32_t stepped;             /**< Private: 1 after the first step. */
     uint32_t steps;               /**< Private: steps run. */
     uint32_t period_us;           /**< Private: control period of the filter, us. */
+    uint32_t prearm_failure;      /**< Private: 1 in the pre-arm failure state. */
+    const char *error_field;      /**< Private: the invalid field reported in that state. */
+    imcbf_error_t error_reason;   /**< Private: its validation error. */
+    uint32_t error_time_us;       /**< Private: time of the last report. */
+    uint32_t error_reported;      /**< Private: 1 after the first report. */
     uint32_t magic;               /**< Private: set by init. */
 } imcbf_app_t;
 
@@ -193,11 +219,43 @@ void imcbf_app_default_config(imcbf_app_config_t *cfg, imcbf_app_rx_protocol_t p
 
 /**
  * @brief Check a configuration: known protocol, channel indices below 16 and distinct for the
- *        four sticks, rates in range, timeouts in 1 ms..10 s, decimation 1..16, finite origin.
+ *        four sticks, rates in range, timeouts in 1 ms..10 s, decimation 1..16, the origin set
+ *        and in range.
  * @param[in] cfg configuration.
  * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_ARGUMENT_OUT_OF_RANGE.
  */
 imcbf_error_t imcbf_app_validate_config(const imcbf_app_config_t *cfg);
+
+/**
+ * @brief The whole configuration of an image, checked in one place: the application
+ *        configuration field by field, then the filter's fence (imcbf_fence_validate), model
+ *        (imcbf_quad_validate_model), settings (imcbf_validate_settings) and the rest
+ *        (imcbf_validate_config).
+ * @param[in] cfg application configuration.
+ * @param[in] filter_cfg filter configuration.
+ * @param[out] field the first invalid field ("origin_lla[0]", "fence", ...), NULL when valid;
+ *             may be NULL.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE (application field)
+ *         or the library's validation error.
+ */
+imcbf_error_t imcbf_app_check_config(const imcbf_app_config_t *cfg, const imcbf_config_t *filter_cfg, const char **field);
+
+/**
+ * @brief Start the pre-arm failure state after an invalid configuration (as ArduPilot's
+ *        pre-arm checks): every receiver frame is forwarded at once with the arm channel set to
+ *        IMCBF_APP_DISARMED_VALUE (the rest of the frame unchanged), no filter step runs,
+ *        navigation bytes are ignored, and imcbf_app_poll() reports field and reason through
+ *        io->error every IMCBF_APP_ERROR_PERIOD_US. The receiver protocol and channel map of cfg
+ *        are used when they are valid, the defaults otherwise.
+ * @param[out] app instance.
+ * @param[in] cfg the (invalid) application configuration.
+ * @param[in] io callbacks (copied); may be NULL.
+ * @param[in] field the invalid field (from imcbf_app_check_config), kept; NULL gives "configuration".
+ * @param[in] reason its validation error.
+ * @return IMCBF_OK or IMCBF_ERR_NULL_POINTER.
+ */
+imcbf_error_t imcbf_app_init_prearm_failure(imcbf_app_t *app, const imcbf_app_config_t *cfg, const imcbf_app_io_t *io,
+                                            const char *field, imcbf_error_t reason);
 
 /**
  * @brief Initialise the app and its filter.

@@ -175,6 +175,7 @@ int32_t fw_replay_run(fw_read_fn rd, void *rctx, fw_write_fn wr, void *wctx, imc
         io.telemetry = on_telemetry;
         io.counter = counter;
         io.ctx = &o;
+        io.error = NULL;
         fw_replay_config(origin, &acfg, &fcfg);
         if (imcbf_app_init(app, &acfg, &fcfg, plan, IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS), &io) !=
             IMCBF_OK) {

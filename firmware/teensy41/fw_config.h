@@ -1,11 +1,15 @@
 /**
  * @file fw_config.h
- * @brief Compile-time configuration of the Teensy 4.1 image (override with -D, e.g. through
- *        CMAKE_C_FLAGS, or edit here). Everything else is the documented default of
- *        imcbf_app_default_config() and imcbf_default_config().
+ * @brief Compile-time configuration of the Teensy 4.1 image, all in this one file (override
+ *        with -D, e.g. through CMAKE_C_FLAGS, or edit here): receiver protocol, baud rates, the
+ *        site (origin with its altitude datum, fence). Everything else is the documented default
+ *        of imcbf_app_default_config() and imcbf_default_config(). The whole configuration is
+ *        validated at boot (imcbf_app_check_config); an invalid one is a pre-arm failure.
  */
 #ifndef FW_CONFIG_H
 #define FW_CONFIG_H
+
+#include "imcbf_app.h"
 
 /** Receiver protocol: 0 SBUS (100000 baud 8E2 inverted), 1 CRSF (420000 baud 8N1). */
 #ifndef FW_RX_PROTOCOL
@@ -19,25 +23,37 @@
 #ifndef FW_TEL_BAUD
 #define FW_TEL_BAUD 921600U
 #endif
-/** Origin of the world frame (the fence is relative to it): latitude deg, longitude deg, altitude m. */
+/**
+ * Site: the origin of the world frame W (North-West-Up about it) and the fence in W. There is no
+ * built-in site: an image built without FW_ORIGIN_* boots into the pre-arm failure state (the arm
+ * channel is forwarded as disarmed and telemetry names the missing field every second).
+ * FW_ORIGIN_ALT_M is the height above the WGS-84 ellipsoid (what the VN-200 reports in its LLA
+ * position), not the height above sea level: they differ by the geoid undulation (tens of metres).
+ */
 #ifndef FW_ORIGIN_LAT_DEG
-#define FW_ORIGIN_LAT_DEG 47.3977
+#define FW_ORIGIN_LAT_DEG IMCBF_APP_ORIGIN_UNSET
 #endif
 #ifndef FW_ORIGIN_LON_DEG
-#define FW_ORIGIN_LON_DEG 8.5456
+#define FW_ORIGIN_LON_DEG IMCBF_APP_ORIGIN_UNSET
 #endif
 #ifndef FW_ORIGIN_ALT_M
-#define FW_ORIGIN_ALT_M 400.0
+#define FW_ORIGIN_ALT_M IMCBF_APP_ORIGIN_UNSET
 #endif
-/** Fence box in the world frame (North-West-Up), m: x, y from -/+ FW_FENCE_HALF_XY, z from FW_FENCE_FLOOR to FW_FENCE_CEILING. */
-#ifndef FW_FENCE_HALF_XY
-#define FW_FENCE_HALF_XY 50.0
+/** Fence in W, m (the library's fence types): a box from FW_FENCE_BOX_LO to FW_FENCE_BOX_HI
+ *  ({x, y, z}), FW_FENCE_HALFSPACE_COUNT more half-spaces FW_FENCE_HALFSPACES ({{nx, ny, nz, b}, ...}:
+ *  outward unit normal, the face at n . p = b) and FW_FENCE_CYLINDER_COUNT keep-out cylinders
+ *  FW_FENCE_CYLINDERS ({{cx, cy, r}, ...}). Checked at boot by imcbf_app_check_config. */
+#ifndef FW_FENCE_BOX_LO
+#define FW_FENCE_BOX_LO {-50.0, -50.0, 0.5}
 #endif
-#ifndef FW_FENCE_FLOOR
-#define FW_FENCE_FLOOR 0.5
+#ifndef FW_FENCE_BOX_HI
+#define FW_FENCE_BOX_HI {50.0, 50.0, 100.0}
 #endif
-#ifndef FW_FENCE_CEILING
-#define FW_FENCE_CEILING 100.0
+#ifndef FW_FENCE_HALFSPACE_COUNT
+#define FW_FENCE_HALFSPACE_COUNT 0
+#endif
+#ifndef FW_FENCE_CYLINDER_COUNT
+#define FW_FENCE_CYLINDER_COUNT 0
 #endif
 
 #endif

@@ -5,6 +5,7 @@
  */
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "clock.h"
 #include "fw_config.h"
@@ -31,31 +32,89 @@ static void telemetry(void *ctx, const imcbf_app_telemetry_t *tel)
     (void)lpuart_write(FW_UART_TEL, (const uint8_t *)line, n);
 }
 
-static int32_t setup(void)
+/** The configuration error line of the pre-arm failure state: "E config <field>: <reason>". */
+static void config_error(void *ctx, const char *field, imcbf_error_t reason)
+{
+    static const char head[] = "E config ";
+    static const char sep[] = ": ";
+    static const char end[] = "\r\n";
+    const char *why = imcbf_error_message(reason);
+    (void)ctx;
+    (void)lpuart_write(FW_UART_TEL, (const uint8_t *)head, (uint32_t)(sizeof(head) - 1U));
+    (void)lpuart_write(FW_UART_TEL, (const uint8_t *)field, (uint32_t)strlen(field));
+    (void)lpuart_write(FW_UART_TEL, (const uint8_t *)sep, (uint32_t)(sizeof(sep) - 1U));
+    (void)lpuart_write(FW_UART_TEL, (const uint8_t *)why, (uint32_t)strlen(why));
+    (void)lpuart_write(FW_UART_TEL, (const uint8_t *)end, (uint32_t)(sizeof(end) - 1U));
+}
+
+/** The site of fw_config.h into the configurations (checked afterwards, not here). */
+static void site(imcbf_app_config_t *acfg, imcbf_config_t *fcfg)
+{
+    const double lo_d[3] = FW_FENCE_BOX_LO;
+    const double hi_d[3] = FW_FENCE_BOX_HI;
+    imcbf_real_t lo[3];
+    imcbf_real_t hi[3];
+    uint32_t i;
+    acfg->origin_lla[0] = FW_ORIGIN_LAT_DEG;
+    acfg->origin_lla[1] = FW_ORIGIN_LON_DEG;
+    acfg->origin_lla[2] = FW_ORIGIN_ALT_M;
+    for (i = 0U; i < 3U; i++) {
+        lo[i] = (imcbf_real_t)lo_d[i];
+        hi[i] = (imcbf_real_t)hi_d[i];
+    }
+    /* an inverted box is left to the check: the fence then stays invalid */
+    if (imcbf_fence_set_box(&fcfg->fence, lo, hi) != IMCBF_OK) {
+        fcfg->fence.n_halfspaces = 0U;
+    }
+#if FW_FENCE_HALFSPACE_COUNT > 0
+    {
+        static const double hs[FW_FENCE_HALFSPACE_COUNT][4] = FW_FENCE_HALFSPACES;
+        for (i = 0U; (i < (uint32_t)FW_FENCE_HALFSPACE_COUNT) && (fcfg->fence.n_halfspaces < IMCBF_MAX_HALFSPACES); i++) {
+            imcbf_halfspace_t *h = &fcfg->fence.halfspaces[fcfg->fence.n_halfspaces];
+            h->normal[0] = (imcbf_real_t)hs[i][0];
+            h->normal[1] = (imcbf_real_t)hs[i][1];
+            h->normal[2] = (imcbf_real_t)hs[i][2];
+            h->offset = (imcbf_real_t)hs[i][3];
+            fcfg->fence.n_halfspaces++;
+        }
+    }
+#endif
+#if FW_FENCE_CYLINDER_COUNT > 0
+    {
+        static const double cy[FW_FENCE_CYLINDER_COUNT][3] = FW_FENCE_CYLINDERS;
+        for (i = 0U; i < (uint32_t)FW_FENCE_CYLINDER_COUNT; i++) {
+            const imcbf_real_t c[2] = {(imcbf_real_t)cy[i][0], (imcbf_real_t)cy[i][1]};
+            if (imcbf_fence_add_cylinder(&fcfg->fence, c, (imcbf_real_t)cy[i][2]) != IMCBF_OK) {
+                fcfg->fence.n_halfspaces = 0U; /* too many or a bad radius: invalid, reported */
+            }
+        }
+    }
+#endif
+}
+
+static void setup(void)
 {
     imcbf_app_config_t acfg;
     imcbf_config_t fcfg;
-    const imcbf_real_t lo[3] = {-(imcbf_real_t)FW_FENCE_HALF_XY, -(imcbf_real_t)FW_FENCE_HALF_XY,
-                                (imcbf_real_t)FW_FENCE_FLOOR};
-    const imcbf_real_t hi[3] = {(imcbf_real_t)FW_FENCE_HALF_XY, (imcbf_real_t)FW_FENCE_HALF_XY,
-                                (imcbf_real_t)FW_FENCE_CEILING};
     imcbf_app_io_t io;
-    int32_t rc = 0;
+    const char *field = NULL;
+    imcbf_error_t err;
     imcbf_app_default_config(&acfg, (FW_RX_PROTOCOL == 1) ? IMCBF_APP_RX_CRSF : IMCBF_APP_RX_SBUS);
-    acfg.origin_lla[0] = FW_ORIGIN_LAT_DEG;
-    acfg.origin_lla[1] = FW_ORIGIN_LON_DEG;
-    acfg.origin_lla[2] = FW_ORIGIN_ALT_M;
     imcbf_default_config(&fcfg);
-    if (imcbf_fence_set_box(&fcfg.fence, lo, hi) != IMCBF_OK) {
-        rc = -1;
-    }
+    site(&acfg, &fcfg);
     io.frame = to_flight_controller;
     io.telemetry = telemetry;
     io.counter = clock_cycles;
     io.ctx = NULL;
-    if ((rc == 0) && (imcbf_app_init(&app, &acfg, &fcfg, plan, IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS),
-                                     &io) != IMCBF_OK)) {
-        rc = -1;
+    io.error = config_error;
+    err = imcbf_app_check_config(&acfg, &fcfg, &field);
+    if (err == IMCBF_OK) {
+        err = imcbf_app_init(&app, &acfg, &fcfg, plan, IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS), &io);
+        field = "filter initialisation";
+    }
+    if (err != IMCBF_OK) {
+        /* pre-arm failure: frames pass with the arm channel disarmed, the field is reported */
+        (void)imcbf_app_init_prearm_failure(&app, &acfg, &io, field, err);
     }
     if (FW_RX_PROTOCOL == 1) {
         lpuart_init(FW_UART_RX, 420000U, 0U, 0U);
@@ -64,19 +123,18 @@ static int32_t setup(void)
     }
     lpuart_init(FW_UART_NAV, FW_NAV_BAUD, 0U, 0U);
     lpuart_init(FW_UART_TEL, FW_TEL_BAUD, 0U, 0U);
-    return rc;
 }
 
 int main(void)
 {
     const int32_t clock_rc = clock_init_600mhz();
     clock_dwt_init();
-    if ((clock_rc != 0) || (setup() != 0)) {
-        /* no 600 MHz clock (no time base) or an invalid compile-time configuration: send nothing
-           (the flight controller fails safe) */
+    if (clock_rc != 0) {
+        /* no 600 MHz clock, so no time base: send nothing (the flight controller fails safe) */
         for (;;) {
         }
     }
+    setup();
     (void)watchdog_start();
     for (;;) {
         watchdog_refresh();

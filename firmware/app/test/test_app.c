@@ -49,13 +49,22 @@ static uint32_t counter(void)
     return fake_counter;
 }
 
+/** The defaults with a site: the origin is never built in (imcbf_app_default_config leaves it unset). */
+static void site_config(imcbf_app_config_t *c, imcbf_app_rx_protocol_t proto)
+{
+    imcbf_app_default_config(c, proto);
+    c->origin_lla[0] = 0.0;
+    c->origin_lla[1] = 0.0;
+    c->origin_lla[2] = 0.0;
+}
+
 static void setup_app(imcbf_app_rx_protocol_t proto, uint32_t decimation)
 {
     memset(&cap, 0, sizeof cap);
-    imcbf_app_default_config(&acfg, proto);
+    site_config(&acfg, proto);
     acfg.output_decimation = decimation;
     imcbf_default_config(&fcfg);
-    const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap};
+    const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap, NULL};
     assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
 }
 
@@ -152,10 +161,13 @@ static void test_config(void **state)
 {
     (void)state;
     imcbf_app_config_t c;
+    /* no built-in site: the defaults are invalid until the origin is given */
     imcbf_app_default_config(&c, IMCBF_APP_RX_SBUS);
+    assert_int_equal(imcbf_app_validate_config(&c), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    site_config(&c, IMCBF_APP_RX_SBUS);
     assert_int_equal(imcbf_app_validate_config(&c), IMCBF_OK);
     assert_int_equal(c.output_decimation, 2U);
-    imcbf_app_default_config(&c, IMCBF_APP_RX_CRSF);
+    site_config(&c, IMCBF_APP_RX_CRSF);
     assert_int_equal(c.output_decimation, 1U);
     assert_int_equal(imcbf_app_validate_config(&c), IMCBF_OK);
     imcbf_app_default_config(NULL, IMCBF_APP_RX_SBUS);
@@ -164,7 +176,7 @@ static void test_config(void **state)
         {"protocol", NULL}, {"dup", NULL}, {"ch16", NULL}, {"super", NULL}, {"rate", NULL},
         {"dec0", NULL}, {"dec17", NULL}, {"rx_to", NULL}, {"nav_to", NULL}, {"origin", NULL}, {"ins", NULL}};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-        imcbf_app_default_config(&c, IMCBF_APP_RX_SBUS);
+        site_config(&c, IMCBF_APP_RX_SBUS);
         switch (i) {
         case 0: c.rx_protocol = (imcbf_app_rx_protocol_t)7; break;
         case 1: c.ch_yaw = c.ch_roll; break;
@@ -181,7 +193,7 @@ static void test_config(void **state)
         assert_int_equal(imcbf_app_validate_config(&c), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
     }
     /* init: bad arguments, and an app that was never initialised refuses bytes and polls */
-    imcbf_app_default_config(&c, IMCBF_APP_RX_SBUS);
+    site_config(&c, IMCBF_APP_RX_SBUS);
     imcbf_default_config(&fcfg);
     static imcbf_app_t fresh;
     memset(&fresh, 0, sizeof fresh);
@@ -208,12 +220,139 @@ static void test_config(void **state)
     assert_int_equal(k.stale_steps, 0U);
 }
 
+/* ------------------------------------------------------------------ pre-arm failure */
+
+static const char *err_field;
+static imcbf_error_t err_reason;
+static uint32_t err_reports;
+
+static void on_error(void *ctx, const char *field, imcbf_error_t reason)
+{
+    (void)ctx;
+    err_field = field;
+    err_reason = reason;
+    err_reports++;
+}
+
+/** The whole configuration is checked in one place and names the first invalid field. */
+static void test_check_config(void **state)
+{
+    (void)state;
+    imcbf_app_config_t c;
+    imcbf_config_t f;
+    const char *field = "unchanged";
+    imcbf_default_config(&f);
+    imcbf_app_default_config(&c, IMCBF_APP_RX_SBUS);
+    assert_int_equal(imcbf_app_check_config(&c, &f, &field), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_non_null(strstr(field, "origin_lla[0]"));
+    c.origin_lla[0] = 47.0;
+    c.origin_lla[1] = 8.5;
+    assert_int_equal(imcbf_app_check_config(&c, &f, &field), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_non_null(strstr(field, "origin_lla[2]"));
+    assert_non_null(strstr(field, "WGS-84 ellipsoid"));
+    c.origin_lla[2] = 450.0;
+    assert_int_equal(imcbf_app_check_config(&c, &f, &field), IMCBF_OK);
+    assert_null(field);
+    c.origin_lla[1] = 181.0;
+    assert_int_equal(imcbf_app_check_config(&c, &f, &field), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_non_null(strstr(field, "origin_lla[1]"));
+    c.origin_lla[1] = 8.5;
+    c.rates[2].super_rate = (imcbf_real_t)0.99;
+    assert_int_equal(imcbf_app_check_config(&c, &f, &field), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_string_equal(field, "rates[2].super_rate");
+    c.rates[2].super_rate = (imcbf_real_t)0.7;
+    /* the library's validation: a fence whose box is inverted, a model with a bad gravity */
+    const imcbf_real_t lo[3] = {-10, -10, 0.5}, hi[3] = {10, 10, 30};
+    assert_int_equal(imcbf_fence_set_box(&f.fence, lo, hi), IMCBF_OK);
+    f.fence.halfspaces[0].offset = (imcbf_real_t)NAN;
+    assert_int_not_equal(imcbf_app_check_config(&c, &f, &field), IMCBF_OK);
+    assert_string_equal(field, "fence");
+    imcbf_default_config(&f);
+    f.model.gravity = (imcbf_real_t)-1.0;
+    assert_int_not_equal(imcbf_app_check_config(&c, &f, &field), IMCBF_OK);
+    assert_string_equal(field, "model");
+    imcbf_default_config(&f);
+    f.settings.steps = 0;
+    assert_int_not_equal(imcbf_app_check_config(&c, &f, &field), IMCBF_OK);
+    assert_string_equal(field, "settings");
+    assert_int_equal(imcbf_app_check_config(NULL, &f, &field), IMCBF_ERR_NULL_POINTER);
+}
+
+/** An invalid configuration is a pre-arm failure: frames pass with the arm channel disarmed, no
+ *  filter step runs, the invalid field is reported every second. */
+static void test_prearm_failure(void **state)
+{
+    (void)state;
+    for (int proto = 0; proto < 2; proto++) {
+        imcbf_app_config_t c;
+        imcbf_rc_frame_t f, out;
+        imcbf_quad_state_t x;
+        const char *field = NULL;
+        memset(&cap, 0, sizeof cap);
+        err_reports = 0;
+        imcbf_default_config(&fcfg);
+        imcbf_app_default_config(&c, proto == 0 ? IMCBF_APP_RX_SBUS : IMCBF_APP_RX_CRSF); /* no origin */
+        c.ch_arm = 6;
+        const imcbf_error_t e = imcbf_app_check_config(&c, &fcfg, &field);
+        assert_int_not_equal(e, IMCBF_OK);
+        assert_int_not_equal(imcbf_app_init(&app, &c, &fcfg, plan, TEST_PLAN_LEN, NULL), IMCBF_OK);
+        const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap, on_error};
+        assert_int_equal(imcbf_app_init_prearm_failure(&app, &c, &io, field, e), IMCBF_OK);
+        site_config(&acfg, c.rx_protocol); /* for the encoding helpers */
+        sticks(&f, 0.5, 0.1, 0.0, 0.0, 1, 1);
+        f.channels[6] = 1811; /* armed on the configured arm channel */
+        send_rx(&f, 1000);
+        assert_int_equal(cap.frames, 1U);
+        if (proto == 0) {
+            decode_last(&out);
+        } else {
+            imcbf_crsf_decoder_t d;
+            uint32_t got = 0;
+            imcbf_crsf_decoder_init(&d);
+            for (uint32_t i = 0; i < cap.last_len; i++) {
+                uint32_t r = 0;
+                (void)imcbf_crsf_push(&d, cap.last[i], &out, &r);
+                got += r;
+            }
+            assert_int_equal(got, 1U);
+        }
+        for (int ch = 0; ch < 16; ch++) assert_int_equal(out.channels[ch], ch == 6 ? IMCBF_APP_DISARMED_VALUE : f.channels[ch]);
+        /* navigation does not step a filter */
+        hover_state(&x);
+        send_nav(&x, 2000);
+        assert_int_equal(cap.tels, 0U);
+        /* the report: at once, then once a second */
+        for (uint32_t t = 3000; t <= 2003000; t += 1000) assert_int_equal(imcbf_app_poll(&app, t), IMCBF_OK);
+        assert_int_equal(err_reports, 3U);
+        assert_non_null(strstr(err_field, "origin_lla[0]"));
+        assert_int_equal(err_reason, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+        assert_int_equal(cap.tels, 0U);
+    }
+    /* an invalid channel map: the defaults are used (arm on channel 5 = index 4) */
+    imcbf_app_config_t c;
+    imcbf_rc_frame_t f, out;
+    memset(&cap, 0, sizeof cap);
+    site_config(&c, IMCBF_APP_RX_SBUS);
+    c.ch_yaw = c.ch_roll;
+    assert_int_equal(imcbf_app_init_prearm_failure(&app, &c, NULL, NULL, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE), IMCBF_OK);
+    assert_int_equal(imcbf_app_poll(&app, 0), IMCBF_OK); /* no callbacks: nothing to report to */
+    const imcbf_app_io_t io = {on_frame, NULL, NULL, &cap, NULL};
+    assert_int_equal(imcbf_app_init_prearm_failure(&app, &c, &io, NULL, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE), IMCBF_OK);
+    site_config(&acfg, IMCBF_APP_RX_SBUS);
+    sticks(&f, 0.5, 0.0, 0.0, 0.0, 1, 1);
+    send_rx(&f, 1000);
+    decode_last(&out);
+    assert_int_equal(out.channels[4], IMCBF_APP_DISARMED_VALUE);
+    assert_int_equal(out.channels[5], f.channels[5]);
+    assert_int_equal(imcbf_app_init_prearm_failure(NULL, &c, &io, NULL, IMCBF_OK), IMCBF_ERR_NULL_POINTER);
+}
+
 /* ------------------------------------------------------------------ rate curve */
 
 static void test_rate_curve(void **state)
 {
     (void)state;
-    imcbf_app_default_config(&acfg, IMCBF_APP_RX_SBUS);
+    site_config(&acfg, IMCBF_APP_RX_SBUS);
     imcbf_rc_frame_t f;
     imcbf_quad_input_t u;
     memset(&f, 0, sizeof f);
@@ -270,7 +409,7 @@ static void test_rate_curve(void **state)
 static void test_nav_frames(void **state)
 {
     (void)state;
-    imcbf_app_default_config(&acfg, IMCBF_APP_RX_SBUS);
+    site_config(&acfg, IMCBF_APP_RX_SBUS);
     acfg.origin_lla[0] = 47.0;
     acfg.origin_lla[1] = 8.0;
     acfg.origin_lla[2] = 400.0;
@@ -763,6 +902,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_config),
+        cmocka_unit_test(test_check_config),
+        cmocka_unit_test(test_prearm_failure),
         cmocka_unit_test(test_rate_curve),
         cmocka_unit_test(test_nav_frames),
         cmocka_unit_test(test_row_passthrough),
