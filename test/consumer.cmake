@@ -28,4 +28,4 @@ add_test(NAME consumer_arm_m7
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_arm_work
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_arm_consumer_test.cmake)
 set_tests_properties(consumer_arm_m7 PROPERTIES LABELS packaging TIMEOUT 900
-  SKIP_REGULAR_EXPRESSION "arm consumer test: SKIPPED")
+  SKIP_REGULAR_EXPRESSION "consumer_arm_m7: SKIPPED")

@@ -2,6 +2,7 @@
 # imcbf_require_qemu(<test>) stops the calling script when qemu-system-arm (${QEMU}) or the image
 # (${ELF}) is missing: outside CI the test is skipped with a message saying how to get it (the
 # message matches the tests' SKIP_REGULAR_EXPRESSION); under CI=true a missing tool or image fails.
+include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/skip_or_fail.cmake)
 macro(imcbf_require_qemu test)
   set(_imcbf_missing "")
   if(NOT QEMU OR NOT EXISTS "${QEMU}")
@@ -10,10 +11,6 @@ macro(imcbf_require_qemu test)
     set(_imcbf_missing "${ELF} not found; build it with: cmake --preset qemu-m7 && cmake --build --preset qemu-m7")
   endif()
   if(NOT _imcbf_missing STREQUAL "")
-    if("$ENV{CI}" STREQUAL "true")
-      message(FATAL_ERROR "${test}: ${_imcbf_missing} (CI=true: a missing tool or image fails the test)")
-    endif()
-    message("${test}: SKIPPED: ${_imcbf_missing}")
-    return()
+    imcbf_skip_or_fail(${test} "${_imcbf_missing}")
   endif()
 endmacro()

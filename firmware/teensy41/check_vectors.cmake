@@ -4,6 +4,7 @@
 # Without the image (built by `cmake --preset teensy41 && cmake --build --preset teensy41`) or
 # objcopy the test is skipped with a message, except under CI=true, where it fails.
 cmake_minimum_required(VERSION 3.25)
+include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/skip_or_fail.cmake)
 set(missing "")
 if(NOT OBJCOPY OR NOT EXISTS "${OBJCOPY}")
   set(missing "arm-none-eabi-objcopy not found (Debian: binutils-arm-none-eabi)")
@@ -11,11 +12,7 @@ elseif(NOT EXISTS "${ELF}")
   set(missing "${ELF} not found; build it with: cmake --preset teensy41 && cmake --build --preset teensy41")
 endif()
 if(NOT missing STREQUAL "")
-  if("$ENV{CI}" STREQUAL "true")
-    message(FATAL_ERROR "teensy41_vectors: ${missing} (CI=true: a missing tool or image fails the test)")
-  endif()
-  message("teensy41_vectors: SKIPPED: ${missing}")
-  return()
+  imcbf_skip_or_fail(teensy41_vectors "${missing}")
 endif()
 # the table is the symbol `vectors` inside the output section .boot (teensy41.ld): its address
 # and size from nm, its bytes from the section image
