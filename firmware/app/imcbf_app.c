@@ -543,6 +543,8 @@ imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_
                 } else {
                     app->rx = f;
                 }
+            } else {
+                /* no frame completed by this byte */
             }
         }
         err = IMCBF_OK;
@@ -599,6 +601,8 @@ imcbf_error_t imcbf_app_nav_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32
             }
         }
         err = IMCBF_OK;
+    } else {
+        /* NULL bytes or not initialised: err says which */
     }
     return err;
 }
@@ -635,6 +639,8 @@ imcbf_error_t imcbf_app_poll(imcbf_app_t *app, uint32_t now_us)
             }
         }
         err = IMCBF_OK;
+    } else {
+        /* not initialised: err says which */
     }
     return err;
 }
