@@ -17,6 +17,14 @@ if grep -qi "warning" build/qemu-m7.log; then
   echo "qemu-m7 build printed warnings" >&2
   exit 1
 fi
+echo "=== teensy41: the Teensy 4.1 firmware image (.hex for teensy_loader_cli), warnings are errors; flash and RAM use (its vector table is checked by the ctest test teensy41_vectors)"
+cmake --preset teensy41 >/dev/null
+cmake --build --preset teensy41 -j"$jobs" 2>&1 | tee build/teensy41.log >/dev/null
+if grep -qi "warning" build/teensy41.log; then
+  echo "teensy41 build printed warnings" >&2
+  exit 1
+fi
+grep "Teensy 4.1 image:" build/teensy41.log
 for preset in default float asan; do
   echo "=== ${preset}: configure, build, ctest"
   cmake --preset "$preset" >/dev/null
@@ -37,14 +45,6 @@ if grep -qi "warning" build/arm-m7.log; then
   exit 1
 fi
 arm-none-eabi-size -t build/arm-m7/libimcbf.a | tail -n 1
-echo "=== teensy41: the Teensy 4.1 firmware image (.hex for teensy_loader_cli), warnings are errors; flash and RAM use"
-cmake --preset teensy41 >/dev/null
-cmake --build --preset teensy41 -j"$jobs" 2>&1 | tee build/teensy41.log >/dev/null
-if grep -qi "warning" build/teensy41.log; then
-  echo "teensy41 build printed warnings" >&2
-  exit 1
-fi
-grep "Teensy 4.1 image:" build/teensy41.log
 echo "=== no heap in the C library"
 bash tools/scripts/check-no-heap.sh build/arm-m7/libimcbf.a
 bash tools/scripts/check-no-heap.sh build/teensy41/firmware/libimcbf_app.a
