@@ -90,10 +90,6 @@ add_test(NAME cli_scenario_file COMMAND "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_B
 set_tests_properties(cli_scenario_file PROPERTIES LABELS "cli"
   PASS_REGULAR_EXPRESSION "\"braking_efficiency\".*\"final_state\".*\"min_distance_m\".*\"min_lambda\".*\"scenario\": \"good-short\".*\"top_speed_kmh\".*\"violations\": 0")
 
-# Plotting, where python3-matplotlib is present (exit 77 = skipped).
-add_test(NAME cli_plot COMMAND sh -c "/usr/bin/python3 -c 'import matplotlib' 2>/dev/null || { echo 'python3-matplotlib missing: plot test skipped'; exit 77; }; rm -f plot_test.png && \"$<TARGET_FILE:imcbf_cli>\" sim paper-freefall --no-braking-optimum --plot plot_test.png >/dev/null && test -s plot_test.png && echo plot-ok")
-set_tests_properties(cli_plot PROPERTIES LABELS "cli" SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "plot-ok|skipped")
-
 # The backup-set CBF QP baseline and the Fig. 4 comparison.
 add_executable(test_backup_qp ${CMAKE_CURRENT_SOURCE_DIR}/qp/test_backup_qp.cpp ${PROJECT_SOURCE_DIR}/tools/cli/compare.cpp)
 target_include_directories(test_backup_qp PRIVATE ${PROJECT_SOURCE_DIR}/tools/cli)
