@@ -14,7 +14,7 @@ imcbf_cli_error(replay_not_json "not valid JSON" sim --replay ${CMAKE_CURRENT_SO
 imcbf_cli_error(replay_not_reproducer "not an imcbf reproducer file" sim --replay ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/good-short.json)
 imcbf_cli_error(replay_bad_state "'velocity_mps' must be an array of 3 numbers" sim --replay ${IMCBF_BADREPRO}/bad-reproducer.json)
 imcbf_cli_error(replay_bad_pilot "unknown pilot kind 'joystick'" sim --replay ${IMCBF_BADREPRO}/bad-pilot.json)
-imcbf_cli_error(replay_plot "sim --replay: only --json applies" sim --replay ${IMCBF_BADREPRO}/bad-pilot.json --plot x.png)
+imcbf_cli_error(replay_disturbed "sim --replay: only --json, --csv and --plot apply" sim --replay ${IMCBF_BADREPRO}/bad-pilot.json --disturbed)
 imcbf_cli_error(sim_nothing "give a scenario or --replay" sim)
 imcbf_cli_error(campaign_bad_plant "--plant: reality not in" campaign --plant reality)
 imcbf_cli_error(falsify_bad_segments "--segments: 0 is not in [[]1, 64[]]" falsify --segments 0)
@@ -58,6 +58,14 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   add_test(NAME campaign_truth_margins_check COMMAND ${CMAKE_COMMAND} -DRUNS=200 -DSEED=3 -DPLANT=truth
            -DJSON=${IMCBF_CAMPAIGN_DIR}/truth-margins.json ${IMCBF_CHECK_SCRIPT})
   set_tests_properties(campaign_truth_margins_check PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_truth_margins)
+  # sim --replay --plot: the truth plant's per-step log plotted; the model plant has none (exit 2)
+  add_test(NAME campaign_replay_truth_plot COMMAND ${CMAKE_COMMAND} -DRC=0 "-DREGEX=\"reproduced\": true"
+           -DEXPECT_FILE=${IMCBF_CAMPAIGN_DIR}/truth-margins-worst.png -P ${IMCBF_CHECK_CLI}
+           -- ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/truth-margins-worst.json --plot ${IMCBF_CAMPAIGN_DIR}/truth-margins-worst.png)
+  set_tests_properties(campaign_replay_truth_plot PROPERTIES LABELS "campaign;cli" FIXTURES_REQUIRED campaign_truth_margins)
+  add_test(NAME campaign_replay_model_plot COMMAND ${CMAKE_COMMAND} -DRC=2 "-DREGEX=--csv and --plot need a truth-plant reproducer"
+           -P ${IMCBF_CHECK_CLI} -- ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/small-worst.json --plot ${IMCBF_CAMPAIGN_DIR}/x.png)
+  set_tests_properties(campaign_replay_model_plot PROPERTIES LABELS "campaign;cli" FIXTURES_REQUIRED campaign_small)
   add_test(NAME campaign_replay_truth_margins COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/truth-margins-worst.json)
   set_tests_properties(campaign_replay_truth_margins PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_truth_margins
                        PASS_REGULAR_EXPRESSION "\"margins\": true.*\"reproduced\": true")

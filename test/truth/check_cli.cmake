@@ -1,6 +1,7 @@
 # Run the imcbf program and require both an exit code and a message:
-#   cmake -DRC=<exit code> -DREGEX=<regular expression> -P check_cli.cmake -- <imcbf> <arguments...>
-# The regular expression is matched against stderr followed by stdout.
+#   cmake -DRC=<exit code> -DREGEX=<regular expression> [-DEXPECT_FILE=<path>] -P check_cli.cmake -- <imcbf> <arguments...>
+# The regular expression is matched against stderr followed by stdout; EXPECT_FILE, when given,
+# must exist afterwards (it is removed first).
 cmake_minimum_required(VERSION 3.25)
 set(cmd "")
 set(after_separator OFF)
@@ -12,6 +13,9 @@ foreach(i RANGE 1 ${last})
     set(after_separator ON)
   endif()
 endforeach()
+if(DEFINED EXPECT_FILE)
+  file(REMOVE "${EXPECT_FILE}")
+endif()
 execute_process(COMMAND ${cmd} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("exit code ${rc}\nstderr:\n${err}")
 if(NOT rc STREQUAL "${RC}")
@@ -19,4 +23,7 @@ if(NOT rc STREQUAL "${RC}")
 endif()
 if(NOT "${err}${out}" MATCHES "${REGEX}")
   message(FATAL_ERROR "the output does not match '${REGEX}'")
+endif()
+if(DEFINED EXPECT_FILE AND NOT EXISTS "${EXPECT_FILE}")
+  message(FATAL_ERROR "${EXPECT_FILE} was not written")
 endif()

@@ -164,6 +164,8 @@ RunResult run_truth(const RunSpec& spec)
 
 const char* plant_name(Plant p) { return p == Plant::Truth ? "truth" : "model"; }
 
+truth::Scenario truth_scenario_of(const RunSpec& spec) { return truth_scenario(spec); }
+
 Plant parse_plant(const std::string& s)
 {
     if (s == "model") return Plant::Model;

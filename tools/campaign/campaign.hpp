@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "closedloop.h"
+#include "truth_sim.hpp"
 #include "imcbf/imcbf.h"
 
 namespace imcbf::campaign {
@@ -124,6 +125,8 @@ RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* i
 
 // Fly one run. Deterministic: the same spec gives the same result bit for bit.
 RunResult run(const RunSpec& spec);
+// The truth-plant scenario a Plant::Truth run flies (for a per-step log: truth::simulate(sc, true)).
+truth::Scenario truth_scenario_of(const RunSpec& spec);
 
 // Reproducer files (format: see reproducer_json in campaign.cpp).
 nlohmann::json reproducer_json(const RunSpec& spec, const RunResult& res);

@@ -280,12 +280,16 @@ int run_falsify(FalsifyArgs a)
     return (found && r.min_robustness_m >= 0.0) ? 0 : 1;
 }
 
-int run_replay(const std::string& path, const std::string& json_out)
+campaign::RunSpec read_reproducer(const std::string& path, json* file)
 {
     std::ifstream in(path);
     if (!in) throw std::invalid_argument("replay: cannot open '" + path + "'");
-    const json f = parse_json_strict(in, "replay: " + path);
-    const campaign::RunSpec spec = campaign::reproducer_from_json(f);
+    *file = parse_json_strict(in, "replay: " + path);
+    return campaign::reproducer_from_json(*file);
+}
+
+int run_replay(const campaign::RunSpec& spec, const json& f, const std::string& path, const std::string& json_out)
+{
     const campaign::RunResult r = campaign::run(spec);
     const bool recorded = f.contains("min_robustness_m") && f.at("min_robustness_m").is_number();
     const bool same = recorded && f.at("min_robustness_m").get<double>() == r.min_h;

@@ -44,8 +44,11 @@ struct FalsifyArgs {
 // Exit code 0 when min robustness >= 0, 1 otherwise, kExitInterrupted when a signal stopped it.
 int run_falsify(FalsifyArgs a);
 
-// Rerun a reproducer; exit 0 when it reproduces the recorded min h exactly and stays inside the
-// fence, 1 otherwise (the JSON says which), 2 for a bad file.
-int run_replay(const std::string& path, const std::string& json_out);
+// Read a reproducer file (strict JSON: duplicate keys rejected); throws std::invalid_argument.
+campaign::RunSpec read_reproducer(const std::string& path, nlohmann::json* file);
+
+// Rerun a reproducer read by read_reproducer from path; exit 0 when it reproduces the recorded
+// min h exactly and stays inside the fence, 1 otherwise (the JSON says which).
+int run_replay(const campaign::RunSpec& spec, const nlohmann::json& file, const std::string& path, const std::string& json_out);
 
 }  // namespace imcbf::cli

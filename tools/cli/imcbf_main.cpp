@@ -171,6 +171,20 @@ int run_plot(const std::string& csv, const std::string& png, const truth::Scenar
     return cli::run_program({"/usr/bin/python3", cli::plot_script("plot_sim.py"), csv, png, sc.name, fence_json(sc.filter.fence).dump()});
 }
 
+// The per-step CSV (csv_out, or plot_out + ".csv" for a plot) and the plot; 0, or 2 when the plot failed.
+int write_log_and_plot(const truth::Scenario& sc, const truth::SimResult& r, const std::string& csv_out,
+                       const std::string& plot_out, const char* who)
+{
+    std::string csv = csv_out;
+    if (!plot_out.empty() && csv.empty()) csv = plot_out + ".csv";
+    if (!csv.empty()) write_csv(csv, r);
+    if (!plot_out.empty() && run_plot(csv, plot_out, sc) != 0) {
+        std::cerr << who << ": plotting failed (is python3-matplotlib installed?)\n";
+        return 2;
+    }
+    return 0;
+}
+
 struct PaperRow {
     std::string metric, paper, target;
     double value;
@@ -250,7 +264,8 @@ int main(int argc, char** argv)
     auto* sim = app.add_subcommand("sim", "closed-loop run of a built-in scenario or a JSON scenario file");
     std::string replay_file;
     sim->add_option("scenario", scenario, "paper-horizontal, horizontal-150, paper-freefall, or FILE.json");
-    sim->add_option("--replay", replay_file, "rerun a reproducer written by imcbf campaign or imcbf falsify")
+    sim->add_option("--replay", replay_file, "rerun a reproducer written by imcbf campaign or imcbf falsify (with --json; "
+                                             "--csv and --plot for truth-plant reproducers)")
         ->excludes("scenario");
     sim->add_option("--json", json_out, "write the summary as JSON");
     sim->add_option("--csv", csv_out, "write the per-step log as CSV");
@@ -349,11 +364,27 @@ int main(int argc, char** argv)
             return cli::run_falsify(fal);
         }
         if (*sim && !replay_file.empty()) {
-            if (!plot_out.empty() || !csv_out.empty() || disturbed || margins || !mode.empty() || beta > 0.0) {
-                throw std::invalid_argument("sim --replay: only --json applies (a reproducer fixes the plant, the margins and "
-                                            "the filter; the campaign runner keeps no per-step log to plot)");
+            if (disturbed || margins || !mode.empty() || beta > 0.0) {
+                throw std::invalid_argument("sim --replay: only --json, --csv and --plot apply (a reproducer fixes the plant, "
+                                            "the margins and the filter)");
             }
-            return cli::run_replay(replay_file, json_out);
+            json file;
+            const campaign::RunSpec spec = cli::read_reproducer(replay_file, &file);
+            const bool logged = !csv_out.empty() || !plot_out.empty();
+            if (logged && spec.plant != campaign::Plant::Truth) {
+                throw std::invalid_argument("sim --replay: --csv and --plot need a truth-plant reproducer (the model plant "
+                                            "keeps no per-step log)");
+            }
+            const int rc = cli::run_replay(spec, file, replay_file, json_out);
+            if (logged) {
+                truth::Scenario sc = campaign::truth_scenario_of(spec);
+                sc.name = "replay-" + std::string(campaign::plant_name(spec.plant)) + "-s" + std::to_string(spec.seed) + "-i" +
+                          std::to_string(spec.index);
+                const truth::SimResult r = truth::simulate(sc, true);
+                const int plot_rc = write_log_and_plot(sc, r, csv_out, plot_out, "imcbf sim --replay");
+                if (plot_rc != 0) return plot_rc;
+            }
+            return rc;
         }
         if (*sim) {
             if (scenario.empty()) throw std::invalid_argument("sim: give a scenario or --replay FILE");
@@ -378,13 +409,8 @@ int main(int argc, char** argv)
             const json j = sim_json(sc, r, wall);
             std::cout << j.dump(2) << "\n";
             if (!json_out.empty()) cli::write_text(json_out, j.dump(2) + "\n");
-            std::string csv = csv_out;
-            if (!plot_out.empty() && csv.empty()) csv = plot_out + ".csv";
-            if (!csv.empty()) write_csv(csv, r);
-            if (!plot_out.empty() && run_plot(csv, plot_out, sc) != 0) {
-                std::cerr << "imcbf sim: plotting failed (is python3-matplotlib installed?)\n";
-                return 2;
-            }
+            const int plot_rc = write_log_and_plot(sc, r, csv_out, plot_out, "imcbf sim");
+            if (plot_rc != 0) return plot_rc;
             return r.violations == 0 ? 0 : 1;
         }
         if (*cmp) {
