@@ -303,6 +303,63 @@ imcbf_error_t imcbf_app_state_to_nav(const imcbf_app_config_t *cfg, const imcbf_
     return err;
 }
 
+/* ------------------------------------------------------------------ VN-200 configuration */
+
+/** Append text at buf[*n], up to cap; *ok cleared when it does not fit. */
+static void put_text(char *buf, uint32_t cap, uint32_t *n, const char *text, uint32_t *ok)
+{
+    uint32_t i;
+    for (i = 0U; (i < IMCBF_APP_VN_COMMAND_MAX) && (text[i] != '\0'); i++) {
+        if (*n < cap) {
+            buf[*n] = text[i];
+            (*n)++;
+        } else {
+            *ok = 0U;
+        }
+    }
+}
+
+uint32_t imcbf_app_vn_command(uint32_t k, uint32_t baud, char *buf, uint32_t cap)
+{
+    static const char *const body[IMCBF_APP_VN_COMMANDS] = {"VNWRG,06,0", "VNWRG,75,1,2,01,10F1", "VNWRG,05,"};
+    static const char hex[] = "0123456789ABCDEF";
+    uint32_t n = 0U;
+    uint32_t ok = ((buf != NULL) && (k < IMCBF_APP_VN_COMMANDS) && (baud >= 1U) && (baud <= 99999999U)) ? 1U : 0U;
+    if (ok != 0U) {
+        uint32_t i;
+        uint8_t cs = 0U;
+        put_text(buf, cap, &n, "$", &ok);
+        put_text(buf, cap, &n, body[k], &ok);
+        if (k == 2U) {
+            char digits[8];
+            uint32_t nd = 0U;
+            uint32_t v = baud;
+            /* at most 8 digits: baud <= 99999999 */
+            for (i = 0U; (i < 8U) && ((v != 0U) || (nd == 0U)); i++) {
+                digits[nd] = hex[v % 10U]; /* the first ten are the decimal digits */
+                nd++;
+                v /= 10U;
+            }
+            for (i = 0U; i < nd; i++) {
+                if (n < cap) {
+                    buf[n] = digits[nd - 1U - i];
+                    n++;
+                } else {
+                    ok = 0U;
+                }
+            }
+        }
+        for (i = 1U; (i < n) && (i < cap); i++) {
+            cs ^= (uint8_t)buf[i];
+        }
+        {
+            const char tail[6] = {'*', hex[(uint32_t)cs >> 4U], hex[(uint32_t)cs & 0x0FU], '\r', '\n', '\0'};
+            put_text(buf, cap, &n, tail, &ok);
+        }
+    }
+    return (ok != 0U) ? n : 0U;
+}
+
 /* ------------------------------------------------------------------ the step */
 
 static uint32_t app_ready(const imcbf_app_t *app)

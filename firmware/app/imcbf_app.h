@@ -366,6 +366,27 @@ imcbf_error_t imcbf_app_nav_to_state(const imcbf_app_config_t *cfg, const imcbf_
 imcbf_error_t imcbf_app_state_to_nav(const imcbf_app_config_t *cfg, const imcbf_quad_state_t *x, uint64_t time_ns,
                                      uint16_t ins_status, imcbf_vn_common_t *nav);
 
+/** @brief Number of VN-200 configuration commands (imcbf_app_vn_command). */
+#define IMCBF_APP_VN_COMMANDS (3U)
+/** @brief Buffer size that holds any VN-200 configuration command, bytes. */
+#define IMCBF_APP_VN_COMMAND_MAX (40U)
+
+/**
+ * @brief ASCII command k of the VN-200 configuration the app needs, with its checksum and CR LF:
+ *        0 "$VNWRG,06,0" (asynchronous ASCII output off, register 6); 1 "$VNWRG,75,1,2,01,10F1"
+ *        (binary output 1, register 75: serial port 1, rate divisor 2 of the 800 Hz IMU rate =
+ *        400 Hz, common group with TimeStartup, Quaternion, AngularRate, Position, Velocity and
+ *        InsStatus); 2 "$VNWRG,05,<baud>" (serial port 1 baud, register 5). The checksum "*cs" is
+ *        the XOR of the bytes between '$' and '*' in two upper-case hex digits. Nothing is written
+ *        to the sensor's non-volatile memory: the wrapper sends the commands at every boot.
+ * @param[in] k command index, 0..IMCBF_APP_VN_COMMANDS - 1.
+ * @param[in] baud baud rate of command 2 (1..99999999).
+ * @param[out] buf the command (not NUL-terminated).
+ * @param[in] cap size of buf (IMCBF_APP_VN_COMMAND_MAX is enough).
+ * @return the command's length in bytes; 0 for k out of range, a bad baud, buf NULL or cap too small.
+ */
+uint32_t imcbf_app_vn_command(uint32_t k, uint32_t baud, char *buf, uint32_t cap);
+
 #ifdef __cplusplus
 }
 #endif

@@ -15,9 +15,13 @@
 #ifndef FW_RX_PROTOCOL
 #define FW_RX_PROTOCOL 0
 #endif
-/** VN-200 serial port 1 baud rate (configure the sensor to the same; 400 Hz output needs >= 460800). */
+/** VN-200 serial port 1 baud rate (set in the sensor at every boot by the image; 400 Hz output needs >= 460800). */
 #ifndef FW_NAV_BAUD
 #define FW_NAV_BAUD 921600U
+#endif
+/** Baud rate of a VN-200 with factory settings: the image configures the sensor at boot, first at this rate. */
+#ifndef FW_VN200_FACTORY_BAUD
+#define FW_VN200_FACTORY_BAUD 115200U
 #endif
 /** Telemetry baud rate (pin 14). */
 #ifndef FW_TEL_BAUD

@@ -33,6 +33,8 @@ static port_t ports[FW_UART_COUNT] = {
 #define DATA_ERRORS ((1UL << 15) | (1UL << 14) | (1UL << 13))
 #define STAT_RXINV (1UL << 28)
 #define STAT_TDRE (1UL << 23)
+#define STAT_TC (1UL << 22)
+#define FLUSH_LIMIT (60000000UL) /* status reads: about 100 ms at 600 MHz, far longer than a 512-byte ring at 115200 baud */
 #define STAT_RDRF (1UL << 21)
 #define STAT_ERRORS ((1UL << 20) | (1UL << 19) | (1UL << 18) | (1UL << 17) | (1UL << 16))
 #define CTRL_TXINV (1UL << 28)
@@ -174,6 +176,15 @@ uint32_t lpuart_read(fw_uart_t u, uint8_t *buf, uint32_t n, uint32_t *byte_error
         }
     }
     return k;
+}
+
+uint32_t lpuart_flush(fw_uart_t u)
+{
+    const port_t *p = &ports[u];
+    uint32_t n;
+    for (n = 0U; (n < FLUSH_LIMIT) && ((p->tx_tail != p->tx_head) || ((LPUART_STAT(p->base) & STAT_TC) == 0U)); n++) {
+    }
+    return ((p->tx_tail == p->tx_head) && ((LPUART_STAT(p->base) & STAT_TC) != 0U)) ? 1U : 0U;
 }
 
 uint32_t lpuart_write(fw_uart_t u, const uint8_t *buf, uint32_t n)

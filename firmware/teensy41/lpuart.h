@@ -42,6 +42,13 @@ uint32_t lpuart_read(fw_uart_t u, uint8_t *buf, uint32_t n, uint32_t *byte_error
  */
 uint32_t lpuart_write(fw_uart_t u, const uint8_t *buf, uint32_t n);
 
+/**
+ * @brief Wait until every queued byte has left the UART (bounded: at most about 100 ms).
+ * @param[in] u the UART.
+ * @return 1 when the transmitter is idle, 0 after the bound.
+ */
+uint32_t lpuart_flush(fw_uart_t u);
+
 /** @brief Interrupt handlers (vector table). */
 void lpuart2_irq(void);
 /** @brief Interrupt handler of LPUART4. */

@@ -92,6 +92,34 @@ static void site(imcbf_app_config_t *acfg, imcbf_config_t *fcfg)
 #endif
 }
 
+/** Send the VN-200 configuration commands 0..last at the UART's current baud, then wait for them. */
+static void vn200_send(uint32_t last)
+{
+    char cmd[IMCBF_APP_VN_COMMAND_MAX];
+    uint32_t k;
+    for (k = 0U; k <= last; k++) {
+        const uint32_t n = imcbf_app_vn_command(k, FW_NAV_BAUD, cmd, (uint32_t)sizeof(cmd));
+        (void)lpuart_write(FW_UART_NAV, (const uint8_t *)cmd, n);
+    }
+    (void)lpuart_flush(FW_UART_NAV);
+}
+
+/** The VN-200 to the output the app decodes, at every boot: first at the factory baud (ASCII
+ *  output off, binary output at 400 Hz, then the baud FW_NAV_BAUD), then again at FW_NAV_BAUD for
+ *  a sensor that was already there. Nothing is saved in the sensor; its ASCII replies are dropped
+ *  by the navigation decoder. */
+static void vn200_configure(void)
+{
+    const uint32_t t0 = clock_now_us();
+    lpuart_init(FW_UART_NAV, FW_VN200_FACTORY_BAUD, 0U, 0U);
+    vn200_send(IMCBF_APP_VN_COMMANDS - 1U);
+    /* let the sensor switch its baud (bounded by the clock) */
+    while ((clock_now_us() - t0) < 50000U) {
+    }
+    lpuart_init(FW_UART_NAV, FW_NAV_BAUD, 0U, 0U);
+    vn200_send(1U);
+}
+
 static void setup(void)
 {
     imcbf_app_config_t acfg;
@@ -121,7 +149,7 @@ static void setup(void)
     } else {
         lpuart_init(FW_UART_RX, 100000U, 1U, 1U);
     }
-    lpuart_init(FW_UART_NAV, FW_NAV_BAUD, 0U, 0U);
+    vn200_configure();
     lpuart_init(FW_UART_TEL, FW_TEL_BAUD, 0U, 0U);
 }
 

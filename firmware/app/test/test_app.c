@@ -3,6 +3,8 @@
  * @brief Host tests of the application core: configuration, the rate curve and its inverse,
  *        the navigation frames, and every row of the failsafe table of imcbf_app.h.
  */
+#include <stdio.h>
+
 #include "test_util.h"
 #include "imcbf_app.h"
 
@@ -345,6 +347,36 @@ static void test_prearm_failure(void **state)
     assert_int_equal(out.channels[4], IMCBF_APP_DISARMED_VALUE);
     assert_int_equal(out.channels[5], f.channels[5]);
     assert_int_equal(imcbf_app_init_prearm_failure(NULL, &c, &io, NULL, IMCBF_OK), IMCBF_ERR_NULL_POINTER);
+}
+
+/* ------------------------------------------------------------------ VN-200 configuration */
+
+/** The configuration commands for the VN-200, byte for byte, with checksums computed here. */
+static void test_vn_commands(void **state)
+{
+    (void)state;
+    const char *want[IMCBF_APP_VN_COMMANDS] = {"$VNWRG,06,0", "$VNWRG,75,1,2,01,10F1", "$VNWRG,05,921600"};
+    char buf[IMCBF_APP_VN_COMMAND_MAX];
+    for (uint32_t k = 0; k < IMCBF_APP_VN_COMMANDS; k++) {
+        const uint32_t n = imcbf_app_vn_command(k, 921600U, buf, sizeof buf);
+        const size_t body = strlen(want[k]);
+        assert_int_equal(n, body + 5U);
+        assert_memory_equal(buf, want[k], body);
+        unsigned cs = 0;
+        for (size_t i = 1; i < body; i++) cs ^= (unsigned char)want[k][i];
+        char tail[6];
+        snprintf(tail, sizeof tail, "*%02X\r\n", cs);
+        assert_memory_equal(&buf[body], tail, 5);
+    }
+    /* by hand: the XOR of "VNWRG,06,0" is 0x6C */
+    assert_int_equal(imcbf_app_vn_command(0, 921600U, buf, sizeof buf), 16U);
+    assert_memory_equal(buf, "$VNWRG,06,0*6C\r\n", 16);
+    assert_int_equal(imcbf_app_vn_command(2, 115200U, buf, sizeof buf), 21U);
+    assert_memory_equal(buf, "$VNWRG,05,115200*", 17);
+    assert_int_equal(imcbf_app_vn_command(3, 921600U, buf, sizeof buf), 0U);
+    assert_int_equal(imcbf_app_vn_command(2, 0U, buf, sizeof buf), 0U);
+    assert_int_equal(imcbf_app_vn_command(1, 921600U, buf, 10U), 0U);
+    assert_int_equal(imcbf_app_vn_command(1, 921600U, NULL, sizeof buf), 0U);
 }
 
 /* ------------------------------------------------------------------ rate curve */
@@ -904,6 +936,7 @@ int main(void)
         cmocka_unit_test(test_config),
         cmocka_unit_test(test_check_config),
         cmocka_unit_test(test_prearm_failure),
+        cmocka_unit_test(test_vn_commands),
         cmocka_unit_test(test_rate_curve),
         cmocka_unit_test(test_nav_frames),
         cmocka_unit_test(test_row_passthrough),
