@@ -25,8 +25,11 @@
  * | condition | pilot input to the filter | arm / filter switch | output channels | output flags |
  * |---|---|---|---|---|
  * | valid frame, no flag | sticks | from the frame | filtered if armed and on, else the frame unchanged | the frame's |
- * | frame with failsafe or frame-lost flag | neutral: throttle 0, zero rates | latched from the last frame without flags | as above | the frame's, unchanged |
- * | no valid frame for rx_timeout_us (after a first one) | neutral | latched | as above, from the last frame | the last frame's, with frame lost and failsafe set |
+ * | SBUS frame with only the frame-lost flag (one radio packet missed) | the sticks of the last frame without flags (a repeat of the last valid data, as Betaflight treats it) | latched | as above, from the last frame without flags | frame lost set |
+ * | frame with the failsafe flag (or frame-lost before any frame without flags) | neutral: throttle 0, zero rates | latched from the last frame without flags | as above | the frame's, unchanged |
+ * | a receiver byte with a parity, framing or noise error (imcbf_app_rx_error) | - | - | the frame in progress is dropped (SBUS: every byte up to the next idle gap; SBUS has no checksum, parity is its only check) | - |
+ * | no valid frame for rx_timeout_us (after a first one), SBUS | neutral | latched | as above, from the last frame | the last frame's, with frame lost and failsafe set |
+ * | no valid frame for rx_timeout_us (after a first one), CRSF | neutral | latched | nothing is sent: a CRSF RC frame has no failsafe flag, so the output stops (as ExpressLRS does) and the flight controller's own receiver-loss failsafe fires | - |
  * | no valid frame since start | (no output) | disarmed | nothing is sent | - |
  * | no valid navigation packet since start | as above | as above | the frame unchanged (no state, no plan: the filter cannot act) | as above |
  * | navigation stale for more than nav_stale_us | as above | as above | the app steps the filter itself every control period with no state: the library follows its last certified plan, then holds the last output (status REJECTED_HOLD) | as above |
@@ -47,6 +50,16 @@ extern "C" {
 #define IMCBF_APP_EARTH_RADIUS_M (6378137.0)
 /** @brief Largest output frame, bytes (CRSF RC channels; SBUS is 25). */
 #define IMCBF_APP_MAX_FRAME (26U)
+/** @brief Default navigation-stale timeout, us: one 2.5 ms period of the VN-200 at 400 Hz and a margin. */
+#define IMCBF_APP_NAV_STALE_DEFAULT_US (3000U)
+/** @brief Value of an origin coordinate that is not set (imcbf_app_default_config): the
+ *         configuration is then invalid, so that an image cannot run about a built-in site. */
+#define IMCBF_APP_ORIGIN_UNSET (1.0e6)
+/** @brief Arm channel value sent to the flight controller in the pre-arm failure state (the
+ *         lowest stick value, below any switch threshold). */
+#define IMCBF_APP_DISARMED_VALUE (172U)
+/** @brief Period of the configuration error report in the pre-arm failure state, us. */
+#define IMCBF_APP_ERROR_PERIOD_US (1000000U)
 /** @brief Steps the app runs at most in one imcbf_app_poll() while navigation is stale. */
 #define IMCBF_APP_MAX_CATCHUP (8U)
 
@@ -74,12 +87,15 @@ typedef struct {
     uint16_t switch_threshold; /**< A switch is on when its value is >= this (11-bit). Default 1400 (about 1755 us). */
     imcbf_app_axis_rates_t rates[3]; /**< Roll, pitch, yaw rates. */
     uint32_t rx_timeout_us;  /**< No valid receiver frame for longer: receiver lost, us. Default 100000. */
-    uint32_t nav_stale_us;   /**< No valid navigation packet for longer: navigation stale, us. Default 20000. */
+    uint32_t nav_stale_us;   /**< No valid navigation packet for longer: navigation stale, us. Default IMCBF_APP_NAV_STALE_DEFAULT_US (3000). */
     uint32_t output_decimation; /**< One output frame every this many filter steps, 1..16.
                                      Default 2 for SBUS (a frame takes 3 ms on the wire), 1 for CRSF. */
     uint8_t ins_mode_mask;   /**< Bit m set: VectorNav INS mode m (status bits 0..1) accepted.
                                   Default 0x04: mode 2 (tracking) only. */
-    double origin_lla[3];    /**< Origin of W: latitude deg, longitude deg, altitude m. Default 0, 0, 0. */
+    double origin_lla[3];    /**< Origin of W: latitude deg in [-89, 89], longitude deg in [-180, 180], altitude m
+                                  above the WGS-84 ellipsoid (what the VN-200 reports in its LLA position; not
+                                  above sea level), in [-1000, 10000]. Default IMCBF_APP_ORIGIN_UNSET: not set,
+                                  the configuration is invalid until the site is given. */
 } imcbf_app_config_t;
 
 /** @brief Telemetry flag: armed (switch or latched). */
@@ -88,12 +104,15 @@ typedef struct {
 #define IMCBF_APP_FLAG_FILTER_ON (2U)
 /** @brief Telemetry flag: the output channels come from the filter. */
 #define IMCBF_APP_FLAG_ENFORCING (4U)
-/** @brief Telemetry flag: the last receiver frame had the failsafe or frame-lost flag. */
+/** @brief Telemetry flag: the last receiver frame had the failsafe flag. */
 #define IMCBF_APP_FLAG_RX_FAILSAFE (8U)
 /** @brief Telemetry flag: no valid receiver frame for rx_timeout_us. */
 #define IMCBF_APP_FLAG_RX_LOST (16U)
 /** @brief Telemetry flag: step run without navigation (stale or never received). */
 #define IMCBF_APP_FLAG_NAV_STALE (32U)
+/** @brief Telemetry flag: the last receiver frame had only the frame-lost flag (SBUS); the sticks
+ *         of the last frame without flags are used. */
+#define IMCBF_APP_FLAG_RX_FRAME_LOST (64U)
 
 /** @brief Telemetry of one filter step. */
 typedef struct {
@@ -113,6 +132,7 @@ typedef struct {
 typedef struct {
     uint32_t rx_frames;     /**< Valid receiver frames. */
     uint32_t rx_flagged;    /**< Of which with the failsafe or frame-lost flag. */
+    uint32_t rx_errors;     /**< Receiver bytes with a parity, framing or noise error (imcbf_app_rx_error). */
     uint32_t nav_packets;   /**< Valid navigation packets accepted. */
     uint32_t nav_rejected;  /**< Decoded packets rejected (missing fields, INS mode). */
     uint32_t stale_steps;   /**< Steps run without navigation. */
@@ -139,12 +159,22 @@ typedef void (*imcbf_app_telemetry_fn)(void *ctx, const imcbf_app_telemetry_t *t
  */
 typedef uint32_t (*imcbf_app_counter_fn)(void);
 
+/**
+ * @brief Configuration error report of the pre-arm failure state (imcbf_app_init_prearm_failure),
+ *        once every IMCBF_APP_ERROR_PERIOD_US.
+ * @param ctx the wrapper's context.
+ * @param field the configuration field found invalid (a string constant, e.g. "origin_lla[0]").
+ * @param reason the error of the validation (imcbf_error_message gives its text).
+ */
+typedef void (*imcbf_app_error_fn)(void *ctx, const char *field, imcbf_error_t reason);
+
 /** @brief The wrapper's callbacks (any may be NULL). */
 typedef struct {
     imcbf_app_frame_fn frame;         /**< Frame to the flight controller. */
     imcbf_app_telemetry_fn telemetry; /**< Telemetry after every step. */
     imcbf_app_counter_fn counter;     /**< Step timing counter. */
-    void *ctx;                        /**< Passed to frame and telemetry. */
+    void *ctx;                        /**< Passed to frame, telemetry and error. */
+    imcbf_app_error_fn error;         /**< Configuration error report (pre-arm failure state). */
 } imcbf_app_io_t;
 
 /** @brief Application state (caller-allocated; members private). */
@@ -155,7 +185,10 @@ typedef struct {
     imcbf_sbus_decoder_t sbus;    /**< Private. */
     imcbf_crsf_decoder_t crsf;    /**< Private. */
     imcbf_vn_decoder_t vn;        /**< Private. */
-    imcbf_rc_frame_t rx;          /**< Private: last valid receiver frame. */
+    imcbf_rc_frame_t rx;          /**< Private: last receiver frame in use (a frame-lost frame is the last frame without flags, marked frame lost). */
+    imcbf_rc_frame_t rx_clean;    /**< Private: last receiver frame without flags. */
+    uint32_t rx_clean_have;       /**< Private: 1 after the first frame without flags. */
+    uint32_t rx_discard;          /**< Private: 1 from a receiver byte error to the next idle gap (SBUS). */
     imcbf_app_counters_t count;   /**< Counters (read with imcbf_app_counters). */
     uint32_t rx_have;             /**< Private: 1 after the first valid receiver frame. */
     uint32_t rx_time_us;          /**< Private: time of the last valid receiver frame. */
@@ -169,6 +202,11 @@ typedef struct {
     uint32_t stepped;             /**< Private: 1 after the first step. */
     uint32_t steps;               /**< Private: steps run. */
     uint32_t period_us;           /**< Private: control period of the filter, us. */
+    uint32_t prearm_failure;      /**< Private: 1 in the pre-arm failure state. */
+    const char *error_field;      /**< Private: the invalid field reported in that state. */
+    imcbf_error_t error_reason;   /**< Private: its validation error. */
+    uint32_t error_time_us;       /**< Private: time of the last report. */
+    uint32_t error_reported;      /**< Private: 1 after the first report. */
     uint32_t magic;               /**< Private: set by init. */
 } imcbf_app_t;
 
@@ -181,11 +219,43 @@ void imcbf_app_default_config(imcbf_app_config_t *cfg, imcbf_app_rx_protocol_t p
 
 /**
  * @brief Check a configuration: known protocol, channel indices below 16 and distinct for the
- *        four sticks, rates in range, timeouts in 1 ms..10 s, decimation 1..16, finite origin.
+ *        four sticks, rates in range, timeouts in 1 ms..10 s, decimation 1..16, the origin set
+ *        and in range.
  * @param[in] cfg configuration.
  * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_ARGUMENT_OUT_OF_RANGE.
  */
 imcbf_error_t imcbf_app_validate_config(const imcbf_app_config_t *cfg);
+
+/**
+ * @brief The whole configuration of an image, checked in one place: the application
+ *        configuration field by field, then the filter's fence (imcbf_fence_validate), model
+ *        (imcbf_quad_validate_model), settings (imcbf_validate_settings) and the rest
+ *        (imcbf_validate_config).
+ * @param[in] cfg application configuration.
+ * @param[in] filter_cfg filter configuration.
+ * @param[out] field the first invalid field ("origin_lla[0]", "fence", ...), NULL when valid;
+ *             may be NULL.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE (application field)
+ *         or the library's validation error.
+ */
+imcbf_error_t imcbf_app_check_config(const imcbf_app_config_t *cfg, const imcbf_config_t *filter_cfg, const char **field);
+
+/**
+ * @brief Start the pre-arm failure state after an invalid configuration (as ArduPilot's
+ *        pre-arm checks): every receiver frame is forwarded at once with the arm channel set to
+ *        IMCBF_APP_DISARMED_VALUE (the rest of the frame unchanged), no filter step runs,
+ *        navigation bytes are ignored, and imcbf_app_poll() reports field and reason through
+ *        io->error every IMCBF_APP_ERROR_PERIOD_US. The receiver protocol and channel map of cfg
+ *        are used when they are valid, the defaults otherwise.
+ * @param[out] app instance.
+ * @param[in] cfg the (invalid) application configuration.
+ * @param[in] io callbacks (copied); may be NULL.
+ * @param[in] field the invalid field (from imcbf_app_check_config), kept; NULL gives "configuration".
+ * @param[in] reason its validation error.
+ * @return IMCBF_OK or IMCBF_ERR_NULL_POINTER.
+ */
+imcbf_error_t imcbf_app_init_prearm_failure(imcbf_app_t *app, const imcbf_app_config_t *cfg, const imcbf_app_io_t *io,
+                                            const char *field, imcbf_error_t reason);
 
 /**
  * @brief Initialise the app and its filter.
@@ -211,6 +281,16 @@ imcbf_error_t imcbf_app_init(imcbf_app_t *app, const imcbf_app_config_t *cfg, co
  * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_NOT_INITIALISED.
  */
 imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_t len, uint32_t now_us);
+
+/**
+ * @brief Report a receiver byte received with a parity, framing or noise error (in stream order,
+ *        after the bytes before it were fed with imcbf_app_rx_bytes; the byte itself is not fed).
+ *        The frame in progress is dropped; with SBUS every byte up to the next idle gap too.
+ * @param[in,out] app initialised instance.
+ * @param[in] now_us time of reception, us.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_NOT_INITIALISED.
+ */
+imcbf_error_t imcbf_app_rx_error(imcbf_app_t *app, uint32_t now_us);
 
 /**
  * @brief Feed bytes from the navigation UART; every valid packet runs one filter step (the
@@ -285,6 +365,27 @@ imcbf_error_t imcbf_app_nav_to_state(const imcbf_app_config_t *cfg, const imcbf_
  */
 imcbf_error_t imcbf_app_state_to_nav(const imcbf_app_config_t *cfg, const imcbf_quad_state_t *x, uint64_t time_ns,
                                      uint16_t ins_status, imcbf_vn_common_t *nav);
+
+/** @brief Number of VN-200 configuration commands (imcbf_app_vn_command). */
+#define IMCBF_APP_VN_COMMANDS (3U)
+/** @brief Buffer size that holds any VN-200 configuration command, bytes. */
+#define IMCBF_APP_VN_COMMAND_MAX (40U)
+
+/**
+ * @brief ASCII command k of the VN-200 configuration the app needs, with its checksum and CR LF:
+ *        0 "$VNWRG,06,0" (asynchronous ASCII output off, register 6); 1 "$VNWRG,75,1,2,01,10F1"
+ *        (binary output 1, register 75: serial port 1, rate divisor 2 of the 800 Hz IMU rate =
+ *        400 Hz, common group with TimeStartup, Quaternion, AngularRate, Position, Velocity and
+ *        InsStatus); 2 "$VNWRG,05,<baud>" (serial port 1 baud, register 5). The checksum "*cs" is
+ *        the XOR of the bytes between '$' and '*' in two upper-case hex digits. Nothing is written
+ *        to the sensor's non-volatile memory: the wrapper sends the commands at every boot.
+ * @param[in] k command index, 0..IMCBF_APP_VN_COMMANDS - 1.
+ * @param[in] baud baud rate of command 2 (1..99999999).
+ * @param[out] buf the command (not NUL-terminated).
+ * @param[in] cap size of buf (IMCBF_APP_VN_COMMAND_MAX is enough).
+ * @return the command's length in bytes; 0 for k out of range, a bad baud, buf NULL or cap too small.
+ */
+uint32_t imcbf_app_vn_command(uint32_t k, uint32_t baud, char *buf, uint32_t cap);
 
 #ifdef __cplusplus
 }

@@ -14,9 +14,10 @@ imcbf_cli_error(replay_not_json "not valid JSON" sim --replay ${CMAKE_CURRENT_SO
 imcbf_cli_error(replay_not_reproducer "not an imcbf reproducer file" sim --replay ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/good-short.json)
 imcbf_cli_error(replay_bad_state "'velocity_mps' must be an array of 3 numbers" sim --replay ${IMCBF_BADREPRO}/bad-reproducer.json)
 imcbf_cli_error(replay_bad_pilot "unknown pilot kind 'joystick'" sim --replay ${IMCBF_BADREPRO}/bad-pilot.json)
+imcbf_cli_error(replay_disturbed "sim --replay: only --json, --csv and --plot apply" sim --replay ${IMCBF_BADREPRO}/bad-pilot.json --disturbed)
 imcbf_cli_error(sim_nothing "give a scenario or --replay" sim)
 imcbf_cli_error(campaign_bad_plant "--plant: reality not in" campaign --plant reality)
-imcbf_cli_error(falsify_bad_segments "--segments: Value 0 not in range" falsify --segments 0)
+imcbf_cli_error(falsify_bad_segments "--segments: 0 is not in [[]1, 64[]]" falsify --segments 0)
 # the truth population is validated; an airframe (the filter's configuration of a truth run) has no
 # meaning on the model plant, whose runs fly the library defaults
 imcbf_cli_error(campaign_population_bad "population: rate lag range must satisfy 0 < min <= max"
@@ -24,6 +25,12 @@ imcbf_cli_error(campaign_population_bad "population: rate lag range must satisfy
 imcbf_cli_error(falsify_population_bad "population: latency \\+- \\(offset \\+ jitter\\) must stay in"
                 falsify --plant truth --latency 0.001 --latency-offset 0.01 --evaluations 1 --no-progress)
 imcbf_cli_error(replay_airframe_model "'airframe' only with plant 'truth'" sim --replay ${IMCBF_BADREPRO}/bad-airframe-model.json)
+
+# Long jobs: ETA in the progress line (100 % printed once), the warning above an hour of estimated
+# run time, SIGINT (campaign) and SIGTERM (falsify) give a partial summary, JSON marked partial, exit 130.
+add_test(NAME campaign_interrupt COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/check_interrupt.py ${IMCBF_CLI}
+         ${IMCBF_CAMPAIGN_DIR}/interrupt)
+set_tests_properties(campaign_interrupt PROPERTIES LABELS "campaign;cli" TIMEOUT 600)
 
 if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   # A fixed-seed campaign on one rank; its worst run is rerun bit for bit by sim --replay.
@@ -68,6 +75,14 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   add_test(NAME campaign_replay_truth COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/truth-narrow-worst.json)
   set_tests_properties(campaign_replay_truth PROPERTIES LABELS "campaign;robust" FIXTURES_REQUIRED campaign_truth_narrow
                        PASS_REGULAR_EXPRESSION "\"airframe\": true.*\"reproduced\": true")
+  # sim --replay --plot: the truth plant's per-step log plotted; the model plant has none (exit 2)
+  add_test(NAME campaign_replay_truth_plot COMMAND ${CMAKE_COMMAND} -DRC=0 "-DREGEX=\"reproduced\": true"
+           -DEXPECT_FILE=${IMCBF_CAMPAIGN_DIR}/truth-narrow-worst.png -P ${IMCBF_CHECK_CLI}
+           -- ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/truth-narrow-worst.json --plot ${IMCBF_CAMPAIGN_DIR}/truth-narrow-worst.png)
+  set_tests_properties(campaign_replay_truth_plot PROPERTIES LABELS "campaign;cli" FIXTURES_REQUIRED campaign_truth_narrow)
+  add_test(NAME campaign_replay_model_plot COMMAND ${CMAKE_COMMAND} -DRC=2 "-DREGEX=--csv and --plot need a truth-plant reproducer"
+           -P ${IMCBF_CHECK_CLI} -- ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/small-worst.json --plot ${IMCBF_CAMPAIGN_DIR}/x.png)
+  set_tests_properties(campaign_replay_model_plot PROPERTIES LABELS "campaign;cli" FIXTURES_REQUIRED campaign_small)
 
   # Falsification on the model plant, short (the 10^4-evaluation figure is run by hand, see the user guide).
   add_test(NAME falsify_model_short COMMAND ${IMCBF_CLI} falsify --evaluations 1000 --seed 1 --no-progress

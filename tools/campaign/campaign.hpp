@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "closedloop.h"
+#include "truth_sim.hpp"
 #include "imcbf/imcbf.h"
 
 namespace imcbf::campaign {
@@ -123,6 +124,8 @@ struct Options {
     uint64_t runs = 1000;
     double duration_s = 0.5;      // flight per run, s
     Population population;        // truth plant
+    // Polled before every run: true stops the shard early (the summary then holds the runs done).
+    std::function<bool()> stop;
 };
 
 // The filter configuration of the model plant's runs: the library defaults with the envelope
@@ -147,6 +150,8 @@ RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* i
 
 // Fly one run. Deterministic: the same spec gives the same result bit for bit.
 RunResult run(const RunSpec& spec);
+// The truth-plant scenario a Plant::Truth run flies (for a per-step log: truth::simulate(sc, true)).
+truth::Scenario truth_scenario_of(const RunSpec& spec);
 
 // Reproducer files (format: see reproducer_json in campaign.cpp).
 nlohmann::json reproducer_json(const RunSpec& spec, const RunResult& res);
@@ -189,12 +194,15 @@ struct FalsifyOptions {
     double duration_s = 1.0;
     Population population;         // truth plant: searched over (the filter gets its one configuration)
     std::function<void(long done, double best)> progress;
+    // Polled after every evaluation: true ends the search early (FalsifyResult::stopped).
+    std::function<bool()> stop;
 };
 
 struct FalsifyResult {
     long evaluations = 0;
     long infeasible = 0;           // evaluations whose initial state had h_I < 0 (penalised)
     double min_robustness_m = 1e30;
+    bool stopped = false;          // FalsifyOptions::stop ended the search before the budget
     RunSpec worst;
     RunResult worst_result;
 };

@@ -3,6 +3,8 @@
  * @brief Host tests of the application core: configuration, the rate curve and its inverse,
  *        the navigation frames, and every row of the failsafe table of imcbf_app.h.
  */
+#include <stdio.h>
+
 #include "test_util.h"
 #include "imcbf_app.h"
 #include "imcbf_vn_encode.h"
@@ -50,13 +52,22 @@ static uint32_t counter(void)
     return fake_counter;
 }
 
+/** The defaults with a site: the origin is never built in (imcbf_app_default_config leaves it unset). */
+static void site_config(imcbf_app_config_t *c, imcbf_app_rx_protocol_t proto)
+{
+    imcbf_app_default_config(c, proto);
+    c->origin_lla[0] = 0.0;
+    c->origin_lla[1] = 0.0;
+    c->origin_lla[2] = 0.0;
+}
+
 static void setup_app(imcbf_app_rx_protocol_t proto, uint32_t decimation)
 {
     memset(&cap, 0, sizeof cap);
-    imcbf_app_default_config(&acfg, proto);
+    site_config(&acfg, proto);
     acfg.output_decimation = decimation;
     imcbf_default_config(&fcfg);
-    const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap};
+    const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap, NULL};
     assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
 }
 
@@ -153,10 +164,13 @@ static void test_config(void **state)
 {
     (void)state;
     imcbf_app_config_t c;
+    /* no built-in site: the defaults are invalid until the origin is given */
     imcbf_app_default_config(&c, IMCBF_APP_RX_SBUS);
+    assert_int_equal(imcbf_app_validate_config(&c), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    site_config(&c, IMCBF_APP_RX_SBUS);
     assert_int_equal(imcbf_app_validate_config(&c), IMCBF_OK);
     assert_int_equal(c.output_decimation, 2U);
-    imcbf_app_default_config(&c, IMCBF_APP_RX_CRSF);
+    site_config(&c, IMCBF_APP_RX_CRSF);
     assert_int_equal(c.output_decimation, 1U);
     assert_int_equal(imcbf_app_validate_config(&c), IMCBF_OK);
     imcbf_app_default_config(NULL, IMCBF_APP_RX_SBUS);
@@ -165,7 +179,7 @@ static void test_config(void **state)
         {"protocol", NULL}, {"dup", NULL}, {"ch16", NULL}, {"super", NULL}, {"rate", NULL},
         {"dec0", NULL}, {"dec17", NULL}, {"rx_to", NULL}, {"nav_to", NULL}, {"origin", NULL}, {"ins", NULL}};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-        imcbf_app_default_config(&c, IMCBF_APP_RX_SBUS);
+        site_config(&c, IMCBF_APP_RX_SBUS);
         switch (i) {
         case 0: c.rx_protocol = (imcbf_app_rx_protocol_t)7; break;
         case 1: c.ch_yaw = c.ch_roll; break;
@@ -182,7 +196,7 @@ static void test_config(void **state)
         assert_int_equal(imcbf_app_validate_config(&c), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
     }
     /* init: bad arguments, and an app that was never initialised refuses bytes and polls */
-    imcbf_app_default_config(&c, IMCBF_APP_RX_SBUS);
+    site_config(&c, IMCBF_APP_RX_SBUS);
     imcbf_default_config(&fcfg);
     static imcbf_app_t fresh;
     memset(&fresh, 0, sizeof fresh);
@@ -209,12 +223,169 @@ static void test_config(void **state)
     assert_int_equal(k.stale_steps, 0U);
 }
 
+/* ------------------------------------------------------------------ pre-arm failure */
+
+static const char *err_field;
+static imcbf_error_t err_reason;
+static uint32_t err_reports;
+
+static void on_error(void *ctx, const char *field, imcbf_error_t reason)
+{
+    (void)ctx;
+    err_field = field;
+    err_reason = reason;
+    err_reports++;
+}
+
+/** The whole configuration is checked in one place and names the first invalid field. */
+static void test_check_config(void **state)
+{
+    (void)state;
+    imcbf_app_config_t c;
+    imcbf_config_t f;
+    const char *field = "unchanged";
+    imcbf_default_config(&f);
+    imcbf_app_default_config(&c, IMCBF_APP_RX_SBUS);
+    assert_int_equal(imcbf_app_check_config(&c, &f, &field), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_non_null(strstr(field, "origin_lla[0]"));
+    c.origin_lla[0] = 47.0;
+    c.origin_lla[1] = 8.5;
+    assert_int_equal(imcbf_app_check_config(&c, &f, &field), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_non_null(strstr(field, "origin_lla[2]"));
+    assert_non_null(strstr(field, "WGS-84 ellipsoid"));
+    c.origin_lla[2] = 450.0;
+    assert_int_equal(imcbf_app_check_config(&c, &f, &field), IMCBF_OK);
+    assert_null(field);
+    c.origin_lla[1] = 181.0;
+    assert_int_equal(imcbf_app_check_config(&c, &f, &field), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_non_null(strstr(field, "origin_lla[1]"));
+    c.origin_lla[1] = 8.5;
+    c.rates[2].super_rate = (imcbf_real_t)0.99;
+    assert_int_equal(imcbf_app_check_config(&c, &f, &field), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_string_equal(field, "rates[2].super_rate");
+    c.rates[2].super_rate = (imcbf_real_t)0.7;
+    /* the library's validation: a fence whose box is inverted, a model with a bad gravity */
+    const imcbf_real_t lo[3] = {-10, -10, 0.5}, hi[3] = {10, 10, 30};
+    assert_int_equal(imcbf_fence_set_box(&f.fence, lo, hi), IMCBF_OK);
+    f.fence.halfspaces[0].offset = (imcbf_real_t)NAN;
+    assert_int_not_equal(imcbf_app_check_config(&c, &f, &field), IMCBF_OK);
+    assert_string_equal(field, "fence");
+    imcbf_default_config(&f);
+    f.model.gravity = (imcbf_real_t)-1.0;
+    assert_int_not_equal(imcbf_app_check_config(&c, &f, &field), IMCBF_OK);
+    assert_string_equal(field, "model");
+    imcbf_default_config(&f);
+    f.settings.steps = 0;
+    assert_int_not_equal(imcbf_app_check_config(&c, &f, &field), IMCBF_OK);
+    assert_string_equal(field, "settings");
+    assert_int_equal(imcbf_app_check_config(NULL, &f, &field), IMCBF_ERR_NULL_POINTER);
+}
+
+/** An invalid configuration is a pre-arm failure: frames pass with the arm channel disarmed, no
+ *  filter step runs, the invalid field is reported every second. */
+static void test_prearm_failure(void **state)
+{
+    (void)state;
+    for (int proto = 0; proto < 2; proto++) {
+        imcbf_app_config_t c;
+        imcbf_rc_frame_t f, out;
+        imcbf_quad_state_t x;
+        const char *field = NULL;
+        memset(&cap, 0, sizeof cap);
+        err_reports = 0;
+        imcbf_default_config(&fcfg);
+        imcbf_app_default_config(&c, proto == 0 ? IMCBF_APP_RX_SBUS : IMCBF_APP_RX_CRSF); /* no origin */
+        c.ch_arm = 6;
+        const imcbf_error_t e = imcbf_app_check_config(&c, &fcfg, &field);
+        assert_int_not_equal(e, IMCBF_OK);
+        assert_int_not_equal(imcbf_app_init(&app, &c, &fcfg, plan, TEST_PLAN_LEN, NULL), IMCBF_OK);
+        const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap, on_error};
+        assert_int_equal(imcbf_app_init_prearm_failure(&app, &c, &io, field, e), IMCBF_OK);
+        site_config(&acfg, c.rx_protocol); /* for the encoding helpers */
+        sticks(&f, 0.5, 0.1, 0.0, 0.0, 1, 1);
+        f.channels[6] = 1811; /* armed on the configured arm channel */
+        send_rx(&f, 1000);
+        assert_int_equal(cap.frames, 1U);
+        if (proto == 0) {
+            decode_last(&out);
+        } else {
+            imcbf_crsf_decoder_t d;
+            uint32_t got = 0;
+            imcbf_crsf_decoder_init(&d);
+            for (uint32_t i = 0; i < cap.last_len; i++) {
+                uint32_t r = 0;
+                (void)imcbf_crsf_push(&d, cap.last[i], &out, &r);
+                got += r;
+            }
+            assert_int_equal(got, 1U);
+        }
+        for (int ch = 0; ch < 16; ch++) assert_int_equal(out.channels[ch], ch == 6 ? IMCBF_APP_DISARMED_VALUE : f.channels[ch]);
+        /* navigation does not step a filter */
+        hover_state(&x);
+        send_nav(&x, 2000);
+        assert_int_equal(cap.tels, 0U);
+        /* the report: at once, then once a second */
+        for (uint32_t t = 3000; t <= 2003000; t += 1000) assert_int_equal(imcbf_app_poll(&app, t), IMCBF_OK);
+        assert_int_equal(err_reports, 3U);
+        assert_non_null(strstr(err_field, "origin_lla[0]"));
+        assert_int_equal(err_reason, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+        assert_int_equal(cap.tels, 0U);
+    }
+    /* an invalid channel map: the defaults are used (arm on channel 5 = index 4) */
+    imcbf_app_config_t c;
+    imcbf_rc_frame_t f, out;
+    memset(&cap, 0, sizeof cap);
+    site_config(&c, IMCBF_APP_RX_SBUS);
+    c.ch_yaw = c.ch_roll;
+    assert_int_equal(imcbf_app_init_prearm_failure(&app, &c, NULL, NULL, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE), IMCBF_OK);
+    assert_int_equal(imcbf_app_poll(&app, 0), IMCBF_OK); /* no callbacks: nothing to report to */
+    const imcbf_app_io_t io = {on_frame, NULL, NULL, &cap, NULL};
+    assert_int_equal(imcbf_app_init_prearm_failure(&app, &c, &io, NULL, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE), IMCBF_OK);
+    site_config(&acfg, IMCBF_APP_RX_SBUS);
+    sticks(&f, 0.5, 0.0, 0.0, 0.0, 1, 1);
+    send_rx(&f, 1000);
+    decode_last(&out);
+    assert_int_equal(out.channels[4], IMCBF_APP_DISARMED_VALUE);
+    assert_int_equal(out.channels[5], f.channels[5]);
+    assert_int_equal(imcbf_app_init_prearm_failure(NULL, &c, &io, NULL, IMCBF_OK), IMCBF_ERR_NULL_POINTER);
+}
+
+/* ------------------------------------------------------------------ VN-200 configuration */
+
+/** The configuration commands for the VN-200, byte for byte, with checksums computed here. */
+static void test_vn_commands(void **state)
+{
+    (void)state;
+    const char *want[IMCBF_APP_VN_COMMANDS] = {"$VNWRG,06,0", "$VNWRG,75,1,2,01,10F1", "$VNWRG,05,921600"};
+    char buf[IMCBF_APP_VN_COMMAND_MAX];
+    for (uint32_t k = 0; k < IMCBF_APP_VN_COMMANDS; k++) {
+        const uint32_t n = imcbf_app_vn_command(k, 921600U, buf, sizeof buf);
+        const size_t body = strlen(want[k]);
+        assert_int_equal(n, body + 5U);
+        assert_memory_equal(buf, want[k], body);
+        unsigned cs = 0;
+        for (size_t i = 1; i < body; i++) cs ^= (unsigned char)want[k][i];
+        char tail[6];
+        snprintf(tail, sizeof tail, "*%02X\r\n", cs);
+        assert_memory_equal(&buf[body], tail, 5);
+    }
+    /* by hand: the XOR of "VNWRG,06,0" is 0x6C */
+    assert_int_equal(imcbf_app_vn_command(0, 921600U, buf, sizeof buf), 16U);
+    assert_memory_equal(buf, "$VNWRG,06,0*6C\r\n", 16);
+    assert_int_equal(imcbf_app_vn_command(2, 115200U, buf, sizeof buf), 21U);
+    assert_memory_equal(buf, "$VNWRG,05,115200*", 17);
+    assert_int_equal(imcbf_app_vn_command(3, 921600U, buf, sizeof buf), 0U);
+    assert_int_equal(imcbf_app_vn_command(2, 0U, buf, sizeof buf), 0U);
+    assert_int_equal(imcbf_app_vn_command(1, 921600U, buf, 10U), 0U);
+    assert_int_equal(imcbf_app_vn_command(1, 921600U, NULL, sizeof buf), 0U);
+}
+
 /* ------------------------------------------------------------------ rate curve */
 
 static void test_rate_curve(void **state)
 {
     (void)state;
-    imcbf_app_default_config(&acfg, IMCBF_APP_RX_SBUS);
+    site_config(&acfg, IMCBF_APP_RX_SBUS);
     imcbf_rc_frame_t f;
     imcbf_quad_input_t u;
     memset(&f, 0, sizeof f);
@@ -271,7 +442,7 @@ static void test_rate_curve(void **state)
 static void test_nav_frames(void **state)
 {
     (void)state;
-    imcbf_app_default_config(&acfg, IMCBF_APP_RX_SBUS);
+    site_config(&acfg, IMCBF_APP_RX_SBUS);
     acfg.origin_lla[0] = 47.0;
     acfg.origin_lla[1] = 8.0;
     acfg.origin_lla[2] = 400.0;
@@ -377,7 +548,8 @@ static void test_row_enforcing(void **state)
     assert_int_equal(cap.tel.step_ticks, 7U);     /* the counter is read around the step */
 }
 
-/** Row 2: failsafe / frame-lost flags: flags out unchanged, neutral pilot, switches latched. */
+/** Row 3: the failsafe flag (with or without frame lost): flags out unchanged, neutral pilot,
+ *  switches latched. */
 static void test_row_rx_failsafe(void **state)
 {
     (void)state;
@@ -391,13 +563,13 @@ static void test_row_rx_failsafe(void **state)
         send_nav(&x, 2000);
         /* the receiver's failsafe frame: preset channels with the switches low */
         sticks(&f, 0.8, 1.0, 1.0, 1.0, 0, 0);
-        f.failsafe = (uint8_t)(flag == 0);
-        f.frame_lost = 1;
+        f.failsafe = 1;
+        f.frame_lost = (uint8_t)(flag == 0);
         send_rx(&f, 3000);
         send_nav(&x, 4500);
         decode_last(&out);
-        assert_int_equal(out.failsafe, f.failsafe);
-        assert_int_equal(out.frame_lost, 1);
+        assert_int_equal(out.failsafe, 1);
+        assert_int_equal(out.frame_lost, f.frame_lost);
         assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_RX_FAILSAFE, 0U);
         assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ARMED, 0U);     /* latched */
         assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U); /* latched */
@@ -411,7 +583,44 @@ static void test_row_rx_failsafe(void **state)
     }
 }
 
-/** Row 2 at the fence: in receiver failsafe the filter keeps enforcing (free fall to the floor). */
+/** Row 2: SBUS frame lost only (one missed radio packet): a repeat of the last valid data, not a
+ *  failsafe: the sticks and switches of the last frame without flags, frame lost passed on. */
+static void test_row_rx_frame_lost(void **state)
+{
+    (void)state;
+    setup_app(IMCBF_APP_RX_SBUS, 1);
+    imcbf_rc_frame_t f, lost, out;
+    imcbf_quad_state_t x;
+    hover_state(&x);
+    sticks(&f, 0.5, 0.2, -0.1, 0.0, 1, 1);
+    send_rx(&f, 1000);
+    send_nav(&x, 2000);
+    send_nav(&x, 4500);
+    assert_int_equal(cap.tel.status, IMCBF_STATUS_PASSIVE);
+    /* a frame-lost frame with other channels: the last valid data is used */
+    sticks(&lost, 0.9, 1.0, 1.0, 1.0, 0, 0);
+    lost.frame_lost = 1;
+    send_rx(&lost, 5000);
+    send_nav(&x, 7000);
+    decode_last(&out);
+    assert_int_equal(out.frame_lost, 1);
+    assert_int_equal(out.failsafe, 0);
+    assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_RX_FAILSAFE, 0U);
+    assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_RX_FRAME_LOST, 0U);
+    assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
+    assert_int_equal(cap.tel.status, IMCBF_STATUS_PASSIVE);
+    for (int c = 0; c < 16; c++) assert_int_equal(out.channels[c], f.channels[c]);
+    assert_true(out.channels[2] > 172); /* not the neutral throttle of a failsafe */
+    /* frame lost before any frame without flags: nothing to repeat, neutral */
+    setup_app(IMCBF_APP_RX_SBUS, 1);
+    send_rx(&lost, 1000);
+    send_nav(&x, 2000);
+    decode_last(&out);
+    assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_RX_FAILSAFE, 0U);
+    assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_ARMED, 0U);
+}
+
+/** Row 3 at the fence: in receiver failsafe the filter keeps enforcing (free fall to the floor). */
 static void test_row_rx_failsafe_freefall(void **state)
 {
     (void)state;
@@ -619,10 +828,58 @@ static void test_decimation_and_crsf(void **state)
     uint8_t expect[IMCBF_CRSF_RC_FRAME_LEN];
     assert_int_equal(imcbf_crsf_encode_rc(&f, expect), IMCBF_OK);
     assert_memory_equal(cap.last, expect, IMCBF_CRSF_RC_FRAME_LEN);
-    /* CRSF timeout: the frame still goes out (CRSF carries no flags; the channels are neutral) */
+    /* CRSF timeout: the output stops (a CRSF RC frame has no failsafe flag), so that the flight
+       controller's own receiver-loss failsafe fires; a valid frame starts it again */
     send_nav(&x, 500 + acfg.rx_timeout_us + 1000);
     assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_RX_LOST, 0U);
+    for (uint32_t k = 1; k <= 20; k++) send_nav(&x, 500 + acfg.rx_timeout_us + 1000 + 2500 * k);
+    for (uint32_t t = 200000; t <= 400000; t += 500) assert_int_equal(imcbf_app_poll(&app, t), IMCBF_OK);
+    assert_int_equal(cap.frames, 2U);
+    send_rx(&f, 400100);
+    send_nav(&x, 400500);
+    assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_RX_LOST, 0U);
     assert_int_equal(cap.frames, 3U);
+    assert_int_equal(cap.last_len, IMCBF_CRSF_RC_FRAME_LEN);
+}
+
+/** Receiver byte errors (parity, framing, noise): the frame in progress is dropped; SBUS drops
+ *  every byte up to the next idle gap; CRSF restarts its decoder. */
+static void test_row_rx_byte_error(void **state)
+{
+    (void)state;
+    imcbf_rc_frame_t f;
+    imcbf_app_counters_t k;
+    uint8_t b[IMCBF_CRSF_RC_FRAME_LEN];
+    setup_app(IMCBF_APP_RX_SBUS, 1);
+    sticks(&f, 0.4, 0.0, 0.0, 0.0, 1, 1);
+    assert_int_equal(imcbf_sbus_encode(&f, b), IMCBF_OK);
+    assert_int_equal(imcbf_app_rx_bytes(&app, b, 10, 1000), IMCBF_OK);
+    assert_int_equal(imcbf_app_rx_error(&app, 1000), IMCBF_OK);
+    assert_int_equal(imcbf_app_rx_bytes(&app, &b[11], IMCBF_SBUS_FRAME_LEN - 11U, 1000), IMCBF_OK);
+    /* the same frame again without an idle gap: still dropped */
+    assert_int_equal(imcbf_app_rx_bytes(&app, b, IMCBF_SBUS_FRAME_LEN, 1500), IMCBF_OK);
+    imcbf_app_counters(&app, &k);
+    assert_int_equal(k.rx_frames, 0U);
+    assert_int_equal(k.rx_errors, 1U);
+    /* after the idle gap the next frame is taken */
+    assert_int_equal(imcbf_app_rx_bytes(&app, b, IMCBF_SBUS_FRAME_LEN, 8500), IMCBF_OK);
+    imcbf_app_counters(&app, &k);
+    assert_int_equal(k.rx_frames, 1U);
+    /* CRSF: an error in the middle of a frame drops it; the next frame is taken at once */
+    setup_app(IMCBF_APP_RX_CRSF, 1);
+    assert_int_equal(imcbf_crsf_encode_rc(&f, b), IMCBF_OK);
+    assert_int_equal(imcbf_app_rx_bytes(&app, b, 12, 1000), IMCBF_OK);
+    assert_int_equal(imcbf_app_rx_error(&app, 1000), IMCBF_OK);
+    assert_int_equal(imcbf_app_rx_bytes(&app, &b[13], IMCBF_CRSF_RC_FRAME_LEN - 13U, 1000), IMCBF_OK);
+    imcbf_app_counters(&app, &k);
+    assert_int_equal(k.rx_frames, 0U);
+    assert_int_equal(imcbf_app_rx_bytes(&app, b, IMCBF_CRSF_RC_FRAME_LEN, 1100), IMCBF_OK);
+    imcbf_app_counters(&app, &k);
+    assert_int_equal(k.rx_frames, 1U);
+    assert_int_equal(imcbf_app_rx_error(NULL, 0), IMCBF_ERR_NULL_POINTER);
+    static imcbf_app_t fresh;
+    memset(&fresh, 0, sizeof fresh);
+    assert_int_equal(imcbf_app_rx_error(&fresh, 0), IMCBF_ERR_NOT_INITIALISED);
 }
 
 /** Garbage and hostile packets on both UARTs, random time steps: every output stays defined. */
@@ -678,11 +935,16 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_config),
+        cmocka_unit_test(test_check_config),
+        cmocka_unit_test(test_prearm_failure),
+        cmocka_unit_test(test_vn_commands),
         cmocka_unit_test(test_rate_curve),
         cmocka_unit_test(test_nav_frames),
         cmocka_unit_test(test_row_passthrough),
         cmocka_unit_test(test_row_enforcing),
         cmocka_unit_test(test_row_rx_failsafe),
+        cmocka_unit_test(test_row_rx_frame_lost),
+        cmocka_unit_test(test_row_rx_byte_error),
         cmocka_unit_test(test_row_rx_failsafe_freefall),
         cmocka_unit_test(test_row_rx_timeout),
         cmocka_unit_test(test_row_no_rx),
