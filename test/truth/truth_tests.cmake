@@ -83,10 +83,11 @@ add_test(NAME cli_help COMMAND ${CMAKE_COMMAND} -DRC=0 "-DREGEX=--duration FLOAT
 set_tests_properties(cli_help PROPERTIES LABELS "cli")
 
 # A scenario file's "airframe" object configures the filter and the latency compensation through
-# imcbf_airframe_config: the JSON reports the derived compensation, latency bound and tube.
+# imcbf_airframe_config: the JSON reports the derived compensation, latency bound and tube (0.02 and
+# 0.005 s exactly in double; in the float build the float nearest to them, printed as a double).
 add_test(NAME cli_airframe_scenario_file COMMAND "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/airframe-short.json --no-braking-optimum)
 set_tests_properties(cli_airframe_scenario_file PROPERTIES LABELS "cli;robust"
-  PASS_REGULAR_EXPRESSION "\"latency_compensation_s\": 0.02,.*\"latency_uncertainty_s\": 0.005,.*\"tube_accel_mps2\": [1-9].*\"scenario\": \"airframe-short\".*\"violations\": 0")
+  PASS_REGULAR_EXPRESSION "\"latency_compensation_s\": (0.02|0.019999999552965164),.*\"latency_uncertainty_s\": (0.005|0.004999999888241291),.*\"tube_accel_mps2\": [1-9].*\"scenario\": \"airframe-short\".*\"violations\": 0")
 
 # robust margins from a scenario file (estimation bounds only, latency compensation) on the
 # disturbed plant: inside the fence, and the JSON reports the margins used
