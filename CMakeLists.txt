@@ -73,12 +73,9 @@ function(imcbf_flight_library target)
 endfunction()
 imcbf_flight_library(imcbf)
 imcbf_flight_library(imcbf_protocol)
-if(NOT CMAKE_CROSSCOMPILING)
-  find_library(IMCBF_LIBM m)
-  if(IMCBF_LIBM)
-    target_link_libraries(imcbf PUBLIC ${IMCBF_LIBM})
-  endif()
-endif()
+# libm by name (glibc on the host, newlib on the cross presets): the exported package then says
+# "m", not a path of the build machine, and a firmware that links imcbf::imcbf gets exp, tan, ...
+target_link_libraries(imcbf PUBLIC m)
 # A firmware build (cross-compiled library or a firmware image) holds flight code only:
 # lib/imcbf_math.h turns the test-only sabotage switches into an #error there.
 if(CMAKE_CROSSCOMPILING OR IMCBF_FIRMWARE)

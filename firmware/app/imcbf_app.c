@@ -33,16 +33,16 @@ void imcbf_app_default_config(imcbf_app_config_t *cfg, imcbf_app_rx_protocol_t p
             cfg->rates[i].super_rate = IMCBF_REAL(0.7);
         }
         cfg->rx_timeout_us = 100000U;
-        cfg->nav_stale_us = 3000U;
+        cfg->nav_stale_us = IMCBF_APP_NAV_STALE_DEFAULT_US;
         if (cfg->rx_protocol == IMCBF_APP_RX_SBUS) {
             cfg->output_decimation = 2U; /* a frame takes 3 ms on the wire */
         } else {
             cfg->output_decimation = 1U;
         }
         cfg->ins_mode_mask = 0x04U;
-        cfg->origin_lla[0] = 0.0;
-        cfg->origin_lla[1] = 0.0;
-        cfg->origin_lla[2] = 0.0;
+        cfg->origin_lla[0] = IMCBF_APP_ORIGIN_UNSET;
+        cfg->origin_lla[1] = IMCBF_APP_ORIGIN_UNSET;
+        cfg->origin_lla[2] = IMCBF_APP_ORIGIN_UNSET;
     }
 }
 
@@ -57,34 +57,105 @@ static uint32_t finite_d(double v)
     return ((v >= -1.0e300) && (v <= 1.0e300)) ? 1U : 0U;
 }
 
+/** The first invalid field of the receiver protocol and channel map, NULL if they are valid. */
+static const char *app_channels_problem(const imcbf_app_config_t *cfg)
+{
+    const char *field = NULL;
+    uint32_t ok = 1U;
+    uint32_t i;
+    const uint8_t sticks[4] = {cfg->ch_roll, cfg->ch_pitch, cfg->ch_throttle, cfg->ch_yaw};
+    if ((cfg->rx_protocol != IMCBF_APP_RX_SBUS) && (cfg->rx_protocol != IMCBF_APP_RX_CRSF)) {
+        field = "rx_protocol";
+    }
+    for (i = 0U; i < 4U; i++) {
+        uint32_t j;
+        ok &= (sticks[i] < IMCBF_RC_CHANNELS) ? 1U : 0U;
+        for (j = i + 1U; j < 4U; j++) {
+            ok &= (sticks[i] != sticks[j]) ? 1U : 0U;
+        }
+    }
+    if ((field == NULL) && (ok == 0U)) {
+        field = "ch_roll, ch_pitch, ch_throttle, ch_yaw (distinct, below 16)";
+    }
+    if ((field == NULL) && ((cfg->ch_arm >= IMCBF_RC_CHANNELS) || (cfg->ch_filter >= IMCBF_RC_CHANNELS))) {
+        field = "ch_arm, ch_filter (below 16)";
+    }
+    if ((field == NULL) && (cfg->switch_threshold > IMCBF_RC_VALUE_MAX)) {
+        field = "switch_threshold";
+    }
+    return field;
+}
+
+/** The first invalid field of an application configuration, NULL if it is valid. */
+static const char *app_problem(const imcbf_app_config_t *cfg)
+{
+    static const char *const rc_rate[3] = {"rates[0].rc_rate", "rates[1].rc_rate", "rates[2].rc_rate"};
+    static const char *const super_rate[3] = {"rates[0].super_rate", "rates[1].super_rate", "rates[2].super_rate"};
+    const char *field = app_channels_problem(cfg);
+    uint32_t i;
+    for (i = 0U; i < 3U; i++) {
+        if ((field == NULL) && (app_in_range(cfg->rates[i].rc_rate, IMCBF_REAL(0.01), IMCBF_REAL(2.55)) == 0U)) {
+            field = rc_rate[i];
+        }
+        if ((field == NULL) && (app_in_range(cfg->rates[i].super_rate, IMCBF_REAL(0.0), IMCBF_REAL(0.95)) == 0U)) {
+            field = super_rate[i];
+        }
+    }
+    if ((field == NULL) && ((cfg->rx_timeout_us < 1000U) || (cfg->rx_timeout_us > 10000000U))) {
+        field = "rx_timeout_us";
+    }
+    if ((field == NULL) && ((cfg->nav_stale_us < 1000U) || (cfg->nav_stale_us > 10000000U))) {
+        field = "nav_stale_us";
+    }
+    if ((field == NULL) && ((cfg->output_decimation < 1U) || (cfg->output_decimation > 16U))) {
+        field = "output_decimation";
+    }
+    if ((field == NULL) && ((cfg->ins_mode_mask & 0x0FU) == 0U)) {
+        field = "ins_mode_mask";
+    }
+    if ((field == NULL) && ((finite_d(cfg->origin_lla[0]) == 0U) || (cfg->origin_lla[0] < -89.0) || (cfg->origin_lla[0] > 89.0))) {
+        field = "origin_lla[0] (latitude, deg: not set or outside [-89, 89])";
+    }
+    if ((field == NULL) && ((finite_d(cfg->origin_lla[1]) == 0U) || (cfg->origin_lla[1] < -180.0) || (cfg->origin_lla[1] > 180.0))) {
+        field = "origin_lla[1] (longitude, deg: not set or outside [-180, 180])";
+    }
+    if ((field == NULL) &&
+        ((finite_d(cfg->origin_lla[2]) == 0U) || (cfg->origin_lla[2] < -1000.0) || (cfg->origin_lla[2] > 10000.0))) {
+        field = "origin_lla[2] (height above the WGS-84 ellipsoid, m: not set or outside [-1000, 10000])";
+    }
+    return field;
+}
+
 imcbf_error_t imcbf_app_validate_config(const imcbf_app_config_t *cfg)
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if (cfg != NULL) {
-        uint32_t ok = 1U;
-        uint32_t i;
-        const uint8_t sticks[4] = {cfg->ch_roll, cfg->ch_pitch, cfg->ch_throttle, cfg->ch_yaw};
-        ok &= ((cfg->rx_protocol == IMCBF_APP_RX_SBUS) || (cfg->rx_protocol == IMCBF_APP_RX_CRSF)) ? 1U : 0U;
-        for (i = 0U; i < 4U; i++) {
-            uint32_t j;
-            ok &= (sticks[i] < IMCBF_RC_CHANNELS) ? 1U : 0U;
-            for (j = i + 1U; j < 4U; j++) {
-                ok &= (sticks[i] != sticks[j]) ? 1U : 0U;
+        err = (app_problem(cfg) == NULL) ? IMCBF_OK : IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+    }
+    return err;
+}
+
+imcbf_error_t imcbf_app_check_config(const imcbf_app_config_t *cfg, const imcbf_config_t *filter_cfg, const char **field)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    const char *bad = "configuration";
+    if ((cfg != NULL) && (filter_cfg != NULL)) {
+        bad = app_problem(cfg);
+        err = (bad == NULL) ? IMCBF_OK : IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+        if (err == IMCBF_OK) {
+            /* the library's validation names the failed field: "settings.steps: ..." (kept in a
+             * buffer of this file: the check runs once, at boot) */
+            static char library_field[96];
+            imcbf_validation_t report;
+            err = imcbf_validate_config(filter_cfg, &report);
+            if (err != IMCBF_OK) {
+                (void)imcbf_validation_message(&report, library_field, (uint32_t)sizeof(library_field));
+                bad = library_field;
             }
         }
-        ok &= ((cfg->ch_arm < IMCBF_RC_CHANNELS) && (cfg->ch_filter < IMCBF_RC_CHANNELS)) ? 1U : 0U;
-        ok &= (cfg->switch_threshold <= IMCBF_RC_VALUE_MAX) ? 1U : 0U;
-        for (i = 0U; i < 3U; i++) {
-            ok &= app_in_range(cfg->rates[i].rc_rate, IMCBF_REAL(0.01), IMCBF_REAL(2.55));
-            ok &= app_in_range(cfg->rates[i].super_rate, IMCBF_REAL(0.0), IMCBF_REAL(0.95));
-        }
-        ok &= ((cfg->rx_timeout_us >= 1000U) && (cfg->rx_timeout_us <= 10000000U)) ? 1U : 0U;
-        ok &= ((cfg->nav_stale_us >= 1000U) && (cfg->nav_stale_us <= 10000000U)) ? 1U : 0U;
-        ok &= ((cfg->output_decimation >= 1U) && (cfg->output_decimation <= 16U)) ? 1U : 0U;
-        ok &= ((cfg->ins_mode_mask & 0x0FU) != 0U) ? 1U : 0U;
-        ok &= finite_d(cfg->origin_lla[0]) & finite_d(cfg->origin_lla[1]) & finite_d(cfg->origin_lla[2]);
-        ok &= ((cfg->origin_lla[0] >= -89.0) && (cfg->origin_lla[0] <= 89.0)) ? 1U : 0U;
-        err = (ok != 0U) ? IMCBF_OK : IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+    }
+    if (field != NULL) {
+        *field = bad;
     }
     return err;
 }
@@ -227,6 +298,63 @@ imcbf_error_t imcbf_app_state_to_nav(const imcbf_app_config_t *cfg, const imcbf_
     return err;
 }
 
+/* ------------------------------------------------------------------ VN-200 configuration */
+
+/** Append text at buf[*n], up to cap; *ok cleared when it does not fit. */
+static void put_text(char *buf, uint32_t cap, uint32_t *n, const char *text, uint32_t *ok)
+{
+    uint32_t i;
+    for (i = 0U; (i < IMCBF_APP_VN_COMMAND_MAX) && (text[i] != '\0'); i++) {
+        if (*n < cap) {
+            buf[*n] = text[i];
+            (*n)++;
+        } else {
+            *ok = 0U;
+        }
+    }
+}
+
+uint32_t imcbf_app_vn_command(uint32_t k, uint32_t baud, char *buf, uint32_t cap)
+{
+    static const char *const body[IMCBF_APP_VN_COMMANDS] = {"VNWRG,06,0", "VNWRG,75,1,2,01,10F1", "VNWRG,05,"};
+    static const char hex[] = "0123456789ABCDEF";
+    uint32_t n = 0U;
+    uint32_t ok = ((buf != NULL) && (k < IMCBF_APP_VN_COMMANDS) && (baud >= 1U) && (baud <= 99999999U)) ? 1U : 0U;
+    if (ok != 0U) {
+        uint32_t i;
+        uint8_t cs = 0U;
+        put_text(buf, cap, &n, "$", &ok);
+        put_text(buf, cap, &n, body[k], &ok);
+        if (k == 2U) {
+            char digits[8];
+            uint32_t nd = 0U;
+            uint32_t v = baud;
+            /* at most 8 digits: baud <= 99999999 */
+            for (i = 0U; (i < 8U) && ((v != 0U) || (nd == 0U)); i++) {
+                digits[nd] = hex[v % 10U]; /* the first ten are the decimal digits */
+                nd++;
+                v /= 10U;
+            }
+            for (i = 0U; i < nd; i++) {
+                if (n < cap) {
+                    buf[n] = digits[nd - 1U - i];
+                    n++;
+                } else {
+                    ok = 0U;
+                }
+            }
+        }
+        for (i = 1U; (i < n) && (i < cap); i++) {
+            cs ^= (uint8_t)buf[i];
+        }
+        {
+            const char tail[6] = {'*', hex[(uint32_t)cs >> 4U], hex[(uint32_t)cs & 0x0FU], '\r', '\n', '\0'};
+            put_text(buf, cap, &n, tail, &ok);
+        }
+    }
+    return (ok != 0U) ? n : 0U;
+}
+
 /* ------------------------------------------------------------------ the step */
 
 static uint32_t app_ready(const imcbf_app_t *app)
@@ -242,6 +370,12 @@ static uint32_t rx_lost(const imcbf_app_t *app, uint32_t now_us)
 static uint32_t rx_flagged(const imcbf_rc_frame_t *f)
 {
     return ((f->failsafe != 0U) || (f->frame_lost != 0U)) ? 1U : 0U;
+}
+
+/** 1 when the frame in use is a frame-lost repeat of the last frame without flags. */
+static uint32_t rx_repeat(const imcbf_app_t *app)
+{
+    return ((app->rx.failsafe == 0U) && (app->rx.frame_lost != 0U) && (app->rx_clean_have != 0U)) ? 1U : 0U;
 }
 
 static uint32_t nav_stale(const imcbf_app_t *app, uint32_t now_us)
@@ -279,7 +413,10 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
     uint32_t t0 = 0U;
     uint32_t t1 = 0U;
     const uint32_t lost = rx_lost(app, now_us);
-    const uint32_t flagged = (app->rx_have != 0U) ? rx_flagged(&app->rx) : 0U;
+    const uint32_t repeat = (app->rx_have != 0U) ? rx_repeat(app) : 0U;
+    const uint32_t flagged = ((app->rx_have != 0U) && (repeat == 0U)) ? rx_flagged(&app->rx) : 0U;
+    /* CRSF has no failsafe flag: after the receiver timeout the output stops */
+    const uint32_t silent = ((lost != 0U) && (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF)) ? 1U : 0U;
     const uint32_t sticks_valid = ((app->rx_have != 0U) && (lost == 0U) && (flagged == 0U)) ? 1U : 0U;
     /* no enforcing before the first valid navigation packet: there is no state and no plan yet */
     const uint32_t enforcing =
@@ -307,7 +444,7 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
         t1 = app->io.counter();
     }
 
-    if ((app->rx_have != 0U) && ((app->steps % app->cfg.output_decimation) == 0U)) {
+    if ((app->rx_have != 0U) && (silent == 0U) && ((app->steps % app->cfg.output_decimation) == 0U)) {
         imcbf_rc_frame_t f;
         f = app->rx;
         if (lost != 0U) {
@@ -333,7 +470,7 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
     /* every condition below is 0 or 1 */
     tel.flags = (app->armed * IMCBF_APP_FLAG_ARMED) | (app->filter_on * IMCBF_APP_FLAG_FILTER_ON) |
                 (enforcing * IMCBF_APP_FLAG_ENFORCING) | (flagged * IMCBF_APP_FLAG_RX_FAILSAFE) |
-                (lost * IMCBF_APP_FLAG_RX_LOST) | (stale * IMCBF_APP_FLAG_NAV_STALE);
+                (lost * IMCBF_APP_FLAG_RX_LOST) | (stale * IMCBF_APP_FLAG_NAV_STALE) | (repeat * IMCBF_APP_FLAG_RX_FRAME_LOST);
     tel.step_ticks = t1 - t0;
     tel.applied = out;
     if (app->io.telemetry != NULL) {
@@ -376,6 +513,39 @@ imcbf_error_t imcbf_app_init(imcbf_app_t *app, const imcbf_app_config_t *cfg, co
     return err;
 }
 
+imcbf_error_t imcbf_app_init_prearm_failure(imcbf_app_t *app, const imcbf_app_config_t *cfg, const imcbf_app_io_t *io,
+                                            const char *field, imcbf_error_t reason)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if ((app != NULL) && (cfg != NULL)) {
+        (void)memset(app, 0, sizeof(*app));
+        if (app_channels_problem(cfg) == NULL) {
+            imcbf_app_default_config(&app->cfg, cfg->rx_protocol);
+            app->cfg.ch_roll = cfg->ch_roll;
+            app->cfg.ch_pitch = cfg->ch_pitch;
+            app->cfg.ch_throttle = cfg->ch_throttle;
+            app->cfg.ch_yaw = cfg->ch_yaw;
+            app->cfg.ch_arm = cfg->ch_arm;
+            app->cfg.ch_filter = cfg->ch_filter;
+            app->cfg.switch_threshold = cfg->switch_threshold;
+        } else {
+            imcbf_app_default_config(&app->cfg, IMCBF_APP_RX_SBUS);
+        }
+        if (io != NULL) {
+            app->io = *io;
+        }
+        app->prearm_failure = 1U;
+        app->error_field = (field != NULL) ? field : "configuration";
+        app->error_reason = reason;
+        imcbf_sbus_decoder_init(&app->sbus);
+        imcbf_crsf_decoder_init(&app->crsf);
+        imcbf_vn_decoder_init(&app->vn);
+        app->magic = APP_MAGIC;
+        err = IMCBF_OK;
+    }
+    return err;
+}
+
 imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_t len, uint32_t now_us)
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
@@ -386,6 +556,7 @@ imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_
         uint32_t i;
         if ((app->rx_bytes_seen != 0U) && ((now_us - app->rx_byte_time_us) > APP_IDLE_GAP_US)) {
             imcbf_sbus_idle(&app->sbus);
+            app->rx_discard = 0U;
         }
         app->rx_bytes_seen = 1U;
         app->rx_byte_time_us = now_us;
@@ -394,22 +565,62 @@ imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_
             uint32_t ready = 0U;
             if (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF) {
                 (void)imcbf_crsf_push(&app->crsf, bytes[i], &f, &ready);
-            } else {
+            } else if (app->rx_discard == 0U) {
                 (void)imcbf_sbus_push(&app->sbus, bytes[i], &f, &ready);
+            } else {
+                /* after a byte error: the rest of the SBUS frame is dropped up to the idle gap */
             }
-            if (ready != 0U) {
-                app->rx = f;
+            if ((ready != 0U) && (app->prearm_failure != 0U)) {
+                /* pre-arm failure: the frame passes at once with the arm channel disarmed */
+                f.channels[app->cfg.ch_arm] = (uint16_t)IMCBF_APP_DISARMED_VALUE;
+                app->count.rx_frames++;
+                send_frame(app, &f);
+            } else if (ready != 0U) {
                 app->rx_have = 1U;
                 app->rx_time_us = now_us;
                 app->count.rx_frames++;
                 if (rx_flagged(&f) != 0U) {
                     app->count.rx_flagged++;
-                } else {
+                }
+                if (rx_flagged(&f) == 0U) {
+                    app->rx = f;
+                    app->rx_clean = f;
+                    app->rx_clean_have = 1U;
                     app->armed = (f.channels[app->cfg.ch_arm] >= app->cfg.switch_threshold) ? 1U : 0U;
                     app->filter_on = (f.channels[app->cfg.ch_filter] >= app->cfg.switch_threshold) ? 1U : 0U;
+                } else if ((f.failsafe == 0U) && (app->rx_clean_have != 0U)) {
+                    /* frame lost only: the receiver repeats the last valid data */
+                    app->rx = app->rx_clean;
+                    app->rx.frame_lost = 1U;
+                } else {
+                    app->rx = f;
                 }
+            } else {
+                /* no frame completed by this byte */
             }
         }
+        err = IMCBF_OK;
+    }
+    return err;
+}
+
+imcbf_error_t imcbf_app_rx_error(imcbf_app_t *app, uint32_t now_us)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if (app != NULL) {
+        err = IMCBF_ERR_NOT_INITIALISED;
+    }
+    if (app_ready(app) != 0U) {
+        app->count.rx_errors++;
+        if (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF) {
+            /* CRSF frames carry a CRC: restarting the decoder drops the frame in progress */
+            imcbf_crsf_decoder_init(&app->crsf);
+        } else {
+            imcbf_sbus_idle(&app->sbus);
+            app->rx_discard = 1U;
+        }
+        app->rx_bytes_seen = 1U;
+        app->rx_byte_time_us = now_us;
         err = IMCBF_OK;
     }
     return err;
@@ -421,7 +632,9 @@ imcbf_error_t imcbf_app_nav_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32
     if ((app != NULL) && (bytes != NULL)) {
         err = IMCBF_ERR_NOT_INITIALISED;
     }
-    if ((app_ready(app) != 0U) && (bytes != NULL)) {
+    if ((app_ready(app) != 0U) && (bytes != NULL) && (app->prearm_failure != 0U)) {
+        err = IMCBF_OK; /* pre-arm failure: no filter, navigation ignored */
+    } else if ((app_ready(app) != 0U) && (bytes != NULL)) {
         uint32_t i;
         for (i = 0U; i < len; i++) {
             imcbf_vn_common_t pkt;
@@ -440,6 +653,8 @@ imcbf_error_t imcbf_app_nav_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32
             }
         }
         err = IMCBF_OK;
+    } else {
+        /* NULL bytes or not initialised: err says which */
     }
     return err;
 }
@@ -450,7 +665,16 @@ imcbf_error_t imcbf_app_poll(imcbf_app_t *app, uint32_t now_us)
     if (app != NULL) {
         err = IMCBF_ERR_NOT_INITIALISED;
     }
-    if (app_ready(app) != 0U) {
+    if ((app_ready(app) != 0U) && (app->prearm_failure != 0U)) {
+        if ((app->error_reported == 0U) || ((now_us - app->error_time_us) >= IMCBF_APP_ERROR_PERIOD_US)) {
+            app->error_reported = 1U;
+            app->error_time_us = now_us;
+            if (app->io.error != NULL) {
+                app->io.error(app->io.ctx, app->error_field, app->error_reason);
+            }
+        }
+        err = IMCBF_OK;
+    } else if (app_ready(app) != 0U) {
         const uint32_t period_us = app->period_us;
         if (nav_stale(app, now_us) != 0U) {
             if (app->stepped == 0U) {
@@ -467,6 +691,8 @@ imcbf_error_t imcbf_app_poll(imcbf_app_t *app, uint32_t now_us)
             }
         }
         err = IMCBF_OK;
+    } else {
+        /* not initialised: err says which */
     }
     return err;
 }

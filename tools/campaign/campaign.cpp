@@ -167,6 +167,8 @@ RunResult run_truth(const RunSpec& spec)
 
 const char* plant_name(Plant p) { return p == Plant::Truth ? "truth" : "model"; }
 
+truth::Scenario truth_scenario_of(const RunSpec& spec) { return truth_scenario(spec); }
+
 Plant parse_plant(const std::string& s)
 {
     if (s == "model") return Plant::Model;
@@ -481,6 +483,7 @@ Summary run_shard(const Options& opts, int rank, int size,
     const uint64_t step = static_cast<uint64_t>(size > 0 ? size : 1);
     const uint64_t end = opts.first_run + opts.runs;
     for (uint64_t i = opts.first_run + static_cast<uint64_t>(rank); i < end; i += step) {
+        if (opts.stop && opts.stop()) break;
         uint32_t draws = 0;
         bool in_si = false;
         const RunSpec spec = sample_run(opts, i, &draws, &in_si);

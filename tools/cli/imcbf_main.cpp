@@ -13,30 +13,26 @@
 //     --latency-jitter --wind-max --gust-max --drag-linear-max --drag-quadratic-max --rate-lag-min
 //     --rate-lag-max --thrust-error --noise-scale. The filter gets the one configuration derived
 //     from the population's bounds (imcbf_airframe_config).
-// Exit codes: 0 success, 1 the run crossed the fence (sim) or a state was overstated
-// (accuracy), 2 bad usage or bad input file.
+// Exit codes: see kExitCodes below (printed by --help).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <cstdlib>
 #include <iostream>
+#include <sstream>
 #include <unistd.h>
 
 #include "accuracy.hpp"
 #include "campaign_cmd.hpp"
+#include "cli_io.hpp"
 #include "compare.hpp"
 #include "scenario_file.hpp"
 #include "truth_sim.hpp"
 
-#ifndef IMCBF_COMPARE_PLOT_SCRIPT
-#define IMCBF_COMPARE_PLOT_SCRIPT "tools/plot/plot_compare.py"
-#endif
-#ifndef IMCBF_PLOT_SCRIPT
-#define IMCBF_PLOT_SCRIPT "tools/plot/plot_sim.py"
-#endif
 
 using nlohmann::json;
 using namespace imcbf;
@@ -51,10 +47,56 @@ json state_json(const truth::State& s)
             {"rates_radps", {s.w.x(), s.w.y(), s.w.z()}}};
 }
 
+constexpr const char* kExitCodes =
+    "Exit codes:\n"
+    "  0    success\n"
+    "  1    a violation or a missed target: the run crossed the fence (sim, campaign, replay), a state\n"
+    "       was overstated (accuracy), min robustness < 0 (falsify), a paper target was missed\n"
+    "  2    bad usage, bad input (option or file) or an output that could not be written\n"
+    "  130  interrupted (SIGINT or SIGTERM; campaign and falsify print a partial summary first)";
+
+// A finite number in [lo, hi] (CLI11's Range lets NaN through).
+CLI::Validator finite_in(double lo, double hi)
+{
+    std::ostringstream desc;
+    desc << "FINITE in [" << lo << ", " << hi << "]";
+    return CLI::Validator(
+        [lo, hi](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            if (text.empty() || end == nullptr || *end != '\0') return "'" + text + "' is not a number";
+            if (!std::isfinite(v)) return "'" + text + "' is not finite";
+            if (v < lo || v > hi) {
+                std::ostringstream m;
+                m << text << " is not in [" << lo << ", " << hi << "]";
+                return m.str();
+            }
+            return std::string();
+        },
+        desc.str());
+}
+
+// A whole number written in decimal digits, in [lo, hi] (no sign, no exponent, no wrap-around).
+CLI::Validator whole_in(unsigned long long lo, unsigned long long hi)
+{
+    return CLI::Validator(
+        [lo, hi](std::string& text) -> std::string {
+            if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
+                return "'" + text + "' is not a whole number (decimal digits)";
+            }
+            errno = 0;
+            const unsigned long long v = std::strtoull(text.c_str(), nullptr, 10);
+            if (errno == ERANGE || v < lo || v > hi) {
+                return text + " is not in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+            }
+            return std::string();
+        },
+        "WHOLE in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
 void write_csv(const std::string& path, const truth::SimResult& r)
 {
-    std::ofstream out(path);
-    if (!out) throw std::runtime_error("cannot write '" + path + "'");
+    std::ostringstream out;
     out << "t,px,py,pz,vx,vy,vz,speed,h,thr_pilot,thr_out,roll_pilot,roll_out,pitch_pilot,pitch_out,yaw_pilot,yaw_out,"
            "lambda,h_implicit,status\n";
     char line[512];
@@ -70,6 +112,22 @@ void write_csv(const std::string& path, const truth::SimResult& r)
                       static_cast<int>(rec.diag.status));
         out << line;
     }
+    cli::write_text(path, out.str());
+}
+
+// The fence as plot_sim.py and readers take it: faces {normal . p <= offset_m} and keep-out cylinders.
+json fence_json(const imcbf_fence_t& f)
+{
+    json hs = json::array(), cy = json::array();
+    for (uint32_t i = 0; i < f.n_halfspaces; ++i) {
+        const imcbf_halfspace_t& h = f.halfspaces[i];
+        hs.push_back({{"normal", {h.normal[0], h.normal[1], h.normal[2]}}, {"offset_m", h.offset}});
+    }
+    for (uint32_t i = 0; i < f.n_cylinders; ++i) {
+        const imcbf_cylinder_t& c = f.cylinders[i];
+        cy.push_back({{"center_m", {c.center[0], c.center[1]}}, {"radius_m", c.radius}});
+    }
+    return {{"form", f.form == IMCBF_FENCE_PAPER_BOX ? "paper_box" : "distance"}, {"halfspaces", hs}, {"cylinders", cy}};
 }
 
 json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_s)
@@ -94,12 +152,9 @@ json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_
                          {"latency_s", sc.nav.latency_s},
                          {"noise_position_m", sc.nav.noise_position_m},
                          {"rtol", sc.rtol}}},
+              {"fence", fence_json(sc.filter.fence)},
               {"wall_time_s", wall_s}};
-    json st;
-    for (int k = 0; k < static_cast<int>(IMCBF_STATUS_COUNT); ++k) {
-        st[imcbf_status_message(static_cast<imcbf_status_t>(k))] = r.status_count[k];
-    }
-    j["status_counts"] = st;
+    j["status_counts"] = cli::status_counts_json(r.status_count);
     // the robust margins the filter used (its uncertainty model and the derived tube) and what
     // the monitor saw
     imcbf_robust_tube_t tube{};
@@ -135,11 +190,23 @@ void apply_default_airframe(truth::Scenario& sc)
     sc.name += "+margins";
 }
 
-int run_plot(const std::string& csv, const std::string& png, const std::string& title)
+int run_plot(const std::string& csv, const std::string& png, const truth::Scenario& sc)
 {
-    std::fflush(stdout);  // keep our output ahead of the child process's
-    const std::string cmd = std::string("/usr/bin/python3 '") + IMCBF_PLOT_SCRIPT + "' '" + csv + "' '" + png + "' '" + title + "'";
-    return std::system(cmd.c_str());
+    return cli::run_program({"/usr/bin/python3", cli::plot_script("plot_sim.py"), csv, png, sc.name, fence_json(sc.filter.fence).dump()});
+}
+
+// The per-step CSV (csv_out, or plot_out + ".csv" for a plot) and the plot; 0, or 2 when the plot failed.
+int write_log_and_plot(const truth::Scenario& sc, const truth::SimResult& r, const std::string& csv_out,
+                       const std::string& plot_out, const char* who)
+{
+    std::string csv = csv_out;
+    if (!plot_out.empty() && csv.empty()) csv = plot_out + ".csv";
+    if (!csv.empty()) write_csv(csv, r);
+    if (!plot_out.empty() && run_plot(csv, plot_out, sc) != 0) {
+        std::cerr << who << ": plotting failed (is python3-matplotlib installed?)\n";
+        return 2;
+    }
+    return 0;
 }
 
 struct PaperRow {
@@ -150,7 +217,7 @@ struct PaperRow {
 
 int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty)
 {
-    if (std::system(("mkdir -p '" + out_dir + "'").c_str()) != 0) throw std::runtime_error("cannot create '" + out_dir + "'");
+    cli::make_directories(out_dir);
     json all = json::array();
     bool all_ok = true;
     std::printf("%-26s %-26s %-18s %12s  %-12s %s\n", "scenario", "figure", "paper (sim)", "imcbf", "target", "");
@@ -166,7 +233,7 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
         const std::string base = out_dir + "/" + sc.name;
         write_csv(base + ".csv", r);
         json j = sim_json(sc, r, wall);
-        std::ofstream(base + ".json") << j.dump(2) << "\n";
+        cli::write_text(base + ".json", j.dump(2) + "\n");
         all.push_back(j);
         std::vector<PaperRow> rows;
         const bool clear = r.min_distance_m > 0.0 && r.violations == 0;
@@ -177,7 +244,7 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
             const double top = name == "paper-horizontal" ? 107.0 : 150.0;
             rows.push_back({"top speed km/h", name == "paper-horizontal" ? "107" : "-", ">= " + std::to_string(static_cast<int>(top)),
                             r.top_speed_kmh, r.top_speed_kmh >= top});
-            const double closest_max = margins ? 1.0 : 0.5;  // the margins keep the drone up to 1 m away
+            const double closest_max = margins ? 1.0 : 0.5;  // the margins may cost up to 1 m
             rows.push_back({"closest approach m", name == "paper-horizontal" ? "0.12" : "-", margins ? "(0, 1.0]" : "(0, 0.5]",
                             r.min_distance_m, clear && r.min_distance_m <= closest_max});
             rows.push_back({"braking start m", name == "paper-horizontal" ? "15 (hardware)" : "-", "-", r.braking_start_distance_m, true});
@@ -194,12 +261,12 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
             // time-optimal distance (docs/user-guide.md section 8); it is printed, not gated.
             all_ok = all_ok && (row.ok || row.metric == "min lambda");
         }
-        if (run_plot(base + ".csv", base + ".png", sc.name) != 0) {
+        if (run_plot(base + ".csv", base + ".png", sc) != 0) {
             std::cerr << "imcbf paper: plotting failed (is python3-matplotlib installed?)\n";
             return 2;
         }
     }
-    std::ofstream(out_dir + "/summary.json") << all.dump(2) << "\n";
+    cli::write_text(out_dir + "/summary.json", all.dump(2) + "\n");
     std::printf("braking efficiency = braking distance (from lambda < 0.99 to the stop) / NLopt minimum stopping distance\n");
     std::printf("min lambda = 0 by design of the default regulation (10), beta 10 1/m: the backup takes the flip; "
                 "(19) with beta 2 keeps lambda > 0 at a braking efficiency of 3.4 (user guide section 8)\n");
@@ -212,6 +279,8 @@ int main(int argc, char** argv)
 {
     CLI::App app{"imcbf: the implicit-CBF geofence filter on the truth plant"};
     app.require_subcommand(1);
+    app.option_defaults()->always_capture_default();
+    app.footer(kExitCodes);
 
     std::string scenario, json_out, csv_out, plot_out, mode;
     bool disturbed = false, no_opt = false, margins = false;
@@ -219,23 +288,24 @@ int main(int argc, char** argv)
     auto* sim = app.add_subcommand("sim", "closed-loop run of a built-in scenario or a JSON scenario file");
     std::string replay_file;
     sim->add_option("scenario", scenario, "paper-horizontal, horizontal-150, paper-freefall, or FILE.json");
-    sim->add_option("--replay", replay_file, "rerun a reproducer written by imcbf campaign or imcbf falsify")
+    sim->add_option("--replay", replay_file, "rerun a reproducer written by imcbf campaign or imcbf falsify (with --json; "
+                                             "--csv and --plot for truth-plant reproducers)")
         ->excludes("scenario");
     sim->add_option("--json", json_out, "write the summary as JSON");
     sim->add_option("--csv", csv_out, "write the per-step log as CSV");
     sim->add_option("--plot", plot_out, "write a PNG plot (needs /usr/bin/python3 with matplotlib)");
     sim->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
-    sim->add_flag("--margins", margins, "latency compensation and the recommended robust margins");
+    sim->add_flag("--margins", margins, "the default airframe (imcbf_airframe.h): the filter it derives and latency compensation");
     sim->add_option("--mode", mode, "override the filter mode")->check(CLI::IsMember({"certified", "paper"}));
     sim->add_flag("--no-braking-optimum", no_opt, "skip the NLopt time-optimal braking reference");
-    sim->add_option("--beta", beta, "override the regulation gain beta")->check(CLI::PositiveNumber);
+    sim->add_option("--beta", beta, "override the regulation gain beta, 1/m")->default_str("the scenario's")->check(finite_in(1e-6, 1e6));
 
     int n_states = 1000;
     uint64_t seed = 2022;
     auto* acc = app.add_subcommand("accuracy", "h_I of each onboard integrator against CVODE (rtol 1e-10)");
     acc->add_option("--json", json_out, "write the table as JSON");
-    acc->add_option("--states", n_states, "size of the standard state set")->check(CLI::Range(1, 1000000));
-    acc->add_option("--seed", seed, "seed of the standard state set");
+    acc->add_option("--states", n_states, "size of the standard state set")->check(whole_in(1, 1000000));
+    acc->add_option("--seed", seed, "seed of the standard state set")->check(whole_in(0, UINT64_MAX));
     std::string only_config;
     acc->add_option("--config", only_config, "measure only the configuration of this name (see the table)");
 
@@ -251,55 +321,60 @@ int main(int argc, char** argv)
     auto* paper = app.add_subcommand("paper", "the paper's two test cases (and horizontal-150): table against the paper, plots");
     paper->add_option("--out", out_dir, "directory for the JSON, CSV and PNG files");
     paper->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
-    paper->add_flag("--margins", margins, "latency compensation and the recommended robust margins");
+    paper->add_flag("--margins", margins, "the default airframe (imcbf_airframe.h): the filter it derives and latency compensation");
 
     cli::CampaignArgs camp;
     std::string plant = "model";
     auto* cam = app.add_subcommand("campaign", "invariance campaign: seeded runs over the envelope (mpirun -np N shards them)");
     cam->add_option("--plant", plant, "model (the filter's own model) or truth (SUNDIALS plant with mismatch)")
         ->check(CLI::IsMember({"model", "truth"}));
-    cam->add_option("--runs", camp.opts.runs, "number of runs (run indices K..K+N-1, K of --first-run)")->check(CLI::Range(1.0, 1e12));
+    cam->add_option("--runs", camp.opts.runs, "number of runs (run indices K..K+N-1, K of --first-run)")->check(whole_in(1, 1ULL << 40));
     cam->add_option("--first-run", camp.opts.first_run,
                     "index of the first run (shards by run-index range merge exactly: a run is a pure function of seed and index)")
-        ->check(CLI::Range(0.0, 1e15));
-    cam->add_option("--seed", camp.opts.seed, "campaign seed");
-    cam->add_option("--duration", camp.opts.duration_s, "flight per run, s")->check(CLI::Range(0.0025, 60.0));
+        ->check(whole_in(0, 1000000000000000ULL));
+    cam->add_option("--seed", camp.opts.seed, "campaign seed")->check(whole_in(0, UINT64_MAX));
+    cam->add_option("--duration", camp.opts.duration_s, "flight per run, s")->check(finite_in(0.0025, 60.0));
     auto population_options = [](CLI::App* sub, campaign::Population& pop) {
-        sub->add_option("--latency", pop.latency_s, "truth plant: nominal navigation latency, s")->check(CLI::Range(0.0, 0.1));
+        sub->add_option("--latency", pop.latency_s, "truth plant: nominal navigation latency, s")->check(finite_in(0.0, 0.1));
         sub->add_option("--latency-offset", pop.latency_offset_max_s, "truth plant: a run's mean latency within nominal +- this, s")
-            ->check(CLI::Range(0.0, 0.05));
+            ->check(finite_in(0.0, 0.05));
         sub->add_option("--latency-jitter", pop.latency_jitter_max_s, "truth plant: jitter amplitude drawn up to this, s")
-            ->check(CLI::Range(0.0, 0.05));
-        sub->add_option("--wind-max", pop.wind_max_mps, "truth plant: mean wind drawn up to this, m/s")->check(CLI::Range(0.0, 30.0));
-        sub->add_option("--gust-max", pop.gust_max_mps, "truth plant: gust amplitude drawn up to this, m/s")->check(CLI::Range(0.0, 30.0));
-        sub->add_option("--drag-linear-max", pop.drag_linear_max, "truth plant: k1 drawn up to this, 1/s")->check(CLI::Range(0.0, 10.0));
-        sub->add_option("--drag-quadratic-max", pop.drag_quadratic_max, "truth plant: k2 drawn up to this, 1/m")->check(CLI::Range(0.0, 1.0));
-        sub->add_option("--rate-lag-min", pop.rate_lag_min, "truth plant: rate lag C drawn from this, 1/s")->check(CLI::Range(0.1, 1000.0));
-        sub->add_option("--rate-lag-max", pop.rate_lag_max, "truth plant: ... up to this, 1/s")->check(CLI::Range(0.1, 1000.0));
-        sub->add_option("--thrust-error", pop.thrust_error_max, "truth plant: thrust scale drawn in 1 +- this")->check(CLI::Range(0.0, 0.49));
-        sub->add_option("--noise-scale", pop.noise_scale, "truth plant: factor on the navigation noise levels")->check(CLI::Range(0.0, 10.0));
+            ->check(finite_in(0.0, 0.05));
+        sub->add_option("--wind-max", pop.wind_max_mps, "truth plant: mean wind drawn up to this, m/s")->check(finite_in(0.0, 30.0));
+        sub->add_option("--gust-max", pop.gust_max_mps, "truth plant: gust amplitude drawn up to this, m/s")->check(finite_in(0.0, 30.0));
+        sub->add_option("--drag-linear-max", pop.drag_linear_max, "truth plant: k1 drawn up to this, 1/s")->check(finite_in(0.0, 10.0));
+        sub->add_option("--drag-quadratic-max", pop.drag_quadratic_max, "truth plant: k2 drawn up to this, 1/m")->check(finite_in(0.0, 1.0));
+        sub->add_option("--rate-lag-min", pop.rate_lag_min, "truth plant: rate lag C drawn from this, 1/s")->check(finite_in(0.1, 1000.0));
+        sub->add_option("--rate-lag-max", pop.rate_lag_max, "truth plant: ... up to this, 1/s")->check(finite_in(0.1, 1000.0));
+        sub->add_option("--thrust-error", pop.thrust_error_max, "truth plant: thrust scale drawn in 1 +- this")->check(finite_in(0.0, 0.49));
+        sub->add_option("--noise-scale", pop.noise_scale, "truth plant: factor on the navigation noise levels")->check(finite_in(0.0, 10.0));
     };
     population_options(cam, camp.opts.population);
     cam->add_option("--json", camp.json_out, "write the merged summary as JSON");
     cam->add_option("--reproducers", camp.reproducer_dir, "write each violating run as a reproducer into DIR");
-    cam->add_option("--max-reproducers", camp.max_reproducers, "at most this many reproducers per rank")->check(CLI::NonNegativeNumber);
+    cam->add_option("--max-reproducers", camp.max_reproducers, "at most this many reproducers per rank")->check(whole_in(0, 1000000000));
     cam->add_option("--worst", camp.worst_out, "write the run with the smallest min h as a reproducer");
     cam->add_flag("--progress,!--no-progress", camp.progress, "progress bar on stderr (default: when stderr is a terminal)");
 
     cli::FalsifyArgs fal;
     auto* fz = app.add_subcommand("falsify", "NLopt (GN_CRS2_LM then LN_BOBYQA) minimises min_t h over initial state and stick attack");
     fz->add_option("--plant", plant, "model or truth (with drag, wind, latency and noise)")->check(CLI::IsMember({"model", "truth"}));
-    fz->add_option("--evaluations", fal.opts.evaluations, "closed-loop runs to spend")->check(CLI::Range(1L, 100000000L));
-    fz->add_option("--seed", fal.opts.seed, "seed of NLopt's random search");
-    fz->add_option("--segments", fal.opts.segments, "stick segments of the attack")->check(CLI::Range(1, 64));
-    fz->add_option("--duration", fal.opts.duration_s, "flight per evaluation, s")->check(CLI::Range(0.0025, 60.0));
+    fz->add_option("--evaluations", fal.opts.evaluations, "closed-loop runs to spend")->check(whole_in(1, 100000000));
+    fz->add_option("--seed", fal.opts.seed, "seed of NLopt's random search")->check(whole_in(0, UINT64_MAX));
+    fz->add_option("--segments", fal.opts.segments, "stick segments of the attack")->check(whole_in(1, 64));
+    fz->add_option("--duration", fal.opts.duration_s, "flight per evaluation, s")->check(finite_in(0.0025, 60.0));
     population_options(fz, fal.opts.population);
     fz->add_option("--json", fal.json_out, "write the result as JSON");
     fz->add_option("--worst", fal.worst_out, "write the worst case as a reproducer (worst_case_file)");
     fz->add_flag("--progress,!--no-progress", fal.progress, "progress bar on stderr (default: when stderr is a terminal)");
 
     camp.progress = fal.progress = isatty(fileno(stderr)) != 0;
-    CLI11_PARSE(app, argc, argv);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        // --help and --version exit 0; every usage error is exit code 2 (CLI11's own codes are not used)
+        return app.exit(e) == 0 ? 0 : 2;
+    }
     const bool tty = isatty(fileno(stderr)) != 0;
     try {
         if (*list) {
@@ -324,7 +399,27 @@ int main(int argc, char** argv)
             return cli::run_falsify(fal);
         }
         if (*sim && !replay_file.empty()) {
-            return cli::run_replay(replay_file, json_out);
+            if (disturbed || margins || !mode.empty() || beta > 0.0) {
+                throw std::invalid_argument("sim --replay: only --json, --csv and --plot apply (a reproducer fixes the plant, "
+                                            "the margins and the filter)");
+            }
+            json file;
+            const campaign::RunSpec spec = cli::read_reproducer(replay_file, &file);
+            const bool logged = !csv_out.empty() || !plot_out.empty();
+            if (logged && spec.plant != campaign::Plant::Truth) {
+                throw std::invalid_argument("sim --replay: --csv and --plot need a truth-plant reproducer (the model plant "
+                                            "keeps no per-step log)");
+            }
+            const int rc = cli::run_replay(spec, file, replay_file, json_out);
+            if (logged) {
+                truth::Scenario sc = campaign::truth_scenario_of(spec);
+                sc.name = "replay-" + std::string(campaign::plant_name(spec.plant)) + "-s" + std::to_string(spec.seed) + "-i" +
+                          std::to_string(spec.index);
+                const truth::SimResult r = truth::simulate(sc, true);
+                const int plot_rc = write_log_and_plot(sc, r, csv_out, plot_out, "imcbf sim --replay");
+                if (plot_rc != 0) return plot_rc;
+            }
+            return rc;
         }
         if (*sim) {
             if (scenario.empty()) throw std::invalid_argument("sim: give a scenario or --replay FILE");
@@ -333,6 +428,11 @@ int main(int argc, char** argv)
             if (margins) apply_default_airframe(sc);
             if (beta > 0.0) sc.filter.settings.beta = static_cast<imcbf_real_t>(beta);
             if (!mode.empty()) sc.filter.settings.mode = (mode == "paper") ? IMCBF_MODE_PAPER : IMCBF_MODE_CERTIFIED;
+            const imcbf_error_t cfg_err = imcbf_validate_config(&sc.filter, nullptr);
+            if (cfg_err != IMCBF_OK) {
+                throw std::invalid_argument(std::string("sim: the configuration with --beta/--mode is rejected by the library: ") +
+                                            imcbf_error_message(cfg_err));
+            }
             const auto t0 = std::chrono::steady_clock::now();
             if (tty) std::cerr << "imcbf sim: " << sc.name << " (" << sc.duration_s << " s of flight)...\n";
             truth::SimResult r = truth::simulate(sc, !csv_out.empty() || !plot_out.empty());
@@ -343,21 +443,14 @@ int main(int argc, char** argv)
             const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             const json j = sim_json(sc, r, wall);
             std::cout << j.dump(2) << "\n";
-            if (!json_out.empty()) {
-                std::ofstream(json_out) << j.dump(2) << "\n";
-            }
-            std::string csv = csv_out;
-            if (!plot_out.empty() && csv.empty()) csv = plot_out + ".csv";
-            if (!csv.empty()) write_csv(csv, r);
-            if (!plot_out.empty() && run_plot(csv, plot_out, sc.name) != 0) {
-                std::cerr << "imcbf sim: plotting failed (is python3-matplotlib installed?)\n";
-                return 2;
-            }
+            if (!json_out.empty()) cli::write_text(json_out, j.dump(2) + "\n");
+            const int plot_rc = write_log_and_plot(sc, r, csv_out, plot_out, "imcbf sim");
+            if (plot_rc != 0) return plot_rc;
             return r.violations == 0 ? 0 : 1;
         }
         if (*cmp) {
             return (compare_model == "quadrotor") ? cli::compare_quadrotor(json_out)
-                                                  : cli::compare_pendulum(json_out, plot_out, IMCBF_COMPARE_PLOT_SCRIPT);
+                                                  : cli::compare_pendulum(json_out, plot_out, cli::plot_script("plot_compare.py"));
         }
         if (*paper) {
             return run_paper(out_dir, disturbed, margins, tty);
@@ -408,7 +501,7 @@ int main(int argc, char** argv)
             }
             const json j = {{"states", n_states}, {"seed", seed}, {"reference", "CVODE BDF rtol 1e-10 atol 1e-12"},
                             {"integrators", rows}, {"default", def}};
-            if (!json_out.empty()) std::ofstream(json_out) << j.dump(2) << "\n";
+            if (!json_out.empty()) cli::write_text(json_out, j.dump(2) + "\n");
             return overstated == 0 ? 0 : 1;
         }
     } catch (const cli::ScenarioError& e) {
