@@ -272,6 +272,11 @@ struct Setup {
 int setup(Setup& s, uint32_t config_index, const std::string& fence, std::string& why)
 {
     if (bench_config(config_index, &s.cfg) != IMCBF_OK) { why = "no such configuration"; return 2; }
+    // The claim is the onboard integrator's (A2): the nominal flow, without the robust tube. The
+    // tube only subtracts more from every interval's bound (it never raises an onboard h_I), so a
+    // claim that holds with the uncertainty model at zero holds with it too.
+    imcbf_default_uncertainty(&s.cfg.settings);
+    s.cfg.settings.latency_uncertainty_s = 0.0;
     if (fence == "paper-box") {
         // the paper's squared form (eq. (16)) of the same box, h in m^2
         const imcbf_real_t c[3] = {0.0, 0.0, 50.25}, r[3] = {50.0, 50.0, 49.75};
