@@ -9,9 +9,9 @@ OUT="${OUT:-build/fuzz}"
 ENGINE="${LIB_FUZZING_ENGINE:--fsanitize=fuzzer}"
 CFLAGS="${CFLAGS:--O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all}"
 mkdir -p "$OUT"
-LIB_SRC=(lib/*.c tools/closedloop/closedloop.c testkit/*.c)
+LIB_SRC=(lib/*.c testkit/closedloop.c testkit/imcbf_vn_encode.c)
 for t in ${FUZZ_TARGETS:-fuzz_protocol fuzz_api fuzz_invariance}; do
   # shellcheck disable=SC2086
-  $CC $CFLAGS $ENGINE -std=c11 -D_GNU_SOURCE -Iinclude -Ilib -Itools/closedloop -Itestkit "fuzz/$t.c" "${LIB_SRC[@]}" -lm -o "$OUT/$t"
+  $CC $CFLAGS $ENGINE -std=c11 -D_GNU_SOURCE -Iinclude -Ilib -Itestkit "fuzz/$t.c" "${LIB_SRC[@]}" -lm -o "$OUT/$t"
 done
 echo "built: $(ls "$OUT")"

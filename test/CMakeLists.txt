@@ -33,9 +33,9 @@ imcbf_test_exe(test_airframe)
 add_test(NAME airframe COMMAND test_airframe)
 set_tests_properties(airframe PROPERTIES LABELS "unit")
 
-imcbf_test_exe(test_paths)
-add_test(NAME paths COMMAND test_paths)
-set_tests_properties(paths PROPERTIES LABELS "unit")
+imcbf_test_exe(test_filter)
+add_test(NAME filter COMMAND test_filter)
+set_tests_properties(filter PROPERTIES LABELS "unit")
 
 imcbf_test_exe(test_validation)
 add_test(NAME validation COMMAND test_validation)

@@ -1,14 +1,4 @@
-# Host-only programs and support code (never part of the firmware build).
-# closedloop/: the C closed loop on the library's own model, used by the C tests.
-add_library(imcbf_closedloop STATIC closedloop/closedloop.c)
-target_include_directories(imcbf_closedloop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/closedloop)
-target_link_libraries(imcbf_closedloop PUBLIC imcbf::imcbf imcbf_testkit)
-target_compile_options(imcbf_closedloop PRIVATE -Wall -Wextra -Werror -Wdouble-promotion)
-# testkit/: support code for tests, fuzz targets and the firmware replay (the VectorNav encoder).
-add_library(imcbf_testkit STATIC ${PROJECT_SOURCE_DIR}/testkit/imcbf_vn_encode.c)
-target_include_directories(imcbf_testkit PUBLIC ${PROJECT_SOURCE_DIR}/testkit)
-target_link_libraries(imcbf_testkit PUBLIC imcbf::protocol)
-target_compile_options(imcbf_testkit PRIVATE -Wall -Wextra -Werror -Wdouble-promotion -Wconversion)
+# Host-only programs (never part of the firmware build); their support code is in testkit/.
 
 # The truth simulator and the imcbf program (C++17, SUNDIALS, Eigen, NLopt, CLI11, nlohmann-json).
 if(IMCBF_BUILD_SIM)
@@ -61,12 +51,8 @@ if(IMCBF_BUILD_SIM)
   install(PROGRAMS plot/plot_sim.py plot/plot_compare.py DESTINATION ${IMCBF_PLOT_INSTALL_DIR})
 endif()
 
-# bench/: the host half of the benchmark (BENCHMARKS.md); the state set is shared with the
-# Cortex-M7 benchmark image.
-add_library(imcbf_bench_states STATIC bench/bench_states.c)
-target_include_directories(imcbf_bench_states PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench)
-target_link_libraries(imcbf_bench_states PUBLIC imcbf::imcbf)
-target_compile_options(imcbf_bench_states PRIVATE ${IMCBF_WARNINGS})
+# bench/: the host half of the benchmark (BENCHMARKS.md); the state set (testkit/bench_states.c)
+# is shared with the Cortex-M7 benchmark image.
 add_executable(imcbf_bench_host bench/bench_host.c)
 target_link_libraries(imcbf_bench_host PRIVATE imcbf_bench_states)
 target_compile_options(imcbf_bench_host PRIVATE -Wall -Wextra -Werror -Wdouble-promotion)

@@ -27,7 +27,7 @@ imcbf_qemu_executable(imcbf_qemu)
 
 # The benchmark image (BENCHMARKS.md): instructions per imcbf_filter_step with -icount shift=0 and
 # the step's stack high-water mark, over the state set shared with the host benchmark.
-add_executable(imcbf_qemu_bench bench_main.c ${PROJECT_SOURCE_DIR}/tools/bench/bench_states.c)
-target_include_directories(imcbf_qemu_bench PRIVATE ${PROJECT_SOURCE_DIR}/tools/bench)
+add_executable(imcbf_qemu_bench bench_main.c ${PROJECT_SOURCE_DIR}/testkit/bench_states.c)
+target_include_directories(imcbf_qemu_bench PRIVATE ${PROJECT_SOURCE_DIR}/testkit)
 target_link_libraries(imcbf_qemu_bench PRIVATE imcbf::imcbf m)
 imcbf_qemu_executable(imcbf_qemu_bench)

@@ -1,7 +1,7 @@
 /**
  * @file bench_main.c
  * @brief QEMU mps2-an500 benchmark image: instructions per imcbf_filter_step for
- *        every benchmark configuration over the shared state set (tools/bench/bench_states.h),
+ *        every benchmark configuration over the shared state set (testkit/bench_states.h),
  *        and the stack high-water mark of the step. Output over semihosting, one line each:
  *          `C <expected> <measured>`                 icount calibration (resolution ICOUNT_PER_TICK)
  *          `S <config> <sample> <kind> <instructions>` one filter step

@@ -3,7 +3,7 @@
  * @brief Host generator of the recorded receiver (SBUS) + VectorNav byte stream replayed by the
  *        QEMU target and the host replay (format in fw_replay.h).
  *
- * Closed loop on the library's own model (tools/closedloop): a pilot pushes toward the +x wall
+ * Closed loop on the library's own model (testkit/closedloop.c): a pilot pushes toward the +x wall
  * of the default fence at 30 m/s; the application core runs in the loop exactly as the replay
  * will run it (fw_replay_record), and the plant follows the frames it sends to the "flight
  * controller" (decoded back through the same rate curve; the plant's rate lag is the flight

@@ -636,7 +636,7 @@ void usage()
                  "                       [--radius-p M] [--radius-v MPS] [--radius-q Q] [--radius-w RADPS]\n"
                  "                       [--order K] [--substeps N] [--pieces N] [--fence box|paper-box|box+cylinder]\n"
                  "                       [--broken] [--broken-model]\n"
-                 "  boxes around bench_sample(seed, first .. first + N - 1) of tools/bench/bench_states.h,\n"
+                 "  boxes around bench_sample(seed, first .. first + N - 1) of testkit/bench_states.h,\n"
                  "  configuration C of bench_config (0 = the library default); --broken drops the\n"
                  "  integration and between-samples margins (the gate must then fail, exit 1);\n"
                  "  --broken-model adds 1e-3 m/s^2 to the checker's gravity (the model cross-check must\n"

@@ -1,7 +1,7 @@
 // Invariance campaigns and falsification of the certified filter (host only, C++17).
 //
 // A campaign flies `runs` closed-loop runs on the library's own model (`Plant::Model`: the RK4
-// plant of tools/closedloop at 0.25 ms, h checked at every substep) or on the truth plant
+// plant of testkit/closedloop.c at 0.25 ms, h checked at every substep) or on the truth plant
 // (`Plant::Truth`: SUNDIALS CVODE, each run's plant drawn from a Population: drag, wind and gusts,
 // latency with jitter, rate lag, thrust-curve error, navigation noise). Run i's sample (initial
 // state in S_I, pilot, plant draw) is a pure function of (seed, i), so a campaign sharded over MPI

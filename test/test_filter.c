@@ -1,5 +1,5 @@
 /**
- * @file test_paths.c
+ * @file test_filter.c
  * @brief Unit tests of library paths the other suites do not reach (tools/scripts/coverage.sh
  *        measures them): the Euler and RK4 integrators of the quadrotor filter,
  *        the paper box and keep-out cylinder fences through the filter, the domain-limit path of
