@@ -36,6 +36,7 @@ add_library(imcbf STATIC
   lib/imcbf_fence.c
   lib/imcbf_backup.c
   lib/imcbf_engine.c
+  lib/imcbf_regulation.c
   lib/imcbf_filter.c
   lib/imcbf_quad_predict.c
   lib/imcbf_generic.c

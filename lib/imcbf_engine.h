@@ -8,6 +8,7 @@
 #define IMCBF_ENGINE_H
 
 #include "imcbf/imcbf_settings.h"
+#include "imcbf/imcbf_regulation.h"
 #include "imcbf_math.h"
 
 /** Value of imcbf_*_filter_t.magic after a successful init. */

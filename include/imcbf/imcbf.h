@@ -15,6 +15,7 @@
 #include "imcbf/imcbf_fence.h"
 #include "imcbf/imcbf_backup.h"
 #include "imcbf/imcbf_settings.h"
+#include "imcbf/imcbf_regulation.h"
 #include "imcbf/imcbf_filter.h"
 #include "imcbf/imcbf_generic.h"
 #include "imcbf/imcbf_pendulum.h"

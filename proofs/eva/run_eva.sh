@@ -31,7 +31,7 @@ fi
 mkdir -p "$out"
 # the codecs entry consolidates its loop invariants with WP (Why3 + Z3)
 if command -v why3 >/dev/null 2>&1 && [ ! -f "$HOME/.why3.conf" ]; then why3 config detect >/dev/null 2>&1 || true; fi
-filter_srcs=(lib/imcbf_filter.c lib/imcbf_quad_predict.c lib/imcbf_engine.c lib/imcbf_robust.c lib/imcbf_quad.c lib/imcbf_fence.c lib/imcbf_backup.c lib/imcbf_validation.c)
+filter_srcs=(lib/imcbf_filter.c lib/imcbf_quad_predict.c lib/imcbf_engine.c lib/imcbf_regulation.c lib/imcbf_robust.c lib/imcbf_quad.c lib/imcbf_fence.c lib/imcbf_backup.c lib/imcbf_validation.c)
 defs=()
 # the broken variant analyses one case of eva_filter (LAG_EXACT, certified mode) to stay cheap
 [ "$broken" -eq 1 ] && defs+=(-DIMCBF_PROOF_BROKEN_REBOUND -DEVA_ONE_CASE)

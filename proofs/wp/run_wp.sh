@@ -78,8 +78,8 @@ fi
 start=$(date +%s)
 run_fc "$out/gated.log" "${common[@]}" lib/imcbf_crsf.c lib/imcbf_vn.c lib/imcbf_error.c -wp-prover z3 -wp-rte -wp-fct "$gated" -wp-timeout 30
 inl=(-inline-calls imcbf_min,imcbf_max,imcbf_clamp)
-run_fc "$out/regulation_float.log" "${common[@]}" lib/imcbf_engine.c "${inl[@]}" -wp-prover z3 -wp-fct imcbf_regulation -wp-timeout 2
-run_fc "$out/regulation_real.log" "${common[@]}" lib/imcbf_engine.c "${inl[@]}" -wp-prover z3 -wp-fct imcbf_regulation -wp-model typed+real -wp-timeout 5
+run_fc "$out/regulation_float.log" "${common[@]}" lib/imcbf_regulation.c "${inl[@]}" -wp-prover z3 -wp-fct imcbf_regulation -wp-timeout 2
+run_fc "$out/regulation_real.log" "${common[@]}" lib/imcbf_regulation.c "${inl[@]}" -wp-prover z3 -wp-fct imcbf_regulation -wp-model typed+real -wp-timeout 5
 # the step functions' annotations are compiled in with -DIMCBF_PROOF_WP only: real-model
 # properties (between does not hold under rounding) that Eva, which sees the C semantics, must not assume
 run_fc "$out/step_real.log" "${common[@]/-Iinclude/-DIMCBF_PROOF_WP -Iinclude}" lib/imcbf_engine.c lib/imcbf_robust.c lib/imcbf_filter.c \
