@@ -1,11 +1,11 @@
 /**
  * @file imcbf_fence.c
- * @brief Fence construction and validation; h evaluation wraps quad_fence_scan.
+ * @brief Fence construction, validation and h (lib/imcbf_fence_core.h); nothing of the backup.
  */
 #include <string.h>
 #include "imcbf/imcbf_fence.h"
 #include "imcbf/imcbf_defaults.h"
-#include "imcbf_quad_core.h"
+#include "imcbf_fence_core.h"
 #include "imcbf_check.h"
 
 /** Largest coordinate accepted in a fence, m. */
@@ -324,13 +324,10 @@ imcbf_real_t imcbf_fence_h(const imcbf_fence_t *fence, const imcbf_real_t p[3], 
     imcbf_real_t h = IMCBF_H_INVALID;
     if ((fence != NULL) && (p != NULL) &&
         ((imcbf_is_finite(p[0]) & imcbf_is_finite(p[1]) & imcbf_is_finite(p[2])) != 0U)) {
-        quad_fence_scan_t s;
-        imcbf_backup_config_t nopush;
-        imcbf_backup_default_config(&nopush);
-        quad_fence_scan(fence, &nopush, p, &s);
-        h = s.h;
+        imcbf_constraint_t a;
+        fence_scan_h(fence, p, &h, &a);
         if (active != NULL) {
-            *active = s.active;
+            *active = a;
         }
     }
     return h;

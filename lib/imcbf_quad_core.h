@@ -15,6 +15,7 @@
 #include "imcbf/imcbf_fence.h"
 #include "imcbf/imcbf_backup.h"
 #include "imcbf_math.h"
+#include "imcbf_fence_core.h"
 
 /* ---------------------------------------------------------------- rotations */
 
@@ -161,7 +162,7 @@ static inline uint32_t quad_clamp_input(const imcbf_quad_model_t *m, imcbf_quad_
     return changed;
 }
 
-/* ---------------------------------------------------------------- fence */
+/* ---------------------------------------------------------------- fence and push-off */
 
 /** Result of scanning the fence at one position. */
 typedef struct {
@@ -170,19 +171,11 @@ typedef struct {
     imcbf_real_t v_push[3];    /**< Push-off velocity of (17), saturated, m/s. */
 } quad_fence_scan_t;
 
-static inline void scan_update(quad_fence_scan_t *s, imcbf_real_t hk, imcbf_constraint_kind_t kind, uint32_t idx)
-{
-    if (hk < s->h) {
-        s->h = hk;
-        s->active.kind = kind;
-        s->active.index = idx;
-    }
-}
-
 /**
- * One pass over the fence: h, the active constraint and the push-off velocity of (17).
- * The loop bounds are the run-time counts, which validation keeps below the compile-time
- * capacities IMCBF_MAX_HALFSPACES and IMCBF_MAX_CYLINDERS.
+ * One pass over the fence: h and the active constraint (the fence's, lib/imcbf_fence_core.h) and
+ * the backup's push-off velocity of (17), in the same loop. The loop bounds are the run-time
+ * counts, which validation keeps below the compile-time capacities IMCBF_MAX_HALFSPACES and
+ * IMCBF_MAX_CYLINDERS.
  */
 static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_config_t *b,
                                    const imcbf_real_t p[3], quad_fence_scan_t *s)
@@ -194,39 +187,29 @@ static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_co
     s->active.index = 0U;
     if (f->form == IMCBF_FENCE_PAPER_BOX) {
         for (i = 0U; i < 3U; i++) {
-            const imcbf_real_t d = p[i] - f->box_center[i];
-            const imcbf_real_t hk = (f->box_half_size[i] * f->box_half_size[i]) - (d * d);
-            const imcbf_real_t sgn = (d > IMCBF_REAL(0.0)) ? IMCBF_REAL(1.0)
-                                   : ((d < IMCBF_REAL(0.0)) ? IMCBF_REAL(-1.0) : IMCBF_REAL(0.0));
+            imcbf_real_t sgn;
+            const imcbf_real_t hk = fence_box_axis_h(f, i, p, &sgn);
             push[i] = -b->push_gain * imcbf_max(b->push_distance - hk, IMCBF_REAL(0.0)) * sgn;
-            scan_update(s, hk, IMCBF_CONSTRAINT_BOX_AXIS, i);
+            fence_scan_update(&s->h, &s->active, hk, IMCBF_CONSTRAINT_BOX_AXIS, i);
         }
     } else {
         for (i = 0U; (i < f->n_halfspaces) && (i < IMCBF_MAX_HALFSPACES); i++) {
             const imcbf_halfspace_t *hs = &f->halfspaces[i];
-            const imcbf_real_t hk = hs->offset - imcbf_dot3(hs->normal, p);
+            const imcbf_real_t hk = fence_halfspace_h(hs, p);
             const imcbf_real_t wgt = b->push_gain * imcbf_max(b->push_distance - hk, IMCBF_REAL(0.0));
             push[0] -= wgt * hs->normal[0];
             push[1] -= wgt * hs->normal[1];
             push[2] -= wgt * hs->normal[2];
-            scan_update(s, hk, IMCBF_CONSTRAINT_HALFSPACE, i);
+            fence_scan_update(&s->h, &s->active, hk, IMCBF_CONSTRAINT_HALFSPACE, i);
         }
         for (i = 0U; (i < f->n_cylinders) && (i < IMCBF_MAX_CYLINDERS); i++) {
-            const imcbf_cylinder_t *cy = &f->cylinders[i];
-            const imcbf_real_t dx = p[0] - cy->center[0];
-            const imcbf_real_t dy = p[1] - cy->center[1];
-            const imcbf_real_t rho = IMCBF_SQRT((dx * dx) + (dy * dy));
-            const imcbf_real_t hk = rho - cy->radius;
+            imcbf_real_t nx;
+            imcbf_real_t ny;
+            const imcbf_real_t hk = fence_cylinder_h(&f->cylinders[i], p, &nx, &ny);
             const imcbf_real_t wgt = b->push_gain * imcbf_max(b->push_distance - hk, IMCBF_REAL(0.0));
-            const imcbf_real_t inv = IMCBF_REAL(1.0) / imcbf_max(rho, IMCBF_TINY);
-            /* On the axis the outward direction is undefined: push along +x. */
-            const imcbf_real_t ux = dx * inv;
-            const imcbf_real_t uy = dy * inv;
-            const imcbf_real_t nx = (rho > IMCBF_TINY) ? ux : IMCBF_REAL(1.0);
-            const imcbf_real_t ny = (rho > IMCBF_TINY) ? uy : IMCBF_REAL(0.0);
             push[0] += wgt * nx;
             push[1] += wgt * ny;
-            scan_update(s, hk, IMCBF_CONSTRAINT_CYLINDER, i);
+            fence_scan_update(&s->h, &s->active, hk, IMCBF_CONSTRAINT_CYLINDER, i);
         }
     }
     {
@@ -235,34 +218,6 @@ static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_co
         s->v_push[0] = push[0] * k;
         s->v_push[1] = push[1] * k;
         s->v_push[2] = push[2] * k;
-    }
-}
-
-/** Unit inward normal of a constraint at p (the direction that increases its h). */
-static inline void quad_inward_normal(const imcbf_fence_t *f, imcbf_constraint_t c, const imcbf_real_t p[3],
-                                      imcbf_real_t n[3])
-{
-    n[0] = IMCBF_REAL(0.0);
-    n[1] = IMCBF_REAL(0.0);
-    n[2] = IMCBF_REAL(0.0);
-    if ((c.kind == IMCBF_CONSTRAINT_HALFSPACE) && (c.index < IMCBF_MAX_HALFSPACES)) {
-        n[0] = -f->halfspaces[c.index].normal[0];
-        n[1] = -f->halfspaces[c.index].normal[1];
-        n[2] = -f->halfspaces[c.index].normal[2];
-    } else if ((c.kind == IMCBF_CONSTRAINT_CYLINDER) && (c.index < IMCBF_MAX_CYLINDERS)) {
-        const imcbf_real_t dx = p[0] - f->cylinders[c.index].center[0];
-        const imcbf_real_t dy = p[1] - f->cylinders[c.index].center[1];
-        const imcbf_real_t rho = IMCBF_SQRT((dx * dx) + (dy * dy));
-        const imcbf_real_t inv = IMCBF_REAL(1.0) / imcbf_max(rho, IMCBF_TINY);
-        const imcbf_real_t ux = dx * inv;
-        const imcbf_real_t uy = dy * inv;
-        n[0] = (rho > IMCBF_TINY) ? ux : IMCBF_REAL(1.0);
-        n[1] = (rho > IMCBF_TINY) ? uy : IMCBF_REAL(0.0);
-    } else if ((c.kind == IMCBF_CONSTRAINT_BOX_AXIS) && (c.index < 3U)) {
-        const imcbf_real_t d = p[c.index] - f->box_center[c.index];
-        n[c.index] = (d > IMCBF_REAL(0.0)) ? IMCBF_REAL(-1.0) : IMCBF_REAL(1.0);
-    } else {
-        /* Backup set or none: no face; callers use the speed instead. */
     }
 }
 
