@@ -22,6 +22,24 @@ void imcbf_default_config(imcbf_config_t *cfg)
     }
 }
 
+/** The robust tube (units of h) at t_end of a prediction that starts at rest and hovers (speed 0,
+ *  thrust acceleration g); 1e30 when the tube cannot be derived (no room then). */
+static imcbf_real_t hover_tube(const imcbf_config_t *cfg, imcbf_real_t t_end)
+{
+    imcbf_robust_tube_t tube;
+    imcbf_tube_coeffs_t tc;
+    imcbf_tube_state_t e;
+    imcbf_real_t tube_h = IMCBF_REAL(1.0e30);
+    if (imcbf_robust_tube_derive(&cfg->model, &cfg->backup, &cfg->settings, &tube) == IMCBF_OK) {
+        imcbf_tube_coeffs(tube.feedback_rate_per_s, t_end, &tc);
+        imcbf_tube_start(&tube, IMCBF_REAL(0.0), IMCBF_REAL(0.0), &e);
+        tube_h = imcbf_robust_tube_h(&cfg->fence,
+                                     imcbf_tube_advance(&e, &tc, imcbf_tube_accel(&tube, &e, cfg->model.gravity),
+                                                        IMCBF_REAL(1.0)));
+    }
+    return tube_h;
+}
+
 /**
  * The stopping margin: the least value of h at which a drone hovering at rest can be certified.
  * On the model the backup holds such a state where it is (no push-off once every constraint is
@@ -48,21 +66,7 @@ static imcbf_real_t stopping_margin(const imcbf_config_t *cfg)
         const imcbf_real_t vb = accel * dt * IMCBF_REAL(0.5);
         dip = IMCBF_REAL(2.0) * ((vb * vb) + (r * accel)) * dt * dt * IMCBF_REAL(0.125);
     }
-    {
-        /* the tube of a prediction that starts at rest and hovers: speed 0, thrust acceleration g */
-        imcbf_robust_tube_t tube;
-        imcbf_tube_coeffs_t tc;
-        imcbf_tube_state_t e;
-        imcbf_real_t tube_h = IMCBF_REAL(1.0e30); /* an underivable tube leaves no room */
-        if (imcbf_robust_tube_derive(&cfg->model, &cfg->backup, s, &tube) == IMCBF_OK) {
-            imcbf_tube_coeffs(tube.feedback_rate_per_s, t_end, &tc);
-            imcbf_tube_start(&tube, IMCBF_REAL(0.0), IMCBF_REAL(0.0), &e);
-            tube_h = imcbf_robust_tube_h(&cfg->fence,
-                                         imcbf_tube_advance(&e, &tc, imcbf_tube_accel(&tube, &e, cfg->model.gravity),
-                                                            IMCBF_REAL(1.0)));
-        }
-        return s->integration_margin + dip + tube_h;
-    }
+    return s->integration_margin + dip + hover_tube(cfg, t_end);
 }
 
 /** The rules between the parts of a configuration whose parts are valid each. */

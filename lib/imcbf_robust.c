@@ -5,6 +5,7 @@
  */
 #include <string.h>
 #include "imcbf/imcbf_robust.h"
+#include "imcbf/imcbf_defaults.h"
 #include "imcbf_math.h"
 #include "imcbf_quad_core.h"
 
@@ -14,12 +15,11 @@
 void imcbf_default_uncertainty(imcbf_settings_t *s)
 {
     if (s != NULL) {
-        s->model_error_accel = IMCBF_REAL(0.0);
-        s->position_uncertainty = IMCBF_REAL(0.0);
-        s->velocity_uncertainty = IMCBF_REAL(0.0);
+        s->model_error_accel = IMCBF_DEFAULT_MODEL_ERROR_ACCEL_MPS2;
+        s->position_uncertainty = IMCBF_DEFAULT_POSITION_UNCERTAINTY_M;
+        s->velocity_uncertainty = IMCBF_DEFAULT_VELOCITY_UNCERTAINTY_MPS;
         s->latency_s = IMCBF_REAL(0.0);
-        /* one default control period: the latency estimate may be off by a period either way */
-        s->latency_uncertainty_s = IMCBF_REAL(0.0025);
+        s->latency_uncertainty_s = IMCBF_DEFAULT_LATENCY_UNCERTAINTY_S;
         s->speed_bound = IMCBF_REAL(0.0);
         s->attitude_uncertainty = IMCBF_REAL(0.0);
         s->rate_uncertainty = IMCBF_REAL(0.0);

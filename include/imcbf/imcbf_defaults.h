@@ -35,12 +35,15 @@
 #define IMCBF_DEFAULT_PASSTHROUGH_TOL IMCBF_REAL(1.0e-4)
 /** @brief Default integration margin, units of h (m in distance form). */
 #define IMCBF_DEFAULT_INTEGRATION_MARGIN_M IMCBF_REAL(0.02)
-/** @brief Default bound of the unmodelled acceleration, m/s^2 (robust margins off). */
+/** @brief Default bound of the unmodelled acceleration beyond the terms of the uncertainty model, m/s^2. */
 #define IMCBF_DEFAULT_MODEL_ERROR_ACCEL_MPS2 IMCBF_REAL(0.0)
-/** @brief Default bound of the position error of the state, m (robust margins off). */
+/** @brief Default bound of the position error of the state, m. */
 #define IMCBF_DEFAULT_POSITION_UNCERTAINTY_M IMCBF_REAL(0.0)
-/** @brief Default bound of the velocity error of the state, m/s (robust margins off). */
+/** @brief Default bound of the velocity error of the state, m/s. */
 #define IMCBF_DEFAULT_VELOCITY_UNCERTAINTY_MPS IMCBF_REAL(0.0)
+/** @brief Default bound of the latency error, s: one control period either way, so that a latency
+ *  estimate off by one period needs no user setting. */
+#define IMCBF_DEFAULT_LATENCY_UNCERTAINTY_S IMCBF_REAL(0.0025)
 
 /* ---- imcbf_generic_default_settings (generic engine, imcbf_generic.h) ---- */
 /** @brief Generic engine: default integrator steps (T = 100 x 0.02 s = 2 s). */
