@@ -34,6 +34,7 @@ void imcbf_app_default_config(imcbf_app_config_t *cfg, imcbf_app_rx_protocol_t p
         }
         cfg->rx_timeout_us = 100000U;
         cfg->nav_stale_us = IMCBF_APP_NAV_STALE_DEFAULT_US;
+        cfg->nav_delay_s = IMCBF_REAL(0.0);
         if (cfg->rx_protocol == IMCBF_APP_RX_SBUS) {
             cfg->output_decimation = 2U; /* a frame takes 3 ms on the wire */
         } else {
@@ -106,6 +107,9 @@ static const char *app_problem(const imcbf_app_config_t *cfg)
     }
     if ((field == NULL) && ((cfg->nav_stale_us < 1000U) || (cfg->nav_stale_us > 10000000U))) {
         field = "nav_stale_us";
+    }
+    if ((field == NULL) && (app_in_range(cfg->nav_delay_s, IMCBF_REAL(0.0), IMCBF_LATENCY_MAX_DELAY_S) == 0U)) {
+        field = "nav_delay_s";
     }
     if ((field == NULL) && ((cfg->output_decimation < 1U) || (cfg->output_decimation > 16U))) {
         field = "output_decimation";
@@ -431,7 +435,11 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
         (void)memset(&pilot, 0, sizeof(pilot));
     }
     if (x != NULL) {
-        xs = *x;
+        /* the state now: the packet's state predicted over its age with the inputs sent; until the
+         * input history covers the delay (the first steps), the state as measured */
+        if (imcbf_latency_predict(&app->latency, &app->model, x, now_us, &xs) != IMCBF_OK) {
+            xs = *x;
+        }
     } else {
         /* no navigation: a zero quaternion is outside the domain, the filter follows its plan */
         (void)memset(&xs, 0, sizeof(xs));
@@ -440,6 +448,7 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
         t0 = app->io.counter();
     }
     err = imcbf_filter_step(&app->filter, &xs, &pilot, &out, &diag);
+    (void)imcbf_latency_push(&app->latency, now_us, &out);
     if (app->io.counter != NULL) {
         t1 = app->io.counter();
     }
@@ -495,6 +504,10 @@ imcbf_error_t imcbf_app_init(imcbf_app_t *app, const imcbf_app_config_t *cfg, co
         if (err == IMCBF_OK) {
             (void)memset(app, 0, sizeof(*app));
             err = imcbf_filter_init(&app->filter, filter_cfg, plan_buffer, plan_buffer_len);
+        }
+        if (err == IMCBF_OK) {
+            app->model = filter_cfg->model;
+            err = imcbf_latency_init(&app->latency, cfg->nav_delay_s, IMCBF_REAL(0.0));
         }
         if (err == IMCBF_OK) {
             app->cfg = *cfg;

@@ -40,6 +40,7 @@
 #define IMCBF_APP_H
 
 #include "imcbf/imcbf_filter.h"
+#include "imcbf/imcbf_latency.h"
 #include "imcbf/imcbf_protocol.h"
 
 #ifdef __cplusplus
@@ -88,6 +89,10 @@ typedef struct {
     imcbf_app_axis_rates_t rates[3]; /**< Roll, pitch, yaw rates. */
     uint32_t rx_timeout_us;  /**< No valid receiver frame for longer: receiver lost, us. Default 100000. */
     uint32_t nav_stale_us;   /**< No valid navigation packet for longer: navigation stale, us. Default IMCBF_APP_NAV_STALE_DEFAULT_US (3000). */
+    imcbf_real_t nav_delay_s; /**< Age of a navigation packet on arrival (the airframe's nominal latency,
+                                   imcbf_airframe_config): the app predicts each state forward by it
+                                   with the inputs it sent (imcbf_latency.h) before the filter step, s,
+                                   in [0, IMCBF_LATENCY_MAX_DELAY_S]. Default 0 (no compensation). */
     uint32_t output_decimation; /**< One output frame every this many filter steps, 1..16.
                                      Default 2 for SBUS (a frame takes 3 ms on the wire), 1 for CRSF. */
     uint8_t ins_mode_mask;   /**< Bit m set: VectorNav INS mode m (status bits 0..1) accepted.
@@ -182,6 +187,8 @@ typedef struct {
     imcbf_app_config_t cfg;       /**< Private: validated configuration. */
     imcbf_app_io_t io;            /**< Private: callbacks. */
     imcbf_filter_t filter;        /**< Private: the safety filter. */
+    imcbf_latency_t latency;      /**< Private: latency compensation over cfg.nav_delay_s. */
+    imcbf_quad_model_t model;     /**< Private: the filter's model, for the latency prediction. */
     imcbf_sbus_decoder_t sbus;    /**< Private. */
     imcbf_crsf_decoder_t crsf;    /**< Private. */
     imcbf_vn_decoder_t vn;        /**< Private. */

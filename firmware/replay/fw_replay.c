@@ -3,6 +3,7 @@
  * @brief Replay of a recorded stream through the application core (see fw_replay.h).
  */
 #include "fw_replay.h"
+#include "imcbf/imcbf_airframe.h"
 
 #include <string.h>
 
@@ -115,7 +116,16 @@ void fw_replay_config(const double origin_lla[3], imcbf_app_config_t *app_cfg, i
     app_cfg->origin_lla[0] = origin_lla[0];
     app_cfg->origin_lla[1] = origin_lla[1];
     app_cfg->origin_lla[2] = origin_lla[2];
-    imcbf_default_config(filter_cfg);
+    {
+        /* the robust layer of the default airframe, as the Teensy image flies it: the filter
+         * configuration and the latency compensation derived by imcbf_airframe_config */
+        imcbf_airframe_t af;
+        imcbf_default_airframe(&af);
+        if (imcbf_airframe_config(&af, filter_cfg, &app_cfg->nav_delay_s) != IMCBF_OK) {
+            imcbf_default_config(filter_cfg);
+            app_cfg->nav_delay_s = IMCBF_REAL(0.0);
+        }
+    }
 }
 
 int32_t fw_replay_record(fw_replay_t *r, uint32_t time_us, uint32_t port, const uint8_t *bytes, uint32_t len)

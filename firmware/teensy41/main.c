@@ -134,8 +134,9 @@ static void setup(void)
     imcbf_default_airframe(&af);
     af.latency_s = (imcbf_real_t)FW_AIRFRAME_LATENCY_S;
     af.latency_bound_s = (imcbf_real_t)FW_AIRFRAME_LATENCY_BOUND_S;
-    /* the filter configuration derived from the airframe (the defaults on an error, reported) */
-    airframe_err = imcbf_airframe_config(&af, &fcfg, NULL);
+    /* the filter configuration and the latency compensation derived from the airframe (the
+     * defaults on an error, reported) */
+    airframe_err = imcbf_airframe_config(&af, &fcfg, &acfg.nav_delay_s);
     site(&acfg, &fcfg);
     io.frame = to_flight_controller;
     io.telemetry = telemetry;

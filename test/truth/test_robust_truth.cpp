@@ -178,6 +178,8 @@ int run_terms()
     for (const Term& term : terms) {
         imcbf_config_t cfg = sc.filter;
         cfg.settings.latency_uncertainty_s = 0;  // each term alone
+        // the flows are replayed open loop, so they are held to the open-loop fallback's tube
+        cfg.settings.fallback = IMCBF_FALLBACK_PLAN;
         term.settings(cfg.settings);
         PlantParams prm = PlantParams::from_model(cfg.model);
         term.plant(prm, cfg.model);

@@ -747,6 +747,41 @@ static void test_row_nav_stale(void **state)
     assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_NAV_STALE, 0U);
 }
 
+/** Latency compensation: with nav_delay_s the filter steps at the packet's state predicted over
+ *  its age with the inputs the app sent (imcbf_latency.h), so a drone flying toward the wall is
+ *  judged closer than the packet says; with 0 it steps at the packet's state. Both see the same
+ *  packets and sticks. */
+static void test_latency_compensation(void **state)
+{
+    (void)state;
+    double h_delay[2] = {0.0, 0.0};
+    const double delays[2] = {0.0, 0.025};
+    for (int k = 0; k < 2; k++) {
+        memset(&cap, 0, sizeof cap);
+        site_config(&acfg, IMCBF_APP_RX_SBUS);
+        acfg.nav_delay_s = (imcbf_real_t)delays[k];
+        acfg.output_decimation = 1U;
+        imcbf_default_config(&fcfg);
+        const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap, NULL};
+        assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
+        imcbf_rc_frame_t f;
+        imcbf_quad_state_t x;
+        toward_wall_state(&x);
+        x.p[0] = (imcbf_real_t)40.0;
+        sticks(&f, 0.33, 0.0, 0.0, 0.0, 1, 1);
+        send_rx(&f, 500);
+        for (uint32_t j = 0; j < 20; j++) send_nav(&x, 1000 + 2500 * j); /* 47.5 ms of inputs: the history covers 25 ms */
+        h_delay[k] = (double)cap.tel.h_implicit;
+    }
+    print_message("  h_I at the last step: no compensation %.4f m, 25 ms compensated %.4f m\n", h_delay[0], h_delay[1]);
+    /* the compensated state is 25 ms farther along toward the wall at 25 m/s: h_I 0.625 m smaller */
+    assert_true(fabs((h_delay[0] - h_delay[1]) - 0.625) < 0.02);
+    /* a delay beyond the library's limit is an invalid configuration */
+    site_config(&acfg, IMCBF_APP_RX_SBUS);
+    acfg.nav_delay_s = (imcbf_real_t)0.5;
+    assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, NULL), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+}
+
 /** Row 7: bad navigation packets are dropped, counted, and do not refresh the navigation time. */
 static void test_row_bad_nav(void **state)
 {
@@ -950,6 +985,7 @@ int main(void)
         cmocka_unit_test(test_row_no_rx),
         cmocka_unit_test(test_row_no_nav_yet),
         cmocka_unit_test(test_row_nav_stale),
+        cmocka_unit_test(test_latency_compensation),
         cmocka_unit_test(test_row_bad_nav),
         cmocka_unit_test(test_row_rx_garbage),
         cmocka_unit_test(test_decimation_and_crsf),
