@@ -30,8 +30,9 @@ for preset in default float asan; do
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset" -j"$jobs" >/dev/null
   # the asan preset builds the C library, its C tests and the firmware core (no C++ host tools);
-  # under ASan+UBSan skip label "slow"
-  if [ "$preset" = asan ]; then ctest --preset "$preset" -LE slow; else ctest --preset "$preset"; fi
+  # the float and asan presets skip label "slow" (the NLopt braking optima, the truth-plant replays
+  # and the CI campaigns: the default preset runs them)
+  if [ "$preset" = default ]; then ctest --preset "$preset"; else ctest --preset "$preset" -LE slow; fi
 done
 echo "=== qemu: host vs QEMU on the recorded stream (from the ctest test qemu of the default build)"
 cat build/default/firmware/qemu-compare.txt
