@@ -52,9 +52,7 @@ static void quad_run(step_case_t c, outcome_t *o)
     imcbf_default_config(&cfg);
     assert_int_equal(imcbf_filter_init(&quad_filter, &cfg, quad_plan, TEST_PLAN_LEN), IMCBF_OK);
     memset(&blank, 0, sizeof blank);
-    memset(&x, 0, sizeof x);
-    x.p[2] = (imcbf_real_t)10.0;
-    x.q[0] = (imcbf_real_t)1.0;
+    cl_level_state(&x, 0.0, 0.0, 10.0);
     if (c == CASE_NAN_STATE) x.v[1] = (imcbf_real_t)NAN;
     if (c == CASE_INF_STATE) x.w[0] = (imcbf_real_t)INFINITY;
     if (c == CASE_FAR_STATE) x.p[0] = (imcbf_real_t)1.0e6;
@@ -197,9 +195,7 @@ static void test_evaluate_diagnostics(void **state)
     imcbf_real_t h;
     imcbf_default_config(&cfg);
     assert_int_equal(imcbf_filter_init(&quad_filter, &cfg, quad_plan, TEST_PLAN_LEN), IMCBF_OK);
-    memset(&xq, 0, sizeof xq);
-    xq.p[2] = (imcbf_real_t)10.0;
-    xq.q[0] = (imcbf_real_t)1.0;
+    cl_level_state(&xq, 0.0, 0.0, 10.0);
     assert_int_equal(imcbf_filter_evaluate(&quad_filter, &xq, &h, &d), IMCBF_OK);
     assert_int_equal(d.error, IMCBF_OK);
     assert_true(d.h_implicit == h && h > (imcbf_real_t)0.0);

@@ -12,13 +12,10 @@
 static imcbf_real_t plan[TEST_PLAN_LEN];
 static imcbf_real_t gplan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_GENERIC_MAX_INPUTS)];
 
+/** The testkit's level state at rest (cl_level_state) moving at vx along x. */
 static void level_state(imcbf_quad_state_t *x, double px, double py, double pz, double vx)
 {
-    memset(x, 0, sizeof *x);
-    x->q[0] = (imcbf_real_t)1.0;
-    x->p[0] = (imcbf_real_t)px;
-    x->p[1] = (imcbf_real_t)py;
-    x->p[2] = (imcbf_real_t)pz;
+    cl_level_state(x, px, py, pz);
     x->v[0] = (imcbf_real_t)vx;
 }
 

@@ -90,9 +90,7 @@ static void random_input(const imcbf_quad_model_t *m, imcbf_quad_input_t *u)
 
 static void start_state(imcbf_quad_state_t *x)
 {
-    memset(x, 0, sizeof(*x));
-    x->q[0] = 1;
-    x->p[2] = 50;
+    cl_level_state(x, 0.0, 0.0, 50.0);
     x->v[0] = 30; /* 108 km/h */
     x->v[1] = -5;
 }
