@@ -6,8 +6,7 @@
 
 #include <string.h>
 
-/* splitmix64: a counter-based generator, so sample i needs no state from sample i - 1. */
-static uint64_t mix64(uint64_t z)
+uint64_t bench_splitmix64(uint64_t z)
 {
     uint64_t x = z + 0x9E3779B97F4A7C15ULL;
     x = (x ^ (x >> 30U)) * 0xBF58476D1CE4E5B9ULL;
@@ -18,7 +17,7 @@ static uint64_t mix64(uint64_t z)
 /** Uniform in [0, 1) from the stream (seed, index, k). */
 static double uni(uint64_t seed, uint32_t index, uint32_t k)
 {
-    const uint64_t r = mix64(mix64(seed ^ ((uint64_t)index << 20U)) + (uint64_t)k);
+    const uint64_t r = bench_splitmix64(bench_splitmix64(seed ^ ((uint64_t)index << 20U)) + (uint64_t)k);
     return (double)(r >> 11U) * (1.0 / 9007199254740992.0);
 }
 

@@ -46,6 +46,10 @@ const char *bench_config_name(uint32_t i);
  */
 imcbf_error_t bench_config(uint32_t i, imcbf_config_t *cfg);
 
+/** splitmix64, the testkit's one hash of a counter: a counter-based generator, so sample i needs
+ *  no state from sample i - 1 (the benchmark's state set and the campaigns' run streams). */
+uint64_t bench_splitmix64(uint64_t z);
+
 /** @brief Sample `index` of the set with `seed` (deterministic; kind = index mod BENCH_KIND_COUNT). */
 void bench_sample(uint64_t seed, uint32_t index, bench_sample_t *out);
 

@@ -1,6 +1,8 @@
 // Campaign engine: per-run sampling, the two plants, reproducers, shards (see campaign.hpp).
 #include "campaign.hpp"
 
+#include "bench_states.h"
+
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -19,13 +21,7 @@ std::vector<imcbf_real_t>& plan_storage()
     return plan;
 }
 
-uint64_t splitmix64(uint64_t x)
-{
-    x += 0x9E3779B97F4A7C15ULL;
-    x = (x ^ (x >> 30U)) * 0xBF58476D1CE4E5B9ULL;
-    x = (x ^ (x >> 27U)) * 0x94D049BB133111EBULL;
-    return x ^ (x >> 31U);
-}
+uint64_t splitmix64(uint64_t x) { return bench_splitmix64(x); }
 
 // The random stream of run `index`: a hash of (seed, index), never zero (xorshift).
 uint64_t run_stream(uint64_t seed, uint64_t index)
