@@ -79,7 +79,15 @@ else()
   set(IMCBF_WRONG_SUFFIX "f32")
 endif()
 set(IMCBF_GUARD_DIR ${CMAKE_CURRENT_SOURCE_DIR}/build_guard)
-set(IMCBF_GUARD_LINK "${CMAKE_C_COMPILER}|-std=c11|-I${PROJECT_SOURCE_DIR}/include|${IMCBF_GUARD_DIR}/real_type_user.c|$<TARGET_FILE:imcbf>|-lm")
+# the library's own instrumentation (sanitizers, coverage) must be linked into the user program too
+set(IMCBF_GUARD_INSTRUMENT "")
+if(IMCBF_SANITIZE)
+  string(APPEND IMCBF_GUARD_INSTRUMENT "|-fsanitize=address,undefined")
+endif()
+if(IMCBF_COVERAGE)
+  string(APPEND IMCBF_GUARD_INSTRUMENT "|--coverage")
+endif()
+set(IMCBF_GUARD_LINK "${CMAKE_C_COMPILER}${IMCBF_GUARD_INSTRUMENT}|-std=c11|-I${PROJECT_SOURCE_DIR}/include|${IMCBF_GUARD_DIR}/real_type_user.c|$<TARGET_FILE:imcbf>|-lm")
 add_test(NAME build_guard_real_type
   COMMAND ${CMAKE_COMMAND}
     "-DFAIL_CMD=${IMCBF_GUARD_LINK}|${IMCBF_WRONG_REAL}|-o|${CMAKE_CURRENT_BINARY_DIR}/real_type_wrong"
