@@ -166,9 +166,8 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
                                    filter->robust.feedback_rate_per_s, filter->robust.attitude_rate_per_s);
             hover_array(filter, hover);
             imcbf_core_setup(&filter->core, plan_buffer, QUAD_STATE_REALS, IMCBF_QUAD_INPUTS, s, hover);
-            if (err != IMCBF_OK) {
-                filter->core.magic = 0U; /* the tube could not be derived: not initialised */
-            }
+            /* a tube that could not be derived leaves the filter uninitialised */
+            filter->core.magic = (err == IMCBF_OK) ? filter->core.magic : 0U;
         }
     }
     return err;

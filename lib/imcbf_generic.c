@@ -361,12 +361,9 @@ static void generic_track(void *ctx, const imcbf_real_t *x_plan, const imcbf_rea
         u_track[i] = u_plan[i] + (c->backup[i] - pi_plan[i]);
     }
     clamp_input(m, u_track, &clamped);
-    if (imcbf_generic_integrate(m, c->filter->settings.integrator, xp, u_plan, c->filter->settings.control_period,
-                                x_plan_next) != IMCBF_OK) {
-        for (i = 0U; (i < m->n_states) && (i < IMCBF_GENERIC_MAX_STATES); i++) {
-            x_plan_next[i] = xp[i];
-        }
-    }
+    /* on a failed callback x_plan_next is a copy of x_plan (imcbf_generic_integrate) */
+    (void)imcbf_generic_integrate(m, c->filter->settings.integrator, xp, u_plan, c->filter->settings.control_period,
+                                  x_plan_next);
     (void)generic_rebound(m, x_plan_next);
 }
 

@@ -193,8 +193,6 @@ static imcbf_error_t rule_error(const imcbf_check_t *c, imcbf_rule_t rule)
         err = IMCBF_ERR_FENCE_OUTSIDE_DOMAIN;
     } else if (rule == IMCBF_RULE_TOO_SMALL) {
         err = IMCBF_ERR_FENCE_TOO_SMALL;
-    } else if (rule == IMCBF_RULE_TOO_SHORT) {
-        err = IMCBF_ERR_BUFFER_TOO_SMALL;
     } else {
         /* the part's error code */
     }

@@ -119,6 +119,24 @@ static void test_airframe_ranges(void **state)
     /* NULL arguments */
     imcbf_default_airframe(NULL);
     assert_int_equal(imcbf_airframe_validate(NULL), IMCBF_ERR_NULL_POINTER);
+    /* an airframe whose bounds are valid one by one but whose tube no position of the fence can
+     * hold (the strongest drag in the widest wind): refused, and cfg is the library defaults */
+    imcbf_default_airframe(&af);
+    af.drag_linear_max = (imcbf_real_t)10.0;
+    af.drag_quadratic_max = (imcbf_real_t)1.0;
+    af.wind_max_mps = (imcbf_real_t)50.0;
+    assert_int_equal(imcbf_airframe_validate(&af), IMCBF_OK);
+    imcbf_real_t delay_big = -1;
+    assert_int_equal(imcbf_airframe_config(&af, &cfg, &delay_big), IMCBF_ERR_FENCE_TOO_SMALL);
+    {
+        imcbf_config_t def;
+        imcbf_default_config(&def);
+        assert_int_equal(imcbf_validate_config(&cfg, NULL), IMCBF_OK);
+        assert_true(cfg.settings.drag_linear_max == def.settings.drag_linear_max &&
+                    cfg.settings.latency_uncertainty_s == def.settings.latency_uncertainty_s &&
+                    cfg.model.rate_lag == def.model.rate_lag);
+        assert_true(delay_big == 0); /* no compensation on an error */
+    }
     imcbf_real_t delay = 1;
     assert_int_equal(imcbf_airframe_config(NULL, &cfg, &delay), IMCBF_ERR_NULL_POINTER);
     assert_true(delay == 0);

@@ -169,6 +169,27 @@ static void test_fence_box_and_h(void **state)
     assert_true(fabs((double)imcbf_fence_h(&f, out, NULL) + 2.0) < TEST_TOL);
     assert_true(imcbf_fence_h(NULL, p, NULL) < (imcbf_real_t)-1e29);
     assert_true(imcbf_fence_h(&f, NULL, NULL) < (imcbf_real_t)-1e29);
+    {
+        /* a keep-out cylinder attains h where it is the nearest constraint, on and off its axis */
+        imcbf_fence_t fc = f;
+        const imcbf_real_t cc[2] = {0, 0};
+        assert_int_equal(imcbf_fence_add_cylinder(&fc, cc, 2.0), IMCBF_OK);
+        const imcbf_real_t near_pole[3] = {3, 0, 11};
+        assert_true(fabs((double)imcbf_fence_h(&fc, near_pole, &c) - 1.0) < TEST_TOL);
+        assert_int_equal(c.kind, IMCBF_CONSTRAINT_CYLINDER);
+        const imcbf_real_t on_axis[3] = {0, 0, 11};
+        assert_true(fabs((double)imcbf_fence_h(&fc, on_axis, &c) + 2.0) < TEST_TOL);
+        /* the paper's squared box: r^2 - d^2 of the nearest axis */
+        imcbf_fence_t fp;
+        const imcbf_real_t pc[3] = {0, 0, 16}, pr[3] = {10, 20, 15};
+        assert_int_equal(imcbf_fence_set_paper_box(&fp, pc, pr), IMCBF_OK);
+        const imcbf_real_t q[3] = {8, 0, 16};
+        assert_true(fabs((double)imcbf_fence_h(&fp, q, &c) - 36.0) < 1e3 * TEST_TOL);
+        assert_int_equal(c.kind, IMCBF_CONSTRAINT_BOX_AXIS);
+        assert_int_equal(c.index, 0U);
+        const imcbf_real_t qn[3] = {-8, 0, 16};
+        assert_true(fabs((double)imcbf_fence_h(&fp, qn, &c) - 36.0) < 1e3 * TEST_TOL);
+    }
     /* bad boxes leave the fence untouched */
     imcbf_fence_t before = f;
     const imcbf_real_t flat[3] = {10, 20, 1};

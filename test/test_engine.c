@@ -178,6 +178,12 @@ static void test_generic_output_length(void **state)
     assert_int_equal(imcbf_generic_step(&gen_filter, x, ud, uo, 0U, &d), IMCBF_ERR_BUFFER_TOO_SMALL);
     assert_int_equal(d.error, IMCBF_ERR_BUFFER_TOO_SMALL);
     assert_true(uo[0] == (imcbf_real_t)7.0); /* nothing is written beyond the stated length */
+    /* an error before admission on an initialised instance: the rest input over n_inputs, zeros
+     * over the rest of the stated length */
+    uo[0] = uo[1] = (imcbf_real_t)7.0;
+    assert_int_equal(imcbf_generic_step(&gen_filter, NULL, ud, uo, 2U, &d), IMCBF_ERR_NULL_POINTER);
+    assert_true(uo[0] == (imcbf_real_t)0.5 * (m.u_min[0] + m.u_max[0]) && uo[1] == (imcbf_real_t)0.0);
+    uo[1] = (imcbf_real_t)7.0;
     /* an uninitialised instance writes zeros over exactly the stated length */
     imcbf_generic_filter_t blank;
     memset(&blank, 0, sizeof blank);
@@ -222,6 +228,14 @@ static void test_evaluate_diagnostics(void **state)
     assert_true(h == invalid_h && d.h_implicit == invalid_h);
     assert_int_equal(imcbf_generic_evaluate(NULL, x, &h, &d), IMCBF_ERR_NULL_POINTER);
     assert_int_equal(d.error, IMCBF_ERR_NULL_POINTER);
+    /* the quadrotor's evaluate: NULL arguments and an instance that never passed init */
+    imcbf_filter_t blank;
+    memset(&blank, 0, sizeof blank);
+    assert_int_equal(imcbf_filter_evaluate(&quad_filter, NULL, &h, &d), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_filter_evaluate(&quad_filter, &xq, NULL, &d), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_filter_evaluate(&blank, &xq, &h, &d), IMCBF_ERR_NOT_INITIALISED);
+    assert_int_equal(d.error, IMCBF_ERR_NOT_INITIALISED);
+    assert_true(h == invalid_h);
 }
 
 /* ------------------------------------------------------------------ following a plan */
@@ -365,6 +379,14 @@ static void test_fallback_setting_validated(void **state)
     s.fallback = IMCBF_FALLBACK_PLAN;
     assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_OK);
     s.fallback = (imcbf_fallback_t)7;
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
+    /* the speed sharpening of the regulation: 0 (off) or at least 0.01 m/s */
+    imcbf_default_settings(&s);
+    s.beta_speed_ref = (imcbf_real_t)0.0;
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_OK);
+    s.beta_speed_ref = (imcbf_real_t)0.005;
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
+    s.beta_speed_ref = (imcbf_real_t)NAN;
     assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
 }
 

@@ -338,6 +338,29 @@ static void test_tube_settings(void **state)
 
 /* Each bound of the uncertainty model alone, against its rule (imcbf_robust.h) recomputed here
  * from the model's numbers; then all together (the rules add up). */
+/* Settings that are not validated (a NaN bound, a zero rate lag) give an error and an all-zero tube. */
+static void test_tube_derive_unhappy(void **state)
+{
+    (void)state;
+    imcbf_config_t cfg;
+    imcbf_robust_tube_t t;
+    imcbf_default_config(&cfg);
+    cfg.settings.position_uncertainty = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_robust_tube_derive(&cfg.model, &cfg.backup, &cfg.settings, &t), IMCBF_ERR_INVALID_SETTINGS);
+    assert_true(t.position_m == 0 && t.accel_mps2 == 0 && t.feedback_rate_per_s == 0);
+    imcbf_default_config(&cfg);
+    cfg.settings.velocity_uncertainty = (imcbf_real_t)INFINITY;
+    assert_int_equal(imcbf_robust_tube_derive(&cfg.model, &cfg.backup, &cfg.settings, &t), IMCBF_ERR_INVALID_SETTINGS);
+    imcbf_default_config(&cfg);
+    cfg.settings.drag_quadratic_max = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_robust_tube_derive(&cfg.model, &cfg.backup, &cfg.settings, &t), IMCBF_ERR_INVALID_SETTINGS);
+    imcbf_default_config(&cfg);
+    cfg.model.rate_lag = 0;
+    cfg.settings.rate_lag_min = 0;
+    assert_int_equal(imcbf_robust_tube_derive(&cfg.model, &cfg.backup, &cfg.settings, &t), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(imcbf_robust_tube_derive(NULL, &cfg.backup, &cfg.settings, &t), IMCBF_ERR_NULL_POINTER);
+}
+
 static void test_tube_derive(void **state)
 {
     (void)state;
@@ -781,6 +804,7 @@ int main(void)
         cmocka_unit_test(test_latency_unhappy),
         cmocka_unit_test(test_tube_settings),
         cmocka_unit_test(test_tube_derive),
+        cmocka_unit_test(test_tube_derive_unhappy),
         cmocka_unit_test(test_tube_bound_vs_measured),
         cmocka_unit_test(test_tube_in_filter),
         cmocka_unit_test(test_monitor),
