@@ -268,8 +268,9 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
     }
     cli::write_text(out_dir + "/summary.json", all.dump(2) + "\n");
     std::printf("braking efficiency = braking distance (from lambda < 0.99 to the stop) / NLopt minimum stopping distance\n");
-    std::printf("min lambda = 0 by design of the default regulation (10), beta 10 1/m: the backup takes the flip; "
-                "(19) with beta 2 keeps lambda > 0 at a braking efficiency of 3.4 (user guide section 8)\n");
+    std::printf("min lambda = 0 by design of the default regulation ((10) with beta 2 1/m sharpened by the approach "
+                "speed): the backup takes the flip; (19) with beta 2 keeps lambda > 0 at a braking efficiency of 3.4 "
+                "(user guide section 8)\n");
     return all_ok ? 0 : 1;
 }
 
