@@ -96,7 +96,6 @@ imcbf_error_t imcbf_robust_tube_derive(const imcbf_quad_model_t *model, const im
             tube->attitude_transient_rad = theta0;
             tube->attitude_persistent_rad = ROBUST_SQRT2 * lag;
             tube->feedback_rate_per_s = (s->fallback == IMCBF_FALLBACK_TRACK) ? k_v : IMCBF_REAL(0.0);
-            tube->track_velocity_mps = tube->velocity_mps;
             tube->track_accel_per_thrust = f + ((IMCBF_REAL(1.0) + f) * imcbf_min(ROBUST_SQRT2 * lag, IMCBF_REAL(2.0)));
         }
         err = IMCBF_OK;

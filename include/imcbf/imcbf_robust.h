@@ -62,9 +62,6 @@ typedef struct {
     imcbf_real_t feedback_rate_per_s;     /**< k: the rate at which the tracked fallback removes a velocity
                                                error, 1 / (1/kv + 1/k_att + 1/C), 1/s; 0 for the open-loop
                                                fallback (then the tube is e_p + e_v t + d t^2 / 2). */
-    imcbf_real_t track_velocity_mps;      /**< e_v of the tracked tube at the measured state, m/s (the
-                                               transient tilt theta_0 enters as an acceleration error
-                                               (1 + f) a_T theta_0 e^{-k_a t} along the prediction instead). */
     imcbf_real_t track_accel_per_thrust;  /**< The per-thrust acceleration error of the tracked tube:
                                                f + (1 + f) min(theta_lag, 2), 1. */
     imcbf_real_t thrust_accel_max_mps2;   /**< a_max, the thrust acceleration at throttle_max, m/s^2. */
