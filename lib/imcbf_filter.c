@@ -165,7 +165,7 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
             imcbf_quad_step_coeffs(&filter->coeff_ctrl, s->control_period, cfg->model.rate_lag, filter->accel_bound,
                                    filter->robust.feedback_rate_per_s, filter->robust.attitude_rate_per_s);
             hover_array(filter, hover);
-            imcbf_core_setup(&filter->core, plan_buffer, QUAD_STATE_REALS, IMCBF_QUAD_INPUTS, s, hover);
+            imcbf_core_setup(&filter->core, plan_buffer, QUAD_PLAN_REALS, IMCBF_QUAD_INPUTS, s, hover);
             /* a tube that could not be derived leaves the filter uninitialised */
             filter->core.magic = (err == IMCBF_OK) ? filter->core.magic : 0U;
         }
@@ -194,17 +194,18 @@ typedef struct {
     const imcbf_quad_state_t *state; /**< The measured state. */
     imcbf_quad_state_t working;      /**< The measured state once admitted, else a stand-in. */
     quad_fence_scan_t scan;          /**< The fence at the working state. */
-    imcbf_quad_input_t backup;       /**< pi at the working state. */
 } quad_step_ctx_t;
 
-/** pi(x) for the fence scan s at x. */
+/** pi(x) for the fence scan s at x and the backup flow's slide at this point. */
 static void quad_pi(const imcbf_filter_t *f, const imcbf_quad_state_t *x, const quad_fence_scan_t *s,
-                    imcbf_quad_input_t *u)
+                    const quad_slide_t *slide, imcbf_quad_input_t *u)
 {
     quad_backup_consts_t k;
+    imcbf_real_t v_d[3];
     k.accel_max = f->accel_bound - f->cfg.model.gravity;
     k.tan_tilt = f->tan_tilt;
-    quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, s->v_push, u);
+    quad_desired_velocity(s->v_push, slide, v_d);
+    quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, v_d, u);
 }
 
 static imcbf_error_t quad_prepare(void *ctx, imcbf_real_t *u_backup)
@@ -221,8 +222,14 @@ static imcbf_error_t quad_prepare(void *ctx, imcbf_real_t *u_backup)
         c->working.q[0] = IMCBF_REAL(1.0);
     }
     quad_fence_scan(&f->cfg.fence, &f->cfg.backup, c->working.p, &c->scan);
-    quad_pi(f, &c->working, &c->scan, &c->backup);
-    quad_input_to_array(&c->backup, u_backup);
+    {
+        /* pi at the start of a backup flow from the working state */
+        quad_slide_t slide;
+        imcbf_quad_input_t backup;
+        quad_slide_start(&f->cfg.fence, &f->cfg.backup, c->working.p, c->working.v, &slide);
+        quad_pi(f, &c->working, &c->scan, &slide, &backup);
+        quad_input_to_array(&backup, u_backup);
+    }
     return err;
 }
 
@@ -257,23 +264,28 @@ static void quad_track(void *ctx, const imcbf_real_t *x_plan, const imcbf_real_t
     const imcbf_filter_t *f = c->filter;
     imcbf_quad_state_t xp;
     imcbf_quad_state_t xp_next;
+    quad_slide_t slide;
     imcbf_quad_input_t up;
     imcbf_quad_input_t pi_plan;
+    imcbf_quad_input_t pi_now;
     imcbf_quad_input_t u;
     quad_fence_scan_t sp;
-    quad_array_to_state(x_plan, &xp);
+    quad_array_to_plan_state(x_plan, &xp, &slide);
     quad_array_to_input(u_plan, &up);
     quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xp.p, &sp);
-    quad_pi(f, &xp, &sp, &pi_plan);
+    /* both at the plan's point of its flow: the same slide */
+    quad_pi(f, &xp, &sp, &slide, &pi_plan);
+    quad_pi(f, &c->working, &c->scan, &slide, &pi_now);
     /* u_plan + (pi(x) - pi(x_plan)): the difference is exactly 0 when x = x_plan */
-    u.throttle = up.throttle + (c->backup.throttle - pi_plan.throttle);
-    u.rate[0] = up.rate[0] + (c->backup.rate[0] - pi_plan.rate[0]);
-    u.rate[1] = up.rate[1] + (c->backup.rate[1] - pi_plan.rate[1]);
-    u.rate[2] = up.rate[2] + (c->backup.rate[2] - pi_plan.rate[2]);
+    u.throttle = up.throttle + (pi_now.throttle - pi_plan.throttle);
+    u.rate[0] = up.rate[0] + (pi_now.rate[0] - pi_plan.rate[0]);
+    u.rate[1] = up.rate[1] + (pi_now.rate[1] - pi_plan.rate[1]);
+    u.rate[2] = up.rate[2] + (pi_now.rate[2] - pi_plan.rate[2]);
     (void)quad_clamp_input(&f->cfg.model, &u);
     quad_input_to_array(&u, u_track);
     imcbf_quad_advance(f, &xp, &up, &xp_next);
-    quad_state_to_array(&xp_next, x_plan_next);
+    quad_slide_advance(&f->cfg.backup, f->cfg.settings.control_period, &slide);
+    quad_plan_state_to_array(&xp_next, &slide, x_plan_next);
 }
 
 static const imcbf_model_ops_t quad_ops = {quad_prepare, quad_clamp, quad_predict_op, quad_track};

@@ -304,4 +304,141 @@ static inline imcbf_real_t quad_backup_set(const imcbf_backup_config_t *b, const
     return b->backup_set_weight * (b->eps - IMCBF_SQRT((dx * dx) + (dy * dy) + (dz * dz)));
 }
 
+/* ---------------------------------------------------------------- slide */
+
+/** The slide of a backup flow (imcbf_backup.h): velocity, world x and y, m/s, and coast time, s. */
+typedef struct {
+    imcbf_real_t v[2];
+    imcbf_real_t coast_s;
+} quad_slide_t;
+
+/** Number of faces the slide ranks: the four side faces of the paper box, or every constraint. */
+static inline uint32_t slide_face_count(const imcbf_fence_t *f)
+{
+    return (f->form == IMCBF_FENCE_PAPER_BOX) ? 4U : (f->n_halfspaces + f->n_cylinders);
+}
+
+/**
+ * Face j at p: distance d (m, >= 0) and the horizontal outward direction o, scaled so that
+ * o . v is the rate at which horizontal motion v closes d (a half-space's normal has |o| <= 1, a
+ * floor or ceiling o = 0).
+ */
+static inline void slide_face(const imcbf_fence_t *f, uint32_t j, const imcbf_real_t p[3], imcbf_real_t *d,
+                              imcbf_real_t o[2])
+{
+    if (f->form == IMCBF_FENCE_PAPER_BOX) {
+        const uint32_t axis = (j >> 1U) & 1U;
+        const imcbf_real_t sgn = ((j & 1U) == 0U) ? IMCBF_REAL(1.0) : IMCBF_REAL(-1.0);
+        *d = f->box_half_size[axis] - (sgn * (p[axis] - f->box_center[axis]));
+        o[0] = (axis == 0U) ? sgn : IMCBF_REAL(0.0);
+        o[1] = (axis == 1U) ? sgn : IMCBF_REAL(0.0);
+    } else if ((j < f->n_halfspaces) && (j < IMCBF_MAX_HALFSPACES)) {
+        *d = fence_halfspace_h(&f->halfspaces[j], p);
+        o[0] = f->halfspaces[j].normal[0];
+        o[1] = f->halfspaces[j].normal[1];
+    } else {
+        const uint32_t k = j - f->n_halfspaces;
+        imcbf_real_t nx = IMCBF_REAL(1.0);
+        imcbf_real_t ny = IMCBF_REAL(0.0);
+        *d = (k < IMCBF_MAX_CYLINDERS) ? fence_cylinder_h(&f->cylinders[k], p, &nx, &ny) : IMCBF_REAL(1.0e30);
+        o[0] = -nx;
+        o[1] = -ny;
+    }
+    *d = imcbf_max(*d, IMCBF_REAL(0.0));
+}
+
+/**
+ * The slide of a flow that starts at (p, v) (imcbf_backup.h). Three passes over the faces: the
+ * smallest room r_min after an immediate stop, the removal of the normal velocity of the faces
+ * near r_min, the coast that keeps every other face's room >= r_min. Loops bounded by the
+ * validated constraint counts (<= IMCBF_MAX_HALFSPACES + IMCBF_MAX_CYLINDERS).
+ */
+static inline void quad_slide_start(const imcbf_fence_t *f, const imcbf_backup_config_t *b, const imcbf_real_t p[3],
+                                    const imcbf_real_t v[3], quad_slide_t *s)
+{
+    const uint32_t n = slide_face_count(f);
+    const imcbf_real_t a = imcbf_max(b->slide_decel, IMCBF_TINY);
+    const imcbf_real_t half_inv_a = IMCBF_REAL(0.5) / a;
+    imcbf_real_t r_min = IMCBF_REAL(1.0e30);
+    imcbf_real_t vs[2];
+    imcbf_real_t d;
+    imcbf_real_t o[2];
+    imcbf_real_t top;
+    imcbf_real_t ramp;
+    imcbf_real_t coast;
+    uint32_t j;
+    for (j = 0U; (j < n) && (j < (IMCBF_MAX_HALFSPACES + IMCBF_MAX_CYLINDERS)); j++) {
+        slide_face(f, j, p, &d, o);
+        {
+            const imcbf_real_t c = imcbf_max((o[0] * v[0]) + (o[1] * v[1]), IMCBF_REAL(0.0));
+            r_min = imcbf_min(r_min, d - (c * c * half_inv_a));
+        }
+    }
+    vs[0] = v[0];
+    vs[1] = v[1];
+    for (j = 0U; (j < n) && (j < (IMCBF_MAX_HALFSPACES + IMCBF_MAX_CYLINDERS)); j++) {
+        slide_face(f, j, p, &d, o);
+        {
+            const imcbf_real_t c = imcbf_max((o[0] * v[0]) + (o[1] * v[1]), IMCBF_REAL(0.0));
+            const imcbf_real_t room = d - (c * c * half_inv_a);
+            const imcbf_real_t w = imcbf_clamp((r_min + b->push_distance - room) / b->push_distance, IMCBF_REAL(0.0),
+                                               IMCBF_REAL(1.0));
+            const imcbf_real_t o2 = (o[0] * o[0]) + (o[1] * o[1]);
+            /* remove w (o . v) along o / |o|^2: the whole normal velocity, toward or away, when
+             * w = 1; what stays is the velocity along the binding faces (the push-off keeps the
+             * speed away from them below push_speed_max) */
+            const imcbf_real_t k = (o2 > IMCBF_TINY) ? ((w * ((o[0] * v[0]) + (o[1] * v[1]))) / o2) : IMCBF_REAL(0.0);
+            vs[0] -= k * o[0];
+            vs[1] -= k * o[1];
+        }
+    }
+    top = imcbf_max(IMCBF_FABS(vs[0]), IMCBF_FABS(vs[1]));
+    {
+        /* every component reaches zero by slide_time at slide_decel */
+        const imcbf_real_t top_max = a * b->slide_time;
+        const imcbf_real_t sc = (top > top_max) ? (top_max / imcbf_max(top, IMCBF_TINY)) : IMCBF_REAL(1.0);
+        vs[0] *= sc;
+        vs[1] *= sc;
+        top *= sc;
+    }
+    ramp = top / a;
+    coast = b->slide_time - ramp;
+    for (j = 0U; (j < n) && (j < (IMCBF_MAX_HALFSPACES + IMCBF_MAX_CYLINDERS)); j++) {
+        slide_face(f, j, p, &d, o);
+        {
+            const imcbf_real_t c = (o[0] * vs[0]) + (o[1] * vs[1]);
+            /* travel toward the face: c (coast + ramp / 2) <= d - r_min */
+            const imcbf_real_t budget = d - imcbf_max(r_min, IMCBF_REAL(0.0)) - (c * ramp * IMCBF_REAL(0.5));
+            coast = (c > IMCBF_TINY) ? imcbf_min(coast, budget / c) : coast;
+        }
+    }
+    {
+        const imcbf_real_t on = (b->slide_decel > IMCBF_REAL(0.0)) ? IMCBF_REAL(1.0) : IMCBF_REAL(0.0);
+        s->v[0] = vs[0] * on;
+        s->v[1] = vs[1] * on;
+        s->coast_s = imcbf_max(coast, IMCBF_REAL(0.0)) * on;
+    }
+}
+
+/** Advance a slide by dt (s): coast, then each component ramps toward zero at slide_decel. */
+static inline void quad_slide_advance(const imcbf_backup_config_t *b, imcbf_real_t dt, quad_slide_t *s)
+{
+    const imcbf_real_t left = s->coast_s - dt;
+    const imcbf_real_t dv = b->slide_decel * imcbf_max(-left, IMCBF_REAL(0.0));
+    uint32_t i;
+    s->coast_s = imcbf_max(left, IMCBF_REAL(0.0));
+    for (i = 0U; i < 2U; i++) {
+        s->v[i] = (s->v[i] > IMCBF_REAL(0.0)) ? imcbf_max(s->v[i] - dv, IMCBF_REAL(0.0))
+                                              : imcbf_min(s->v[i] + dv, IMCBF_REAL(0.0));
+    }
+}
+
+/** The backup's desired velocity: the push-off plus the slide, m/s. */
+static inline void quad_desired_velocity(const imcbf_real_t v_push[3], const quad_slide_t *s, imcbf_real_t v_d[3])
+{
+    v_d[0] = v_push[0] + s->v[0];
+    v_d[1] = v_push[1] + s->v[1];
+    v_d[2] = v_push[2];
+}
+
 #endif /* IMCBF_QUAD_CORE_H */

@@ -291,6 +291,7 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
     imcbf_real_t face_min;
     imcbf_real_t backup_set_h;
     imcbf_constraint_t face_active;
+    quad_slide_t slide;
     uint32_t i;
 
     quad_state_copy(x, x0);
@@ -315,14 +316,18 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
         quad_scan_copy(s, sn);
     }
     quad_state_copy(&x_start, x);
-    quad_state_to_array(x, res->start);
+    quad_slide_start(&f->cfg.fence, &f->cfg.backup, x->p, x->v, &slide);
+    quad_plan_state_to_array(x, &slide, res->start);
     if (traj != NULL) {
         traj[0] = *x;
     }
     for (i = 0U; (i < set->steps) && (i < IMCBF_MAX_STEPS); i++) {
         const imcbf_step_coeffs_t *c = (i < set->fine_steps) ? &f->coeff_fine : &f->coeff_step;
         imcbf_quad_input_t u;
-        quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, s->v_push, &u);
+        imcbf_real_t v_d[3];
+        quad_desired_velocity(s->v_push, &slide, v_d);
+        quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, v_d, &u);
+        quad_slide_advance(&f->cfg.backup, c->dt, &slide);
         if (plan_out != NULL) {
             quad_input_to_array(&u, &plan_out[(size_t)i * IMCBF_QUAD_INPUTS]);
         }

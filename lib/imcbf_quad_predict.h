@@ -63,6 +63,34 @@ static inline void quad_array_to_state(const imcbf_real_t a[QUAD_STATE_REALS], i
     }
 }
 
+/** Number of reals in the engine's array form of a plan's state: the drone's state and the
+ *  backup flow's slide [v_s(2), coast]. */
+#define QUAD_PLAN_REALS (QUAD_STATE_REALS + 3U)
+
+#if (QUAD_PLAN_REALS > IMCBF_GENERIC_MAX_STATES)
+#error "the quadrotor's plan state must fit the engine's state arrays"
+#endif
+
+/** A plan's state (the drone's and the slide's) as the engine's array. */
+static inline void quad_plan_state_to_array(const imcbf_quad_state_t *x, const quad_slide_t *s,
+                                            imcbf_real_t a[QUAD_PLAN_REALS])
+{
+    quad_state_to_array(x, a);
+    a[QUAD_STATE_REALS] = s->v[0];
+    a[QUAD_STATE_REALS + 1U] = s->v[1];
+    a[QUAD_STATE_REALS + 2U] = s->coast_s;
+}
+
+/** The engine's array of a plan's state as the drone's state and the slide. */
+static inline void quad_array_to_plan_state(const imcbf_real_t a[QUAD_PLAN_REALS], imcbf_quad_state_t *x,
+                                            quad_slide_t *s)
+{
+    quad_array_to_state(a, x);
+    s->v[0] = a[QUAD_STATE_REALS];
+    s->v[1] = a[QUAD_STATE_REALS + 1U];
+    s->coast_s = a[QUAD_STATE_REALS + 2U];
+}
+
 /** The input as the engine's array [throttle, wx, wy, wz]. */
 static inline void quad_input_to_array(const imcbf_quad_input_t *u, imcbf_real_t a[IMCBF_QUAD_INPUTS])
 {

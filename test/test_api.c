@@ -344,6 +344,85 @@ static void test_backup_control(void **state)
     assert_int_equal(imcbf_backup_control(&cfg.model, &cfg.fence, &cfg.backup, &x, NULL), IMCBF_ERR_NULL_POINTER);
 }
 
+/** The slide of a backup flow: kept along the binding face, braked across it, zero by slide_time. */
+static void test_backup_slide(void **state)
+{
+    (void)state;
+    imcbf_config_t cfg;
+    imcbf_quad_state_t x;
+    imcbf_quad_input_t u;
+    imcbf_quad_input_t u_fresh;
+    imcbf_backup_slide_t sl;
+    imcbf_default_config(&cfg);
+    /* 0.5 m from the +x face, moving along it at 14 m/s and into it at 1 m/s, high above the floor */
+    cl_level_state(&x, 49.5, 0, 60);
+    x.v[0] = (imcbf_real_t)1.0;
+    x.v[1] = (imcbf_real_t)14.0;
+    assert_int_equal(imcbf_backup_slide_start(&cfg.fence, &cfg.backup, &x, &sl), IMCBF_OK);
+    assert_true(fabs((double)sl.velocity_mps[0]) < 1e-9);        /* the normal speed is removed */
+    assert_true(fabs((double)sl.velocity_mps[1] - 14.0) < 1e-9); /* the tangential speed is kept */
+    /* coast, then ramp: the slide ends by slide_time, 14 m/s at 30 m/s^2 ramps over 0.467 s */
+    assert_true(fabs((double)sl.coast_s - (1.0 - 14.0 / 30.0)) < 1e-6);
+    /* pi at the start of the flow is pi with that slide */
+    assert_int_equal(imcbf_backup_control(&cfg.model, &cfg.fence, &cfg.backup, &x, &u_fresh), IMCBF_OK);
+    assert_int_equal(imcbf_backup_control_slide(&cfg.model, &cfg.fence, &cfg.backup, &x, &sl, &u), IMCBF_OK);
+    assert_true(u.throttle == u_fresh.throttle && u.rate[0] == u_fresh.rate[0] && u.rate[1] == u_fresh.rate[1]);
+    /* the backup keeps the slide: no roll toward -y (braking y would roll the thrust axis to -y) */
+    assert_true(fabs((double)u.rate[0]) < 1e-6);
+    for (int k = 0; k < 40; k++) {
+        assert_int_equal(imcbf_backup_slide_advance(&cfg.backup, (imcbf_real_t)0.025, &sl), IMCBF_OK);
+    }
+    assert_true(sl.coast_s == (imcbf_real_t)0.0 && sl.velocity_mps[0] == (imcbf_real_t)0.0 &&
+                sl.velocity_mps[1] == (imcbf_real_t)0.0);
+    /* another face ahead cuts the coast: 10 m from the +y face, whose room may shrink to the
+     * binding +x face's 0.5 m: 14 (coast + ramp / 2) = 10 - 0.5 */
+    cl_level_state(&x, 49.5, 40, 60);
+    x.v[1] = (imcbf_real_t)14.0;
+    assert_int_equal(imcbf_backup_slide_start(&cfg.fence, &cfg.backup, &x, &sl), IMCBF_OK);
+    assert_true(fabs((double)sl.coast_s - ((9.5 / 14.0) - (0.5 * 14.0 / 30.0))) < 1e-6);
+    /* a slide faster than slide_decel * slide_time is scaled down to it */
+    cfg.backup.slide_time = (imcbf_real_t)0.2;
+    cl_level_state(&x, 49.5, -40, 60);
+    x.v[1] = (imcbf_real_t)14.0;
+    assert_int_equal(imcbf_backup_slide_start(&cfg.fence, &cfg.backup, &x, &sl), IMCBF_OK);
+    assert_true(fabs((double)sl.velocity_mps[1] - 6.0) < 1e-6 && sl.coast_s == (imcbf_real_t)0.0);
+    cfg.backup.slide_time = (imcbf_real_t)1.0;
+    /* the paper's backup: no slide */
+    cfg.backup.slide_decel = (imcbf_real_t)0.0;
+    assert_int_equal(imcbf_backup_slide_start(&cfg.fence, &cfg.backup, &x, &sl), IMCBF_OK);
+    assert_true(sl.velocity_mps[0] == (imcbf_real_t)0.0 && sl.velocity_mps[1] == (imcbf_real_t)0.0 &&
+                sl.coast_s == (imcbf_real_t)0.0);
+    /* unhappy paths: a zero slide, the hover input, the slide left unchanged */
+    cfg.backup.slide_decel = (imcbf_real_t)-1.0;
+    sl.velocity_mps[0] = (imcbf_real_t)3.0;
+    assert_int_equal(imcbf_backup_slide_start(&cfg.fence, &cfg.backup, &x, &sl), IMCBF_ERR_INVALID_BACKUP);
+    assert_true(sl.velocity_mps[0] == (imcbf_real_t)0.0);
+    assert_int_equal(imcbf_backup_slide_advance(&cfg.backup, (imcbf_real_t)0.01, &sl), IMCBF_ERR_INVALID_BACKUP);
+    cfg.backup.slide_decel = (imcbf_real_t)30.0;
+    assert_int_equal(imcbf_backup_slide_start(NULL, &cfg.backup, &x, &sl), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_backup_slide_start(&cfg.fence, &cfg.backup, &x, NULL), IMCBF_ERR_NULL_POINTER);
+    x.v[0] = (imcbf_real_t)INFINITY;
+    assert_int_equal(imcbf_backup_slide_start(&cfg.fence, &cfg.backup, &x, &sl), IMCBF_ERR_NONFINITE_STATE);
+    x.v[0] = (imcbf_real_t)0.0;
+    sl.velocity_mps[0] = (imcbf_real_t)2.0;
+    sl.velocity_mps[1] = (imcbf_real_t)0.0;
+    sl.coast_s = (imcbf_real_t)0.5;
+    assert_int_equal(imcbf_backup_slide_advance(&cfg.backup, (imcbf_real_t)NAN, &sl), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_backup_slide_advance(&cfg.backup, (imcbf_real_t)-0.1, &sl), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_backup_slide_advance(&cfg.backup, (imcbf_real_t)11.0, &sl), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_backup_slide_advance(NULL, (imcbf_real_t)0.1, &sl), IMCBF_ERR_NULL_POINTER);
+    assert_true(sl.velocity_mps[0] == (imcbf_real_t)2.0 && sl.coast_s == (imcbf_real_t)0.5);
+    sl.coast_s = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_backup_slide_advance(&cfg.backup, (imcbf_real_t)0.1, &sl), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    sl.coast_s = (imcbf_real_t)0.0;
+    sl.velocity_mps[1] = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_backup_control_slide(&cfg.model, &cfg.fence, &cfg.backup, &x, &sl, &u),
+                     IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_true(fabs((double)imcbf_quad_thrust_accel(&cfg.model, u.throttle) - 9.81) < 1e-3);
+    assert_int_equal(imcbf_backup_control_slide(&cfg.model, &cfg.fence, &cfg.backup, &x, NULL, &u),
+                     IMCBF_ERR_NULL_POINTER);
+}
+
 static void test_backup_set(void **state)
 {
     (void)state;
@@ -790,6 +869,7 @@ int main(void)
         cmocka_unit_test(test_fence_cylinders_and_validation),
         cmocka_unit_test(test_backup_config),
         cmocka_unit_test(test_backup_control),
+        cmocka_unit_test(test_backup_slide),
         cmocka_unit_test(test_backup_set),
         cmocka_unit_test(test_settings),
         cmocka_unit_test(test_regulation),

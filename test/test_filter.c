@@ -74,6 +74,7 @@ static void test_integrators(void **state)
     for (int k = 0; k < 3; k++) {
         imcbf_config_t cfg;
         imcbf_default_config(&cfg);
+        cfg.backup.slide_decel = (imcbf_real_t)0.0; /* the paper's backup: it brakes every component */
         cfg.settings.integrator = integ[k];
         cfg.settings.steps = 40U;
         cfg.settings.fine_steps = 40U; /* 40 x 5 ms = 0.2 s */

@@ -46,6 +46,7 @@ static int run_quad(imcbf_mode_t mode, unsigned long runs, uint64_t seed, summar
          * IMCBF_PAPER_MARGIN overrides 0.8. */
         const char *margin = getenv("IMCBF_PAPER_MARGIN");
         cfg.settings.integrator = IMCBF_INTEGRATOR_EULER;
+        cfg.backup.slide_decel = (imcbf_real_t)0.0; /* the paper's backup (see IMCBF_MODE_PAPER) */
         cfg.settings.regulation = IMCBF_REGULATION_EXP_VPERP; /* (19) with beta = 2 1/s */
         cfg.settings.beta = (imcbf_real_t)2.0;
         cfg.settings.steps = 100U;

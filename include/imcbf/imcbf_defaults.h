@@ -112,6 +112,12 @@
 #define IMCBF_DEFAULT_BACKUP_EPS_MPS IMCBF_REAL(0.1)
 /** @brief Default weight of h_B, s. */
 #define IMCBF_DEFAULT_BACKUP_SET_WEIGHT_S IMCBF_REAL(50.0)
+/** @brief Default ramp-down rate of the backup's slide, m/s^2 (about half the default airframe's
+ *  time-optimal braking deceleration, so that the ramp is tracked). */
+#define IMCBF_DEFAULT_SLIDE_DECEL_MPS2 IMCBF_REAL(30.0)
+/** @brief Default time by which the backup's slide is zero, s (0.8 s before the 1.8 s horizon ends,
+ *  for the velocity loop to settle into S_B). */
+#define IMCBF_DEFAULT_SLIDE_TIME_S IMCBF_REAL(1.0)
 
 /* ---- imcbf_latency_init_default (imcbf_latency.h) ---- */
 /** @brief Default navigation delay, s: the 25 ms navigation latency of the paper's setup. */

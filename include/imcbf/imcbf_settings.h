@@ -38,7 +38,9 @@ typedef enum {
                                    from the previous check) is simulated for one control period,
                                    then the backup for the horizon; applied only if safe, else the
                                    stored certified plan is followed. */
-    IMCBF_MODE_PAPER = 1      /**< The paper's (9): lambda from h_I(x_k), no sampled-data check. */
+    IMCBF_MODE_PAPER = 1      /**< The paper's (9): lambda from h_I(x_k), no sampled-data check. Its
+                                   argument needs a backup that is a state feedback: set
+                                   backup.slide_decel = 0 (imcbf_backup.h). */
 } imcbf_mode_t;
 
 /** @brief What the certified mode applies when a check fails and a certified plan is stored. */

@@ -344,10 +344,20 @@ int onboard(const Setup& s, const imcbf_quad_state_t& x0, double broken_extra, O
     ob.h_i = hi_eval;
     ob.limit_hit = static_cast<int>(d.limit_hit);
     const double m_int = st.integration_margin;
-    auto add = [&](double dt, double t_end, const imcbf_quad_state_t& a, const imcbf_quad_state_t& b) {
+    // slide: the backup flow's slide at a, advanced over the interval (nullptr: pi at the start of
+    // a flow from a, the candidate's backup part)
+    auto add = [&](double dt, double t_end, const imcbf_quad_state_t& a, const imcbf_quad_state_t& b,
+                   imcbf_backup_slide_t* slide) {
         Interval iv;
         iv.dt = dt;
-        if (imcbf_backup_control(&s.cfg.model, &f, &s.cfg.backup, &a, &iv.u) != IMCBF_OK) return false;
+        const imcbf_error_t e = (slide != nullptr)
+                                    ? imcbf_backup_control_slide(&s.cfg.model, &f, &s.cfg.backup, &a, slide, &iv.u)
+                                    : imcbf_backup_control(&s.cfg.model, &f, &s.cfg.backup, &a, &iv.u);
+        if (e != IMCBF_OK) return false;
+        if (slide != nullptr &&
+            imcbf_backup_slide_advance(&s.cfg.backup, static_cast<imcbf_real_t>(dt), slide) != IMCBF_OK) {
+            return false;
+        }
         const double ha = imcbf_fence_h(&f, a.p, nullptr), hb = imcbf_fence_h(&f, b.p, nullptr);
         iv.grid_min = std::min(ha, hb);
         iv.bound = std::min(ha, hb) - onboard_dip(s, dt, a, b) - (m_int + imcbf_robust_margin(&s.cfg, t_end));
@@ -362,7 +372,7 @@ int onboard(const Setup& s, const imcbf_quad_state_t& x0, double broken_extra, O
         imcbf_quad_state_t tr[2];
         if (imcbf_filter_predict(&s.first, &x0, tr, 2) != IMCBF_OK) { why = "one-step prediction failed"; return 3; }
         t = st.control_period;
-        if (!add(st.control_period, t, x0, tr[1])) { why = "backup input rejected"; return 3; }
+        if (!add(st.control_period, t, x0, tr[1], nullptr)) { why = "backup input rejected"; return 3; }
         start = tr[1];
     }
     std::vector<imcbf_quad_state_t> traj(st.steps + 1U);
@@ -371,9 +381,14 @@ int onboard(const Setup& s, const imcbf_quad_state_t& x0, double broken_extra, O
         why = "prediction from x_1 rejected";
         return (d.limit_hit != 0U) ? 4 : 3;
     }
+    imcbf_backup_slide_t slide;
+    if (imcbf_backup_slide_start(&f, &s.cfg.backup, &start, &slide) != IMCBF_OK) {
+        why = "slide rejected at x_1";
+        return 3;
+    }
     for (uint32_t i = 0; i < st.steps; ++i) {
         const double dt = (i < st.fine_steps) ? st.fine_step_dt : st.step_dt;
-        if (!add(dt, t + dt, traj[i], traj[i + 1U])) {
+        if (!add(dt, t + dt, traj[i], traj[i + 1U], &slide)) {
             // a predicted state at the domain's edge (re-bounded onto a limit): the onboard check
             // then fails (h_I <= -1) and certifies nothing; otherwise it is a checker failure
             why = "backup input rejected at a predicted state";

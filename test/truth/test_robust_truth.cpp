@@ -73,10 +73,13 @@ void measure_flows(const Scenario& sc, TubeStats& st)
         TruthPlant plant(sc.plant, 1e-8, 1e-9);
         plant.reset(r.log[k].x, r.log[k].t);
         double t = 0.0;
+        imcbf_backup_slide_t slide;
+        (void)imcbf_backup_slide_start(&cfg.fence, &cfg.backup, &traj[0], &slide);
         for (uint32_t i = 0; i < n; ++i) {
             imcbf_quad_input_t u;
-            (void)imcbf_backup_control(&cfg.model, &cfg.fence, &cfg.backup, &traj[i], &u);
+            (void)imcbf_backup_control_slide(&cfg.model, &cfg.fence, &cfg.backup, &traj[i], &slide, &u);
             const double dt = (i < cfg.settings.fine_steps) ? cfg.settings.fine_step_dt : cfg.settings.step_dt;
+            (void)imcbf_backup_slide_advance(&cfg.backup, static_cast<imcbf_real_t>(dt), &slide);
             t += dt;
             plant.advance(Input::from_c(u), r.log[k].t + t, 1);
             const State xt = plant.state();
@@ -202,10 +205,13 @@ int run_terms()
             TruthPlant plant(prm, 1e-8, 1e-9);
             plant.reset(xt0, run.log[k].t);
             double t = 0.0;
+            imcbf_backup_slide_t slide;
+            (void)imcbf_backup_slide_start(&cfg.fence, &cfg.backup, &traj[0], &slide);
             for (uint32_t i = 0; i < n; ++i) {
                 imcbf_quad_input_t u;
-                (void)imcbf_backup_control(&cfg.model, &cfg.fence, &cfg.backup, &traj[i], &u);
+                (void)imcbf_backup_control_slide(&cfg.model, &cfg.fence, &cfg.backup, &traj[i], &slide, &u);
                 const double dt = (i < cfg.settings.fine_steps) ? cfg.settings.fine_step_dt : cfg.settings.step_dt;
+                (void)imcbf_backup_slide_advance(&cfg.backup, static_cast<imcbf_real_t>(dt), &slide);
                 t += dt;
                 plant.advance(Input::from_c(u), run.log[k].t + t, 1);
                 const State xm = State::from_c(traj[i + 1U]);

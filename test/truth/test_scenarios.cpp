@@ -43,6 +43,20 @@ int main(int argc, char** argv)
         apply_airframe(sc, af);
     }
     SimResult r = simulate(sc, true);
+    if (name == "wall-slide") {
+        // 45 degrees into a face at 20 m/s, the pilot keeps pushing: while held at the face the
+        // drone keeps sliding along it at half the tangential speed asked, or more
+        std::printf("%s\n", sc.name.c_str());
+        std::printf("  held at the face %.2f s, tangential speed asked %.2f m/s\n", r.held_time_s,
+                    r.held_tangential_asked_mps);
+        check(r.step_errors == 0, "step errors == 0", static_cast<double>(r.step_errors));
+        check(r.violations == 0, "violations == 0", static_cast<double>(r.violations));
+        check(r.min_distance_m > 0.0, "min_distance_m > 0", r.min_distance_m);
+        check(r.held_time_s >= 3.0, "held at the face >= 3 s (the test can fail)", r.held_time_s);
+        check(r.held_tangential_mps >= 0.5 * r.held_tangential_asked_mps,
+              "mean tangential speed held >= half the speed asked", r.held_tangential_mps);
+        return failures == 0 ? 0 : 1;
+    }
     const bool horizontal = name != "paper-freefall";
     if (horizontal && !disturbed) compute_braking_efficiency(sc, r);
     std::printf("%s\n", sc.name.c_str());
@@ -61,6 +75,11 @@ int main(int argc, char** argv)
         std::printf("  tube at the horizon %.3f m\n", tube_T);
         check(r.min_distance_m >= tube_0, "closest approach >= e_p (the margin is used)", r.min_distance_m);
         check(r.min_distance_m <= tube_T + 0.5, "closest approach <= tube(T) + 0.5 m (regression)", r.min_distance_m);
+        if (name != "paper-freefall") {
+            check(r.min_distance_m <= 0.3, "closest approach <= 0.3 m (target)", r.min_distance_m);
+        } else {
+            check(r.min_distance_m <= 2.0, "stop above the barrier <= 2 m", r.min_distance_m);
+        }
     }
     if (!disturbed) {
         // lambda reaches 0 during the flip: the filter takes full authority to brake

@@ -6,7 +6,7 @@ set_tests_properties(truth_plant PROPERTIES LABELS "truth" TIMEOUT 600)
 
 add_executable(test_scenarios ${CMAKE_CURRENT_LIST_DIR}/test_scenarios.cpp)
 target_link_libraries(test_scenarios PRIVATE imcbf_truth)
-foreach(sc paper-horizontal paper-freefall horizontal-150)
+foreach(sc paper-horizontal paper-freefall horizontal-150 wall-slide)
   add_test(NAME scenario_${sc} COMMAND test_scenarios ${sc})
   # disturbed plant, flown with the robust layer of the default airframe (the default)
   add_test(NAME scenario_${sc}_disturbed COMMAND test_scenarios ${sc} --disturbed)

@@ -144,6 +144,9 @@ json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_
               {"braking_distance_m", r.braking_distance_m},
               {"optimal_stopping_distance_m", r.optimal_stopping_distance_m},
               {"braking_efficiency", r.braking_efficiency},
+              {"held_at_face_s", r.held_time_s},
+              {"held_tangential_mps", r.held_tangential_mps},
+              {"held_tangential_asked_mps", r.held_tangential_asked_mps},
               {"step_errors", r.step_errors},
               {"final_state", state_json(r.final_state)},
               {"mode", sc.filter.settings.mode == IMCBF_MODE_CERTIFIED ? "certified" : "paper"},
@@ -221,14 +224,14 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
     json all = json::array();
     bool all_ok = true;
     std::printf("%-26s %-26s %-18s %12s  %-12s %s\n", "scenario", "figure", "paper (sim)", "imcbf", "target", "");
-    for (const std::string name : {"paper-horizontal", "paper-freefall", "horizontal-150"}) {
+    for (const std::string name : {"paper-horizontal", "paper-freefall", "horizontal-150", "wall-slide"}) {
         truth::Scenario sc = truth::builtin_scenario(name);
         if (disturbed) truth::add_disturbances(sc);
         if (margins) apply_default_airframe(sc);
         if (tty) std::cerr << "imcbf paper: " << sc.name << "...\n";
         const auto t0 = std::chrono::steady_clock::now();
         truth::SimResult r = truth::simulate(sc, true);
-        if (name != "paper-freefall") truth::compute_braking_efficiency(sc, r);
+        if (name != "paper-freefall" && name != "wall-slide") truth::compute_braking_efficiency(sc, r);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const std::string base = out_dir + "/" + sc.name;
         write_csv(base + ".csv", r);
@@ -237,7 +240,14 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
         all.push_back(j);
         std::vector<PaperRow> rows;
         const bool clear = r.min_distance_m > 0.0 && r.violations == 0;
-        if (name == "paper-freefall") {
+        if (name == "wall-slide") {
+            // beyond the paper, whose single blend weight stops all motion at a wall
+            const double half = 0.5 * r.held_tangential_asked_mps;
+            rows.push_back({"held at the face s", "-", "> 0", r.held_time_s, r.held_time_s > 0.0});
+            rows.push_back({"tangential speed m/s", "-", ">= " + std::to_string(half).substr(0, 4), r.held_tangential_mps,
+                            r.held_time_s > 0.0 && r.held_tangential_mps >= half});
+            rows.push_back({"closest approach m", "-", "> 0", r.min_distance_m, clear});
+        } else if (name == "paper-freefall") {
             rows.push_back({"peak descent km/h", "70", ">= 60", r.peak_descent_kmh, r.peak_descent_kmh >= 60.0});
             rows.push_back({"stop above barrier m", "1.2", "(0, 2]", r.min_distance_m, clear && r.min_distance_m <= 2.0});
         } else {
@@ -288,7 +298,7 @@ int main(int argc, char** argv)
     double beta = 0.0;
     auto* sim = app.add_subcommand("sim", "closed-loop run of a built-in scenario or a JSON scenario file");
     std::string replay_file;
-    sim->add_option("scenario", scenario, "paper-horizontal, horizontal-150, paper-freefall, or FILE.json");
+    sim->add_option("scenario", scenario, "paper-horizontal, horizontal-150, paper-freefall, wall-slide, or FILE.json");
     sim->add_option("--replay", replay_file, "rerun a reproducer written by imcbf campaign or imcbf falsify (with --json; "
                                              "--csv and --plot for truth-plant reproducers)")
         ->excludes("scenario");
@@ -297,7 +307,8 @@ int main(int argc, char** argv)
     sim->add_option("--plot", plot_out, "write a PNG plot (needs /usr/bin/python3 with matplotlib)");
     sim->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
     sim->add_flag("--margins", margins, "the default airframe (imcbf_airframe.h): the filter it derives and latency compensation");
-    sim->add_option("--mode", mode, "override the filter mode")->check(CLI::IsMember({"certified", "paper"}));
+    sim->add_option("--mode", mode, "override the filter mode (paper: with the paper's backup, no slide)")
+        ->check(CLI::IsMember({"certified", "paper"}));
     sim->add_flag("--no-braking-optimum", no_opt, "skip the NLopt time-optimal braking reference");
     sim->add_option("--beta", beta, "override the regulation gain beta, 1/m")->default_str("the scenario's")->check(finite_in(1e-6, 1e6));
 
@@ -319,7 +330,7 @@ int main(int argc, char** argv)
     cmp->add_option("--plot", plot_out, "write a PNG plot");
 
     std::string out_dir = "out";
-    auto* paper = app.add_subcommand("paper", "the paper's two test cases (and horizontal-150): table against the paper, plots");
+    auto* paper = app.add_subcommand("paper", "the paper's two test cases (and horizontal-150, wall-slide): table against the paper, plots");
     paper->add_option("--out", out_dir, "directory for the JSON, CSV and PNG files");
     paper->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
     paper->add_flag("--margins", margins, "the default airframe (imcbf_airframe.h): the filter it derives and latency compensation");
@@ -429,6 +440,7 @@ int main(int argc, char** argv)
             if (margins) apply_default_airframe(sc);
             if (beta > 0.0) sc.filter.settings.beta = static_cast<imcbf_real_t>(beta);
             if (!mode.empty()) sc.filter.settings.mode = (mode == "paper") ? IMCBF_MODE_PAPER : IMCBF_MODE_CERTIFIED;
+            if (mode == "paper") sc.filter.backup.slide_decel = 0.0;  // the paper mode needs the paper's backup
             const imcbf_error_t cfg_err = imcbf_validate_config(&sc.filter, nullptr);
             if (cfg_err != IMCBF_OK) {
                 throw std::invalid_argument(std::string("sim: the configuration with --beta/--mode is rejected by the library: ") +

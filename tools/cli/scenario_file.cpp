@@ -326,7 +326,7 @@ truth::Scenario load_scenario_file(const std::string& path)
         const json& b = j["backup"];
         imcbf_backup_config_t& bc = sc.filter.backup;
         only_keys(c, b, "backup", {"velocity_gain_per_s", "attitude_gain", "tilt_max_deg", "push_distance_m", "push_gain_per_s",
-                                   "push_speed_max_mps", "eps_mps", "backup_set_weight_s"});
+                                   "push_speed_max_mps", "eps_mps", "backup_set_weight_s", "slide_decel_mps2", "slide_time_s"});
         if (b.contains("velocity_gain_per_s")) bc.velocity_gain = static_cast<imcbf_real_t>(positive(c, b["velocity_gain_per_s"], "backup.velocity_gain_per_s"));
         if (b.contains("attitude_gain")) bc.attitude_gain = static_cast<imcbf_real_t>(positive(c, b["attitude_gain"], "backup.attitude_gain"));
         if (b.contains("tilt_max_deg")) bc.tilt_max = static_cast<imcbf_real_t>(positive(c, b["tilt_max_deg"], "backup.tilt_max_deg") * M_PI / 180.0);
@@ -335,6 +335,12 @@ truth::Scenario load_scenario_file(const std::string& path)
         if (b.contains("push_speed_max_mps")) bc.push_speed_max = static_cast<imcbf_real_t>(positive(c, b["push_speed_max_mps"], "backup.push_speed_max_mps"));
         if (b.contains("eps_mps")) bc.eps = static_cast<imcbf_real_t>(positive(c, b["eps_mps"], "backup.eps_mps"));
         if (b.contains("backup_set_weight_s")) bc.backup_set_weight = static_cast<imcbf_real_t>(positive(c, b["backup_set_weight_s"], "backup.backup_set_weight_s"));
+        if (b.contains("slide_decel_mps2")) bc.slide_decel = static_cast<imcbf_real_t>(nonnegative(c, b["slide_decel_mps2"], "backup.slide_decel_mps2"));
+        if (b.contains("slide_time_s")) bc.slide_time = static_cast<imcbf_real_t>(positive(c, b["slide_time_s"], "backup.slide_time_s"));
+    }
+    // The paper mode needs the paper's backup (IMCBF_MODE_PAPER): no slide unless the file asks.
+    if (sc.filter.settings.mode == IMCBF_MODE_PAPER && !(j.contains("backup") && j["backup"].contains("slide_decel_mps2"))) {
+        sc.filter.backup.slide_decel = 0.0;
     }
     imcbf_validation_t report;
     if (imcbf_validate_config(&sc.filter, &report) != IMCBF_OK) {

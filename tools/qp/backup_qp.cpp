@@ -224,7 +224,9 @@ AffineModel quadrotor_model(const imcbf_config_t& cfg)
     AffineModel m;
     m.n = 13;
     m.m = 4;
-    const imcbf_config_t c = cfg;
+    // The QP's backup must be a state feedback on these 13 states: the paper's backup, no slide.
+    imcbf_config_t c = cfg;
+    c.backup.slide_decel = 0.0;
     m.f = [c](const Vec& x) {
         Vec d = Vec::Zero(13);
         const Eigen::Quaterniond q(x[3], x[4], x[5], x[6]);

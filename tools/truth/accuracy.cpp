@@ -90,16 +90,19 @@ AccuracyRow measure_accuracy(const AccuracyConfig& ac, const std::vector<imcbf_q
         for (uint32_t i = 0; i <= n; ++i) on_face = std::min(on_face, grid_h(cfg.fence, traj[i]));
         const double on_hb = static_cast<double>(imcbf_backup_set_h(&cfg.fence, &cfg.backup, &traj[n]));
         const double on = std::min(on_face, on_hb);
-        // reference: same policy, pi at the reference state at every step start
+        // reference: same policy, pi at the reference state at every step start, with the flow's slide
         ref.reset(State::from_c(x0), 0.0);
         double ref_grid = grid_h(cfg.fence, x0);
         double ref_cont = ref_grid;
         double t = 0.0;
+        imcbf_backup_slide_t slide;
+        (void)imcbf_backup_slide_start(&cfg.fence, &cfg.backup, &x0, &slide);
         for (uint32_t i = 0; i < n; ++i) {
             const imcbf_quad_state_t xs = ref.state().to_c();
             imcbf_quad_input_t u;
-            (void)imcbf_backup_control(&cfg.model, &cfg.fence, &cfg.backup, &xs, &u);
+            (void)imcbf_backup_control_slide(&cfg.model, &cfg.fence, &cfg.backup, &xs, &slide, &u);
             const double dt = (i < cfg.settings.fine_steps) ? cfg.settings.fine_step_dt : cfg.settings.step_dt;
+            (void)imcbf_backup_slide_advance(&cfg.backup, static_cast<imcbf_real_t>(dt), &slide);
             const int samples = std::max(2, static_cast<int>(std::lround(dt / 0.001)));
             ref.advance(Input::from_c(u), t + dt, samples, [&](double, const State& s) {
                 const imcbf_real_t pc[3] = {static_cast<imcbf_real_t>(s.p.x()), static_cast<imcbf_real_t>(s.p.y()),

@@ -124,9 +124,43 @@ void find_braking(const Scenario& sc, SimResult& res)
     res.braking_distance_m = res.braking_start_distance_m - std::min(closest, res.min_distance_m);
 }
 
+// Held at a face: the steps within held_distance of a side face (a half-space with a horizontal
+// normal) that the pilot's target velocity pushes into. The tangential speed there against the
+// tangential part of the pilot's target.
+void find_slide(const Scenario& sc, SimResult& res)
+{
+    constexpr double held_distance = 2.0;  // m
+    if (res.log.empty() || sc.filter.fence.form != IMCBF_FENCE_DISTANCE || sc.pilot.kind != PilotKind::Velocity) return;
+    double sum = 0.0, asked = 0.0;
+    long n = 0;
+    for (const auto& rec : res.log) {
+        imcbf_constraint_t active{};
+        (void)fence_h(sc.filter.fence, rec.x.p, &active);
+        if (active.kind != IMCBF_CONSTRAINT_HALFSPACE) continue;
+        const auto& hs = sc.filter.fence.halfspaces[active.index];
+        const Eigen::Vector3d n_out(hs.normal[0], hs.normal[1], hs.normal[2]);
+        if (std::fabs(n_out.z()) > 1e-9 || face_distance(hs, rec.x.p) > held_distance ||
+            n_out.dot(sc.pilot.target_velocity) <= 0.0) {
+            continue;
+        }
+        Eigen::Vector3d vt = rec.x.v - n_out.dot(rec.x.v) * n_out;
+        Eigen::Vector3d at = sc.pilot.target_velocity - n_out.dot(sc.pilot.target_velocity) * n_out;
+        vt.z() = 0.0;
+        at.z() = 0.0;
+        sum += vt.norm();
+        asked = at.norm();
+        ++n;
+    }
+    if (n > 0) {
+        res.held_time_s = static_cast<double>(n) * static_cast<double>(sc.filter.settings.control_period);
+        res.held_tangential_mps = sum / static_cast<double>(n);
+        res.held_tangential_asked_mps = asked;
+    }
+}
+
 }  // namespace
 
-std::vector<std::string> builtin_names() { return {"paper-horizontal", "horizontal-150", "paper-freefall"}; }
+std::vector<std::string> builtin_names() { return {"paper-horizontal", "horizontal-150", "paper-freefall", "wall-slide"}; }
 
 Scenario builtin_scenario(const std::string& name)
 {
@@ -136,6 +170,18 @@ Scenario builtin_scenario(const std::string& name)
     }
     if (name == "horizontal-150") {
         return horizontal(name, -240.0, 44.0);
+    }
+    if (name == "wall-slide") {
+        // 45 degrees into the face x = 50 m at 20 m/s, and keep pushing: the face is 100 m ahead,
+        // 400 m of it to slide along.
+        Scenario sc = horizontal(name, 0.0, 0.0);
+        const imcbf_real_t lo[3] = {-100.0, -250.0, 0.5};
+        const imcbf_real_t hi[3] = {50.0, 250.0, 150.0};
+        (void)imcbf_fence_set_box(&sc.filter.fence, lo, hi);
+        sc.initial.p = Eigen::Vector3d(-50.0, -200.0, 20.0);
+        sc.pilot.target_velocity = Eigen::Vector3d(20.0 * M_SQRT1_2, 20.0 * M_SQRT1_2, 0.0);
+        sc.duration_s = 16.0;
+        return sc;
     }
     if (name == "paper-freefall") {
         // Radio loss at 70 m: no commands; the barrier is 0.5 m above the ground (paper Fig. 5b).
@@ -328,6 +374,7 @@ SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* exte
         res.min_lambda = -1.0;  // not applicable
     } else {
         find_braking(sc, res);
+        find_slide(sc, res);
     }
     if (!keep_log) res.log.clear();
     return res;

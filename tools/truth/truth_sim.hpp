@@ -78,6 +78,9 @@ struct SimResult {
     double braking_efficiency = -1.0;       // braking distance / NLopt minimum (if computed)
     double optimal_stopping_distance_m = -1.0;
     int braking_face = -1;                  // half-space index (distance form)
+    double held_time_s = 0.0;               // time within 2 m of a side face the pilot pushes into
+    double held_tangential_mps = -1.0;      // mean horizontal speed along that face then
+    double held_tangential_asked_mps = -1.0; // the tangential part of the pilot's target velocity
     State braking_state;                    // true state at braking start
     State final_state;
     long step_errors = 0;
@@ -96,7 +99,7 @@ struct SimResult {
     std::vector<Record> log;
 };
 
-// Built-in scenarios: paper-horizontal, horizontal-150, paper-freefall. Throws
+// Built-in scenarios: paper-horizontal, horizontal-150, paper-freefall, wall-slide. Throws
 // std::invalid_argument for an unknown name (the message lists the known ones).
 Scenario builtin_scenario(const std::string& name);
 std::vector<std::string> builtin_names();
