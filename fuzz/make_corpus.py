@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Write the seed corpora of the fuzz targets (deterministic; rerun to regenerate):
-fuzz/corpus/fuzz_protocol: valid SBUS, CRSF and VectorNav frames, alone, back to back and
-with garbage; fuzz/corpus/fuzz_api and fuzz/corpus/fuzz_invariance: seeded random inputs.
+fuzz/corpus/fuzz_protocol: valid SBUS, CRSF (RC channels, link statistics) and VectorNav frames,
+alone, back to back and with garbage; fuzz/corpus/fuzz_api and fuzz/corpus/fuzz_invariance: seeded random inputs.
 """
 import os
 import random
@@ -32,6 +32,11 @@ def crc8_dvb_s2(data):
 
 def crsf_rc(channels):
     body = bytes([0x16]) + pack11(channels)
+    return bytes([0xC8, len(body) + 1]) + body + bytes([crc8_dvb_s2(body)])
+
+
+def crsf_link_statistics(payload):
+    body = bytes([0x14]) + bytes(payload)
     return bytes([0xC8, len(body) + 1]) + body + bytes([crc8_dvb_s2(body)])
 
 
@@ -66,6 +71,11 @@ def main():
     write("fuzz_protocol", "sbus-failsafe", sbus([172] * 16, flags=0x0C))
     write("fuzz_protocol", "sbus2-footer", sbus([1811] * 16, footer=0x14))
     write("fuzz_protocol", "crsf-rc", crsf_rc(centre))
+    link = crsf_link_statistics([45, 52, 100, 9, 1, 5, 3, 61, 98, 0xFB])
+    write("fuzz_protocol", "crsf-link-statistics", link)
+    # RC and link statistics interleaved, a link statistics frame cut short, one of a wrong length
+    write("fuzz_protocol", "crsf-rc-link", b"".join([crsf_rc(centre), link, crsf_rc([172] * 16), link[:7],
+                                                     crsf_rc(centre), crsf_link_statistics([1] * 11), link]))
     write("fuzz_protocol", "vn-common", vn_common())
     mixed = b"".join([b"\x00\x0f\x13", sbus(centre), crsf_rc([rnd.randrange(2048) for _ in range(16)]),
                       b"\xfa\x02\xff", vn_common(), sbus(centre)[:12], b"\xff", sbus([rnd.randrange(2048) for _ in range(16)])])

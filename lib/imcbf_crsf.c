@@ -1,6 +1,7 @@
 /**
  * @file imcbf_crsf.c
- * @brief CRSF RC channels frames: decoder, encoder and CRC-8/DVB-S2 (see imcbf_protocol.h).
+ * @brief CRSF RC channels and link statistics frames: decoder, RC encoder and CRC-8/DVB-S2
+ *        (see imcbf_protocol.h).
  *
  * Each decoder appends the byte to its buffer and then runs one bounded resynchronisation
  * pass: while the buffer cannot be the start of a frame, drop its first byte. A complete frame
@@ -55,12 +56,57 @@ static uint32_t crsf_address_ok(uint8_t a)
     return ((a == 0xC8U) || (a == 0xEAU) || (a == 0xECU) || (a == 0xEEU)) ? 1U : 0U;
 }
 
-imcbf_error_t imcbf_crsf_push(imcbf_crsf_decoder_t *dec, uint8_t byte, imcbf_rc_frame_t *frame, uint32_t *ready)
+/** A signed byte of a link statistics payload (SNR, two's complement on the wire). */
+static int8_t crsf_signed(uint8_t b)
+{
+    const int32_t v = (b > 127U) ? ((int32_t)b - 256) : (int32_t)b;
+    return (int8_t)v;
+}
+
+/** A complete frame with a good CRC in dec->buf (dec->len bytes): the output it gives. */
+static uint32_t crsf_deliver(imcbf_crsf_decoder_t *dec, imcbf_rc_frame_t *frame, imcbf_crsf_link_statistics_t *link)
+{
+    uint32_t ready = IMCBF_CRSF_READY_NONE;
+    const uint32_t payload = dec->len - 4U; /* address, length, type and CRC around it */
+    const uint8_t type = dec->buf[2];
+    if ((type == IMCBF_CRSF_TYPE_RC_CHANNELS) && (payload == IMCBF_CRSF_RC_PAYLOAD_LEN)) {
+        imcbf_rc_unpack(&dec->buf[3], frame->channels);
+        frame->digital17 = 0U;
+        frame->digital18 = 0U;
+        frame->frame_lost = 0U;
+        frame->failsafe = 0U;
+        dec->frames++;
+        ready = IMCBF_CRSF_READY_RC;
+    } else if ((type == IMCBF_CRSF_TYPE_LINK_STATISTICS) && (payload == IMCBF_CRSF_LINK_STATISTICS_PAYLOAD_LEN)) {
+        const uint8_t *p = &dec->buf[3];
+        (void)memcpy(link->frame, dec->buf, IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN);
+        link->uplink_rssi_ant1 = p[0];
+        link->uplink_rssi_ant2 = p[1];
+        link->uplink_lq = p[2];
+        link->uplink_snr = crsf_signed(p[3]);
+        link->active_antenna = p[4];
+        link->rf_mode = p[5];
+        link->uplink_tx_power = p[6];
+        link->downlink_rssi = p[7];
+        link->downlink_lq = p[8];
+        link->downlink_snr = crsf_signed(p[9]);
+        dec->link_statistics++;
+        ready = IMCBF_CRSF_READY_LINK_STATISTICS;
+    } else if ((type == IMCBF_CRSF_TYPE_RC_CHANNELS) || (type == IMCBF_CRSF_TYPE_LINK_STATISTICS)) {
+        dec->length_errors++;
+    } else {
+        dec->other_frames++;
+    }
+    return ready;
+}
+
+imcbf_error_t imcbf_crsf_push(imcbf_crsf_decoder_t *dec, uint8_t byte, imcbf_rc_frame_t *frame,
+                              imcbf_crsf_link_statistics_t *link, uint32_t *ready)
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
-    if ((dec != NULL) && (frame != NULL) && (ready != NULL)) {
+    if ((dec != NULL) && (frame != NULL) && (link != NULL) && (ready != NULL)) {
         uint32_t pass;
-        *ready = 0U;
+        *ready = IMCBF_CRSF_READY_NONE;
         if (dec->len >= IMCBF_CRSF_MAX_FRAME) {
             dec->len = 0U; /* cannot happen through this API; keeps the buffer in bounds */
         }
@@ -78,17 +124,7 @@ imcbf_error_t imcbf_crsf_push(imcbf_crsf_decoder_t *dec, uint8_t byte, imcbf_rc_
             } else if (dec->len == (flen + 2U)) {
                 const uint32_t body = flen - 1U; /* type + payload */
                 if (imcbf_crc8_dvb_s2(&dec->buf[2], body) == dec->buf[dec->len - 1U]) {
-                    if ((dec->buf[2] == IMCBF_CRSF_TYPE_RC_CHANNELS) && (body == (IMCBF_CRSF_RC_PAYLOAD_LEN + 1U))) {
-                        imcbf_rc_unpack(&dec->buf[3], frame->channels);
-                        frame->digital17 = 0U;
-                        frame->digital18 = 0U;
-                        frame->frame_lost = 0U;
-                        frame->failsafe = 0U;
-                        dec->frames++;
-                        *ready = 1U;
-                    } else {
-                        dec->other_frames++;
-                    }
+                    *ready = crsf_deliver(dec, frame, link);
                     dec->len = 0U;
                 } else {
                     dec->crc_errors++;

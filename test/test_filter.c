@@ -233,9 +233,10 @@ static void test_decoder_guards(void **state)
     vd.len = IMCBF_VN_MAX_PACKET;
     assert_int_equal(imcbf_vn_push(&vd, 0xFA, &pk, &ready), IMCBF_OK);
     assert_int_equal(vd.len, 1U);
+    imcbf_crsf_link_statistics_t ls;
     imcbf_crsf_decoder_init(&cd);
     cd.len = IMCBF_CRSF_MAX_FRAME;
-    assert_int_equal(imcbf_crsf_push(&cd, 0xC8, &rc, &ready), IMCBF_OK);
+    assert_int_equal(imcbf_crsf_push(&cd, 0xC8, &rc, &ls, &ready), IMCBF_OK);
     assert_int_equal(cd.len, 1U);
 }
 
@@ -551,6 +552,7 @@ static void test_null_arguments(void **state)
     imcbf_crsf_decoder_t cd;
     imcbf_vn_decoder_t vd;
     imcbf_rc_frame_t rc;
+    imcbf_crsf_link_statistics_t ls;
     imcbf_vn_common_t pk;
     uint8_t buf[IMCBF_VN_MAX_PACKET];
     uint32_t ready;
@@ -566,8 +568,10 @@ static void test_null_arguments(void **state)
     memset(&pk, 0, sizeof pk);
     assert_int_equal(imcbf_sbus_push(&sd, 0U, NULL, &ready), IMCBF_ERR_NULL_POINTER);
     assert_int_equal(imcbf_sbus_push(&sd, 0U, &rc, NULL), IMCBF_ERR_NULL_POINTER);
-    assert_int_equal(imcbf_crsf_push(NULL, 0U, &rc, &ready), IMCBF_ERR_NULL_POINTER);
-    assert_int_equal(imcbf_crsf_push(&cd, 0U, &rc, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_crsf_push(NULL, 0U, &rc, &ls, &ready), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_crsf_push(&cd, 0U, NULL, &ls, &ready), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_crsf_push(&cd, 0U, &rc, NULL, &ready), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_crsf_push(&cd, 0U, &rc, &ls, NULL), IMCBF_ERR_NULL_POINTER);
     assert_int_equal(imcbf_vn_push(NULL, 0U, &pk, &ready), IMCBF_ERR_NULL_POINTER);
     assert_int_equal(imcbf_vn_push(&vd, 0U, NULL, &ready), IMCBF_ERR_NULL_POINTER);
     assert_int_equal(imcbf_sbus_encode(&rc, NULL), IMCBF_ERR_NULL_POINTER);
@@ -589,23 +593,24 @@ static void test_null_arguments(void **state)
         if (k == 3) bad.failsafe = 2U;
         assert_int_equal(imcbf_sbus_encode(&bad, sb), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
     }
-    /* CRSF: a valid frame of another type, and an RC-type frame of the wrong length, are counted
-     * as other frames and give no channels */
+    /* CRSF: a valid frame of another type is counted as another frame, an RC-type frame of the
+     * wrong length as a length error; neither gives channels */
     {
         uint8_t fr[8] = {0xC8, 4U, 0x08, 0x11, 0x22, 0U};
         fr[5] = imcbf_crc8_dvb_s2(&fr[2], 3U);
         imcbf_crsf_decoder_init(&cd);
         for (uint32_t i = 0; i < 6U; i++) {
-            assert_int_equal(imcbf_crsf_push(&cd, fr[i], &rc, &ready), IMCBF_OK);
+            assert_int_equal(imcbf_crsf_push(&cd, fr[i], &rc, &ls, &ready), IMCBF_OK);
             assert_int_equal(ready, 0U);
         }
         fr[2] = IMCBF_CRSF_TYPE_RC_CHANNELS;
         fr[5] = imcbf_crc8_dvb_s2(&fr[2], 3U);
         for (uint32_t i = 0; i < 6U; i++) {
-            assert_int_equal(imcbf_crsf_push(&cd, fr[i], &rc, &ready), IMCBF_OK);
+            assert_int_equal(imcbf_crsf_push(&cd, fr[i], &rc, &ls, &ready), IMCBF_OK);
             assert_int_equal(ready, 0U);
         }
-        assert_int_equal(cd.other_frames, 2U);
+        assert_int_equal(cd.other_frames, 1U);
+        assert_int_equal(cd.length_errors, 1U);
     }
     /* VectorNav: a mask with bit 15 or an over-long payload is unsupported; a packet with only
      * the time field round-trips (no float field to check) */

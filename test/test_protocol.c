@@ -1,7 +1,7 @@
 /**
  * @file test_protocol.c
- * @brief SBUS, CRSF and VectorNav codecs: known vectors, round trips, and garbage, cut frames,
- *        wrong CRCs, addresses and lengths.
+ * @brief SBUS, CRSF (RC channels and link statistics) and VectorNav codecs: known vectors, round
+ *        trips, and garbage, cut frames, wrong CRCs, addresses and lengths.
  */
 #include "test_util.h"
 #include "imcbf_vn_encode.h"
@@ -119,15 +119,32 @@ static void test_sbus_stream(void **state)
     imcbf_sbus_idle(NULL);
 }
 
+/* link statistics frames met by feed_crsf, and the last one */
+static uint32_t crsf_links;
+static imcbf_crsf_link_statistics_t crsf_link;
+
+/** Feed bytes; returns the RC channels frames decoded (link statistics go to crsf_links). */
 static uint32_t feed_crsf(imcbf_crsf_decoder_t *d, const uint8_t *b, uint32_t n, imcbf_rc_frame_t *out)
 {
     uint32_t frames = 0U;
     for (uint32_t i = 0; i < n; i++) {
         uint32_t ready = 9U;
-        assert_int_equal(imcbf_crsf_push(d, b[i], out, &ready), IMCBF_OK);
-        frames += ready;
+        assert_int_equal(imcbf_crsf_push(d, b[i], out, &crsf_link, &ready), IMCBF_OK);
+        assert_true(ready <= IMCBF_CRSF_READY_LINK_STATISTICS);
+        frames += (ready == IMCBF_CRSF_READY_RC) ? 1U : 0U;
+        crsf_links += (ready == IMCBF_CRSF_READY_LINK_STATISTICS) ? 1U : 0U;
     }
     return frames;
+}
+
+/** A link statistics frame (address 0xC8) with the payload bytes p[10] and its CRC. */
+static void crsf_link_frame(const uint8_t p[10], uint8_t out[IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN])
+{
+    out[0] = 0xC8;
+    out[1] = 12;
+    out[2] = 0x14;
+    memcpy(&out[3], p, 10);
+    out[13] = imcbf_crc8_dvb_s2(&out[2], 11);
 }
 
 static void test_crsf(void **state)
@@ -169,12 +186,14 @@ static void test_crsf(void **state)
     assert_int_equal(imcbf_crsf_encode_rc(&f, b), IMCBF_OK);
     b[0] = 0x42;
     assert_int_equal(feed_crsf(&d, b, IMCBF_CRSF_RC_FRAME_LEN, &out), 0U);
-    /* another frame type with a good CRC: counted, no channels */
+    /* another frame type (battery sensor) with a good CRC: counted, no channels */
     imcbf_crsf_decoder_init(&d);
-    uint8_t link[6] = {0xC8, 4, 0x14, 0x11, 0x22, 0};
+    uint8_t link[6] = {0xC8, 4, 0x08, 0x11, 0x22, 0};
     link[5] = imcbf_crc8_dvb_s2(&link[2], 3);
+    crsf_links = 0;
     assert_int_equal(feed_crsf(&d, link, 6, &out), 0U);
     assert_int_equal(d.other_frames, 1U);
+    assert_int_equal(crsf_links, 0U);
     /* an RC frame right after a cut one */
     assert_int_equal(imcbf_crsf_encode_rc(&f, b), IMCBF_OK);
     (void)feed_crsf(&d, b, 10, &out);
@@ -183,7 +202,127 @@ static void test_crsf(void **state)
     f.channels[0] = 4000;
     assert_int_equal(imcbf_crsf_encode_rc(&f, b), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
     uint32_t ready;
-    assert_int_equal(imcbf_crsf_push(&d, 0, NULL, &ready), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_crsf_push(&d, 0, NULL, &crsf_link, &ready), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_crsf_push(&d, 0, &out, NULL, &ready), IMCBF_ERR_NULL_POINTER);
+}
+
+/** Link statistics frames: reported with their own result, byte for byte, fields decoded; bad
+ *  CRC, bad length and cut frames give nothing and are counted; RC frames around them decode
+ *  as before. */
+static void test_crsf_link_statistics(void **state)
+{
+    (void)state;
+    /* uplink RSSI -45 / -52 dBm, LQ 100 %, SNR +9 dB, antenna 1, RF mode 5, TX power 3,
+     * downlink RSSI -61 dBm, LQ 98 %, SNR -5 dB */
+    const uint8_t payload[10] = {45, 52, 100, 9, 1, 5, 3, 61, 98, 0xFB};
+    uint8_t lf[IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN];
+    uint8_t rc[IMCBF_CRSF_RC_FRAME_LEN];
+    imcbf_crsf_decoder_t d;
+    imcbf_rc_frame_t f, out;
+    uint64_t rng = 5;
+    crsf_link_frame(payload, lf);
+    random_frame(&rng, &f);
+    assert_int_equal(imcbf_crsf_encode_rc(&f, rc), IMCBF_OK);
+
+    /* alone: the result code on the last byte only, the frame as received, RC output untouched */
+    imcbf_crsf_decoder_init(&d);
+    memset(&out, 0xA5, sizeof out);
+    memset(&crsf_link, 0, sizeof crsf_link);
+    for (uint32_t i = 0; i < IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN; i++) {
+        uint32_t ready = 9U;
+        assert_int_equal(imcbf_crsf_push(&d, lf[i], &out, &crsf_link, &ready), IMCBF_OK);
+        assert_int_equal(ready, (i == 13U) ? IMCBF_CRSF_READY_LINK_STATISTICS : IMCBF_CRSF_READY_NONE);
+    }
+    assert_memory_equal(crsf_link.frame, lf, sizeof lf);
+    assert_int_equal(crsf_link.uplink_rssi_ant1, 45);
+    assert_int_equal(crsf_link.uplink_rssi_ant2, 52);
+    assert_int_equal(crsf_link.uplink_lq, 100);
+    assert_int_equal(crsf_link.uplink_snr, 9);
+    assert_int_equal(crsf_link.active_antenna, 1);
+    assert_int_equal(crsf_link.rf_mode, 5);
+    assert_int_equal(crsf_link.uplink_tx_power, 3);
+    assert_int_equal(crsf_link.downlink_rssi, 61);
+    assert_int_equal(crsf_link.downlink_lq, 98);
+    assert_int_equal(crsf_link.downlink_snr, -5);
+    assert_int_equal(d.link_statistics, 1U);
+    assert_int_equal(d.frames, 0U);
+    assert_int_equal(d.other_frames, 0U);
+    assert_int_equal(out.channels[0], 0xA5A5);
+
+    /* interleaved with RC frames: each decodes to its own output; an RC frame leaves the link
+     * statistics untouched */
+    imcbf_crsf_decoder_init(&d);
+    crsf_links = 0;
+    for (int k = 0; k < 3; k++) {
+        memset(&out, 0, sizeof out);
+        memset(crsf_link.frame, 0, sizeof crsf_link.frame);
+        assert_int_equal(feed_crsf(&d, rc, IMCBF_CRSF_RC_FRAME_LEN, &out), 1U);
+        assert_memory_equal(out.channels, f.channels, sizeof f.channels);
+        assert_int_equal(crsf_link.frame[0], 0);
+        assert_int_equal(feed_crsf(&d, lf, sizeof lf, &out), 0U);
+        assert_memory_equal(crsf_link.frame, lf, sizeof lf);
+        assert_memory_equal(out.channels, f.channels, sizeof f.channels);
+    }
+    assert_int_equal(crsf_links, 3U);
+    assert_int_equal(d.frames, 3U);
+    assert_int_equal(d.link_statistics, 3U);
+    assert_int_equal(d.crc_errors + d.length_errors + d.dropped, 0U);
+
+    /* wrong CRC, and a payload byte changed under the CRC: dropped, counted */
+    for (uint32_t at = 3; at < IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN; at += 10) {
+        uint8_t bad[IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN];
+        memcpy(bad, lf, sizeof bad);
+        bad[at] ^= 0x01;
+        imcbf_crsf_decoder_init(&d);
+        crsf_links = 0;
+        (void)feed_crsf(&d, bad, sizeof bad, &out);
+        assert_int_equal(crsf_links, 0U);
+        assert_int_equal(d.crc_errors, 1U);
+        /* the next good frame decodes */
+        assert_int_equal(feed_crsf(&d, lf, sizeof lf, &out), 0U);
+        assert_int_equal(crsf_links, 1U);
+    }
+
+    /* a good CRC over a payload of 9 or 11 bytes: a length error, no output */
+    for (uint32_t len = 9; len <= 11; len += 2) {
+        uint8_t bad[16] = {0xC8, (uint8_t)(len + 2U), 0x14};
+        for (uint32_t i = 0; i < len; i++) bad[3U + i] = (uint8_t)(10U + i);
+        bad[3U + len] = imcbf_crc8_dvb_s2(&bad[2], len + 1U);
+        imcbf_crsf_decoder_init(&d);
+        crsf_links = 0;
+        assert_int_equal(feed_crsf(&d, bad, len + 4U, &out), 0U);
+        assert_int_equal(crsf_links, 0U);
+        assert_int_equal(d.length_errors, 1U);
+        assert_int_equal(d.other_frames + d.link_statistics, 0U);
+    }
+    /* an RC type frame of the wrong length too */
+    {
+        uint8_t bad[8] = {0xC8, 4, 0x16, 0x11, 0x22, 0};
+        bad[5] = imcbf_crc8_dvb_s2(&bad[2], 3);
+        imcbf_crsf_decoder_init(&d);
+        assert_int_equal(feed_crsf(&d, bad, 6, &out), 0U);
+        assert_int_equal(d.length_errors, 1U);
+    }
+
+    /* cut short by the next frame: no link statistics, the RC frame after it decodes */
+    for (uint32_t cut = 1; cut < IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN; cut++) {
+        imcbf_crsf_decoder_init(&d);
+        crsf_links = 0;
+        memset(&out, 0, sizeof out);
+        (void)feed_crsf(&d, lf, cut, &out);
+        assert_int_equal(crsf_links, 0U);
+        assert_int_equal(feed_crsf(&d, rc, IMCBF_CRSF_RC_FRAME_LEN, &out), 1U);
+        assert_memory_equal(out.channels, f.channels, sizeof f.channels);
+        assert_int_equal(crsf_links, 0U);
+        assert_int_equal(d.link_statistics, 0U);
+        /* the cut frame is consumed as garbage */
+        assert_true(d.dropped >= 1U);
+    }
+    /* and the frame cut off at the end of the stream gives nothing */
+    imcbf_crsf_decoder_init(&d);
+    crsf_links = 0;
+    (void)feed_crsf(&d, lf, IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN - 1U, &out);
+    assert_int_equal(crsf_links, 0U);
 }
 
 static uint32_t feed_vn(imcbf_vn_decoder_t *d, const uint8_t *b, uint32_t n, imcbf_vn_common_t *out)
@@ -316,9 +455,17 @@ static void test_vectornav(void **state)
         uint32_t ready;
         imcbf_rc_frame_t rc;
         assert_int_equal(imcbf_vn_push(&d, byte, &out, &ready), IMCBF_OK);
-        assert_int_equal(imcbf_crsf_push(&cd, byte, &rc, &ready), IMCBF_OK);
-        if (ready != 0U) {
+        imcbf_crsf_link_statistics_t ls;
+        assert_int_equal(imcbf_crsf_push(&cd, byte, &rc, &ls, &ready), IMCBF_OK);
+        if (ready == IMCBF_CRSF_READY_RC) {
             for (uint32_t c = 0; c < 16; c++) assert_true(rc.channels[c] <= 2047U);
+        } else if (ready == IMCBF_CRSF_READY_LINK_STATISTICS) {
+            /* what would be forwarded is a whole, valid link statistics frame */
+            assert_int_equal(ls.frame[1], 12);
+            assert_int_equal(ls.frame[2], 0x14);
+            assert_int_equal(imcbf_crc8_dvb_s2(&ls.frame[2], 11), ls.frame[13]);
+        } else {
+            assert_int_equal(ready, IMCBF_CRSF_READY_NONE);
         }
         assert_int_equal(imcbf_sbus_push(&sd, byte, &rc, &ready), IMCBF_OK);
     }
@@ -330,6 +477,7 @@ int main(void)
         cmocka_unit_test(test_sbus_vectors),
         cmocka_unit_test(test_sbus_stream),
         cmocka_unit_test(test_crsf),
+        cmocka_unit_test(test_crsf_link_statistics),
         cmocka_unit_test(test_vectornav),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -406,6 +406,21 @@ static void send_frame(imcbf_app_t *app, const imcbf_rc_frame_t *f)
     }
 }
 
+/** A CRSF link statistics frame: forwarded unchanged unless the receiver is lost (or not there
+ *  yet), so that after the timeout the flight controller hears nothing and fails safe. */
+static void forward_link(imcbf_app_t *app, const imcbf_crsf_link_statistics_t *link, uint32_t now_us)
+{
+    const uint32_t live = ((app->rx_have != 0U) && (rx_lost(app, now_us) == 0U)) ? 1U : 0U;
+    if ((app->prearm_failure == 0U) && (live == 0U)) {
+        app->count.link_held++;
+    } else if (app->io.frame != NULL) {
+        app->io.frame(app->io.ctx, link->frame, IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN);
+        app->count.link_out++;
+    } else {
+        /* no output callback */
+    }
+}
+
 /** One filter step at now_us; x is NULL when navigation is stale. */
 static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t *x)
 {
@@ -577,7 +592,13 @@ imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_
             imcbf_rc_frame_t f;
             uint32_t ready = 0U;
             if (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF) {
-                (void)imcbf_crsf_push(&app->crsf, bytes[i], &f, &ready);
+                imcbf_crsf_link_statistics_t link;
+                uint32_t kind = IMCBF_CRSF_READY_NONE;
+                (void)imcbf_crsf_push(&app->crsf, bytes[i], &f, &link, &kind);
+                if (kind == IMCBF_CRSF_READY_LINK_STATISTICS) {
+                    forward_link(app, &link, now_us);
+                }
+                ready = (kind == IMCBF_CRSF_READY_RC) ? 1U : 0U;
             } else if (app->rx_discard == 0U) {
                 (void)imcbf_sbus_push(&app->sbus, bytes[i], &f, &ready);
             } else {

@@ -30,6 +30,9 @@
  * | a receiver byte with a parity, framing or noise error (imcbf_app_rx_error) | - | - | the frame in progress is dropped (SBUS: every byte up to the next idle gap; SBUS has no checksum, parity is its only check) | - |
  * | no valid frame for rx_timeout_us (after a first one), SBUS | neutral | latched | as above, from the last frame | the last frame's, with frame lost and failsafe set |
  * | no valid frame for rx_timeout_us (after a first one), CRSF | neutral | latched | nothing is sent: a CRSF RC frame has no failsafe flag, so the output stops (as ExpressLRS does) and the flight controller's own receiver-loss failsafe fires | - |
+ * | CRSF link statistics frame (type 0x14, CRC and length checked) while RC frames arrive | - | - | forwarded at once, byte for byte, so that the flight controller sees RSSI and link quality | - |
+ * | CRSF link statistics frame after rx_timeout_us without a valid RC frame, or before the first one | - | - | not forwarded (counted): the flight controller's own receiver-loss failsafe fires | - |
+ * | CRSF link statistics frame with a bad CRC or length, or cut short | - | - | dropped, counted by the decoder (crc_errors, length_errors) | - |
  * | no valid frame since start | (no output) | disarmed | nothing is sent | - |
  * | no valid navigation packet since start | as above | as above | the frame unchanged (no state, no plan: the filter cannot act) | as above |
  * | navigation stale for more than nav_stale_us | as above | as above | the app steps the filter itself every control period with no state: the library follows its last certified plan, then holds the last output (status REJECTED_HOLD) | as above |
@@ -67,7 +70,7 @@ extern "C" {
 /** @brief Receiver protocol; the output to the flight controller uses the same one. */
 typedef enum {
     IMCBF_APP_RX_SBUS = 0, /**< SBUS 100000 baud 8E2 inverted, in and out. */
-    IMCBF_APP_RX_CRSF = 1  /**< CRSF 420000 baud 8N1, RC channels frames in and out. */
+    IMCBF_APP_RX_CRSF = 1  /**< CRSF 420000 baud 8N1, RC channels frames in and out, link statistics forwarded. */
 } imcbf_app_rx_protocol_t;
 
 /** @brief Betaflight rates of one axis (the "betaflight" rates type, expo 0). */
@@ -141,13 +144,16 @@ typedef struct {
     uint32_t nav_packets;   /**< Valid navigation packets accepted. */
     uint32_t nav_rejected;  /**< Decoded packets rejected (missing fields, INS mode). */
     uint32_t stale_steps;   /**< Steps run without navigation. */
-    uint32_t frames_out;    /**< Output frames sent. */
+    uint32_t frames_out;    /**< Output RC frames sent. */
+    uint32_t link_out;      /**< CRSF link statistics frames forwarded. */
+    uint32_t link_held;     /**< CRSF link statistics frames not forwarded (receiver lost, or no RC frame yet). */
 } imcbf_app_counters_t;
 
 /**
  * @brief Output of a frame to the flight controller.
  * @param ctx the wrapper's context (imcbf_app_io_t::ctx).
- * @param bytes the encoded frame (SBUS 25 or CRSF 26 bytes), valid during the call.
+ * @param bytes the frame, valid during the call: an encoded RC frame (SBUS 25 or CRSF 26 bytes)
+ *        or a CRSF link statistics frame as received (IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN bytes).
  * @param len number of bytes.
  */
 typedef void (*imcbf_app_frame_fn)(void *ctx, const uint8_t *bytes, uint32_t len);
@@ -280,7 +286,10 @@ imcbf_error_t imcbf_app_init(imcbf_app_t *app, const imcbf_app_config_t *cfg, co
 
 /**
  * @brief Feed bytes received from the receiver UART. A gap of more than 1 ms since the previous
- *        byte is an idle line (the partial SBUS frame is dropped).
+ *        byte is an idle line (the partial SBUS frame is dropped). With CRSF, a link statistics
+ *        frame is forwarded through io->frame as soon as it completes, unless the receiver is
+ *        lost (no valid RC frame for rx_timeout_us, or none yet); in the pre-arm failure state
+ *        it is always forwarded, as the RC frames are.
  * @param[in,out] app initialised instance.
  * @param[in] bytes received bytes.
  * @param[in] len number of bytes.

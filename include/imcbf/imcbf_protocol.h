@@ -1,7 +1,8 @@
 /**
  * @file imcbf_protocol.h
  * @brief Byte-at-a-time codecs for the filter's wire protocols: SBUS and CRSF RC channels
- *        (receiver in, flight controller out) and VectorNav binary output (navigation in), in
+ *        (receiver in, flight controller out), CRSF link statistics (receiver in, forwarded to
+ *        the flight controller) and VectorNav binary output (navigation in), in
  *        the library imcbf_protocol (lib/imcbf_sbus.c, lib/imcbf_crsf.c, lib/imcbf_vn.c), apart
  *        from the filter, which does not need them.
  *
@@ -93,14 +94,50 @@ imcbf_error_t imcbf_sbus_encode(const imcbf_rc_frame_t *frame, uint8_t out[IMCBF
 #define IMCBF_CRSF_RC_FRAME_LEN (26U)
 /** @brief CRSF address of the flight controller (the address used by receivers toward it). */
 #define IMCBF_CRSF_ADDRESS_FLIGHT_CONTROLLER (0xC8U)
+/** @brief CRSF link statistics frame type (receiver to flight controller). */
+#define IMCBF_CRSF_TYPE_LINK_STATISTICS (0x14U)
+/** @brief Payload length of a link statistics frame. */
+#define IMCBF_CRSF_LINK_STATISTICS_PAYLOAD_LEN (10U)
+/** @brief Length of a whole link statistics frame: address, length (12), type, payload, CRC. */
+#define IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN (14U)
+/** @brief imcbf_crsf_push ready value: no frame completed by this byte. */
+#define IMCBF_CRSF_READY_NONE (0U)
+/** @brief imcbf_crsf_push ready value: an RC channels frame was written to frame. */
+#define IMCBF_CRSF_READY_RC (1U)
+/** @brief imcbf_crsf_push ready value: a link statistics frame was written to link. */
+#define IMCBF_CRSF_READY_LINK_STATISTICS (2U)
+
+/**
+ * @brief A validated CRSF link statistics frame (type 0x14): the frame as received, for
+ *        forwarding byte for byte, and its payload fields. RSSI values are in dBm with the sign
+ *        dropped on the wire (a byte 70 is -70 dBm); the RF mode and TX power are the
+ *        transmitter's enumerations, passed on unchanged.
+ */
+typedef struct {
+    uint8_t frame[IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN]; /**< Address, length 12, type 0x14, payload, CRC: the received bytes. */
+    uint8_t uplink_rssi_ant1;  /**< Uplink RSSI of antenna 1, -dBm. */
+    uint8_t uplink_rssi_ant2;  /**< Uplink RSSI of antenna 2, -dBm. */
+    uint8_t uplink_lq;         /**< Uplink link quality, % of packets received. */
+    int8_t uplink_snr;         /**< Uplink signal-to-noise ratio, dB. */
+    uint8_t active_antenna;    /**< Antenna in use by the receiver (0 or 1). */
+    uint8_t rf_mode;           /**< RF mode (packet rate) index. */
+    uint8_t uplink_tx_power;   /**< Transmitter power index. */
+    uint8_t downlink_rssi;     /**< Downlink RSSI, -dBm. */
+    uint8_t downlink_lq;       /**< Downlink link quality, %. */
+    int8_t downlink_snr;       /**< Downlink signal-to-noise ratio, dB. */
+} imcbf_crsf_link_statistics_t;
 
 /** @brief CRSF decoder state (caller-allocated; members private). */
 typedef struct {
     uint8_t buf[IMCBF_CRSF_MAX_FRAME]; /**< Private: bytes of the frame being received. */
     uint32_t len;                      /**< Private: bytes in buf. */
     uint32_t frames;                   /**< RC channels frames decoded. */
+    uint32_t link_statistics;          /**< Link statistics frames decoded. */
     uint32_t other_frames;             /**< Valid frames of other types (ignored). */
-    uint32_t crc_errors;               /**< Frames dropped for a wrong CRC. */
+    uint32_t length_errors;            /**< RC channels or link statistics frames with a good CRC
+                                            and a payload length other than their type's (dropped). */
+    uint32_t crc_errors;               /**< Frames dropped for a wrong CRC (including a frame cut
+                                            short by the next one). */
     uint32_t dropped;                  /**< Bytes discarded while resynchronising. */
 } imcbf_crsf_decoder_t;
 
@@ -131,15 +168,21 @@ uint8_t imcbf_crc8_dvb_s2(const uint8_t *data, uint32_t len);
 /**
  * @brief Feed one byte (420000 baud 8N1). Frames are [address][len][type][payload][crc] with
  * len = payload + 2 in 2..62 and the CRC over type and payload. Accepted addresses: 0xC8
- * (flight controller), 0xEA (radio), 0xEC (receiver), 0xEE (transmitter module). Only RC
- * channels frames (type 0x16, 22-byte payload) produce output; digital channels and flags are 0.
+ * (flight controller), 0xEA (radio), 0xEC (receiver), 0xEE (transmitter module). Two types
+ * produce output: RC channels (type 0x16, 22-byte payload; digital channels and flags are 0) and
+ * link statistics (type 0x14, 10-byte payload). A frame of either type with a good CRC and
+ * another length is dropped (length_errors); valid frames of other types are counted
+ * (other_frames) and ignored.
  * @param[in,out] dec initialised decoder.
  * @param[in] byte received byte.
  * @param[out] frame written only when an RC channels frame completes.
- * @param[out] ready 1 when frame was written, else 0.
+ * @param[out] link written only when a link statistics frame completes.
+ * @param[out] ready IMCBF_CRSF_READY_RC when frame was written, IMCBF_CRSF_READY_LINK_STATISTICS
+ *             when link was written, else IMCBF_CRSF_READY_NONE.
  * @return IMCBF_OK or IMCBF_ERR_NULL_POINTER.
  */
-imcbf_error_t imcbf_crsf_push(imcbf_crsf_decoder_t *dec, uint8_t byte, imcbf_rc_frame_t *frame, uint32_t *ready);
+imcbf_error_t imcbf_crsf_push(imcbf_crsf_decoder_t *dec, uint8_t byte, imcbf_rc_frame_t *frame,
+                              imcbf_crsf_link_statistics_t *link, uint32_t *ready);
 
 /**
  * @brief Encode an RC channels frame to the flight controller (address 0xC8).

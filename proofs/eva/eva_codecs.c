@@ -22,6 +22,7 @@ void eva_codecs(void)
     imcbf_crsf_decoder_t crsf;
     imcbf_vn_decoder_t vn;
     imcbf_rc_frame_t frame;
+    imcbf_crsf_link_statistics_t link;
     imcbf_vn_common_t packet;
     uint8_t sbus_out[IMCBF_SBUS_FRAME_LEN];
     uint8_t crsf_out[IMCBF_CRSF_RC_FRAME_LEN];
@@ -40,7 +41,7 @@ void eva_codecs(void)
     }
     imcbf_crsf_decoder_init(&crsf);
     while (Frama_C_nondet(0, 1) != 0) {
-        (void)imcbf_crsf_push(&crsf, (uint8_t)Frama_C_interval(0, 255), &frame, &ready);
+        (void)imcbf_crsf_push(&crsf, (uint8_t)Frama_C_interval(0, 255), &frame, &link, &ready);
     }
     imcbf_vn_decoder_init(&vn);
     while (Frama_C_nondet(0, 1) != 0) {
@@ -52,7 +53,8 @@ void eva_codecs(void)
     imcbf_vn_decoder_init(NULL);
     imcbf_sbus_idle(NULL);
     (void)imcbf_sbus_push(NULL, 0U, &frame, &ready);
-    (void)imcbf_crsf_push(&crsf, 0U, NULL, &ready);
+    (void)imcbf_crsf_push(&crsf, 0U, NULL, &link, &ready);
+    (void)imcbf_crsf_push(&crsf, 0U, &frame, NULL, &ready);
     (void)imcbf_vn_push(&vn, 0U, &packet, NULL);
     /* Encoders: any frame contents (channel values out of range included). */
     any_bytes(&frame, sizeof(frame));

@@ -150,6 +150,18 @@ static void decode_last(imcbf_rc_frame_t *out)
     assert_int_equal(got, 1U);
 }
 
+/** A CRSF link statistics frame as an ExpressLRS receiver sends it, with uplink LQ lq (%) and
+ *  its CRC. */
+static void link_frame(uint8_t lq, uint8_t out[IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN])
+{
+    const uint8_t payload[IMCBF_CRSF_LINK_STATISTICS_PAYLOAD_LEN] = {48, 51, lq, 7, 0, 4, 2, 66, 100, 0xF9};
+    out[0] = IMCBF_CRSF_ADDRESS_FLIGHT_CONTROLLER;
+    out[1] = (uint8_t)(IMCBF_CRSF_LINK_STATISTICS_PAYLOAD_LEN + 2U);
+    out[2] = IMCBF_CRSF_TYPE_LINK_STATISTICS;
+    memcpy(&out[3], payload, sizeof payload);
+    out[IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN - 1U] = imcbf_crc8_dvb_s2(&out[2], IMCBF_CRSF_LINK_STATISTICS_PAYLOAD_LEN + 1U);
+}
+
 static void hover_state(imcbf_quad_state_t *x) { cl_level_state(x, 0.0, 0.0, 20.0); }
 
 static void toward_wall_state(imcbf_quad_state_t *x)
@@ -310,16 +322,26 @@ static void test_prearm_failure(void **state)
             decode_last(&out);
         } else {
             imcbf_crsf_decoder_t d;
+            imcbf_crsf_link_statistics_t ls;
             uint32_t got = 0;
             imcbf_crsf_decoder_init(&d);
             for (uint32_t i = 0; i < cap.last_len; i++) {
                 uint32_t r = 0;
-                (void)imcbf_crsf_push(&d, cap.last[i], &out, &r);
-                got += r;
+                (void)imcbf_crsf_push(&d, cap.last[i], &out, &ls, &r);
+                got += (r == IMCBF_CRSF_READY_RC) ? 1U : 0U;
             }
             assert_int_equal(got, 1U);
         }
         for (int ch = 0; ch < 16; ch++) assert_int_equal(out.channels[ch], ch == 6 ? IMCBF_APP_DISARMED_VALUE : f.channels[ch]);
+        if (proto == 1) {
+            /* link statistics pass unchanged in this state too */
+            uint8_t lf[IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN];
+            link_frame(60, lf);
+            assert_int_equal(imcbf_app_rx_bytes(&app, lf, sizeof lf, 1500), IMCBF_OK);
+            assert_int_equal(cap.frames, 2U);
+            assert_int_equal(cap.last_len, sizeof lf);
+            assert_memory_equal(cap.last, lf, sizeof lf);
+        }
         /* navigation does not step a filter */
         hover_state(&x);
         send_nav(&x, 2000);
@@ -877,6 +899,109 @@ static void test_decimation_and_crsf(void **state)
     assert_int_equal(cap.last_len, IMCBF_CRSF_RC_FRAME_LEN);
 }
 
+/** CRSF link statistics: forwarded byte for byte as soon as they complete, between the RC frames
+ *  the steps send; not before the first RC frame, nor after the receiver timeout (the flight
+ *  controller must hear nothing to fail safe), again once RC frames return; frames with a bad
+ *  CRC or length, or cut, are dropped and counted; the RC output is unchanged by them. */
+static void test_crsf_link_statistics(void **state)
+{
+    (void)state;
+    imcbf_quad_state_t x;
+    imcbf_rc_frame_t f;
+    imcbf_app_counters_t k;
+    uint8_t lf[IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN];
+    uint8_t rc[IMCBF_CRSF_RC_FRAME_LEN];
+    hover_state(&x);
+    setup_app(IMCBF_APP_RX_CRSF, 1);
+    sticks(&f, 0.4, 0.1, 0.0, 0.0, 1, 1);
+    assert_int_equal(imcbf_crsf_encode_rc(&f, rc), IMCBF_OK);
+    link_frame(97, lf);
+    /* before any RC frame: held */
+    assert_int_equal(imcbf_app_rx_bytes(&app, lf, sizeof lf, 200), IMCBF_OK);
+    assert_int_equal(cap.frames, 0U);
+    imcbf_app_counters(&app, &k);
+    assert_int_equal(k.link_held, 1U);
+    assert_int_equal(k.link_out, 0U);
+    /* RC then link statistics in one read: the link frame goes out at once, unchanged */
+    uint8_t both[IMCBF_CRSF_RC_FRAME_LEN + IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN];
+    memcpy(both, rc, sizeof rc);
+    memcpy(&both[sizeof rc], lf, sizeof lf);
+    assert_int_equal(imcbf_app_rx_bytes(&app, both, sizeof both, 500), IMCBF_OK);
+    assert_int_equal(cap.frames, 1U);
+    assert_int_equal(cap.last_len, IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN);
+    assert_memory_equal(cap.last, lf, sizeof lf);
+    /* the steps still send the RC frame, byte for byte as without link statistics */
+    send_nav(&x, 1000);
+    send_nav(&x, 1500);
+    assert_int_equal(cap.tel.status, IMCBF_STATUS_PASSIVE);
+    assert_int_equal(cap.frames, 3U);
+    assert_int_equal(cap.last_len, IMCBF_CRSF_RC_FRAME_LEN);
+    assert_memory_equal(cap.last, rc, sizeof rc);
+    imcbf_app_counters(&app, &k);
+    assert_int_equal(k.rx_frames, 1U);
+    assert_int_equal(k.frames_out, 2U);
+    assert_int_equal(k.link_out, 1U);
+    /* a changed payload (LQ 12 %) is forwarded as it is */
+    link_frame(12, lf);
+    assert_int_equal(imcbf_app_rx_bytes(&app, lf, sizeof lf, 2000), IMCBF_OK);
+    assert_int_equal(cap.frames, 4U);
+    assert_memory_equal(cap.last, lf, sizeof lf);
+    /* bad CRC, bad length (good CRC), cut short by an RC frame: nothing forwarded, counted */
+    {
+        uint8_t bad[IMCBF_CRSF_LINK_STATISTICS_FRAME_LEN + 1U];
+        memcpy(bad, lf, sizeof lf);
+        bad[5] ^= 0x10;
+        assert_int_equal(imcbf_app_rx_bytes(&app, bad, sizeof lf, 2100), IMCBF_OK);
+        assert_int_equal(app.crsf.crc_errors, 1U);
+        memcpy(bad, lf, sizeof lf);
+        bad[1] = 13; /* an 11-byte payload */
+        bad[13] = 0x55;
+        bad[14] = imcbf_crc8_dvb_s2(&bad[2], 12);
+        assert_int_equal(imcbf_app_rx_bytes(&app, bad, sizeof bad, 2200), IMCBF_OK);
+        assert_int_equal(app.crsf.length_errors, 1U);
+        assert_int_equal(imcbf_app_rx_bytes(&app, lf, 9, 2300), IMCBF_OK);
+        assert_int_equal(cap.frames, 4U);
+        assert_int_equal(imcbf_app_rx_bytes(&app, rc, sizeof rc, 2400), IMCBF_OK);
+        assert_int_equal(cap.frames, 4U);
+        assert_true(app.crsf.crc_errors >= 2U);
+        imcbf_app_counters(&app, &k);
+        assert_int_equal(k.rx_frames, 2U); /* the RC frame after the cut one was taken */
+        assert_int_equal(k.link_out, 2U);
+    }
+    /* receiver timeout: the RC output stops and so do the link statistics */
+    const uint32_t late = 2400 + acfg.rx_timeout_us + 1000;
+    send_nav(&x, late);
+    assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_RX_LOST, 0U);
+    const uint32_t before = cap.frames;
+    assert_int_equal(imcbf_app_rx_bytes(&app, lf, sizeof lf, late + 100), IMCBF_OK);
+    assert_int_equal(imcbf_app_rx_bytes(&app, lf, sizeof lf, late + 5000), IMCBF_OK);
+    send_nav(&x, late + 5500);
+    assert_int_equal(cap.frames, before);
+    imcbf_app_counters(&app, &k);
+    assert_int_equal(k.link_held, 3U);
+    /* RC frames again: link statistics pass again */
+    assert_int_equal(imcbf_app_rx_bytes(&app, both, sizeof both, late + 6000), IMCBF_OK);
+    assert_int_equal(cap.frames, before + 1U);
+    assert_memory_equal(cap.last, &both[sizeof rc], sizeof lf);
+    /* SBUS: a byte sequence that is a CRSF link frame is no SBUS frame, nothing goes out */
+    setup_app(IMCBF_APP_RX_SBUS, 1);
+    sticks(&f, 0.4, 0.0, 0.0, 0.0, 1, 1);
+    send_rx(&f, 500);
+    assert_int_equal(imcbf_app_rx_bytes(&app, lf, sizeof lf, 600), IMCBF_OK);
+    assert_int_equal(cap.frames, 0U);
+    imcbf_app_counters(&app, &k);
+    assert_int_equal(k.link_out + k.link_held, 0U);
+    /* no frame callback: counted as nothing forwarded, no crash */
+    memset(&cap, 0, sizeof cap);
+    site_config(&acfg, IMCBF_APP_RX_CRSF);
+    const imcbf_app_io_t io = {NULL, NULL, NULL, &cap, NULL};
+    assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
+    assert_int_equal(imcbf_app_rx_bytes(&app, both, sizeof both, 500), IMCBF_OK);
+    imcbf_app_counters(&app, &k);
+    assert_int_equal(k.link_out, 0U);
+    assert_int_equal(k.link_held, 0U);
+}
+
 /** Receiver byte errors (parity, framing, noise): the frame in progress is dropped; SBUS drops
  *  every byte up to the next idle gap; CRSF restarts its decoder. */
 static void test_row_rx_byte_error(void **state)
@@ -989,6 +1114,7 @@ int main(void)
         cmocka_unit_test(test_row_bad_nav),
         cmocka_unit_test(test_row_rx_garbage),
         cmocka_unit_test(test_decimation_and_crsf),
+        cmocka_unit_test(test_crsf_link_statistics),
         cmocka_unit_test(test_random_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
