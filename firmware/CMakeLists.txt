@@ -33,6 +33,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   endif()
   if(IMCBF_BUILD_TESTS)
     add_subdirectory(app/test)
+    add_subdirectory(armv7m/test)
     include(${CMAKE_CURRENT_SOURCE_DIR}/qemu-m7/qemu_test.cmake)
     # the Teensy 4.1 image of this source tree's teensy41 preset: every vector has a handler
     find_program(IMCBF_ARM_OBJCOPY arm-none-eabi-objcopy)
@@ -40,6 +41,11 @@ if(NOT CMAKE_CROSSCOMPILING)
              -DELF=${PROJECT_SOURCE_DIR}/build/teensy41/firmware/teensy41/imcbf_teensy41.elf -DOUT=${CMAKE_CURRENT_BINARY_DIR}
              -P ${CMAKE_CURRENT_SOURCE_DIR}/teensy41/check_vectors.cmake)
     set_tests_properties(teensy41_vectors PROPERTIES LABELS "firmware" SKIP_REGULAR_EXPRESSION "teensy41_vectors: SKIPPED")
+    # ... and nothing is placed in the MPU's null-pointer trap, which the reset code sets up
+    add_test(NAME teensy41_null_trap COMMAND ${CMAKE_COMMAND} -DOBJCOPY=${IMCBF_ARM_OBJCOPY}
+             -DELF=${PROJECT_SOURCE_DIR}/build/teensy41/firmware/teensy41/imcbf_teensy41.elf
+             -P ${CMAKE_CURRENT_SOURCE_DIR}/teensy41/check_null_trap.cmake)
+    set_tests_properties(teensy41_null_trap PROPERTIES LABELS "firmware" SKIP_REGULAR_EXPRESSION "teensy41_null_trap: SKIPPED")
   endif()
 else()
   find_program(IMCBF_SIZE arm-none-eabi-size REQUIRED)

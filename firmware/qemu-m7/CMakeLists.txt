@@ -31,3 +31,10 @@ add_executable(imcbf_qemu_bench bench_main.c ${PROJECT_SOURCE_DIR}/testkit/bench
 target_include_directories(imcbf_qemu_bench PRIVATE ${PROJECT_SOURCE_DIR}/testkit)
 target_link_libraries(imcbf_qemu_bench PRIVATE imcbf::imcbf m)
 imcbf_qemu_executable(imcbf_qemu_bench)
+
+# The null-pointer trap image (ctest `qemu_null_trap`): the MPU code of the Teensy image
+# (firmware/armv7m) faults a read, a write and a call through a null pointer.
+add_executable(imcbf_qemu_null_trap null_trap_main.c ${PROJECT_SOURCE_DIR}/firmware/armv7m/mpu.c
+               ${PROJECT_SOURCE_DIR}/firmware/armv7m/mpu_enable.c)
+target_include_directories(imcbf_qemu_null_trap PRIVATE ${PROJECT_SOURCE_DIR}/firmware/armv7m)
+imcbf_qemu_executable(imcbf_qemu_null_trap)

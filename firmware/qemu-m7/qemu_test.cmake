@@ -8,7 +8,7 @@
 find_program(IMCBF_QEMU_SYSTEM_ARM qemu-system-arm)
 set(IMCBF_QEMU_ELF "${PROJECT_SOURCE_DIR}/build/qemu-m7/firmware/qemu-m7/imcbf_qemu.elf" CACHE FILEPATH
     "The QEMU mps2-an500 image compared by the ctest test qemu")
-set(IMCBF_QEMU_SKIP "qemu: SKIPPED|qemu_fixed_time: SKIPPED")
+set(IMCBF_QEMU_SKIP "qemu: SKIPPED|qemu_fixed_time: SKIPPED|qemu_null_trap: SKIPPED")
 if(IMCBF_BUILD_TOOLS AND NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   add_test(NAME qemu COMMAND ${CMAKE_COMMAND}
     -DQEMU=${IMCBF_QEMU_SYSTEM_ARM} -DELF=${IMCBF_QEMU_ELF} -DSTREAM=${IMCBF_FW_STREAM}
@@ -49,3 +49,11 @@ if(TEST qemu_fixed_time)
   set_tests_properties(qemu_fixed_time_gate_closes PROPERTIES LABELS "qemu" WILL_FAIL TRUE
                        FIXTURES_REQUIRED qemu_fixed_time_counts)
 endif()
+
+# ctest test `qemu_null_trap` (label qemu): the MPU null-pointer trap of the Teensy image
+# (firmware/armv7m) faults a read, a write and a call through a null pointer on the emulated M7.
+set(IMCBF_QEMU_NULL_TRAP_ELF "${PROJECT_SOURCE_DIR}/build/qemu-m7/firmware/qemu-m7/imcbf_qemu_null_trap.elf" CACHE FILEPATH
+    "The QEMU mps2-an500 null-pointer trap image checked by the ctest test qemu_null_trap")
+add_test(NAME qemu_null_trap COMMAND ${CMAKE_COMMAND} -DQEMU=${IMCBF_QEMU_SYSTEM_ARM} -DELF=${IMCBF_QEMU_NULL_TRAP_ELF}
+         -P ${CMAKE_CURRENT_LIST_DIR}/run_null_trap.cmake)
+set_tests_properties(qemu_null_trap PROPERTIES LABELS "qemu" TIMEOUT 300 SKIP_REGULAR_EXPRESSION "${IMCBF_QEMU_SKIP}")

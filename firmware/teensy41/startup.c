@@ -1,13 +1,14 @@
 /**
  * @file startup.c
  * @brief Reset of the Teensy 4.1 image: FlexRAM banks, stack, FPU, watchdog, code and data
- *        copies, vector table, then main. Runs from flash (section .startup) until the code is in
+ *        copies, vector table, the MPU's null-pointer trap, then main. Runs from flash (section .startup) until the code is in
  *        ITCM.
  */
 #include <stdint.h>
 
 #include "imxrt1062.h"
 #include "lpuart.h"
+#include "mpu.h"
 
 extern uint32_t _stext, _etext, _stext_load, _sdata, _edata, _sdata_load, _sbss, _ebss, _estack;
 int main(void);
@@ -134,6 +135,9 @@ void reset_continue(void)
     }
     SCB_VTOR = (uint32_t)(uintptr_t)vectors;
     __asm__ volatile("dsb\n\tisb" ::: "memory");
+    /* null-pointer trap: ITCM 0x00000000..0x1F no access (the linker script keeps it empty),
+       the default memory map everywhere else; a fault there ends in Default_Handler */
+    (void)mpu_enable_null_trap();
     (void)main();
     for (;;) {
     }

@@ -4,12 +4,15 @@
  * (IVT), 0x60001020 (boot data); the vector table and startup code from 0x60001400.
  * FlexRAM (512 KiB) is split by the startup (IOMUXC_GPR17): 128 KiB ITCM at 0x00000000 (all code
  * and read-only data, copied from flash), 256 KiB DTCM at 0x20000000 (data, bss, stack),
- * 128 KiB OCRAM (unused; OCRAM2 at 0x20200000 is unused too). */
+ * 128 KiB OCRAM (unused; OCRAM2 at 0x20200000 is unused too).
+ * The first 32 bytes of ITCM (0x00000000..0x0000001F) hold nothing: the MPU makes them a
+ * no-access, execute-never region (firmware/armv7m/mpu.h), so that a null pointer (or a small
+ * offset from one) faults instead of reading or running code. ITCM therefore starts at 0x20. */
 ENTRY(Reset_Handler)
 
 MEMORY
 {
-  ITCM  (rwx) : ORIGIN = 0x00000000, LENGTH = 128K
+  ITCM  (rwx) : ORIGIN = 0x00000020, LENGTH = 128K - 0x20
   DTCM  (rwx) : ORIGIN = 0x20000000, LENGTH = 256K
   FLASH (rx)  : ORIGIN = 0x60000000, LENGTH = 7936K
 }
@@ -69,3 +72,4 @@ SECTIONS
 
   _flash_image_len = LOADADDR(.data) + SIZEOF(.data) - ORIGIN(FLASH);
 }
+ASSERT(_stext >= 0x20, "the null-pointer trap (ITCM 0x00000000..0x1F) must stay empty")

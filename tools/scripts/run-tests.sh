@@ -17,7 +17,7 @@ if grep -qi "warning" build/qemu-m7.log; then
   echo "qemu-m7 build printed warnings" >&2
   exit 1
 fi
-echo "=== teensy41: the Teensy 4.1 firmware image (.hex for teensy_loader_cli), warnings are errors; flash and RAM use (its vector table is checked by the ctest test teensy41_vectors)"
+echo "=== teensy41: the Teensy 4.1 firmware image (.hex for teensy_loader_cli), warnings are errors; flash and RAM use (its vector table and its null-pointer trap are checked by the ctest tests teensy41_vectors and teensy41_null_trap)"
 cmake --preset teensy41 >/dev/null
 cmake --build --preset teensy41 -j"$jobs" 2>&1 | tee build/teensy41.log >/dev/null
 if grep -qi "warning" build/teensy41.log; then

@@ -1,0 +1,9 @@
+# Host test of the MPU region words shared by the Cortex-M7 images (cmocka).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+add_executable(test_mpu test_mpu.c ../mpu.c)
+target_include_directories(test_mpu PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(test_mpu PRIVATE PkgConfig::CMOCKA)
+target_compile_options(test_mpu PRIVATE ${IMCBF_WARNINGS})
+add_test(NAME firmware_mpu COMMAND test_mpu)
+set_tests_properties(firmware_mpu PROPERTIES LABELS "unit;firmware")
