@@ -98,6 +98,7 @@ imcbf_error_t imcbf_latency_predict(const imcbf_latency_t *lat, const imcbf_quad
                                     imcbf_quad_state_t *x_out)
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    imcbf_error_t state_err = IMCBF_OK;
     if ((lat != NULL) && (model != NULL) && (x_meas != NULL) && (x_out != NULL)) {
         err = ((lat->magic == LATENCY_MAGIC) && (lat->count <= IMCBF_LATENCY_CAPACITY) &&
                (lat->head < IMCBF_LATENCY_CAPACITY)) ? IMCBF_OK : IMCBF_ERR_NOT_INITIALISED;
@@ -105,7 +106,7 @@ imcbf_error_t imcbf_latency_predict(const imcbf_latency_t *lat, const imcbf_quad
             err = imcbf_quad_validate_model(model, NULL);
         }
         if (err == IMCBF_OK) {
-            err = imcbf_quad_validate_state(model, x_meas);
+            state_err = imcbf_quad_validate_state(model, x_meas);
         }
         if ((err == IMCBF_OK) && (lat->delay_us > 0U)) {
             const uint32_t oldest = (lat->head + IMCBF_LATENCY_CAPACITY - lat->count) % IMCBF_LATENCY_CAPACITY;
@@ -119,7 +120,9 @@ imcbf_error_t imcbf_latency_predict(const imcbf_latency_t *lat, const imcbf_quad
             } else {
                 imcbf_quad_state_t x;
                 uint32_t i;
-                x = *x_meas;
+                /* a rejected measurement is replaced by the fallback state and integrated all the
+                 * same, so that the work of a call does not depend on the state (fixed time) */
+                fallback_state(model, x_meas, &x);
                 /* Entry i holds on ages [age(i+1), age(i)] (ages in us before t_now; the newest
                  * holds until now); integrate its overlap with the window [0, D], oldest first. */
                 for (i = 0U; (i < lat->count) && (i < IMCBF_LATENCY_CAPACITY); i++) {
@@ -138,10 +141,13 @@ imcbf_error_t imcbf_latency_predict(const imcbf_latency_t *lat, const imcbf_quad
                     }
                 }
                 err = imcbf_quad_validate_state(model, &x);
-                if (err == IMCBF_OK) {
+                if ((err == IMCBF_OK) && (state_err == IMCBF_OK)) {
                     *x_out = x;
                 }
             }
+        }
+        if (state_err != IMCBF_OK) {
+            err = state_err; /* a rejected measurement is reported before any history error */
         }
         if ((err == IMCBF_OK) && (lat->delay_us == 0U)) {
             *x_out = *x_meas;

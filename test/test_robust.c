@@ -224,6 +224,13 @@ static void test_latency_unhappy(void **state)
     assert_int_equal(imcbf_latency_predict(&lat, &m, &xn, 40000U, &out), IMCBF_ERR_NONFINITE_STATE);
     for (int i = 0; i < 3; i++) assert_true(isfinite((double)out.p[i]) && isfinite((double)out.v[i]));
     assert_true(out.q[0] == 1);
+    /* a rejected state is reported before a history error, and with zero delay */
+    assert_int_equal(imcbf_latency_predict(&lat, &m, &xn, 1000U + 100U * 128U + 10U, &out), IMCBF_ERR_NONFINITE_STATE);
+    assert_true(out.q[0] == 1);
+    imcbf_latency_t lat0;
+    assert_int_equal(imcbf_latency_init(&lat0, 0, 0), IMCBF_OK);
+    assert_int_equal(imcbf_latency_predict(&lat0, &m, &xn, 10U, &out), IMCBF_ERR_NONFINITE_STATE);
+    assert_true(out.q[0] == 1 && out.v[0] == 0);
     imcbf_quad_model_t mb = m;
     mb.rate_lag = (imcbf_real_t)-1;
     assert_int_equal(imcbf_latency_predict(&lat, &mb, &x, 40000U, &out), IMCBF_ERR_INVALID_MODEL);

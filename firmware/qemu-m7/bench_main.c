@@ -5,10 +5,22 @@
  *        and the stack high-water mark of the step. Output over semihosting, one line each:
  *          `C <expected> <measured>`                 icount calibration (resolution ICOUNT_PER_TICK)
  *          `S <config> <sample> <kind> <instructions>` one filter step
- *          `K <config> <stack_bytes> <workspace_bytes>` per configuration
- *        Run with -icount shift=0 (one instruction per virtual ns). Semihosting arguments:
- *        `<image> [samples [config]]`: the sample count (default 1000, at most 100000) and one
- *        configuration index to run alone (default: all of them).
+ *          `K <config> <stack_bytes> <workspace_bytes>` per configuration (filter, plan buffer and,
+ *                                                   with the latency prediction, its compensator)
+ *          `N <config> <steps> <name>`               each configuration's horizon steps and name
+ *        Configurations 0 .. BENCH_CONFIG_COUNT - 1 are those of bench_states.h (the step alone).
+ *        Two more measure what the firmware application (firmware/app) runs per control period:
+ *          BENCH_CONFIG_COUNT      `airframe`: the step alone, with the configuration that
+ *                                  imcbf_airframe_config derives from imcbf_default_airframe;
+ *          BENCH_CONFIG_COUNT + 1  `airframe+latency`: the same filter, and the measured span is
+ *                                  imcbf_latency_predict over the airframe's nominal latency (its
+ *                                  nav_delay) with a full input history at the 400 Hz control
+ *                                  period, imcbf_filter_step on the predicted state (on the raw
+ *                                  state when the prediction fails, as the app does) and
+ *                                  imcbf_latency_push of the output.
+ *        Both use the bench fence of bench_config. Run with -icount shift=0 (one instruction per
+ *        virtual ns). Semihosting arguments: `<image> [samples [config]]`: the sample count
+ *        (default 1000, at most 100000) and one configuration index to run alone (default: all).
  *
  * Run: qemu-system-arm -M mps2-an500 -nographic -monitor none -serial none -icount shift=0
  *      -kernel imcbf_qemu_bench.elf -semihosting-config enable=on,target=native,arg=x,arg=1000
@@ -18,6 +30,8 @@
 
 #include "bench_states.h"
 #include "icount.h"
+#include "imcbf/imcbf_airframe.h"
+#include "imcbf/imcbf_latency.h"
 #include "semihost.h"
 
 #define OUT_BUF (4096U)
@@ -26,8 +40,13 @@
 /** Bytes of stack painted below the caller's frame before each configuration. */
 #define PAINT_BYTES (16384U)
 #define PAINT_WORD (0xA5C3E1F7UL)
+/** The image's configurations: bench_states.h's, then `airframe` and `airframe+latency`. */
+#define CONFIG_AIRFRAME BENCH_CONFIG_COUNT
+#define CONFIG_AIRFRAME_LATENCY (BENCH_CONFIG_COUNT + 1U)
+#define CONFIG_COUNT (BENCH_CONFIG_COUNT + 2U)
 
 static imcbf_filter_t filter;
+static imcbf_latency_t latency;
 static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
 static uint8_t out_buf[OUT_BUF];
 static uint32_t out_len;
@@ -119,11 +138,62 @@ static uint32_t parse_arg(const char *cmd, uint32_t arg, uint32_t lo, uint32_t h
     return ((digits == 0U) || (v < lo) || (v > hi) || ((cmd[i] != '\0') && (cmd[i] != ' '))) ? fallback : v;
 }
 
+static const char *config_name(uint32_t c)
+{
+    const char *name = bench_config_name(c);
+    if (c == CONFIG_AIRFRAME) {
+        name = "airframe";
+    } else if (c == CONFIG_AIRFRAME_LATENCY) {
+        name = "airframe+latency";
+    } else {
+        /* bench_states.h's configurations */
+    }
+    return name;
+}
+
+/** Configuration c of the image, its control period in us and, for CONFIG_AIRFRAME_LATENCY, the
+ *  latency compensator over the airframe's nominal latency with a full history of hover inputs
+ *  sent every control period up to *now_us (the steady state of the app). */
+static imcbf_error_t setup_config(uint32_t c, imcbf_config_t *cfg, uint32_t *period_us, uint32_t *now_us)
+{
+    imcbf_error_t err;
+    *now_us = 0U;
+    if (c < BENCH_CONFIG_COUNT) {
+        err = bench_config(c, cfg);
+    } else {
+        imcbf_config_t bench;
+        imcbf_airframe_t af;
+        imcbf_real_t nav_delay_s = IMCBF_REAL(0.0);
+        imcbf_default_airframe(&af);
+        err = bench_config(0U, &bench);
+        if (err == IMCBF_OK) {
+            err = imcbf_airframe_config(&af, cfg, &nav_delay_s);
+        }
+        if (err == IMCBF_OK) {
+            cfg->fence = bench.fence;
+            err = imcbf_latency_init(&latency, nav_delay_s, IMCBF_REAL(0.0));
+        }
+        /* control_period is validated by imcbf_airframe_config (positive, at most 1 s) */
+        *period_us = (uint32_t)((cfg->settings.control_period * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5));
+        if ((err == IMCBF_OK) && (c == CONFIG_AIRFRAME_LATENCY)) {
+            imcbf_quad_input_t hover;
+            uint32_t i;
+            (void)memset(&hover, 0, sizeof hover);
+            hover.throttle = IMCBF_REAL(0.5);
+            for (i = 0U; (i < IMCBF_LATENCY_CAPACITY) && (err == IMCBF_OK); i++) {
+                *now_us += *period_us;
+                err = imcbf_latency_push(&latency, *now_us, &hover);
+            }
+        }
+    }
+    return err;
+}
+
 int main(void)
 {
     static char cmd[256];
     uint32_t n_samples = 1000U;
-    uint32_t only = BENCH_CONFIG_COUNT;
+    uint32_t only = CONFIG_COUNT;
     uint32_t c;
 
     console = semihost_open(":tt", 4U);
@@ -138,20 +208,29 @@ int main(void)
     }
     if (semihost_cmdline(cmd, sizeof cmd) == 0) {
         n_samples = parse_arg(cmd, 1U, 1U, MAX_SAMPLES, 1000U);
-        only = parse_arg(cmd, 2U, 0U, BENCH_CONFIG_COUNT - 1U, BENCH_CONFIG_COUNT);
+        only = parse_arg(cmd, 2U, 0U, CONFIG_COUNT - 1U, CONFIG_COUNT);
     }
-    for (c = 0U; c < BENCH_CONFIG_COUNT; c++) {
+    for (c = 0U; c < CONFIG_COUNT; c++) {
         imcbf_config_t cfg;
         uint32_t k;
         uint32_t stack_max = 0U;
-        if ((only != BENCH_CONFIG_COUNT) && (c != only)) {
+        uint32_t now_us = 0U;
+        uint32_t period_us = 0U;
+        if ((only != CONFIG_COUNT) && (c != only)) {
             continue;
         }
-        if ((bench_config(c, &cfg) != IMCBF_OK) ||
+        if ((setup_config(c, &cfg, &period_us, &now_us) != IMCBF_OK) ||
             (imcbf_filter_init(&filter, &cfg, plan, (uint32_t)(sizeof plan / sizeof plan[0])) != IMCBF_OK)) {
             flush();
             return 4;
         }
+        put_text("N ");
+        put_u(c);
+        put_text(" ");
+        put_u(cfg.settings.steps);
+        put_text(" ");
+        put_text(config_name(c));
+        put_text("\n");
         for (k = 0U; k < n_samples; k++) {
             bench_sample_t smp;
             imcbf_quad_input_t out;
@@ -160,9 +239,19 @@ int main(void)
             uint32_t t1;
             uintptr_t top;
             bench_sample(1U, k, &smp);
+            now_us += period_us;
             top = paint_stack();
             t0 = icount_now();
-            (void)imcbf_filter_step(&filter, &smp.state, &smp.pilot, &out, &diag);
+            if (c == CONFIG_AIRFRAME_LATENCY) {
+                imcbf_quad_state_t xs;
+                if (imcbf_latency_predict(&latency, &cfg.model, &smp.state, now_us, &xs) != IMCBF_OK) {
+                    xs = smp.state;
+                }
+                (void)imcbf_filter_step(&filter, &xs, &smp.pilot, &out, &diag);
+                (void)imcbf_latency_push(&latency, now_us, &out);
+            } else {
+                (void)imcbf_filter_step(&filter, &smp.state, &smp.pilot, &out, &diag);
+            }
             t1 = icount_now();
             {
                 const uint32_t used = stack_used(top);
@@ -183,8 +272,10 @@ int main(void)
         put_text(" ");
         put_u(stack_max);
         put_text(" ");
+        /* with the latency prediction, its compensator (the input history) is workspace too */
         put_u((uint32_t)(sizeof(imcbf_filter_t) +
-                         (sizeof(imcbf_real_t) * IMCBF_PLAN_BUFFER_LEN(cfg.settings.steps, IMCBF_QUAD_INPUTS))));
+                         (sizeof(imcbf_real_t) * IMCBF_PLAN_BUFFER_LEN(cfg.settings.steps, IMCBF_QUAD_INPUTS)) +
+                         ((c == CONFIG_AIRFRAME_LATENCY) ? sizeof(imcbf_latency_t) : 0U)));
         put_text("\n");
     }
     flush();

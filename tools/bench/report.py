@@ -2,7 +2,7 @@
 """Merge the benchmark's parts into one JSON and print the summary (see BENCHMARKS.md).
 
 Inputs (all written by tools/bench/run-bench.sh): the host benchmark JSON of the double and the
-float build, the QEMU benchmark outputs (`S`/`K` lines of firmware/qemu-m7/bench_main.c) and link
+float build, the QEMU benchmark outputs (`S`/`K`/`N` lines of firmware/qemu-m7/bench_main.c) and link
 maps of both precisions, the `imcbf accuracy --json` tables of both precisions, and optionally a
 QEMU exec trace of the default configuration for the per-function breakdown.
 With --check, exits non-zero if any figure the JSON promises is missing (CI's short form)."""
@@ -37,6 +37,28 @@ def qemu_counts(path):
             elif p[0] == "C" and len(p) == 3:
                 cal = (int(p[1]), int(p[2]))
     return steps, kinds, extra, cal
+
+
+def qemu_names(path):
+    """{config: (name, horizon steps)} from the `N` lines of the QEMU benchmark output."""
+    names = {}
+    with open(path) as f:
+        for line in f:
+            p = line.split()
+            if len(p) == 4 and p[0] == "N":
+                names[int(p[1])] = (p[3], int(p[2]))
+    return names
+
+
+def m7_figures(row, steps, kinds, extra, i):
+    """The M7 figures of configuration i into row."""
+    s = stats(steps[i])
+    row["m7_instructions_per_step"] = s
+    row["m7_max_over_min"] = s["max"] / s["min"]
+    row["m7_median_by_kind"] = {str(k): int(statistics.median(v)) for k, v in sorted(kinds[i].items())}
+    row["m7_states"] = len(steps[i])
+    row["stack_bytes"] = extra[i][0]
+    row["workspace_bytes"] = extra[i][1]  # on the M7 (pointers and padding differ on the host)
 
 
 def flash_bytes(map_path):
@@ -133,18 +155,19 @@ def main():
                    "host_ns_per_step_max": h["host_ns_per_step_max"],
                    "host_workspace_bytes": h["workspace_bytes"], "flash_bytes": flash}
             if i in steps:
-                s = stats(steps[i])
-                row["m7_instructions_per_step"] = s
-                row["m7_max_over_min"] = s["max"] / s["min"]
-                row["m7_median_by_kind"] = {str(k): int(statistics.median(v)) for k, v in sorted(kinds[i].items())}
-                row["m7_states"] = len(steps[i])
-                row["stack_bytes"] = extra[i][0]
-                row["workspace_bytes"] = extra[i][1]  # on the M7 (pointers and padding differ on the host)
+                m7_figures(row, steps, kinds, extra, i)
             for key in ("max_abs_err_m", "max_face_err_m", "max_backup_set_err_m", "max_abs_err_in_si_m",
                         "mean_abs_err_m", "overstated", "states"):
                 if key in ar:
                     row["accuracy_states" if key == "states" else key] = ar[key]
             configurations.append(row)
+        # the image's own configurations (bench_main.c: the airframe's filter, and with the latency
+        # prediction in the measured span): M7 figures only
+        for i, (name, n_steps) in sorted(qemu_names(getattr(a, f"qemu_{prec}")).items()):
+            if i >= len(host["configurations"]) and i in steps:
+                row = {"name": name, "real": prec, "steps": n_steps, "m7_only": True, "flash_bytes": flash}
+                m7_figures(row, steps, kinds, extra, i)
+                configurations.append(row)
 
     def pick(prec):
         return next((r for r in configurations if r["name"] == "default" and r["real"] == prec), {})
@@ -166,7 +189,7 @@ def main():
     for r in configurations:
         m = r.get("m7_instructions_per_step", {})
         print(f"{r['name']:<26} {r['real']:<6} {r['steps']:>5} {m.get('min', 0):>8} {m.get('median', 0):>8} "
-              f"{m.get('max', 0):>8} {r.get('m7_max_over_min', 0):>7.3f} {r['host_ns_per_step_median']:>8.0f} "
+              f"{m.get('max', 0):>8} {r.get('m7_max_over_min', 0):>7.3f} {r.get('host_ns_per_step_median', float('nan')):>8.0f} "
               f"{r.get('max_abs_err_m', float('nan')):>8.4f} {r.get('max_face_err_m', float('nan')):>8.4f} "
               f"{r.get('workspace_bytes', 0):>7} {r.get('stack_bytes', 0):>7} {r['flash_bytes']:>7}")
     if "breakdown_default_double" in out:
@@ -176,7 +199,13 @@ def main():
     if a.check:
         need = ["m7_instructions_per_step", "host_ns_per_step_median", "max_abs_err_m", "workspace_bytes",
                 "stack_bytes", "flash_bytes"]
-        missing = [(r["name"], r["real"], k) for r in configurations for k in need if k not in r]
+        m7_need = ["m7_instructions_per_step", "workspace_bytes", "stack_bytes", "flash_bytes"]
+        missing = [(r["name"], r["real"], k) for r in configurations for k in (m7_need if r.get("m7_only") else need)
+                   if k not in r]
+        for name in ("airframe", "airframe+latency"):
+            for prec in ("double", "float"):
+                if not any(r["name"] == name and r["real"] == prec for r in configurations):
+                    missing.append((name, prec, "row"))
         for k in ("default", "default_float"):
             if not out[k]:
                 missing.append((k, "-", "object"))
