@@ -1,12 +1,15 @@
 // Scenario regressions on the truth plant: each built-in scenario's figures (violations, closest
-// approach, top speed, braking efficiency) against their targets, with tolerances.
-// Usage: test_scenarios NAME [--disturbed] [--margins]
+// approach, top speed, braking efficiency) against their targets, with tolerances. The braking
+// efficiency is the braking distance over the analytic lower bound of the stopping distance
+// (braking_lower_bound); it cannot be below 1, and no NLopt start stops in less than the bound.
+// Usage: test_scenarios NAME|FILE.json [--disturbed] [--margins]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
 
+#include "scenario_file.hpp"
 #include "truth_sim.hpp"
 
 using namespace imcbf::truth;
@@ -32,7 +35,7 @@ int main(int argc, char** argv)
         disturbed = disturbed || std::strcmp(argv[i], "--disturbed") == 0;
         margins = margins || std::strcmp(argv[i], "--margins") == 0;
     }
-    Scenario sc = builtin_scenario(name);
+    Scenario sc = imcbf::cli::resolve_scenario(name);
     if (disturbed) add_disturbances(sc);
     // the robust layer is the default: a disturbed plant (25 ms of latency among the rest) is flown
     // with the default airframe's latency compensation and tube, as the firmware flies it
@@ -44,8 +47,24 @@ int main(int argc, char** argv)
     }
     SimResult r = simulate(sc, true);
     const bool horizontal = name != "paper-freefall";
-    if (horizontal && !disturbed) compute_braking_efficiency(sc, r);
+    // the bound always; the NLopt multi-start (minutes under the sanitizers) on the undisturbed runs
+    if (horizontal) compute_braking_efficiency(sc, r, disturbed ? 0 : 4);
     std::printf("%s\n", sc.name.c_str());
+    if (horizontal) {
+        std::printf("  braking distance %.4f m, lower bound %.4f m, braking efficiency %.4f\n", r.braking_distance_m,
+                    r.braking_lower_bound_m, r.braking_efficiency);
+        if (!disturbed) {
+            std::printf("  NLopt best of 4 starts %.4f m, braking efficiency against it %.4f\n", r.nlopt_stopping_distance_m,
+                        r.braking_efficiency_nlopt);
+        }
+        check(r.braking_lower_bound_m > 0.0, "braking manoeuvre found, lower bound > 0", r.braking_lower_bound_m);
+        // the bound holds for every input sequence, the filter's included
+        check(r.braking_efficiency >= 1.0, "braking_efficiency >= 1 (the bound is a lower bound)", r.braking_efficiency);
+        if (!disturbed) {
+            check(r.nlopt_stopping_distance_m >= r.braking_lower_bound_m, "NLopt best of 4 starts >= the lower bound",
+                  r.nlopt_stopping_distance_m);
+        }
+    }
     check(r.step_errors == 0, "step errors == 0", static_cast<double>(r.step_errors));
     // every case, disturbed or not, with or without the airframe: inside the fence (the default
     // configuration's tube covers one control period of latency error)
@@ -84,9 +103,6 @@ int main(int argc, char** argv)
             const double top = name == "paper-horizontal" ? 107.0 : 150.0;
             check(r.top_speed_kmh >= top, "top_speed_kmh >= target", r.top_speed_kmh);
             check(r.min_distance_m <= 0.5, "min_distance_m <= 0.5", r.min_distance_m);
-            /* The filter cannot beat the time-optimal stop (2 % slack for the optimiser); the
-             * target is 1.2. */
-            check(r.braking_efficiency >= 0.98, "braking_efficiency >= 0.98 (optimum is a bound)", r.braking_efficiency);
             check(r.braking_efficiency <= 1.2, "braking_efficiency <= 1.2 (target)", r.braking_efficiency);
         } else {
             check(r.peak_descent_kmh >= 60.0, "peak_descent_kmh >= 60", r.peak_descent_kmh);

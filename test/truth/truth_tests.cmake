@@ -4,8 +4,19 @@ target_link_libraries(test_truth_plant PRIVATE imcbf_truth PkgConfig::CMOCKA)
 add_test(NAME truth_plant COMMAND test_truth_plant)
 set_tests_properties(truth_plant PROPERTIES LABELS "truth" TIMEOUT 600)
 
-add_executable(test_scenarios ${CMAKE_CURRENT_LIST_DIR}/test_scenarios.cpp)
-target_link_libraries(test_scenarios PRIVATE imcbf_truth)
+# The braking reference: the analytic lower bound of the stopping distance against closed forms,
+# and the NLopt multi-start never below it.
+add_executable(test_braking ${CMAKE_CURRENT_LIST_DIR}/test_braking.cpp)
+target_link_libraries(test_braking PRIVATE imcbf_truth PkgConfig::CMOCKA)
+add_test(NAME braking_bound COMMAND test_braking)
+set_tests_properties(braking_bound PROPERTIES LABELS "truth" TIMEOUT 600)
+
+add_executable(test_scenarios ${CMAKE_CURRENT_LIST_DIR}/test_scenarios.cpp ${PROJECT_SOURCE_DIR}/tools/cli/scenario_file.cpp)
+target_include_directories(test_scenarios PRIVATE ${PROJECT_SOURCE_DIR}/tools/cli)
+target_link_libraries(test_scenarios PRIVATE imcbf_truth imcbf_cli_io nlohmann_json::nlohmann_json)
+# 252 km/h (70 m/s) at the wall: the filter cannot brake in less than the lower bound
+add_test(NAME scenario_horizontal-252 COMMAND test_scenarios ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/horizontal-252.json)
+set_tests_properties(scenario_horizontal-252 PROPERTIES LABELS "scenario;slow" TIMEOUT 900)
 foreach(sc paper-horizontal paper-freefall horizontal-150)
   add_test(NAME scenario_${sc} COMMAND test_scenarios ${sc})
   # disturbed plant, flown with the robust layer of the default airframe (the default)

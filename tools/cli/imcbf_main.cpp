@@ -142,8 +142,10 @@ json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_
               {"braking_start_distance_m", r.braking_start_distance_m},
               {"braking_start_speed_kmh", 3.6 * r.braking_start_speed_mps},
               {"braking_distance_m", r.braking_distance_m},
-              {"optimal_stopping_distance_m", r.optimal_stopping_distance_m},
+              {"braking_lower_bound_m", r.braking_lower_bound_m},
+              {"nlopt_stopping_distance_m", r.nlopt_stopping_distance_m},
               {"braking_efficiency", r.braking_efficiency},
+              {"braking_efficiency_nlopt", r.braking_efficiency_nlopt},
               {"step_errors", r.step_errors},
               {"final_state", state_json(r.final_state)},
               {"mode", sc.filter.settings.mode == IMCBF_MODE_CERTIFIED ? "certified" : "paper"},
@@ -250,6 +252,9 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
             rows.push_back({"braking start m", name == "paper-horizontal" ? "15 (hardware)" : "-", "-", r.braking_start_distance_m, true});
             rows.push_back({"braking efficiency", "1.4-1.5 (est.)", "<= 1.2", r.braking_efficiency,
                             r.braking_efficiency > 0.0 && r.braking_efficiency <= 1.2});
+            // the NLopt multi-start check: its best stop is never shorter than the bound
+            rows.push_back({"braking eff. vs NLopt", "-", "<= efficiency", r.braking_efficiency_nlopt,
+                            r.nlopt_stopping_distance_m >= r.braking_lower_bound_m});
         }
         rows.push_back({"min lambda", "> 0 (hardware)", "> 0", r.min_lambda, r.min_lambda > 0.0});
         rows.push_back({"violations", "0", "0", static_cast<double>(r.violations), r.violations == 0});
@@ -267,7 +272,9 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
         }
     }
     cli::write_text(out_dir + "/summary.json", all.dump(2) + "\n");
-    std::printf("braking efficiency = braking distance (from lambda < 0.99 to the stop) / NLopt minimum stopping distance\n");
+    std::printf("braking efficiency = braking distance (from lambda < 0.99 to the stop) / analytic lower bound of the "
+                "stopping distance (proofs/theory.md, braking reference); vs NLopt = the same over the best of 4 NLopt "
+                "starts, which is never below the bound\n");
     std::printf("min lambda = 0 by design of the default regulation ((10) with beta 2 1/m sharpened by the approach "
                 "speed): the backup takes the flip; (19) with beta 2 keeps lambda > 0 at a braking efficiency of 3.4 "
                 "(user guide section 8)\n");
@@ -298,7 +305,8 @@ int main(int argc, char** argv)
     sim->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
     sim->add_flag("--margins", margins, "the default airframe (imcbf_airframe.h): the filter it derives and latency compensation");
     sim->add_option("--mode", mode, "override the filter mode")->check(CLI::IsMember({"certified", "paper"}));
-    sim->add_flag("--no-braking-optimum", no_opt, "skip the NLopt time-optimal braking reference");
+    sim->add_flag("--no-braking-optimum", no_opt, "skip the NLopt multi-start check of the braking reference (the analytic "
+                                                    "lower bound is always computed)");
     sim->add_option("--beta", beta, "override the regulation gain beta, 1/m")->default_str("the scenario's")->check(finite_in(1e-6, 1e6));
 
     int n_states = 1000;
@@ -437,10 +445,8 @@ int main(int argc, char** argv)
             const auto t0 = std::chrono::steady_clock::now();
             if (tty) std::cerr << "imcbf sim: " << sc.name << " (" << sc.duration_s << " s of flight)...\n";
             truth::SimResult r = truth::simulate(sc, !csv_out.empty() || !plot_out.empty());
-            if (!no_opt) {
-                if (tty) std::cerr << "imcbf sim: time-optimal braking reference (NLopt)...\n";
-                truth::compute_braking_efficiency(sc, r);
-            }
+            if (tty && !no_opt) std::cerr << "imcbf sim: braking reference (lower bound, NLopt multi-start)...\n";
+            truth::compute_braking_efficiency(sc, r, no_opt ? 0 : 4);
             const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             const json j = sim_json(sc, r, wall);
             std::cout << j.dump(2) << "\n";

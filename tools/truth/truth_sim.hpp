@@ -75,8 +75,10 @@ struct SimResult {
     double braking_start_distance_m = -1.0; // distance to the braking face when lambda first < 0.99
     double braking_start_speed_mps = 0.0;   // speed toward that face then
     double braking_distance_m = -1.0;       // travel toward the face from braking start to the stop
-    double braking_efficiency = -1.0;       // braking distance / NLopt minimum (if computed)
-    double optimal_stopping_distance_m = -1.0;
+    double braking_efficiency = -1.0;       // braking distance / braking_lower_bound_m (if computed)
+    double braking_lower_bound_m = -1.0;    // analytic lower bound of the stopping distance (braking_lower_bound)
+    double nlopt_stopping_distance_m = -1.0; // best stopping distance of the NLopt multi-start (a check: >= the bound)
+    double braking_efficiency_nlopt = -1.0; // braking distance / nlopt_stopping_distance_m
     int braking_face = -1;                  // half-space index (distance form)
     State braking_state;                    // true state at braking start
     State final_state;
@@ -120,7 +122,21 @@ using ExternalFilter = std::function<imcbf_quad_input_t(const imcbf_quad_state_t
 // With `external`, it replaces imcbf_filter_step (diagnostics are then zero and min_lambda -1).
 SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* external = nullptr);
 
-// Fill braking_efficiency by the NLopt minimum stopping distance from braking_state.
-void compute_braking_efficiency(const Scenario& sc, SimResult& res, int evaluations = 3000);
+// A lower bound of the distance travelled toward the face of outward normal `toward` (any length)
+// until the approach speed toward it first reaches 0, from x0, over every input with throttle in
+// [throttle_min, throttle_max] and |roll rate|, |pitch rate| <= rate_max (any yaw rate) of
+// `bounds`, on `plant` (thrust curve and scale, rate lag, gravity, linear and quadratic drag, mean
+// wind and gusts, motor lag from a thrust inside the curve's range). The other faces of the fence
+// do not enter (vertical and lateral motion are free): a relaxation, so it bounds the fenced
+// problem too. Derivation: proofs/theory.md, "Braking reference". 0 if x0 does not approach.
+double braking_lower_bound(const PlantParams& plant, const imcbf_quad_model_t& bounds, const State& x0,
+                           const Eigen::Vector3d& toward);
+// The best stopping distance found by NLopt (GN_CRS2_LM then LN_BOBYQA, `evaluations` per start)
+// from `starts` starts, without crossing `others` (the fence without the braking face).
+double nlopt_stopping_distance(const PlantParams& plant, const imcbf_quad_model_t& bounds, const State& x0,
+                               const Eigen::Vector3d& toward, const imcbf_fence_t& others, int starts, int evaluations);
+// From braking_state: braking_lower_bound_m and braking_efficiency (the filter's braking distance
+// over the bound); with starts > 0 also nlopt_stopping_distance_m and braking_efficiency_nlopt.
+void compute_braking_efficiency(const Scenario& sc, SimResult& res, int starts = 4, int evaluations = 3000);
 
 }  // namespace imcbf::truth
