@@ -92,6 +92,18 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   add_test(NAME falsify_replay COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/falsify-worst.json)
   set_tests_properties(falsify_replay PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_falsify
                        PASS_REGULAR_EXPRESSION "\"reproduced\": true")
+  # Falsification on the truth plant over states, stick attacks and the population's parameters
+  # (drag, wind and gusts, latency with jitter, rate lag, thrust-curve error, noise; each within its
+  # documented bound), the filter configured once from the population's bounds; 300 evaluations,
+  # about 13 s. Exit code 0 only if a start in S_I was found and min_robustness_m >= 0. The worst
+  # case's reproducer holds the plant draw ("mismatch") and the filter's airframe, both required
+  # on replay, and reruns bit for bit.
+  add_test(NAME falsify_truth_short COMMAND ${IMCBF_CLI} falsify --plant truth --evaluations 300 --seed 2 --no-progress
+           --json ${IMCBF_CAMPAIGN_DIR}/falsify-truth.json --worst ${IMCBF_CAMPAIGN_DIR}/falsify-truth-worst.json)
+  set_tests_properties(falsify_truth_short PROPERTIES LABELS "campaign" FIXTURES_SETUP campaign_falsify_truth)
+  add_test(NAME falsify_truth_replay COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/falsify-truth-worst.json)
+  set_tests_properties(falsify_truth_replay PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_falsify_truth
+                       PASS_REGULAR_EXPRESSION "\"airframe\": true.*\"reproduced\": true.*\"violations\": 0")
 
   # The CI campaign: 10^5 runs of 0.4 s (160 filter steps each, 1.6e7 steps in all) on the model
   # plant, on 2 MPI ranks when MPI is there, checked field by field. Cost measured: 3.4 ms of CPU
