@@ -273,7 +273,7 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
     }
     cli::write_text(out_dir + "/summary.json", all.dump(2) + "\n");
     std::printf("braking efficiency = braking distance (from lambda < 0.99 to the stop) / analytic lower bound of the "
-                "stopping distance (proofs/theory.md, braking reference); vs NLopt = the same over the best of 4 NLopt "
+                "stopping distance (proofs/theory.md section 8); vs NLopt = the same over the best of 4 NLopt "
                 "starts, which is never below the bound\n");
     std::printf("min lambda = 0 by design of the default regulation ((10) with beta 2 1/m sharpened by the approach "
                 "speed): the backup takes the flip; (19) with beta 2 keeps lambda > 0 at a braking efficiency of 3.4 "

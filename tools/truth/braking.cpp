@@ -155,6 +155,9 @@ double braking_lower_bound(const PlantParams& plant, const imcbf_quad_model_t& b
             const double up_implicit = (k2 > 0.0) ? (-lin + std::sqrt(lin * lin + 4.0 * h * k2 * rhs)) / (2.0 * h * k2) : rhs / lin;
             const double U1 = std::max(up_explicit, up_implicit);
             const double Ubar = std::max(U, U1);
+            if (!(h * (k1 + k2 * Ubar) < 1.0)) {
+                throw std::invalid_argument("braking_lower_bound: drag too large for the step (h (k1 + k2 U) >= 1)");
+            }
             // the drag along n is (k1 + k2 |v_air|) n.v_air with n.v_air <= u + W: increasing in the
             // approach speed u, which on the step is at most u + h (a_abs + g) from the bound u
             // at its start (the comparison argument of proofs/theory.md)
