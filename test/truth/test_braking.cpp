@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <random>
+#include <stdexcept>
 
 #include "truth_sim.hpp"
 
@@ -109,6 +110,15 @@ void test_flip_and_drag(void**)
                 lb_aligned, lb_drag);
     assert_true(lb_drag < lb_forward);
     assert_true(lb_drag > 0.0);
+    // a drag far beyond any airframe: refused, not a wrong number
+    p.drag_quadratic = 1e3;
+    bool refused = false;
+    try {
+        (void)braking_lower_bound(p, m, forward, n);
+    } catch (const std::invalid_argument&) {
+        refused = true;
+    }
+    assert_true(refused);
 }
 
 void test_nlopt_multistart_above_bound(void**)

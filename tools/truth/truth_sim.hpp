@@ -128,7 +128,8 @@ SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* exte
 // `bounds`, on `plant` (thrust curve and scale, rate lag, gravity, linear and quadratic drag, mean
 // wind and gusts, motor lag from a thrust inside the curve's range). The other faces of the fence
 // do not enter (vertical and lateral motion are free): a relaxation, so it bounds the fenced
-// problem too. Derivation: proofs/theory.md, "Braking reference". 0 if x0 does not approach.
+// problem too. Derivation: proofs/theory.md section 8. 0 if x0 does not approach. Throws
+// std::invalid_argument for a drag so large that the evaluation's step is not monotone.
 double braking_lower_bound(const PlantParams& plant, const imcbf_quad_model_t& bounds, const State& x0,
                            const Eigen::Vector3d& toward);
 // The best stopping distance found by NLopt (GN_CRS2_LM then LN_BOBYQA, `evaluations` per start)
