@@ -136,11 +136,104 @@ struct Term {
     std::function<void(imcbf_settings_t&)> settings;
     std::function<void(PlantParams&, const imcbf_quad_model_t&)> plant;
     std::function<State(const State&, const imcbf_quad_state_t&)> seen;  // (true state, true state as C)
+    bool tracked_gated = true;  // the tracked replay is held to the tracked tube
 };
 
 Eigen::Quaterniond tilt(double angle, const Eigen::Vector3d& axis)
 {
     return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized()));
+}
+
+// The same flows flown as the tracked fallback flies a followed plan: every control period
+// u = clamp(u_plan + pi(x_seen, sigma) - pi(x_plan, sigma)), x_plan advanced one period with u_plan
+// held, the plan's slide sigma the same for both, x_seen what the filter is given (the term's
+// error). The h-lowering error is held to the tracked tube at full thrust throughout
+// (imcbf_robust_margin with IMCBF_FALLBACK_TRACK: the filter's per-interval tube uses each
+// interval's thrust and is smaller), which checks the contraction rate k and the assumptions A6
+// and A7 of proofs/theory.md section 7.2 on the truth plant.
+void run_tracked(const Term& term, imcbf_config_t cfg, const PlantParams& prm, const SimResult& run)
+{
+    cfg.settings.fallback = IMCBF_FALLBACK_TRACK;
+    imcbf_filter_t f;
+    if (imcbf_filter_init(&f, &cfg, plan.data(), static_cast<uint32_t>(plan.size())) != IMCBF_OK) {
+        check(false, "filter init (tracked)", 0.0);
+        return;
+    }
+    const uint32_t n = cfg.settings.steps;
+    const double period = cfg.settings.control_period;
+    const double m_int = cfg.settings.integration_margin;
+    std::vector<imcbf_quad_state_t> traj(n + 1U);
+    double max_excess = -1e30, max_adverse = 0.0, tube_T = 0.0, max_adverse_open = 0.0;
+    long flows = 0;
+    const bool latency = std::strncmp(term.name, "latency", 7) == 0;
+    for (size_t k = 40; k + 1 < run.log.size(); k += 40) {
+        const State& xt0 = run.log[k].x;
+        State seen0 = term.seen ? term.seen(xt0, xt0.to_c()) : xt0;
+        if (latency) seen0 = run.log[k - 1].x;
+        const imcbf_quad_state_t x0 = seen0.to_c();
+        if (imcbf_filter_predict(&f, &x0, traj.data(), n + 1U) != IMCBF_OK) continue;
+        TruthPlant plant(prm, 1e-8, 1e-9);
+        plant.reset(xt0, run.log[k].t);
+        TruthPlant open(prm, 1e-8, 1e-9);  // the same plan open loop, for comparison
+        open.reset(xt0, run.log[k].t);
+        imcbf_backup_slide_t slide_step, slide;
+        (void)imcbf_backup_slide_start(&cfg.fence, &cfg.backup, &traj[0], &slide_step);
+        slide = slide_step;
+        imcbf_quad_state_t xp = traj[0];
+        State prev = xt0;  // the latency term sees the state one period old
+        double t = 0.0;
+        bool ok = true;
+        for (uint32_t i = 0; i < n && ok; ++i) {
+            const double dt = (i < cfg.settings.fine_steps) ? cfg.settings.fine_step_dt : cfg.settings.step_dt;
+            imcbf_quad_input_t up;
+            (void)imcbf_backup_control_slide(&cfg.model, &cfg.fence, &cfg.backup, &traj[i], &slide_step, &up);
+            (void)imcbf_backup_slide_advance(&cfg.backup, static_cast<imcbf_real_t>(dt), &slide_step);
+            const long periods = std::lround(dt / period);
+            for (long j = 0; j < periods; ++j) {
+                const State xt = plant.state();
+                State seen = term.seen ? term.seen(xt, xt.to_c()) : xt;
+                if (latency) seen = prev;
+                prev = xt;
+                const imcbf_quad_state_t xs = seen.to_c();
+                imcbf_quad_input_t pi_now, pi_plan, u;
+                if (imcbf_backup_control_slide(&cfg.model, &cfg.fence, &cfg.backup, &xs, &slide, &pi_now) != IMCBF_OK ||
+                    imcbf_backup_control_slide(&cfg.model, &cfg.fence, &cfg.backup, &xp, &slide, &pi_plan) != IMCBF_OK) {
+                    ok = false;
+                    break;
+                }
+                u.throttle = std::clamp(up.throttle + (pi_now.throttle - pi_plan.throttle), cfg.model.throttle_min,
+                                        cfg.model.throttle_max);
+                for (int a = 0; a < 3; ++a) {
+                    u.rate[a] = std::clamp(up.rate[a] + (pi_now.rate[a] - pi_plan.rate[a]), -cfg.model.rate_max[a],
+                                           cfg.model.rate_max[a]);
+                }
+                t += period;
+                plant.advance(Input::from_c(u), run.log[k].t + t, 1);
+                open.advance(Input::from_c(up), run.log[k].t + t, 1);
+                (void)imcbf_quad_predict_held(&cfg.model, &xp, &up, static_cast<imcbf_real_t>(period), &xp);
+                (void)imcbf_backup_slide_advance(&cfg.backup, static_cast<imcbf_real_t>(period), &slide);
+                const double adverse = fence_h(cfg.fence, State::from_c(xp).p) - fence_h(cfg.fence, plant.state().p);
+                const double tube = static_cast<double>(imcbf_robust_margin(&cfg, static_cast<imcbf_real_t>(t)));
+                max_adverse = std::max(max_adverse, adverse);
+                max_adverse_open = std::max(max_adverse_open,
+                                            fence_h(cfg.fence, State::from_c(xp).p) - fence_h(cfg.fence, open.state().p));
+                max_excess = std::max(max_excess, adverse - (m_int + tube));
+                tube_T = tube;
+            }
+        }
+        flows += ok ? 1 : 0;
+    }
+    std::printf("%s, tracked: %ld flows, largest h-lowering error %.3f m (open loop %.3f m), tracked tube at the "
+                "horizon %.3f m\n",
+                term.name, flows, max_adverse, max_adverse_open, tube_T);
+    check(flows > 50, "tracked flows compared > 50", static_cast<double>(flows));
+    if (term.tracked_gated) {
+        check(max_excess <= 0.0, "h error - (m_int + tracked tube(t)) <= 0 (the term's tracked tube holds)", max_excess);
+    } else {
+        // not a gate: the tracked tube does not hold for this term (proofs/theory.md section 7.2, A6)
+        std::printf("  %-60s %12.4f  %s\n", "h error - (m_int + tracked tube(t)), measured, not gated", max_excess,
+                    max_excess <= 0.0 ? "holds" : "MISSED");
+    }
 }
 
 int run_terms()
@@ -176,7 +269,7 @@ int run_terms()
         {"rate lag 62.5 1/s against 50", [](imcbf_settings_t& s) { s.rate_lag_max = 62.5; },
          [](PlantParams& p, const imcbf_quad_model_t&) { p.rate_lag = 62.5; }, nullptr},
         {"thrust 5 % low", [](imcbf_settings_t& s) { s.thrust_uncertainty = 0.05; },
-         [](PlantParams& p, const imcbf_quad_model_t&) { p.thrust_scale = 0.95; }, nullptr},
+         [](PlantParams& p, const imcbf_quad_model_t&) { p.thrust_scale = 0.95; }, nullptr, false},
     };
     for (const Term& term : terms) {
         imcbf_config_t cfg = sc.filter;
@@ -228,6 +321,7 @@ int run_terms()
         check(flows > 50, "flows compared > 50", static_cast<double>(flows));
         check(max_excess <= 0.0, "h error - (m_int + tube(t)) <= 0 (the term's tube holds)", max_excess);
         check(max_adverse > 0.02, "the mismatch is felt: h error > 2 cm (test can fail)", max_adverse);
+        run_tracked(term, cfg, prm, run);
     }
     return failures == 0 ? 0 : 1;
 }
