@@ -11,7 +11,7 @@
 #include "imcbf_robust.h"
 
 /** Largest number of RK4 sub-steps of one held segment: ceil(IMCBF_QUAD_HOLD_MAX_S / IMCBF_QUAD_HOLD_MAX_SUBSTEP_S). */
-#define HOLD_MAX_SUBSTEPS (80U)
+#define HOLD_MAX_SUBSTEPS (40U)
 
 /* ---------------------------------------------------------------- integrator constants */
 
@@ -404,7 +404,9 @@ static void hold(const imcbf_quad_model_t *m, const imcbf_quad_input_t *u, imcbf
     const imcbf_real_t ratio = duration / IMCBF_QUAD_HOLD_MAX_SUBSTEP_S;
     uint32_t n = (uint32_t)ratio;
     uint32_t i;
-    n += (((imcbf_real_t)n) < ratio) ? 1U : 0U;
+    /* a span that the microsecond conversion rounds a hair above a whole number of sub-steps
+     * (2,500 us * 1e-6 against 0.0025) takes no extra sub-step */
+    n += ((((imcbf_real_t)n) + IMCBF_REAL(1.0e-4)) < ratio) ? 1U : 0U;
     n = (n > HOLD_MAX_SUBSTEPS) ? HOLD_MAX_SUBSTEPS : n;
     if (n > 0U) {
         const imcbf_real_t h = duration / (imcbf_real_t)n;

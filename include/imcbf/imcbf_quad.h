@@ -102,8 +102,10 @@ imcbf_error_t imcbf_quad_validate_state(const imcbf_quad_model_t *model, const i
 
 /** @brief Longest duration imcbf_quad_predict_held accepts, s. */
 #define IMCBF_QUAD_HOLD_MAX_S IMCBF_REAL(0.1)
-/** @brief Longest RK4 sub-step of imcbf_quad_predict_held, s (the duration is split into equal sub-steps). */
-#define IMCBF_QUAD_HOLD_MAX_SUBSTEP_S IMCBF_REAL(0.00125)
+/** @brief Longest RK4 sub-step of imcbf_quad_predict_held, s (the duration is split into equal
+ *  sub-steps; one per input of a 400 Hz history). RK4's error over one 2.5 ms step of the default
+ *  model (rate lag 50 1/s, C dt = 0.125) is of the order of (C dt)^5 / 120 of the step's change. */
+#define IMCBF_QUAD_HOLD_MAX_SUBSTEP_S IMCBF_REAL(0.0025)
 
 /**
  * @brief State after holding u for a duration on the library's model (RK4, equal sub-steps of at
