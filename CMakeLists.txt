@@ -140,6 +140,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   endif()
   if(IMCBF_BUILD_TESTS)
     enable_testing()
+    include(cmake/checked_test.cmake)  # imcbf_add_checked_test: exit code and output both checked
     include(cmake/Doxygen.cmake)
     add_subdirectory(test)
     add_subdirectory(fuzz)

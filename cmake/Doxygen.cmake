@@ -9,7 +9,8 @@
 #     from the source directory, with the output redirected to <build>/doxygen, and fails
 #     if doxygen reports any warning (the Doxyfile also sets WARN_AS_ERROR = FAIL_ON_WARNINGS);
 #   - the target `imcbf_docs` (not part of `all`) that does the same run on demand.
-# When doxygen is not found nothing is defined (a status message says so).
+# When doxygen is not found imcbf_docs is not defined and doxygen_zero_warnings is skipped with a
+# message (a failure under CI=true).
 #
 # The source tree is never written: the generated Doxyfile and the HTML stay in the build tree.
 
@@ -37,5 +38,8 @@ if(DOXYGEN_FOUND)
       VERBATIM)
   endif()
 else()
-  message(STATUS "imcbf: doxygen not found; test doxygen_zero_warnings and target imcbf_docs not defined")
+  # the test is still defined: skipped with a message outside CI, failed under CI=true
+  include(${CMAKE_CURRENT_LIST_DIR}/skip_or_fail.cmake)
+  imcbf_add_missing_tool_test(doxygen_zero_warnings docs "doxygen not found (Debian: doxygen)")
+  message(STATUS "imcbf: doxygen not found; target imcbf_docs not defined, test doxygen_zero_warnings skips (fails under CI=true)")
 endif()

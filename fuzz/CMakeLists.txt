@@ -11,6 +11,6 @@ foreach(t ${IMCBF_FUZZ_TARGETS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${t})
     list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${t})  # inputs that once failed
   endif()
-  add_test(NAME replay_${t} COMMAND ${t}_replay ${inputs})
-  set_tests_properties(replay_${t} PROPERTIES LABELS "fuzz" PASS_REGULAR_EXPRESSION "replayed [1-9][0-9]* inputs")
+  imcbf_add_checked_test(replay_${t} "replayed [1-9][0-9]* inputs" $<TARGET_FILE:${t}_replay> ${inputs})
+  set_tests_properties(replay_${t} PROPERTIES LABELS "fuzz")
 endforeach()

@@ -11,10 +11,18 @@ for t in fuzz_protocol fuzz_api fuzz_invariance; do
   dict=()
   [ -f "fuzz/$t.dict" ] && dict=(-dict="fuzz/$t.dict")
   echo "=== $t for ${secs} s"
+  log="build/fuzz/$t.log"
+  rc=0
   "build/fuzz/$t" -max_total_time="$secs" -print_final_stats=1 -artifact_prefix="build/fuzz/$t-" \
-    "${dict[@]}" $(cat "fuzz/$t.options" 2>/dev/null || true) "$work" "fuzz/corpus/$t" 2>&1 | grep -E "stat::number_of_executed_units|stat::peak_rss|ERROR|SUMMARY|Done" || true
+    "${dict[@]}" $(cat "fuzz/$t.options" 2>/dev/null || true) "$work" "fuzz/corpus/$t" >"$log" 2>&1 || rc=$?
+  grep -E "stat::number_of_executed_units|stat::peak_rss|ERROR|SUMMARY|Done" "$log" || true
   if compgen -G "build/fuzz/$t-[clot][reio][aam]*-*" >/dev/null; then
     echo "$t: failing input(s): $(compgen -G "build/fuzz/$t-[clot][reio][aam]*-*" | tr '\n' ' ')" >&2
+    exit 1
+  fi
+  # a run that stops early without an artifact (a bad option, a missing corpus) fails too
+  if [ "$rc" -ne 0 ]; then
+    echo "$t: the fuzzer exited $rc (see $log)" >&2
     exit 1
   fi
 done

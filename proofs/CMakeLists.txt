@@ -1,5 +1,7 @@
-# Proof gates (label "proofs"): Frama-C Eva over the C library. Each test exits 77 (skipped, with
-# a message) on a machine without frama-c; CI installs frama-c-base (install-deps.sh test).
+# Proof gates (label "proofs"): Frama-C Eva and WP over the C library, the validated enclosure.
+# On a machine without frama-c, why3 and its provers, or Arb, each test is skipped with a message
+# (exit 77, or the "SKIPPED" message); under CI=true (run-tests.sh sets it) it fails instead.
+# CI installs the tools (install-deps.sh test).
 # The proofs analyse the double-precision sources, so they are added to the plain host build
 # only (not to the float, sanitizer or coverage builds, which would rerun the same analysis).
 set(IMCBF_EVA ${CMAKE_CURRENT_SOURCE_DIR}/eva/run_eva.sh)
@@ -17,7 +19,7 @@ add_test(NAME wp_contracts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/wp/run_wp.sh
 set_tests_properties(wp_contracts PROPERTIES LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 900
   ENVIRONMENT "WP_OUT=${CMAKE_BINARY_DIR}/proofs/wp")
 # Validated enclosure of the backup flow (proofs/enclosure/README.md): Arb ball arithmetic
-# (Debian libflint-arb-dev). Without Arb both tests exit 77 with a message (ctest SKIP).
+# (Debian libflint-arb-dev). Without Arb the tests are skipped with a message, failed under CI=true.
 find_path(IMCBF_ARB_INCLUDE_DIR arb.h)
 find_library(IMCBF_ARB_LIBRARY NAMES flint-arb arb)
 find_library(IMCBF_FLINT_LIBRARY NAMES flint)
@@ -42,17 +44,21 @@ if(IMCBF_ARB_INCLUDE_DIR AND IMCBF_ARB_LIBRARY AND IMCBF_FLINT_LIBRARY AND TARGE
   # the checker's own model is cross-checked against the library's (fine RK4 of
   # imcbf_quad_derivative): with its gravity off by 1e-3 m/s^2 it must stop with exit 3
   add_test(NAME enclosure_model_check COMMAND sh -c "\"$0\" --states 1 --broken-model; test $? -eq 3" $<TARGET_FILE:imcbf_enclosure>)
+  set_tests_properties(enclosure_sample enclosure_sample_fences enclosure_broken_variant enclosure_usage
+    enclosure_model_check PROPERTIES LABELS "proofs" TIMEOUT 300)
 else()
+  include(${PROJECT_SOURCE_DIR}/cmake/skip_or_fail.cmake)
   foreach(t enclosure_sample enclosure_sample_fences enclosure_broken_variant enclosure_usage enclosure_model_check)
-    add_test(NAME ${t} COMMAND sh -c "echo '${t}: Arb (Debian libflint-arb-dev) not found; skipping' >&2; exit 77")
+    if(TARGET imcbf_bench_states)
+      imcbf_add_missing_tool_test(${t} "proofs" "Arb not found (Debian: libflint-arb-dev)")
+    else()
+      imcbf_add_missing_tool_test(${t} "proofs" "the checker needs imcbf_bench_states (IMCBF_BUILD_TOOLS)")
+    endif()
   endforeach()
 endif()
-set_tests_properties(enclosure_sample enclosure_sample_fences enclosure_broken_variant enclosure_usage
-  enclosure_model_check PROPERTIES
-  LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 300)
 # The WP gate can close: with -DIMCBF_PROOF_BROKEN_WP (the CRC-8 byte loop reads one byte past
 # the buffer) run_wp.sh --broken succeeds only if that goal is reported not proved (exit 3 on a
-# frama-c failure, 77 skip without the tools).
+# frama-c failure, 77 skip without the tools, a failure then under CI=true).
 add_test(NAME wp_broken_variant COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/wp/run_wp.sh --broken)
 set_tests_properties(wp_broken_variant PROPERTIES LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 300
   ENVIRONMENT "WP_OUT=${CMAKE_BINARY_DIR}/proofs/wp")

@@ -61,6 +61,9 @@ foreach(model quad pendulum)
   endforeach()
 endforeach()
 
+# the gates' self-tests and the evidence file (IMCBF_PYTHON3 is used by the campaign tests too)
+include(${CMAKE_CURRENT_SOURCE_DIR}/gates.cmake)
+
 if(IMCBF_BUILD_SIM AND IMCBF_BUILD_TOOLS)
   include(${CMAKE_CURRENT_SOURCE_DIR}/truth/truth_tests.cmake)
 endif()

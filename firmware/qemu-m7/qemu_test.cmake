@@ -21,9 +21,9 @@ if(IMCBF_BUILD_TOOLS AND NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCB
         -P ${CMAKE_CURRENT_LIST_DIR}/run_compare.cmake)
     add_test(NAME qemu_missing_image_message COMMAND ${CMAKE_COMMAND} -DRC=0
              "-DREGEX=qemu: SKIPPED: (qemu-system-arm not found|.*no-such-image.elf not found; build it with: cmake --preset qemu-m7)"
-             -P ${PROJECT_SOURCE_DIR}/test/truth/check_cli.cmake -- ${CMAKE_COMMAND} -E env --unset=CI ${CMAKE_COMMAND} ${IMCBF_QEMU_MISSING})
+             -P ${IMCBF_CHECK_RUN} -- ${CMAKE_COMMAND} -E env --unset=CI ${CMAKE_COMMAND} ${IMCBF_QEMU_MISSING})
     add_test(NAME qemu_missing_image_fails_in_ci COMMAND ${CMAKE_COMMAND} -DRC=1 "-DREGEX=CI=true:"
-             -P ${PROJECT_SOURCE_DIR}/test/truth/check_cli.cmake -- ${CMAKE_COMMAND} -E env CI=true ${CMAKE_COMMAND} ${IMCBF_QEMU_MISSING})
+             -P ${IMCBF_CHECK_RUN} -- ${CMAKE_COMMAND} -E env CI=true ${CMAKE_COMMAND} ${IMCBF_QEMU_MISSING})
     set_tests_properties(qemu_missing_image_message qemu_missing_image_fails_in_ci PROPERTIES LABELS "qemu;packaging")
   endif()
 endif()

@@ -3,7 +3,7 @@
 # boxes around the first N states (default 1000) of the standard state set (bench_sample, seed
 # 2022) for the library's default configuration and the default box fence, written to
 # proofs/enclosure/certificate.csv. Exit status: the checker's (0 certified, 1 claim violated,
-# 3 enclosure failure); 77 if the checker was not built (no Arb).
+# 3 enclosure failure); 77 if the checker was not built (no Arb), 1 then under CI=true.
 # Usage: bash proofs/enclosure/run_grid.sh [build-dir] [states] [output.csv]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -13,6 +13,7 @@ states="${2:-1000}"
 exe="$(cd "$build" 2>/dev/null && pwd)/proofs/imcbf_enclosure"
 if [ ! -x "$exe" ]; then
     echo "run_grid.sh: ${exe} not built (needs Debian libflint-arb-dev; cmake --build ${build} --target imcbf_enclosure)" >&2
+    [ "${CI:-}" = true ] && exit 1
     exit 77
 fi
 commit="$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)"

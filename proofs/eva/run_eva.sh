@@ -16,7 +16,8 @@
 # build/proofs/eva/<entry>.log and its property statuses to <entry>.csv.
 #
 # Exit status: 0 every entry has 0 alarms, 0 unknown/invalid properties and no Eva warning
-# (with --broken: at least one alarm); 1 the gate failed; 77 frama-c is not installed (ctest SKIP).
+# (with --broken: at least one alarm); 1 the gate failed (or frama-c is not installed and CI=true);
+# 77 frama-c is not installed (ctest SKIP).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "${here}/../.." && pwd)"
@@ -25,7 +26,11 @@ broken=0
 if [ "${1:-}" = "--broken" ]; then broken=1; shift; fi
 if [ $# -eq 0 ]; then echo "usage: run_eva.sh [--broken] filter|filter_misuse|codecs ..." >&2; exit 2; fi
 if ! command -v frama-c >/dev/null 2>&1; then
-    echo "run_eva.sh: frama-c not found (Debian: frama-c-base); skipping" >&2
+    if [ "${CI:-}" = true ]; then
+        echo "run_eva.sh: FAIL: frama-c not found (Debian: frama-c-base) (CI=true: a missing tool fails the gate)" >&2
+        exit 1
+    fi
+    echo "run_eva.sh: SKIPPED: frama-c not found (Debian: frama-c-base)" >&2
     exit 77
 fi
 mkdir -p "$out"

@@ -6,7 +6,7 @@
 # Runs WP with -wp-rte (run-time error goals added) on
 #   gated:    imcbf_crc8_dvb_s2, imcbf_crc16_xmodem, imcbf_error_message, imcbf_status_message
 #             (integer, memory and loop goals: valid reads, assigns, loop invariants, variants)
-#   gated:    imcbf_regulation in the real model (-wp-model typed+real): lambda in [0, 1],
+#   gated:    imcbf_regulation in the real model (-wp-model typed+real, -wp-rte): lambda in [0, 1],
 #             lambda = 0 when h_I <= 0, lambda = 1 (pass-through) when exp(-arg) < tol, assigns,
 #             the domain of imcbf_exp_neg; uses the contracts of imcbf_exp_neg (libm assumption)
 #             and imcbf_is_finite (IEEE-754 assumption), proofs/theory.md section 6
@@ -27,16 +27,22 @@
 # exactly the goal that this bug breaks, typed_imcbf_crc8_dvb_s2_assert_rte_mem_access, NotProved.
 # Exit status: 0 pass, 1 a gated goal is not proved (with --broken: the broken goal proved),
 # 2 usage, 3 frama-c failed or produced no goals (crash, parse error, prover missing),
-# 77 frama-c, why3 or Z3 missing (ctest SKIP).
+# 77 frama-c, why3, Z3 or CVC4 missing (ctest SKIP); under CI=true (as run-tests.sh sets it) a
+# missing tool is a failure instead: exit 1.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "${here}/../.." && pwd)"
 out="${WP_OUT:-${root}/build/proofs/wp}"
 mode="${1:-}"
 case "$mode" in ""|--update|--broken) ;; *) echo "usage: run_wp.sh [--update | --broken]" >&2; exit 2 ;; esac
-if ! command -v frama-c >/dev/null 2>&1 || ! command -v why3 >/dev/null 2>&1; then
-    echo "run_wp.sh: frama-c or why3 not found (Debian: frama-c-base why3 z3); skipping" >&2
+# missing <what>: skip (77) with a message, or fail under CI=true
+missing() {
+    if [ "${CI:-}" = true ]; then echo "run_wp.sh: FAIL: $1 (CI=true: a missing prover fails the gate)" >&2; exit 1; fi
+    echo "run_wp.sh: SKIPPED: $1" >&2
     exit 77
+}
+if ! command -v frama-c >/dev/null 2>&1 || ! command -v why3 >/dev/null 2>&1; then
+    missing "frama-c or why3 not found (Debian: frama-c-base why3 z3 cvc4)"
 fi
 mkdir -p "$out"
 [ -f "$HOME/.why3.conf" ] || why3 config detect >/dev/null 2>&1 || true
@@ -48,8 +54,7 @@ if command -v z3 >/dev/null 2>&1 && command -v cvc4 >/dev/null 2>&1 &&
 fi
 for p in Z3 CVC4; do
     if ! why3 config list-provers 2>/dev/null | grep -q "^$p "; then
-        echo "run_wp.sh: why3 knows no $p prover (Debian: z3 cvc4, then why3 config detect); skipping" >&2
-        exit 77
+        missing "why3 knows no $p prover (Debian: z3 cvc4, then why3 config detect)"
     fi
 done
 gated=imcbf_crc8_dvb_s2,imcbf_crc16_xmodem,imcbf_error_message,imcbf_status_message
@@ -79,7 +84,7 @@ start=$(date +%s)
 run_fc "$out/gated.log" "${common[@]}" lib/imcbf_crsf.c lib/imcbf_vn.c lib/imcbf_error.c -wp-prover z3 -wp-rte -wp-fct "$gated" -wp-timeout 30
 inl=(-inline-calls imcbf_min,imcbf_max,imcbf_clamp)
 run_fc "$out/regulation_float.log" "${common[@]}" lib/imcbf_regulation.c "${inl[@]}" -wp-prover z3 -wp-fct imcbf_regulation -wp-timeout 2
-run_fc "$out/regulation_real.log" "${common[@]}" lib/imcbf_regulation.c "${inl[@]}" -wp-prover z3 -wp-fct imcbf_regulation -wp-model typed+real -wp-timeout 5
+run_fc "$out/regulation_real.log" "${common[@]}" lib/imcbf_regulation.c "${inl[@]}" -wp-prover z3 -wp-rte -wp-fct imcbf_regulation -wp-model typed+real -wp-timeout 5
 # the step functions' annotations are compiled in with -DIMCBF_PROOF_WP only: real-model
 # properties (between does not hold under rounding) that Eva, which sees the C semantics, must not assume
 run_fc "$out/step_real.log" "${common[@]/-Iinclude/-DIMCBF_PROOF_WP -Iinclude}" lib/imcbf_engine.c lib/imcbf_robust.c lib/imcbf_filter.c \
@@ -114,6 +119,14 @@ IFS=, read -r -a real_fns <<<"imcbf_regulation,$step_fns"
 for f in "${real_fns[@]}"; do
     if [ "$(grep -c "^typed_real_${f}_" "$out/results.txt" || true)" -eq 0 ]; then echo "FAIL: no real-model goal for $f"; status=1; fi
     if grep "^typed_real_${f}_" "$out/results.txt" | grep -v " Valid$"; then echo "FAIL: gated real-model goals of $f not proved"; status=1; fi
+done
+# every goal WP scheduled in a gated run is proved: the log's own "Proved goals: P / T" has P = T
+# (a goal the line parsing above missed still counts here)
+for g in gated regulation_real step_real; do
+    pt=$(sed -n 's/^\[wp\] Proved goals: *\([0-9]*\) \/ \([0-9]*\)$/\1 \2/p' "$out/$g.log" | tail -n 1)
+    read -r p t <<<"$pt"
+    echo "  $g.log: proved $p / $t"
+    if [ "$p" != "$t" ]; then echo "FAIL: $g.log proves $p of $t goals"; status=1; fi
 done
 while read -r goal st; do
     [ "$st" = Valid ] || continue

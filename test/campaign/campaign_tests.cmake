@@ -39,9 +39,8 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   set_tests_properties(campaign_model_small PROPERTIES LABELS "campaign" FIXTURES_SETUP campaign_small)
   add_test(NAME campaign_model_small_check COMMAND ${IMCBF_CHECK} -DJSON=${IMCBF_CAMPAIGN_DIR}/small-1.json ${IMCBF_CHECK_SCRIPT})
   set_tests_properties(campaign_model_small_check PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_small)
-  add_test(NAME campaign_replay_model COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/small-worst.json)
-  set_tests_properties(campaign_replay_model PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_small
-                       PASS_REGULAR_EXPRESSION "\"reproduced\": true")
+  imcbf_add_checked_test(campaign_replay_model "\"reproduced\": true" ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/small-worst.json)
+  set_tests_properties(campaign_replay_model PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_small)
   # Shards by run-index range (--first-run) merge exactly into the campaign above
   foreach(shard 0 1000)
     add_test(NAME campaign_model_shard_${shard} COMMAND ${IMCBF_CLI} campaign --runs 1000 --first-run ${shard} --seed 7
@@ -52,6 +51,13 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
            -DB=${IMCBF_CAMPAIGN_DIR}/shard-1000.json -DWHOLE=${IMCBF_CAMPAIGN_DIR}/small-1.json
            -P ${CMAKE_CURRENT_LIST_DIR}/check_shards.cmake)
   set_tests_properties(campaign_model_shards_merge PROPERTIES LABELS "campaign" FIXTURES_REQUIRED "campaign_small;campaign_shards")
+  # the same shards appended to a scratch evidence file (tools/scripts/evidence.py) merge to the whole
+  if(IMCBF_PYTHON3)
+    add_test(NAME evidence_real_shards COMMAND ${CMAKE_COMMAND} -E env IMCBF_SHARD_A=${IMCBF_CAMPAIGN_DIR}/shard-0.json
+             IMCBF_SHARD_B=${IMCBF_CAMPAIGN_DIR}/shard-1000.json IMCBF_WHOLE=${IMCBF_CAMPAIGN_DIR}/small-1.json
+             ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/test/evidence/test_evidence.py RealShards)
+    set_tests_properties(evidence_real_shards PROPERTIES LABELS "campaign;evidence" FIXTURES_REQUIRED "campaign_small;campaign_shards")
+  endif()
 
   # The truth-plant population (campaign.hpp Population: drag, wind and gusts, latency with jitter,
   # rate lag, thrust-curve error, noise) with the ONE configuration of its bounds: no violating run,
@@ -72,16 +78,16 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   add_test(NAME campaign_truth_narrow_check COMMAND ${CMAKE_COMMAND} -DRUNS=100 -DSEED=3 -DPLANT=truth
            -DJSON=${IMCBF_CAMPAIGN_DIR}/truth-narrow.json ${IMCBF_CHECK_SCRIPT})
   set_tests_properties(campaign_truth_narrow_check PROPERTIES LABELS "campaign;robust" FIXTURES_REQUIRED campaign_truth_narrow)
-  add_test(NAME campaign_replay_truth COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/truth-narrow-worst.json)
-  set_tests_properties(campaign_replay_truth PROPERTIES LABELS "campaign;robust" FIXTURES_REQUIRED campaign_truth_narrow
-                       PASS_REGULAR_EXPRESSION "\"airframe\": true.*\"reproduced\": true")
+  imcbf_add_checked_test(campaign_replay_truth "\"airframe\": true.*\"reproduced\": true"
+                         ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/truth-narrow-worst.json)
+  set_tests_properties(campaign_replay_truth PROPERTIES LABELS "campaign;robust" FIXTURES_REQUIRED campaign_truth_narrow)
   # sim --replay --plot: the truth plant's per-step log plotted; the model plant has none (exit 2)
   add_test(NAME campaign_replay_truth_plot COMMAND ${CMAKE_COMMAND} -DRC=0 "-DREGEX=\"reproduced\": true"
-           -DEXPECT_FILE=${IMCBF_CAMPAIGN_DIR}/truth-narrow-worst.png -P ${IMCBF_CHECK_CLI}
+           -DEXPECT_FILE=${IMCBF_CAMPAIGN_DIR}/truth-narrow-worst.png -P ${IMCBF_CHECK_RUN}
            -- ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/truth-narrow-worst.json --plot ${IMCBF_CAMPAIGN_DIR}/truth-narrow-worst.png)
   set_tests_properties(campaign_replay_truth_plot PROPERTIES LABELS "campaign;cli" FIXTURES_REQUIRED campaign_truth_narrow)
   add_test(NAME campaign_replay_model_plot COMMAND ${CMAKE_COMMAND} -DRC=2 "-DREGEX=--csv and --plot need a truth-plant reproducer"
-           -P ${IMCBF_CHECK_CLI} -- ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/small-worst.json --plot ${IMCBF_CAMPAIGN_DIR}/x.png)
+           -P ${IMCBF_CHECK_RUN} -- ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/small-worst.json --plot ${IMCBF_CAMPAIGN_DIR}/x.png)
   set_tests_properties(campaign_replay_model_plot PROPERTIES LABELS "campaign;cli" FIXTURES_REQUIRED campaign_small)
 
   # Falsification on the model plant, short (the 10^4-evaluation figure is run by hand, see the user guide).
@@ -89,9 +95,8 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
            --json ${IMCBF_CAMPAIGN_DIR}/falsify.json --worst ${IMCBF_CAMPAIGN_DIR}/falsify-worst.json)
   # exit code 0 only if min_robustness_m >= 0
   set_tests_properties(falsify_model_short PROPERTIES LABELS "campaign" FIXTURES_SETUP campaign_falsify)
-  add_test(NAME falsify_replay COMMAND ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/falsify-worst.json)
-  set_tests_properties(falsify_replay PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_falsify
-                       PASS_REGULAR_EXPRESSION "\"reproduced\": true")
+  imcbf_add_checked_test(falsify_replay "\"reproduced\": true" ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/falsify-worst.json)
+  set_tests_properties(falsify_replay PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_falsify)
 
   # The CI campaign: 10^5 runs of 0.4 s (160 filter steps each, 1.6e7 steps in all) on the model
   # plant, on 2 MPI ranks when MPI is there, checked field by field. Cost measured: 3.4 ms of CPU
@@ -109,10 +114,9 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   set_tests_properties(campaign_model_ci_check PROPERTIES LABELS "campaign;slow" FIXTURES_REQUIRED campaign_ci)
   if(IMCBF_RUN_MPI)
     # MPI equivalence: 2 ranks merge to exactly the 1-rank result of campaign_model_small
-    add_test(NAME campaign_mpi_2ranks COMMAND ${IMCBF_RUN_MPI} ${IMCBF_CLI} campaign --runs 2000 --seed 7 --duration 0.5
+    imcbf_add_checked_test(campaign_mpi_2ranks "2 ranks" ${IMCBF_RUN_MPI} ${IMCBF_CLI} campaign --runs 2000 --seed 7 --duration 0.5
              --no-progress --json ${IMCBF_CAMPAIGN_DIR}/small-2.json --worst ${IMCBF_CAMPAIGN_DIR}/small-worst-2.json)
-    set_tests_properties(campaign_mpi_2ranks PROPERTIES LABELS "campaign;mpi" PROCESSORS 2 FIXTURES_SETUP campaign_mpi
-                         PASS_REGULAR_EXPRESSION "2 ranks")
+    set_tests_properties(campaign_mpi_2ranks PROPERTIES LABELS "campaign;mpi" PROCESSORS 2 FIXTURES_SETUP campaign_mpi)
     add_test(NAME campaign_mpi_equivalence COMMAND ${IMCBF_CHECK} -DJSON=${IMCBF_CAMPAIGN_DIR}/small-2.json
              -DSAME_AS=${IMCBF_CAMPAIGN_DIR}/small-1.json ${IMCBF_CHECK_SCRIPT})
     set_tests_properties(campaign_mpi_equivalence PROPERTIES LABELS "campaign;mpi" FIXTURES_REQUIRED "campaign_small;campaign_mpi")
@@ -120,7 +124,9 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
              ${IMCBF_CAMPAIGN_DIR}/small-worst-2.json)
     set_tests_properties(campaign_mpi_same_worst PROPERTIES LABELS "campaign;mpi" FIXTURES_REQUIRED "campaign_small;campaign_mpi")
   else()
-    message(STATUS "imcbf campaign: no MPI, the MPI equivalence test is not defined")
+    # without MPI the 2-rank test is skipped with a message outside CI, failed under CI=true
+    include(${PROJECT_SOURCE_DIR}/cmake/skip_or_fail.cmake)
+    imcbf_add_missing_tool_test(campaign_mpi_2ranks "campaign;mpi" "MPI not found (Debian: libopenmpi-dev openmpi-bin)")
   endif()
 
   # The CI gate of the truth population: 30,000 runs of 0.5 s (enough to see a 1e-4 rate) with

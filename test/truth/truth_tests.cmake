@@ -33,11 +33,10 @@ add_test(NAME latency_sweep COMMAND test_latency_sweep)
 set_tests_properties(latency_sweep PROPERTIES LABELS "truth;robust" TIMEOUT 1800)
 # (the population campaign on the truth plant is campaign_truth_population in test/campaign/campaign_tests.cmake)
 
-# CLI error paths: a clear message and exit code 2 (both checked by check_cli.cmake).
+# CLI error paths: a clear message and exit code 2 (both checked by cmake/check_run.cmake).
 set(IMCBF_BAD ${CMAKE_CURRENT_SOURCE_DIR}/scenarios)
-set(IMCBF_CHECK_CLI ${CMAKE_CURRENT_LIST_DIR}/check_cli.cmake)
 function(imcbf_cli_error name regex)
-  add_test(NAME cli_error_${name} COMMAND ${CMAKE_COMMAND} -DRC=2 "-DREGEX=${regex}" -P ${IMCBF_CHECK_CLI}
+  add_test(NAME cli_error_${name} COMMAND ${CMAKE_COMMAND} -DRC=2 "-DREGEX=${regex}" -P ${IMCBF_CHECK_RUN}
            -- "$<TARGET_FILE:imcbf_cli>" ${ARGN})
   set_tests_properties(cli_error_${name} PROPERTIES LABELS "cli")
 endfunction()
@@ -79,31 +78,35 @@ imcbf_cli_error(output_paper_dir "cannot create '/proc/imcbf-paper'" paper --out
 imcbf_cli_error(output_campaign_json "cannot write '/nonexistent/c.json'" campaign --runs 1 --no-progress --json /nonexistent/c.json)
 # --help: the exit-code table, every default, exit 0
 add_test(NAME cli_help COMMAND ${CMAKE_COMMAND} -DRC=0 "-DREGEX=--duration FLOAT:FINITE in [[]0.0025, 60[]]=0.5.*Exit codes:.*130  interrupted"
-         -P ${IMCBF_CHECK_CLI} -- "$<TARGET_FILE:imcbf_cli>" campaign --help)
+         -P ${IMCBF_CHECK_RUN} -- "$<TARGET_FILE:imcbf_cli>" campaign --help)
 set_tests_properties(cli_help PROPERTIES LABELS "cli")
 
 # A scenario file's "airframe" object configures the filter and the latency compensation through
 # imcbf_airframe_config: the JSON reports the derived compensation, latency bound and tube (0.02 and
 # 0.005 s exactly in double; in the float build the float nearest to them, printed as a double).
-add_test(NAME cli_airframe_scenario_file COMMAND "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/airframe-short.json --no-braking-optimum)
-set_tests_properties(cli_airframe_scenario_file PROPERTIES LABELS "cli;robust"
-  PASS_REGULAR_EXPRESSION "\"latency_compensation_s\": (0.02|0.019999999552965164),.*\"latency_uncertainty_s\": (0.005|0.004999999888241291),.*\"tube_accel_mps2\": [1-9].*\"scenario\": \"airframe-short\".*\"violations\": 0")
+imcbf_add_checked_test(cli_airframe_scenario_file
+  "\"latency_compensation_s\": (0.02|0.019999999552965164),.*\"latency_uncertainty_s\": (0.005|0.004999999888241291),.*\"tube_accel_mps2\": [1-9].*\"scenario\": \"airframe-short\".*\"violations\": 0"
+  "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/airframe-short.json --no-braking-optimum)
+set_tests_properties(cli_airframe_scenario_file PROPERTIES LABELS "cli;robust")
 
 # robust margins from a scenario file (estimation bounds only, latency compensation) on the
 # disturbed plant: inside the fence, and the JSON reports the margins used
-add_test(NAME cli_robust_scenario_file COMMAND "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/robust-estimation-only.json --disturbed --no-braking-optimum)
-set_tests_properties(cli_robust_scenario_file PROPERTIES LABELS "cli;robust"
-  PASS_REGULAR_EXPRESSION "\"latency_compensation_s\": 0.025.*\"position_uncertainty_m\": 0.0[56].*\"scenario\": \"robust-estimation-only.disturbed\".*\"violations\": 0")
+imcbf_add_checked_test(cli_robust_scenario_file
+  "\"latency_compensation_s\": 0.025.*\"position_uncertainty_m\": 0.0[56].*\"scenario\": \"robust-estimation-only.disturbed\".*\"violations\": 0"
+  "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/robust-estimation-only.json --disturbed --no-braking-optimum)
+set_tests_properties(cli_robust_scenario_file PROPERTIES LABELS "cli;robust")
 
 # Replay of stick inputs from CSV runs end to end inside the fence (the parser's error path is
 # cli_error_bad_replay above).
-add_test(NAME cli_replay COMMAND "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/replay-short.json --no-braking-optimum)
-set_tests_properties(cli_replay PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "\"scenario\": \"replay-short\".*\"violations\": 0")
+imcbf_add_checked_test(cli_replay "\"scenario\": \"replay-short\".*\"violations\": 0"
+  "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/replay-short.json --no-braking-optimum)
+set_tests_properties(cli_replay PROPERTIES LABELS "cli")
 
 # A good scenario file runs and its JSON has the documented fields.
-add_test(NAME cli_scenario_file COMMAND "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/good-short.json --no-braking-optimum)
-set_tests_properties(cli_scenario_file PROPERTIES LABELS "cli"
-  PASS_REGULAR_EXPRESSION "\"braking_efficiency\".*\"final_state\".*\"min_distance_m\".*\"min_lambda\".*\"scenario\": \"good-short\".*\"top_speed_kmh\".*\"violations\": 0")
+imcbf_add_checked_test(cli_scenario_file
+  "\"braking_efficiency\".*\"final_state\".*\"min_distance_m\".*\"min_lambda\".*\"scenario\": \"good-short\".*\"top_speed_kmh\".*\"violations\": 0"
+  "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/good-short.json --no-braking-optimum)
+set_tests_properties(cli_scenario_file PROPERTIES LABELS "cli")
 
 # The backup-set CBF QP baseline and the Fig. 4 comparison.
 add_executable(test_backup_qp ${CMAKE_CURRENT_SOURCE_DIR}/qp/test_backup_qp.cpp ${PROJECT_SOURCE_DIR}/tools/cli/compare.cpp)

@@ -8,6 +8,9 @@
 # The clang-tidy gate (tools/scripts/run-clang-tidy.sh, .clang-tidy; deviations T1.. in MISRA.md).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+# A missing Frama-C, why3 prover, Arb, QEMU image or cross compiler fails its test here instead of
+# being skipped (cmake/skip_or_fail.cmake, proofs/*/run_*.sh): this command is the CI gate.
+export CI=true
 bash tools/scripts/install-deps.sh test
 jobs=2
 echo "=== qemu-m7: cross build of the QEMU mps2-an500 firmware image (compared by the ctest test qemu)"

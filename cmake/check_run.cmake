@@ -1,7 +1,8 @@
-# Run the imcbf program and require both an exit code and a message:
-#   cmake -DRC=<exit code> -DREGEX=<regular expression> [-DEXPECT_FILE=<path>] -P check_cli.cmake -- <imcbf> <arguments...>
+# Run a program and require both its exit code and a message:
+#   cmake -DRC=<exit code> -DREGEX=<regular expression> [-DEXPECT_FILE=<path>] -P check_run.cmake -- <program> <arguments...>
 # The regular expression is matched against stderr followed by stdout; EXPECT_FILE, when given,
-# must exist afterwards (it is removed first).
+# must exist afterwards (it is removed first). ctest's PASS_REGULAR_EXPRESSION alone ignores the
+# exit code: tests that match output run through this script (imcbf_add_checked_test).
 cmake_minimum_required(VERSION 3.25)
 set(cmd "")
 set(after_separator OFF)
@@ -17,7 +18,7 @@ if(DEFINED EXPECT_FILE)
   file(REMOVE "${EXPECT_FILE}")
 endif()
 execute_process(COMMAND ${cmd} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-message("exit code ${rc}\nstderr:\n${err}")
+message("exit code ${rc}\nstderr:\n${err}\nstdout:\n${out}")
 if(NOT rc STREQUAL "${RC}")
   message(FATAL_ERROR "exit code ${rc}, expected ${RC}")
 endif()

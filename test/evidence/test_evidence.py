@@ -1,0 +1,257 @@
+#!/usr/bin/env python3
+"""Tests of tools/scripts/evidence.py (append, merge, check) on scratch evidence files.
+
+  test_evidence.py            the unhappy and happy paths on campaign outputs written here
+  test_evidence.py RealShards the two --first-run shards and the whole campaign that the ctest
+                              fixtures campaign_small / campaign_shards write (IMCBF_SHARD_A,
+                              IMCBF_SHARD_B, IMCBF_WHOLE): appended, they merge to the whole
+"""
+import contextlib
+import copy
+import importlib.util
+import io
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+spec = importlib.util.spec_from_file_location("evidence", os.path.join(ROOT, "tools", "scripts", "evidence.py"))
+evidence = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(evidence)
+
+
+def head():
+    return subprocess.run(["git", "-C", ROOT, "rev-parse", "HEAD"], check=True, stdout=subprocess.PIPE, text=True).stdout.strip()
+
+
+def campaign(first, n, min_h=0.25, min_index=None, violations=0, not_in_si=0, wall=10.0, ranks=1, duration=0.5):
+    """The fields of an `imcbf campaign --json` output that evidence.py reads."""
+    return {"runs": n - not_in_si, "partial": False, "violations": violations, "min_robustness_m": min_h,
+            "min_robustness_index": first if min_index is None else min_index, "runs_requested": n,
+            "not_in_si": not_in_si, "seed": 7, "plant": "model", "duration_s": duration, "first_run": first,
+            "population": None, "ranks": ranks, "wall_time_s": wall}
+
+
+class Scratch(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.file = os.path.join(self.tmp.name, "evidence.json")
+        with open(self.file, "w", encoding="utf-8") as f:
+            json.dump({"schema": 1, "records": []}, f)
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def run_cli(self, *args, env=None):
+        """evidence.py's exit status and stderr; the environment's CI is removed unless given."""
+        old = dict(os.environ)
+        os.environ.pop("CI", None)
+        os.environ.update(env or {})
+        err, out = io.StringIO(), io.StringIO()
+        try:
+            with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
+                rc = evidence.main(list(args))
+        finally:
+            os.environ.clear()
+            os.environ.update(old)
+        return rc, err.getvalue() + out.getvalue()
+
+    def append(self, c, *extra):
+        path = os.path.join(self.tmp.name, "c.json")
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(c, f)
+        return self.run_cli("append", path, "--file", self.file, "--repo", ROOT, "--command", "imcbf campaign", *extra)
+
+    def records(self):
+        with open(self.file, encoding="utf-8") as f:
+            return json.load(f)["records"]
+
+    def write_records(self, records):
+        with open(self.file, "w", encoding="utf-8") as f:
+            json.dump({"schema": 1, "records": records}, f)
+
+    def check(self, *extra, env=None):
+        return self.run_cli("check", "--file", self.file, "--repo", ROOT, *extra, env=env)
+
+
+class Append(Scratch):
+    def test_shards_merge_exactly(self):
+        self.assertEqual(self.append(campaign(0, 1000, min_h=0.3, min_index=17, wall=12.3))[0], 0)
+        self.assertEqual(self.append(campaign(1000, 1000, min_h=0.2, min_index=1500, not_in_si=3, wall=11.0), "--cores", "2")[0], 0)
+        rs = self.records()
+        self.assertEqual([r["commit"] for r in rs], [head(), head()])
+        self.assertEqual((rs[0]["first_run"], rs[0]["last_run"], rs[0]["runs"]), (0, 999, 1000))
+        self.assertEqual((rs[1]["first_run"], rs[1]["last_run"], rs[1]["runs"], rs[1]["not_in_si"]), (1000, 1999, 997, 3))
+        self.assertAlmostEqual(rs[0]["runs_per_s_per_core"], 81.3)   # 1000 / 12.3 / 1, 3 digits
+        self.assertAlmostEqual(rs[1]["runs_per_s_per_core"], 45.3)   # 997 / 11.0 / 2
+        (m,) = evidence.merge(rs)
+        self.assertEqual(m["ranges"], [[0, 1999]])
+        self.assertEqual((m["runs"], m["not_in_si"], m["violations"]), (1997, 3, 0))
+        self.assertEqual((m["min_robustness_m"], m["min_robustness_record"]), (0.2, rs[1]["id"]))
+        self.assertEqual(self.check()[0], 0)
+
+    def test_gap_reported_as_two_ranges(self):
+        self.append(campaign(0, 100))
+        self.append(campaign(300, 100))
+        (m,) = evidence.merge(self.records())
+        self.assertEqual(m["ranges"], [[0, 99], [300, 399]])
+
+    def test_overlap_refused_file_unchanged(self):
+        self.assertEqual(self.append(campaign(0, 1000))[0], 0)
+        before = self.records()
+        rc, msg = self.append(campaign(999, 10))
+        self.assertEqual(rc, 1)
+        self.assertIn("overlap", msg)
+        self.assertEqual(self.records(), before)
+
+    def test_other_configuration_is_another_campaign(self):
+        self.append(campaign(0, 100))
+        self.assertEqual(self.append(campaign(0, 100, duration=1.0))[0], 0)
+        self.assertEqual(len(evidence.merge(self.records())), 2)
+
+    def test_partial_refused(self):
+        c = campaign(0, 10)
+        c["partial"] = True
+        rc, msg = self.append(c)
+        self.assertEqual(rc, 1)
+        self.assertIn("partial", msg)
+
+    def test_not_a_campaign_output(self):
+        c = campaign(0, 10)
+        del c["first_run"]
+        rc, msg = self.append(c)
+        self.assertEqual(rc, 1)
+        self.assertIn("missing first_run", msg)
+
+    def test_unknown_commit_refused(self):
+        rc, msg = self.append(campaign(0, 10), "--commit", "f" * 40)
+        self.assertEqual(rc, 1)
+        self.assertIn("not a commit", msg)
+
+
+class Check(Scratch):
+    def setUp(self):
+        super().setUp()
+        self.append(campaign(0, 1000, wall=20.0))
+        self.good = self.records()[0]
+
+    def bad(self, **fields):
+        r = copy.deepcopy(self.good)
+        r.update(fields)
+        self.write_records([r])
+        rc, msg = self.check()
+        self.assertEqual(rc, 1, msg)
+        return msg
+
+    def test_good(self):
+        self.assertEqual(self.check()[0], 0)
+
+    def test_runs_not_range_length(self):
+        self.assertIn("the length of run range", self.bad(runs=999))
+
+    def test_rate_inconsistent(self):
+        self.assertIn("runs/s per core", self.bad(runs_per_s_per_core=51.0))   # 1000 / 20 / 1 = 50
+        self.assertIn("runs/s per core", self.bad(cores=2))
+
+    def test_rate_within_rounding(self):
+        r = dict(self.good, runs_per_s_per_core=50.2)    # 0.4 % off: rounding to 3 digits
+        self.write_records([r])
+        self.assertEqual(self.check()[0], 0)
+
+    def test_violations_and_min_h_disagree(self):
+        self.assertIn("violating runs but min robustness", self.bad(violations=1))
+        self.assertIn("violating runs but min robustness", self.bad(min_robustness_m=-0.01))
+
+    def test_short_hash(self):
+        self.assertIn("full 40-digit hash", self.bad(commit=self.good["commit"][:12]))
+
+    def test_not_an_ancestor(self):
+        self.assertIn("not an ancestor of HEAD", self.bad(commit="0" * 40))
+
+    def test_missing_and_unknown_fields(self):
+        r = copy.deepcopy(self.good)
+        del r["wall_time_s"]
+        r["extra"] = 1
+        self.write_records([r])
+        rc, msg = self.check()
+        self.assertEqual(rc, 1)
+        self.assertIn("missing field 'wall_time_s'", msg)
+        self.assertIn("unknown field 'extra'", msg)
+
+    def test_overlap_in_file(self):
+        r = dict(self.good, id="second", first_run=500, last_run=1499, min_robustness_index=None)
+        self.write_records([self.good, r])
+        rc, msg = self.check()
+        self.assertEqual(rc, 1)
+        self.assertIn("overlap", msg)
+
+    def test_not_json(self):
+        with open(self.file, "w", encoding="utf-8") as f:
+            f.write("{\"schema\": 1, \"records\": [")
+        self.assertEqual(self.check()[0], 1)
+
+    def test_markdown_view_current(self):
+        md = os.path.join(self.tmp.name, "EVIDENCE.md")
+        self.assertEqual(self.run_cli("render", "--file", self.file, "--md", md)[0], 0)
+        self.assertEqual(self.check("--md", md)[0], 0)
+        with open(md, "a", encoding="utf-8") as f:
+            f.write("hand edit\n")
+        rc, msg = self.check("--md", md)
+        self.assertEqual(rc, 1)
+        self.assertIn("is not the view", msg)
+
+    def test_outside_a_checkout(self):
+        outside = tempfile.mkdtemp(dir=self.tmp.name)
+        env = {"GIT_CEILING_DIRECTORIES": self.tmp.name}
+        rc, msg = self.run_cli("check", "--file", self.file, "--repo", outside, env=env)
+        self.assertEqual(rc, 77, msg)
+        self.assertIn("SKIPPED", msg)
+        env["CI"] = "true"
+        rc, msg = self.run_cli("check", "--file", self.file, "--repo", outside, env=env)
+        self.assertEqual(rc, 1, msg)
+        self.assertIn("CI=true", msg)
+
+    def test_commit_of_another_branch(self):
+        """A commit that exists but is not in HEAD's history fails (a scratch repository)."""
+        repo = os.path.join(self.tmp.name, "repo")
+        g = ["git", "-C", repo, "-c", "user.name=t", "-c", "user.email=t@t", "-c", "init.defaultBranch=main"]
+        subprocess.run(["git", "init", "-q", repo], check=True)
+        subprocess.run(g + ["commit", "-q", "--allow-empty", "-m", "a"], check=True)
+        subprocess.run(g + ["checkout", "-q", "-b", "side"], check=True)
+        subprocess.run(g + ["commit", "-q", "--allow-empty", "-m", "b"], check=True)
+        side = subprocess.run(g + ["rev-parse", "HEAD"], check=True, stdout=subprocess.PIPE, text=True).stdout.strip()
+        subprocess.run(g + ["checkout", "-q", "HEAD~1"], check=True)
+        self.write_records([dict(self.good, commit=side)])
+        rc, msg = self.run_cli("check", "--file", self.file, "--repo", repo)
+        self.assertEqual(rc, 1)
+        self.assertIn("not an ancestor of HEAD", msg)
+        subprocess.run(g + ["checkout", "-q", "side"], check=True)
+        self.assertEqual(self.run_cli("check", "--file", self.file, "--repo", repo)[0], 0)
+
+
+class RealShards(Scratch):
+    """The real --first-run shards of the ctest fixtures add up to the whole campaign."""
+
+    def test_shards_add_up(self):
+        paths = [os.environ.get(k) for k in ("IMCBF_SHARD_A", "IMCBF_SHARD_B", "IMCBF_WHOLE")]
+        self.assertTrue(all(paths), "set IMCBF_SHARD_A, IMCBF_SHARD_B and IMCBF_WHOLE")
+        for p in paths[:2]:
+            rc, msg = self.run_cli("append", p, "--file", self.file, "--repo", ROOT, "--command", "imcbf campaign (ctest shard)")
+            self.assertEqual(rc, 0, msg)
+        with open(paths[2], encoding="utf-8") as f:
+            whole = json.load(f)
+        (m,) = evidence.merge(self.records())
+        self.assertEqual(m["ranges"], [[whole["first_run"], whole["first_run"] + whole["runs_requested"] - 1]])
+        self.assertEqual((m["runs"], m["not_in_si"], m["violations"], m["min_robustness_m"]),
+                         (whole["runs"], whole["not_in_si"], whole["violations"], whole["min_robustness_m"]))
+        self.assertEqual(self.check()[0], 0)
+
+
+if __name__ == "__main__":
+    # no argument: every class but RealShards (it needs the fixtures' files)
+    argv = sys.argv if len(sys.argv) > 1 else sys.argv + ["Append", "Check"]
+    unittest.main(argv=argv, verbosity=2)

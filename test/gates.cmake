@@ -1,0 +1,58 @@
+# Self-tests of the gates' own machinery (label "gates"), and the evidence file of the long runs.
+# Included from test/CMakeLists.txt.
+include(${PROJECT_SOURCE_DIR}/cmake/skip_or_fail.cmake)
+
+# cmake/check_run.cmake, the wrapper of every test that matches output: a program whose output
+# matches but whose exit code is not the expected one fails it (ctest's PASS_REGULAR_EXPRESSION
+# alone would pass it), and so does the right exit code with the wrong output.
+set(IMCBF_MATCHING_EXIT_3 sh -c "echo gate-marker: ok && exit 3")  # no ";": CMake would split the argument there
+add_test(NAME check_run_nonzero_exit_fails COMMAND ${CMAKE_COMMAND} -DRC=1 "-DREGEX=exit code 3, expected 0"
+         -P ${IMCBF_CHECK_RUN} -- ${CMAKE_COMMAND} -DRC=0 "-DREGEX=gate-marker: ok" -P ${IMCBF_CHECK_RUN} -- ${IMCBF_MATCHING_EXIT_3})
+add_test(NAME check_run_mismatch_fails COMMAND ${CMAKE_COMMAND} -DRC=1 "-DREGEX=the output does not match 'gate-marker: other'"
+         -P ${IMCBF_CHECK_RUN} -- ${CMAKE_COMMAND} -DRC=0 "-DREGEX=gate-marker: other" -P ${IMCBF_CHECK_RUN} -- sh -c "echo gate-marker: ok")
+imcbf_add_checked_test(check_run_exit_0_and_match_passes "gate-marker: ok" sh -c "echo gate-marker: ok")
+set_tests_properties(check_run_nonzero_exit_fails check_run_mismatch_fails check_run_exit_0_and_match_passes PROPERTIES LABELS "gates")
+
+# A tool that CMake did not find (imcbf_add_missing_tool_test): skipped with its message outside
+# CI, a failure under CI=true.
+set(IMCBF_MISSING_TOOL -DTEST=gate_probe "-DMISSING=frobnicator not found" -P ${PROJECT_SOURCE_DIR}/cmake/missing_tool.cmake)
+add_test(NAME missing_tool_skips_outside_ci COMMAND ${CMAKE_COMMAND} -DRC=0 "-DREGEX=gate_probe: SKIPPED: frobnicator not found"
+         -P ${IMCBF_CHECK_RUN} -- ${CMAKE_COMMAND} -E env --unset=CI ${CMAKE_COMMAND} ${IMCBF_MISSING_TOOL})
+add_test(NAME missing_tool_fails_in_ci COMMAND ${CMAKE_COMMAND} -DRC=1 "-DREGEX=gate_probe: frobnicator not found \\(CI=true"
+         -P ${IMCBF_CHECK_RUN} -- ${CMAKE_COMMAND} -E env CI=true ${CMAKE_COMMAND} ${IMCBF_MISSING_TOOL})
+set_tests_properties(missing_tool_skips_outside_ci missing_tool_fails_in_ci PROPERTIES LABELS "gates")
+
+# The Frama-C scripts on a PATH without frama-c, why3 or the provers (only dirname, which they
+# call before looking): exit 77 (ctest SKIP) outside CI, exit 1 under CI=true.
+find_program(IMCBF_BASH bash REQUIRED)
+find_program(IMCBF_DIRNAME dirname REQUIRED)
+set(IMCBF_NO_TOOLS_PATH ${CMAKE_CURRENT_BINARY_DIR}/no-tools-path)
+file(MAKE_DIRECTORY ${IMCBF_NO_TOOLS_PATH})
+file(CREATE_LINK ${IMCBF_DIRNAME} ${IMCBF_NO_TOOLS_PATH}/dirname SYMBOLIC)
+foreach(gate "wp;proofs/wp/run_wp.sh;" "eva;proofs/eva/run_eva.sh;filter")
+  list(GET gate 0 name)
+  list(GET gate 1 script)
+  list(GET gate 2 arg)
+  set(run ${IMCBF_BASH} ${PROJECT_SOURCE_DIR}/${script} ${arg})
+  add_test(NAME ${name}_missing_tools_skip_outside_ci COMMAND ${CMAKE_COMMAND} -DRC=77 "-DREGEX=SKIPPED: frama-c"
+           -P ${IMCBF_CHECK_RUN} -- ${CMAKE_COMMAND} -E env --unset=CI PATH=${IMCBF_NO_TOOLS_PATH} ${run})
+  add_test(NAME ${name}_missing_tools_fail_in_ci COMMAND ${CMAKE_COMMAND} -DRC=1 "-DREGEX=FAIL: frama-c.*CI=true"
+           -P ${IMCBF_CHECK_RUN} -- ${CMAKE_COMMAND} -E env CI=true PATH=${IMCBF_NO_TOOLS_PATH} ${run})
+  set_tests_properties(${name}_missing_tools_skip_outside_ci ${name}_missing_tools_fail_in_ci PROPERTIES LABELS "gates;proofs")
+endforeach()
+
+# docs/evidence.json (tools/scripts/evidence.py): every record's commit is an ancestor of HEAD, its
+# figures parse and agree, ranges of one campaign do not overlap, docs/EVIDENCE.md is its current
+# view. Outside a git checkout the ancestry cannot be checked: skipped (77), a failure under CI=true.
+find_program(IMCBF_PYTHON3 python3)
+if(IMCBF_PYTHON3)
+  add_test(NAME evidence_file COMMAND ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/scripts/evidence.py check
+           --md ${PROJECT_SOURCE_DIR}/docs/EVIDENCE.md)
+  set_tests_properties(evidence_file PROPERTIES LABELS "gates;evidence" SKIP_RETURN_CODE 77)
+  # append / merge / check on scratch files, their unhappy paths included
+  add_test(NAME evidence_script COMMAND ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/evidence/test_evidence.py)
+  set_tests_properties(evidence_script PROPERTIES LABELS "gates;evidence")
+else()
+  imcbf_add_missing_tool_test(evidence_file "gates;evidence" "python3 not found (Debian: python3)")
+  imcbf_add_missing_tool_test(evidence_script "gates;evidence" "python3 not found (Debian: python3)")
+endif()

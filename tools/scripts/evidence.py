@@ -1,0 +1,377 @@
+#!/usr/bin/env python3
+"""The evidence file of the long runs: docs/evidence.json, with its Markdown view docs/EVIDENCE.md.
+
+Each record is one long run (a campaign, or one shard of it by run-index range): the commit it
+ran at (full hash), the command, the run-index range, runs, wall time, ranks and cores, runs/s per
+core and the result (violating runs, min robustness h).
+
+  evidence.py append CAMPAIGN.json --command "imcbf campaign ..." [--commit HASH] [--cores N]
+                     [--date YYYY-MM-DD] [--note TEXT] [--file docs/evidence.json]
+      adds the record of a finished `imcbf campaign --json` output (a shard with --first-run, or
+      rank 0's merged JSON of an MPI run), checks the whole file, then rewrites docs/EVIDENCE.md.
+  evidence.py merge [--file docs/evidence.json]
+      sums the records of each campaign (plant, seed and configuration) exactly: runs, run
+      indices flown without a start in S_I, violating runs, the smallest min h, and lists the run
+      ranges covered. Overlapping ranges are an error.
+  evidence.py check [--file docs/evidence.json] [--md docs/EVIDENCE.md]
+      every record parses and is consistent (runs + not_in_si = the range's length, runs/s per core
+      = runs / wall time / cores within the rounding, violations > 0 exactly when min h < 0), ranges
+      of one campaign do not overlap, every commit is an ancestor of HEAD (git merge-base
+      --is-ancestor) and the Markdown view is the one this script renders.
+  evidence.py render [--file docs/evidence.json] [--md docs/EVIDENCE.md]
+      rewrites the Markdown view.
+
+Exit status: 0 ok; 1 a check failed or the input is invalid; 2 usage; 77 (check only) every other
+check passed but the directory is not a git checkout, so the ancestry was not checked (under
+CI=true that is a failure, exit 1).
+"""
+import argparse
+import datetime
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DEFAULT_FILE = os.path.join(ROOT, "docs", "evidence.json")
+DEFAULT_MD = os.path.join(ROOT, "docs", "EVIDENCE.md")
+SCHEMA = 1
+# runs/s per core is recorded rounded to 3 significant digits: a relative error of 0.5e-2 at most
+RATE_RTOL = 5e-3
+FIELDS = {
+    "id": str, "kind": str, "date": str, "commit": str, "command": str, "plant": str, "seed": int,
+    "config": dict, "first_run": int, "last_run": int, "runs": int, "not_in_si": int, "ranks": int,
+    "cores": int, "wall_time_s": (int, float), "runs_per_s_per_core": (int, float), "violations": int,
+    "min_robustness_m": (int, float), "min_robustness_index": (int, type(None)), "note": str,
+}
+
+
+class EvidenceError(Exception):
+    pass
+
+
+def campaign_key(r):
+    """Records of one campaign: same plant, seed and configuration (duration, population)."""
+    return (r["plant"], r["seed"], json.dumps(r["config"], sort_keys=True))
+
+
+def campaign_label(key):
+    plant, seed, config = key
+    cfg = json.loads(config)
+    pop = cfg.get("population")
+    return "{} plant, seed {}, {} s runs{}".format(
+        plant, seed, cfg.get("duration_s"), "" if pop is None else ", population " + json.dumps(pop, sort_keys=True))
+
+
+def per_core(runs, wall, cores):
+    return runs / wall / cores
+
+
+def load(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            doc = json.load(f)
+    except (OSError, json.JSONDecodeError) as e:
+        raise EvidenceError("{}: {}".format(path, e))
+    if not isinstance(doc, dict) or doc.get("schema") != SCHEMA or not isinstance(doc.get("records"), list):
+        raise EvidenceError("{}: expected an object with \"schema\": {} and a \"records\" list".format(path, SCHEMA))
+    return doc
+
+
+def check_record(r):
+    """Field types and the figures' consistency of one record; returns the problems found."""
+    name = r.get("id", "?") if isinstance(r, dict) else "?"
+    if not isinstance(r, dict):
+        return ["record {}: not an object".format(name)]
+    errs = []
+    for k, t in FIELDS.items():
+        if k not in r:
+            errs.append("record {}: missing field '{}'".format(name, k))
+        elif isinstance(r[k], bool) or not isinstance(r[k], t):
+            errs.append("record {}: field '{}' has the wrong type ({!r})".format(name, k, r[k]))
+    for k in r:
+        if k not in FIELDS:
+            errs.append("record {}: unknown field '{}'".format(name, k))
+    if errs:
+        return errs
+    if r["kind"] != "campaign":
+        errs.append("record {}: kind '{}' (only 'campaign')".format(name, r["kind"]))
+    if not re.fullmatch(r"[0-9a-f]{40}", r["commit"]):
+        errs.append("record {}: commit '{}' is not a full 40-digit hash".format(name, r["commit"]))
+    try:
+        datetime.date.fromisoformat(r["date"])
+    except ValueError:
+        errs.append("record {}: date '{}' is not YYYY-MM-DD".format(name, r["date"]))
+    if r["plant"] not in ("model", "truth"):
+        errs.append("record {}: plant '{}'".format(name, r["plant"]))
+    for k in ("seed", "first_run", "runs", "not_in_si", "violations"):
+        if r[k] < 0:
+            errs.append("record {}: {} = {} is negative".format(name, k, r[k]))
+    for k in ("ranks", "cores"):
+        if r[k] < 1:
+            errs.append("record {}: {} = {}".format(name, k, r[k]))
+    if r["last_run"] < r["first_run"]:
+        errs.append("record {}: run range {}-{} is empty".format(name, r["first_run"], r["last_run"]))
+    length = r["last_run"] - r["first_run"] + 1
+    if r["runs"] + r["not_in_si"] != length:
+        errs.append("record {}: runs {} + not_in_si {} != {}, the length of run range {}-{}".format(
+            name, r["runs"], r["not_in_si"], length, r["first_run"], r["last_run"]))
+    if r["violations"] > r["runs"]:
+        errs.append("record {}: {} violating runs of {}".format(name, r["violations"], r["runs"]))
+    if r["runs"] == 0:
+        errs.append("record {}: no run flown".format(name))
+    wall, rate, h = r["wall_time_s"], r["runs_per_s_per_core"], r["min_robustness_m"]
+    if not (math.isfinite(wall) and wall > 0):
+        errs.append("record {}: wall time {}".format(name, wall))
+    elif not math.isfinite(rate) or abs(rate - per_core(r["runs"], wall, r["cores"])) > RATE_RTOL * per_core(r["runs"], wall, r["cores"]):
+        errs.append("record {}: runs/s per core {} but runs / wall / cores = {} / {} / {} = {:.4g}".format(
+            name, rate, r["runs"], wall, r["cores"], per_core(r["runs"], wall, r["cores"])))
+    if not math.isfinite(h):
+        errs.append("record {}: min robustness {}".format(name, h))
+    elif (r["violations"] > 0) != (h < 0):
+        errs.append("record {}: {} violating runs but min robustness {} m".format(name, r["violations"], h))
+    idx = r["min_robustness_index"]
+    if idx is not None and not r["first_run"] <= idx <= r["last_run"]:
+        errs.append("record {}: min robustness index {} outside run range {}-{}".format(name, idx, r["first_run"], r["last_run"]))
+    if "duration_s" not in r["config"]:
+        errs.append("record {}: config without duration_s".format(name))
+    return errs
+
+
+def merge(records):
+    """Per campaign: exact sums over its shards and the covered ranges; raises on an overlap."""
+    groups = {}
+    for r in records:
+        groups.setdefault(campaign_key(r), []).append(r)
+    out = []
+    for key in sorted(groups):
+        rs = sorted(groups[key], key=lambda r: r["first_run"])
+        for a, b in zip(rs, rs[1:]):
+            if b["first_run"] <= a["last_run"]:
+                raise EvidenceError("records {} (runs {}-{}) and {} (runs {}-{}) overlap: {}".format(
+                    a["id"], a["first_run"], a["last_run"], b["id"], b["first_run"], b["last_run"], campaign_label(key)))
+        ranges = []
+        for r in rs:
+            if ranges and r["first_run"] == ranges[-1][1] + 1:
+                ranges[-1][1] = r["last_run"]
+            else:
+                ranges.append([r["first_run"], r["last_run"]])
+        worst = min(rs, key=lambda r: (r["min_robustness_m"], r["first_run"]))
+        out.append({
+            "campaign": campaign_label(key), "records": [r["id"] for r in rs], "ranges": ranges,
+            "runs": sum(r["runs"] for r in rs), "not_in_si": sum(r["not_in_si"] for r in rs),
+            "violations": sum(r["violations"] for r in rs), "min_robustness_m": worst["min_robustness_m"],
+            "min_robustness_record": worst["id"], "wall_time_s": sum(r["wall_time_s"] for r in rs),
+            "commits": sorted({r["commit"] for r in rs}),
+        })
+    return out
+
+
+def check_doc(doc):
+    errs = []
+    ids = set()
+    for r in doc["records"]:
+        e = check_record(r)
+        errs += e
+        if not e:
+            if r["id"] in ids:
+                errs.append("record {}: duplicate id".format(r["id"]))
+            ids.add(r["id"])
+    if errs:
+        raise EvidenceError("\n".join(errs))
+    merge(doc["records"])
+
+
+def git(repo, *args):
+    return subprocess.run(["git", "-C", repo] + list(args), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def check_ancestry(doc, repo):
+    """None if every commit is an ancestor of HEAD, 'not a git checkout' or raises EvidenceError."""
+    if git(repo, "rev-parse", "--verify", "HEAD").returncode != 0:
+        return "not a git checkout"
+    errs = []
+    for r in doc["records"]:
+        p = git(repo, "merge-base", "--is-ancestor", r["commit"], "HEAD")
+        if p.returncode != 0:
+            errs.append("record {}: commit {} is not an ancestor of HEAD{}".format(
+                r["id"], r["commit"], " ({})".format(p.stderr.strip()) if p.stderr.strip() else ""))
+    if errs:
+        raise EvidenceError("\n".join(errs))
+    return None
+
+
+def fmt_int(n):
+    return "{:,}".format(n)
+
+
+def render(doc):
+    lines = [
+        "# Evidence of the long runs",
+        "",
+        "Generated by `python3 tools/scripts/evidence.py render` from [evidence.json](evidence.json), the",
+        "machine-readable record (do not edit this view by hand). `evidence.py append CAMPAIGN.json",
+        "--command \"...\"` adds a campaign's `--json` output; the ctest `evidence_file` checks that every",
+        "commit is an ancestor of HEAD, that the figures are consistent, that the run ranges of one",
+        "campaign do not overlap and that this view is current.",
+        "",
+        "## Runs",
+        "",
+        "| id | date | commit | command | run indices | runs | not in S_I | wall s | ranks / cores | runs/s per core | violating runs | min h, m | note |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in doc["records"]:
+        lines.append("| {} | {} | `{}` | `{}` | {}-{} | {} | {} | {:g} | {} / {} | {:g} | {} | {:+.3f}{} | {} |".format(
+            r["id"], r["date"], r["commit"], r["command"], fmt_int(r["first_run"]), fmt_int(r["last_run"]),
+            fmt_int(r["runs"]), fmt_int(r["not_in_si"]), r["wall_time_s"], r["ranks"], r["cores"],
+            r["runs_per_s_per_core"], fmt_int(r["violations"]), r["min_robustness_m"],
+            "" if r["min_robustness_index"] is None else " (run {})".format(r["min_robustness_index"]),
+            r["note"].replace("|", "\\|")))
+    lines += ["", "## Merged by campaign (`evidence.py merge`)", ""]
+    for m in merge(doc["records"]):
+        lines.append("- {}: run indices {}; {} runs ({} not in S_I), {} violating, min h {:+.3f} m ({}); records {}; "
+                     "{} commit{}".format(
+                         m["campaign"], ", ".join("{}-{}".format(fmt_int(a), fmt_int(b)) for a, b in m["ranges"]),
+                         fmt_int(m["runs"]), fmt_int(m["not_in_si"]), fmt_int(m["violations"]), m["min_robustness_m"],
+                         m["min_robustness_record"], ", ".join(m["records"]), len(m["commits"]),
+                         "" if len(m["commits"]) == 1 else "s"))
+    return "\n".join(lines) + "\n"
+
+
+def write(path, text):
+    tmp = path + ".part"
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+def record_from_campaign(c, args, repo):
+    need = ("runs", "runs_requested", "first_run", "not_in_si", "violations", "min_robustness_m",
+            "min_robustness_index", "seed", "plant", "duration_s", "population", "ranks", "wall_time_s", "partial")
+    missing = [k for k in need if k not in c]
+    if missing:
+        raise EvidenceError("{}: not an imcbf campaign --json output (missing {})".format(args.campaign, ", ".join(missing)))
+    if c["partial"]:
+        raise EvidenceError("{}: an interrupted (partial) campaign is not evidence".format(args.campaign))
+    commit = args.commit
+    if commit is None:
+        p = git(repo, "rev-parse", "HEAD")
+        if p.returncode != 0:
+            raise EvidenceError("no --commit and {} is not a git checkout".format(repo))
+        commit = p.stdout.strip()
+    else:
+        p = git(repo, "rev-parse", "--verify", commit + "^{commit}")
+        if p.returncode != 0:
+            raise EvidenceError("--commit {}: not a commit of {}".format(commit, repo))
+        commit = p.stdout.strip()
+    cores = args.cores if args.cores is not None else c["ranks"]
+    last = c["first_run"] + c["runs_requested"] - 1
+    return {
+        "id": args.id or "{}-s{}-{}-{}".format(c["plant"], c["seed"], c["first_run"], last),
+        "kind": "campaign",
+        "date": args.date or datetime.datetime.now(datetime.timezone.utc).date().isoformat(),
+        "commit": commit,
+        "command": args.command,
+        "plant": c["plant"],
+        "seed": c["seed"],
+        "config": {"duration_s": c["duration_s"], "population": c["population"]},
+        "first_run": c["first_run"],
+        "last_run": last,
+        "runs": c["runs"],
+        "not_in_si": c["not_in_si"],
+        "ranks": c["ranks"],
+        "cores": cores,
+        "wall_time_s": round(c["wall_time_s"], 1),
+        "runs_per_s_per_core": float("{:.3g}".format(per_core(c["runs"], round(c["wall_time_s"], 1), cores))),
+        "violations": c["violations"],
+        "min_robustness_m": c["min_robustness_m"],
+        "min_robustness_index": c["min_robustness_index"],
+        "note": args.note,
+    }
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    app = sub.add_parser("append", help="add the record of a campaign's --json output")
+    app.add_argument("campaign", help="the JSON written by imcbf campaign --json")
+    app.add_argument("--command", required=True, help="the command line that ran it")
+    app.add_argument("--commit", help="the commit it ran at (default: HEAD of the repository)")
+    app.add_argument("--cores", type=int, help="cores used (default: the ranks)")
+    app.add_argument("--date", help="YYYY-MM-DD (default: today, UTC)")
+    app.add_argument("--id", help="record id (default: <plant>-s<seed>-<first>-<last>)")
+    app.add_argument("--note", default="", help="free text: machine, load, where the figures are discussed")
+    mrg = sub.add_parser("merge", help="exact sums per campaign, covered ranges")
+    chk = sub.add_parser("check", help="the checks of the ctest evidence_file")
+    rnd = sub.add_parser("render", help="rewrite the Markdown view")
+    for p in (app, mrg, chk, rnd):
+        p.add_argument("--file", default=DEFAULT_FILE, help="the evidence file (default docs/evidence.json)")
+        p.add_argument("--repo", help="the git checkout (default: the evidence file's directory)")
+    for p in (app, chk, rnd):
+        p.add_argument("--md", help="the Markdown view (append, render: docs/EVIDENCE.md with the default file; check: checked only if given)")
+    args = ap.parse_args(argv)
+    repo = args.repo or os.path.dirname(os.path.abspath(args.file))
+    md_out = getattr(args, "md", None)
+    if md_out is None and args.cmd in ("append", "render") and os.path.abspath(args.file) == DEFAULT_FILE:
+        md_out = DEFAULT_MD
+    try:
+        if args.cmd == "append":
+            doc = load(args.file)
+            try:
+                with open(args.campaign, encoding="utf-8") as f:
+                    c = json.load(f)
+            except (OSError, json.JSONDecodeError) as e:
+                raise EvidenceError("{}: {}".format(args.campaign, e))
+            if not isinstance(c, dict):
+                raise EvidenceError("{}: not a JSON object".format(args.campaign))
+            rec = record_from_campaign(c, args, repo)
+            if args.id is None:  # the default id made unique: another configuration over the same range
+                ids = {r.get("id") for r in doc["records"] if isinstance(r, dict)}
+                base, n = rec["id"], 2
+                while rec["id"] in ids:
+                    rec["id"], n = "{}-{}".format(base, n), n + 1
+            doc["records"].append(rec)
+            check_doc(doc)
+            write(args.file, json.dumps(doc, indent=2) + "\n")
+            if md_out is not None:
+                write(md_out, render(doc))
+            print("appended record {} to {}".format(doc["records"][-1]["id"], args.file))
+        elif args.cmd == "merge":
+            doc = load(args.file)
+            check_doc(doc)
+            print(json.dumps(merge(doc["records"]), indent=2))
+        elif args.cmd == "render":
+            if md_out is None:
+                raise EvidenceError("render: give --md for a file other than docs/evidence.json")
+            doc = load(args.file)
+            check_doc(doc)
+            write(md_out, render(doc))
+        else:
+            doc = load(args.file)
+            check_doc(doc)
+            if args.md is not None:
+                try:
+                    with open(args.md, encoding="utf-8") as f:
+                        md = f.read()
+                except OSError as e:
+                    raise EvidenceError(str(e))
+                if md != render(doc):
+                    raise EvidenceError("{} is not the view of {}: run python3 tools/scripts/evidence.py render".format(args.md, args.file))
+            why = check_ancestry(doc, repo)
+            n = len(doc["records"])
+            if why is not None:
+                if os.environ.get("CI") == "true":
+                    raise EvidenceError("{}: {}, so no commit's ancestry can be checked (CI=true: a failure)".format(repo, why))
+                print("evidence.py: {} records consistent; SKIPPED: ancestry not checked, {} is {}".format(n, repo, why))
+                return 77
+            print("evidence.py: {} records consistent, every commit an ancestor of HEAD".format(n))
+    except EvidenceError as e:
+        print("evidence.py: FAIL: {}".format(e), file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
