@@ -28,7 +28,7 @@ if(IMCBF_BUILD_SIM)
     target_link_libraries(imcbf_campaign PRIVATE MPI::MPI_C)
     message(STATUS "imcbf campaign: MPI found (${MPI_C_LIBRARIES}): mpirun -np N imcbf campaign shards the runs")
   else()
-    message(STATUS "imcbf campaign: MPI not found (Debian: libopenmpi-dev openmpi-bin): campaigns run on one rank, MPI tests off")
+    message(STATUS "imcbf campaign: MPI not found (Debian: libopenmpi-dev openmpi-bin): campaigns run on one rank, the 2-rank test skips (fails under CI=true)")
   endif()
 
   # Files, folders, child processes and strict JSON input of the imcbf program (no shell).
