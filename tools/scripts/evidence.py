@@ -193,11 +193,13 @@ def check_ancestry(doc, repo):
     if git(repo, "rev-parse", "--verify", "HEAD").returncode != 0:
         return "not a git checkout"
     errs = []
+    shallow = git(repo, "rev-parse", "--is-shallow-repository").stdout.strip() == "true"
     for r in doc["records"]:
         p = git(repo, "merge-base", "--is-ancestor", r["commit"], "HEAD")
         if p.returncode != 0:
-            errs.append("record {}: commit {} is not an ancestor of HEAD{}".format(
-                r["id"], r["commit"], " ({})".format(p.stderr.strip()) if p.stderr.strip() else ""))
+            errs.append("record {}: commit {} is not an ancestor of HEAD{}{}".format(
+                r["id"], r["commit"], " ({})".format(p.stderr.strip()) if p.stderr.strip() else "",
+                " (a shallow clone: git fetch --unshallow)" if shallow else ""))
     if errs:
         raise EvidenceError("\n".join(errs))
     return None
