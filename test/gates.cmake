@@ -13,6 +13,20 @@ add_test(NAME check_run_mismatch_fails COMMAND ${CMAKE_COMMAND} -DRC=1 "-DREGEX=
 imcbf_add_checked_test(check_run_exit_0_and_match_passes "gate-marker: ok" sh -c "echo gate-marker: ok")
 set_tests_properties(check_run_nonzero_exit_fails check_run_mismatch_fails check_run_exit_0_and_match_passes PROPERTIES LABELS "gates")
 
+# No registered test of this build uses PASS_REGULAR_EXPRESSION (ctest's listing, json-v1); the
+# self-test: a listing with one such test is refused and names it.
+find_program(IMCBF_PYTHON3 python3)
+if(IMCBF_PYTHON3)
+  add_test(NAME test_properties COMMAND ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_test_properties.py
+           ${CMAKE_CTEST_COMMAND} ${CMAKE_BINARY_DIR})
+  add_test(NAME test_properties_refuses_pass_regex COMMAND ${CMAKE_COMMAND} -DRC=1 "-DREGEX=PASS_REGULAR_EXPRESSION.*: regex_only"
+           -P ${IMCBF_CHECK_RUN} -- ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_test_properties.py
+           --json ${CMAKE_CURRENT_LIST_DIR}/gates/pass_regex_listing.json)
+  set_tests_properties(test_properties test_properties_refuses_pass_regex PROPERTIES LABELS "gates")
+else()
+  imcbf_add_missing_tool_test(test_properties "gates" "python3 not found (Debian: python3)")
+endif()
+
 # A tool that CMake did not find (imcbf_add_missing_tool_test): skipped with its message outside
 # CI, a failure under CI=true.
 set(IMCBF_MISSING_TOOL -DTEST=gate_probe "-DMISSING=frobnicator not found" -P ${PROJECT_SOURCE_DIR}/cmake/missing_tool.cmake)
@@ -44,7 +58,6 @@ endforeach()
 # docs/evidence.json (tools/scripts/evidence.py): every record's commit is an ancestor of HEAD, its
 # figures parse and agree, ranges of one campaign do not overlap, docs/EVIDENCE.md is its current
 # view. Outside a git checkout the ancestry cannot be checked: skipped (77), a failure under CI=true.
-find_program(IMCBF_PYTHON3 python3)
 if(IMCBF_PYTHON3)
   add_test(NAME evidence_file COMMAND ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/scripts/evidence.py check
            --md ${PROJECT_SOURCE_DIR}/docs/EVIDENCE.md)

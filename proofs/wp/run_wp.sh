@@ -20,8 +20,9 @@
 #             unchanged, assigns, loop invariants and variant, valid accesses)
 # imcbf_min, imcbf_max and imcbf_clamp are inlined (-inline-calls): they carry no contract.
 # Every goal's status (Valid or NotProved: Z3's Unknown/Failed/Timeout vary from run to run) goes to build/proofs/wp/results.txt; proofs/wp/results.txt is the committed
-# copy. The run fails if any gated goal is not Valid, or if any goal that the committed copy
-# lists as Valid is not Valid now. --update rewrites the committed copy.
+# copy. The run fails if any gated goal is not Valid, if a gated run's own "Proved goals: P / T"
+# has P < T, if a gated function has no run-time-error goal (-wp-rte dropped), or if any goal that
+# the committed copy lists as Valid is not Valid now. --update rewrites the committed copy.
 # --broken: the gate-closes check. WP on imcbf_crc8_dvb_s2 built with -DIMCBF_PROOF_BROKEN_WP
 # (the byte loop runs to i <= len: one read past the buffer); succeeds only if WP ran and reports
 # exactly the goal that this bug breaks, typed_imcbf_crc8_dvb_s2_assert_rte_mem_access, NotProved.
@@ -120,13 +121,17 @@ for f in "${real_fns[@]}"; do
     if [ "$(grep -c "^typed_real_${f}_" "$out/results.txt" || true)" -eq 0 ]; then echo "FAIL: no real-model goal for $f"; status=1; fi
     if grep "^typed_real_${f}_" "$out/results.txt" | grep -v " Valid$"; then echo "FAIL: gated real-model goals of $f not proved"; status=1; fi
 done
+# every gated function runs with -wp-rte: its run-time-error goals are there
+for g in "${fns[@]/#/typed_}" "${real_fns[@]/#/typed_real_}"; do
+    if ! grep -q "^${g}_.*_rte_" "$out/results.txt"; then echo "FAIL: no run-time-error goal for $g (-wp-rte missing)"; status=1; fi
+done
 # every goal WP scheduled in a gated run is proved: the log's own "Proved goals: P / T" has P = T
 # (a goal the line parsing above missed still counts here)
 for g in gated regulation_real step_real; do
     pt=$(sed -n 's/^\[wp\] Proved goals: *\([0-9]*\) \/ \([0-9]*\)$/\1 \2/p' "$out/$g.log" | tail -n 1)
     read -r p t <<<"$pt"
     echo "  $g.log: proved $p / $t"
-    if [ "$p" != "$t" ]; then echo "FAIL: $g.log proves $p of $t goals"; status=1; fi
+    if [ -z "$t" ] || [ "$p" != "$t" ]; then echo "FAIL: $g.log proves ${p:-?} of ${t:-?} goals"; status=1; fi
 done
 while read -r goal st; do
     [ "$st" = Valid ] || continue
