@@ -82,14 +82,16 @@ if [ "$mode" = --broken ]; then
     esac
 fi
 start=$(date +%s)
-run_fc "$out/gated.log" "${common[@]}" lib/imcbf_crsf.c lib/imcbf_vn.c lib/imcbf_error.c -wp-prover z3 -wp-rte -wp-fct "$gated" -wp-timeout 30
+# the gated runs name a second prover, tried on a goal only when the first does not prove it: Z3
+# alone takes ~11 s on imcbf_error_message's ensures and fails it on a loaded machine, CVC4 0.2 s
+run_fc "$out/gated.log" "${common[@]}" lib/imcbf_crsf.c lib/imcbf_vn.c lib/imcbf_error.c -wp-prover z3,cvc4 -wp-rte -wp-fct "$gated" -wp-timeout 30
 inl=(-inline-calls imcbf_min,imcbf_max,imcbf_clamp)
 run_fc "$out/regulation_float.log" "${common[@]}" lib/imcbf_regulation.c "${inl[@]}" -wp-prover z3 -wp-fct imcbf_regulation -wp-timeout 2
-run_fc "$out/regulation_real.log" "${common[@]}" lib/imcbf_regulation.c "${inl[@]}" -wp-prover z3 -wp-rte -wp-fct imcbf_regulation -wp-model typed+real -wp-timeout 5
+run_fc "$out/regulation_real.log" "${common[@]}" lib/imcbf_regulation.c "${inl[@]}" -wp-prover z3,cvc4 -wp-rte -wp-fct imcbf_regulation -wp-model typed+real -wp-timeout 5
 # the step functions' annotations are compiled in with -DIMCBF_PROOF_WP only: real-model
 # properties (between does not hold under rounding) that Eva, which sees the C semantics, must not assume
 run_fc "$out/step_real.log" "${common[@]/-Iinclude/-DIMCBF_PROOF_WP -Iinclude}" lib/imcbf_engine.c lib/imcbf_robust.c lib/imcbf_filter.c \
-    "${inl[@]}" -wp-prover cvc4 -wp-rte -warn-special-float none -wp-fct "$step_fns" -wp-model typed+real -wp-timeout 10
+    "${inl[@]}" -wp-prover cvc4,z3 -wp-rte -warn-special-float none -wp-fct "$step_fns" -wp-model typed+real -wp-timeout 10
 secs=$(( $(date +%s) - start ))
 # "goal status" per line, prover timings stripped, sorted: a change of status shows in a diff
 cat "$out/gated.log" "$out/regulation_float.log" "$out/regulation_real.log" "$out/step_real.log" |
