@@ -10,6 +10,7 @@ case "${1:-build}" in
         need+=(libopenmpi-dev openmpi-bin)  # optional for builds: MPI scale-out of imcbf campaign and its ctest tests
         need+=(libflint-arb-dev)  # proofs/enclosure/ (Arb ball arithmetic)
         need+=(frama-c-base why3 z3 cvc4 gcovr)  # proofs/ (Frama-C Eva, WP: Z3 and CVC4), tools/scripts/coverage.sh
+        need+=(python3 git)  # tools/scripts/evidence.py (ctest evidence_file: commits are ancestors of HEAD), test/gates/
         need+=(clang-tidy) ;;  # tools/scripts/run-clang-tidy.sh (Debian 12: clang-tidy 14)
   main) need+=(python3-matplotlib) ;;
   mcdc) need+=(clang-19 llvm-19 libclang-rt-19-dev) ;;  # tools/scripts/mcdc.sh (MC/DC, -fcoverage-mcdc)
