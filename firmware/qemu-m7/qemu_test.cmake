@@ -39,8 +39,11 @@ if(IMCBF_PYTHON3 AND NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_CO
     -DCHECK=${PROJECT_SOURCE_DIR}/tools/bench/check_fixed_time.py -DOUT=${CMAKE_CURRENT_BINARY_DIR}
     -P ${CMAKE_CURRENT_LIST_DIR}/run_fixed_time.cmake)
   set_tests_properties(qemu_fixed_time PROPERTIES LABELS "qemu" TIMEOUT 300 SKIP_REGULAR_EXPRESSION "${IMCBF_QEMU_SKIP}")
+elseif(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
+  include(${PROJECT_SOURCE_DIR}/cmake/skip_or_fail.cmake)
+  imcbf_add_missing_tool_test(qemu_fixed_time "qemu" "python3 not found (Debian: python3)")
 endif()
-if(TEST qemu_fixed_time)
+if(TEST qemu_fixed_time AND IMCBF_PYTHON3)
   # The gate can close: the same counts fail a 0.01% bound (the counts do vary by ~2%).
   add_test(NAME qemu_fixed_time_gate_closes
            COMMAND ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/bench/check_fixed_time.py
