@@ -52,8 +52,13 @@ class EvidenceError(Exception):
     pass
 
 
+# The filter under test, as records name it: a change of the library's behaviour (its default
+# backup, its tube) starts another campaign, whose run ranges start again from 0.
+FILTER_NOW = "default, backup with the slide"
+
+
 def campaign_key(r):
-    """Records of one campaign: same plant, seed and configuration (duration, population)."""
+    """Records of one campaign: same plant, seed and configuration (duration, population, filter)."""
     return (r["plant"], r["seed"], json.dumps(r["config"], sort_keys=True))
 
 
@@ -61,8 +66,9 @@ def campaign_label(key):
     plant, seed, config = key
     cfg = json.loads(config)
     pop = cfg.get("population")
-    return "{} plant, seed {}, {} s runs{}".format(
-        plant, seed, cfg.get("duration_s"), "" if pop is None else ", population " + json.dumps(pop, sort_keys=True))
+    return "{} plant, seed {}, {} s runs{}{}".format(
+        plant, seed, cfg.get("duration_s"), "" if pop is None else ", population " + json.dumps(pop, sort_keys=True),
+        "" if cfg.get("filter") is None else ", filter: " + cfg["filter"])
 
 
 def per_core(runs, wall, cores):
@@ -287,7 +293,7 @@ def record_from_campaign(c, args, repo):
         "command": args.command,
         "plant": c["plant"],
         "seed": c["seed"],
-        "config": {"duration_s": c["duration_s"], "population": c["population"]},
+        "config": {"duration_s": c["duration_s"], "population": c["population"], "filter": args.filter},
         "first_run": c["first_run"],
         "last_run": last,
         "runs": c["runs"],
@@ -314,6 +320,9 @@ def main(argv):
     app.add_argument("--date", help="YYYY-MM-DD (default: today, UTC)")
     app.add_argument("--id", help="record id (default: <plant>-s<seed>-<first>-<last>)")
     app.add_argument("--note", default="", help="free text: machine, load, where the figures are discussed")
+    app.add_argument("--filter", default=FILTER_NOW,
+                     help="the filter under test, part of the campaign's identity: runs of one range with a changed "
+                          "filter are another campaign (default: '%(default)s')")
     mrg = sub.add_parser("merge", help="exact sums per campaign, covered ranges")
     chk = sub.add_parser("check", help="the checks of the ctest evidence_file")
     rnd = sub.add_parser("render", help="rewrite the Markdown view")
