@@ -113,6 +113,16 @@ class Append(Scratch):
         self.assertEqual(self.append(campaign(0, 100, duration=1.0))[0], 0)
         self.assertEqual(len(evidence.merge(self.records())), 2)
 
+    def test_other_filter_is_another_campaign(self):
+        self.append(campaign(0, 100))
+        rc, msg = self.append(campaign(0, 100))
+        self.assertEqual(rc, 1)  # the same filter over the same range: an overlap
+        self.assertIn("overlap", msg)
+        self.assertEqual(self.append(campaign(0, 100), "--filter", "another backup")[0], 0)
+        ms = evidence.merge(self.records())
+        self.assertEqual(len(ms), 2)
+        self.assertTrue(any("filter: another backup" in m["campaign"] for m in ms))
+
     def test_partial_refused(self):
         c = campaign(0, 10)
         c["partial"] = True
