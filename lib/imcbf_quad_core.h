@@ -312,6 +312,9 @@ typedef struct {
     imcbf_real_t coast_s;
 } quad_slide_t;
 
+/** Most faces the slide ranks (the fence's capacities). */
+#define IMCBF_SLIDE_MAX_FACES (IMCBF_MAX_HALFSPACES + IMCBF_MAX_CYLINDERS)
+
 /** Number of faces the slide ranks: the four side faces of the paper box, or every constraint. */
 static inline uint32_t slide_face_count(const imcbf_fence_t *f)
 {
@@ -337,10 +340,12 @@ static inline void slide_face(const imcbf_fence_t *f, uint32_t j, const imcbf_re
         o[0] = f->halfspaces[j].normal[0];
         o[1] = f->halfspaces[j].normal[1];
     } else {
-        const uint32_t k = j - f->n_halfspaces;
-        imcbf_real_t nx = IMCBF_REAL(1.0);
-        imcbf_real_t ny = IMCBF_REAL(0.0);
-        *d = (k < IMCBF_MAX_CYLINDERS) ? fence_cylinder_h(&f->cylinders[k], p, &nx, &ny) : IMCBF_REAL(1.0e30);
+        /* j - n_halfspaces < n_cylinders <= IMCBF_MAX_CYLINDERS (validated); the modulo keeps the
+         * index inside the array for an analysis that does not know it */
+        const uint32_t k = (j - f->n_halfspaces) % IMCBF_MAX_CYLINDERS;
+        imcbf_real_t nx;
+        imcbf_real_t ny;
+        *d = fence_cylinder_h(&f->cylinders[k], p, &nx, &ny);
         o[0] = -nx;
         o[1] = -ny;
     }
@@ -367,7 +372,7 @@ static inline void quad_slide_start(const imcbf_fence_t *f, const imcbf_backup_c
     imcbf_real_t ramp;
     imcbf_real_t coast;
     uint32_t j;
-    for (j = 0U; (j < n) && (j < (IMCBF_MAX_HALFSPACES + IMCBF_MAX_CYLINDERS)); j++) {
+    for (j = 0U; (j < n) && (j < IMCBF_SLIDE_MAX_FACES); j++) {
         slide_face(f, j, p, &d, o);
         {
             const imcbf_real_t c = imcbf_max((o[0] * v[0]) + (o[1] * v[1]), IMCBF_REAL(0.0));
@@ -376,7 +381,7 @@ static inline void quad_slide_start(const imcbf_fence_t *f, const imcbf_backup_c
     }
     vs[0] = v[0];
     vs[1] = v[1];
-    for (j = 0U; (j < n) && (j < (IMCBF_MAX_HALFSPACES + IMCBF_MAX_CYLINDERS)); j++) {
+    for (j = 0U; (j < n) && (j < IMCBF_SLIDE_MAX_FACES); j++) {
         slide_face(f, j, p, &d, o);
         {
             const imcbf_real_t c = imcbf_max((o[0] * v[0]) + (o[1] * v[1]), IMCBF_REAL(0.0));
@@ -403,7 +408,7 @@ static inline void quad_slide_start(const imcbf_fence_t *f, const imcbf_backup_c
     }
     ramp = top / a;
     coast = b->slide_time - ramp;
-    for (j = 0U; (j < n) && (j < (IMCBF_MAX_HALFSPACES + IMCBF_MAX_CYLINDERS)); j++) {
+    for (j = 0U; (j < n) && (j < IMCBF_SLIDE_MAX_FACES); j++) {
         slide_face(f, j, p, &d, o);
         {
             const imcbf_real_t c = (o[0] * vs[0]) + (o[1] * vs[1]);

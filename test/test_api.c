@@ -421,6 +421,38 @@ static void test_backup_slide(void **state)
     assert_true(fabs((double)imcbf_quad_thrust_accel(&cfg.model, u.throttle) - 9.81) < 1e-3);
     assert_int_equal(imcbf_backup_control_slide(&cfg.model, &cfg.fence, &cfg.backup, &x, NULL, &u),
                      IMCBF_ERR_NULL_POINTER);
+    /* every NULL argument on its own */
+    sl.velocity_mps[1] = (imcbf_real_t)0.0;
+    assert_int_equal(imcbf_backup_slide_start(&cfg.fence, NULL, &x, &sl), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_backup_slide_start(&cfg.fence, &cfg.backup, NULL, &sl), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_backup_slide_advance(&cfg.backup, (imcbf_real_t)0.1, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_backup_control_slide(NULL, &cfg.fence, &cfg.backup, &x, &sl, &u), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_backup_control_slide(&cfg.model, NULL, &cfg.backup, &x, &sl, &u), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_backup_control_slide(&cfg.model, &cfg.fence, NULL, &x, &sl, &u), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_backup_control_slide(&cfg.model, &cfg.fence, &cfg.backup, NULL, &sl, &u),
+                     IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_backup_control_slide(&cfg.model, &cfg.fence, &cfg.backup, &x, &sl, NULL),
+                     IMCBF_ERR_NULL_POINTER);
+    /* an invalid model: the idle input */
+    {
+        imcbf_quad_model_t bad = cfg.model;
+        bad.rate_lag = (imcbf_real_t)-1.0;
+        assert_int_equal(imcbf_backup_control_slide(&bad, &cfg.fence, &cfg.backup, &x, &sl, &u), IMCBF_ERR_INVALID_MODEL);
+        assert_true(u.throttle == (imcbf_real_t)0.0 && u.rate[0] == (imcbf_real_t)0.0);
+    }
+    /* a slide that starts over keep-out cylinders (the distance form's other faces) */
+    {
+        imcbf_fence_t fc = cfg.fence;
+        imcbf_quad_state_t xc;
+        fc.n_cylinders = 1U;
+        fc.cylinders[0].center[0] = (imcbf_real_t)10.0;
+        fc.cylinders[0].center[1] = (imcbf_real_t)0.0;
+        fc.cylinders[0].radius = (imcbf_real_t)2.0;
+        cl_level_state(&xc, 7.5, 0, 60); /* 0.5 m from the pole, passing it along y at 14 m/s */
+        xc.v[1] = (imcbf_real_t)14.0;
+        assert_int_equal(imcbf_backup_slide_start(&fc, &cfg.backup, &xc, &sl), IMCBF_OK);
+        assert_true(fabs((double)sl.velocity_mps[1] - 14.0) < 1e-6 && fabs((double)sl.velocity_mps[0]) < 1e-6);
+    }
 }
 
 static void test_backup_set(void **state)
