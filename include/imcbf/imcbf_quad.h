@@ -109,7 +109,8 @@ imcbf_error_t imcbf_quad_validate_state(const imcbf_quad_model_t *model, const i
 
 /**
  * @brief State after holding u for a duration on the library's model (RK4, equal sub-steps of at
- *        most IMCBF_QUAD_HOLD_MAX_SUBSTEP_S; quaternion renormalised). Used by the latency
+ *        most IMCBF_QUAD_HOLD_MAX_SUBSTEP_S, or up to 0.01 % longer when the duration is a hair
+ *        above a whole number of them; quaternion renormalised). Used by the latency
  *        compensation (imcbf_latency.h) and the monitor (imcbf_monitor.h).
  * @param[in] model validated model.
  * @param[in] x start state (finite).
