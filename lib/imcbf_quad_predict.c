@@ -15,20 +15,31 @@
 
 /* ---------------------------------------------------------------- integrator constants */
 
+/** The inner Lobatto nodes of the lag-exact step, tau_1 = (5 - sqrt 5) / 10 and tau_2 = 1 - tau_1, in units of dt. */
+#define LOBATTO_TAU1 IMCBF_REAL(0.27639320225002103)
+#define LOBATTO_TAU2 IMCBF_REAL(0.72360679774997897)
+
+/** Rotation coefficients of the span [t, t + h] of a rate lag C (imcbf_step_coeffs_t's lag_span and magnus_span). */
+static void span_coeffs(imcbf_real_t rate_lag, imcbf_real_t t, imcbf_real_t h, imcbf_real_t *lag, imcbf_real_t *magnus)
+{
+    const imcbf_real_t start = IMCBF_EXP(-rate_lag * t);
+    const imcbf_real_t e = IMCBF_EXP(-rate_lag * h);
+    *lag = start * ((IMCBF_REAL(1.0) - e) / rate_lag);
+    *magnus = start * IMCBF_REAL(0.5) *
+              ((((IMCBF_REAL(2.0) - ((IMCBF_REAL(2.0) + (rate_lag * h)) * e)) / (rate_lag * rate_lag)) - (h / rate_lag)));
+}
+
 void imcbf_quad_step_coeffs(imcbf_step_coeffs_t *c, imcbf_real_t dt, imcbf_real_t rate_lag, imcbf_real_t accel_bound,
                             imcbf_real_t tube_rate, imcbf_real_t tilt_rate)
 {
     c->dt = dt;
     c->decay = IMCBF_EXP(-rate_lag * dt);
-    c->decay_half = IMCBF_EXP(-rate_lag * dt * IMCBF_REAL(0.5));
-    c->lag_integral = (IMCBF_REAL(1.0) - c->decay) / rate_lag;
-    c->lag_integral_half = (IMCBF_REAL(1.0) - c->decay_half) / rate_lag;
+    c->span_short = LOBATTO_TAU1 * dt;
+    c->span_mid = (LOBATTO_TAU2 - LOBATTO_TAU1) * dt;
+    span_coeffs(rate_lag, IMCBF_REAL(0.0), c->span_short, &c->lag_span[0], &c->magnus_span[0]);
+    span_coeffs(rate_lag, c->span_short, c->span_mid, &c->lag_span[1], &c->magnus_span[1]);
+    span_coeffs(rate_lag, LOBATTO_TAU2 * dt, c->span_short, &c->lag_span[2], &c->magnus_span[2]);
     c->dip = accel_bound * dt * dt * IMCBF_REAL(0.125);
-    c->magnus = (((IMCBF_REAL(2.0) - ((IMCBF_REAL(2.0) + (rate_lag * dt)) * c->decay)) / (rate_lag * rate_lag)) -
-                 (dt / rate_lag));
-    c->magnus_half = (((IMCBF_REAL(2.0) - ((IMCBF_REAL(2.0) + (rate_lag * dt * IMCBF_REAL(0.5))) * c->decay_half)) /
-                       (rate_lag * rate_lag)) -
-                      ((dt * IMCBF_REAL(0.5)) / rate_lag));
     {
         imcbf_tube_coeffs_t t;
         imcbf_tube_coeffs(tube_rate, dt, &t);
@@ -132,49 +143,61 @@ static inline uint32_t quad_rebound(const imcbf_quad_model_t *m, imcbf_quad_stat
 }
 
 /**
- * Lag-exact step with the input held: w(t) = w_d + (w0 - w_d) e^{-Ct} exactly; the attitude
- * is rotated by the second-order Magnus expansion of that rate history, in closed form:
- * theta = int w + 1/2 (w_d x (w0 - w_d)) [(2 - (2 + C dt) e^{-C dt}) / C^2 - dt / C]
- * (the commutator term; it cuts the rotation error of a 5 ms step from 5e-5 to 5e-8 for rates
- * of 10 rad/s, checked against a fine RK4 of q' = 1/2 q (x) w(t)); thrust
- * direction sampled at 0, dt/2 and dt, velocity by Simpson's rule and position by the
- * matching rule for the double integral, dp = dt v0 + dt^2 (a_0 + 2 a_half) / 6.
+ * Lag-exact step with the input held. The rate is exact, w(t) = w_d + (w0 - w_d) e^{-Ct}. The
+ * thrust direction enters by 4-point Gauss-Lobatto quadrature (nodes 0, tau_1, tau_2, 1 of dt;
+ * weights 1/12, 5/12, 5/12, 1/12; exact for polynomials of degree 5): velocity
+ * dv = dt (a_T sum_k w_k b3(tau_k) - g), position by the same nodes for the double integral,
+ * dp = dt v0 + dt^2 (a_T sum_k w_k (1 - tau_k) b3(tau_k) - g / 2). The attitude reaches the
+ * nodes by three chained rotations, one per span between nodes, each the second-order Magnus
+ * expansion of that span's rate history in closed form,
+ * theta_k = w_d h_k + (w0 - w_d) lag_span[k] + (w_d x w0) magnus_span[k]
+ * (the commutator term of a span starting at t_k carries e^{-C t_k}, because w_d x w(t_k) =
+ * e^{-C t_k} w_d x w0). Against CVODE on the standard state set (`imcbf accuracy`) the largest
+ * h_I error is 0.64 mm at 30 ms steps and 6.2 mm at 50 ms (docs/user-guide.md section 7.2).
  */
 static inline void step_lag_exact(const imcbf_quad_model_t *m, const imcbf_step_coeffs_t *c,
                                   const imcbf_quad_state_t *x, const imcbf_quad_input_t *u, imcbf_quad_state_t *xn)
 {
-    imcbf_real_t th_half[3];
-    imcbf_real_t th_full[3];
-    imcbf_real_t q_half[4];
+    imcbf_real_t dw[3];
+    imcbf_real_t th[3];
+    imcbf_real_t q1[4];
+    imcbf_real_t q2[4];
     imcbf_real_t b0[3];
-    imcbf_real_t bh[3];
     imcbf_real_t b1[3];
+    imcbf_real_t b2[3];
+    imcbf_real_t b3[3];
     const imcbf_real_t dt = c->dt;
-    const imcbf_real_t at = quad_thrust(m, u->throttle);
-    const imcbf_real_t at6 = at / IMCBF_REAL(6.0);
-    uint32_t i;
+    const imcbf_real_t at12 = quad_thrust(m, u->throttle) / IMCBF_REAL(12.0);
     /* w_d x (w0 - w_d) = w_d x w0 */
-    const imcbf_real_t cx = (u->rate[1] * x->w[2]) - (u->rate[2] * x->w[1]);
-    const imcbf_real_t cy = (u->rate[2] * x->w[0]) - (u->rate[0] * x->w[2]);
-    const imcbf_real_t cz = (u->rate[0] * x->w[1]) - (u->rate[1] * x->w[0]);
-    const imcbf_real_t cross[3] = {cx, cy, cz};
+    const imcbf_real_t cross[3] = {(u->rate[1] * x->w[2]) - (u->rate[2] * x->w[1]),
+                                   (u->rate[2] * x->w[0]) - (u->rate[0] * x->w[2]),
+                                   (u->rate[0] * x->w[1]) - (u->rate[1] * x->w[0])};
+    uint32_t i;
     for (i = 0U; i < 3U; i++) {
-        const imcbf_real_t dw = x->w[i] - u->rate[i];
-        th_half[i] = (u->rate[i] * dt * IMCBF_REAL(0.5)) + (dw * c->lag_integral_half) +
-                     (IMCBF_REAL(0.5) * c->magnus_half * cross[i]);
-        th_full[i] = (u->rate[i] * dt) + (dw * c->lag_integral) + (IMCBF_REAL(0.5) * c->magnus * cross[i]);
-        xn->w[i] = u->rate[i] + (dw * c->decay);
+        dw[i] = x->w[i] - u->rate[i];
+        xn->w[i] = u->rate[i] + (dw[i] * c->decay);
+        th[i] = (u->rate[i] * c->span_short) + (dw[i] * c->lag_span[0]) + (cross[i] * c->magnus_span[0]);
     }
-    quad_rotate(x->q, th_half, q_half);
-    quad_rotate(x->q, th_full, xn->q);
+    quad_rotate(x->q, th, q1);
+    for (i = 0U; i < 3U; i++) {
+        th[i] = (u->rate[i] * c->span_mid) + (dw[i] * c->lag_span[1]) + (cross[i] * c->magnus_span[1]);
+    }
+    quad_rotate(q1, th, q2);
+    for (i = 0U; i < 3U; i++) {
+        th[i] = (u->rate[i] * c->span_short) + (dw[i] * c->lag_span[2]) + (cross[i] * c->magnus_span[2]);
+    }
+    quad_rotate(q2, th, xn->q);
     quad_body_z(x->q, b0);
-    quad_body_z(q_half, bh);
-    quad_body_z(xn->q, b1);
+    quad_body_z(q1, b1);
+    quad_body_z(q2, b2);
+    quad_body_z(xn->q, b3);
     for (i = 0U; i < 3U; i++) {
         const imcbf_real_t g = (i == 2U) ? m->gravity : IMCBF_REAL(0.0);
-        xn->v[i] = x->v[i] + (dt * ((at6 * (b0[i] + (IMCBF_REAL(4.0) * bh[i]) + b1[i])) - g));
-        xn->p[i] = x->p[i] + (dt * x->v[i]) +
-                   (dt * dt * ((at6 * (b0[i] + (IMCBF_REAL(2.0) * bh[i]))) - (IMCBF_REAL(0.5) * g)));
+        const imcbf_real_t inner = IMCBF_REAL(5.0) * (b1[i] + b2[i]);
+        /* 5 (1 - tau_1) = 5 tau_2 and 5 (1 - tau_2) = 5 tau_1 */
+        const imcbf_real_t inner_p = IMCBF_REAL(5.0) * ((LOBATTO_TAU2 * b1[i]) + (LOBATTO_TAU1 * b2[i]));
+        xn->v[i] = x->v[i] + (dt * ((at12 * (b0[i] + inner + b3[i])) - g));
+        xn->p[i] = x->p[i] + (dt * x->v[i]) + (dt * dt * ((at12 * (b0[i] + inner_p)) - (IMCBF_REAL(0.5) * g)));
     }
 }
 

@@ -42,11 +42,10 @@ typedef struct {
 typedef struct {
     imcbf_real_t dt;         /**< Step length, s. */
     imcbf_real_t decay;      /**< exp(-C dt), 1. */
-    imcbf_real_t decay_half; /**< exp(-C dt / 2), 1. */
-    imcbf_real_t lag_integral;      /**< (1 - exp(-C dt)) / C, s. */
-    imcbf_real_t lag_integral_half; /**< (1 - exp(-C dt / 2)) / C, s. */
-    imcbf_real_t magnus;     /**< Second-order Magnus coefficient over dt, (2 - (2 + C dt) e^{-C dt}) / C^2 - dt / C, s^2. */
-    imcbf_real_t magnus_half; /**< The same over dt / 2, s^2. */
+    imcbf_real_t span_short; /**< Length of the first and last rotation span, tau_1 dt (tau_1 = (5 - sqrt 5) / 10), s. */
+    imcbf_real_t span_mid;   /**< Length of the middle rotation span, (tau_2 - tau_1) dt = dt / sqrt 5, s. */
+    imcbf_real_t lag_span[3];    /**< Per span k: e^{-C t_k} (1 - e^{-C h_k}) / C, t_k its start, h_k its length, s. */
+    imcbf_real_t magnus_span[3]; /**< Per span k: e^{-C t_k} [(2 - (2 + C h_k) e^{-C h_k}) / C^2 - h_k / C] / 2, s^2. */
     imcbf_real_t dip;        /**< Between-samples margin accel_bound dt^2 / 8, m (distance form). */
     imcbf_real_t tube_rho;   /**< Robust tube over dt: e^{-k dt} (k the tube's feedback rate), 1. */
     imcbf_real_t tube_g1;    /**< Robust tube over dt: (1 - e^{-k dt}) / k (dt when k = 0), s. */

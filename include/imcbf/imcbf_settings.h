@@ -29,7 +29,8 @@ typedef enum {
     IMCBF_INTEGRATOR_EULER = 0,     /**< Explicit Euler (the paper's: 100 x 30 ms). */
     IMCBF_INTEGRATOR_RK4 = 1,       /**< Classic Runge-Kutta 4. */
     IMCBF_INTEGRATOR_LAG_EXACT = 2  /**< Quadrotor only: rate lag solved exactly, rotation by the
-                                         integrated rate, Simpson quadrature of the thrust. */
+                                         integrated rate over three spans, 4-point Gauss-Lobatto
+                                         quadrature of the thrust. */
 } imcbf_integrator_t;
 
 /** @brief How the pilot input is blended with the backup. */
