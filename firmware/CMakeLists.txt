@@ -1,7 +1,8 @@
 # Firmware: the portable application core (app/), the stream replay shared by the host and the
 # QEMU image (replay/), and the target images (qemu-m7/, teensy41/, cross builds only, selected
-# with IMCBF_FIRMWARE). See firmware/README.md.
-set(IMCBF_FIRMWARE "" CACHE STRING "Firmware image to cross-build: qemu-m7, teensy41 or empty")
+# with IMCBF_FIRMWARE; qemu-m4f builds the images of qemu-m7/ for the Cortex-M4F board). See
+# firmware/README.md.
+set(IMCBF_FIRMWARE "" CACHE STRING "Firmware image to cross-build: qemu-m7, qemu-m4f, teensy41 or empty")
 
 add_library(imcbf_app STATIC app/imcbf_app.c)
 target_include_directories(imcbf_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app PRIVATE ${PROJECT_SOURCE_DIR}/lib)
@@ -51,7 +52,7 @@ else()
   find_program(IMCBF_SIZE arm-none-eabi-size REQUIRED)
   find_program(IMCBF_OBJCOPY arm-none-eabi-objcopy REQUIRED)
 endif()
-if(CMAKE_CROSSCOMPILING AND IMCBF_FIRMWARE STREQUAL "qemu-m7")
+if(CMAKE_CROSSCOMPILING AND IMCBF_FIRMWARE MATCHES "^qemu-(m7|m4f)$")
   add_subdirectory(qemu-m7)
 elseif(CMAKE_CROSSCOMPILING AND IMCBF_FIRMWARE STREQUAL "teensy41")
   add_subdirectory(teensy41)

@@ -10,7 +10,7 @@ foreach(case IN LISTS expected)
   string(REPLACE "=" ";" kv "${case}")
   list(GET kv 0 access)
   list(GET kv 1 want)
-  execute_process(COMMAND ${QEMU} -M mps2-an500 -nographic -monitor none -serial none -kernel ${ELF}
+  execute_process(COMMAND ${QEMU} -M ${MACHINE} -nographic -monitor none -serial none -kernel ${ELF}
                           -semihosting-config enable=on,target=native,arg=null_trap,arg=${access}
                   RESULT_VARIABLE rc TIMEOUT 60)
   message("qemu_null_trap: ${access}: exit ${rc} (expected ${want})")

@@ -3,8 +3,10 @@
 
 Inputs (all written by tools/bench/run-bench.sh): the host benchmark JSON of the double and the
 float build, the QEMU benchmark outputs (`S`/`K`/`N` lines of firmware/qemu-m7/bench_main.c) and link
-maps of both precisions, the `imcbf accuracy --json` tables of both precisions, and optionally a
-QEMU exec trace of the default configuration for the per-function breakdown.
+maps of both precisions on the Cortex-M7 and of the float image on the Cortex-M4F, the
+`imcbf accuracy --json` tables of both precisions, and optionally a QEMU exec trace of the default
+configuration for the per-function breakdown. Beside each configuration it prints the ratio of the
+paper's measured cost (PAPER) to ours.
 With --check, exits non-zero if any figure the JSON promises is missing (CI's short form)."""
 import argparse
 import collections
@@ -12,6 +14,28 @@ import json
 import re
 import statistics
 import sys
+
+# The paper's filter (its generated `barrier()`, github.com/DrewSingletary/racing_drone_geofencing),
+# measured once with this benchmark's method; the paper's code is not part of this repository, so
+# the figures are constants. M7: the same 1,000 states (bench_states.c, seed 1), QEMU mps2-an500,
+# -icount shift=0, SysTick calibration, median per step. Host: the same machine as this benchmark,
+# quiet. The Teensy figure is the paper's own (Singletary et al., "Onboard Safety Guarantees for
+# Racing Drones: High-Speed Geofencing With Control Barrier Functions", Sec. V.B "Filter Software
+# and Execution": "approximately 350 us", at the navigation rate of 400 Hz).
+PAPER = {
+    "m7_instructions_per_step_median_O2": 229200,
+    "m7_instructions_per_step_median_O3": 178880,
+    "m7_max_over_min_range": [1.27, 1.36],
+    "host_ns_per_step_O2": 20800,
+    "teensy41_us_per_step": 350,
+    "method": "the paper's generated barrier() built for the Cortex-M7 (FPv5-D16) at -O2 and -O3 and run on "
+              "the benchmark's 1,000 states under QEMU mps2-an500 -icount shift=0 (median instructions per "
+              "call; max/min 1.27-1.36, input-dependent through its trigonometric calls); host ns per call "
+              "at -O2 on a quiet machine; the Teensy 4.1 time is stated in the paper (Sec. V.B)",
+}
+# Our images are built -O3 (CMAKE_BUILD_TYPE Release): the M7 ratio is against the paper's -O3 count.
+PAPER_M7 = PAPER["m7_instructions_per_step_median_O3"]
+PAPER_HOST_NS = PAPER["host_ns_per_step_O2"]
 
 # Objects that are the filter's own flash: the library and what it pulls from libm/libc/libgcc.
 FILTER_OBJECTS = re.compile(r"(libimcbf\.a|libm\.a|libc_nano\.a|libc\.a|libgcc\.a)\(")
@@ -130,6 +154,8 @@ def main():
         ap.add_argument(f"--qemu-{prec}", required=True)
         ap.add_argument(f"--map-{prec}", required=True)
         ap.add_argument(f"--accuracy-{prec}", required=True)
+    ap.add_argument("--qemu-m4f", required=True, help="QEMU benchmark output of the float image on the Cortex-M4F")
+    ap.add_argument("--map-m4f", required=True, help="link map of that image")
     ap.add_argument("--trace", help="QEMU exec trace of the default configuration (per-function breakdown)")
     ap.add_argument("--trace-base", help="the same with --trace-steps fewer filter steps")
     ap.add_argument("--trace-steps", type=int, default=1, help="filter steps --trace has beyond --trace-base")
@@ -169,13 +195,30 @@ def main():
                 m7_figures(row, steps, kinds, extra, i)
                 configurations.append(row)
 
+    # the Cortex-M4F (mps2-an386) runs the float image: its figures join the float rows
+    steps, kinds, extra, cal = qemu_counts(a.qemu_m4f)
+    calibration["m4f_float"] = {"expected": cal[0], "measured": cal[1]} if cal else None
+    flash = flash_bytes(a.map_m4f)
+    m4f_index = {name: i for i, (name, _) in qemu_names(a.qemu_m4f).items()}
+    for r in configurations:
+        i = m4f_index.get(r["name"])
+        if r["real"] == "float" and i in steps:
+            m4f = {}
+            m7_figures(m4f, steps, kinds, extra, i)
+            r.update({"m4f_" + k.removeprefix("m7_"): v for k, v in m4f.items()})
+            r["m4f_flash_bytes"] = flash
+    for r in configurations:
+        if "m7_instructions_per_step" in r:
+            r["paper_over_m7"] = PAPER_M7 / r["m7_instructions_per_step"]["median"]
+        if "host_ns_per_step_median" in r:
+            r["paper_over_host"] = PAPER_HOST_NS / r["host_ns_per_step_median"]
+
     def pick(prec):
         return next((r for r in configurations if r["name"] == "default" and r["real"] == prec), {})
 
     out = {"default": pick("double"), "default_float": pick("float"), "configurations": configurations,
            "icount_calibration": calibration,
-           "paper_reference": {"m7_instructions_per_step": 204000, "teensy_us_per_step": 350,
-                               "max_abs_err_m": 0.66}}
+           "paper_reference": PAPER}
     if a.trace and a.trace_base:
         out["breakdown_default_double"] = {"filter_steps": a.trace_steps,
                                            "functions": breakdown(a.trace, a.trace_base, a.trace_steps)}
@@ -183,15 +226,30 @@ def main():
         json.dump(out, f, indent=2)
         f.write("\n")
 
+    nan = float("nan")
+    print(f"paper's filter: M7 median {PAPER['m7_instructions_per_step_median_O2']} instructions per step at -O2, "
+          f"{PAPER_M7} at -O3; host {PAPER_HOST_NS} ns at -O2; Teensy 4.1 {PAPER['teensy41_us_per_step']} us "
+          f"(paper, Sec. V.B). paper/M7 is against -O3 (ours are -O3), paper/host against -O2.")
     hdr = f"{'configuration':<26} {'real':<6} {'steps':>5} {'M7 min':>8} {'M7 med':>8} {'M7 max':>8} {'max/min':>7} " \
-          f"{'host ns':>8} {'err m':>8} {'face m':>8} {'work B':>7} {'stack B':>7} {'flash B':>7}"
+          f"{'paper/M7':>8} {'host ns':>8} {'paper/host':>10} {'err m':>8} {'face m':>8} {'work B':>7} {'stack B':>7} " \
+          f"{'flash B':>7}"
     print(hdr)
     for r in configurations:
         m = r.get("m7_instructions_per_step", {})
         print(f"{r['name']:<26} {r['real']:<6} {r['steps']:>5} {m.get('min', 0):>8} {m.get('median', 0):>8} "
-              f"{m.get('max', 0):>8} {r.get('m7_max_over_min', 0):>7.3f} {r.get('host_ns_per_step_median', float('nan')):>8.0f} "
-              f"{r.get('max_abs_err_m', float('nan')):>8.4f} {r.get('max_face_err_m', float('nan')):>8.4f} "
+              f"{m.get('max', 0):>8} {r.get('m7_max_over_min', 0):>7.3f} {r.get('paper_over_m7', nan):>8.2f} "
+              f"{r.get('host_ns_per_step_median', nan):>8.0f} {r.get('paper_over_host', nan):>10.2f} "
+              f"{r.get('max_abs_err_m', nan):>8.4f} {r.get('max_face_err_m', nan):>8.4f} "
               f"{r.get('workspace_bytes', 0):>7} {r.get('stack_bytes', 0):>7} {r['flash_bytes']:>7}")
+    print("Cortex-M4F (QEMU mps2-an386, FPv4-SP), the float image:")
+    print(f"{'configuration':<26} {'steps':>5} {'M4F min':>8} {'M4F med':>8} {'M4F max':>8} {'max/min':>7} "
+          f"{'err m':>8} {'work B':>7} {'stack B':>7} {'flash B':>7}")
+    for r in configurations:
+        m = r.get("m4f_instructions_per_step")
+        if m:
+            print(f"{r['name']:<26} {r['steps']:>5} {m['min']:>8} {m['median']:>8} {m['max']:>8} "
+                  f"{r['m4f_max_over_min']:>7.3f} {r.get('max_abs_err_m', nan):>8.4f} {r['m4f_workspace_bytes']:>7} "
+                  f"{r['m4f_stack_bytes']:>7} {r['m4f_flash_bytes']:>7}")
     if "breakdown_default_double" in out:
         print("where the default step's M7 instructions go (double):")
         for b in out["breakdown_default_double"]["functions"]:
@@ -206,9 +264,17 @@ def main():
             for prec in ("double", "float"):
                 if not any(r["name"] == name and r["real"] == prec for r in configurations):
                     missing.append((name, prec, "row"))
+        m4f_need = ["m4f_instructions_per_step", "m4f_max_over_min", "m4f_stack_bytes", "m4f_workspace_bytes",
+                    "m4f_flash_bytes"]
+        missing += [(r["name"], "float", k) for r in configurations if r["real"] == "float" for k in m4f_need
+                    if k not in r]
         for k in ("default", "default_float"):
             if not out[k]:
                 missing.append((k, "-", "object"))
+        missing += [(k, "-", "calibration") for k, v in calibration.items() if v is None]
+        wrong = {k: v for k, v in calibration.items() if v and v["expected"] != v["measured"]}
+        if wrong:
+            sys.exit(f"report.py --check: icount calibration off (not run with -icount shift=0?): {wrong}")
         if missing:
             sys.exit(f"report.py --check: missing figures: {missing}")
         print("report.py --check: every figure present")

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The benchmark (BENCHMARKS.md): host ns per filter step (double and float builds), Cortex-M7
-# instructions per step on QEMU mps2-an500 with -icount shift=0 (double and float images), the
-# h_I accuracy of each configuration (`imcbf accuracy`), workspace, stack high-water mark and
-# flash on the M7, and where the default step's instructions go. Prints a table and writes JSON.
+# instructions per step on QEMU mps2-an500 with -icount shift=0 (double and float images) and
+# Cortex-M4F instructions per step on QEMU mps2-an386 (float image), the h_I accuracy of each
+# configuration (`imcbf accuracy`), workspace, stack high-water mark and flash on both cores, the
+# ratio of the paper's measured cost to ours, and where the default step's instructions go. Prints
+# a table and writes JSON.
 #
 # Usage: run-bench.sh [--json FILE] [--short]
 #   --short  CI form: few states, checks that every figure is produced (not their values).
@@ -19,18 +21,19 @@ while [ $# -gt 0 ]; do
 done
 if [ "$short" = 1 ]; then states=50; m7_states=50; acc_states=20; repeat=2; else states=2000; m7_states=1000; acc_states=1000; repeat=5; fi
 bash tools/scripts/install-deps.sh test
+command -v qemu-system-arm >/dev/null || { echo "run-bench.sh: qemu-system-arm not found (Debian: qemu-system-arm)" >&2; exit 1; }
 jobs=2
 work=build/bench
 mkdir -p "$work" "$(dirname "$json")"
-for preset in default float qemu-m7 qemu-m7-float; do
+for preset in default float qemu-m7 qemu-m7-float qemu-m4f; do
   echo "=== bench: build ${preset}"
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset" -j"$jobs" >/dev/null
 done
-qemu_run() {  # image samples config|"" [qemu options...] > output
-  local image="$1" samples="$2" config="$3"
-  shift 3
-  qemu-system-arm -M mps2-an500 -nographic -monitor none -serial none -icount shift=0,sleep=off -kernel "$image" \
+qemu_run() {  # machine image samples config|"" [qemu options...] > output
+  local machine="$1" image="$2" samples="$3" config="$4"
+  shift 4
+  qemu-system-arm -M "$machine" -nographic -monitor none -serial none -icount shift=0,sleep=off -kernel "$image" \
     -semihosting-config enable=on,target=native,arg=bench,arg="$samples"${config:+,arg=$config} "$@"
 }
 for prec in double float; do
@@ -38,14 +41,16 @@ for prec in double float; do
   echo "=== bench: host ns per step (${prec})"
   "$host/tools/imcbf_bench_host" --states "$states" --repeat "$repeat" --json "$work/host-$prec.json"
   echo "=== bench: Cortex-M7 instructions per step on QEMU (${prec}, ${m7_states} states per configuration)"
-  qemu_run "$m7/firmware/qemu-m7/imcbf_qemu_bench.elf" "$m7_states" "" > "$work/qemu-$prec.txt"
+  qemu_run mps2-an500 "$m7/firmware/qemu-m7/imcbf_qemu_bench.elf" "$m7_states" "" > "$work/qemu-$prec.txt"
   echo "=== bench: h_I accuracy (${prec}, ${acc_states} states of the standard set)"
   "$host/tools/imcbf" accuracy --states "$acc_states" --json "$work/accuracy-$prec.json" >/dev/null
 done
+echo "=== bench: Cortex-M4F instructions per step on QEMU mps2-an386 (float, ${m7_states} states per configuration)"
+qemu_run mps2-an386 build/qemu-m4f/firmware/qemu-m7/imcbf_qemu_bench.elf "$m7_states" "" > "$work/qemu-m4f.txt"
 echo "=== bench: per-function breakdown of the default step (QEMU exec trace, 3 steps minus 1 step)"
 elf=build/qemu-m7/firmware/qemu-m7/imcbf_qemu_bench.elf
-qemu_run "$elf" 3 0 -d in_asm,exec,nochain -D "$work/trace3.log" >/dev/null
-qemu_run "$elf" 1 0 -d in_asm,exec,nochain -D "$work/trace1.log" >/dev/null
+qemu_run mps2-an500 "$elf" 3 0 -d in_asm,exec,nochain -D "$work/trace3.log" >/dev/null
+qemu_run mps2-an500 "$elf" 1 0 -d in_asm,exec,nochain -D "$work/trace1.log" >/dev/null
 check=()
 [ "$short" = 1 ] && check=(--check)
 /usr/bin/python3 tools/bench/report.py \
@@ -53,6 +58,7 @@ check=()
   --map-double build/qemu-m7/firmware/qemu-m7/imcbf_qemu_bench.map --accuracy-double "$work/accuracy-double.json" \
   --host-float "$work/host-float.json" --qemu-float "$work/qemu-float.txt" \
   --map-float build/qemu-m7-float/firmware/qemu-m7/imcbf_qemu_bench.map --accuracy-float "$work/accuracy-float.json" \
+  --qemu-m4f "$work/qemu-m4f.txt" --map-m4f build/qemu-m4f/firmware/qemu-m7/imcbf_qemu_bench.map \
   --trace "$work/trace3.log" --trace-base "$work/trace1.log" --trace-steps 2 --json "$json" "${check[@]}"
 rm -f "$work/trace3.log" "$work/trace1.log"
 echo "wrote $json"

@@ -3,7 +3,8 @@
 # build with zero warnings, the heap check, 60 s of each fuzz target, the planted-bug check, the
 # MISRA check and the coverage gates; the Frama-C Eva and WP gates run in the default preset's
 # ctest (label proofs). Exits non-zero on any failure.
-# Firmware: the QEMU image (its host comparison is the ctest test qemu) and the Teensy 4.1 image.
+# Firmware: the QEMU images of the Cortex-M7 and the Cortex-M4F (their host comparisons are the
+# ctest tests qemu and qemu_m4f) and the Teensy 4.1 image.
 # The benchmark in its short form (tools/bench/run-bench.sh --short).
 # The clang-tidy gate (tools/scripts/run-clang-tidy.sh, .clang-tidy; deviations T1.. in MISRA.md).
 set -euo pipefail
@@ -13,13 +14,18 @@ cd "$(dirname "$0")/../.."
 export CI=true
 bash tools/scripts/install-deps.sh test
 jobs=2
-echo "=== qemu-m7: cross build of the QEMU mps2-an500 firmware image (compared by the ctest test qemu)"
-cmake --preset qemu-m7 >/dev/null
-cmake --build --preset qemu-m7 -j"$jobs" 2>&1 | tee build/qemu-m7.log >/dev/null
-if grep -qi "warning" build/qemu-m7.log; then
-  echo "qemu-m7 build printed warnings" >&2
-  exit 1
-fi
+# qemu-m7: the QEMU mps2-an500 images (Cortex-M7, double; compared by the ctest test qemu of the
+# default build); qemu-m4f: the mps2-an386 images (Cortex-M4F, float; ctest qemu_m4f of the float
+# build; the build fails if a double-precision helper is reachable from the filter step)
+for preset in qemu-m7 qemu-m4f; do
+  echo "=== ${preset}: cross build of the QEMU firmware images, warnings are errors"
+  cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset" -j"$jobs" 2>&1 | tee "build/${preset}.log" >/dev/null
+  if grep -qi "warning" "build/${preset}.log"; then
+    echo "${preset} build printed warnings" >&2
+    exit 1
+  fi
+done
 echo "=== teensy41: the Teensy 4.1 firmware image (.hex for teensy_loader_cli), warnings are errors; flash and RAM use (its vector table and its null-pointer trap are checked by the ctest tests teensy41_vectors and teensy41_null_trap)"
 cmake --preset teensy41 >/dev/null
 cmake --build --preset teensy41 -j"$jobs" 2>&1 | tee build/teensy41.log >/dev/null
@@ -37,8 +43,8 @@ for preset in default float asan; do
   # and the CI campaigns: the default preset runs them)
   if [ "$preset" = default ]; then ctest --preset "$preset"; else ctest --preset "$preset" -LE slow; fi
 done
-echo "=== qemu: host vs QEMU on the recorded stream (from the ctest test qemu of the default build)"
-cat build/default/firmware/qemu-compare.txt
+echo "=== qemu: host vs QEMU on the recorded stream (ctest qemu of the default build, Cortex-M7; qemu_m4f of the float build, Cortex-M4F)"
+cat build/default/firmware/qemu-compare.txt build/float/firmware/qemu-compare.txt
 echo "=== benchmark, short form (BENCHMARKS.md): every figure is produced (their values are not checked)"
 bash tools/bench/run-bench.sh --short --json build/bench-short.json
 echo "=== arm-m7: cross build of libimcbf.a and libimcbf_protocol.a with arm-none-eabi-gcc, warnings are errors"
