@@ -31,17 +31,21 @@ else()
   # both builds are IEEE-754 double without contraction; in practice they are bit-identical
   set(qemu_tol 1e-9)
 endif()
+# cache variables of their own per board (a build directory configured before keeps its entries)
 set(qemu_dir "${PROJECT_SOURCE_DIR}/build/${qemu_preset}/firmware/qemu-m7")
-set(IMCBF_QEMU_ELF "${qemu_dir}/imcbf_qemu.elf" CACHE FILEPATH
+string(TOUPPER "IMCBF_${qemu_tests}" qemu_var)
+set(${qemu_var}_ELF "${qemu_dir}/imcbf_qemu.elf" CACHE FILEPATH
     "The QEMU image compared by the ctest test ${qemu_tests} (preset ${qemu_preset})")
-set(IMCBF_QEMU_BENCH_ELF "${qemu_dir}/imcbf_qemu_bench.elf" CACHE FILEPATH
+set(${qemu_var}_BENCH_ELF "${qemu_dir}/imcbf_qemu_bench.elf" CACHE FILEPATH
     "The QEMU benchmark image checked by the ctest test ${qemu_tests}_fixed_time (preset ${qemu_preset})")
+set(qemu_elf "${${qemu_var}_ELF}")
+set(qemu_bench_elf "${${qemu_var}_BENCH_ELF}")
 set(IMCBF_QEMU_SKIP "${qemu_tests}: SKIPPED|${qemu_tests}_fixed_time: SKIPPED|${qemu_tests}_fixed_time_gate_closes: SKIPPED|qemu_null_trap: SKIPPED")
 set(qemu_args -DQEMU=${IMCBF_QEMU_SYSTEM_ARM} -DMACHINE=${qemu_machine} -DPRESET=${qemu_preset})
 
 if(IMCBF_BUILD_TOOLS)
   add_test(NAME ${qemu_tests} COMMAND ${CMAKE_COMMAND} -DTEST=${qemu_tests} ${qemu_args}
-    -DELF=${IMCBF_QEMU_ELF} -DSTREAM=${IMCBF_FW_STREAM} -DTOL=${qemu_tol}
+    -DELF=${qemu_elf} -DSTREAM=${IMCBF_FW_STREAM} -DTOL=${qemu_tol}
     -DHOST_REPLAY=$<TARGET_FILE:host_replay> -DCOMPARE=$<TARGET_FILE:fw_compare>
     -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_LIST_DIR}/run_compare.cmake)
   set_tests_properties(${qemu_tests} PROPERTIES LABELS "qemu" TIMEOUT 300 SKIP_REGULAR_EXPRESSION "${IMCBF_QEMU_SKIP}")
@@ -60,7 +64,7 @@ endif()
 
 if(IMCBF_PYTHON3)
   add_test(NAME ${qemu_tests}_fixed_time COMMAND ${CMAKE_COMMAND} -DTEST=${qemu_tests}_fixed_time ${qemu_args}
-    -DELF=${IMCBF_QEMU_BENCH_ELF} -DPYTHON=${IMCBF_PYTHON3}
+    -DELF=${qemu_bench_elf} -DPYTHON=${IMCBF_PYTHON3}
     -DCHECK=${PROJECT_SOURCE_DIR}/tools/bench/check_fixed_time.py -DOUT=${CMAKE_CURRENT_BINARY_DIR}
     -P ${CMAKE_CURRENT_LIST_DIR}/run_fixed_time.cmake)
   set_tests_properties(${qemu_tests}_fixed_time PROPERTIES LABELS "qemu" TIMEOUT 300
@@ -68,7 +72,7 @@ if(IMCBF_PYTHON3)
   # The gate can close: the same counts fail a 0.01% bound (the counts do vary by ~2%); the exit
   # code and the message are both required, so a missing counts file does not pass.
   add_test(NAME ${qemu_tests}_fixed_time_gate_closes COMMAND ${CMAKE_COMMAND}
-           -DTEST=${qemu_tests}_fixed_time_gate_closes ${qemu_args} -DELF=${IMCBF_QEMU_BENCH_ELF} -DRC=1
+           -DTEST=${qemu_tests}_fixed_time_gate_closes ${qemu_args} -DELF=${qemu_bench_elf} -DRC=1
            "-DREGEX=configuration\\(s\\) exceed max/min 1.0001" -P ${CMAKE_CURRENT_LIST_DIR}/run_gate.cmake --
            ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/bench/check_fixed_time.py
            ${CMAKE_CURRENT_BINARY_DIR}/qemu-fixed-time.txt 1.0001)
@@ -86,10 +90,10 @@ if(IMCBF_USE_FLOAT)
   find_program(IMCBF_ARM_OBJDUMP arm-none-eabi-objdump)
   if(IMCBF_PYTHON3 AND IMCBF_ARM_OBJDUMP)
     add_test(NAME qemu_m4f_no_double_gate_closes COMMAND ${CMAKE_COMMAND} -DTEST=qemu_m4f_no_double_gate_closes
-             ${qemu_args} -DELF=${IMCBF_QEMU_BENCH_ELF} -DRC=1
+             ${qemu_args} -DELF=${qemu_bench_elf} -DRC=1
              "-DREGEX=double-precision helper reachable: __[a-z0-9_]+ <- [^\n]*bench_sample"
              -P ${CMAKE_CURRENT_LIST_DIR}/run_gate.cmake -- ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/check_no_double.py
-             ${IMCBF_ARM_OBJDUMP} ${IMCBF_QEMU_BENCH_ELF} bench_sample)
+             ${IMCBF_ARM_OBJDUMP} ${qemu_bench_elf} bench_sample)
     set_tests_properties(qemu_m4f_no_double_gate_closes PROPERTIES LABELS "qemu"
                          SKIP_REGULAR_EXPRESSION "qemu_m4f_no_double_gate_closes: SKIPPED")
   else()
