@@ -4,8 +4,11 @@
 On a Cortex-M4F (FPv4-SP) every double operation is a libgcc soft-float call (`__aeabi_d*`,
 `__*df*`), hundreds of instructions with a data-dependent duration: one inside the filter step
 would break its fixed time. From the image's disassembly this builds the static call graph
-(direct branches; an indirect call `blx rN` may reach any function whose address the image holds
-in a literal pool) and fails if a double-precision helper is reachable from a root (the functions
+(direct branches; an indirect call `blx rN` may reach any function whose address, with the Thumb
+bit, is a word of the loaded image: literal pools, constant tables of function pointers, data;
+except the exception vector table `vectors` of startup.c, whose handlers the hardware enters.
+GCC loads addresses from literal pools for these targets; with -mpure-code or -mslow-flash-data
+it would build them with movw/movt, which this check does not follow) and fails if a double-precision helper is reachable from a root (the functions
 of the measured per-period span). It also reports every function of the image that calls a
 double-precision helper directly, the roots' or not (configuration-time code may use double).
 
@@ -20,23 +23,42 @@ DOUBLE_HELPER = re.compile(r"^(__aeabi_(d[a-z0-9]*|[ilu]*l?2d|f2d)|__\w*df\d?)$"
 FUNC = re.compile(r"^([0-9a-f]+) <([^>]+)>:$")
 BRANCH = re.compile(r"^\s*[0-9a-f]+:\s+(?:bl|blx|b|b\.[nw]|b[a-z]{2}(?:\.[nw])?|cbn?z)\s+(?:r\d+,\s*)?[0-9a-f]+ <([^>+]+)")
 INDIRECT = re.compile(r"^\s*[0-9a-f]+:\s+blx\s+(r\d+|ip|lr)\s*$")
-WORD = re.compile(r"^\s*[0-9a-f]+:\s+\.word\s+0x([0-9a-f]+)")
+CONTENTS = re.compile(r"^ ([0-9a-f]+) ((?:[0-9a-f]{2,8} ){1,4})")
+
+
+def run(cmd):
+    try:
+        return subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    except (OSError, subprocess.CalledProcessError) as e:
+        sys.stderr.write(f"check_no_double: {' '.join(cmd)} failed: {e}\n")
+        sys.exit(2)
+
+
+def image_words(objdump, elf, skip):
+    """Every aligned little-endian 32-bit word of the loaded sections (.text, which holds the
+    literal pools and .rodata here, and .data), except those in the address range skip."""
+    words = set()
+    for line in run([objdump, "-s", "-j", ".text", "-j", ".data", elf]).splitlines():
+        m = CONTENTS.match(line)
+        if not m:
+            continue
+        data = bytes.fromhex("".join(m.group(2).split()))
+        base = int(m.group(1), 16)
+        for k in range((-base) % 4, len(data) - 3, 4):
+            if not skip[0] <= base + k < skip[1]:
+                words.add(int.from_bytes(data[k:k + 4], "little"))
+    return words
 
 
 def parse(objdump, elf):
-    try:
-        text = subprocess.run([objdump, "-d", "--no-show-raw-insn", elf], check=True, capture_output=True,
-                              text=True).stdout
-    except (OSError, subprocess.CalledProcessError) as e:
-        sys.stderr.write(f"check_no_double: cannot disassemble {elf}: {e}\n")
-        sys.exit(2)
-    calls, indirect, addr, words = {}, set(), {}, set()
+    """Direct callees per function, the functions with an indirect call, the address-taken functions."""
+    calls, indirect, addr = {}, set(), {}
     fn = None
-    for line in text.splitlines():
+    for line in run([objdump, "-d", "--no-show-raw-insn", elf]).splitlines():
         m = FUNC.match(line)
         if m:
             fn = m.group(2)
-            addr[int(m.group(1), 16)] = fn
+            addr[int(m.group(1), 16) | 1] = fn
             calls.setdefault(fn, set())
             continue
         if fn is None:
@@ -46,11 +68,13 @@ def parse(objdump, elf):
             calls[fn].add(m.group(1))
         elif INDIRECT.match(line):
             indirect.add(fn)
-        else:
-            m = WORD.match(line)
-            if m:
-                words.add(int(m.group(1), 16) & ~1)
-    address_taken = {addr[w] for w in words if w in addr}
+    vectors = (0, 0)
+    for line in run([objdump, "-t", elf]).splitlines():
+        p = line.split()
+        if p and p[-1] == "vectors" and len(p) >= 5:
+            start = int(p[0], 16)
+            vectors = (start, start + int(p[-2], 16))
+    address_taken = {addr[w] for w in image_words(objdump, elf, vectors) if w in addr}
     return calls, indirect, address_taken
 
 
@@ -60,6 +84,10 @@ def main():
         sys.exit(2)
     objdump, elf, roots = sys.argv[1], sys.argv[2], sys.argv[3:]
     calls, indirect, address_taken = parse(objdump, elf)
+    if indirect and not address_taken:
+        sys.stderr.write(f"check_no_double: {elf}: indirect calls in {sorted(indirect)} but no address-taken "
+                         "function found: cannot resolve them\n")
+        sys.exit(2)
     missing = [r for r in roots if r not in calls]
     if missing:
         sys.stderr.write(f"check_no_double: {elf}: no function {missing}\n")
