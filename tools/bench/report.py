@@ -18,8 +18,8 @@ import sys
 # The paper's filter (its generated `barrier()`, github.com/DrewSingletary/racing_drone_geofencing),
 # measured once with this benchmark's method; the paper's code is not part of this repository, so
 # the figures are constants. M7: the same 1,000 states (bench_states.c, seed 1), QEMU mps2-an500,
-# -icount shift=0, SysTick calibration, median per step. Host: the same machine as this benchmark,
-# quiet. The Teensy figure is the paper's own (Singletary et al., "Onboard Safety Guarantees for
+# -icount shift=0, SysTick calibration, median per step. Host: an x86-64 machine, quiet, -O2
+# (recorded without more detail: the host ratio is indicative). The Teensy figure is the paper's own (Singletary et al., "Onboard Safety Guarantees for
 # Racing Drones: High-Speed Geofencing With Control Barrier Functions", Sec. V.B "Filter Software
 # and Execution": "approximately 350 us", at the navigation rate of 400 Hz).
 PAPER = {
@@ -31,7 +31,7 @@ PAPER = {
     "method": "the paper's generated barrier() built for the Cortex-M7 (FPv5-D16) at -O2 and -O3 and run on "
               "the benchmark's 1,000 states under QEMU mps2-an500 -icount shift=0 (median instructions per "
               "call; max/min 1.27-1.36, input-dependent through its trigonometric calls); host ns per call "
-              "at -O2 on a quiet machine; the Teensy 4.1 time is stated in the paper (Sec. V.B)",
+              "at -O2 on a quiet x86-64 machine; the Teensy 4.1 time is stated in the paper (Sec. V.B)",
 }
 # Our images are built -O3 (CMAKE_BUILD_TYPE Release): the M7 ratio is against the paper's -O3 count.
 PAPER_M7 = PAPER["m7_instructions_per_step_median_O3"]
