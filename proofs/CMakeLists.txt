@@ -44,11 +44,26 @@ if(IMCBF_ARB_INCLUDE_DIR AND IMCBF_ARB_LIBRARY AND IMCBF_FLINT_LIBRARY AND TARGE
   # the checker's own model is cross-checked against the library's (fine RK4 of
   # imcbf_quad_derivative): with its gravity off by 1e-3 m/s^2 it must stop with exit 3
   add_test(NAME enclosure_model_check COMMAND sh -c "\"$0\" --states 1 --broken-model; test $? -eq 3" $<TARGET_FILE:imcbf_enclosure>)
+  # states outside the domain (every velocity rescaled to 150 m/s, above speed_limit; state 9 also
+  # non-finite) must be rejected and certify nothing; then no box is left to enclose (exit 3, not 1)
+  add_test(NAME enclosure_rejected_states COMMAND sh -c "\"$0\" --states 10 --speed 150; test $? -eq 3" $<TARGET_FILE:imcbf_enclosure>)
+  # The committed certificate is reproduced: 40 states of it (440..479: every sample kind, a
+  # rejected state every tenth, state 457 whose prediction leaves the domain) are regenerated and
+  # compared row by row (exit 4 on a difference beyond the printed precision or a missing row).
+  set(IMCBF_CERTIFICATE ${CMAKE_CURRENT_SOURCE_DIR}/enclosure/certificate.csv)
+  add_test(NAME enclosure_certificate_sample
+           COMMAND imcbf_enclosure --first 440 --states 40 --compare ${IMCBF_CERTIFICATE})
+  # ... and the comparison can fail: a committed slack changed by 1e-6 m, and a row it lacks
+  add_test(NAME enclosure_certificate_mismatch
+           COMMAND sh -c "awk -F, -v OFS=, '$1 == 443 { $10 = sprintf(\"%.9f\", $10 + 1e-6) } 1' \"$1\" > \"$2\" || exit 1; \"$0\" --first 443 --states 1 --compare \"$2\"; test $? -eq 4 || exit 1; \"$0\" --first 1000 --states 1 --compare \"$1\"; test $? -eq 4"
+                   $<TARGET_FILE:imcbf_enclosure> ${IMCBF_CERTIFICATE} ${CMAKE_CURRENT_BINARY_DIR}/certificate-altered.csv)
   set_tests_properties(enclosure_sample enclosure_sample_fences enclosure_broken_variant enclosure_usage
-    enclosure_model_check PROPERTIES LABELS "proofs" TIMEOUT 300)
+    enclosure_model_check enclosure_rejected_states enclosure_certificate_mismatch PROPERTIES LABELS "proofs" TIMEOUT 300)
+  set_tests_properties(enclosure_certificate_sample PROPERTIES LABELS "proofs;slow" TIMEOUT 600)
 else()
   include(${PROJECT_SOURCE_DIR}/cmake/skip_or_fail.cmake)
-  foreach(t enclosure_sample enclosure_sample_fences enclosure_broken_variant enclosure_usage enclosure_model_check)
+  foreach(t enclosure_sample enclosure_sample_fences enclosure_broken_variant enclosure_usage enclosure_model_check
+            enclosure_rejected_states enclosure_certificate_sample enclosure_certificate_mismatch)
     if(TARGET imcbf_bench_states)
       imcbf_add_missing_tool_test(${t} "proofs" "Arb not found (Debian: libflint-arb-dev)")
     else()

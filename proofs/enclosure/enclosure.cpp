@@ -4,10 +4,15 @@
 // and the between-samples margin) never exceeds the certified lower bound on the true continuous
 // minimum of h. The method and its justification: proofs/enclosure/README.md.
 //
-// Exit status: 0 every box certified (violations at uncertified 99 m/s stress states, outside the
-// accuracy envelope, are reported and not gated); 1 the claim is violated for some other box (slack < 0);
-// 2 usage error; 3 an enclosure failed to validate, the plan reconstruction did not match the
-// library, or no box was checked (a failure of the checker, never a skip).
+// Every state of the set is checked, whatever the generator's sample kind: a state outside the
+// model domain D must be rejected and not certified; a state whose onboard prediction leaves D
+// must get h_I <= -1 (not certified); every other box must have slack >= 0.
+//
+// Exit status: 0 every state checked and every claim holds; 1 a claim is violated (slack < 0, a
+// state of D rejected, a state outside D accepted or certified, a prediction that leaves D with
+// h_I > -1); 2 usage error; 3 an enclosure failed to validate, the plan reconstruction did not
+// match the library, or no box was checked (a failure of the checker, never a skip); 4 (--compare)
+// a row differs from the given certificate beyond its printed precision, or the certificate lacks it.
 #include <arb.h>
 #include <flint/flint.h>
 
@@ -17,6 +22,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <limits>
 #include <string>
 #include <vector>
@@ -259,6 +267,7 @@ struct Onboard {
     double grid_min = 1e30;    // untightened grid minimum of h
     double hb = 0.0;           // onboard h_B at the end
     double h_i = 0.0;          // imcbf_filter_evaluate's h_I
+    imcbf_error_t eval_err = IMCBF_OK;  // imcbf_filter_evaluate's return value
     int limit_hit = 0;
 };
 
@@ -340,8 +349,9 @@ int onboard(const Setup& s, const imcbf_quad_state_t& x0, double broken_extra, O
     const imcbf_fence_t& f = s.cfg.fence;
     imcbf_real_t hi_eval = 0.0;
     imcbf_diagnostics_t d;
-    if (imcbf_filter_evaluate(&s.filter, &x0, &hi_eval, &d) != IMCBF_OK) { why = "state rejected"; return 2; }
+    ob.eval_err = imcbf_filter_evaluate(&s.filter, &x0, &hi_eval, &d);
     ob.h_i = hi_eval;
+    if (ob.eval_err != IMCBF_OK) { why = "state rejected"; return 2; }
     ob.limit_hit = static_cast<int>(d.limit_hit);
     const double m_int = st.integration_margin;
     // slide: the backup flow's slide at a, advanced over the interval (nullptr: pi at the start of
@@ -415,6 +425,56 @@ int onboard(const Setup& s, const imcbf_quad_state_t& x0, double broken_extra, O
     ob.face_tight = face + broken_extra;
     ob.grid_min = grid;
     return 0;
+}
+
+// ------------------------------------------------------------------ states outside the model domain
+// The domain D of proofs/theory.md section 1, written out here from the model's documented limits
+// (imcbf_quad.h), not taken from the library's validation: every component finite,
+// | |q| - 1 | <= 0.1, |v| <= speed_limit, |p_i| <= position_limit, |w_i| <= body_rate_limit.
+enum class Domain { inside, nonfinite, out_of_range };
+
+Domain domain_of(const imcbf_quad_model_t& m, const imcbf_quad_state_t& x)
+{
+    bool finite = true;
+    for (int i = 0; i < 3; ++i) finite = finite && std::isfinite(x.p[i]) && std::isfinite(x.v[i]) && std::isfinite(x.w[i]);
+    for (int i = 0; i < 4; ++i) finite = finite && std::isfinite(x.q[i]);
+    if (!finite) return Domain::nonfinite;
+    const double qn = std::sqrt(x.q[0] * x.q[0] + x.q[1] * x.q[1] + x.q[2] * x.q[2] + x.q[3] * x.q[3]);
+    bool in = std::fabs(qn - 1.0) <= 0.1 && std::sqrt(x.v[0] * x.v[0] + x.v[1] * x.v[1] + x.v[2] * x.v[2]) <= m.speed_limit;
+    for (int i = 0; i < 3; ++i) in = in && std::fabs(x.p[i]) <= m.position_limit && std::fabs(x.w[i]) <= m.body_rate_limit;
+    return in ? Domain::inside : Domain::out_of_range;
+}
+
+// A state outside D must be rejected and certify nothing: imcbf_filter_evaluate returns the error
+// of its class with h_I = -1e30, and a step of a fresh filter (no stored plan) returns the same
+// error with status REJECTED_HOLD, diag.certified = 0 and a finite output inside U.
+bool check_rejected(const Setup& s, const bench_sample_t& smp, Domain dom, const Onboard& ob, std::string& why)
+{
+    const imcbf_error_t expect = (dom == Domain::nonfinite) ? IMCBF_ERR_NONFINITE_STATE : IMCBF_ERR_STATE_OUT_OF_RANGE;
+    if (ob.eval_err != expect || !(ob.h_i == -1.0e30)) {
+        why = "imcbf_filter_evaluate returned error " + std::to_string(static_cast<int>(ob.eval_err)) + ", h_I " +
+              std::to_string(ob.h_i) + " (expected error " + std::to_string(static_cast<int>(expect)) + ", -1e30)";
+        return false;
+    }
+    imcbf_filter_t fresh;
+    std::vector<imcbf_real_t> plan(IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS));
+    if (imcbf_filter_init(&fresh, &s.cfg, plan.data(), static_cast<uint32_t>(plan.size())) != IMCBF_OK) {
+        why = "filter init failed";
+        return false;
+    }
+    imcbf_quad_input_t out;
+    imcbf_diagnostics_t d;
+    const imcbf_error_t e = imcbf_filter_step(&fresh, &smp.state, &smp.pilot, &out, &d);
+    const imcbf_quad_model_t& m = s.cfg.model;
+    bool in_u = std::isfinite(out.throttle) && out.throttle >= m.throttle_min && out.throttle <= m.throttle_max;
+    for (int i = 0; i < 3; ++i) in_u = in_u && std::isfinite(out.rate[i]) && std::fabs(out.rate[i]) <= m.rate_max[i];
+    if (e != expect || d.error != e || d.status != IMCBF_STATUS_REJECTED_HOLD || d.certified != 0U || !in_u) {
+        why = "imcbf_filter_step on the rejected state: error " + std::to_string(static_cast<int>(e)) + ", status " +
+              std::to_string(static_cast<int>(d.status)) + ", certified " + std::to_string(d.certified) +
+              (in_u ? "" : ", output not finite inside U");
+        return false;
+    }
+    return true;
 }
 
 // ------------------------------------------------------------------ the enclosure of one box
@@ -650,12 +710,71 @@ void usage()
                  "usage: imcbf_enclosure [--states N] [--first I] [--seed S] [--config C] [--csv FILE]\n"
                  "                       [--radius-p M] [--radius-v MPS] [--radius-q Q] [--radius-w RADPS]\n"
                  "                       [--order K] [--substeps N] [--pieces N] [--fence box|paper-box|box+cylinder]\n"
-                 "                       [--broken] [--broken-model]\n"
+                 "                       [--speed MPS] [--compare CERTIFICATE] [--broken] [--broken-model]\n"
                  "  boxes around bench_sample(seed, first .. first + N - 1) of testkit/bench_states.h,\n"
                  "  configuration C of bench_config (0 = the library default); --broken drops the\n"
                  "  integration and between-samples margins (the gate must then fail, exit 1);\n"
                  "  --broken-model adds 1e-3 m/s^2 to the checker's gravity (the model cross-check must\n"
-                 "  then fail, exit 3).\n");
+                 "  then fail, exit 3); --speed rescales every sample's velocity to MPS (direction kept);\n"
+                 "  --compare checks every row against the certificate's row of the same state (exit 4 if\n"
+                 "  one differs beyond the printed precision or is missing).\n");
+}
+
+// ------------------------------------------------------------------ --compare: rows against a certificate
+std::vector<std::string> split_csv(const std::string& line)
+{
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    if (!line.empty() && line.back() == ',') f.emplace_back();
+    return f;
+}
+
+// The data rows of a certificate by state index (comment lines and the column line skipped).
+bool read_certificate(const std::string& path, std::map<int, std::string>& rows)
+{
+    std::ifstream in(path);
+    if (!in) return false;
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#' || line.compare(0, 6, "index,") == 0) continue;
+        rows[std::atoi(line.c_str())] = line;
+    }
+    return true;
+}
+
+// Two rows agree when every text field (kind, status, sub-steps) is identical and every number
+// agrees to its printed precision up to two units of its last digit: 2e-9 for the fixed-point
+// columns, 2e-3 relative for the %.3e ones (a different compiler or libm may round a last digit
+// differently; on the generating toolchain the rows are identical text).
+bool rows_agree(const std::string& a, const std::string& b, std::string& why)
+{
+    const std::vector<std::string> fa = split_csv(a), fb = split_csv(b);
+    if (fa.size() != fb.size()) { why = "different number of fields"; return false; }
+    for (size_t i = 0; i < fa.size(); ++i) {
+        if (fa[i] == fb[i]) continue;
+        char* ea = nullptr;
+        char* eb = nullptr;
+        const double x = std::strtod(fa[i].c_str(), &ea), y = std::strtod(fb[i].c_str(), &eb);
+        const bool numbers = !fa[i].empty() && !fb[i].empty() && *ea == '\0' && *eb == '\0';
+        const bool sci = fb[i].find('e') != std::string::npos;
+        const double tol = sci ? 2.0e-3 * std::fabs(y) : 2.0e-9;
+        if (!numbers || !(std::fabs(x - y) <= tol)) {
+            why = "field " + std::to_string(i + 1) + ": " + fa[i] + " against " + fb[i];
+            return false;
+        }
+    }
+    return true;
+}
+
+// --speed: the state's velocity rescaled to |v| = speed, direction kept (a state at rest, or a
+// non-finite one, is left as it is).
+void set_speed(imcbf_quad_state_t& x, double speed)
+{
+    const double n = std::sqrt(x.v[0] * x.v[0] + x.v[1] * x.v[1] + x.v[2] * x.v[2]);
+    if (!(n > 0.0) || !std::isfinite(n)) return;
+    for (int i = 0; i < 3; ++i) x.v[i] = x.v[i] * (speed / n);
 }
 
 }  // namespace
@@ -670,6 +789,8 @@ int main(int argc, char** argv)
     Options o;
     bool broken = false;
     std::string fence = "box";
+    double speed = -1.0;  // --speed: every sample's velocity rescaled to this magnitude, m/s
+    std::string compare;  // --compare: the certificate whose rows the run must reproduce
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto val = [&]() -> const char* {
@@ -691,10 +812,12 @@ int main(int argc, char** argv)
         else if (a == "--broken") broken = true;
         else if (a == "--broken-model") o.model_gravity_error = 1.0e-3;
         else if (a == "--fence") fence = val();
+        else if (a == "--speed") speed = std::atof(val());
+        else if (a == "--compare") compare = val();
         else { usage(); return 2; }
     }
     if (n_states < 1 || first < 0 || o.order < 2 || o.order > 40 || o.substeps < 1 || o.pieces < 1 ||
-        !(r.p >= 0 && r.v >= 0 && r.q >= 0 && r.w >= 0)) {
+        !(r.p >= 0 && r.v >= 0 && r.q >= 0 && r.w >= 0) || !(speed == -1.0 || (speed >= 0.0 && speed <= 1.0e4))) {
         usage();
         return 2;
     }
@@ -703,6 +826,11 @@ int main(int argc, char** argv)
     if (const int e = setup(s, config, fence, why); e != 0) {
         std::fprintf(stderr, "imcbf_enclosure: %s\n", why.c_str());
         return e;
+    }
+    std::map<int, std::string> reference;
+    if (!compare.empty() && !read_certificate(compare, reference)) {
+        std::fprintf(stderr, "imcbf_enclosure: cannot read %s\n", compare.c_str());
+        return 2;
     }
     FILE* out = nullptr;
     if (!csv.empty()) {
@@ -717,7 +845,8 @@ int main(int argc, char** argv)
                           "v %g m/s, q %g, w %g rad/s per component\n",
                      config, bench_config_name(config), fence.c_str(), static_cast<unsigned long long>(seed), first,
                      first + n_states - 1, r.p, r.v, r.q, r.w);
-        std::fprintf(out, "# columns: index kind status | h_grid: onboard untightened grid minimum of h (m) | "
+        if (speed >= 0.0) std::fprintf(out, "# every sample's velocity rescaled to |v| = %g m/s (--speed)\n", speed);
+        std::fprintf(out, "# columns: index kind | speed: |v| of the state (m/s) | status | h_grid: onboard untightened grid minimum of h (m) | "
                           "h_face_tight: fence part of the onboard tightened h_I (m) | margin = h_grid - h_face_tight (m) | "
                           "h_I: imcbf_filter_evaluate (m) | true_min_lo: certified lower bound of min over continuous "
                           "tau of h, whole box (m) | slack = true_min_lo - h_face_tight (m, must be >= 0) | "
@@ -727,31 +856,91 @@ int main(int argc, char** argv)
                           "radius of the final centre enclosure | dev_p: box deviation bound of p at T (m) | "
                           "onboard_pos_err: bound on |onboard p - true p| over the grid (m) | ref_excess: distance of a fine RK4 of "
                           "imcbf_quad_derivative outside the centre enclosure (model cross-check, must be <= 1e-6) | substeps\n");
-        std::fprintf(out, "index,kind,status,h_grid,h_face_tight,margin,h_I,true_min_lo,slack,interval_slack,"
+        std::fprintf(out, "index,kind,speed,status,h_grid,h_face_tight,margin,h_I,true_min_lo,slack,interval_slack,"
                           "t_interval_slack,hb_onboard,hb_lo,hb_slack,width_centre,dev_p,onboard_pos_err,ref_excess,substeps\n");
     }
     const auto t0 = std::chrono::steady_clock::now();
-    long checked = 0, violated = 0, violated_si = 0, violated_stress = 0, failed = 0, skipped = 0, skipped_limit = 0, hb_over = 0, hb_cert_neg = 0, in_si = 0;
+    long states = 0, checked = 0, violated = 0, violated_si = 0, claim_fail = 0, failed = 0, rejected = 0, leaves = 0,
+         leaves_neg = 0, hb_over = 0, hb_cert_neg = 0, in_si = 0;
     double worst = 1e30, worst_iv = 1e30, worst_hb = 1e30, max_width = 0.0, max_dev = 0.0, max_err = 0.0, max_ref = 0.0;
+    double worst_leaves = 1e30, max_speed = 0.0;
     int worst_idx = -1;
     double min_margin = 1e30, max_used = -1e30;
     int used_idx = -1;
+    long compared = 0, identical = 0, mismatched = 0;
+    auto emit = [&](int k, const std::string& row) {
+        if (out) std::fprintf(out, "%s\n", row.c_str());
+        if (compare.empty()) return;
+        ++compared;
+        const auto it = reference.find(k);
+        std::string why_row;
+        if (it == reference.end()) {
+            ++mismatched;
+            std::fprintf(stderr, "state %d: no row in %s\n", k, compare.c_str());
+        } else if (it->second == row) {
+            ++identical;
+        } else if (!rows_agree(row, it->second, why_row)) {
+            ++mismatched;
+            std::fprintf(stderr, "state %d: differs from %s (%s)\n  now:       %s\n  committed: %s\n", k,
+                         compare.c_str(), why_row.c_str(), row.c_str(), it->second.c_str());
+        }
+    };
+    auto row_empty = [&](int k, const bench_sample_t& smp, double v_abs, const std::string& status) {
+        std::string st = status;
+        std::replace(st.begin(), st.end(), ',', ';');
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%d,%d,%.3f,", k, static_cast<int>(smp.kind), v_abs);
+        emit(k, buf + st + ",,,,,,,,,,,,,,,,");
+    };
     for (int k = first; k < first + n_states; ++k) {
         bench_sample_t smp;
         bench_sample(seed, static_cast<uint32_t>(k), &smp);
+        if (speed >= 0.0) set_speed(smp.state, speed);
+        const double v0 = std::sqrt(smp.state.v[0] * smp.state.v[0] + smp.state.v[1] * smp.state.v[1] +
+                                    smp.state.v[2] * smp.state.v[2]);
+        ++states;
+        const Domain dom = domain_of(s.cfg.model, smp.state);
         Onboard ob;
         const int e = onboard(s, smp.state, 0.0, ob, why);
-        if (e == 2 || e == 4) {  // state outside the domain (the set's bad-state kind), or limit hit
-            ++skipped;
-            skipped_limit += (e == 4) ? 1 : 0;
-            if (out) std::fprintf(out, "%d,%d,skipped (%s),,,,,,,,,,,,,,,,\n", k, static_cast<int>(smp.kind), why.c_str());
+        if (e == 2 || dom != Domain::inside) {
+            // outside D: must be rejected and certify nothing; inside D: must not be rejected
+            if (e == 2 && dom != Domain::inside && check_rejected(s, smp, dom, ob, why)) {
+                ++rejected;
+                row_empty(k, smp, v0, dom == Domain::nonfinite ? "rejected (non-finite state: not certified)"
+                                                               : "rejected (state out of range: not certified)");
+                continue;
+            }
+            if (e != 2) why = "a state outside the model domain was accepted";
+            else if (dom == Domain::inside) why = "a state of the model domain was rejected";
+            ++claim_fail;
+            std::fprintf(stderr, "state %d: claim VIOLATED: %s\n", k, why.c_str());
+            row_empty(k, smp, v0, "VIOLATED (" + why + ")");
             continue;
         }
-        if (e != 0) {
+        max_speed = std::max(max_speed, v0);
+        if (e != 0 && e != 4) {
             ++failed;
             std::fprintf(stderr, "state %d: %s\n", k, why.c_str());
-            if (out) std::fprintf(out, "%d,%d,failed (%s),,,,,,,,,,,,,,,,\n", k, static_cast<int>(smp.kind), why.c_str());
+            row_empty(k, smp, v0, "failed (" + why + ")");
             continue;
+        }
+        // The onboard prediction left D (re-bounded at a limit): the library counts it unsafe, so the
+        // claim here is that nothing is certified, h_I <= -1. The slack of the face bound is
+        // reported (the re-bounded prediction is not the true flow), not part of the claim.
+        const bool leaves_d = (e == 4) || (ob.limit_hit != 0);
+        if (leaves_d) {
+            ++leaves;
+            if (!(ob.h_i <= -1.0) || ob.limit_hit == 0) {
+                ++claim_fail;
+                std::fprintf(stderr, "state %d: claim VIOLATED: the prediction leaves the domain and h_I = %.9g\n", k,
+                             ob.h_i);
+                row_empty(k, smp, v0, "VIOLATED (prediction leaves the domain; h_I > -1)");
+                continue;
+            }
+            if (e == 4) {
+                row_empty(k, smp, v0, "not certified (prediction leaves the domain: h_I <= -1)");
+                continue;
+            }
         }
         if (broken) {
             // drop both margins: claim the untightened grid minimum bounds the continuous one
@@ -763,55 +952,64 @@ int main(int argc, char** argv)
         if (!res.fail.empty()) {
             ++failed;
             std::fprintf(stderr, "state %d: enclosure failed: %s\n", k, res.fail.c_str());
-            if (out) std::fprintf(out, "%d,%d,failed (%s),,,,,,,,,,,,,,,,\n", k, static_cast<int>(smp.kind), res.fail.c_str());
+            row_empty(k, smp, v0, "failed (" + res.fail + ")");
             continue;
         }
         const double slack = res.true_min_lo - ob.face_tight;
         const double hb_slack = res.hb_lo - ob.hb;
         const bool bad = !(slack >= 0.0);
-        // The integration margin is documented for the accuracy envelope of the standard state set
-        // (|v| <= 40 m/s; user guide 7.2). The set's 0.99 x speed-limit stress kind (99 m/s) lies
-        // outside it: a violation there at a state the onboard check does not certify (h_I < 0,
-        // so no decision depends on it) is reported and counted apart, not gated. A violation at
-        // a certified state is gated whatever its kind.
-        const bool stress = (smp.kind == BENCH_MAX_SPEED) && (ob.h_i < 0.0);
-        violated += bad ? 1 : 0;
-        violated_stress += (bad && stress) ? 1 : 0;
-        violated_si += (bad && ob.h_i >= 0.0) ? 1 : 0;
-        hb_over += (hb_slack < 0.0) ? 1 : 0;
-        hb_cert_neg += (ob.h_i >= 0.0 && res.hb_lo < 0.0) ? 1 : 0;
-        in_si += (ob.h_i >= 0.0) ? 1 : 0;
-        if (slack < worst) { worst = slack; worst_idx = k; }
-        worst_iv = std::min(worst_iv, res.worst_interval_slack);
-        worst_hb = std::min(worst_hb, hb_slack);
+        if (leaves_d) {
+            leaves_neg += bad ? 1 : 0;
+            worst_leaves = std::min(worst_leaves, slack);
+        } else {
+            violated += bad ? 1 : 0;
+            violated_si += (bad && ob.h_i >= 0.0) ? 1 : 0;
+            hb_over += (hb_slack < 0.0) ? 1 : 0;
+            hb_cert_neg += (ob.h_i >= 0.0 && res.hb_lo < 0.0) ? 1 : 0;
+            in_si += (ob.h_i >= 0.0) ? 1 : 0;
+            if (slack < worst) { worst = slack; worst_idx = k; }
+            worst_iv = std::min(worst_iv, res.worst_interval_slack);
+            worst_hb = std::min(worst_hb, hb_slack);
+            max_dev = std::max(max_dev, res.dev_p);
+            max_err = std::max(max_err, res.onboard_pos_err);
+            min_margin = std::min(min_margin, ob.grid_min - ob.face_tight);
+            if (ob.grid_min - res.true_min_lo > max_used) { max_used = ob.grid_min - res.true_min_lo; used_idx = k; }
+            if (bad) std::fprintf(stderr, "state %d: claim VIOLATED: slack %.6g m\n", k, slack);
+        }
         max_width = std::max(max_width, res.width_centre);
-        max_dev = std::max(max_dev, res.dev_p);
-        max_err = std::max(max_err, res.onboard_pos_err);
         max_ref = std::max(max_ref, res.ref_excess);
-        min_margin = std::min(min_margin, ob.grid_min - ob.face_tight);
-        if (ob.grid_min - res.true_min_lo > max_used) { max_used = ob.grid_min - res.true_min_lo; used_idx = k; }
-        if (bad) std::fprintf(stderr, "state %d: claim VIOLATED: slack %.6g m\n", k, slack);
-        if (out) {
-            std::fprintf(out, "%d,%d,%s,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.4f,%.9f,%.9f,%.9f,%.3e,%.3e,%.3e,%.3e,%ld\n", k,
-                         static_cast<int>(smp.kind), bad ? (stress ? "VIOLATED (99 m/s stress state, uncertified: not gated)" : "VIOLATED") : "certified", ob.grid_min, ob.face_tight,
+        {
+            const char* status = leaves_d ? "not certified (prediction leaves the domain: h_I <= -1)"
+                                          : (bad ? "VIOLATED" : "claim holds");
+            char buf[512];
+            std::snprintf(buf, sizeof buf, "%d,%d,%.3f,%s,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.4f,%.9f,%.9f,%.9f,%.3e,%.3e,%.3e,%.3e,%ld",
+                         k, static_cast<int>(smp.kind), v0, status, ob.grid_min, ob.face_tight,
                          ob.grid_min - ob.face_tight, ob.h_i, res.true_min_lo, slack, res.worst_interval_slack,
                          res.t_worst, ob.hb, res.hb_lo, hb_slack, res.width_centre, res.dev_p, res.onboard_pos_err,
                          res.ref_excess, res.substeps);
+            emit(k, buf);
         }
     }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("imcbf_enclosure: configuration %s, fence %s%s, %ld boxes checked, %ld skipped (%ld states outside the "
-                "domain, %ld whose onboard prediction hits a domain limit: h_I <= -1, nothing certified)\n",
-                bench_config_name(config), fence.c_str(), broken ? " [BROKEN: margins dropped]" : "", checked, skipped,
-                skipped - skipped_limit, skipped_limit);
-    std::printf("  claim violated: %ld (%ld of them with onboard h_I >= 0, i.e. certified onboard; %ld at uncertified "
-                "99 m/s stress states outside the accuracy envelope, reported, not gated), enclosure failures: %ld\n",
-                violated, violated_si, violated_stress, failed);
+    std::printf("imcbf_enclosure: configuration %s, fence %s%s, %ld states: %ld boxes enclosed, %ld states "
+                "outside the model domain rejected and not certified (checked), %ld predictions leaving the domain with "
+                "h_I <= -1 (checked)\n",
+                bench_config_name(config), fence.c_str(), broken ? " [BROKEN: margins dropped]" : "", states, checked,
+                rejected, leaves);
+    std::printf("  claim violated: %ld boxes with slack < 0 (%ld of them with onboard h_I >= 0), %ld other claims "
+                "(rejection, domain, limit), enclosure failures: %ld\n",
+                violated, violated_si, claim_fail, failed);
+    if (leaves > 0) {
+        std::printf("  predictions leaving the domain (re-bounded onboard, h_I <= -1): %ld of them have a face-bound "
+                    "slack < 0, worst %.6g m (not part of the claim)\n",
+                    leaves_neg, worst_leaves);
+    }
     if (checked == failed) {
         std::printf("  no box was certified\n");
     } else {
-    std::printf("  worst slack %.6g m (state %d); worst per-interval slack %.6g m; smallest onboard margin %.6g m\n",
-                worst, worst_idx, worst_iv, min_margin);
+    std::printf("  worst slack %.6g m (state %d); worst per-interval slack %.6g m; smallest onboard margin %.6g m; "
+                "largest initial speed %.3f m/s\n",
+                worst, worst_idx, worst_iv, min_margin, max_speed);
     std::printf("  largest h_grid - true_min_lo (margin consumed by integration error, between-samples dip and box) "
                 "%.6g m (state %d)\n", max_used, used_idx);
     std::printf("  h_B: worst hb_lo - hb_onboard %.6g m (%ld boxes below the onboard h_B); onboard h_I >= 0 in %ld boxes, "
@@ -822,13 +1020,18 @@ int main(int argc, char** argv)
     std::printf("  model cross-check: a fine RK4 of imcbf_quad_derivative lies within %.3e of the enclosures (tolerance %.0e)\n",
                 max_ref, kRefTolerance);
     }
+    if (!compare.empty()) {
+        std::printf("  compared with %s: %ld rows, %ld identical, %ld within the printed precision, %ld differ or missing\n",
+                    compare.c_str(), compared, identical, compared - identical - mismatched, mismatched);
+    }
     std::printf("  wall time %.2f s\n", secs);
     if (out) std::fclose(out);
     if (failed > 0) return 3;
+    if (violated + claim_fail > 0) return 1;
     if (checked == 0) {
         std::fprintf(stderr, "imcbf_enclosure: no box was checked\n");
         return 3;
     }
-    if (violated - violated_stress > 0) return 1;
+    if (mismatched > 0) return 4;
     return 0;
 }
