@@ -2,7 +2,7 @@
 # run_grid.sh: the full grid of the validated-enclosure checker (proofs/enclosure/README.md):
 # boxes around the first N states (default 1000) of the standard state set (bench_sample, seed
 # 2022) for the library's default configuration and the default box fence, written to
-# proofs/enclosure/certificate.csv. Exit status: the checker's (0 certified, 1 claim violated,
+# proofs/enclosure/certificate.csv. Exit status: the checker's (0 every claim holds, 1 a claim violated,
 # 3 enclosure failure); 77 if the checker was not built (no Arb), 1 then under CI=true.
 # Usage: bash proofs/enclosure/run_grid.sh [build-dir] [states] [output.csv]
 set -euo pipefail
