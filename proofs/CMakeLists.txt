@@ -70,6 +70,7 @@ else()
       imcbf_add_missing_tool_test(${t} "proofs" "the checker needs imcbf_bench_states (IMCBF_BUILD_TOOLS)")
     endif()
   endforeach()
+  set_tests_properties(enclosure_certificate_sample PROPERTIES LABELS "proofs;slow")
 endif()
 # The WP gate can close: with -DIMCBF_PROOF_BROKEN_WP (the CRC-8 byte loop reads one byte past
 # the buffer) run_wp.sh --broken succeeds only if that goal is reported not proved (exit 3 on a
