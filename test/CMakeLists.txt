@@ -104,7 +104,7 @@ foreach(sabotage IMCBF_PLANTED_BUG IMCBF_PROOF_BROKEN_REBOUND IMCBF_PROOF_BROKEN
     COMMAND ${CMAKE_COMMAND}
       "-DFAIL_CMD=${IMCBF_GUARD_FW}|-DIMCBF_FIRMWARE_BUILD|-D${sabotage}"
       "-DCONTROL_CMD=${IMCBF_GUARD_FW}|-D${sabotage}"
-      "-DEXPECT=error: #error \"test-only sabotage"
+      "-DEXPECT=error: (#error )?\"test-only sabotage"
       -P ${IMCBF_GUARD_DIR}/expect_failure.cmake)
   set_tests_properties(build_guard_firmware_${sabotage} PROPERTIES LABELS "unit")
 endforeach()

@@ -28,7 +28,7 @@ bash tools/scripts/install-deps.sh mcdc
 t_apt=$SECONDS
 build=build/mcdc
 flags="-O0 -fprofile-instr-generate -fcoverage-mapping -fcoverage-mcdc"
-cmake -S . -B "$build" -DCMAKE_C_COMPILER=clang-19 -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_FLAGS_DEBUG="$flags" \
+cmake -S . -B "$build" -DCMAKE_C_COMPILER=clang-19 -DCMAKE_CXX_COMPILER=clang++-19 -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_FLAGS_DEBUG="$flags" \
       -DCMAKE_EXE_LINKER_FLAGS="-fprofile-instr-generate" -DIMCBF_BUILD_SIM=OFF >/dev/null
 # Clean rebuild of the library so that its compiler warnings (skipped decisions) are all seen.
 cmake --build "$build" --target clean >/dev/null
