@@ -153,7 +153,7 @@ uint32_t imcbf_plan_input(const imcbf_plan_t *plan, imcbf_real_t *u)
     if ((plan->valid != 0U) && (segment < plan->steps)) {
         const imcbf_real_t *src = &plan->buffer[(((size_t)plan->active_half * plan->steps) + segment) * plan->inputs];
         uint32_t i;
-        for (i = 0U; (i < plan->inputs) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+        for (i = 0U; i < imcbf_count_cap(plan->inputs, IMCBF_GENERIC_MAX_INPUTS); i++) {
             u[i] = src[i];
         }
         covered = 1U;
@@ -226,7 +226,7 @@ void imcbf_diag_clear(imcbf_diagnostics_t *d, imcbf_error_t err)
 static void copy_inputs(imcbf_real_t *dst, const imcbf_real_t *src, uint32_t n)
 {
     uint32_t i;
-    for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+    for (i = 0U; i < imcbf_count_cap(n, IMCBF_GENERIC_MAX_INPUTS); i++) {
         dst[i] = src[i];
     }
 }
@@ -235,7 +235,7 @@ static void copy_inputs(imcbf_real_t *dst, const imcbf_real_t *src, uint32_t n)
 static void copy_states(imcbf_real_t *dst, const imcbf_real_t *src, uint32_t n)
 {
     uint32_t i;
-    for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_STATES); i++) {
+    for (i = 0U; i < imcbf_count_cap(n, IMCBF_GENERIC_MAX_STATES); i++) {
         dst[i] = src[i];
     }
 }
@@ -288,7 +288,7 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
         if (u_out != NULL) {
             const uint32_t initialised = ((core != NULL) && (core->magic == IMCBF_MAGIC)) ? 1U : 0U;
             uint32_t i;
-            for (i = 0U; (i < u_out_len) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+            for (i = 0U; i < imcbf_count_cap(u_out_len, IMCBF_GENERIC_MAX_INPUTS); i++) {
                 u_out[i] = ((initialised != 0U) && (i < core->n_inputs)) ? core->rest_input[i] : IMCBF_REAL(0.0);
             }
         }
@@ -312,10 +312,10 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
          * what must not reach the output. */
         const imcbf_error_t state_err = ops->prepare(ctx, a_pi);
         const uint32_t state_ok = (state_err == IMCBF_OK) ? 1U : 0U;
-        for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+        for (i = 0U; i < imcbf_count_cap(n, IMCBF_GENERIC_MAX_INPUTS); i++) {
             pilot_ok &= imcbf_is_finite(u_des[i]);
         }
-        for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+        for (i = 0U; i < imcbf_count_cap(n, IMCBF_GENERIC_MAX_INPUTS); i++) {
             a_des[i] = (pilot_ok != 0U) ? u_des[i] : core->rest_input[i];
         }
         if (state_ok == 0U) {

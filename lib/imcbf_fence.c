@@ -202,7 +202,7 @@ void imcbf_fence_room(const imcbf_fence_t *fence, imcbf_real_t clearance, imcbf_
         room->extent = (imcbf_real_t)extent;
     } else {
         /*@ loop unroll 16; */
-        for (i = 0U; (i < fence->n_halfspaces) && (i < IMCBF_MAX_HALFSPACES); i++) {
+        for (i = 0U; i < imcbf_count_cap(fence->n_halfspaces, IMCBF_MAX_HALFSPACES); i++) {
             a[n][0] = (double)fence->halfspaces[i].normal[0];
             a[n][1] = (double)fence->halfspaces[i].normal[1];
             a[n][2] = (double)fence->halfspaces[i].normal[2];
@@ -232,16 +232,16 @@ void imcbf_fence_room(const imcbf_fence_t *fence, imcbf_real_t clearance, imcbf_
          * annotations let Eva follow the (fixed, configuration-only) iterations exactly, so that
          * a concrete configuration validates to one verdict. */
         /*@ loop unroll 22; */
-        for (i = 0U; (i < n) && (i < ROOM_MAX_PLANES); i++) {
+        for (i = 0U; i < imcbf_count_cap(n, ROOM_MAX_PLANES); i++) {
             /*@ loop unroll 22; */
-            for (j = i + 1U; (j < n) && (j < ROOM_MAX_PLANES); j++) {
+            for (j = i + 1U; j < imcbf_count_cap(n, ROOM_MAX_PLANES); j++) {
                 /*@ loop unroll 22; */
-                for (k = j + 1U; (k < n) && (k < ROOM_MAX_PLANES); k++) {
+                for (k = j + 1U; k < imcbf_count_cap(n, ROOM_MAX_PLANES); k++) {
                     double p[3] = {0.0, 0.0, 0.0};
                     uint32_t feasible = room_vertex(&pl, i, j, k, p);
                     uint32_t m;
                     /*@ loop unroll 22; */
-                    for (m = 0U; (m < n) && (m < ROOM_MAX_PLANES) && (feasible != 0U); m++) {
+                    for (m = 0U; (m < imcbf_count_cap(n, ROOM_MAX_PLANES)) && (feasible != 0U); m++) {
                         feasible = ((((a[m][0] * p[0]) + (a[m][1] * p[1]) + (a[m][2] * p[2])) - b[m]) <= tol) ? 1U : 0U;
                     }
                     if (feasible != 0U) {
@@ -251,7 +251,7 @@ void imcbf_fence_room(const imcbf_fence_t *fence, imcbf_real_t clearance, imcbf_
                                                                                        imcbf_max_d(p[1], -p[1])),
                                                                            imcbf_max_d(p[2], -p[2])));
                         /*@ loop unroll 8; */
-                        for (m = 0U; (m < fence->n_cylinders) && (m < IMCBF_MAX_CYLINDERS); m++) {
+                        for (m = 0U; m < imcbf_count_cap(fence->n_cylinders, IMCBF_MAX_CYLINDERS); m++) {
                             const double dx = p[0] - (double)fence->cylinders[m].center[0];
                             const double dy = p[1] - (double)fence->cylinders[m].center[1];
                             const double r = (double)fence->cylinders[m].radius + c;
@@ -261,7 +261,7 @@ void imcbf_fence_room(const imcbf_fence_t *fence, imcbf_real_t clearance, imcbf_
                 }
             }
         }
-        for (k = 0U; (k < fence->n_cylinders) && (k < IMCBF_MAX_CYLINDERS); k++) {
+        for (k = 0U; k < imcbf_count_cap(fence->n_cylinders, IMCBF_MAX_CYLINDERS); k++) {
             room->has_room &= (covered[k] == 0U) ? 1U : 0U;
         }
     }
@@ -288,7 +288,7 @@ imcbf_error_t imcbf_fence_validate(const imcbf_fence_t *fence, imcbf_validation_
         imcbf_check_count(&c, "n_cylinders", fence->n_cylinders, 0U, IMCBF_MAX_CYLINDERS);
         imcbf_check_rule(&c, ((fence->n_halfspaces + fence->n_cylinders) > 0U) ? 1U : 0U, "", IMCBF_VALIDATION_NO_INDEX,
                          IMCBF_RULE_NO_CONSTRAINT, "", "", IMCBF_REAL(0.0), IMCBF_REAL(0.0));
-        for (i = 0U; (i < fence->n_halfspaces) && (i < IMCBF_MAX_HALFSPACES); i++) {
+        for (i = 0U; i < imcbf_count_cap(fence->n_halfspaces, IMCBF_MAX_HALFSPACES); i++) {
             const imcbf_halfspace_t *hs = &fence->halfspaces[i];
             imcbf_check_range_at(&c, "halfspaces[].normal", i, "", hs->normal[0], -FENCE_COORD_MAX, FENCE_COORD_MAX);
             imcbf_check_range_at(&c, "halfspaces[].normal", i, "", hs->normal[1], -FENCE_COORD_MAX, FENCE_COORD_MAX);
@@ -300,7 +300,7 @@ imcbf_error_t imcbf_fence_validate(const imcbf_fence_t *fence, imcbf_validation_
                                  "halfspaces[].normal", i, IMCBF_RULE_NOT_UNIT, "", "", n, IMCBF_REAL(1.0));
             }
         }
-        for (i = 0U; (i < fence->n_cylinders) && (i < IMCBF_MAX_CYLINDERS); i++) {
+        for (i = 0U; i < imcbf_count_cap(fence->n_cylinders, IMCBF_MAX_CYLINDERS); i++) {
             const imcbf_cylinder_t *cy = &fence->cylinders[i];
             imcbf_check_range_at(&c, "cylinders[].center", i, "m", cy->center[0], -FENCE_COORD_MAX, FENCE_COORD_MAX);
             imcbf_check_range_at(&c, "cylinders[].center", i, "m", cy->center[1], -FENCE_COORD_MAX, FENCE_COORD_MAX);

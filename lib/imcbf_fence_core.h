@@ -67,10 +67,10 @@ static inline void fence_scan_h(const imcbf_fence_t *f, const imcbf_real_t p[3],
             fence_scan_update(h, active, fence_box_axis_h(f, i, p, &sgn), IMCBF_CONSTRAINT_BOX_AXIS, i);
         }
     } else {
-        for (i = 0U; (i < f->n_halfspaces) && (i < IMCBF_MAX_HALFSPACES); i++) {
+        for (i = 0U; i < imcbf_count_cap(f->n_halfspaces, IMCBF_MAX_HALFSPACES); i++) {
             fence_scan_update(h, active, fence_halfspace_h(&f->halfspaces[i], p), IMCBF_CONSTRAINT_HALFSPACE, i);
         }
-        for (i = 0U; (i < f->n_cylinders) && (i < IMCBF_MAX_CYLINDERS); i++) {
+        for (i = 0U; i < imcbf_count_cap(f->n_cylinders, IMCBF_MAX_CYLINDERS); i++) {
             imcbf_real_t nx;
             imcbf_real_t ny;
             fence_scan_update(h, active, fence_cylinder_h(&f->cylinders[i], p, &nx, &ny), IMCBF_CONSTRAINT_CYLINDER, i);
@@ -85,15 +85,19 @@ static inline void quad_inward_normal(const imcbf_fence_t *f, imcbf_constraint_t
     n[0] = IMCBF_REAL(0.0);
     n[1] = IMCBF_REAL(0.0);
     n[2] = IMCBF_REAL(0.0);
-    if ((c.kind == IMCBF_CONSTRAINT_HALFSPACE) && (c.index < IMCBF_MAX_HALFSPACES)) {
-        n[0] = -f->halfspaces[c.index].normal[0];
-        n[1] = -f->halfspaces[c.index].normal[1];
-        n[2] = -f->halfspaces[c.index].normal[2];
-    } else if ((c.kind == IMCBF_CONSTRAINT_CYLINDER) && (c.index < IMCBF_MAX_CYLINDERS)) {
-        (void)fence_cylinder_h(&f->cylinders[c.index], p, &n[0], &n[1]);
-    } else if ((c.kind == IMCBF_CONSTRAINT_BOX_AXIS) && (c.index < 3U)) {
-        const imcbf_real_t d = p[c.index] - f->box_center[c.index];
-        n[c.index] = (d > IMCBF_REAL(0.0)) ? IMCBF_REAL(-1.0) : IMCBF_REAL(1.0);
+    /* c comes from fence_scan, whose indices are below the fence's counts (<= the capacities);
+     * the modulo keeps the index inside the array for an analysis that does not know it */
+    if (c.kind == IMCBF_CONSTRAINT_HALFSPACE) {
+        const uint32_t k = c.index % IMCBF_MAX_HALFSPACES;
+        n[0] = -f->halfspaces[k].normal[0];
+        n[1] = -f->halfspaces[k].normal[1];
+        n[2] = -f->halfspaces[k].normal[2];
+    } else if (c.kind == IMCBF_CONSTRAINT_CYLINDER) {
+        (void)fence_cylinder_h(&f->cylinders[c.index % IMCBF_MAX_CYLINDERS], p, &n[0], &n[1]);
+    } else if (c.kind == IMCBF_CONSTRAINT_BOX_AXIS) {
+        const uint32_t k = c.index % 3U;
+        const imcbf_real_t d = p[k] - f->box_center[k];
+        n[k] = (d > IMCBF_REAL(0.0)) ? IMCBF_REAL(-1.0) : IMCBF_REAL(1.0);
     } else {
         /* Backup set or none: no face; callers use the speed instead. */
     }

@@ -52,7 +52,7 @@ imcbf_error_t imcbf_generic_validate(const imcbf_generic_model_t *m, const imcbf
                          IMCBF_RULE_NULL_POINTER, "", "", IMCBF_REAL(0.0), IMCBF_REAL(0.0));
         imcbf_check_range(&c, "h_accel_bound", "", m->h_accel_bound, IMCBF_REAL(0.0), GENERIC_BIG);
         imcbf_check_range(&c, "state_bound", "", m->state_bound, GENERIC_POSITIVE, GENERIC_BIG);
-        for (i = 0U; (i < m->n_inputs) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+        for (i = 0U; i < imcbf_count_cap(m->n_inputs, IMCBF_GENERIC_MAX_INPUTS); i++) {
             imcbf_check_range_at(&c, "u_min", i, "", m->u_min[i], -GENERIC_BIG, GENERIC_BIG);
             imcbf_check_range_at(&c, "u_max", i, "", m->u_max[i], -GENERIC_BIG, GENERIC_BIG);
             if (imcbf_check_ok(&c) != 0U) {
@@ -93,7 +93,7 @@ imcbf_error_t imcbf_generic_validate(const imcbf_generic_model_t *m, const imcbf
 static void clamp_input(const imcbf_generic_model_t *m, imcbf_real_t *u, uint32_t *changed)
 {
     uint32_t i;
-    for (i = 0U; (i < m->n_inputs) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+    for (i = 0U; i < imcbf_count_cap(m->n_inputs, IMCBF_GENERIC_MAX_INPUTS); i++) {
         const imcbf_real_t c = imcbf_clamp(u[i], m->u_min[i], m->u_max[i]);
         *changed |= (c != u[i]) ? 1U : 0U;
         u[i] = c;
@@ -103,7 +103,7 @@ static void clamp_input(const imcbf_generic_model_t *m, imcbf_real_t *u, uint32_
 static void middle_input(const imcbf_generic_model_t *m, imcbf_real_t *u)
 {
     uint32_t i;
-    for (i = 0U; (i < m->n_inputs) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+    for (i = 0U; i < imcbf_count_cap(m->n_inputs, IMCBF_GENERIC_MAX_INPUTS); i++) {
         u[i] = IMCBF_REAL(0.5) * (m->u_min[i] + m->u_max[i]);
     }
 }
@@ -135,7 +135,7 @@ static uint32_t generic_rebound(const imcbf_generic_model_t *m, imcbf_real_t *x)
 {
     uint32_t hit = 0U;
     uint32_t i;
-    for (i = 0U; (i < m->n_states) && (i < IMCBF_GENERIC_MAX_STATES); i++) {
+    for (i = 0U; i < imcbf_count_cap(m->n_states, IMCBF_GENERIC_MAX_STATES); i++) {
         const imcbf_real_t v = (imcbf_is_finite(x[i]) != 0U) ? x[i] : IMCBF_REAL(0.0);
         const imcbf_real_t c = imcbf_clamp(v, -m->state_bound, m->state_bound);
         hit |= ((c != x[i]) ? 1U : 0U);
@@ -221,7 +221,7 @@ static uint32_t vector_ok(const imcbf_real_t *v, uint32_t n, imcbf_real_t bound)
 {
     uint32_t ok = 1U;
     uint32_t i;
-    for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_STATES); i++) {
+    for (i = 0U; i < imcbf_count_cap(n, IMCBF_GENERIC_MAX_STATES); i++) {
         ok &= ((imcbf_is_finite(v[i]) != 0U) && (IMCBF_FABS(v[i]) <= bound)) ? 1U : 0U;
     }
     return ok;
@@ -241,11 +241,11 @@ static imcbf_error_t generic_prepare(void *ctx, imcbf_real_t *u_backup)
     } else {
         err = IMCBF_OK;
     }
-    for (i = 0U; (i < m->n_states) && (i < IMCBF_GENERIC_MAX_STATES); i++) {
+    for (i = 0U; i < imcbf_count_cap(m->n_states, IMCBF_GENERIC_MAX_STATES); i++) {
         c->working[i] = (err == IMCBF_OK) ? c->state[i] : IMCBF_REAL(0.0);
     }
     generic_pi(m, c->working, c->backup);
-    for (i = 0U; (i < m->n_inputs) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+    for (i = 0U; i < imcbf_count_cap(m->n_inputs, IMCBF_GENERIC_MAX_INPUTS); i++) {
         u_backup[i] = c->backup[i];
     }
     return err;
@@ -287,7 +287,7 @@ static void generic_predict(void *ctx, const imcbf_real_t *first, imcbf_real_t *
     imcbf_running_min_init(&res->tail);
     res->limit_hit = 0U;
     res->v_perp = IMCBF_REAL(1.0);
-    for (j = 0U; (j < n) && (j < IMCBF_GENERIC_MAX_STATES); j++) {
+    for (j = 0U; j < imcbf_count_cap(n, IMCBF_GENERIC_MAX_STATES); j++) {
         x[j] = c->working[j];
     }
     h = m->safe_set(m->ctx, x);
@@ -302,20 +302,20 @@ static void generic_predict(void *ctx, const imcbf_real_t *first, imcbf_real_t *
                                    s->integration_margin, t, dt, safe, safe);
         t = dt;
         h = hn;
-        for (j = 0U; (j < n) && (j < IMCBF_GENERIC_MAX_STATES); j++) {
+        for (j = 0U; j < imcbf_count_cap(n, IMCBF_GENERIC_MAX_STATES); j++) {
             x[j] = xn[j];
         }
     }
-    for (j = 0U; (j < n) && (j < IMCBF_GENERIC_MAX_STATES); j++) {
+    for (j = 0U; j < imcbf_count_cap(n, IMCBF_GENERIC_MAX_STATES); j++) {
         res->start[j] = x[j];
     }
-    for (i = 0U; (i < s->steps) && (i < IMCBF_MAX_STEPS); i++) {
+    for (i = 0U; i < imcbf_count_cap(s->steps, IMCBF_MAX_STEPS); i++) {
         const imcbf_real_t dt = imcbf_schedule_dt(s, i);
         imcbf_real_t hn;
         res->limit_hit |= (m->backup(m->ctx, x, u) != 0) ? 1U : 0U;
         clamp_input(m, u, &dummy);
         if (plan_out != NULL) {
-            for (j = 0U; (j < m->n_inputs) && (j < IMCBF_GENERIC_MAX_INPUTS); j++) {
+            for (j = 0U; j < imcbf_count_cap(m->n_inputs, IMCBF_GENERIC_MAX_INPUTS); j++) {
                 plan_out[((size_t)i * m->n_inputs) + j] = u[j];
             }
         }
@@ -326,7 +326,7 @@ static void generic_predict(void *ctx, const imcbf_real_t *first, imcbf_real_t *
                                    s->integration_margin, t, t + dt, safe, safe);
         t += dt;
         h = hn;
-        for (j = 0U; (j < n) && (j < IMCBF_GENERIC_MAX_STATES); j++) {
+        for (j = 0U; j < imcbf_count_cap(n, IMCBF_GENERIC_MAX_STATES); j++) {
             x[j] = xn[j];
         }
     }
@@ -352,11 +352,11 @@ static void generic_track(void *ctx, const imcbf_real_t *x_plan, const imcbf_rea
     imcbf_real_t pi_plan[IMCBF_GENERIC_MAX_INPUTS] = {0};
     uint32_t clamped = 0U;
     uint32_t i;
-    for (i = 0U; (i < m->n_states) && (i < IMCBF_GENERIC_MAX_STATES); i++) {
+    for (i = 0U; i < imcbf_count_cap(m->n_states, IMCBF_GENERIC_MAX_STATES); i++) {
         xp[i] = x_plan[i];
     }
     generic_pi(m, xp, pi_plan);
-    for (i = 0U; (i < m->n_inputs) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+    for (i = 0U; i < imcbf_count_cap(m->n_inputs, IMCBF_GENERIC_MAX_INPUTS); i++) {
         /* u_plan + (pi(x) - pi(x_plan)): the difference is exactly 0 when x = x_plan */
         u_track[i] = u_plan[i] + (c->backup[i] - pi_plan[i]);
     }

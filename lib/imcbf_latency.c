@@ -125,7 +125,7 @@ imcbf_error_t imcbf_latency_predict(const imcbf_latency_t *lat, const imcbf_quad
                 fallback_state(model, x_meas, &x);
                 /* Entry i holds on ages [age(i+1), age(i)] (ages in us before t_now; the newest
                  * holds until now); integrate its overlap with the window [0, D], oldest first. */
-                for (i = 0U; (i < lat->count) && (i < IMCBF_LATENCY_CAPACITY); i++) {
+                for (i = 0U; i < imcbf_count_cap(lat->count, IMCBF_LATENCY_CAPACITY); i++) {
                     const uint32_t idx = (oldest + i) % IMCBF_LATENCY_CAPACITY;
                     const uint32_t nxt = (idx + 1U) % IMCBF_LATENCY_CAPACITY;
                     const uint32_t age_start = t_now_us - lat->time_us[idx];

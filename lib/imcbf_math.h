@@ -67,6 +67,13 @@ static inline imcbf_real_t imcbf_clamp(imcbf_real_t x, imcbf_real_t lo, imcbf_re
 }
 
 /**
+ * Trip count of a loop over a count n and an array of compile-time capacity cap: n, or cap if n
+ * exceeds it. Every loop over a run-time count is bounded this way (`i < imcbf_count_cap(n, CAP)`),
+ * so that it never runs past the array whatever the count, validated or not.
+ */
+static inline uint32_t imcbf_count_cap(uint32_t n, uint32_t cap) { return (n < cap) ? n : cap; }
+
+/**
  * exp(-x) for x in [0, 80]. The contract is the libm property assumed in proofs/theory.md
  * section 6 (exp on [-80, 0] is positive, at most 1 and at most 2 ulp above the real
  * exponential; no errno, no exception: exp(-80) = 1.8e-35 is a normal float), checked over the

@@ -321,7 +321,7 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
     if (traj != NULL) {
         traj[0] = *x;
     }
-    for (i = 0U; (i < set->steps) && (i < IMCBF_MAX_STEPS); i++) {
+    for (i = 0U; i < imcbf_count_cap(set->steps, IMCBF_MAX_STEPS); i++) {
         const imcbf_step_coeffs_t *c = (i < set->fine_steps) ? &f->coeff_fine : &f->coeff_step;
         imcbf_quad_input_t u;
         imcbf_real_t v_d[3];
@@ -410,7 +410,7 @@ static void hold(const imcbf_quad_model_t *m, const imcbf_quad_input_t *u, imcbf
     n = (n > HOLD_MAX_SUBSTEPS) ? HOLD_MAX_SUBSTEPS : n;
     if (n > 0U) {
         const imcbf_real_t h = duration / (imcbf_real_t)n;
-        for (i = 0U; (i < n) && (i < HOLD_MAX_SUBSTEPS); i++) {
+        for (i = 0U; i < n; i++) {
             imcbf_quad_state_t xn;
             quad_step_rk4(m, h, x, u, &xn);
             *x = xn;

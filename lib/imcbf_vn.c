@@ -60,7 +60,7 @@ uint32_t imcbf_vn_payload_len(uint32_t mask)
     for (bit = 0U; bit < 15U; bit++) {
         total += (((mask >> bit) & 1U) != 0U) ? imcbf_vn_field_size((imcbf_vn_common_field_t)bit) : 0U;
     }
-    return (((mask & 0x8000U) != 0U) || (mask == 0U)) ? 0U : total;
+    return ((mask & 0x8000U) != 0U) ? 0U : total; /* an empty mask sums to 0 */
 }
 
 static uint32_t le_u32(const uint8_t *p)

@@ -6,6 +6,7 @@
 #include <fenv.h>
 #include "test_util.h"
 #include "imcbf_math.h" /* internal: the helpers whose contracts the proofs assume */
+#include "imcbf_check.h" /* internal: the validators' rule recorder */
 
 static imcbf_real_t plan[TEST_PLAN_LEN];
 
@@ -215,6 +216,26 @@ static void test_fence_paper_box(void **state)
     assert_true(fabs((double)imcbf_fence_h(&f, p, &c) - 36.0) < 1e-3);
     assert_int_equal(c.kind, IMCBF_CONSTRAINT_BOX_AXIS);
     assert_int_equal(c.index, 0U);
+    /* room of the paper box: its centre (where h is largest, min r_i^2 = 100 m^2) must lie
+     * within the bound on both sides of every axis */
+    imcbf_fence_room_t room;
+    imcbf_fence_room(&f, 0, 1000, &room);
+    assert_int_equal(room.has_room, 1U);
+    assert_true(fabs((double)room.extent - 39.5) < 1e-3);
+    imcbf_fence_room(&f, 100, 1000, &room);
+    assert_int_equal(room.has_room, 1U);
+    imcbf_fence_room(&f, 101, 1000, &room);
+    assert_int_equal(room.has_room, 0U);
+    imcbf_fence_room(&f, 0, 19, &room); /* centre z = 20 above the bound */
+    assert_int_equal(room.has_room, 0U);
+    const imcbf_real_t below[3] = {-30, 0, 5};
+    const imcbf_real_t small[3] = {5, 5, 4.5};
+    assert_int_equal(imcbf_fence_set_paper_box(&f, below, small), IMCBF_OK);
+    imcbf_fence_room(&f, 0, 29, &room); /* centre x = -30 below -bound */
+    assert_int_equal(room.has_room, 0U);
+    imcbf_fence_room(&f, 0, 30, &room);
+    assert_int_equal(room.has_room, 1U);
+    assert_int_equal(imcbf_fence_set_paper_box(&f, ctr, r), IMCBF_OK);
     const imcbf_real_t bad[3] = {10, 0, 10};
     assert_int_equal(imcbf_fence_set_paper_box(&f, ctr, bad), IMCBF_ERR_INVALID_FENCE);
     assert_int_equal(imcbf_fence_set_paper_box(NULL, ctr, r), IMCBF_ERR_NULL_POINTER);
@@ -640,6 +661,38 @@ static void test_is_finite_assumption(void **state)
     assert_true(imcbf_is_finite((imcbf_real_t)0.0) == 1U);
 }
 
+/* The trip count of the loops over a run-time count: the count, never more than the capacity. */
+static void test_count_cap(void **state)
+{
+    (void)state;
+    assert_int_equal(imcbf_count_cap(0U, 8U), 0U);
+    assert_int_equal(imcbf_count_cap(7U, 8U), 7U);
+    assert_int_equal(imcbf_count_cap(8U, 8U), 8U);
+    assert_int_equal(imcbf_count_cap(9U, 8U), 8U);
+    assert_int_equal(imcbf_count_cap(UINT32_MAX, 8U), 8U);
+    assert_int_equal(imcbf_count_cap(5U, 0U), 0U);
+}
+
+/* A rule that names a bound reports it (IMCBF_LIMITS_BOUND, limit_lo); one that names none does not. */
+static void test_check_rule_bound(void **state)
+{
+    (void)state;
+    imcbf_check_t c;
+    imcbf_validation_t r;
+    imcbf_check_begin(&c, IMCBF_PART_SETTINGS, IMCBF_ERR_INVALID_SETTINGS);
+    imcbf_check_rule(&c, 0U, "plan_buffer_len", IMCBF_VALIDATION_NO_INDEX, IMCBF_RULE_TOO_SHORT, "", "",
+                     (imcbf_real_t)3.0, (imcbf_real_t)40.0);
+    assert_int_equal(imcbf_check_end(&c, &r), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(r.rule, IMCBF_RULE_TOO_SHORT);
+    assert_int_equal(r.limits, IMCBF_LIMITS_BOUND);
+    assert_true(r.value == (imcbf_real_t)3.0 && r.limit_lo == (imcbf_real_t)40.0);
+    imcbf_check_begin(&c, IMCBF_PART_SETTINGS, IMCBF_ERR_INVALID_SETTINGS);
+    imcbf_check_rule(&c, 0U, "mode", IMCBF_VALIDATION_NO_INDEX, IMCBF_RULE_UNSUPPORTED, "", "", (imcbf_real_t)1.0,
+                     (imcbf_real_t)2.0);
+    assert_int_equal(imcbf_check_end(&c, &r), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(r.limits, IMCBF_LIMITS_NONE);
+}
+
 /* ------------------------------------------------------------ filter */
 
 static void test_filter_init(void **state)
@@ -725,6 +778,11 @@ static void test_filter_step_happy(void **state)
     assert_int_equal(imcbf_filter_predict(&f, &x, traj, cfg.settings.steps), IMCBF_ERR_BUFFER_TOO_SMALL);
     assert_int_equal(imcbf_filter_predict(NULL, &x, traj, 10U), IMCBF_ERR_NULL_POINTER);
     assert_int_equal(imcbf_filter_evaluate(&f, NULL, &hi, &d), IMCBF_ERR_NULL_POINTER);
+    hi = (imcbf_real_t)7.0;
+    assert_int_equal(imcbf_filter_evaluate(NULL, &x, &hi, &d), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(d.error, IMCBF_ERR_NULL_POINTER);
+    assert_true(hi == (imcbf_real_t)7.0); /* nothing written through the other arguments */
+    assert_int_equal(imcbf_filter_evaluate(&f, &x, NULL, &d), IMCBF_ERR_NULL_POINTER);
 }
 
 static void test_filter_step_unhappy(void **state)
@@ -813,6 +871,7 @@ static void test_pendulum_and_generic(void **state)
     imcbf_pendulum_default_params(NULL);
     assert_int_equal(imcbf_pendulum_model(&m, &p), IMCBF_OK);
     assert_int_equal(imcbf_pendulum_model(NULL, &p), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_pendulum_model(&m, NULL), IMCBF_ERR_NULL_POINTER);
     imcbf_pendulum_params_t bad = p;
     bad.gain[0] = (imcbf_real_t)0.5; /* does not stabilise sin(theta) */
     assert_int_equal(imcbf_pendulum_model(&m, &bad), IMCBF_ERR_INVALID_MODEL);
@@ -907,6 +966,8 @@ int main(void)
         cmocka_unit_test(test_regulation),
         cmocka_unit_test(test_exp_assumption),
         cmocka_unit_test(test_is_finite_assumption),
+        cmocka_unit_test(test_count_cap),
+        cmocka_unit_test(test_check_rule_bound),
         cmocka_unit_test(test_filter_init),
         cmocka_unit_test(test_filter_step_happy),
         cmocka_unit_test(test_filter_step_unhappy),

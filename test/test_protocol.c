@@ -413,16 +413,36 @@ static void test_vectornav(void **state)
             assert_int_equal(out.ins_status, 0xBEEF);
         }
         assert_int_equal(feed_vn(&d, b, n, &out), 1U);
-        /* a non-finite double (position) is dropped as well */
-        uint8_t bad[IMCBF_VN_MAX_PACKET];
-        memcpy(bad, b, n);
-        const uint32_t pos = 4U + 8U + 16U + 12U; /* header, time, quaternion, rate */
-        bad[pos + 6U] = 0xF0;
-        bad[pos + 7U] = 0x7F; /* +Inf exponent */
-        const uint16_t crc = imcbf_crc16_xmodem(&bad[1], n - 3U);
-        bad[n - 2U] = (uint8_t)(crc >> 8);
-        bad[n - 1U] = (uint8_t)(crc & 0xFFU);
-        assert_int_equal(feed_vn(&d, bad, n, &out), 0U);
+        /* a non-finite double (position: +Inf, -Inf, a negative NaN) is dropped as well */
+        static const uint8_t top[3][2] = {{0xF0, 0x7F}, {0xF0, 0xFF}, {0xF8, 0xFF}};
+        for (uint32_t k = 0; k < 3U; k++) {
+            uint8_t bad[IMCBF_VN_MAX_PACKET];
+            memcpy(bad, b, n);
+            const uint32_t pos = 4U + 8U + 16U + 12U; /* header, time, quaternion, rate */
+            bad[pos + 6U] = top[k][0];
+            bad[pos + 7U] = top[k][1]; /* sign and exponent bits */
+            const uint16_t crc = imcbf_crc16_xmodem(&bad[1], n - 3U);
+            bad[n - 2U] = (uint8_t)(crc >> 8);
+            bad[n - 1U] = (uint8_t)(crc & 0xFFU);
+            const uint32_t before = d.nonfinite;
+            assert_int_equal(feed_vn(&d, bad, n, &out), 0U);
+            assert_int_equal(d.nonfinite, before + 1U);
+        }
+        /* the good packet carries a negative finite double (longitude): decoded */
+        assert_int_equal(feed_vn(&d, b, n, &out), 1U);
+        assert_true(out.position_lla[1] == p.position_lla[1] && out.position_lla[1] < 0.0);
+    }
+    /* the payload length of a mask: 0 for an empty mask and for one with the reserved bit 15 */
+    assert_int_equal(imcbf_vn_payload_len(0U), 0U);
+    assert_int_equal(imcbf_vn_payload_len(1U << IMCBF_VN_TIME_STARTUP), 8U);
+    assert_int_equal(imcbf_vn_payload_len(0x8000U | (1U << IMCBF_VN_TIME_STARTUP)), 0U);
+    /* every NULL argument of the decoder is refused */
+    {
+        uint32_t ready = 7U;
+        assert_int_equal(imcbf_vn_push(NULL, 0xFA, &out, &ready), IMCBF_ERR_NULL_POINTER);
+        assert_int_equal(imcbf_vn_push(&d, 0xFA, NULL, &ready), IMCBF_ERR_NULL_POINTER);
+        assert_int_equal(imcbf_vn_push(&d, 0xFA, &out, NULL), IMCBF_ERR_NULL_POINTER);
+        assert_int_equal(ready, 7U);
     }
     /* encoder: a float field that is not finite or outside the float range is refused */
     {

@@ -337,6 +337,11 @@ static void test_tube_settings(void **state)
     assert_true(fabs((double)imcbf_robust_margin(&cfg, (imcbf_real_t)NAN) - 0.1) < TEST_TOL);
     assert_true(isfinite((double)imcbf_robust_margin(&cfg, (imcbf_real_t)INFINITY)));
     assert_true(imcbf_robust_margin(NULL, 1) == 0);
+    {
+        imcbf_config_t bad = cfg; /* a configuration whose tube cannot be derived: margin 0 */
+        bad.settings.model_error_accel = (imcbf_real_t)NAN;
+        assert_true(imcbf_robust_margin(&bad, 2) == 0);
+    }
     const imcbf_real_t c[3] = {0, 0, 20};
     const imcbf_real_t r[3] = {10, 20, 15};
     assert_int_equal(imcbf_fence_set_paper_box(&cfg.fence, c, r), IMCBF_OK);
@@ -735,6 +740,12 @@ static void test_monitor_bounds(void **state)
     assert_int_equal(late & (IMCBF_MONITOR_RATE_LAG | IMCBF_MONITOR_RATE | IMCBF_MONITOR_ATTITUDE), 0U);
     cfg.settings.rate_lag_min = 0;
     cfg.settings.rate_lag_max = 0;
+    /* rate lag 70 1/s: above the default range [50, 50] -> RATE_LAG */
+    pl.model.rate_lag = 70;
+    late = run_monitor_square(&pl, &cfg, 800, &mon);
+    print_message("  plant C = 70: fitted %.2f 1/s, flags 0x%x\n", (double)mon.rate_lag_fit, late);
+    assert_true((late & IMCBF_MONITOR_RATE_LAG) != 0U);
+    assert_true(fabs((double)mon.rate_lag_fit - 70.0) < 7.0);
     pl.model.rate_lag = cfg.model.rate_lag;
     /* thrust 10 % above the model's curve: flagged with f = 0, not with f = 0.15 (latency exact:
      * the velocity term of the latency would hide 1 m/s^2 in the averaged residual) */
@@ -787,6 +798,13 @@ static void test_monitor_bounds(void **state)
     assert_int_equal(imcbf_monitor_update(&mon, &x, &u), IMCBF_OK);
     assert_int_equal(imcbf_monitor_update(&mon, &x, &u), IMCBF_OK);
     assert_true((mon.flags & IMCBF_MONITOR_SPEED) != 0U);
+    assert_int_equal(mon.exceedances, 1U);
+    /* the count of exceedances saturates instead of wrapping */
+    mon.exceedances = UINT32_MAX;
+    assert_int_equal(imcbf_monitor_update(&mon, &x, &u), IMCBF_OK);
+    assert_true((mon.flags & IMCBF_MONITOR_SPEED) != 0U);
+    assert_int_equal(mon.exceedances, UINT32_MAX);
+    assert_int_equal(mon.comparisons, 2U);
     /* a measured latency outside latency_s +- latency_uncertainty_s */
     cfg.settings.latency_s = (imcbf_real_t)0.02;
     cfg.settings.latency_uncertainty_s = (imcbf_real_t)0.0025;
@@ -799,6 +817,16 @@ static void test_monitor_bounds(void **state)
     mon.flags = 0U;
     assert_int_equal(imcbf_monitor_latency(&mon, (imcbf_real_t)NAN), IMCBF_OK);
     assert_true((mon.flags & IMCBF_MONITOR_LATENCY) != 0U);
+    assert_int_equal(mon.exceedances, 2U);
+    /* a period already flagged is not counted again */
+    assert_int_equal(imcbf_monitor_latency(&mon, (imcbf_real_t)0.0174), IMCBF_OK);
+    assert_int_equal(mon.exceedances, 2U);
+    /* the count saturates instead of wrapping */
+    mon.flags = 0U;
+    mon.exceedances = UINT32_MAX;
+    assert_int_equal(imcbf_monitor_latency(&mon, (imcbf_real_t)0.0174), IMCBF_OK);
+    assert_true((mon.flags & IMCBF_MONITOR_LATENCY) != 0U);
+    assert_int_equal(mon.exceedances, UINT32_MAX);
     assert_int_equal(imcbf_monitor_latency(NULL, 0), IMCBF_ERR_NULL_POINTER);
     memset(&mon, 0, sizeof(mon));
     assert_int_equal(imcbf_monitor_latency(&mon, 0), IMCBF_ERR_NOT_INITIALISED);

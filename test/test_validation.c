@@ -4,6 +4,7 @@
  *        validator, and the configurations that cannot work (an empty safe set, a fence outside
  *        the model's domain, a fence too small to hold the backup set).
  */
+#include <stdio.h>
 #include "test_util.h"
 
 static imcbf_real_t plan[TEST_PLAN_LEN];
@@ -47,6 +48,19 @@ static void test_settings_reports(void **state)
     assert_true(r.value == s.step_dt);
     assert_string_equal(r.unit, "s");
     assert_string_equal(message(&r), "settings.step_dt: must be an integer multiple of settings.control_period");
+    /* no whole number of periods: a step below half a control period, and one of more than
+     * 10000 periods (both step_dt and control_period inside their ranges) */
+    imcbf_default_settings(&s);
+    s.step_dt = (imcbf_real_t)0.4 * s.control_period;
+    assert_int_equal(imcbf_validate_settings(&s, &r), IMCBF_ERR_INVALID_SETTINGS);
+    assert_string_equal(r.field, "step_dt");
+    assert_int_equal(r.rule, IMCBF_RULE_NOT_MULTIPLE);
+    imcbf_default_settings(&s);
+    s.control_period = (imcbf_real_t)1.0e-5;
+    s.step_dt = (imcbf_real_t)0.5;
+    assert_int_equal(imcbf_validate_settings(&s, &r), IMCBF_ERR_INVALID_SETTINGS);
+    assert_string_equal(r.field, "step_dt");
+    assert_int_equal(r.rule, IMCBF_RULE_NOT_MULTIPLE);
 
     imcbf_default_settings(&s);
     s.beta = (imcbf_real_t)0.0;
@@ -195,6 +209,37 @@ static void test_message_writer(void **state)
     r.part = IMCBF_PART_FENCE;
     (void)imcbf_validation_message(&r, buf, (uint32_t)sizeof buf);
     assert_non_null(strstr(buf, "fence.halfspaces[4294967294].normal: "));
+    /* reports that no validator writes (a caller's own): NULL names, a '[' that opens no "[]",
+     * names longer than the 128 characters the writer takes of a name */
+    {
+        imcbf_validation_t own = r;
+        char name[201];
+        char big[600];
+        char want[600];
+        memset(name, 'n', 200);
+        name[200] = '\0';
+        own.part = IMCBF_PART_SETTINGS;
+        own.rule = IMCBF_RULE_OUT_OF_RANGE;
+        own.field = NULL;
+        own.related = NULL;
+        own.index = IMCBF_VALIDATION_NO_INDEX;
+        (void)imcbf_validation_message(&own, big, (uint32_t)sizeof big);
+        assert_string_equal(big, "settings: is outside its documented range");
+        own.field = "a[b";
+        own.index = 3U;
+        (void)imcbf_validation_message(&own, big, (uint32_t)sizeof big);
+        assert_string_equal(big, "settings.a[b[3]: is outside its documented range");
+        own.field = name;
+        own.index = IMCBF_VALIDATION_NO_INDEX;
+        (void)snprintf(want, sizeof want, "settings.%.128s: is outside its documented range", name);
+        assert_int_equal(imcbf_validation_message(&own, big, (uint32_t)sizeof big), strlen(want));
+        assert_string_equal(big, want);
+        own.field = "step_dt";
+        own.related = name;
+        (void)snprintf(want, sizeof want, "settings.step_dt: is outside its documented range %.128s", name);
+        assert_int_equal(imcbf_validation_message(&own, big, (uint32_t)sizeof big), strlen(want));
+        assert_string_equal(big, want);
+    }
     /* names and texts of every value, and of values outside the enums */
     for (int p = 1; p < (int)IMCBF_PART_COUNT; p++) {
         assert_true(strlen(imcbf_part_name((imcbf_part_t)p)) > 0U);
