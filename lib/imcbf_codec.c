@@ -4,13 +4,14 @@
  *        resynchronising, and the 11-bit channel packing of SBUS and CRSF RC frames.
  */
 #include "imcbf_codec.h"
+#include "imcbf_math.h"
 
-/** Drop the first n bytes of buf[0..*len). Bounded by the buffer capacity. */
+/** Drop the first n bytes of buf[0..*len). Bounded by the buffer capacity (imcbf_count_cap). */
 void imcbf_codec_drop(uint8_t *buf, uint32_t *len, uint32_t n, uint32_t capacity)
 {
     uint32_t i;
     const uint32_t k = (n < *len) ? n : *len;
-    for (i = 0U; ((i + k) < *len) && ((i + k) < capacity); i++) {
+    for (i = 0U; (i + k) < imcbf_count_cap(*len, capacity); i++) {
         buf[i] = buf[i + k];
     }
     /* k <= *len; written as a comparison so that a non-relational analysis (Frama-C Eva) sees

@@ -14,11 +14,6 @@
 /** Largest difference of two times of the clock that is taken as "later", us. */
 #define LATENCY_HALF_RANGE_US (0x80000000UL)
 
-static uint32_t delay_ok(imcbf_real_t d)
-{
-    return ((imcbf_is_finite(d) != 0U) && (d >= IMCBF_REAL(0.0)) && (d <= IMCBF_LATENCY_MAX_DELAY_S)) ? 1U : 0U;
-}
-
 imcbf_error_t imcbf_latency_validate_delays(imcbf_real_t nav_delay_s, imcbf_real_t actuation_delay_s,
                                             imcbf_validation_t *report)
 {
@@ -27,9 +22,12 @@ imcbf_error_t imcbf_latency_validate_delays(imcbf_real_t nav_delay_s, imcbf_real
     imcbf_check_range(&c, "nav_delay_s", "s", nav_delay_s, IMCBF_REAL(0.0), IMCBF_LATENCY_MAX_DELAY_S);
     imcbf_check_range(&c, "actuation_delay_s", "s", actuation_delay_s, IMCBF_REAL(0.0), IMCBF_LATENCY_MAX_DELAY_S);
     if (imcbf_check_ok(&c) != 0U) {
-        imcbf_check_rule(&c, delay_ok(nav_delay_s + actuation_delay_s), "actuation_delay_s", IMCBF_VALIDATION_NO_INDEX,
-                         IMCBF_RULE_ABOVE_LIMIT, "IMCBF_LATENCY_MAX_DELAY_S - latency.nav_delay_s", "s",
-                         actuation_delay_s, IMCBF_LATENCY_MAX_DELAY_S - nav_delay_s);
+        /* both delays are finite and in [0, IMCBF_LATENCY_MAX_DELAY_S]: only the sum's upper bound
+         * remains to check */
+        imcbf_check_rule(&c, ((nav_delay_s + actuation_delay_s) <= IMCBF_LATENCY_MAX_DELAY_S) ? 1U : 0U,
+                         "actuation_delay_s", IMCBF_VALIDATION_NO_INDEX, IMCBF_RULE_ABOVE_LIMIT,
+                         "IMCBF_LATENCY_MAX_DELAY_S - latency.nav_delay_s", "s", actuation_delay_s,
+                         IMCBF_LATENCY_MAX_DELAY_S - nav_delay_s);
     }
     return imcbf_check_end(&c, report);
 }

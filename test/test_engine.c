@@ -192,6 +192,15 @@ static void test_generic_output_length(void **state)
 }
 
 /* Evaluate has the same diagnostics contract for both: error and diag.error agree, h_I invalid on error. */
+/* A terminal set h_B that a user model may return: -Inf, or a finite but very negative value. */
+static imcbf_real_t backup_set_value;
+static imcbf_real_t fixed_backup_set(void *ctx, const imcbf_real_t *x)
+{
+    (void)ctx;
+    (void)x;
+    return backup_set_value;
+}
+
 static void test_evaluate_diagnostics(void **state)
 {
     (void)state;
@@ -228,6 +237,25 @@ static void test_evaluate_diagnostics(void **state)
     assert_true(h == invalid_h && d.h_implicit == invalid_h);
     assert_int_equal(imcbf_generic_evaluate(NULL, x, &h, &d), IMCBF_ERR_NULL_POINTER);
     assert_int_equal(d.error, IMCBF_ERR_NULL_POINTER);
+    /* a model whose h_B is -Inf: the prediction is not trusted (h_I = -1, limit_hit), never
+     * a non-finite h; a finite h_B, however negative, is reported as it is */
+    {
+        imcbf_generic_model_t mb = m;
+        imcbf_real_t xb[2] = {(imcbf_real_t)0.1, (imcbf_real_t)0.0};
+        mb.backup_set = fixed_backup_set;
+        backup_set_value = (imcbf_real_t)-INFINITY;
+        assert_int_equal(imcbf_generic_init(&gen_filter, &mb, &s, gen_plan,
+                                            (uint32_t)(sizeof gen_plan / sizeof gen_plan[0])), IMCBF_OK);
+        assert_int_equal(imcbf_generic_evaluate(&gen_filter, xb, &h, &d), IMCBF_OK);
+        assert_true(h == (imcbf_real_t)-1.0 && d.h_implicit == h);
+        assert_int_equal(d.limit_hit, 1U);
+        assert_true(d.lambda == (imcbf_real_t)0.0);
+        backup_set_value = (imcbf_real_t)-1.0e20;
+        assert_int_equal(imcbf_generic_evaluate(&gen_filter, xb, &h, &d), IMCBF_OK);
+        assert_true(h == (imcbf_real_t)-1.0e20);
+        assert_int_equal(d.limit_hit, 0U);
+        assert_true(d.lambda == (imcbf_real_t)0.0);
+    }
     /* the quadrotor's evaluate: NULL arguments and an instance that never passed init */
     imcbf_filter_t blank;
     memset(&blank, 0, sizeof blank);

@@ -2,8 +2,8 @@
  * @file test_filter.c
  * @brief Unit tests of library paths the other suites do not reach (tools/scripts/coverage.sh
  *        measures them): the Euler and RK4 integrators of the quadrotor filter,
- *        the paper box and keep-out cylinder fences through the filter, the domain-limit path of
- *        the prediction, the decoders' buffer guards, and the generic engine's failing
+ *        the paper box and keep-out cylinder fences through the filter, the speed sharpening of
+ *        the regulation, the domain-limit path of the prediction, the decoders' buffer guards, and the generic engine's failing
  *        callbacks and rejected states.
  */
 #include "test_util.h"
@@ -153,6 +153,44 @@ static void test_paper_box_filter(void **state)
         assert_true(input_in_bounds(&cfg.model, &out));
         assert_true(d.status != IMCBF_STATUS_PASSIVE);
     }
+}
+
+/** The speed sharpening of the regulation (10): with beta_speed_ref > 0 the fence part enters
+ *  as h_I (1 + v_perp / v_ref), so flying at a face raises lambda; beta_speed_ref = 0 turns it
+ *  off (lambda of h_I alone), and the EXP_VPERP regulation never sharpens. */
+static void test_speed_sharpening(void **state)
+{
+    (void)state;
+    static imcbf_filter_t f;
+    imcbf_config_t cfg;
+    imcbf_default_config(&cfg);
+    cfg.settings.regulation = IMCBF_REGULATION_EXP;
+    cfg.settings.beta = (imcbf_real_t)0.05;
+    cfg.settings.mode = IMCBF_MODE_PAPER;
+    /* 5 m from the face x = 50 at 10 m/s: the fence part attains h_I */
+    imcbf_quad_state_t x;
+    level_state(&x, 45.0, 0.0, 20.0, 10.0);
+    const double ref[3] = {0.0, 20.0, 2.0};
+    double lambda[3];
+    double h_i = 0.0;
+    for (int k = 0; k < 3; k++) {
+        cfg.settings.beta_speed_ref = (imcbf_real_t)ref[k];
+        assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+        imcbf_real_t h;
+        imcbf_diagnostics_t d;
+        assert_int_equal(imcbf_filter_evaluate(&f, &x, &h, &d), IMCBF_OK);
+        assert_true(fabs((double)d.v_perp - 10.0) < 1e-3);
+        lambda[k] = (double)d.lambda;
+        h_i = (double)h;
+        print_message("  beta_speed_ref %.0f m/s: h_I %.4f, lambda %.6f\n", ref[k], (double)h, lambda[k]);
+    }
+    assert_true(h_i > 1.0 && h_i < 5.0);
+    /* off: 1 - exp(-beta h_I) */
+    assert_true(fabs(lambda[0] - (1.0 - exp(-0.05 * h_i))) < 1e2 * TEST_TOL);
+    /* v_ref = 20 m/s: 1 - exp(-beta h_I (1 + 10 / 20)) */
+    assert_true(fabs(lambda[1] - (1.0 - exp(-0.05 * h_i * 1.5))) < 1e2 * TEST_TOL);
+    /* v_ref = 2 m/s sharpens more (up to the backup-set part's lambda) */
+    assert_true(lambda[2] > lambda[1] && lambda[1] > lambda[0]);
 }
 
 /** A keep-out cylinder: h is the distance to its surface, the active constraint is the
@@ -770,6 +808,7 @@ int main(void)
         cmocka_unit_test(test_plan_follow_fine_schedule),
         cmocka_unit_test(test_integrators),
         cmocka_unit_test(test_paper_box_filter),
+        cmocka_unit_test(test_speed_sharpening),
         cmocka_unit_test(test_cylinder_filter),
         cmocka_unit_test(test_domain_limit),
         cmocka_unit_test(test_decoder_guards),

@@ -231,6 +231,24 @@ static void test_latency_unhappy(void **state)
     assert_int_equal(imcbf_latency_init(&lat0, 0, 0), IMCBF_OK);
     assert_int_equal(imcbf_latency_predict(&lat0, &m, &xn, 10U, &out), IMCBF_ERR_NONFINITE_STATE);
     assert_true(out.q[0] == 1 && out.v[0] == 0);
+    /* a measured state inside the domain whose prediction leaves it (climbing at the speed
+     * limit on full throttle): the prediction is refused, the measurement is passed through */
+    {
+        imcbf_latency_t lf;
+        imcbf_quad_state_t xs;
+        const imcbf_quad_input_t full = {m.throttle_max, {0, 0, 0}};
+        cl_level_state(&xs, 0.0, 0.0, 50.0);
+        xs.v[2] = m.speed_limit;
+        assert_int_equal(imcbf_quad_validate_state(&m, &xs), IMCBF_OK);
+        assert_int_equal(imcbf_latency_init_default(&lf), IMCBF_OK);
+        assert_int_equal(imcbf_latency_push(&lf, 1000U, &full), IMCBF_OK);
+        assert_int_equal(imcbf_latency_predict(&lf, &m, &xs, 1000U + 25000U, &out), IMCBF_ERR_STATE_OUT_OF_RANGE);
+        assert_memory_equal(&out, &xs, sizeof(xs));
+        /* the same climb below the limit is predicted */
+        xs.v[2] = (imcbf_real_t)(0.5 * (double)m.speed_limit);
+        assert_int_equal(imcbf_latency_predict(&lf, &m, &xs, 1000U + 25000U, &out), IMCBF_OK);
+        assert_true(out.v[2] > xs.v[2] && out.p[2] > xs.p[2]);
+    }
     imcbf_quad_model_t mb = m;
     mb.rate_lag = (imcbf_real_t)-1;
     assert_int_equal(imcbf_latency_predict(&lat, &mb, &x, 40000U, &out), IMCBF_ERR_INVALID_MODEL);
