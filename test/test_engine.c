@@ -418,6 +418,54 @@ static void test_fallback_setting_validated(void **state)
     assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
 }
 
+/* The pendulum's h shifted down by safe_shift: with a large shift every candidate fails. */
+static imcbf_generic_scalar_fn pendulum_safe_set;
+static imcbf_real_t safe_shift;
+static imcbf_real_t shifted_safe_set(void *ctx, const imcbf_real_t *x)
+{
+    return pendulum_safe_set(ctx, x) - safe_shift;
+}
+
+/* The certified plan is followed for exactly its horizon (steps x periods per step) when every
+ * later candidate fails; then it has run out and the output is a fresh backup (not certified). */
+static void test_plan_runs_out(void **state)
+{
+    (void)state;
+    imcbf_generic_model_t m;
+    imcbf_settings_t s;
+    imcbf_diagnostics_t d;
+    const imcbf_real_t x[2] = {(imcbf_real_t)0.1, (imcbf_real_t)0.0};
+    const imcbf_real_t u_des[1] = {(imcbf_real_t)0.0};
+    imcbf_real_t u[1];
+    imcbf_pendulum_default_params(&gen_params);
+    assert_int_equal(imcbf_pendulum_model(&m, &gen_params), IMCBF_OK);
+    pendulum_safe_set = m.safe_set;
+    m.safe_set = shifted_safe_set;
+    imcbf_generic_default_settings(&s);
+    s.steps = 20U;
+    assert_int_equal(imcbf_generic_init(&gen_filter, &m, &s, gen_plan, (uint32_t)(sizeof gen_plan / sizeof gen_plan[0])),
+                     IMCBF_OK);
+    const uint32_t periods = s.steps * (uint32_t)lround((double)s.step_dt / (double)s.control_period);
+    assert_true(periods > s.steps);
+    safe_shift = (imcbf_real_t)0.0;
+    assert_int_equal(imcbf_generic_step(&gen_filter, x, u_des, u, 1U, &d), IMCBF_OK);
+    assert_int_equal(d.certified, 1U); /* no plan yet: the candidate passed and its plan is stored */
+    safe_shift = (imcbf_real_t)1.0e3;
+    uint32_t followed = 0U;
+    for (uint32_t k = 0U; k < periods + 3U; k++) {
+        assert_int_equal(imcbf_generic_step(&gen_filter, x, u_des, u, 1U, &d), IMCBF_OK);
+        assert_true(d.lambda == (imcbf_real_t)0.0);
+        assert_true(isfinite((double)u[0]) && u[0] >= m.u_min[0] && u[0] <= m.u_max[0]);
+        if (k < periods) {
+            assert_int_equal(d.certified, 1U);
+            followed++;
+        } else {
+            assert_int_equal(d.certified, 0U);
+        }
+    }
+    assert_int_equal(followed, periods);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -427,6 +475,7 @@ int main(void)
         cmocka_unit_test(test_tracking_is_the_plan_on_the_model),
         cmocka_unit_test(test_tracking_rejects_a_disturbance),
         cmocka_unit_test(test_fallback_setting_validated),
+        cmocka_unit_test(test_plan_runs_out),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

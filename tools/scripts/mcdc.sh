@@ -2,27 +2,44 @@
 # mcdc.sh: MC/DC (modified condition/decision coverage) of the C library (lib/) by the C tests,
 # measured with clang 19 (-fcoverage-mcdc; Debian 12's clang-19 and llvm-19).
 #
-# Usage: tools/scripts/mcdc.sh
+# Usage: tools/scripts/mcdc.sh [--min PERCENT] [--doc]
+#   --min PERCENT  gate: fail if the total MC/DC of lib/ is below PERCENT, or if a condition not
+#                  shown independent has no justification in tools/scripts/mcdc-justified.txt, or
+#                  a justification there matches no such condition (stale)
+#   --doc          copy the document (below) to docs/MCDC.md
 # Installs clang-19, llvm-19 and libclang-rt-19-dev (install-deps.sh mcdc), configures the C
 # library, its C tests and the firmware core with clang-19 -O0 -fprofile-instr-generate
-# -fcoverage-mapping -fcoverage-mcdc into build/mcdc (no C++ tools), runs the tests that
-# execute the library (labels unit, property, invariance, fuzz: the scope of coverage.sh;
-# the invariance tests with 1,000 runs, as in the coverage build), merges the raw profiles with
-# llvm-profdata-19 and writes, for lib/ only:
+# -fcoverage-mapping -fcoverage-mcdc into build/mcdc (no simulator; the C++ compiler is clang++-19,
+# for the proofs' enclosure checker the configuration includes, which is built but not run), runs
+# the tests that execute the library (labels unit, property, invariance, fuzz: the scope of
+# coverage.sh; the invariance tests with 1,000 runs, as in the coverage build), merges the raw
+# profiles with llvm-profdata-19 and writes, for lib/ only:
 #   build/mcdc/report.txt          llvm-cov-19 report --show-mcdc-summary (per file and total)
 #   build/mcdc/html/index.html     llvm-cov-19 show --show-mcdc, per line and decision
-#   build/mcdc/missed.txt          every condition not shown independent, with its source line;
-#                                  the union figures (below) go to the output
+#   build/mcdc/missed.txt          every condition not shown independent, with its justification
+#                                  (or UNJUSTIFIED); the union figures go to the output
+#   build/mcdc/MCDC.md             the document: per-file table, every condition not shown
+#                                  independent with its justification (docs/MCDC.md with --doc)
 #   build/mcdc/skipped.txt         decisions clang 19 did not instrument (its compiler warnings;
 #                                  clang 19 has no 6-condition limit any more, see below)
 #   build/mcdc/over6.txt           decisions with more than 6 conditions (clang 18's limit, which
 #                                  the clang 19 defaults of -fmcdc-max-conditions lifted to 32767):
 #                                  clang 19 measures them; listed for comparison
 # Header files (lib/*.h): their static inline functions are compiled into several translation
-# units; llvm-cov report counts each function as its best-covered copy, not the union of copies.
-# Exit status: non-zero if the build or a test fails. MC/DC is measured and printed, not gated.
+# units; llvm-cov report counts each function as its best-covered copy, tools/scripts/mcdc_report.py
+# the union of the copies (a condition shown independent in any copy counts).
+# Exit status: non-zero if the build or a test fails, or (with --min) the gate fails.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+min=""
+doc=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --min) min="${2:?--min needs a percentage}"; shift 2 ;;
+    --doc) doc=1; shift ;;
+    *) echo "usage: mcdc.sh [--min PERCENT] [--doc]" >&2; exit 2 ;;
+  esac
+done
 SECONDS=0
 bash tools/scripts/install-deps.sh mcdc
 t_apt=$SECONDS
@@ -54,59 +71,30 @@ cov=(-instr-profile="$build/imcbf.profdata" "${objs[@]}")
 llvm-cov-19 report "${cov[@]}" --show-mcdc-summary --show-region-summary=false \
   "$PWD/lib" >"$build/report.txt"
 llvm-cov-19 show "${cov[@]}" --show-mcdc --format=html --output-dir="$build/html" "$PWD/lib"
-# Union over the copies of each decision (a header's static inline functions have one copy per
-# translation unit): a condition counts as shown independent if it is in any copy. Also lists
-# every condition not shown independent, marking loop guards against a compile-time capacity
-# (`i < IMCBF_MAX_...`: their false outcome cannot be reached, see coverage.sh).
+# Union over the copies of each decision, the uncovered conditions and their justifications
+# (tools/scripts/mcdc-justified.txt), the document and the gate: tools/scripts/mcdc_report.py.
 llvm-cov-19 show "${cov[@]}" --show-mcdc "$PWD/lib" >"$build/show.txt"
-python3 - "$build/show.txt" "$PWD/" >"$build/missed.txt" <<'PY'
-import re, sys
-show, root = sys.argv[1], sys.argv[2]
-dec, cur, lines = {}, None, {}
-for s in open(show, encoding='utf-8', errors='replace'):
-    if s.startswith('/') and s.rstrip().endswith(':'):
-        cur = s.rstrip()[:-1].replace(root, '')
-        continue
-    m = re.search(r'MC/DC Decision Region \((\d+):(\d+)\) to', s)
-    if m:
-        key = (cur, int(m.group(1)), int(m.group(2)))
-        d = dec.setdefault(key, {'n': 0, 'cov': set(), 'pos': {}})
-        continue
-    m = re.search(r'Number of Conditions: (\d+)', s)
-    if m:
-        d['n'] = int(m.group(1))
-    m = re.search(r'Condition C(\d+) --> \((\d+):(\d+)\)', s)
-    if m:
-        d['pos'][int(m.group(1))] = (int(m.group(2)), int(m.group(3)))
-    m = re.search(r'C(\d+)-Pair: covered', s)
-    if m:
-        d['cov'].add(int(m.group(1)))
-def text(f, l):
-    if f not in lines:
-        lines[f] = open(root + f, encoding='utf-8').read().split('\n')
-    return lines[f][l - 1]
-per, guard = {}, 0
-for (f, l, c), d in sorted(dec.items()):
-    t = per.setdefault(f, [0, 0])
-    t[0] += d['n']; t[1] += len(d['cov'])
-    for k in range(1, d['n'] + 1):
-        if k in d['cov']:
-            continue
-        cl, cc = d['pos'].get(k, (l, c))
-        cond = text(f, cl)[cc - 1:].lstrip('(')
-        g = re.match(r'\w+ < [A-Z][A-Z0-9_]*\)', cond) is not None
-        guard += 1 if g else 0
-        print(f'{f}:{cl}:{cc}: C{k} of {d["n"]}{" (capacity guard)" if g else ""}: {text(f, cl).strip()}')
-tot = [sum(v[0] for v in per.values()), sum(v[1] for v in per.values())]
-print('MC/DC, union over copies: file conditions covered %', file=sys.stderr)
-for f, (n, k) in sorted(per.items()):
-    print(f'  {f:28s} {n:4d} {k:4d} {100.0 * k / n:7.2f}', file=sys.stderr)
-print(f'  {"TOTAL":28s} {tot[0]:4d} {tot[1]:4d} {100.0 * tot[1] / tot[0]:7.2f}', file=sys.stderr)
-print(f'conditions not shown independent: {tot[0] - tot[1]}, of which {guard} capacity guards', file=sys.stderr)
-PY
+commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+if [ -n "$(git status --porcelain -- lib include test tools/scripts 2>/dev/null)" ]; then commit="$commit (with local changes)"; fi
+header="Generated by \`bash tools/scripts/mcdc.sh --doc\` at commit $commit with $(clang-19 --version | head -n 1)
+(\`-fcoverage-mcdc\`), from the C tests of labels unit, property, invariance (1,000 runs) and fuzz
+(the corpus replays). A condition is shown independent when a pair of executed test vectors
+differs in it alone and changes the decision (clang's unique-cause MC/DC; \`&&\` and \`||\`
+short-circuit). Header functions (\`lib/*.h\`) count as the union of their copies in every
+translation unit. The justification of each uncovered condition is kept in
+\`tools/scripts/mcdc-justified.txt\`; \`mcdc.sh --min 95\` (a stage of \`tools/scripts/run-tests.sh\`)
+fails below 95% and on any uncovered condition without a justification or stale justification."
 cat "$build/report.txt"
+gate=()
+if [ -n "$min" ]; then gate=(--min "$min"); fi
+rc=0
+python3 tools/scripts/mcdc_report.py --show "$build/show.txt" --root "$PWD/" \
+  --justified tools/scripts/mcdc-justified.txt --missed "$build/missed.txt" --doc "$build/MCDC.md" \
+  --header "$header" "${gate[@]}" || rc=$?
+if [ "$doc" = 1 ]; then cp "$build/MCDC.md" docs/MCDC.md; echo "wrote docs/MCDC.md"; fi
 echo "decisions clang 19 did not instrument: $(wc -l <"$build/skipped.txt") ($build/skipped.txt)"
 echo "decisions with more than 6 conditions (measured by clang 19, skipped by clang 18): $(wc -l <"$build/over6.txt") ($build/over6.txt)"
 sed 's/^/  /' "$build/over6.txt"
 echo "time: apt ${t_apt} s, build $((t_build - t_apt)) s, tests $((t_test - t_build)) s, report $((SECONDS - t_test)) s"
-echo "HTML report: $build/html/index.html"
+echo "HTML report: $build/html/index.html; uncovered conditions: $build/missed.txt; document: $build/MCDC.md"
+exit "$rc"
