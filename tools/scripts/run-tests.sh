@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite: double, float and ASan+UBSan builds under ctest, the Cortex-M7 cross
 # build with zero warnings, the heap check, 60 s of each fuzz target, the planted-bug check, the
-# MISRA check and the coverage gates; the Frama-C Eva and WP gates run in the default preset's
-# ctest (label proofs). Exits non-zero on any failure.
+# MISRA check, the coverage gates and the MC/DC gate (tools/scripts/mcdc.sh --min 95); the Frama-C
+# Eva and WP gates run in the default preset's ctest (label proofs). Exits non-zero on any failure.
 # Firmware: the QEMU image (its host comparison is the ctest test qemu) and the Teensy 4.1 image.
 # The benchmark in its short form (tools/bench/run-bench.sh --short).
 # The clang-tidy gate (tools/scripts/run-clang-tidy.sh, .clang-tidy; deviations T1.. in MISRA.md).
@@ -64,4 +64,6 @@ echo "=== clang-tidy: bugprone, cert, clang-analyzer on lib/ and firmware/app/, 
 bash tools/scripts/run-clang-tidy.sh
 echo "=== coverage of lib/ by the C tests: gcovr, 100% lines, >= 95% branches (tools/scripts/coverage.sh)"
 bash tools/scripts/coverage.sh
+echo "=== MC/DC of lib/ by the C tests: clang 19, >= 95%, every uncovered condition justified (tools/scripts/mcdc.sh, docs/MCDC.md)"
+bash tools/scripts/mcdc.sh --min 95
 echo "all test stages passed"
