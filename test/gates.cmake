@@ -23,6 +23,11 @@ if(IMCBF_PYTHON3)
            -P ${IMCBF_CHECK_RUN} -- ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_test_properties.py
            --json ${CMAKE_CURRENT_LIST_DIR}/gates/pass_regex_listing.json)
   set_tests_properties(test_properties test_properties_refuses_pass_regex PROPERTIES LABELS "gates")
+  # The MC/DC gate (tools/scripts/mcdc.sh --min): passes at its minimum with every uncovered
+  # condition justified; fails below it, on an unjustified condition and on a stale justification.
+  add_test(NAME mcdc_gate COMMAND ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_mcdc_report.py
+           ${PROJECT_SOURCE_DIR}/tools/scripts/mcdc_report.py)
+  set_tests_properties(mcdc_gate PROPERTIES LABELS "gates")
 else()
   imcbf_add_missing_tool_test(test_properties "gates" "python3 not found (Debian: python3)")
 endif()
