@@ -1,23 +1,34 @@
 #!/usr/bin/env python3
 """The evidence file of the long runs: docs/evidence.json, with its Markdown view docs/EVIDENCE.md.
 
-Each record is one long run (a campaign, or one shard of it by run-index range): the commit it
-ran at (full hash), the command, the run-index range, runs, wall time, ranks and cores, runs/s per
-core and the result (violating runs, min robustness h).
+Each record is one long run, of one of two kinds. "campaign": a campaign, or one shard of it by
+run-index range: the commit it ran at (full hash), the command, the run-index range, runs, wall
+time, ranks and cores, runs/s per core and the result (violating runs, min robustness h). "fuzz":
+one libFuzzer run of one target of fuzz/ (the list IMCBF_FUZZ_TARGETS of fuzz/CMakeLists.txt):
+the commit, the command, libFuzzer's seconds, executions and execs/s, cores, peak RSS and the
+findings (crash, leak, timeout and oom artifacts; 0 is a run without a finding).
 
   evidence.py append CAMPAIGN.json --command "imcbf campaign ..." [--commit HASH] [--cores N]
                      [--date YYYY-MM-DD] [--note TEXT] [--file docs/evidence.json]
       adds the record of a finished `imcbf campaign --json` output (a shard with --first-run, or
       rank 0's merged JSON of an MPI run), checks the whole file, then rewrites docs/EVIDENCE.md.
+  evidence.py append-fuzz LOG --target T --command "..." --commit HASH [--artifacts DIR]
+                     [--date YYYY-MM-DD] [--note TEXT] [--file docs/evidence.json]
+      adds the record of a finished libFuzzer run (-print_final_stats=1) from its log: refused if
+      the log shows a crash (sanitizer ERROR, SUMMARY or runtime error lines) or has no "Done N
+      runs in S second(s)" line or final stats; the findings are the files T-crash-*, T-leak-*,
+      T-timeout-*, T-oom-* in DIR (0 without --artifacts).
   evidence.py merge [--file docs/evidence.json]
       sums the records of each campaign (plant, seed and configuration) exactly: runs, run
       indices flown without a start in S_I, violating runs, the smallest min h, and lists the run
-      ranges covered. Overlapping ranges are an error.
+      ranges covered. Overlapping ranges are an error. Sums the fuzz runs of each target: hours,
+      executions, findings.
   evidence.py check [--file docs/evidence.json] [--md docs/EVIDENCE.md]
-      every record parses and is consistent (runs + not_in_si = the range's length, runs/s per core
-      = runs / wall time / cores within the rounding, violations > 0 exactly when min h < 0), ranges
-      of one campaign do not overlap, every commit is an ancestor of HEAD (git merge-base
-      --is-ancestor) and the Markdown view is the one this script renders.
+      every record parses and is consistent (campaign: runs + not_in_si = the range's length,
+      runs/s per core = runs / wall time / cores within the rounding, violations > 0 exactly when
+      min h < 0; fuzz: a target of fuzz/, execs/s = executions / seconds within libFuzzer's integer
+      rounding, one core), ranges of one campaign do not overlap, every commit is an ancestor of
+      HEAD (git merge-base --is-ancestor) and the Markdown view is the one this script renders.
   evidence.py render [--file docs/evidence.json] [--md docs/EVIDENCE.md]
       rewrites the Markdown view.
 
@@ -46,6 +57,12 @@ FIELDS = {
     "cores": int, "wall_time_s": (int, float), "runs_per_s_per_core": (int, float), "violations": int,
     "min_robustness_m": (int, float), "min_robustness_index": (int, type(None)), "note": str,
 }
+FUZZ_FIELDS = {
+    "id": str, "kind": str, "date": str, "commit": str, "command": str, "target": str, "seconds": int,
+    "executions": int, "execs_per_s": int, "cores": int, "findings": int, "peak_rss_mb": int, "note": str,
+}
+KIND_FIELDS = {"campaign": FIELDS, "fuzz": FUZZ_FIELDS}
+FUZZ_CMAKE = os.path.join(ROOT, "fuzz", "CMakeLists.txt")
 
 
 class EvidenceError(Exception):
@@ -53,8 +70,8 @@ class EvidenceError(Exception):
 
 
 # The filter under test, as records name it: a change of the library's behaviour (its default
-# backup, its tube) starts another campaign, whose run ranges start again from 0.
-FILTER_NOW = "default, backup with the slide"
+# backup, its tube, its lag-exact step) starts another campaign, whose run ranges start again from 0.
+FILTER_NOW = "default, slide backup, Gauss-Lobatto step"
 
 
 def campaign_key(r):
@@ -86,30 +103,20 @@ def load(path):
     return doc
 
 
-def check_record(r):
-    """Field types and the figures' consistency of one record; returns the problems found."""
-    name = r.get("id", "?") if isinstance(r, dict) else "?"
-    if not isinstance(r, dict):
-        return ["record {}: not an object".format(name)]
-    errs = []
-    for k, t in FIELDS.items():
-        if k not in r:
-            errs.append("record {}: missing field '{}'".format(name, k))
-        elif isinstance(r[k], bool) or not isinstance(r[k], t):
-            errs.append("record {}: field '{}' has the wrong type ({!r})".format(name, k, r[k]))
-    for k in r:
-        if k not in FIELDS:
-            errs.append("record {}: unknown field '{}'".format(name, k))
-    if errs:
-        return errs
-    if r["kind"] != "campaign":
-        errs.append("record {}: kind '{}' (only 'campaign')".format(name, r["kind"]))
-    if not re.fullmatch(r"[0-9a-f]{40}", r["commit"]):
-        errs.append("record {}: commit '{}' is not a full 40-digit hash".format(name, r["commit"]))
+def fuzz_targets():
+    """The libFuzzer targets of fuzz/: the list IMCBF_FUZZ_TARGETS of fuzz/CMakeLists.txt."""
     try:
-        datetime.date.fromisoformat(r["date"])
-    except ValueError:
-        errs.append("record {}: date '{}' is not YYYY-MM-DD".format(name, r["date"]))
+        with open(FUZZ_CMAKE, encoding="utf-8") as f:
+            m = re.search(r"set\(IMCBF_FUZZ_TARGETS\s+([^)]*)\)", f.read())
+    except OSError as e:
+        raise EvidenceError("the fuzz targets: {}".format(e))
+    if m is None or not m.group(1).split():
+        raise EvidenceError("{}: no set(IMCBF_FUZZ_TARGETS ...)".format(FUZZ_CMAKE))
+    return m.group(1).split()
+
+
+def check_campaign(r, name):
+    errs = []
     if r["plant"] not in ("model", "truth"):
         errs.append("record {}: plant '{}'".format(name, r["plant"]))
     for k in ("seed", "first_run", "runs", "not_in_si", "violations"):
@@ -146,11 +153,65 @@ def check_record(r):
     return errs
 
 
+def check_fuzz(r, name):
+    errs = []
+    targets = fuzz_targets()
+    if r["target"] not in targets:
+        errs.append("record {}: target '{}' is not one of fuzz/'s ({})".format(name, r["target"], ", ".join(targets)))
+    elif not re.search(r"(^|[/\s]){}(\s|$)".format(re.escape(r["target"])), r["command"]):
+        errs.append("record {}: the command does not run target {}".format(name, r["target"]))
+    if r["cores"] != 1:
+        errs.append("record {}: cores = {} (a libFuzzer run is one process on one core)".format(name, r["cores"]))
+    for k in ("seconds", "executions", "peak_rss_mb"):
+        if r[k] < 1:
+            errs.append("record {}: {} = {}".format(name, k, r[k]))
+    for k in ("execs_per_s", "findings"):
+        if r[k] < 0:
+            errs.append("record {}: {} = {} is negative".format(name, k, r[k]))
+    if r["seconds"] >= 1 and r["executions"] >= 1:
+        # libFuzzer prints executions / whole seconds since start, truncated; its "Done" line may
+        # have been printed a second tick before the stats
+        lo, hi = r["executions"] // (r["seconds"] + 1), r["executions"] // r["seconds"]
+        if not lo <= r["execs_per_s"] <= hi:
+            errs.append("record {}: execs/s {} but executions / seconds = {} / {} = {:.4g}".format(
+                name, r["execs_per_s"], r["executions"], r["seconds"], r["executions"] / r["seconds"]))
+    return errs
+
+
+def check_record(r):
+    """Field types and the figures' consistency of one record; returns the problems found."""
+    name = r.get("id", "?") if isinstance(r, dict) else "?"
+    if not isinstance(r, dict):
+        return ["record {}: not an object".format(name)]
+    fields = KIND_FIELDS.get(r.get("kind"))
+    if fields is None:
+        return ["record {}: kind {!r} (one of {})".format(name, r.get("kind"), ", ".join(KIND_FIELDS))]
+    errs = []
+    for k, t in fields.items():
+        if k not in r:
+            errs.append("record {}: missing field '{}'".format(name, k))
+        elif isinstance(r[k], bool) or not isinstance(r[k], t):
+            errs.append("record {}: field '{}' has the wrong type ({!r})".format(name, k, r[k]))
+    for k in r:
+        if k not in fields:
+            errs.append("record {}: unknown field '{}'".format(name, k))
+    if errs:
+        return errs
+    if not re.fullmatch(r"[0-9a-f]{40}", r["commit"]):
+        errs.append("record {}: commit '{}' is not a full 40-digit hash".format(name, r["commit"]))
+    try:
+        datetime.date.fromisoformat(r["date"])
+    except ValueError:
+        errs.append("record {}: date '{}' is not YYYY-MM-DD".format(name, r["date"]))
+    return errs + (check_campaign if r["kind"] == "campaign" else check_fuzz)(r, name)
+
+
 def merge(records):
     """Per campaign: exact sums over its shards and the covered ranges; raises on an overlap."""
     groups = {}
     for r in records:
-        groups.setdefault(campaign_key(r), []).append(r)
+        if r["kind"] == "campaign":
+            groups.setdefault(campaign_key(r), []).append(r)
     out = []
     for key in sorted(groups):
         rs = sorted(groups[key], key=lambda r: r["first_run"])
@@ -173,6 +234,24 @@ def merge(records):
             "commits": sorted({r["commit"] for r in rs}),
         })
     return out
+
+
+def merge_fuzz(records):
+    """Per fuzz target: the sums over its runs (hours, executions, findings)."""
+    groups = {}
+    for r in records:
+        if r["kind"] == "fuzz":
+            groups.setdefault(r["target"], []).append(r)
+    return [{
+        "target": t, "records": [r["id"] for r in rs], "seconds": sum(r["seconds"] for r in rs),
+        "hours": sum(r["seconds"] for r in rs) / 3600.0, "executions": sum(r["executions"] for r in rs),
+        "findings": sum(r["findings"] for r in rs), "commits": sorted({r["commit"] for r in rs}),
+    } for t, rs in sorted(groups.items())]
+
+
+def findings_text(n):
+    """A finding stands out in the view."""
+    return "0" if n == 0 else "**{} (a finding)**".format(fmt_int(n)) if n == 1 else "**{} (findings)**".format(fmt_int(n))
 
 
 def check_doc(doc):
@@ -224,22 +303,29 @@ def fmt_int(n):
     return "{:,}".format(n)
 
 
+def commits_text(commits):
+    return "{} commit{}".format(len(commits), "" if len(commits) == 1 else "s")
+
+
 def render(doc):
     lines = [
         "# Evidence of the long runs",
         "",
         "Generated by `python3 tools/scripts/evidence.py render` from [evidence.json](evidence.json), the",
         "machine-readable record (do not edit this view by hand). `evidence.py append CAMPAIGN.json",
-        "--command \"...\"` adds a campaign's `--json` output; the ctest `evidence_file` checks that every",
+        "--command \"...\"` adds a campaign's `--json` output, `evidence.py append-fuzz LOG --target T",
+        "--command \"...\" --commit HASH` a libFuzzer run's log; the ctest `evidence_file` checks that every",
         "commit is an ancestor of HEAD, that the figures are consistent, that the run ranges of one",
         "campaign do not overlap and that this view is current.",
         "",
-        "## Runs",
+        "## Campaign runs",
         "",
         "| id | date | commit | command | run indices | runs | not in S_I | wall s | ranks / cores | runs/s per core | violating runs | min h, m | note |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in doc["records"]:
+        if r["kind"] != "campaign":
+            continue
         lines.append("| {} | {} | `{}` | `{}` | {}-{} | {} | {} | {:g} | {} / {} | {:g} | {} | {:+.3f}{} | {} |".format(
             r["id"], r["date"], r["commit"], r["command"], fmt_int(r["first_run"]), fmt_int(r["last_run"]),
             fmt_int(r["runs"]), fmt_int(r["not_in_si"]), r["wall_time_s"], r["ranks"], r["cores"],
@@ -249,11 +335,31 @@ def render(doc):
     lines += ["", "## Merged by campaign (`evidence.py merge`)", ""]
     for m in merge(doc["records"]):
         lines.append("- {}: run indices {}; {} runs ({} not in S_I), {} violating, min h {:+.3f} m ({}); records {}; "
-                     "{} commit{}".format(
+                     "{}".format(
                          m["campaign"], ", ".join("{}-{}".format(fmt_int(a), fmt_int(b)) for a, b in m["ranges"]),
                          fmt_int(m["runs"]), fmt_int(m["not_in_si"]), fmt_int(m["violations"]), m["min_robustness_m"],
-                         m["min_robustness_record"], ", ".join(m["records"]), len(m["commits"]),
-                         "" if len(m["commits"]) == 1 else "s"))
+                         m["min_robustness_record"], ", ".join(m["records"]), commits_text(m["commits"])))
+    lines += [
+        "", "## Fuzz runs", "",
+        "libFuzzer's own figures: seconds from the `Done N runs in S second(s)` line, executions and execs/s",
+        "(executions over whole seconds, truncated) from `-print_final_stats=1`; findings are the crash, leak,",
+        "timeout and oom artifacts (0: the run ended without a finding).",
+        "",
+        "| id | date | commit | command | target | seconds | executions | execs/s per core | cores | findings | peak RSS, MB | note |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in doc["records"]:
+        if r["kind"] != "fuzz":
+            continue
+        lines.append("| {} | {} | `{}` | `{}` | {} | {} | {} | {} | {} | {} | {} | {} |".format(
+            r["id"], r["date"], r["commit"], r["command"], r["target"], fmt_int(r["seconds"]), fmt_int(r["executions"]),
+            fmt_int(r["execs_per_s"]), r["cores"], findings_text(r["findings"]), fmt_int(r["peak_rss_mb"]),
+            r["note"].replace("|", "\\|")))
+    lines += ["", "## Fuzz totals by target (`evidence.py merge`)", ""]
+    for m in merge_fuzz(doc["records"]):
+        lines.append("- {}: {:.2f} h, {} executions, findings {}; records {}; {}".format(
+            m["target"], m["hours"], fmt_int(m["executions"]), findings_text(m["findings"]), ", ".join(m["records"]),
+            commits_text(m["commits"])))
     return "\n".join(lines) + "\n"
 
 
@@ -264,6 +370,70 @@ def write(path, text):
     os.replace(tmp, path)
 
 
+def resolve_commit(commit, repo):
+    """The full hash of --commit (a commit of repo), or of HEAD when it is None."""
+    if commit is None:
+        p = git(repo, "rev-parse", "HEAD")
+        if p.returncode != 0:
+            raise EvidenceError("no --commit and {} is not a git checkout".format(repo))
+    else:
+        p = git(repo, "rev-parse", "--verify", "--quiet", commit + "^{commit}")
+        if p.returncode != 0:
+            raise EvidenceError("--commit {}: not a commit of {}".format(commit, repo))
+    return p.stdout.strip()
+
+
+# a sanitizer's or libFuzzer's report of a failing input
+CRASH_LINE = re.compile(r"^(?:==\d+==\s*)?ERROR:|^SUMMARY:|: runtime error: ", re.M)
+FINDING_KINDS = ("crash", "leak", "timeout", "oom")
+
+
+def log_figure(text, log, pattern, what):
+    """The integer groups of the one line of the log that matches pattern."""
+    found = re.findall(pattern, text, re.M)
+    if len(found) != 1:
+        raise EvidenceError("{}: {} {} line{} (one expected: a finished run with -print_final_stats=1)".format(
+            log, "no" if not found else len(found), what, "" if len(found) == 1 else "s"))
+    return found[0]
+
+
+def record_from_fuzz_log(text, args, repo):
+    crash = CRASH_LINE.search(text)
+    if crash:
+        line = text[crash.start():].splitlines()[0]
+        raise EvidenceError("{}: the run found a failing input ({}): not a run without a finding".format(args.log, line.strip()))
+    runs, seconds = log_figure(text, args.log, r"^Done (\d+) runs in (\d+) second\(s\)$", "\"Done N runs in S second(s)\"")
+    executions = log_figure(text, args.log, r"^stat::number_of_executed_units: *(\d+)$", "stat::number_of_executed_units")
+    rate = log_figure(text, args.log, r"^stat::average_exec_per_sec: *(\d+)$", "stat::average_exec_per_sec")
+    rss = log_figure(text, args.log, r"^stat::peak_rss_mb: *(\d+)$", "stat::peak_rss_mb")
+    if runs != executions:
+        raise EvidenceError("{}: Done {} runs but stat::number_of_executed_units {}".format(args.log, runs, executions))
+    if args.target not in fuzz_targets():
+        raise EvidenceError("--target {}: not one of fuzz/'s targets ({})".format(args.target, ", ".join(fuzz_targets())))
+    findings = 0
+    if args.artifacts is not None:
+        if not os.path.isdir(args.artifacts):
+            raise EvidenceError("--artifacts {}: not a directory".format(args.artifacts))
+        findings = sum(1 for f in os.listdir(args.artifacts)
+                       if any(f.startswith("{}-{}-".format(args.target, k)) for k in FINDING_KINDS))
+    commit = resolve_commit(args.commit, repo)
+    return {
+        "id": args.id or "{}-{}".format(args.target, commit[:7]),
+        "kind": "fuzz",
+        "date": args.date or datetime.datetime.now(datetime.timezone.utc).date().isoformat(),
+        "commit": commit,
+        "command": args.command,
+        "target": args.target,
+        "seconds": int(seconds),
+        "executions": int(executions),
+        "execs_per_s": int(rate),
+        "cores": 1,
+        "findings": findings,
+        "peak_rss_mb": int(rss),
+        "note": args.note,
+    }
+
+
 def record_from_campaign(c, args, repo):
     need = ("runs", "runs_requested", "first_run", "not_in_si", "violations", "min_robustness_m",
             "min_robustness_index", "seed", "plant", "duration_s", "population", "ranks", "wall_time_s", "partial")
@@ -272,17 +442,7 @@ def record_from_campaign(c, args, repo):
         raise EvidenceError("{}: not an imcbf campaign --json output (missing {})".format(args.campaign, ", ".join(missing)))
     if c["partial"]:
         raise EvidenceError("{}: an interrupted (partial) campaign is not evidence".format(args.campaign))
-    commit = args.commit
-    if commit is None:
-        p = git(repo, "rev-parse", "HEAD")
-        if p.returncode != 0:
-            raise EvidenceError("no --commit and {} is not a git checkout".format(repo))
-        commit = p.stdout.strip()
-    else:
-        p = git(repo, "rev-parse", "--verify", commit + "^{commit}")
-        if p.returncode != 0:
-            raise EvidenceError("--commit {}: not a commit of {}".format(commit, repo))
-        commit = p.stdout.strip()
+    commit = resolve_commit(args.commit, repo)
     cores = args.cores if args.cores is not None else c["ranks"]
     last = c["first_run"] + c["runs_requested"] - 1
     return {
@@ -323,31 +483,48 @@ def main(argv):
     app.add_argument("--filter", default=FILTER_NOW,
                      help="the filter under test, part of the campaign's identity: runs of one range with a changed "
                           "filter are another campaign (default: '%(default)s')")
-    mrg = sub.add_parser("merge", help="exact sums per campaign, covered ranges")
+    fz = sub.add_parser("append-fuzz", help="add the record of a libFuzzer run from its log")
+    fz.add_argument("log", help="the run's output (stdout and stderr), with -print_final_stats=1")
+    fz.add_argument("--target", required=True, help="the target of fuzz/ that ran")
+    fz.add_argument("--command", required=True, help="the command line that ran it")
+    fz.add_argument("--commit", required=True, help="the commit the target was built at")
+    fz.add_argument("--artifacts", help="the directory of the run's -artifact_prefix: its crash, leak, timeout and oom "
+                                        "files of the target are the findings (default: none counted)")
+    fz.add_argument("--date", help="YYYY-MM-DD (default: today, UTC)")
+    fz.add_argument("--id", help="record id (default: <target>-<short commit>)")
+    fz.add_argument("--note", default="", help="free text: machine, load, build")
+    mrg = sub.add_parser("merge", help="exact sums per campaign, covered ranges; fuzz totals per target")
     chk = sub.add_parser("check", help="the checks of the ctest evidence_file")
     rnd = sub.add_parser("render", help="rewrite the Markdown view")
-    for p in (app, mrg, chk, rnd):
+    for p in (app, fz, mrg, chk, rnd):
         p.add_argument("--file", default=DEFAULT_FILE, help="the evidence file (default docs/evidence.json)")
         p.add_argument("--repo", help="the git checkout (default: the evidence file's directory)")
-    for p in (app, chk, rnd):
-        p.add_argument("--md", help="the Markdown view (append, render: docs/EVIDENCE.md with the default file; check: checked only if given)")
+    for p in (app, fz, chk, rnd):
+        p.add_argument("--md", help="the Markdown view (append, append-fuzz, render: docs/EVIDENCE.md with the default file; check: checked only if given)")
     args = ap.parse_args(argv)
     repo = args.repo or os.path.dirname(os.path.abspath(args.file))
     md_out = getattr(args, "md", None)
-    if md_out is None and args.cmd in ("append", "render") and os.path.abspath(args.file) == DEFAULT_FILE:
+    if md_out is None and args.cmd in ("append", "append-fuzz", "render") and os.path.abspath(args.file) == DEFAULT_FILE:
         md_out = DEFAULT_MD
     try:
-        if args.cmd == "append":
+        if args.cmd in ("append", "append-fuzz"):
             doc = load(args.file)
-            try:
-                with open(args.campaign, encoding="utf-8") as f:
-                    c = json.load(f)
-            except (OSError, json.JSONDecodeError) as e:
-                raise EvidenceError("{}: {}".format(args.campaign, e))
-            if not isinstance(c, dict):
-                raise EvidenceError("{}: not a JSON object".format(args.campaign))
-            rec = record_from_campaign(c, args, repo)
-            if args.id is None:  # the default id made unique: another configuration over the same range
+            if args.cmd == "append":
+                try:
+                    with open(args.campaign, encoding="utf-8") as f:
+                        c = json.load(f)
+                except (OSError, json.JSONDecodeError) as e:
+                    raise EvidenceError("{}: {}".format(args.campaign, e))
+                if not isinstance(c, dict):
+                    raise EvidenceError("{}: not a JSON object".format(args.campaign))
+                rec = record_from_campaign(c, args, repo)
+            else:
+                try:
+                    with open(args.log, encoding="utf-8", errors="replace") as f:
+                        rec = record_from_fuzz_log(f.read(), args, repo)
+                except OSError as e:
+                    raise EvidenceError(str(e))
+            if args.id is None:  # the default id made unique: another configuration over the same range, another run
                 ids = {r.get("id") for r in doc["records"] if isinstance(r, dict)}
                 base, n = rec["id"], 2
                 while rec["id"] in ids:
@@ -361,7 +538,7 @@ def main(argv):
         elif args.cmd == "merge":
             doc = load(args.file)
             check_doc(doc)
-            print(json.dumps(merge(doc["records"]), indent=2))
+            print(json.dumps({"campaigns": merge(doc["records"]), "fuzz_targets": merge_fuzz(doc["records"])}, indent=2))
         elif args.cmd == "render":
             if md_out is None:
                 raise EvidenceError("render: give --md for a file other than docs/evidence.json")
