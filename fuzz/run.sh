@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Run every libFuzzer target for SECONDS (default 60) from its committed corpus; new inputs go
 # to build/fuzz/corpus-<target>/, crashes to build/fuzz/ (artifact_prefix). Non-zero on a crash.
+# A long run is recorded from its log build/fuzz/<target>.log with tools/scripts/evidence.py
+# append-fuzz --target <target> --artifacts build/fuzz (docs/EVIDENCE.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs="${1:-60}"

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Tests of tools/scripts/evidence.py (append, merge, check) on scratch evidence files.
+"""Tests of tools/scripts/evidence.py (append, append-fuzz, merge, check) on scratch evidence files.
 
-  test_evidence.py            the unhappy and happy paths on campaign outputs written here
+  test_evidence.py            the unhappy and happy paths on campaign outputs and libFuzzer logs
+                              written here
   test_evidence.py RealShards the two --first-run shards and the whole campaign that the ctest
                               fixtures campaign_small / campaign_shards write (IMCBF_SHARD_A,
                               IMCBF_SHARD_B, IMCBF_WHOLE): appended, they merge to the whole
@@ -34,6 +35,19 @@ def campaign(first, n, min_h=0.25, min_index=None, violations=0, not_in_si=0, wa
             "min_robustness_index": first if min_index is None else min_index, "runs_requested": n,
             "not_in_si": not_in_si, "seed": 7, "plant": "model", "duration_s": duration, "first_run": first,
             "population": None, "ranks": ranks, "wall_time_s": wall}
+
+
+def fuzz_log(executions=3216222, seconds=3601, rate=893, rss=445, done=True, stats=True, extra=""):
+    """The end of a libFuzzer run's output with -print_final_stats=1."""
+    lines = ["INFO: Seed: 1", "#9\tINITED cov: 583 ft: 1001 corp: 8/1600b exec/s: 0 rss: 32Mb", extra]
+    if done:
+        lines.append("Done {} runs in {} second(s)".format(executions, seconds))
+    if stats:
+        lines += ["stat::number_of_executed_units: {}".format(executions),
+                  "stat::average_exec_per_sec:     {}".format(rate),
+                  "stat::new_units_added:          2275", "stat::slowest_unit_time_sec:    0",
+                  "stat::peak_rss_mb:              {}".format(rss)]
+    return "\n".join(lines) + "\n"
 
 
 class Scratch(unittest.TestCase):
@@ -73,6 +87,13 @@ class Scratch(unittest.TestCase):
     def write_records(self, records):
         with open(self.file, "w", encoding="utf-8") as f:
             json.dump({"schema": 1, "records": records}, f)
+
+    def append_fuzz(self, text, *extra, target="fuzz_api"):
+        path = os.path.join(self.tmp.name, "fuzz.log")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(text)
+        return self.run_cli("append-fuzz", path, "--file", self.file, "--repo", ROOT, "--target", target,
+                            "--command", "build/fuzz/{} -max_total_time=3600".format(target), "--commit", head(), *extra)
 
     def check(self, *extra, env=None):
         return self.run_cli("check", "--file", self.file, "--repo", ROOT, *extra, env=env)
@@ -243,6 +264,155 @@ class Check(Scratch):
         self.assertEqual(self.run_cli("check", "--file", self.file, "--repo", repo)[0], 0)
 
 
+class Filter(Scratch):
+    def test_new_campaigns_have_the_current_filter(self):
+        self.assertEqual(self.append(campaign(0, 100))[0], 0)
+        self.assertEqual(self.records()[0]["config"]["filter"], evidence.FILTER_NOW)
+
+    def test_records_with_older_labels_stay_apart(self):
+        """The committed records name their filter; merged with a new run over their range, they stay apart."""
+        with open(evidence.DEFAULT_FILE, encoding="utf-8") as f:
+            older = [r for r in json.load(f)["records"]
+                     if r["kind"] == "campaign" and r["config"]["filter"] != evidence.FILTER_NOW]
+        self.assertTrue(older)
+        new = dict(older[0], id="new", config=dict(older[0]["config"], filter=evidence.FILTER_NOW))
+        ms = evidence.merge(older + [new])
+        self.assertEqual(len(ms), len(evidence.merge(older)) + 1)
+        self.assertEqual([m["records"] for m in ms if "filter: " + evidence.FILTER_NOW in m["campaign"]], [["new"]])
+
+    def test_record_without_a_filter_label(self):
+        self.append(campaign(0, 100))
+        r = self.records()[0]
+        del r["config"]["filter"]
+        self.write_records([r])
+        rc, msg = self.check()
+        self.assertEqual(rc, 1)
+        self.assertIn("label of its filter", msg)
+
+
+class FuzzAppend(Scratch):
+    def test_log_appended(self):
+        rc, msg = self.append_fuzz(fuzz_log(), "--date", "2026-12-17", "--note", "n")
+        self.assertEqual(rc, 0, msg)
+        (r,) = self.records()
+        self.assertEqual(r, {"id": "fuzz_api-" + head()[:7], "kind": "fuzz", "date": "2026-12-17", "commit": head(),
+                             "command": "build/fuzz/fuzz_api -max_total_time=3600", "target": "fuzz_api",
+                             "seconds": 3601, "executions": 3216222, "execs_per_s": 893, "cores": 1, "findings": 0,
+                             "peak_rss_mb": 445, "note": "n"})
+        self.assertEqual(self.check()[0], 0)
+        md = evidence.render({"schema": 1, "records": self.records()})
+        self.assertIn("| fuzz_api | 3,601 | 3,216,222 | 893 | 1 | 0 | 445 | n |", md)
+        self.assertIn("- fuzz_api: 1.00 h, 3,216,222 executions, findings 0;", md)
+
+    def test_no_final_stats(self):
+        rc, msg = self.append_fuzz(fuzz_log(stats=False))
+        self.assertEqual(rc, 1)
+        self.assertIn("no stat::number_of_executed_units line", msg)
+        self.assertEqual(self.records(), [])
+
+    def test_no_done_line(self):
+        rc, msg = self.append_fuzz(fuzz_log(done=False))
+        self.assertEqual(rc, 1)
+        self.assertIn("no \"Done N runs in S second(s)\" line", msg)
+
+    def test_two_runs_in_one_log(self):
+        rc, msg = self.append_fuzz(fuzz_log() + fuzz_log())
+        self.assertEqual(rc, 1)
+        self.assertIn("2 \"Done N runs", msg)
+
+    def test_crash_refused(self):
+        for line in ("==4242==ERROR: AddressSanitizer: heap-buffer-overflow on address 0x602",
+                     "lib/imcbf_engine.c:140:9: runtime error: signed integer overflow",
+                     "SUMMARY: libFuzzer: timeout"):
+            rc, msg = self.append_fuzz(fuzz_log(extra=line))
+            self.assertEqual(rc, 1, line)
+            self.assertIn("found a failing input", msg)
+        self.assertEqual(self.records(), [])
+
+    def test_inconsistent_rate_refused(self):
+        rc, msg = self.append_fuzz(fuzz_log(rate=950))   # 3216222 / 3601 = 893.2
+        self.assertEqual(rc, 1)
+        self.assertIn("execs/s 950 but executions / seconds", msg)
+        self.assertEqual(self.records(), [])
+
+    def test_unknown_target(self):
+        rc, msg = self.append_fuzz(fuzz_log(), target="fuzz_nothing")
+        self.assertEqual(rc, 1)
+        self.assertIn("not one of fuzz/'s targets", msg)
+
+    def test_targets_are_fuzz_cmake_list(self):
+        self.assertEqual(sorted(evidence.fuzz_targets()), ["fuzz_api", "fuzz_invariance", "fuzz_protocol"])
+
+    def test_bad_commit(self):
+        path = os.path.join(self.tmp.name, "fuzz.log")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(fuzz_log())
+        for commit in ("f" * 40, "not-a-hash"):
+            rc, msg = self.run_cli("append-fuzz", path, "--file", self.file, "--repo", ROOT, "--target", "fuzz_api",
+                                   "--command", "build/fuzz/fuzz_api", "--commit", commit)
+            self.assertEqual(rc, 1, commit)
+            self.assertIn("not a commit", msg)
+
+    def test_artifacts_are_findings(self):
+        art = os.path.join(self.tmp.name, "art")
+        os.mkdir(art)
+        for name in ("fuzz_api-crash-0a1b", "fuzz_api-timeout-2c3d", "fuzz_api-slow-unit-4e5f", "fuzz_protocol-crash-6a7b"):
+            open(os.path.join(art, name), "w").close()
+        self.assertEqual(self.append_fuzz(fuzz_log(), "--artifacts", art)[0], 0)
+        self.assertEqual(self.records()[0]["findings"], 2)
+        md = evidence.render({"schema": 1, "records": self.records()})
+        self.assertIn("| **2 (findings)** |", md)
+        self.assertIn("findings **2 (findings)**", md)
+        rc, msg = self.append_fuzz(fuzz_log(), "--artifacts", os.path.join(self.tmp.name, "none"))
+        self.assertEqual(rc, 1)
+        self.assertIn("not a directory", msg)
+
+
+class FuzzCheck(Scratch):
+    def setUp(self):
+        super().setUp()
+        self.assertEqual(self.append_fuzz(fuzz_log())[0], 0)
+        self.good = self.records()[0]
+
+    def bad(self, **fields):
+        self.write_records([dict(self.good, **fields)])
+        rc, msg = self.check()
+        self.assertEqual(rc, 1, msg)
+        return msg
+
+    def test_rate(self):
+        self.assertIn("execs/s 900 but", self.bad(execs_per_s=900))
+        self.assertIn("execs/s 893 but", self.bad(seconds=1800))
+        # a second's tick between the Done line and the stats: 3216222 // 3602 = 892
+        self.write_records([dict(self.good, execs_per_s=892)])
+        self.assertEqual(self.check()[0], 0)
+
+    def test_unknown_target_and_command(self):
+        self.assertIn("not one of fuzz/'s", self.bad(target="fuzz_other"))
+        self.assertIn("does not run target fuzz_protocol", self.bad(target="fuzz_protocol"))
+
+    def test_figures(self):
+        self.assertIn("one process on one core", self.bad(cores=2))
+        self.assertIn("findings = -1 is negative", self.bad(findings=-1))
+        self.assertIn("executions = 0", self.bad(executions=0, execs_per_s=0))
+        self.assertIn("wrong type", self.bad(execs_per_s=893.2))
+        self.assertIn("full 40-digit hash", self.bad(commit=self.good["commit"][:7]))
+        self.assertIn("not an ancestor of HEAD", self.bad(commit="0" * 40))
+        self.assertIn("kind 'fuzzing'", self.bad(kind="fuzzing"))
+        self.assertIn("unknown field 'plant'", self.bad(plant="model"))
+
+    def test_merge_keeps_kinds_apart(self):
+        self.assertEqual(self.append_fuzz(fuzz_log(executions=1000, seconds=10, rate=100))[0], 0)
+        self.assertEqual(self.append(campaign(0, 100))[0], 0)
+        rs = self.records()
+        self.assertEqual(rs[1]["id"], self.good["id"] + "-2")
+        (m,) = evidence.merge(rs)
+        self.assertEqual(m["records"], [rs[2]["id"]])
+        (f,) = evidence.merge_fuzz(rs)
+        self.assertEqual((f["target"], f["seconds"], f["executions"], f["findings"]), ("fuzz_api", 3611, 3217222, 0))
+        self.assertEqual(self.check()[0], 0)
+
+
 class RealShards(Scratch):
     """The real --first-run shards of the ctest fixtures add up to the whole campaign."""
 
@@ -263,5 +433,5 @@ class RealShards(Scratch):
 
 if __name__ == "__main__":
     # no argument: every class but RealShards (it needs the fixtures' files)
-    argv = sys.argv if len(sys.argv) > 1 else sys.argv + ["Append", "Check"]
+    argv = sys.argv if len(sys.argv) > 1 else sys.argv + ["Append", "Check", "Filter", "FuzzAppend", "FuzzCheck"]
     unittest.main(argv=argv, verbosity=2)

@@ -150,6 +150,8 @@ def check_campaign(r, name):
         errs.append("record {}: min robustness index {} outside run range {}-{}".format(name, idx, r["first_run"], r["last_run"]))
     if "duration_s" not in r["config"]:
         errs.append("record {}: config without duration_s".format(name))
+    if not isinstance(r["config"].get("filter"), str) or not r["config"]["filter"]:
+        errs.append("record {}: config without the label of its filter".format(name))
     return errs
 
 
