@@ -48,10 +48,11 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DEFAULT_FILE = os.path.join(ROOT, "docs", "evidence.json")
 DEFAULT_MD = os.path.join(ROOT, "docs", "EVIDENCE.md")
+# schema 1: a record's "kind" selects its fields (a kind added keeps the records of the others as they are)
 SCHEMA = 1
 # runs/s per core is recorded rounded to 3 significant digits: a relative error of 0.5e-2 at most
 RATE_RTOL = 5e-3
-FIELDS = {
+CAMPAIGN_FIELDS = {
     "id": str, "kind": str, "date": str, "commit": str, "command": str, "plant": str, "seed": int,
     "config": dict, "first_run": int, "last_run": int, "runs": int, "not_in_si": int, "ranks": int,
     "cores": int, "wall_time_s": (int, float), "runs_per_s_per_core": (int, float), "violations": int,
@@ -61,7 +62,7 @@ FUZZ_FIELDS = {
     "id": str, "kind": str, "date": str, "commit": str, "command": str, "target": str, "seconds": int,
     "executions": int, "execs_per_s": int, "cores": int, "findings": int, "peak_rss_mb": int, "note": str,
 }
-KIND_FIELDS = {"campaign": FIELDS, "fuzz": FUZZ_FIELDS}
+KIND_FIELDS = {"campaign": CAMPAIGN_FIELDS, "fuzz": FUZZ_FIELDS}
 FUZZ_CMAKE = os.path.join(ROOT, "fuzz", "CMakeLists.txt")
 
 
@@ -253,7 +254,9 @@ def merge_fuzz(records):
 
 def findings_text(n):
     """A finding stands out in the view."""
-    return "0" if n == 0 else "**{} (a finding)**".format(fmt_int(n)) if n == 1 else "**{} (findings)**".format(fmt_int(n))
+    if n == 0:
+        return "0"
+    return "**{} ({})**".format(fmt_int(n), "a finding" if n == 1 else "findings")
 
 
 def check_doc(doc):
