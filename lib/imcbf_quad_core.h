@@ -193,7 +193,7 @@ static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_co
             fence_scan_update(&s->h, &s->active, hk, IMCBF_CONSTRAINT_BOX_AXIS, i);
         }
     } else {
-        for (i = 0U; (i < f->n_halfspaces) && (i < IMCBF_MAX_HALFSPACES); i++) {
+        for (i = 0U; i < imcbf_count_cap(f->n_halfspaces, IMCBF_MAX_HALFSPACES); i++) {
             const imcbf_halfspace_t *hs = &f->halfspaces[i];
             const imcbf_real_t hk = fence_halfspace_h(hs, p);
             const imcbf_real_t wgt = b->push_gain * imcbf_max(b->push_distance - hk, IMCBF_REAL(0.0));
@@ -202,7 +202,7 @@ static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_co
             push[2] -= wgt * hs->normal[2];
             fence_scan_update(&s->h, &s->active, hk, IMCBF_CONSTRAINT_HALFSPACE, i);
         }
-        for (i = 0U; (i < f->n_cylinders) && (i < IMCBF_MAX_CYLINDERS); i++) {
+        for (i = 0U; i < imcbf_count_cap(f->n_cylinders, IMCBF_MAX_CYLINDERS); i++) {
             imcbf_real_t nx;
             imcbf_real_t ny;
             const imcbf_real_t hk = fence_cylinder_h(&f->cylinders[i], p, &nx, &ny);
@@ -335,7 +335,7 @@ static inline void slide_face(const imcbf_fence_t *f, uint32_t j, const imcbf_re
         *d = f->box_half_size[axis] - (sgn * (p[axis] - f->box_center[axis]));
         o[0] = (axis == 0U) ? sgn : IMCBF_REAL(0.0);
         o[1] = (axis == 1U) ? sgn : IMCBF_REAL(0.0);
-    } else if ((j < f->n_halfspaces) && (j < IMCBF_MAX_HALFSPACES)) {
+    } else if (j < imcbf_count_cap(f->n_halfspaces, IMCBF_MAX_HALFSPACES)) {
         *d = fence_halfspace_h(&f->halfspaces[j], p);
         o[0] = f->halfspaces[j].normal[0];
         o[1] = f->halfspaces[j].normal[1];
@@ -372,7 +372,7 @@ static inline void quad_slide_start(const imcbf_fence_t *f, const imcbf_backup_c
     imcbf_real_t ramp;
     imcbf_real_t coast;
     uint32_t j;
-    for (j = 0U; (j < n) && (j < IMCBF_SLIDE_MAX_FACES); j++) {
+    for (j = 0U; j < imcbf_count_cap(n, IMCBF_SLIDE_MAX_FACES); j++) {
         slide_face(f, j, p, &d, o);
         {
             const imcbf_real_t c = imcbf_max((o[0] * v[0]) + (o[1] * v[1]), IMCBF_REAL(0.0));
@@ -381,7 +381,7 @@ static inline void quad_slide_start(const imcbf_fence_t *f, const imcbf_backup_c
     }
     vs[0] = v[0];
     vs[1] = v[1];
-    for (j = 0U; (j < n) && (j < IMCBF_SLIDE_MAX_FACES); j++) {
+    for (j = 0U; j < imcbf_count_cap(n, IMCBF_SLIDE_MAX_FACES); j++) {
         slide_face(f, j, p, &d, o);
         {
             const imcbf_real_t c = imcbf_max((o[0] * v[0]) + (o[1] * v[1]), IMCBF_REAL(0.0));
@@ -408,7 +408,7 @@ static inline void quad_slide_start(const imcbf_fence_t *f, const imcbf_backup_c
     }
     ramp = top / a;
     coast = b->slide_time - ramp;
-    for (j = 0U; (j < n) && (j < IMCBF_SLIDE_MAX_FACES); j++) {
+    for (j = 0U; j < imcbf_count_cap(n, IMCBF_SLIDE_MAX_FACES); j++) {
         slide_face(f, j, p, &d, o);
         {
             const imcbf_real_t c = (o[0] * vs[0]) + (o[1] * vs[1]);
