@@ -278,6 +278,44 @@ static imcbf_error_t entry_error(const imcbf_core_t *core, uint32_t args_present
     return err;
 }
 
+/**
+ * a = u_des if every one of its n values is finite, else a = rest (n values); returns 1 if u_des
+ * was taken. u_des is classified by its bits (imcbf_is_finite_at) and each value is read as a
+ * real only once its own classification says finite (the second test is redundant when the
+ * first pass found all finite; it lets the proof of pilot_finite stay local). Any bit pattern
+ * is accepted without a floating-point exception. The annotations are proved by WP
+ * (proofs/eva/run_eva.sh runs it after Eva, which reduces its states by pilot_finite).
+ */
+/*@ requires n_range: n <= IMCBF_GENERIC_MAX_INPUTS;
+    requires valid: \valid_read(u_des + (0 .. n - 1)) && \valid_read(rest + (0 .. n - 1)) && \valid(a + (0 .. n - 1));
+    requires separated: \separated(a + (0 .. n - 1), u_des + (0 .. n - 1), rest + (0 .. n - 1));
+    assigns a[0 .. n - 1];
+    ensures flag: \result == 0 || \result == 1; */
+static uint32_t accept_input(const imcbf_real_t *u_des, const imcbf_real_t *rest, uint32_t n, imcbf_real_t *a)
+{
+    uint32_t ok = 1U;
+    uint32_t i;
+    /*@ loop invariant bound: 0 <= i <= n;
+        loop invariant flag: ok == 0 || ok == 1;
+        loop assigns i, ok;
+        loop variant n - i; */
+    for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+        ok &= imcbf_is_finite_at(&u_des[i]);
+    }
+    /*@ loop invariant bound: 0 <= i <= n;
+        loop assigns i, a[0 .. n - 1];
+        loop variant n - i; */
+    for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+        if ((ok != 0U) && (imcbf_is_finite_at(&u_des[i]) != 0U)) {
+            /*@ assert pilot_finite: \is_finite(u_des[i]); */
+            a[i] = u_des[i];
+        } else {
+            a[i] = rest[i];
+        }
+    }
+    return ok;
+}
+
 imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops, void *ctx, uint32_t args_present,
                                 const imcbf_real_t *u_des, imcbf_real_t *u_out, uint32_t u_out_len,
                                 imcbf_diagnostics_t *d)
@@ -305,19 +343,12 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
         imcbf_prediction_t pred;
         imcbf_real_t lambda;
         uint32_t candidate_applied;
-        uint32_t pilot_ok = 1U;
-        uint32_t i;
         /* Fixed time: a rejected state is replaced by a stand-in (prepare) and a rejected pilot
          * input by the rest input, and the same computation runs; the selections below discard
          * what must not reach the output. */
         const imcbf_error_t state_err = ops->prepare(ctx, a_pi);
         const uint32_t state_ok = (state_err == IMCBF_OK) ? 1U : 0U;
-        for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
-            pilot_ok &= imcbf_is_finite(u_des[i]);
-        }
-        for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
-            a_des[i] = (pilot_ok != 0U) ? u_des[i] : core->rest_input[i];
-        }
+        const uint32_t pilot_ok = accept_input(u_des, core->rest_input, n, a_des);
         if (state_ok == 0U) {
             err = state_err;
         } else if (pilot_ok == 0U) {

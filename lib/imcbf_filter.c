@@ -208,19 +208,37 @@ static void quad_pi(const imcbf_filter_t *f, const imcbf_quad_state_t *x, const 
     quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, v_d, u);
 }
 
+/**
+ * Admit the measured state x: returns imcbf_quad_validate_state's verdict and writes the working
+ * state, x when admitted, else a finite, in-domain stand-in at rest and level (for the
+ * fixed-time path). x is read as reals only once admitted. The annotations are proved by WP
+ * (proofs/eva/run_eva.sh runs it after Eva, which reduces its states by them).
+ */
+/*@ requires valid: \valid_read(m) && \valid_read(x) && \valid(working) && \separated(working, x);
+    assigns *working; */
+static imcbf_error_t quad_admit(const imcbf_quad_model_t *m, const imcbf_quad_state_t *x, imcbf_quad_state_t *working)
+{
+    const imcbf_error_t err = imcbf_quad_validate_state(m, x);
+    if (err == IMCBF_OK) {
+        /*@ assert admitted_finite: imcbf_quad_state_finite(x); */
+        /*@ assert admitted_in_box: imcbf_quad_state_in_box(m, x); */
+        *working = *x;
+    } else {
+        static const imcbf_quad_state_t stand_in = {{IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)},
+                                                    {IMCBF_REAL(1.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)},
+                                                    {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)},
+                                                    {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)}};
+        *working = stand_in;
+    }
+    return err;
+}
+
 static imcbf_error_t quad_prepare(void *ctx, imcbf_real_t *u_backup)
 {
     /* cppcheck-suppress misra-c2012-11.5 ; MISRA.md D2: the engine passes back the context set up by this file */
     quad_step_ctx_t *c = (quad_step_ctx_t *)ctx;
     const imcbf_filter_t *f = c->filter;
-    const imcbf_error_t err = imcbf_quad_validate_state(&f->cfg.model, c->state);
-    if (err == IMCBF_OK) {
-        c->working = *c->state;
-    } else {
-        /* A finite, in-domain stand-in, at rest and level, for the fixed-time path. */
-        (void)memset(&c->working, 0, sizeof(c->working));
-        c->working.q[0] = IMCBF_REAL(1.0);
-    }
+    const imcbf_error_t err = quad_admit(&f->cfg.model, c->state, &c->working);
     quad_fence_scan(&f->cfg.fence, &f->cfg.backup, c->working.p, &c->scan);
     {
         /* pi at the start of a backup flow from the working state */
@@ -305,7 +323,11 @@ imcbf_error_t imcbf_filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t
     ctx.filter = filter;
     ctx.state = state;
     if (pilot != NULL) {
-        quad_input_to_array(pilot, a_des);
+        /* by its bits: the engine classifies the pilot input before reading it as reals */
+        imcbf_copy_real(&a_des[0], &pilot->throttle);
+        imcbf_copy_real(&a_des[1], &pilot->rate[0]);
+        imcbf_copy_real(&a_des[2], &pilot->rate[1]);
+        imcbf_copy_real(&a_des[3], &pilot->rate[2]);
     }
     err = imcbf_engine_step((filter != NULL) ? &filter->core : NULL, &quad_ops, &ctx, (state != NULL) ? 1U : 0U,
                             (pilot != NULL) ? a_des : NULL, (out != NULL) ? a_out : NULL, IMCBF_QUAD_INPUTS, &d);

@@ -78,27 +78,46 @@ static inline imcbf_real_t imcbf_clamp(imcbf_real_t x, imcbf_real_t lo, imcbf_re
     ensures libm_value: \result <= imcbf_exp_neg_r(x) * (1.0 + imcbf_exp_rel_err); */
 static inline imcbf_real_t imcbf_exp_neg(imcbf_real_t x) { return IMCBF_EXP(-x); }
 /**
- * 1 if x is neither NaN nor infinite. Classified by its exponent bits, not by isfinite(): a
- * floating-point comparison of a signalling NaN raises FE_INVALID, and the API must accept
- * any bit pattern without raising (fuzz_api runs with FE_INVALID trapped). The contract is
- * the IEEE-754 encoding fact assumed in proofs/theory.md section 6 (WP cannot read bits of a
- * real; tested by test_api on every class of value in both builds).
+ * 1 if *p is neither NaN nor infinite, classified by the exponent bits of the object at p: no
+ * real is read (its bits are copied), so no floating-point instruction runs and a signalling
+ * NaN raises no FE_INVALID (fuzz_api runs with FE_INVALID trapped), and an analysis sees no read
+ * of a value that may not be finite. The contract is the IEEE-754 encoding fact assumed in
+ * proofs/theory.md section 6 (WP cannot read the bits of a real; tested by test_api on every
+ * class of value in both builds).
  */
-/*@ assigns \nothing;
-    ensures ieee_finite: \result != 0 <==> \is_finite(x); */
-static inline uint32_t imcbf_is_finite(imcbf_real_t x)
+/*@ requires valid: \valid_read(p);
+    assigns \result \from *p;
+    ensures flag: \result == 0 || \result == 1;
+    ensures ieee_finite_at: \result != 0 <==> \is_finite(*p); */
+static inline uint32_t imcbf_is_finite_at(const imcbf_real_t *p)
 {
 #ifdef IMCBF_USE_FLOAT
     uint32_t bits;
     /* cppcheck-suppress misra-c2012-21.15 ; MISRA.md D6: IEEE-754 bits of a real */
-    (void)memcpy(&bits, &x, sizeof(bits));
+    (void)memcpy(&bits, p, sizeof(bits));
     return (((bits >> 23U) & 0xFFU) != 0xFFU) ? 1U : 0U;
 #else
     uint64_t bits;
     /* cppcheck-suppress misra-c2012-21.15 ; MISRA.md D6: IEEE-754 bits of a real */
-    (void)memcpy(&bits, &x, sizeof(bits));
+    (void)memcpy(&bits, p, sizeof(bits));
     return (((bits >> 52U) & 0x7FFU) != 0x7FFU) ? 1U : 0U;
 #endif
+}
+
+/** 1 if x is neither NaN nor infinite: imcbf_is_finite_at of the argument's copy. */
+/*@ assigns \result \from x;
+    ensures ieee_finite: \result != 0 <==> \is_finite(x); */
+static inline uint32_t imcbf_is_finite(imcbf_real_t x)
+{
+    return imcbf_is_finite_at(&x);
+}
+
+/** *dst = *src by its bits: no real is read (a signalling NaN stays as it is and raises nothing). */
+/*@ requires valid: \valid(dst) && \valid_read(src);
+    assigns *dst \from *src; */
+static inline void imcbf_copy_real(imcbf_real_t *dst, const imcbf_real_t *src)
+{
+    (void)memcpy(dst, src, sizeof(*dst));
 }
 
 /** 1 if x is finite and in [lo, hi]: the range check of the validators. */

@@ -37,14 +37,18 @@ void imcbf_quad_default_model(imcbf_quad_model_t *model)
     }
 }
 
-static uint32_t all_finite(const imcbf_real_t *v, uint32_t n)
+/** 1 if every value of the state is finite, classified by their bits (no real is read). */
+/*@ requires valid: \valid_read(x);
+    assigns \nothing;
+    ensures flag: \result == 0 || \result == 1;
+    ensures finite: \result != 0 <==> imcbf_quad_state_finite(x); */
+static uint32_t state_finite(const imcbf_quad_state_t *x)
 {
-    uint32_t ok = 1U;
-    uint32_t i;
-    for (i = 0U; i < n; i++) {
-        ok &= imcbf_is_finite(v[i]);
-    }
-    return ok;
+    return ((imcbf_is_finite_at(&x->p[0]) != 0U) && (imcbf_is_finite_at(&x->p[1]) != 0U) && (imcbf_is_finite_at(&x->p[2]) != 0U) &&
+            (imcbf_is_finite_at(&x->q[0]) != 0U) && (imcbf_is_finite_at(&x->q[1]) != 0U) && (imcbf_is_finite_at(&x->q[2]) != 0U) &&
+            (imcbf_is_finite_at(&x->q[3]) != 0U) && (imcbf_is_finite_at(&x->v[0]) != 0U) && (imcbf_is_finite_at(&x->v[1]) != 0U) &&
+            (imcbf_is_finite_at(&x->v[2]) != 0U) && (imcbf_is_finite_at(&x->w[0]) != 0U) && (imcbf_is_finite_at(&x->w[1]) != 0U) &&
+            (imcbf_is_finite_at(&x->w[2]) != 0U)) ? 1U : 0U;
 }
 
 imcbf_error_t imcbf_quad_validate_model(const imcbf_quad_model_t *model, imcbf_validation_t *report)
@@ -109,26 +113,54 @@ imcbf_error_t imcbf_quad_derivative(const imcbf_quad_model_t *model, const imcbf
     return err;
 }
 
+/** 1 if -bound <= v <= bound (for a finite v: |v| <= bound). */
+/*@ assigns \nothing;
+    ensures within: \result != 0 <==> (-bound <= v <= bound); */
+static uint32_t within(imcbf_real_t v, imcbf_real_t bound)
+{
+    return ((v >= -bound) && (v <= bound)) ? 1U : 0U;
+}
+
+/** 1 if each component of the finite state x is within its limit of the model m. */
+/*@ requires valid: \valid_read(x) && \valid_read(m);
+    assigns \nothing;
+    ensures in_box: \result != 0 ==> imcbf_quad_state_in_box(m, x); */
+static uint32_t state_in_box(const imcbf_quad_model_t *m, const imcbf_quad_state_t *x)
+{
+    return within(x->p[0], m->position_limit) & within(x->p[1], m->position_limit) & within(x->p[2], m->position_limit) &
+           within(x->q[0], IMCBF_QUAD_Q_COMPONENT_MAX) & within(x->q[1], IMCBF_QUAD_Q_COMPONENT_MAX) & within(x->q[2], IMCBF_QUAD_Q_COMPONENT_MAX) & within(x->q[3], IMCBF_QUAD_Q_COMPONENT_MAX) &
+           within(x->v[0], m->speed_limit) & within(x->v[1], m->speed_limit) & within(x->v[2], m->speed_limit) &
+           within(x->w[0], m->body_rate_limit) & within(x->w[1], m->body_rate_limit) & within(x->w[2], m->body_rate_limit);
+}
+
+/** 1 if | |q| - 1 | <= QUAT_NORM_TOL and |v| <= speed_limit, for a state in its box. */
+/*@ requires valid: \valid_read(x) && \valid_read(m);
+    assigns \nothing;
+    ensures flag: \result == 0 || \result == 1; */
+static uint32_t norms_ok(const imcbf_quad_model_t *m, const imcbf_quad_state_t *x)
+{
+    const imcbf_real_t qn = IMCBF_SQRT((x->q[0] * x->q[0]) + (x->q[1] * x->q[1]) + (x->q[2] * x->q[2]) +
+                                       (x->q[3] * x->q[3]));
+    const imcbf_real_t speed = IMCBF_SQRT(imcbf_dot3(x->v, x->v));
+    return ((IMCBF_FABS(qn - IMCBF_REAL(1.0)) <= QUAT_NORM_TOL) && (speed <= m->speed_limit)) ? 1U : 0U;
+}
+
 imcbf_error_t imcbf_quad_validate_state(const imcbf_quad_model_t *model, const imcbf_quad_state_t *x)
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if ((model != NULL) && (x != NULL)) {
-        const uint32_t finite = all_finite(x->p, 3U) & all_finite(x->q, 4U) & all_finite(x->v, 3U) &
-                                all_finite(x->w, 3U);
-        if (finite == 0U) {
+        if (state_finite(x) == 0U) {
             err = IMCBF_ERR_NONFINITE_STATE;
         } else {
-            const imcbf_real_t qn = IMCBF_SQRT((x->q[0] * x->q[0]) + (x->q[1] * x->q[1]) +
-                                               (x->q[2] * x->q[2]) + (x->q[3] * x->q[3]));
-            const imcbf_real_t speed = IMCBF_SQRT(imcbf_dot3(x->v, x->v));
-            uint32_t ok = ((IMCBF_FABS(qn - IMCBF_REAL(1.0)) <= QUAT_NORM_TOL) && (speed <= model->speed_limit))
-                              ? 1U : 0U;
-            uint32_t i;
-            for (i = 0U; i < 3U; i++) {
-                ok &= ((IMCBF_FABS(x->p[i]) <= model->position_limit) &&
-                       (IMCBF_FABS(x->w[i]) <= model->body_rate_limit)) ? 1U : 0U;
+            /* each component within its own limit (implied by the norms below, checked first so
+             * that the norms are computed of values known to be in range) */
+            /*@ assert state_finite: imcbf_quad_state_finite(x); */
+            const uint32_t within = state_in_box(model, x);
+            err = IMCBF_ERR_STATE_OUT_OF_RANGE;
+            if (within != 0U) {
+                /*@ assert in_box: imcbf_quad_state_in_box(model, x); */
+                err = (norms_ok(model, x) != 0U) ? IMCBF_OK : IMCBF_ERR_STATE_OUT_OF_RANGE;
             }
-            err = (ok != 0U) ? IMCBF_OK : IMCBF_ERR_STATE_OUT_OF_RANGE;
         }
     }
     return err;

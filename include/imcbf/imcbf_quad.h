@@ -90,14 +90,43 @@ imcbf_real_t imcbf_quad_thrust_accel(const imcbf_quad_model_t *model, imcbf_real
 imcbf_error_t imcbf_quad_derivative(const imcbf_quad_model_t *model, const imcbf_quad_state_t *x,
                                     const imcbf_quad_input_t *u, imcbf_quad_state_t *xdot);
 
+/*@ predicate imcbf_quad_state_finite(imcbf_quad_state_t *x) =
+      \is_finite(x->p[0]) && \is_finite(x->p[1]) && \is_finite(x->p[2]) &&
+      \is_finite(x->q[0]) && \is_finite(x->q[1]) && \is_finite(x->q[2]) && \is_finite(x->q[3]) &&
+      \is_finite(x->v[0]) && \is_finite(x->v[1]) && \is_finite(x->v[2]) &&
+      \is_finite(x->w[0]) && \is_finite(x->w[1]) && \is_finite(x->w[2]);
+    predicate imcbf_quad_state_in_box(imcbf_quad_model_t *m, imcbf_quad_state_t *x) =
+      -m->position_limit <= x->p[0] <= m->position_limit && -m->position_limit <= x->p[1] <= m->position_limit &&
+      -m->position_limit <= x->p[2] <= m->position_limit && -1.125 <= x->q[0] <= 1.125 &&
+      -1.125 <= x->q[1] <= 1.125 && -1.125 <= x->q[2] <= 1.125 &&
+      -1.125 <= x->q[3] <= 1.125 && -m->speed_limit <= x->v[0] <= m->speed_limit &&
+      -m->speed_limit <= x->v[1] <= m->speed_limit && -m->speed_limit <= x->v[2] <= m->speed_limit &&
+      -m->body_rate_limit <= x->w[0] <= m->body_rate_limit && -m->body_rate_limit <= x->w[1] <= m->body_rate_limit &&
+      -m->body_rate_limit <= x->w[2] <= m->body_rate_limit;
+*/
+
+/** @brief Bound of each quaternion component of an admitted state (implied by | |q| - 1 | <= 0.1). */
+#define IMCBF_QUAD_Q_COMPONENT_MAX IMCBF_REAL(1.125)
+
 /**
  * @brief Check a state against the documented domain of the model.
+ *
+ * The state is classified by the bits of its values before any of them is read as a real: any
+ * bit pattern (signalling NaNs included) is checked without a floating-point exception.
+ * Contract: WP (proofs/eva/run_eva.sh, after Eva): a state admitted is finite (float model) and
+ * each of its components within its limit (IMCBF_QUAD_Q_COMPONENT_MAX for the quaternion; real
+ * model, which is exact for comparisons of finite values).
  * @param[in] model validated model.
  * @param[in] x state to check.
  * @return IMCBF_OK; IMCBF_ERR_NONFINITE_STATE if any entry is NaN or Inf;
  *         IMCBF_ERR_STATE_OUT_OF_RANGE if | |q| - 1 | > 0.1 or a limit of the model is exceeded;
  *         IMCBF_ERR_NULL_POINTER.
  */
+/*@ requires valid: model == \null || \valid_read(model);
+    requires valid_state: x == \null || \valid_read(x);
+    assigns \nothing;
+    ensures admitted_finite: \result == IMCBF_OK ==> (x != \null && imcbf_quad_state_finite(x));
+    ensures admitted_in_box: \result == IMCBF_OK ==> (x != \null && model != \null && imcbf_quad_state_in_box(model, x)); */
 imcbf_error_t imcbf_quad_validate_state(const imcbf_quad_model_t *model, const imcbf_quad_state_t *x);
 
 /** @brief Longest duration imcbf_quad_predict_held accepts, s. */

@@ -1,9 +1,10 @@
 /**
  * @file eva_filter.c
  * @brief Frama-C Eva entry points for the quadrotor filter: configuration defaults,
- *        validation and init, then imcbf_filter_step, _evaluate, _predict and _reset over the
- *        documented state domain and any finite pilot input, for every mode, integrator and
- *        fence form (each case analysed on its own by a split), plus the misuse paths.
+ *        validation and init, then a loop of imcbf_filter_step over the documented state
+ *        domain and any pilot input, either possibly holding any non-finite bit pattern, then
+ *        _evaluate, _predict and _reset, for every mode, integrator and fence form (each case
+ *        analysed on its own by a split), plus the misuse paths.
  *
  * Analysed only by proofs/eva/run_eva.sh; not part of any build.
  */
@@ -11,14 +12,37 @@
 #include <string.h>
 #include "__fc_builtin.h"
 #include "imcbf/imcbf_filter.h"
+#include "imcbf/imcbf_latency.h"
+#include "imcbf/imcbf_monitor.h"
 
 static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
 static imcbf_quad_state_t traj[IMCBF_MAX_STEPS + 1U];
 static imcbf_filter_t filter;
 
+/** Steps of the loop in eva_filter: more than a plan segment's control periods (12 with the
+ *  default settings: step_dt 0.03 s, control period 0.0025 s), so that a stored plan is
+ *  followed past its first segment. */
+#ifndef EVA_STEPS
+#define EVA_STEPS 16
+#endif
+
 static imcbf_real_t any_in(imcbf_real_t lo, imcbf_real_t hi)
 {
     return Frama_C_double_interval(lo, hi);
+}
+
+/** *dst = any value in [lo, hi], or any non-finite bit pattern: +-Inf and every NaN (quiet or
+ *  signalling, either sign, any payload), written through memory as the bits of an integer. */
+static void any_real(imcbf_real_t *dst, imcbf_real_t lo, imcbf_real_t hi)
+{
+    if (Frama_C_nondet(0, 1) != 0) {
+        *dst = any_in(lo, hi);
+    } else {
+        const uint64_t sign = (Frama_C_nondet(0, 1) != 0) ? 0x8000000000000000ULL : 0ULL;
+        const uint64_t bits = sign | 0x7FF0000000000000ULL |
+                              Frama_C_unsigned_long_long_interval(0ULL, 0x000FFFFFFFFFFFFFULL);
+        (void)memcpy(dst, &bits, sizeof bits);
+    }
 }
 
 /** The state domain D of the default model around the default fence: every component in its
@@ -36,13 +60,28 @@ static void domain_state(imcbf_quad_state_t *x)
     }
 }
 
-/** Any pilot input within +-1e6 (out of U included: it is clamped). */
+/** The box of domain_state, each component possibly replaced by any non-finite bit pattern. */
+static void any_state(imcbf_quad_state_t *x)
+{
+    uint32_t i;
+    for (i = 0U; i < 3U; i++) {
+        any_real(&x->p[i], IMCBF_REAL(-60.0), IMCBF_REAL(110.0));
+        any_real(&x->v[i], IMCBF_REAL(-60.0), IMCBF_REAL(60.0));
+        any_real(&x->w[i], IMCBF_REAL(-40.0), IMCBF_REAL(40.0));
+    }
+    for (i = 0U; i < 4U; i++) {
+        any_real(&x->q[i], IMCBF_REAL(-1.1), IMCBF_REAL(1.1));
+    }
+}
+
+/** Any pilot input within +-1e6 (out of U included: it is clamped), each component possibly
+ *  any non-finite bit pattern. */
 static void any_input(imcbf_quad_input_t *u)
 {
-    u->throttle = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-    u->rate[0] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-    u->rate[1] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-    u->rate[2] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+    any_real(&u->throttle, IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+    any_real(&u->rate[0], IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+    any_real(&u->rate[1], IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+    any_real(&u->rate[2], IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
 }
 
 /** Case c: bit 0 mode (certified, paper), c / 2 integrator (LAG_EXACT, RK4, EULER),
@@ -86,15 +125,21 @@ void eva_filter(void)
     /*@ split c; */
     if ((configure(&cfg, c) == IMCBF_OK) &&
         (imcbf_filter_init(&filter, &cfg, plan, (uint32_t)(sizeof plan / sizeof plan[0])) == IMCBF_OK)) {
-        domain_state(&x);
-        any_input(&pilot);
-        (void)imcbf_filter_step(&filter, &x, &pilot, &out, &diag);
-        /* a second step from another state: the certified plan / lambda_next path */
-        domain_state(&x);
-        (void)imcbf_filter_step(&filter, &x, &pilot, &out, &diag);
+        int k;
+        /* steps from any state and pilot input, finite or not: the certified plan, lambda_next,
+         * a plan followed over several segments, rejections of either argument */
+        for (k = 0; k < EVA_STEPS; k++) {
+            any_state(&x);
+            any_input(&pilot);
+            (void)imcbf_filter_step(&filter, &x, &pilot, &out, &diag);
+        }
+        any_state(&x);
         (void)imcbf_filter_evaluate(&filter, &x, &h, &diag);
+        domain_state(&x);
         (void)imcbf_filter_predict(&filter, &x, traj, (uint32_t)Frama_C_interval(0, (int)(IMCBF_MAX_STEPS + 1U)));
         (void)imcbf_filter_reset(&filter);
+        /* run_eva.sh checks that every case gets here (its configuration and init pass) */
+        Frama_C_show_each_case_reached(c);
     }
 }
 
@@ -127,4 +172,75 @@ void eva_filter_misuse(void)
     (void)imcbf_filter_predict(NULL, &x, traj, 4U);
     (void)imcbf_filter_reset(&blank);
     (void)imcbf_filter_reset(NULL);
+}
+
+/** The latency predictor: default delays, a history of pushes at the control rate (any input
+ *  within +-1e6, the clock anywhere, wrapping included), predictions from the state domain. */
+void eva_latency(void)
+{
+    static imcbf_latency_t lat;
+    imcbf_quad_model_t model;
+    imcbf_quad_state_t x;
+    imcbf_quad_state_t x_out;
+    imcbf_quad_input_t u;
+    uint32_t t = (uint32_t)Frama_C_unsigned_int_interval(0U, 0xFFFFFFFFU);
+    int k;
+    imcbf_quad_default_model(&model);
+    domain_state(&x);
+    u.throttle = IMCBF_REAL(0.5);
+    u.rate[0] = IMCBF_REAL(0.0);
+    u.rate[1] = IMCBF_REAL(0.0);
+    u.rate[2] = IMCBF_REAL(0.0);
+    (void)imcbf_latency_predict(&lat, &model, &x, t, &x_out); /* not initialised */
+    if (imcbf_latency_init_default(&lat) == IMCBF_OK) {
+        domain_state(&x);
+        (void)imcbf_latency_predict(&lat, &model, &x, t, &x_out); /* empty history */
+        for (k = 0; k < EVA_STEPS; k++) {
+            u.throttle = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            u.rate[0] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            u.rate[1] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            u.rate[2] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            t += (uint32_t)Frama_C_unsigned_int_interval(1U, 10000U);
+            (void)imcbf_latency_push(&lat, t, &u);
+            domain_state(&x);
+            (void)imcbf_latency_predict(&lat, &model, &x, t + (uint32_t)Frama_C_unsigned_int_interval(0U, 5000U), &x_out);
+        }
+        Frama_C_show_each_case_reached(0);
+    }
+    (void)imcbf_latency_init(&lat, any_in(IMCBF_REAL(-1.0), IMCBF_REAL(1.0)), any_in(IMCBF_REAL(-1.0), IMCBF_REAL(1.0)));
+    (void)imcbf_latency_push(NULL, t, &u);
+    (void)imcbf_latency_predict(NULL, &model, &x, t, &x_out);
+}
+
+/** The model monitor: default configuration, updates over the state domain with any applied
+ *  input within +-1e6, measured latencies of any finite value. */
+void eva_monitor(void)
+{
+    static imcbf_monitor_t mon;
+    imcbf_config_t cfg;
+    imcbf_quad_state_t x;
+    imcbf_quad_input_t u;
+    int k;
+    imcbf_default_config(&cfg);
+    domain_state(&x);
+    u.throttle = IMCBF_REAL(0.5);
+    u.rate[0] = IMCBF_REAL(0.0);
+    u.rate[1] = IMCBF_REAL(0.0);
+    u.rate[2] = IMCBF_REAL(0.0);
+    (void)imcbf_monitor_update(&mon, &x, &u); /* not initialised */
+    if (imcbf_monitor_init(&mon, &cfg) == IMCBF_OK) {
+        for (k = 0; k < EVA_STEPS; k++) {
+            domain_state(&x);
+            u.throttle = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            u.rate[0] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            u.rate[1] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            u.rate[2] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            (void)imcbf_monitor_update(&mon, &x, &u);
+            (void)imcbf_monitor_latency(&mon, any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6)));
+        }
+        Frama_C_show_each_case_reached(0);
+    }
+    (void)imcbf_robust_margin(&cfg, any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e7)));
+    (void)imcbf_monitor_update(NULL, &x, &u);
+    (void)imcbf_monitor_latency(NULL, IMCBF_REAL(0.0));
 }

@@ -3,8 +3,14 @@
 #
 # Usage: proofs/eva/run_eva.sh [--broken] <entry>...
 #   entries: filter          eva_filter (proofs/eva/eva_filter.c): defaults, validation, init,
-#                            step/evaluate/predict/reset over the state domain, 8 cases
+#                            2 steps from any state and pilot input (non-finite bit patterns
+#                            included), evaluate/predict/reset, 8 cases
+#            filter_loop     eva_filter, one case (certified, LAG_EXACT), a loop of 16 steps
 #            filter_misuse   eva_filter_misuse: NULL arguments, uninitialised instance, short buffers
+#            latency         eva_latency: the latency predictor (init, push, predict)
+#            monitor         eva_monitor: the model monitor (init, update, latency, margin)
+#            generic         eva_generic (proofs/eva/eva_generic.c): the generic engine with the
+#                            pendulum model, a loop of 16 steps, any desired input
 #            codecs          eva_codecs (proofs/eva/eva_codecs.c): SBUS, CRSF, VectorNav
 #   --broken  analyse the library built with -DIMCBF_PROOF_BROKEN_REBOUND (the state re-bounding
 #             clamps of the prediction removed) and succeed only if Eva then reports alarms:
@@ -15,8 +21,10 @@
 # the others (EVA_PRECISION overrides all). Each entry's report is written to
 # build/proofs/eva/<entry>.log and its property statuses to <entry>.csv.
 #
-# Exit status: 0 every entry has 0 alarms, 0 unknown/invalid properties and no Eva warning
-# (with --broken: at least one alarm); 1 the gate failed (or frama-c is not installed and CI=true);
+# Each entry also has a least statement coverage and a number of cases that must reach the end
+# of the entry (below): an entry whose init starts failing cannot pass with 0 alarms.
+# Exit status: 0 every entry has 0 alarms, 0 unknown/invalid properties, no Eva warning, its
+# coverage and its cases (with --broken: at least one alarm); 1 the gate failed (or frama-c is not installed and CI=true);
 # 77 frama-c is not installed (ctest SKIP).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -24,7 +32,7 @@ root="$(cd "${here}/../.." && pwd)"
 out="${EVA_OUT:-${root}/build/proofs/eva}"
 broken=0
 if [ "${1:-}" = "--broken" ]; then broken=1; shift; fi
-if [ $# -eq 0 ]; then echo "usage: run_eva.sh [--broken] filter|filter_misuse|codecs ..." >&2; exit 2; fi
+if [ $# -eq 0 ]; then echo "usage: run_eva.sh [--broken] filter|filter_loop|filter_misuse|latency|monitor|generic|codecs ..." >&2; exit 2; fi
 if ! command -v frama-c >/dev/null 2>&1; then
     if [ "${CI:-}" = true ]; then
         echo "run_eva.sh: FAIL: frama-c not found (Debian: frama-c-base) (CI=true: a missing tool fails the gate)" >&2
@@ -37,28 +45,66 @@ mkdir -p "$out"
 # the codecs entry consolidates its loop invariants with WP (Why3 + Z3)
 if command -v why3 >/dev/null 2>&1 && [ ! -f "$HOME/.why3.conf" ]; then why3 config detect >/dev/null 2>&1 || true; fi
 filter_srcs=(lib/imcbf_filter.c lib/imcbf_quad_predict.c lib/imcbf_engine.c lib/imcbf_regulation.c lib/imcbf_robust.c lib/imcbf_quad.c lib/imcbf_fence.c lib/imcbf_backup.c lib/imcbf_validation.c)
+# WP after Eva (the filter entries): the annotations of the classification of the state and
+# the pilot input by their bits. Finiteness in WP's float model (no floating-point operation in
+# these goals, which Z3 and CVC4 prove); the component ranges in the real model, exact for
+# comparisons of values already proved finite.
+classify_wp=(-then -wp -wp-prover z3,cvc4 -wp-timeout 10
+             -wp-fct accept_input,state_finite,imcbf_quad_validate_state,quad_admit
+             -wp-prop pilot_finite,state_finite,admitted_finite,finite,flag,bound,@variant
+             -then -wp-model typed+real -wp-fct within,state_in_box,imcbf_quad_validate_state,quad_admit
+             -wp-prop in_box,within,admitted_in_box -wp)
 defs=()
 # the broken variant analyses one case of eva_filter (LAG_EXACT, certified mode) to stay cheap
-[ "$broken" -eq 1 ] && defs+=(-DIMCBF_PROOF_BROKEN_REBOUND -DEVA_ONE_CASE)
+[ "$broken" -eq 1 ] && defs+=(-DIMCBF_PROOF_BROKEN_REBOUND -DEVA_ONE_CASE -DEVA_STEPS=1)
 status=0
 for entry in "$@"; do
     extra=()
+    edefs=()
     case "$entry" in
-        filter) main=eva_filter; prec=1; srcs=("${filter_srcs[@]}" proofs/eva/eva_filter.c) ;;
-        filter_misuse) main=eva_filter_misuse; prec=2; srcs=("${filter_srcs[@]}" proofs/eva/eva_filter.c) ;;
+        # the classification of the state and pilot input by their bits carries assertions (a
+        # value admitted is finite) that Eva reduces its states by and leaves unknown: WP proves
+        # them from the classifiers' contracts before the report
+        filter) main=eva_filter; prec=1; srcs=("${filter_srcs[@]}" proofs/eva/eva_filter.c); extra=("${classify_wp[@]}")
+                edefs=(-DEVA_STEPS=2) ;;
+        # one case (certified mode, LAG_EXACT) over a loop of 16 steps: a stored plan followed past
+        # its first segment (the 8 cases x 16 steps cost ~8 times as much; not run in CI)
+        filter_loop) main=eva_filter; prec=1; srcs=("${filter_srcs[@]}" proofs/eva/eva_filter.c); extra=("${classify_wp[@]}")
+                     edefs=(-DEVA_STEPS=16 -DEVA_ONE_CASE) ;;
+        filter_misuse) main=eva_filter_misuse; prec=2; srcs=("${filter_srcs[@]}" proofs/eva/eva_filter.c); extra=("${classify_wp[@]}") ;;
         # the CRC loops carry ACSL loop invariants that Eva alone leaves unknown: WP proves them
         # (as in proofs/wp/run_wp.sh) before the report, so their consolidated status is Valid
         codecs) main=eva_codecs; prec=2; srcs=(lib/imcbf_codec.c lib/imcbf_sbus.c lib/imcbf_crsf.c lib/imcbf_vn.c proofs/eva/eva_codecs.c)
                 extra=(-then -wp -wp-fct imcbf_crc8_dvb_s2,imcbf_crc16_xmodem -wp-prover z3 -wp-timeout 10) ;;
+        latency) main=eva_latency; prec=1; srcs=("${filter_srcs[@]}" lib/imcbf_latency.c proofs/eva/eva_filter.c); extra=("${classify_wp[@]}") ;;
+        monitor) main=eva_monitor; prec=1; srcs=("${filter_srcs[@]}" lib/imcbf_monitor.c proofs/eva/eva_filter.c); extra=("${classify_wp[@]}") ;;
+        generic) main=eva_generic; prec=1; srcs=(lib/imcbf_generic.c lib/imcbf_pendulum.c lib/imcbf_engine.c lib/imcbf_regulation.c lib/imcbf_robust.c lib/imcbf_validation.c proofs/eva/eva_generic.c)
+                 extra=(-then -wp -wp-prover z3,cvc4 -wp-timeout 10 -wp-fct accept_input -wp-prop pilot_finite,flag,bound,@variant) ;;
         *) echo "run_eva.sh: unknown entry '$entry'" >&2; exit 2 ;;
     esac
+    # the least statement coverage (percent of the reached functions' statements) and the cases
+    # that must reach the end of their entry (Frama_C_show_each_case_reached): a case whose
+    # configuration or init starts failing, or a harness that stops early, fails the gate
+    case "$entry" in
+        filter) min_cov=80; cases=8 ;;
+        filter_loop) min_cov=80; cases=1 ;;
+        filter_misuse) min_cov=75; cases=0 ;;
+        codecs) min_cov=90; cases=0 ;;
+        latency) min_cov=85; cases=1 ;;
+        monitor) min_cov=85; cases=1 ;;
+        generic) min_cov=85; cases=1 ;;
+    esac
+    [ "$broken" -eq 1 ] && cases=0
     tag="$entry"; [ "$broken" -eq 1 ] && tag="${entry}_broken"
     log="${out}/${tag}.log"; csv="${out}/${tag}.csv"
     start=$(date +%s)
-    (cd "$root" && frama-c -machdep x86_64 -cpp-extra-args="-Iinclude -Ilib ${defs[*]:-}" "${srcs[@]}" \
+    # the CPU time (user) of frama-c, which the README records: wall time depends on the load
+    TIMEFORMAT=%0U
+    if ! cpu=$( { time (cd "$root" && frama-c -machdep x86_64 -cpp-extra-args="-Iinclude -Ilib ${defs[*]:-} ${edefs[*]:-}" "${srcs[@]}" \
         -eva -main "$main" -warn-special-float non-finite -eva-precision "${EVA_PRECISION:-$prec}" \
-        -eva-no-show-progress "${extra[@]}" -then -report-csv "$csv" -report-no-proven) >"$log" 2>&1 || {
-        echo "FAIL $tag: frama-c exited non-zero (see $log)"; status=1; continue; }
+        -eva-no-show-progress "${extra[@]}" -then -report-csv "$csv" -report-no-proven >"$log" 2>&1) ; } 2>&1 ); then
+        echo "FAIL $tag: frama-c exited non-zero (see $log)"; status=1; continue
+    fi
     secs=$(( $(date +%s) - start ))
     alarms=$(sed -n 's/^ *\([0-9][0-9]*\) alarms\{0,1\} generated by the analysis.*/\1/p' "$log" | tail -n 1)
     reached=$(grep -o '[0-9]* statements reached (out of [0-9]*): [0-9]*% coverage' "$log" | tail -n 1 || true)
@@ -72,13 +118,16 @@ for entry in "$@"; do
     # ieee_* in lib/imcbf_math.h (the value bound of exp, the exponent-bit finiteness test): Eva
     # cannot decide them, WP takes them as given, test_api checks them; listed, not counted.
     is_assumption='$2 == "imcbf_math.h" && $5 == "postcondition" && $7 ~ /^(libm|ieee)_/'
-    open_props=$(sed -n '2,$p' "$csv" | awk -F'\t' "\$1 != \"include/imcbf\" && !(${is_assumption})" | wc -l)
+    # the harness's Frama_C_show_each_* calls (Eva builtins that print their arguments) get a
+    # generated specification that nothing proves: not counted
+    is_builtin='$4 ~ /^Frama_C_show_each_/'
+    open_props=$(sed -n '2,$p' "$csv" | awk -F'\t' "\$1 != \"include/imcbf\" && !(${is_assumption}) && !(${is_builtin})" | wc -l)
     header_props=$(sed -n '2,$p' "$csv" | awk -F'\t' '$1 == "include/imcbf"' | wc -l)
     assumed=$(sed -n '2,$p' "$csv" | awk -F'\t' "${is_assumption}" | wc -l)
     [ "$header_props" -gt 0 ] && echo "eva $tag: $header_props header contract clause(s) not proved by Eva (WP's, see proofs/wp/results.txt)"
     [ "$assumed" -gt 0 ] && echo "eva $tag: $assumed assumption clause(s) (libm_*, ieee_* in lib/imcbf_math.h) not decided by Eva"
     [ -z "$alarms" ] && alarms=unparsed
-    echo "eva $tag: alarms=$alarms open_properties=$open_props eva_errors_warnings=${eva_warn:-unparsed} ($reached) ${secs}s"
+    echo "eva $tag: alarms=$alarms open_properties=$open_props eva_errors_warnings=${eva_warn:-unparsed} ($reached) ${secs}s wall, ${cpu}s CPU"
     if [ "$broken" -eq 1 ]; then
         if [ "$alarms" = unparsed ] || [ "$alarms" -eq 0 ]; then
             echo "FAIL $tag: the broken variant raised no alarm: the gate cannot close"; status=1
@@ -87,6 +136,11 @@ for entry in "$@"; do
         fi
         continue
     fi
+    cov=$(sed -n 's/.*statements reached (out of [0-9]*): \([0-9]*\)% coverage.*/\1/p' "$log" | tail -n 1)
+    reached_cases=$(grep -o 'Frama_C_show_each_case_reached: {[0-9; ]*}' "$log" | grep -o '[0-9][0-9]*' | sort -u | wc -l || true)
+    echo "eva $tag: statement coverage ${cov:-unparsed}% (gate >= ${min_cov}%), cases reaching the end ${reached_cases} (gate ${cases})"
+    if [ -z "$cov" ] || [ "$cov" -lt "$min_cov" ]; then echo "FAIL $tag: statement coverage ${cov:-unparsed}% below ${min_cov}%"; status=1; fi
+    if [ "$reached_cases" -lt "$cases" ]; then echo "FAIL $tag: only ${reached_cases} of ${cases} cases reach the end of the entry"; status=1; fi
     if [ "$alarms" != 0 ] || [ "$open_props" -ne 0 ] || [ "${eva_warn:-x}" != "0 0" ] || grep -q "degenerat\|NON TERMINATING" "$log"; then
         echo "FAIL $tag:"; grep -A2 '\[eva:alarm\]' "$log" | head -n 40 || true
         sed -n '2,$p' "$csv" | head -n 20
