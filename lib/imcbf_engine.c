@@ -361,7 +361,9 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
 
         if (certified_mode != 0U) {
             /* Candidate: blend with the lambda certified by the previous step's tail. */
-            lambda = (pilot_ok != 0U) ? core->lambda_next : IMCBF_REAL(0.0);
+            /* lambda_next is in [0, 1] (set from a prediction's regulation); the clamp, a no-op
+             * then, makes imcbf_blend's precondition hold here by construction (WP) */
+            lambda = (pilot_ok != 0U) ? imcbf_clamp(core->lambda_next, IMCBF_REAL(0.0), IMCBF_REAL(1.0)) : IMCBF_REAL(0.0);
             imcbf_blend(lambda, a_des, a_pi, n, a_cand);
             ops->predict(ctx, a_cand, imcbf_plan_scratch(&core->plan), &pred);
             /* Fixed time: the tracking input of the stored plan's current period is computed on
@@ -407,7 +409,8 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
             imcbf_check_times(&pred.first, &pred.tail, &d->time_of_min_s, &d->time_to_violation_s);
         } else {
             ops->predict(ctx, NULL, NULL, &pred);
-            lambda = (pilot_ok != 0U) ? pred.lambda : IMCBF_REAL(0.0);
+            /* pred.lambda is in [0, 1] (the regulation's); the clamp as above */
+            lambda = (pilot_ok != 0U) ? imcbf_clamp(pred.lambda, IMCBF_REAL(0.0), IMCBF_REAL(1.0)) : IMCBF_REAL(0.0);
             d->v_perp = pred.v_perp;
             imcbf_blend(lambda, a_des, a_pi, n, a_out);
             if (state_ok == 0U) {

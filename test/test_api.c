@@ -601,7 +601,7 @@ static void test_exp_assumption(void **state)
     assert_true(imcbf_exp_neg((imcbf_real_t)0.0) == (imcbf_real_t)1.0);
 }
 
-/* The IEEE-754 encoding fact of imcbf_is_finite's contract: the result is non-zero exactly for
+/* The IEEE-754 encoding fact of the contracts of imcbf_is_finite and imcbf_is_finite_at: the result is non-zero exactly for
  * the finite values, on every exponent, both signs, several mantissas (signalling NaNs too),
  * without raising FE_INVALID. */
 static void test_is_finite_assumption(void **state)
@@ -629,7 +629,9 @@ static void test_is_finite_assumption(void **state)
                 (void)memcpy(&x, &b, sizeof(x));
                 (void)feclearexcept(FE_ALL_EXCEPT);
                 const uint32_t f = imcbf_is_finite(x);
+                const uint32_t f_at = imcbf_is_finite_at(&x);
                 assert_int_equal(fetestexcept(FE_INVALID), 0);
+                assert_int_equal(f_at, f);
                 assert_int_equal(f != 0U, ex != exp_max);
                 assert_int_equal(f != 0U, isfinite(x) != 0);
             }
@@ -641,6 +643,45 @@ static void test_is_finite_assumption(void **state)
 }
 
 /* ------------------------------------------------------------ filter */
+
+/* Every state component and every pilot input component in turn a signalling NaN (and a
+ * quiet NaN, +Inf): the step rejects it with its error, puts out a finite input in U and
+ * raises no FE_INVALID (the values are classified by their bits before any is read). */
+static void test_filter_step_nonfinite_bits(void **state)
+{
+    (void)state;
+    static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_DEFAULT_STEPS, IMCBF_QUAD_INPUTS)];
+    static imcbf_filter_t f;
+    imcbf_config_t cfg;
+#ifdef IMCBF_USE_FLOAT
+    const uint32_t patterns[3] = {0x7F800001U, 0x7FC00000U, 0x7F800000U};
+#else
+    const uint64_t patterns[3] = {0x7FF0000000000001ULL, 0x7FF8000000000000ULL, 0x7FF0000000000000ULL};
+#endif
+    imcbf_default_config(&cfg);
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, (uint32_t)(sizeof plan / sizeof plan[0])), IMCBF_OK);
+    for (uint32_t k = 0U; k < 3U; k++) {
+        for (uint32_t c = 0U; c < 17U; c++) {
+            imcbf_quad_state_t x = {{0.0, 0.0, 10.0}, {1.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+            imcbf_quad_input_t pilot = {0.5, {0.0, 0.0, 0.0}};
+            imcbf_quad_input_t out;
+            imcbf_diagnostics_t d;
+            imcbf_real_t *target = (c < 3U) ? &x.p[c] : (c < 7U) ? &x.q[c - 3U] : (c < 10U) ? &x.v[c - 7U]
+                                 : (c < 13U) ? &x.w[c - 10U] : (c == 13U) ? &pilot.throttle : &pilot.rate[c - 14U];
+            (void)memcpy(target, &patterns[k], sizeof(*target));
+            (void)feclearexcept(FE_ALL_EXCEPT);
+            const imcbf_error_t err = imcbf_filter_step(&f, &x, &pilot, &out, &d);
+            assert_int_equal(fetestexcept(FE_INVALID), 0);
+            assert_int_equal(err, (c < 13U) ? IMCBF_ERR_NONFINITE_STATE : IMCBF_ERR_NONFINITE_INPUT);
+            assert_int_equal(d.error, err);
+            assert_int_equal(d.status, (c < 13U) ? IMCBF_STATUS_REJECTED_HOLD : IMCBF_STATUS_REJECTED_BACKUP);
+            assert_true((out.throttle >= cfg.model.throttle_min) && (out.throttle <= cfg.model.throttle_max));
+            for (uint32_t i = 0U; i < 3U; i++) {
+                assert_true((out.rate[i] >= -cfg.model.rate_max[i]) && (out.rate[i] <= cfg.model.rate_max[i]));
+            }
+        }
+    }
+}
 
 static void test_filter_init(void **state)
 {
@@ -907,6 +948,7 @@ int main(void)
         cmocka_unit_test(test_regulation),
         cmocka_unit_test(test_exp_assumption),
         cmocka_unit_test(test_is_finite_assumption),
+        cmocka_unit_test(test_filter_step_nonfinite_bits),
         cmocka_unit_test(test_filter_init),
         cmocka_unit_test(test_filter_step_happy),
         cmocka_unit_test(test_filter_step_unhappy),

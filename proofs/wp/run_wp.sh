@@ -18,6 +18,9 @@
 #             between the two, assigns, loop invariants and variant, valid accesses) and
 #             quad_clamp_input (lib/imcbf_quad_core.h: output in U, an input in U passes
 #             unchanged, assigns, loop invariants and variant, valid accesses)
+#   gated:    imcbf_engine_step, real model: imcbf_blend's precondition lambda_range at both of
+#             its call sites (-wp-prop lambda_range: only these 2 goals, no -wp-rte; the step's
+#             other goals are not proved by WP, proofs/eva/README.md)
 # imcbf_min, imcbf_max and imcbf_clamp are inlined (-inline-calls): they carry no contract.
 # Every goal's status (Valid or NotProved: Z3's Unknown/Failed/Timeout vary from run to run) goes to build/proofs/wp/results.txt; proofs/wp/results.txt is the committed
 # copy. The run fails if any gated goal is not Valid, if a gated run's own "Proved goals: P / T"
@@ -92,9 +95,15 @@ run_fc "$out/regulation_real.log" "${common[@]}" lib/imcbf_regulation.c "${inl[@
 # properties (between does not hold under rounding) that Eva, which sees the C semantics, must not assume
 run_fc "$out/step_real.log" "${common[@]/-Iinclude/-DIMCBF_PROOF_WP -Iinclude}" lib/imcbf_engine.c lib/imcbf_robust.c lib/imcbf_filter.c \
     "${inl[@]}" -wp-prover cvc4,z3 -wp-rte -warn-special-float none -wp-fct "$step_fns" -wp-model typed+real -wp-timeout 10
+# the call-site precondition lambda_range of imcbf_blend in imcbf_engine_step (both calls):
+# proved from the step's own code (lambda is clamped into [0, 1] where it is computed) whatever
+# the model operations called before do (WP havocs them: they are called through pointers)
+run_fc "$out/step_calls_real.log" "${common[@]/-Iinclude/-DIMCBF_PROOF_WP -Iinclude}" lib/imcbf_engine.c \
+    "${inl[@]}" -wp-prover cvc4,z3 -warn-special-float none -wp-fct imcbf_engine_step -wp-prop lambda_range \
+    -wp-model typed+real -wp-timeout 10
 secs=$(( $(date +%s) - start ))
 # "goal status" per line, prover timings stripped, sorted: a change of status shows in a diff
-cat "$out/gated.log" "$out/regulation_float.log" "$out/regulation_real.log" "$out/step_real.log" |
+cat "$out/gated.log" "$out/regulation_float.log" "$out/regulation_real.log" "$out/step_real.log" "$out/step_calls_real.log" |
     sed -n -e 's/^\[wp\] \[[^]]*\] Goal \([A-Za-z0-9_]*\) : \([A-Za-z]*\).*/\1 \2/p' \
            -e 's/^\[wp\] \[\(Failed\|Unknown\|Timeout\)\] Goal \([A-Za-z0-9_]*\)$/\2 \1/p' |
     sed 's/ \(Unknown\|Failed\|Timeout\)$/ NotProved/' | sort -u >"$out/results.txt"
@@ -111,6 +120,9 @@ for f in imcbf_blend quad_clamp_input; do
     t=$(grep -c "^typed_real_${f}_" "$out/results.txt" || true); v=$(grep -c "^typed_real_${f}_.* Valid$" "$out/results.txt" || true)
     echo "  $f (real model, gated): $v / $t"
 done
+t=$(grep -c "^typed_real_imcbf_engine_step_call_imcbf_blend\(_[0-9]*\)\?_requires_lambda_range " "$out/results.txt" || true)
+v=$(grep -c "^typed_real_imcbf_engine_step_call_imcbf_blend\(_[0-9]*\)\?_requires_lambda_range Valid$" "$out/results.txt" || true)
+echo "  imcbf_engine_step, imcbf_blend's lambda_range at its 2 call sites (real model, gated): $v / $t"
 if [ "$mode" = "--update" ]; then cp "$out/results.txt" "$here/results.txt"; echo "updated $here/results.txt"; fi
 status=0
 IFS=, read -r -a fns <<<"$gated"
@@ -129,7 +141,8 @@ for g in "${fns[@]/#/typed_}" "${real_fns[@]/#/typed_real_}"; do
 done
 # every goal WP scheduled in a gated run is proved: the log's own "Proved goals: P / T" has P = T
 # (a goal the line parsing above missed still counts here)
-for g in gated regulation_real step_real; do
+if [ "$t" -ne 2 ] || [ "$v" -ne 2 ]; then echo "FAIL: lambda_range at imcbf_blend's 2 call sites: $v / $t proved"; status=1; fi
+for g in gated regulation_real step_real step_calls_real; do
     pt=$(sed -n 's/^\[wp\] Proved goals: *\([0-9]*\) \/ \([0-9]*\)$/\1 \2/p' "$out/$g.log" | tail -n 1)
     read -r p t <<<"$pt"
     echo "  $g.log: proved $p / $t"
