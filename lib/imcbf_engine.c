@@ -363,7 +363,8 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
             /* Candidate: blend with the lambda certified by the previous step's tail. */
             /* lambda_next is in [0, 1] (set from a prediction's regulation); the clamp, a no-op
              * then, makes imcbf_blend's precondition hold here by construction (WP) */
-            lambda = (pilot_ok != 0U) ? imcbf_clamp(core->lambda_next, IMCBF_REAL(0.0), IMCBF_REAL(1.0)) : IMCBF_REAL(0.0);
+            lambda = (pilot_ok != 0U) ? imcbf_clamp(core->lambda_next, IMCBF_REAL(0.0), IMCBF_REAL(1.0))
+                                      : IMCBF_REAL(0.0);
             imcbf_blend(lambda, a_des, a_pi, n, a_cand);
             ops->predict(ctx, a_cand, imcbf_plan_scratch(&core->plan), &pred);
             /* Fixed time: the tracking input of the stored plan's current period is computed on

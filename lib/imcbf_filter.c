@@ -224,10 +224,11 @@ static imcbf_error_t quad_admit(const imcbf_quad_model_t *m, const imcbf_quad_st
         /*@ assert admitted_in_box: imcbf_quad_state_in_box(m, x); */
         *working = *x;
     } else {
-        static const imcbf_quad_state_t stand_in = {{IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)},
-                                                    {IMCBF_REAL(1.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)},
-                                                    {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)},
-                                                    {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)}};
+        static const imcbf_quad_state_t stand_in = {
+            {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)},
+            {IMCBF_REAL(1.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)},
+            {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)},
+            {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)}};
         *working = stand_in;
     }
     return err;

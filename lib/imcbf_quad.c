@@ -44,10 +44,12 @@ void imcbf_quad_default_model(imcbf_quad_model_t *model)
     ensures finite: \result != 0 <==> imcbf_quad_state_finite(x); */
 static uint32_t state_finite(const imcbf_quad_state_t *x)
 {
-    return ((imcbf_is_finite_at(&x->p[0]) != 0U) && (imcbf_is_finite_at(&x->p[1]) != 0U) && (imcbf_is_finite_at(&x->p[2]) != 0U) &&
-            (imcbf_is_finite_at(&x->q[0]) != 0U) && (imcbf_is_finite_at(&x->q[1]) != 0U) && (imcbf_is_finite_at(&x->q[2]) != 0U) &&
-            (imcbf_is_finite_at(&x->q[3]) != 0U) && (imcbf_is_finite_at(&x->v[0]) != 0U) && (imcbf_is_finite_at(&x->v[1]) != 0U) &&
-            (imcbf_is_finite_at(&x->v[2]) != 0U) && (imcbf_is_finite_at(&x->w[0]) != 0U) && (imcbf_is_finite_at(&x->w[1]) != 0U) &&
+    return ((imcbf_is_finite_at(&x->p[0]) != 0U) && (imcbf_is_finite_at(&x->p[1]) != 0U) &&
+            (imcbf_is_finite_at(&x->p[2]) != 0U) && (imcbf_is_finite_at(&x->q[0]) != 0U) &&
+            (imcbf_is_finite_at(&x->q[1]) != 0U) && (imcbf_is_finite_at(&x->q[2]) != 0U) &&
+            (imcbf_is_finite_at(&x->q[3]) != 0U) && (imcbf_is_finite_at(&x->v[0]) != 0U) &&
+            (imcbf_is_finite_at(&x->v[1]) != 0U) && (imcbf_is_finite_at(&x->v[2]) != 0U) &&
+            (imcbf_is_finite_at(&x->w[0]) != 0U) && (imcbf_is_finite_at(&x->w[1]) != 0U) &&
             (imcbf_is_finite_at(&x->w[2]) != 0U)) ? 1U : 0U;
 }
 
@@ -127,10 +129,13 @@ static uint32_t within(imcbf_real_t v, imcbf_real_t bound)
     ensures in_box: \result != 0 ==> imcbf_quad_state_in_box(m, x); */
 static uint32_t state_in_box(const imcbf_quad_model_t *m, const imcbf_quad_state_t *x)
 {
-    return within(x->p[0], m->position_limit) & within(x->p[1], m->position_limit) & within(x->p[2], m->position_limit) &
-           within(x->q[0], IMCBF_QUAD_Q_COMPONENT_MAX) & within(x->q[1], IMCBF_QUAD_Q_COMPONENT_MAX) & within(x->q[2], IMCBF_QUAD_Q_COMPONENT_MAX) & within(x->q[3], IMCBF_QUAD_Q_COMPONENT_MAX) &
-           within(x->v[0], m->speed_limit) & within(x->v[1], m->speed_limit) & within(x->v[2], m->speed_limit) &
-           within(x->w[0], m->body_rate_limit) & within(x->w[1], m->body_rate_limit) & within(x->w[2], m->body_rate_limit);
+    return within(x->p[0], m->position_limit) & within(x->p[1], m->position_limit) &
+           within(x->p[2], m->position_limit) & within(x->q[0], IMCBF_QUAD_Q_COMPONENT_MAX) &
+           within(x->q[1], IMCBF_QUAD_Q_COMPONENT_MAX) & within(x->q[2], IMCBF_QUAD_Q_COMPONENT_MAX) &
+           within(x->q[3], IMCBF_QUAD_Q_COMPONENT_MAX) & within(x->v[0], m->speed_limit) &
+           within(x->v[1], m->speed_limit) & within(x->v[2], m->speed_limit) &
+           within(x->w[0], m->body_rate_limit) & within(x->w[1], m->body_rate_limit) &
+           within(x->w[2], m->body_rate_limit);
 }
 
 /** 1 if | |q| - 1 | <= QUAT_NORM_TOL and |v| <= speed_limit, for a state in its box. */

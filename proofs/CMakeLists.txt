@@ -7,11 +7,14 @@
 set(IMCBF_EVA ${CMAKE_CURRENT_SOURCE_DIR}/eva/run_eva.sh)
 add_test(NAME eva_filter COMMAND bash ${IMCBF_EVA} filter filter_misuse)
 add_test(NAME eva_codecs COMMAND bash ${IMCBF_EVA} codecs)
+# a loop of filter steps past the first plan segment, the latency predictor, the monitor and the
+# generic engine (proofs/eva/README.md)
+add_test(NAME eva_entries COMMAND bash ${IMCBF_EVA} filter_loop latency monitor generic)
 # The gate can close: with the re-bounding clamps removed (-DIMCBF_PROOF_BROKEN_REBOUND) Eva
 # must report alarms (run_eva.sh --broken succeeds only then).
 add_test(NAME eva_broken_variant COMMAND bash ${IMCBF_EVA} --broken filter)
-set_tests_properties(eva_filter eva_codecs eva_broken_variant PROPERTIES
-  LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 900
+set_tests_properties(eva_filter eva_codecs eva_entries eva_broken_variant PROPERTIES
+  LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 2400
   ENVIRONMENT "EVA_OUT=${CMAKE_BINARY_DIR}/proofs/eva")
 # WP: the ACSL contracts of include/imcbf/*.h; gated goals must prove, and no goal that
 # proofs/wp/results.txt lists as Valid may stop proving.

@@ -126,7 +126,8 @@ imcbf_error_t imcbf_quad_derivative(const imcbf_quad_model_t *model, const imcbf
     requires valid_state: x == \null || \valid_read(x);
     assigns \nothing;
     ensures admitted_finite: \result == IMCBF_OK ==> (x != \null && imcbf_quad_state_finite(x));
-    ensures admitted_in_box: \result == IMCBF_OK ==> (x != \null && model != \null && imcbf_quad_state_in_box(model, x)); */
+    ensures admitted_in_box: \result == IMCBF_OK ==>
+                               (x != \null && model != \null && imcbf_quad_state_in_box(model, x)); */
 imcbf_error_t imcbf_quad_validate_state(const imcbf_quad_model_t *model, const imcbf_quad_state_t *x);
 
 /** @brief Longest duration imcbf_quad_predict_held accepts, s. */
