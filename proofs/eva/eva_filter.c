@@ -174,8 +174,18 @@ void eva_filter_misuse(void)
     (void)imcbf_filter_reset(NULL);
 }
 
-/** The latency predictor: default delays, a history of pushes at the control rate (any input
- *  within +-1e6, the clock anywhere, wrapping included), predictions from the state domain. */
+/** Any input within +-1e6 (a push stores what was sent; the predictor clamps nothing). */
+static void any_finite_input(imcbf_quad_input_t *u)
+{
+    u->throttle = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+    u->rate[0] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+    u->rate[1] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+    u->rate[2] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+}
+
+/** The latency predictor: default delays (25 ms), three pushes 1 us to 20 ms apart (the clock
+ *  anywhere, wrapping included; the window covered or not), predictions from the state domain
+ *  before and after them. */
 void eva_latency(void)
 {
     static imcbf_latency_t lat;
@@ -184,27 +194,22 @@ void eva_latency(void)
     imcbf_quad_state_t x_out;
     imcbf_quad_input_t u;
     uint32_t t = (uint32_t)Frama_C_unsigned_int_interval(0U, 0xFFFFFFFFU);
-    int k;
     imcbf_quad_default_model(&model);
     domain_state(&x);
-    u.throttle = IMCBF_REAL(0.5);
-    u.rate[0] = IMCBF_REAL(0.0);
-    u.rate[1] = IMCBF_REAL(0.0);
-    u.rate[2] = IMCBF_REAL(0.0);
+    any_finite_input(&u);
     (void)imcbf_latency_predict(&lat, &model, &x, t, &x_out); /* not initialised */
     if (imcbf_latency_init_default(&lat) == IMCBF_OK) {
-        domain_state(&x);
         (void)imcbf_latency_predict(&lat, &model, &x, t, &x_out); /* empty history */
-        for (k = 0; k < EVA_STEPS; k++) {
-            u.throttle = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-            u.rate[0] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-            u.rate[1] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-            u.rate[2] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-            t += (uint32_t)Frama_C_unsigned_int_interval(1U, 10000U);
-            (void)imcbf_latency_push(&lat, t, &u);
-            domain_state(&x);
-            (void)imcbf_latency_predict(&lat, &model, &x, t + (uint32_t)Frama_C_unsigned_int_interval(0U, 5000U), &x_out);
-        }
+        (void)imcbf_latency_push(&lat, t, &u);
+        t += (uint32_t)Frama_C_unsigned_int_interval(1U, 20000U);
+        any_finite_input(&u);
+        (void)imcbf_latency_push(&lat, t, &u);
+        t += (uint32_t)Frama_C_unsigned_int_interval(1U, 20000U);
+        any_finite_input(&u);
+        (void)imcbf_latency_push(&lat, t, &u);
+        (void)imcbf_latency_push(&lat, t, &u); /* not after the previous push */
+        domain_state(&x);
+        (void)imcbf_latency_predict(&lat, &model, &x, t + (uint32_t)Frama_C_unsigned_int_interval(0U, 30000U), &x_out);
         Frama_C_show_each_case_reached(0);
     }
     (void)imcbf_latency_init(&lat, any_in(IMCBF_REAL(-1.0), IMCBF_REAL(1.0)), any_in(IMCBF_REAL(-1.0), IMCBF_REAL(1.0)));

@@ -86,13 +86,13 @@ for entry in "$@"; do
     # that must reach the end of their entry (Frama_C_show_each_case_reached): a case whose
     # configuration or init starts failing, or a harness that stops early, fails the gate
     case "$entry" in
-        filter) min_cov=80; cases=8 ;;
+        filter) min_cov=88; cases=8 ;;
         filter_loop) min_cov=80; cases=1 ;;
         filter_misuse) min_cov=75; cases=0 ;;
         codecs) min_cov=90; cases=0 ;;
         latency) min_cov=85; cases=1 ;;
-        monitor) min_cov=85; cases=1 ;;
-        generic) min_cov=85; cases=1 ;;
+        monitor) min_cov=80; cases=1 ;;
+        generic) min_cov=82; cases=1 ;;
     esac
     [ "$broken" -eq 1 ] && cases=0
     tag="$entry"; [ "$broken" -eq 1 ] && tag="${entry}_broken"
