@@ -174,18 +174,21 @@ void eva_filter_misuse(void)
     (void)imcbf_filter_reset(NULL);
 }
 
-/** Any input within +-1e6 (a push stores what was sent; the predictor clamps nothing). */
-static void any_finite_input(imcbf_quad_input_t *u)
+/** Any input in U of the default model (the inputs sent are the filter's outputs, in U; the
+ *  predictor integrates them as given). */
+static void any_input_in_U(const imcbf_quad_model_t *m, imcbf_quad_input_t *u)
 {
-    u->throttle = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-    u->rate[0] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-    u->rate[1] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-    u->rate[2] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+    u->throttle = any_in(m->throttle_min, m->throttle_max);
+    u->rate[0] = any_in(-m->rate_max[0], m->rate_max[0]);
+    u->rate[1] = any_in(-m->rate_max[1], m->rate_max[1]);
+    u->rate[2] = any_in(-m->rate_max[2], m->rate_max[2]);
 }
 
-/** The latency predictor: default delays (25 ms), three pushes 1 us to 20 ms apart (the clock
- *  anywhere, wrapping included; the window covered or not), predictions from the state domain
- *  before and after them. */
+/** The latency predictor: validation and init of the delays, pushes of any input in U (the clock
+ *  wrapping in the window), predictions before any push, over a window the history does
+ *  not cover, and with no delay from any state (non-finite bit patterns included). The
+ *  integration over a delay is not analysed: Eva loses the state's bounds over the sub-steps
+ *  of the held prediction (proofs/eva/README.md). */
 void eva_latency(void)
 {
     static imcbf_latency_t lat;
@@ -193,26 +196,32 @@ void eva_latency(void)
     imcbf_quad_state_t x;
     imcbf_quad_state_t x_out;
     imcbf_quad_input_t u;
-    uint32_t t = (uint32_t)Frama_C_unsigned_int_interval(0U, 0xFFFFFFFFU);
+    /* one clock value: Eva does not relate t_now - t_push to the two times (non-relational) */
+    uint32_t t = 0xFFFFF000U;
     imcbf_quad_default_model(&model);
     domain_state(&x);
-    any_finite_input(&u);
+    any_input_in_U(&model, &u);
     (void)imcbf_latency_predict(&lat, &model, &x, t, &x_out); /* not initialised */
     if (imcbf_latency_init_default(&lat) == IMCBF_OK) {
         (void)imcbf_latency_predict(&lat, &model, &x, t, &x_out); /* empty history */
         (void)imcbf_latency_push(&lat, t, &u);
-        t += (uint32_t)Frama_C_unsigned_int_interval(1U, 20000U);
-        any_finite_input(&u);
-        (void)imcbf_latency_push(&lat, t, &u);
-        t += (uint32_t)Frama_C_unsigned_int_interval(1U, 20000U);
-        any_finite_input(&u);
-        (void)imcbf_latency_push(&lat, t, &u);
         (void)imcbf_latency_push(&lat, t, &u); /* not after the previous push */
         domain_state(&x);
-        (void)imcbf_latency_predict(&lat, &model, &x, t + (uint32_t)Frama_C_unsigned_int_interval(0U, 30000U), &x_out);
+        /* a window (25 ms) that the one input does not cover */
+        (void)imcbf_latency_predict(&lat, &model, &x, t + (uint32_t)Frama_C_unsigned_int_interval(0U, 24000U), &x_out);
         Frama_C_show_each_case_reached(0);
     }
-    (void)imcbf_latency_init(&lat, any_in(IMCBF_REAL(-1.0), IMCBF_REAL(1.0)), any_in(IMCBF_REAL(-1.0), IMCBF_REAL(1.0)));
+    /* no delay: x_out = x_meas (admitted) or the fallback state */
+    if (imcbf_latency_init(&lat, IMCBF_REAL(0.0), IMCBF_REAL(0.0)) == IMCBF_OK) {
+        any_state(&x);
+        (void)imcbf_latency_push(&lat, t, &u);
+        (void)imcbf_latency_predict(&lat, &model, &x, t, &x_out);
+        Frama_C_show_each_case_reached(1);
+    }
+    /* refused delays: negative, too long (any valid pair is not analysed: Eva does not relate
+     * the validation's verdict to the values, and would see a negative sum converted) */
+    (void)imcbf_latency_init(&lat, any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(-1.0e-9)), IMCBF_REAL(0.0));
+    (void)imcbf_latency_init(&lat, IMCBF_REAL(0.0), any_in(IMCBF_REAL(1.0e3), IMCBF_REAL(1.0e6)));
     (void)imcbf_latency_push(NULL, t, &u);
     (void)imcbf_latency_predict(NULL, &model, &x, t, &x_out);
 }

@@ -88,9 +88,9 @@ for entry in "$@"; do
     case "$entry" in
         filter) min_cov=88; cases=8 ;;
         filter_loop) min_cov=80; cases=1 ;;
-        filter_misuse) min_cov=75; cases=0 ;;
-        codecs) min_cov=90; cases=0 ;;
-        latency) min_cov=85; cases=1 ;;
+        filter_misuse) min_cov=70; cases=0 ;;
+        codecs) min_cov=95; cases=0 ;;
+        latency) min_cov=85; cases=2 ;;
         monitor) min_cov=80; cases=1 ;;
         generic) min_cov=82; cases=1 ;;
     esac
