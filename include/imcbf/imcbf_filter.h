@@ -128,6 +128,8 @@ imcbf_error_t imcbf_filter_reset(imcbf_filter_t *filter);
  * - Non-finite pilot input: the backup is applied (certified plan or fresh pi);
  *   status IMCBF_STATUS_REJECTED_BACKUP.
  * - Pilot input outside U: clamped into U, diag->pilot_clamped = 1, no error.
+ * Any bit pattern of the state and the pilot input is accepted: each value is classified by its
+ * bits before it is read as a real, so a signalling NaN raises no floating-point exception.
  * The same instructions run whatever the values (fixed time) for a given configuration.
  *
  * @param[in,out] filter initialised instance.
