@@ -306,7 +306,7 @@ static uint32_t accept_input(const imcbf_real_t *u_des, const imcbf_real_t *rest
         loop assigns i, a[0 .. n - 1];
         loop variant n - i; */
     for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
-        if ((ok != 0U) && (imcbf_is_finite_at(&u_des[i]) != 0U)) {
+        if ((imcbf_is_finite_at(&u_des[i]) != 0U) && (ok != 0U)) {
             /*@ assert pilot_finite: \is_finite(u_des[i]); */
             a[i] = u_des[i];
         } else {
