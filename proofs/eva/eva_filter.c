@@ -11,6 +11,7 @@
 #include <stdint.h>
 #include <string.h>
 #include "__fc_builtin.h"
+#include "eva_nondet.h"
 #include "imcbf/imcbf_filter.h"
 #include "imcbf/imcbf_latency.h"
 #include "imcbf/imcbf_monitor.h"
@@ -31,19 +32,6 @@ static imcbf_real_t any_in(imcbf_real_t lo, imcbf_real_t hi)
     return Frama_C_double_interval(lo, hi);
 }
 
-/** *dst = any value in [lo, hi], or any non-finite bit pattern: +-Inf and every NaN (quiet or
- *  signalling, either sign, any payload), written through memory as the bits of an integer. */
-static void any_real(imcbf_real_t *dst, imcbf_real_t lo, imcbf_real_t hi)
-{
-    if (Frama_C_nondet(0, 1) != 0) {
-        *dst = any_in(lo, hi);
-    } else {
-        const uint64_t sign = (Frama_C_nondet(0, 1) != 0) ? 0x8000000000000000ULL : 0ULL;
-        const uint64_t bits = sign | 0x7FF0000000000000ULL |
-                              Frama_C_unsigned_long_long_interval(0ULL, 0x000FFFFFFFFFFFFFULL);
-        (void)memcpy(dst, &bits, sizeof bits);
-    }
-}
 
 /** The state domain D of the default model around the default fence: every component in its
  *  box (|q_i| <= 1.1, so |q| covers [0, 2.2], out-of-domain norms included). */
@@ -65,12 +53,12 @@ static void any_state(imcbf_quad_state_t *x)
 {
     uint32_t i;
     for (i = 0U; i < 3U; i++) {
-        any_real(&x->p[i], IMCBF_REAL(-60.0), IMCBF_REAL(110.0));
-        any_real(&x->v[i], IMCBF_REAL(-60.0), IMCBF_REAL(60.0));
-        any_real(&x->w[i], IMCBF_REAL(-40.0), IMCBF_REAL(40.0));
+        eva_any_real(&x->p[i], IMCBF_REAL(-60.0), IMCBF_REAL(110.0));
+        eva_any_real(&x->v[i], IMCBF_REAL(-60.0), IMCBF_REAL(60.0));
+        eva_any_real(&x->w[i], IMCBF_REAL(-40.0), IMCBF_REAL(40.0));
     }
     for (i = 0U; i < 4U; i++) {
-        any_real(&x->q[i], IMCBF_REAL(-1.1), IMCBF_REAL(1.1));
+        eva_any_real(&x->q[i], IMCBF_REAL(-1.1), IMCBF_REAL(1.1));
     }
 }
 
@@ -78,10 +66,10 @@ static void any_state(imcbf_quad_state_t *x)
  *  any non-finite bit pattern. */
 static void any_input(imcbf_quad_input_t *u)
 {
-    any_real(&u->throttle, IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-    any_real(&u->rate[0], IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-    any_real(&u->rate[1], IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-    any_real(&u->rate[2], IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+    eva_any_real(&u->throttle, IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+    eva_any_real(&u->rate[0], IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+    eva_any_real(&u->rate[1], IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+    eva_any_real(&u->rate[2], IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
 }
 
 /** Case c: bit 0 mode (certified, paper), c / 2 integrator (LAG_EXACT, RK4, EULER),

@@ -11,6 +11,7 @@
 #include <stdint.h>
 #include <string.h>
 #include "__fc_builtin.h"
+#include "eva_nondet.h"
 #include "imcbf/imcbf_generic.h"
 #include "imcbf/imcbf_pendulum.h"
 #include "imcbf/imcbf_defaults.h"
@@ -21,18 +22,6 @@
 
 static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_GENERIC_DEFAULT_STEPS, 1U)];
 
-/** *dst = any value in [lo, hi], or any non-finite bit pattern (+-Inf, every NaN). */
-static void any_real(imcbf_real_t *dst, imcbf_real_t lo, imcbf_real_t hi)
-{
-    if (Frama_C_nondet(0, 1) != 0) {
-        *dst = Frama_C_double_interval(lo, hi);
-    } else {
-        const uint64_t sign = (Frama_C_nondet(0, 1) != 0) ? 0x8000000000000000ULL : 0ULL;
-        const uint64_t bits = sign | 0x7FF0000000000000ULL |
-                              Frama_C_unsigned_long_long_interval(0ULL, 0x000FFFFFFFFFFFFFULL);
-        (void)memcpy(dst, &bits, sizeof bits);
-    }
-}
 
 void eva_generic(void)
 {
@@ -55,7 +44,7 @@ void eva_generic(void)
         for (k = 0; k < EVA_STEPS; k++) {
             x[0] = Frama_C_double_interval(IMCBF_REAL(-2.0), IMCBF_REAL(2.0));
             x[1] = Frama_C_double_interval(IMCBF_REAL(-2.0), IMCBF_REAL(2.0));
-            any_real(&u_des[0], IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            eva_any_real(&u_des[0], IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
             (void)imcbf_generic_step(&filter, x, u_des, u_out, 1U, &diag);
         }
         (void)imcbf_generic_evaluate(&filter, x, &h, &diag);
