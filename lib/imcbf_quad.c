@@ -160,9 +160,9 @@ imcbf_error_t imcbf_quad_validate_state(const imcbf_quad_model_t *model, const i
             /* each component within its own limit (implied by the norms below, checked first so
              * that the norms are computed of values known to be in range) */
             /*@ assert state_finite: imcbf_quad_state_finite(x); */
-            const uint32_t within = state_in_box(model, x);
+            const uint32_t in_box = state_in_box(model, x);
             err = IMCBF_ERR_STATE_OUT_OF_RANGE;
-            if (within != 0U) {
+            if (in_box != 0U) {
                 /*@ assert in_box: imcbf_quad_state_in_box(model, x); */
                 err = (norms_ok(model, x) != 0U) ? IMCBF_OK : IMCBF_ERR_STATE_OUT_OF_RANGE;
             }
