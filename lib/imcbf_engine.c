@@ -192,6 +192,27 @@ void imcbf_blend(imcbf_real_t lambda, const imcbf_real_t *u_des, const imcbf_rea
     }
 }
 
+uint32_t imcbf_clamp_box(const imcbf_real_t *lo, const imcbf_real_t *hi, uint32_t n, imcbf_real_t *u)
+{
+    uint32_t changed = 0U;
+    uint32_t i;
+#ifdef IMCBF_PROOF_WP
+    /*@ loop invariant bound: 0 <= i <= n;
+        loop invariant done: \forall integer j; 0 <= j < i ==>
+                               u[j] == \min(\max(\at(u[j], Pre), lo[j]), hi[j]);
+        loop invariant todo: \forall integer j; i <= j < n ==> u[j] == \at(u[j], Pre);
+        loop invariant kept: imcbf_in_box{Pre}(lo, hi, n, u) ==> changed == 0;
+        loop assigns i, changed, u[0 .. n - 1];
+        loop variant n - i; */
+#endif
+    for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
+        const imcbf_real_t c = imcbf_clamp(u[i], lo[i], hi[i]);
+        changed |= (c != u[i]) ? 1U : 0U;
+        u[i] = c;
+    }
+    return changed;
+}
+
 imcbf_status_t imcbf_decide_status(uint32_t state_ok, uint32_t pilot_ok, uint32_t candidate_applied,
                                    imcbf_real_t lambda)
 {
@@ -241,14 +262,22 @@ static void copy_states(imcbf_real_t *dst, const imcbf_real_t *src, uint32_t n)
 }
 
 void imcbf_core_setup(imcbf_core_t *core, imcbf_real_t *plan_buffer, uint32_t n_states, uint32_t n_inputs,
-                      const imcbf_settings_t *s, const imcbf_real_t *rest_input)
+                      const imcbf_settings_t *s, const imcbf_real_t *rest_input, const imcbf_real_t *input_min,
+                      const imcbf_real_t *input_max)
 {
+    uint32_t i;
     (void)memset(core, 0, sizeof(*core));
     core->n_inputs = (n_inputs <= IMCBF_GENERIC_MAX_INPUTS) ? n_inputs : IMCBF_GENERIC_MAX_INPUTS;
     core->n_states = (n_states <= IMCBF_GENERIC_MAX_STATES) ? n_states : IMCBF_GENERIC_MAX_STATES;
     core->mode = s->mode;
     core->fallback = s->fallback;
     copy_inputs(core->rest_input, rest_input, core->n_inputs);
+    copy_inputs(core->input_min, input_min, core->n_inputs);
+    for (i = 0U; i < imcbf_count_cap(core->n_inputs, IMCBF_GENERIC_MAX_INPUTS); i++) {
+        /* the models validate min <= max; the max makes the box ordered by construction, which
+         * imcbf_clamp_box's proof of "the output is in U" needs */
+        core->input_max[i] = imcbf_max(input_min[i], input_max[i]);
+    }
     imcbf_plan_setup(&core->plan, plan_buffer, core->n_inputs, s);
     imcbf_core_reset(core);
     core->magic = IMCBF_MAGIC;
@@ -316,7 +345,8 @@ static uint32_t accept_input(const imcbf_real_t *u_des, const imcbf_real_t *rest
     return ok;
 }
 
-imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops, void *ctx, uint32_t args_present,
+imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops, const imcbf_step_ctx_t *ctx,
+                                uint32_t args_present,
                                 const imcbf_real_t *u_des, imcbf_real_t *u_out, uint32_t u_out_len,
                                 imcbf_diagnostics_t *d)
 {
@@ -357,7 +387,7 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
             err = IMCBF_OK;
         }
         imcbf_diag_clear(d, err);
-        d->pilot_clamped = ops->clamp(ctx, a_des) & pilot_ok;
+        d->pilot_clamped = imcbf_clamp_box(core->input_min, core->input_max, n, a_des) & pilot_ok;
 
         if (certified_mode != 0U) {
             /* Candidate: blend with the lambda certified by the previous step's tail. */
@@ -424,7 +454,7 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
             d->time_to_violation_s = pred.tail.time_to_violation;
         }
         /* Blends of two inputs in U stay in U; clamp anyway so that rounding cannot leave it. */
-        (void)ops->clamp(ctx, a_out);
+        (void)imcbf_clamp_box(core->input_min, core->input_max, n, a_out);
         copy_inputs(u_out, a_out, n);
         copy_inputs(core->last_output, a_out, n);
 
@@ -439,7 +469,8 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
     return err;
 }
 
-imcbf_error_t imcbf_engine_evaluate(const imcbf_core_t *core, const imcbf_model_ops_t *ops, void *ctx,
+imcbf_error_t imcbf_engine_evaluate(const imcbf_core_t *core, const imcbf_model_ops_t *ops,
+                                    const imcbf_step_ctx_t *ctx,
                                     imcbf_real_t *h_implicit, imcbf_diagnostics_t *d)
 {
     imcbf_real_t a_pi[IMCBF_GENERIC_MAX_INPUTS] = {0};

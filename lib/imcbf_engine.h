@@ -153,33 +153,70 @@ typedef struct {
     uint32_t limit_hit;        /**< 1 if a domain limit was hit or a model callback failed. */
 } imcbf_prediction_t;
 
+struct imcbf_quad_step_ctx;
+struct imcbf_generic_step_ctx;
+
 /**
- * The model-specific operations of a step, over an opaque context that the model's step
- * function sets up (the filter, the measured state, the working state). Inputs are arrays of
- * n_inputs reals.
+ * The context of one step or evaluation, which the model's step function sets up (the filter,
+ * the measured state, the working state): the model's own member is set, the other is NULL.
+ * Typed so that no operation casts a pointer back from an opaque one.
+ */
+typedef struct {
+    struct imcbf_quad_step_ctx *quad;       /**< The quadrotor's (lib/imcbf_filter.c), or NULL. */
+    struct imcbf_generic_step_ctx *generic; /**< The generic engine's (lib/imcbf_generic.c), or NULL. */
+} imcbf_step_ctx_t;
+
+/**
+ * The model-specific operations of a step over its context. Inputs are arrays of n_inputs
+ * reals. Clamping into U is the engine's own (imcbf_clamp_box over the core's box).
  */
 typedef struct {
     /** Admit the measured state: returns IMCBF_OK or its error (non-finite, out of range). Either
      *  way it leaves a finite working state in ctx (the measured state, or a stand-in) and writes
      *  the backup input pi at the working state, inside U, to u_backup. */
-    imcbf_error_t (*prepare)(void *ctx, imcbf_real_t *u_backup);
-    /** Clamp an input into U in place; returns 1 if anything changed. */
-    uint32_t (*clamp)(const void *ctx, imcbf_real_t *u);
+    imcbf_error_t (*prepare)(const imcbf_step_ctx_t *ctx, imcbf_real_t *u_backup);
     /** Predict from the working state: one control period with `first` held (NULL: none, the
      *  paper mode), then the backup flow, whose inputs go to plan_out (steps * n_inputs reals)
      *  when it is not NULL. */
-    void (*predict)(void *ctx, const imcbf_real_t *first, imcbf_real_t *plan_out, imcbf_prediction_t *res);
+    void (*predict)(const imcbf_step_ctx_t *ctx, const imcbf_real_t *first, imcbf_real_t *plan_out,
+                    imcbf_prediction_t *res);
     /** Follow a plan with feedback: u_track = u_plan + pi(x) - pi(x_plan), clamped into U (x the
      *  working state; u_track = u_plan bit for bit when x = x_plan), and x_plan_next = x_plan
      *  advanced one control period with u_plan held (the plan's own prediction, on the control
      *  period's grid). */
-    void (*track)(void *ctx, const imcbf_real_t *x_plan, const imcbf_real_t *u_plan, imcbf_real_t *u_track,
-                  imcbf_real_t *x_plan_next);
+    void (*track)(const imcbf_step_ctx_t *ctx, const imcbf_real_t *x_plan, const imcbf_real_t *u_plan,
+                  imcbf_real_t *u_track, imcbf_real_t *x_plan_next);
 } imcbf_model_ops_t;
 
 /** Set up a core after a validated init: plan over the caller's buffer, rest input, mode. */
 void imcbf_core_setup(imcbf_core_t *core, imcbf_real_t *plan_buffer, uint32_t n_states, uint32_t n_inputs,
-                      const imcbf_settings_t *s, const imcbf_real_t *rest_input);
+                      const imcbf_settings_t *s, const imcbf_real_t *rest_input, const imcbf_real_t *input_min,
+                      const imcbf_real_t *input_max);
+
+#ifdef IMCBF_PROOF_WP /* WP only (proofs/wp/run_wp.sh): real-model properties Eva must not assume */
+/*@ predicate imcbf_in_box{L}(imcbf_real_t *lo, imcbf_real_t *hi, integer n, imcbf_real_t *u) =
+      \forall integer j; 0 <= j < n ==> lo[j] <= u[j] <= hi[j];
+*/
+#endif
+
+/**
+ * Clamp n inputs into the box [lo, hi] in place (U of every model is a box). Returns 1 if
+ * anything was changed. Contract: WP (proofs/wp/run_wp.sh), real model: the output is in the
+ * box, an input already in it passes unchanged (result 0).
+ */
+#ifdef IMCBF_PROOF_WP
+/*@ requires n_range: n <= IMCBF_GENERIC_MAX_INPUTS;
+    requires valid: \valid(u + (0 .. n - 1)) && \valid_read(lo + (0 .. n - 1)) && \valid_read(hi + (0 .. n - 1));
+    requires separated: \separated(u + (0 .. n - 1), lo + (0 .. n - 1)) && \separated(u + (0 .. n - 1), hi + (0 .. n - 1));
+    requires ordered: \forall integer j; 0 <= j < n ==> lo[j] <= hi[j];
+    assigns u[0 .. n - 1];
+    ensures in_box: imcbf_in_box(lo, hi, n, u);
+    ensures clamped: \forall integer j; 0 <= j < n ==> u[j] == \min(\max(\old(u[j]), lo[j]), hi[j]);
+    ensures pass_through: imcbf_in_box{Pre}(lo, hi, n, u) ==>
+                          (\result == 0 && \forall integer j; 0 <= j < n ==> u[j] == \old(u[j]));
+*/
+#endif
+uint32_t imcbf_clamp_box(const imcbf_real_t *lo, const imcbf_real_t *hi, uint32_t n, imcbf_real_t *u);
 
 /** Forget the plan and the blending state, as after init (the output held is the rest input). */
 void imcbf_core_reset(imcbf_core_t *core);
@@ -195,7 +232,7 @@ void imcbf_core_reset(imcbf_core_t *core);
  * @param u_out_len capacity of u_out in reals.
  * @param d diagnostics, always written in full.
  */
-imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops, void *ctx, uint32_t args_present,
+imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops, const imcbf_step_ctx_t *ctx, uint32_t args_present,
                                 const imcbf_real_t *u_des, imcbf_real_t *u_out, uint32_t u_out_len,
                                 imcbf_diagnostics_t *d);
 
@@ -204,7 +241,8 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
  * whose candidate is the backup (pi held for one control period, then the backup flow), in paper
  * mode eq. (7). The caller has checked core and its arguments; d is always written in full.
  */
-imcbf_error_t imcbf_engine_evaluate(const imcbf_core_t *core, const imcbf_model_ops_t *ops, void *ctx,
+imcbf_error_t imcbf_engine_evaluate(const imcbf_core_t *core, const imcbf_model_ops_t *ops,
+                                    const imcbf_step_ctx_t *ctx,
                                     imcbf_real_t *h_implicit, imcbf_diagnostics_t *d);
 
 /** Diagnostics of a step that did nothing: status REJECTED_HOLD, h and h_I invalid, error err. */

@@ -165,7 +165,16 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
             imcbf_quad_step_coeffs(&filter->coeff_ctrl, s->control_period, cfg->model.rate_lag, filter->accel_bound,
                                    filter->robust.feedback_rate_per_s, filter->robust.attitude_rate_per_s);
             hover_array(filter, hover);
-            imcbf_core_setup(&filter->core, plan_buffer, QUAD_PLAN_REALS, IMCBF_QUAD_INPUTS, s, hover);
+            {
+                /* U: throttle in [throttle_min, throttle_max], |rate_i| <= rate_max_i (rad/s) */
+                const imcbf_quad_model_t *m = &cfg->model;
+                const imcbf_real_t u_min[IMCBF_QUAD_INPUTS] = {m->throttle_min, -m->rate_max[0], -m->rate_max[1],
+                                                               -m->rate_max[2]};
+                const imcbf_real_t u_max[IMCBF_QUAD_INPUTS] = {m->throttle_max, m->rate_max[0], m->rate_max[1],
+                                                               m->rate_max[2]};
+                imcbf_core_setup(&filter->core, plan_buffer, QUAD_PLAN_REALS, IMCBF_QUAD_INPUTS, s, hover, u_min,
+                                 u_max);
+            }
             /* a tube that could not be derived leaves the filter uninitialised */
             filter->core.magic = (err == IMCBF_OK) ? filter->core.magic : 0U;
         }
@@ -189,7 +198,7 @@ imcbf_error_t imcbf_filter_reset(imcbf_filter_t *filter)
 /* ------------------------------------------------------------------ the quadrotor's step operations */
 
 /** What the quadrotor's operations share within one step or evaluation. */
-typedef struct {
+typedef struct imcbf_quad_step_ctx {
     const imcbf_filter_t *filter;
     const imcbf_quad_state_t *state; /**< The measured state. */
     imcbf_quad_state_t working;      /**< The measured state once admitted, else a stand-in. */
@@ -234,10 +243,9 @@ static imcbf_error_t quad_admit(const imcbf_quad_model_t *m, const imcbf_quad_st
     return err;
 }
 
-static imcbf_error_t quad_prepare(void *ctx, imcbf_real_t *u_backup)
+static imcbf_error_t quad_prepare(const imcbf_step_ctx_t *ctx, imcbf_real_t *u_backup)
 {
-    /* cppcheck-suppress misra-c2012-11.5 ; MISRA.md D2: the engine passes back the context set up by this file */
-    quad_step_ctx_t *c = (quad_step_ctx_t *)ctx;
+    quad_step_ctx_t *c = ctx->quad;
     const imcbf_filter_t *f = c->filter;
     const imcbf_error_t err = quad_admit(&f->cfg.model, c->state, &c->working);
     quad_fence_scan(&f->cfg.fence, &f->cfg.backup, c->working.p, &c->scan);
@@ -252,22 +260,10 @@ static imcbf_error_t quad_prepare(void *ctx, imcbf_real_t *u_backup)
     return err;
 }
 
-static uint32_t quad_clamp(const void *ctx, imcbf_real_t *u)
+static void quad_predict_op(const imcbf_step_ctx_t *ctx, const imcbf_real_t *first, imcbf_real_t *plan_out,
+                            imcbf_prediction_t *res)
 {
-    /* cppcheck-suppress misra-c2012-11.5 ; MISRA.md D2 */
-    const quad_step_ctx_t *c = (const quad_step_ctx_t *)ctx;
-    imcbf_quad_input_t v;
-    uint32_t changed;
-    quad_array_to_input(u, &v);
-    changed = quad_clamp_input(&c->filter->cfg.model, &v);
-    quad_input_to_array(&v, u);
-    return changed;
-}
-
-static void quad_predict_op(void *ctx, const imcbf_real_t *first, imcbf_real_t *plan_out, imcbf_prediction_t *res)
-{
-    /* cppcheck-suppress misra-c2012-11.5 ; MISRA.md D2 */
-    const quad_step_ctx_t *c = (const quad_step_ctx_t *)ctx;
+    const quad_step_ctx_t *c = ctx->quad;
     imcbf_quad_input_t u;
     if (first != NULL) {
         quad_array_to_input(first, &u);
@@ -275,11 +271,10 @@ static void quad_predict_op(void *ctx, const imcbf_real_t *first, imcbf_real_t *
     imcbf_quad_predict(c->filter, &c->working, &c->scan, (first != NULL) ? &u : NULL, plan_out, NULL, res);
 }
 
-static void quad_track(void *ctx, const imcbf_real_t *x_plan, const imcbf_real_t *u_plan, imcbf_real_t *u_track,
-                       imcbf_real_t *x_plan_next)
+static void quad_track(const imcbf_step_ctx_t *ctx, const imcbf_real_t *x_plan, const imcbf_real_t *u_plan,
+                       imcbf_real_t *u_track, imcbf_real_t *x_plan_next)
 {
-    /* cppcheck-suppress misra-c2012-11.5 ; MISRA.md D2 */
-    const quad_step_ctx_t *c = (const quad_step_ctx_t *)ctx;
+    const quad_step_ctx_t *c = ctx->quad;
     const imcbf_filter_t *f = c->filter;
     imcbf_quad_state_t xp;
     imcbf_quad_state_t xp_next;
@@ -300,14 +295,14 @@ static void quad_track(void *ctx, const imcbf_real_t *x_plan, const imcbf_real_t
     u.rate[0] = up.rate[0] + (pi_now.rate[0] - pi_plan.rate[0]);
     u.rate[1] = up.rate[1] + (pi_now.rate[1] - pi_plan.rate[1]);
     u.rate[2] = up.rate[2] + (pi_now.rate[2] - pi_plan.rate[2]);
-    (void)quad_clamp_input(&f->cfg.model, &u);
     quad_input_to_array(&u, u_track);
+    (void)imcbf_clamp_box(f->core.input_min, f->core.input_max, IMCBF_QUAD_INPUTS, u_track);
     imcbf_quad_advance(f, &xp, &up, &xp_next);
     quad_slide_advance(&f->cfg.backup, f->cfg.settings.control_period, &slide);
     quad_plan_state_to_array(&xp_next, &slide, x_plan_next);
 }
 
-static const imcbf_model_ops_t quad_ops = {quad_prepare, quad_clamp, quad_predict_op, quad_track};
+static const imcbf_model_ops_t quad_ops = {quad_prepare, quad_predict_op, quad_track};
 
 /* ------------------------------------------------------------------ step, evaluate, predict */
 
@@ -319,6 +314,7 @@ imcbf_error_t imcbf_filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t
     imcbf_real_t a_des[IMCBF_QUAD_INPUTS] = {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)};
     imcbf_real_t a_out[IMCBF_QUAD_INPUTS] = {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)};
     quad_step_ctx_t ctx;
+    imcbf_step_ctx_t step_ctx;
     imcbf_error_t err;
     (void)memset(&ctx, 0, sizeof(ctx));
     ctx.filter = filter;
@@ -330,7 +326,9 @@ imcbf_error_t imcbf_filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t
         imcbf_copy_real(&a_des[2], &pilot->rate[1]);
         imcbf_copy_real(&a_des[3], &pilot->rate[2]);
     }
-    err = imcbf_engine_step((filter != NULL) ? &filter->core : NULL, &quad_ops, &ctx, (state != NULL) ? 1U : 0U,
+    step_ctx.quad = &ctx;
+    step_ctx.generic = NULL;
+    err = imcbf_engine_step((filter != NULL) ? &filter->core : NULL, &quad_ops, &step_ctx, (state != NULL) ? 1U : 0U,
                             (pilot != NULL) ? a_des : NULL, (out != NULL) ? a_out : NULL, IMCBF_QUAD_INPUTS, &d);
     if (out != NULL) {
         quad_array_to_input(a_out, out);
@@ -353,10 +351,13 @@ imcbf_error_t imcbf_filter_evaluate(const imcbf_filter_t *filter, const imcbf_qu
         d.error = err;
         if (filter->core.magic == IMCBF_MAGIC) {
             quad_step_ctx_t ctx;
+            imcbf_step_ctx_t step_ctx;
             (void)memset(&ctx, 0, sizeof(ctx));
             ctx.filter = filter;
             ctx.state = state;
-            err = imcbf_engine_evaluate(&filter->core, &quad_ops, &ctx, h_implicit, &d);
+            step_ctx.quad = &ctx;
+            step_ctx.generic = NULL;
+            err = imcbf_engine_evaluate(&filter->core, &quad_ops, &step_ctx, h_implicit, &d);
         }
     }
     if (diag != NULL) {

@@ -92,12 +92,7 @@ imcbf_error_t imcbf_generic_validate(const imcbf_generic_model_t *m, const imcbf
 
 static void clamp_input(const imcbf_generic_model_t *m, imcbf_real_t *u, uint32_t *changed)
 {
-    uint32_t i;
-    for (i = 0U; i < imcbf_count_cap(m->n_inputs, IMCBF_GENERIC_MAX_INPUTS); i++) {
-        const imcbf_real_t c = imcbf_clamp(u[i], m->u_min[i], m->u_max[i]);
-        *changed |= (c != u[i]) ? 1U : 0U;
-        u[i] = c;
-    }
+    *changed |= imcbf_clamp_box(m->u_min, m->u_max, m->n_inputs, u);
 }
 
 static void middle_input(const imcbf_generic_model_t *m, imcbf_real_t *u)
@@ -124,7 +119,8 @@ imcbf_error_t imcbf_generic_init(imcbf_generic_filter_t *filter, const imcbf_gen
             filter->model = *model;
             filter->settings = *settings;
             middle_input(model, middle);
-            imcbf_core_setup(&filter->core, plan_buffer, model->n_states, model->n_inputs, settings, middle);
+            imcbf_core_setup(&filter->core, plan_buffer, model->n_states, model->n_inputs, settings, middle,
+                             model->u_min, model->u_max);
         }
     }
     return err;
@@ -199,7 +195,7 @@ imcbf_error_t imcbf_generic_integrate(const imcbf_generic_model_t *model, imcbf_
 }
 
 /** What the generic operations share within one step or evaluation. */
-typedef struct {
+typedef struct imcbf_generic_step_ctx {
     const imcbf_generic_filter_t *filter;
     const imcbf_real_t *state;                   /**< The measured state, n_states values. */
     imcbf_real_t working[IMCBF_GENERIC_MAX_STATES]; /**< The measured state once admitted, else zeros. */
@@ -227,10 +223,9 @@ static uint32_t vector_ok(const imcbf_real_t *v, uint32_t n, imcbf_real_t bound)
     return ok;
 }
 
-static imcbf_error_t generic_prepare(void *ctx, imcbf_real_t *u_backup)
+static imcbf_error_t generic_prepare(const imcbf_step_ctx_t *ctx, imcbf_real_t *u_backup)
 {
-    /* cppcheck-suppress misra-c2012-11.5 ; MISRA.md D2: the engine passes back the context set up by this file */
-    generic_step_ctx_t *c = (generic_step_ctx_t *)ctx;
+    generic_step_ctx_t *c = ctx->generic;
     const imcbf_generic_model_t *m = &c->filter->model;
     imcbf_error_t err = IMCBF_OK;
     uint32_t i;
@@ -251,19 +246,10 @@ static imcbf_error_t generic_prepare(void *ctx, imcbf_real_t *u_backup)
     return err;
 }
 
-static uint32_t generic_clamp(const void *ctx, imcbf_real_t *u)
+static void generic_predict(const imcbf_step_ctx_t *ctx, const imcbf_real_t *first, imcbf_real_t *plan_out,
+                            imcbf_prediction_t *res)
 {
-    /* cppcheck-suppress misra-c2012-11.5 ; MISRA.md D2 */
-    const generic_step_ctx_t *c = (const generic_step_ctx_t *)ctx;
-    uint32_t changed = 0U;
-    clamp_input(&c->filter->model, u, &changed);
-    return changed;
-}
-
-static void generic_predict(void *ctx, const imcbf_real_t *first, imcbf_real_t *plan_out, imcbf_prediction_t *res)
-{
-    /* cppcheck-suppress misra-c2012-11.5 ; MISRA.md D2 */
-    const generic_step_ctx_t *c = (const generic_step_ctx_t *)ctx;
+    const generic_step_ctx_t *c = ctx->generic;
     const imcbf_generic_filter_t *f = c->filter;
     const imcbf_generic_model_t *m = &f->model;
     const imcbf_settings_t *s = &f->settings;
@@ -342,11 +328,10 @@ static void generic_predict(void *ctx, const imcbf_real_t *first, imcbf_real_t *
     res->lambda = imcbf_regulation(s, res->tail.value, IMCBF_REAL(1.0));
 }
 
-static void generic_track(void *ctx, const imcbf_real_t *x_plan, const imcbf_real_t *u_plan, imcbf_real_t *u_track,
-                          imcbf_real_t *x_plan_next)
+static void generic_track(const imcbf_step_ctx_t *ctx, const imcbf_real_t *x_plan, const imcbf_real_t *u_plan,
+                          imcbf_real_t *u_track, imcbf_real_t *x_plan_next)
 {
-    /* cppcheck-suppress misra-c2012-11.5 ; MISRA.md D2 */
-    const generic_step_ctx_t *c = (const generic_step_ctx_t *)ctx;
+    const generic_step_ctx_t *c = ctx->generic;
     const imcbf_generic_model_t *m = &c->filter->model;
     imcbf_real_t xp[IMCBF_GENERIC_MAX_STATES] = {0};
     imcbf_real_t pi_plan[IMCBF_GENERIC_MAX_INPUTS] = {0};
@@ -367,7 +352,7 @@ static void generic_track(void *ctx, const imcbf_real_t *x_plan, const imcbf_rea
     (void)generic_rebound(m, x_plan_next);
 }
 
-static const imcbf_model_ops_t generic_ops = {generic_prepare, generic_clamp, generic_predict, generic_track};
+static const imcbf_model_ops_t generic_ops = {generic_prepare, generic_predict, generic_track};
 
 imcbf_error_t imcbf_generic_step(imcbf_generic_filter_t *filter, const imcbf_real_t *x,
                                  const imcbf_real_t *u_des, imcbf_real_t *u_out, uint32_t u_out_len,
@@ -375,11 +360,14 @@ imcbf_error_t imcbf_generic_step(imcbf_generic_filter_t *filter, const imcbf_rea
 {
     imcbf_diagnostics_t d;
     generic_step_ctx_t ctx;
+    imcbf_step_ctx_t step_ctx;
     imcbf_error_t err;
     (void)memset(&ctx, 0, sizeof(ctx));
     ctx.filter = filter;
     ctx.state = x;
-    err = imcbf_engine_step((filter != NULL) ? &filter->core : NULL, &generic_ops, &ctx, (x != NULL) ? 1U : 0U, u_des,
+    step_ctx.quad = NULL;
+    step_ctx.generic = &ctx;
+    err = imcbf_engine_step((filter != NULL) ? &filter->core : NULL, &generic_ops, &step_ctx, (x != NULL) ? 1U : 0U, u_des,
                             u_out, u_out_len, &d);
     if (diag != NULL) {
         *diag = d;
@@ -399,10 +387,13 @@ imcbf_error_t imcbf_generic_evaluate(const imcbf_generic_filter_t *filter, const
         d.error = err;
         if (filter->core.magic == IMCBF_MAGIC) {
             generic_step_ctx_t ctx;
+            imcbf_step_ctx_t step_ctx;
             (void)memset(&ctx, 0, sizeof(ctx));
             ctx.filter = filter;
             ctx.state = x;
-            err = imcbf_engine_evaluate(&filter->core, &generic_ops, &ctx, h_implicit, &d);
+            step_ctx.quad = NULL;
+            step_ctx.generic = &ctx;
+            err = imcbf_engine_evaluate(&filter->core, &generic_ops, &step_ctx, h_implicit, &d);
         }
     }
     if (diag != NULL) {

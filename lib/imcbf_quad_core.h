@@ -114,54 +114,6 @@ static inline uint32_t quad_input_finite(const imcbf_quad_input_t *u)
            imcbf_is_finite(u->rate[2]);
 }
 
-#ifdef IMCBF_PROOF_WP /* WP only (proofs/wp/run_wp.sh): real-model properties Eva must not assume */
-/*@ predicate quad_in_U(imcbf_quad_model_t *m, real t, real r0, real r1, real r2) =
-      m->throttle_min <= t <= m->throttle_max && -m->rate_max[0] <= r0 <= m->rate_max[0] &&
-      -m->rate_max[1] <= r1 <= m->rate_max[1] && -m->rate_max[2] <= r2 <= m->rate_max[2];
-*/
-#endif
-
-/**
- * Clamp an input into U. Returns 1 if anything was changed. Contract: WP
- * (proofs/wp/run_wp.sh), real model: the output is in U, an input already in U passes through
- * unchanged (result 0).
- */
-#ifdef IMCBF_PROOF_WP
-/*@ requires valid: \valid(u) && \valid_read(m) && \separated(u, m);
-    requires ordered: m->throttle_min <= m->throttle_max && 0.0 <= m->rate_max[0] &&
-                      0.0 <= m->rate_max[1] && 0.0 <= m->rate_max[2];
-    assigns u->throttle, u->rate[0 .. 2];
-    ensures in_U: quad_in_U(m, u->throttle, u->rate[0], u->rate[1], u->rate[2]);
-    ensures pass_through: quad_in_U(m, \old(u->throttle), \old(u->rate[0]), \old(u->rate[1]), \old(u->rate[2])) ==>
-                          (\result == 0 && u->throttle == \old(u->throttle) && u->rate[0] == \old(u->rate[0]) &&
-                           u->rate[1] == \old(u->rate[1]) && u->rate[2] == \old(u->rate[2]));
-*/
-#endif
-static inline uint32_t quad_clamp_input(const imcbf_quad_model_t *m, imcbf_quad_input_t *u)
-{
-    uint32_t changed = 0U;
-    uint32_t i;
-    const imcbf_real_t t = imcbf_clamp(u->throttle, m->throttle_min, m->throttle_max);
-    changed |= (t != u->throttle) ? 1U : 0U;
-    u->throttle = t;
-#ifdef IMCBF_PROOF_WP
-    /*@ loop invariant bound: 0 <= i <= 3;
-        loop invariant done: \forall integer j; 0 <= j < i ==>
-                               -\at(m->rate_max[j], Pre) <= u->rate[j] <= \at(m->rate_max[j], Pre);
-        loop invariant todo: \forall integer j; i <= j < 3 ==> u->rate[j] == \at(u->rate[j], Pre);
-        loop invariant kept: \at(quad_in_U(m, u->throttle, u->rate[0], u->rate[1], u->rate[2]), Pre) ==>
-                               (changed == 0 && \forall integer j; 0 <= j < i ==> u->rate[j] == \at(u->rate[j], Pre));
-        loop assigns i, changed, u->rate[0 .. 2];
-        loop variant 3 - i; */
-#endif
-    for (i = 0U; i < 3U; i++) {
-        const imcbf_real_t r = imcbf_clamp(u->rate[i], -m->rate_max[i], m->rate_max[i]);
-        changed |= (r != u->rate[i]) ? 1U : 0U;
-        u->rate[i] = r;
-    }
-    return changed;
-}
-
 /* ---------------------------------------------------------------- fence and push-off */
 
 /** Result of scanning the fence at one position. */

@@ -194,6 +194,10 @@ typedef struct {
     imcbf_real_t rest_input[IMCBF_GENERIC_MAX_INPUTS];  /**< Input stood in for a rejected pilot input and
                                                              written before the first step: level hover for
                                                              the quadrotor, the middle of U otherwise. */
+    imcbf_real_t input_min[IMCBF_GENERIC_MAX_INPUTS];  /**< U as a box, lower bounds (n_inputs values, the
+                                                             model's units: for the quadrotor throttle in
+                                                             [0, 1], then body rates in rad/s). */
+    imcbf_real_t input_max[IMCBF_GENERIC_MAX_INPUTS];  /**< U as a box, upper bounds, >= input_min. */
     imcbf_real_t plan_state[IMCBF_GENERIC_MAX_STATES]; /**< The plan's predicted state for the current
                                                             control period (n_states values). */
     imcbf_real_t lambda_next; /**< Certified mode: lambda of the next candidate, in [0, 1]. */

@@ -16,8 +16,9 @@
 #             times out on their heap goals): imcbf_blend (lib/imcbf_engine.h: u = lambda u_des +
 #             (1 - lambda) u_backup; pass-through at lambda = 1, full backup at lambda = 0, u
 #             between the two, assigns, loop invariants and variant, valid accesses) and
-#             quad_clamp_input (lib/imcbf_quad_core.h: output in U, an input in U passes
-#             unchanged, assigns, loop invariants and variant, valid accesses)
+#             imcbf_clamp_box (lib/imcbf_engine.h: the clamp into U, a box, of every model: output
+#             in the box, each value min(max(u, lo), hi), an input in the box passes unchanged,
+#             assigns, loop invariants and variant, valid accesses)
 #   gated:    imcbf_engine_step, real model: imcbf_blend's precondition lambda_range at both of
 #             its call sites (-wp-prop lambda_range: only these 2 goals, no -wp-rte; the step's
 #             other goals are not proved by WP, proofs/eva/README.md)
@@ -63,7 +64,7 @@ for p in Z3 CVC4; do
 done
 gated=imcbf_crc8_dvb_s2,imcbf_crc16_xmodem,imcbf_error_message,imcbf_status_message
 common=(-machdep x86_64 -cpp-extra-args="-Iinclude -Ilib" -wp -wp-par 1)
-step_fns=imcbf_blend,quad_clamp_input
+step_fns=imcbf_blend,imcbf_clamp_box
 cd "$root"
 # run_fc <log> <frama-c args...>: exit 3 if frama-c fails or WP scheduled no goal
 run_fc() {
@@ -93,7 +94,7 @@ run_fc "$out/regulation_float.log" "${common[@]}" lib/imcbf_regulation.c "${inl[
 run_fc "$out/regulation_real.log" "${common[@]}" lib/imcbf_regulation.c "${inl[@]}" -wp-prover z3,cvc4 -wp-rte -wp-fct imcbf_regulation -wp-model typed+real -wp-timeout 5
 # the step functions' annotations are compiled in with -DIMCBF_PROOF_WP only: real-model
 # properties (between does not hold under rounding) that Eva, which sees the C semantics, must not assume
-run_fc "$out/step_real.log" "${common[@]/-Iinclude/-DIMCBF_PROOF_WP -Iinclude}" lib/imcbf_engine.c lib/imcbf_robust.c lib/imcbf_filter.c \
+run_fc "$out/step_real.log" "${common[@]/-Iinclude/-DIMCBF_PROOF_WP -Iinclude}" lib/imcbf_engine.c \
     "${inl[@]}" -wp-prover cvc4,z3 -wp-rte -warn-special-float none -wp-fct "$step_fns" -wp-model typed+real -wp-timeout 10
 # the call-site precondition lambda_range of imcbf_blend in imcbf_engine_step (both calls):
 # proved from the step's own code (lambda is clamped into [0, 1] where it is computed) whatever
@@ -116,7 +117,7 @@ for m in typed typed_real; do
     t=$(grep -c "^${m}_imcbf_regulation_" "$out/results.txt" || true); v=$(grep -c "^${m}_imcbf_regulation_.* Valid$" "$out/results.txt" || true)
     echo "  imcbf_regulation ($([ $m = typed ] && echo "float model, recorded" || echo "real model, gated")): $v / $t"
 done
-for f in imcbf_blend quad_clamp_input; do
+for f in imcbf_blend imcbf_clamp_box; do
     t=$(grep -c "^typed_real_${f}_" "$out/results.txt" || true); v=$(grep -c "^typed_real_${f}_.* Valid$" "$out/results.txt" || true)
     echo "  $f (real model, gated): $v / $t"
 done
