@@ -7,6 +7,7 @@
 #include "imcbf/imcbf_robust.h"
 #include "imcbf/imcbf_defaults.h"
 #include "imcbf_engine.h"
+#include "imcbf_model_ops.h" /* the calls annotations of the step name the models' operations */
 #include "imcbf_check.h"
 
 /** Relative tolerance on step_dt being an integer multiple of control_period. */
@@ -151,25 +152,39 @@ uint32_t imcbf_plan_input(const imcbf_plan_t *plan, imcbf_real_t *u)
                                  : (plan->fine_steps + ((plan->elapsed - fine_periods) /
                                                         ((plan->periods_per_step > 0U) ? plan->periods_per_step : 1U)));
     if ((plan->valid != 0U) && (segment < plan->steps)) {
-        const imcbf_real_t *src = &plan->buffer[(((size_t)plan->active_half * plan->steps) + segment) * plan->inputs];
+        /* the segment's inputs, in the active half */
+        const size_t first = (((size_t)plan->active_half * plan->steps) + segment) * plan->inputs;
         uint32_t i;
+#ifdef IMCBF_PROOF_WP
+        /*@ assert segment_end: segment + 1 <= plan->steps; */
+        /*@ assert in_half_end: (segment + 1) * plan->inputs <= plan->steps * plan->inputs; */
+        /*@ assert in_half: first == plan->active_half * (plan->steps * plan->inputs) + segment * plan->inputs; */
+        /*@ assert segment_is: segment == imcbf_plan_segment(plan); */
+        /*@ assert first_is: first == imcbf_plan_first(plan); */
+        /*@ loop invariant bound: 0 <= i <= plan->inputs;
+            loop invariant copied: \forall integer j; 0 <= j < i ==> u[j] == plan->buffer[first + j];
+            loop assigns i, u[0 .. plan->inputs - 1];
+            loop variant plan->inputs - i; */
+#endif
         for (i = 0U; i < imcbf_count_cap(plan->inputs, IMCBF_GENERIC_MAX_INPUTS); i++) {
-            u[i] = src[i];
+            u[i] = plan->buffer[first + i];
         }
+#ifdef IMCBF_PROOF_WP
+        /*@ assert holds: \forall integer j; 0 <= j < plan->inputs ==> u[j] == plan->buffer[first + j]; */
+#endif
         covered = 1U;
     }
     return covered;
 }
 
-uint32_t imcbf_plan_follow(imcbf_plan_t *plan, imcbf_real_t *u)
+uint32_t imcbf_plan_advance(imcbf_plan_t *plan, uint32_t covered)
 {
-    const uint32_t followed = imcbf_plan_input(plan, u);
-    if (followed != 0U) {
+    if (covered != 0U) {
         plan->elapsed++;
     } else {
         plan->valid = 0U;
     }
-    return followed;
+    return covered;
 }
 
 void imcbf_blend(imcbf_real_t lambda, const imcbf_real_t *u_des, const imcbf_real_t *u_backup, uint32_t n,
@@ -213,6 +228,16 @@ uint32_t imcbf_clamp_box(const imcbf_real_t *lo, const imcbf_real_t *hi, uint32_
     return changed;
 }
 
+#ifdef IMCBF_PROOF_WP
+/*@ assigns \nothing;
+    ensures rejected_state: state_ok == 0 ==> \result == IMCBF_STATUS_REJECTED_HOLD;
+    ensures rejected_pilot: state_ok != 0 && pilot_ok == 0 ==> \result == IMCBF_STATUS_REJECTED_BACKUP;
+    ensures admitted: state_ok != 0 && pilot_ok != 0 ==>
+                      (\result == IMCBF_STATUS_PASSIVE || \result == IMCBF_STATUS_BLENDED ||
+                       \result == IMCBF_STATUS_BACKUP);
+    ensures passive: \result == IMCBF_STATUS_PASSIVE ==> candidate_applied != 0 && lambda >= 1.0 &&
+                     state_ok != 0 && pilot_ok != 0; */
+#endif
 imcbf_status_t imcbf_decide_status(uint32_t state_ok, uint32_t pilot_ok, uint32_t candidate_applied,
                                    imcbf_real_t lambda)
 {
@@ -233,29 +258,69 @@ imcbf_status_t imcbf_decide_status(uint32_t state_ok, uint32_t pilot_ok, uint32_
 
 /* ---------------------------------------------------------------- the step */
 
+#ifdef IMCBF_PROOF_WP
+/*@ requires valid: \valid(d);
+    assigns *d;
+    ensures error: d->error == err;
+    ensures status: d->status == IMCBF_STATUS_REJECTED_HOLD; */
+#endif
 void imcbf_diag_clear(imcbf_diagnostics_t *d, imcbf_error_t err)
 {
-    (void)memset(d, 0, sizeof(*d));
     d->status = IMCBF_STATUS_REJECTED_HOLD;
     d->error = err;
     d->h = IMCBF_H_INVALID;
     d->h_implicit = IMCBF_H_INVALID;
+    d->lambda = IMCBF_REAL(0.0);
+    d->lambda_next = IMCBF_REAL(0.0);
+    d->v_perp = IMCBF_REAL(0.0);
+    d->active.kind = IMCBF_CONSTRAINT_NONE;
+    d->active.index = 0U;
+    d->time_of_min_s = IMCBF_REAL(0.0);
     d->time_to_violation_s = IMCBF_REAL(-1.0);
+    d->certified = 0U;
+    d->pilot_clamped = 0U;
+    d->limit_hit = 0U;
 }
 
 /** dst[0 .. n-1] = src[0 .. n-1], n bounded by the generic capacity. */
+#ifdef IMCBF_PROOF_WP
+/*@ requires n_range: n <= IMCBF_GENERIC_MAX_INPUTS;
+    requires valid: \valid(dst + (0 .. n - 1)) && \valid_read(src + (0 .. n - 1));
+    requires separated: \separated(dst + (0 .. n - 1), src + (0 .. n - 1));
+    assigns dst[0 .. n - 1];
+    ensures copied: \forall integer j; 0 <= j < n ==> dst[j] == \old(src[j]); */
+#endif
 static void copy_inputs(imcbf_real_t *dst, const imcbf_real_t *src, uint32_t n)
 {
     uint32_t i;
+#ifdef IMCBF_PROOF_WP
+    /*@ loop invariant bound: 0 <= i <= n;
+        loop invariant copied: \forall integer j; 0 <= j < i ==> dst[j] == \at(src[j], Pre);
+        loop assigns i, dst[0 .. n - 1];
+        loop variant n - i; */
+#endif
     for (i = 0U; i < imcbf_count_cap(n, IMCBF_GENERIC_MAX_INPUTS); i++) {
         dst[i] = src[i];
     }
 }
 
 /** dst[0 .. n-1] = src[0 .. n-1], n bounded by the generic state capacity. */
+#ifdef IMCBF_PROOF_WP
+/*@ requires n_range: n <= IMCBF_GENERIC_MAX_STATES;
+    requires valid: \valid(dst + (0 .. n - 1)) && \valid_read(src + (0 .. n - 1));
+    requires separated: \separated(dst + (0 .. n - 1), src + (0 .. n - 1));
+    assigns dst[0 .. n - 1];
+    ensures copied: \forall integer j; 0 <= j < n ==> dst[j] == \old(src[j]); */
+#endif
 static void copy_states(imcbf_real_t *dst, const imcbf_real_t *src, uint32_t n)
 {
     uint32_t i;
+#ifdef IMCBF_PROOF_WP
+    /*@ loop invariant bound: 0 <= i <= n;
+        loop invariant copied: \forall integer j; 0 <= j < i ==> dst[j] == \at(src[j], Pre);
+        loop assigns i, dst[0 .. n - 1];
+        loop variant n - i; */
+#endif
     for (i = 0U; i < imcbf_count_cap(n, IMCBF_GENERIC_MAX_STATES); i++) {
         dst[i] = src[i];
     }
@@ -291,6 +356,13 @@ void imcbf_core_reset(imcbf_core_t *core)
 }
 
 /** Error of a call that cannot be admitted (precedence: NULL, not initialised, short output). */
+#ifdef IMCBF_PROOF_WP
+/*@ requires valid: core == \null || \valid_read(core);
+    assigns \nothing;
+    ensures admitted: \result == IMCBF_OK <==> imcbf_step_admitted(core, args_present, u_des, u_out, u_out_len);
+    ensures entry: \result == IMCBF_OK || \result == IMCBF_ERR_NULL_POINTER ||
+                   \result == IMCBF_ERR_NOT_INITIALISED || \result == IMCBF_ERR_BUFFER_TOO_SMALL; */
+#endif
 static imcbf_error_t entry_error(const imcbf_core_t *core, uint32_t args_present, const imcbf_real_t *u_des,
                                  const imcbf_real_t *u_out, uint32_t u_out_len)
 {
@@ -315,6 +387,11 @@ static imcbf_error_t entry_error(const imcbf_core_t *core, uint32_t args_present
  * is accepted without a floating-point exception. The annotations are proved by WP
  * (proofs/eva/run_eva.sh runs it after Eva, which reduces its states by pilot_finite).
  */
+#ifdef IMCBF_PROOF_WP
+/* WP only (Eva checks the contract below): u_des is taken bit for bit when every value is finite */
+/*@ ensures taken: \result == 1 ==> \forall integer j; 0 <= j < n ==> a[j] == \old(u_des[j]); */
+static uint32_t accept_input(const imcbf_real_t *u_des, const imcbf_real_t *rest, uint32_t n, imcbf_real_t *a);
+#endif
 /*@ requires n_range: n <= IMCBF_GENERIC_MAX_INPUTS;
     requires valid: \valid_read(u_des + (0 .. n - 1)) && \valid_read(rest + (0 .. n - 1)) && \valid(a + (0 .. n - 1));
     requires separated: \separated(a + (0 .. n - 1), u_des + (0 .. n - 1), rest + (0 .. n - 1));
@@ -324,16 +401,31 @@ static uint32_t accept_input(const imcbf_real_t *u_des, const imcbf_real_t *rest
 {
     uint32_t ok = 1U;
     uint32_t i;
+#ifdef IMCBF_PROOF_WP
+    /*@ loop invariant bound: 0 <= i <= n;
+        loop invariant flag: ok == 0 || ok == 1;
+        loop invariant finite: ok == 1 ==> \forall integer j; 0 <= j < i ==> \is_finite(u_des[j]);
+        loop assigns i, ok;
+        loop variant n - i; */
+#else
     /*@ loop invariant bound: 0 <= i <= n;
         loop invariant flag: ok == 0 || ok == 1;
         loop assigns i, ok;
         loop variant n - i; */
+#endif
     for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
         ok &= imcbf_is_finite_at(&u_des[i]);
     }
+#ifdef IMCBF_PROOF_WP
+    /*@ loop invariant bound: 0 <= i <= n;
+        loop invariant taken: ok == 1 ==> \forall integer j; 0 <= j < i ==> a[j] == \at(u_des[j], Pre);
+        loop assigns i, a[0 .. n - 1];
+        loop variant n - i; */
+#else
     /*@ loop invariant bound: 0 <= i <= n;
         loop assigns i, a[0 .. n - 1];
         loop variant n - i; */
+#endif
     for (i = 0U; (i < n) && (i < IMCBF_GENERIC_MAX_INPUTS); i++) {
         if ((imcbf_is_finite_at(&u_des[i]) != 0U) && (ok != 0U)) {
             /*@ assert pilot_finite: \is_finite(u_des[i]); */
@@ -345,6 +437,209 @@ static uint32_t accept_input(const imcbf_real_t *u_des, const imcbf_real_t *rest
     return ok;
 }
 
+/** What a step works on: the admitted inputs, its output before the final clamp, lambda and
+ *  the prediction (inputs: n_inputs values of the generic capacity). */
+typedef struct {
+    imcbf_real_t des[IMCBF_GENERIC_MAX_INPUTS];    /**< The pilot input (or the rest input), clamped into U. */
+    imcbf_real_t backup[IMCBF_GENERIC_MAX_INPUTS]; /**< pi at the working state, in U. */
+    imcbf_real_t out[IMCBF_GENERIC_MAX_INPUTS];    /**< The input the step applies. */
+    imcbf_real_t lambda;                           /**< The blend weight applied, in [0, 1]. */
+    imcbf_prediction_t pred;                       /**< This step's prediction. */
+} step_work_t;
+
+#ifdef IMCBF_PROOF_WP
+/* The buffer of a core's plan, both halves. */
+#define IMCBF_PLAN_CELLS(c) (c)->plan.buffer + (0 .. (2 * (c)->plan.steps * (c)->plan.inputs) - 1)
+#endif
+
+/**
+ * Certified mode: check the candidate (the pilot input blended with the lambda the last passed
+ * check certified) and apply it if it passes, else follow the stored plan, else the backup or,
+ * with the state rejected, hold. Returns 1 if the candidate was applied.
+ */
+#ifdef IMCBF_PROOF_WP
+/*@ requires core_ok: \valid(core) && imcbf_core_ok(core);
+    requires ops_model: \valid_read(ops) && \valid_read(ctx) &&
+                        (imcbf_quad_ops(ops, ctx) || imcbf_generic_ops(ops, ctx));
+    requires valid: \valid(w) && \valid(d);
+    requires separated: \separated(w, d, core, ops, ctx, IMCBF_PLAN_CELLS(core)) &&
+                        \separated(ctx->quad, w, d, core, ops, ctx, IMCBF_PLAN_CELLS(core)) &&
+                        \separated(ctx->generic, w, d, core, ops, ctx, IMCBF_PLAN_CELLS(core));
+    assigns w->out[0 .. IMCBF_GENERIC_MAX_INPUTS - 1], w->lambda, w->pred, d->v_perp, d->certified,
+            d->time_of_min_s, d->time_to_violation_s, core->plan.active_half, core->plan.elapsed,
+            core->plan.valid, core->plan.buffer[0 .. (2 * core->plan.steps * core->plan.inputs) - 1],
+            core->plan_state[0 .. IMCBF_GENERIC_MAX_STATES - 1],
+            core->lambda_next, *ctx->quad, *ctx->generic;
+    ensures core_ok: imcbf_core_ok(core);
+    ensures flag: \result == 0 || \result == 1;
+    ensures applied: \result == 1 ==> state_ok != 0;
+    ensures passive: \result == 1 && w->lambda >= 1.0 ==>
+                     (\forall integer j; 0 <= j < core->n_inputs ==> w->out[j] == \old(w->des[j]));
+    ensures state_not_read: state_ok == 0 ==>
+              ((\forall integer j; 0 <= j < core->n_inputs ==> w->out[j] == \old(core->last_output[j])) ||
+               (\forall integer j; 0 <= j < core->n_inputs ==>
+                  w->out[j] == \old(core->plan.buffer[imcbf_plan_first(&core->plan) + j]))); */
+#endif
+static uint32_t step_certified(imcbf_core_t *core, const imcbf_model_ops_t *ops, const imcbf_step_ctx_t *ctx,
+                               uint32_t state_ok, uint32_t pilot_ok, step_work_t *w, imcbf_diagnostics_t *d)
+{
+    const uint32_t n = core->n_inputs;
+    imcbf_real_t a_cand[IMCBF_GENERIC_MAX_INPUTS] = {0};
+    imcbf_real_t a_plan[IMCBF_GENERIC_MAX_INPUTS] = {0};
+    imcbf_real_t a_track[IMCBF_GENERIC_MAX_INPUTS] = {0};
+    imcbf_real_t x_plan_next[IMCBF_GENERIC_MAX_STATES] = {0};
+    uint32_t covered;
+    uint32_t applied;
+    /* Candidate: blend with the lambda certified by the previous step's tail. */
+    /* lambda_next is in [0, 1] (set from a prediction's regulation); the clamp, a no-op
+     * then, makes imcbf_blend's precondition hold here by construction (WP) */
+    w->lambda = (pilot_ok != 0U) ? imcbf_clamp(core->lambda_next, IMCBF_REAL(0.0), IMCBF_REAL(1.0)) : IMCBF_REAL(0.0);
+    imcbf_blend(w->lambda, w->des, w->backup, n, a_cand);
+    /* The stored plan's input for this period, read before the check writes the other half.
+     * Fixed time: it and its tracking input are computed on every step, and used only when
+     * the plan is followed. */
+    covered = imcbf_plan_input(&core->plan, a_plan);
+    /*@ calls imcbf_quad_op_predict, imcbf_generic_op_predict; */
+    ops->predict(ctx, a_cand, imcbf_plan_scratch(&core->plan), core->plan.steps * core->plan.inputs, &w->pred);
+    /*@ calls imcbf_quad_op_track, imcbf_generic_op_track; */
+    ops->track(ctx, core->plan_state, a_plan, a_track, x_plan_next);
+    applied = ((state_ok != 0U) && (w->pred.first.value >= IMCBF_REAL(0.0)) &&
+                         (w->pred.tail.value >= IMCBF_REAL(0.0)) && (w->pred.limit_hit == 0U)) ? 1U : 0U;
+    if (applied != 0U) {
+        copy_inputs(w->out, a_cand, n);
+        imcbf_plan_commit(&core->plan);
+        copy_states(core->plan_state, w->pred.start, core->n_states);
+        core->lambda_next = w->pred.lambda;
+        d->v_perp = w->pred.v_perp;
+        d->certified = 1U;
+    } else {
+        /* Fall back to the plan that the last passed check certified: with the feedback
+         * around its predicted state (x = x_plan gives exactly the plan), or open loop as
+         * configured, and open loop whenever the measured state was rejected. */
+        d->certified = imcbf_plan_advance(&core->plan, covered);
+        if (d->certified != 0U) {
+            copy_inputs(w->out, ((state_ok != 0U) && (core->fallback == IMCBF_FALLBACK_TRACK)) ? a_track : a_plan, n);
+        }
+#if !defined(IMCBF_PLANTED_BUG_TRACK)
+        if (d->certified != 0U) {
+            copy_states(core->plan_state, x_plan_next, core->n_states);
+        }
+#else
+        /* TEST ONLY (CMake option IMCBF_PLANTED_BUG_TRACK, off by default, refused in
+         * firmware builds): the tracked plan's predicted state is not advanced, so the
+         * feedback pulls toward where the plan started; the campaign and the invariance
+         * fuzzer must report violations (tools/scripts/planted-bug.sh). */
+        (void)x_plan_next;
+#endif
+        if (d->certified == 0U) {
+            /* No plan (first step, or the plan ran out): a fresh backup, or, with nothing
+             * known about the state, hold. */
+            copy_inputs(w->out, (state_ok != 0U) ? w->backup : core->last_output, n);
+        }
+        w->lambda = IMCBF_REAL(0.0);
+        core->lambda_next = IMCBF_REAL(0.0);
+    }
+    imcbf_check_times(&w->pred.first, &w->pred.tail, &d->time_of_min_s, &d->time_to_violation_s);
+    return applied;
+}
+
+/**
+ * Paper mode: blend the pilot input with the backup by the regulation of this step's
+ * prediction from the working state, eq. (9); hold with the state rejected. Returns state_ok.
+ */
+#ifdef IMCBF_PROOF_WP
+/*@ requires core_ok: \valid(core) && imcbf_core_ok(core);
+    requires ops_model: \valid_read(ops) && \valid_read(ctx) &&
+                        (imcbf_quad_ops(ops, ctx) || imcbf_generic_ops(ops, ctx));
+    requires valid: \valid(w) && \valid(d);
+    requires separated: \separated(w, d, core, ops, ctx, IMCBF_PLAN_CELLS(core)) &&
+                        \separated(ctx->quad, w, d, core, ops, ctx, IMCBF_PLAN_CELLS(core)) &&
+                        \separated(ctx->generic, w, d, core, ops, ctx, IMCBF_PLAN_CELLS(core));
+    assigns w->out[0 .. IMCBF_GENERIC_MAX_INPUTS - 1], w->lambda, w->pred, d->v_perp, d->certified,
+            d->time_of_min_s, d->time_to_violation_s, *ctx->quad, *ctx->generic;
+    ensures flag: \result == 0 || \result == 1;
+    ensures applied: \result == 1 ==> state_ok != 0;
+    ensures passive: \result == 1 && w->lambda >= 1.0 ==>
+                     (\forall integer j; 0 <= j < core->n_inputs ==> w->out[j] == \old(w->des[j]));
+    ensures state_not_read: state_ok == 0 ==>
+              (\forall integer j; 0 <= j < core->n_inputs ==> w->out[j] == \old(core->last_output[j])); */
+#endif
+static uint32_t step_paper(const imcbf_core_t *core, const imcbf_model_ops_t *ops, const imcbf_step_ctx_t *ctx,
+                           uint32_t state_ok, uint32_t pilot_ok, step_work_t *w, imcbf_diagnostics_t *d)
+{
+    const uint32_t n = core->n_inputs;
+    uint32_t applied;
+    /*@ calls imcbf_quad_op_predict, imcbf_generic_op_predict; */
+    ops->predict(ctx, NULL, NULL, 0U, &w->pred);
+    /* the prediction's lambda is in [0, 1] (the regulation's); the clamp as in step_certified */
+    w->lambda = (pilot_ok != 0U) ? imcbf_clamp(w->pred.lambda, IMCBF_REAL(0.0), IMCBF_REAL(1.0)) : IMCBF_REAL(0.0);
+    d->v_perp = w->pred.v_perp;
+    imcbf_blend(w->lambda, w->des, w->backup, n, w->out);
+    if (state_ok == 0U) {
+        copy_inputs(w->out, core->last_output, n);
+        w->lambda = IMCBF_REAL(0.0);
+    }
+    applied = state_ok;
+    d->certified = ((state_ok != 0U) && (w->pred.tail.value >= IMCBF_REAL(0.0))) ? 1U : 0U;
+    d->time_of_min_s = w->pred.tail.time_of_min;
+    d->time_to_violation_s = w->pred.tail.time_to_violation;
+    return applied;
+}
+
+#ifdef IMCBF_PROOF_WP
+/* The step's contract (WP, real model; proofs/wp/README.md). The operations of the model are
+ * those of the quadrotor or of the generic engine (their contracts: lib/imcbf_model_ops.h), the
+ * core is as init left it (imcbf_core_ok) and the caller's objects do not overlap. */
+/*@ requires ops_model: \valid_read(ops) && \valid_read(ctx) &&
+                        (imcbf_quad_ops(ops, ctx) || imcbf_generic_ops(ops, ctx));
+    requires d_valid: \valid(d);
+    requires core_valid: core == \null || \valid(core);
+    requires core_ok: core != \null && core->magic == IMCBF_MAGIC ==> imcbf_core_ok(core);
+    requires out_valid: u_out == \null || \valid(u_out + (0 .. u_out_len - 1));
+    requires des_valid: imcbf_step_admitted(core, args_present, u_des, u_out, u_out_len) ==>
+                        \valid_read(u_des + (0 .. core->n_inputs - 1));
+    requires separated: \separated(d, core, ops, ctx, u_out + (0 .. u_out_len - 1));
+    requires separated_admitted: imcbf_step_admitted(core, args_present, u_des, u_out, u_out_len) ==>
+               \separated(core->plan.buffer + (0 .. (2 * core->plan.steps * core->plan.inputs) - 1),
+                           d, ops, ctx, u_out + (0 .. u_out_len - 1), u_des + (0 .. core->n_inputs - 1)) &&
+               \separated(u_des + (0 .. core->n_inputs - 1), d, core, u_out + (0 .. u_out_len - 1)) &&
+               \separated(ctx->quad, d, core, ops, ctx, u_out + (0 .. u_out_len - 1), u_des + (0 .. core->n_inputs - 1),
+                           core->plan.buffer + (0 .. (2 * core->plan.steps * core->plan.inputs) - 1)) &&
+               \separated(ctx->generic, d, core, ops, ctx, u_out + (0 .. u_out_len - 1), u_des + (0 .. core->n_inputs - 1),
+                           core->plan.buffer + (0 .. (2 * core->plan.steps * core->plan.inputs) - 1));
+    assigns *d, u_out[0 .. u_out_len - 1], core->plan.active_half, core->plan.elapsed, core->plan.valid,
+            core->plan.buffer[0 .. (2 * core->plan.steps * core->plan.inputs) - 1],
+            core->plan_state[0 .. IMCBF_GENERIC_MAX_STATES - 1], core->lambda_next,
+            core->last_output[0 .. IMCBF_GENERIC_MAX_INPUTS - 1], *ctx->quad, *ctx->generic;
+    ensures error: d->error == \result;
+    behavior entry:
+      assumes !imcbf_step_admitted(core, args_present, u_des, u_out, u_out_len);
+      ensures code: \result == IMCBF_ERR_NULL_POINTER || \result == IMCBF_ERR_NOT_INITIALISED ||
+                    \result == IMCBF_ERR_BUFFER_TOO_SMALL;
+      ensures status: d->status == IMCBF_STATUS_REJECTED_HOLD;
+    behavior admitted:
+      assumes imcbf_step_admitted(core, args_present, u_des, u_out, u_out_len);
+      ensures code: \result == IMCBF_OK || \result == IMCBF_ERR_NONFINITE_STATE ||
+                    \result == IMCBF_ERR_STATE_OUT_OF_RANGE || \result == IMCBF_ERR_NONFINITE_INPUT;
+      ensures in_U: imcbf_in_box(&core->input_min[0], &core->input_max[0], core->n_inputs, u_out);
+      ensures status_ok: \result == IMCBF_OK ==> (d->status == IMCBF_STATUS_PASSIVE ||
+                         d->status == IMCBF_STATUS_BLENDED || d->status == IMCBF_STATUS_BACKUP);
+      ensures status_state: (\result == IMCBF_ERR_NONFINITE_STATE || \result == IMCBF_ERR_STATE_OUT_OF_RANGE) ==>
+                            d->status == IMCBF_STATUS_REJECTED_HOLD;
+      ensures status_pilot: \result == IMCBF_ERR_NONFINITE_INPUT ==> d->status == IMCBF_STATUS_REJECTED_BACKUP;
+      ensures passive: d->status == IMCBF_STATUS_PASSIVE ==>
+                       (\forall integer j; 0 <= j < core->n_inputs ==>
+                          u_out[j] == \min(\max(\old(u_des[j]), core->input_min[j]), core->input_max[j]));
+      ensures state_not_read: (\result == IMCBF_ERR_NONFINITE_STATE || \result == IMCBF_ERR_STATE_OUT_OF_RANGE) ==>
+                 ((\forall integer j; 0 <= j < core->n_inputs ==>
+                     u_out[j] == \min(\max(\old(core->last_output[j]), core->input_min[j]), core->input_max[j])) ||
+                  (\forall integer j; 0 <= j < core->n_inputs ==>
+                     u_out[j] == \min(\max(\old(core->plan.buffer[imcbf_plan_first(&core->plan) + j]),
+                                           core->input_min[j]), core->input_max[j])));
+    complete behaviors;
+    disjoint behaviors;
+*/
+#endif
 imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops, const imcbf_step_ctx_t *ctx,
                                 uint32_t args_present,
                                 const imcbf_real_t *u_des, imcbf_real_t *u_out, uint32_t u_out_len,
@@ -356,29 +651,29 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
         if (u_out != NULL) {
             const uint32_t initialised = ((core != NULL) && (core->magic == IMCBF_MAGIC)) ? 1U : 0U;
             uint32_t i;
+#ifdef IMCBF_PROOF_WP
+            /*@ loop invariant bound: 0 <= i <= IMCBF_GENERIC_MAX_INPUTS;
+                loop assigns i, u_out[0 .. u_out_len - 1];
+                loop variant IMCBF_GENERIC_MAX_INPUTS - i; */
+#endif
             for (i = 0U; i < imcbf_count_cap(u_out_len, IMCBF_GENERIC_MAX_INPUTS); i++) {
                 u_out[i] = ((initialised != 0U) && (i < core->n_inputs)) ? core->rest_input[i] : IMCBF_REAL(0.0);
             }
         }
     } else {
         const uint32_t n = core->n_inputs;
-        const uint32_t certified_mode = (core->mode == IMCBF_MODE_CERTIFIED) ? 1U : 0U;
-        imcbf_real_t a_des[IMCBF_GENERIC_MAX_INPUTS] = {0};
-        imcbf_real_t a_pi[IMCBF_GENERIC_MAX_INPUTS] = {0};
-        imcbf_real_t a_cand[IMCBF_GENERIC_MAX_INPUTS] = {0};
-        imcbf_real_t a_out[IMCBF_GENERIC_MAX_INPUTS] = {0};
-        imcbf_real_t a_plan[IMCBF_GENERIC_MAX_INPUTS] = {0};
-        imcbf_real_t a_track[IMCBF_GENERIC_MAX_INPUTS] = {0};
-        imcbf_real_t x_plan_next[IMCBF_GENERIC_MAX_STATES] = {0};
-        imcbf_prediction_t pred;
-        imcbf_real_t lambda;
+        step_work_t w = {0};
+        imcbf_error_t state_err;
+        uint32_t state_ok;
+        uint32_t pilot_ok;
         uint32_t candidate_applied;
         /* Fixed time: a rejected state is replaced by a stand-in (prepare) and a rejected pilot
-         * input by the rest input, and the same computation runs; the selections below discard
-         * what must not reach the output. */
-        const imcbf_error_t state_err = ops->prepare(ctx, a_pi);
-        const uint32_t state_ok = (state_err == IMCBF_OK) ? 1U : 0U;
-        const uint32_t pilot_ok = accept_input(u_des, core->rest_input, n, a_des);
+         * input by the rest input, and the same computation runs; the selections in the mode's
+         * decision discard what must not reach the output. */
+        /*@ calls imcbf_quad_op_prepare, imcbf_generic_op_prepare; */
+        state_err = ops->prepare(ctx, w.backup);
+        state_ok = (state_err == IMCBF_OK) ? 1U : 0U;
+        pilot_ok = accept_input(u_des, core->rest_input, n, w.des);
         if (state_ok == 0U) {
             err = state_err;
         } else if (pilot_ok == 0U) {
@@ -387,84 +682,21 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
             err = IMCBF_OK;
         }
         imcbf_diag_clear(d, err);
-        d->pilot_clamped = imcbf_clamp_box(core->input_min, core->input_max, n, a_des) & pilot_ok;
-
-        if (certified_mode != 0U) {
-            /* Candidate: blend with the lambda certified by the previous step's tail. */
-            /* lambda_next is in [0, 1] (set from a prediction's regulation); the clamp, a no-op
-             * then, makes imcbf_blend's precondition hold here by construction (WP) */
-            lambda = (pilot_ok != 0U) ? imcbf_clamp(core->lambda_next, IMCBF_REAL(0.0), IMCBF_REAL(1.0))
-                                      : IMCBF_REAL(0.0);
-            imcbf_blend(lambda, a_des, a_pi, n, a_cand);
-            ops->predict(ctx, a_cand, imcbf_plan_scratch(&core->plan), &pred);
-            /* Fixed time: the tracking input of the stored plan's current period is computed on
-             * every step, and used only when the plan is followed. */
-            (void)imcbf_plan_input(&core->plan, a_plan);
-            ops->track(ctx, core->plan_state, a_plan, a_track, x_plan_next);
-            candidate_applied = ((state_ok != 0U) && (pred.first.value >= IMCBF_REAL(0.0)) &&
-                                 (pred.tail.value >= IMCBF_REAL(0.0)) && (pred.limit_hit == 0U)) ? 1U : 0U;
-            if (candidate_applied != 0U) {
-                copy_inputs(a_out, a_cand, n);
-                imcbf_plan_commit(&core->plan);
-                copy_states(core->plan_state, pred.start, core->n_states);
-                core->lambda_next = pred.lambda;
-                d->v_perp = pred.v_perp;
-                d->certified = 1U;
-            } else {
-                /* Fall back to the plan that the last passed check certified: with the feedback
-                 * around its predicted state (x = x_plan gives exactly the plan), or open loop as
-                 * configured, and open loop whenever the measured state was rejected. */
-                d->certified = imcbf_plan_follow(&core->plan, a_out);
-                if ((d->certified != 0U) && (state_ok != 0U) && (core->fallback == IMCBF_FALLBACK_TRACK)) {
-                    copy_inputs(a_out, a_track, n);
-                }
-#if !defined(IMCBF_PLANTED_BUG_TRACK)
-                if (d->certified != 0U) {
-                    copy_states(core->plan_state, x_plan_next, core->n_states);
-                }
-#else
-                /* TEST ONLY (CMake option IMCBF_PLANTED_BUG_TRACK, off by default, refused in
-                 * firmware builds): the tracked plan's predicted state is not advanced, so the
-                 * feedback pulls toward where the plan started; the campaign and the invariance
-                 * fuzzer must report violations (tools/scripts/planted-bug.sh). */
-                (void)x_plan_next;
-#endif
-                if (d->certified == 0U) {
-                    /* No plan (first step, or the plan ran out): a fresh backup, or, with nothing
-                     * known about the state, hold. */
-                    copy_inputs(a_out, (state_ok != 0U) ? a_pi : core->last_output, n);
-                }
-                lambda = IMCBF_REAL(0.0);
-                core->lambda_next = IMCBF_REAL(0.0);
-            }
-            imcbf_check_times(&pred.first, &pred.tail, &d->time_of_min_s, &d->time_to_violation_s);
-        } else {
-            ops->predict(ctx, NULL, NULL, &pred);
-            /* pred.lambda is in [0, 1] (the regulation's); the clamp as above */
-            lambda = (pilot_ok != 0U) ? imcbf_clamp(pred.lambda, IMCBF_REAL(0.0), IMCBF_REAL(1.0)) : IMCBF_REAL(0.0);
-            d->v_perp = pred.v_perp;
-            imcbf_blend(lambda, a_des, a_pi, n, a_out);
-            if (state_ok == 0U) {
-                copy_inputs(a_out, core->last_output, n);
-                lambda = IMCBF_REAL(0.0);
-            }
-            candidate_applied = state_ok;
-            d->certified = ((state_ok != 0U) && (pred.tail.value >= IMCBF_REAL(0.0))) ? 1U : 0U;
-            d->time_of_min_s = pred.tail.time_of_min;
-            d->time_to_violation_s = pred.tail.time_to_violation;
-        }
+        d->pilot_clamped = imcbf_clamp_box(core->input_min, core->input_max, n, w.des) & pilot_ok;
+        candidate_applied = (core->mode == IMCBF_MODE_CERTIFIED) ? step_certified(core, ops, ctx, state_ok, pilot_ok, &w, d)
+                                                                 : step_paper(core, ops, ctx, state_ok, pilot_ok, &w, d);
         /* Blends of two inputs in U stay in U; clamp anyway so that rounding cannot leave it. */
-        (void)imcbf_clamp_box(core->input_min, core->input_max, n, a_out);
-        copy_inputs(u_out, a_out, n);
-        copy_inputs(core->last_output, a_out, n);
+        (void)imcbf_clamp_box(core->input_min, core->input_max, n, w.out);
+        copy_inputs(u_out, w.out, n);
+        copy_inputs(core->last_output, w.out, n);
 
-        d->lambda = lambda;
+        d->lambda = w.lambda;
         d->lambda_next = core->lambda_next;
-        d->limit_hit = pred.limit_hit;
-        d->active = pred.tail.active;
-        d->h = (state_ok != 0U) ? pred.h_start : IMCBF_H_INVALID;
-        d->h_implicit = (state_ok != 0U) ? pred.tail.value : IMCBF_H_INVALID;
-        d->status = imcbf_decide_status(state_ok, pilot_ok, candidate_applied, lambda);
+        d->limit_hit = w.pred.limit_hit;
+        d->active = w.pred.tail.active;
+        d->h = (state_ok != 0U) ? w.pred.h_start : IMCBF_H_INVALID;
+        d->h_implicit = (state_ok != 0U) ? w.pred.tail.value : IMCBF_H_INVALID;
+        d->status = imcbf_decide_status(state_ok, pilot_ok, candidate_applied, w.lambda);
     }
     return err;
 }
@@ -482,7 +714,7 @@ imcbf_error_t imcbf_engine_evaluate(const imcbf_core_t *core, const imcbf_model_
         const uint32_t certified_mode = (core->mode == IMCBF_MODE_CERTIFIED) ? 1U : 0U;
         /* Certified mode: exactly the check of a step whose candidate is the backup (a certified
          * plan exists from x iff this is >= 0). Paper mode: the backup flow from x, eq. (7). */
-        ops->predict(ctx, (certified_mode != 0U) ? a_pi : NULL, NULL, &pred);
+        ops->predict(ctx, (certified_mode != 0U) ? a_pi : NULL, NULL, 0U, &pred);
         *h_implicit = (certified_mode != 0U) ? imcbf_min(pred.first.value, pred.tail.value) : pred.tail.value;
         d->h_implicit = *h_implicit;
         d->h = pred.h_start;

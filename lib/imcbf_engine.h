@@ -14,6 +14,31 @@
 /** Value of imcbf_*_filter_t.magic after a successful init. */
 #define IMCBF_MAGIC (0x494D4346UL)
 
+#ifdef IMCBF_PROOF_WP /* WP only (proofs/wp/run_wp.sh) */
+/*@ predicate imcbf_plan_ok{L}(imcbf_plan_t *p) =
+      \valid(p) && p->inputs <= IMCBF_GENERIC_MAX_INPUTS && p->steps <= IMCBF_MAX_STEPS &&
+      (p->active_half == 0 || p->active_half == 1) &&
+      \valid(p->buffer + (0 .. (2 * p->steps * p->inputs) - 1)) &&
+      \separated(p, p->buffer + (0 .. (2 * p->steps * p->inputs) - 1));
+*/
+#endif
+
+#ifdef IMCBF_PROOF_WP
+/*@ lemma imcbf_mul_mono: \forall integer a, b, c; 0 <= c && a <= b ==> a * c <= b * c;
+    // the segment of the plan that covers the current control period, in imcbf_plan_input's
+    // uint32_t arithmetic
+    logic integer imcbf_plan_segment{L}(imcbf_plan_t *p) =
+      (p->elapsed < (uint32_t)(p->fine_steps * p->periods_per_fine_step))
+        ? p->elapsed / ((p->periods_per_fine_step > 0) ? p->periods_per_fine_step : 1)
+        : (uint32_t)(p->fine_steps +
+                     (uint32_t)((uint32_t)(p->elapsed - (uint32_t)(p->fine_steps * p->periods_per_fine_step)) /
+                                ((p->periods_per_step > 0) ? p->periods_per_step : 1)));
+    // the index in the buffer of that segment's first input
+    logic integer imcbf_plan_first{L}(imcbf_plan_t *p) =
+      (size_t)((size_t)((size_t)(p->active_half * p->steps) + imcbf_plan_segment(p)) * p->inputs);
+*/
+#endif
+
 /** Wire up a plan over a caller buffer (already length-checked). */
 void imcbf_plan_setup(imcbf_plan_t *plan, imcbf_real_t *buffer, uint32_t inputs, const imcbf_settings_t *s);
 
@@ -27,9 +52,20 @@ static inline imcbf_real_t imcbf_schedule_dt(const imcbf_settings_t *s, uint32_t
 void imcbf_plan_clear(imcbf_plan_t *plan);
 
 /** The half that a check writes its plan into (steps * inputs reals). */
+#ifdef IMCBF_PROOF_WP
+/*@ requires ok: imcbf_plan_ok(plan);
+    assigns \nothing;
+    ensures half: \result == plan->buffer + ((1 - plan->active_half) * (plan->steps * plan->inputs));
+*/
+#endif
 imcbf_real_t *imcbf_plan_scratch(const imcbf_plan_t *plan);
 
 /** Make the scratch half the certified plan, starting now. */
+#ifdef IMCBF_PROOF_WP
+/*@ requires ok: imcbf_plan_ok(plan);
+    assigns plan->active_half, plan->elapsed, plan->valid;
+    ensures ok: imcbf_plan_ok(plan); */
+#endif
 void imcbf_plan_commit(imcbf_plan_t *plan);
 
 /**
@@ -37,14 +73,30 @@ void imcbf_plan_commit(imcbf_plan_t *plan);
  * without advancing. Returns 1 if the plan covers this period, 0 if there is no plan or it has
  * run out (u untouched).
  */
+#ifdef IMCBF_PROOF_WP
+/*@ requires ok: imcbf_plan_ok(plan);
+    requires valid: \valid(u + (0 .. plan->inputs - 1));
+    requires separated: \separated(u + (0 .. plan->inputs - 1), plan,
+                                    plan->buffer + (0 .. (2 * plan->steps * plan->inputs) - 1));
+    assigns u[0 .. plan->inputs - 1];
+    ensures flag: \result == 0 || \result == 1;
+    ensures stored: \result == 1 ==> imcbf_plan_segment(plan) < plan->steps &&
+                    (\forall integer j; 0 <= j < plan->inputs ==> u[j] == plan->buffer[imcbf_plan_first(plan) + j]);
+    ensures untouched: \result == 0 ==> (\forall integer j; 0 <= j < plan->inputs ==> u[j] == \old(u[j])); */
+#endif
 uint32_t imcbf_plan_input(const imcbf_plan_t *plan, imcbf_real_t *u);
 
 /**
- * Write the certified plan's input for the current control period into u (inputs values)
- * and advance one period. Returns 1 if the plan covered this period, 0 if there is no plan
- * or it has run out (u untouched, plan invalidated).
+ * Advance the plan one control period if it covered this one (covered: imcbf_plan_input's
+ * result for this period), else invalidate it. Returns covered.
  */
-uint32_t imcbf_plan_follow(imcbf_plan_t *plan, imcbf_real_t *u);
+#ifdef IMCBF_PROOF_WP
+/*@ requires ok: imcbf_plan_ok(plan);
+    assigns plan->elapsed, plan->valid;
+    ensures ok: imcbf_plan_ok(plan);
+    ensures result: \result == covered; */
+#endif
+uint32_t imcbf_plan_advance(imcbf_plan_t *plan, uint32_t covered);
 
 /**
  * u = lambda u_des + (1 - lambda) u_backup, elementwise over n values; when lambda == 1
@@ -67,6 +119,19 @@ uint32_t imcbf_plan_follow(imcbf_plan_t *plan, imcbf_real_t *u);
 #endif
 void imcbf_blend(imcbf_real_t lambda, const imcbf_real_t *u_des, const imcbf_real_t *u_backup, uint32_t n,
                  imcbf_real_t *u);
+
+#ifdef IMCBF_PROOF_WP
+/*@ predicate imcbf_core_ok{L}(imcbf_core_t *c) =
+      1 <= c->n_inputs <= IMCBF_GENERIC_MAX_INPUTS && c->n_states <= IMCBF_GENERIC_MAX_STATES &&
+      c->plan.inputs == c->n_inputs && imcbf_plan_ok(&c->plan) &&
+      \separated(c, c->plan.buffer + (0 .. (2 * c->plan.steps * c->plan.inputs) - 1)) &&
+      (\forall integer j; 0 <= j < c->n_inputs ==> c->input_min[j] <= c->input_max[j]);
+    predicate imcbf_step_admitted{L}(imcbf_core_t *core, integer args_present, imcbf_real_t *u_des,
+                                     imcbf_real_t *u_out, integer u_out_len) =
+      core != \null && args_present != 0 && u_des != \null && u_out != \null &&
+      core->magic == IMCBF_MAGIC && u_out_len >= core->n_inputs;
+*/
+#endif
 
 /** Status from what the step saw and did. */
 imcbf_status_t imcbf_decide_status(uint32_t state_ok, uint32_t pilot_ok, uint32_t candidate_applied,
@@ -177,9 +242,10 @@ typedef struct {
     imcbf_error_t (*prepare)(const imcbf_step_ctx_t *ctx, imcbf_real_t *u_backup);
     /** Predict from the working state: one control period with `first` held (NULL: none, the
      *  paper mode), then the backup flow, whose inputs go to plan_out (steps * n_inputs reals)
-     *  when it is not NULL. */
+     *  when it is not NULL and plan_out_len (reals) holds them; nothing is written past
+     *  plan_out_len. */
     void (*predict)(const imcbf_step_ctx_t *ctx, const imcbf_real_t *first, imcbf_real_t *plan_out,
-                    imcbf_prediction_t *res);
+                    uint32_t plan_out_len, imcbf_prediction_t *res);
     /** Follow a plan with feedback: u_track = u_plan + pi(x) - pi(x_plan), clamped into U (x the
      *  working state; u_track = u_plan bit for bit when x = x_plan), and x_plan_next = x_plan
      *  advanced one control period with u_plan held (the plan's own prediction, on the control

@@ -9,6 +9,7 @@
 #include "imcbf_quad_predict.h"
 #include "imcbf_check.h"
 #include "imcbf_robust.h"
+#include "imcbf_model_ops.h"
 
 /* ------------------------------------------------------------------ config */
 
@@ -197,13 +198,6 @@ imcbf_error_t imcbf_filter_reset(imcbf_filter_t *filter)
 
 /* ------------------------------------------------------------------ the quadrotor's step operations */
 
-/** What the quadrotor's operations share within one step or evaluation. */
-typedef struct imcbf_quad_step_ctx {
-    const imcbf_filter_t *filter;
-    const imcbf_quad_state_t *state; /**< The measured state. */
-    imcbf_quad_state_t working;      /**< The measured state once admitted, else a stand-in. */
-    quad_fence_scan_t scan;          /**< The fence at the working state. */
-} quad_step_ctx_t;
 
 /** pi(x) for the fence scan s at x and the backup flow's slide at this point. */
 static void quad_pi(const imcbf_filter_t *f, const imcbf_quad_state_t *x, const quad_fence_scan_t *s,
@@ -243,7 +237,7 @@ static imcbf_error_t quad_admit(const imcbf_quad_model_t *m, const imcbf_quad_st
     return err;
 }
 
-static imcbf_error_t quad_prepare(const imcbf_step_ctx_t *ctx, imcbf_real_t *u_backup)
+imcbf_error_t imcbf_quad_op_prepare(const imcbf_step_ctx_t *ctx, imcbf_real_t *u_backup)
 {
     quad_step_ctx_t *c = ctx->quad;
     const imcbf_filter_t *f = c->filter;
@@ -260,19 +254,22 @@ static imcbf_error_t quad_prepare(const imcbf_step_ctx_t *ctx, imcbf_real_t *u_b
     return err;
 }
 
-static void quad_predict_op(const imcbf_step_ctx_t *ctx, const imcbf_real_t *first, imcbf_real_t *plan_out,
-                            imcbf_prediction_t *res)
+void imcbf_quad_op_predict(const imcbf_step_ctx_t *ctx, const imcbf_real_t *first, imcbf_real_t *plan_out,
+                           uint32_t plan_out_len, imcbf_prediction_t *res)
 {
     const quad_step_ctx_t *c = ctx->quad;
+    /* the plan is written only where plan_out_len holds all of it */
+    const uint32_t plan_fits = (plan_out_len >= (c->filter->cfg.settings.steps * IMCBF_QUAD_INPUTS)) ? 1U : 0U;
     imcbf_quad_input_t u;
     if (first != NULL) {
         quad_array_to_input(first, &u);
     }
-    imcbf_quad_predict(c->filter, &c->working, &c->scan, (first != NULL) ? &u : NULL, plan_out, NULL, res);
+    imcbf_quad_predict(c->filter, &c->working, &c->scan, (first != NULL) ? &u : NULL,
+                       (plan_fits != 0U) ? plan_out : NULL, NULL, res);
 }
 
-static void quad_track(const imcbf_step_ctx_t *ctx, const imcbf_real_t *x_plan, const imcbf_real_t *u_plan,
-                       imcbf_real_t *u_track, imcbf_real_t *x_plan_next)
+void imcbf_quad_op_track(const imcbf_step_ctx_t *ctx, const imcbf_real_t *x_plan, const imcbf_real_t *u_plan,
+                         imcbf_real_t *u_track, imcbf_real_t *x_plan_next)
 {
     const quad_step_ctx_t *c = ctx->quad;
     const imcbf_filter_t *f = c->filter;
@@ -302,7 +299,7 @@ static void quad_track(const imcbf_step_ctx_t *ctx, const imcbf_real_t *x_plan, 
     quad_plan_state_to_array(&xp_next, &slide, x_plan_next);
 }
 
-static const imcbf_model_ops_t quad_ops = {quad_prepare, quad_predict_op, quad_track};
+static const imcbf_model_ops_t quad_ops = {imcbf_quad_op_prepare, imcbf_quad_op_predict, imcbf_quad_op_track};
 
 /* ------------------------------------------------------------------ step, evaluate, predict */
 

@@ -6,6 +6,7 @@
 #include "imcbf/imcbf_generic.h"
 #include "imcbf/imcbf_defaults.h"
 #include "imcbf_engine.h"
+#include "imcbf_model_ops.h"
 #include "imcbf_check.h"
 
 /** Bound on the magnitude of a model number (a finiteness check that keeps the arithmetic finite). */
@@ -194,13 +195,6 @@ imcbf_error_t imcbf_generic_integrate(const imcbf_generic_model_t *model, imcbf_
     return err;
 }
 
-/** What the generic operations share within one step or evaluation. */
-typedef struct imcbf_generic_step_ctx {
-    const imcbf_generic_filter_t *filter;
-    const imcbf_real_t *state;                   /**< The measured state, n_states values. */
-    imcbf_real_t working[IMCBF_GENERIC_MAX_STATES]; /**< The measured state once admitted, else zeros. */
-    imcbf_real_t backup[IMCBF_GENERIC_MAX_INPUTS];  /**< pi at the working state, in U. */
-} generic_step_ctx_t;
 
 /** pi(x) clamped into U; the middle of U if the callback fails. */
 static void generic_pi(const imcbf_generic_model_t *m, const imcbf_real_t *x, imcbf_real_t *u)
@@ -223,7 +217,7 @@ static uint32_t vector_ok(const imcbf_real_t *v, uint32_t n, imcbf_real_t bound)
     return ok;
 }
 
-static imcbf_error_t generic_prepare(const imcbf_step_ctx_t *ctx, imcbf_real_t *u_backup)
+imcbf_error_t imcbf_generic_op_prepare(const imcbf_step_ctx_t *ctx, imcbf_real_t *u_backup)
 {
     generic_step_ctx_t *c = ctx->generic;
     const imcbf_generic_model_t *m = &c->filter->model;
@@ -246,8 +240,8 @@ static imcbf_error_t generic_prepare(const imcbf_step_ctx_t *ctx, imcbf_real_t *
     return err;
 }
 
-static void generic_predict(const imcbf_step_ctx_t *ctx, const imcbf_real_t *first, imcbf_real_t *plan_out,
-                            imcbf_prediction_t *res)
+void imcbf_generic_op_predict(const imcbf_step_ctx_t *ctx, const imcbf_real_t *first, imcbf_real_t *plan_out,
+                              uint32_t plan_out_len, imcbf_prediction_t *res)
 {
     const generic_step_ctx_t *c = ctx->generic;
     const imcbf_generic_filter_t *f = c->filter;
@@ -264,6 +258,9 @@ static void generic_predict(const imcbf_step_ctx_t *ctx, const imcbf_real_t *fir
     uint32_t i;
     uint32_t j;
     uint32_t dummy = 0U;
+    /* the plan is written only where plan_out_len holds all of it */
+    const uint32_t plan_fits =
+        ((plan_out != NULL) && (plan_out_len >= (s->steps * m->n_inputs))) ? 1U : 0U;
 
     safe.kind = IMCBF_CONSTRAINT_SAFE_SET;
     safe.index = 0U;
@@ -300,7 +297,7 @@ static void generic_predict(const imcbf_step_ctx_t *ctx, const imcbf_real_t *fir
         imcbf_real_t hn;
         res->limit_hit |= (m->backup(m->ctx, x, u) != 0) ? 1U : 0U;
         clamp_input(m, u, &dummy);
-        if (plan_out != NULL) {
+        if (plan_fits != 0U) {
             for (j = 0U; j < imcbf_count_cap(m->n_inputs, IMCBF_GENERIC_MAX_INPUTS); j++) {
                 plan_out[((size_t)i * m->n_inputs) + j] = u[j];
             }
@@ -328,8 +325,8 @@ static void generic_predict(const imcbf_step_ctx_t *ctx, const imcbf_real_t *fir
     res->lambda = imcbf_regulation(s, res->tail.value, IMCBF_REAL(1.0));
 }
 
-static void generic_track(const imcbf_step_ctx_t *ctx, const imcbf_real_t *x_plan, const imcbf_real_t *u_plan,
-                          imcbf_real_t *u_track, imcbf_real_t *x_plan_next)
+void imcbf_generic_op_track(const imcbf_step_ctx_t *ctx, const imcbf_real_t *x_plan, const imcbf_real_t *u_plan,
+                            imcbf_real_t *u_track, imcbf_real_t *x_plan_next)
 {
     const generic_step_ctx_t *c = ctx->generic;
     const imcbf_generic_model_t *m = &c->filter->model;
@@ -352,7 +349,8 @@ static void generic_track(const imcbf_step_ctx_t *ctx, const imcbf_real_t *x_pla
     (void)generic_rebound(m, x_plan_next);
 }
 
-static const imcbf_model_ops_t generic_ops = {generic_prepare, generic_predict, generic_track};
+static const imcbf_model_ops_t generic_ops = {imcbf_generic_op_prepare, imcbf_generic_op_predict,
+                                              imcbf_generic_op_track};
 
 imcbf_error_t imcbf_generic_step(imcbf_generic_filter_t *filter, const imcbf_real_t *x,
                                  const imcbf_real_t *u_des, imcbf_real_t *u_out, uint32_t u_out_len,
