@@ -122,7 +122,10 @@ imcbf_error_t imcbf_latency_predict(const imcbf_latency_t *lat, const imcbf_quad
                  * same, so that the work of a call does not depend on the state (fixed time) */
                 fallback_state(model, x_meas, &x);
                 /* Entry i holds on ages [age(i+1), age(i)] (ages in us before t_now; the newest
-                 * holds until now); integrate its overlap with the window [0, D], oldest first. */
+                 * holds until now); integrate its overlap with the window [0, D], oldest first.
+                 * The annotation lets Frama-C Eva follow each entry on its own rather than merge
+                 * them, which loses every bound of the state (proofs/eva/README.md). */
+                /*@ loop unroll IMCBF_LATENCY_CAPACITY; */
                 for (i = 0U; i < imcbf_count_cap(lat->count, IMCBF_LATENCY_CAPACITY); i++) {
                     const uint32_t idx = (oldest + i) % IMCBF_LATENCY_CAPACITY;
                     const uint32_t nxt = (idx + 1U) % IMCBF_LATENCY_CAPACITY;

@@ -411,13 +411,17 @@ void imcbf_quad_advance(const imcbf_filter_t *f, const imcbf_quad_state_t *x, co
 
 /* ---------------------------------------------------------------- held input over a duration */
 
+/** Normalise the quaternion. Each component of a unit quaternion is in [-1, 1]: the bound is a
+ *  no-op on the normalised values (up to rounding) and gives a non-relational analysis (Frama-C
+ *  Eva) the box of the next hold; a NaN passes, for the caller's validation to reject. */
 static void normalise_q(imcbf_quad_state_t *x)
 {
     const imcbf_real_t n2 = (x->q[0] * x->q[0]) + (x->q[1] * x->q[1]) + (x->q[2] * x->q[2]) + (x->q[3] * x->q[3]);
     const imcbf_real_t inv = IMCBF_REAL(1.0) / IMCBF_SQRT(imcbf_max(n2, IMCBF_TINY));
     uint32_t i;
     for (i = 0U; i < 4U; i++) {
-        x->q[i] *= inv;
+        const imcbf_real_t qi = x->q[i] * inv;
+        x->q[i] = (qi > IMCBF_REAL(1.0)) ? IMCBF_REAL(1.0) : ((qi < IMCBF_REAL(-1.0)) ? IMCBF_REAL(-1.0) : qi);
     }
 }
 
@@ -433,6 +437,9 @@ static void hold(const imcbf_quad_model_t *m, const imcbf_quad_input_t *u, imcbf
     n = (n > HOLD_MAX_SUBSTEPS) ? HOLD_MAX_SUBSTEPS : n;
     if (n > 0U) {
         const imcbf_real_t h = duration / (imcbf_real_t)n;
+        /* Frama-C Eva follows each sub-step on its own (merged, they lose every bound of the
+         * state: proofs/eva/README.md) */
+        /*@ loop unroll HOLD_MAX_SUBSTEPS; */
         for (i = 0U; i < n; i++) {
             imcbf_quad_state_t xn;
             quad_step_rk4(m, h, x, u, &xn);

@@ -264,6 +264,29 @@ static void test_latency_unhappy(void **state)
     assert_int_equal(imcbf_quad_predict_held(NULL, &x, &u, (imcbf_real_t)0.01, &out), IMCBF_ERR_NULL_POINTER);
     assert_int_equal(imcbf_quad_predict_held(&m, &x, &u, 0, &out), IMCBF_OK);
     assert_memory_equal(&out, &x, sizeof(x));
+    /* the held prediction's quaternion is a unit one, each component in [-1, 1], after the
+     * longest hold at the largest rates; a non-finite component is not bounded into a finite
+     * value (it stays non-finite, for the caller's validation to reject) */
+    {
+        imcbf_quad_state_t xq = x;
+        const imcbf_quad_input_t spin = {(imcbf_real_t)1.0, {m.rate_max[0], -m.rate_max[1], m.rate_max[2]}};
+        uint32_t i;
+        xq.w[0] = m.body_rate_limit;
+        xq.w[1] = m.body_rate_limit;
+        xq.w[2] = -m.body_rate_limit;
+        assert_int_equal(imcbf_quad_predict_held(&m, &xq, &spin, IMCBF_QUAD_HOLD_MAX_S, &out), IMCBF_OK);
+        double n2 = 0.0;
+        for (i = 0U; i < 4U; i++) {
+            assert_true((out.q[i] >= (imcbf_real_t)-1.0) && (out.q[i] <= (imcbf_real_t)1.0));
+            n2 += (double)out.q[i] * (double)out.q[i];
+        }
+        assert_true(fabs(n2 - 1.0) < 1e-5);
+        xq.q[1] = (imcbf_real_t)NAN;
+        assert_int_equal(imcbf_quad_predict_held(&m, &xq, &spin, (imcbf_real_t)0.01, &out), IMCBF_OK);
+        for (i = 0U; i < 4U; i++) {
+            assert_false(isfinite(out.q[i]));
+        }
+    }
     /* each pointer NULL on its own (MC/DC of the argument checks) */
     assert_int_equal(imcbf_quad_predict_held(&m, NULL, &u, (imcbf_real_t)0.01, &out), IMCBF_ERR_NULL_POINTER);
     assert_int_equal(imcbf_quad_predict_held(&m, &x, NULL, (imcbf_real_t)0.01, &out), IMCBF_ERR_NULL_POINTER);

@@ -172,11 +172,68 @@ static void any_input_in_U(const imcbf_quad_model_t *m, imcbf_quad_input_t *u)
     u->rate[2] = any_in(-m->rate_max[2], m->rate_max[2]);
 }
 
+/** A history and a delay of eva_latency's predictions over a delay: the delays, the number of
+ *  inputs pushed, their spacing and the time of the prediction after the last push, us. */
+typedef struct {
+    imcbf_real_t nav_delay_s;
+    imcbf_real_t actuation_delay_s;
+    uint32_t pushes;
+    uint32_t spacing_us;
+    uint32_t now_after_last_us;
+} eva_delay_case_t;
+
+/** Most inputs a case of eva_latency pushes (more than IMCBF_LATENCY_CAPACITY: the ring wraps). */
+#define EVA_LATENCY_MAX_PUSHES 70U
+
+/** Case c (2..7) of eva_latency: the state measured now (each component a value of the box of
+ *  domain_state or any non-finite bit pattern: a rejected state is replaced by the fallback
+ *  state and integrated all the same), a history of inputs in U pushed over the window (the
+ *  clock wrapping in it), and the prediction over the delay. */
+static void latency_over_delay(imcbf_latency_t *lat, const imcbf_quad_model_t *model, int c)
+{
+    static const eva_delay_case_t cases[6] = {
+        /* 2: the default delays (25 ms), an input every control period (2.5 ms), the prediction
+         *    one period after the last push: 10 inputs of one RK4 sub-step each */
+        {IMCBF_LATENCY_DEFAULT_NAV_DELAY_S, IMCBF_LATENCY_DEFAULT_ACTUATION_DELAY_S, 11U, 2500U, 2500U},
+        /* 3: the default delays, one input held over the whole window (10 sub-steps) */
+        {IMCBF_LATENCY_DEFAULT_NAV_DELAY_S, IMCBF_LATENCY_DEFAULT_ACTUATION_DELAY_S, 1U, 2500U, 25000U},
+        /* 4: the longest delay accepted, 60 + 40 ms = IMCBF_LATENCY_MAX_DELAY_S, an input every 2.5 ms */
+        {IMCBF_REAL(0.06), IMCBF_REAL(0.04), 41U, 2500U, 2500U},
+        /* 5: the longest delay, one input held over it (40 sub-steps, the most of one hold) */
+        {IMCBF_REAL(0.06), IMCBF_REAL(0.04), 1U, 2500U, 100000U},
+        /* 6: 18.3 + 7.1 ms, an input every 3.7 ms (spans of two shorter sub-steps) and the window
+         *    starting inside the oldest input's span */
+        {IMCBF_REAL(0.0183), IMCBF_REAL(0.0071), 8U, 3700U, 1000U},
+        /* 7: the default delays, an input every 1 ms, 70 of them: the ring full and wrapped, most
+         *    entries older than the window */
+        {IMCBF_LATENCY_DEFAULT_NAV_DELAY_S, IMCBF_LATENCY_DEFAULT_ACTUATION_DELAY_S, EVA_LATENCY_MAX_PUSHES, 1000U, 1000U},
+    };
+    const eva_delay_case_t *dc = &cases[c - 2];
+    imcbf_quad_state_t x;
+    imcbf_quad_state_t x_out;
+    imcbf_quad_input_t u;
+    const uint32_t t0 = 0xFFFFF000U;
+    uint32_t k;
+    if (imcbf_latency_init(lat, dc->nav_delay_s, dc->actuation_delay_s) == IMCBF_OK) {
+        /*@ loop unroll EVA_LATENCY_MAX_PUSHES; */
+        for (k = 0U; k < dc->pushes; k++) {
+            any_input_in_U(model, &u);
+            (void)imcbf_latency_push(lat, t0 + (k * dc->spacing_us), &u);
+        }
+        any_state(&x);
+        const uint32_t t_now = t0 + ((dc->pushes - 1U) * dc->spacing_us) + dc->now_after_last_us;
+        if (imcbf_latency_predict(lat, model, &x, t_now, &x_out) == IMCBF_OK) {
+            /* run_eva.sh checks that every case gets here: its history covers the window and
+             * the prediction over the delay can succeed */
+            Frama_C_show_each_case_reached(c);
+        }
+    }
+}
+
 /** The latency predictor: validation and init of the delays, pushes of any input in U (the clock
  *  wrapping in the window), predictions before any push, over a window the history does
- *  not cover, and with no delay from any state (non-finite bit patterns included). The
- *  integration over a delay is not analysed: Eva loses the state's bounds over the sub-steps
- *  of the held prediction (proofs/eva/README.md). */
+ *  not cover, with no delay from any state (non-finite bit patterns included), and over a
+ *  delay (cases 2 to 7, latency_over_delay). */
 void eva_latency(void)
 {
     static imcbf_latency_t lat;
@@ -205,6 +262,11 @@ void eva_latency(void)
         (void)imcbf_latency_push(&lat, t, &u);
         (void)imcbf_latency_predict(&lat, &model, &x, t, &x_out);
         Frama_C_show_each_case_reached(1);
+    }
+    {
+        int c = Frama_C_interval(2, 7);
+        /*@ split c; */
+        latency_over_delay(&lat, &model, c);
     }
     /* refused delays: negative, too long (any valid pair is not analysed: Eva does not relate
      * the validation's verdict to the values, and would see a negative sum converted) */

@@ -7,7 +7,8 @@
 #                            included), evaluate/predict/reset, 8 cases
 #            filter_loop     eva_filter, one case (certified, LAG_EXACT), a loop of 16 steps
 #            filter_misuse   eva_filter_misuse: NULL arguments, uninitialised instance, short buffers
-#            latency         eva_latency: the latency predictor (init, push, predict)
+#            latency         eva_latency: the latency predictor (init, push, predict), predictions
+#                            over a delay from 6 histories of inputs in U
 #            monitor         eva_monitor: the model monitor (init, update, latency, margin)
 #            generic         eva_generic (proofs/eva/eva_generic.c): the generic engine with the
 #                            pendulum model, a loop of 16 steps, any desired input
@@ -76,7 +77,10 @@ for entry in "$@"; do
         # (as in proofs/wp/run_wp.sh) before the report, so their consolidated status is Valid
         codecs) main=eva_codecs; prec=2; srcs=(lib/imcbf_codec.c lib/imcbf_sbus.c lib/imcbf_crsf.c lib/imcbf_vn.c proofs/eva/eva_codecs.c)
                 extra=(-then -wp -wp-fct imcbf_crc8_dvb_s2,imcbf_crc16_xmodem -wp-prover z3 -wp-timeout 10) ;;
-        latency) main=eva_latency; prec=1; srcs=("${filter_srcs[@]}" lib/imcbf_latency.c proofs/eva/eva_filter.c); extra=("${classify_wp[@]}") ;;
+        # the state measured may hold any non-finite bit pattern: split at the return of its
+        # validation, the state that the fallback copies and the predictor integrates is the
+        # admitted one (reduced by the classification's assertions), not joined with the rejected
+        latency) main=eva_latency; prec=1; srcs=("${filter_srcs[@]}" lib/imcbf_latency.c proofs/eva/eva_filter.c); extra=(-eva-split-return-function imcbf_quad_validate_state:0 "${classify_wp[@]}") ;;
         monitor) main=eva_monitor; prec=1; srcs=("${filter_srcs[@]}" lib/imcbf_monitor.c proofs/eva/eva_filter.c); extra=("${classify_wp[@]}") ;;
         generic) main=eva_generic; prec=1; srcs=(lib/imcbf_generic.c lib/imcbf_pendulum.c lib/imcbf_engine.c lib/imcbf_regulation.c lib/imcbf_robust.c lib/imcbf_validation.c proofs/eva/eva_generic.c)
                  extra=(-then -wp -wp-prover z3,cvc4 -wp-timeout 10 -wp-fct accept_input -wp-prop pilot_finite,flag,bound,@variant) ;;
@@ -90,7 +94,7 @@ for entry in "$@"; do
         filter_loop) min_cov=80; cases=1 ;;
         filter_misuse) min_cov=70; cases=0 ;;
         codecs) min_cov=95; cases=0 ;;
-        latency) min_cov=85; cases=2 ;;
+        latency) min_cov=89; cases=8 ;;
         monitor) min_cov=80; cases=1 ;;
         generic) min_cov=82; cases=1 ;;
     esac
