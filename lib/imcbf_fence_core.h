@@ -26,8 +26,9 @@ static inline imcbf_real_t fence_halfspace_h(const imcbf_halfspace_t *hs, const 
     return hs->offset - imcbf_dot3(hs->normal, p);
 }
 
-/** h of a keep-out cylinder, rho - r (m), and its outward horizontal unit direction (nx, ny). On
- *  the axis the outward direction is undefined: +x. */
+/** h of a keep-out cylinder, rho - r (m), and its outward horizontal unit direction (nx, ny),
+ *  each component bounded to [-1, 1] (imcbf_unit_bound: the range for Frama-C Eva). On the
+ *  axis the outward direction is undefined: +x. */
 static inline imcbf_real_t fence_cylinder_h(const imcbf_cylinder_t *cy, const imcbf_real_t p[3], imcbf_real_t *nx,
                                             imcbf_real_t *ny)
 {
@@ -35,8 +36,8 @@ static inline imcbf_real_t fence_cylinder_h(const imcbf_cylinder_t *cy, const im
     const imcbf_real_t dy = p[1] - cy->center[1];
     const imcbf_real_t rho = IMCBF_SQRT((dx * dx) + (dy * dy));
     const imcbf_real_t inv = IMCBF_REAL(1.0) / imcbf_max(rho, IMCBF_TINY);
-    const imcbf_real_t ux = dx * inv;
-    const imcbf_real_t uy = dy * inv;
+    const imcbf_real_t ux = imcbf_unit_bound(dx * inv);
+    const imcbf_real_t uy = imcbf_unit_bound(dy * inv);
     *nx = (rho > IMCBF_TINY) ? ux : IMCBF_REAL(1.0);
     *ny = (rho > IMCBF_TINY) ? uy : IMCBF_REAL(0.0);
     return rho - cy->radius;

@@ -67,6 +67,16 @@ static inline imcbf_real_t imcbf_clamp(imcbf_real_t x, imcbf_real_t lo, imcbf_re
 }
 
 /**
+ * A component of a unit vector bounded to [-1, 1]: a no-op on the components of a normalised
+ * vector (up to rounding) that gives a non-relational analysis (Frama-C Eva) their range, which
+ * it cannot relate to the norm. Unlike imcbf_clamp, a NaN passes (for a validation to reject).
+ */
+static inline imcbf_real_t imcbf_unit_bound(imcbf_real_t x)
+{
+    return (x > IMCBF_REAL(1.0)) ? IMCBF_REAL(1.0) : ((x < IMCBF_REAL(-1.0)) ? IMCBF_REAL(-1.0) : x);
+}
+
+/**
  * Trip count of a loop over a count n and an array of compile-time capacity cap: n, or cap if n
  * exceeds it. Every loop over a run-time count is bounded this way (`i < imcbf_count_cap(n, CAP)`),
  * so that it never runs past the array whatever the count, validated or not.

@@ -266,12 +266,13 @@ static inline void quad_backup(const imcbf_quad_model_t *m, const imcbf_backup_c
     quad_body_z(x->q, b3);
     quad_body_xy(x->q, b1, b2);
     {
-        /* |a| >= min_vertical_accel > 0 (validated), so the normalisation is safe. */
+        /* |a| >= min_vertical_accel > 0 (validated), so the normalisation is safe; the unit
+         * bound is for Frama-C Eva, which does not relate a_i to |a| (imcbf_unit_bound). */
         const imcbf_real_t an = IMCBF_SQRT(imcbf_dot3(a, a));
         const imcbf_real_t inv_an = IMCBF_REAL(1.0) / imcbf_max(an, IMCBF_TINY);
-        const imcbf_real_t d0 = a[0] * inv_an;
-        const imcbf_real_t d1 = a[1] * inv_an;
-        const imcbf_real_t d2 = a[2] * inv_an;
+        const imcbf_real_t d0 = imcbf_unit_bound(a[0] * inv_an);
+        const imcbf_real_t d1 = imcbf_unit_bound(a[1] * inv_an);
+        const imcbf_real_t d2 = imcbf_unit_bound(a[2] * inv_an);
         imcbf_real_t s;
         imcbf_real_t dot;
         imcbf_real_t scale;

@@ -411,17 +411,15 @@ void imcbf_quad_advance(const imcbf_filter_t *f, const imcbf_quad_state_t *x, co
 
 /* ---------------------------------------------------------------- held input over a duration */
 
-/** Normalise the quaternion. Each component of a unit quaternion is in [-1, 1]: the bound is a
- *  no-op on the normalised values (up to rounding) and gives a non-relational analysis (Frama-C
- *  Eva) the box of the next hold; a NaN passes, for the caller's validation to reject. */
+/** Normalise the quaternion; each component bounded to [-1, 1] (imcbf_unit_bound: the box of
+ *  the next hold for Frama-C Eva; a NaN passes, for the caller's validation to reject). */
 static void normalise_q(imcbf_quad_state_t *x)
 {
     const imcbf_real_t n2 = (x->q[0] * x->q[0]) + (x->q[1] * x->q[1]) + (x->q[2] * x->q[2]) + (x->q[3] * x->q[3]);
     const imcbf_real_t inv = IMCBF_REAL(1.0) / IMCBF_SQRT(imcbf_max(n2, IMCBF_TINY));
     uint32_t i;
     for (i = 0U; i < 4U; i++) {
-        const imcbf_real_t qi = x->q[i] * inv;
-        x->q[i] = (qi > IMCBF_REAL(1.0)) ? IMCBF_REAL(1.0) : ((qi < IMCBF_REAL(-1.0)) ? IMCBF_REAL(-1.0) : qi);
+        x->q[i] = imcbf_unit_bound(x->q[i] * inv);
     }
 }
 

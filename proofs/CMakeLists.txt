@@ -2,8 +2,9 @@
 # On a machine without frama-c, why3 and its provers, or Arb, each test is skipped with a message
 # (exit 77, or the "SKIPPED" message); under CI=true (run-tests.sh sets it) it fails instead.
 # CI installs the tools (install-deps.sh test).
-# The proofs analyse the double-precision sources, so they are added to the plain host build
-# only (not to the float, sanitizer or coverage builds, which would rerun the same analysis).
+# The proofs analyse the sources themselves (run_eva.sh --float compiles them for the
+# single-precision build), so they are added to the plain host build only (not to the float,
+# sanitizer or coverage builds, which would rerun the same analysis).
 set(IMCBF_EVA ${CMAKE_CURRENT_SOURCE_DIR}/eva/run_eva.sh)
 add_test(NAME eva_filter COMMAND bash ${IMCBF_EVA} filter filter_misuse)
 add_test(NAME eva_codecs COMMAND bash ${IMCBF_EVA} codecs)
@@ -13,7 +14,11 @@ add_test(NAME eva_entries COMMAND bash ${IMCBF_EVA} filter_loop latency monitor 
 # The gate can close: with the re-bounding clamps removed (-DIMCBF_PROOF_BROKEN_REBOUND) Eva
 # must report alarms (run_eva.sh --broken succeeds only then).
 add_test(NAME eva_broken_variant COMMAND bash ${IMCBF_EVA} --broken filter)
-set_tests_properties(eva_filter eva_codecs eva_entries eva_broken_variant PROPERTIES
+# The float build (IMCBF_USE_FLOAT, binary32): the entries that have 0 alarms there (latency and
+# monitor do not: proofs/eva/README.md), and its broken variant, which must report alarms.
+add_test(NAME eva_float COMMAND bash ${IMCBF_EVA} --float filter filter_misuse filter_loop generic codecs)
+add_test(NAME eva_float_broken_variant COMMAND bash ${IMCBF_EVA} --float --broken filter)
+set_tests_properties(eva_filter eva_codecs eva_entries eva_broken_variant eva_float eva_float_broken_variant PROPERTIES
   LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 2400
   ENVIRONMENT "EVA_OUT=${CMAKE_BINARY_DIR}/proofs/eva")
 # WP: the ACSL contracts of include/imcbf/*.h; gated goals must prove, and no goal that

@@ -675,6 +675,28 @@ static void test_count_cap(void **state)
     assert_int_equal(imcbf_count_cap(5U, 0U), 0U);
 }
 
+/* A unit vector's component bounded to [-1, 1]: a value inside passes unchanged, one a rounding
+ * above or below is brought to the bound, a NaN stays a NaN (imcbf_clamp would make it -1). */
+static void test_unit_bound(void **state)
+{
+    (void)state;
+    const imcbf_real_t one = (imcbf_real_t)1.0;
+#ifdef IMCBF_USE_FLOAT
+    const imcbf_real_t above = nextafterf(one, 2.0f);
+#else
+    const imcbf_real_t above = nextafter(one, 2.0);
+#endif
+    assert_true(imcbf_unit_bound((imcbf_real_t)0.25) == (imcbf_real_t)0.25);
+    assert_true(imcbf_unit_bound((imcbf_real_t)-0.75) == (imcbf_real_t)-0.75);
+    assert_true(imcbf_unit_bound(one) == one);
+    assert_true(imcbf_unit_bound(-one) == -one);
+    assert_true(imcbf_unit_bound(above) == one);
+    assert_true(imcbf_unit_bound(-above) == -one);
+    assert_true(imcbf_unit_bound((imcbf_real_t)INFINITY) == one);
+    assert_true(imcbf_unit_bound((imcbf_real_t)-INFINITY) == -one);
+    assert_true(isnan(imcbf_unit_bound((imcbf_real_t)NAN)));
+}
+
 /* A rule that names a bound reports it (IMCBF_LIMITS_BOUND, limit_lo); one that names none does not. */
 static void test_check_rule_bound(void **state)
 {
@@ -1008,6 +1030,7 @@ int main(void)
         cmocka_unit_test(test_exp_assumption),
         cmocka_unit_test(test_is_finite_assumption),
         cmocka_unit_test(test_count_cap),
+        cmocka_unit_test(test_unit_bound),
         cmocka_unit_test(test_check_rule_bound),
         cmocka_unit_test(test_filter_step_nonfinite_bits),
         cmocka_unit_test(test_filter_init),

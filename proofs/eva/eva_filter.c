@@ -27,24 +27,18 @@ static imcbf_filter_t filter;
 #define EVA_STEPS 16
 #endif
 
-static imcbf_real_t any_in(imcbf_real_t lo, imcbf_real_t hi)
-{
-    return Frama_C_double_interval(lo, hi);
-}
-
-
 /** The state domain D of the default model around the default fence: every component in its
  *  box (|q_i| <= 1.1, so |q| covers [0, 2.2], out-of-domain norms included). */
 static void domain_state(imcbf_quad_state_t *x)
 {
     uint32_t i;
     for (i = 0U; i < 3U; i++) {
-        x->p[i] = any_in(IMCBF_REAL(-60.0), IMCBF_REAL(110.0));
-        x->v[i] = any_in(IMCBF_REAL(-60.0), IMCBF_REAL(60.0));
-        x->w[i] = any_in(IMCBF_REAL(-40.0), IMCBF_REAL(40.0));
+        x->p[i] = eva_real_interval(IMCBF_REAL(-60.0), IMCBF_REAL(110.0));
+        x->v[i] = eva_real_interval(IMCBF_REAL(-60.0), IMCBF_REAL(60.0));
+        x->w[i] = eva_real_interval(IMCBF_REAL(-40.0), IMCBF_REAL(40.0));
     }
     for (i = 0U; i < 4U; i++) {
-        x->q[i] = any_in(IMCBF_REAL(-1.1), IMCBF_REAL(1.1));
+        x->q[i] = eva_real_interval(IMCBF_REAL(-1.1), IMCBF_REAL(1.1));
     }
 }
 
@@ -166,10 +160,10 @@ void eva_filter_misuse(void)
  *  predictor integrates them as given). */
 static void any_input_in_U(const imcbf_quad_model_t *m, imcbf_quad_input_t *u)
 {
-    u->throttle = any_in(m->throttle_min, m->throttle_max);
-    u->rate[0] = any_in(-m->rate_max[0], m->rate_max[0]);
-    u->rate[1] = any_in(-m->rate_max[1], m->rate_max[1]);
-    u->rate[2] = any_in(-m->rate_max[2], m->rate_max[2]);
+    u->throttle = eva_real_interval(m->throttle_min, m->throttle_max);
+    u->rate[0] = eva_real_interval(-m->rate_max[0], m->rate_max[0]);
+    u->rate[1] = eva_real_interval(-m->rate_max[1], m->rate_max[1]);
+    u->rate[2] = eva_real_interval(-m->rate_max[2], m->rate_max[2]);
 }
 
 /** A history and a delay of eva_latency's predictions over a delay: the delays, the number of
@@ -270,8 +264,8 @@ void eva_latency(void)
     }
     /* refused delays: negative, too long (any valid pair is not analysed: Eva does not relate
      * the validation's verdict to the values, and would see a negative sum converted) */
-    (void)imcbf_latency_init(&lat, any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(-1.0e-9)), IMCBF_REAL(0.0));
-    (void)imcbf_latency_init(&lat, IMCBF_REAL(0.0), any_in(IMCBF_REAL(1.0e3), IMCBF_REAL(1.0e6)));
+    (void)imcbf_latency_init(&lat, eva_real_interval(IMCBF_REAL(-1.0e6), IMCBF_REAL(-1.0e-9)), IMCBF_REAL(0.0));
+    (void)imcbf_latency_init(&lat, IMCBF_REAL(0.0), eva_real_interval(IMCBF_REAL(1.0e3), IMCBF_REAL(1.0e6)));
     (void)imcbf_latency_push(NULL, t, &u);
     (void)imcbf_latency_predict(NULL, &model, &x, t, &x_out);
 }
@@ -295,16 +289,16 @@ void eva_monitor(void)
     if (imcbf_monitor_init(&mon, &cfg) == IMCBF_OK) {
         for (k = 0; k < EVA_STEPS; k++) {
             domain_state(&x);
-            u.throttle = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-            u.rate[0] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-            u.rate[1] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-            u.rate[2] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            u.throttle = eva_real_interval(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            u.rate[0] = eva_real_interval(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            u.rate[1] = eva_real_interval(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            u.rate[2] = eva_real_interval(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
             (void)imcbf_monitor_update(&mon, &x, &u);
-            (void)imcbf_monitor_latency(&mon, any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6)));
+            (void)imcbf_monitor_latency(&mon, eva_real_interval(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6)));
         }
         Frama_C_show_each_case_reached(0);
     }
-    (void)imcbf_robust_margin(&cfg, any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e7)));
+    (void)imcbf_robust_margin(&cfg, eva_real_interval(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e7)));
     (void)imcbf_monitor_update(NULL, &x, &u);
     (void)imcbf_monitor_latency(NULL, IMCBF_REAL(0.0));
 }

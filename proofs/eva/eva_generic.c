@@ -42,8 +42,8 @@ void eva_generic(void)
     if ((imcbf_pendulum_model(&model, &params) == IMCBF_OK) &&
         (imcbf_generic_init(&filter, &model, &s, plan, (uint32_t)(sizeof plan / sizeof plan[0])) == IMCBF_OK)) {
         for (k = 0; k < EVA_STEPS; k++) {
-            x[0] = Frama_C_double_interval(IMCBF_REAL(-2.0), IMCBF_REAL(2.0));
-            x[1] = Frama_C_double_interval(IMCBF_REAL(-2.0), IMCBF_REAL(2.0));
+            x[0] = eva_real_interval(IMCBF_REAL(-2.0), IMCBF_REAL(2.0));
+            x[1] = eva_real_interval(IMCBF_REAL(-2.0), IMCBF_REAL(2.0));
             eva_any_real(&u_des[0], IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
             (void)imcbf_generic_step(&filter, x, u_des, u_out, 1U, &diag);
         }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# run_eva.sh: Frama-C Eva gate of the imcbf C library (double build, x86_64 machdep).
+# run_eva.sh: Frama-C Eva gate of the imcbf C library (double build, or the float build with
+# --float; x86_64 machdep).
 #
-# Usage: proofs/eva/run_eva.sh [--broken] <entry>...
+# Usage: proofs/eva/run_eva.sh [--float] [--broken] <entry>...
 #   entries: filter          eva_filter (proofs/eva/eva_filter.c): defaults, validation, init,
 #                            2 steps from any state and pilot input (non-finite bit patterns
 #                            included), evaluate/predict/reset, 8 cases
@@ -13,6 +14,8 @@
 #            generic         eva_generic (proofs/eva/eva_generic.c): the generic engine with the
 #                            pendulum model, a loop of 16 steps, any desired input
 #            codecs          eva_codecs (proofs/eva/eva_codecs.c): SBUS, CRSF, VectorNav
+#   --float   analyse the single-precision build (-DIMCBF_USE_FLOAT: imcbf_real_t is binary32,
+#             the harness's reals too); reports are named <entry>_float.
 #   --broken  analyse the library built with -DIMCBF_PROOF_BROKEN_REBOUND (the state re-bounding
 #             clamps of the prediction removed) and succeed only if Eva then reports alarms:
 #             the check that this gate can close.
@@ -32,8 +35,15 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "${here}/../.." && pwd)"
 out="${EVA_OUT:-${root}/build/proofs/eva}"
 broken=0
-if [ "${1:-}" = "--broken" ]; then broken=1; shift; fi
-if [ $# -eq 0 ]; then echo "usage: run_eva.sh [--broken] filter|filter_loop|filter_misuse|latency|monitor|generic|codecs ..." >&2; exit 2; fi
+float=0
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --broken) broken=1; shift ;;
+        --float) float=1; shift ;;
+        *) break ;;
+    esac
+done
+if [ $# -eq 0 ]; then echo "usage: run_eva.sh [--float] [--broken] filter|filter_loop|filter_misuse|latency|monitor|generic|codecs ..." >&2; exit 2; fi
 if ! command -v frama-c >/dev/null 2>&1; then
     if [ "${CI:-}" = true ]; then
         echo "run_eva.sh: FAIL: frama-c not found (Debian: frama-c-base) (CI=true: a missing tool fails the gate)" >&2
@@ -58,6 +68,7 @@ classify_wp=(-then -wp -wp-prover z3,cvc4 -wp-timeout 10
 defs=()
 # the broken variant analyses one case of eva_filter (LAG_EXACT, certified mode) to stay cheap
 [ "$broken" -eq 1 ] && defs+=(-DIMCBF_PROOF_BROKEN_REBOUND -DEVA_ONE_CASE -DEVA_STEPS=1)
+[ "$float" -eq 1 ] && defs+=(-DIMCBF_USE_FLOAT)
 status=0
 for entry in "$@"; do
     extra=()
@@ -99,7 +110,7 @@ for entry in "$@"; do
         generic) min_cov=82; cases=1 ;;
     esac
     [ "$broken" -eq 1 ] && cases=0
-    tag="$entry"; [ "$broken" -eq 1 ] && tag="${entry}_broken"
+    tag="$entry"; [ "$float" -eq 1 ] && tag="${tag}_float"; [ "$broken" -eq 1 ] && tag="${tag}_broken"
     log="${out}/${tag}.log"; csv="${out}/${tag}.csv"
     start=$(date +%s)
     # the CPU time (user) of frama-c, which the README records: wall time depends on the load
