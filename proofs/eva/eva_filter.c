@@ -27,24 +27,18 @@ static imcbf_filter_t filter;
 #define EVA_STEPS 16
 #endif
 
-static imcbf_real_t any_in(imcbf_real_t lo, imcbf_real_t hi)
-{
-    return Frama_C_double_interval(lo, hi);
-}
-
-
 /** The state domain D of the default model around the default fence: every component in its
  *  box (|q_i| <= 1.1, so |q| covers [0, 2.2], out-of-domain norms included). */
 static void domain_state(imcbf_quad_state_t *x)
 {
     uint32_t i;
     for (i = 0U; i < 3U; i++) {
-        x->p[i] = any_in(IMCBF_REAL(-60.0), IMCBF_REAL(110.0));
-        x->v[i] = any_in(IMCBF_REAL(-60.0), IMCBF_REAL(60.0));
-        x->w[i] = any_in(IMCBF_REAL(-40.0), IMCBF_REAL(40.0));
+        x->p[i] = eva_real_interval(IMCBF_REAL(-60.0), IMCBF_REAL(110.0));
+        x->v[i] = eva_real_interval(IMCBF_REAL(-60.0), IMCBF_REAL(60.0));
+        x->w[i] = eva_real_interval(IMCBF_REAL(-40.0), IMCBF_REAL(40.0));
     }
     for (i = 0U; i < 4U; i++) {
-        x->q[i] = any_in(IMCBF_REAL(-1.1), IMCBF_REAL(1.1));
+        x->q[i] = eva_real_interval(IMCBF_REAL(-1.1), IMCBF_REAL(1.1));
     }
 }
 
@@ -166,17 +160,74 @@ void eva_filter_misuse(void)
  *  predictor integrates them as given). */
 static void any_input_in_U(const imcbf_quad_model_t *m, imcbf_quad_input_t *u)
 {
-    u->throttle = any_in(m->throttle_min, m->throttle_max);
-    u->rate[0] = any_in(-m->rate_max[0], m->rate_max[0]);
-    u->rate[1] = any_in(-m->rate_max[1], m->rate_max[1]);
-    u->rate[2] = any_in(-m->rate_max[2], m->rate_max[2]);
+    u->throttle = eva_real_interval(m->throttle_min, m->throttle_max);
+    u->rate[0] = eva_real_interval(-m->rate_max[0], m->rate_max[0]);
+    u->rate[1] = eva_real_interval(-m->rate_max[1], m->rate_max[1]);
+    u->rate[2] = eva_real_interval(-m->rate_max[2], m->rate_max[2]);
+}
+
+/** A history and a delay of eva_latency's predictions over a delay: the delays, the number of
+ *  inputs pushed, their spacing and the time of the prediction after the last push, us. */
+typedef struct {
+    imcbf_real_t nav_delay_s;
+    imcbf_real_t actuation_delay_s;
+    uint32_t pushes;
+    uint32_t spacing_us;
+    uint32_t now_after_last_us;
+} eva_delay_case_t;
+
+/** Most inputs a case of eva_latency pushes (more than IMCBF_LATENCY_CAPACITY: the ring wraps). */
+#define EVA_LATENCY_MAX_PUSHES 70U
+
+/** Case c (2..7) of eva_latency: the state measured now (each component a value of the box of
+ *  domain_state or any non-finite bit pattern: a rejected state is replaced by the fallback
+ *  state and integrated all the same), a history of inputs in U pushed over the window (the
+ *  clock wrapping in it), and the prediction over the delay. */
+static void latency_over_delay(imcbf_latency_t *lat, const imcbf_quad_model_t *model, int c)
+{
+    static const eva_delay_case_t cases[6] = {
+        /* 2: the default delays (25 ms), an input every control period (2.5 ms), the prediction
+         *    one period after the last push: 10 inputs of one RK4 sub-step each */
+        {IMCBF_LATENCY_DEFAULT_NAV_DELAY_S, IMCBF_LATENCY_DEFAULT_ACTUATION_DELAY_S, 11U, 2500U, 2500U},
+        /* 3: the default delays, one input held over the whole window (10 sub-steps) */
+        {IMCBF_LATENCY_DEFAULT_NAV_DELAY_S, IMCBF_LATENCY_DEFAULT_ACTUATION_DELAY_S, 1U, 2500U, 25000U},
+        /* 4: the longest delay accepted, 60 + 40 ms = IMCBF_LATENCY_MAX_DELAY_S, an input every 2.5 ms */
+        {IMCBF_REAL(0.06), IMCBF_REAL(0.04), 41U, 2500U, 2500U},
+        /* 5: the longest delay, one input held over it (40 sub-steps, the most of one hold) */
+        {IMCBF_REAL(0.06), IMCBF_REAL(0.04), 1U, 2500U, 100000U},
+        /* 6: 18.3 + 7.1 ms, an input every 3.7 ms (spans of two shorter sub-steps) and the window
+         *    starting inside the oldest input's span */
+        {IMCBF_REAL(0.0183), IMCBF_REAL(0.0071), 8U, 3700U, 1000U},
+        /* 7: the default delays, an input every 1 ms, 70 of them: the ring full and wrapped, most
+         *    entries older than the window */
+        {IMCBF_LATENCY_DEFAULT_NAV_DELAY_S, IMCBF_LATENCY_DEFAULT_ACTUATION_DELAY_S, EVA_LATENCY_MAX_PUSHES, 1000U, 1000U},
+    };
+    const eva_delay_case_t *dc = &cases[c - 2];
+    imcbf_quad_state_t x;
+    imcbf_quad_state_t x_out;
+    imcbf_quad_input_t u;
+    const uint32_t t0 = 0xFFFFF000U;
+    uint32_t k;
+    if (imcbf_latency_init(lat, dc->nav_delay_s, dc->actuation_delay_s) == IMCBF_OK) {
+        /*@ loop unroll EVA_LATENCY_MAX_PUSHES; */
+        for (k = 0U; k < dc->pushes; k++) {
+            any_input_in_U(model, &u);
+            (void)imcbf_latency_push(lat, t0 + (k * dc->spacing_us), &u);
+        }
+        any_state(&x);
+        const uint32_t t_now = t0 + ((dc->pushes - 1U) * dc->spacing_us) + dc->now_after_last_us;
+        if (imcbf_latency_predict(lat, model, &x, t_now, &x_out) == IMCBF_OK) {
+            /* run_eva.sh checks that every case gets here: its history covers the window and
+             * the prediction over the delay can succeed */
+            Frama_C_show_each_case_reached(c);
+        }
+    }
 }
 
 /** The latency predictor: validation and init of the delays, pushes of any input in U (the clock
  *  wrapping in the window), predictions before any push, over a window the history does
- *  not cover, and with no delay from any state (non-finite bit patterns included). The
- *  integration over a delay is not analysed: Eva loses the state's bounds over the sub-steps
- *  of the held prediction (proofs/eva/README.md). */
+ *  not cover, with no delay from any state (non-finite bit patterns included), and over a
+ *  delay (cases 2 to 7, latency_over_delay). */
 void eva_latency(void)
 {
     static imcbf_latency_t lat;
@@ -206,10 +257,15 @@ void eva_latency(void)
         (void)imcbf_latency_predict(&lat, &model, &x, t, &x_out);
         Frama_C_show_each_case_reached(1);
     }
+    {
+        int c = Frama_C_interval(2, 7);
+        /*@ split c; */
+        latency_over_delay(&lat, &model, c);
+    }
     /* refused delays: negative, too long (any valid pair is not analysed: Eva does not relate
      * the validation's verdict to the values, and would see a negative sum converted) */
-    (void)imcbf_latency_init(&lat, any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(-1.0e-9)), IMCBF_REAL(0.0));
-    (void)imcbf_latency_init(&lat, IMCBF_REAL(0.0), any_in(IMCBF_REAL(1.0e3), IMCBF_REAL(1.0e6)));
+    (void)imcbf_latency_init(&lat, eva_real_interval(IMCBF_REAL(-1.0e6), IMCBF_REAL(-1.0e-9)), IMCBF_REAL(0.0));
+    (void)imcbf_latency_init(&lat, IMCBF_REAL(0.0), eva_real_interval(IMCBF_REAL(1.0e3), IMCBF_REAL(1.0e6)));
     (void)imcbf_latency_push(NULL, t, &u);
     (void)imcbf_latency_predict(NULL, &model, &x, t, &x_out);
 }
@@ -233,16 +289,16 @@ void eva_monitor(void)
     if (imcbf_monitor_init(&mon, &cfg) == IMCBF_OK) {
         for (k = 0; k < EVA_STEPS; k++) {
             domain_state(&x);
-            u.throttle = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-            u.rate[0] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-            u.rate[1] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
-            u.rate[2] = any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            u.throttle = eva_real_interval(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            u.rate[0] = eva_real_interval(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            u.rate[1] = eva_real_interval(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
+            u.rate[2] = eva_real_interval(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6));
             (void)imcbf_monitor_update(&mon, &x, &u);
-            (void)imcbf_monitor_latency(&mon, any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6)));
+            (void)imcbf_monitor_latency(&mon, eva_real_interval(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e6)));
         }
         Frama_C_show_each_case_reached(0);
     }
-    (void)imcbf_robust_margin(&cfg, any_in(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e7)));
+    (void)imcbf_robust_margin(&cfg, eva_real_interval(IMCBF_REAL(-1.0e6), IMCBF_REAL(1.0e7)));
     (void)imcbf_monitor_update(NULL, &x, &u);
     (void)imcbf_monitor_latency(NULL, IMCBF_REAL(0.0));
 }

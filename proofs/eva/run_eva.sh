@@ -1,17 +1,21 @@
 #!/usr/bin/env bash
-# run_eva.sh: Frama-C Eva gate of the imcbf C library (double build, x86_64 machdep).
+# run_eva.sh: Frama-C Eva gate of the imcbf C library (double build, or the float build with
+# --float; x86_64 machdep).
 #
-# Usage: proofs/eva/run_eva.sh [--broken] <entry>...
+# Usage: proofs/eva/run_eva.sh [--float] [--broken] <entry>...
 #   entries: filter          eva_filter (proofs/eva/eva_filter.c): defaults, validation, init,
 #                            2 steps from any state and pilot input (non-finite bit patterns
 #                            included), evaluate/predict/reset, 8 cases
 #            filter_loop     eva_filter, one case (certified, LAG_EXACT), a loop of 16 steps
 #            filter_misuse   eva_filter_misuse: NULL arguments, uninitialised instance, short buffers
-#            latency         eva_latency: the latency predictor (init, push, predict)
+#            latency         eva_latency: the latency predictor (init, push, predict), predictions
+#                            over a delay from 6 histories of inputs in U
 #            monitor         eva_monitor: the model monitor (init, update, latency, margin)
 #            generic         eva_generic (proofs/eva/eva_generic.c): the generic engine with the
 #                            pendulum model, a loop of 16 steps, any desired input
 #            codecs          eva_codecs (proofs/eva/eva_codecs.c): SBUS, CRSF, VectorNav
+#   --float   analyse the single-precision build (-DIMCBF_USE_FLOAT: imcbf_real_t is binary32,
+#             the harness's reals too); reports are named <entry>_float.
 #   --broken  analyse the library built with -DIMCBF_PROOF_BROKEN_REBOUND (the state re-bounding
 #             clamps of the prediction removed) and succeed only if Eva then reports alarms:
 #             the check that this gate can close.
@@ -31,8 +35,15 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "${here}/../.." && pwd)"
 out="${EVA_OUT:-${root}/build/proofs/eva}"
 broken=0
-if [ "${1:-}" = "--broken" ]; then broken=1; shift; fi
-if [ $# -eq 0 ]; then echo "usage: run_eva.sh [--broken] filter|filter_loop|filter_misuse|latency|monitor|generic|codecs ..." >&2; exit 2; fi
+float=0
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --broken) broken=1; shift ;;
+        --float) float=1; shift ;;
+        *) break ;;
+    esac
+done
+if [ $# -eq 0 ]; then echo "usage: run_eva.sh [--float] [--broken] filter|filter_loop|filter_misuse|latency|monitor|generic|codecs ..." >&2; exit 2; fi
 if ! command -v frama-c >/dev/null 2>&1; then
     if [ "${CI:-}" = true ]; then
         echo "run_eva.sh: FAIL: frama-c not found (Debian: frama-c-base) (CI=true: a missing tool fails the gate)" >&2
@@ -57,6 +68,7 @@ classify_wp=(-then -wp -wp-prover z3,cvc4 -wp-timeout 10
 defs=()
 # the broken variant analyses one case of eva_filter (LAG_EXACT, certified mode) to stay cheap
 [ "$broken" -eq 1 ] && defs+=(-DIMCBF_PROOF_BROKEN_REBOUND -DEVA_ONE_CASE -DEVA_STEPS=1)
+[ "$float" -eq 1 ] && defs+=(-DIMCBF_USE_FLOAT)
 status=0
 for entry in "$@"; do
     extra=()
@@ -76,7 +88,10 @@ for entry in "$@"; do
         # (as in proofs/wp/run_wp.sh) before the report, so their consolidated status is Valid
         codecs) main=eva_codecs; prec=2; srcs=(lib/imcbf_codec.c lib/imcbf_sbus.c lib/imcbf_crsf.c lib/imcbf_vn.c proofs/eva/eva_codecs.c)
                 extra=(-then -wp -wp-fct imcbf_crc8_dvb_s2,imcbf_crc16_xmodem -wp-prover z3 -wp-timeout 10) ;;
-        latency) main=eva_latency; prec=1; srcs=("${filter_srcs[@]}" lib/imcbf_latency.c proofs/eva/eva_filter.c); extra=("${classify_wp[@]}") ;;
+        # the state measured may hold any non-finite bit pattern: split at the return of its
+        # validation, the state that the fallback copies and the predictor integrates is the
+        # admitted one (reduced by the classification's assertions), not joined with the rejected
+        latency) main=eva_latency; prec=1; srcs=("${filter_srcs[@]}" lib/imcbf_latency.c proofs/eva/eva_filter.c); extra=(-eva-split-return-function imcbf_quad_validate_state:0 "${classify_wp[@]}") ;;
         monitor) main=eva_monitor; prec=1; srcs=("${filter_srcs[@]}" lib/imcbf_monitor.c proofs/eva/eva_filter.c); extra=("${classify_wp[@]}") ;;
         generic) main=eva_generic; prec=1; srcs=(lib/imcbf_generic.c lib/imcbf_pendulum.c lib/imcbf_engine.c lib/imcbf_regulation.c lib/imcbf_robust.c lib/imcbf_validation.c proofs/eva/eva_generic.c)
                  extra=(-then -wp -wp-prover z3,cvc4 -wp-timeout 10 -wp-fct accept_input -wp-prop pilot_finite,flag,bound,@variant) ;;
@@ -90,12 +105,12 @@ for entry in "$@"; do
         filter_loop) min_cov=80; cases=1 ;;
         filter_misuse) min_cov=70; cases=0 ;;
         codecs) min_cov=95; cases=0 ;;
-        latency) min_cov=85; cases=2 ;;
+        latency) min_cov=89; cases=8 ;;
         monitor) min_cov=80; cases=1 ;;
         generic) min_cov=82; cases=1 ;;
     esac
     [ "$broken" -eq 1 ] && cases=0
-    tag="$entry"; [ "$broken" -eq 1 ] && tag="${entry}_broken"
+    tag="$entry"; [ "$float" -eq 1 ] && tag="${tag}_float"; [ "$broken" -eq 1 ] && tag="${tag}_broken"
     log="${out}/${tag}.log"; csv="${out}/${tag}.csv"
     start=$(date +%s)
     # the CPU time (user) of frama-c, which the README records: wall time depends on the load
