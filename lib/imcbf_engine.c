@@ -129,10 +129,39 @@ void imcbf_plan_clear(imcbf_plan_t *plan)
     plan->valid = 0U;
 }
 
+/** Index in the plan buffer of the first input of the active half. */
+#ifdef IMCBF_PROOF_WP
+/*@ requires ok: IMCBF_PLAN_OK(plan);
+    assigns \nothing;
+    ensures start: \result == imcbf_plan_half_start(plan); */
+#endif
+static size_t active_half_start(const imcbf_plan_t *plan)
+{
+    return (plan->active_half != 0U) ? ((size_t)plan->steps * plan->inputs) : 0U;
+}
+
+/** Offset of segment's first input from the start of its half (segment < steps). */
+#ifdef IMCBF_PROOF_WP
+/*@ requires segment_range: segment < steps;
+    requires inputs_range: inputs <= IMCBF_GENERIC_MAX_INPUTS;
+    requires steps_range: steps <= IMCBF_MAX_STEPS;
+    assigns \nothing;
+    ensures offset: \result == segment * inputs;
+    ensures in_half: \result + inputs <= steps * inputs; */
+#endif
+static size_t segment_offset(uint32_t segment, uint32_t steps, uint32_t inputs)
+{
+#ifdef IMCBF_PROOF_WP
+    /*@ assert next: segment + 1 <= steps; */
+    /*@ assert mono: (segment + 1) * inputs <= steps * inputs; */
+#endif
+    (void)steps; /* read by the annotations only */
+    return (size_t)segment * inputs;
+}
+
 imcbf_real_t *imcbf_plan_scratch(const imcbf_plan_t *plan)
 {
-    const uint32_t half = (plan->active_half == 0U) ? 1U : 0U;
-    return &plan->buffer[(size_t)half * plan->steps * plan->inputs];
+    return (plan->active_half == 0U) ? &plan->buffer[(size_t)plan->steps * plan->inputs] : &plan->buffer[0];
 }
 
 void imcbf_plan_commit(imcbf_plan_t *plan)
@@ -153,12 +182,9 @@ uint32_t imcbf_plan_input(const imcbf_plan_t *plan, imcbf_real_t *u)
                                                         ((plan->periods_per_step > 0U) ? plan->periods_per_step : 1U)));
     if ((plan->valid != 0U) && (segment < plan->steps)) {
         /* the segment's inputs, in the active half */
-        const size_t first = (((size_t)plan->active_half * plan->steps) + segment) * plan->inputs;
+        const size_t first = active_half_start(plan) + segment_offset(segment, plan->steps, plan->inputs);
         uint32_t i;
 #ifdef IMCBF_PROOF_WP
-        /*@ assert segment_end: segment + 1 <= plan->steps; */
-        /*@ assert in_half_end: (segment + 1) * plan->inputs <= plan->steps * plan->inputs; */
-        /*@ assert in_half: first == plan->active_half * (plan->steps * plan->inputs) + segment * plan->inputs; */
         /*@ assert segment_is: segment == imcbf_plan_segment(plan); */
         /*@ assert first_is: first == imcbf_plan_first(plan); */
         /*@ loop invariant bound: 0 <= i <= plan->inputs;
@@ -438,17 +464,22 @@ static uint32_t accept_input(const imcbf_real_t *u_des, const imcbf_real_t *rest
 }
 
 /** What a step works on: the admitted inputs, its output before the final clamp, lambda and
- *  the prediction (inputs: n_inputs values of the generic capacity). */
+ *  what its diagnostics report (inputs: n_inputs values of the generic capacity). */
 typedef struct {
     imcbf_real_t des[IMCBF_GENERIC_MAX_INPUTS];    /**< The pilot input (or the rest input), clamped into U. */
     imcbf_real_t backup[IMCBF_GENERIC_MAX_INPUTS]; /**< pi at the working state, in U. */
     imcbf_real_t out[IMCBF_GENERIC_MAX_INPUTS];    /**< The input the step applies. */
     imcbf_real_t lambda;                           /**< The blend weight applied, in [0, 1]. */
-    imcbf_prediction_t pred;                       /**< This step's prediction. */
+    imcbf_real_t v_perp;                           /**< For the diagnostics: speed toward the active
+                                                        constraint used by lambda, m/s (0 if none). */
+    imcbf_real_t time_of_min_s;                    /**< For the diagnostics, s. */
+    imcbf_real_t time_to_violation_s;              /**< For the diagnostics, s (-1: none). */
+    uint32_t certified;                            /**< For the diagnostics: 1 if the output is certified. */
 } step_work_t;
 
 #ifdef IMCBF_PROOF_WP
 /* The buffer of a core's plan, both halves. */
+/* cppcheck-suppress misra-c2012-2.5 ; MISRA.md D7: used in ACSL annotations only */
 #define IMCBF_PLAN_CELLS(c) (c)->plan.buffer + (0 .. (2 * (c)->plan.steps * (c)->plan.inputs) - 1)
 #endif
 
@@ -458,19 +489,20 @@ typedef struct {
  * with the state rejected, hold. Returns 1 if the candidate was applied.
  */
 #ifdef IMCBF_PROOF_WP
-/*@ requires core_ok: \valid(core) && imcbf_core_ok(core);
+/*@ requires core_ok: \valid(core) && IMCBF_CORE_OK(core);
     requires ops_model: \valid_read(ops) && \valid_read(ctx) &&
-                        (imcbf_quad_ops(ops, ctx) || imcbf_generic_ops(ops, ctx));
-    requires valid: \valid(w) && \valid(d);
-    requires separated: \separated(w, d, core, ops, ctx, IMCBF_PLAN_CELLS(core)) &&
-                        \separated(ctx->quad, w, d, core, ops, ctx, IMCBF_PLAN_CELLS(core)) &&
-                        \separated(ctx->generic, w, d, core, ops, ctx, IMCBF_PLAN_CELLS(core));
-    assigns w->out[0 .. IMCBF_GENERIC_MAX_INPUTS - 1], w->lambda, w->pred, d->v_perp, d->certified,
-            d->time_of_min_s, d->time_to_violation_s, core->plan.active_half, core->plan.elapsed,
+                        (IMCBF_QUAD_OPS(ops, ctx) || IMCBF_GENERIC_OPS(ops, ctx));
+    requires valid: \valid(w) && \valid(pred);
+    requires separated: \separated(w, pred, core, ops, ctx, IMCBF_PLAN_CELLS(core)) &&
+                        \separated(pred, core, ops, ctx, IMCBF_PLAN_CELLS(core)) &&
+                        \separated(ctx->quad, w, pred, core, ops, ctx, IMCBF_PLAN_CELLS(core)) &&
+                        \separated(ctx->generic, w, pred, core, ops, ctx, IMCBF_PLAN_CELLS(core));
+    assigns w->out[0 .. IMCBF_GENERIC_MAX_INPUTS - 1], w->lambda, *pred, w->v_perp, w->certified,
+            w->time_of_min_s, w->time_to_violation_s, core->plan.active_half, core->plan.elapsed,
             core->plan.valid, core->plan.buffer[0 .. (2 * core->plan.steps * core->plan.inputs) - 1],
             core->plan_state[0 .. IMCBF_GENERIC_MAX_STATES - 1],
             core->lambda_next, *ctx->quad, *ctx->generic;
-    ensures core_ok: imcbf_core_ok(core);
+    ensures core_ok: IMCBF_CORE_OK(core);
     ensures flag: \result == 0 || \result == 1;
     ensures applied: \result == 1 ==> state_ok != 0;
     ensures passive: \result == 1 && w->lambda >= 1.0 ==>
@@ -481,7 +513,7 @@ typedef struct {
                   w->out[j] == \old(core->plan.buffer[imcbf_plan_first(&core->plan) + j]))); */
 #endif
 static uint32_t step_certified(imcbf_core_t *core, const imcbf_model_ops_t *ops, const imcbf_step_ctx_t *ctx,
-                               uint32_t state_ok, uint32_t pilot_ok, step_work_t *w, imcbf_diagnostics_t *d)
+                               uint32_t state_ok, uint32_t pilot_ok, step_work_t *w, imcbf_prediction_t *pred)
 {
     const uint32_t n = core->n_inputs;
     imcbf_real_t a_cand[IMCBF_GENERIC_MAX_INPUTS] = {0};
@@ -500,28 +532,28 @@ static uint32_t step_certified(imcbf_core_t *core, const imcbf_model_ops_t *ops,
      * the plan is followed. */
     covered = imcbf_plan_input(&core->plan, a_plan);
     /*@ calls imcbf_quad_op_predict, imcbf_generic_op_predict; */
-    ops->predict(ctx, a_cand, imcbf_plan_scratch(&core->plan), core->plan.steps * core->plan.inputs, &w->pred);
+    ops->predict(ctx, a_cand, imcbf_plan_scratch(&core->plan), core->plan.steps * core->plan.inputs, pred);
     /*@ calls imcbf_quad_op_track, imcbf_generic_op_track; */
     ops->track(ctx, core->plan_state, a_plan, a_track, x_plan_next);
-    applied = ((state_ok != 0U) && (w->pred.first.value >= IMCBF_REAL(0.0)) &&
-                         (w->pred.tail.value >= IMCBF_REAL(0.0)) && (w->pred.limit_hit == 0U)) ? 1U : 0U;
+    applied = ((state_ok != 0U) && (pred->first.value >= IMCBF_REAL(0.0)) &&
+                         (pred->tail.value >= IMCBF_REAL(0.0)) && (pred->limit_hit == 0U)) ? 1U : 0U;
     if (applied != 0U) {
         copy_inputs(w->out, a_cand, n);
         imcbf_plan_commit(&core->plan);
-        copy_states(core->plan_state, w->pred.start, core->n_states);
-        core->lambda_next = w->pred.lambda;
-        d->v_perp = w->pred.v_perp;
-        d->certified = 1U;
+        copy_states(core->plan_state, pred->start, core->n_states);
+        core->lambda_next = pred->lambda;
+        w->v_perp = pred->v_perp;
+        w->certified = 1U;
     } else {
         /* Fall back to the plan that the last passed check certified: with the feedback
          * around its predicted state (x = x_plan gives exactly the plan), or open loop as
          * configured, and open loop whenever the measured state was rejected. */
-        d->certified = imcbf_plan_advance(&core->plan, covered);
-        if (d->certified != 0U) {
+        w->certified = imcbf_plan_advance(&core->plan, covered);
+        if (w->certified != 0U) {
             copy_inputs(w->out, ((state_ok != 0U) && (core->fallback == IMCBF_FALLBACK_TRACK)) ? a_track : a_plan, n);
         }
 #if !defined(IMCBF_PLANTED_BUG_TRACK)
-        if (d->certified != 0U) {
+        if (w->certified != 0U) {
             copy_states(core->plan_state, x_plan_next, core->n_states);
         }
 #else
@@ -531,7 +563,7 @@ static uint32_t step_certified(imcbf_core_t *core, const imcbf_model_ops_t *ops,
          * fuzzer must report violations (tools/scripts/planted-bug.sh). */
         (void)x_plan_next;
 #endif
-        if (d->certified == 0U) {
+        if (w->certified == 0U) {
             /* No plan (first step, or the plan ran out): a fresh backup, or, with nothing
              * known about the state, hold. */
             copy_inputs(w->out, (state_ok != 0U) ? w->backup : core->last_output, n);
@@ -539,7 +571,7 @@ static uint32_t step_certified(imcbf_core_t *core, const imcbf_model_ops_t *ops,
         w->lambda = IMCBF_REAL(0.0);
         core->lambda_next = IMCBF_REAL(0.0);
     }
-    imcbf_check_times(&w->pred.first, &w->pred.tail, &d->time_of_min_s, &d->time_to_violation_s);
+    imcbf_check_times(&pred->first, &pred->tail, &w->time_of_min_s, &w->time_to_violation_s);
     return applied;
 }
 
@@ -548,15 +580,16 @@ static uint32_t step_certified(imcbf_core_t *core, const imcbf_model_ops_t *ops,
  * prediction from the working state, eq. (9); hold with the state rejected. Returns state_ok.
  */
 #ifdef IMCBF_PROOF_WP
-/*@ requires core_ok: \valid(core) && imcbf_core_ok(core);
+/*@ requires core_ok: \valid(core) && IMCBF_CORE_OK(core);
     requires ops_model: \valid_read(ops) && \valid_read(ctx) &&
-                        (imcbf_quad_ops(ops, ctx) || imcbf_generic_ops(ops, ctx));
-    requires valid: \valid(w) && \valid(d);
-    requires separated: \separated(w, d, core, ops, ctx, IMCBF_PLAN_CELLS(core)) &&
-                        \separated(ctx->quad, w, d, core, ops, ctx, IMCBF_PLAN_CELLS(core)) &&
-                        \separated(ctx->generic, w, d, core, ops, ctx, IMCBF_PLAN_CELLS(core));
-    assigns w->out[0 .. IMCBF_GENERIC_MAX_INPUTS - 1], w->lambda, w->pred, d->v_perp, d->certified,
-            d->time_of_min_s, d->time_to_violation_s, *ctx->quad, *ctx->generic;
+                        (IMCBF_QUAD_OPS(ops, ctx) || IMCBF_GENERIC_OPS(ops, ctx));
+    requires valid: \valid(w) && \valid(pred);
+    requires separated: \separated(w, pred, core, ops, ctx, IMCBF_PLAN_CELLS(core)) &&
+                        \separated(pred, core, ops, ctx, IMCBF_PLAN_CELLS(core)) &&
+                        \separated(ctx->quad, w, pred, core, ops, ctx, IMCBF_PLAN_CELLS(core)) &&
+                        \separated(ctx->generic, w, pred, core, ops, ctx, IMCBF_PLAN_CELLS(core));
+    assigns w->out[0 .. IMCBF_GENERIC_MAX_INPUTS - 1], w->lambda, *pred, w->v_perp, w->certified,
+            w->time_of_min_s, w->time_to_violation_s, *ctx->quad, *ctx->generic;
     ensures flag: \result == 0 || \result == 1;
     ensures applied: \result == 1 ==> state_ok != 0;
     ensures passive: \result == 1 && w->lambda >= 1.0 ==>
@@ -565,36 +598,36 @@ static uint32_t step_certified(imcbf_core_t *core, const imcbf_model_ops_t *ops,
               (\forall integer j; 0 <= j < core->n_inputs ==> w->out[j] == \old(core->last_output[j])); */
 #endif
 static uint32_t step_paper(const imcbf_core_t *core, const imcbf_model_ops_t *ops, const imcbf_step_ctx_t *ctx,
-                           uint32_t state_ok, uint32_t pilot_ok, step_work_t *w, imcbf_diagnostics_t *d)
+                           uint32_t state_ok, uint32_t pilot_ok, step_work_t *w, imcbf_prediction_t *pred)
 {
     const uint32_t n = core->n_inputs;
     uint32_t applied;
     /*@ calls imcbf_quad_op_predict, imcbf_generic_op_predict; */
-    ops->predict(ctx, NULL, NULL, 0U, &w->pred);
+    ops->predict(ctx, NULL, NULL, 0U, pred);
     /* the prediction's lambda is in [0, 1] (the regulation's); the clamp as in step_certified */
-    w->lambda = (pilot_ok != 0U) ? imcbf_clamp(w->pred.lambda, IMCBF_REAL(0.0), IMCBF_REAL(1.0)) : IMCBF_REAL(0.0);
-    d->v_perp = w->pred.v_perp;
+    w->lambda = (pilot_ok != 0U) ? imcbf_clamp(pred->lambda, IMCBF_REAL(0.0), IMCBF_REAL(1.0)) : IMCBF_REAL(0.0);
+    w->v_perp = pred->v_perp;
     imcbf_blend(w->lambda, w->des, w->backup, n, w->out);
     if (state_ok == 0U) {
         copy_inputs(w->out, core->last_output, n);
         w->lambda = IMCBF_REAL(0.0);
     }
     applied = state_ok;
-    d->certified = ((state_ok != 0U) && (w->pred.tail.value >= IMCBF_REAL(0.0))) ? 1U : 0U;
-    d->time_of_min_s = w->pred.tail.time_of_min;
-    d->time_to_violation_s = w->pred.tail.time_to_violation;
+    w->certified = ((state_ok != 0U) && (pred->tail.value >= IMCBF_REAL(0.0))) ? 1U : 0U;
+    w->time_of_min_s = pred->tail.time_of_min;
+    w->time_to_violation_s = pred->tail.time_to_violation;
     return applied;
 }
 
 #ifdef IMCBF_PROOF_WP
 /* The step's contract (WP, real model; proofs/wp/README.md). The operations of the model are
  * those of the quadrotor or of the generic engine (their contracts: lib/imcbf_model_ops.h), the
- * core is as init left it (imcbf_core_ok) and the caller's objects do not overlap. */
+ * core is as init left it (IMCBF_CORE_OK) and the caller's objects do not overlap. */
 /*@ requires ops_model: \valid_read(ops) && \valid_read(ctx) &&
-                        (imcbf_quad_ops(ops, ctx) || imcbf_generic_ops(ops, ctx));
+                        (IMCBF_QUAD_OPS(ops, ctx) || IMCBF_GENERIC_OPS(ops, ctx));
     requires d_valid: \valid(d);
     requires core_valid: core == \null || \valid(core);
-    requires core_ok: core != \null && core->magic == IMCBF_MAGIC ==> imcbf_core_ok(core);
+    requires core_ok: core != \null && core->magic == IMCBF_MAGIC ==> IMCBF_CORE_OK(core);
     requires out_valid: u_out == \null || \valid(u_out + (0 .. u_out_len - 1));
     requires des_valid: imcbf_step_admitted(core, args_present, u_des, u_out, u_out_len) ==>
                         \valid_read(u_des + (0 .. core->n_inputs - 1));
@@ -663,6 +696,8 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
     } else {
         const uint32_t n = core->n_inputs;
         step_work_t w = {0};
+        imcbf_prediction_t pred = {0};
+        uint32_t pilot_clamped;
         imcbf_error_t state_err;
         uint32_t state_ok;
         uint32_t pilot_ok;
@@ -681,21 +716,28 @@ imcbf_error_t imcbf_engine_step(imcbf_core_t *core, const imcbf_model_ops_t *ops
         } else {
             err = IMCBF_OK;
         }
-        imcbf_diag_clear(d, err);
-        d->pilot_clamped = imcbf_clamp_box(core->input_min, core->input_max, n, w.des) & pilot_ok;
-        candidate_applied = (core->mode == IMCBF_MODE_CERTIFIED) ? step_certified(core, ops, ctx, state_ok, pilot_ok, &w, d)
-                                                                 : step_paper(core, ops, ctx, state_ok, pilot_ok, &w, d);
+        pilot_clamped = imcbf_clamp_box(core->input_min, core->input_max, n, w.des) & pilot_ok;
+        candidate_applied = (core->mode == IMCBF_MODE_CERTIFIED)
+                                ? step_certified(core, ops, ctx, state_ok, pilot_ok, &w, &pred)
+                                : step_paper(core, ops, ctx, state_ok, pilot_ok, &w, &pred);
         /* Blends of two inputs in U stay in U; clamp anyway so that rounding cannot leave it. */
         (void)imcbf_clamp_box(core->input_min, core->input_max, n, w.out);
         copy_inputs(u_out, w.out, n);
         copy_inputs(core->last_output, w.out, n);
 
+        /* the diagnostics are written once the decision is made */
+        imcbf_diag_clear(d, err);
+        d->pilot_clamped = pilot_clamped;
+        d->certified = w.certified;
+        d->v_perp = w.v_perp;
+        d->time_of_min_s = w.time_of_min_s;
+        d->time_to_violation_s = w.time_to_violation_s;
         d->lambda = w.lambda;
         d->lambda_next = core->lambda_next;
-        d->limit_hit = w.pred.limit_hit;
-        d->active = w.pred.tail.active;
-        d->h = (state_ok != 0U) ? w.pred.h_start : IMCBF_H_INVALID;
-        d->h_implicit = (state_ok != 0U) ? w.pred.tail.value : IMCBF_H_INVALID;
+        d->limit_hit = pred.limit_hit;
+        d->active = pred.tail.active;
+        d->h = (state_ok != 0U) ? pred.h_start : IMCBF_H_INVALID;
+        d->h_implicit = (state_ok != 0U) ? pred.tail.value : IMCBF_H_INVALID;
         d->status = imcbf_decide_status(state_ok, pilot_ok, candidate_applied, w.lambda);
     }
     return err;

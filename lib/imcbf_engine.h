@@ -15,12 +15,16 @@
 #define IMCBF_MAGIC (0x494D4346UL)
 
 #ifdef IMCBF_PROOF_WP /* WP only (proofs/wp/run_wp.sh) */
-/*@ predicate imcbf_plan_ok{L}(imcbf_plan_t *p) =
-      \valid(p) && p->inputs <= IMCBF_GENERIC_MAX_INPUTS && p->steps <= IMCBF_MAX_STEPS &&
-      (p->active_half == 0 || p->active_half == 1) &&
-      \valid(p->buffer + (0 .. (2 * p->steps * p->inputs) - 1)) &&
-      \separated(p, p->buffer + (0 .. (2 * p->steps * p->inputs) - 1));
-*/
+/* The invariants of a plan and of a core as init leaves them, as ACSL text: macros rather than
+ * ACSL predicates, so that WP's simplifier sees each field read and can carry it across a call
+ * whose assigns do not touch it (a folded predicate must be unfolded by the provers). */
+/* cppcheck-suppress misra-c2012-2.5 ; MISRA.md D7: used in ACSL annotations only */
+#define IMCBF_PLAN_OK(p)                                                                              \
+    (\valid(p) && (p)->inputs <= IMCBF_GENERIC_MAX_INPUTS && (p)->steps <= IMCBF_MAX_STEPS &&        \
+     (p)->steps * (p)->inputs <= IMCBF_MAX_STEPS * IMCBF_GENERIC_MAX_INPUTS &&                         \
+     ((p)->active_half == 0 || (p)->active_half == 1) &&                                              \
+     \valid((p)->buffer + (0 .. (2 * (p)->steps * (p)->inputs) - 1)) &&                               \
+     \separated((p), (p)->buffer + (0 .. (2 * (p)->steps * (p)->inputs) - 1)))
 #endif
 
 #ifdef IMCBF_PROOF_WP
@@ -33,9 +37,12 @@
         : (uint32_t)(p->fine_steps +
                      (uint32_t)((uint32_t)(p->elapsed - (uint32_t)(p->fine_steps * p->periods_per_fine_step)) /
                                 ((p->periods_per_step > 0) ? p->periods_per_step : 1)));
-    // the index in the buffer of that segment's first input
+    // the index in the buffer of the active half's first input
+    logic integer imcbf_plan_half_start{L}(imcbf_plan_t *p) =
+      (p->active_half != 0) ? p->steps * p->inputs : 0;
+    // the index in the buffer of the current segment's first input
     logic integer imcbf_plan_first{L}(imcbf_plan_t *p) =
-      (size_t)((size_t)((size_t)(p->active_half * p->steps) + imcbf_plan_segment(p)) * p->inputs);
+      imcbf_plan_half_start(p) + (imcbf_plan_segment(p) * p->inputs);
 */
 #endif
 
@@ -53,18 +60,18 @@ void imcbf_plan_clear(imcbf_plan_t *plan);
 
 /** The half that a check writes its plan into (steps * inputs reals). */
 #ifdef IMCBF_PROOF_WP
-/*@ requires ok: imcbf_plan_ok(plan);
+/*@ requires ok: IMCBF_PLAN_OK(plan);
     assigns \nothing;
-    ensures half: \result == plan->buffer + ((1 - plan->active_half) * (plan->steps * plan->inputs));
+    ensures half: \result == ((plan->active_half == 0) ? plan->buffer + (plan->steps * plan->inputs) : plan->buffer);
 */
 #endif
 imcbf_real_t *imcbf_plan_scratch(const imcbf_plan_t *plan);
 
 /** Make the scratch half the certified plan, starting now. */
 #ifdef IMCBF_PROOF_WP
-/*@ requires ok: imcbf_plan_ok(plan);
+/*@ requires ok: IMCBF_PLAN_OK(plan);
     assigns plan->active_half, plan->elapsed, plan->valid;
-    ensures ok: imcbf_plan_ok(plan); */
+    ensures ok: IMCBF_PLAN_OK(plan); */
 #endif
 void imcbf_plan_commit(imcbf_plan_t *plan);
 
@@ -74,7 +81,7 @@ void imcbf_plan_commit(imcbf_plan_t *plan);
  * run out (u untouched).
  */
 #ifdef IMCBF_PROOF_WP
-/*@ requires ok: imcbf_plan_ok(plan);
+/*@ requires ok: IMCBF_PLAN_OK(plan);
     requires valid: \valid(u + (0 .. plan->inputs - 1));
     requires separated: \separated(u + (0 .. plan->inputs - 1), plan,
                                     plan->buffer + (0 .. (2 * plan->steps * plan->inputs) - 1));
@@ -91,9 +98,9 @@ uint32_t imcbf_plan_input(const imcbf_plan_t *plan, imcbf_real_t *u);
  * result for this period), else invalidate it. Returns covered.
  */
 #ifdef IMCBF_PROOF_WP
-/*@ requires ok: imcbf_plan_ok(plan);
+/*@ requires ok: IMCBF_PLAN_OK(plan);
     assigns plan->elapsed, plan->valid;
-    ensures ok: imcbf_plan_ok(plan);
+    ensures ok: IMCBF_PLAN_OK(plan);
     ensures result: \result == covered; */
 #endif
 uint32_t imcbf_plan_advance(imcbf_plan_t *plan, uint32_t covered);
@@ -121,12 +128,13 @@ void imcbf_blend(imcbf_real_t lambda, const imcbf_real_t *u_des, const imcbf_rea
                  imcbf_real_t *u);
 
 #ifdef IMCBF_PROOF_WP
-/*@ predicate imcbf_core_ok{L}(imcbf_core_t *c) =
-      1 <= c->n_inputs <= IMCBF_GENERIC_MAX_INPUTS && c->n_states <= IMCBF_GENERIC_MAX_STATES &&
-      c->plan.inputs == c->n_inputs && imcbf_plan_ok(&c->plan) &&
-      \separated(c, c->plan.buffer + (0 .. (2 * c->plan.steps * c->plan.inputs) - 1)) &&
-      (\forall integer j; 0 <= j < c->n_inputs ==> c->input_min[j] <= c->input_max[j]);
-    predicate imcbf_step_admitted{L}(imcbf_core_t *core, integer args_present, imcbf_real_t *u_des,
+/* cppcheck-suppress misra-c2012-2.5 ; MISRA.md D7: used in ACSL annotations only */
+#define IMCBF_CORE_OK(c)                                                                              \
+    (1 <= (c)->n_inputs <= IMCBF_GENERIC_MAX_INPUTS && (c)->n_states <= IMCBF_GENERIC_MAX_STATES &&  \
+     (c)->plan.inputs == (c)->n_inputs && IMCBF_PLAN_OK(&(c)->plan) &&                                \
+     \separated((c), (c)->plan.buffer + (0 .. (2 * (c)->plan.steps * (c)->plan.inputs) - 1)) &&       \
+     (\forall integer j; 0 <= j < (c)->n_inputs ==> (c)->input_min[j] <= (c)->input_max[j]))
+/*@ predicate imcbf_step_admitted{L}(imcbf_core_t *core, integer args_present, imcbf_real_t *u_des,
                                      imcbf_real_t *u_out, integer u_out_len) =
       core != \null && args_present != 0 && u_des != \null && u_out != \null &&
       core->magic == IMCBF_MAGIC && u_out_len >= core->n_inputs;

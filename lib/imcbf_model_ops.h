@@ -97,13 +97,16 @@ void imcbf_generic_op_track(const imcbf_step_ctx_t *ctx, const imcbf_real_t *x_p
                             imcbf_real_t *u_track, imcbf_real_t *x_plan_next);
 
 #ifdef IMCBF_PROOF_WP
-/*@ predicate imcbf_quad_ops(imcbf_model_ops_t *ops, imcbf_step_ctx_t *ctx) =
-      ops->prepare == &imcbf_quad_op_prepare && ops->predict == &imcbf_quad_op_predict &&
-      ops->track == &imcbf_quad_op_track && \valid(ctx->quad);
-    predicate imcbf_generic_ops(imcbf_model_ops_t *ops, imcbf_step_ctx_t *ctx) =
-      ops->prepare == &imcbf_generic_op_prepare && ops->predict == &imcbf_generic_op_predict &&
-      ops->track == &imcbf_generic_op_track && \valid(ctx->generic);
-*/
+/* The step's operations are the quadrotor's or the generic engine's, as ACSL text (a macro, so
+ * that WP's simplifier sees the fields it reads). */
+/* cppcheck-suppress misra-c2012-2.5 ; MISRA.md D7: used in ACSL annotations only */
+#define IMCBF_QUAD_OPS(ops, ctx)                                                                      \
+    ((ops)->prepare == &imcbf_quad_op_prepare && (ops)->predict == &imcbf_quad_op_predict &&         \
+     (ops)->track == &imcbf_quad_op_track && \valid((ctx)->quad))
+/* cppcheck-suppress misra-c2012-2.5 ; MISRA.md D7: used in ACSL annotations only */
+#define IMCBF_GENERIC_OPS(ops, ctx)                                                                   \
+    ((ops)->prepare == &imcbf_generic_op_prepare && (ops)->predict == &imcbf_generic_op_predict &&   \
+     (ops)->track == &imcbf_generic_op_track && \valid((ctx)->generic))
 #endif
 
 #endif

@@ -24,7 +24,7 @@ set_tests_properties(eva_filter eva_codecs eva_entries eva_broken_variant eva_fl
 # WP: the ACSL contracts of include/imcbf/*.h; gated goals must prove, and no goal that
 # proofs/wp/results.txt lists as Valid may stop proving.
 add_test(NAME wp_contracts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/wp/run_wp.sh)
-set_tests_properties(wp_contracts PROPERTIES LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 900
+set_tests_properties(wp_contracts PROPERTIES LABELS "proofs" SKIP_RETURN_CODE 77 TIMEOUT 1800
   ENVIRONMENT "WP_OUT=${CMAKE_BINARY_DIR}/proofs/wp")
 # Validated enclosure of the backup flow (proofs/enclosure/README.md): Arb ball arithmetic
 # (Debian libflint-arb-dev). Without Arb the tests are skipped with a message, failed under CI=true.

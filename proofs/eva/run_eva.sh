@@ -136,7 +136,11 @@ for entry in "$@"; do
     # the harness's Frama_C_show_each_* calls (Eva builtins that print their arguments) get a
     # generated specification that nothing proves: not counted
     is_builtin='$4 ~ /^Frama_C_show_each_/'
-    open_props=$(sed -n '2,$p' "$csv" | awk -F'\t' "\$1 != \"include/imcbf\" && !(${is_assumption}) && !(${is_builtin})" | wc -l)
+    # lib/imcbf_model_ops.h declares the operations of both models; the model an entry does not
+    # link (the generic engine's in the quadrotor entries, and the reverse) has no body there, so
+    # the kernel gives it a generated specification that nothing calls or proves: not counted
+    is_other_model='$2 == "imcbf_model_ops.h" && ($5 == "assigns clause" || $5 == "from clause")'
+    open_props=$(sed -n '2,$p' "$csv" | awk -F'\t' "\$1 != \"include/imcbf\" && !(${is_assumption}) && !(${is_builtin}) && !(${is_other_model})" | wc -l)
     header_props=$(sed -n '2,$p' "$csv" | awk -F'\t' '$1 == "include/imcbf"' | wc -l)
     assumed=$(sed -n '2,$p' "$csv" | awk -F'\t' "${is_assumption}" | wc -l)
     [ "$header_props" -gt 0 ] && echo "eva $tag: $header_props header contract clause(s) not proved by Eva (WP's, see proofs/wp/results.txt)"
