@@ -235,8 +235,8 @@ struct imcbf_generic_step_ctx;
  * Typed so that no operation casts a pointer back from an opaque one.
  */
 typedef struct {
-    struct imcbf_quad_step_ctx *quad;       /**< The quadrotor's (lib/imcbf_filter.c), or NULL. */
-    struct imcbf_generic_step_ctx *generic; /**< The generic engine's (lib/imcbf_generic.c), or NULL. */
+    struct imcbf_quad_step_ctx *quad;       /**< The quadrotor's (lib/imcbf_model_ops.h), or NULL. */
+    struct imcbf_generic_step_ctx *generic; /**< The generic engine's (lib/imcbf_model_ops.h), or NULL. */
 } imcbf_step_ctx_t;
 
 /**

@@ -198,7 +198,6 @@ imcbf_error_t imcbf_filter_reset(imcbf_filter_t *filter)
 
 /* ------------------------------------------------------------------ the quadrotor's step operations */
 
-
 /** pi(x) for the fence scan s at x and the backup flow's slide at this point. */
 static void quad_pi(const imcbf_filter_t *f, const imcbf_quad_state_t *x, const quad_fence_scan_t *s,
                     const quad_slide_t *slide, imcbf_quad_input_t *u)

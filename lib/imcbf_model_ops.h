@@ -44,6 +44,7 @@ typedef struct imcbf_generic_step_ctx {
                      \result == IMCBF_ERR_STATE_OUT_OF_RANGE;
 */
 #endif
+/** The quadrotor's prepare (imcbf_model_ops_t.prepare): admits the state, scans the fence, pi. */
 imcbf_error_t imcbf_quad_op_prepare(const imcbf_step_ctx_t *ctx, imcbf_real_t *u_backup);
 
 #ifdef IMCBF_PROOF_WP
@@ -53,6 +54,7 @@ imcbf_error_t imcbf_quad_op_prepare(const imcbf_step_ctx_t *ctx, imcbf_real_t *u
     assigns *res, plan_out[0 .. plan_out_len - 1];
 */
 #endif
+/** The quadrotor's prediction (imcbf_model_ops_t.predict), by imcbf_quad_predict. */
 void imcbf_quad_op_predict(const imcbf_step_ctx_t *ctx, const imcbf_real_t *first, imcbf_real_t *plan_out,
                            uint32_t plan_out_len, imcbf_prediction_t *res);
 
@@ -63,6 +65,7 @@ void imcbf_quad_op_predict(const imcbf_step_ctx_t *ctx, const imcbf_real_t *firs
     assigns u_track[0 .. IMCBF_GENERIC_MAX_INPUTS - 1], x_plan_next[0 .. IMCBF_GENERIC_MAX_STATES - 1];
 */
 #endif
+/** The quadrotor's plan tracking (imcbf_model_ops_t.track). */
 void imcbf_quad_op_track(const imcbf_step_ctx_t *ctx, const imcbf_real_t *x_plan, const imcbf_real_t *u_plan,
                          imcbf_real_t *u_track, imcbf_real_t *x_plan_next);
 
@@ -74,6 +77,7 @@ void imcbf_quad_op_track(const imcbf_step_ctx_t *ctx, const imcbf_real_t *x_plan
                      \result == IMCBF_ERR_STATE_OUT_OF_RANGE;
 */
 #endif
+/** The generic engine's prepare (imcbf_model_ops_t.prepare): admits the state by value, pi. */
 imcbf_error_t imcbf_generic_op_prepare(const imcbf_step_ctx_t *ctx, imcbf_real_t *u_backup);
 
 #ifdef IMCBF_PROOF_WP
@@ -83,6 +87,7 @@ imcbf_error_t imcbf_generic_op_prepare(const imcbf_step_ctx_t *ctx, imcbf_real_t
     assigns *res, plan_out[0 .. plan_out_len - 1];
 */
 #endif
+/** The generic engine's prediction (imcbf_model_ops_t.predict) over the model's callbacks. */
 void imcbf_generic_op_predict(const imcbf_step_ctx_t *ctx, const imcbf_real_t *first, imcbf_real_t *plan_out,
                               uint32_t plan_out_len, imcbf_prediction_t *res);
 
@@ -93,6 +98,7 @@ void imcbf_generic_op_predict(const imcbf_step_ctx_t *ctx, const imcbf_real_t *f
     assigns u_track[0 .. IMCBF_GENERIC_MAX_INPUTS - 1], x_plan_next[0 .. IMCBF_GENERIC_MAX_STATES - 1];
 */
 #endif
+/** The generic engine's plan tracking (imcbf_model_ops_t.track). */
 void imcbf_generic_op_track(const imcbf_step_ctx_t *ctx, const imcbf_real_t *x_plan, const imcbf_real_t *u_plan,
                             imcbf_real_t *u_track, imcbf_real_t *x_plan_next);
 
