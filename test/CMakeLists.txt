@@ -18,6 +18,8 @@ add_test(NAME api COMMAND test_api)
 set_tests_properties(api PROPERTIES LABELS "unit")
 
 imcbf_test_exe(test_engine)
+# test_engine calls the models' step operations (lib/imcbf_model_ops.h) to check their contracts
+target_include_directories(test_engine PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 add_test(NAME engine COMMAND test_engine)
 set_tests_properties(engine PROPERTIES LABELS "unit")
 

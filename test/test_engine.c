@@ -6,6 +6,7 @@
  *        output was written, h_I, the clamp flag) must be the expected one for both.
  */
 #include "test_util.h"
+#include "imcbf_model_ops.h"
 
 /** The unhappy (and one happy) paths of a step. */
 typedef enum {
@@ -466,6 +467,50 @@ static void test_plan_runs_out(void **state)
     assert_int_equal(followed, periods);
 }
 
+/* The generic engine's prediction writes its plan only where plan_out_len holds all of it (the
+ * operation's contract, lib/imcbf_model_ops.h), and the buffer does not change the prediction. */
+static void test_generic_predict_plan_length(void **state)
+{
+    static const imcbf_real_t sentinel = (imcbf_real_t)12345.0;
+    static imcbf_real_t plan[IMCBF_MAX_STEPS + 1U];
+    imcbf_generic_model_t m;
+    imcbf_settings_t s;
+    imcbf_real_t x[2] = {(imcbf_real_t)0.1, (imcbf_real_t)0.0};
+    const imcbf_real_t first[1] = {(imcbf_real_t)0.0};
+    imcbf_real_t backup[IMCBF_GENERIC_MAX_INPUTS];
+    generic_step_ctx_t gc;
+    imcbf_step_ctx_t ctx;
+    imcbf_prediction_t short_buffer;
+    imcbf_prediction_t full_buffer;
+    uint32_t need;
+    uint32_t written = 0U;
+    uint32_t i;
+    (void)state;
+    imcbf_pendulum_default_params(&gen_params);
+    assert_int_equal(imcbf_pendulum_model(&m, &gen_params), IMCBF_OK);
+    imcbf_generic_default_settings(&s);
+    assert_int_equal(imcbf_generic_init(&gen_filter, &m, &s, gen_plan, (uint32_t)(sizeof gen_plan / sizeof gen_plan[0])),
+                     IMCBF_OK);
+    memset(&gc, 0, sizeof gc);
+    gc.filter = &gen_filter;
+    gc.state = x;
+    ctx.quad = NULL;
+    ctx.generic = &gc;
+    assert_int_equal(imcbf_generic_op_prepare(&ctx, backup), IMCBF_OK);
+    need = gen_filter.settings.steps * m.n_inputs;
+    assert_true((need >= 1U) && (need <= IMCBF_MAX_STEPS));
+    for (i = 0U; i <= IMCBF_MAX_STEPS; i++) plan[i] = sentinel;
+    imcbf_generic_op_predict(&ctx, first, plan, need - 1U, &short_buffer);
+    for (i = 0U; i <= IMCBF_MAX_STEPS; i++) assert_true(plan[i] == sentinel);
+    imcbf_generic_op_predict(&ctx, first, plan, need, &full_buffer);
+    for (i = 0U; i < need; i++) written += (plan[i] != sentinel) ? 1U : 0U;
+    assert_true(written > 0U);
+    for (i = need; i <= IMCBF_MAX_STEPS; i++) assert_true(plan[i] == sentinel);
+    assert_true(short_buffer.tail.value == full_buffer.tail.value);
+    assert_true(short_buffer.first.value == full_buffer.first.value);
+    assert_true(short_buffer.lambda == full_buffer.lambda);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -476,6 +521,7 @@ int main(void)
         cmocka_unit_test(test_tracking_rejects_a_disturbance),
         cmocka_unit_test(test_fallback_setting_validated),
         cmocka_unit_test(test_plan_runs_out),
+        cmocka_unit_test(test_generic_predict_plan_length),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
