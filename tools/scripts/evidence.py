@@ -72,7 +72,7 @@ class EvidenceError(Exception):
 
 # The filter under test, as records name it: a change of the library's behaviour (its default
 # backup, its tube, its lag-exact step) starts another campaign, whose run ranges start again from 0.
-FILTER_NOW = "default, slide backup, Gauss-Lobatto step"
+FILTER_NOW = "default, slide backup, Gauss-Lobatto step, unit-bounded directions"
 
 
 def campaign_key(r):
