@@ -78,6 +78,16 @@ static imcbf_generic_filter_t gen_filter;
 static imcbf_pendulum_params_t gen_params;
 static imcbf_real_t gen_plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, 1U)];
 
+/* gen_filter: the pendulum model with the generic engine's default settings (m and s as used). */
+static void init_default_pendulum(imcbf_generic_model_t *m, imcbf_settings_t *s)
+{
+    imcbf_pendulum_default_params(&gen_params);
+    assert_int_equal(imcbf_pendulum_model(m, &gen_params), IMCBF_OK);
+    imcbf_generic_default_settings(s);
+    assert_int_equal(imcbf_generic_init(&gen_filter, m, s, gen_plan, (uint32_t)(sizeof gen_plan / sizeof gen_plan[0])),
+                     IMCBF_OK);
+}
+
 static void generic_run(step_case_t c, outcome_t *o)
 {
     imcbf_generic_model_t m;
@@ -87,11 +97,7 @@ static void generic_run(step_case_t c, outcome_t *o)
     imcbf_real_t ud[1] = {(imcbf_real_t)1.0};
     imcbf_real_t uo[1];
     imcbf_diagnostics_t d;
-    imcbf_pendulum_default_params(&gen_params);
-    assert_int_equal(imcbf_pendulum_model(&m, &gen_params), IMCBF_OK);
-    imcbf_generic_default_settings(&s);
-    assert_int_equal(imcbf_generic_init(&gen_filter, &m, &s, gen_plan, (uint32_t)(sizeof gen_plan / sizeof gen_plan[0])),
-                     IMCBF_OK);
+    init_default_pendulum(&m, &s);
     memset(&blank, 0, sizeof blank);
     if (c == CASE_NAN_STATE) x[1] = (imcbf_real_t)NAN;
     if (c == CASE_INF_STATE) x[0] = (imcbf_real_t)INFINITY;
@@ -171,11 +177,7 @@ static void test_generic_output_length(void **state)
     imcbf_real_t ud[1] = {(imcbf_real_t)1.0};
     imcbf_real_t uo[2] = {(imcbf_real_t)7.0, (imcbf_real_t)7.0};
     imcbf_diagnostics_t d;
-    imcbf_pendulum_default_params(&gen_params);
-    assert_int_equal(imcbf_pendulum_model(&m, &gen_params), IMCBF_OK);
-    imcbf_generic_default_settings(&s);
-    assert_int_equal(imcbf_generic_init(&gen_filter, &m, &s, gen_plan, (uint32_t)(sizeof gen_plan / sizeof gen_plan[0])),
-                     IMCBF_OK);
+    init_default_pendulum(&m, &s);
     assert_int_equal(imcbf_generic_step(&gen_filter, x, ud, uo, 0U, &d), IMCBF_ERR_BUFFER_TOO_SMALL);
     assert_int_equal(d.error, IMCBF_ERR_BUFFER_TOO_SMALL);
     assert_true(uo[0] == (imcbf_real_t)7.0); /* nothing is written beyond the stated length */
@@ -223,11 +225,7 @@ static void test_evaluate_diagnostics(void **state)
     imcbf_generic_model_t m;
     imcbf_settings_t s;
     imcbf_real_t x[2] = {(imcbf_real_t)0.1, (imcbf_real_t)0.0};
-    imcbf_pendulum_default_params(&gen_params);
-    assert_int_equal(imcbf_pendulum_model(&m, &gen_params), IMCBF_OK);
-    imcbf_generic_default_settings(&s);
-    assert_int_equal(imcbf_generic_init(&gen_filter, &m, &s, gen_plan, (uint32_t)(sizeof gen_plan / sizeof gen_plan[0])),
-                     IMCBF_OK);
+    init_default_pendulum(&m, &s);
     assert_int_equal(imcbf_generic_evaluate(&gen_filter, x, &h, &d), IMCBF_OK);
     assert_int_equal(d.error, IMCBF_OK);
     assert_true(d.h_implicit == h && h > (imcbf_real_t)0.0);
@@ -486,11 +484,7 @@ static void test_generic_predict_plan_length(void **state)
     uint32_t written = 0U;
     uint32_t i;
     (void)state;
-    imcbf_pendulum_default_params(&gen_params);
-    assert_int_equal(imcbf_pendulum_model(&m, &gen_params), IMCBF_OK);
-    imcbf_generic_default_settings(&s);
-    assert_int_equal(imcbf_generic_init(&gen_filter, &m, &s, gen_plan, (uint32_t)(sizeof gen_plan / sizeof gen_plan[0])),
-                     IMCBF_OK);
+    init_default_pendulum(&m, &s);
     memset(&gc, 0, sizeof gc);
     gc.filter = &gen_filter;
     gc.state = x;
