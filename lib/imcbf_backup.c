@@ -157,16 +157,16 @@ imcbf_error_t imcbf_backup_control_slide(const imcbf_quad_model_t *model, const 
         if (err == IMCBF_OK) {
             quad_fence_scan_t s;
             quad_backup_consts_t k;
+            quad_backup_reserve_t reserve;
             quad_slide_t sl;
             imcbf_real_t v_d[3];
-            k.accel_max = quad_thrust(model, model->throttle_max);
-            k.tan_tilt = IMCBF_TAN(cfg->tilt_max);
+            quad_backup_consts(model, quad_thrust(model, model->throttle_max), IMCBF_TAN(cfg->tilt_max), &k);
             quad_fence_scan(fence, cfg, x->p, &s);
             sl.v[0] = slide->velocity_mps[0];
             sl.v[1] = slide->velocity_mps[1];
             sl.coast_s = slide->coast_s;
             quad_desired_velocity(s.v_push, &sl, v_d);
-            quad_backup(model, cfg, &k, x, v_d, u);
+            quad_backup(model, cfg, &k, x, v_d, u, &reserve);
         } else {
             /* Level hover when the model is usable, else idle throttle. */
             u->throttle = (imcbf_quad_validate_model(model, NULL) == IMCBF_OK) ? quad_throttle_for(model, model->gravity)

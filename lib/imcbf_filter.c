@@ -23,22 +23,62 @@ void imcbf_default_config(imcbf_config_t *cfg)
     }
 }
 
-/** The robust tube (units of h) at t_end of a prediction that starts at rest and hovers (speed 0,
- *  thrust acceleration g); 1e30 when the tube cannot be derived (no room then). */
-static imcbf_real_t hover_tube(const imcbf_config_t *cfg, imcbf_real_t t_end)
+/**
+ * The robust tube (units of h) at the end of a prediction that starts at rest and hovers (speed 0,
+ * thrust acceleration g), as the prediction advances it: the candidate's period t_first (s) held
+ * with no feedback, then each step of the backup flow through the share of the feedback that the
+ * hover's reserves leave (quad_tube_authority), with push_reach the slope of the push-off there;
+ * 1e30 when the tube cannot be derived (no room then).
+ */
+static imcbf_real_t hover_tube(const imcbf_config_t *cfg, imcbf_real_t t_first, imcbf_real_t push_reach)
 {
+    const imcbf_settings_t *s = &cfg->settings;
     imcbf_robust_tube_t tube;
-    imcbf_tube_coeffs_t tc;
     imcbf_tube_state_t e;
     imcbf_real_t tube_h = IMCBF_REAL(1.0e30);
-    if (imcbf_robust_tube_derive(&cfg->model, &cfg->backup, &cfg->settings, &tube) == IMCBF_OK) {
-        imcbf_tube_coeffs(tube.feedback_rate_per_s, t_end, &tc);
+    if (imcbf_robust_tube_derive(&cfg->model, &cfg->backup, s, &tube) == IMCBF_OK) {
+        const imcbf_real_t a_max = quad_thrust(&cfg->model, cfg->model.throttle_max);
+        imcbf_step_coeffs_t c_step;
+        imcbf_step_coeffs_t c_fine;
+        imcbf_tube_coeffs_t tc;
+        quad_backup_consts_t k;
+        quad_backup_reserve_t reserve;
+        imcbf_quad_input_t u;
+        imcbf_quad_state_t x;
+        const imcbf_real_t v_d[3] = {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)};
+        uint32_t i;
+        (void)memset(&x, 0, sizeof(x));
+        x.q[0] = IMCBF_REAL(1.0);
+        quad_backup_consts(&cfg->model, a_max, IMCBF_TAN(cfg->backup.tilt_max), &k);
+        quad_backup(&cfg->model, &cfg->backup, &k, &x, v_d, &u, &reserve);
+        imcbf_quad_step_coeffs(&c_step, s->step_dt, cfg->model.rate_lag, a_max + cfg->model.gravity,
+                               tube.feedback_rate_per_s, tube.attitude_rate_per_s);
+        imcbf_quad_step_coeffs(&c_fine, s->fine_step_dt, cfg->model.rate_lag, a_max + cfg->model.gravity,
+                               tube.feedback_rate_per_s, tube.attitude_rate_per_s);
         imcbf_tube_start(&tube, IMCBF_REAL(0.0), IMCBF_REAL(0.0), &e);
-        tube_h = imcbf_robust_tube_h(&cfg->fence,
-                                     imcbf_tube_advance(&e, &tc, imcbf_tube_accel(&tube, &e, cfg->model.gravity),
-                                                        IMCBF_REAL(1.0)));
+        imcbf_tube_coeffs(IMCBF_REAL(0.0), t_first, &tc);
+        tube_h = imcbf_robust_tube_h(&cfg->fence, imcbf_tube_advance(&e, &tc, imcbf_tube_accel(&tube, &e, cfg->model.gravity),
+                                                                   IMCBF_REAL(1.0)));
+        for (i = 0U; i < imcbf_count_cap(s->steps, IMCBF_MAX_STEPS); i++) {
+            const imcbf_step_coeffs_t *c = (i < s->fine_steps) ? &c_fine : &c_step;
+            const imcbf_real_t a = imcbf_tube_accel(&tube, &e, cfg->model.gravity);
+            const imcbf_real_t sigma = quad_tube_authority(&cfg->backup, &cfg->fence, &tube, c, &e, a, &reserve, &reserve,
+                                                           push_reach, IMCBF_REAL(0.0), IMCBF_REAL(0.0));
+            tube_h = quad_tube_blend(&cfg->fence, c, &e, a, sigma);
+        }
     }
     return tube_h;
+}
+
+/** Upper bound of the push-off's slope (quad_fence_scan_t's push_reach) anywhere in the fence:
+ *  every constraint counted. */
+static imcbf_real_t push_reach_bound(const imcbf_fence_t *f)
+{
+    imcbf_real_t reach = (imcbf_real_t)f->n_halfspaces + (imcbf_real_t)f->n_cylinders;
+    if (f->form == IMCBF_FENCE_PAPER_BOX) {
+        reach = IMCBF_REAL(2.0) * (f->box_half_size[0] + f->box_half_size[1] + f->box_half_size[2]);
+    }
+    return reach;
 }
 
 /**
@@ -55,10 +95,7 @@ static imcbf_real_t stopping_margin(const imcbf_config_t *cfg)
 {
     const imcbf_settings_t *s = &cfg->settings;
     const imcbf_real_t dt = (s->fine_steps < s->steps) ? s->step_dt : s->fine_step_dt;
-    const uint32_t tail_steps = s->steps - s->fine_steps;
-    const imcbf_real_t horizon = ((imcbf_real_t)s->fine_steps * s->fine_step_dt) +
-                                 ((imcbf_real_t)tail_steps * s->step_dt);
-    const imcbf_real_t t_end = horizon + ((s->mode == IMCBF_MODE_CERTIFIED) ? s->control_period : IMCBF_REAL(0.0));
+    const imcbf_real_t t_first = (s->mode == IMCBF_MODE_CERTIFIED) ? s->control_period : IMCBF_REAL(0.0);
     const imcbf_real_t accel = quad_thrust(&cfg->model, cfg->model.throttle_max) + cfg->model.gravity;
     imcbf_real_t dip = accel * dt * dt * IMCBF_REAL(0.125);
     if (cfg->fence.form == IMCBF_FENCE_PAPER_BOX) {
@@ -67,7 +104,14 @@ static imcbf_real_t stopping_margin(const imcbf_config_t *cfg)
         const imcbf_real_t vb = accel * dt * IMCBF_REAL(0.5);
         dip = IMCBF_REAL(2.0) * ((vb * vb) + (r * accel)) * dt * dt * IMCBF_REAL(0.125);
     }
-    return s->integration_margin + dip + hover_tube(cfg, t_end);
+    {
+        /* Where the margin exceeds twice push_distance, no constraint is within reach of the push-off
+         * at a hover that far from every constraint; else every constraint may be. */
+        const imcbf_real_t far = s->integration_margin + dip + hover_tube(cfg, t_first, IMCBF_REAL(0.0));
+        return (far >= (IMCBF_REAL(2.0) * cfg->backup.push_distance))
+                   ? far
+                   : (s->integration_margin + dip + hover_tube(cfg, t_first, push_reach_bound(&cfg->fence)));
+    }
 }
 
 /** The rules between the parts of a configuration whose parts are valid each. */
@@ -203,11 +247,11 @@ static void quad_pi(const imcbf_filter_t *f, const imcbf_quad_state_t *x, const 
                     const quad_slide_t *slide, imcbf_quad_input_t *u)
 {
     quad_backup_consts_t k;
+    quad_backup_reserve_t reserve;
     imcbf_real_t v_d[3];
-    k.accel_max = f->accel_bound - f->cfg.model.gravity;
-    k.tan_tilt = f->tan_tilt;
+    quad_backup_consts(&f->cfg.model, f->accel_bound - f->cfg.model.gravity, f->tan_tilt, &k);
     quad_desired_velocity(s->v_push, slide, v_d);
-    quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, v_d, u);
+    quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, v_d, u, &reserve);
 }
 
 /**
@@ -264,7 +308,7 @@ void imcbf_quad_op_predict(const imcbf_step_ctx_t *ctx, const imcbf_real_t *firs
         quad_array_to_input(first, &u);
     }
     imcbf_quad_predict(c->filter, &c->working, &c->scan, (first != NULL) ? &u : NULL,
-                       (plan_fits != 0U) ? plan_out : NULL, NULL, res);
+                       (plan_fits != 0U) ? plan_out : NULL, NULL, NULL, res);
 }
 
 void imcbf_quad_op_track(const imcbf_step_ctx_t *ctx, const imcbf_real_t *x_plan, const imcbf_real_t *u_plan,
@@ -362,22 +406,28 @@ imcbf_error_t imcbf_filter_evaluate(const imcbf_filter_t *filter, const imcbf_qu
     return err;
 }
 
-imcbf_error_t imcbf_filter_predict(const imcbf_filter_t *filter, const imcbf_quad_state_t *state,
-                                   imcbf_quad_state_t *traj, uint32_t traj_len)
+imcbf_error_t imcbf_filter_predict_tube(const imcbf_filter_t *filter, const imcbf_quad_state_t *state,
+                                        imcbf_quad_state_t *traj, imcbf_real_t *tube_h, uint32_t len)
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if ((filter != NULL) && (state != NULL) && (traj != NULL)) {
         err = IMCBF_ERR_NOT_INITIALISED;
         if (filter->core.magic == IMCBF_MAGIC) {
-            err = (traj_len < (filter->cfg.settings.steps + 1U)) ? IMCBF_ERR_BUFFER_TOO_SMALL
-                                                                 : imcbf_quad_validate_state(&filter->cfg.model, state);
+            err = (len < (filter->cfg.settings.steps + 1U)) ? IMCBF_ERR_BUFFER_TOO_SMALL
+                                                            : imcbf_quad_validate_state(&filter->cfg.model, state);
         }
         if (err == IMCBF_OK) {
             quad_fence_scan_t s0;
             imcbf_prediction_t pred;
             quad_fence_scan(&filter->cfg.fence, &filter->cfg.backup, state->p, &s0);
-            imcbf_quad_predict(filter, state, &s0, NULL, NULL, traj, &pred);
+            imcbf_quad_predict(filter, state, &s0, NULL, NULL, traj, tube_h, &pred);
         }
     }
     return err;
+}
+
+imcbf_error_t imcbf_filter_predict(const imcbf_filter_t *filter, const imcbf_quad_state_t *state,
+                                   imcbf_quad_state_t *traj, uint32_t traj_len)
+{
+    return imcbf_filter_predict_tube(filter, state, traj, NULL, traj_len);
 }

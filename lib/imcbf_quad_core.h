@@ -121,6 +121,11 @@ typedef struct {
     imcbf_real_t h;            /**< min over constraints (units of h). */
     imcbf_constraint_t active; /**< argmin. */
     imcbf_real_t v_push[3];    /**< Push-off velocity of (17), saturated, m/s. */
+    imcbf_real_t push_reach;   /**< Sum of the slopes in p of the constraints whose h is below twice
+                                    push_distance (1 for a distance-form constraint, 2 r_i for an axis of the
+                                    paper box): within push_distance of this position (in units of h) v_push is
+                                    (push_reach push_gain)-Lipschitz in p (the saturation at push_speed_max does
+                                    not expand), 1. */
 } quad_fence_scan_t;
 
 /**
@@ -134,6 +139,8 @@ static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_co
 {
     uint32_t i;
     imcbf_real_t push[3] = {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)};
+    imcbf_real_t reach = IMCBF_REAL(0.0);
+    const imcbf_real_t reach_h = IMCBF_REAL(2.0) * b->push_distance;
     s->h = IMCBF_REAL(1.0e30);
     s->active.kind = IMCBF_CONSTRAINT_NONE;
     s->active.index = 0U;
@@ -142,6 +149,8 @@ static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_co
             imcbf_real_t sgn;
             const imcbf_real_t hk = fence_box_axis_h(f, i, p, &sgn);
             push[i] = -b->push_gain * imcbf_max(b->push_distance - hk, IMCBF_REAL(0.0)) * sgn;
+            /* the axis' term r_i^2 - d^2 has the slope 2 |d| <= 2 r_i in p */
+            reach += (hk < reach_h) ? (IMCBF_REAL(2.0) * f->box_half_size[i]) : IMCBF_REAL(0.0);
             fence_scan_update(&s->h, &s->active, hk, IMCBF_CONSTRAINT_BOX_AXIS, i);
         }
     } else {
@@ -152,6 +161,7 @@ static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_co
             push[0] -= wgt * hs->normal[0];
             push[1] -= wgt * hs->normal[1];
             push[2] -= wgt * hs->normal[2];
+            reach += (hk < reach_h) ? IMCBF_REAL(1.0) : IMCBF_REAL(0.0);
             fence_scan_update(&s->h, &s->active, hk, IMCBF_CONSTRAINT_HALFSPACE, i);
         }
         for (i = 0U; i < imcbf_count_cap(f->n_cylinders, IMCBF_MAX_CYLINDERS); i++) {
@@ -161,6 +171,7 @@ static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_co
             const imcbf_real_t wgt = b->push_gain * imcbf_max(b->push_distance - hk, IMCBF_REAL(0.0));
             push[0] += wgt * nx;
             push[1] += wgt * ny;
+            reach += (hk < reach_h) ? IMCBF_REAL(1.0) : IMCBF_REAL(0.0);
             fence_scan_update(&s->h, &s->active, hk, IMCBF_CONSTRAINT_CYLINDER, i);
         }
     }
@@ -170,6 +181,7 @@ static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_co
         s->v_push[0] = push[0] * k;
         s->v_push[1] = push[1] * k;
         s->v_push[2] = push[2] * k;
+        s->push_reach = reach;
     }
 }
 
@@ -178,8 +190,36 @@ static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_co
 /** Constants derived from the model and the backup configuration at init. */
 typedef struct {
     imcbf_real_t accel_max; /**< a_T(throttle_max), m/s^2. */
+    imcbf_real_t accel_min; /**< a_T(throttle_min), m/s^2. */
     imcbf_real_t tan_tilt;  /**< tan(tilt_max). */
+    imcbf_real_t cos_tilt;  /**< cos(tilt_max) = 1 / sqrt(1 + tan^2), 1. */
 } quad_backup_consts_t;
+
+/** The constants of quad_backup for the model m, its thrust acceleration at throttle_max
+ *  accel_max (m/s^2) and the tilt limit tan_tilt = tan(tilt_max). */
+static inline void quad_backup_consts(const imcbf_quad_model_t *m, imcbf_real_t accel_max, imcbf_real_t tan_tilt,
+                                      quad_backup_consts_t *k)
+{
+    k->accel_max = accel_max;
+    k->accel_min = quad_thrust(m, m->throttle_min);
+    k->tan_tilt = tan_tilt;
+    k->cos_tilt = IMCBF_REAL(1.0) / IMCBF_SQRT(IMCBF_REAL(1.0) + (tan_tilt * tan_tilt));
+}
+
+/**
+ * The authority the backup's command pi(x) has left before a limit of the law or of U clips a
+ * change of it (proofs/theory.md section 7.2, "saturation"): what the tracked fallback's
+ * correction pi(x) - pi(x_plan) may use. Every field is a distance to the nearest active limit,
+ * negative where a limit is active.
+ */
+typedef struct {
+    imcbf_real_t accel_mps2;  /**< Distance of the demanded acceleration to the vertical range
+                                   [min_vertical_accel, a_max], the tilt cone and the thrust ball |a| <= a_max, m/s^2. */
+    imcbf_real_t thrust_mps2; /**< Margin of the thrust a . b3 to [a_T(throttle_min), a_max], m/s^2. */
+    imcbf_real_t demand_mps2; /**< |a| after the limits, >= min_vertical_accel, m/s^2. */
+    imcbf_real_t rate_radps;  /**< Smallest margin of the roll and pitch commands to rate_max, rad/s
+                                   (-1 beyond 90 degrees of attitude error, where the law is not smooth). */
+} quad_backup_reserve_t;
 
 /**
  * The backup controller pi(x) given the push-off velocity v_d (from quad_fence_scan at x).
@@ -187,7 +227,7 @@ typedef struct {
  */
 static inline void quad_backup(const imcbf_quad_model_t *m, const imcbf_backup_config_t *b,
                                const quad_backup_consts_t *k, const imcbf_quad_state_t *x,
-                               const imcbf_real_t v_d[3], imcbf_quad_input_t *u)
+                               const imcbf_real_t v_d[3], imcbf_quad_input_t *u, quad_backup_reserve_t *r)
 {
     imcbf_real_t a[3];
     imcbf_real_t b1[3];
@@ -206,14 +246,24 @@ static inline void quad_backup(const imcbf_quad_model_t *m, const imcbf_backup_c
      * tan(tilt_max). The thrust axis may then tilt beyond tilt_max, up to
      * atan(accel_max / min_vertical_accel), and gravity brakes the climb. On paper-horizontal
      * this shortens the backup's stop from 32 m/s from 12.2 m to 10.0 m (time-optimal: 8.6 m). */
-    a[2] = imcbf_clamp(a[2] + m->gravity, b->min_vertical_accel, k->accel_max);
     {
-        const imcbf_real_t ah = IMCBF_SQRT((a[0] * a[0]) + (a[1] * a[1]));
-        const imcbf_real_t room = imcbf_max((k->accel_max * k->accel_max) - (a[2] * a[2]), IMCBF_REAL(0.0));
-        const imcbf_real_t ah_lim = imcbf_min(imcbf_max(a[2], m->gravity) * k->tan_tilt, IMCBF_SQRT(room));
-        const imcbf_real_t sc = imcbf_min(IMCBF_REAL(1.0), ah_lim / imcbf_max(ah, IMCBF_TINY));
-        a[0] *= sc;
-        a[1] *= sc;
+        const imcbf_real_t a_z = a[2] + m->gravity;
+        a[2] = imcbf_clamp(a_z, b->min_vertical_accel, k->accel_max);
+        {
+            const imcbf_real_t ah = IMCBF_SQRT((a[0] * a[0]) + (a[1] * a[1]));
+            const imcbf_real_t room = imcbf_max((k->accel_max * k->accel_max) - (a[2] * a[2]), IMCBF_REAL(0.0));
+            const imcbf_real_t ah_tilt = imcbf_max(a[2], m->gravity) * k->tan_tilt;
+            const imcbf_real_t ah_lim = imcbf_min(ah_tilt, IMCBF_SQRT(room));
+            const imcbf_real_t sc = imcbf_min(IMCBF_REAL(1.0), ah_lim / imcbf_max(ah, IMCBF_TINY));
+            /* The unsaturated region is min_vertical_accel <= a_z <= a_max, |a_h| <= max(a_z, g) tan(tilt_max)
+             * (a cone over a cylinder: the distance to it is at least (max(a_z, g) tan - |a_h|) cos(tilt_max))
+             * and |a| <= a_max (the room); the reserve is the distance of the demand to its boundary. */
+            r->accel_mps2 = imcbf_min(imcbf_min(a_z - b->min_vertical_accel, k->accel_max - a_z),
+                                      imcbf_min((ah_tilt - ah) * k->cos_tilt,
+                                                k->accel_max - IMCBF_SQRT((a_z * a_z) + (ah * ah))));
+            a[0] *= sc;
+            a[1] *= sc;
+        }
     }
     quad_body_z(x->q, b3);
     quad_body_xy(x->q, b1, b2);
@@ -241,10 +291,20 @@ static inline void quad_backup(const imcbf_quad_model_t *m, const imcbf_backup_c
         }
     }
     /* w_des = R^T (k_att e); e is perpendicular to b3, so the yaw component is zero. */
-    u->rate[0] = imcbf_clamp(b->attitude_gain * imcbf_dot3(b1, e), -m->rate_max[0], m->rate_max[0]);
-    u->rate[1] = imcbf_clamp(b->attitude_gain * imcbf_dot3(b2, e), -m->rate_max[1], m->rate_max[1]);
-    u->rate[2] = IMCBF_REAL(0.0);
-    u->throttle = quad_throttle_for(m, imcbf_min(imcbf_dot3(a, b3), k->accel_max));
+    {
+        const imcbf_real_t roll = b->attitude_gain * imcbf_dot3(b1, e);
+        const imcbf_real_t pitch = b->attitude_gain * imcbf_dot3(b2, e);
+        const imcbf_real_t thrust = imcbf_dot3(a, b3);
+        u->rate[0] = imcbf_clamp(roll, -m->rate_max[0], m->rate_max[0]);
+        u->rate[1] = imcbf_clamp(pitch, -m->rate_max[1], m->rate_max[1]);
+        u->rate[2] = IMCBF_REAL(0.0);
+        u->throttle = quad_throttle_for(m, imcbf_min(thrust, k->accel_max));
+        r->thrust_mps2 = imcbf_min(thrust - k->accel_min, k->accel_max - thrust);
+        r->demand_mps2 = IMCBF_SQRT(imcbf_dot3(a, a));
+        r->rate_radps = (thrust < IMCBF_REAL(0.0))
+                            ? IMCBF_REAL(-1.0)
+                            : imcbf_min(m->rate_max[0] - IMCBF_FABS(roll), m->rate_max[1] - IMCBF_FABS(pitch));
+    }
 }
 
 /** h_B of (18) with the push-off velocity: weight (eps - |v - v_d|). */

@@ -233,22 +233,16 @@ static inline imcbf_real_t quad_dip(const imcbf_filter_t *f, const imcbf_step_co
     return dip;
 }
 
-/**
- * Margin of the interval that ends now (integration margin and robust tube, units of h): the tube
- * is advanced over the interval with the acceleration error bound for the thrust of the input u
- * held on it (proofs/theory.md section 7.2).
- */
+/** Margin of the interval that ends now (integration margin and robust tube, units of h, from
+ *  quad_tube_blend); writes the tube to *tube_out when it is not NULL. */
 static inline imcbf_real_t quad_margin(const imcbf_filter_t *f, const imcbf_step_coeffs_t *c, imcbf_tube_state_t *e,
-                                       const imcbf_quad_input_t *u)
+                                       imcbf_real_t a, imcbf_real_t sigma, imcbf_real_t *tube_out)
 {
-    imcbf_tube_coeffs_t tc;
-    tc.rho = c->tube_rho;
-    tc.g1 = c->tube_g1;
-    tc.g2 = c->tube_g2;
-    return f->cfg.settings.integration_margin +
-           imcbf_robust_tube_h(&f->cfg.fence,
-                               imcbf_tube_advance(e, &tc, imcbf_tube_accel(&f->robust, e, quad_thrust(&f->cfg.model, u->throttle)),
-                                                  c->tube_tilt_decay));
+    const imcbf_real_t tube = quad_tube_blend(&f->cfg.fence, c, e, a, sigma);
+    if (tube_out != NULL) {
+        *tube_out = tube;
+    }
+    return f->cfg.settings.integration_margin + tube;
 }
 
 /* ------------------------------------------------------------------ prediction */
@@ -277,6 +271,7 @@ static inline void quad_scan_copy(quad_fence_scan_t *dst, const quad_fence_scan_
     dst->v_push[0] = src->v_push[0];
     dst->v_push[1] = src->v_push[1];
     dst->v_push[2] = src->v_push[2];
+    dst->push_reach = src->push_reach;
 }
 
 /** Speed toward a face constraint (m/s, >= 0); v_perp_min for anything that is not a face. */
@@ -293,7 +288,7 @@ static inline imcbf_real_t quad_v_perp(const imcbf_filter_t *f, imcbf_constraint
 
 void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, const quad_fence_scan_t *s0,
                         const imcbf_quad_input_t *first, imcbf_real_t *plan_out, imcbf_quad_state_t *traj,
-                        imcbf_prediction_t *res)
+                        imcbf_real_t *tube_out, imcbf_prediction_t *res)
 {
     const imcbf_settings_t *set = &f->cfg.settings;
     quad_backup_consts_t k;
@@ -315,12 +310,14 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
     imcbf_real_t backup_set_h;
     imcbf_constraint_t face_active;
     quad_slide_t slide;
+    imcbf_quad_input_t u;
+    quad_backup_reserve_t reserve;
+    imcbf_real_t v_d[3];
     uint32_t i;
 
     quad_state_copy(x, x0);
     quad_scan_copy(s, s0);
-    k.accel_max = f->accel_bound - f->cfg.model.gravity;
-    k.tan_tilt = f->tan_tilt;
+    quad_backup_consts(&f->cfg.model, f->accel_bound - f->cfg.model.gravity, f->tan_tilt, &k);
     imcbf_running_min_init(&res->first);
     imcbf_running_min_init(&res->tail);
     res->limit_hit = 0U;
@@ -331,9 +328,13 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
     if (first != NULL) {
         res->limit_hit |= quad_step(f, &f->coeff_ctrl, x, first, xn);
         quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xn->p, sn);
+        /* the candidate is held with no feedback: its period grows the tube open loop */
         imcbf_running_min_interval(&res->first, s->h, sn->h, quad_dip(f, &f->coeff_ctrl, x, xn),
-                                   quad_margin(f, &f->coeff_ctrl, &tube, first), t, f->coeff_ctrl.dt, s->active,
-                                   sn->active);
+                                   quad_margin(f, &f->coeff_ctrl, &tube,
+                                               imcbf_tube_accel(&f->robust, &tube,
+                                                                quad_thrust(&f->cfg.model, first->throttle)),
+                                               IMCBF_REAL(0.0), NULL),
+                                   t, f->coeff_ctrl.dt, s->active, sn->active);
         t = f->coeff_ctrl.dt;
         quad_state_copy(x, xn);
         quad_scan_copy(s, sn);
@@ -344,23 +345,47 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
     if (traj != NULL) {
         traj[0] = *x;
     }
+    if (tube_out != NULL) {
+        tube_out[0] = imcbf_robust_tube_h(&f->cfg.fence, tube.e_p);
+    }
+    /* The backup's command at each sample is computed with the sample (for the next interval), so
+     * that the authority of an interval is known at both of its ends. */
+    quad_desired_velocity(s->v_push, &slide, v_d);
+    quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, v_d, &u, &reserve);
     for (i = 0U; i < imcbf_count_cap(set->steps, IMCBF_MAX_STEPS); i++) {
         const imcbf_step_coeffs_t *c = (i < set->fine_steps) ? &f->coeff_fine : &f->coeff_step;
-        imcbf_quad_input_t u;
-        imcbf_real_t v_d[3];
-        quad_desired_velocity(s->v_push, &slide, v_d);
-        quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, v_d, &u);
-        quad_slide_advance(&f->cfg.backup, c->dt, &slide);
+        imcbf_quad_input_t u_next;
+        quad_backup_reserve_t reserve_next;
+        imcbf_real_t a_err;
+        imcbf_real_t authority;
         if (plan_out != NULL) {
             quad_input_to_array(&u, &plan_out[(size_t)i * IMCBF_QUAD_INPUTS]);
         }
         res->limit_hit |= quad_step(f, c, x, &u, xn);
         quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xn->p, sn);
-        imcbf_running_min_interval(&res->tail, s->h, sn->h, quad_dip(f, c, x, xn), quad_margin(f, c, &tube, &u), t,
-                                   t + c->dt, s->active, sn->active);
+        quad_slide_advance(&f->cfg.backup, c->dt, &slide);
+        quad_desired_velocity(sn->v_push, &slide, v_d);
+        quad_backup(&f->cfg.model, &f->cfg.backup, &k, xn, v_d, &u_next, &reserve_next);
+        a_err = imcbf_tube_accel(&f->robust, &tube, quad_thrust(&f->cfg.model, u.throttle));
+        authority = quad_tube_authority(
+            &f->cfg.backup, &f->cfg.fence, &f->robust, c, &tube, a_err, &reserve, &reserve_next, imcbf_max(s->push_reach, sn->push_reach),
+            IMCBF_FABS(quad_thrust(&f->cfg.model, u_next.throttle) - quad_thrust(&f->cfg.model, u.throttle)),
+            imcbf_max(IMCBF_FABS(u_next.rate[0] - u.rate[0]), IMCBF_FABS(u_next.rate[1] - u.rate[1])));
+        imcbf_running_min_interval(&res->tail, s->h, sn->h, quad_dip(f, c, x, xn),
+                                   quad_margin(f, c, &tube, a_err, authority,
+                                               (tube_out != NULL) ? &tube_out[i + 1U] : NULL),
+                                   t, t + c->dt, s->active, sn->active);
         t += c->dt;
         quad_state_copy(x, xn);
         quad_scan_copy(s, sn);
+        u.throttle = u_next.throttle;
+        u.rate[0] = u_next.rate[0];
+        u.rate[1] = u_next.rate[1];
+        u.rate[2] = u_next.rate[2];
+        reserve.accel_mps2 = reserve_next.accel_mps2;
+        reserve.thrust_mps2 = reserve_next.thrust_mps2;
+        reserve.demand_mps2 = reserve_next.demand_mps2;
+        reserve.rate_radps = reserve_next.rate_radps;
         if (traj != NULL) {
             traj[i + 1U] = *x;
         }

@@ -9,6 +9,7 @@
 #include "imcbf/imcbf_filter.h"
 #include "imcbf_quad_core.h"
 #include "imcbf_engine.h"
+#include "imcbf_robust.h"
 
 /** Precompute the constants of one integrator step of length dt (s) for rate lag C (1/s), the
  *  acceleration bound (m/s^2) of the between-samples margin, the robust tube's feedback rate
@@ -19,13 +20,77 @@ void imcbf_quad_step_coeffs(imcbf_step_coeffs_t *c, imcbf_real_t dt, imcbf_real_
 /**
  * Simulate from x0 (whose fence scan is s0): optionally one control period with `first` held,
  * then the backup policy (pi with zero-order hold per integrator step) for the settings' steps.
- * Writes the backup inputs to plan_out (steps * IMCBF_QUAD_INPUTS reals) and the states to traj
- * (steps + 1 states, from the start of the backup flow) when those are not NULL, and the tightened
- * minima, h at x0, lambda (from the velocity at the start of the backup flow) and v_perp to res.
+ * Writes the backup inputs to plan_out (steps * IMCBF_QUAD_INPUTS reals), the states to traj
+ * (steps + 1 states, from the start of the backup flow) and the robust tube at those states to
+ * tube_out (steps + 1 reals, units of h) when those are not NULL, and the tightened minima, h at
+ * x0, lambda (from the velocity at the start of the backup flow) and v_perp to res.
  */
 void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, const quad_fence_scan_t *s0,
                         const imcbf_quad_input_t *first, imcbf_real_t *plan_out, imcbf_quad_state_t *traj,
-                        imcbf_prediction_t *res);
+                        imcbf_real_t *tube_out, imcbf_prediction_t *res);
+
+/**
+ * The share sigma in [0, 1] of the tracked fallback's correction that the backup's limits leave
+ * over an interval of length dt (proofs/theory.md section 7.2, "saturation"). A deviation of the
+ * plant from the plan inside the tube changes the demanded acceleration by at most
+ *   dev = kv (e_v + L_push e_p)                                         (m/s^2)
+ * (L_push = push_reach push_gain, the push-off's slope near the plan) and tilts the thrust axis by
+ * at most theta = tilt + theta_lag, so the thrust a . b3 moves by at most
+ *   dev_thrust = dev + |a| theta + |delta a_T|                          (m/s^2)
+ * (|delta a_T| the change of the plan's own thrust over the interval, which the fallback holds).
+ * A limit at distance r from the plan's command (the reserves at both ends, r0 and r1) clips the
+ * correction to at least the share r / dev of it (clamp and projection scale it, never reverse
+ * it), so sigma = min(1, r_accel / dev, r_thrust / dev_thrust), 0 where a limit is active. The
+ * plan's own roll and pitch commands must be off their limits by their change over the interval,
+ * |delta w| (a plan that rotates at rate_max, as in a flip, leaves no rate to correct with: sigma
+ * = 0); a correction that reaches rate_max is rate-limited, not removed (assumption A7). The tube
+ * is taken at the interval's end with the open-loop growth (an upper bound either way); the
+ * push-off's slope is local only while the tube is inside push_distance, beyond it the deviation
+ * of v_push is bounded by its cap, 2 push_speed_max.
+ */
+static inline imcbf_real_t quad_tube_authority(const imcbf_backup_config_t *b, const imcbf_fence_t *fence,
+                                               const imcbf_robust_tube_t *tube, const imcbf_step_coeffs_t *c,
+                                               const imcbf_tube_state_t *e, imcbf_real_t a,
+                                               const quad_backup_reserve_t *r0, const quad_backup_reserve_t *r1,
+                                               imcbf_real_t push_reach, imcbf_real_t d_thrust, imcbf_real_t d_rate)
+{
+    const imcbf_real_t e_v = e->e_v + (a * c->dt);
+    const imcbf_real_t e_p = e->e_p + (e->e_v * c->dt) + (IMCBF_REAL(0.5) * a * c->dt * c->dt);
+    /* v_push is capped at push_speed_max: its deviation is at most twice that, and beyond
+     * push_distance of the plan (in units of h) the local slope no longer bounds it */
+    const imcbf_real_t push_cap = IMCBF_REAL(2.0) * b->push_speed_max;
+    const imcbf_real_t push_dev = (imcbf_robust_tube_h(fence, e_p) <= b->push_distance)
+                                      ? imcbf_min(push_reach * b->push_gain * e_p, push_cap)
+                                      : push_cap;
+    const imcbf_real_t dev = b->velocity_gain * (e_v + push_dev);
+    const imcbf_real_t tilt = e->tilt + tube->attitude_persistent_rad;
+    const imcbf_real_t dev_thrust = dev + (imcbf_max(r0->demand_mps2, r1->demand_mps2) * tilt) + d_thrust;
+    const imcbf_real_t share = imcbf_min(imcbf_min(r0->accel_mps2, r1->accel_mps2) / imcbf_max(dev, IMCBF_TINY),
+                                         imcbf_min(r0->thrust_mps2, r1->thrust_mps2) /
+                                             imcbf_max(dev_thrust, IMCBF_TINY));
+    return (imcbf_min(r0->rate_radps, r1->rate_radps) > d_rate) ? imcbf_clamp(share, IMCBF_REAL(0.0), IMCBF_REAL(1.0))
+                                                                  : IMCBF_REAL(0.0);
+}
+
+/**
+ * The tube (units of h) at the end of an interval: the tube state e is advanced over it with the acceleration error bound a (m/s^2) for the thrust of the
+ * input held on it (proofs/theory.md section 7.2), through the feedback at the share sigma of its
+ * rate: sigma k instead of k. e^{-sigma x} is convex in sigma, so the chord between the open loop
+ * (sigma = 0: rho = 1, g1 = dt, g2 = dt^2 / 2, the tilt held) and the full feedback (sigma = 1, the
+ * step's tube coefficients) bounds each coefficient from above: the blend is conservative, and
+ * needs no exp().
+ */
+static inline imcbf_real_t quad_tube_blend(const imcbf_fence_t *fence, const imcbf_step_coeffs_t *c,
+                                           imcbf_tube_state_t *e, imcbf_real_t a, imcbf_real_t sigma)
+{
+    imcbf_tube_coeffs_t tc;
+    const imcbf_real_t g2_open = IMCBF_REAL(0.5) * c->dt * c->dt;
+    tc.rho = IMCBF_REAL(1.0) - (sigma * (IMCBF_REAL(1.0) - c->tube_rho));
+    tc.g1 = c->dt - (sigma * (c->dt - c->tube_g1));
+    tc.g2 = g2_open - (sigma * (g2_open - c->tube_g2));
+    return imcbf_robust_tube_h(fence, imcbf_tube_advance(e, &tc, a,
+                                                         IMCBF_REAL(1.0) - (sigma * (IMCBF_REAL(1.0) - c->tube_tilt_decay))));
+}
 
 /** Advance a state by one control period with u held (the configured integrator, re-bounded):
  *  the plan's predicted state on the control period's grid. */

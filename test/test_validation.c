@@ -363,7 +363,9 @@ static double stopping_margin(const imcbf_config_t *cfg)
         /* the tracked tube at rest and hovering (proofs/theory.md 7.2), latency bound dL the only
          * other term: e_p0 = a dL^2 + a dL^2 / 2, e_v0 = e_v + a dL, and the transient tilt
          * theta_0 = sqrt(2) w_r (dL - (1 - e^{-C dL}) / C) as an acceleration error g theta_0, held
-         * over the horizon (the validator's upper bound) */
+         * over the horizon (the validator's upper bound); the candidate's control period T_c grows
+         * it open loop (no feedback while the candidate is held), the backup flow after it
+         * contracts it */
         const double dl = (double)s->latency_uncertainty_s;
         const double c = (double)cfg->model.rate_lag;
         const double k = 1.0 / (1.0 / (double)cfg->backup.velocity_gain + 1.0 / (double)cfg->backup.attitude_gain + 1.0 / c);
@@ -372,8 +374,12 @@ static double stopping_margin(const imcbf_config_t *cfg)
         const double e_p0 = (double)s->position_uncertainty + a * dl * dl + 0.5 * a * dl * dl;
         const double e_v0 = (double)s->velocity_uncertainty + a * dl;
         const double acc = (double)s->model_error_accel + (double)cfg->model.gravity * theta0;
-        const double g1 = (1.0 - exp(-k * t)) / k;
-        tube = e_p0 + e_v0 * g1 + acc * (t - g1) / k;
+        const double tc = (double)s->control_period;
+        const double tr = t - tc;
+        const double e_p1 = e_p0 + e_v0 * tc + 0.5 * acc * tc * tc;
+        const double e_v1 = e_v0 + acc * tc;
+        const double g1 = (1.0 - exp(-k * tr)) / k;
+        tube = e_p1 + e_v1 * g1 + acc * (tr - g1) / k;
     }
     return (double)s->integration_margin + a * dt * dt / 8.0 + tube;
 }

@@ -171,6 +171,25 @@ imcbf_error_t imcbf_filter_evaluate(const imcbf_filter_t *filter, const imcbf_qu
 imcbf_error_t imcbf_filter_predict(const imcbf_filter_t *filter, const imcbf_quad_state_t *state,
                                    imcbf_quad_state_t *traj, uint32_t traj_len);
 
+/**
+ * @brief Simulate the backup flow from a state and write the trajectory and the robust tube the
+ *        check subtracts along it (for tools and tests that hold a plant to the tube).
+ *
+ * tube_h[i] bounds the h-lowering error of the plant at traj[i] against the prediction (units of
+ * h, the integration margin and the between-samples dip not included): the tube of the
+ * uncertainty model advanced interval by interval, contracting through the tracked fallback's
+ * feedback where the backup keeps authority and growing open loop where its command is at a
+ * limit (proofs/theory.md section 7.2).
+ * @param[in] filter initialised instance (not modified).
+ * @param[in] state initial state.
+ * @param[out] traj states x_0..x_steps, caller-owned, length >= steps + 1.
+ * @param[out] tube_h tube at those states, units of h, caller-owned, length >= steps + 1; may be NULL.
+ * @param[in] len length of traj in states and of tube_h in reals.
+ * @return as imcbf_filter_predict.
+ */
+imcbf_error_t imcbf_filter_predict_tube(const imcbf_filter_t *filter, const imcbf_quad_state_t *state,
+                                        imcbf_quad_state_t *traj, imcbf_real_t *tube_h, uint32_t len);
+
 #ifdef __cplusplus
 }
 #endif
