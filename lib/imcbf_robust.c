@@ -84,19 +84,23 @@ imcbf_error_t imcbf_robust_tube_derive(const imcbf_quad_model_t *model, const im
                                                         (IMCBF_REAL(1.0) / c_lo));
             const imcbf_real_t k_a = IMCBF_REAL(1.0) / ((IMCBF_REAL(1.0) / imcbf_max(backup->attitude_gain, IMCBF_TINY)) +
                                                         (IMCBF_REAL(1.0) / c_lo));
-            const imcbf_real_t theta0 = theta - (ROBUST_SQRT2 * lag);
+            /* An attitude estimate error is a bias the feedback flies: it tilts the thrust for as long as
+             * it lasts, so it is persistent with the rate-lag range's tilt; the latency and the body-rate
+             * error leave a tilt at the measured state that the attitude loop removes. */
+            const imcbf_real_t persistent = (ROBUST_SQRT2 * lag) + s->attitude_uncertainty;
+            const imcbf_real_t theta0 = theta - persistent;
             tube->thrust_accel_max_mps2 = a_max;
             tube->latency_bound_s = dl;
             tube->accel_bound_mps2 = a_p;
-            tube->attitude_static_rad = s->attitude_uncertainty + (s->rate_uncertainty / c_lo);
+            tube->attitude_static_rad = s->rate_uncertainty / c_lo;
             tube->rate_bound_radps = w_r;
             tube->latency_lag_s = imcbf_max(dl - ((IMCBF_REAL(1.0) - IMCBF_EXP(-c_lo * dl)) / c_lo), IMCBF_REAL(0.0));
             tube->attitude_rate_per_s = k_a;
             tube->thrust_error = f;
             tube->attitude_transient_rad = theta0;
-            tube->attitude_persistent_rad = ROBUST_SQRT2 * lag;
+            tube->attitude_persistent_rad = persistent;
             tube->feedback_rate_per_s = (s->fallback == IMCBF_FALLBACK_TRACK) ? k_v : IMCBF_REAL(0.0);
-            tube->track_accel_per_thrust = f + ((IMCBF_REAL(1.0) + f) * imcbf_min(ROBUST_SQRT2 * lag, IMCBF_REAL(2.0)));
+            tube->track_accel_per_thrust = f + ((IMCBF_REAL(1.0) + f) * imcbf_min(persistent, IMCBF_REAL(2.0)));
         }
         err = IMCBF_OK;
         if ((imcbf_is_finite(tube->position_m) == 0U) || (imcbf_is_finite(tube->velocity_mps) == 0U) ||

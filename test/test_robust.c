@@ -451,6 +451,9 @@ static void test_tube_derive(void **state)
     s.attitude_uncertainty = (imcbf_real_t)0.01;
     assert_int_equal(imcbf_robust_tube_derive(m, &cfg.backup, &s, &t), IMCBF_OK);
     assert_true(fabs((double)t.accel_mps2 - a_max * 0.01) < tol && t.position_m == 0 && t.velocity_mps == 0);
+    /* the tracked tube: an attitude estimate error is a bias the feedback flies, persistent, not removed */
+    assert_true(fabs((double)t.attitude_persistent_rad - 0.01) < tol && t.attitude_transient_rad == 0 &&
+                fabs((double)t.track_accel_per_thrust - 0.01) < tol && t.attitude_static_rad == 0);
     /* the chord bound saturates: a tilt error beyond 2 rad costs at most 2 a_max */
     s.attitude_uncertainty = (imcbf_real_t)0.5;
     s.rate_uncertainty = 20;
@@ -610,11 +613,87 @@ static void test_tube_in_filter(void **state)
         const double k = 1.0 / (1.0 / (double)cfg.backup.velocity_gain + 1.0 / (double)cfg.backup.attitude_gain +
                                 1.0 / (double)cfg.model.rate_lag);
         const double t2 = (double)d2.time_of_min_s;
-        const double lo2 = 0.5 * ((t2 - 0.04) - (1.0 - exp(-k * (t2 - 0.04))) / k) / k;
-        const double hi2 = 0.5 * ((t2 + 0.04) - (1.0 - exp(-k * (t2 + 0.04))) / k) / k;
-        print_message("  tracked tube: h_I with d_max 0.5: %.4f (min at %.3f s)\n", (double)h2, t2);
+        /* the candidate's period (tc) grows the tube open loop, the backup flow after it contracts
+         * it where the backup has the authority: at least the full feedback's tube, at most the
+         * open loop's (this flow brakes at the tilt limit, where the feedback is clipped) */
+        const double tc = (double)cfg.settings.control_period;
+        const double d = 0.5;
+        const double v1 = d * tc, p1 = 0.5 * d * tc * tc;
+        const double tr = (t2 - 0.04) - tc;
+        const double lo2 = p1 + v1 * (1.0 - exp(-k * tr)) / k + d * (tr - (1.0 - exp(-k * tr)) / k) / k;
+        const double hi2 = 0.5 * d * (t2 + 0.04) * (t2 + 0.04);
+        print_message("  tracked tube: h_I with d_max 0.5: %.4f (min at %.3f s), tube %.4f in [%.4f, %.4f]\n", (double)h2,
+                      t2, (double)(h0 - h2), lo2, hi2);
         assert_true((double)(h0 - h2) >= lo2 - 1e-3 && (double)(h0 - h2) <= hi2 + 1e-3);
-        assert_true(hi2 < lo_t); /* much less than the open-loop d t^2 / 2 */
+    }
+}
+
+/** The tube along a prediction, from imcbf_filter_predict_tube, in the two regimes of the tracked
+ *  fallback (proofs/theory.md section 7.2, saturation). */
+static void test_tube_saturation(void **state)
+{
+    (void)state;
+    static imcbf_real_t plan[TEST_PLAN_LEN];
+    static imcbf_filter_t f;
+    static imcbf_quad_state_t traj[IMCBF_MAX_STEPS + 1U];
+    static imcbf_real_t tube[IMCBF_MAX_STEPS + 1U];
+    imcbf_config_t cfg;
+    imcbf_quad_state_t x;
+    const double d = 0.5, e_v0 = 0.2, e_p0 = 0.1;
+    imcbf_default_config(&cfg);
+    const imcbf_real_t lo[3] = {-100, -100, (imcbf_real_t)0.5};
+    const imcbf_real_t hi[3] = {100, 100, 150};
+    assert_int_equal(imcbf_fence_set_box(&cfg.fence, lo, hi), IMCBF_OK);
+    cfg.settings.latency_uncertainty_s = 0; /* the three terms below alone */
+    cfg.settings.position_uncertainty = (imcbf_real_t)e_p0;
+    cfg.settings.velocity_uncertainty = (imcbf_real_t)e_v0;
+    cfg.settings.model_error_accel = (imcbf_real_t)d;
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+    const double k = 1.0 / (1.0 / (double)cfg.backup.velocity_gain + 1.0 / (double)cfg.backup.attitude_gain +
+                            1.0 / (double)cfg.model.rate_lag);
+    const uint32_t n = cfg.settings.steps;
+    /* unhappy paths: a short buffer, a NULL filter; the tube may be NULL */
+    memset(&x, 0, sizeof(x));
+    x.q[0] = 1;
+    x.p[2] = 50;
+    assert_int_equal(imcbf_filter_predict_tube(&f, &x, traj, tube, n), IMCBF_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(imcbf_filter_predict_tube(NULL, &x, traj, tube, n + 1U), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_filter_predict_tube(&f, &x, traj, NULL, n + 1U), IMCBF_OK);
+    /* hovering in the middle: the backup keeps its authority, the tube is the full feedback's
+     * closed form e_p0 + e_v0 g1 + d (t - g1) / k at every sample */
+    assert_int_equal(imcbf_filter_predict_tube(&f, &x, traj, tube, n + 1U), IMCBF_OK);
+    {
+        double t = 0.0, worst = 0.0;
+        for (uint32_t i = 0; i <= n; i++) {
+            const double g1 = (1.0 - exp(-k * t)) / k;
+            worst = fmax(worst, fabs((double)tube[i] - (e_p0 + e_v0 * g1 + d * (t - g1) / k)));
+            t += (double)((i < cfg.settings.fine_steps) ? cfg.settings.fine_step_dt : cfg.settings.step_dt);
+        }
+        print_message("  hover: tube at the horizon %.4f m, largest difference to the closed form %.2e m\n",
+                      (double)tube[n], worst);
+        assert_true(worst < 1e2 * TEST_TOL);
+    }
+    /* climbing at 25 m/s: the vertical demand g - kv 25 is below min_vertical_accel, the backup's
+     * command is at a limit and the tube grows open loop, e_p0 + e_v0 t + d t^2 / 2, until the climb
+     * is braked to where the feedback has room again */
+    x.v[2] = 25;
+    assert_int_equal(imcbf_filter_predict_tube(&f, &x, traj, tube, n + 1U), IMCBF_OK);
+    {
+        double t = 0.0, worst = 0.0, t_open = 0.0;
+        for (uint32_t i = 0; i <= n && (double)traj[i].v[2] > 3.0; i++) {
+            worst = fmax(worst, fabs((double)tube[i] - (e_p0 + e_v0 * t + 0.5 * d * t * t)));
+            t_open = t;
+            t += (double)((i < cfg.settings.fine_steps) ? cfg.settings.fine_step_dt : cfg.settings.step_dt);
+        }
+        const double g1 = (1.0 - exp(-k * t_open)) / k;
+        const double closed = e_p0 + e_v0 * g1 + d * (t_open - g1) / k;
+        const uint32_t i_open = (uint32_t)(t_open / (double)cfg.settings.step_dt + 0.5);
+        print_message("  climb: open-loop growth for %.2f s, largest difference %.2e m; tube %.4f m there, the full "
+                      "feedback's %.4f m\n",
+                      t_open, worst, (double)tube[i_open], closed);
+        assert_true(t_open > 1.0);
+        assert_true(worst < 1e2 * TEST_TOL);
+        assert_true((double)tube[n] > closed + 0.1); /* the contraction that the saturation forbids */
     }
 }
 
@@ -883,6 +962,7 @@ int main(void)
         cmocka_unit_test(test_tube_derive_unhappy),
         cmocka_unit_test(test_tube_bound_vs_measured),
         cmocka_unit_test(test_tube_in_filter),
+        cmocka_unit_test(test_tube_saturation),
         cmocka_unit_test(test_monitor),
         cmocka_unit_test(test_monitor_bounds),
     };

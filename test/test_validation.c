@@ -351,7 +351,7 @@ static void test_fence_outside_domain(void **state)
 }
 
 /** The stopping margin the rule asks for, computed from the documented formula. */
-static double stopping_margin(const imcbf_config_t *cfg)
+static double stopping_margin_fb(const imcbf_config_t *cfg, int feedback)
 {
     const imcbf_settings_t *s = &cfg->settings;
     const double a = (double)imcbf_quad_thrust_accel(&cfg->model, cfg->model.throttle_max) + (double)cfg->model.gravity;
@@ -360,6 +360,7 @@ static double stopping_margin(const imcbf_config_t *cfg)
     double tube = (double)s->position_uncertainty + (double)s->velocity_uncertainty * t +
                   0.5 * (double)s->model_error_accel * t * t;
     if (s->fallback == IMCBF_FALLBACK_TRACK) {
+        /* feedback 0: the tube grows open loop over the whole flow (no authority), an upper bound */
         /* the tracked tube at rest and hovering (proofs/theory.md 7.2), latency bound dL the only
          * other term: e_p0 = a dL^2 + a dL^2 / 2, e_v0 = e_v + a dL, and the transient tilt
          * theta_0 = sqrt(2) w_r (dL - (1 - e^{-C dL}) / C) as an acceleration error g theta_0, held
@@ -378,10 +379,18 @@ static double stopping_margin(const imcbf_config_t *cfg)
         const double tr = t - tc;
         const double e_p1 = e_p0 + e_v0 * tc + 0.5 * acc * tc * tc;
         const double e_v1 = e_v0 + acc * tc;
-        const double g1 = (1.0 - exp(-k * tr)) / k;
-        tube = e_p1 + e_v1 * g1 + acc * (tr - g1) / k;
+        const double g1 = (feedback != 0) ? (1.0 - exp(-k * tr)) / k : tr;
+        const double g2 = (feedback != 0) ? (tr - g1) / k : 0.5 * tr * tr;
+        tube = e_p1 + e_v1 * g1 + acc * g2;
     }
     return (double)s->integration_margin + a * dt * dt / 8.0 + tube;
+}
+
+/** The stopping margin with the full feedback of the tracked fallback (a lower bound of the
+ *  validator's where the hover's reserves clip the feedback). */
+static double stopping_margin(const imcbf_config_t *cfg)
+{
+    return stopping_margin_fb(cfg, 1);
 }
 
 /** A box cube of half width w around (0, 0, 10). */
@@ -413,13 +422,26 @@ static void test_fence_too_small(void **state)
         cfg.settings.position_uncertainty = (imcbf_real_t)settings_margin[k][0];
         cfg.settings.velocity_uncertainty = (imcbf_real_t)settings_margin[k][1];
         cfg.settings.model_error_accel = (imcbf_real_t)settings_margin[k][2];
-        const double m = stopping_margin(&cfg);
-        cube(&cfg.fence, 0.95 * m);
+        const double m_ref = stopping_margin(&cfg);
+        cube(&cfg.fence, 0.95 * m_ref);
         assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_ERR_FENCE_TOO_SMALL);
         assert_int_equal(imcbf_validate_config(&cfg, &r), IMCBF_ERR_FENCE_TOO_SMALL);
         assert_int_equal(r.rule, IMCBF_RULE_TOO_SMALL);
         assert_int_equal(r.limits, IMCBF_LIMITS_BOUND);
-        assert_true(fabs((double)r.limit_lo - m) < 1e-6 * (1.0 + m) + TEST_TOL);
+        if (k < 2) {
+            /* the open-loop tube: the closed form exactly */
+            assert_true(fabs((double)r.limit_lo - m_ref) < 1e-6 * (1.0 + m_ref) + TEST_TOL);
+        } else {
+            /* the tracked tube in a cube this small: every face within reach of the push-off, so the
+             * hover's reserves may clip the feedback; between the full feedback and none */
+            print_message("  stopping margin %.4f m (full feedback %.4f, open loop %.4f)\n", (double)r.limit_lo, m_ref,
+                          stopping_margin_fb(&cfg, 0));
+            assert_true((double)r.limit_lo >= m_ref - 1e-6 * (1.0 + m_ref) - TEST_TOL);
+            assert_true((double)r.limit_lo <= stopping_margin_fb(&cfg, 0) + TEST_TOL);
+        }
+        const double m = (double)r.limit_lo;
+        cube(&cfg.fence, 0.95 * m);
+        assert_int_equal(imcbf_validate_config(&cfg, &r), IMCBF_ERR_FENCE_TOO_SMALL);
         assert_string_equal(message(&r), "fence: has no position as far from every constraint as the stopping margin");
         cube(&cfg.fence, 1.05 * m);
         assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);

@@ -55,23 +55,24 @@ typedef struct {
     imcbf_real_t speed_bound_mps;  /**< v_b: the speed the latency term is sized for, m/s. */
     /* The tube of the tracked fallback (IMCBF_FALLBACK_TRACK), proofs/theory.md section 7.2. */
     imcbf_real_t attitude_transient_rad;  /**< theta_0: the part of theta present at the measured state
-                                               (attitude estimate, latency, rate error), which the
-                                               backup's attitude loop removes, rad. */
-    imcbf_real_t attitude_persistent_rad; /**< theta_lag: the part the rate-lag range keeps regenerating
-                                               while the commanded rates change, rad. */
+                                               (latency, rate error), which the backup's attitude loop
+                                               removes, rad. */
+    imcbf_real_t attitude_persistent_rad; /**< theta_p: the part that lasts, rad: the rate-lag range's tilt,
+                                               which the commanded rates' changes keep regenerating, plus the
+                                               attitude estimate error, a bias that the feedback flies. */
     imcbf_real_t feedback_rate_per_s;     /**< k: the rate at which the tracked fallback removes a velocity
                                                error, 1 / (1/kv + 1/k_att + 1/C), 1/s; 0 for the open-loop
                                                fallback (then the tube is e_p + e_v t + d t^2 / 2). */
     imcbf_real_t track_accel_per_thrust;  /**< The per-thrust acceleration error of the tracked tube:
-                                               f + (1 + f) min(theta_lag, 2), 1. */
+                                               f + (1 + f) min(theta_p, 2), 1. */
     imcbf_real_t thrust_accel_max_mps2;   /**< a_max, the thrust acceleration at throttle_max, m/s^2. */
     imcbf_real_t latency_bound_s;         /**< dL, the latency uncertainty the position term is sized for, s:
                                                the prediction replaces v_b dL of e_p by
                                                min(|v| + (a_max + g) dL, v_b) dL, |v| the speed of the state
                                                it starts from (the speed over the uncertain latency window). */
     imcbf_real_t accel_bound_mps2;        /**< a_max + g, the bound of |p''|, m/s^2. */
-    imcbf_real_t attitude_static_rad;     /**< The part of theta_0 that does not depend on the state: attitude
-                                               estimate and rate error, rad. */
+    imcbf_real_t attitude_static_rad;     /**< The part of theta_0 that does not depend on the state: the rate
+                                               error's tilt, rate_uncertainty / C_lo, rad. */
     imcbf_real_t rate_bound_radps;        /**< w_r, the larger roll/pitch rate bound of U, rad/s. */
     imcbf_real_t latency_lag_s;           /**< dL - (1 - e^{-C_lo dL}) / C_lo, s: with |w_des| <= w_r the body
                                                rate moves from w_0 by at most (w_r + |w_0|)(1 - e^{-C t}), so

@@ -136,7 +136,6 @@ struct Term {
     std::function<void(imcbf_settings_t&)> settings;
     std::function<void(PlantParams&, const imcbf_quad_model_t&)> plant;
     std::function<State(const State&, const imcbf_quad_state_t&)> seen;  // (true state, true state as C)
-    bool tracked_gated = true;  // the tracked replay is held to the tracked tube
 };
 
 Eigen::Quaterniond tilt(double angle, const Eigen::Vector3d& axis)
@@ -147,10 +146,12 @@ Eigen::Quaterniond tilt(double angle, const Eigen::Vector3d& axis)
 // The same flows flown as the tracked fallback flies a followed plan: every control period
 // u = clamp(u_plan + pi(x_seen, sigma) - pi(x_plan, sigma)), x_plan advanced one period with u_plan
 // held, the plan's slide sigma the same for both, x_seen what the filter is given (the term's
-// error). The h-lowering error is held to the tracked tube at full thrust throughout
-// (imcbf_robust_margin with IMCBF_FALLBACK_TRACK: the filter's per-interval tube uses each
-// interval's thrust and is smaller), which checks the contraction rate k and the assumptions A6
-// and A7 of proofs/theory.md section 7.2 on the truth plant.
+// error). The h-lowering error is held to the tube the filter subtracts along that very prediction
+// (imcbf_filter_predict_tube: each interval's thrust, contracting through the share of the feedback
+// that the backup's limits leave and growing open loop where its command is at a limit; e_p is
+// nondecreasing, so its value at a segment's end bounds the segment), which checks the saturation
+// rule, the contraction rate k and the assumption A7 of proofs/theory.md section 7.2 on the truth
+// plant.
 void run_tracked(const Term& term, imcbf_config_t cfg, const PlantParams& prm, const SimResult& run)
 {
     cfg.settings.fallback = IMCBF_FALLBACK_TRACK;
@@ -163,7 +164,8 @@ void run_tracked(const Term& term, imcbf_config_t cfg, const PlantParams& prm, c
     const double period = cfg.settings.control_period;
     const double m_int = cfg.settings.integration_margin;
     std::vector<imcbf_quad_state_t> traj(n + 1U);
-    double max_excess = -1e30, max_adverse = 0.0, tube_T = 0.0, max_adverse_open = 0.0;
+    std::vector<imcbf_real_t> tube_h(n + 1U);
+    double max_excess = -1e30, max_adverse = 0.0, tube_T = 0.0, max_adverse_open = 0.0, max_tube = 0.0;
     long flows = 0;
     const bool latency = std::strncmp(term.name, "latency", 7) == 0;
     for (size_t k = 40; k + 1 < run.log.size(); k += 40) {
@@ -171,7 +173,7 @@ void run_tracked(const Term& term, imcbf_config_t cfg, const PlantParams& prm, c
         State seen0 = term.seen ? term.seen(xt0, xt0.to_c()) : xt0;
         if (latency) seen0 = run.log[k - 1].x;
         const imcbf_quad_state_t x0 = seen0.to_c();
-        if (imcbf_filter_predict(&f, &x0, traj.data(), n + 1U) != IMCBF_OK) continue;
+        if (imcbf_filter_predict_tube(&f, &x0, traj.data(), tube_h.data(), n + 1U) != IMCBF_OK) continue;
         TruthPlant plant(prm, 1e-8, 1e-9);
         plant.reset(xt0, run.log[k].t);
         TruthPlant open(prm, 1e-8, 1e-9);  // the same plan open loop, for comparison
@@ -213,8 +215,9 @@ void run_tracked(const Term& term, imcbf_config_t cfg, const PlantParams& prm, c
                 (void)imcbf_quad_predict_held(&cfg.model, &xp, &up, static_cast<imcbf_real_t>(period), &xp);
                 (void)imcbf_backup_slide_advance(&cfg.backup, static_cast<imcbf_real_t>(period), &slide);
                 const double adverse = fence_h(cfg.fence, State::from_c(xp).p) - fence_h(cfg.fence, plant.state().p);
-                const double tube = static_cast<double>(imcbf_robust_margin(&cfg, static_cast<imcbf_real_t>(t)));
+                const double tube = static_cast<double>(tube_h[i + 1U]);
                 max_adverse = std::max(max_adverse, adverse);
+                max_tube = std::max(max_tube, tube);
                 max_adverse_open = std::max(max_adverse_open,
                                             fence_h(cfg.fence, State::from_c(xp).p) - fence_h(cfg.fence, open.state().p));
                 max_excess = std::max(max_excess, adverse - (m_int + tube));
@@ -223,17 +226,11 @@ void run_tracked(const Term& term, imcbf_config_t cfg, const PlantParams& prm, c
         }
         flows += ok ? 1 : 0;
     }
-    std::printf("%s, tracked: %ld flows, largest h-lowering error %.3f m (open loop %.3f m), tracked tube at the "
-                "horizon %.3f m\n",
-                term.name, flows, max_adverse, max_adverse_open, tube_T);
+    std::printf("%s, tracked: %ld flows, largest h-lowering error %.3f m (open loop %.3f m), largest tube %.3f m, "
+                "last flow's tube at the horizon %.3f m\n",
+                term.name, flows, max_adverse, max_adverse_open, max_tube, tube_T);
     check(flows > 50, "tracked flows compared > 50", static_cast<double>(flows));
-    if (term.tracked_gated) {
-        check(max_excess <= 0.0, "h error - (m_int + tracked tube(t)) <= 0 (the term's tracked tube holds)", max_excess);
-    } else {
-        // not a gate: the tracked tube does not hold for this term (proofs/theory.md section 7.2, A6)
-        std::printf("  %-60s %12.4f  %s\n", "h error - (m_int + tracked tube(t)), measured, not gated", max_excess,
-                    max_excess <= 0.0 ? "holds" : "MISSED");
-    }
+    check(max_excess <= 0.0, "h error - (m_int + tracked tube(t)) <= 0 (the term's tracked tube holds)", max_excess);
 }
 
 int run_terms()
@@ -269,7 +266,9 @@ int run_terms()
         {"rate lag 62.5 1/s against 50", [](imcbf_settings_t& s) { s.rate_lag_max = 62.5; },
          [](PlantParams& p, const imcbf_quad_model_t&) { p.rate_lag = 62.5; }, nullptr},
         {"thrust 5 % low", [](imcbf_settings_t& s) { s.thrust_uncertainty = 0.05; },
-         [](PlantParams& p, const imcbf_quad_model_t&) { p.thrust_scale = 0.95; }, nullptr, false},
+         [](PlantParams& p, const imcbf_quad_model_t&) { p.thrust_scale = 0.95; }, nullptr},
+        {"thrust 5 % high", [](imcbf_settings_t& s) { s.thrust_uncertainty = 0.05; },
+         [](PlantParams& p, const imcbf_quad_model_t&) { p.thrust_scale = 1.05; }, nullptr},
     };
     for (const Term& term : terms) {
         imcbf_config_t cfg = sc.filter;
