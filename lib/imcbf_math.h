@@ -20,7 +20,8 @@
 #include "imcbf/imcbf_types.h"
 
 #if defined(__arm__) || defined(IMCBF_FIRMWARE_BUILD)
-#if defined(IMCBF_PLANTED_BUG) || defined(IMCBF_PLANTED_BUG_TRACK) || defined(IMCBF_PROOF_BROKEN_REBOUND) || \
+#if defined(IMCBF_PLANTED_BUG) || defined(IMCBF_PLANTED_BUG_TRACK) || defined(IMCBF_PLANTED_BUG_SATURATION) || \
+    defined(IMCBF_PROOF_BROKEN_REBOUND) || \
     defined(IMCBF_PROOF_BROKEN_WP)
 #error "test-only sabotage (IMCBF_PLANTED_BUG* / IMCBF_PROOF_BROKEN_*) cannot be compiled into a firmware build"
 #endif

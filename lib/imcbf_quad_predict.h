@@ -68,8 +68,17 @@ static inline imcbf_real_t quad_tube_authority(const imcbf_backup_config_t *b, c
     const imcbf_real_t share = imcbf_min(imcbf_min(r0->accel_mps2, r1->accel_mps2) / imcbf_max(dev, IMCBF_TINY),
                                          imcbf_min(r0->thrust_mps2, r1->thrust_mps2) /
                                              imcbf_max(dev_thrust, IMCBF_TINY));
+#if !defined(IMCBF_PLANTED_BUG_SATURATION)
     return (imcbf_min(r0->rate_radps, r1->rate_radps) > d_rate) ? imcbf_clamp(share, IMCBF_REAL(0.0), IMCBF_REAL(1.0))
                                                                   : IMCBF_REAL(0.0);
+#else
+    /* TEST ONLY (CMake option IMCBF_PLANTED_BUG_SATURATION, off by default, refused in firmware
+     * builds): the tube contracts at the full feedback rate whatever the backup's limits leave, so
+     * the corner campaign and the tracked replays must report it (tools/scripts/planted-bug.sh). */
+    (void)share;
+    (void)d_rate;
+    return IMCBF_REAL(1.0);
+#endif
 }
 
 /**
