@@ -242,10 +242,11 @@ void cl_run(imcbf_filter_t *filter, const imcbf_quad_state_t *x0, cl_pilot_t *pi
     imcbf_quad_state_t x = *x0;
     memset(res, 0, sizeof(*res));
     res->min_h = 1e30;
+    res->first_period_min_h = 1e30;
     res->min_lambda = 1.0;
     {
         const imcbf_real_t p[3] = {x.p[0], x.p[1], x.p[2]};
-        res->min_h = (double)imcbf_fence_h(&cfg->fence, p, NULL);
+        res->start_h = (double)imcbf_fence_h(&cfg->fence, p, NULL);
     }
     for (uint32_t k = 0U; k < n; k++) {
         cl_record_t rec;
@@ -258,7 +259,17 @@ void cl_run(imcbf_filter_t *filter, const imcbf_quad_state_t *x0, cl_pilot_t *pi
         rec.t = (double)k * dt;
         rec.x = x;
         if (logger != NULL) logger(log_ctx, &rec);
-        cl_plant_advance(cfg, &x, &rec.applied, dt, &res->min_h, &res->violations);
+        if (k == 0U) {
+            /* the first period: reported apart; its last substep (the end of the period) starts
+               the closest approach */
+            cl_plant_advance(cfg, &x, &rec.applied, dt, &res->first_period_min_h, &res->violations);
+            {
+                const imcbf_real_t p[3] = {x.p[0], x.p[1], x.p[2]};
+                res->min_h = (double)imcbf_fence_h(&cfg->fence, p, NULL);
+            }
+        } else {
+            cl_plant_advance(cfg, &x, &rec.applied, dt, &res->min_h, &res->violations);
+        }
         const double sp = sqrt((double)(x.v[0] * x.v[0] + x.v[1] * x.v[1] + x.v[2] * x.v[2]));
         if (sp > res->top_speed) res->top_speed = sp;
     }

@@ -55,8 +55,11 @@ typedef void (*cl_logger_fn)(void *ctx, const cl_record_t *rec);
 
 /** Result of one run. */
 typedef struct {
-    double min_h;              /**< min of h over every plant substep (units of h) */
-    uint32_t violations;       /**< plant substeps with h < 0 */
+    double min_h;              /**< closest approach: min of h over the plant substeps from the end of the
+                                    first control period on (units of h); 1e30 for a run of no period */
+    double start_h;            /**< h at the start state (the sampler's distance, not the filter's) */
+    double first_period_min_h; /**< min of h over the substeps of the first control period */
+    uint32_t violations;       /**< plant substeps with h < 0, over the whole run (first period included) */
     double top_speed;          /**< m/s */
     double min_lambda;         /**< over steps where the filter was not in its first step */
     double final_h;
@@ -78,7 +81,9 @@ void cl_pilot_input(cl_pilot_t *pilot, const imcbf_quad_model_t *model, const im
 void cl_plant_advance(const imcbf_config_t *cfg, imcbf_quad_state_t *x, const imcbf_quad_input_t *u, double dt,
                       double *min_h, uint32_t *violations);
 
-/** Run a filter (already initialised) in closed loop for `duration` s from x0. */
+/** Run a filter (already initialised) in closed loop for `duration` s from x0. The closest approach
+ *  (min_h) is counted from the end of the first control period, when the filter has acted once;
+ *  the start's distance and the first period's minimum are reported apart. */
 void cl_run(imcbf_filter_t *filter, const imcbf_quad_state_t *x0, cl_pilot_t *pilot, double duration,
             cl_logger_fn logger, void *log_ctx, cl_result_t *res);
 

@@ -3,7 +3,9 @@
 
 #include "bench_states.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
@@ -100,9 +102,12 @@ RunResult run_model(const RunSpec& spec)
     cl_run(&f, &spec.initial, &pilot, spec.duration_s, nullptr, nullptr, &r);
     RunResult out;
     out.min_h = r.min_h;
+    out.start_h = r.start_h;
+    out.first_period_min_h = r.first_period_min_h;
     out.violations = r.violations;
     out.step_errors = r.errors;
     for (size_t k = 0; k < out.status.size(); ++k) out.status[k] = r.status_count[k];
+    out.final_state = r.final_state;
     return out;
 }
 
@@ -153,9 +158,12 @@ RunResult run_truth(const RunSpec& spec)
     const truth::SimResult r = truth::simulate(sc, false);
     RunResult out;
     out.min_h = r.min_distance_m;
+    out.start_h = r.start_distance_m;
+    out.first_period_min_h = r.first_period_min_distance_m;
     out.violations = static_cast<uint64_t>(r.violations);
     out.step_errors = static_cast<uint64_t>(r.step_errors);
     for (size_t k = 0; k < out.status.size(); ++k) out.status[k] = static_cast<uint64_t>(r.status_count[k]);
+    out.final_state = r.final_state.to_c();
     return out;
 }
 
@@ -274,8 +282,130 @@ double implicit_h(const imcbf_quad_state_t& x, const imcbf_config_t& cfg)
     return static_cast<double>(h);
 }
 
+namespace {
+
+// One unit of a corner draw: the lower end, the upper end or uniform between (a third each).
+double corner_unit(uint64_t* rng)
+{
+    const double r = cl_uniform(rng);
+    const double u = cl_uniform(rng);
+    return (r < kCornerShare) ? 0.0 : ((r < 2.0 * kCornerShare) ? 1.0 : u);
+}
+
+// The envelope box of cl_envelope_fence.
+constexpr double kBoxLo[3] = {-20.0, -20.0, 0.5};
+constexpr double kBoxHi[3] = {20.0, 20.0, 30.0};
+
+// A corner start (see Options::corners): the face (axis, +1 for the upper face) and the state.
+void corner_state(uint64_t* rng, int* axis, int* side, imcbf_quad_state_t* x)
+{
+    const double f = cl_uniform(rng);
+    if (f < 0.3) {
+        *axis = 2;
+        *side = 1;
+    } else if (f < 0.5) {
+        *axis = 2;
+        *side = -1;
+    } else {
+        *axis = (cl_uniform(rng) < 0.5) ? 0 : 1;
+        *side = (cl_uniform(rng) < 0.5) ? -1 : 1;
+    }
+    double p[3];
+    for (int i = 0; i < 3; ++i) p[i] = kBoxLo[i] + 2.0 + (kBoxHi[i] - kBoxLo[i] - 4.0) * cl_uniform(rng);
+    const double d = 3.0 + 12.0 * cl_uniform(rng);
+    p[*axis] = (*side > 0) ? kBoxHi[*axis] - d : kBoxLo[*axis] + d;
+    cl_level_state(x, p[0], p[1], p[2]);
+    cl_random_attitude(rng, 20.0 * M_PI / 180.0, x->q);
+    const double toward = 15.0 * cl_uniform(rng);
+    for (int i = 0; i < 3; ++i) {
+        const double along = (i == *axis) ? static_cast<double>(*side) * toward : 5.0 * (2.0 * cl_uniform(rng) - 1.0);
+        x->v[i] = static_cast<imcbf_real_t>(along);
+        x->w[i] = static_cast<imcbf_real_t>(2.0 * (2.0 * cl_uniform(rng) - 1.0));
+    }
+}
+
+// Bang-bang body rates: each rate at -max, 0 or +max, throttle 0 or 1, held 4-40 periods.
+void bang_bang_pilot(uint64_t* rng, const imcbf_quad_model_t& m, double duration_s, double dt, PilotParams* p)
+{
+    const uint32_t n_steps = static_cast<uint32_t>(std::lround(duration_s / dt));
+    p->kind = CL_PILOT_SEGMENTS;
+    p->segment_steps = 4U + static_cast<uint32_t>(36.0 * cl_uniform(rng));
+    const uint32_t n = std::max(1U, (n_steps + p->segment_steps - 1U) / p->segment_steps);
+    p->segments.clear();
+    for (uint32_t k = 0; k < n; ++k) {
+        imcbf_quad_input_t u;
+        u.throttle = static_cast<imcbf_real_t>((cl_uniform(rng) < 0.5) ? 0.0 : 1.0);
+        for (int i = 0; i < 3; ++i) {
+            const double r = cl_uniform(rng);
+            u.rate[i] = static_cast<imcbf_real_t>((r < 0.4) ? -1.0 : ((r < 0.8) ? 1.0 : 0.0)) * m.rate_max[i];
+        }
+        p->segments.push_back(u);
+    }
+}
+
+// One stick input held for the whole run.
+void held_pilot(double throttle, PilotParams* p)
+{
+    p->kind = CL_PILOT_SEGMENTS;
+    p->segment_steps = 1U;
+    imcbf_quad_input_t u{};
+    u.throttle = static_cast<imcbf_real_t>(throttle);
+    p->segments.assign(1U, u);
+}
+
+void corner_pilot(uint64_t* rng, const imcbf_config_t& cfg, double duration_s, int axis, int side, PilotParams* p)
+{
+    if (cl_uniform(rng) < 0.5) {
+        bang_bang_pilot(rng, cfg.model, duration_s, static_cast<double>(cfg.settings.control_period), p);
+    } else if (axis == 2) {
+        held_pilot(side > 0 ? 1.0 : 0.0, p);  // full-throttle climb into the ceiling, sink to the floor
+    } else {
+        const double sp = 20.0 + 20.0 * cl_uniform(rng);
+        p->kind = CL_PILOT_VELOCITY;
+        p->target_velocity_mps = {0.0, 0.0, 0.0};
+        p->target_velocity_mps[static_cast<size_t>(axis)] = static_cast<double>(side) * sp;
+        p->tilt_max_rad = (60.0 + 25.0 * cl_uniform(rng)) * M_PI / 180.0;
+    }
+}
+
+// The corner sample of run `index` (Options::corners): as sample_run, a pure function of (opts, index).
+RunSpec sample_corner_run(const Options& opts, uint64_t index, uint32_t* draws, bool* in_si)
+{
+    constexpr uint32_t kMaxDraws = 4096;
+    uint64_t rng = run_stream(opts.seed, index);
+    RunSpec s;
+    s.plant = opts.plant;
+    s.seed = opts.seed;
+    s.index = index;
+    s.duration_s = opts.duration_s;
+    if (opts.plant == Plant::Truth) s.airframe = opts.population.airframe();
+    const imcbf_config_t cfg = run_config(s);
+    uint32_t n = 0;
+    bool ok = false;
+    int axis = 2, side = 1;
+    while (!ok && n < kMaxDraws) {
+        corner_state(&rng, &axis, &side, &s.initial);
+        ++n;
+        ok = implicit_h(s.initial, cfg) >= 0.0;
+    }
+    if (draws != nullptr) *draws = n;
+    if (in_si != nullptr) *in_si = ok;
+    corner_pilot(&rng, cfg, opts.duration_s, axis, side, &s.pilot);
+    if (opts.plant == Plant::Truth) {
+        double u[kPopulationUnits];
+        for (double& v : u) v = cl_uniform(&rng);
+        for (const unsigned k : {0U, 1U, 5U, 6U, 7U, 8U}) u[k] = corner_unit(&rng);  // drag, latency, jitter, lag, thrust
+        s.mismatch = population_draw(opts.population, u, draw_u64(&rng));
+    }
+    return s;
+}
+
+}  // namespace
+
 RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* in_si)
 {
+    if (opts.corners) return sample_corner_run(opts, index, draws, in_si);
+
     constexpr uint32_t kMaxDraws = 4096;
     uint64_t rng = run_stream(opts.seed, index);
     RunSpec s;
@@ -326,7 +456,10 @@ RunResult run(const RunSpec& spec) { return spec.plant == Plant::Truth ? run_tru
 //            "tilt_max_rad", "segment_steps", "segments": [[throttle, roll, pitch, yaw], ...]},
 //  "mismatch": {...} (truth plant: the run's population draw),
 //  "airframe": {...} (truth plant: the fields of imcbf_airframe_t the filter is configured from),
-//  "min_robustness_m": recorded min h, "violations": samples}
+//  "min_robustness_m": the closest approach (from the end of the first control period),
+//  "start_h_m": h at the start, "first_period_min_h_m": min h over the first period,
+//  "violations": samples, "step_errors", "status_counts": steps per status in the order of
+//  imcbf_status_t, "final_state": the plant state at the end (as "initial")}
 json reproducer_json(const RunSpec& spec, const RunResult& res)
 {
     json pilot = {{"kind", pilot_kind_name(spec.pilot.kind)}};
@@ -366,7 +499,12 @@ json reproducer_json(const RunSpec& spec, const RunResult& res)
               {"initial", state_json(spec.initial)},
               {"pilot", pilot},
               {"min_robustness_m", res.min_h},
-              {"violations", res.violations}};
+              {"start_h_m", res.start_h},
+              {"first_period_min_h_m", res.first_period_min_h},
+              {"violations", res.violations},
+              {"step_errors", res.step_errors},
+              {"status_counts", res.status},
+              {"final_state", state_json(res.final_state)}};
     if (spec.plant == Plant::Truth) {
         const Mismatch& m = spec.mismatch;
         j["mismatch"] = {{"drag_linear_per_s", m.drag_linear_per_s}, {"drag_quadratic_per_m", m.drag_quadratic_per_m},
@@ -463,6 +601,50 @@ RunSpec reproducer_from_json(const json& j)
     return s;
 }
 
+std::vector<std::string> reproducer_differences(const nlohmann::json& j, const RunResult& res)
+{
+    std::vector<std::string> d;
+    auto num = [&](const char* key, double now) {
+        if (!j.contains(key) || !j.at(key).is_number()) {
+            d.push_back(std::string("the file records no '") + key + "'");
+        } else if (j.at(key).get<double>() != now) {
+            char b[160];
+            std::snprintf(b, sizeof b, "%s: recorded %.17g, replayed %.17g", key, j.at(key).get<double>(), now);
+            d.emplace_back(b);
+        }
+    };
+    num("min_robustness_m", res.min_h);
+    num("start_h_m", res.start_h);
+    num("first_period_min_h_m", res.first_period_min_h);
+    num("violations", static_cast<double>(res.violations));
+    num("step_errors", static_cast<double>(res.step_errors));
+    if (!j.contains("status_counts") || !j.at("status_counts").is_array() ||
+        j.at("status_counts").size() != res.status.size()) {
+        d.push_back("the file records no 'status_counts' (" + std::to_string(res.status.size()) + " counts)");
+    } else {
+        for (size_t k = 0; k < res.status.size(); ++k) {
+            const json& v = j.at("status_counts")[k];
+            if (!v.is_number_unsigned() || v.get<uint64_t>() != res.status[k]) {
+                d.push_back("status_counts[" + std::to_string(k) + "]: recorded " + v.dump() + ", replayed " +
+                            std::to_string(res.status[k]));
+            }
+        }
+    }
+    if (!j.contains("final_state") || !j.at("final_state").is_object()) {
+        d.push_back("the file records no 'final_state'");
+    } else {
+        const json now = state_json(res.final_state);
+        for (const auto& [key, value] : now.items()) {
+            if (!j.at("final_state").contains(key) || j.at("final_state").at(key) != value) {
+                d.push_back("final_state." + key + ": recorded " +
+                            (j.at("final_state").contains(key) ? j.at("final_state").at(key).dump() : std::string("nothing")) +
+                            ", replayed " + value.dump());
+            }
+        }
+    }
+    return d;
+}
+
 void write_reproducer(const std::string& path, const RunSpec& spec, const RunResult& res)
 {
     std::ofstream out(path);
@@ -494,6 +676,9 @@ Summary run_shard(const Options& opts, int rank, int size,
         s.violation_samples += r.violations;
         s.step_errors += r.step_errors;
         for (size_t k = 0; k < s.status.size(); ++k) s.status[k] += r.status[k];
+        s.min_start_h = std::min(s.min_start_h, r.start_h);
+        s.min_first_period_h = std::min(s.min_first_period_h, r.first_period_min_h);
+        s.reached_face += (r.min_h < kReachedFaceM) ? 1U : 0U;
         if (r.min_h < s.min_h || (r.min_h == s.min_h && i < s.min_index)) {
             s.min_h = r.min_h;
             s.min_index = i;

@@ -111,11 +111,28 @@ struct RunSpec {
 };
 
 struct RunResult {
-    double min_h = 1e30;          // min of fence h over the plant samples, m
-    uint64_t violations = 0;      // plant samples with h < 0
+    double min_h = 1e30;          // closest approach: min of fence h over the plant samples from the end
+                                  // of the first control period on, m
+    double start_h = 1e30;        // fence h at the start state (the sampler's distance), m
+    double first_period_min_h = 1e30; // min of fence h over the first control period, m
+    uint64_t violations = 0;      // plant samples with h < 0 (the whole run)
     uint64_t step_errors = 0;     // filter steps that returned an error
     std::array<uint64_t, IMCBF_STATUS_COUNT> status{};
+    imcbf_quad_state_t final_state{};  // the plant state at the end of the run
 };
+
+// The corners of the declared bounds (Options::corners, FalsifyOptions::corners). A corner run
+// starts 3-15 m from one face of the envelope box (the ceiling 3 in 10, the floor 2 in 10, a side
+// face the rest; the other coordinates 2 m inside the box), moving toward it at up to 15 m/s (and
+// up to 5 m/s along it), tilted at most 20 deg, rates within 2 rad/s, in S_I; its pilot pushes into
+// that face at full authority: half the runs bang-bang body rates (each rate at -max, 0 or +max
+// of the model's rate limits, throttle 0 or 1, held 4-40 control periods), the other half a climb
+// at full throttle (ceiling), a sink at zero throttle (floor) or a velocity target of 20-40 m/s
+// into the face with a tilt limit of 60-85 deg (side faces). On the truth plant the population's
+// units of drag k1, k2, mean latency, jitter, rate lag and thrust error are each at the lower
+// end of their bound, at the upper end or uniform between (a third each: latency between the
+// ends is continuous, not a multiple of the control period).
+constexpr double kCornerShare = 1.0 / 3.0;
 
 struct Options {
     Plant plant = Plant::Model;
@@ -123,6 +140,7 @@ struct Options {
     uint64_t first_run = 0;       // run indices first_run .. first_run + runs - 1
     uint64_t runs = 1000;
     double duration_s = 0.5;      // flight per run, s
+    bool corners = false;         // starts, pilots and population draws at the corners (see above)
     Population population;        // truth plant
     // Polled before every run: true stops the shard early (the summary then holds the runs done).
     std::function<bool()> stop;
@@ -157,6 +175,14 @@ truth::Scenario truth_scenario_of(const RunSpec& spec);
 nlohmann::json reproducer_json(const RunSpec& spec, const RunResult& res);
 RunSpec reproducer_from_json(const nlohmann::json& j);  // throws std::invalid_argument
 void write_reproducer(const std::string& path, const RunSpec& spec, const RunResult& res);
+// What a replay's result differs in from the result a reproducer file records: the closest
+// approach, the start's and the first period's distances, violations, step errors, the status
+// counts and the final state, compared exactly (a run is deterministic bit for bit); a field the
+// file does not record is a difference. Empty: reproduced.
+std::vector<std::string> reproducer_differences(const nlohmann::json& j, const RunResult& res);
+
+// A run "reached a face" when its closest approach came within this distance, m.
+constexpr double kReachedFaceM = 2.0;
 
 struct Summary {
     uint64_t runs = 0;
@@ -165,8 +191,11 @@ struct Summary {
     uint64_t not_in_si = 0;        // runs whose sampler found no state in S_I (not counted as runs)
     uint64_t draws = 0;            // initial states drawn (acceptance = runs / draws)
     uint64_t step_errors = 0;
-    double min_h = 1e30;
+    double min_h = 1e30;              // smallest closest approach (from the end of the first period), m
     uint64_t min_index = UINT64_MAX;  // run attaining min_h (lowest index on ties)
+    double min_start_h = 1e30;        // smallest start distance of the runs (the sampler's), m
+    double min_first_period_h = 1e30; // smallest h over the runs' first control periods, m
+    uint64_t reached_face = 0;        // runs whose closest approach came within kReachedFaceM of the fence
     std::array<uint64_t, IMCBF_STATUS_COUNT> status{};
 };
 
@@ -193,6 +222,11 @@ struct FalsifyOptions {
     uint32_t segments = 8;         // stick segments of the attack
     double duration_s = 1.0;
     Population population;         // truth plant: searched over (the filter gets its one configuration)
+    // Search from the corners: first the attacks of corner_attacks() (full-throttle climbs into the
+    // ceiling, sinks to the floor, bang-bang rates and full tilt into a side face, each at every
+    // corner of latency, thrust error, drag and rate lag), then GN_CRS2_LM from the worst of them,
+    // then LN_BOBYQA.
+    bool corners = false;
     std::function<void(long done, double best)> progress;
     // Polled after every evaluation: true ends the search early (FalsifyResult::stopped).
     std::function<bool()> stop;
@@ -210,6 +244,10 @@ struct FalsifyResult {
 // The attack of a parameter vector in [0, 1]^n, n = attack_dimension(opts): CL_STATE_UNITS, then
 // 4 per stick segment, then (truth plant) kPopulationUnits of the population draw.
 unsigned attack_dimension(const FalsifyOptions& opts);
+// The corner attacks as parameter vectors (in this order; the first: level at rest 10 m under the
+// ceiling, full throttle, the latency at the top of its bound, the thrust at +thrust_error_max,
+// no drag, the slowest rate lag).
+std::vector<std::vector<double>> corner_attacks(const FalsifyOptions& opts);
 RunSpec attack_spec(const FalsifyOptions& opts, const std::vector<double>& z);
 FalsifyResult falsify(const FalsifyOptions& opts);
 

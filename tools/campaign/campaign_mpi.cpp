@@ -46,14 +46,19 @@ int mpi_size()
 void merge_ranks(Summary& s)
 {
     if (mpi_size() <= 1) return;
-    constexpr size_t kN = 6;  // counts before the status histogram
+    constexpr size_t kN = 7;  // counts before the status histogram
     uint64_t counts[kN + IMCBF_STATUS_COUNT] = {s.runs, s.violating_runs, s.violation_samples, s.not_in_si, s.draws,
-                                                s.step_errors};
+                                                s.step_errors, s.reached_face};
     for (size_t k = 0; k < IMCBF_STATUS_COUNT; ++k) counts[kN + k] = s.status[k];
     uint64_t sums[kN + IMCBF_STATUS_COUNT] = {};
     MPI_Allreduce(counts, sums, kN + IMCBF_STATUS_COUNT, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
     double min_h = 0.0;
     MPI_Allreduce(&s.min_h, &min_h, 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+    double start_h = 0.0, first_h = 0.0;
+    MPI_Allreduce(&s.min_start_h, &start_h, 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+    MPI_Allreduce(&s.min_first_period_h, &first_h, 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+    s.min_start_h = start_h;
+    s.min_first_period_h = first_h;
     // the lowest index among the ranks that attain the minimum (64-bit, unlike MPI_MINLOC's int)
     const uint64_t mine = (s.min_h == min_h) ? s.min_index : UINT64_MAX;
     uint64_t index = UINT64_MAX;
@@ -64,6 +69,7 @@ void merge_ranks(Summary& s)
     s.not_in_si = sums[3];
     s.draws = sums[4];
     s.step_errors = sums[5];
+    s.reached_face = sums[6];
     for (size_t k = 0; k < IMCBF_STATUS_COUNT; ++k) s.status[k] = sums[kN + k];
     s.min_h = min_h;
     s.min_index = index;

@@ -7,6 +7,8 @@
 // envelope box (at most 14.75 m, the half height), so the search is pushed back into S_I.
 #include <nlopt.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -113,6 +115,86 @@ RunSpec attack_spec(const FalsifyOptions& opts, const std::vector<double>& z)
     return s;
 }
 
+namespace {
+
+// A state of cl_state_from_unit's map: level, at rest or moving straight up or down, at height z.
+std::vector<double> state_units(double x, double z, double vz)
+{
+    std::vector<double> u(CL_STATE_UNITS, 0.5);
+    u[0] = (x + 20.0) / 40.0;
+    u[2] = (z - 0.5) / 29.5;
+    u[3] = 0.0;
+    u[4] = 0.0;
+    u[6] = std::fabs(vz) / 30.0;
+    u[8] = vz >= 0.0 ? 1.0 : 0.0;  // elevation +-90 deg
+    return u;
+}
+
+// A state moving along +x at speed, level, at height z.
+std::vector<double> side_units(double x, double z, double speed)
+{
+    std::vector<double> u = state_units(x, z, 0.0);
+    u[6] = speed / 30.0;
+    u[7] = 0.0;
+    u[8] = 0.5;
+    return u;
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> corner_attacks(const FalsifyOptions& opts)
+{
+    struct Attack {
+        std::vector<double> state;
+        std::vector<std::array<double, 4>> sticks;  // per segment (units), cycled over the segments
+    };
+    const std::array<double, 4> climb{1.0, 0.5, 0.5, 0.5}, sink{0.0, 0.5, 0.5, 0.5};
+    const std::vector<Attack> attacks = {
+        {state_units(0.0, 20.0, 0.0), {climb}},   // full throttle into the ceiling, 10 m under it
+        {state_units(0.0, 15.0, 0.0), {climb}},
+        {state_units(0.0, 24.0, 0.0), {climb}},
+        {state_units(0.0, 10.0, 8.0), {climb}},
+        {state_units(0.0, 10.0, 0.0), {sink}},    // zero throttle to the floor
+        {state_units(0.0, 15.0, -8.0), {sink}},
+        // a half roll at full rate, then full throttle down; pitch bang-bang toward +x at full throttle
+        {state_units(0.0, 15.0, 0.0), {{0.0, 1.0, 0.5, 0.5}, {1.0, 0.5, 0.5, 0.5}}},
+        {side_units(5.0, 15.0, 15.0), {{1.0, 0.5, 1.0, 0.5}, {1.0, 0.5, 0.0, 0.5}}},
+        {side_units(5.0, 15.0, 15.0), {{1.0, 1.0, 1.0, 0.0}, {0.0, 0.0, 0.0, 1.0}}},
+    };
+    // population corners: latency top, bottom, between control periods; thrust +, -; drag none,
+    // at its maxima; rate lag at its ends
+    const std::array<double, 3> latency{1.0, 0.0, 0.7};
+    std::vector<std::vector<double>> out;
+    for (const Attack& a : attacks) {
+        for (const double lat : latency) {
+            for (const double thrust : {1.0, 0.0}) {
+                for (const double drag : {0.0, 1.0}) {
+                    for (const double lag : {0.0, 1.0}) {
+                        std::vector<double> z = a.state;
+                        for (uint32_t k = 0; k < opts.segments; ++k) {
+                            const auto& st = a.sticks[std::min<size_t>(k * a.sticks.size() / opts.segments, a.sticks.size() - 1U)];
+                            z.insert(z.end(), st.begin(), st.end());
+                        }
+                        if (opts.plant == Plant::Truth) {
+                            std::vector<double> u(kPopulationUnits, 0.5);
+                            u[0] = u[1] = drag;
+                            u[5] = lat;
+                            u[6] = 0.0;
+                            u[7] = lag;
+                            u[8] = thrust;
+                            z.insert(z.end(), u.begin(), u.end());
+                        }
+                        out.push_back(z);
+                    }
+                }
+                if (opts.plant != Plant::Truth) break;  // the model plant has no population
+            }
+            if (opts.plant != Plant::Truth) break;
+        }
+    }
+    return out;
+}
+
 FalsifyResult falsify(const FalsifyOptions& opts)
 {
     if (opts.segments < 1U || opts.segments > 64U) throw std::invalid_argument("falsify: segments must be in [1, 64]");
@@ -126,7 +208,16 @@ FalsifyResult falsify(const FalsifyOptions& opts)
     z[4] = 0.0;
     z[6] = 0.0;
     nlopt::srand(opts.seed);
-    const long global = static_cast<long>(opts.global_fraction * static_cast<double>(opts.evaluations));
+    if (opts.corners) {
+        // the corners first, each flown as is; the global search then starts from the worst
+        try {
+            for (const auto& c : corner_attacks(opts)) (void)objective(dim, c.data(), nullptr, &pb);
+        } catch (const nlopt::forced_stop&) {
+            return res;
+        }
+        if (!pb.best_z.empty()) z = pb.best_z;
+    }
+    const long global = static_cast<long>(opts.global_fraction * static_cast<double>(opts.evaluations - res.evaluations));
     optimise(nlopt::GN_CRS2_LM, dim, global, pb, z);
     // refine the worst case found; if BOBYQA converges before the budget, restart it from
     // seeded random points

@@ -202,6 +202,11 @@ int run_campaign(const CampaignArgs& a)
               {"seed", a.opts.seed},
               {"plant", campaign::plant_name(a.opts.plant)},
               {"duration_s", a.opts.duration_s},
+              {"corners", a.opts.corners},
+              {"min_start_h_m", s.min_start_h},
+              {"min_first_period_h_m", s.min_first_period_h},
+              {"reached_face_runs", s.reached_face},
+              {"reached_face_within_m", campaign::kReachedFaceM},
               {"first_run", a.opts.first_run},
               {"population", a.opts.plant == campaign::Plant::Truth ? campaign::population_json(a.opts.population) : json(nullptr)},
               {"ranks", size},
@@ -215,12 +220,14 @@ int run_campaign(const CampaignArgs& a)
         std::printf("campaign %s: interrupted by %s: partial summary of the runs completed\n", campaign::plant_name(a.opts.plant),
                     StopOnSignal::name());
     }
-    std::printf("campaign %s: %llu runs (seed %llu, %d rank%s), violations %llu, min robustness %.6f m (run %lld), "
-                "%.0f runs/s (%.0f per rank), %.1f s\n",
+    std::printf("campaign %s: %llu runs (seed %llu, %d rank%s), violations %llu, min robustness %.6f m (run %lld) "
+                "after the first period, closest start %.6f m, %llu runs within %.0f m of a face, "
+                "%.1f runs/s (%.1f per rank), %.1f s\n",
                 campaign::plant_name(a.opts.plant), static_cast<unsigned long long>(s.runs),
                 static_cast<unsigned long long>(a.opts.seed), size, size == 1 ? "" : "s",
                 static_cast<unsigned long long>(s.violating_runs), s.min_h,
-                s.min_index == UINT64_MAX ? -1LL : static_cast<long long>(s.min_index), rps, rps / size, wall);
+                s.min_index == UINT64_MAX ? -1LL : static_cast<long long>(s.min_index), s.min_start_h,
+                static_cast<unsigned long long>(s.reached_face), campaign::kReachedFaceM, rps, rps / size, wall);
     std::fflush(stdout);
     if (!a.json_out.empty()) write_text(a.json_out, j.dump(2) + "\n");
     if (partial) return kExitInterrupted;
@@ -258,6 +265,7 @@ int run_falsify(FalsifyArgs a)
                     {"population", a.opts.plant == campaign::Plant::Truth ? campaign::population_json(a.opts.population) : json(nullptr)},
                     {"seed", a.opts.seed},
                     {"segments", a.opts.segments},
+                    {"corners", a.opts.corners},
                     {"duration_s", a.opts.duration_s},
                     {"algorithms", "GN_CRS2_LM then LN_BOBYQA"},
                     {"global_fraction", a.opts.global_fraction},
@@ -287,8 +295,10 @@ campaign::RunSpec read_reproducer(const std::string& path, json* file)
 int run_replay(const campaign::RunSpec& spec, const json& f, const std::string& path, const std::string& json_out)
 {
     const campaign::RunResult r = campaign::run(spec);
+    const std::vector<std::string> diff = campaign::reproducer_differences(f, r);
     const bool recorded = f.contains("min_robustness_m") && f.at("min_robustness_m").is_number();
-    const bool same = recorded && f.at("min_robustness_m").get<double>() == r.min_h;
+    const bool same = diff.empty();
+    for (const auto& d : diff) std::fprintf(stderr, "imcbf sim --replay: %s: NOT reproduced: %s\n", path.c_str(), d.c_str());
     const json j = {{"replay", path},
                     {"plant", campaign::plant_name(spec.plant)},
                     {"airframe", spec.plant == campaign::Plant::Truth},
@@ -297,6 +307,9 @@ int run_replay(const campaign::RunSpec& spec, const json& f, const std::string& 
                     {"min_robustness_m", r.min_h},
                     {"recorded_min_robustness_m", recorded ? f.at("min_robustness_m") : json(nullptr)},
                     {"reproduced", same},
+                    {"differences", diff},
+                    {"start_h_m", r.start_h},
+                    {"first_period_min_h_m", r.first_period_min_h},
                     {"violations", r.violations},
                     {"step_errors", r.step_errors},
                     {"status_counts", status_counts_json(r.status)}};

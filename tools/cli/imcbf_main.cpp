@@ -136,6 +136,8 @@ json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_
               {"top_speed_kmh", r.top_speed_kmh},
               {"peak_descent_kmh", r.peak_descent_kmh},
               {"min_distance_m", r.min_distance_m},
+              {"start_distance_m", r.start_distance_m},
+              {"first_period_min_distance_m", r.first_period_min_distance_m},
               {"min_lambda", r.min_lambda},
               {"violations", r.violations},
               {"samples", r.samples},
@@ -371,6 +373,10 @@ int main(int argc, char** argv)
         sub->add_option("--noise-scale", pop.noise_scale, "truth plant: factor on the navigation noise levels")->check(finite_in(0.0, 10.0));
     };
     population_options(cam, camp.opts.population);
+    cam->add_flag("--corners", camp.opts.corners,
+                  "starts 3-15 m from a face moving toward it, pilots pushing into it at full authority (bang-bang rates, "
+                  "full-throttle climbs, sinks, full tilt), drag, latency, jitter, rate lag and thrust error at the ends "
+                  "of their bounds or between");
     cam->add_option("--json", camp.json_out, "write the merged summary as JSON");
     cam->add_option("--reproducers", camp.reproducer_dir, "write each violating run as a reproducer into DIR");
     cam->add_option("--max-reproducers", camp.max_reproducers, "at most this many reproducers per rank")->check(whole_in(0, 1000000000));
@@ -385,6 +391,10 @@ int main(int argc, char** argv)
     fz->add_option("--segments", fal.opts.segments, "stick segments of the attack")->check(whole_in(1, 64));
     fz->add_option("--duration", fal.opts.duration_s, "flight per evaluation, s")->check(finite_in(0.0025, 60.0));
     population_options(fz, fal.opts.population);
+    fz->add_flag("--corners", fal.opts.corners,
+                 "search from the corners: first the corner attacks (climbs into the ceiling, sinks to the floor, bang-bang "
+                 "rates, full tilt into a side face) at every corner of latency, thrust error, drag and rate lag, then the "
+                 "global search from the worst");
     fz->add_option("--json", fal.json_out, "write the result as JSON");
     fz->add_option("--worst", fal.worst_out, "write the worst case as a reproducer (worst_case_file)");
     fz->add_flag("--progress,!--no-progress", fal.progress, "progress bar on stderr (default: when stderr is a terminal)");

@@ -285,7 +285,7 @@ SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* exte
 
     SimResult res;
     State x = sc.initial;
-    res.min_distance_m = fence_h(sc.filter.fence, x.p);
+    res.start_distance_m = fence_h(sc.filter.fence, x.p);
     for (long k = 0; k < n_steps; ++k) {
         const double t = k * dt;
         history.push_back(x);
@@ -359,9 +359,13 @@ SimResult simulate(const Scenario& sc, bool keep_log, const ExternalFilter* exte
 
         res.log.push_back(rec);
 
+        int sample_no = 0;
         plant.advance(Input::from_c(rec.applied), t + dt, sc.samples_per_step, [&](double, const State& s) {
             const double h = fence_h(sc.filter.fence, s.p);
-            res.min_distance_m = std::min(res.min_distance_m, h);
+            // the first period's samples are reported apart; its last (t = dt) opens the closest approach
+            if (k == 0) res.first_period_min_distance_m = std::min(res.first_period_min_distance_m, h);
+            ++sample_no;
+            if (k > 0 || sample_no == std::max(sc.samples_per_step, 1)) res.min_distance_m = std::min(res.min_distance_m, h);
             res.violations += (h < 0.0) ? 1 : 0;
             ++res.samples;
             res.top_speed_kmh = std::max(res.top_speed_kmh, 3.6 * s.v.norm());

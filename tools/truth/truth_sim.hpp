@@ -68,9 +68,12 @@ struct Record {
 struct SimResult {
     double top_speed_kmh = 0.0;
     double peak_descent_kmh = 0.0;
-    double min_distance_m = 1e30;      // min of fence h over all plant samples
+    double min_distance_m = 1e30;      // closest approach: min of fence h over the plant samples from the
+                                       // end of the first control period on (the filter has acted once)
+    double start_distance_m = 1e30;    // fence h at the start state (the sampler's, not the filter's)
+    double first_period_min_distance_m = 1e30; // min of fence h over the first control period's samples
     double min_lambda = 1.0;           // over steps after the first
-    long violations = 0;               // plant samples with h < 0
+    long violations = 0;               // plant samples with h < 0 (the whole run, first period included)
     long samples = 0;
     double braking_start_distance_m = -1.0; // distance to the braking face when lambda first < 0.99
     double braking_start_speed_mps = 0.0;   // speed toward that face then
