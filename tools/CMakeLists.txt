@@ -37,10 +37,24 @@ if(IMCBF_BUILD_SIM)
   target_link_libraries(imcbf_cli_io PUBLIC nlohmann_json::nlohmann_json)
   target_compile_options(imcbf_cli_io PRIVATE ${IMCBF_CXX_WARNINGS})
 
+  # The identity of the sources (commit, clean tree, tree ids of lib/ and include/), regenerated
+  # at every build: the campaign and falsify summaries name it (evidence records).
+  set(IMCBF_BUILD_ID_CPP ${CMAKE_CURRENT_BINARY_DIR}/build_id/build_id.cpp)
+  add_custom_target(imcbf_build_id
+    COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${IMCBF_BUILD_ID_CPP}
+            -DINDEX=${CMAKE_CURRENT_BINARY_DIR}/build_id/scratch.index -P ${PROJECT_SOURCE_DIR}/cmake/build_id.cmake
+    BYPRODUCTS ${IMCBF_BUILD_ID_CPP}
+    COMMENT "imcbf: identity of the sources")
+  add_library(imcbf_build_id_lib STATIC ${IMCBF_BUILD_ID_CPP})
+  add_dependencies(imcbf_build_id_lib imcbf_build_id)
+  target_include_directories(imcbf_build_id_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/build_id)
+  target_link_libraries(imcbf_build_id_lib PUBLIC nlohmann_json::nlohmann_json)
+  target_compile_options(imcbf_build_id_lib PRIVATE ${IMCBF_CXX_WARNINGS})
+
   add_executable(imcbf_cli cli/imcbf_main.cpp cli/scenario_file.cpp cli/compare.cpp cli/campaign_cmd.cpp)
   set_target_properties(imcbf_cli PROPERTIES OUTPUT_NAME imcbf)
   target_include_directories(imcbf_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-  target_link_libraries(imcbf_cli PRIVATE imcbf_truth imcbf_qp imcbf_campaign imcbf_cli_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(imcbf_cli PRIVATE imcbf_truth imcbf_qp imcbf_campaign imcbf_cli_io imcbf_build_id_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_options(imcbf_cli PRIVATE ${IMCBF_CXX_WARNINGS})
   # The plot scripts: next to an installed program (bin/../share/imcbf/plot), else in the source tree.
   set(IMCBF_PLOT_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/imcbf/plot)

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "build_id.hpp"
 #include "cli_io.hpp"
 
 #include <algorithm>
@@ -187,7 +188,8 @@ int run_campaign(const CampaignArgs& a)
     if (rank != 0) return partial ? kExitInterrupted : (s.violating_runs == 0 ? 0 : 1);
     const double wall = wall_local;  // rank 0's wall time (the ranks run in parallel)
     const double rps = wall > 0 ? static_cast<double>(s.runs) / wall : 0.0;
-    json j = {{"runs", s.runs},
+    json j = {{"build", build::identity_json()},
+              {"runs", s.runs},
               {"partial", partial},
               {"interrupted_by", partial ? json(StopOnSignal::name()) : json(nullptr)},
               {"violations", s.violating_runs},
@@ -254,7 +256,8 @@ int run_falsify(FalsifyArgs a)
     }
     const bool found = r.min_robustness_m < 1e29;
     if (!a.worst_out.empty() && found) campaign::write_reproducer(a.worst_out, r.worst, r.worst_result);
-    const json j = {{"evaluations", r.evaluations},
+    const json j = {{"build", build::identity_json()},
+                    {"evaluations", r.evaluations},
                     {"evaluations_requested", a.opts.evaluations},
                     {"partial", r.stopped},
                     {"interrupted_by", r.stopped ? json(StopOnSignal::name()) : json(nullptr)},
