@@ -29,12 +29,23 @@ def head():
     return subprocess.run(["git", "-C", ROOT, "rev-parse", "HEAD"], check=True, stdout=subprocess.PIPE, text=True).stdout.strip()
 
 
-def campaign(first, n, min_h=0.25, min_index=None, violations=0, not_in_si=0, wall=10.0, ranks=1, duration=0.5):
+def tree(path):
+    return subprocess.run(["git", "-C", ROOT, "rev-parse", "HEAD:" + path], check=True, stdout=subprocess.PIPE,
+                          text=True).stdout.strip()
+
+
+def identity(clean=True, lib=None):
+    """The "build" of an imcbf built from HEAD (lib: another tree id of lib/)."""
+    return {"commit": head(), "clean": clean, "lib_tree": lib or tree("lib"), "include_tree": tree("include")}
+
+
+def campaign(first, n, min_h=0.25, min_index=None, violations=0, not_in_si=0, wall=10.0, ranks=1, duration=0.5,
+             build=None):
     """The fields of an `imcbf campaign --json` output that evidence.py reads."""
     return {"runs": n - not_in_si, "partial": False, "violations": violations, "min_robustness_m": min_h,
             "min_robustness_index": first if min_index is None else min_index, "runs_requested": n,
             "not_in_si": not_in_si, "seed": 7, "plant": "model", "duration_s": duration, "first_run": first,
-            "population": None, "ranks": ranks, "wall_time_s": wall}
+            "population": None, "ranks": ranks, "wall_time_s": wall, "build": build or identity()}
 
 
 def fuzz_log(executions=3216222, seconds=3601, rate=893, rss=445, done=True, stats=True, extra=""):
@@ -163,6 +174,94 @@ class Append(Scratch):
         self.assertEqual(rc, 1)
         self.assertIn("not a commit", msg)
 
+    def test_commit_is_the_binarys(self):
+        self.assertEqual(self.append(campaign(0, 10))[0], 0)
+        (r,) = self.records()
+        self.assertEqual(r["build"], dict(identity(), source="embedded"))
+        rc, msg = self.append(campaign(10, 10), "--commit", head() + "~1")
+        self.assertEqual(rc, 1)
+        self.assertIn("the binary was built from " + head(), msg)
+
+    def test_output_without_identity_refused(self):
+        c = campaign(0, 10)
+        del c["build"]
+        rc, msg = self.append(c)
+        self.assertEqual(rc, 1)
+        self.assertIn("names no build identity", msg)
+        c["build"] = dict(identity(), lib_tree="xyz")
+        rc, msg = self.append(c)
+        self.assertEqual(rc, 1)
+        self.assertIn("lib_tree 'xyz' is not a full 40-digit hash", msg)
+        self.assertEqual(self.records(), [])
+
+
+class Library(Scratch):
+    """Records of another library than HEAD's are superseded: listed, not in the totals."""
+
+    def test_current_and_superseded(self):
+        self.assertEqual(self.append(campaign(0, 100, min_h=0.5))[0], 0)
+        rc, msg = self.append(campaign(100, 100, min_h=-0.1, violations=1, build=identity(clean=False)))
+        self.assertEqual(rc, 0, msg)
+        self.assertIn("work tree with changes", msg)
+        rs = self.records()
+        other = dict(rs[0], id="other-lib", first_run=200, last_run=299, min_robustness_index=200,
+                     build=dict(rs[0]["build"], lib_tree="1" * 40, source="commit"))
+        older = {k: v for k, v in dict(rs[0], id="no-identity", first_run=300, last_run=399,
+                                       min_robustness_index=300).items() if k != "build"}
+        self.write_records(rs + [other, older])
+        rc, msg = self.check()
+        self.assertEqual(rc, 1, msg)  # a source "commit" identity must be its commit's trees
+        self.assertIn("record other-lib: a clean build of", msg)
+        other["build"]["source"] = "embedded"
+        other["build"]["clean"] = True
+        self.write_records(rs + [older])
+        rc, msg = self.check()
+        self.assertEqual(rc, 0, msg)
+        self.assertIn("1 of the current library, 2 superseded", msg)
+        self.assertIn("superseded (built from a work tree with changes)", msg)
+        # another library: the tree ids of lib/ differ from HEAD's
+        lib = evidence.library_of(ROOT)
+        why = evidence.superseded_why(other, lib)
+        self.assertIn("another library", why)
+        self.assertIsNone(evidence.superseded_why(rs[0], lib))
+        self.assertEqual(evidence.superseded_why(older, lib), "names no library identity")
+        current, old = evidence.split_current(rs + [other, older], lib)
+        self.assertEqual([r["id"] for r in current], [rs[0]["id"]])
+        (m,) = evidence.merge(current)
+        self.assertEqual((m["runs"], m["violations"], m["min_robustness_m"]), (100, 0, 0.5))
+        md = evidence.render({"schema": 1, "records": rs + [other, older]}, lib)
+        self.assertIn("runs 0-99; 100 runs", md.replace("run indices ", "runs "))
+        self.assertIn("3 records (300 campaign runs, 0.00 fuzz hours)", md)
+        self.assertIn("| superseded: another library (lib 1111111111", md)
+        self.assertNotIn("-0.100 m", md.split("## Merged")[1])
+        rc, out = self.run_cli("merge", "--file", self.file, "--repo", ROOT)
+        self.assertEqual(rc, 0)
+        merged = json.loads(out)
+        self.assertEqual([c["runs"] for c in merged["campaigns"]], [100])
+        self.assertEqual(sorted(x["id"] for x in merged["superseded"]), sorted([rs[1]["id"], "no-identity"]))
+
+    def test_build_names_another_commit(self):
+        self.append(campaign(0, 10))
+        (r,) = self.records()
+        r["build"]["commit"] = "1" * 40
+        self.write_records([r])
+        rc, msg = self.check()
+        self.assertEqual(rc, 1)
+        self.assertIn("built from 1111111111111111111111111111111111111111 but the record names commit", msg)
+
+    def test_bad_build_fields(self):
+        self.append(campaign(0, 10))
+        (r,) = self.records()
+        r["build"]["clean"] = "yes"
+        r["build"]["extra"] = 1
+        del r["build"]["source"]
+        self.write_records([r])
+        rc, msg = self.check()
+        self.assertEqual(rc, 1)
+        self.assertIn("build field 'clean' has the wrong type", msg)
+        self.assertIn("unknown build field 'extra'", msg)
+        self.assertIn("build without 'source'", msg)
+
 
 class Check(Scratch):
     def setUp(self):
@@ -173,6 +272,8 @@ class Check(Scratch):
     def bad(self, **fields):
         r = copy.deepcopy(self.good)
         r.update(fields)
+        if "commit" in fields:
+            r["build"]["commit"] = fields["commit"]
         self.write_records([r])
         rc, msg = self.check()
         self.assertEqual(rc, 1, msg)
@@ -227,7 +328,7 @@ class Check(Scratch):
 
     def test_markdown_view_current(self):
         md = os.path.join(self.tmp.name, "EVIDENCE.md")
-        self.assertEqual(self.run_cli("render", "--file", self.file, "--md", md)[0], 0)
+        self.assertEqual(self.run_cli("render", "--file", self.file, "--repo", ROOT, "--md", md)[0], 0)
         self.assertEqual(self.check("--md", md)[0], 0)
         with open(md, "a", encoding="utf-8") as f:
             f.write("hand edit\n")
@@ -256,7 +357,7 @@ class Check(Scratch):
         subprocess.run(g + ["commit", "-q", "--allow-empty", "-m", "b"], check=True)
         side = subprocess.run(g + ["rev-parse", "HEAD"], check=True, stdout=subprocess.PIPE, text=True).stdout.strip()
         subprocess.run(g + ["checkout", "-q", "HEAD~1"], check=True)
-        self.write_records([dict(self.good, commit=side)])
+        self.write_records([{k: v for k, v in dict(self.good, commit=side).items() if k != "build"}])
         rc, msg = self.run_cli("check", "--file", self.file, "--repo", repo)
         self.assertEqual(rc, 1)
         self.assertIn("not an ancestor of HEAD", msg)
@@ -298,9 +399,11 @@ class FuzzAppend(Scratch):
         self.assertEqual(r, {"id": "fuzz_api-" + head()[:7], "kind": "fuzz", "date": "2026-12-17", "commit": head(),
                              "command": "build/fuzz/fuzz_api -max_total_time=3600", "target": "fuzz_api",
                              "seconds": 3601, "executions": 3216222, "execs_per_s": 893, "cores": 1, "findings": 0,
-                             "peak_rss_mb": 445, "note": "n"})
+                             "peak_rss_mb": 445, "note": "n",
+                             "build": {"commit": head(), "clean": True, "lib_tree": tree("lib"),
+                                       "include_tree": tree("include"), "source": "commit"}})
         self.assertEqual(self.check()[0], 0)
-        md = evidence.render({"schema": 1, "records": self.records()})
+        md = evidence.render({"schema": 1, "records": self.records()}, evidence.library_of(ROOT))
         self.assertIn("| fuzz_api | 3,601 | 3,216,222 | 893 | 1 | 0 | 445 | n |", md)
         self.assertIn("- fuzz_api: 1.00 h, 3,216,222 executions, findings 0;", md)
 
@@ -360,7 +463,7 @@ class FuzzAppend(Scratch):
             open(os.path.join(art, name), "w").close()
         self.assertEqual(self.append_fuzz(fuzz_log(), "--artifacts", art)[0], 0)
         self.assertEqual(self.records()[0]["findings"], 2)
-        md = evidence.render({"schema": 1, "records": self.records()})
+        md = evidence.render({"schema": 1, "records": self.records()}, evidence.library_of(ROOT))
         self.assertIn("| **2 (findings)** |", md)
         self.assertIn("findings **2 (findings)**", md)
         rc, msg = self.append_fuzz(fuzz_log(), "--artifacts", os.path.join(self.tmp.name, "none"))
@@ -375,7 +478,10 @@ class FuzzCheck(Scratch):
         self.good = self.records()[0]
 
     def bad(self, **fields):
-        self.write_records([dict(self.good, **fields)])
+        r = dict(self.good, **fields)
+        if "commit" in fields:
+            r["build"] = dict(r["build"], commit=fields["commit"])
+        self.write_records([r])
         rc, msg = self.check()
         self.assertEqual(rc, 1, msg)
         return msg
@@ -433,5 +539,5 @@ class RealShards(Scratch):
 
 if __name__ == "__main__":
     # no argument: every class but RealShards (it needs the fixtures' files)
-    argv = sys.argv if len(sys.argv) > 1 else sys.argv + ["Append", "Check", "Filter", "FuzzAppend", "FuzzCheck"]
+    argv = sys.argv if len(sys.argv) > 1 else sys.argv + ["Append", "Check", "Library", "Filter", "FuzzAppend", "FuzzCheck"]
     unittest.main(argv=argv, verbosity=2)

@@ -32,6 +32,14 @@ findings (crash, leak, timeout and oom artifacts; 0 is a run without a finding).
   evidence.py render [--file docs/evidence.json] [--md docs/EVIDENCE.md]
       rewrites the Markdown view.
 
+Library identity: a record names the sources its binary was built from in "build": the commit,
+whether the work tree was clean, and the git tree ids of lib/ and include/ ("source": "embedded",
+written into the binary by cmake/build_id.cmake and copied from the campaign's --json output; or
+"commit", computed here from --commit for a fuzz run). A record is CURRENT when it was built
+clean and its lib/ and include/ tree ids are HEAD's; every other record (another library, a work
+tree with changes, or a record that names no identity) is SUPERSEDED: listed, never added to the
+totals (`merge`, the view's totals). A clean embedded identity must be its commit's trees.
+
 Exit status: 0 ok; 1 a check failed or the input is invalid; 2 usage; 77 (check only) every other
 check passed but the directory is not a git checkout, so the ancestry was not checked (under
 CI=true that is a failure, exit 1).
@@ -63,6 +71,11 @@ FUZZ_FIELDS = {
     "executions": int, "execs_per_s": int, "cores": int, "findings": int, "peak_rss_mb": int, "note": str,
 }
 KIND_FIELDS = {"campaign": CAMPAIGN_FIELDS, "fuzz": FUZZ_FIELDS}
+# optional in every kind (records written before the identity existed have none: superseded)
+OPTIONAL_FIELDS = {"build": dict}
+BUILD_FIELDS = {"commit": str, "clean": bool, "lib_tree": str, "include_tree": str, "source": str}
+BUILD_SOURCES = ("embedded", "commit")
+HASH = re.compile(r"[0-9a-f]{40}")
 FUZZ_CMAKE = os.path.join(ROOT, "fuzz", "CMakeLists.txt")
 
 
@@ -114,6 +127,64 @@ def fuzz_targets():
     if m is None or not m.group(1).split():
         raise EvidenceError("{}: no set(IMCBF_FUZZ_TARGETS ...)".format(FUZZ_CMAKE))
     return m.group(1).split()
+
+
+def check_build(b, commit, name):
+    """The fields of a record's library identity."""
+    errs = []
+    for k, t in BUILD_FIELDS.items():
+        if k not in b:
+            errs.append("record {}: build without '{}'".format(name, k))
+        elif not isinstance(b[k], t) or (t is str and isinstance(b[k], bool)):
+            errs.append("record {}: build field '{}' has the wrong type ({!r})".format(name, k, b[k]))
+    errs += ["record {}: unknown build field '{}'".format(name, k) for k in b if k not in BUILD_FIELDS]
+    if errs:
+        return errs
+    for k in ("commit", "lib_tree", "include_tree"):
+        if not HASH.fullmatch(b[k]):
+            errs.append("record {}: build {} '{}' is not a full 40-digit hash".format(name, k, b[k]))
+    if b["source"] not in BUILD_SOURCES:
+        errs.append("record {}: build source '{}' (one of {})".format(name, b["source"], ", ".join(BUILD_SOURCES)))
+    if b["commit"] != commit:
+        errs.append("record {}: built from {} but the record names commit {}".format(name, b["commit"], commit))
+    return errs
+
+
+def library_of(repo, rev="HEAD"):
+    """The git tree ids (lib/, include/) of a commit; None if repo is not a checkout or rev has none."""
+    ids = []
+    for d in ("lib", "include"):
+        p = git(repo, "rev-parse", "--verify", "--quiet", "{}:{}".format(rev, d))
+        if p.returncode != 0:
+            return None
+        ids.append(p.stdout.strip())
+    return tuple(ids)
+
+
+def superseded_why(r, head_library):
+    """None for a record of HEAD's library, else why it is superseded."""
+    b = r.get("build")
+    if b is None:
+        return "names no library identity"
+    if not b["clean"]:
+        return "built from a work tree with changes"
+    if head_library is None:
+        return "HEAD's library is unknown (not a git checkout)"
+    if (b["lib_tree"], b["include_tree"]) != head_library:
+        return "another library (lib {}, include {})".format(b["lib_tree"][:10], b["include_tree"][:10])
+    return None
+
+
+def split_current(records, head_library):
+    """(the records of HEAD's library, [(superseded record, why)])."""
+    current, old = [], []
+    for r in records:
+        why = superseded_why(r, head_library)
+        if why is None:
+            current.append(r)
+        else:
+            old.append((r, why))
+    return current, old
 
 
 def check_campaign(r, name):
@@ -196,10 +267,14 @@ def check_record(r):
         elif isinstance(r[k], bool) or not isinstance(r[k], t):
             errs.append("record {}: field '{}' has the wrong type ({!r})".format(name, k, r[k]))
     for k in r:
-        if k not in fields:
+        if k not in fields and k not in OPTIONAL_FIELDS:
             errs.append("record {}: unknown field '{}'".format(name, k))
+        elif k in OPTIONAL_FIELDS and not isinstance(r[k], OPTIONAL_FIELDS[k]):
+            errs.append("record {}: field '{}' has the wrong type ({!r})".format(name, k, r[k]))
     if errs:
         return errs
+    if "build" in r:
+        errs += check_build(r["build"], r["commit"], name)
     if not re.fullmatch(r"[0-9a-f]{40}", r["commit"]):
         errs.append("record {}: commit '{}' is not a full 40-digit hash".format(name, r["commit"]))
     try:
@@ -299,6 +374,11 @@ def check_ancestry(doc, repo):
             errs.append("record {}: commit {} is not an ancestor of HEAD{}{}".format(
                 r["id"], r["commit"], " ({})".format(p.stderr.strip()) if p.stderr.strip() else "",
                 ""))
+            continue
+        b = r.get("build")
+        if b is not None and b["clean"] and (b["lib_tree"], b["include_tree"]) != library_of(repo, r["commit"]):
+            errs.append("record {}: a clean build of {} but its lib/ and include/ tree ids are not that commit's".format(
+                r["id"], r["commit"]))
     if errs:
         raise EvidenceError("\n".join(errs))
     return None
@@ -312,7 +392,13 @@ def commits_text(commits):
     return "{} commit{}".format(len(commits), "" if len(commits) == 1 else "s")
 
 
-def render(doc):
+def library_text(r, head_library):
+    why = superseded_why(r, head_library)
+    return "current" if why is None else "superseded: " + why
+
+
+def render(doc, head_library):
+    current, old = split_current(doc["records"], head_library)
     lines = [
         "# Evidence of the long runs",
         "",
@@ -323,22 +409,30 @@ def render(doc):
         "commit is an ancestor of HEAD, that the figures are consistent, that the run ranges of one",
         "campaign do not overlap and that this view is current.",
         "",
+        "A record is *current* when its binary was built from a clean tree whose `lib/` and `include/` are",
+        "HEAD's (the git tree ids it names); every other record is *superseded*: listed here, never added",
+        "to the totals. Only current records make the totals below and the figures the README and the",
+        "user guide quote.",
+        "",
         "## Campaign runs",
         "",
-        "| id | date | commit | command | run indices | runs | not in S_I | wall s | ranks / cores | runs/s per core | violating runs | min h, m | note |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| id | date | commit | library | command | run indices | runs | not in S_I | wall s | ranks / cores | runs/s per core | violating runs | min h, m | note |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in doc["records"]:
         if r["kind"] != "campaign":
             continue
-        lines.append("| {} | {} | `{}` | `{}` | {}-{} | {} | {} | {:g} | {} / {} | {:g} | {} | {:+.3f}{} | {} |".format(
-            r["id"], r["date"], r["commit"], r["command"], fmt_int(r["first_run"]), fmt_int(r["last_run"]),
+        lines.append("| {} | {} | `{}` | {} | `{}` | {}-{} | {} | {} | {:g} | {} / {} | {:g} | {} | {:+.3f}{} | {} |".format(
+            r["id"], r["date"], r["commit"], library_text(r, head_library), r["command"], fmt_int(r["first_run"]), fmt_int(r["last_run"]),
             fmt_int(r["runs"]), fmt_int(r["not_in_si"]), r["wall_time_s"], r["ranks"], r["cores"],
             r["runs_per_s_per_core"], fmt_int(r["violations"]), r["min_robustness_m"],
             "" if r["min_robustness_index"] is None else " (run {})".format(r["min_robustness_index"]),
             r["note"].replace("|", "\\|")))
-    lines += ["", "## Merged by campaign (`evidence.py merge`)", ""]
-    for m in merge(doc["records"]):
+    lines += ["", "## Merged by campaign, current library only (`evidence.py merge`)", ""]
+    merged = merge(current)
+    if not merged:
+        lines.append("- No campaign record of the current library.")
+    for m in merged:
         lines.append("- {}: run indices {}; {} runs ({} not in S_I), {} violating, min h {:+.3f} m ({}); records {}; "
                      "{}".format(
                          m["campaign"], ", ".join("{}-{}".format(fmt_int(a), fmt_int(b)) for a, b in m["ranges"]),
@@ -350,21 +444,29 @@ def render(doc):
         "(executions over whole seconds, truncated) from `-print_final_stats=1`; findings are the crash, leak,",
         "timeout and oom artifacts (0: the run ended without a finding).",
         "",
-        "| id | date | commit | command | target | seconds | executions | execs/s per core | cores | findings | peak RSS, MB | note |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| id | date | commit | library | command | target | seconds | executions | execs/s per core | cores | findings | peak RSS, MB | note |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in doc["records"]:
         if r["kind"] != "fuzz":
             continue
-        lines.append("| {} | {} | `{}` | `{}` | {} | {} | {} | {} | {} | {} | {} | {} |".format(
-            r["id"], r["date"], r["commit"], r["command"], r["target"], fmt_int(r["seconds"]), fmt_int(r["executions"]),
+        lines.append("| {} | {} | `{}` | {} | `{}` | {} | {} | {} | {} | {} | {} | {} | {} |".format(
+            r["id"], r["date"], r["commit"], library_text(r, head_library), r["command"], r["target"], fmt_int(r["seconds"]), fmt_int(r["executions"]),
             fmt_int(r["execs_per_s"]), r["cores"], findings_text(r["findings"]), fmt_int(r["peak_rss_mb"]),
             r["note"].replace("|", "\\|")))
-    lines += ["", "## Fuzz totals by target (`evidence.py merge`)", ""]
-    for m in merge_fuzz(doc["records"]):
+    lines += ["", "## Fuzz totals by target, current library only (`evidence.py merge`)", ""]
+    fuzz = merge_fuzz(current)
+    if not fuzz:
+        lines.append("- No fuzz record of the current library.")
+    for m in fuzz:
         lines.append("- {}: {:.2f} h, {} executions, findings {}; records {}; {}".format(
             m["target"], m["hours"], fmt_int(m["executions"]), findings_text(m["findings"]), ", ".join(m["records"]),
             commits_text(m["commits"])))
+    lines += ["", "## Superseded", ""]
+    n_runs = sum(r["runs"] for r, _ in old if r["kind"] == "campaign")
+    n_hours = sum(r["seconds"] for r, _ in old if r["kind"] == "fuzz") / 3600.0
+    lines.append("{} record{} ({} campaign runs, {:.2f} fuzz hours) of another library than HEAD's, or naming none: "
+                 "not in the totals.".format(len(old), "" if len(old) == 1 else "s", fmt_int(n_runs), n_hours))
     return "\n".join(lines) + "\n"
 
 
@@ -402,6 +504,14 @@ def log_figure(text, log, pattern, what):
     return found[0]
 
 
+def fuzz_build(commit, repo):
+    """The identity of a fuzz run: the lib/ and include/ trees of --commit (the target built from it)."""
+    lib = library_of(repo, commit)
+    if lib is None:
+        raise EvidenceError("--commit {}: no lib/ and include/ in it".format(commit))
+    return {"commit": commit, "clean": True, "lib_tree": lib[0], "include_tree": lib[1], "source": "commit"}
+
+
 def record_from_fuzz_log(text, args, repo):
     crash = CRASH_LINE.search(text)
     if crash:
@@ -436,6 +546,7 @@ def record_from_fuzz_log(text, args, repo):
         "findings": findings,
         "peak_rss_mb": int(rss),
         "note": args.note,
+        "build": fuzz_build(commit, repo),
     }
 
 
@@ -447,7 +558,20 @@ def record_from_campaign(c, args, repo):
         raise EvidenceError("{}: not an imcbf campaign --json output (missing {})".format(args.campaign, ", ".join(missing)))
     if c["partial"]:
         raise EvidenceError("{}: an interrupted (partial) campaign is not evidence".format(args.campaign))
-    commit = resolve_commit(args.commit, repo)
+    build = c.get("build")
+    if not isinstance(build, dict):
+        raise EvidenceError("{}: names no build identity (\"build\"): written by an imcbf older than the identity; "
+                            "rebuild and run it again".format(args.campaign))
+    build = dict(build, source="embedded")
+    errs = check_build(build, build.get("commit"), args.campaign)
+    if errs:
+        raise EvidenceError("\n".join(errs))
+    if args.commit is not None and resolve_commit(args.commit, repo) != build["commit"]:
+        raise EvidenceError("--commit {}: the binary was built from {}".format(args.commit, build["commit"]))
+    commit = resolve_commit(build["commit"], repo)
+    if not build["clean"]:
+        print("evidence.py: warning: {} was built from a work tree with changes: its record is superseded "
+              "(not in the totals)".format(args.campaign), file=sys.stderr)
     cores = args.cores if args.cores is not None else c["ranks"]
     last = c["first_run"] + c["runs_requested"] - 1
     return {
@@ -458,7 +582,8 @@ def record_from_campaign(c, args, repo):
         "command": args.command,
         "plant": c["plant"],
         "seed": c["seed"],
-        "config": {"duration_s": c["duration_s"], "population": c["population"], "filter": args.filter},
+        "config": dict({"duration_s": c["duration_s"], "population": c["population"], "filter": args.filter},
+                       **({"corners": True} if c.get("corners") else {})),
         "first_run": c["first_run"],
         "last_run": last,
         "runs": c["runs"],
@@ -471,6 +596,7 @@ def record_from_campaign(c, args, repo):
         "min_robustness_m": c["min_robustness_m"],
         "min_robustness_index": c["min_robustness_index"],
         "note": args.note,
+        "build": build,
     }
 
 
@@ -480,7 +606,7 @@ def main(argv):
     app = sub.add_parser("append", help="add the record of a campaign's --json output")
     app.add_argument("campaign", help="the JSON written by imcbf campaign --json")
     app.add_argument("--command", required=True, help="the command line that ran it")
-    app.add_argument("--commit", help="the commit it ran at (default: HEAD of the repository)")
+    app.add_argument("--commit", help="the commit it ran at: must be the one its binary names (default: that one)")
     app.add_argument("--cores", type=int, help="cores used (default: the ranks)")
     app.add_argument("--date", help="YYYY-MM-DD (default: today, UTC)")
     app.add_argument("--id", help="record id (default: <plant>-s<seed>-<first>-<last>)")
@@ -508,6 +634,7 @@ def main(argv):
         p.add_argument("--md", help="the Markdown view (append, append-fuzz, render: docs/EVIDENCE.md with the default file; check: checked only if given)")
     args = ap.parse_args(argv)
     repo = args.repo or os.path.dirname(os.path.abspath(args.file))
+    head_library = library_of(repo)
     md_out = getattr(args, "md", None)
     if md_out is None and args.cmd in ("append", "append-fuzz", "render") and os.path.abspath(args.file) == DEFAULT_FILE:
         md_out = DEFAULT_MD
@@ -538,18 +665,20 @@ def main(argv):
             check_doc(doc)
             write(args.file, json.dumps(doc, indent=2) + "\n")
             if md_out is not None:
-                write(md_out, render(doc))
+                write(md_out, render(doc, head_library))
             print("appended record {} to {}".format(doc["records"][-1]["id"], args.file))
         elif args.cmd == "merge":
             doc = load(args.file)
             check_doc(doc)
-            print(json.dumps({"campaigns": merge(doc["records"]), "fuzz_targets": merge_fuzz(doc["records"])}, indent=2))
+            current, old = split_current(doc["records"], head_library)
+            print(json.dumps({"campaigns": merge(current), "fuzz_targets": merge_fuzz(current),
+                              "superseded": [{"id": r["id"], "why": why} for r, why in old]}, indent=2))
         elif args.cmd == "render":
             if md_out is None:
                 raise EvidenceError("render: give --md for a file other than docs/evidence.json")
             doc = load(args.file)
             check_doc(doc)
-            write(md_out, render(doc))
+            write(md_out, render(doc, head_library))
         else:
             doc = load(args.file)
             check_doc(doc)
@@ -559,7 +688,7 @@ def main(argv):
                         md = f.read()
                 except OSError as e:
                     raise EvidenceError(str(e))
-                if md != render(doc):
+                if md != render(doc, head_library):
                     raise EvidenceError("{} is not the view of {}: run python3 tools/scripts/evidence.py render".format(args.md, args.file))
             why = check_ancestry(doc, repo)
             n = len(doc["records"])
@@ -568,7 +697,11 @@ def main(argv):
                     raise EvidenceError("{}: {}, so no commit's ancestry can be checked (CI=true: a failure)".format(repo, why))
                 print("evidence.py: {} records consistent; SKIPPED: ancestry not checked, {} is {}".format(n, repo, why))
                 return 77
-            print("evidence.py: {} records consistent, every commit an ancestor of HEAD".format(n))
+            current, old = split_current(doc["records"], head_library)
+            for r, why in old:
+                print("evidence.py: record {}: superseded ({})".format(r["id"], why))
+            print("evidence.py: {} records consistent, every commit an ancestor of HEAD; {} of the current library, "
+                  "{} superseded (not in the totals)".format(n, len(current), len(old)))
     except EvidenceError as e:
         print("evidence.py: FAIL: {}".format(e), file=sys.stderr)
         return 1
