@@ -155,4 +155,32 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   add_test(NAME campaign_truth_ci_check COMMAND ${CMAKE_COMMAND} -DRUNS=${IMCBF_CI_TRUTH_RUNS} -DSEED=1 -DPLANT=truth
            -DJSON=${IMCBF_CAMPAIGN_DIR}/truth-ci.json -P ${CMAKE_CURRENT_LIST_DIR}/check_campaign.cmake)
   set_tests_properties(campaign_truth_ci_check PROPERTIES LABELS "campaign;robust;slow" FIXTURES_REQUIRED campaign_truth_ci)
+
+  # The corners of the declared bounds (--corners): 4 s runs started 3-15 m from a face and pushed
+  # into it at full authority (bang-bang rates, full-throttle climbs, sinks, full tilt), drag,
+  # latency, jitter, rate lag and thrust error at their ends or between, against the one
+  # configuration of 12.5 +- 12.5 ms. Gated: no violating run, every start in S_I, at least 90 % of
+  # the runs within 2 m of a face. Cost measured: about 9 runs per CPU-second, so 4,000 runs are
+  # about 450 CPU-s, under 4 minutes on 2 idle cores.
+  set(IMCBF_CI_CORNER_RUNS 4000)
+  set(IMCBF_CORNER_POPULATION --plant truth --corners --duration 4 --latency 0.0125 --latency-offset 0.0125 --latency-jitter 0)
+  add_test(NAME campaign_truth_corners COMMAND ${IMCBF_RUN_MPI} ${IMCBF_CLI} campaign ${IMCBF_CORNER_POPULATION}
+           --runs ${IMCBF_CI_CORNER_RUNS} --seed 1 --no-progress --json ${IMCBF_CAMPAIGN_DIR}/truth-corners.json
+           --worst ${IMCBF_CAMPAIGN_DIR}/truth-corners-worst.json --reproducers ${IMCBF_CAMPAIGN_DIR}/truth-corners-violations)
+  set_tests_properties(campaign_truth_corners PROPERTIES LABELS "campaign;robust;slow" TIMEOUT 3600 PROCESSORS 2
+                       FIXTURES_SETUP campaign_truth_corners)
+  add_test(NAME campaign_truth_corners_check COMMAND ${CMAKE_COMMAND} -DRUNS=${IMCBF_CI_CORNER_RUNS} -DSEED=1 -DPLANT=truth
+           -DREACHED_PERCENT=90 -DJSON=${IMCBF_CAMPAIGN_DIR}/truth-corners.json -P ${CMAKE_CURRENT_LIST_DIR}/check_campaign.cmake)
+  set_tests_properties(campaign_truth_corners_check PROPERTIES LABELS "campaign;robust;slow" FIXTURES_REQUIRED campaign_truth_corners)
+  # its worst run replays bit for bit: status counts, distances and the final state
+  imcbf_add_checked_test(campaign_truth_corners_replay "\"differences\": \\[\\].*\"reproduced\": true"
+                         ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/truth-corners-worst.json)
+  set_tests_properties(campaign_truth_corners_replay PROPERTIES LABELS "campaign;robust;slow" FIXTURES_REQUIRED campaign_truth_corners)
+
+  # The falsifier from the corners against the same configuration: the corner attacks (216
+  # evaluations), then the global search; 600 evaluations, about 70 CPU-s. Exit code 0 only if
+  # min_robustness_m >= 0. The figure of 10^4 evaluations is `tools/scripts/falsify-corners.sh`.
+  add_test(NAME falsify_truth_corners COMMAND ${IMCBF_CLI} falsify ${IMCBF_CORNER_POPULATION} --evaluations 600 --seed 1
+           --no-progress --json ${IMCBF_CAMPAIGN_DIR}/falsify-corners.json --worst ${IMCBF_CAMPAIGN_DIR}/falsify-corners-worst.json)
+  set_tests_properties(falsify_truth_corners PROPERTIES LABELS "campaign;robust;slow" TIMEOUT 1800)
 endif()

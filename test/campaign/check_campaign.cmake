@@ -1,7 +1,10 @@
 # Checks of a campaign's merged JSON (cmake -P, no extra tools):
-#   -DJSON=f.json -DRUNS=N -DSEED=S -DPLANT=model|truth [-DVIOLATIONS=zero|some] [-DSAME_AS=g.json]
+#   -DJSON=f.json -DRUNS=N -DSEED=S -DPLANT=model|truth [-DVIOLATIONS=zero|some] [-DREACHED_PERCENT=P]
+#   [-DSAME_AS=g.json]
 # zero (default): no violating run, min_robustness_m >= 0, the filter blended and backed up.
 # some: at least one violating run and min_robustness_m < 0 (the planted bug).
+# REACHED_PERCENT: at least this share (%) of the runs came within reached_face_within_m of the fence
+# (a campaign whose runs never approach a face tests nothing).
 # SAME_AS: every field of the two summaries is identical except timing and rank count (the
 # MPI equivalence: N ranks merge to exactly the result of one rank).
 cmake_minimum_required(VERSION 3.25)
@@ -52,6 +55,13 @@ if(VIOLATIONS STREQUAL "zero")
 else()
   if(NOT viol GREATER 0 OR NOT minh LESS 0)
     message(FATAL_ERROR "${JSON}: the planted bug went unnoticed (${viol} violating runs, min robustness ${minh} m)")
+  endif()
+endif()
+if(DEFINED REACHED_PERCENT)
+  field(reached reached_face_runs)
+  math(EXPR need "(${runs} * ${REACHED_PERCENT} + 99) / 100")
+  if(reached LESS need)
+    message(FATAL_ERROR "${JSON}: ${reached} of ${runs} runs reached a face, fewer than ${REACHED_PERCENT} %")
   endif()
 endif()
 if(NOT rps GREATER 0)

@@ -39,9 +39,12 @@ endforeach()
 # The latency sweep: one configuration for 12.5 +- 12.5 ms against true latencies 0..25 ms
 # (aggressive and random pilots on the disturbed truth plant): no crossing.
 add_executable(test_latency_sweep ${CMAKE_CURRENT_LIST_DIR}/test_latency_sweep.cpp)
-target_link_libraries(test_latency_sweep PRIVATE imcbf_truth imcbf_closedloop)
-add_test(NAME latency_sweep COMMAND test_latency_sweep)
-set_tests_properties(latency_sweep PROPERTIES LABELS "truth;robust" TIMEOUT 1800)
+target_link_libraries(test_latency_sweep PRIVATE imcbf_truth imcbf_campaign imcbf_closedloop)
+# 51 latencies (0-25 ms in 0.5 ms) x 20 pilots of 8 s, in two shards (the even and the odd steps)
+foreach(shard 0 1)
+  add_test(NAME latency_sweep_${shard} COMMAND test_latency_sweep ${shard} 2)
+  set_tests_properties(latency_sweep_${shard} PROPERTIES LABELS "truth;robust" TIMEOUT 1800)
+endforeach()
 # (the population campaign on the truth plant is campaign_truth_population in test/campaign/campaign_tests.cmake)
 
 # CLI error paths: a clear message and exit code 2 (both checked by cmake/check_run.cmake).

@@ -324,7 +324,8 @@ void corner_state(uint64_t* rng, int* axis, int* side, imcbf_quad_state_t* x)
     }
 }
 
-// Bang-bang body rates: each rate at -max, 0 or +max, throttle 0 or 1, held 4-40 periods.
+}  // namespace
+
 void bang_bang_pilot(uint64_t* rng, const imcbf_quad_model_t& m, double duration_s, double dt, PilotParams* p)
 {
     const uint32_t n_steps = static_cast<uint32_t>(std::lround(duration_s / dt));
@@ -342,6 +343,8 @@ void bang_bang_pilot(uint64_t* rng, const imcbf_quad_model_t& m, double duration
         p->segments.push_back(u);
     }
 }
+
+namespace {
 
 // One stick input held for the whole run.
 void held_pilot(double throttle, PilotParams* p)

@@ -98,6 +98,11 @@ struct PilotParams {
     std::vector<imcbf_quad_input_t> segments;
 };
 
+// A bang-bang body-rate pilot (stick segments): each rate at -max, 0 or +max of m.rate_max (0.4,
+// 0.4, 0.2), throttle 0 or 1, each segment held 4-40 control periods of dt s, for duration_s;
+// drawn from the xorshift stream rng.
+void bang_bang_pilot(uint64_t* rng, const imcbf_quad_model_t& m, double duration_s, double dt, PilotParams* p);
+
 // Everything one run needs: the reproducer's content.
 struct RunSpec {
     Plant plant = Plant::Model;
