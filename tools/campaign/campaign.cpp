@@ -371,44 +371,10 @@ void corner_pilot(uint64_t* rng, const imcbf_config_t& cfg, double duration_s, i
     }
 }
 
-// The corner sample of run `index` (Options::corners): as sample_run, a pure function of (opts, index).
-RunSpec sample_corner_run(const Options& opts, uint64_t index, uint32_t* draws, bool* in_si)
-{
-    constexpr uint32_t kMaxDraws = 4096;
-    uint64_t rng = run_stream(opts.seed, index);
-    RunSpec s;
-    s.plant = opts.plant;
-    s.seed = opts.seed;
-    s.index = index;
-    s.duration_s = opts.duration_s;
-    if (opts.plant == Plant::Truth) s.airframe = opts.population.airframe();
-    const imcbf_config_t cfg = run_config(s);
-    uint32_t n = 0;
-    bool ok = false;
-    int axis = 2, side = 1;
-    while (!ok && n < kMaxDraws) {
-        corner_state(&rng, &axis, &side, &s.initial);
-        ++n;
-        ok = implicit_h(s.initial, cfg) >= 0.0;
-    }
-    if (draws != nullptr) *draws = n;
-    if (in_si != nullptr) *in_si = ok;
-    corner_pilot(&rng, cfg, opts.duration_s, axis, side, &s.pilot);
-    if (opts.plant == Plant::Truth) {
-        double u[kPopulationUnits];
-        for (double& v : u) v = cl_uniform(&rng);
-        for (const unsigned k : {0U, 1U, 5U, 6U, 7U, 8U}) u[k] = corner_unit(&rng);  // drag, latency, jitter, lag, thrust
-        s.mismatch = population_draw(opts.population, u, draw_u64(&rng));
-    }
-    return s;
-}
-
 }  // namespace
 
 RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* in_si)
 {
-    if (opts.corners) return sample_corner_run(opts, index, draws, in_si);
-
     constexpr uint32_t kMaxDraws = 4096;
     uint64_t rng = run_stream(opts.seed, index);
     RunSpec s;
@@ -420,30 +386,43 @@ RunSpec sample_run(const Options& opts, uint64_t index, uint32_t* draws, bool* i
     const imcbf_config_t cfg = run_config(s);
     uint32_t n = 0;
     bool ok = false;
+    int axis = 2, side = 1;  // corners: the face the start is near and the pilot pushes into
     while (!ok && n < kMaxDraws) {
-        cl_sample_state(&rng, &s.initial);
+        if (opts.corners) {
+            corner_state(&rng, &axis, &side, &s.initial);
+        } else {
+            cl_sample_state(&rng, &s.initial);
+        }
         ++n;
         ok = implicit_h(s.initial, cfg) >= 0.0;
     }
     if (draws != nullptr) *draws = n;
     if (in_si != nullptr) *in_si = ok;
-    // pilot: 60 % random full-stick sticks, 30 % velocity tracking (up to 35 m/s, any direction), 10 % radio loss
-    const double r = cl_uniform(&rng);
-    if (r < 0.6) {
-        s.pilot.kind = CL_PILOT_RANDOM;
-        s.pilot.seed = draw_u64(&rng);
-    } else if (r < 0.9) {
-        const double sp = 5.0 + 30.0 * cl_uniform(&rng), az = 2.0 * M_PI * cl_uniform(&rng);
-        const double el = std::asin(2.0 * cl_uniform(&rng) - 1.0);
-        s.pilot.kind = CL_PILOT_VELOCITY;
-        s.pilot.target_velocity_mps = {sp * std::cos(el) * std::cos(az), sp * std::cos(el) * std::sin(az), sp * std::sin(el)};
-        s.pilot.tilt_max_rad = 0.5 + 0.7 * cl_uniform(&rng);
+    if (opts.corners) {
+        corner_pilot(&rng, cfg, opts.duration_s, axis, side, &s.pilot);
     } else {
-        s.pilot.kind = CL_PILOT_NEUTRAL;
+        // pilot: 60 % random full-stick sticks, 30 % velocity tracking (up to 35 m/s, any direction), 10 % radio loss
+        const double r = cl_uniform(&rng);
+        if (r < 0.6) {
+            s.pilot.kind = CL_PILOT_RANDOM;
+            s.pilot.seed = draw_u64(&rng);
+        } else if (r < 0.9) {
+            const double sp = 5.0 + 30.0 * cl_uniform(&rng), az = 2.0 * M_PI * cl_uniform(&rng);
+            const double el = std::asin(2.0 * cl_uniform(&rng) - 1.0);
+            s.pilot.kind = CL_PILOT_VELOCITY;
+            s.pilot.target_velocity_mps = {sp * std::cos(el) * std::cos(az), sp * std::cos(el) * std::sin(az),
+                                           sp * std::sin(el)};
+            s.pilot.tilt_max_rad = 0.5 + 0.7 * cl_uniform(&rng);
+        } else {
+            s.pilot.kind = CL_PILOT_NEUTRAL;
+        }
     }
     if (opts.plant == Plant::Truth) {
         double u[kPopulationUnits];
         for (double& v : u) v = cl_uniform(&rng);
+        if (opts.corners) {
+            for (const unsigned k : {0U, 1U, 5U, 6U, 7U, 8U}) u[k] = corner_unit(&rng);  // drag, latency, jitter, lag, thrust
+        }
         s.mismatch = population_draw(opts.population, u, draw_u64(&rng));
     }
     return s;
