@@ -178,7 +178,7 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   set_tests_properties(campaign_truth_corners_replay PROPERTIES LABELS "campaign;robust;slow" FIXTURES_REQUIRED campaign_truth_corners)
 
   # The falsifier from the corners against the same configuration: the corner attacks (216
-  # evaluations), then the global search; 600 evaluations, about 70 CPU-s. Exit code 0 only if
+  # evaluations), then the global search; 600 evaluations, about 55 CPU-s. Exit code 0 only if
   # min_robustness_m >= 0. The figure of 10^4 evaluations is `tools/scripts/falsify-corners.sh`.
   add_test(NAME falsify_truth_corners COMMAND ${IMCBF_CLI} falsify ${IMCBF_CORNER_POPULATION} --evaluations 600 --seed 1
            --no-progress --json ${IMCBF_CAMPAIGN_DIR}/falsify-corners.json --worst ${IMCBF_CAMPAIGN_DIR}/falsify-corners-worst.json)
