@@ -263,6 +263,7 @@ int run_falsify(FalsifyArgs a)
                     {"interrupted_by", r.stopped ? json(StopOnSignal::name()) : json(nullptr)},
                     {"infeasible_evaluations", r.infeasible},
                     {"min_robustness_m", found ? json(r.min_robustness_m) : json(nullptr)},
+                    {"worst_start_h_m", found ? json(r.worst_result.start_h) : json(nullptr)},
                     {"worst_case_file", (!a.worst_out.empty() && found) ? json(a.worst_out) : json(nullptr)},
                     {"plant", campaign::plant_name(a.opts.plant)},
                     {"population", a.opts.plant == campaign::Plant::Truth ? campaign::population_json(a.opts.population) : json(nullptr)},
