@@ -111,6 +111,12 @@ class Scratch(unittest.TestCase):
 
 
 class Append(Scratch):
+    def refused(self, c, text, *extra):
+        """append refuses the output c with a message that holds text."""
+        rc, msg = self.append(c, *extra)
+        self.assertEqual(rc, 1, msg)
+        self.assertIn(text, msg)
+
     def test_shards_merge_exactly(self):
         self.assertEqual(self.append(campaign(0, 1000, min_h=0.3, min_index=17, wall=12.3))[0], 0)
         self.assertEqual(self.append(campaign(1000, 1000, min_h=0.2, min_index=1500, not_in_si=3, wall=11.0), "--cores", "2")[0], 0)
@@ -158,40 +164,28 @@ class Append(Scratch):
     def test_partial_refused(self):
         c = campaign(0, 10)
         c["partial"] = True
-        rc, msg = self.append(c)
-        self.assertEqual(rc, 1)
-        self.assertIn("partial", msg)
+        self.refused(c, "partial")
 
     def test_not_a_campaign_output(self):
         c = campaign(0, 10)
         del c["first_run"]
-        rc, msg = self.append(c)
-        self.assertEqual(rc, 1)
-        self.assertIn("missing first_run", msg)
+        self.refused(c, "missing first_run")
 
     def test_unknown_commit_refused(self):
-        rc, msg = self.append(campaign(0, 10), "--commit", "f" * 40)
-        self.assertEqual(rc, 1)
-        self.assertIn("not a commit", msg)
+        self.refused(campaign(0, 10), "not a commit", "--commit", "f" * 40)
 
     def test_commit_is_the_binarys(self):
         self.assertEqual(self.append(campaign(0, 10))[0], 0)
         (r,) = self.records()
         self.assertEqual(r["build"], dict(identity(), source="embedded"))
-        rc, msg = self.append(campaign(10, 10), "--commit", head() + "~1")
-        self.assertEqual(rc, 1)
-        self.assertIn("the binary was built from " + head(), msg)
+        self.refused(campaign(10, 10), "the binary was built from " + head(), "--commit", head() + "~1")
 
     def test_output_without_identity_refused(self):
         c = campaign(0, 10)
         del c["build"]
-        rc, msg = self.append(c)
-        self.assertEqual(rc, 1)
-        self.assertIn("names no build identity", msg)
+        self.refused(c, "names no build identity")
         c["build"] = dict(identity(), lib_tree="xyz")
-        rc, msg = self.append(c)
-        self.assertEqual(rc, 1)
-        self.assertIn("lib_tree 'xyz' is not a full 40-digit hash", msg)
+        self.refused(c, "lib_tree 'xyz' is not a full 40-digit hash")
         self.assertEqual(self.records(), [])
 
 
