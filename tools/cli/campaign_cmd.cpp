@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "build_id.hpp"
 #include "cli_io.hpp"
 
 #include <algorithm>
@@ -187,7 +188,8 @@ int run_campaign(const CampaignArgs& a)
     if (rank != 0) return partial ? kExitInterrupted : (s.violating_runs == 0 ? 0 : 1);
     const double wall = wall_local;  // rank 0's wall time (the ranks run in parallel)
     const double rps = wall > 0 ? static_cast<double>(s.runs) / wall : 0.0;
-    json j = {{"runs", s.runs},
+    json j = {{"build", build::identity_json()},
+              {"runs", s.runs},
               {"partial", partial},
               {"interrupted_by", partial ? json(StopOnSignal::name()) : json(nullptr)},
               {"violations", s.violating_runs},
@@ -202,6 +204,11 @@ int run_campaign(const CampaignArgs& a)
               {"seed", a.opts.seed},
               {"plant", campaign::plant_name(a.opts.plant)},
               {"duration_s", a.opts.duration_s},
+              {"corners", a.opts.corners},
+              {"min_start_h_m", s.min_start_h},
+              {"min_first_period_h_m", s.min_first_period_h},
+              {"reached_face_runs", s.reached_face},
+              {"reached_face_within_m", campaign::kReachedFaceM},
               {"first_run", a.opts.first_run},
               {"population", a.opts.plant == campaign::Plant::Truth ? campaign::population_json(a.opts.population) : json(nullptr)},
               {"ranks", size},
@@ -215,12 +222,14 @@ int run_campaign(const CampaignArgs& a)
         std::printf("campaign %s: interrupted by %s: partial summary of the runs completed\n", campaign::plant_name(a.opts.plant),
                     StopOnSignal::name());
     }
-    std::printf("campaign %s: %llu runs (seed %llu, %d rank%s), violations %llu, min robustness %.6f m (run %lld), "
-                "%.0f runs/s (%.0f per rank), %.1f s\n",
+    std::printf("campaign %s: %llu runs (seed %llu, %d rank%s), violations %llu, min robustness %.6f m (run %lld) "
+                "after the first period, closest start %.6f m, %llu runs within %.0f m of a face, "
+                "%.1f runs/s (%.1f per rank), %.1f s\n",
                 campaign::plant_name(a.opts.plant), static_cast<unsigned long long>(s.runs),
                 static_cast<unsigned long long>(a.opts.seed), size, size == 1 ? "" : "s",
                 static_cast<unsigned long long>(s.violating_runs), s.min_h,
-                s.min_index == UINT64_MAX ? -1LL : static_cast<long long>(s.min_index), rps, rps / size, wall);
+                s.min_index == UINT64_MAX ? -1LL : static_cast<long long>(s.min_index), s.min_start_h,
+                static_cast<unsigned long long>(s.reached_face), campaign::kReachedFaceM, rps, rps / size, wall);
     std::fflush(stdout);
     if (!a.json_out.empty()) write_text(a.json_out, j.dump(2) + "\n");
     if (partial) return kExitInterrupted;
@@ -247,17 +256,20 @@ int run_falsify(FalsifyArgs a)
     }
     const bool found = r.min_robustness_m < 1e29;
     if (!a.worst_out.empty() && found) campaign::write_reproducer(a.worst_out, r.worst, r.worst_result);
-    const json j = {{"evaluations", r.evaluations},
+    const json j = {{"build", build::identity_json()},
+                    {"evaluations", r.evaluations},
                     {"evaluations_requested", a.opts.evaluations},
                     {"partial", r.stopped},
                     {"interrupted_by", r.stopped ? json(StopOnSignal::name()) : json(nullptr)},
                     {"infeasible_evaluations", r.infeasible},
                     {"min_robustness_m", found ? json(r.min_robustness_m) : json(nullptr)},
+                    {"worst_start_h_m", found ? json(r.worst_result.start_h) : json(nullptr)},
                     {"worst_case_file", (!a.worst_out.empty() && found) ? json(a.worst_out) : json(nullptr)},
                     {"plant", campaign::plant_name(a.opts.plant)},
                     {"population", a.opts.plant == campaign::Plant::Truth ? campaign::population_json(a.opts.population) : json(nullptr)},
                     {"seed", a.opts.seed},
                     {"segments", a.opts.segments},
+                    {"corners", a.opts.corners},
                     {"duration_s", a.opts.duration_s},
                     {"algorithms", "GN_CRS2_LM then LN_BOBYQA"},
                     {"global_fraction", a.opts.global_fraction},
@@ -287,8 +299,10 @@ campaign::RunSpec read_reproducer(const std::string& path, json* file)
 int run_replay(const campaign::RunSpec& spec, const json& f, const std::string& path, const std::string& json_out)
 {
     const campaign::RunResult r = campaign::run(spec);
+    const std::vector<std::string> diff = campaign::reproducer_differences(f, r);
     const bool recorded = f.contains("min_robustness_m") && f.at("min_robustness_m").is_number();
-    const bool same = recorded && f.at("min_robustness_m").get<double>() == r.min_h;
+    const bool same = diff.empty();
+    for (const auto& d : diff) std::fprintf(stderr, "imcbf sim --replay: %s: NOT reproduced: %s\n", path.c_str(), d.c_str());
     const json j = {{"replay", path},
                     {"plant", campaign::plant_name(spec.plant)},
                     {"airframe", spec.plant == campaign::Plant::Truth},
@@ -297,6 +311,9 @@ int run_replay(const campaign::RunSpec& spec, const json& f, const std::string& 
                     {"min_robustness_m", r.min_h},
                     {"recorded_min_robustness_m", recorded ? f.at("min_robustness_m") : json(nullptr)},
                     {"reproduced", same},
+                    {"differences", diff},
+                    {"start_h_m", r.start_h},
+                    {"first_period_min_h_m", r.first_period_min_h},
                     {"violations", r.violations},
                     {"step_errors", r.step_errors},
                     {"status_counts", status_counts_json(r.status)}};
