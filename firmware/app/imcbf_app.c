@@ -34,6 +34,10 @@ void imcbf_app_default_config(imcbf_app_config_t *cfg, imcbf_app_rx_protocol_t p
         }
         cfg->rx_timeout_us = 100000U;
         cfg->nav_stale_us = IMCBF_APP_NAV_STALE_DEFAULT_US;
+        cfg->nav_loss_us = IMCBF_APP_NAV_LOSS_DEFAULT_US;
+        cfg->nav_loss_action = IMCBF_APP_NAV_LOSS_FC_FAILSAFE;
+        cfg->nav_recover_us = IMCBF_APP_NAV_RECOVER_DEFAULT_US;
+        cfg->ground_allowance_m = IMCBF_APP_GROUND_ALLOWANCE_DEFAULT_M;
         cfg->nav_delay_s = IMCBF_REAL(0.0);
         if (cfg->rx_protocol == IMCBF_APP_RX_SBUS) {
             cfg->output_decimation = 2U; /* a frame takes 3 ms on the wire */
@@ -108,6 +112,19 @@ static const char *app_problem(const imcbf_app_config_t *cfg)
     if ((field == NULL) && ((cfg->nav_stale_us < 1000U) || (cfg->nav_stale_us > 10000000U))) {
         field = "nav_stale_us";
     }
+    if ((field == NULL) && ((cfg->nav_loss_us <= cfg->nav_stale_us) || (cfg->nav_loss_us > 10000000U))) {
+        field = "nav_loss_us (longer than nav_stale_us, at most 10 s)";
+    }
+    if ((field == NULL) && (cfg->nav_loss_action != IMCBF_APP_NAV_LOSS_FC_FAILSAFE) &&
+        (cfg->nav_loss_action != IMCBF_APP_NAV_LOSS_PILOT)) {
+        field = "nav_loss_action";
+    }
+    if ((field == NULL) && (cfg->nav_recover_us > 10000000U)) {
+        field = "nav_recover_us";
+    }
+    if ((field == NULL) && (app_in_range(cfg->ground_allowance_m, IMCBF_REAL(0.0), IMCBF_REAL(10.0)) == 0U)) {
+        field = "ground_allowance_m";
+    }
     if ((field == NULL) && (app_in_range(cfg->nav_delay_s, IMCBF_REAL(0.0), IMCBF_LATENCY_MAX_DELAY_S) == 0U)) {
         field = "nav_delay_s";
     }
@@ -126,6 +143,33 @@ static const char *app_problem(const imcbf_app_config_t *cfg)
     if ((field == NULL) &&
         ((finite_d(cfg->origin_lla[2]) == 0U) || (cfg->origin_lla[2] < -1000.0) || (cfg->origin_lla[2] > 10000.0))) {
         field = "origin_lla[2] (height above the WGS-84 ellipsoid, m: not set or outside [-1000, 10000])";
+    }
+    return field;
+}
+
+/** Horizon of the certified plan of filter settings, us (settings validated first by the caller;
+ *  a horizon beyond 10 s, the longest nav_loss_us, is capped there). */
+static uint32_t horizon_us(const imcbf_settings_t *st)
+{
+    const imcbf_real_t fine = (imcbf_real_t)st->fine_steps * st->fine_step_dt;
+    const imcbf_real_t rest = (imcbf_real_t)(st->steps - st->fine_steps) * st->step_dt;
+    const imcbf_real_t us = imcbf_clamp((fine + rest) * IMCBF_REAL(1.0e6), IMCBF_REAL(0.0), IMCBF_REAL(1.0e7));
+    return (uint32_t)(us + IMCBF_REAL(0.5));
+}
+
+/** The first field of a valid application configuration that does not fit valid filter
+ *  settings, NULL if none. */
+static const char *app_timing_problem(const imcbf_app_config_t *cfg, const imcbf_settings_t *st)
+{
+    const char *field = NULL;
+    /* control_period is validated (positive, at most 1 s): the conversion is in range */
+    const uint32_t period_us = (uint32_t)((st->control_period * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5));
+    if (cfg->nav_stale_us < (2U * period_us)) {
+        field = "nav_stale_us (at least two control periods)";
+    } else if (cfg->nav_loss_us > horizon_us(st)) {
+        field = "nav_loss_us (at most the certified plan's horizon)";
+    } else {
+        /* fits */
     }
     return field;
 }
@@ -155,6 +199,9 @@ imcbf_error_t imcbf_app_check_config(const imcbf_app_config_t *cfg, const imcbf_
             if (err != IMCBF_OK) {
                 (void)imcbf_validation_message(&report, library_field, (uint32_t)sizeof(library_field));
                 bad = library_field;
+            } else {
+                bad = app_timing_problem(cfg, &filter_cfg->settings);
+                err = (bad == NULL) ? IMCBF_OK : IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
             }
         }
     }
@@ -421,6 +468,78 @@ static void forward_link(imcbf_app_t *app, const imcbf_crsf_link_statistics_t *l
     }
 }
 
+/** 1 when a position is on the ground: outside the fence, but inside it when raised by the
+ *  ground allowance (below the floor, within the allowance). */
+static uint32_t on_ground(const imcbf_app_t *app, const imcbf_real_t p[3])
+{
+    const imcbf_real_t raised[3] = {p[0], p[1], p[2] + app->cfg.ground_allowance_m};
+    return ((imcbf_fence_h(&app->fence, p, NULL) < IMCBF_REAL(0.0)) &&
+            (imcbf_fence_h(&app->fence, raised, NULL) >= IMCBF_REAL(0.0))) ? 1U : 0U;
+}
+
+/** The arming checks at a step (x the measured state, NULL when navigation is stale): a new
+ *  arming is allowed or refused; a refusal stands until the pilot's arm switch is off. */
+static void arm_update(imcbf_app_t *app, const imcbf_quad_state_t *x)
+{
+    if (x != NULL) {
+        app->ground = on_ground(app, x->p);
+    }
+    if (app->armed == 0U) {
+        app->arm_allowed = 0U;
+        app->arm_refusal = 0U;
+    } else if ((app->arm_allowed == 0U) && (app->arm_refusal == 0U)) {
+        uint32_t why = 0U;
+        if ((x == NULL) || (app->nav_lost != 0U) || (app->nav_mode != 2U)) {
+            why |= IMCBF_APP_REFUSE_NO_NAV;
+        } else if ((imcbf_fence_h(&app->fence, x->p, NULL) < IMCBF_REAL(0.0)) && (app->ground == 0U)) {
+            why |= IMCBF_APP_REFUSE_OUTSIDE_FENCE;
+        } else {
+            /* navigation and position fine */
+        }
+        if (app->sensor_ready == 0U) {
+            why |= IMCBF_APP_REFUSE_SENSOR;
+        }
+        if (why == 0U) {
+            app->arm_allowed = 1U;
+        } else {
+            app->arm_refusal = why;
+            app->count.arm_refusals++;
+        }
+    } else {
+        /* the decision stands while the switch is on */
+    }
+}
+
+/** Navigation loss at a step: stale for more than nav_loss_us starts the loss; a stale step
+ *  interrupts a recovery. */
+static void nav_loss_update(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t *x)
+{
+    if ((x == NULL) && (app->nav_have != 0U)) {
+        app->nav_recovering = 0U;
+        if ((app->nav_lost == 0U) && ((now_us - app->nav_time_us) > app->cfg.nav_loss_us)) {
+            app->nav_lost = 1U;
+            app->count.nav_losses++;
+        }
+    }
+}
+
+/** A valid navigation packet at now_us after a loss: the recovery time runs; at its end the
+ *  filter starts afresh. */
+static void nav_recover(imcbf_app_t *app, uint32_t now_us)
+{
+    if (app->nav_lost != 0U) {
+        if (app->nav_recovering == 0U) {
+            app->nav_recovering = 1U;
+            app->nav_recover_time_us = now_us;
+        }
+        if ((now_us - app->nav_recover_time_us) >= app->cfg.nav_recover_us) {
+            app->nav_lost = 0U;
+            app->nav_recovering = 0U;
+            (void)imcbf_filter_reset(&app->filter);
+        }
+    }
+}
+
 /** One filter step at now_us; x is NULL when navigation is stale. */
 static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t *x)
 {
@@ -435,13 +554,25 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
     const uint32_t repeat = (app->rx_have != 0U) ? rx_repeat(app) : 0U;
     const uint32_t flagged = ((app->rx_have != 0U) && (repeat == 0U)) ? rx_flagged(&app->rx) : 0U;
     /* CRSF has no failsafe flag: after the receiver timeout the output stops */
-    const uint32_t silent = ((lost != 0U) && (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF)) ? 1U : 0U;
+    uint32_t silent = ((lost != 0U) && (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF)) ? 1U : 0U;
     const uint32_t sticks_valid = ((app->rx_have != 0U) && (lost == 0U) && (flagged == 0U)) ? 1U : 0U;
-    /* no enforcing before the first valid navigation packet: there is no state and no plan yet */
-    const uint32_t enforcing =
-        ((app->rx_have != 0U) && (app->armed != 0U) && (app->filter_on != 0U) && (app->nav_have != 0U)) ? 1U : 0U;
     const uint32_t stale = (x == NULL) ? 1U : 0U;
+    uint32_t armed_on;
+    uint32_t enforcing;
+    uint32_t nav_failsafe;
     imcbf_error_t err;
+
+    nav_loss_update(app, now_us, x);
+    arm_update(app, x);
+    armed_on = ((app->rx_have != 0U) && (app->arm_allowed != 0U) && (app->filter_on != 0U)) ? 1U : 0U;
+    /* no enforcing before the first valid navigation packet (no state, no plan), after a loss
+     * until the recovery, or on the ground (the filter acts from the fence floor up) */
+    enforcing = ((armed_on != 0U) && (app->nav_have != 0U) && (app->nav_lost == 0U) && (app->ground == 0U)) ? 1U : 0U;
+    nav_failsafe = ((armed_on != 0U) && (app->nav_lost != 0U) &&
+                    (app->cfg.nav_loss_action == IMCBF_APP_NAV_LOSS_FC_FAILSAFE)) ? 1U : 0U;
+    if ((nav_failsafe != 0U) && (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF)) {
+        silent = 1U; /* CRSF: the flight controller's receiver-loss failsafe */
+    }
 
     if (sticks_valid != 0U) {
         (void)imcbf_app_channels_to_input(&app->cfg, &app->rx, &pilot);
@@ -471,9 +602,12 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
     if ((app->rx_have != 0U) && (silent == 0U) && ((app->steps % app->cfg.output_decimation) == 0U)) {
         imcbf_rc_frame_t f;
         f = app->rx;
-        if (lost != 0U) {
+        if ((lost != 0U) || (nav_failsafe != 0U)) {
             f.frame_lost = 1U;
             f.failsafe = 1U;
+        }
+        if (app->arm_refusal != 0U) {
+            f.channels[app->cfg.ch_arm] = (uint16_t)IMCBF_APP_DISARMED_VALUE;
         }
         if (enforcing != 0U) {
             const uint32_t raw = ((sticks_valid != 0U) && (diag.status == (imcbf_status_t)IMCBF_STATUS_PASSIVE) &&
@@ -494,7 +628,10 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
     /* every condition below is 0 or 1 */
     tel.flags = (app->armed * IMCBF_APP_FLAG_ARMED) | (app->filter_on * IMCBF_APP_FLAG_FILTER_ON) |
                 (enforcing * IMCBF_APP_FLAG_ENFORCING) | (flagged * IMCBF_APP_FLAG_RX_FAILSAFE) |
-                (lost * IMCBF_APP_FLAG_RX_LOST) | (stale * IMCBF_APP_FLAG_NAV_STALE) | (repeat * IMCBF_APP_FLAG_RX_FRAME_LOST);
+                (lost * IMCBF_APP_FLAG_RX_LOST) | (stale * IMCBF_APP_FLAG_NAV_STALE) | (repeat * IMCBF_APP_FLAG_RX_FRAME_LOST) |
+                (((app->arm_refusal != 0U) ? 1U : 0U) * IMCBF_APP_FLAG_ARM_REFUSED) |
+                (app->nav_lost * IMCBF_APP_FLAG_NAV_LOST) | (app->ground * IMCBF_APP_FLAG_GROUND);
+    tel.arm_refusal = app->arm_refusal;
     tel.step_ticks = t1 - t0;
     tel.applied = out;
     if (app->io.telemetry != NULL) {
@@ -516,12 +653,17 @@ imcbf_error_t imcbf_app_init(imcbf_app_t *app, const imcbf_app_config_t *cfg, co
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if ((app != NULL) && (cfg != NULL) && (filter_cfg != NULL) && (plan_buffer != NULL)) {
         err = imcbf_app_validate_config(cfg);
+        if ((err == IMCBF_OK) && (imcbf_validate_settings(&filter_cfg->settings, NULL) == IMCBF_OK) &&
+            (app_timing_problem(cfg, &filter_cfg->settings) != NULL)) {
+            err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+        }
         if (err == IMCBF_OK) {
             (void)memset(app, 0, sizeof(*app));
             err = imcbf_filter_init(&app->filter, filter_cfg, plan_buffer, plan_buffer_len);
         }
         if (err == IMCBF_OK) {
             app->model = filter_cfg->model;
+            app->fence = filter_cfg->fence;
             err = imcbf_latency_init(&app->latency, cfg->nav_delay_s, IMCBF_REAL(0.0));
         }
         if (err == IMCBF_OK) {
@@ -570,6 +712,23 @@ imcbf_error_t imcbf_app_init_prearm_failure(imcbf_app_t *app, const imcbf_app_co
         imcbf_vn_decoder_init(&app->vn);
         app->magic = APP_MAGIC;
         err = IMCBF_OK;
+    }
+    return err;
+}
+
+imcbf_error_t imcbf_app_set_sensor_ready(imcbf_app_t *app, uint32_t ready)
+{
+    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
+    if (app != NULL) {
+        err = IMCBF_ERR_NOT_INITIALISED;
+    }
+    if ((app_ready(app) != 0U) && (ready > 1U)) {
+        err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+    } else if (app_ready(app) != 0U) {
+        app->sensor_ready = ready;
+        err = IMCBF_OK;
+    } else {
+        /* not initialised: err says which */
     }
     return err;
 }
@@ -679,7 +838,9 @@ imcbf_error_t imcbf_app_nav_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32
                 if (imcbf_app_nav_to_state(&app->cfg, &pkt, &x) == IMCBF_OK) {
                     app->nav_have = 1U;
                     app->nav_time_us = now_us;
+                    app->nav_mode = (uint32_t)pkt.ins_status & 0x3U;
                     app->count.nav_packets++;
+                    nav_recover(app, now_us);
                     run_step(app, now_us, &x);
                 } else {
                     app->count.nav_rejected++;

@@ -35,7 +35,11 @@
  * | CRSF link statistics frame with a bad CRC or length, or cut short | - | - | dropped, counted by the decoder (crc_errors, length_errors) | - |
  * | no valid frame since start | (no output) | disarmed | nothing is sent | - |
  * | no valid navigation packet since start | as above | as above | the frame unchanged (no state, no plan: the filter cannot act) | as above |
- * | navigation stale for more than nav_stale_us | as above | as above | the app steps the filter itself every control period with no state: the library follows its last certified plan, then holds the last output (status REJECTED_HOLD) | as above |
+ * | navigation stale for more than nav_stale_us (and at most nav_loss_us) | as above | as above | the app steps the filter itself every control period with no state: the library follows its last certified plan (status REJECTED_HOLD or REJECTED_TRACK) | as above |
+ * | navigation stale for more than nav_loss_us while armed and on: navigation lost (flag NAV_LOST) | sticks | as above | nav_loss_action PILOT: the frame unchanged (the pilot flies); FC_FAILSAFE, SBUS: the frame with failsafe and frame lost set; FC_FAILSAFE, CRSF: nothing is sent (the flight controller's receiver-loss failsafe fires) | as described |
+ * | navigation back after a loss | sticks | as above | the loss action goes on until valid packets have arrived for nav_recover_us without a stale step; then the filter starts afresh (no plan kept from before the loss) and enforces again | the frame's |
+ * | arm switch turned on with no fresh navigation in INS tracking mode, with the drone outside the fence by more than ground_allowance_m, or before imcbf_app_set_sensor_ready (flag ARM_REFUSED, reasons in telemetry arm_refusal) | as above | the arm channel is sent as IMCBF_APP_DISARMED_VALUE until the pilot's arm switch is seen off (a refusal is never lifted by itself: the flight controller must not see an arm edge the pilot did not make) | the frame unchanged otherwise | the frame's |
+ * | drone on the ground: below the fence by at most ground_allowance_m straight down (h(p) < 0 <= h(p + ground_allowance_m e_z)), flag GROUND | sticks | as above | the frame unchanged: the band between the ground and the fence floor is the pilot's for take-off and landing, the filter acts from the floor up (it never lifts a drone that sits on the ground) | the frame's |
  * | navigation packet with a bad CRC, missing fields or an INS mode not accepted | - | - | packet dropped, counted; it does not refresh the navigation time | - |
  * | corrupted receiver bytes | - | - | the decoder resynchronises; frames with a bad CRC or framing are dropped | - |
  */
@@ -54,8 +58,16 @@ extern "C" {
 #define IMCBF_APP_EARTH_RADIUS_M (6378137.0)
 /** @brief Largest output frame, bytes (CRSF RC channels; SBUS is 25). */
 #define IMCBF_APP_MAX_FRAME (26U)
-/** @brief Default navigation-stale timeout, us: one 2.5 ms period of the VN-200 at 400 Hz and a margin. */
-#define IMCBF_APP_NAV_STALE_DEFAULT_US (3000U)
+/** @brief Default navigation-stale timeout, us: two 2.5 ms periods of the VN-200 at 400 Hz and a
+ *         margin (one late packet is not a stale step; at least two control periods, checked at init). */
+#define IMCBF_APP_NAV_STALE_DEFAULT_US (6000U)
+/** @brief Default navigation-loss time, us (0.5 s; at most the certified plan's horizon, checked at init). */
+#define IMCBF_APP_NAV_LOSS_DEFAULT_US (500000U)
+/** @brief Default time of valid navigation before the filter acts again after a loss, us. */
+#define IMCBF_APP_NAV_RECOVER_DEFAULT_US (200000U)
+/** @brief Default ground allowance, m: the default fence floor (0.5 m above the origin, the
+ *         ground) and 0.1 m of navigation error. */
+#define IMCBF_APP_GROUND_ALLOWANCE_DEFAULT_M IMCBF_REAL(0.6)
 /** @brief Value of an origin coordinate that is not set (imcbf_app_default_config): the
  *         configuration is then invalid, so that an image cannot run about a built-in site. */
 #define IMCBF_APP_ORIGIN_UNSET (1.0e6)
@@ -72,6 +84,14 @@ typedef enum {
     IMCBF_APP_RX_SBUS = 0, /**< SBUS 100000 baud 8E2 inverted, in and out. */
     IMCBF_APP_RX_CRSF = 1  /**< CRSF 420000 baud 8N1, RC channels frames in and out, link statistics forwarded. */
 } imcbf_app_rx_protocol_t;
+
+/** @brief What the app does when navigation is lost (stale for more than nav_loss_us) while armed
+ *         with the filter on. */
+typedef enum {
+    IMCBF_APP_NAV_LOSS_FC_FAILSAFE = 0, /**< The flight controller's own failsafe: SBUS frames carry the
+                                             failsafe and frame-lost flags; CRSF output stops. */
+    IMCBF_APP_NAV_LOSS_PILOT = 1        /**< Control back to the pilot: the frames pass unchanged. */
+} imcbf_app_nav_loss_action_t;
 
 /** @brief Betaflight rates of one axis (the "betaflight" rates type, expo 0). */
 typedef struct {
@@ -91,7 +111,19 @@ typedef struct {
     uint16_t switch_threshold; /**< A switch is on when its value is >= this (11-bit). Default 1400 (about 1755 us). */
     imcbf_app_axis_rates_t rates[3]; /**< Roll, pitch, yaw rates. */
     uint32_t rx_timeout_us;  /**< No valid receiver frame for longer: receiver lost, us. Default 100000. */
-    uint32_t nav_stale_us;   /**< No valid navigation packet for longer: navigation stale, us. Default IMCBF_APP_NAV_STALE_DEFAULT_US (3000). */
+    uint32_t nav_stale_us;   /**< No valid navigation packet for longer: navigation stale, us; at least two
+                                  control periods. Default IMCBF_APP_NAV_STALE_DEFAULT_US (6000). */
+    uint32_t nav_loss_us;    /**< Navigation stale for longer: navigation lost, the loss action starts, us;
+                                  longer than nav_stale_us, at most the certified plan's horizon (the
+                                  filter settings' T). Default IMCBF_APP_NAV_LOSS_DEFAULT_US (500000). */
+    imcbf_app_nav_loss_action_t nav_loss_action; /**< Action on navigation loss. Default FC_FAILSAFE. */
+    uint32_t nav_recover_us; /**< After a loss, valid navigation for this long before the filter acts
+                                  again, us, in [0, 10 s]. Default IMCBF_APP_NAV_RECOVER_DEFAULT_US (200000). */
+    imcbf_real_t ground_allowance_m; /**< How far straight below the fence (the floor) the drone may be
+                                  and still count as on the ground, m, in [0, 10]: arming is allowed
+                                  there and the frames pass unchanged. Set it to the height of the
+                                  fence floor above the ground plus the navigation error. Default
+                                  IMCBF_APP_GROUND_ALLOWANCE_DEFAULT_M (0.6). */
     imcbf_real_t nav_delay_s; /**< Age of a navigation packet on arrival (the airframe's nominal latency,
                                    imcbf_airframe_config): the app predicts each state forward by it
                                    with the inputs it sent (imcbf_latency.h) before the filter step, s,
@@ -121,6 +153,19 @@ typedef struct {
 /** @brief Telemetry flag: the last receiver frame had only the frame-lost flag (SBUS); the sticks
  *         of the last frame without flags are used. */
 #define IMCBF_APP_FLAG_RX_FRAME_LOST (64U)
+/** @brief Telemetry flag: arming refused (the arm channel is sent low until the switch is off). */
+#define IMCBF_APP_FLAG_ARM_REFUSED (128U)
+/** @brief Telemetry flag: navigation lost (stale for more than nav_loss_us; until recovered). */
+#define IMCBF_APP_FLAG_NAV_LOST (256U)
+/** @brief Telemetry flag: the drone is on the ground (below the fence within ground_allowance_m). */
+#define IMCBF_APP_FLAG_GROUND (512U)
+
+/** @brief Arming refusal reason: no fresh navigation in INS tracking mode (or navigation lost). */
+#define IMCBF_APP_REFUSE_NO_NAV (1U)
+/** @brief Arming refusal reason: outside the fence by more than the ground allowance. */
+#define IMCBF_APP_REFUSE_OUTSIDE_FENCE (2U)
+/** @brief Arming refusal reason: the sensor setup is not confirmed (imcbf_app_set_sensor_ready). */
+#define IMCBF_APP_REFUSE_SENSOR (4U)
 
 /** @brief Telemetry of one filter step. */
 typedef struct {
@@ -134,6 +179,7 @@ typedef struct {
     uint32_t step_ticks;    /**< Duration of imcbf_filter_step in the wrapper's counter units
                                  (Teensy: CPU cycles; QEMU: instructions; 0 without a counter). */
     imcbf_quad_input_t applied; /**< Filter output (throttle 1, rates rad/s in B). */
+    uint32_t arm_refusal;   /**< IMCBF_APP_REFUSE_* bits of the standing arming refusal, 0 if none. */
 } imcbf_app_telemetry_t;
 
 /** @brief Counters of everything the app received and dropped. */
@@ -147,6 +193,8 @@ typedef struct {
     uint32_t frames_out;    /**< Output RC frames sent. */
     uint32_t link_out;      /**< CRSF link statistics frames forwarded. */
     uint32_t link_held;     /**< CRSF link statistics frames not forwarded (receiver lost, or no RC frame yet). */
+    uint32_t arm_refusals;  /**< Arming attempts refused. */
+    uint32_t nav_losses;    /**< Navigation losses (stale for more than nav_loss_us). */
 } imcbf_app_counters_t;
 
 /**
@@ -220,6 +268,15 @@ typedef struct {
     imcbf_error_t error_reason;   /**< Private: its validation error. */
     uint32_t error_time_us;       /**< Private: time of the last report. */
     uint32_t error_reported;      /**< Private: 1 after the first report. */
+    imcbf_fence_t fence;          /**< Private: the filter's fence (arming and ground checks). */
+    uint32_t sensor_ready;        /**< Private: 1 after imcbf_app_set_sensor_ready(app, 1). */
+    uint32_t nav_mode;            /**< Private: INS mode of the last accepted packet. */
+    uint32_t arm_allowed;         /**< Private: 1 while the pilot's arming passed the checks. */
+    uint32_t arm_refusal;         /**< Private: IMCBF_APP_REFUSE_* bits while arming is refused. */
+    uint32_t ground;              /**< Private: 1 while the last navigation state is on the ground. */
+    uint32_t nav_lost;            /**< Private: 1 from a navigation loss to its recovery. */
+    uint32_t nav_recovering;      /**< Private: 1 while navigation is back after a loss. */
+    uint32_t nav_recover_time_us; /**< Private: time of the first packet back. */
     uint32_t magic;               /**< Private: set by init. */
 } imcbf_app_t;
 
@@ -232,8 +289,11 @@ void imcbf_app_default_config(imcbf_app_config_t *cfg, imcbf_app_rx_protocol_t p
 
 /**
  * @brief Check a configuration: known protocol, channel indices below 16 and distinct for the
- *        four sticks, rates in range, timeouts in 1 ms..10 s, decimation 1..16, the origin set
- *        and in range.
+ *        four sticks, rates in range, timeouts in 1 ms..10 s, nav_loss_us longer than
+ *        nav_stale_us, a known loss action, nav_recover_us and ground_allowance_m in range,
+ *        decimation 1..16, the origin set and in range. The checks against the filter's
+ *        settings (nav_stale_us at least two control periods, nav_loss_us at most the plan's
+ *        horizon) are made by imcbf_app_check_config and imcbf_app_init.
  * @param[in] cfg configuration.
  * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_ARGUMENT_OUT_OF_RANGE.
  */
@@ -241,7 +301,7 @@ imcbf_error_t imcbf_app_validate_config(const imcbf_app_config_t *cfg);
 
 /**
  * @brief The whole configuration of an image, checked in one place: the application
- *        configuration field by field, then the filter's fence (imcbf_fence_validate), model
+ *        configuration field by field, its timing against the filter's settings, then the filter's fence (imcbf_fence_validate), model
  *        (imcbf_quad_validate_model), settings (imcbf_validate_settings) and the rest
  *        (imcbf_validate_config).
  * @param[in] cfg application configuration.
@@ -283,6 +343,16 @@ imcbf_error_t imcbf_app_init_prearm_failure(imcbf_app_t *app, const imcbf_app_co
  */
 imcbf_error_t imcbf_app_init(imcbf_app_t *app, const imcbf_app_config_t *cfg, const imcbf_config_t *filter_cfg,
                              imcbf_real_t *plan_buffer, uint32_t plan_buffer_len, const imcbf_app_io_t *io);
+
+/**
+ * @brief Whether the sensor setup is confirmed (the wrapper's bring-up read back the sensor's
+ *        configuration). Until it is, arming is refused (IMCBF_APP_REFUSE_SENSOR); 0 withdraws it.
+ * @param[in,out] app initialised instance.
+ * @param[in] ready 1 confirmed, 0 not.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_NOT_INITIALISED or
+ *         IMCBF_ERR_ARGUMENT_OUT_OF_RANGE (ready not 0 or 1; nothing changed).
+ */
+imcbf_error_t imcbf_app_set_sensor_ready(imcbf_app_t *app, uint32_t ready);
 
 /**
  * @brief Feed bytes received from the receiver UART. A gap of more than 1 ms since the previous

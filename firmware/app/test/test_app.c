@@ -69,6 +69,7 @@ static void setup_app(imcbf_app_rx_protocol_t proto, uint32_t decimation)
     imcbf_default_config(&fcfg);
     const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap, NULL};
     assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
+    assert_int_equal(imcbf_app_set_sensor_ready(&app, 1U), IMCBF_OK);
 }
 
 static void sticks(imcbf_rc_frame_t *f, double thr, double roll, double pitch, double yaw, int armed, int filter_on)
@@ -189,7 +190,9 @@ static void test_config(void **state)
     assert_int_equal(imcbf_app_validate_config(NULL), IMCBF_ERR_NULL_POINTER);
     struct { const char *what; void (*edit)(imcbf_app_config_t *); } bad[] = {
         {"protocol", NULL}, {"dup", NULL}, {"ch16", NULL}, {"super", NULL}, {"rate", NULL},
-        {"dec0", NULL}, {"dec17", NULL}, {"rx_to", NULL}, {"nav_to", NULL}, {"origin", NULL}, {"ins", NULL}};
+        {"dec0", NULL}, {"dec17", NULL}, {"rx_to", NULL}, {"nav_to", NULL}, {"origin", NULL},
+        {"loss<=stale", NULL}, {"loss>10s", NULL}, {"action", NULL}, {"recover", NULL}, {"ground", NULL},
+        {"ins", NULL}};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         site_config(&c, IMCBF_APP_RX_SBUS);
         switch (i) {
@@ -203,6 +206,11 @@ static void test_config(void **state)
         case 7: c.rx_timeout_us = 999; break;
         case 8: c.nav_stale_us = 10000001; break;
         case 9: c.origin_lla[1] = (double)NAN; break;
+        case 10: c.nav_loss_us = c.nav_stale_us; break;
+        case 11: c.nav_loss_us = 10000001; break;
+        case 12: c.nav_loss_action = (imcbf_app_nav_loss_action_t)2; break;
+        case 13: c.nav_recover_us = 10000001; break;
+        case 14: c.ground_allowance_m = (imcbf_real_t)-0.1; break;
         default: c.ins_mode_mask = 0x30; break;
         }
         assert_int_equal(imcbf_app_validate_config(&c), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
@@ -224,13 +232,36 @@ static void test_config(void **state)
     assert_int_equal(imcbf_app_rx_bytes(NULL, b, 4, 0), IMCBF_ERR_NULL_POINTER);
     assert_int_equal(imcbf_app_nav_bytes(&fresh, NULL, 4, 0), IMCBF_ERR_NULL_POINTER);
     assert_int_equal(imcbf_app_poll(NULL, 0), IMCBF_ERR_NULL_POINTER);
-    /* init without callbacks works and steps silently */
+    /* the timing against the filter's settings: stale timeout at least two control periods,
+     * the loss time within the certified plan's horizon (1.8 s by default) */
     c.ch_pitch = 1;
+    const char *why = NULL;
+    c.nav_stale_us = 4999;
+    assert_int_equal(imcbf_app_validate_config(&c), IMCBF_OK);
+    assert_int_equal(imcbf_app_init(&fresh, &c, &fcfg, plan, TEST_PLAN_LEN, NULL), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_app_check_config(&c, &fcfg, &why), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_non_null(strstr(why, "nav_stale_us"));
+    c.nav_stale_us = 5000;
+    assert_int_equal(imcbf_app_check_config(&c, &fcfg, &why), IMCBF_OK);
+    c.nav_loss_us = 1800001;
+    assert_int_equal(imcbf_app_validate_config(&c), IMCBF_OK);
+    assert_int_equal(imcbf_app_init(&fresh, &c, &fcfg, plan, TEST_PLAN_LEN, NULL), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_app_check_config(&c, &fcfg, &why), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_non_null(strstr(why, "nav_loss_us"));
+    c.nav_loss_us = 1800000;
+    assert_int_equal(imcbf_app_check_config(&c, &fcfg, &why), IMCBF_OK);
+    site_config(&c, IMCBF_APP_RX_SBUS);
+    /* the sensor confirmation: 0 or 1 only */
+    assert_int_equal(imcbf_app_set_sensor_ready(NULL, 1U), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_app_set_sensor_ready(&fresh, 1U), IMCBF_ERR_NOT_INITIALISED);
+    /* init without callbacks works and steps silently */
     assert_int_equal(imcbf_app_init(&fresh, &c, &fcfg, plan, TEST_PLAN_LEN, NULL), IMCBF_OK);
     assert_int_equal(imcbf_app_poll(&fresh, 0), IMCBF_OK);
     imcbf_app_counters_t k;
     imcbf_app_counters(&fresh, &k);
     assert_int_equal(k.stale_steps, 1U);
+    assert_int_equal(imcbf_app_set_sensor_ready(&fresh, 2U), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_app_set_sensor_ready(&fresh, 1U), IMCBF_OK);
     imcbf_app_counters(NULL, &k);
     assert_int_equal(k.stale_steps, 0U);
 }
@@ -707,27 +738,49 @@ static void test_row_no_rx(void **state)
     assert_int_equal(cap.tel.flags & (IMCBF_APP_FLAG_ARMED | IMCBF_APP_FLAG_ENFORCING), 0U);
 }
 
-/** Row 5: no navigation since start: armed and on, the frame still passes unchanged. */
+/** Row 5: no navigation since start: the frame passes, but arming is refused (arm channel low)
+ *  and stays refused after navigation arrives, until the pilot turns the arm switch off. */
 static void test_row_no_nav_yet(void **state)
 {
     (void)state;
     setup_app(IMCBF_APP_RX_SBUS, 1);
-    imcbf_rc_frame_t f;
-    uint8_t sent[IMCBF_SBUS_FRAME_LEN];
+    imcbf_rc_frame_t f, out;
     sticks(&f, 0.1, 0.0, 0.0, 0.0, 1, 1);
-    assert_int_equal(imcbf_sbus_encode(&f, sent), IMCBF_OK);
     send_rx(&f, 1000);
     for (uint32_t t = 1500; t < 20000; t += 500) assert_int_equal(imcbf_app_poll(&app, t), IMCBF_OK);
     assert_true(cap.frames > 5U);
-    assert_memory_equal(cap.last, sent, IMCBF_SBUS_FRAME_LEN);
+    decode_last(&out);
+    assert_int_equal(out.channels[acfg.ch_arm], IMCBF_APP_DISARMED_VALUE);
+    for (uint32_t c = 0; c < 16; c++) {
+        if (c != acfg.ch_arm) assert_int_equal(out.channels[c], f.channels[c]);
+    }
     assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
+    assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ARM_REFUSED, 0U);
+    assert_int_equal(cap.tel.arm_refusal, IMCBF_APP_REFUSE_NO_NAV);
     assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_NAV_STALE, 0U);
     assert_int_equal(cap.tels, cap.stale_tels);
-    /* the first navigation packet starts the enforcing */
+    /* navigation arrives: the refusal stands (no arm edge the pilot did not make) */
     imcbf_quad_state_t x;
     hover_state(&x);
     send_nav(&x, 20100);
+    decode_last(&out);
+    assert_int_equal(out.channels[acfg.ch_arm], IMCBF_APP_DISARMED_VALUE);
+    assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
+    /* the pilot disarms and arms again: arming passes, the filter enforces */
+    sticks(&f, 0.1, 0.0, 0.0, 0.0, 0, 1);
+    send_rx(&f, 21000);
+    send_nav(&x, 22600);
+    assert_int_equal(cap.tel.arm_refusal, 0U);
+    sticks(&f, 0.1, 0.0, 0.0, 0.0, 1, 1);
+    send_rx(&f, 23000);
+    send_nav(&x, 25100);
+    decode_last(&out);
+    assert_int_equal(out.channels[acfg.ch_arm], f.channels[acfg.ch_arm]);
     assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
+    assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_ARM_REFUSED, 0U);
+    imcbf_app_counters_t k;
+    imcbf_app_counters(&app, &k);
+    assert_int_equal(k.arm_refusals, 1U);
 }
 
 /** Row 6: navigation stale: the app steps every period without a state; plan followed. */
@@ -824,13 +877,16 @@ static void test_row_bad_nav(void **state)
     imcbf_app_counters(&app, &k);
     assert_int_equal(k.nav_packets, 1U);
     assert_int_equal(k.nav_rejected, 1U);
+    /* stale after nav_stale_us: the steps of the periods since the last packet catch up */
+    assert_int_equal(imcbf_app_poll(&app, 1000 + acfg.nav_stale_us - 1), IMCBF_OK);
+    assert_int_equal(cap.stale_tels, 0U);
     assert_int_equal(imcbf_app_poll(&app, 1000 + acfg.nav_stale_us + 1), IMCBF_OK);
-    assert_int_equal(cap.stale_tels, 1U);
+    assert_int_equal(cap.stale_tels, (acfg.nav_stale_us + 1U) / 2500U);
     /* a NaN velocity on the wire (correct CRC): the decoder drops the packet, so no step runs on
      * it and the app stays defined (the filter never sees a non-finite measurement) */
     const uint32_t tels_before = cap.tels;
     n = nav_bytes_nan_velocity(&x, 0x0006, b);
-    assert_int_equal(imcbf_app_nav_bytes(&app, b, n, 6000), IMCBF_OK);
+    assert_int_equal(imcbf_app_nav_bytes(&app, b, n, 1000 + acfg.nav_stale_us + 100), IMCBF_OK);
     assert_int_equal(cap.tels, tels_before);
     imcbf_app_counters(&app, &k);
     assert_int_equal(k.nav_packets, 1U);
@@ -1091,6 +1147,285 @@ static void test_random_input(void **state)
     assert_true(cap.tels > 1000U && cap.stale_tels > 100U && cap.frames > 1000U);
 }
 
+/* ------------------------------------------------------------------ closed loop: a drone flying the frames */
+
+/** What the flight controller does with the frames: it flies the sticks of the last valid frame;
+ *  on a frame with the failsafe flag, or with no frame for FC_RX_LOSS_US (CRSF), its own failsafe
+ *  drops the drone (Betaflight's "drop": throttle 0, zero rates). The ground (z = 0, or the
+ *  drone's start if lower) stops the drone. */
+#define FC_RX_LOSS_US (100000U)
+
+typedef struct {
+    imcbf_quad_state_t x;     /* the drone */
+    imcbf_quad_input_t u;     /* what the flight controller flies */
+    uint32_t frames;          /* frames seen */
+    uint32_t last_frame_us;   /* time of the last frame */
+    int fc_failsafe;          /* the flight controller's failsafe is on */
+    imcbf_rc_frame_t last;    /* last RC frame decoded */
+    int have_last;
+    double max_z;
+    double ground_z;          /* height of the ground under the drone */
+} drone_t;
+
+static drone_t drone;
+static uint32_t sim_now;
+
+static void on_frame_drone(void *ctx, const uint8_t *b, uint32_t len)
+{
+    (void)ctx;
+    on_frame(&cap, b, len);
+    imcbf_rc_frame_t f;
+    uint32_t got = 0;
+    if (acfg.rx_protocol == IMCBF_APP_RX_CRSF) {
+        if (len != IMCBF_CRSF_RC_FRAME_LEN) return;
+        imcbf_crsf_decoder_t d;
+        imcbf_crsf_decoder_init(&d);
+        for (uint32_t i = 0; i < len; i++) {
+            imcbf_crsf_link_statistics_t link;
+            uint32_t kind = IMCBF_CRSF_READY_NONE;
+            assert_int_equal(imcbf_crsf_push(&d, b[i], &f, &link, &kind), IMCBF_OK);
+            got += (kind == IMCBF_CRSF_READY_RC) ? 1U : 0U;
+        }
+    } else {
+        imcbf_sbus_decoder_t d;
+        imcbf_sbus_decoder_init(&d);
+        for (uint32_t i = 0; i < len; i++) {
+            uint32_t r = 0;
+            assert_int_equal(imcbf_sbus_push(&d, b[i], &f, &r), IMCBF_OK);
+            got += r;
+        }
+    }
+    assert_int_equal(got, 1U);
+    drone.frames++;
+    drone.last_frame_us = sim_now;
+    drone.last = f;
+    drone.have_last = 1;
+    drone.fc_failsafe = (f.failsafe != 0U) ? 1 : 0;
+    if (!drone.fc_failsafe) assert_int_equal(imcbf_app_channels_to_input(&acfg, &f, &drone.u), IMCBF_OK);
+}
+
+static void setup_drone(imcbf_app_rx_protocol_t proto, imcbf_app_nav_loss_action_t action, const imcbf_quad_state_t *x0)
+{
+    memset(&cap, 0, sizeof cap);
+    memset(&drone, 0, sizeof drone);
+    site_config(&acfg, proto);
+    acfg.nav_loss_action = action;
+    imcbf_default_config(&fcfg);
+    const imcbf_app_io_t io = {on_frame_drone, on_tel, counter, &cap, NULL};
+    assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
+    assert_int_equal(imcbf_app_set_sensor_ready(&app, 1U), IMCBF_OK);
+    drone.x = *x0;
+    drone.max_z = (double)x0->p[2];
+    drone.ground_z = fmin(0.0, (double)x0->p[2]);
+    sim_now = 0;
+}
+
+/** One 2.5 ms period: the pilot's frame, the navigation packet (unless nav_on is 0), polls every
+ *  500 us, then the drone flies what the flight controller makes of the frames (the ground at
+ *  z = 0 stops it). */
+static void drone_period(const imcbf_rc_frame_t *pilot, int nav_on)
+{
+    const uint32_t t0 = sim_now;
+    sim_now = t0 + 100U;
+    send_rx(pilot, sim_now);
+    for (uint32_t k = 1; k <= 5; k++) {
+        if ((k == 2U) && nav_on) {
+            sim_now = t0 + 1000U;
+            send_nav(&drone.x, sim_now);
+        }
+        sim_now = t0 + 500U * k;
+        assert_int_equal(imcbf_app_poll(&app, sim_now), IMCBF_OK);
+    }
+    sim_now = t0 + 2500U;
+    if ((acfg.rx_protocol == IMCBF_APP_RX_CRSF) && drone.have_last && (sim_now - drone.last_frame_us) > FC_RX_LOSS_US) {
+        drone.fc_failsafe = 1;
+    }
+    imcbf_quad_input_t u = drone.u;
+    if (drone.fc_failsafe || !drone.have_last) memset(&u, 0, sizeof u);
+    double min_h = 1e30;
+    uint32_t viol = 0;
+    cl_plant_advance(&fcfg, &drone.x, &u, 0.0025, &min_h, &viol);
+    if ((double)drone.x.p[2] < drone.ground_z) {
+        drone.x.p[2] = (imcbf_real_t)drone.ground_z;
+        for (int i = 0; i < 3; i++) drone.x.v[i] = (imcbf_real_t)0.0;
+    }
+    if ((double)drone.x.p[2] > drone.max_z) drone.max_z = (double)drone.x.p[2];
+}
+
+static int same_sticks(const imcbf_rc_frame_t *a, const imcbf_rc_frame_t *b)
+{
+    for (uint32_t c = 0; c < 16; c++) {
+        if (a->channels[c] != b->channels[c]) return 0;
+    }
+    return 1;
+}
+
+/** Navigation lost while armed and flying, SBUS and CRSF, both loss actions: outages of 10 ms and
+ *  100 ms are bridged by the certified plan and filtering resumes on the first packet; after
+ *  nav_loss_us (0.5 s, within the plan's 1.8 s) the pilot or the flight controller's failsafe has
+ *  control; an outage of 1 s recovers nav_recover_us after the packets return; an outage for good
+ *  never holds the output. */
+static void test_nav_loss_closed_loop(void **state)
+{
+    (void)state;
+    static const uint32_t outage_ms[4] = {10, 100, 1000, 0xFFFFFFFFU};
+    static const char *const proto_name[2] = {"SBUS", "CRSF"};
+    static const char *const action_name[2] = {"FC failsafe", "pilot"};
+    for (uint32_t pr = 0; pr < 2; pr++) {
+        for (uint32_t ac = 0; ac < 2; ac++) {
+            for (uint32_t o = 0; o < 4; o++) {
+                imcbf_quad_state_t x0;
+                cl_level_state(&x0, 0.0, 0.0, 20.0);
+                setup_drone((imcbf_app_rx_protocol_t)pr, (imcbf_app_nav_loss_action_t)ac, &x0);
+                imcbf_rc_frame_t pilot;
+                /* near hover, a gentle pitch forward: the pilot's frame differs from the plan's */
+                sticks(&pilot, 0.42, 0.0, 0.3, 0.0, 0, 1);
+                for (uint32_t k = 0; k < 40; k++) drone_period(&pilot, 1); /* power-up, disarmed */
+                sticks(&pilot, 0.42, 0.0, 0.3, 0.0, 1, 1);
+                for (uint32_t k = 0; k < 200; k++) drone_period(&pilot, 1); /* 0.5 s flying, filtered */
+                assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
+                assert_int_equal(cap.tel.arm_refusal, 0U);
+                const uint32_t t_lost = sim_now - 2500U + 1000U; /* the last packet */
+                const uint32_t periods = (outage_ms[o] == 0xFFFFFFFFU) ? 4000U : outage_ms[o] * 2U / 5U;
+                uint32_t handover_us = 0, pilot_frames = 0, failsafe_frames = 0, other_frames = 0;
+                uint32_t frames_before = drone.frames;
+                int handed = 0;
+                for (uint32_t k = 0; k < periods; k++) {
+                    const uint32_t n0 = drone.frames;
+                    drone_period(&pilot, 0);
+                    const int new_frame = drone.frames != n0;
+                    const int lost = (cap.tel.flags & IMCBF_APP_FLAG_NAV_LOST) != 0U;
+                    if (lost && !handed) {
+                        if (pr == 1 && ac == 0) {
+                            handed = !new_frame; /* CRSF failsafe: the output stops */
+                        } else {
+                            handed = new_frame && (ac == 0 ? drone.last.failsafe != 0U : same_sticks(&drone.last, &pilot));
+                        }
+                        if (handed) handover_us = sim_now - t_lost;
+                    }
+                    if (new_frame) {
+                        if (drone.last.failsafe) failsafe_frames++;
+                        else if (lost && same_sticks(&drone.last, &pilot)) pilot_frames++;
+                        else other_frames++;
+                    }
+                }
+                imcbf_app_counters_t k;
+                imcbf_app_counters(&app, &k);
+                if (outage_ms[o] < 500U) {
+                    /* bridged by the plan: no loss, no failsafe, never the pilot's raw push */
+                    assert_int_equal(k.nav_losses, 0U);
+                    assert_int_equal(failsafe_frames + pilot_frames, 0U);
+                    assert_true(drone.frames > frames_before);
+                    drone_period(&pilot, 1);
+                    assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
+                    assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_NAV_STALE, 0U);
+                    continue;
+                }
+                assert_int_equal(k.nav_losses, 1U);
+                assert_true(handed);
+                /* within the loss time, one control period and one output frame */
+                assert_true(handover_us > acfg.nav_loss_us && handover_us <= acfg.nav_loss_us + 3U * 2500U + 1000U);
+                if (o == 2) {
+                    printf("  %s, %s: navigation loss to the %s's control %.1f ms\n", proto_name[pr], action_name[ac],
+                           ac == 0 ? "flight controller" : "pilot", handover_us / 1000.0);
+                }
+                if (pr == 1 && ac == 0) {
+                    /* CRSF: nothing is sent after the handover, the FC's receiver loss fires */
+                    assert_int_equal(failsafe_frames + pilot_frames, 0U);
+                    assert_true(sim_now - drone.last_frame_us >= (periods * 2500U) - acfg.nav_loss_us - 10000U);
+                    assert_true(drone.fc_failsafe);
+                } else if (ac == 0) {
+                    assert_true(failsafe_frames > 0U && pilot_frames == 0U);
+                    assert_true(drone.fc_failsafe);
+                } else {
+                    assert_true(pilot_frames > 0U && failsafe_frames == 0U);
+                    assert_true(same_sticks(&drone.last, &pilot));
+                }
+                if (o == 3) {
+                    /* for good: 10 s later still the pilot's or the FC's, never a held output */
+                    assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_NAV_LOST, 0U);
+                    assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
+                    continue;
+                }
+                /* navigation back after 1 s: the loss action goes on for nav_recover_us, then the
+                 * filter acts again with a fresh plan and the output is the filter's again */
+                const uint32_t t_back = sim_now + 1000U;
+                uint32_t t_recovered = 0;
+                for (uint32_t n = 0; n < 200 && t_recovered == 0; n++) {
+                    drone_period(&pilot, 1);
+                    if ((cap.tel.flags & IMCBF_APP_FLAG_NAV_LOST) == 0U) t_recovered = cap.tel.time_us;
+                }
+                assert_true(t_recovered >= t_back + acfg.nav_recover_us && t_recovered < t_back + acfg.nav_recover_us + 2500U);
+                assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
+                for (uint32_t n = 0; n < 4; n++) drone_period(&pilot, 1);
+                assert_false(drone.last.failsafe);
+                assert_true(sim_now - drone.last_frame_us <= 2500U * acfg.output_decimation);
+            }
+        }
+    }
+}
+
+/** Arming refused (arm channel held low) in every failure case, with the drone in the loop: no
+ *  navigation, navigation not in tracking mode, sensor setup not confirmed, outside the fence,
+ *  below the floor by more than the ground allowance; a drone on the ground arms with the filter
+ *  on, is never lifted with the throttle at minimum, and the filter takes over above the floor. */
+static void test_arming_gate_closed_loop(void **state)
+{
+    (void)state;
+    for (uint32_t pr = 0; pr < 2; pr++) {
+        for (uint32_t c = 0; c < 6; c++) {
+            imcbf_quad_state_t x0;
+                    cl_level_state(&x0, 0.0, 0.0, 0.0); /* on the ground under the 0.5 m floor */
+            if (c == 3) x0.p[0] = (imcbf_real_t)51.0;  /* 1 m past the +x wall, on the ground */
+            if (c == 4) x0.p[2] = (imcbf_real_t)-0.2;  /* 0.7 m under the floor: in a pit */
+            setup_drone((imcbf_app_rx_protocol_t)pr, IMCBF_APP_NAV_LOSS_FC_FAILSAFE, &x0);
+            if (c == 2) assert_int_equal(imcbf_app_set_sensor_ready(&app, 0U), IMCBF_OK);
+            imcbf_rc_frame_t pilot;
+            sticks(&pilot, 0.0, 0.0, 0.0, 0.0, 0, 1);
+            for (uint32_t k = 0; k < 40; k++) drone_period(&pilot, c != 0); /* power-up, disarmed */
+            sticks(&pilot, 0.0, 0.0, 0.0, 0.0, 1, 1);
+            const uint32_t expect[6] = {IMCBF_APP_REFUSE_NO_NAV, IMCBF_APP_REFUSE_NO_NAV, IMCBF_APP_REFUSE_SENSOR,
+                                        IMCBF_APP_REFUSE_OUTSIDE_FENCE, IMCBF_APP_REFUSE_OUTSIDE_FENCE, 0U};
+            for (uint32_t k = 0; k < 800; k++) { /* 2 s */
+                if (c == 1) {
+                    /* navigation in INS aligning mode (mode 1): not accepted */
+                    uint8_t b[IMCBF_VN_MAX_PACKET];
+                    const uint32_t n = nav_bytes(&drone.x, 0x0005, b);
+                    send_rx(&pilot, sim_now + 100U);
+                    assert_int_equal(imcbf_app_nav_bytes(&app, b, n, sim_now + 1000U), IMCBF_OK);
+                    for (uint32_t j = 1; j <= 5; j++) assert_int_equal(imcbf_app_poll(&app, sim_now + 500U * j), IMCBF_OK);
+                    sim_now += 2500U;
+                } else {
+                    drone_period(&pilot, c != 0);
+                }
+            }
+            assert_true(drone.frames > 300U);
+            assert_int_equal(cap.tel.arm_refusal, expect[c]);
+            if (expect[c] != 0U) {
+                assert_int_equal(drone.last.channels[acfg.ch_arm], IMCBF_APP_DISARMED_VALUE);
+                assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ARM_REFUSED, 0U);
+                continue;
+            }
+            /* on the ground, armed with the filter on, throttle at minimum: the pilot's frame
+             * passes and the drone stays on the ground */
+            assert_int_equal(drone.last.channels[acfg.ch_arm], pilot.channels[acfg.ch_arm]);
+            assert_true(same_sticks(&drone.last, &pilot));
+            assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_GROUND, 0U);
+            assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
+            assert_true(drone.max_z == 0.0);
+            /* the pilot takes off: the filter enforces from the floor up */
+            sticks(&pilot, 0.55, 0.0, 0.0, 0.0, 1, 1);
+            int enforced = 0;
+            for (uint32_t k = 0; k < 800 && !enforced; k++) {
+                drone_period(&pilot, 1);
+                enforced = (cap.tel.flags & IMCBF_APP_FLAG_ENFORCING) != 0U;
+            }
+            assert_true(enforced);
+            assert_true((double)drone.x.p[2] >= 0.5 && (double)drone.x.p[2] < 1.5);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1116,6 +1451,8 @@ int main(void)
         cmocka_unit_test(test_decimation_and_crsf),
         cmocka_unit_test(test_crsf_link_statistics),
         cmocka_unit_test(test_random_input),
+        cmocka_unit_test(test_nav_loss_closed_loop),
+        cmocka_unit_test(test_arming_gate_closed_loop),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
