@@ -92,10 +92,11 @@ uint32_t fw_format_telemetry(const imcbf_app_telemetry_t *t, char *buf)
     put_field(&l, t->step, 8U);
     put_field(&l, t->status, 1U);
     put_field(&l, t->error, 2U);
-    put_field(&l, t->flags, 2U);
+    put_field(&l, t->flags, 3U);
     put_field(&l, real_bits(t->h_implicit), 16U);
     put_field(&l, real_bits(t->lambda), 16U);
     put_field(&l, t->step_ticks, 8U);
+    put_field(&l, t->arm_refusal, 1U);
     put_char(&l, '\n');
     (void)memcpy(buf, l.buf, l.len);
     return l.len;
@@ -190,6 +191,9 @@ int32_t fw_replay_run(fw_read_fn rd, void *rctx, fw_write_fn wr, void *wctx, imc
         if (imcbf_app_init(app, &acfg, &fcfg, plan, IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS), &io) !=
             IMCBF_OK) {
             rc = -4;
+        } else {
+            /* the recorded sensor was brought up (its stream carries the configured output) */
+            (void)imcbf_app_set_sensor_ready(app, 1U);
         }
     }
     if (rc == 0) {

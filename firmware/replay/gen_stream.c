@@ -129,6 +129,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "gen_stream: app init failed\n");
         return 1;
     }
+    imcbf_app_set_sensor_ready(&app, 1U); /* as the replay: the recorded sensor was brought up */
     g.f = fopen(argv[1], "wb");
     if (!g.f) {
         perror(argv[1]);
