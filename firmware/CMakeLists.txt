@@ -4,7 +4,7 @@
 # firmware/README.md.
 set(IMCBF_FIRMWARE "" CACHE STRING "Firmware image to cross-build: qemu-m7, qemu-m4f, teensy41 or empty")
 
-add_library(imcbf_app STATIC app/imcbf_app.c)
+add_library(imcbf_app STATIC app/imcbf_app.c app/imcbf_vn_setup.c)
 target_include_directories(imcbf_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(imcbf_app PUBLIC imcbf::imcbf imcbf::protocol)
 target_compile_options(imcbf_app PRIVATE ${IMCBF_WARNINGS})

@@ -367,10 +367,11 @@ static void put_text(char *buf, uint32_t cap, uint32_t *n, const char *text, uin
 
 uint32_t imcbf_app_vn_command(uint32_t k, uint32_t baud, char *buf, uint32_t cap)
 {
-    static const char *const body[IMCBF_APP_VN_COMMANDS] = {"VNWRG,06,0", "VNWRG,75,1,2,01,10F1", "VNWRG,05,"};
+    static const char *const body[IMCBF_APP_VN_ALL_COMMANDS] = {"VNWRG,06,0", "VNWRG,75,1,2,01,10F1", "VNWRG,05,",
+                                                                 "VNRRG,06",   "VNRRG,75",             "VNRRG,05"};
     static const char hex[] = "0123456789ABCDEF";
     uint32_t n = 0U;
-    uint32_t ok = ((buf != NULL) && (k < IMCBF_APP_VN_COMMANDS) && (baud >= 1U) && (baud <= 99999999U)) ? 1U : 0U;
+    uint32_t ok = ((buf != NULL) && (k < IMCBF_APP_VN_ALL_COMMANDS) && (baud >= 1U) && (baud <= 99999999U)) ? 1U : 0U;
     if (ok != 0U) {
         uint32_t i;
         uint8_t cs = 0U;

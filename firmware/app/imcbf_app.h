@@ -452,8 +452,16 @@ imcbf_error_t imcbf_app_nav_to_state(const imcbf_app_config_t *cfg, const imcbf_
 imcbf_error_t imcbf_app_state_to_nav(const imcbf_app_config_t *cfg, const imcbf_quad_state_t *x, uint64_t time_ns,
                                      uint16_t ins_status, imcbf_vn_common_t *nav);
 
-/** @brief Number of VN-200 configuration commands (imcbf_app_vn_command). */
+/** @brief Number of VN-200 configuration commands (imcbf_app_vn_command 0..2, the writes). */
 #define IMCBF_APP_VN_COMMANDS (3U)
+/** @brief imcbf_app_vn_command index of the read of register 6 (asynchronous output). */
+#define IMCBF_APP_VN_READ_ASYNC (3U)
+/** @brief imcbf_app_vn_command index of the read of register 75 (binary output 1). */
+#define IMCBF_APP_VN_READ_BINARY (4U)
+/** @brief imcbf_app_vn_command index of the read of register 5 (serial port 1 baud). */
+#define IMCBF_APP_VN_READ_BAUD (5U)
+/** @brief Number of VN-200 commands, writes and reads (imcbf_app_vn_command). */
+#define IMCBF_APP_VN_ALL_COMMANDS (6U)
 /** @brief Buffer size that holds any VN-200 configuration command, bytes. */
 #define IMCBF_APP_VN_COMMAND_MAX (40U)
 
@@ -463,9 +471,11 @@ imcbf_error_t imcbf_app_state_to_nav(const imcbf_app_config_t *cfg, const imcbf_
  *        (binary output 1, register 75: serial port 1, rate divisor 2 of the 800 Hz IMU rate =
  *        400 Hz, common group with TimeStartup, Quaternion, AngularRate, Position, Velocity and
  *        InsStatus); 2 "$VNWRG,05,<baud>" (serial port 1 baud, register 5). The checksum "*cs" is
- *        the XOR of the bytes between '$' and '*' in two upper-case hex digits. Nothing is written
- *        to the sensor's non-volatile memory: the wrapper sends the commands at every boot.
- * @param[in] k command index, 0..IMCBF_APP_VN_COMMANDS - 1.
+ *        the XOR of the bytes between '$' and '*' in two upper-case hex digits; 3 "$VNRRG,06",
+ *        4 "$VNRRG,75", 5 "$VNRRG,05" read the three registers back (the sensor replies with the
+ *        write's text, "VNRRG" for "VNWRG"). Nothing is written to the sensor's non-volatile
+ *        memory: the bring-up (imcbf_vn_setup.h) sends the commands at every boot.
+ * @param[in] k command index, 0..IMCBF_APP_VN_ALL_COMMANDS - 1.
  * @param[in] baud baud rate of command 2 (1..99999999).
  * @param[out] buf the command (not NUL-terminated).
  * @param[in] cap size of buf (IMCBF_APP_VN_COMMAND_MAX is enough).

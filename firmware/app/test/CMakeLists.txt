@@ -8,3 +8,12 @@ target_compile_options(test_app PRIVATE -Wall -Wextra -Werror -Wdouble-promotion
 target_compile_definitions(test_app PRIVATE _GNU_SOURCE)
 add_test(NAME firmware_app COMMAND test_app)
 set_tests_properties(firmware_app PROPERTIES LABELS "unit;firmware")
+
+# The VN-200 bring-up against a scripted sensor (slow boot, saved at another baud, silent, refusing).
+add_executable(test_vn_setup test_vn_setup.c)
+target_include_directories(test_vn_setup PRIVATE ${PROJECT_SOURCE_DIR}/test)
+target_link_libraries(test_vn_setup PRIVATE imcbf_app PkgConfig::CMOCKA m)
+target_compile_options(test_vn_setup PRIVATE -Wall -Wextra -Werror -Wdouble-promotion)
+target_compile_definitions(test_vn_setup PRIVATE _GNU_SOURCE)
+add_test(NAME firmware_vn_setup COMMAND test_vn_setup)
+set_tests_properties(firmware_vn_setup PROPERTIES LABELS "unit;firmware")

@@ -427,7 +427,13 @@ static void test_vn_commands(void **state)
     assert_memory_equal(buf, "$VNWRG,06,0*6C\r\n", 16);
     assert_int_equal(imcbf_app_vn_command(2, 115200U, buf, sizeof buf), 21U);
     assert_memory_equal(buf, "$VNWRG,05,115200*", 17);
-    assert_int_equal(imcbf_app_vn_command(3, 921600U, buf, sizeof buf), 0U);
+    assert_int_equal(imcbf_app_vn_command(IMCBF_APP_VN_READ_ASYNC, 921600U, buf, sizeof buf), 14U);
+    assert_memory_equal(buf, "$VNRRG,06*", 10);
+    assert_int_equal(imcbf_app_vn_command(IMCBF_APP_VN_READ_BINARY, 921600U, buf, sizeof buf), 14U);
+    assert_memory_equal(buf, "$VNRRG,75*", 10);
+    assert_int_equal(imcbf_app_vn_command(IMCBF_APP_VN_READ_BAUD, 921600U, buf, sizeof buf), 14U);
+    assert_memory_equal(buf, "$VNRRG,05*", 10);
+    assert_int_equal(imcbf_app_vn_command(IMCBF_APP_VN_ALL_COMMANDS, 921600U, buf, sizeof buf), 0U);
     assert_int_equal(imcbf_app_vn_command(2, 0U, buf, sizeof buf), 0U);
     assert_int_equal(imcbf_app_vn_command(1, 921600U, buf, 10U), 0U);
     assert_int_equal(imcbf_app_vn_command(1, 921600U, NULL, sizeof buf), 0U);
