@@ -29,10 +29,6 @@
 #ifndef FW_NAV_BAUD
 #define FW_NAV_BAUD 921600U
 #endif
-/** Baud rate of a VN-200 with factory settings: the image configures the sensor at boot, first at this rate. */
-#ifndef FW_VN200_FACTORY_BAUD
-#define FW_VN200_FACTORY_BAUD 115200U
-#endif
 /** Telemetry baud rate (pin 14). */
 #ifndef FW_TEL_BAUD
 #define FW_TEL_BAUD 921600U

@@ -12,11 +12,20 @@
 #include "fw_replay.h"
 #include "imcbf/imcbf_airframe.h"
 #include "imcbf_app.h"
+#include "imcbf_vn_setup.h"
 #include "lpuart.h"
 #include "watchdog.h"
 
 static imcbf_app_t app;
 static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
+static imcbf_vn_setup_t vn_setup;
+/** Baud the navigation UART is at. */
+static uint32_t nav_baud;
+/** Time of the last sensor failure report, us, and whether one was made. */
+static uint32_t sensor_report_us;
+static uint32_t sensor_reported;
+/** 1 when the watchdog did not start (reported with the sensor line). */
+static uint32_t watchdog_failed;
 
 static void to_flight_controller(void *ctx, const uint8_t *bytes, uint32_t len)
 {
@@ -93,32 +102,59 @@ static void site(imcbf_app_config_t *acfg, imcbf_config_t *fcfg)
 #endif
 }
 
-/** Send the VN-200 configuration commands 0..last at the UART's current baud, then wait for them. */
-static void vn200_send(uint32_t last)
+/** A line of text on the telemetry UART. */
+static void tel_text(const char *text)
 {
-    char cmd[IMCBF_APP_VN_COMMAND_MAX];
-    uint32_t k;
-    for (k = 0U; k <= last; k++) {
-        const uint32_t n = imcbf_app_vn_command(k, FW_NAV_BAUD, cmd, (uint32_t)sizeof(cmd));
-        (void)lpuart_write(FW_UART_NAV, (const uint8_t *)cmd, n);
-    }
-    (void)lpuart_flush(FW_UART_NAV);
+    (void)lpuart_write(FW_UART_TEL, (const uint8_t *)text, (uint32_t)strlen(text));
 }
 
-/** The VN-200 to the output the app decodes, at every boot: first at the factory baud (ASCII
- *  output off, binary output at 400 Hz, then the baud FW_NAV_BAUD), then again at FW_NAV_BAUD for
- *  a sensor that was already there. Nothing is saved in the sensor; its ASCII replies are dropped
- *  by the navigation decoder. */
-static void vn200_configure(void)
+/** The VN-200 bring-up, one main-loop pass (imcbf_vn_setup.h): the UART follows the baud the
+ *  bring-up names, its commands are sent, and READY confirms the sensor to the app. A failure
+ *  leaves arming refused and is reported on the telemetry UART once a second. */
+static void vn200_pass(uint32_t now, const uint8_t *rx, uint32_t n)
 {
-    const uint32_t t0 = clock_now_us();
-    lpuart_init(FW_UART_NAV, FW_VN200_FACTORY_BAUD, 0U, 0U);
-    vn200_send(IMCBF_APP_VN_COMMANDS - 1U);
-    /* let the sensor switch its baud (bounded by the clock) */
-    while ((clock_now_us() - t0) < 50000U) {
+    imcbf_vn_setup_failure_t why = IMCBF_VN_SETUP_NO_FAILURE;
+    uint32_t command = 0U;
+    imcbf_vn_setup_state_t st = imcbf_vn_setup_status(&vn_setup, &why, &command);
+    if (st == IMCBF_VN_SETUP_RUNNING) {
+        char cmd[IMCBF_APP_VN_COMMAND_MAX];
+        uint32_t baud = nav_baud;
+        uint32_t len;
+        imcbf_vn_setup_rx(&vn_setup, rx, n);
+        len = imcbf_vn_setup_poll(&vn_setup, now, cmd, (uint32_t)sizeof(cmd), &baud);
+        if (baud != nav_baud) {
+            /* the last command left the UART before its reply or timeout (at least 50 ms) */
+            lpuart_init(FW_UART_NAV, baud, 0U, 0U);
+            nav_baud = baud;
+        }
+        if (len > 0U) {
+            (void)lpuart_write(FW_UART_NAV, (const uint8_t *)cmd, len);
+        }
+        st = imcbf_vn_setup_status(&vn_setup, &why, &command);
+        if ((st == IMCBF_VN_SETUP_READY) && (watchdog_failed == 0U)) {
+            (void)imcbf_app_set_sensor_ready(&app, 1U);
+        }
     }
-    lpuart_init(FW_UART_NAV, FW_NAV_BAUD, 0U, 0U);
-    vn200_send(1U);
+    if (((st == IMCBF_VN_SETUP_FAILED) || (watchdog_failed != 0U)) &&
+        ((sensor_reported == 0U) || ((now - sensor_report_us) >= IMCBF_APP_ERROR_PERIOD_US))) {
+        static const char *const reason[3] = {"", "silent (no reply at any baud)", "refused or read back wrong"};
+        static const char digits[] = "0123456789";
+        char k[2];
+        sensor_reported = 1U;
+        sensor_report_us = now;
+        if (st == IMCBF_VN_SETUP_FAILED) {
+            k[0] = digits[command % 10U];
+            k[1] = '\0';
+            tel_text("E sensor VN-200 ");
+            tel_text(reason[((uint32_t)why < 3U) ? (uint32_t)why : 2U]);
+            tel_text(", command ");
+            tel_text(k);
+            tel_text(": arming refused\r\n");
+        }
+        if (watchdog_failed != 0U) {
+            tel_text("E watchdog not started\r\n");
+        }
+    }
 }
 
 static void setup(void)
@@ -162,7 +198,10 @@ static void setup(void)
     } else {
         lpuart_init(FW_UART_RX, 100000U, 1U, 1U);
     }
-    vn200_configure();
+    /* the VN-200 is brought up from the main loop, so that the receiver frames pass meanwhile */
+    nav_baud = FW_NAV_BAUD;
+    lpuart_init(FW_UART_NAV, nav_baud, 0U, 0U);
+    (void)imcbf_vn_setup_init(&vn_setup, FW_NAV_BAUD, IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US, clock_now_us());
     lpuart_init(FW_UART_TEL, FW_TEL_BAUD, 0U, 0U);
 }
 
@@ -176,7 +215,11 @@ int main(void)
         }
     }
     setup();
-    (void)watchdog_start();
+    if (watchdog_start() != 0) {
+        /* no watchdog: the image runs, reports it, and the sensor is not confirmed, so the
+         * drone cannot arm */
+        watchdog_failed = 1U;
+    }
     for (;;) {
         watchdog_refresh();
         uint8_t buf[64];
@@ -195,6 +238,7 @@ int main(void)
         if (n > 0U) {
             (void)imcbf_app_nav_bytes(&app, buf, n, now);
         }
+        vn200_pass(now, buf, n);
         (void)imcbf_app_poll(&app, now);
     }
 }
