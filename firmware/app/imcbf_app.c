@@ -541,6 +541,15 @@ static void nav_recover(imcbf_app_t *app, uint32_t now_us)
     }
 }
 
+/** 1 when an output frame may go out now (wire_us): SBUS frames start at least
+ *  IMCBF_APP_SBUS_SPACING_US apart, so that late or bunched steps never send them back to back
+ *  (a frame that is due earlier waits for the next step); CRSF frames carry a CRC and go at once. */
+static uint32_t frame_spaced(const imcbf_app_t *app)
+{
+    return ((app->cfg.rx_protocol == IMCBF_APP_RX_CRSF) || (app->frame_sent == 0U) ||
+            ((app->wire_us - app->frame_wire_us) >= IMCBF_APP_SBUS_SPACING_US)) ? 1U : 0U;
+}
+
 /** One filter step at now_us; x is NULL when navigation is stale. */
 static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t *x)
 {
@@ -551,7 +560,9 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
     imcbf_app_telemetry_t tel;
     uint32_t t0 = 0U;
     uint32_t t1 = 0U;
-    const uint32_t lost = rx_lost(app, now_us);
+    /* the receiver's age at the time the step runs: a catch-up step's grid time may be older
+     * than the last receiver frame */
+    const uint32_t lost = rx_lost(app, app->wire_us);
     const uint32_t repeat = (app->rx_have != 0U) ? rx_repeat(app) : 0U;
     const uint32_t flagged = ((app->rx_have != 0U) && (repeat == 0U)) ? rx_flagged(&app->rx) : 0U;
     /* CRSF has no failsafe flag: after the receiver timeout the output stops */
@@ -600,7 +611,10 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
         t1 = app->io.counter();
     }
 
-    if ((app->rx_have != 0U) && (silent == 0U) && ((app->steps % app->cfg.output_decimation) == 0U)) {
+    if ((app->steps % app->cfg.output_decimation) == 0U) {
+        app->frame_due = 1U;
+    }
+    if ((app->rx_have != 0U) && (silent == 0U) && (app->frame_due != 0U) && (frame_spaced(app) != 0U)) {
         imcbf_rc_frame_t f;
         f = app->rx;
         if ((lost != 0U) || (nav_failsafe != 0U)) {
@@ -618,6 +632,9 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
             }
         }
         send_frame(app, &f);
+        app->frame_due = 0U;
+        app->frame_sent = 1U;
+        app->frame_wire_us = app->wire_us;
     }
 
     tel.time_us = now_us;
@@ -842,6 +859,7 @@ imcbf_error_t imcbf_app_nav_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32
                     app->nav_mode = (uint32_t)pkt.ins_status & 0x3U;
                     app->count.nav_packets++;
                     nav_recover(app, now_us);
+                    app->wire_us = now_us;
                     run_step(app, now_us, &x);
                 } else {
                     app->count.nav_rejected++;
@@ -872,6 +890,7 @@ imcbf_error_t imcbf_app_poll(imcbf_app_t *app, uint32_t now_us)
         err = IMCBF_OK;
     } else if (app_ready(app) != 0U) {
         const uint32_t period_us = app->period_us;
+        app->wire_us = now_us; /* catch-up steps send their frames now */
         if (nav_stale(app, now_us) != 0U) {
             if (app->stepped == 0U) {
                 run_step(app, now_us, NULL);

@@ -76,6 +76,10 @@ extern "C" {
 #define IMCBF_APP_DISARMED_VALUE (172U)
 /** @brief Period of the configuration error report in the pre-arm failure state, us. */
 #define IMCBF_APP_ERROR_PERIOD_US (1000000U)
+/** @brief Least time between the starts of two SBUS output frames, us: a frame takes 3 ms on the
+ *         wire (25 bytes of 12 bits at 100000 baud) and Betaflight's SBUS parser starts a new
+ *         frame only 3 ms after the last start; 1 ms more leaves an idle gap. */
+#define IMCBF_APP_SBUS_SPACING_US (4000U)
 /** @brief Steps the app runs at most in one imcbf_app_poll() while navigation is stale. */
 #define IMCBF_APP_MAX_CATCHUP (8U)
 
@@ -129,7 +133,9 @@ typedef struct {
                                    with the inputs it sent (imcbf_latency.h) before the filter step, s,
                                    in [0, IMCBF_LATENCY_MAX_DELAY_S]. Default 0 (no compensation). */
     uint32_t output_decimation; /**< One output frame every this many filter steps, 1..16.
-                                     Default 2 for SBUS (a frame takes 3 ms on the wire), 1 for CRSF. */
+                                     Default 2 for SBUS (a frame takes 3 ms on the wire), 1 for CRSF.
+                                     SBUS frames keep IMCBF_APP_SBUS_SPACING_US between their starts
+                                     in any case (a frame due earlier goes with the next step). */
     uint8_t ins_mode_mask;   /**< Bit m set: VectorNav INS mode m (status bits 0..1) accepted.
                                   Default 0x04: mode 2 (tracking) only. */
     double origin_lla[3];    /**< Origin of W: latitude deg in [-89, 89], longitude deg in [-180, 180], altitude m
@@ -277,6 +283,10 @@ typedef struct {
     uint32_t nav_lost;            /**< Private: 1 from a navigation loss to its recovery. */
     uint32_t nav_recovering;      /**< Private: 1 while navigation is back after a loss. */
     uint32_t nav_recover_time_us; /**< Private: time of the first packet back. */
+    uint32_t wire_us;             /**< Private: time of the call running the step (frames go out then). */
+    uint32_t frame_wire_us;       /**< Private: when the last output frame went out. */
+    uint32_t frame_sent;          /**< Private: 1 after the first output frame. */
+    uint32_t frame_due;           /**< Private: 1 while an output frame waits for its spacing. */
     uint32_t magic;               /**< Private: set by init. */
 } imcbf_app_t;
 

@@ -589,7 +589,7 @@ static void test_row_enforcing(void **state)
     send_rx(&f, 1000);
     send_nav(&x, 2000); /* the first step has no certified plan yet: backup */
     assert_int_equal(cap.tel.status, IMCBF_STATUS_BACKUP);
-    send_nav(&x, 4500);
+    send_nav(&x, 6500); /* SBUS frames keep 4 ms between their starts */
     assert_int_equal(cap.tel.status, IMCBF_STATUS_PASSIVE);
     assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
     assert_memory_equal(cap.last, sent, IMCBF_SBUS_FRAME_LEN);
@@ -597,7 +597,7 @@ static void test_row_enforcing(void **state)
     toward_wall_state(&x);
     sticks(&f, 0.6, 0.0, 5.0, 0.0, 1, 1);
     send_rx(&f, 3000);
-    for (uint32_t k = 0; k < 4; k++) send_nav(&x, 4500 + 2500 * k);
+    for (uint32_t k = 0; k < 4; k++) send_nav(&x, 11000 + 4000 * k);
     assert_true(cap.tel.status == IMCBF_STATUS_BACKUP || cap.tel.status == IMCBF_STATUS_BLENDED);
     decode_last(&out);
     imcbf_rc_frame_t expect = f;
@@ -625,7 +625,7 @@ static void test_row_rx_failsafe(void **state)
         f.failsafe = 1;
         f.frame_lost = (uint8_t)(flag == 0);
         send_rx(&f, 3000);
-        send_nav(&x, 4500);
+        send_nav(&x, 6500);
         decode_last(&out);
         assert_int_equal(out.failsafe, 1);
         assert_int_equal(out.frame_lost, f.frame_lost);
@@ -716,6 +716,7 @@ static void test_row_rx_timeout(void **state)
     send_nav(&x, 1000 + acfg.rx_timeout_us); /* exactly the timeout: not yet lost */
     assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_RX_LOST, 0U);
     send_nav(&x, 1001 + acfg.rx_timeout_us);
+    send_nav(&x, 5001 + acfg.rx_timeout_us); /* the next frame, IMCBF_APP_SBUS_SPACING_US later */
     assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_RX_LOST, 0U);
     decode_last(&out);
     assert_int_equal(out.failsafe, 1);
@@ -753,7 +754,7 @@ static void test_row_no_nav_yet(void **state)
     imcbf_rc_frame_t f, out;
     sticks(&f, 0.1, 0.0, 0.0, 0.0, 1, 1);
     send_rx(&f, 1000);
-    for (uint32_t t = 1500; t < 20000; t += 500) assert_int_equal(imcbf_app_poll(&app, t), IMCBF_OK);
+    for (uint32_t t = 1500; t < 40000; t += 500) assert_int_equal(imcbf_app_poll(&app, t), IMCBF_OK);
     assert_true(cap.frames > 5U);
     decode_last(&out);
     assert_int_equal(out.channels[acfg.ch_arm], IMCBF_APP_DISARMED_VALUE);
@@ -768,18 +769,18 @@ static void test_row_no_nav_yet(void **state)
     /* navigation arrives: the refusal stands (no arm edge the pilot did not make) */
     imcbf_quad_state_t x;
     hover_state(&x);
-    send_nav(&x, 20100);
+    send_nav(&x, 40100);
     decode_last(&out);
     assert_int_equal(out.channels[acfg.ch_arm], IMCBF_APP_DISARMED_VALUE);
     assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
     /* the pilot disarms and arms again: arming passes, the filter enforces */
     sticks(&f, 0.1, 0.0, 0.0, 0.0, 0, 1);
-    send_rx(&f, 21000);
-    send_nav(&x, 22600);
+    send_rx(&f, 41000);
+    send_nav(&x, 42600);
     assert_int_equal(cap.tel.arm_refusal, 0U);
     sticks(&f, 0.1, 0.0, 0.0, 0.0, 1, 1);
-    send_rx(&f, 23000);
-    send_nav(&x, 25100);
+    send_rx(&f, 43000);
+    send_nav(&x, 47100);
     decode_last(&out);
     assert_int_equal(out.channels[acfg.ch_arm], f.channels[acfg.ch_arm]);
     assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
@@ -1432,6 +1433,81 @@ static void test_arming_gate_closed_loop(void **state)
     }
 }
 
+/** SBUS output under late, bunched and catch-up steps: no two frames start closer than
+ *  IMCBF_APP_SBUS_SPACING_US (a frame takes 3 ms on the wire), the output rate stays near the
+ *  configured 200 Hz, and catch-up steps stamped before the last receiver frame never flag the
+ *  receiver as lost. */
+static uint32_t pace_now, pace_frames, pace_min_gap, pace_last, pace_failsafe;
+static void on_frame_paced(void *ctx, const uint8_t *b, uint32_t len)
+{
+    on_frame(ctx, b, len);
+    if (pace_frames > 0U && pace_now - pace_last < pace_min_gap) pace_min_gap = pace_now - pace_last;
+    imcbf_rc_frame_t f;
+    decode_last(&f);
+    pace_failsafe += f.failsafe;
+    pace_last = pace_now;
+    pace_frames++;
+}
+
+static void test_sbus_pacing(void **state)
+{
+    (void)state;
+    memset(&cap, 0, sizeof cap);
+    site_config(&acfg, IMCBF_APP_RX_SBUS);
+    imcbf_default_config(&fcfg);
+    const imcbf_app_io_t io = {on_frame_paced, on_tel, counter, &cap, NULL};
+    assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
+    assert_int_equal(imcbf_app_set_sensor_ready(&app, 1U), IMCBF_OK);
+    pace_frames = 0;
+    pace_min_gap = 0xFFFFFFFFU;
+    pace_failsafe = 0;
+    imcbf_quad_state_t x;
+    hover_state(&x);
+    imcbf_rc_frame_t f;
+    sticks(&f, 0.4, 0.1, 0.0, 0.0, 1, 1);
+    send_nav(&x, 9000); /* navigation first, then the pilot arms */
+    uint64_t rng = 12345U;
+    uint32_t next_rx = 0;
+    const uint32_t periods = 4000; /* 10 s */
+    for (uint32_t k = 0; k < periods; k++) {
+        const uint32_t t = 10000U + 2500U * k;
+        const uint32_t phase = k % 40U;
+        uint32_t late = 0;
+        uint32_t packets = 1;
+        if (phase == 10U) late = 1000U;                         /* one packet 1 ms late */
+        if (phase == 20U || phase == 21U) packets = 0;          /* held back ... */
+        if (phase == 22U) packets = 3;                          /* ... and bunched with the third */
+        if (phase == 30U) late = (uint32_t)(cl_uniform(&rng) * 2400.0);
+        /* the main loop: receiver frames every 7 ms, polls every 500 us, the packets when they land */
+        for (uint32_t sub = 0; sub < 5; sub++) {
+            const uint32_t ts = t + 500U * sub;
+            if (packets > 0U && t + late <= ts) {
+                pace_now = t + late;
+                for (uint32_t b = 0; b < packets; b++) send_nav(&x, t + late);
+                packets = 0;
+            }
+            if (ts >= next_rx) {
+                pace_now = ts;
+                send_rx(&f, ts);
+                next_rx = ts + 7000U;
+            }
+            if (phase == 35U && sub < 4U) continue; /* a 2 ms main-loop stall */
+            pace_now = ts;
+            assert_int_equal(imcbf_app_poll(&app, ts), IMCBF_OK);
+        }
+        if (packets > 0U) {
+            pace_now = t + late;
+            for (uint32_t b = 0; b < packets; b++) send_nav(&x, t + late);
+        }
+    }
+    printf("  SBUS pacing: %u frames in %.1f s, smallest gap %.2f ms\n", pace_frames, periods * 0.0025, pace_min_gap / 1000.0);
+    assert_true(pace_min_gap >= IMCBF_APP_SBUS_SPACING_US);
+    assert_true(pace_frames >= (periods / 2U) * 8U / 10U); /* at least 80 % of the 200 Hz output */
+    assert_int_equal(pace_failsafe, 0U);
+    assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_RX_LOST, 0U);
+    assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1459,6 +1535,7 @@ int main(void)
         cmocka_unit_test(test_random_input),
         cmocka_unit_test(test_nav_loss_closed_loop),
         cmocka_unit_test(test_arming_gate_closed_loop),
+        cmocka_unit_test(test_sbus_pacing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
