@@ -151,10 +151,11 @@ static const char *app_problem(const imcbf_app_config_t *cfg)
  *  a horizon beyond 10 s, the longest nav_loss_us, is capped there). */
 static uint32_t horizon_us(const imcbf_settings_t *st)
 {
+    const uint32_t coarse = st->steps - st->fine_steps; /* fine_steps <= steps (validated) */
     const imcbf_real_t fine = (imcbf_real_t)st->fine_steps * st->fine_step_dt;
-    const imcbf_real_t rest = (imcbf_real_t)(st->steps - st->fine_steps) * st->step_dt;
-    const imcbf_real_t us = imcbf_clamp((fine + rest) * IMCBF_REAL(1.0e6), IMCBF_REAL(0.0), IMCBF_REAL(1.0e7));
-    return (uint32_t)(us + IMCBF_REAL(0.5));
+    const imcbf_real_t rest = (imcbf_real_t)coarse * st->step_dt;
+    const imcbf_real_t us = imcbf_clamp((fine + rest) * IMCBF_REAL(1.0e6), IMCBF_REAL(0.0), IMCBF_REAL(1.0e7)) + IMCBF_REAL(0.5);
+    return (uint32_t)us;
 }
 
 /** The first field of a valid application configuration that does not fit valid filter
@@ -163,7 +164,8 @@ static const char *app_timing_problem(const imcbf_app_config_t *cfg, const imcbf
 {
     const char *field = NULL;
     /* control_period is validated (positive, at most 1 s): the conversion is in range */
-    const uint32_t period_us = (uint32_t)((st->control_period * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5));
+    const imcbf_real_t period_real = (st->control_period * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5);
+    const uint32_t period_us = (uint32_t)period_real;
     if (cfg->nav_stale_us < (2U * period_us)) {
         field = "nav_stale_us (at least two control periods)";
     } else if (cfg->nav_loss_us > horizon_us(st)) {

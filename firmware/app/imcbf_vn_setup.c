@@ -47,7 +47,6 @@ static uint32_t scan_baud(uint32_t target, uint32_t i)
 /** Command (imcbf_app_vn_command index) of each step, and the write whose text its reply repeats. */
 static const uint32_t step_command[STEPS] = {IMCBF_APP_VN_READ_BAUD, 0U, 1U, IMCBF_APP_VN_READ_BINARY,
                                              IMCBF_APP_VN_READ_ASYNC, 2U, IMCBF_APP_VN_READ_BAUD};
-static const uint32_t step_reference[STEPS] = {2U, 0U, 1U, 1U, 0U, 2U, 2U};
 
 imcbf_error_t imcbf_vn_setup_init(imcbf_vn_setup_t *s, uint32_t target_baud, uint32_t boot_wait_us, uint32_t now_us)
 {
@@ -145,6 +144,7 @@ static uint32_t field_is(const char *body, uint32_t start, uint32_t len, const c
  *  (another line, e.g. asynchronous output). */
 static uint32_t judge(const imcbf_vn_setup_t *s, const char *body, uint32_t n)
 {
+    static const uint32_t step_reference[STEPS] = {2U, 0U, 1U, 1U, 0U, 2U, 2U};
     char ref[IMCBF_APP_VN_COMMAND_MAX];
     uint32_t rs[FIELDS_MAX];
     uint32_t rl[FIELDS_MAX];
@@ -174,7 +174,11 @@ static uint32_t judge(const imcbf_vn_setup_t *s, const char *body, uint32_t n)
                             (a == b)) ? 1U : 0U;
                 }
             }
-            answer = (same != 0U) ? ANSWER_RIGHT : ANSWER_WRONG;
+            if (same != 0U) {
+                answer = ANSWER_RIGHT;
+            } else {
+                answer = ANSWER_WRONG;
+            }
         }
     } else {
         /* not a reply to a register command */
@@ -189,7 +193,8 @@ static void take_line(imcbf_vn_setup_t *s)
     uint32_t i;
     uint8_t cs = 0U;
     for (i = 0U; i < s->line_len; i++) {
-        if ((s->line[i] == '*') && (star == s->line_len)) {
+        const char c = s->line[i];
+        if ((c == '*') && (star == s->line_len)) {
             star = i;
         }
     }
@@ -302,12 +307,20 @@ imcbf_vn_setup_state_t imcbf_vn_setup_status(const imcbf_vn_setup_t *s, imcbf_vn
     imcbf_vn_setup_failure_t why = IMCBF_VN_SETUP_REJECTED;
     uint32_t k = IMCBF_APP_VN_READ_BAUD;
     if ((s != NULL) && (s->magic == SETUP_MAGIC)) {
-        st = (s->state == (uint32_t)IMCBF_VN_SETUP_READY) ? IMCBF_VN_SETUP_READY
-             : (s->state == (uint32_t)IMCBF_VN_SETUP_RUNNING) ? IMCBF_VN_SETUP_RUNNING
-                                                              : IMCBF_VN_SETUP_FAILED;
-        why = (s->failure == (uint32_t)IMCBF_VN_SETUP_SILENT) ? IMCBF_VN_SETUP_SILENT
-              : (s->failure == (uint32_t)IMCBF_VN_SETUP_REJECTED) ? IMCBF_VN_SETUP_REJECTED
-                                                                  : IMCBF_VN_SETUP_NO_FAILURE;
+        if (s->state == (uint32_t)IMCBF_VN_SETUP_READY) {
+            st = IMCBF_VN_SETUP_READY;
+        } else if (s->state == (uint32_t)IMCBF_VN_SETUP_RUNNING) {
+            st = IMCBF_VN_SETUP_RUNNING;
+        } else {
+            st = IMCBF_VN_SETUP_FAILED;
+        }
+        if (s->failure == (uint32_t)IMCBF_VN_SETUP_SILENT) {
+            why = IMCBF_VN_SETUP_SILENT;
+        } else if (s->failure == (uint32_t)IMCBF_VN_SETUP_REJECTED) {
+            why = IMCBF_VN_SETUP_REJECTED;
+        } else {
+            why = IMCBF_VN_SETUP_NO_FAILURE;
+        }
         k = step_command[(s->step < STEPS) ? s->step : STEP_READ_BAUD];
     }
     if (failure != NULL) {
