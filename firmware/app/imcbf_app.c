@@ -653,6 +653,12 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
                 (app->nav_lost * IMCBF_APP_FLAG_NAV_LOST) | (app->ground * IMCBF_APP_FLAG_GROUND);
     tel.arm_refusal = app->arm_refusal;
     tel.step_ticks = t1 - t0;
+    if ((app->cfg.step_budget_ticks != 0U) && (tel.step_ticks > app->cfg.step_budget_ticks)) {
+        tel.flags |= IMCBF_APP_FLAG_DEADLINE_MISS;
+        app->count.deadline_misses++;
+    }
+    tel.link_lq = app->link_lq;
+    tel.link_rssi = app->link_rssi;
     tel.applied = out;
     if (app->io.telemetry != NULL) {
         app->io.telemetry(app->io.ctx, &tel);
@@ -697,6 +703,7 @@ imcbf_error_t imcbf_app_init(imcbf_app_t *app, const imcbf_app_config_t *cfg, co
             imcbf_sbus_decoder_init(&app->sbus);
             imcbf_crsf_decoder_init(&app->crsf);
             imcbf_vn_decoder_init(&app->vn);
+            app->link_lq = IMCBF_APP_LINK_NONE;
             app->magic = APP_MAGIC;
         }
     }
@@ -775,6 +782,8 @@ imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_
                 uint32_t kind = IMCBF_CRSF_READY_NONE;
                 (void)imcbf_crsf_push(&app->crsf, bytes[i], &f, &link, &kind);
                 if (kind == IMCBF_CRSF_READY_LINK_STATISTICS) {
+                    app->link_lq = link.uplink_lq;
+                    app->link_rssi = (link.active_antenna != 0U) ? link.uplink_rssi_ant2 : link.uplink_rssi_ant1;
                     forward_link(app, &link, now_us);
                 }
                 ready = (kind == IMCBF_CRSF_READY_RC) ? 1U : 0U;

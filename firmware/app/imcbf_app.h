@@ -136,6 +136,10 @@ typedef struct {
                                      Default 2 for SBUS (a frame takes 3 ms on the wire), 1 for CRSF.
                                      SBUS frames keep IMCBF_APP_SBUS_SPACING_US between their starts
                                      in any case (a frame due earlier goes with the next step). */
+    uint32_t step_budget_ticks; /**< Longest filter step in the wrapper's counter units (imcbf_app_io_t::counter:
+                                     Teensy CPU cycles, QEMU instructions); a longer step sets the
+                                     telemetry flag DEADLINE_MISS and counts in deadline_misses; 0 = no
+                                     check. Default 0 (the wrapper knows its counter). */
     uint8_t ins_mode_mask;   /**< Bit m set: VectorNav INS mode m (status bits 0..1) accepted.
                                   Default 0x04: mode 2 (tracking) only. */
     double origin_lla[3];    /**< Origin of W: latitude deg in [-89, 89], longitude deg in [-180, 180], altitude m
@@ -165,6 +169,10 @@ typedef struct {
 #define IMCBF_APP_FLAG_NAV_LOST (256U)
 /** @brief Telemetry flag: the drone is on the ground (below the fence within ground_allowance_m). */
 #define IMCBF_APP_FLAG_GROUND (512U)
+/** @brief Telemetry flag: the step took longer than step_budget_ticks. */
+#define IMCBF_APP_FLAG_DEADLINE_MISS (1024U)
+/** @brief Telemetry link_lq when no CRSF link statistics frame has arrived. */
+#define IMCBF_APP_LINK_NONE (255U)
 
 /** @brief Arming refusal reason: no fresh navigation in INS tracking mode (or navigation lost). */
 #define IMCBF_APP_REFUSE_NO_NAV (1U)
@@ -186,6 +194,9 @@ typedef struct {
                                  (Teensy: CPU cycles; QEMU: instructions; 0 without a counter). */
     imcbf_quad_input_t applied; /**< Filter output (throttle 1, rates rad/s in B). */
     uint32_t arm_refusal;   /**< IMCBF_APP_REFUSE_* bits of the standing arming refusal, 0 if none. */
+    uint32_t link_lq;       /**< Uplink link quality of the last CRSF link statistics frame, %;
+                                 IMCBF_APP_LINK_NONE before the first one (and with SBUS). */
+    uint32_t link_rssi;     /**< Its uplink RSSI of the active antenna, -dBm (a value 70 is -70 dBm); 0 before the first. */
 } imcbf_app_telemetry_t;
 
 /** @brief Counters of everything the app received and dropped. */
@@ -201,6 +212,7 @@ typedef struct {
     uint32_t link_held;     /**< CRSF link statistics frames not forwarded (receiver lost, or no RC frame yet). */
     uint32_t arm_refusals;  /**< Arming attempts refused. */
     uint32_t nav_losses;    /**< Navigation losses (stale for more than nav_loss_us). */
+    uint32_t deadline_misses; /**< Steps longer than step_budget_ticks. */
 } imcbf_app_counters_t;
 
 /**
@@ -283,6 +295,8 @@ typedef struct {
     uint32_t nav_lost;            /**< Private: 1 from a navigation loss to its recovery. */
     uint32_t nav_recovering;      /**< Private: 1 while navigation is back after a loss. */
     uint32_t nav_recover_time_us; /**< Private: time of the first packet back. */
+    uint32_t link_lq;             /**< Private: last uplink LQ, %, or IMCBF_APP_LINK_NONE. */
+    uint32_t link_rssi;           /**< Private: last uplink RSSI of the active antenna, -dBm. */
     uint32_t wire_us;             /**< Private: time of the call running the step (frames go out then). */
     uint32_t frame_wire_us;       /**< Private: when the last output frame went out. */
     uint32_t frame_sent;          /**< Private: 1 after the first output frame. */

@@ -7,12 +7,9 @@
 #include <string.h>
 
 #define SETUP_MAGIC (0x564E5355UL)
-/* steps of the sequence */
+/* steps of the sequence: the probe, then (1..4) the writes of registers 6 and 75 and their
+ * read-back, the baud write, the baud read at the target */
 #define STEP_PROBE (0U)
-#define STEP_WRITE_ASYNC (1U)
-#define STEP_WRITE_BINARY (2U)
-#define STEP_READ_BINARY (3U)
-#define STEP_READ_ASYNC (4U)
 #define STEP_WRITE_BAUD (5U)
 #define STEP_READ_BAUD (6U)
 #define STEPS (7U)

@@ -97,6 +97,8 @@ uint32_t fw_format_telemetry(const imcbf_app_telemetry_t *t, char *buf)
     put_field(&l, real_bits(t->lambda), 16U);
     put_field(&l, t->step_ticks, 8U);
     put_field(&l, t->arm_refusal, 1U);
+    put_field(&l, t->link_lq, 2U);
+    put_field(&l, t->link_rssi, 2U);
     put_char(&l, '\n');
     (void)memcpy(buf, l.buf, l.len);
     return l.len;

@@ -18,9 +18,11 @@
  * Output lines (text, one per event, every number in hexadecimal so the host and the target
  * print bit-identical lines without printf):
  * - `F <bytes>`: a frame to the flight controller, as sent;
- * - `T <time_us> <step> <status> <error> <flags> <h_I bits> <lambda bits> <ticks> <arm_refusal>`:
- *   telemetry of a step, h_I and lambda as the 16 hex digits of their IEEE-754 double (the real
- *   type widened), flags in 3 digits, the IMCBF_APP_REFUSE_* bits of a standing arming refusal in 1;
+ * - `T <time_us> <step> <status> <error> <flags> <h_I bits> <lambda bits> <ticks> <arm_refusal>
+ *   <link_lq> <link_rssi>`: telemetry of a step, h_I and lambda as the 16 hex digits of their
+ *   IEEE-754 double (the real type widened), flags in 3 digits, the IMCBF_APP_REFUSE_* bits of a
+ *   standing arming refusal in 1, the CRSF uplink link quality (%, ff before the first link
+ *   statistics frame) and RSSI (-dBm) in 2 each;
  * - `S <rx_frames> <rx_flagged> <nav_packets> <nav_rejected> <stale_steps> <frames_out>`: the
  *   app's counters at the end.
  */

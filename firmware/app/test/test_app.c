@@ -61,15 +61,24 @@ static void site_config(imcbf_app_config_t *c, imcbf_app_rx_protocol_t proto)
     c->origin_lla[2] = 0.0;
 }
 
-static void setup_app(imcbf_app_rx_protocol_t proto, uint32_t decimation)
+/** The app with a site, the sensor confirmed, output through frame_fn; decimation 0 keeps the
+ *  protocol's default. */
+static void setup_app_with(imcbf_app_rx_protocol_t proto, uint32_t decimation, imcbf_app_nav_loss_action_t action,
+                           imcbf_app_frame_fn frame_fn)
 {
     memset(&cap, 0, sizeof cap);
     site_config(&acfg, proto);
-    acfg.output_decimation = decimation;
+    if (decimation != 0U) acfg.output_decimation = decimation;
+    acfg.nav_loss_action = action;
     imcbf_default_config(&fcfg);
-    const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap, NULL};
+    const imcbf_app_io_t io = {frame_fn, on_tel, counter, &cap, NULL};
     assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
     assert_int_equal(imcbf_app_set_sensor_ready(&app, 1U), IMCBF_OK);
+}
+
+static void setup_app(imcbf_app_rx_protocol_t proto, uint32_t decimation)
+{
+    setup_app_with(proto, decimation, IMCBF_APP_NAV_LOSS_FC_FAILSAFE, on_frame);
 }
 
 static void sticks(imcbf_rc_frame_t *f, double thr, double roll, double pitch, double yaw, int armed, int filter_on)
@@ -236,20 +245,18 @@ static void test_config(void **state)
      * the loss time within the certified plan's horizon (1.8 s by default) */
     c.ch_pitch = 1;
     const char *why = NULL;
-    c.nav_stale_us = 4999;
-    assert_int_equal(imcbf_app_validate_config(&c), IMCBF_OK);
-    assert_int_equal(imcbf_app_init(&fresh, &c, &fcfg, plan, TEST_PLAN_LEN, NULL), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
-    assert_int_equal(imcbf_app_check_config(&c, &fcfg, &why), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
-    assert_non_null(strstr(why, "nav_stale_us"));
-    c.nav_stale_us = 5000;
-    assert_int_equal(imcbf_app_check_config(&c, &fcfg, &why), IMCBF_OK);
-    c.nav_loss_us = 1800001;
-    assert_int_equal(imcbf_app_validate_config(&c), IMCBF_OK);
-    assert_int_equal(imcbf_app_init(&fresh, &c, &fcfg, plan, TEST_PLAN_LEN, NULL), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
-    assert_int_equal(imcbf_app_check_config(&c, &fcfg, &why), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
-    assert_non_null(strstr(why, "nav_loss_us"));
-    c.nav_loss_us = 1800000;
-    assert_int_equal(imcbf_app_check_config(&c, &fcfg, &why), IMCBF_OK);
+    struct { uint32_t *field; uint32_t bad, limit; const char *name; } timing[2] = {
+        {&c.nav_stale_us, 4999U, 5000U, "nav_stale_us"}, {&c.nav_loss_us, 1800001U, 1800000U, "nav_loss_us"}};
+    for (size_t i = 0; i < 2; i++) {
+        /* valid alone, refused with the filter's settings and named; the limit itself accepted */
+        *timing[i].field = timing[i].bad;
+        assert_int_equal(imcbf_app_validate_config(&c), IMCBF_OK);
+        assert_int_equal(imcbf_app_init(&fresh, &c, &fcfg, plan, TEST_PLAN_LEN, NULL), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+        assert_int_equal(imcbf_app_check_config(&c, &fcfg, &why), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+        assert_non_null(strstr(why, timing[i].name));
+        *timing[i].field = timing[i].limit;
+        assert_int_equal(imcbf_app_check_config(&c, &fcfg, &why), IMCBF_OK);
+    }
     site_config(&c, IMCBF_APP_RX_SBUS);
     /* the sensor confirmation: 0 or 1 only */
     assert_int_equal(imcbf_app_set_sensor_ready(NULL, 1U), IMCBF_ERR_NULL_POINTER);
@@ -605,6 +612,31 @@ static void test_row_enforcing(void **state)
     for (int c = 0; c < 16; c++) assert_int_equal(out.channels[c], expect.channels[c]);
     assert_true(out.channels[1] < f.channels[1]); /* less nose-down than the pilot */
     assert_int_equal(cap.tel.step_ticks, 7U);     /* the counter is read around the step */
+    assert_int_equal(cap.tel.flags & IMCBF_APP_FLAG_DEADLINE_MISS, 0U); /* no budget: no check */
+    assert_int_equal(cap.tel.link_lq, IMCBF_APP_LINK_NONE);            /* SBUS: no link statistics */
+}
+
+/** The step budget: a step longer than step_budget_ticks is flagged and counted, one within it
+ *  is not. */
+static void test_deadline_miss(void **state)
+{
+    (void)state;
+    imcbf_quad_state_t x;
+    hover_state(&x);
+    for (uint32_t budget = 6U; budget <= 7U; budget++) {
+        memset(&cap, 0, sizeof cap);
+        site_config(&acfg, IMCBF_APP_RX_SBUS);
+        acfg.step_budget_ticks = budget; /* the fake counter gives 7 ticks a step */
+        imcbf_default_config(&fcfg);
+        const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap, NULL};
+        assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
+        for (uint32_t k = 0; k < 3; k++) send_nav(&x, 1000 + 2500 * k);
+        imcbf_app_counters_t c;
+        imcbf_app_counters(&app, &c);
+        assert_int_equal(cap.tel.step_ticks, 7U);
+        assert_int_equal(c.deadline_misses, budget < 7U ? 3U : 0U);
+        assert_int_equal((cap.tel.flags & IMCBF_APP_FLAG_DEADLINE_MISS) != 0U, budget < 7U);
+    }
 }
 
 /** Row 3: the failsafe flag (with or without frame lost): flags out unchanged, neutral pilot,
@@ -997,6 +1029,9 @@ static void test_crsf_link_statistics(void **state)
     send_nav(&x, 1000);
     send_nav(&x, 1500);
     assert_int_equal(cap.tel.status, IMCBF_STATUS_PASSIVE);
+    /* the link statistics reach the telemetry: uplink LQ 97 %, RSSI of antenna 1 (active) -48 dBm */
+    assert_int_equal(cap.tel.link_lq, 97U);
+    assert_int_equal(cap.tel.link_rssi, 48U);
     assert_int_equal(cap.frames, 3U);
     assert_int_equal(cap.last_len, IMCBF_CRSF_RC_FRAME_LEN);
     assert_memory_equal(cap.last, rc, sizeof rc);
@@ -1213,14 +1248,8 @@ static void on_frame_drone(void *ctx, const uint8_t *b, uint32_t len)
 
 static void setup_drone(imcbf_app_rx_protocol_t proto, imcbf_app_nav_loss_action_t action, const imcbf_quad_state_t *x0)
 {
-    memset(&cap, 0, sizeof cap);
     memset(&drone, 0, sizeof drone);
-    site_config(&acfg, proto);
-    acfg.nav_loss_action = action;
-    imcbf_default_config(&fcfg);
-    const imcbf_app_io_t io = {on_frame_drone, on_tel, counter, &cap, NULL};
-    assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
-    assert_int_equal(imcbf_app_set_sensor_ready(&app, 1U), IMCBF_OK);
+    setup_app_with(proto, 0U, action, on_frame_drone);
     drone.x = *x0;
     drone.max_z = (double)x0->p[2];
     drone.ground_z = fmin(0.0, (double)x0->p[2]);
@@ -1452,12 +1481,7 @@ static void on_frame_paced(void *ctx, const uint8_t *b, uint32_t len)
 static void test_sbus_pacing(void **state)
 {
     (void)state;
-    memset(&cap, 0, sizeof cap);
-    site_config(&acfg, IMCBF_APP_RX_SBUS);
-    imcbf_default_config(&fcfg);
-    const imcbf_app_io_t io = {on_frame_paced, on_tel, counter, &cap, NULL};
-    assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
-    assert_int_equal(imcbf_app_set_sensor_ready(&app, 1U), IMCBF_OK);
+    setup_app_with(IMCBF_APP_RX_SBUS, 0U, IMCBF_APP_NAV_LOSS_FC_FAILSAFE, on_frame_paced);
     pace_frames = 0;
     pace_min_gap = 0xFFFFFFFFU;
     pace_failsafe = 0;
@@ -1536,6 +1560,7 @@ int main(void)
         cmocka_unit_test(test_nav_loss_closed_loop),
         cmocka_unit_test(test_arming_gate_closed_loop),
         cmocka_unit_test(test_sbus_pacing),
+        cmocka_unit_test(test_deadline_miss),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -183,6 +183,15 @@ static void run(sensor_t *s, uint32_t boot_wait_us, outcome_t *o)
     fail_msg("the bring-up did not end");
 }
 
+/** Run a sensor whose bring-up must fail, for this reason, at this command. */
+static void run_failing(sensor_t *s, uint32_t boot_wait_us, imcbf_vn_setup_failure_t why, uint32_t command, outcome_t *o)
+{
+    run(s, boot_wait_us, o);
+    assert_int_equal(o->state, IMCBF_VN_SETUP_FAILED);
+    assert_int_equal(o->failure, why);
+    assert_int_equal(o->failed_command, command);
+}
+
 static void factory_sensor(sensor_t *s)
 {
     memset(s, 0, sizeof *s);
@@ -224,9 +233,7 @@ static void test_slow_boot(void **state)
     /* the same sensor with a boot wait shorter than its boot: a clear failure, in bounded time */
     factory_sensor(&s);
     s.boot_us = 2000000U;
-    run(&s, 1000000U, &o);
-    assert_int_equal(o.state, IMCBF_VN_SETUP_FAILED);
-    assert_int_equal(o.failure, IMCBF_VN_SETUP_SILENT);
+    run_failing(&s, 1000000U, IMCBF_VN_SETUP_SILENT, IMCBF_APP_VN_READ_BAUD, &o);
     assert_true(o.done_us >= 1000000U && o.done_us <= 1000000U + IMCBF_VN_SETUP_PROBE_US + 1000U);
 }
 
@@ -260,10 +267,7 @@ static void test_silent(void **state)
     outcome_t o;
     factory_sensor(&s);
     s.silent = 1;
-    run(&s, IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US, &o);
-    assert_int_equal(o.state, IMCBF_VN_SETUP_FAILED);
-    assert_int_equal(o.failure, IMCBF_VN_SETUP_SILENT);
-    assert_int_equal(o.failed_command, IMCBF_APP_VN_READ_BAUD);
+    run_failing(&s, IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US, IMCBF_VN_SETUP_SILENT, IMCBF_APP_VN_READ_BAUD, &o);
     assert_true(o.done_us >= IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US &&
                 o.done_us <= IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US + IMCBF_VN_SETUP_PROBE_US + 1000U);
     assert_true(o.baud_changes >= IMCBF_VN_SETUP_BAUDS); /* every rate was tried */
@@ -278,17 +282,11 @@ static void test_rejected(void **state)
     outcome_t o;
     factory_sensor(&s);
     s.refuse_binary = 1;
-    run(&s, IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US, &o);
-    assert_int_equal(o.state, IMCBF_VN_SETUP_FAILED);
-    assert_int_equal(o.failure, IMCBF_VN_SETUP_REJECTED);
-    assert_int_equal(o.failed_command, 1U);
+    run_failing(&s, IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US, IMCBF_VN_SETUP_REJECTED, 1U, &o);
     assert_int_equal(s.heard, 2U + IMCBF_VN_SETUP_TRIES);
     factory_sensor(&s);
     s.wrong_readback = 1;
-    run(&s, IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US, &o);
-    assert_int_equal(o.state, IMCBF_VN_SETUP_FAILED);
-    assert_int_equal(o.failure, IMCBF_VN_SETUP_REJECTED);
-    assert_int_equal(o.failed_command, IMCBF_APP_VN_READ_BINARY);
+    run_failing(&s, IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US, IMCBF_VN_SETUP_REJECTED, IMCBF_APP_VN_READ_BINARY, &o);
 }
 
 /** Bad arguments: a defined failure state, never RUNNING on garbage. */
