@@ -782,8 +782,12 @@ imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_
                 uint32_t kind = IMCBF_CRSF_READY_NONE;
                 (void)imcbf_crsf_push(&app->crsf, bytes[i], &f, &link, &kind);
                 if (kind == IMCBF_CRSF_READY_LINK_STATISTICS) {
-                    app->link_lq = link.uplink_lq;
-                    app->link_rssi = (link.active_antenna != 0U) ? link.uplink_rssi_ant2 : link.uplink_rssi_ant1;
+                    app->link_lq = (uint32_t)link.uplink_lq;
+                    if (link.active_antenna != 0U) {
+                        app->link_rssi = (uint32_t)link.uplink_rssi_ant2;
+                    } else {
+                        app->link_rssi = (uint32_t)link.uplink_rssi_ant1;
+                    }
                     forward_link(app, &link, now_us);
                 }
                 ready = (kind == IMCBF_CRSF_READY_RC) ? 1U : 0U;

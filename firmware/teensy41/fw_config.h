@@ -29,6 +29,11 @@
 #ifndef FW_NAV_BAUD
 #define FW_NAV_BAUD 921600U
 #endif
+/** Longest filter step, CPU cycles at 600 MHz: half the 2.5 ms control period; a longer step sets
+ *  the telemetry flag DEADLINE_MISS (imcbf_app_config_t::step_budget_ticks). */
+#ifndef FW_STEP_BUDGET_CYCLES
+#define FW_STEP_BUDGET_CYCLES 750000U
+#endif
 /** Telemetry baud rate (pin 14). */
 #ifndef FW_TEL_BAUD
 #define FW_TEL_BAUD 921600U

@@ -20,12 +20,15 @@ typedef struct {
     volatile uint32_t tx_tail; /* written by the interrupt */
     uint16_t rx[RING]; /* the byte, and RX_BYTE_ERROR when it came with a parity, framing or noise error */
     uint8_t tx[RING];
+    volatile uint32_t rx_overflow; /* written by the interrupt: bytes dropped, ring full */
+    volatile uint32_t rx_overrun;  /* written by the interrupt: hardware overruns (STAT OR) */
+    uint32_t tx_dropped;           /* written by the main loop: bytes lpuart_write could not queue */
 } port_t;
 
 static port_t ports[FW_UART_COUNT] = {
-    {LPUART6_BASE, LPUART6_IRQ, 0U, 0U, 0U, 0U, {0U}, {0U}},
-    {LPUART4_BASE, LPUART4_IRQ, 0U, 0U, 0U, 0U, {0U}, {0U}},
-    {LPUART2_BASE, LPUART2_IRQ, 0U, 0U, 0U, 0U, {0U}, {0U}},
+    {LPUART6_BASE, LPUART6_IRQ, 0U, 0U, 0U, 0U, {0U}, {0U}, 0U, 0U, 0U},
+    {LPUART4_BASE, LPUART4_IRQ, 0U, 0U, 0U, 0U, {0U}, {0U}, 0U, 0U, 0U},
+    {LPUART2_BASE, LPUART2_IRQ, 0U, 0U, 0U, 0U, {0U}, {0U}, 0U, 0U, 0U},
 };
 
 #define RX_BYTE_ERROR (0x100U)
@@ -37,6 +40,7 @@ static port_t ports[FW_UART_COUNT] = {
 #define FLUSH_LIMIT (60000000UL) /* status reads: about 100 ms at 600 MHz, far longer than a 512-byte ring at 115200 baud */
 #define STAT_RDRF (1UL << 21)
 #define STAT_ERRORS ((1UL << 20) | (1UL << 19) | (1UL << 18) | (1UL << 17) | (1UL << 16))
+#define STAT_OR (1UL << 19)
 #define CTRL_TXINV (1UL << 28)
 #define CTRL_TIE (1UL << 23)
 #define CTRL_RIE (1UL << 21)
@@ -135,7 +139,12 @@ static void service(port_t *p)
         if (((h + 1U) & (RING - 1U)) != p->rx_tail) {
             p->rx[h] = d;
             p->rx_head = (h + 1U) & (RING - 1U);
+        } else {
+            p->rx_overflow++;
         }
+    }
+    if ((LPUART_STAT(b) & STAT_OR) != 0U) {
+        p->rx_overrun++;
     }
     LPUART_STAT(b) = (LPUART_STAT(b) & STAT_RXINV) | STAT_ERRORS; /* clear error flags, keep RXINV */
     if ((LPUART_CTRL(b) & CTRL_TIE) != 0U) {
@@ -196,9 +205,18 @@ uint32_t lpuart_write(fw_uart_t u, const uint8_t *buf, uint32_t n)
         p->tx_head = (p->tx_head + 1U) & (RING - 1U);
         k++;
     }
+    p->tx_dropped += n - k;
     /* enable the transmit interrupt with interrupts masked (the handler clears TIE) */
     __asm__ volatile("cpsid i" ::: "memory");
     LPUART_CTRL(p->base) |= CTRL_TIE;
     __asm__ volatile("cpsie i" ::: "memory");
     return k;
+}
+
+void lpuart_counters(fw_uart_t u, fw_uart_counters_t *c)
+{
+    const port_t *p = &ports[u];
+    c->rx_overflow = p->rx_overflow;
+    c->rx_overrun = p->rx_overrun;
+    c->tx_dropped = p->tx_dropped;
 }

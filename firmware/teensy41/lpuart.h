@@ -49,6 +49,20 @@ uint32_t lpuart_write(fw_uart_t u, const uint8_t *buf, uint32_t n);
  */
 uint32_t lpuart_flush(fw_uart_t u);
 
+/** @brief What a UART lost since boot (each counter wraps modulo 2^32). */
+typedef struct {
+    uint32_t rx_overflow; /**< Received bytes dropped because the RX ring was full (the main loop fell behind). */
+    uint32_t rx_overrun;  /**< Hardware receiver overruns (STAT OR: the interrupt came too late). */
+    uint32_t tx_dropped;  /**< Bytes lpuart_write could not queue (TX ring full). */
+} fw_uart_counters_t;
+
+/**
+ * @brief The loss counters of a UART.
+ * @param[in] u the UART.
+ * @param[out] c the counters.
+ */
+void lpuart_counters(fw_uart_t u, fw_uart_counters_t *c);
+
 /** @brief Interrupt handlers (vector table). */
 void lpuart2_irq(void);
 /** @brief Interrupt handler of LPUART4. */

@@ -26,6 +26,8 @@ static uint32_t sensor_report_us;
 static uint32_t sensor_reported;
 /** 1 when the watchdog did not start (reported with the sensor line). */
 static uint32_t watchdog_failed;
+/** Time of the last counters line, us. */
+static uint32_t counters_us;
 
 static void to_flight_controller(void *ctx, const uint8_t *bytes, uint32_t len)
 {
@@ -157,6 +159,55 @@ static void vn200_pass(uint32_t now, const uint8_t *rx, uint32_t n)
     }
 }
 
+/** Append v in hexadecimal (8 digits) and a space to line at *n. */
+static void put_hex32(char *line, uint32_t *n, uint32_t v)
+{
+    static const char hex[] = "0123456789abcdef";
+    uint32_t i;
+    for (i = 8U; i > 0U; i--) {
+        line[*n] = hex[(v >> (4U * (i - 1U))) & 0xFU];
+        (*n)++;
+    }
+    line[*n] = ' ';
+    (*n)++;
+}
+
+/** Once a second, the line `C <rx overflow> <rx overrun> <nav overflow> <nav overrun>
+ *  <tel dropped> <deadline misses> <arm refusals> <nav losses> <rx errors>` (hexadecimal): what
+ *  the UARTs and the app lost or refused since boot. */
+static void counters_line(uint32_t now)
+{
+    if ((now - counters_us) >= 1000000U) {
+        char line[2U + (9U * 9U) + 2U];
+        uint32_t n = 0U;
+        fw_uart_counters_t rx;
+        fw_uart_counters_t nav;
+        fw_uart_counters_t tel;
+        imcbf_app_counters_t c;
+        counters_us = now;
+        lpuart_counters(FW_UART_RX, &rx);
+        lpuart_counters(FW_UART_NAV, &nav);
+        lpuart_counters(FW_UART_TEL, &tel);
+        imcbf_app_counters(&app, &c);
+        line[0] = 'C';
+        line[1] = ' ';
+        n = 2U;
+        put_hex32(line, &n, rx.rx_overflow);
+        put_hex32(line, &n, rx.rx_overrun);
+        put_hex32(line, &n, nav.rx_overflow);
+        put_hex32(line, &n, nav.rx_overrun);
+        put_hex32(line, &n, tel.tx_dropped);
+        put_hex32(line, &n, c.deadline_misses);
+        put_hex32(line, &n, c.arm_refusals);
+        put_hex32(line, &n, c.nav_losses);
+        put_hex32(line, &n, c.rx_errors);
+        line[n - 1U] = '\r';
+        line[n] = '\n';
+        n++;
+        (void)lpuart_write(FW_UART_TEL, (const uint8_t *)line, n);
+    }
+}
+
 static void setup(void)
 {
     imcbf_app_config_t acfg;
@@ -174,6 +225,8 @@ static void setup(void)
      * defaults on an error, reported) */
     airframe_err = imcbf_airframe_config(&af, &fcfg, &acfg.nav_delay_s);
     site(&acfg, &fcfg);
+    /* a step may take half the 2.5 ms control period of CPU cycles (600 MHz), the rest is the loop's */
+    acfg.step_budget_ticks = FW_STEP_BUDGET_CYCLES;
     io.frame = to_flight_controller;
     io.telemetry = telemetry;
     io.counter = clock_cycles;
@@ -239,6 +292,7 @@ int main(void)
             (void)imcbf_app_nav_bytes(&app, buf, n, now);
         }
         vn200_pass(now, buf, n);
+        counters_line(now);
         (void)imcbf_app_poll(&app, now);
     }
 }
