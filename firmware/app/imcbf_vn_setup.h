@@ -41,8 +41,6 @@ extern "C" {
 #define IMCBF_VN_SETUP_TRIES (3U)
 /** @brief Longest reply line kept, characters (longer lines are dropped). */
 #define IMCBF_VN_SETUP_LINE_MAX (64U)
-/** @brief Default boot wait: how long the probe goes on, us (the VN-200 starts in well under it). */
-#define IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US (5000000U)
 /** @brief Longest boot wait accepted, us. */
 #define IMCBF_VN_SETUP_BOOT_WAIT_MAX_US (60000000U)
 

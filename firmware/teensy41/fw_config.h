@@ -34,6 +34,11 @@
 #ifndef FW_STEP_BUDGET_CYCLES
 #define FW_STEP_BUDGET_CYCLES 750000U
 #endif
+/** How long the VN-200 bring-up probes for the sensor before it gives up, us (a VN-200 starts
+ *  in well under it; in [50000, 60000000]). */
+#ifndef FW_VN200_BOOT_WAIT_US
+#define FW_VN200_BOOT_WAIT_US 5000000U
+#endif
 /** Telemetry baud rate (pin 14). */
 #ifndef FW_TEL_BAUD
 #define FW_TEL_BAUD 921600U

@@ -254,7 +254,7 @@ static void setup(void)
     /* the VN-200 is brought up from the main loop, so that the receiver frames pass meanwhile */
     nav_baud = FW_NAV_BAUD;
     lpuart_init(FW_UART_NAV, nav_baud, 0U, 0U);
-    (void)imcbf_vn_setup_init(&vn_setup, FW_NAV_BAUD, IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US, clock_now_us());
+    (void)imcbf_vn_setup_init(&vn_setup, FW_NAV_BAUD, FW_VN200_BOOT_WAIT_US, clock_now_us());
     lpuart_init(FW_UART_TEL, FW_TEL_BAUD, 0U, 0U);
 }
 

@@ -16,6 +16,8 @@
 #include "imcbf_vn_setup.h"
 
 #define TARGET_BAUD (921600U)
+/** The boot wait of the Teensy image (FW_VN200_BOOT_WAIT_US). */
+#define BOOT_WAIT_US (5000000U)
 
 /** The scripted sensor: it hears the host only at its own baud, and only after it has booted;
  *  it answers register reads and writes as the VN-200 does ("$VNRRG,<reg>,<values>*cs",
@@ -206,7 +208,7 @@ static void test_factory(void **state)
     sensor_t s;
     outcome_t o;
     factory_sensor(&s);
-    run(&s, IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US, &o);
+    run(&s, BOOT_WAIT_US, &o);
     assert_int_equal(o.state, IMCBF_VN_SETUP_READY);
     assert_int_equal(o.failure, IMCBF_VN_SETUP_NO_FAILURE);
     assert_int_equal(s.baud, TARGET_BAUD);
@@ -225,7 +227,7 @@ static void test_slow_boot(void **state)
     outcome_t o;
     factory_sensor(&s);
     s.boot_us = 2000000U;
-    run(&s, IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US, &o);
+    run(&s, BOOT_WAIT_US, &o);
     assert_int_equal(o.state, IMCBF_VN_SETUP_READY);
     assert_int_equal(s.baud, TARGET_BAUD);
     printf("  boot in 2 s: ready after %.0f ms\n", o.done_us / 1000.0);
@@ -247,13 +249,13 @@ static void test_other_baud(void **state)
     factory_sensor(&s);
     s.baud = 230400U;
     s.async_on = 0U;
-    run(&s, IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US, &o);
+    run(&s, BOOT_WAIT_US, &o);
     assert_int_equal(o.state, IMCBF_VN_SETUP_READY);
     assert_int_equal(s.baud, TARGET_BAUD);
     printf("  saved at 230400 baud: ready after %.0f ms\n", o.done_us / 1000.0);
     factory_sensor(&s);
     s.baud = TARGET_BAUD;
-    run(&s, IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US, &o);
+    run(&s, BOOT_WAIT_US, &o);
     assert_int_equal(o.state, IMCBF_VN_SETUP_READY);
     assert_int_equal(o.baud_changes, 1U); /* the target from the start, never another */
     assert_int_equal(s.heard, 6U);        /* probe, two writes, two reads, the baud read */
@@ -267,9 +269,9 @@ static void test_silent(void **state)
     outcome_t o;
     factory_sensor(&s);
     s.silent = 1;
-    run_failing(&s, IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US, IMCBF_VN_SETUP_SILENT, IMCBF_APP_VN_READ_BAUD, &o);
-    assert_true(o.done_us >= IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US &&
-                o.done_us <= IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US + IMCBF_VN_SETUP_PROBE_US + 1000U);
+    run_failing(&s, BOOT_WAIT_US, IMCBF_VN_SETUP_SILENT, IMCBF_APP_VN_READ_BAUD, &o);
+    assert_true(o.done_us >= BOOT_WAIT_US &&
+                o.done_us <= BOOT_WAIT_US + IMCBF_VN_SETUP_PROBE_US + 1000U);
     assert_true(o.baud_changes >= IMCBF_VN_SETUP_BAUDS); /* every rate was tried */
 }
 
@@ -282,11 +284,11 @@ static void test_rejected(void **state)
     outcome_t o;
     factory_sensor(&s);
     s.refuse_binary = 1;
-    run_failing(&s, IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US, IMCBF_VN_SETUP_REJECTED, 1U, &o);
+    run_failing(&s, BOOT_WAIT_US, IMCBF_VN_SETUP_REJECTED, 1U, &o);
     assert_int_equal(s.heard, 2U + IMCBF_VN_SETUP_TRIES);
     factory_sensor(&s);
     s.wrong_readback = 1;
-    run_failing(&s, IMCBF_VN_SETUP_BOOT_WAIT_DEFAULT_US, IMCBF_VN_SETUP_REJECTED, IMCBF_APP_VN_READ_BINARY, &o);
+    run_failing(&s, BOOT_WAIT_US, IMCBF_VN_SETUP_REJECTED, IMCBF_APP_VN_READ_BINARY, &o);
 }
 
 /** Bad arguments: a defined failure state, never RUNNING on garbage. */
