@@ -18,6 +18,7 @@
 #include <stdint.h>
 
 /** @brief Size of the null-pointer trap, bytes (the smallest MPU region). */
+/* cppcheck-suppress misra-c2012-2.5 ; MISRA.md D10: used by the QEMU trap image and the host test */
 #define MPU_NULL_TRAP_BYTES (32U)
 /** @brief RASR XN bit (28): no instruction fetch. */
 #define MPU_RASR_XN (0x10000000U)

@@ -12,11 +12,13 @@
 #include <stdint.h>
 
 extern void Reset_Handler(void);
+/* cppcheck-suppress misra-c2012-8.11 ; MISRA.md D8: a linker symbol has no size */
 extern const uint8_t _flash_image_len[]; /* linker symbol: image length, bytes */
 
 /* FlexSPI LUT instruction: opcode (bits 15..10), pads (9..8: 0 one, 1 two, 2 four), operand. */
 #define LUT_INSTR(op, pads, operand) ((uint32_t)(((uint32_t)(op) << 10) | ((uint32_t)(pads) << 8) | (uint32_t)(operand)))
-#define LUT_SEQ(a, b) (LUT_INSTR a | (LUT_INSTR b << 16))
+#define LUT_SEQ(op0, pads0, operand0, op1, pads1, operand1) \
+    ((LUT_INSTR((op0), (pads0), (operand0))) | ((LUT_INSTR((op1), (pads1), (operand1))) << 16))
 #define LUT_CMD_SDR (0x01U)
 #define LUT_RADDR_SDR (0x02U)
 #define LUT_READ_SDR (0x09U)
@@ -36,9 +38,9 @@ __attribute__((used, section(".flashconfig"))) static const uint32_t flexspi_nor
     [0x044 / 4] = 0x00060401UL,
     [0x050 / 4] = 0x00800000UL, /* sflashA1Size: 8 MiB */
     /* 0x080: lookupTable[0], the read sequence: 0xEB, 24-bit address, 6 dummy cycles, read */
-    [0x080 / 4] = LUT_SEQ((LUT_CMD_SDR, PAD1, 0xEBU), (LUT_RADDR_SDR, PAD4, 24U)),
-    [0x084 / 4] = LUT_SEQ((LUT_DUMMY_SDR, PAD4, 6U), (LUT_READ_SDR, PAD4, 4U)),
-    [0x088 / 4] = LUT_SEQ((LUT_STOP, PAD1, 0U), (LUT_STOP, PAD1, 0U)),
+    [0x080 / 4] = LUT_SEQ(LUT_CMD_SDR, PAD1, 0xEBU, LUT_RADDR_SDR, PAD4, 24U),
+    [0x084 / 4] = LUT_SEQ(LUT_DUMMY_SDR, PAD4, 6U, LUT_READ_SDR, PAD4, 4U),
+    [0x088 / 4] = LUT_SEQ(LUT_STOP, PAD1, 0U, LUT_STOP, PAD1, 0U),
     /* serial NOR part: 0x1C0 pageSize 256, 0x1C4 sectorSize 4 KiB, 0x1C8 ipcmdSerialClkFreq 1 (30 MHz),
        isUniformBlockSize 0, 0x1D0 blockSize 64 KiB */
     [0x1C0 / 4] = 256UL,

@@ -34,8 +34,11 @@
 #define DWT_LAR_KEY (0xC5ACCE55UL)
 
 /* ---- IOMUXC_GPR (RM chapter 11, IOMUXC GPR): FlexRAM banks ---- */
+/* cppcheck-suppress misra-c2012-2.5 ; MISRA.md D10: the startup's assembly writes these three */
 #define IOMUXC_GPR_GPR14 REG32(0x400AC038UL) /**< CM7_CFGDTCMSZ bits 23..20, CM7_CFGITCMSZ bits 19..16. */
+/* cppcheck-suppress misra-c2012-2.5 ; MISRA.md D10 */
 #define IOMUXC_GPR_GPR16 REG32(0x400AC040UL) /**< bit 2 FLEXRAM_BANK_CFG_SEL (1: banks from GPR17), bit 1 INIT_DTCM_EN, bit 0 INIT_ITCM_EN. */
+/* cppcheck-suppress misra-c2012-2.5 ; MISRA.md D10 */
 #define IOMUXC_GPR_GPR17 REG32(0x400AC044UL) /**< FLEXRAM_BANK_CFG: 2 bits per 32 KiB bank, 00 off, 01 OCRAM, 10 DTCM, 11 ITCM. */
 
 /* ---- IOMUXC pads (RM chapter 11, SW_MUX_CTL_PAD_*, SW_PAD_CTL_PAD_*, *_SELECT_INPUT) ---- */

@@ -9,7 +9,7 @@
 #include "imxrt1062.h"
 
 #define RING (512U) /* power of two */
-#define UART_CLOCK_HZ (24000000UL)
+#define UART_CLOCK_HZ (24000000U)
 
 typedef struct {
     uint32_t base;
@@ -26,30 +26,30 @@ typedef struct {
 } port_t;
 
 static port_t ports[FW_UART_COUNT] = {
-    {LPUART6_BASE, LPUART6_IRQ, 0U, 0U, 0U, 0U, {0U}, {0U}, 0U, 0U, 0U},
-    {LPUART4_BASE, LPUART4_IRQ, 0U, 0U, 0U, 0U, {0U}, {0U}, 0U, 0U, 0U},
-    {LPUART2_BASE, LPUART2_IRQ, 0U, 0U, 0U, 0U, {0U}, {0U}, 0U, 0U, 0U},
+    {LPUART6_BASE, LPUART6_IRQ, 0U, 0U, 0U, 0U, {0}, {0}, 0U, 0U, 0U},
+    {LPUART4_BASE, LPUART4_IRQ, 0U, 0U, 0U, 0U, {0}, {0}, 0U, 0U, 0U},
+    {LPUART2_BASE, LPUART2_IRQ, 0U, 0U, 0U, 0U, {0}, {0}, 0U, 0U, 0U},
 };
 
 #define RX_BYTE_ERROR (0x100U)
 /* LPUART DATA: NOISY (15), PARITYE (14), FRETSC (13: framing error on a read) of the word read */
 #define DATA_ERRORS ((1UL << 15) | (1UL << 14) | (1UL << 13))
-#define STAT_RXINV (1UL << 28)
-#define STAT_TDRE (1UL << 23)
-#define STAT_TC (1UL << 22)
+#define STAT_RXINV (0x10000000U) /* bit 28 */
+#define STAT_TDRE (0x00800000U) /* bit 23 */
+#define STAT_TC (0x00400000U) /* bit 22 */
 #define FLUSH_LIMIT (60000000UL) /* status reads: about 100 ms at 600 MHz, far longer than a 512-byte ring at 115200 baud */
-#define STAT_RDRF (1UL << 21)
-#define STAT_ERRORS ((1UL << 20) | (1UL << 19) | (1UL << 18) | (1UL << 17) | (1UL << 16))
-#define STAT_OR (1UL << 19)
-#define CTRL_TXINV (1UL << 28)
-#define CTRL_TIE (1UL << 23)
-#define CTRL_RIE (1UL << 21)
-#define CTRL_TE (1UL << 19)
-#define CTRL_RE (1UL << 18)
-#define CTRL_M (1UL << 4)
-#define CTRL_PE (1UL << 1)
-#define BAUD_BOTHEDGE (1UL << 17)
-#define BAUD_SBNS (1UL << 13)
+#define STAT_RDRF (0x00200000U) /* bit 21 */
+#define STAT_ERRORS (0x001F0000U) /* bits 20..16: IDLE, OR, NF, FE, PF */
+#define STAT_OR (0x00080000U) /* bit 19 */
+#define CTRL_TXINV (0x10000000U) /* bit 28 */
+#define CTRL_TIE (0x00800000U) /* bit 23 */
+#define CTRL_RIE (0x00200000U) /* bit 21 */
+#define CTRL_TE (0x00080000U) /* bit 19 */
+#define CTRL_RE (0x00040000U) /* bit 18 */
+#define CTRL_M (0x00000010U) /* bit 4 */
+#define CTRL_PE (0x00000002U) /* bit 1 */
+#define BAUD_BOTHEDGE (0x00020000U) /* bit 17 */
+#define BAUD_SBNS (0x00002000U) /* bit 13 */
 #define FIFO_TXFE (1UL << 7)
 #define FIFO_RXFE (1UL << 3)
 #define FIFO_RXIDEN_1 (1UL << 10)
@@ -85,7 +85,7 @@ static uint32_t baud_reg(uint32_t baud)
 {
     uint32_t best_osr = 16U;
     uint32_t best_sbr = 1U;
-    uint32_t best_err = 0xFFFFFFFFUL;
+    uint32_t best_err = 0xFFFFFFFFU;
     uint32_t osr;
     for (osr = 32U; osr >= 4U; osr--) {
         const uint32_t div = osr * baud;
@@ -98,7 +98,9 @@ static uint32_t baud_reg(uint32_t baud)
         }
         {
             const uint32_t actual = UART_CLOCK_HZ / (osr * sbr);
-            const uint32_t err = (actual > baud) ? (actual - baud) : (baud - actual);
+            const uint32_t above = actual - baud; /* the one of the two that does not wrap is used */
+            const uint32_t below = baud - actual;
+            const uint32_t err = (actual > baud) ? above : below;
             if (err < best_err) {
                 best_err = err;
                 best_osr = osr;

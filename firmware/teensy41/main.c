@@ -17,17 +17,11 @@
 #include "watchdog.h"
 
 static imcbf_app_t app;
-static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
 static imcbf_vn_setup_t vn_setup;
 /** Baud the navigation UART is at. */
 static uint32_t nav_baud;
-/** Time of the last sensor failure report, us, and whether one was made. */
-static uint32_t sensor_report_us;
-static uint32_t sensor_reported;
 /** 1 when the watchdog did not start (reported with the sensor line). */
 static uint32_t watchdog_failed;
-/** Time of the last counters line, us. */
-static uint32_t counters_us;
 
 static void to_flight_controller(void *ctx, const uint8_t *bytes, uint32_t len)
 {
@@ -115,6 +109,9 @@ static void tel_text(const char *text)
  *  leaves arming refused and is reported on the telemetry UART once a second. */
 static void vn200_pass(uint32_t now, const uint8_t *rx, uint32_t n)
 {
+    /* time of the last failure report, us, and whether one was made */
+    static uint32_t sensor_report_us;
+    static uint32_t sensor_reported;
     imcbf_vn_setup_failure_t why = IMCBF_VN_SETUP_NO_FAILURE;
     uint32_t command = 0U;
     imcbf_vn_setup_state_t st = imcbf_vn_setup_status(&vn_setup, &why, &command);
@@ -177,6 +174,7 @@ static void put_hex32(char *line, uint32_t *n, uint32_t v)
  *  the UARTs and the app lost or refused since boot. */
 static void counters_line(uint32_t now)
 {
+    static uint32_t counters_us; /* time of the last line */
     if ((now - counters_us) >= 1000000U) {
         char line[2U + (9U * 9U) + 2U];
         uint32_t n = 0U;
@@ -210,6 +208,7 @@ static void counters_line(uint32_t now)
 
 static void setup(void)
 {
+    static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
     imcbf_app_config_t acfg;
     imcbf_config_t fcfg;
     imcbf_app_io_t io;

@@ -10,7 +10,25 @@
 #include "lpuart.h"
 #include "mpu.h"
 
-extern uint32_t _stext, _etext, _stext_load, _sdata, _edata, _sdata_load, _sbss, _ebss, _estack;
+/* linker symbols (teensy41.ld): section bounds, as word arrays of unknown size */
+/* cppcheck-suppress misra-c2012-8.11 ; MISRA.md D8: a linker symbol has no size */
+extern uint32_t _stext[];
+/* cppcheck-suppress misra-c2012-8.11 ; MISRA.md D8 */
+extern uint32_t _etext[];
+/* cppcheck-suppress misra-c2012-8.11 ; MISRA.md D8 */
+extern uint32_t _stext_load[];
+/* cppcheck-suppress misra-c2012-8.11 ; MISRA.md D8 */
+extern uint32_t _sdata[];
+/* cppcheck-suppress misra-c2012-8.11 ; MISRA.md D8 */
+extern uint32_t _edata[];
+/* cppcheck-suppress misra-c2012-8.11 ; MISRA.md D8 */
+extern uint32_t _sdata_load[];
+/* cppcheck-suppress misra-c2012-8.11 ; MISRA.md D8 */
+extern uint32_t _sbss[];
+/* cppcheck-suppress misra-c2012-8.11 ; MISRA.md D8 */
+extern uint32_t _ebss[];
+/* cppcheck-suppress misra-c2012-8.11 ; MISRA.md D8 */
+extern uint32_t _estack[];
 int main(void);
 void Reset_Handler(void);
 __attribute__((section(".startup"))) void Default_Handler(void);
@@ -59,8 +77,9 @@ _Static_assert((LPUART2_IRQ == 21U) && (LPUART4_IRQ == 23U) && (LPUART6_IRQ == 2
 
 /** Vector table in flash (1 KiB aligned at 0x60001400): initial SP, the 15 system exceptions and
  *  160 IRQs, every one with a handler (Default_Handler for all but the three UARTs). */
+/* cppcheck-suppress misra-c2012-8.9 ; MISRA.md D8: placed by the linker in .vectors, read by the core */
 __attribute__((used, section(".vectors"))) static const uintptr_t vectors[] = {
-    (uintptr_t)&_estack, HANDLER(Reset_Handler),
+    (uintptr_t)_estack, HANDLER(Reset_Handler),
     D2, D2, D,  /* 2..6: NMI, HardFault, MemManage, BusFault, UsageFault */
     D4,         /* 7..10: reserved */
     D4, D,      /* 11..15: SVCall, DebugMonitor, reserved, PendSV, SysTick */
@@ -111,24 +130,24 @@ void reset_continue(void)
     /* code and read-only data to ITCM, data to DTCM, bss cleared: word loops through volatile
        pointers, so that the compiler does not call memcpy (which is not in ITCM yet) */
     {
-        volatile uint32_t *dst = &_stext;
-        const volatile uint32_t *src = &_stext_load;
-        const uint32_t words = (uint32_t)(((uintptr_t)&_etext - (uintptr_t)&_stext) / 4U);
+        volatile uint32_t *dst = _stext;
+        const volatile uint32_t *src = _stext_load;
+        const uint32_t words = (uint32_t)(((uintptr_t)_etext - (uintptr_t)_stext) / 4U);
         for (n = 0U; n < words; n++) {
             dst[n] = src[n];
         }
     }
     {
-        volatile uint32_t *dst = &_sdata;
-        const volatile uint32_t *src = &_sdata_load;
-        const uint32_t words = (uint32_t)(((uintptr_t)&_edata - (uintptr_t)&_sdata) / 4U);
+        volatile uint32_t *dst = _sdata;
+        const volatile uint32_t *src = _sdata_load;
+        const uint32_t words = (uint32_t)(((uintptr_t)_edata - (uintptr_t)_sdata) / 4U);
         for (n = 0U; n < words; n++) {
             dst[n] = src[n];
         }
     }
     {
-        volatile uint32_t *dst = &_sbss;
-        const uint32_t words = (uint32_t)(((uintptr_t)&_ebss - (uintptr_t)&_sbss) / 4U);
+        volatile uint32_t *dst = _sbss;
+        const uint32_t words = (uint32_t)(((uintptr_t)_ebss - (uintptr_t)_sbss) / 4U);
         for (n = 0U; n < words; n++) {
             dst[n] = 0U;
         }

@@ -2,8 +2,10 @@
 # run_misra.sh: MISRA C:2012 check of the imcbf C library with cppcheck's MISRA addon.
 #
 # Usage (from anywhere):
-#     tools/misra/run_misra.sh                      check lib/*.c, firmware/app/*.c and
-#                                                   firmware/replay/fw_replay.c (and their headers)
+#     tools/misra/run_misra.sh                      check lib/*.c, firmware/app/*.c,
+#                                                   firmware/replay/fw_replay.c, the Teensy image
+#                                                   (firmware/teensy41/*.c) and the MPU code
+#                                                   (firmware/armv7m/*.c), with their headers
 #     tools/misra/run_misra.sh --verify-rule-texts  check that rule-texts.txt covers every rule
 #                                                   the addon knows, then exit
 #
@@ -85,7 +87,7 @@ printf '{ "script": "misra.py", "args": [ "--rule-texts=%s" ] }\n' "${rule_texts
 
 cd "${root}"
 shopt -s nullglob
-sources=(lib/*.c firmware/app/*.c firmware/replay/fw_replay.c)
+sources=(lib/*.c firmware/app/*.c firmware/replay/fw_replay.c firmware/teensy41/*.c firmware/armv7m/*.c)
 if [ "${#sources[@]}" -eq 0 ]; then
     echo "run_misra.sh: no sources in ${root}/lib" >&2
     exit 2
@@ -95,7 +97,7 @@ echo "run_misra.sh: ${version} --addon=misra on ${#sources[@]} files in ${root}/
 rc=0
 "${cppcheck_bin}" \
     --std=c11 --language=c \
-    -I include -I lib -I firmware/app -I firmware/replay \
+    -I include -I lib -I firmware/app -I firmware/replay -I firmware/teensy41 -I firmware/armv7m \
     --addon="${tmp}/misra.json" \
     --suppressions-list="${suppressions}" \
     --inline-suppr \
