@@ -482,26 +482,35 @@ static uint32_t on_ground(const imcbf_app_t *app, const imcbf_real_t p[3])
 
 /** The arming checks at a step (x the measured state, NULL when navigation is stale): a new
  *  arming is allowed or refused; a refusal stands until the pilot's arm switch is off. */
+/** What would refuse arming now (IMCBF_APP_REFUSE_* bits); fresh is 1 when the navigation
+ *  state in use is from a packet within nav_stale_us. */
+static uint32_t arm_reasons(const imcbf_app_t *app, uint32_t fresh)
+{
+    uint32_t why = 0U;
+    if ((fresh == 0U) || (app->nav_lost != 0U) || (app->nav_mode != 2U)) {
+        why |= IMCBF_APP_REFUSE_NO_NAV;
+    } else if (app->outside != 0U) {
+        why |= IMCBF_APP_REFUSE_OUTSIDE_FENCE;
+    } else {
+        /* navigation and position fine */
+    }
+    if (app->sensor_ready == 0U) {
+        why |= IMCBF_APP_REFUSE_SENSOR;
+    }
+    return why;
+}
+
 static void arm_update(imcbf_app_t *app, const imcbf_quad_state_t *x)
 {
     if (x != NULL) {
         app->ground = on_ground(app, x->p);
+        app->outside = ((imcbf_fence_h(&app->fence, x->p, NULL) < IMCBF_REAL(0.0)) && (app->ground == 0U)) ? 1U : 0U;
     }
     if (app->armed == 0U) {
         app->arm_allowed = 0U;
         app->arm_refusal = 0U;
     } else if ((app->arm_allowed == 0U) && (app->arm_refusal == 0U)) {
-        uint32_t why = 0U;
-        if ((x == NULL) || (app->nav_lost != 0U) || (app->nav_mode != 2U)) {
-            why |= IMCBF_APP_REFUSE_NO_NAV;
-        } else if ((imcbf_fence_h(&app->fence, x->p, NULL) < IMCBF_REAL(0.0)) && (app->ground == 0U)) {
-            why |= IMCBF_APP_REFUSE_OUTSIDE_FENCE;
-        } else {
-            /* navigation and position fine */
-        }
-        if (app->sensor_ready == 0U) {
-            why |= IMCBF_APP_REFUSE_SENSOR;
-        }
+        const uint32_t why = arm_reasons(app, (x != NULL) ? 1U : 0U);
         if (why == 0U) {
             app->arm_allowed = 1U;
         } else {
@@ -936,4 +945,55 @@ void imcbf_app_counters(const imcbf_app_t *app, imcbf_app_counters_t *out)
             (void)memset(out, 0, sizeof(*out));
         }
     }
+}
+
+/** LED: n flashes (IMCBF_APP_LED_FLASH_US on, as long off) at the start of every
+ *  IMCBF_APP_LED_CYCLE_US. */
+static uint32_t led_flashes(uint32_t now_us, uint32_t n)
+{
+    const uint32_t t = now_us % IMCBF_APP_LED_CYCLE_US;
+    const uint32_t k = t / (2U * IMCBF_APP_LED_FLASH_US);
+    return ((k < n) && ((t % (2U * IMCBF_APP_LED_FLASH_US)) < IMCBF_APP_LED_FLASH_US)) ? 1U : 0U;
+}
+
+/** The flash count of a set of refusal reasons: the sensor first, then navigation, then the fence. */
+static uint32_t led_code(uint32_t why)
+{
+    uint32_t n = 0U;
+    if ((why & IMCBF_APP_REFUSE_SENSOR) != 0U) {
+        n = 3U;
+    } else if ((why & IMCBF_APP_REFUSE_NO_NAV) != 0U) {
+        n = 1U;
+    } else if ((why & IMCBF_APP_REFUSE_OUTSIDE_FENCE) != 0U) {
+        n = 2U;
+    } else {
+        /* no reason */
+    }
+    return n;
+}
+
+uint32_t imcbf_app_led(const imcbf_app_t *app, uint32_t now_us)
+{
+    uint32_t on = 0U;
+    if ((app_ready(app) != 0U) && (app->prearm_failure != 0U)) {
+        on = (((now_us / IMCBF_APP_LED_FAST_US) % 2U) == 0U) ? 1U : 0U;
+    } else if (app_ready(app) != 0U) {
+        const uint32_t fresh = (nav_stale(app, now_us) == 0U) ? 1U : 0U;
+        const uint32_t armed_on = ((app->arm_allowed != 0U) && (app->filter_on != 0U)) ? 1U : 0U;
+        if ((armed_on != 0U) && (app->nav_lost != 0U)) {
+            on = led_flashes(now_us, 4U);
+        } else if (app->arm_refusal != 0U) {
+            on = led_flashes(now_us, led_code(app->arm_refusal));
+        } else if (app->arm_allowed != 0U) {
+            on = 1U;
+        } else if (arm_reasons(app, fresh) != 0U) {
+            on = led_flashes(now_us, led_code(arm_reasons(app, fresh)));
+        } else {
+            /* ready to arm: slow blink */
+            on = ((now_us % 1000000U) < 500000U) ? 1U : 0U;
+        }
+    } else {
+        /* not initialised: off */
+    }
+    return on;
 }

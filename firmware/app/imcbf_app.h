@@ -292,6 +292,7 @@ typedef struct {
     uint32_t arm_allowed;         /**< Private: 1 while the pilot's arming passed the checks. */
     uint32_t arm_refusal;         /**< Private: IMCBF_APP_REFUSE_* bits while arming is refused. */
     uint32_t ground;              /**< Private: 1 while the last navigation state is on the ground. */
+    uint32_t outside;             /**< Private: 1 while it is outside the fence and not on the ground. */
     uint32_t nav_lost;            /**< Private: 1 from a navigation loss to its recovery. */
     uint32_t nav_recovering;      /**< Private: 1 while navigation is back after a loss. */
     uint32_t nav_recover_time_us; /**< Private: time of the first packet back. */
@@ -475,6 +476,31 @@ imcbf_error_t imcbf_app_nav_to_state(const imcbf_app_config_t *cfg, const imcbf_
  */
 imcbf_error_t imcbf_app_state_to_nav(const imcbf_app_config_t *cfg, const imcbf_quad_state_t *x, uint64_t time_ns,
                                      uint16_t ins_status, imcbf_vn_common_t *nav);
+
+/** @brief Cycle of the LED patterns of imcbf_app_led, us. */
+#define IMCBF_APP_LED_CYCLE_US (2000000U)
+/** @brief Length of one LED flash (and of the pause after it), us. */
+#define IMCBF_APP_LED_FLASH_US (150000U)
+/** @brief Half period of the fast blink of the pre-arm failure state, us (10 Hz). */
+#define IMCBF_APP_LED_FAST_US (50000U)
+
+/**
+ * @brief The status LED at now_us (the wrapper drives an LED with it every main-loop pass), so
+ *        that the pilot sees why the drone will not arm without a telemetry reader:
+ *        - fast blink (10 Hz): pre-arm failure, the configuration is invalid;
+ *        - 3 flashes every 2 s: the sensor setup is not confirmed (bring-up running or failed);
+ *        - 1 flash: no fresh navigation in INS tracking mode;
+ *        - 2 flashes: outside the fence (and not on the ground below it);
+ *        - 4 flashes: navigation lost while armed with the filter on (the loss action runs);
+ *        - on: armed (arming passed its checks);
+ *        - slow blink (1 Hz): disarmed and ready to arm.
+ *        A standing arming refusal shows its reason; disarmed, the LED shows what would refuse
+ *        arming now.
+ * @param[in] app instance (NULL or not initialised: off).
+ * @param[in] now_us current time, us.
+ * @return 1 LED on, 0 off.
+ */
+uint32_t imcbf_app_led(const imcbf_app_t *app, uint32_t now_us);
 
 /** @brief Number of VN-200 configuration commands (imcbf_app_vn_command 0..2, the writes). */
 #define IMCBF_APP_VN_COMMANDS (3U)

@@ -1532,6 +1532,72 @@ static void test_sbus_pacing(void **state)
     assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_ENFORCING, 0U);
 }
 
+/** Rising edges of the status LED over one 2 s cycle from t0, sampled every 2.5 ms, or 100 when
+ *  it is on throughout; with x, a navigation packet of x every 2.5 ms keeps navigation fresh. */
+static uint32_t led_pattern(uint32_t t0, const imcbf_quad_state_t *x)
+{
+    uint32_t edges = 0, on = 0, prev = imcbf_app_led(&app, t0 - 2500U);
+    const uint32_t samples = IMCBF_APP_LED_CYCLE_US / 2500U;
+    for (uint32_t k = 0; k < samples; k++) {
+        const uint32_t t = t0 + 2500U * k;
+        if (x != NULL) send_nav(x, t);
+        const uint32_t v = imcbf_app_led(&app, t);
+        assert_true(v <= 1U);
+        edges += (v && !prev) ? 1U : 0U;
+        on += v;
+        prev = v;
+    }
+    return (on == samples) ? 100U : edges;
+}
+
+/** The status LED tells each state apart: configuration invalid, sensor not confirmed, no
+ *  navigation, outside the fence, ready, armed, navigation lost. */
+static void test_status_led(void **state)
+{
+    (void)state;
+    imcbf_quad_state_t x;
+    imcbf_rc_frame_t f;
+    assert_int_equal(imcbf_app_led(NULL, 0), 0U);
+    /* sensor not confirmed (and no navigation): 3 flashes */
+    setup_app(IMCBF_APP_RX_SBUS, 0);
+    assert_int_equal(imcbf_app_set_sensor_ready(&app, 0U), IMCBF_OK);
+    assert_int_equal(led_pattern(4000000U, NULL), 3U);
+    /* confirmed, no navigation: 1 flash */
+    assert_int_equal(imcbf_app_set_sensor_ready(&app, 1U), IMCBF_OK);
+    assert_int_equal(led_pattern(4000000U, NULL), 1U);
+    /* navigation in the fence, disarmed: ready, the 1 Hz blink */
+    hover_state(&x);
+    sticks(&f, 0.4, 0.0, 0.0, 0.0, 0, 1);
+    send_rx(&f, 5990000U);
+    assert_int_equal(led_pattern(6000000U, &x), 2U);
+    /* armed: on */
+    sticks(&f, 0.4, 0.0, 0.0, 0.0, 1, 1);
+    send_rx(&f, 8001000U);
+    assert_int_equal(led_pattern(8002500U, &x), 100U);
+    /* navigation lost while armed: 4 flashes */
+    for (uint32_t t = 10003000U; t < 11000000U; t += 1000U) {
+        if ((t % 50000U) == 0U) send_rx(&f, t);
+        assert_int_equal(imcbf_app_poll(&app, t), IMCBF_OK);
+    }
+    assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_NAV_LOST, 0U);
+    assert_int_equal(led_pattern(12000000U, NULL), 4U);
+    /* outside the fence, disarmed: 2 flashes */
+    setup_app(IMCBF_APP_RX_SBUS, 0);
+    cl_level_state(&x, 60.0, 0.0, 20.0);
+    assert_int_equal(led_pattern(2000000U, &x), 2U);
+    /* and armed there: refused, the same 2 flashes */
+    send_rx(&f, 4000100U);
+    assert_int_equal(led_pattern(4002500U, &x), 2U);
+    assert_int_equal(cap.tel.arm_refusal, IMCBF_APP_REFUSE_OUTSIDE_FENCE);
+    /* configuration invalid: the 10 Hz blink */
+    imcbf_app_config_t c;
+    site_config(&c, IMCBF_APP_RX_SBUS);
+    c.origin_lla[0] = IMCBF_APP_ORIGIN_UNSET;
+    assert_int_equal(imcbf_app_init_prearm_failure(&app, &c, NULL, "origin_lla[0]", IMCBF_ERR_ARGUMENT_OUT_OF_RANGE),
+                     IMCBF_OK);
+    assert_int_equal(led_pattern(1000000U, NULL), 20U);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1561,6 +1627,7 @@ int main(void)
         cmocka_unit_test(test_arming_gate_closed_loop),
         cmocka_unit_test(test_sbus_pacing),
         cmocka_unit_test(test_deadline_miss),
+        cmocka_unit_test(test_status_led),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
