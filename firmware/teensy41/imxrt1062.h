@@ -55,7 +55,12 @@
 #define IOMUXC_LPUART4_RX_SELECT_INPUT REG32(0x401F8540UL) /**< 2: GPIO_B1_01. */
 #define IOMUXC_LPUART6_RX_SELECT_INPUT REG32(0x401F8550UL) /**< 1: GPIO_AD_B0_03. */
 #define IOMUXC_LPUART6_TX_SELECT_INPUT REG32(0x401F8554UL) /**< 1: GPIO_AD_B0_02. */
+#define IOMUXC_MUX_GPIO_B0_03 REG32(0x401F8148UL)    /**< Teensy pin 13 (the LED): ALT5 = GPIO2_IO03. */
+#define IOMUXC_PAD_GPIO_B0_03 REG32(0x401F8338UL)
 #define IOMUXC_MUX_ALT2 (2UL)
+#define IOMUXC_MUX_ALT5 (5UL)
+/** Pad of the LED output: DSE 6 (bits 5..3), SPEED 2 (bits 7..6), no pull. */
+#define IOMUXC_PAD_LED ((6UL << 3) | (2UL << 6))
 /** Pad: DSE 6 (bits 5..3), SPEED 2 (bits 7..6), PKE (bit 12), PUE (bit 13), PUS 3 = 22k pull-up (bits 15..14), HYS (bit 16). */
 #define IOMUXC_PAD_UART ((6UL << 3) | (2UL << 6) | (1UL << 12) | (1UL << 13) | (3UL << 14) | (1UL << 16))
 
@@ -65,7 +70,14 @@
 #define CCM_CBCMR REG32(0x400FC018UL)  /**< PRE_PERIPH_CLK_SEL bits 19..18 (3: PLL1 / ARM_PODF), PERIPH_CLK2_SEL bits 13..12 (1: oscillator). */
 #define CCM_CSCDR1 REG32(0x400FC024UL) /**< UART_CLK_SEL bit 6 (1: 24 MHz oscillator), UART_CLK_PODF bits 5..0. */
 #define CCM_CDHIPR REG32(0x400FC048UL) /**< Handshake busy: PERIPH_CLK_SEL_BUSY bit 5, ARM_PODF_BUSY bit 16, AHB_PODF_BUSY bit 1. */
-#define CCM_CCGR0 REG32(0x400FC068UL)  /**< CG14 bits 29..28: LPUART2. */
+#define CCM_CCGR0 REG32(0x400FC068UL)  /**< CG14 bits 29..28: LPUART2; CG15 bits 31..30: GPIO2. */
+#define CCM_CCGR0_GPIO2 (3UL << 30)    /**< CCGR0 CG15: GPIO2. */
+
+/* ---- GPIO2 (RM chapter 12; IOMUXC_GPR_GPR27 at its reset value 0 gives the pads to GPIO2, not GPIO7) ---- */
+#define GPIO2_GDIR REG32(0x401BC004UL)     /**< Direction, 1 output. */
+#define GPIO2_DR_SET REG32(0x401BC084UL)   /**< Write 1: output high. */
+#define GPIO2_DR_CLEAR REG32(0x401BC088UL) /**< Write 1: output low. */
+#define GPIO2_LED (1UL << 3)               /**< GPIO2_IO03: Teensy pin 13, the LED. */
 #define CCM_CCGR1 REG32(0x400FC06CUL)  /**< CG12 bits 25..24: LPUART4. */
 #define CCM_CCGR3 REG32(0x400FC074UL)  /**< CG3 bits 7..6: LPUART6. */
 #define CCM_CCGR4 REG32(0x400FC078UL)  /**< CG1 bits 3..2: IOMUXC. */

@@ -13,6 +13,7 @@
 #include "imcbf/imcbf_airframe.h"
 #include "imcbf_app.h"
 #include "imcbf_vn_setup.h"
+#include "imxrt1062.h"
 #include "lpuart.h"
 #include "watchdog.h"
 
@@ -96,6 +97,26 @@ static void site(imcbf_app_config_t *acfg, imcbf_config_t *fcfg)
         }
     }
 #endif
+}
+
+/** The LED on pin 13 (GPIO_B0_03) as an output, off. */
+static void led_init(void)
+{
+    CCM_CCGR0 |= CCM_CCGR0_GPIO2;
+    IOMUXC_MUX_GPIO_B0_03 = IOMUXC_MUX_ALT5;
+    IOMUXC_PAD_GPIO_B0_03 = IOMUXC_PAD_LED;
+    GPIO2_GDIR |= GPIO2_LED;
+    GPIO2_DR_CLEAR = GPIO2_LED;
+}
+
+/** The LED shows the app's status pattern (imcbf_app_led: why the drone will not arm). */
+static void led_pass(uint32_t now)
+{
+    if (imcbf_app_led(&app, now) != 0U) {
+        GPIO2_DR_SET = GPIO2_LED;
+    } else {
+        GPIO2_DR_CLEAR = GPIO2_LED;
+    }
 }
 
 /** A line of text on the telemetry UART. */
@@ -255,6 +276,7 @@ static void setup(void)
     lpuart_init(FW_UART_NAV, nav_baud, 0U, 0U);
     (void)imcbf_vn_setup_init(&vn_setup, FW_NAV_BAUD, FW_VN200_BOOT_WAIT_US, clock_now_us());
     lpuart_init(FW_UART_TEL, FW_TEL_BAUD, 0U, 0U);
+    led_init(); /* after the UARTs: their set-up gates the IOMUXC clock */
 }
 
 int main(void)
@@ -292,6 +314,7 @@ int main(void)
         }
         vn200_pass(now, buf, n);
         counters_line(now);
+        led_pass(now);
         (void)imcbf_app_poll(&app, now);
     }
 }
