@@ -34,7 +34,7 @@
  * | CRSF link statistics frame after rx_timeout_us without a valid RC frame, or before the first one | - | - | not forwarded (counted): the flight controller's own receiver-loss failsafe fires | - |
  * | CRSF link statistics frame with a bad CRC or length, or cut short | - | - | dropped, counted by the decoder (crc_errors, length_errors) | - |
  * | no valid frame since start | (no output) | disarmed | nothing is sent | - |
- * | no valid navigation packet since start | as above | as above | the frame unchanged (no state, no plan: the filter cannot act) | as above |
+ * | no valid navigation packet since start | as above | as above | the frame unchanged (no state, no plan: the filter cannot act); an arm switch turned on is refused (row below) | as above |
  * | navigation stale for more than nav_stale_us (and at most nav_loss_us) | as above | as above | the app steps the filter itself every control period with no state: the library follows its last certified plan (status REJECTED_HOLD or REJECTED_TRACK) | as above |
  * | navigation stale for more than nav_loss_us while armed and on: navigation lost (flag NAV_LOST) | sticks | as above | nav_loss_action PILOT: the frame unchanged (the pilot flies); FC_FAILSAFE, SBUS: the frame with failsafe and frame lost set; FC_FAILSAFE, CRSF: nothing is sent (the flight controller's receiver-loss failsafe fires) | as described |
  * | navigation back after a loss | sticks | as above | the loss action goes on until valid packets have arrived for nav_recover_us without a stale step; then the filter starts afresh (no plan kept from before the loss) and enforces again | the frame's |
