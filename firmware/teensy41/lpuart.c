@@ -30,6 +30,9 @@ static port_t ports[FW_UART_COUNT] = {
     {LPUART4_BASE, LPUART4_IRQ, 0U, 0U, 0U, 0U, {0}, {0}, 0U, 0U, 0U},
     {LPUART2_BASE, LPUART2_IRQ, 0U, 0U, 0U, 0U, {0}, {0}, 0U, 0U, 0U},
 };
+/* the DWT cycle counter when the interrupt took each byte of a port's RX ring (zero-initialised,
+ * apart from ports so that it takes no flash) */
+static uint32_t rx_cycles[FW_UART_COUNT][RING];
 
 #define RX_BYTE_ERROR (0x100U)
 /* LPUART DATA: NOISY (15), PARITYE (14), FRETSC (13: framing error on a read) of the word read */
@@ -129,7 +132,7 @@ void lpuart_init(fw_uart_t u, uint32_t baud, uint32_t even_parity_2stop, uint32_
     NVIC_ISER(p->irq / 32U) = (1UL << (p->irq % 32U));
 }
 
-static void service(port_t *p)
+static void service(port_t *p, uint32_t *stamp)
 {
     const uint32_t b = p->base;
     uint32_t n;
@@ -140,6 +143,7 @@ static void service(port_t *p)
         const uint32_t h = p->rx_head;
         if (((h + 1U) & (RING - 1U)) != p->rx_tail) {
             p->rx[h] = d;
+            stamp[h] = DWT_CYCCNT; /* read only: safe in the interrupt */
             p->rx_head = (h + 1U) & (RING - 1U);
         } else {
             p->rx_overflow++;
@@ -160,11 +164,11 @@ static void service(port_t *p)
     }
 }
 
-void lpuart2_irq(void) { service(&ports[FW_UART_TEL]); }
-void lpuart4_irq(void) { service(&ports[FW_UART_NAV]); }
-void lpuart6_irq(void) { service(&ports[FW_UART_RX]); }
+void lpuart2_irq(void) { service(&ports[FW_UART_TEL], rx_cycles[FW_UART_TEL]); }
+void lpuart4_irq(void) { service(&ports[FW_UART_NAV], rx_cycles[FW_UART_NAV]); }
+void lpuart6_irq(void) { service(&ports[FW_UART_RX], rx_cycles[FW_UART_RX]); }
 
-uint32_t lpuart_read(fw_uart_t u, uint8_t *buf, uint32_t n, uint32_t *byte_error)
+uint32_t lpuart_read(fw_uart_t u, uint8_t *buf, uint32_t *stamps, uint32_t n, uint32_t *byte_error)
 {
     port_t *p = &ports[u];
     uint32_t k = 0U;
@@ -174,6 +178,9 @@ uint32_t lpuart_read(fw_uart_t u, uint8_t *buf, uint32_t n, uint32_t *byte_error
     }
     while ((k < n) && (stop == 0U) && (p->rx_tail != p->rx_head)) {
         const uint16_t d = p->rx[p->rx_tail];
+        if (stamps != NULL) {
+            stamps[k] = rx_cycles[u][p->rx_tail]; /* k < n: an errored byte leaves its stamp after the bytes */
+        }
         p->rx_tail = (p->rx_tail + 1U) & (RING - 1U);
         if ((d & RX_BYTE_ERROR) != 0U) {
             /* the errored byte is consumed, not returned */

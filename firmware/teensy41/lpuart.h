@@ -30,11 +30,14 @@ void lpuart_init(fw_uart_t u, uint32_t baud, uint32_t even_parity_2stop, uint32_
  *        noise error: that byte is consumed, not copied, and *byte_error is set to 1 (0 otherwise).
  * @param[in] u the UART.
  * @param[out] buf received bytes.
- * @param[in] n capacity of buf.
+ * @param[out] stamps the DWT cycle counter (600 MHz) when the receive interrupt took each byte,
+ *             so that arrival times and idle gaps do not depend on when the main loop reads;
+ *             after an errored byte, stamps[return value] is that byte's. May be NULL.
+ * @param[in] n capacity of buf and stamps.
  * @param[out] byte_error 1 when the read stopped at an errored byte; may be NULL.
  * @return bytes copied to buf (at most n).
  */
-uint32_t lpuart_read(fw_uart_t u, uint8_t *buf, uint32_t n, uint32_t *byte_error);
+uint32_t lpuart_read(fw_uart_t u, uint8_t *buf, uint32_t *stamps, uint32_t n, uint32_t *byte_error);
 
 /**
  * @brief Queue bytes for transmission; drops what does not fit.

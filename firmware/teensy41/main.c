@@ -297,22 +297,31 @@ int main(void)
     for (;;) {
         watchdog_refresh();
         uint8_t buf[64];
-        const uint32_t now = clock_now_us();
+        uint32_t stamps[64];
+        uint8_t nav[64];
+        uint32_t nav_stamps[64];
         uint32_t byte_error = 0U;
-        uint32_t n = lpuart_read(FW_UART_RX, buf, sizeof buf, &byte_error);
-        if (n > 0U) {
-            (void)imcbf_app_rx_bytes(&app, buf, n, now);
+        uint32_t i;
+        /* both UARTs first, then the time: every stamp is older than now_cycles */
+        uint32_t n = lpuart_read(FW_UART_RX, buf, stamps, (uint32_t)sizeof(buf), &byte_error);
+        const uint32_t nav_n = lpuart_read(FW_UART_NAV, nav, nav_stamps, (uint32_t)sizeof(nav), NULL);
+        const uint32_t now = clock_now_us();
+        const uint32_t now_cycles = clock_cycles();
+        /* every byte is fed at the time its interrupt took it (its age in cycles, read within
+         * the 100 ms watchdog, is exact modulo 2^32): idle gaps and arrival times do not move
+         * with a late loop */
+        for (i = 0U; i < n; i++) {
+            (void)imcbf_app_rx_bytes(&app, &buf[i], 1U, now - ((now_cycles - stamps[i]) / CLOCK_CORE_MHZ));
         }
         if (byte_error != 0U) {
             /* SBUS has no checksum: parity is its only check, the frame is dropped */
-            (void)imcbf_app_rx_error(&app, now);
+            (void)imcbf_app_rx_error(&app, now - ((now_cycles - stamps[n]) / CLOCK_CORE_MHZ));
         }
         /* navigation packets carry a CRC: an errored byte only makes its packet fail the check */
-        n = lpuart_read(FW_UART_NAV, buf, sizeof buf, NULL);
-        if (n > 0U) {
-            (void)imcbf_app_nav_bytes(&app, buf, n, now);
+        for (i = 0U; i < nav_n; i++) {
+            (void)imcbf_app_nav_bytes(&app, &nav[i], 1U, now - ((now_cycles - nav_stamps[i]) / CLOCK_CORE_MHZ));
         }
-        vn200_pass(now, buf, n);
+        vn200_pass(now, nav, nav_n);
         counters_line(now);
         led_pass(now);
         (void)imcbf_app_poll(&app, now);
