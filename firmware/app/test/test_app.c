@@ -1337,7 +1337,8 @@ static void test_nav_loss_closed_loop(void **state)
                         } else {
                             handed = new_frame && (ac == 0 ? drone.last.failsafe != 0U : same_sticks(&drone.last, &pilot));
                         }
-                        if (handed) handover_us = sim_now - t_lost;
+                        /* the frame's time, or (CRSF failsafe) the first step that sent none */
+                        if (handed) handover_us = ((pr == 1 && ac == 0) ? cap.tel.time_us : drone.last_frame_us) - t_lost;
                     }
                     if (new_frame) {
                         if (drone.last.failsafe) failsafe_frames++;
