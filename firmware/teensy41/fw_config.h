@@ -29,9 +29,15 @@
 #ifndef FW_NAV_BAUD
 #define FW_NAV_BAUD 921600U
 #endif
-/** Baud rate of a VN-200 with factory settings: the image configures the sensor at boot, first at this rate. */
-#ifndef FW_VN200_FACTORY_BAUD
-#define FW_VN200_FACTORY_BAUD 115200U
+/** Longest filter step, CPU cycles at 600 MHz: half the 2.5 ms control period; a longer step sets
+ *  the telemetry flag DEADLINE_MISS (imcbf_app_config_t::step_budget_ticks). */
+#ifndef FW_STEP_BUDGET_CYCLES
+#define FW_STEP_BUDGET_CYCLES 750000U
+#endif
+/** How long the VN-200 bring-up probes for the sensor before it gives up, us (a VN-200 starts
+ *  in well under it; in [50000, 60000000]). */
+#ifndef FW_VN200_BOOT_WAIT_US
+#define FW_VN200_BOOT_WAIT_US 5000000U
 #endif
 /** Telemetry baud rate (pin 14). */
 #ifndef FW_TEL_BAUD

@@ -30,11 +30,14 @@ void lpuart_init(fw_uart_t u, uint32_t baud, uint32_t even_parity_2stop, uint32_
  *        noise error: that byte is consumed, not copied, and *byte_error is set to 1 (0 otherwise).
  * @param[in] u the UART.
  * @param[out] buf received bytes.
- * @param[in] n capacity of buf.
+ * @param[out] stamps the DWT cycle counter (600 MHz) when the receive interrupt took each byte,
+ *             so that arrival times and idle gaps do not depend on when the main loop reads;
+ *             after an errored byte, stamps[return value] is that byte's. May be NULL.
+ * @param[in] n capacity of buf and stamps.
  * @param[out] byte_error 1 when the read stopped at an errored byte; may be NULL.
  * @return bytes copied to buf (at most n).
  */
-uint32_t lpuart_read(fw_uart_t u, uint8_t *buf, uint32_t n, uint32_t *byte_error);
+uint32_t lpuart_read(fw_uart_t u, uint8_t *buf, uint32_t *stamps, uint32_t n, uint32_t *byte_error);
 
 /**
  * @brief Queue bytes for transmission; drops what does not fit.
@@ -48,6 +51,20 @@ uint32_t lpuart_write(fw_uart_t u, const uint8_t *buf, uint32_t n);
  * @return 1 when the transmitter is idle, 0 after the bound.
  */
 uint32_t lpuart_flush(fw_uart_t u);
+
+/** @brief What a UART lost since boot (each counter wraps modulo 2^32). */
+typedef struct {
+    uint32_t rx_overflow; /**< Received bytes dropped because the RX ring was full (the main loop fell behind). */
+    uint32_t rx_overrun;  /**< Hardware receiver overruns (STAT OR: the interrupt came too late). */
+    uint32_t tx_dropped;  /**< Bytes lpuart_write could not queue (TX ring full). */
+} fw_uart_counters_t;
+
+/**
+ * @brief The loss counters of a UART.
+ * @param[in] u the UART.
+ * @param[out] c the counters.
+ */
+void lpuart_counters(fw_uart_t u, fw_uart_counters_t *c);
 
 /** @brief Interrupt handlers (vector table). */
 void lpuart2_irq(void);

@@ -12,11 +12,17 @@
 #include "fw_replay.h"
 #include "imcbf/imcbf_airframe.h"
 #include "imcbf_app.h"
+#include "imcbf_vn_setup.h"
+#include "imxrt1062.h"
 #include "lpuart.h"
 #include "watchdog.h"
 
 static imcbf_app_t app;
-static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
+static imcbf_vn_setup_t vn_setup;
+/** Baud the navigation UART is at. */
+static uint32_t nav_baud;
+/** 1 when the watchdog did not start (reported with the sensor line). */
+static uint32_t watchdog_failed;
 
 static void to_flight_controller(void *ctx, const uint8_t *bytes, uint32_t len)
 {
@@ -93,36 +99,137 @@ static void site(imcbf_app_config_t *acfg, imcbf_config_t *fcfg)
 #endif
 }
 
-/** Send the VN-200 configuration commands 0..last at the UART's current baud, then wait for them. */
-static void vn200_send(uint32_t last)
+/** The LED on pin 13 (GPIO_B0_03) as an output, off. */
+static void led_init(void)
 {
-    char cmd[IMCBF_APP_VN_COMMAND_MAX];
-    uint32_t k;
-    for (k = 0U; k <= last; k++) {
-        const uint32_t n = imcbf_app_vn_command(k, FW_NAV_BAUD, cmd, (uint32_t)sizeof(cmd));
-        (void)lpuart_write(FW_UART_NAV, (const uint8_t *)cmd, n);
-    }
-    (void)lpuart_flush(FW_UART_NAV);
+    CCM_CCGR0 |= CCM_CCGR0_GPIO2;
+    IOMUXC_MUX_GPIO_B0_03 = IOMUXC_MUX_ALT5;
+    IOMUXC_PAD_GPIO_B0_03 = IOMUXC_PAD_LED;
+    GPIO2_GDIR |= GPIO2_LED;
+    GPIO2_DR_CLEAR = GPIO2_LED;
 }
 
-/** The VN-200 to the output the app decodes, at every boot: first at the factory baud (ASCII
- *  output off, binary output at 400 Hz, then the baud FW_NAV_BAUD), then again at FW_NAV_BAUD for
- *  a sensor that was already there. Nothing is saved in the sensor; its ASCII replies are dropped
- *  by the navigation decoder. */
-static void vn200_configure(void)
+/** The LED shows the app's status pattern (imcbf_app_led: why the drone will not arm). */
+static void led_pass(uint32_t now)
 {
-    const uint32_t t0 = clock_now_us();
-    lpuart_init(FW_UART_NAV, FW_VN200_FACTORY_BAUD, 0U, 0U);
-    vn200_send(IMCBF_APP_VN_COMMANDS - 1U);
-    /* let the sensor switch its baud (bounded by the clock) */
-    while ((clock_now_us() - t0) < 50000U) {
+    if (imcbf_app_led(&app, now) != 0U) {
+        GPIO2_DR_SET = GPIO2_LED;
+    } else {
+        GPIO2_DR_CLEAR = GPIO2_LED;
     }
-    lpuart_init(FW_UART_NAV, FW_NAV_BAUD, 0U, 0U);
-    vn200_send(1U);
+}
+
+/** A line of text on the telemetry UART. */
+static void tel_text(const char *text)
+{
+    (void)lpuart_write(FW_UART_TEL, (const uint8_t *)text, (uint32_t)strlen(text));
+}
+
+/** The VN-200 bring-up, one main-loop pass (imcbf_vn_setup.h): the UART follows the baud the
+ *  bring-up names, its commands are sent, and READY confirms the sensor to the app. A failure
+ *  leaves arming refused and is reported on the telemetry UART once a second. */
+static void vn200_pass(uint32_t now, const uint8_t *rx, uint32_t n)
+{
+    /* time of the last failure report, us, and whether one was made */
+    static uint32_t sensor_report_us;
+    static uint32_t sensor_reported;
+    imcbf_vn_setup_failure_t why = IMCBF_VN_SETUP_NO_FAILURE;
+    uint32_t command = 0U;
+    imcbf_vn_setup_state_t st = imcbf_vn_setup_status(&vn_setup, &why, &command);
+    if (st == IMCBF_VN_SETUP_RUNNING) {
+        char cmd[IMCBF_APP_VN_COMMAND_MAX];
+        uint32_t baud = nav_baud;
+        uint32_t len;
+        imcbf_vn_setup_rx(&vn_setup, rx, n);
+        len = imcbf_vn_setup_poll(&vn_setup, now, cmd, (uint32_t)sizeof(cmd), &baud);
+        if (baud != nav_baud) {
+            /* the last command left the UART before its reply or timeout (at least 50 ms) */
+            lpuart_init(FW_UART_NAV, baud, 0U, 0U);
+            nav_baud = baud;
+        }
+        if (len > 0U) {
+            (void)lpuart_write(FW_UART_NAV, (const uint8_t *)cmd, len);
+        }
+        st = imcbf_vn_setup_status(&vn_setup, &why, &command);
+        if ((st == IMCBF_VN_SETUP_READY) && (watchdog_failed == 0U)) {
+            (void)imcbf_app_set_sensor_ready(&app, 1U);
+        }
+    }
+    if (((st == IMCBF_VN_SETUP_FAILED) || (watchdog_failed != 0U)) &&
+        ((sensor_reported == 0U) || ((now - sensor_report_us) >= IMCBF_APP_ERROR_PERIOD_US))) {
+        static const char *const reason[3] = {"", "silent (no reply at any baud)", "refused or read back wrong"};
+        static const char digits[] = "0123456789";
+        char k[2];
+        sensor_reported = 1U;
+        sensor_report_us = now;
+        if (st == IMCBF_VN_SETUP_FAILED) {
+            k[0] = digits[command % 10U];
+            k[1] = '\0';
+            tel_text("E sensor VN-200 ");
+            tel_text(reason[((uint32_t)why < 3U) ? (uint32_t)why : 2U]);
+            tel_text(", command ");
+            tel_text(k);
+            tel_text(": arming refused\r\n");
+        }
+        if (watchdog_failed != 0U) {
+            tel_text("E watchdog not started\r\n");
+        }
+    }
+}
+
+/** Append v in hexadecimal (8 digits) and a space to line at *n. */
+static void put_hex32(char *line, uint32_t *n, uint32_t v)
+{
+    static const char hex[] = "0123456789abcdef";
+    uint32_t i;
+    for (i = 8U; i > 0U; i--) {
+        line[*n] = hex[(v >> (4U * (i - 1U))) & 0xFU];
+        (*n)++;
+    }
+    line[*n] = ' ';
+    (*n)++;
+}
+
+/** Once a second, the line `C <rx overflow> <rx overrun> <nav overflow> <nav overrun>
+ *  <tel dropped> <deadline misses> <arm refusals> <nav losses> <rx errors>` (hexadecimal): what
+ *  the UARTs and the app lost or refused since boot. */
+static void counters_line(uint32_t now)
+{
+    static uint32_t counters_us; /* time of the last line */
+    if ((now - counters_us) >= 1000000U) {
+        char line[2U + (9U * 9U) + 2U];
+        uint32_t n = 0U;
+        fw_uart_counters_t rx;
+        fw_uart_counters_t nav;
+        fw_uart_counters_t tel;
+        imcbf_app_counters_t c;
+        counters_us = now;
+        lpuart_counters(FW_UART_RX, &rx);
+        lpuart_counters(FW_UART_NAV, &nav);
+        lpuart_counters(FW_UART_TEL, &tel);
+        imcbf_app_counters(&app, &c);
+        line[0] = 'C';
+        line[1] = ' ';
+        n = 2U;
+        put_hex32(line, &n, rx.rx_overflow);
+        put_hex32(line, &n, rx.rx_overrun);
+        put_hex32(line, &n, nav.rx_overflow);
+        put_hex32(line, &n, nav.rx_overrun);
+        put_hex32(line, &n, tel.tx_dropped);
+        put_hex32(line, &n, c.deadline_misses);
+        put_hex32(line, &n, c.arm_refusals);
+        put_hex32(line, &n, c.nav_losses);
+        put_hex32(line, &n, c.rx_errors);
+        line[n - 1U] = '\r';
+        line[n] = '\n';
+        n++;
+        (void)lpuart_write(FW_UART_TEL, (const uint8_t *)line, n);
+    }
 }
 
 static void setup(void)
 {
+    static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
     imcbf_app_config_t acfg;
     imcbf_config_t fcfg;
     imcbf_app_io_t io;
@@ -138,6 +245,8 @@ static void setup(void)
      * defaults on an error, reported) */
     airframe_err = imcbf_airframe_config(&af, &fcfg, &acfg.nav_delay_s);
     site(&acfg, &fcfg);
+    /* a step may take half the 2.5 ms control period of CPU cycles (600 MHz), the rest is the loop's */
+    acfg.step_budget_ticks = FW_STEP_BUDGET_CYCLES;
     io.frame = to_flight_controller;
     io.telemetry = telemetry;
     io.counter = clock_cycles;
@@ -162,8 +271,12 @@ static void setup(void)
     } else {
         lpuart_init(FW_UART_RX, 100000U, 1U, 1U);
     }
-    vn200_configure();
+    /* the VN-200 is brought up from the main loop, so that the receiver frames pass meanwhile */
+    nav_baud = FW_NAV_BAUD;
+    lpuart_init(FW_UART_NAV, nav_baud, 0U, 0U);
+    (void)imcbf_vn_setup_init(&vn_setup, FW_NAV_BAUD, FW_VN200_BOOT_WAIT_US, clock_now_us());
     lpuart_init(FW_UART_TEL, FW_TEL_BAUD, 0U, 0U);
+    led_init(); /* after the UARTs: their set-up gates the IOMUXC clock */
 }
 
 int main(void)
@@ -176,25 +289,41 @@ int main(void)
         }
     }
     setup();
-    (void)watchdog_start();
+    if (watchdog_start() != 0) {
+        /* no watchdog: the image runs, reports it, and the sensor is not confirmed, so the
+         * drone cannot arm */
+        watchdog_failed = 1U;
+    }
     for (;;) {
         watchdog_refresh();
         uint8_t buf[64];
-        const uint32_t now = clock_now_us();
+        uint32_t stamps[64];
+        uint8_t nav[64];
+        uint32_t nav_stamps[64];
         uint32_t byte_error = 0U;
-        uint32_t n = lpuart_read(FW_UART_RX, buf, sizeof buf, &byte_error);
-        if (n > 0U) {
-            (void)imcbf_app_rx_bytes(&app, buf, n, now);
+        uint32_t i;
+        /* both UARTs first, then the time: every stamp is older than now_cycles */
+        uint32_t n = lpuart_read(FW_UART_RX, buf, stamps, (uint32_t)sizeof(buf), &byte_error);
+        const uint32_t nav_n = lpuart_read(FW_UART_NAV, nav, nav_stamps, (uint32_t)sizeof(nav), NULL);
+        const uint32_t now = clock_now_us();
+        const uint32_t now_cycles = clock_cycles();
+        /* every byte is fed at the time its interrupt took it (its age in cycles, read within
+         * the 100 ms watchdog, is exact modulo 2^32): idle gaps and arrival times do not move
+         * with a late loop */
+        for (i = 0U; i < n; i++) {
+            (void)imcbf_app_rx_bytes(&app, &buf[i], 1U, now - ((now_cycles - stamps[i]) / CLOCK_CORE_MHZ));
         }
         if (byte_error != 0U) {
             /* SBUS has no checksum: parity is its only check, the frame is dropped */
-            (void)imcbf_app_rx_error(&app, now);
+            (void)imcbf_app_rx_error(&app, now - ((now_cycles - stamps[n]) / CLOCK_CORE_MHZ));
         }
         /* navigation packets carry a CRC: an errored byte only makes its packet fail the check */
-        n = lpuart_read(FW_UART_NAV, buf, sizeof buf, NULL);
-        if (n > 0U) {
-            (void)imcbf_app_nav_bytes(&app, buf, n, now);
+        for (i = 0U; i < nav_n; i++) {
+            (void)imcbf_app_nav_bytes(&app, &nav[i], 1U, now - ((now_cycles - nav_stamps[i]) / CLOCK_CORE_MHZ));
         }
+        vn200_pass(now, nav, nav_n);
+        counters_line(now);
+        led_pass(now);
         (void)imcbf_app_poll(&app, now);
     }
 }
