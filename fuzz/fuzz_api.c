@@ -69,7 +69,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     reader_t r = {data, size, 0U};
     imcbf_config_t cfg;
     imcbf_filter_t f;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     const uint8_t what = take_byte(&r);
     if (what & 1U) cfg.settings.beta = take_value(&r, 2.0);
     if (what & 2U) cfg.settings.mode = (imcbf_mode_t)(take_byte(&r) % 3U);

@@ -32,7 +32,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (!ready) {
         const imcbf_real_t lo[3] = {-20, -20, (imcbf_real_t)0.5};
         const imcbf_real_t hi[3] = {20, 20, 30};
-        imcbf_default_config(&cfg);
+        imcbf_exact_model_config(&cfg);
         if (imcbf_fence_set_box(&cfg.fence, lo, hi) != IMCBF_OK ||
             imcbf_filter_init(&f, &cfg, plan, (uint32_t)(sizeof plan / sizeof plan[0])) != IMCBF_OK) {
             abort();

@@ -53,7 +53,7 @@ imcbf_error_t imcbf_airframe_config(const imcbf_airframe_t *af, imcbf_config_t *
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if (cfg != NULL) {
-        imcbf_default_config(cfg);
+        imcbf_exact_model_config(cfg);
         err = imcbf_airframe_validate(af);
     }
     if (nav_delay_s != NULL) {
@@ -83,7 +83,7 @@ imcbf_error_t imcbf_airframe_config(const imcbf_airframe_t *af, imcbf_config_t *
             *nav_delay_s = af->latency_s;
         }
         if (err != IMCBF_OK) {
-            imcbf_default_config(cfg);
+            imcbf_exact_model_config(cfg);
         }
     }
     return err;

@@ -10,10 +10,23 @@
 #include "imcbf_check.h"
 #include "imcbf_robust.h"
 #include "imcbf_model_ops.h"
+#include "imcbf_latency_core.h"
+#include "imcbf/imcbf_airframe.h"
 
 /* ------------------------------------------------------------------ config */
 
 void imcbf_default_config(imcbf_config_t *cfg)
+{
+    if (cfg != NULL) {
+        imcbf_airframe_t af;
+        imcbf_default_airframe(&af);
+        /* the default airframe is valid and derives a valid configuration (test_airframe); on an
+         * error imcbf_airframe_config leaves the exact-model settings in cfg */
+        (void)imcbf_airframe_config(&af, cfg, NULL);
+    }
+}
+
+void imcbf_exact_model_config(imcbf_config_t *cfg)
 {
     if (cfg != NULL) {
         imcbf_quad_default_model(&cfg->model);
@@ -176,6 +189,12 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
                 imcbf_core_setup(&filter->core, plan_buffer, QUAD_PLAN_REALS, IMCBF_QUAD_INPUTS, s, hover, u_min,
                                  u_max);
             }
+            {
+                /* the oldest state imcbf_filter_step_timed accepts: the declared latency bound */
+                const imcbf_real_t max_age_s =
+                    imcbf_min(s->latency_s + s->latency_uncertainty_s, IMCBF_LATENCY_MAX_DELAY_S);
+                filter->sent.max_age_us = (uint32_t)((max_age_s * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5));
+            }
             /* a tube that could not be derived leaves the filter uninitialised */
             filter->core.magic = (err == IMCBF_OK) ? filter->core.magic : 0U;
         }
@@ -190,6 +209,8 @@ imcbf_error_t imcbf_filter_reset(imcbf_filter_t *filter)
         err = IMCBF_ERR_NOT_INITIALISED;
         if (filter->core.magic == IMCBF_MAGIC) {
             imcbf_core_reset(&filter->core);
+            filter->sent.head = 0U;
+            filter->sent.count = 0U;
             err = IMCBF_OK;
         }
     }
@@ -210,6 +231,13 @@ static void quad_pi(const imcbf_filter_t *f, const imcbf_quad_state_t *x, const 
     quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, v_d, u);
 }
 
+/** The stand-in for a rejected state: at rest and level at the origin. */
+static const imcbf_quad_state_t quad_stand_in = {
+    {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)},
+    {IMCBF_REAL(1.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)},
+    {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)},
+    {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)}};
+
 /**
  * Admit the measured state x: returns imcbf_quad_validate_state's verdict and writes the working
  * state, x when admitted, else a finite, in-domain stand-in at rest and level (for the
@@ -226,12 +254,7 @@ static imcbf_error_t quad_admit(const imcbf_quad_model_t *m, const imcbf_quad_st
         /*@ assert admitted_in_box: imcbf_quad_state_in_box(m, x); */
         *working = *x;
     } else {
-        static const imcbf_quad_state_t stand_in = {
-            {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)},
-            {IMCBF_REAL(1.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)},
-            {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)},
-            {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)}};
-        *working = stand_in;
+        *working = quad_stand_in;
     }
     return err;
 }
@@ -240,7 +263,12 @@ imcbf_error_t imcbf_quad_op_prepare(const imcbf_step_ctx_t *ctx, imcbf_real_t *u
 {
     quad_step_ctx_t *c = ctx->quad;
     const imcbf_filter_t *f = c->filter;
-    const imcbf_error_t err = quad_admit(&f->cfg.model, c->state, &c->working);
+    imcbf_error_t err = quad_admit(&f->cfg.model, c->state, &c->working);
+    if ((err == IMCBF_OK) && (c->reject != IMCBF_OK)) {
+        /* a state the caller rejected (by its time stamp) takes the rejected state's path */
+        err = c->reject;
+        c->working = quad_stand_in;
+    }
     quad_fence_scan(&f->cfg.fence, &f->cfg.backup, c->working.p, &c->scan);
     {
         /* pi at the start of a backup flow from the working state */
@@ -302,9 +330,9 @@ static const imcbf_model_ops_t quad_ops = {imcbf_quad_op_prepare, imcbf_quad_op_
 
 /* ------------------------------------------------------------------ step, evaluate, predict */
 
-imcbf_error_t imcbf_filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t *state,
-                                const imcbf_quad_input_t *pilot, imcbf_quad_input_t *out,
-                                imcbf_diagnostics_t *diag)
+/** The step of imcbf_filter_step, with the state rejected for `reject` when that is not IMCBF_OK. */
+static imcbf_error_t filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t *state, imcbf_error_t reject,
+                                 const imcbf_quad_input_t *pilot, imcbf_quad_input_t *out, imcbf_diagnostics_t *diag)
 {
     imcbf_diagnostics_t d;
     imcbf_real_t a_des[IMCBF_QUAD_INPUTS] = {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)};
@@ -315,6 +343,7 @@ imcbf_error_t imcbf_filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t
     (void)memset(&ctx, 0, sizeof(ctx));
     ctx.filter = filter;
     ctx.state = state;
+    ctx.reject = reject;
     if (pilot != NULL) {
         /* by its bits: the engine classifies the pilot input before reading it as reals */
         imcbf_copy_real(&a_des[0], &pilot->throttle);
@@ -331,6 +360,66 @@ imcbf_error_t imcbf_filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t
     }
     if (diag != NULL) {
         *diag = d;
+    }
+    return err;
+}
+
+imcbf_error_t imcbf_filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t *state,
+                                const imcbf_quad_input_t *pilot, imcbf_quad_input_t *out,
+                                imcbf_diagnostics_t *diag)
+{
+    return filter_step(filter, state, IMCBF_OK, pilot, out, diag);
+}
+
+/** Largest difference of two times of the clock that is taken as "later", us. */
+#define FILTER_HALF_RANGE_US (0x80000000UL)
+
+imcbf_error_t imcbf_filter_step_timed(imcbf_filter_t *filter, const imcbf_quad_state_t *state, uint32_t t_state_us,
+                                      uint32_t t_now_us, const imcbf_quad_input_t *pilot, imcbf_quad_input_t *out,
+                                      imcbf_diagnostics_t *diag)
+{
+    imcbf_error_t err;
+    if ((filter == NULL) || (state == NULL) || (pilot == NULL) || (out == NULL) || (filter->core.magic != IMCBF_MAGIC)) {
+        /* the plain step's answer to a missing or uninitialised argument */
+        err = filter_step(filter, state, IMCBF_OK, pilot, out, diag);
+    } else {
+        imcbf_input_history_t *h = &filter->sent;
+        if (imcbf_latency_ring_ok(h->head, h->count, IMCBF_FILTER_HISTORY_LEN) == 0U) {
+            /* indices that no step writes (a corrupted instance): the history is forgotten */
+            h->head = 0U;
+            h->count = 0U;
+        }
+        const uint32_t newest = (h->head + IMCBF_FILTER_HISTORY_LEN - 1U) % IMCBF_FILTER_HISTORY_LEN;
+        const uint32_t advance = t_now_us - h->time_us[newest];
+        const uint32_t age_us = t_now_us - t_state_us;
+        imcbf_error_t time_err = IMCBF_OK;
+        imcbf_quad_state_t x_now;
+        imcbf_quad_input_t sent;
+        if ((h->count > 0U) && ((advance == 0U) || (advance >= FILTER_HALF_RANGE_US))) {
+            /* the clock stood still or went backwards: the history no longer tells what was
+             * applied when; it restarts with this step's output */
+            time_err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+            h->head = 0U;
+            h->count = 0U;
+        } else if (age_us >= FILTER_HALF_RANGE_US) {
+            time_err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE; /* a state from the future */
+        } else if (age_us > h->max_age_us) {
+            time_err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE; /* older than the declared latency bound */
+        } else {
+            /* accepted */
+        }
+        {
+            const imcbf_latency_ring_t ring = {h->input, h->time_us, h->head, h->count, IMCBF_FILTER_HISTORY_LEN};
+            const uint32_t delay_us = (age_us < h->max_age_us) ? age_us : h->max_age_us;
+            const imcbf_error_t pred_err =
+                imcbf_latency_ring_predict(&ring, delay_us, &filter->cfg.model, state, t_now_us, &x_now);
+            time_err = (time_err == IMCBF_OK) ? pred_err : time_err;
+        }
+        err = filter_step(filter, &x_now, time_err, pilot, &sent, diag);
+        /* the output is recorded whatever the verdict: it is what the drone receives */
+        (void)imcbf_latency_ring_push(h->input, h->time_us, IMCBF_FILTER_HISTORY_LEN, &h->head, &h->count, t_now_us,
+                                      &sent);
+        *out = sent;
     }
     return err;
 }

@@ -8,6 +8,7 @@
 #include "imcbf_math.h"
 #include "imcbf_quad_core.h"
 #include "imcbf_check.h"
+#include "imcbf_latency_core.h"
 
 /** Value of imcbf_latency_t.magic after a successful init. */
 #define LATENCY_MAGIC (0x4C415459UL)
@@ -55,33 +56,46 @@ imcbf_error_t imcbf_latency_init_default(imcbf_latency_t *lat)
     return imcbf_latency_init(lat, IMCBF_LATENCY_DEFAULT_NAV_DELAY_S, IMCBF_LATENCY_DEFAULT_ACTUATION_DELAY_S);
 }
 
+uint32_t imcbf_latency_ring_ok(uint32_t head, uint32_t count, uint32_t capacity)
+{
+    return ((capacity > 0U) && (capacity <= IMCBF_LATENCY_CAPACITY) && (head < capacity) && (count <= capacity)) ? 1U
+                                                                                                                : 0U;
+}
+
+imcbf_error_t imcbf_latency_ring_push(imcbf_quad_input_t *input, uint32_t *time_us, uint32_t capacity, uint32_t *head,
+                                      uint32_t *count, uint32_t t_send_us, const imcbf_quad_input_t *u)
+{
+    const uint32_t newest = (*head + capacity - 1U) % capacity;
+    const uint32_t step = t_send_us - time_us[newest];
+    imcbf_error_t err = IMCBF_OK;
+    if (quad_input_finite(u) == 0U) {
+        err = IMCBF_ERR_NONFINITE_INPUT;
+    } else if ((*count > 0U) && ((step == 0U) || (step >= LATENCY_HALF_RANGE_US))) {
+        err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+    } else {
+        input[*head] = *u;
+        time_us[*head] = t_send_us;
+        *head = (*head + 1U) % capacity;
+        *count += (*count < capacity) ? 1U : 0U;
+    }
+    return err;
+}
+
 imcbf_error_t imcbf_latency_push(imcbf_latency_t *lat, uint32_t t_send_us, const imcbf_quad_input_t *u)
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if ((lat != NULL) && (u != NULL)) {
         err = IMCBF_ERR_NOT_INITIALISED;
-        if ((lat->magic == LATENCY_MAGIC) && (lat->head < IMCBF_LATENCY_CAPACITY) &&
-            (lat->count <= IMCBF_LATENCY_CAPACITY)) {
-            const uint32_t newest = (lat->head + IMCBF_LATENCY_CAPACITY - 1U) % IMCBF_LATENCY_CAPACITY;
-            const uint32_t step = t_send_us - lat->time_us[newest];
-            err = IMCBF_OK;
-            if (quad_input_finite(u) == 0U) {
-                err = IMCBF_ERR_NONFINITE_INPUT;
-            } else if ((lat->count > 0U) && ((step == 0U) || (step >= LATENCY_HALF_RANGE_US))) {
-                err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
-            } else {
-                lat->input[lat->head] = *u;
-                lat->time_us[lat->head] = t_send_us;
-                lat->head = (lat->head + 1U) % IMCBF_LATENCY_CAPACITY;
-                lat->count += (lat->count < IMCBF_LATENCY_CAPACITY) ? 1U : 0U;
-            }
+        if ((lat->magic == LATENCY_MAGIC) && (imcbf_latency_ring_ok(lat->head, lat->count, IMCBF_LATENCY_CAPACITY) != 0U)) {
+            err = imcbf_latency_ring_push(lat->input, lat->time_us, IMCBF_LATENCY_CAPACITY, &lat->head, &lat->count,
+                                          t_send_us, u);
         }
     }
     return err;
 }
 
-/** The state put out on error: x_meas if it is valid, else at rest at the origin. */
-static void fallback_state(const imcbf_quad_model_t *model, const imcbf_quad_state_t *x_meas, imcbf_quad_state_t *x_out)
+void imcbf_latency_fallback_state(const imcbf_quad_model_t *model, const imcbf_quad_state_t *x_meas,
+                                  imcbf_quad_state_t *x_out)
 {
     if ((x_meas != NULL) && (model != NULL) && (imcbf_quad_validate_state(model, x_meas) == IMCBF_OK)) {
         *x_out = *x_meas;
@@ -91,73 +105,84 @@ static void fallback_state(const imcbf_quad_model_t *model, const imcbf_quad_sta
     }
 }
 
+imcbf_error_t imcbf_latency_ring_predict(const imcbf_latency_ring_t *r, uint32_t delay_us, const imcbf_quad_model_t *model,
+                                         const imcbf_quad_state_t *x_meas, uint32_t t_now_us, imcbf_quad_state_t *x_out)
+{
+    imcbf_error_t err = imcbf_quad_validate_model(model, NULL);
+    imcbf_error_t state_err = IMCBF_OK;
+    const uint32_t count = r->count;
+    const uint32_t cap = r->capacity;
+    if (err == IMCBF_OK) {
+        state_err = imcbf_quad_validate_state(model, x_meas);
+    }
+    if ((err == IMCBF_OK) && (delay_us > 0U)) {
+        const uint32_t oldest = (r->head + cap - count) % cap;
+        const uint32_t newest = (r->head + cap - 1U) % cap;
+        if (count == 0U) { /* NOLINT(bugprone-branch-clone): MISRA.md T3 */
+            err = IMCBF_ERR_BUFFER_TOO_SMALL;
+        } else if ((t_now_us - r->time_us[newest]) >= LATENCY_HALF_RANGE_US) {
+            err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+        } else if ((t_now_us - r->time_us[oldest]) < delay_us) {
+            err = IMCBF_ERR_BUFFER_TOO_SMALL; /* the window starts before the oldest input */
+        } else {
+            imcbf_quad_state_t x;
+            uint32_t i;
+            /* a rejected measurement is replaced by the fallback state and integrated all the
+             * same, so that the work of a call does not depend on the state (fixed time) */
+            imcbf_latency_fallback_state(model, x_meas, &x);
+            /* Entry i holds on ages [age(i+1), age(i)] (ages in us before t_now; the newest
+             * holds until now); integrate its overlap with the window [0, D], oldest first.
+             * The annotation lets Frama-C Eva follow each entry on its own rather than merge
+             * them, which loses every bound of the state (proofs/eva/README.md). */
+            /*@ loop unroll IMCBF_LATENCY_CAPACITY; */
+            for (i = 0U; i < imcbf_count_cap(count, IMCBF_LATENCY_CAPACITY); i++) {
+                const uint32_t idx = (oldest + i) % cap;
+                const uint32_t nxt = (idx + 1U) % cap;
+                const uint32_t age_start = t_now_us - r->time_us[idx];
+                const uint32_t age_end = ((i + 1U) < count) ? (t_now_us - r->time_us[nxt]) : 0U;
+                const uint32_t from = (age_start < delay_us) ? age_start : delay_us;
+                if (from > age_end) {
+                    const uint32_t span_us = from - age_end;
+                    /* span <= the delay <= IMCBF_QUAD_HOLD_MAX_S; the min keeps the rounding of
+                     * the conversion inside the accepted range */
+                    const imcbf_real_t span_s = imcbf_min(((imcbf_real_t)span_us) * IMCBF_REAL(1.0e-6),
+                                                          IMCBF_QUAD_HOLD_MAX_S);
+                    (void)imcbf_quad_predict_held(model, &x, &r->input[idx], span_s, &x);
+                }
+            }
+            err = imcbf_quad_validate_state(model, &x);
+            if ((err == IMCBF_OK) && (state_err == IMCBF_OK)) {
+                *x_out = x;
+            }
+        }
+    }
+    if (state_err != IMCBF_OK) {
+        err = state_err; /* a rejected measurement is reported before any history error */
+    }
+    if ((err == IMCBF_OK) && (delay_us == 0U)) {
+        *x_out = *x_meas;
+    }
+    if (err != IMCBF_OK) {
+        imcbf_latency_fallback_state(model, x_meas, x_out);
+    }
+    return err;
+}
+
 imcbf_error_t imcbf_latency_predict(const imcbf_latency_t *lat, const imcbf_quad_model_t *model,
                                     const imcbf_quad_state_t *x_meas, uint32_t t_now_us,
                                     imcbf_quad_state_t *x_out)
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
-    imcbf_error_t state_err = IMCBF_OK;
     if ((lat != NULL) && (model != NULL) && (x_meas != NULL) && (x_out != NULL)) {
-        err = ((lat->magic == LATENCY_MAGIC) && (lat->count <= IMCBF_LATENCY_CAPACITY) &&
-               (lat->head < IMCBF_LATENCY_CAPACITY)) ? IMCBF_OK : IMCBF_ERR_NOT_INITIALISED;
-        if (err == IMCBF_OK) {
-            err = imcbf_quad_validate_model(model, NULL);
-        }
-        if (err == IMCBF_OK) {
-            state_err = imcbf_quad_validate_state(model, x_meas);
-        }
-        if ((err == IMCBF_OK) && (lat->delay_us > 0U)) {
-            const uint32_t oldest = (lat->head + IMCBF_LATENCY_CAPACITY - lat->count) % IMCBF_LATENCY_CAPACITY;
-            const uint32_t newest = (lat->head + IMCBF_LATENCY_CAPACITY - 1U) % IMCBF_LATENCY_CAPACITY;
-            if (lat->count == 0U) { /* NOLINT(bugprone-branch-clone): MISRA.md T3 */
-                err = IMCBF_ERR_BUFFER_TOO_SMALL;
-            } else if ((t_now_us - lat->time_us[newest]) >= LATENCY_HALF_RANGE_US) {
-                err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
-            } else if ((t_now_us - lat->time_us[oldest]) < lat->delay_us) {
-                err = IMCBF_ERR_BUFFER_TOO_SMALL; /* the window starts before the oldest input */
-            } else {
-                imcbf_quad_state_t x;
-                uint32_t i;
-                /* a rejected measurement is replaced by the fallback state and integrated all the
-                 * same, so that the work of a call does not depend on the state (fixed time) */
-                fallback_state(model, x_meas, &x);
-                /* Entry i holds on ages [age(i+1), age(i)] (ages in us before t_now; the newest
-                 * holds until now); integrate its overlap with the window [0, D], oldest first.
-                 * The annotation lets Frama-C Eva follow each entry on its own rather than merge
-                 * them, which loses every bound of the state (proofs/eva/README.md). */
-                /*@ loop unroll IMCBF_LATENCY_CAPACITY; */
-                for (i = 0U; i < imcbf_count_cap(lat->count, IMCBF_LATENCY_CAPACITY); i++) {
-                    const uint32_t idx = (oldest + i) % IMCBF_LATENCY_CAPACITY;
-                    const uint32_t nxt = (idx + 1U) % IMCBF_LATENCY_CAPACITY;
-                    const uint32_t age_start = t_now_us - lat->time_us[idx];
-                    const uint32_t age_end = ((i + 1U) < lat->count) ? (t_now_us - lat->time_us[nxt]) : 0U;
-                    const uint32_t from = (age_start < lat->delay_us) ? age_start : lat->delay_us;
-                    if (from > age_end) {
-                        const uint32_t span_us = from - age_end;
-                        /* span <= the validated delay <= IMCBF_QUAD_HOLD_MAX_S; the min keeps the
-                         * rounding of the conversion inside the accepted range */
-                        const imcbf_real_t span_s = imcbf_min(((imcbf_real_t)span_us) * IMCBF_REAL(1.0e-6),
-                                                              IMCBF_QUAD_HOLD_MAX_S);
-                        (void)imcbf_quad_predict_held(model, &x, &lat->input[idx], span_s, &x);
-                    }
-                }
-                err = imcbf_quad_validate_state(model, &x);
-                if ((err == IMCBF_OK) && (state_err == IMCBF_OK)) {
-                    *x_out = x;
-                }
-            }
-        }
-        if (state_err != IMCBF_OK) {
-            err = state_err; /* a rejected measurement is reported before any history error */
-        }
-        if ((err == IMCBF_OK) && (lat->delay_us == 0U)) {
-            *x_out = *x_meas;
-        }
-        if (err != IMCBF_OK) {
-            fallback_state(model, x_meas, x_out);
+        if ((lat->magic == LATENCY_MAGIC) && (imcbf_latency_ring_ok(lat->head, lat->count, IMCBF_LATENCY_CAPACITY) != 0U)) {
+            const imcbf_latency_ring_t r = {lat->input, lat->time_us, lat->head, lat->count, IMCBF_LATENCY_CAPACITY};
+            err = imcbf_latency_ring_predict(&r, lat->delay_us, model, x_meas, t_now_us, x_out);
+        } else {
+            err = IMCBF_ERR_NOT_INITIALISED;
+            imcbf_latency_fallback_state(model, x_meas, x_out);
         }
     } else if (x_out != NULL) {
-        fallback_state(model, x_meas, x_out);
+        imcbf_latency_fallback_state(model, x_meas, x_out);
     } else {
         /* nothing to write */
     }

@@ -22,6 +22,8 @@ typedef struct imcbf_quad_step_ctx {
     const imcbf_quad_state_t *state; /**< The measured state. */
     imcbf_quad_state_t working;      /**< The measured state once admitted, else a stand-in. */
     quad_fence_scan_t scan;          /**< The fence at the working state. */
+    imcbf_error_t reject;            /**< IMCBF_OK, or the error for which the caller rejects the state
+                                          before it is admitted (its time stamp, imcbf_filter_step_timed). */
 } quad_step_ctx_t;
 
 /** What the generic operations share within one step or evaluation. */

@@ -35,6 +35,10 @@ imcbf_test_exe(test_airframe)
 add_test(NAME airframe COMMAND test_airframe)
 set_tests_properties(airframe PROPERTIES LABELS "unit")
 
+imcbf_test_exe(test_timed_step)
+add_test(NAME timed_step COMMAND test_timed_step)
+set_tests_properties(timed_step PROPERTIES LABELS "unit")
+
 imcbf_test_exe(test_filter)
 add_test(NAME filter COMMAND test_filter)
 set_tests_properties(filter PROPERTIES LABELS "unit")

@@ -51,7 +51,7 @@ static void test_default_airframe(void **state)
     assert_true(fabs(1.0 / c - 0.5 * (1.0 / (double)af.rate_lag_min + 1.0 / (double)af.rate_lag_max)) < 1e-6);
     /* everything else is the library default: the backup, the horizon, the model's thrust curve */
     imcbf_config_t def;
-    imcbf_default_config(&def);
+    imcbf_exact_model_config(&def);
     assert_true(cfg.backup.velocity_gain == def.backup.velocity_gain && cfg.backup.attitude_gain == def.backup.attitude_gain &&
                 cfg.backup.push_speed_max == def.backup.push_speed_max);
     assert_true(cfg.fence.form == def.fence.form && cfg.fence.n_halfspaces == def.fence.n_halfspaces);
@@ -91,7 +91,7 @@ static void test_airframe_ranges(void **state)
     };
     const imcbf_airframe_t good = af;
     imcbf_config_t def;
-    imcbf_default_config(&def);
+    imcbf_exact_model_config(&def);
     for (size_t i = 0; i < sizeof(fields) / sizeof(fields[0]); i++) {
         const double bad[] = {fields[i].below, fields[i].above, (double)NAN, (double)INFINITY};
         for (int b = 0; b < 4; b++) {
@@ -130,7 +130,7 @@ static void test_airframe_ranges(void **state)
     assert_int_equal(imcbf_airframe_config(&af, &cfg, &delay_big), IMCBF_ERR_FENCE_TOO_SMALL);
     {
         imcbf_config_t def;
-        imcbf_default_config(&def);
+        imcbf_exact_model_config(&def);
         assert_int_equal(imcbf_validate_config(&cfg, NULL), IMCBF_OK);
         assert_true(cfg.settings.drag_linear_max == def.settings.drag_linear_max &&
                     cfg.settings.latency_uncertainty_s == def.settings.latency_uncertainty_s &&

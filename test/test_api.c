@@ -318,7 +318,7 @@ static void test_backup_control(void **state)
     imcbf_config_t cfg;
     imcbf_quad_state_t x;
     imcbf_quad_input_t u;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     /* at rest, level, mid-fence: hover throttle, zero rates */
     cl_level_state(&x, 0, 0, 50);
     assert_int_equal(imcbf_backup_control(&cfg.model, &cfg.fence, &cfg.backup, &x, &u), IMCBF_OK);
@@ -374,7 +374,7 @@ static void test_backup_slide(void **state)
     imcbf_quad_input_t u;
     imcbf_quad_input_t u_fresh;
     imcbf_backup_slide_t sl;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     /* 0.5 m from the +x face, moving along it at 14 m/s and into it at 1 m/s, high above the floor */
     cl_level_state(&x, 49.5, 0, 60);
     x.v[0] = (imcbf_real_t)1.0;
@@ -481,7 +481,7 @@ static void test_backup_set(void **state)
     (void)state;
     imcbf_config_t cfg;
     imcbf_quad_state_t x;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cl_level_state(&x, 0, 0, 50);
     /* at rest far from faces: weight * eps */
     assert_true(fabs((double)imcbf_backup_set_h(&cfg.fence, &cfg.backup, &x) - 5.0) < TEST_TOL);
@@ -733,7 +733,7 @@ static void test_filter_step_nonfinite_bits(void **state)
 #else
     const uint64_t patterns[3] = {0x7FF0000000000001ULL, 0x7FF8000000000000ULL, 0x7FF0000000000000ULL};
 #endif
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, (uint32_t)(sizeof plan / sizeof plan[0])), IMCBF_OK);
     for (uint32_t k = 0U; k < 3U; k++) {
         for (uint32_t c = 0U; c < 17U; c++) {
@@ -763,8 +763,8 @@ static void test_filter_init(void **state)
     (void)state;
     imcbf_config_t cfg;
     imcbf_filter_t f;
-    imcbf_default_config(&cfg);
-    imcbf_default_config(NULL);
+    imcbf_exact_model_config(&cfg);
+    imcbf_exact_model_config(NULL);
     assert_int_equal(imcbf_validate_config(&cfg, NULL), IMCBF_OK);
     assert_int_equal(imcbf_validate_config(NULL, NULL), IMCBF_ERR_NULL_POINTER);
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
@@ -776,20 +776,20 @@ static void test_filter_init(void **state)
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, IMCBF_PLAN_BUFFER_LEN(cfg.settings.steps, 4U)), IMCBF_OK);
     cfg.model.gravity = (imcbf_real_t)NAN;
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_ERR_INVALID_MODEL);
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.fence.n_halfspaces = 0U;
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_ERR_INVALID_FENCE);
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.backup.velocity_gain = (imcbf_real_t)-1.0;
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_ERR_INVALID_BACKUP);
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.settings.steps = 0U;
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_ERR_INVALID_SETTINGS);
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.settings.step_dt = (imcbf_real_t)0.1; /* 40 rad/s x 0.1 s > 2 rad per step */
     assert_int_equal(imcbf_validate_config(&cfg, NULL), IMCBF_ERR_INVALID_SETTINGS);
     /* reset */
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
     assert_int_equal(imcbf_filter_reset(&f), IMCBF_OK);
     assert_int_equal(imcbf_filter_reset(NULL), IMCBF_ERR_NULL_POINTER);
@@ -807,7 +807,7 @@ static void test_filter_step_happy(void **state)
     imcbf_quad_input_t pilot = {(imcbf_real_t)0.4, {(imcbf_real_t)1.0, (imcbf_real_t)-2.0, (imcbf_real_t)0.5}};
     imcbf_quad_input_t out;
     imcbf_diagnostics_t d;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
     cl_level_state(&x, 0, 0, 50);
     /* first step in certified mode: the candidate is the backup (no lambda certified yet) */
@@ -858,7 +858,7 @@ static void test_filter_step_unhappy(void **state)
     imcbf_quad_input_t out;
     imcbf_diagnostics_t d;
     for (int mode = 0; mode < 2; mode++) {
-        imcbf_default_config(&cfg);
+        imcbf_exact_model_config(&cfg);
         cfg.settings.mode = (imcbf_mode_t)mode;
         assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
         cl_level_state(&x, 0, 0, 50);

@@ -50,7 +50,7 @@ static void quad_run(step_case_t c, outcome_t *o)
     imcbf_quad_input_t pilot = {(imcbf_real_t)0.4, {(imcbf_real_t)0.1, (imcbf_real_t)-0.2, (imcbf_real_t)0.0}};
     imcbf_quad_input_t out;
     imcbf_diagnostics_t d;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     assert_int_equal(imcbf_filter_init(&quad_filter, &cfg, quad_plan, TEST_PLAN_LEN), IMCBF_OK);
     memset(&blank, 0, sizeof blank);
     cl_level_state(&x, 0.0, 0.0, 10.0);
@@ -211,7 +211,7 @@ static void test_evaluate_diagnostics(void **state)
     imcbf_quad_state_t xq;
     imcbf_diagnostics_t d;
     imcbf_real_t h;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     assert_int_equal(imcbf_filter_init(&quad_filter, &cfg, quad_plan, TEST_PLAN_LEN), IMCBF_OK);
     cl_level_state(&xq, 0.0, 0.0, 10.0);
     assert_int_equal(imcbf_filter_evaluate(&quad_filter, &xq, &h, &d), IMCBF_OK);

@@ -39,7 +39,7 @@ static void test_plan_follow_fine_schedule(void **state)
     imcbf_quad_input_t pilot;
     imcbf_quad_input_t out;
     imcbf_diagnostics_t d;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.settings.steps = 110U;
     cfg.settings.fine_steps = 40U;
     cfg.settings.fine_step_dt = (imcbf_real_t)0.005;
@@ -73,7 +73,7 @@ static void test_integrators(void **state)
     x.w[0] = (imcbf_real_t)2.0;
     for (int k = 0; k < 3; k++) {
         imcbf_config_t cfg;
-        imcbf_default_config(&cfg);
+        imcbf_exact_model_config(&cfg);
         cfg.backup.slide_decel = (imcbf_real_t)0.0; /* the paper's backup: it brakes every component */
         cfg.settings.integrator = integ[k];
         cfg.settings.steps = 40U;
@@ -93,7 +93,7 @@ static void test_integrators(void **state)
     for (int k = 1; k < 3; k++) {
         for (int mode = 0; mode < 2; mode++) {
             imcbf_config_t cfg;
-            imcbf_default_config(&cfg);
+            imcbf_exact_model_config(&cfg);
             cfg.settings.integrator = integ[k];
             cfg.settings.mode = (mode == 0) ? IMCBF_MODE_CERTIFIED : IMCBF_MODE_PAPER;
             assert_int_equal(imcbf_filter_init(&f[k], &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
@@ -125,7 +125,7 @@ static void test_paper_box_filter(void **state)
     (void)state;
     static imcbf_filter_t f;
     imcbf_config_t cfg;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     const imcbf_real_t c[3] = {(imcbf_real_t)0.0, (imcbf_real_t)0.0, (imcbf_real_t)20.0};
     const imcbf_real_t r[3] = {(imcbf_real_t)30.0, (imcbf_real_t)30.0, (imcbf_real_t)19.0};
     assert_int_equal(imcbf_fence_set_paper_box(&cfg.fence, c, r), IMCBF_OK);
@@ -163,7 +163,7 @@ static void test_speed_sharpening(void **state)
     (void)state;
     static imcbf_filter_t f;
     imcbf_config_t cfg;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.settings.regulation = IMCBF_REGULATION_EXP;
     cfg.settings.beta = (imcbf_real_t)0.05;
     cfg.settings.mode = IMCBF_MODE_PAPER;
@@ -200,7 +200,7 @@ static void test_cylinder_filter(void **state)
     (void)state;
     static imcbf_filter_t f;
     imcbf_config_t cfg;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     const imcbf_real_t axis[2] = {(imcbf_real_t)10.0, (imcbf_real_t)0.0};
     assert_int_equal(imcbf_fence_add_cylinder(&cfg.fence, axis, (imcbf_real_t)2.0), IMCBF_OK);
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
@@ -233,7 +233,7 @@ static void test_domain_limit(void **state)
     (void)state;
     static imcbf_filter_t f;
     imcbf_config_t cfg;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     const imcbf_real_t lo[3] = {(imcbf_real_t)-50.0, (imcbf_real_t)-50.0, (imcbf_real_t)0.5};
     const imcbf_real_t hi[3] = {(imcbf_real_t)50.0, (imcbf_real_t)50.0, (imcbf_real_t)50.0};
     assert_int_equal(imcbf_fence_set_box(&cfg.fence, lo, hi), IMCBF_OK);
@@ -733,7 +733,7 @@ static void test_null_arguments_engines(void **state)
     static imcbf_generic_filter_t blank;
     static imcbf_quad_state_t traj[IMCBF_MAX_STEPS + 1U];
     imcbf_config_t cfg;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
     imcbf_quad_state_t x;
     level_state(&x, 0.0, 0.0, 10.0, 0.0);

@@ -33,7 +33,7 @@ static int run_quad(imcbf_mode_t mode, unsigned long runs, uint64_t seed, summar
     imcbf_config_t cfg;
     imcbf_filter_t f;
     uint64_t rng = seed * 2654435761ULL + 1ULL;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.settings.mode = mode;
     if (mode == IMCBF_MODE_PAPER) {
         /* The paper's configuration: explicit Euler, 100 x 30 ms, regulation (19). The paper mode has no

@@ -68,7 +68,7 @@ static void test_passthrough_far_from_fence(void **state)
         imcbf_filter_t f;
         const imcbf_real_t lo[3] = {-500, -500, 0.5};
         const imcbf_real_t hi[3] = {500, 500, 1000};
-        imcbf_default_config(&cfg);
+        imcbf_exact_model_config(&cfg);
         cfg.settings.mode = (imcbf_mode_t)mode;
         assert_int_equal(imcbf_fence_set_box(&cfg.fence, lo, hi), IMCBF_OK);
         assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
@@ -110,7 +110,7 @@ static void test_negative_hi_gives_backup(void **state)
             imcbf_quad_input_t u, out, pi;
             imcbf_diagnostics_t d;
             imcbf_real_t hi;
-            imcbf_default_config(&cfg);
+            imcbf_exact_model_config(&cfg);
             cfg.settings.mode = (imcbf_mode_t)mode;
             assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
             doomed_state(&rng, &x);
@@ -138,7 +138,7 @@ static void test_outputs_always_in_bounds(void **state)
     imcbf_config_t cfg;
     imcbf_filter_t f;
     for (int mode = 0; mode < 2; mode++) {
-        imcbf_default_config(&cfg);
+        imcbf_exact_model_config(&cfg);
         cfg.settings.mode = (imcbf_mode_t)mode;
         assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
         for (int k = 0; k < 3000; k++) {

@@ -356,7 +356,7 @@ static void test_tube_settings(void **state)
     assert_int_equal(imcbf_generic_init(&gf, &gm, &s, gplan, IMCBF_PLAN_BUFFER_LEN(s.steps, 1U)), IMCBF_ERR_INVALID_SETTINGS);
     /* the margin: distance form and paper box (latency known exactly, so only e_p, e_v, d) */
     imcbf_config_t cfg;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.settings.latency_uncertainty_s = 0;
     cfg.settings.position_uncertainty = (imcbf_real_t)0.1;
     cfg.settings.velocity_uncertainty = (imcbf_real_t)0.2;
@@ -397,17 +397,17 @@ static void test_tube_derive_unhappy(void **state)
     (void)state;
     imcbf_config_t cfg;
     imcbf_robust_tube_t t;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.settings.position_uncertainty = (imcbf_real_t)NAN;
     assert_int_equal(imcbf_robust_tube_derive(&cfg.model, &cfg.backup, &cfg.settings, &t), IMCBF_ERR_INVALID_SETTINGS);
     assert_true(t.position_m == 0 && t.accel_mps2 == 0 && t.feedback_rate_per_s == 0);
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.settings.velocity_uncertainty = (imcbf_real_t)INFINITY;
     assert_int_equal(imcbf_robust_tube_derive(&cfg.model, &cfg.backup, &cfg.settings, &t), IMCBF_ERR_INVALID_SETTINGS);
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.settings.drag_quadratic_max = (imcbf_real_t)NAN;
     assert_int_equal(imcbf_robust_tube_derive(&cfg.model, &cfg.backup, &cfg.settings, &t), IMCBF_ERR_INVALID_SETTINGS);
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.model.rate_lag = 0;
     cfg.settings.rate_lag_min = 0;
     assert_int_equal(imcbf_robust_tube_derive(&cfg.model, &cfg.backup, &cfg.settings, &t), IMCBF_ERR_INVALID_SETTINGS);
@@ -419,7 +419,7 @@ static void test_tube_derive(void **state)
     (void)state;
     imcbf_config_t cfg;
     imcbf_robust_tube_t t;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     const imcbf_quad_model_t *m = &cfg.model;
     const double a_max = (double)imcbf_quad_thrust_accel(m, m->throttle_max);
     const double a_p = a_max + (double)m->gravity;
@@ -571,7 +571,7 @@ static void test_tube_in_filter(void **state)
     imcbf_filter_t f;
     imcbf_diagnostics_t d0, d1, d2;
     imcbf_real_t h0, h1, h2;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     const imcbf_real_t lo[3] = {-200, -50, (imcbf_real_t)0.5};
     const imcbf_real_t hi[3] = {100, 50, 150};
     assert_int_equal(imcbf_fence_set_box(&cfg.fence, lo, hi), IMCBF_OK);
@@ -651,7 +651,7 @@ static void test_monitor(void **state)
     imcbf_monitor_t mon;
     test_plant_t pl;
     uint32_t fu, late;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.settings.latency_uncertainty_s = 0; /* margins off */
     memset(&pl, 0, sizeof(pl));
     pl.model = cfg.model;
@@ -761,7 +761,7 @@ static void test_monitor_bounds(void **state)
     imcbf_config_t cfg;
     imcbf_monitor_t mon;
     test_plant_t pl;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     memset(&pl, 0, sizeof(pl));
     pl.model = cfg.model;
     /* the exact plant with the default (latency) bounds: no flag, the fitted lag is the model's */

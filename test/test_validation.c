@@ -264,7 +264,7 @@ static void test_empty_safe_set(void **state)
     imcbf_config_t cfg;
     imcbf_validation_t r;
     /* x <= -1 and x >= 1 */
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.fence.halfspaces[0].offset = (imcbf_real_t)-1.0; /* +x face: x <= -1 */
     cfg.fence.halfspaces[1].offset = (imcbf_real_t)-1.0; /* -x face: x >= 1 */
     assert_int_equal(imcbf_fence_validate(&cfg.fence, &r), IMCBF_ERR_EMPTY_SAFE_SET);
@@ -278,7 +278,7 @@ static void test_empty_safe_set(void **state)
 
     /* a slanted face with the box faces: x <= 50 and x >= 49.5 - 0.6 z with z in [0.5, 100] is
      * fine; tilt it so that it excludes the whole box */
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.fence.halfspaces[0].normal[0] = (imcbf_real_t)0.6;
     cfg.fence.halfspaces[0].normal[2] = (imcbf_real_t)0.8;
     cfg.fence.halfspaces[0].offset = (imcbf_real_t)-40.0; /* 0.6 x + 0.8 z <= -40: x <= -67 at z = 0.5 */
@@ -287,7 +287,7 @@ static void test_empty_safe_set(void **state)
     assert_int_equal(imcbf_fence_validate(&cfg.fence, &r), IMCBF_OK);
 
     /* a keep-out cylinder covering the whole 100 m x 100 m box (corners at 70.7 m) */
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     const imcbf_real_t axis[2] = {(imcbf_real_t)0.0, (imcbf_real_t)0.0};
     assert_int_equal(imcbf_fence_add_cylinder(&cfg.fence, axis, (imcbf_real_t)71.0), IMCBF_OK);
     assert_int_equal(imcbf_fence_validate(&cfg.fence, &r), IMCBF_ERR_EMPTY_SAFE_SET);
@@ -321,7 +321,7 @@ static void test_fence_outside_domain(void **state)
     imcbf_config_t cfg;
     imcbf_validation_t r;
     /* wholly outside: the default position_limit is 10 km */
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     set_box(&cfg.fence, 20000.0, -50.0, 0.5, 20100.0, 50.0, 100.0);
     assert_int_equal(imcbf_fence_validate(&cfg.fence, &r), IMCBF_OK);
     assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_ERR_FENCE_OUTSIDE_DOMAIN);
@@ -337,12 +337,12 @@ static void test_fence_outside_domain(void **state)
     set_box(&cfg.fence, -50.0, -50.0, 0.5, 10000.0, 50.0, 100.0);
     assert_int_equal(imcbf_validate_config(&cfg, &r), IMCBF_OK);
     /* unbounded: a floor and a keep-out cylinder only */
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.fence.halfspaces[0] = cfg.fence.halfspaces[5];
     cfg.fence.n_halfspaces = 1U;
     assert_int_equal(imcbf_validate_config(&cfg, &r), IMCBF_ERR_FENCE_OUTSIDE_DOMAIN);
     /* the paper box */
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     const imcbf_real_t c[3] = {(imcbf_real_t)9995.0, (imcbf_real_t)0.0, (imcbf_real_t)50.0};
     const imcbf_real_t h[3] = {(imcbf_real_t)10.0, (imcbf_real_t)10.0, (imcbf_real_t)10.0};
     assert_int_equal(imcbf_fence_set_paper_box(&cfg.fence, c, h), IMCBF_OK);
@@ -399,7 +399,7 @@ static void test_fence_too_small(void **state)
     imcbf_diagnostics_t d;
     const double settings_margin[3][3] = {{0.0, 0.0, 0.0}, {0.3, 0.2, 0.5}, {0.3, 0.2, 0.5}};
     for (int k = 0; k < 3; k++) {
-        imcbf_default_config(&cfg);
+        imcbf_exact_model_config(&cfg);
         if (k < 2) { /* the open-loop tube with its three terms alone; the default tracked tube last */
             cfg.settings.fallback = IMCBF_FALLBACK_PLAN;
             cfg.settings.latency_uncertainty_s = 0;
@@ -422,14 +422,14 @@ static void test_fence_too_small(void **state)
         assert_true(h >= (imcbf_real_t)0.0);
     }
     /* a keep-out cylinder that leaves less room than the margin around it in a long corridor */
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     set_box(&cfg.fence, -0.5, -0.5, 0.5, 0.5, 0.5, 100.0);
     const imcbf_real_t axis[2] = {(imcbf_real_t)0.0, (imcbf_real_t)0.0};
     assert_int_equal(imcbf_fence_add_cylinder(&cfg.fence, axis, (imcbf_real_t)0.69), IMCBF_OK);
     assert_int_equal(imcbf_fence_validate(&cfg.fence, &r), IMCBF_OK); /* the corners are free */
     assert_int_equal(imcbf_validate_config(&cfg, &r), IMCBF_ERR_FENCE_TOO_SMALL);
     /* the paper box, in m^2 */
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     const imcbf_real_t c[3] = {(imcbf_real_t)0.0, (imcbf_real_t)0.0, (imcbf_real_t)10.0};
     const imcbf_real_t hs[3] = {(imcbf_real_t)0.05, (imcbf_real_t)5.0, (imcbf_real_t)5.0};
     assert_int_equal(imcbf_fence_set_paper_box(&cfg.fence, c, hs), IMCBF_OK);
@@ -444,7 +444,7 @@ static void test_cross_generic_latency_monitor_reports(void **state)
     (void)state;
     imcbf_config_t cfg;
     imcbf_validation_t r;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.settings.step_dt = (imcbf_real_t)0.1; /* 40 rad/s x 0.1 s > 2 rad */
     assert_int_equal(imcbf_validate_config(&cfg, &r), IMCBF_ERR_INVALID_SETTINGS);
     assert_string_equal(message(&r), "settings.step_dt: must not exceed 2 rad divided by model.body_rate_limit");
@@ -452,7 +452,7 @@ static void test_cross_generic_latency_monitor_reports(void **state)
     assert_int_equal(imcbf_validate_config(NULL, &r), IMCBF_ERR_NULL_POINTER);
     assert_string_equal(message(&r), "init.cfg: must not be NULL");
     /* a part's report comes through the whole configuration's */
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.backup.eps = (imcbf_real_t)NAN;
     assert_int_equal(imcbf_validate_config(&cfg, &r), IMCBF_ERR_INVALID_BACKUP);
     assert_string_equal(message(&r), "backup.eps: must be finite");
@@ -503,7 +503,7 @@ static void test_cross_generic_latency_monitor_reports(void **state)
 
     /* monitor: a control period longer than the one-period prediction allows */
     imcbf_monitor_t mon;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.model.body_rate_limit = (imcbf_real_t)10.0;
     cfg.settings.control_period = (imcbf_real_t)0.15;
     cfg.settings.step_dt = (imcbf_real_t)0.15;
@@ -520,7 +520,7 @@ static void test_defaults_are_the_constants(void **state)
 {
     (void)state;
     imcbf_config_t cfg;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     assert_int_equal(cfg.settings.steps, IMCBF_DEFAULT_STEPS);
     assert_true(cfg.settings.step_dt == IMCBF_DEFAULT_STEP_DT_S);
     assert_true(cfg.settings.control_period == IMCBF_DEFAULT_CONTROL_PERIOD_S);

@@ -53,7 +53,7 @@ imcbf_error_t bench_config(uint32_t i, imcbf_config_t *cfg)
         const imcbf_real_t lo[3] = {IMCBF_REAL(-50.0), IMCBF_REAL(-50.0), IMCBF_REAL(0.5)};
         const imcbf_real_t hi[3] = {IMCBF_REAL(50.0), IMCBF_REAL(50.0), IMCBF_REAL(100.0)};
         imcbf_settings_t *s = &cfg->settings;
-        imcbf_default_config(cfg);
+        imcbf_exact_model_config(cfg);
         err = imcbf_fence_set_box(&cfg->fence, lo, hi);
         if (i == 1U) {
             s->integrator = IMCBF_INTEGRATOR_EULER;

@@ -122,7 +122,7 @@ void fw_replay_config(const double origin_lla[3], imcbf_app_config_t *app_cfg, i
         imcbf_airframe_t af;
         imcbf_default_airframe(&af);
         if (imcbf_airframe_config(&af, filter_cfg, &app_cfg->nav_delay_s) != IMCBF_OK) {
-            imcbf_default_config(filter_cfg);
+            imcbf_exact_model_config(filter_cfg);
             app_cfg->nav_delay_s = IMCBF_REAL(0.0);
         }
     }

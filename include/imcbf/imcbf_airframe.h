@@ -73,7 +73,7 @@ void imcbf_default_airframe(imcbf_airframe_t *af);
 imcbf_error_t imcbf_airframe_validate(const imcbf_airframe_t *af);
 
 /**
- * @brief Derive the whole filter configuration from an airframe: imcbf_default_config, then
+ * @brief Derive the whole filter configuration from an airframe: imcbf_exact_model_config, then
  *        model.rate_lag = the harmonic mean of [rate_lag_min, rate_lag_max] (it minimises the
  *        rate-lag term of the tube), and the uncertainty model of the settings:
  *        latency_s and latency_uncertainty_s from the latency and its bound, speed_bound from
@@ -82,7 +82,7 @@ imcbf_error_t imcbf_airframe_validate(const imcbf_airframe_t *af);
  *        model_error_accel 0. The tube follows by imcbf_robust_tube_derive (imcbf_robust.h).
  *        The fence is the default one: set the field's fence afterwards.
  * @param[in] af valid airframe.
- * @param[out] cfg written in full (the defaults on an error).
+ * @param[out] cfg written in full (imcbf_exact_model_config on an error).
  * @param[out] nav_delay_s delay for imcbf_latency_init (the nominal latency), s; may be NULL.
  * @return IMCBF_OK; IMCBF_ERR_NULL_POINTER; the error of imcbf_airframe_validate or of
  *         imcbf_validate_config on the result.

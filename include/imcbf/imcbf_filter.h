@@ -8,9 +8,9 @@
  *   static imcbf_filter_t filter;
  *   static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
  *   imcbf_config_t cfg;
- *   imcbf_default_config(&cfg);
+ *   imcbf_default_config(&cfg);   // the default airframe: 25 ms of latency, drag, estimator errors
  *   if (imcbf_filter_init(&filter, &cfg, plan, sizeof plan / sizeof plan[0]) != IMCBF_OK) { ... }
- *   each navigation packet: imcbf_filter_step(&filter, &state, &pilot, &out, &diag);
+ *   each control period: imcbf_filter_step_timed(&filter, &state, t_state_us, t_now_us, &pilot, &out, &diag);
  * @endcode
  */
 #ifndef IMCBF_FILTER_H
@@ -22,6 +22,7 @@
 #include "imcbf/imcbf_backup.h"
 #include "imcbf/imcbf_settings.h"
 #include "imcbf/imcbf_robust.h"
+#include "imcbf/imcbf_latency.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -53,6 +54,21 @@ typedef struct {
     imcbf_real_t tube_tilt_decay; /**< Robust tube over dt: e^{-k_a dt}, the decay of the transient tilt, 1. */
 } imcbf_step_coeffs_t;
 
+/** @brief Entries of the filter's own history of the inputs it put out (imcbf_filter_step_timed):
+ *  41 = IMCBF_LATENCY_MAX_DELAY_S (0.1 s) at the default 400 Hz control period, plus the input
+ *  that was in effect when the oldest state the filter accepts was measured. */
+#define IMCBF_FILTER_HISTORY_LEN (41U)
+
+/** @brief The inputs the filter put out through imcbf_filter_step_timed, with their times (ring;
+ *  private to the library). */
+typedef struct {
+    imcbf_quad_input_t input[IMCBF_FILTER_HISTORY_LEN]; /**< Private: outputs, oldest overwritten first. */
+    uint32_t time_us[IMCBF_FILTER_HISTORY_LEN];         /**< Private: the time of each output, us (caller's clock). */
+    uint32_t head;  /**< Private: index the next output is written to. */
+    uint32_t count; /**< Private: entries held, 0..IMCBF_FILTER_HISTORY_LEN. */
+    uint32_t max_age_us; /**< Private: the oldest state accepted, us (latency_s + latency_uncertainty_s, capped). */
+} imcbf_input_history_t;
+
 /**
  * @brief Filter instance. Caller-allocated; all members are private to the library.
  */
@@ -66,13 +82,31 @@ typedef struct {
     imcbf_real_t tan_tilt;          /**< Private: tan(tilt_max). */
     imcbf_real_t hover_throttle;    /**< Private: a_T^-1(g). */
     imcbf_robust_tube_t robust;     /**< Private: the robust tube derived from the settings' uncertainty model. */
+    imcbf_input_history_t sent;     /**< Private: the outputs of imcbf_filter_step_timed, for its latency compensation. */
 } imcbf_filter_t;
 
 /**
- * @brief Fill the whole configuration with the documented defaults.
+ * @brief Fill the whole configuration with the safe default: the configuration that
+ *        imcbf_airframe_config derives from imcbf_default_airframe (imcbf_airframe.h). It declares
+ *        the paper's racing drone as flown: a navigation latency of 25 ms known to within one
+ *        control period (settings.latency_s, settings.latency_uncertainty_s; compensate it with
+ *        imcbf_filter_step_timed), the truth plant's drag, wind, thrust-curve and rate-lag errors
+ *        and estimator errors, and the robust tube derived from them. The fence is the default
+ *        box (imcbf_fence_default): set the field's fence afterwards. For the filter without
+ *        any of these margins, on a drone that is exactly the model, see imcbf_exact_model_config.
  * @param[out] cfg written in full; ignored if NULL.
  */
 void imcbf_default_config(imcbf_config_t *cfg);
+
+/**
+ * @brief Fill the whole configuration with the exact-model settings: the model, fence, backup
+ *        and settings defaults of each part (imcbf_quad_default_model, imcbf_fence_default,
+ *        imcbf_backup_default_config, imcbf_default_settings): no latency, no drag, no
+ *        estimator error, thrust curve and rate lag exact. The paper's guarantee holds for a
+ *        drone that is the model; a real drone needs the margins of imcbf_default_config.
+ * @param[out] cfg written in full; ignored if NULL.
+ */
+void imcbf_exact_model_config(imcbf_config_t *cfg);
 
 /**
  * @brief Validate every part of a configuration (model, fence, backup, settings, in that
@@ -142,6 +176,54 @@ imcbf_error_t imcbf_filter_reset(imcbf_filter_t *filter);
 imcbf_error_t imcbf_filter_step(imcbf_filter_t *filter, const imcbf_quad_state_t *state,
                                 const imcbf_quad_input_t *pilot, imcbf_quad_input_t *out,
                                 imcbf_diagnostics_t *diag);
+
+/**
+ * @brief One filter step with the latency compensation inside: the navigation state measured at
+ *        t_state_us is predicted forward to t_now_us (imcbf_latency.h's prediction, on the
+ *        filter's model) with the inputs this filter put out over that interval, then filtered
+ *        as by imcbf_filter_step, and the output is recorded at t_now_us in the filter's history.
+ *
+ * Times are the caller's microsecond clock (uint32_t, wrapping; differences modulo 2^32 below
+ * 2^31 us). t_state_us is the time at which the drone was in `state` (for a VectorNav solution:
+ * its time stamp in the caller's clock, or the arrival time minus the measured navigation
+ * latency); t_now_us is the time the output is sent, after which it is held (zero-order hold)
+ * until the next call's output. Every output must reach the flight controller: the prediction
+ * assumes it did. Call this entry point, not imcbf_filter_step, for every step of a flight
+ * (imcbf_filter_step does not record its outputs).
+ *
+ * The state's age a = t_now_us - t_state_us is accepted in
+ * [0, min(settings.latency_s + settings.latency_uncertainty_s, IMCBF_LATENCY_MAX_DELAY_S)]: the
+ * robust tube is sized for the declared latency, not for an older state.
+ *
+ * Outputs on the unhappy paths are those of imcbf_filter_step for a rejected state (status
+ * IMCBF_STATUS_REJECTED_HOLD: the stored certified plan is followed if there is one, otherwise
+ * the last output is held); the output is recorded all the same, so that the history stays the
+ * inputs the drone received:
+ * - t_now_us not after the previous call's (the clock stood still or went backwards):
+ *   IMCBF_ERR_ARGUMENT_OUT_OF_RANGE; the history is cleared and restarts with this output.
+ * - t_state_us after t_now_us, or a older than the accepted age: IMCBF_ERR_ARGUMENT_OUT_OF_RANGE.
+ * - The history does not reach back to t_state_us (empty after init or reset, or a filled
+ *   from fewer outputs than a / control period): IMCBF_ERR_BUFFER_TOO_SMALL. After init the
+ *   filter holds the level-hover input until its history covers the latency (latency_s /
+ *   control_period steps, 10 for the default).
+ * - Non-finite or out-of-domain state: IMCBF_ERR_NONFINITE_STATE or IMCBF_ERR_STATE_OUT_OF_RANGE.
+ * The first of these in this order is returned. The prediction's work is bounded by
+ * IMCBF_FILTER_HISTORY_LEN held segments; the filter step after it runs the same instructions
+ * whatever the values, as imcbf_filter_step does.
+ *
+ * @param[in,out] filter initialised instance.
+ * @param[in] state navigation state measured at t_state_us (world frame, as for imcbf_filter_step).
+ * @param[in] t_state_us time of the state, us.
+ * @param[in] t_now_us current time, us, after the previous call's.
+ * @param[in] pilot desired input from the pilot.
+ * @param[out] out input to send to the flight controller now (required; always written, inside U).
+ * @param[out] diag diagnostics; may be NULL.
+ * @return IMCBF_OK or an error as listed above, or as for imcbf_filter_step (NULL arguments,
+ *         not initialised, non-finite pilot input).
+ */
+imcbf_error_t imcbf_filter_step_timed(imcbf_filter_t *filter, const imcbf_quad_state_t *state, uint32_t t_state_us,
+                                      uint32_t t_now_us, const imcbf_quad_input_t *pilot, imcbf_quad_input_t *out,
+                                      imcbf_diagnostics_t *diag);
 
 /**
  * @brief Evaluate the tightened implicit CBF at a state without changing the filter: the

@@ -71,7 +71,7 @@ static void any_input(imcbf_quad_input_t *u)
 static imcbf_error_t configure(imcbf_config_t *cfg, int c)
 {
     imcbf_error_t err = IMCBF_OK;
-    imcbf_default_config(cfg);
+    imcbf_exact_model_config(cfg);
     cfg->settings.mode = ((c % 2) == 0) ? IMCBF_MODE_CERTIFIED : IMCBF_MODE_PAPER;
     if (c < 2) {
         cfg->settings.integrator = IMCBF_INTEGRATOR_LAG_EXACT;
@@ -135,8 +135,8 @@ void eva_filter_misuse(void)
     imcbf_quad_input_t out;
     imcbf_diagnostics_t diag;
     imcbf_real_t h;
-    imcbf_default_config(&cfg);
-    imcbf_default_config(NULL);
+    imcbf_exact_model_config(&cfg);
+    imcbf_exact_model_config(NULL);
     domain_state(&x);
     any_input(&pilot);
     (void)imcbf_validate_config(NULL, NULL);
@@ -279,7 +279,7 @@ void eva_monitor(void)
     imcbf_quad_state_t x;
     imcbf_quad_input_t u;
     int k;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     domain_state(&x);
     u.throttle = IMCBF_REAL(0.5);
     u.rate[0] = IMCBF_REAL(0.0);

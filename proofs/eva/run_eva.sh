@@ -55,7 +55,7 @@ fi
 mkdir -p "$out"
 # the codecs entry consolidates its loop invariants with WP (Why3 + Z3)
 if command -v why3 >/dev/null 2>&1 && [ ! -f "$HOME/.why3.conf" ]; then why3 config detect >/dev/null 2>&1 || true; fi
-filter_srcs=(lib/imcbf_filter.c lib/imcbf_quad_predict.c lib/imcbf_engine.c lib/imcbf_regulation.c lib/imcbf_robust.c lib/imcbf_quad.c lib/imcbf_fence.c lib/imcbf_backup.c lib/imcbf_validation.c)
+filter_srcs=(lib/imcbf_filter.c lib/imcbf_airframe.c lib/imcbf_latency.c lib/imcbf_quad_predict.c lib/imcbf_engine.c lib/imcbf_regulation.c lib/imcbf_robust.c lib/imcbf_quad.c lib/imcbf_fence.c lib/imcbf_backup.c lib/imcbf_validation.c)
 # WP after Eva (the filter entries): the annotations of the classification of the state and
 # the pilot input by their bits. Finiteness in WP's float model (no floating-point operation in
 # these goals, which Z3 and CVC4 prove); the component ranges in the real model, exact for
@@ -91,7 +91,7 @@ for entry in "$@"; do
         # the state measured may hold any non-finite bit pattern: split at the return of its
         # validation, the state that the fallback copies and the predictor integrates is the
         # admitted one (reduced by the classification's assertions), not joined with the rejected
-        latency) main=eva_latency; prec=1; srcs=("${filter_srcs[@]}" lib/imcbf_latency.c proofs/eva/eva_filter.c); extra=(-eva-split-return-function imcbf_quad_validate_state:0 "${classify_wp[@]}") ;;
+        latency) main=eva_latency; prec=1; srcs=("${filter_srcs[@]}" proofs/eva/eva_filter.c); extra=(-eva-split-return-function imcbf_quad_validate_state:0 "${classify_wp[@]}") ;;
         monitor) main=eva_monitor; prec=1; srcs=("${filter_srcs[@]}" lib/imcbf_monitor.c proofs/eva/eva_filter.c); extra=("${classify_wp[@]}") ;;
         generic) main=eva_generic; prec=1; srcs=(lib/imcbf_generic.c lib/imcbf_pendulum.c lib/imcbf_engine.c lib/imcbf_regulation.c lib/imcbf_robust.c lib/imcbf_validation.c proofs/eva/eva_generic.c)
                  extra=(-then -wp -wp-prover z3,cvc4 -wp-timeout 10 -wp-fct accept_input -wp-prop pilot_finite,flag,bound,@variant) ;;

@@ -13,7 +13,7 @@ static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUT
 int main(void)
 {
     imcbf_config_t cfg;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     const imcbf_error_t err = imcbf_filter_init(&filter, &cfg, plan, (uint32_t)(sizeof plan / sizeof plan[0]));
     (void)printf("%s\n", imcbf_error_message(err));
     return (err == IMCBF_OK) ? 0 : 1;

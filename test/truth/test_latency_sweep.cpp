@@ -24,7 +24,7 @@ Scenario base(double true_latency_s)
 {
     Scenario sc;
     sc.name = "latency-sweep";
-    imcbf_default_config(&sc.filter);
+    imcbf_exact_model_config(&sc.filter);
     if (cl_envelope_fence(&sc.filter.fence) != IMCBF_OK) throw std::runtime_error("envelope fence rejected");
     imcbf_airframe_t af;
     imcbf_default_airframe(&af);

@@ -116,7 +116,7 @@ void test_matches_c_model(void**)
 {
     /* Eigen/CVODE plant and the C library's model (RK4 at 0.25 ms) on the same held inputs. */
     imcbf_config_t cfg;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     const PlantParams p = PlantParams::from_model(cfg.model);
     uint64_t rng = 99U;
     double worst = 0.0;

@@ -175,7 +175,7 @@ Plant parse_plant(const std::string& s)
 imcbf_config_t run_config()
 {
     imcbf_config_t cfg;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     if (cl_envelope_fence(&cfg.fence) != IMCBF_OK) throw std::runtime_error("campaign: envelope fence rejected");
     return cfg;
 }

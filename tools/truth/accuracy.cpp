@@ -66,7 +66,7 @@ double grid_h(const imcbf_fence_t& f, const imcbf_quad_state_t& x)
 AccuracyRow measure_accuracy(const AccuracyConfig& ac, const std::vector<imcbf_quad_state_t>& states)
 {
     imcbf_config_t cfg;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     cfg.settings = ac.settings;
     cfg.settings.mode = IMCBF_MODE_PAPER;  // imcbf_filter_evaluate then gives eq. (7) from x0
     std::vector<imcbf_real_t> plan(IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS));

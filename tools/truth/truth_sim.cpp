@@ -20,7 +20,7 @@ Scenario horizontal(const std::string& name, double x0, double v_target)
 {
     Scenario sc;
     sc.name = name;
-    imcbf_default_config(&sc.filter);
+    imcbf_exact_model_config(&sc.filter);
     const imcbf_real_t lo[3] = {-250.0, -50.0, 0.5};
     const imcbf_real_t hi[3] = {120.0, 50.0, 150.0};
     (void)imcbf_fence_set_box(&sc.filter.fence, lo, hi);
