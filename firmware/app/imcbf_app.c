@@ -139,6 +139,13 @@ imcbf_error_t imcbf_app_validate_config(const imcbf_app_config_t *cfg)
     return err;
 }
 
+/** 1 when the packets' age is inside the latency the filter was configured for (the filter
+ *  rejects an older state, imcbf_filter_step_timed). */
+static uint32_t app_delay_declared(const imcbf_app_config_t *cfg, const imcbf_config_t *filter_cfg)
+{
+    return (cfg->nav_delay_s <= (filter_cfg->settings.latency_s + filter_cfg->settings.latency_uncertainty_s)) ? 1U : 0U;
+}
+
 imcbf_error_t imcbf_app_check_config(const imcbf_app_config_t *cfg, const imcbf_config_t *filter_cfg, const char **field)
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
@@ -155,6 +162,11 @@ imcbf_error_t imcbf_app_check_config(const imcbf_app_config_t *cfg, const imcbf_
             if (err != IMCBF_OK) {
                 (void)imcbf_validation_message(&report, library_field, (uint32_t)sizeof(library_field));
                 bad = library_field;
+            } else if (app_delay_declared(cfg, filter_cfg) == 0U) {
+                err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+                bad = "nav_delay_s (above the filter's settings.latency_s + settings.latency_uncertainty_s)";
+            } else {
+                /* valid */
             }
         }
     }
@@ -450,11 +462,7 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
         (void)memset(&pilot, 0, sizeof(pilot));
     }
     if (x != NULL) {
-        /* the state now: the packet's state predicted over its age with the inputs sent; until the
-         * input history covers the delay (the first steps), the state as measured */
-        if (imcbf_latency_predict(&app->latency, &app->model, x, now_us, &xs) != IMCBF_OK) {
-            xs = *x;
-        }
+        xs = *x;
     } else {
         /* no navigation: a zero quaternion is outside the domain, the filter follows its plan */
         (void)memset(&xs, 0, sizeof(xs));
@@ -462,8 +470,10 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
     if (app->io.counter != NULL) {
         t0 = app->io.counter();
     }
-    err = imcbf_filter_step(&app->filter, &xs, &pilot, &out, &diag);
-    (void)imcbf_latency_push(&app->latency, now_us, &out);
+    /* the filter predicts the packet's state over its age with the inputs it sent (until its
+     * history covers the age, the first steps after init, it holds its plan or the hover input) */
+    err = imcbf_filter_step_timed(&app->filter, &xs, now_us - ((x != NULL) ? app->nav_delay_us : 0U), now_us, &pilot,
+                                  &out, &diag);
     if (app->io.counter != NULL) {
         t1 = app->io.counter();
     }
@@ -516,15 +526,17 @@ imcbf_error_t imcbf_app_init(imcbf_app_t *app, const imcbf_app_config_t *cfg, co
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if ((app != NULL) && (cfg != NULL) && (filter_cfg != NULL) && (plan_buffer != NULL)) {
         err = imcbf_app_validate_config(cfg);
+        if ((err == IMCBF_OK) && (app_delay_declared(cfg, filter_cfg) == 0U)) {
+            err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
+        }
         if (err == IMCBF_OK) {
             (void)memset(app, 0, sizeof(*app));
             err = imcbf_filter_init(&app->filter, filter_cfg, plan_buffer, plan_buffer_len);
         }
         if (err == IMCBF_OK) {
-            app->model = filter_cfg->model;
-            err = imcbf_latency_init(&app->latency, cfg->nav_delay_s, IMCBF_REAL(0.0));
-        }
-        if (err == IMCBF_OK) {
+            /* nav_delay_s was validated: in [0, IMCBF_LATENCY_MAX_DELAY_S] */
+            const imcbf_real_t delay_us = (cfg->nav_delay_s * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5);
+            app->nav_delay_us = (uint32_t)delay_us;
             app->cfg = *cfg;
             /* control_period was validated by imcbf_filter_init (positive, at most 1 s) */
             const imcbf_real_t period_us = (filter_cfg->settings.control_period * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5);

@@ -93,8 +93,8 @@ typedef struct {
     uint32_t rx_timeout_us;  /**< No valid receiver frame for longer: receiver lost, us. Default 100000. */
     uint32_t nav_stale_us;   /**< No valid navigation packet for longer: navigation stale, us. Default IMCBF_APP_NAV_STALE_DEFAULT_US (3000). */
     imcbf_real_t nav_delay_s; /**< Age of a navigation packet on arrival (the airframe's nominal latency,
-                                   imcbf_airframe_config): the app predicts each state forward by it
-                                   with the inputs it sent (imcbf_latency.h) before the filter step, s,
+                                   imcbf_airframe_config): the filter predicts each state forward by it
+                                   with the inputs it sent (imcbf_filter_step_timed), s,
                                    in [0, IMCBF_LATENCY_MAX_DELAY_S]. Default 0 (no compensation). */
     uint32_t output_decimation; /**< One output frame every this many filter steps, 1..16.
                                      Default 2 for SBUS (a frame takes 3 ms on the wire), 1 for CRSF. */
@@ -193,8 +193,7 @@ typedef struct {
     imcbf_app_config_t cfg;       /**< Private: validated configuration. */
     imcbf_app_io_t io;            /**< Private: callbacks. */
     imcbf_filter_t filter;        /**< Private: the safety filter. */
-    imcbf_latency_t latency;      /**< Private: latency compensation over cfg.nav_delay_s. */
-    imcbf_quad_model_t model;     /**< Private: the filter's model, for the latency prediction. */
+    uint32_t nav_delay_us;        /**< Private: cfg.nav_delay_s in us, the age of a packet's state (imcbf_filter_step_timed). */
     imcbf_sbus_decoder_t sbus;    /**< Private. */
     imcbf_crsf_decoder_t crsf;    /**< Private. */
     imcbf_vn_decoder_t vn;        /**< Private. */
@@ -243,7 +242,9 @@ imcbf_error_t imcbf_app_validate_config(const imcbf_app_config_t *cfg);
  * @brief The whole configuration of an image, checked in one place: the application
  *        configuration field by field, then the filter's fence (imcbf_fence_validate), model
  *        (imcbf_quad_validate_model), settings (imcbf_validate_settings) and the rest
- *        (imcbf_validate_config).
+ *        (imcbf_validate_config), then nav_delay_s against the filter's declared latency
+ *        (at most settings.latency_s + settings.latency_uncertainty_s: the filter rejects an
+ *        older state).
  * @param[in] cfg application configuration.
  * @param[in] filter_cfg filter configuration.
  * @param[out] field the first invalid field ("origin_lla[0]", "fence", ...), NULL when valid;
@@ -278,7 +279,8 @@ imcbf_error_t imcbf_app_init_prearm_failure(imcbf_app_t *app, const imcbf_app_co
  * @param[in] plan_buffer caller-owned plan storage for the filter, kept.
  * @param[in] plan_buffer_len length in reals (see imcbf_filter_init).
  * @param[in] io callbacks (copied); may be NULL for none.
- * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE or an error of
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE (an invalid cfg, or
+ *         cfg->nav_delay_s above the filter's declared latency bound) or an error of
  *         imcbf_filter_init.
  */
 imcbf_error_t imcbf_app_init(imcbf_app_t *app, const imcbf_app_config_t *cfg, const imcbf_config_t *filter_cfg,

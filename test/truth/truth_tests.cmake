@@ -143,3 +143,23 @@ set_tests_properties(cli_no_shell PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME cli_plot_content COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/check_plot.py "$<TARGET_FILE:imcbf_cli>"
          ${PROJECT_SOURCE_DIR}/tools/plot/plot_sim.py ${CMAKE_CURRENT_BINARY_DIR}/plot_content)
 set_tests_properties(cli_plot_content PROPERTIES LABELS "cli" TIMEOUT 300)
+
+# The README's firmware example, compiled as written in README.md, on the truth plant with 25 ms of
+# navigation latency against hostile pilots (readme_example_latency), and with the latency estimate
+# off by one control period either way (readme_example_timing): no crossing.
+set(IMCBF_README_EXAMPLE ${CMAKE_CURRENT_BINARY_DIR}/readme_example.c)
+add_custom_command(OUTPUT ${IMCBF_README_EXAMPLE}
+  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DOUT=${IMCBF_README_EXAMPLE}
+          -P ${PROJECT_SOURCE_DIR}/cmake/extract_readme_example.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/cmake/extract_readme_example.cmake
+  COMMENT "README.md: the firmware example")
+add_executable(test_readme_example ${CMAKE_CURRENT_LIST_DIR}/test_readme_example.cpp ${IMCBF_README_EXAMPLE}
+               ${CMAKE_CURRENT_LIST_DIR}/readme_example_access.c)
+set_source_files_properties(${IMCBF_README_EXAMPLE} PROPERTIES HEADER_FILE_ONLY TRUE)  # compiled through the accessor
+target_include_directories(test_readme_example PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_compile_options(test_readme_example PRIVATE $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Werror -Wdouble-promotion>)
+target_link_libraries(test_readme_example PRIVATE imcbf_truth)
+foreach(mode latency timing)
+  add_test(NAME readme_example_${mode} COMMAND test_readme_example ${mode})
+  set_tests_properties(readme_example_${mode} PROPERTIES LABELS "truth;robust" TIMEOUT 1800)
+endforeach()

@@ -1,7 +1,7 @@
 // The imcbf program: closed-loop simulation on the truth plant and the accuracy study.
 //   imcbf sim <scenario|file.json> [--json F] [--csv F] [--plot F.png] [--disturbed] [--mode M]
 //   imcbf accuracy [--json F] [--states N] [--seed S]
-//   imcbf paper [--out DIR] [--disturbed] [--margins]   (the main job: the paper's test cases side by side)
+//   imcbf paper [--out DIR] [--disturbed] [--margins] [--exact-model]   (the main job: the paper's test cases side by side)
 //   imcbf compare pendulum|quadrotor [--json F] [--plot F.png]   (the paper's Fig. 4; plot: pendulum)
 //   imcbf scenarios
 //   imcbf sim --replay FILE [--json F]   (rerun a campaign/falsify reproducer exactly)
@@ -195,6 +195,18 @@ void apply_default_airframe(truth::Scenario& sc)
     sc.name += "+margins";
 }
 
+// The configuration a run flies: a disturbed plant (a real drone: drag, 25 ms of latency, noise)
+// is flown with the safe default (imcbf_default_config: the default airframe, and the latency
+// compensation), unless --exact-model asks for the exact-model settings or a scenario file
+// configures its own latency compensation (its airframe or robust section); --margins flies the
+// default airframe on any plant.
+void choose_filter(truth::Scenario& sc, bool disturbed, bool margins, bool exact_model)
+{
+    if (disturbed) truth::add_disturbances(sc);
+    if (margins || (disturbed && !exact_model && !sc.robust.compensate_latency)) apply_default_airframe(sc);
+    if (exact_model) sc.name += "+exact-model";
+}
+
 int run_plot(const std::string& csv, const std::string& png, const truth::Scenario& sc)
 {
     return cli::run_program({"/usr/bin/python3", cli::plot_script("plot_sim.py"), csv, png, sc.name, fence_json(sc.filter.fence).dump()});
@@ -220,7 +232,7 @@ struct PaperRow {
     bool ok;
 };
 
-int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty)
+int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool exact_model, bool tty)
 {
     cli::make_directories(out_dir);
     json all = json::array();
@@ -228,8 +240,8 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
     std::printf("%-26s %-26s %-18s %12s  %-12s %s\n", "scenario", "figure", "paper (sim)", "imcbf", "target", "");
     for (const std::string name : {"paper-horizontal", "paper-freefall", "horizontal-150", "wall-slide"}) {
         truth::Scenario sc = truth::builtin_scenario(name);
-        if (disturbed) truth::add_disturbances(sc);
-        if (margins) apply_default_airframe(sc);
+        choose_filter(sc, disturbed, margins, exact_model);
+        const bool robust = sc.robust.compensate_latency;
         if (tty) std::cerr << "imcbf paper: " << sc.name << "...\n";
         const auto t0 = std::chrono::steady_clock::now();
         truth::SimResult r = truth::simulate(sc, true);
@@ -256,8 +268,8 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
             const double top = name == "paper-horizontal" ? 107.0 : 150.0;
             rows.push_back({"top speed km/h", name == "paper-horizontal" ? "107" : "-", ">= " + std::to_string(static_cast<int>(top)),
                             r.top_speed_kmh, r.top_speed_kmh >= top});
-            const double closest_max = margins ? 1.0 : 0.5;  // the margins may cost up to 1 m
-            rows.push_back({"closest approach m", name == "paper-horizontal" ? "0.12" : "-", margins ? "(0, 1.0]" : "(0, 0.5]",
+            const double closest_max = robust ? 1.0 : 0.5;  // the margins may cost up to 1 m
+            rows.push_back({"closest approach m", name == "paper-horizontal" ? "0.12" : "-", robust ? "(0, 1.0]" : "(0, 0.5]",
                             r.min_distance_m, clear && r.min_distance_m <= closest_max});
             rows.push_back({"braking start m", name == "paper-horizontal" ? "15 (hardware)" : "-", "-", r.braking_start_distance_m, true});
             // against the analytic lower bound of the stopping distance (proofs/theory.md section 8)
@@ -302,7 +314,7 @@ int main(int argc, char** argv)
     app.footer(kExitCodes);
 
     std::string scenario, json_out, csv_out, plot_out, mode;
-    bool disturbed = false, no_opt = false, margins = false;
+    bool disturbed = false, no_opt = false, margins = false, exact_model = false;
     double beta = 0.0;
     auto* sim = app.add_subcommand("sim", "closed-loop run of a built-in scenario or a JSON scenario file");
     std::string replay_file;
@@ -313,8 +325,12 @@ int main(int argc, char** argv)
     sim->add_option("--json", json_out, "write the summary as JSON");
     sim->add_option("--csv", csv_out, "write the per-step log as CSV");
     sim->add_option("--plot", plot_out, "write a PNG plot (needs /usr/bin/python3 with matplotlib)");
-    sim->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
+    sim->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise, flown with the safe default "
+                                             "(the default airframe and latency compensation)");
     sim->add_flag("--margins", margins, "the default airframe (imcbf_airframe.h): the filter it derives and latency compensation");
+    sim->add_flag("--exact-model", exact_model, "fly the exact-model settings (imcbf_exact_model_config: no margins, no latency "
+                                                "compensation), with --disturbed too")
+        ->excludes("--margins");
     sim->add_option("--mode", mode, "override the filter mode (paper: with the paper's backup, no slide)")
         ->check(CLI::IsMember({"certified", "paper"}));
     sim->add_flag("--no-braking-optimum", no_opt, "skip the NLopt multi-start check of the braking reference (the analytic "
@@ -341,8 +357,12 @@ int main(int argc, char** argv)
     std::string out_dir = "out";
     auto* paper = app.add_subcommand("paper", "the paper's two test cases (and horizontal-150, wall-slide): table against the paper, plots");
     paper->add_option("--out", out_dir, "directory for the JSON, CSV and PNG files");
-    paper->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
+    paper->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise, flown with the safe default "
+                                               "(the default airframe and latency compensation)");
     paper->add_flag("--margins", margins, "the default airframe (imcbf_airframe.h): the filter it derives and latency compensation");
+    paper->add_flag("--exact-model", exact_model, "fly the exact-model settings (imcbf_exact_model_config: no margins, no latency "
+                                                  "compensation), with --disturbed too")
+        ->excludes("--margins");
 
     cli::CampaignArgs camp;
     std::string plant = "model";
@@ -420,7 +440,7 @@ int main(int argc, char** argv)
             return cli::run_falsify(fal);
         }
         if (*sim && !replay_file.empty()) {
-            if (disturbed || margins || !mode.empty() || beta > 0.0) {
+            if (disturbed || margins || exact_model || !mode.empty() || beta > 0.0) {
                 throw std::invalid_argument("sim --replay: only --json, --csv and --plot apply (a reproducer fixes the plant, "
                                             "the margins and the filter)");
             }
@@ -445,8 +465,7 @@ int main(int argc, char** argv)
         if (*sim) {
             if (scenario.empty()) throw std::invalid_argument("sim: give a scenario or --replay FILE");
             truth::Scenario sc = cli::resolve_scenario(scenario);
-            if (disturbed) truth::add_disturbances(sc);
-            if (margins) apply_default_airframe(sc);
+            choose_filter(sc, disturbed, margins, exact_model);
             if (beta > 0.0) sc.filter.settings.beta = static_cast<imcbf_real_t>(beta);
             if (!mode.empty()) sc.filter.settings.mode = (mode == "paper") ? IMCBF_MODE_PAPER : IMCBF_MODE_CERTIFIED;
             if (mode == "paper") sc.filter.backup.slide_decel = 0.0;  // the paper mode needs the paper's backup
@@ -473,7 +492,7 @@ int main(int argc, char** argv)
                                                   : cli::compare_pendulum(json_out, plot_out, cli::plot_script("plot_compare.py"));
         }
         if (*paper) {
-            return run_paper(out_dir, disturbed, margins, tty);
+            return run_paper(out_dir, disturbed, margins, exact_model, tty);
         }
         if (*acc) {
             const auto states = truth::standard_states(n_states, seed);

@@ -783,7 +783,9 @@ static void test_latency_compensation(void **state)
         site_config(&acfg, IMCBF_APP_RX_SBUS);
         acfg.nav_delay_s = (imcbf_real_t)delays[k];
         acfg.output_decimation = 1U;
-        imcbf_default_config(&fcfg);
+        /* the exact model (h_I moves with the position alone) declaring the 25 ms it is given */
+        imcbf_exact_model_config(&fcfg);
+        fcfg.settings.latency_s = (imcbf_real_t)0.025;
         const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap, NULL};
         assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
         imcbf_rc_frame_t f;
@@ -792,12 +794,26 @@ static void test_latency_compensation(void **state)
         x.p[0] = (imcbf_real_t)40.0;
         sticks(&f, 0.33, 0.0, 0.0, 0.0, 1, 1);
         send_rx(&f, 500);
-        for (uint32_t j = 0; j < 20; j++) send_nav(&x, 1000 + 2500 * j); /* 47.5 ms of inputs: the history covers 25 ms */
+        /* 97.5 ms: the filter holds until its history covers the 25 ms (10 steps), then steps on the compensated state */
+        for (uint32_t j = 0; j < 40; j++) send_nav(&x, 1000 + 2500 * j);
         h_delay[k] = (double)cap.tel.h_implicit;
     }
     print_message("  h_I at the last step: no compensation %.4f m, 25 ms compensated %.4f m\n", h_delay[0], h_delay[1]);
     /* the compensated state is 25 ms farther along toward the wall at 25 m/s: h_I 0.625 m smaller */
     assert_true(fabs((h_delay[0] - h_delay[1]) - 0.625) < 0.02);
+    /* a delay beyond the filter's declared latency bound is refused, naming the field: the
+     * exact-model settings declare 0 +- 2.5 ms */
+    imcbf_config_t exact;
+    imcbf_exact_model_config(&exact);
+    const char *field = NULL;
+    site_config(&acfg, IMCBF_APP_RX_SBUS);
+    acfg.nav_delay_s = (imcbf_real_t)0.025;
+    assert_int_equal(imcbf_app_check_config(&acfg, &exact, &field), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_non_null(strstr(field, "nav_delay_s"));
+    assert_int_equal(imcbf_app_init(&app, &acfg, &exact, plan, TEST_PLAN_LEN, NULL), IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(imcbf_app_check_config(&acfg, &fcfg, &field), IMCBF_OK);
+    imcbf_default_config(&fcfg); /* the default declares 25 +- 2.5 ms */
+    assert_int_equal(imcbf_app_check_config(&acfg, &fcfg, &field), IMCBF_OK);
     /* a delay beyond the library's limit is an invalid configuration */
     site_config(&acfg, IMCBF_APP_RX_SBUS);
     acfg.nav_delay_s = (imcbf_real_t)0.5;
