@@ -5,19 +5,18 @@
  *        and the stack high-water mark of the step. Output over semihosting, one line each:
  *          `C <expected> <measured>`                 icount calibration (resolution ICOUNT_PER_TICK)
  *          `S <config> <sample> <kind> <instructions>` one filter step
- *          `K <config> <stack_bytes> <workspace_bytes>` per configuration (filter, plan buffer and,
- *                                                   with the latency prediction, its compensator)
+ *          `K <config> <stack_bytes> <workspace_bytes>` per configuration (filter, with its output
+ *                                                   history, and plan buffer)
  *          `N <config> <steps> <name>`               each configuration's horizon steps and name
  *        Configurations 0 .. BENCH_CONFIG_COUNT - 1 are those of bench_states.h (the step alone).
  *        Two more measure what the firmware application (firmware/app) runs per control period:
  *          BENCH_CONFIG_COUNT      `airframe`: the step alone, with the configuration that
  *                                  imcbf_airframe_config derives from imcbf_default_airframe;
- *          BENCH_CONFIG_COUNT + 1  `airframe+latency`: the same filter, and the measured span is
- *                                  imcbf_latency_predict over the airframe's nominal latency (its
- *                                  nav_delay) with a full input history at the 400 Hz control
- *                                  period, imcbf_filter_step on the predicted state (on the raw
- *                                  state when the prediction fails, as the app does) and
- *                                  imcbf_latency_push of the output.
+ *          BENCH_CONFIG_COUNT + 1  `airframe+latency`: the same filter stepped as the app steps it,
+ *                                  imcbf_filter_step_timed on a state as old as the airframe's
+ *                                  nominal latency (its nav_delay) with a full output history
+ *                                  at the 400 Hz control period: the prediction over the age,
+ *                                  the step and the recording of the output.
  *        Both use the bench fence of bench_config. Run with -icount shift=0 (one instruction per
  *        virtual ns). Semihosting arguments: `<image> [samples [config]]`: the sample count
  *        (default 1000, at most 100000) and one configuration index to run alone (default: all).
@@ -46,7 +45,8 @@
 #define CONFIG_COUNT (BENCH_CONFIG_COUNT + 2U)
 
 static imcbf_filter_t filter;
-static imcbf_latency_t latency;
+/** The age of the navigation state in `airframe+latency`, us. */
+static uint32_t nav_delay_us;
 static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
 static uint8_t out_buf[OUT_BUF];
 static uint32_t out_len;
@@ -151,9 +151,8 @@ static const char *config_name(uint32_t c)
     return name;
 }
 
-/** Configuration c of the image, its control period in us and, for CONFIG_AIRFRAME_LATENCY, the
- *  latency compensator over the airframe's nominal latency with a full history of hover inputs
- *  sent every control period up to *now_us (the steady state of the app). */
+/** Configuration c of the image and its control period in us; for CONFIG_AIRFRAME_LATENCY the age
+ *  of the state (nav_delay_us). */
 static imcbf_error_t setup_config(uint32_t c, imcbf_config_t *cfg, uint32_t *period_us, uint32_t *now_us)
 {
     imcbf_error_t err;
@@ -171,22 +170,27 @@ static imcbf_error_t setup_config(uint32_t c, imcbf_config_t *cfg, uint32_t *per
         }
         if (err == IMCBF_OK) {
             cfg->fence = bench.fence;
-            err = imcbf_latency_init(&latency, nav_delay_s, IMCBF_REAL(0.0));
         }
-        /* control_period is validated by imcbf_airframe_config (positive, at most 1 s) */
+        /* control_period is validated by imcbf_airframe_config (positive, at most 1 s); the
+         * nominal latency is at most 0.1 s (imcbf_airframe_validate) */
         *period_us = (uint32_t)((cfg->settings.control_period * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5));
-        if ((err == IMCBF_OK) && (c == CONFIG_AIRFRAME_LATENCY)) {
-            imcbf_quad_input_t hover;
-            uint32_t i;
-            (void)memset(&hover, 0, sizeof hover);
-            hover.throttle = IMCBF_REAL(0.5);
-            for (i = 0U; (i < IMCBF_LATENCY_CAPACITY) && (err == IMCBF_OK); i++) {
-                *now_us += *period_us;
-                err = imcbf_latency_push(&latency, *now_us, &hover);
-            }
-        }
+        nav_delay_us = (uint32_t)((nav_delay_s * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5));
     }
     return err;
+}
+
+/** Fill the filter's output history: IMCBF_FILTER_HISTORY_LEN timed steps on the first sample,
+ *  one control period apart up to *now_us (the steady state of the app). */
+static void fill_history(uint32_t period_us, uint32_t *now_us)
+{
+    uint32_t i;
+    bench_sample_t smp;
+    bench_sample(1U, 0U, &smp);
+    for (i = 0U; i < IMCBF_FILTER_HISTORY_LEN; i++) {
+        imcbf_quad_input_t out;
+        *now_us += period_us;
+        (void)imcbf_filter_step_timed(&filter, &smp.state, *now_us - nav_delay_us, *now_us, &smp.pilot, &out, NULL);
+    }
 }
 
 int main(void)
@@ -224,6 +228,9 @@ int main(void)
             flush();
             return 4;
         }
+        if (c == CONFIG_AIRFRAME_LATENCY) {
+            fill_history(period_us, &now_us);
+        }
         put_text("N ");
         put_u(c);
         put_text(" ");
@@ -243,12 +250,8 @@ int main(void)
             top = paint_stack();
             t0 = icount_now();
             if (c == CONFIG_AIRFRAME_LATENCY) {
-                imcbf_quad_state_t xs;
-                if (imcbf_latency_predict(&latency, &cfg.model, &smp.state, now_us, &xs) != IMCBF_OK) {
-                    xs = smp.state;
-                }
-                (void)imcbf_filter_step(&filter, &xs, &smp.pilot, &out, &diag);
-                (void)imcbf_latency_push(&latency, now_us, &out);
+                (void)imcbf_filter_step_timed(&filter, &smp.state, now_us - nav_delay_us, now_us, &smp.pilot, &out,
+                                              &diag);
             } else {
                 (void)imcbf_filter_step(&filter, &smp.state, &smp.pilot, &out, &diag);
             }
@@ -272,10 +275,9 @@ int main(void)
         put_text(" ");
         put_u(stack_max);
         put_text(" ");
-        /* with the latency prediction, its compensator (the input history) is workspace too */
+        /* the filter holds its output history for the latency prediction */
         put_u((uint32_t)(sizeof(imcbf_filter_t) +
-                         (sizeof(imcbf_real_t) * IMCBF_PLAN_BUFFER_LEN(cfg.settings.steps, IMCBF_QUAD_INPUTS)) +
-                         ((c == CONFIG_AIRFRAME_LATENCY) ? sizeof(imcbf_latency_t) : 0U)));
+                         (sizeof(imcbf_real_t) * IMCBF_PLAN_BUFFER_LEN(cfg.settings.steps, IMCBF_QUAD_INPUTS))));
         put_text("\n");
     }
     flush();
