@@ -193,7 +193,8 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
                 /* the oldest state imcbf_filter_step_timed accepts: the declared latency bound */
                 const imcbf_real_t max_age_s =
                     imcbf_min(s->latency_s + s->latency_uncertainty_s, IMCBF_LATENCY_MAX_DELAY_S);
-                filter->sent.max_age_us = (uint32_t)((max_age_s * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5));
+                const imcbf_real_t max_age_us = (max_age_s * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5);
+                filter->sent.max_age_us = (uint32_t)max_age_us;
             }
             /* a tube that could not be derived leaves the filter uninitialised */
             filter->core.magic = (err == IMCBF_OK) ? filter->core.magic : 0U;

@@ -41,7 +41,7 @@ function(imcbf_qemu_check_no_double target)
   if(IMCBF_FIRMWARE STREQUAL "qemu-m4f")
     add_custom_command(TARGET ${target} POST_BUILD
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/check_no_double.py ${IMCBF_OBJDUMP}
-              $<TARGET_FILE:${target}> imcbf_filter_step imcbf_latency_predict imcbf_latency_push VERBATIM)
+              $<TARGET_FILE:${target}> imcbf_filter_step imcbf_filter_step_timed VERBATIM)
   endif()
 endfunction()
 
