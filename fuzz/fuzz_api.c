@@ -91,6 +91,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if ((unsigned)e >= (unsigned)IMCBF_ERR_COUNT) abort();
         return 0;
     }
+    uint32_t now = 1000000U;
     for (int k = 0; k < 6 && r.pos < r.size; k++) {
         imcbf_quad_state_t x;
         imcbf_quad_input_t u, out;
@@ -108,7 +109,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         u.throttle = take_value(&r, 0.5);
         for (int i = 0; i < 3; i++) u.rate[i] = take_value(&r, 3.0);
-        const imcbf_error_t se = imcbf_filter_step(&f, &x, &u, &out, &d);
+        /* the timed step on any clock: time that stands still or goes back, states from the
+         * future or too old */
+        const uint8_t timed = take_byte(&r);
+        imcbf_error_t se;
+        if ((timed & 1U) != 0U) {
+            now += (uint32_t)take_byte(&r) * 250U - ((timed & 2U) != 0U ? 40000U : 0U);
+            se = imcbf_filter_step_timed(&f, &x, now - (uint32_t)take_byte(&r) * 250U, now, &u, &out, &d);
+        } else {
+            se = imcbf_filter_step(&f, &x, &u, &out, &d);
+        }
         if ((unsigned)se >= (unsigned)IMCBF_ERR_COUNT) abort();
         if (!input_ok(&cfg.model, &out)) abort();
         if (!(d.lambda >= (imcbf_real_t)0.0 && d.lambda <= (imcbf_real_t)1.0)) abort();

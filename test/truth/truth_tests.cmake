@@ -107,6 +107,18 @@ imcbf_add_checked_test(cli_robust_scenario_file
   "$<TARGET_FILE:imcbf_cli>" sim ${IMCBF_BAD}/robust-estimation-only.json --disturbed --no-braking-optimum)
 set_tests_properties(cli_robust_scenario_file PROPERTIES LABELS "cli;robust")
 
+# --disturbed flies the safe default (the default airframe and latency compensation: inside the
+# fence); --exact-model flies the exact-model settings on the same plant (no compensation; the
+# 25 ms of latency take the drone through the barrier, so the run exits 1 with its violations).
+imcbf_add_checked_test(cli_disturbed_safe_default
+  "\"latency_compensation_s\": 0[.]025[0-9]*,.*\"scenario\": \"paper-freefall[+]disturbed[+]margins\".*\"violations\": 0"
+  "$<TARGET_FILE:imcbf_cli>" sim paper-freefall --disturbed --no-braking-optimum)
+add_test(NAME cli_disturbed_exact_model COMMAND ${CMAKE_COMMAND} -DRC=1
+  "-DREGEX=\"latency_compensation_s\": 0[.]0,.*\"scenario\": \"paper-freefall[+]disturbed[+]exact-model\".*\"violations\": [1-9]"
+  -P ${IMCBF_CHECK_RUN} -- "$<TARGET_FILE:imcbf_cli>" sim paper-freefall --disturbed --exact-model --no-braking-optimum)
+set_tests_properties(cli_disturbed_safe_default cli_disturbed_exact_model PROPERTIES LABELS "cli;robust")
+imcbf_cli_error(exact_model_margins "--margins excludes --exact-model" sim paper-freefall --exact-model --margins)
+
 # Replay of stick inputs from CSV runs end to end inside the fence (the parser's error path is
 # cli_error_bad_replay above).
 imcbf_add_checked_test(cli_replay "\"scenario\": \"replay-short\".*\"violations\": 0"
