@@ -58,8 +58,7 @@ imcbf_error_t imcbf_latency_init_default(imcbf_latency_t *lat)
 
 uint32_t imcbf_latency_ring_ok(uint32_t head, uint32_t count, uint32_t capacity)
 {
-    return ((capacity > 0U) && (capacity <= IMCBF_LATENCY_CAPACITY) && (head < capacity) && (count <= capacity)) ? 1U
-                                                                                                                : 0U;
+    return ((head < capacity) && (count <= capacity)) ? 1U : 0U;
 }
 
 imcbf_error_t imcbf_latency_ring_push(imcbf_quad_input_t *input, uint32_t *time_us, uint32_t capacity, uint32_t *head,

@@ -18,7 +18,8 @@ typedef struct {
     uint32_t capacity;               /**< Entries of the arrays, 1..IMCBF_LATENCY_CAPACITY. */
 } imcbf_latency_ring_t;
 
-/** 1 when head and count are inside capacity, and capacity in 1..IMCBF_LATENCY_CAPACITY. */
+/** 1 when head and count are inside capacity (a compile-time constant in 1..IMCBF_LATENCY_CAPACITY
+ *  at every call). */
 uint32_t imcbf_latency_ring_ok(uint32_t head, uint32_t count, uint32_t capacity);
 
 /** Record u at t_send_us in the ring (input, time_us) of `capacity` entries whose indices
