@@ -9,6 +9,10 @@
  * - an input sent at t_send takes effect at t_send + actuation_delay and is held until the
  *   next one takes effect (zero-order hold).
  *
+ * imcbf_filter_step_timed (imcbf_filter.h) runs this compensation inside the filter, on the
+ * outputs it sent itself and the age of each state; this header is the compensator for a caller
+ * who runs it outside.
+ *
  * The input the filter computes at t_now takes effect at t_now + actuation_delay, so the state
  * it must evaluate is x(t_now + actuation_delay). imcbf_latency_predict integrates the library's
  * own model (imcbf_quad_derivative, fixed-step RK4) from the measured state over the total delay

@@ -111,10 +111,14 @@ typedef struct {
     imcbf_real_t velocity_uncertainty; /**< Bound of its velocity error, m/s, in [0, 100]; added to
                                             e_v. Default 0. */
     imcbf_real_t latency_s;            /**< Nominal latency of the state given to the filter, the delay
-                                            the caller's compensation (imcbf_latency.h) predicts over,
-                                            s, in [0, 0.1]. Not a margin by itself (only its
-                                            uncertainty is); the monitor checks a measured latency
-                                            against latency_s +- latency_uncertainty_s. Default 0. */
+                                            the compensation (imcbf_filter_step_timed, or the caller's,
+                                            imcbf_latency.h) predicts over, s, in [0, 0.1]. Not a margin
+                                            by itself (only its uncertainty is); the monitor checks a
+                                            measured latency against latency_s +- latency_uncertainty_s,
+                                            and imcbf_filter_step_timed rejects a state older than
+                                            latency_s + latency_uncertainty_s. Default 0 (these
+                                            settings' own default; imcbf_default_config declares the
+                                            default airframe's 0.025). */
     imcbf_real_t latency_uncertainty_s; /**< Bound of |true latency - latency_s|, jitter included, s,
                                              in [0, 0.1]. Adds v_b dL + (a_max + g) dL^2 / 2 to e_p,
                                              (a_max + g) dL to e_v and sqrt(2) w_r dL to the attitude

@@ -4,7 +4,7 @@
 // drag, wind and gusts, navigation noise and 25 ms of navigation latency, in the README's fence.
 // Pilots: full authority toward each face and two diagonals (aggressive, 85 degrees of tilt),
 // random sticks, and bang-bang sticks (throttle and body rates at their limits, switched every
-// 0.1 s). Gate: no plant sample outside the fence in any run.
+// 0.1 s, and after a full-throttle dash to 140-170 km/h every 20 ms). Gate: no plant sample outside the fence in any run.
 //   test_readme_example latency   the time stamp given to safety_step is exact
 //   test_readme_example timing    the latency estimate is off by one control period either way
 //                                 (the time stamp 2.5 ms early and 2.5 ms late)
@@ -96,6 +96,28 @@ std::vector<Scenario> hostile_scenarios(const imcbf_config_t& readme_cfg)
         sc.pilot.segments = bang_bang(seed, readme_cfg.model);
         sc.pilot.segment_steps = 40;  // 0.1 s
         sc.nav.seed = 100 + seed;
+        out.push_back(sc);
+    }
+    // fast bang-bang: tilt forward at full rate, full throttle until 140-170 km/h toward +x, then
+    // throttle and body rates switched between their limits every 20 ms
+    for (uint64_t seed = 1; seed <= 4; ++seed) {
+        Scenario sc = base();
+        sc.pilot.kind = PilotKind::Segments;
+        sc.pilot.seed = 100 + seed;
+        const imcbf_quad_model_t& m = readme_cfg.model;
+        std::vector<imcbf_quad_input_t> seg;
+        imcbf_quad_input_t u{};
+        u.throttle = m.throttle_max;
+        u.rate[1] = m.rate_max[1];
+        for (int i = 0; i < 6; ++i) seg.push_back(u);
+        u.rate[1] = 0;
+        for (int i = 0; i < 30 + 5 * static_cast<int>(seed); ++i) seg.push_back(u);
+        const std::vector<imcbf_quad_input_t> bb = bang_bang(seed + 50, m);
+        seg.insert(seg.end(), bb.begin(), bb.end());
+        sc.pilot.segments = seg;
+        sc.pilot.segment_steps = 8;
+        sc.initial.p = Eigen::Vector3d(-40.0, 0.0, 30.0);
+        sc.nav.seed = 200 + seed;
         out.push_back(sc);
     }
     return out;
