@@ -8,12 +8,15 @@
 //   test_readme_example latency   the time stamp given to safety_step is exact
 //   test_readme_example timing    the latency estimate is off by one control period either way
 //                                 (the time stamp 2.5 ms early and 2.5 ms late)
+//   test_readme_example MODE S    the same with the plant's thrust scaled by S (a measurement
+//                                 inside the default airframe's thrust bound, 0.95..1.05; not a ctest)
 // Beside the gate, a negative control that shows the pilots have teeth: the same aggressive pilots
 // against the exact-model settings (imcbf_exact_model_config) stepped without latency
 // compensation must cross at least once.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -57,16 +60,17 @@ std::vector<imcbf_quad_input_t> bang_bang(uint64_t seed, const imcbf_quad_model_
 }
 
 // The scenarios: the README's configuration (its fence), the disturbed truth plant, one pilot each.
-std::vector<Scenario> hostile_scenarios(const imcbf_config_t& readme_cfg)
+std::vector<Scenario> hostile_scenarios(const imcbf_config_t& readme_cfg, double thrust_scale)
 {
     std::vector<Scenario> out;
-    auto base = [&readme_cfg]() {
+    auto base = [&readme_cfg, thrust_scale]() {
         Scenario sc;
         sc.name = "readme-example";
         sc.filter = readme_cfg;
         imcbf_config_t exact;
         imcbf_exact_model_config(&exact);
         sc.plant = PlantParams::from_model(exact.model);  // the drone: the paper's thrust curve, C = 50 1/s
+        sc.plant.thrust_scale = thrust_scale;
         add_disturbances(sc);                              // drag, wind, gusts, noise, 25 ms of latency
         sc.nav.latency_s = kLatencyS;
         sc.initial.p = Eigen::Vector3d(0.0, 0.0, 20.0);
@@ -194,8 +198,9 @@ long exact_model_crossings(const std::vector<Scenario>& scenarios)
 int main(int argc, char** argv)
 {
     const std::string mode = (argc > 1) ? argv[1] : "";
-    if (mode != "latency" && mode != "timing") {
-        std::fprintf(stderr, "usage: test_readme_example latency|timing\n");
+    const double thrust_scale = (argc > 2) ? std::atof(argv[2]) : 1.0;
+    if ((mode != "latency" && mode != "timing") || !(thrust_scale >= 0.5 && thrust_scale <= 1.5)) {
+        std::fprintf(stderr, "usage: test_readme_example latency|timing [thrust_scale in 0.5..1.5]\n");
         return 2;
     }
     if (safety_init() != 0) {
@@ -203,7 +208,7 @@ int main(int argc, char** argv)
         return 1;
     }
     const imcbf_config_t cfg = readme_example_filter()->cfg;
-    const std::vector<Scenario> scenarios = hostile_scenarios(cfg);
+    const std::vector<Scenario> scenarios = hostile_scenarios(cfg, thrust_scale);
     const int32_t period_us = static_cast<int32_t>(std::lround(cfg.settings.control_period * 1e6));
     std::vector<int32_t> errors = (mode == "latency") ? std::vector<int32_t>{0} : std::vector<int32_t>{-period_us, period_us};
     long crossing = 0, out_of_u = 0;
