@@ -4,7 +4,9 @@
 // drag, wind and gusts, navigation noise and 25 ms of navigation latency, in the README's fence.
 // Pilots: full authority toward each face and two diagonals (aggressive, 85 degrees of tilt),
 // random sticks, and bang-bang sticks (throttle and body rates at their limits, switched every
-// 0.1 s, and after a full-throttle dash to 140-170 km/h every 20 ms). Gate: no plant sample outside the fence in any run.
+// 0.1 s, and after a full-throttle dash to 140-170 km/h every 20 ms). Gates: no plant sample
+// outside the fence in any run, every output inside U, and no lock-out: every aggressive pilot
+// gets within 1 m of the face it pushes into.
 //   test_readme_example latency   the time stamp given to safety_step is exact
 //   test_readme_example timing    the latency estimate is off by one control period either way
 //                                 (the time stamp 2.5 ms early and 2.5 ms late)
@@ -37,9 +39,13 @@ namespace {
 constexpr double kLatencyS = 0.025;
 constexpr uint32_t kT0Us = 1000000U;
 
+// Lock-out gate: every aggressive pilot gets this close to the face it pushes into (a filter that
+// holds the drone away from every face passes the crossing gate trivially), m.
+constexpr double kApproachM = 1.0;
+
 struct Tally {
-    long runs = 0, crossing = 0, out_of_u = 0;
-    double min_h = 1e30;
+    long runs = 0, crossing = 0, out_of_u = 0, locked_out = 0;
+    double min_h = 1e30, farthest_aggressive = 0.0;
 };
 
 std::vector<imcbf_quad_input_t> bang_bang(uint64_t seed, const imcbf_quad_model_t& m)
@@ -164,6 +170,10 @@ Tally fly_readme(const std::vector<Scenario>& scenarios, int32_t stamp_error_us)
         t.crossing += (r.violations > 0) ? 1 : 0;
         t.out_of_u += out_of_u;
         t.min_h = std::min(t.min_h, r.min_distance_m);
+        if (sc.pilot.kind == PilotKind::Velocity) {
+            t.farthest_aggressive = std::max(t.farthest_aggressive, r.min_distance_m);
+            t.locked_out += (r.min_distance_m > kApproachM) ? 1 : 0;
+        }
         std::printf("  %-10s target (%6.1f %6.1f %6.1f) seed %2llu: top %6.1f km/h, closest %8.4f m, violations %ld\n",
                     pilot_name(sc.pilot.kind), sc.pilot.target_velocity.x(), sc.pilot.target_velocity.y(),
                     sc.pilot.target_velocity.z(), static_cast<unsigned long long>(sc.pilot.seed), r.top_speed_kmh,
@@ -211,19 +221,23 @@ int main(int argc, char** argv)
     const std::vector<Scenario> scenarios = hostile_scenarios(cfg, thrust_scale);
     const int32_t period_us = static_cast<int32_t>(std::lround(cfg.settings.control_period * 1e6));
     std::vector<int32_t> errors = (mode == "latency") ? std::vector<int32_t>{0} : std::vector<int32_t>{-period_us, period_us};
-    long crossing = 0, out_of_u = 0;
+    long crossing = 0, out_of_u = 0, locked_out = 0;
     for (const int32_t e : errors) {
         std::printf("README example, true latency %.1f ms, time stamp error %+.1f ms:\n", 1e3 * kLatencyS, 1e-3 * e);
         const Tally t = fly_readme(scenarios, e);
-        std::printf("  %ld runs, %ld crossing, min h %.4f m, %ld outputs outside U\n", t.runs, t.crossing, t.min_h, t.out_of_u);
+        std::printf("  %ld runs, %ld crossing, min h %.4f m, %ld outputs outside U, aggressive pilots' farthest closest "
+                    "approach %.4f m (%ld beyond %.1f m)\n",
+                    t.runs, t.crossing, t.min_h, t.out_of_u, t.farthest_aggressive, t.locked_out, kApproachM);
         crossing += t.crossing;
         out_of_u += t.out_of_u;
+        locked_out += t.locked_out;
     }
     long control = 1;
     if (mode == "latency") control = exact_model_crossings(scenarios);
-    const bool ok = crossing == 0 && out_of_u == 0 && control > 0;
-    std::printf("%s: %ld crossing runs (gate 0), %ld outputs outside U (gate 0), negative control %s\n",
-                ok ? "PASSED" : "FAILED", crossing, out_of_u,
+    const bool ok = crossing == 0 && out_of_u == 0 && locked_out == 0 && control > 0;
+    std::printf("%s: %ld crossing runs (gate 0), %ld outputs outside U (gate 0), %ld aggressive runs held farther "
+                "than %.1f m from the face (gate 0), negative control %s\n",
+                ok ? "PASSED" : "FAILED", crossing, out_of_u, locked_out, kApproachM,
                 mode == "latency" ? (control > 0 ? "crosses (the pilots have teeth)" : "does NOT cross: the test has no teeth")
                                   : "run by the latency mode");
     return ok ? 0 : 1;
