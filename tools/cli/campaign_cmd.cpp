@@ -184,7 +184,7 @@ int run_campaign(const CampaignArgs& a)
             campaign::write_reproducer(a.worst_out, spec, r);
         }
     }
-    if (rank != 0) return partial ? kExitInterrupted : (s.violating_runs == 0 ? 0 : 1);
+    if (rank != 0) return partial ? kExitInterrupted : (s.violating_runs == 0 ? kExitOk : kExitSafety);
     const double wall = wall_local;  // rank 0's wall time (the ranks run in parallel)
     const double rps = wall > 0 ? static_cast<double>(s.runs) / wall : 0.0;
     json j = {{"runs", s.runs},
@@ -224,7 +224,7 @@ int run_campaign(const CampaignArgs& a)
     std::fflush(stdout);
     if (!a.json_out.empty()) write_text(a.json_out, j.dump(2) + "\n");
     if (partial) return kExitInterrupted;
-    return s.violating_runs == 0 ? 0 : 1;
+    return s.violating_runs == 0 ? kExitOk : kExitSafety;
 }
 
 int run_falsify(FalsifyArgs a)
@@ -273,7 +273,8 @@ int run_falsify(FalsifyArgs a)
     std::fflush(stdout);
     if (!a.json_out.empty()) write_text(a.json_out, j.dump(2) + "\n");
     if (r.stopped) return kExitInterrupted;
-    return (found && r.min_robustness_m >= 0.0) ? 0 : 1;
+    if (found && r.min_robustness_m < 0.0) return kExitSafety;
+    return found ? kExitOk : kExitTarget;  // no start in S_I: nothing was falsified, nothing shown
 }
 
 campaign::RunSpec read_reproducer(const std::string& path, json* file)
@@ -302,7 +303,8 @@ int run_replay(const campaign::RunSpec& spec, const json& f, const std::string& 
                     {"status_counts", status_counts_json(r.status)}};
     std::cout << j.dump(2) << "\n";
     if (!json_out.empty()) write_text(json_out, j.dump(2) + "\n");
-    return (same && r.violations == 0U) ? 0 : 1;
+    if (r.violations != 0U) return kExitSafety;
+    return same ? kExitOk : kExitTarget;
 }
 
 }  // namespace imcbf::cli

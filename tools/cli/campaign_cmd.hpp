@@ -31,7 +31,7 @@ struct CampaignArgs {
     long max_reproducers = 1000;  // per rank
     bool progress = false;        // progress bar on stderr (rank 0)
 };
-// Exit code 0 when no run violated, 1 otherwise, kExitInterrupted when a signal stopped it (the
+// Exit code kExitOk when no run violated, kExitSafety otherwise, kExitInterrupted when a signal stopped it (the
 // summary and JSON then cover the runs completed and say "partial": true).
 int run_campaign(const CampaignArgs& a);
 
@@ -41,14 +41,16 @@ struct FalsifyArgs {
     std::string worst_out;        // worst_case_file
     bool progress = false;
 };
-// Exit code 0 when min robustness >= 0, 1 otherwise, kExitInterrupted when a signal stopped it.
+// Exit code kExitOk when a start in S_I was found and min robustness >= 0, kExitSafety when min
+// robustness < 0, kExitTarget when no start in S_I was found, kExitInterrupted when a signal stopped it.
 int run_falsify(FalsifyArgs a);
 
 // Read a reproducer file (strict JSON: duplicate keys rejected); throws std::invalid_argument.
 campaign::RunSpec read_reproducer(const std::string& path, nlohmann::json* file);
 
-// Rerun a reproducer read by read_reproducer from path; exit 0 when it reproduces the recorded
-// min h exactly and stays inside the fence, 1 otherwise (the JSON says which).
+// Rerun a reproducer read by read_reproducer from path; exit kExitOk when it reproduces the
+// recorded min h exactly and stays inside the fence, kExitSafety when it crosses the fence,
+// kExitTarget when it stays inside but does not reproduce the recorded min h (the JSON says which).
 int run_replay(const campaign::RunSpec& spec, const nlohmann::json& file, const std::string& path, const std::string& json_out);
 
 }  // namespace imcbf::cli

@@ -2,13 +2,16 @@
 
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <cctype>
 #include <set>
+#include <stdlib.h>
 
 extern char** environ;
 
@@ -26,6 +29,71 @@ void write_text(const std::string& path, const std::string& text)
         const int err = errno;
         throw OutputError("cannot write '" + path + "'" + (err != 0 ? std::string(": ") + std::strerror(err) : std::string()));
     }
+}
+
+namespace {
+
+std::string folder_of(const std::filesystem::path& p)
+{
+    const std::filesystem::path parent = p.parent_path();
+    return parent.empty() ? std::string(".") : parent.string();
+}
+
+}  // namespace
+
+void check_output_file(const std::string& option, const std::string& path)
+{
+    const std::string what = option + ": cannot write '" + path + "': ";
+    if (path.empty()) throw OutputError(option + ": the file name is empty");
+    const std::filesystem::path p(path);
+    const std::string folder = folder_of(p);
+    std::error_code ec;
+    if (!std::filesystem::is_directory(folder, ec)) throw OutputError(what + "the folder '" + folder + "' does not exist");
+    if (::access(folder.c_str(), W_OK) != 0) throw OutputError(what + "the folder '" + folder + "' is not writable");
+    if (std::filesystem::is_directory(p, ec)) throw OutputError(what + "it is a folder");
+    if (std::filesystem::exists(p, ec) && ::access(path.c_str(), W_OK) != 0) throw OutputError(what + "the file is not writable");
+}
+
+void check_plot_file(const std::string& option, const std::string& path)
+{
+    const std::string ext = std::filesystem::path(path).extension().string();
+    std::string lower;
+    for (const char ch : ext) lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(ch))));
+    if (lower != ".png") throw OutputError(option + ": '" + path + "' is not a .png file name (the plots are PNG images)");
+    check_output_file(option, path);
+}
+
+void check_output_dir(const std::string& option, const std::string& dir)
+{
+    const std::string what = option + ": cannot create '" + dir + "': ";
+    if (dir.empty()) throw OutputError(option + ": the folder name is empty");
+    std::error_code ec;
+    std::filesystem::path p = std::filesystem::absolute(dir, ec);
+    if (ec) throw OutputError(what + ec.message());
+    // the nearest existing ancestor must be a writable folder (bounded by the path's depth)
+    while (!std::filesystem::exists(p, ec) && p.has_relative_path()) p = p.parent_path();
+    if (!std::filesystem::is_directory(p, ec)) throw OutputError(what + "'" + p.string() + "' is not a folder");
+    if (::access(p.c_str(), W_OK) != 0) throw OutputError(what + "'" + p.string() + "' is not writable");
+}
+
+TempFile::TempFile(const std::string& suffix)
+{
+    std::error_code ec;
+    std::filesystem::path dir = std::filesystem::temp_directory_path(ec);
+    if (ec) dir = "/tmp";
+    std::string pattern = (dir / "imcbf-XXXXXX").string() + suffix;
+    std::vector<char> buf(pattern.begin(), pattern.end());
+    buf.push_back('\0');
+    const int fd = ::mkstemps(buf.data(), static_cast<int>(suffix.size()));
+    if (fd < 0) throw OutputError("cannot create a temporary file in '" + dir.string() + "': " + std::strerror(errno));
+    (void)::close(fd);
+    path_ = buf.data();
+}
+
+TempFile::~TempFile()
+{
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);
 }
 
 void make_directories(const std::string& dir)

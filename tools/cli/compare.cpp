@@ -170,7 +170,8 @@ int compare_pendulum(const std::string& json_path, const std::string& plot_path,
                     {"desired_input", kDesired}, {"controllers", rows}, {"time_ratio_qp_over_regulation", ratio}};
     if (!json_path.empty()) write_text(json_path, j.dump(2) + "\n");
     if (!plot_path.empty()) {
-        const std::string csv = plot_path + ".csv";
+        const TempFile tmp(".csv");  // the traces the plot is drawn from, removed afterwards
+        const std::string& csv = tmp.path();
         std::ostringstream out;
         out << "controller,t,theta,omega,u\n";
         for (const auto& tr : traces) {
@@ -179,9 +180,10 @@ int compare_pendulum(const std::string& json_path, const std::string& plot_path,
             }
         }
         write_text(csv, out.str());
-        if (run_program({"/usr/bin/python3", plot_script, csv, plot_path}) != 0) {
-            std::fprintf(stderr, "imcbf compare: plotting failed (is python3-matplotlib installed?)\n");
-            return 2;
+        const int rc = run_program({"/usr/bin/python3", plot_script, csv, plot_path});
+        if (rc != 0) {
+            std::fprintf(stderr, "imcbf compare: plotting '%s' failed (plot_compare.py exit %d)\n", plot_path.c_str(), rc);
+            return kExitUsage;
         }
     }
     return 0;

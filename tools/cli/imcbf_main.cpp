@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <unistd.h>
 
@@ -48,11 +49,15 @@ json state_json(const truth::State& s)
 }
 
 constexpr const char* kExitCodes =
-    "Exit codes:\n"
+    "Exit codes (every subcommand; a safety failure outranks a missed target):\n"
     "  0    success\n"
-    "  1    a violation or a missed target: the run crossed the fence (sim, campaign, replay), a state\n"
-    "       was overstated (accuracy), min robustness < 0 (falsify), a paper target was missed\n"
-    "  2    bad usage, bad input (option or file) or an output that could not be written\n"
+    "  1    safety failure: a run crossed the fence (sim, paper, campaign, sim --replay), an h_I was\n"
+    "       overstated (accuracy), min robustness < 0 (falsify)\n"
+    "  2    bad usage, bad input (option or file), or an output path that cannot be written\n"
+    "       (checked before any work starts)\n"
+    "  3    a quality target missed with no safety failure: a paper target (speed, closest approach,\n"
+    "       braking efficiency), a reproducer that does not reproduce its min h, a falsification\n"
+    "       that found no start in S_I\n"
     "  130  interrupted (SIGINT or SIGTERM; campaign and falsify print a partial summary first)";
 
 // A finite number in [lo, hi] (CLI11's Range lets NaN through).
@@ -186,12 +191,15 @@ json sim_json(const truth::Scenario& sc, const truth::SimResult& r, double wall_
     return j;
 }
 
-// --margins: the filter and the latency compensation of the default airframe (imcbf_airframe.h).
+// --margins: the filter and the latency compensation of the default airframe (imcbf_airframe.h),
+// on a plant that has the latency compensated (a plant without navigation latency gets the
+// airframe's nominal latency; --disturbed already gives it).
 void apply_default_airframe(truth::Scenario& sc)
 {
     imcbf_airframe_t af;
     imcbf_default_airframe(&af);
     truth::apply_airframe(sc, af);
+    if (sc.nav.latency_s <= 0.0) sc.nav.latency_s = static_cast<double>(af.latency_s);
     sc.name += "+margins";
 }
 
@@ -200,18 +208,46 @@ int run_plot(const std::string& csv, const std::string& png, const truth::Scenar
     return cli::run_program({"/usr/bin/python3", cli::plot_script("plot_sim.py"), csv, png, sc.name, fence_json(sc.filter.fence).dump()});
 }
 
-// The per-step CSV (csv_out, or plot_out + ".csv" for a plot) and the plot; 0, or 2 when the plot failed.
+// The per-step CSV (csv_out) and the plot (drawn from csv_out, or from a temporary CSV that is
+// removed afterwards); 0, or 2 when the plot failed (the script's own message is above).
 int write_log_and_plot(const truth::Scenario& sc, const truth::SimResult& r, const std::string& csv_out,
                        const std::string& plot_out, const char* who)
 {
+    if (!csv_out.empty()) write_csv(csv_out, r);
+    if (plot_out.empty()) return cli::kExitOk;
+    std::unique_ptr<cli::TempFile> tmp;
     std::string csv = csv_out;
-    if (!plot_out.empty() && csv.empty()) csv = plot_out + ".csv";
-    if (!csv.empty()) write_csv(csv, r);
-    if (!plot_out.empty() && run_plot(csv, plot_out, sc) != 0) {
-        std::cerr << who << ": plotting failed (is python3-matplotlib installed?)\n";
-        return 2;
+    if (csv.empty()) {
+        tmp = std::make_unique<cli::TempFile>(".csv");
+        csv = tmp->path();
+        write_csv(csv, r);
     }
-    return 0;
+    const int rc = run_plot(csv, plot_out, sc);
+    if (rc != 0) {
+        std::cerr << who << ": plotting '" << plot_out << "' failed (plot_sim.py exit " << rc << ")\n";
+        return cli::kExitUsage;
+    }
+    return cli::kExitOk;
+}
+
+// imcbf scenarios: each built-in scenario with what it flies.
+void list_scenarios()
+{
+    const std::vector<std::pair<std::string, std::string>> what = {
+        {"paper-horizontal", "the paper's Fig. 5a: accelerate toward the wall at x = 120 m past 107 km/h and keep pushing"},
+        {"horizontal-150", "the same approach toward the wall past 150 km/h"},
+        {"paper-freefall", "the paper's Fig. 5b: radio loss at 70 m, no commands; the barrier is 0.5 m above the ground"},
+        {"wall-slide", "45 degrees into the face x = 50 m at 20 m/s, pushing on: the filter holds at the face and slides along it"},
+    };
+    for (const auto& n : truth::builtin_names()) {
+        const truth::Scenario sc = truth::builtin_scenario(n);
+        std::string desc;
+        for (const auto& w : what) {
+            if (w.first == n) desc = w.second;
+        }
+        std::printf("%-18s %s\n%-18s start [%.0f, %.0f, %.0f] m at %.1f m/s, %.1f s of flight\n", n.c_str(), desc.c_str(), "",
+                    sc.initial.p.x(), sc.initial.p.y(), sc.initial.p.z(), sc.initial.v.norm(), sc.duration_s);
+    }
 }
 
 struct PaperRow {
@@ -224,7 +260,7 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
 {
     cli::make_directories(out_dir);
     json all = json::array();
-    bool all_ok = true;
+    bool all_ok = true, safe = true;
     std::printf("%-26s %-26s %-18s %12s  %-12s %s\n", "scenario", "figure", "paper (sim)", "imcbf", "target", "");
     for (const std::string name : {"paper-horizontal", "paper-freefall", "horizontal-150", "wall-slide"}) {
         truth::Scenario sc = truth::builtin_scenario(name);
@@ -269,17 +305,20 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
         }
         rows.push_back({"min lambda", "> 0 (hardware)", "> 0", r.min_lambda, r.min_lambda > 0.0});
         rows.push_back({"violations", "0", "0", static_cast<double>(r.violations), r.violations == 0});
+        safe = safe && clear;
         for (const auto& row : rows) {
-            std::printf("%-26s %-26s %-18s %12.3f  %-12s %s\n", sc.name.c_str(), row.metric.c_str(), row.paper.c_str(),
-                        row.value, row.target.c_str(), row.ok ? "ok" : "MISSED");
             // "min lambda > 0" is the one target the default gives up on purpose: the sharp
             // regulation (10) hands the flip to the backup (lambda = 0) to brake near the
             // time-optimal distance (docs/user-guide.md section 8); it is printed, not gated.
-            all_ok = all_ok && (row.ok || row.metric == "min lambda");
+            const bool gated = row.metric != "min lambda";
+            std::printf("%-26s %-26s %-18s %12.3f  %-12s %s\n", sc.name.c_str(), row.metric.c_str(), row.paper.c_str(),
+                        row.value, row.target.c_str(), row.ok ? "ok" : (gated ? "MISSED" : "not gated"));
+            all_ok = all_ok && (row.ok || !gated);
         }
-        if (run_plot(base + ".csv", base + ".png", sc) != 0) {
-            std::cerr << "imcbf paper: plotting failed (is python3-matplotlib installed?)\n";
-            return 2;
+        const int plot_rc = run_plot(base + ".csv", base + ".png", sc);
+        if (plot_rc != 0) {
+            std::cerr << "imcbf paper: plotting '" << base << ".png' failed (plot_sim.py exit " << plot_rc << ")\n";
+            return cli::kExitUsage;
         }
     }
     cli::write_text(out_dir + "/summary.json", all.dump(2) + "\n");
@@ -289,7 +328,8 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool tty
     std::printf("min lambda = 0 by design of the default regulation ((10) with beta 2 1/m sharpened by the approach "
                 "speed): the backup takes the flip; (19) with beta 2 keeps lambda > 0 at a braking efficiency of 3.4 "
                 "(user guide section 8)\n");
-    return all_ok ? 0 : 1;
+    if (!safe) return cli::kExitSafety;
+    return all_ok ? cli::kExitOk : cli::kExitTarget;
 }
 
 }  // namespace
@@ -319,7 +359,8 @@ int main(int argc, char** argv)
         ->check(CLI::IsMember({"certified", "paper"}));
     sim->add_flag("--no-braking-optimum", no_opt, "skip the NLopt multi-start check of the braking reference (the analytic "
                                                     "lower bound is always computed)");
-    sim->add_option("--beta", beta, "override the regulation gain beta, 1/m")->default_str("the scenario's")->check(finite_in(1e-6, 1e6));
+    sim->add_option("--beta", beta, "override the regulation gain beta: 1/m for (10) on a distance-form fence, 1/m^2 on the "
+                                    "paper form, 1/s for (19)")->default_str("the scenario's")->check(finite_in(1e-6, 1e6));
 
     int n_states = 1000;
     uint64_t seed = 2022;
@@ -344,6 +385,12 @@ int main(int argc, char** argv)
     paper->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise");
     paper->add_flag("--margins", margins, "the default airframe (imcbf_airframe.h): the filter it derives and latency compensation");
 
+    // --progress / --no-progress as two plain flags (a negated flag's help would show "{false}")
+    auto progress_flags = [](CLI::App* sub, bool& progress) {
+        sub->add_flag_callback("--progress", [&progress] { progress = true; },
+                               "progress bar on stderr (default: when stderr is a terminal)");
+        sub->add_flag_callback("--no-progress", [&progress] { progress = false; }, "no progress bar");
+    };
     cli::CampaignArgs camp;
     std::string plant = "model";
     auto* cam = app.add_subcommand("campaign", "invariance campaign: seeded runs over the envelope (mpirun -np N shards them)");
@@ -375,7 +422,7 @@ int main(int argc, char** argv)
     cam->add_option("--reproducers", camp.reproducer_dir, "write each violating run as a reproducer into DIR");
     cam->add_option("--max-reproducers", camp.max_reproducers, "at most this many reproducers per rank")->check(whole_in(0, 1000000000));
     cam->add_option("--worst", camp.worst_out, "write the run with the smallest min h as a reproducer");
-    cam->add_flag("--progress,!--no-progress", camp.progress, "progress bar on stderr (default: when stderr is a terminal)");
+    progress_flags(cam, camp.progress);
 
     cli::FalsifyArgs fal;
     auto* fz = app.add_subcommand("falsify", "NLopt (GN_CRS2_LM then LN_BOBYQA) minimises min_t h over initial state and stick attack");
@@ -387,21 +434,49 @@ int main(int argc, char** argv)
     population_options(fz, fal.opts.population);
     fz->add_option("--json", fal.json_out, "write the result as JSON");
     fz->add_option("--worst", fal.worst_out, "write the worst case as a reproducer (worst_case_file)");
-    fz->add_flag("--progress,!--no-progress", fal.progress, "progress bar on stderr (default: when stderr is a terminal)");
+    progress_flags(fz, fal.progress);
 
     camp.progress = fal.progress = isatty(fileno(stderr)) != 0;
+    if (argc >= 2 && argv[1][0] != '-') {
+        std::string known;
+        bool is_command = false;
+        for (const CLI::App* sub : app.get_subcommands({})) {
+            known += (known.empty() ? "" : ", ") + sub->get_name();
+            is_command = is_command || sub->get_name() == argv[1];
+        }
+        if (!is_command) {
+            std::cerr << "imcbf: unknown command '" << argv[1] << "' (commands: " << known << "; imcbf --help)\n";
+            return cli::kExitUsage;
+        }
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         // --help and --version exit 0; every usage error is exit code 2 (CLI11's own codes are not used)
-        return app.exit(e) == 0 ? 0 : 2;
+        return app.exit(e) == 0 ? cli::kExitOk : cli::kExitUsage;
     }
     const bool tty = isatty(fileno(stderr)) != 0;
     try {
         if (*list) {
-            for (const auto& n : truth::builtin_names()) std::cout << n << "\n";
-            return 0;
+            list_scenarios();
+            return cli::kExitOk;
         }
+        // every output path is checked before the work starts
+        if (*cam) {
+            if (!camp.json_out.empty()) cli::check_output_file("--json", camp.json_out);
+            if (!camp.worst_out.empty()) cli::check_output_file("--worst", camp.worst_out);
+            if (!camp.reproducer_dir.empty()) cli::check_output_dir("--reproducers", camp.reproducer_dir);
+        }
+        if (*fz) {
+            if (!fal.json_out.empty()) cli::check_output_file("--json", fal.json_out);
+            if (!fal.worst_out.empty()) cli::check_output_file("--worst", fal.worst_out);
+        }
+        if (*sim || *acc || *cmp) {
+            if (!json_out.empty()) cli::check_output_file("--json", json_out);
+            if (!csv_out.empty()) cli::check_output_file("--csv", csv_out);
+            if (!plot_out.empty()) cli::check_plot_file("--plot", plot_out);
+        }
+        if (*paper) cli::check_output_dir("--out", out_dir);
         if (*cam) {
             camp.opts.plant = campaign::parse_plant(plant);
             campaign::mpi_init(&argc, &argv);
@@ -466,7 +541,7 @@ int main(int argc, char** argv)
             if (!json_out.empty()) cli::write_text(json_out, j.dump(2) + "\n");
             const int plot_rc = write_log_and_plot(sc, r, csv_out, plot_out, "imcbf sim");
             if (plot_rc != 0) return plot_rc;
-            return r.violations == 0 ? 0 : 1;
+            return r.violations == 0 ? cli::kExitOk : cli::kExitSafety;
         }
         if (*cmp) {
             return (compare_model == "quadrotor") ? cli::compare_quadrotor(json_out)
@@ -476,19 +551,21 @@ int main(int argc, char** argv)
             return run_paper(out_dir, disturbed, margins, tty);
         }
         if (*acc) {
+            const auto configs = truth::accuracy_configs();
+            if (!only_config.empty() && std::none_of(configs.begin(), configs.end(), [&](const auto& c) {
+                    return c.name == only_config;
+                })) {
+                std::string known;
+                for (const auto& c : configs) known += (known.empty() ? "" : ", ") + c.name;
+                std::cerr << "imcbf accuracy: --config: unknown configuration '" << only_config << "' (known: " << known << ")\n";
+                return cli::kExitUsage;
+            }
             const auto states = truth::standard_states(n_states, seed);
             json rows = json::array();
             json def;
             long overstated = 0;
             std::printf("%-26s %5s %7s %13s %14s %12s %12s %10s %10s\n", "integrator", "steps", "dt_s", "max_abs_err_m",
                         "mean_abs_err_m", "max_err_S_I", "face_err_m", "dip_max_m", "overstated");
-            const auto configs = truth::accuracy_configs();
-            if (!only_config.empty() && std::none_of(configs.begin(), configs.end(), [&](const auto& c) {
-                    return c.name == only_config;
-                })) {
-                std::cerr << "imcbf accuracy: unknown configuration '" << only_config << "'\n";
-                return 2;
-            }
             for (const auto& cfg : configs) {
                 if (!only_config.empty() && cfg.name != only_config) continue;
                 if (tty) std::cerr << "imcbf accuracy: " << cfg.name << " on " << n_states << " states...\n";
@@ -522,17 +599,11 @@ int main(int argc, char** argv)
             const json j = {{"states", n_states}, {"seed", seed}, {"reference", "CVODE BDF rtol 1e-10 atol 1e-12"},
                             {"integrators", rows}, {"default", def}};
             if (!json_out.empty()) cli::write_text(json_out, j.dump(2) + "\n");
-            return overstated == 0 ? 0 : 1;
+            return overstated == 0 ? cli::kExitOk : cli::kExitSafety;
         }
-    } catch (const cli::ScenarioError& e) {
+    } catch (const std::exception& e) {  // ScenarioError, invalid_argument, OutputError, ...
         std::cerr << "imcbf: " << e.what() << "\n";
-        return 2;
-    } catch (const std::invalid_argument& e) {
-        std::cerr << "imcbf: " << e.what() << "\n";
-        return 2;
-    } catch (const std::exception& e) {
-        std::cerr << "imcbf: " << e.what() << "\n";
-        return 2;
+        return cli::kExitUsage;
     }
-    return 0;
+    return cli::kExitOk;
 }
