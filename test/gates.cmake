@@ -11,7 +11,15 @@ add_test(NAME check_run_nonzero_exit_fails COMMAND ${CMAKE_COMMAND} -DRC=1 "-DRE
 add_test(NAME check_run_mismatch_fails COMMAND ${CMAKE_COMMAND} -DRC=1 "-DREGEX=the output does not match 'gate-marker: other'"
          -P ${IMCBF_CHECK_RUN} -- ${CMAKE_COMMAND} -DRC=0 "-DREGEX=gate-marker: other" -P ${IMCBF_CHECK_RUN} -- sh -c "echo gate-marker: ok")
 imcbf_add_checked_test(check_run_exit_0_and_match_passes "gate-marker: ok" sh -c "echo gate-marker: ok")
-set_tests_properties(check_run_nonzero_exit_fails check_run_mismatch_fails check_run_exit_0_and_match_passes PROPERTIES LABELS "gates")
+# FORBID: a forbidden match fails; ABSENT_FILE: a file left behind fails
+add_test(NAME check_run_forbid_fails COMMAND ${CMAKE_COMMAND} -DRC=1 "-DREGEX=matches 'gate-marker: bad', which it must not"
+         -P ${IMCBF_CHECK_RUN} -- ${CMAKE_COMMAND} -DRC=0 "-DREGEX=gate-marker: ok" "-DFORBID=gate-marker: bad" -P ${IMCBF_CHECK_RUN}
+         -- sh -c "echo gate-marker: ok && echo gate-marker: bad")
+add_test(NAME check_run_absent_file_fails COMMAND ${CMAKE_COMMAND} -DRC=1 "-DREGEX=gate-left.txt was left behind"
+         -P ${IMCBF_CHECK_RUN} -- ${CMAKE_COMMAND} -DRC=0 "-DREGEX=gate-marker: ok" -DABSENT_FILE=${CMAKE_CURRENT_BINARY_DIR}/gate-left.txt
+         -P ${IMCBF_CHECK_RUN} -- sh -c "echo gate-marker: ok > ${CMAKE_CURRENT_BINARY_DIR}/gate-left.txt && echo gate-marker: ok")
+set_tests_properties(check_run_nonzero_exit_fails check_run_mismatch_fails check_run_exit_0_and_match_passes
+                     check_run_forbid_fails check_run_absent_file_fails PROPERTIES LABELS "gates")
 
 # No registered test of this build uses PASS_REGULAR_EXPRESSION (ctest's listing, json-v1); the
 # self-test: a listing with one such test is refused and names it.

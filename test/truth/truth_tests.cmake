@@ -88,7 +88,7 @@ imcbf_cli_error(output_compare_json "cannot write '/nonexistent/cmp.json'" compa
 imcbf_cli_error(output_paper_dir "cannot create '/proc/imcbf-paper'" paper --out /proc/imcbf-paper)
 imcbf_cli_error(output_campaign_json "cannot write '/nonexistent/c.json'" campaign --runs 1 --no-progress --json /nonexistent/c.json)
 # --help: the exit-code table, every default, exit 0
-add_test(NAME cli_help COMMAND ${CMAKE_COMMAND} -DRC=0 "-DREGEX=--duration FLOAT:FINITE in [[]0.0025, 60[]]=0.5.*Exit codes:.*130  interrupted"
+add_test(NAME cli_help COMMAND ${CMAKE_COMMAND} -DRC=0 "-DREGEX=--duration FLOAT:FINITE in [[]0.0025, 60[]]=0.5.*Exit codes \\(every subcommand.*130  interrupted"
          -P ${IMCBF_CHECK_RUN} -- "$<TARGET_FILE:imcbf_cli>" campaign --help)
 set_tests_properties(cli_help PROPERTIES LABELS "cli")
 
@@ -143,3 +143,58 @@ set_tests_properties(cli_no_shell PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME cli_plot_content COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/check_plot.py "$<TARGET_FILE:imcbf_cli>"
          ${PROJECT_SOURCE_DIR}/tools/plot/plot_sim.py ${CMAKE_CURRENT_BINARY_DIR}/plot_content)
 set_tests_properties(cli_plot_content PROPERTIES LABELS "cli" TIMEOUT 300)
+
+# The program against its own rules (test/truth/check_cli_contract.py): one exit-code rule, the
+# options the documents give exist, nothing left beside a plot.
+imcbf_cli_error(unknown_command "unknown command 'frobnicate' \\(commands: sim, accuracy" frobnicate)
+add_test(NAME cli_error_accuracy_unknown_config COMMAND ${CMAKE_COMMAND} -DRC=2
+         "-DREGEX=--config: unknown configuration 'nosuch' \\(known: .*default" "-DFORBID=max_abs_err_m"
+         -P ${IMCBF_CHECK_RUN} -- "$<TARGET_FILE:imcbf_cli>" accuracy --config nosuch)
+# a plot name that is not .png: a clean error before flying (no traceback, no JSON of a run)
+add_test(NAME cli_error_plot_not_png COMMAND ${CMAKE_COMMAND} -DRC=2 "-DREGEX=--plot: 'x.txt' is not a .png file name"
+         "-DFORBID=Traceback|top_speed_kmh" -P ${IMCBF_CHECK_RUN} -- "$<TARGET_FILE:imcbf_cli>" sim paper-freefall --plot x.txt)
+# every output path is checked before the work: sim prints no run, a campaign or falsification that
+# could not be written would run for hours (a billion runs: the test's timeout fails a late check)
+add_test(NAME cli_output_first_sim COMMAND ${CMAKE_COMMAND} -DRC=2 "-DREGEX=--json: cannot write '/nonexistent/x.json'"
+         "-DFORBID=top_speed_kmh" -P ${IMCBF_CHECK_RUN} -- "$<TARGET_FILE:imcbf_cli>" sim paper-horizontal --json /nonexistent/x.json)
+add_test(NAME cli_output_first_csv COMMAND ${CMAKE_COMMAND} -DRC=2 "-DREGEX=--csv: cannot write '${CMAKE_CURRENT_BINARY_DIR}': it is a folder"
+         "-DFORBID=top_speed_kmh" -P ${IMCBF_CHECK_RUN} -- "$<TARGET_FILE:imcbf_cli>" sim paper-horizontal --csv ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME cli_output_first_campaign COMMAND ${CMAKE_COMMAND} -DRC=2 "-DREGEX=--json: cannot write '/nonexistent/x.json'"
+         -P ${IMCBF_CHECK_RUN} -- "$<TARGET_FILE:imcbf_cli>" campaign --runs 1000000000 --no-progress --json /nonexistent/x.json)
+add_test(NAME cli_output_first_falsify COMMAND ${CMAKE_COMMAND} -DRC=2 "-DREGEX=--worst: cannot write '/nonexistent/w.json'"
+         -P ${IMCBF_CHECK_RUN} -- "$<TARGET_FILE:imcbf_cli>" falsify --evaluations 100000000 --no-progress --worst /nonexistent/w.json)
+add_test(NAME cli_output_first_reproducers COMMAND ${CMAKE_COMMAND} -DRC=2 "-DREGEX=--reproducers: cannot create '${CMAKE_CURRENT_BINARY_DIR}/CTestTestfile.cmake/x': .* is not a folder"
+         -P ${IMCBF_CHECK_RUN} -- "$<TARGET_FILE:imcbf_cli>" campaign --runs 1000000000 --no-progress
+         --reproducers ${CMAKE_CURRENT_BINARY_DIR}/CTestTestfile.cmake/x)
+set_tests_properties(cli_error_accuracy_unknown_config cli_error_plot_not_png cli_output_first_sim cli_output_first_csv
+                     cli_output_first_campaign cli_output_first_falsify cli_output_first_reproducers
+                     PROPERTIES LABELS "cli" TIMEOUT 20)
+# --help states the rule, with the code of a missed target apart from a safety failure
+add_test(NAME cli_help_exit_rule COMMAND ${CMAKE_COMMAND} -DRC=0
+         "-DREGEX=1    safety failure.*2    bad usage.*3    a quality target missed with no safety failure"
+         "-DFORBID=--no-progress[{]" -P ${IMCBF_CHECK_RUN} -- "$<TARGET_FILE:imcbf_cli>" falsify --help)
+set_tests_properties(cli_help_exit_rule PROPERTIES LABELS "cli")
+# sim --margins flies the latency it compensates: the monitor sees no latency mismatch
+imcbf_add_checked_test(cli_margins_plant_latency
+  "\"plant\": [{][^}]*\"latency_s\": 0.025,.*\"latency_compensation_s\": 0.025,.*\"monitor_latency_flags\": 0,"
+  "$<TARGET_FILE:imcbf_cli>" sim paper-freefall --margins --no-braking-optimum)
+set_tests_properties(cli_margins_plant_latency PROPERTIES LABELS "cli;robust")
+# paper and paper --margins: the exit code follows the table (1 crossing, 3 MISSED, else 0), and
+# the --margins plant has the compensated latency (about 20 s each)
+foreach(variant plain margins)
+  set(_flag "")
+  if(variant STREQUAL "margins")
+    set(_flag --margins)
+  endif()
+  add_test(NAME cli_paper_exit_rule_${variant} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/check_cli_contract.py paper
+           "$<TARGET_FILE:imcbf_cli>" ${CMAKE_CURRENT_BINARY_DIR}/paper_${variant} ${_flag})
+  set_tests_properties(cli_paper_exit_rule_${variant} PROPERTIES LABELS "cli" TIMEOUT 600)
+endforeach()
+# every `imcbf <command> ... --option` of the README, the user guide and the firmware README exists
+add_test(NAME cli_docs_options COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/check_cli_contract.py docs-options
+         "$<TARGET_FILE:imcbf_cli>" ${PROJECT_SOURCE_DIR}/docs/user-guide.md ${PROJECT_SOURCE_DIR}/README.md
+         ${PROJECT_SOURCE_DIR}/firmware/README.md)
+# sim --plot and compare pendulum --plot write the PNG and nothing beside it
+add_test(NAME cli_plot_no_leftovers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/check_cli_contract.py no-leftovers
+         "$<TARGET_FILE:imcbf_cli>" ${CMAKE_CURRENT_BINARY_DIR}/plot_leftovers)
+set_tests_properties(cli_docs_options cli_plot_no_leftovers PROPERTIES LABELS "cli" TIMEOUT 300)
