@@ -3,6 +3,7 @@
  * @brief The airframe description and the one function that derives the configuration from it.
  */
 #include "imcbf/imcbf_airframe.h"
+#include "imcbf_check.h"
 #include "imcbf_math.h"
 
 void imcbf_default_airframe(imcbf_airframe_t *af)
@@ -24,29 +25,38 @@ void imcbf_default_airframe(imcbf_airframe_t *af)
     }
 }
 
+imcbf_error_t imcbf_airframe_validate_report(const imcbf_airframe_t *af, imcbf_validation_t *report)
+{
+    imcbf_check_t c;
+    imcbf_check_begin(&c, IMCBF_PART_AIRFRAME, IMCBF_ERR_INVALID_SETTINGS);
+    if (af == NULL) {
+        imcbf_check_null(&c, "");
+    } else {
+        imcbf_check_range(&c, "latency_s", "s", af->latency_s, IMCBF_REAL(0.0), IMCBF_REAL(0.1));
+        imcbf_check_range(&c, "latency_bound_s", "s", af->latency_bound_s, IMCBF_REAL(0.0), IMCBF_REAL(0.1));
+        imcbf_check_range(&c, "drag_linear_max", "1/s", af->drag_linear_max, IMCBF_REAL(0.0), IMCBF_REAL(10.0));
+        imcbf_check_range(&c, "drag_quadratic_max", "1/m", af->drag_quadratic_max, IMCBF_REAL(0.0), IMCBF_REAL(1.0));
+        imcbf_check_range(&c, "wind_max_mps", "m/s", af->wind_max_mps, IMCBF_REAL(0.0), IMCBF_REAL(50.0));
+        imcbf_check_range(&c, "position_3sigma_m", "m", af->position_3sigma_m, IMCBF_REAL(0.0), IMCBF_REAL(10.0));
+        imcbf_check_range(&c, "velocity_3sigma_mps", "m/s", af->velocity_3sigma_mps, IMCBF_REAL(0.0), IMCBF_REAL(10.0));
+        imcbf_check_range(&c, "attitude_3sigma_rad", "rad", af->attitude_3sigma_rad, IMCBF_REAL(0.0), IMCBF_REAL(0.5));
+        imcbf_check_range(&c, "rate_3sigma_radps", "rad/s", af->rate_3sigma_radps, IMCBF_REAL(0.0), IMCBF_REAL(20.0));
+        imcbf_check_range(&c, "thrust_error", "", af->thrust_error, IMCBF_REAL(0.0), IMCBF_REAL(0.5));
+        imcbf_check_range(&c, "rate_lag_min", "1/s", af->rate_lag_min, IMCBF_REAL(0.1), IMCBF_REAL(1000.0));
+        imcbf_check_range(&c, "rate_lag_max", "1/s", af->rate_lag_max, IMCBF_REAL(0.1), IMCBF_REAL(1000.0));
+        imcbf_check_range(&c, "speed_max_mps", "m/s", af->speed_max_mps, IMCBF_REAL(0.001), IMCBF_REAL(100.0));
+        if (imcbf_check_ok(&c) != 0U) {
+            /* both finite here: the comparison is defined */
+            imcbf_check_rule(&c, (af->rate_lag_min <= af->rate_lag_max) ? 1U : 0U, "rate_lag_min", IMCBF_VALIDATION_NO_INDEX,
+                             IMCBF_RULE_ABOVE_LIMIT, "airframe.rate_lag_max", "1/s", af->rate_lag_min, af->rate_lag_max);
+        }
+    }
+    return imcbf_check_end(&c, report);
+}
+
 imcbf_error_t imcbf_airframe_validate(const imcbf_airframe_t *af)
 {
-    imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
-    if (af != NULL) {
-        uint32_t ok = imcbf_in_range(af->latency_s, IMCBF_REAL(0.0), IMCBF_REAL(0.1));
-        ok &= imcbf_in_range(af->latency_bound_s, IMCBF_REAL(0.0), IMCBF_REAL(0.1));
-        ok &= imcbf_in_range(af->drag_linear_max, IMCBF_REAL(0.0), IMCBF_REAL(10.0));
-        ok &= imcbf_in_range(af->drag_quadratic_max, IMCBF_REAL(0.0), IMCBF_REAL(1.0));
-        ok &= imcbf_in_range(af->wind_max_mps, IMCBF_REAL(0.0), IMCBF_REAL(50.0));
-        ok &= imcbf_in_range(af->position_3sigma_m, IMCBF_REAL(0.0), IMCBF_REAL(10.0));
-        ok &= imcbf_in_range(af->velocity_3sigma_mps, IMCBF_REAL(0.0), IMCBF_REAL(10.0));
-        ok &= imcbf_in_range(af->attitude_3sigma_rad, IMCBF_REAL(0.0), IMCBF_REAL(0.5));
-        ok &= imcbf_in_range(af->rate_3sigma_radps, IMCBF_REAL(0.0), IMCBF_REAL(20.0));
-        ok &= imcbf_in_range(af->thrust_error, IMCBF_REAL(0.0), IMCBF_REAL(0.5));
-        ok &= imcbf_in_range(af->rate_lag_min, IMCBF_REAL(0.1), IMCBF_REAL(1000.0));
-        ok &= imcbf_in_range(af->rate_lag_max, IMCBF_REAL(0.1), IMCBF_REAL(1000.0));
-        ok &= imcbf_in_range(af->speed_max_mps, IMCBF_REAL(0.001), IMCBF_REAL(100.0));
-        if (ok != 0U) {
-            ok = (af->rate_lag_min <= af->rate_lag_max) ? 1U : 0U;
-        }
-        err = (ok != 0U) ? IMCBF_OK : IMCBF_ERR_INVALID_SETTINGS;
-    }
-    return err;
+    return imcbf_airframe_validate_report(af, NULL);
 }
 
 imcbf_error_t imcbf_airframe_config(const imcbf_airframe_t *af, imcbf_config_t *cfg, imcbf_real_t *nav_delay_s)

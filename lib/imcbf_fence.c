@@ -47,17 +47,35 @@ static uint32_t ordered_coords(imcbf_real_t lo, imcbf_real_t hi)
     return ((coord_ok(lo) != 0U) && (coord_ok(hi) != 0U) && (hi > lo)) ? 1U : 0U;
 }
 
+imcbf_error_t imcbf_fence_validate_box(const imcbf_real_t lo[3], const imcbf_real_t hi[3], imcbf_validation_t *report)
+{
+    imcbf_check_t c;
+    uint32_t i;
+    imcbf_check_begin(&c, IMCBF_PART_FENCE, IMCBF_ERR_INVALID_FENCE);
+    if (lo == NULL) {
+        imcbf_check_null(&c, "lo");
+    } else if (hi == NULL) {
+        imcbf_check_null(&c, "hi");
+    } else {
+        for (i = 0U; i < 3U; i++) {
+            imcbf_check_range_at(&c, "lo", i, "m", lo[i], -FENCE_COORD_MAX, FENCE_COORD_MAX);
+            imcbf_check_range_at(&c, "hi", i, "m", hi[i], -FENCE_COORD_MAX, FENCE_COORD_MAX);
+            if (imcbf_check_ok(&c) != 0U) {
+                /* both finite here: the comparison is defined */
+                imcbf_check_rule(&c, ordered_coords(lo[i], hi[i]), "hi", i, IMCBF_RULE_NOT_ABOVE, "lo", "m", hi[i], lo[i]);
+            }
+        }
+    }
+    return imcbf_check_end(&c, report);
+}
+
 imcbf_error_t imcbf_fence_set_box(imcbf_fence_t *fence, const imcbf_real_t lo[3], const imcbf_real_t hi[3])
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if ((fence != NULL) && (lo != NULL) && (hi != NULL)) {
-        uint32_t ok = 1U;
-        uint32_t i;
-        for (i = 0U; i < 3U; i++) {
-            ok &= ordered_coords(lo[i], hi[i]);
-        }
-        err = IMCBF_ERR_INVALID_FENCE;
-        if (ok != 0U) {
+        err = imcbf_fence_validate_box(lo, hi, NULL);
+        if (err == IMCBF_OK) {
+            uint32_t i;
             fence_clear(fence);
             for (i = 0U; i < 3U; i++) {
                 /* +axis face: p_i <= hi_i ; -axis face: -p_i <= -lo_i */

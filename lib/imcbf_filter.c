@@ -130,6 +130,24 @@ imcbf_error_t imcbf_validate_config(const imcbf_config_t *cfg, imcbf_validation_
     return err;
 }
 
+imcbf_error_t imcbf_validate_init(const imcbf_config_t *cfg, uint32_t plan_buffer_len, imcbf_validation_t *report)
+{
+    imcbf_validation_t part;
+    imcbf_error_t err = imcbf_validate_config(cfg, &part);
+    if (err == IMCBF_OK) {
+        const uint32_t needed = IMCBF_PLAN_BUFFER_LEN(cfg->settings.steps, IMCBF_QUAD_INPUTS);
+        imcbf_check_t c;
+        imcbf_check_begin(&c, IMCBF_PART_INIT, IMCBF_ERR_BUFFER_TOO_SMALL);
+        imcbf_check_rule(&c, (plan_buffer_len >= needed) ? 1U : 0U, "plan_buffer_len", IMCBF_VALIDATION_NO_INDEX,
+                         IMCBF_RULE_TOO_SHORT, "", "reals", (imcbf_real_t)plan_buffer_len, (imcbf_real_t)needed);
+        err = imcbf_check_end(&c, &part);
+    }
+    if (report != NULL) {
+        *report = part;
+    }
+    return err;
+}
+
 /** Level hover: a_T^-1(g), zero rates. */
 static void hover_array(const imcbf_filter_t *f, imcbf_real_t a[IMCBF_QUAD_INPUTS])
 {
@@ -144,10 +162,7 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
 {
     imcbf_error_t err = IMCBF_ERR_NULL_POINTER;
     if ((filter != NULL) && (cfg != NULL) && (plan_buffer != NULL)) {
-        err = imcbf_validate_config(cfg, NULL);
-        if ((err == IMCBF_OK) && (plan_buffer_len < IMCBF_PLAN_BUFFER_LEN(cfg->settings.steps, IMCBF_QUAD_INPUTS))) {
-            err = IMCBF_ERR_BUFFER_TOO_SMALL;
-        }
+        err = imcbf_validate_init(cfg, plan_buffer_len, NULL);
         if (err == IMCBF_OK) {
             const imcbf_settings_t *s = &cfg->settings;
             imcbf_real_t hover[IMCBF_QUAD_INPUTS];

@@ -8,7 +8,7 @@
 const char *imcbf_part_name(imcbf_part_t part)
 {
     static const char *const part_names[IMCBF_PART_COUNT] = {
-        "", "model", "fence", "backup", "settings", "generic_model", "latency", "init",
+        "", "model", "fence", "backup", "settings", "generic_model", "latency", "init", "airframe",
     };
     const char *name = "unknown part";
     if (((uint32_t)part) < (uint32_t)IMCBF_PART_COUNT) {

@@ -144,11 +144,80 @@ static void test_airframe_ranges(void **state)
     assert_int_equal(imcbf_airframe_config(&good, NULL, &delay), IMCBF_ERR_NULL_POINTER);
 }
 
+/* the report names the field, the rule and the limits of the first failed check */
+static void test_airframe_report(void **state)
+{
+    (void)state;
+    imcbf_airframe_t af;
+    imcbf_validation_t r;
+    char msg[128];
+    imcbf_default_airframe(&af);
+    assert_int_equal(imcbf_airframe_validate_report(&af, &r), IMCBF_OK);
+    assert_int_equal(r.error, IMCBF_OK);
+    (void)imcbf_validation_message(&r, msg, (uint32_t)sizeof msg);
+    assert_string_equal(msg, "ok");
+    /* a NaN latency: the field and "must be finite" */
+    af.latency_s = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_airframe_validate_report(&af, &r), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(r.part, IMCBF_PART_AIRFRAME);
+    assert_int_equal(r.rule, IMCBF_RULE_NOT_FINITE);
+    assert_string_equal(r.unit, "s");
+    (void)imcbf_validation_message(&r, msg, (uint32_t)sizeof msg);
+    assert_string_equal(msg, "airframe.latency_s: must be finite");
+    /* out of range: the documented range and the value */
+    imcbf_default_airframe(&af);
+    af.thrust_error = (imcbf_real_t)0.7;
+    assert_int_equal(imcbf_airframe_validate_report(&af, &r), IMCBF_ERR_INVALID_SETTINGS);
+    assert_string_equal(r.field, "thrust_error");
+    assert_int_equal(r.rule, IMCBF_RULE_OUT_OF_RANGE);
+    assert_int_equal(r.limits, IMCBF_LIMITS_RANGE);
+    assert_true(r.limit_lo == 0 && r.limit_hi == (imcbf_real_t)0.5 && r.value == (imcbf_real_t)0.7);
+    /* the first failure in the order of the fields is kept */
+    af.latency_s = (imcbf_real_t)-1;
+    assert_int_equal(imcbf_airframe_validate_report(&af, &r), IMCBF_ERR_INVALID_SETTINGS);
+    assert_string_equal(r.field, "latency_s");
+    /* the rate-lag range upside down: the relation and the other bound */
+    imcbf_default_airframe(&af);
+    af.rate_lag_min = 60;
+    af.rate_lag_max = 40;
+    assert_int_equal(imcbf_airframe_validate_report(&af, &r), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(r.rule, IMCBF_RULE_ABOVE_LIMIT);
+    assert_int_equal(r.limits, IMCBF_LIMITS_BOUND);
+    assert_true(r.value == 60 && r.limit_lo == 40);
+    (void)imcbf_validation_message(&r, msg, (uint32_t)sizeof msg);
+    assert_string_equal(msg, "airframe.rate_lag_min: must not exceed airframe.rate_lag_max");
+    /* every field of the range table is named by its own report */
+    static const char *const names[] = {"latency_s", "latency_bound_s", "drag_linear_max", "drag_quadratic_max",
+                                        "wind_max_mps", "position_3sigma_m", "velocity_3sigma_mps",
+                                        "attitude_3sigma_rad", "rate_3sigma_radps", "thrust_error",
+                                        "rate_lag_min", "rate_lag_max", "speed_max_mps"};
+    imcbf_real_t *fields[] = {&af.latency_s, &af.latency_bound_s, &af.drag_linear_max, &af.drag_quadratic_max,
+                              &af.wind_max_mps, &af.position_3sigma_m, &af.velocity_3sigma_mps,
+                              &af.attitude_3sigma_rad, &af.rate_3sigma_radps, &af.thrust_error,
+                              &af.rate_lag_min, &af.rate_lag_max, &af.speed_max_mps};
+    for (size_t i = 0; i < sizeof(names) / sizeof(names[0]); i++) {
+        imcbf_default_airframe(&af);
+        *fields[i] = (imcbf_real_t)INFINITY;
+        assert_int_equal(imcbf_airframe_validate_report(&af, &r), IMCBF_ERR_INVALID_SETTINGS);
+        assert_string_equal(r.field, names[i]);
+        /* the report-less validator agrees */
+        assert_int_equal(imcbf_airframe_validate(&af), IMCBF_ERR_INVALID_SETTINGS);
+    }
+    /* NULL airframe; a NULL report is allowed */
+    assert_int_equal(imcbf_airframe_validate_report(NULL, &r), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(r.part, IMCBF_PART_AIRFRAME);
+    assert_int_equal(r.rule, IMCBF_RULE_NULL_POINTER);
+    imcbf_default_airframe(&af);
+    assert_int_equal(imcbf_airframe_validate_report(&af, NULL), IMCBF_OK);
+    assert_string_equal(imcbf_part_name(IMCBF_PART_AIRFRAME), "airframe");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_default_airframe),
         cmocka_unit_test(test_airframe_ranges),
+        cmocka_unit_test(test_airframe_report),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -539,9 +539,95 @@ static void test_defaults_are_the_constants(void **state)
     assert_true(p.u_max == IMCBF_PENDULUM_DEFAULT_U_MAX);
 }
 
+/* imcbf_fence_set_box: the corner and the axis that failed */
+static void test_box_reports(void **state)
+{
+    (void)state;
+    imcbf_validation_t r;
+    char msg[128];
+    imcbf_real_t lo[3] = {-10, -10, 0.5};
+    imcbf_real_t hi[3] = {10, 10, 50};
+    assert_int_equal(imcbf_fence_validate_box(lo, hi, &r), IMCBF_OK);
+    assert_int_equal(r.error, IMCBF_OK);
+    /* floor above the ceiling: axis 2, hi must be greater than lo, lo in limit_lo */
+    lo[2] = 60;
+    assert_int_equal(imcbf_fence_validate_box(lo, hi, &r), IMCBF_ERR_INVALID_FENCE);
+    assert_int_equal(r.part, IMCBF_PART_FENCE);
+    assert_int_equal(r.index, 2U);
+    assert_int_equal(r.rule, IMCBF_RULE_NOT_ABOVE);
+    assert_true(r.value == 50 && r.limit_lo == 60);
+    (void)imcbf_validation_message(&r, msg, (uint32_t)sizeof msg);
+    assert_string_equal(msg, "fence.hi[2]: must be greater than lo");
+    /* set_box refuses the same corners and leaves the fence untouched */
+    imcbf_fence_t f, before;
+    imcbf_fence_default(&f);
+    before = f;
+    assert_int_equal(imcbf_fence_set_box(&f, lo, hi), IMCBF_ERR_INVALID_FENCE);
+    assert_memory_equal(&f, &before, sizeof f);
+    /* equal corners are refused too (an empty box) */
+    lo[2] = 50;
+    assert_int_equal(imcbf_fence_validate_box(lo, hi, &r), IMCBF_ERR_INVALID_FENCE);
+    assert_int_equal(r.index, 2U);
+    /* a NaN coordinate: its corner and axis, "must be finite" */
+    lo[2] = 0.5;
+    lo[1] = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_fence_validate_box(lo, hi, &r), IMCBF_ERR_INVALID_FENCE);
+    (void)imcbf_validation_message(&r, msg, (uint32_t)sizeof msg);
+    assert_string_equal(msg, "fence.lo[1]: must be finite");
+    /* beyond the coordinate range */
+    lo[1] = -10;
+    hi[0] = (imcbf_real_t)1e9;
+    assert_int_equal(imcbf_fence_validate_box(lo, hi, &r), IMCBF_ERR_INVALID_FENCE);
+    assert_int_equal(r.rule, IMCBF_RULE_OUT_OF_RANGE);
+    assert_int_equal(r.index, 0U);
+    assert_string_equal(r.field, "hi");
+    /* NULL corners */
+    assert_int_equal(imcbf_fence_validate_box(NULL, hi, &r), IMCBF_ERR_NULL_POINTER);
+    assert_string_equal(r.field, "lo");
+    assert_int_equal(imcbf_fence_validate_box(lo, NULL, &r), IMCBF_ERR_NULL_POINTER);
+    assert_string_equal(r.field, "hi");
+    assert_int_equal(imcbf_fence_validate_box(lo, NULL, NULL), IMCBF_ERR_NULL_POINTER);
+}
+
+/* imcbf_validate_init: after IMCBF_ERR_BUFFER_TOO_SMALL, the length needed */
+static void test_init_buffer_report(void **state)
+{
+    (void)state;
+    static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
+    imcbf_config_t cfg;
+    imcbf_validation_t r;
+    imcbf_filter_t f;
+    char msg[128];
+    imcbf_default_config(&cfg);
+    const uint32_t needed = IMCBF_PLAN_BUFFER_LEN(cfg.settings.steps, IMCBF_QUAD_INPUTS);
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, needed - 1U), IMCBF_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(imcbf_validate_config(&cfg, &r), IMCBF_OK); /* the configuration itself is fine */
+    assert_int_equal(imcbf_validate_init(&cfg, needed - 1U, &r), IMCBF_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(r.error, IMCBF_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(r.part, IMCBF_PART_INIT);
+    assert_string_equal(r.field, "plan_buffer_len");
+    assert_int_equal(r.rule, IMCBF_RULE_TOO_SHORT);
+    assert_int_equal(r.limits, IMCBF_LIMITS_BOUND);
+    assert_true(r.limit_lo == (imcbf_real_t)needed && r.value == (imcbf_real_t)(needed - 1U));
+    (void)imcbf_validation_message(&r, msg, (uint32_t)sizeof msg);
+    assert_string_equal(msg, "init.plan_buffer_len: is shorter than required");
+    /* exactly the length needed is enough, for validate_init and init alike */
+    assert_int_equal(imcbf_validate_init(&cfg, needed, &r), IMCBF_OK);
+    assert_int_equal(r.error, IMCBF_OK);
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, needed), IMCBF_OK);
+    /* a bad configuration is reported before the length */
+    cfg.settings.step_dt = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_validate_init(&cfg, 0U, &r), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(r.part, IMCBF_PART_SETTINGS);
+    assert_int_equal(imcbf_validate_init(NULL, needed, &r), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_validate_init(NULL, needed, NULL), IMCBF_ERR_NULL_POINTER);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_box_reports),
+        cmocka_unit_test(test_init_buffer_report),
         cmocka_unit_test(test_settings_reports),
         cmocka_unit_test(test_model_backup_reports),
         cmocka_unit_test(test_fence_reports),

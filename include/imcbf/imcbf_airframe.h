@@ -21,6 +21,7 @@
 
 #include "imcbf/imcbf_types.h"
 #include "imcbf/imcbf_filter.h"
+#include "imcbf/imcbf_validation.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -68,9 +69,22 @@ void imcbf_default_airframe(imcbf_airframe_t *af);
 /**
  * @brief Check every field for finiteness and range.
  * @param[in] af airframe to check.
- * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_INVALID_SETTINGS.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_INVALID_SETTINGS
+ *         (imcbf_airframe_validate_report names the field).
  */
 imcbf_error_t imcbf_airframe_validate(const imcbf_airframe_t *af);
+
+/**
+ * @brief imcbf_airframe_validate with a report of the first failed check, in the order of the
+ *        fields of imcbf_airframe_t: part IMCBF_PART_AIRFRAME, the field ("latency_s"), the rule
+ *        (IMCBF_RULE_NOT_FINITE; IMCBF_RULE_OUT_OF_RANGE with the documented range in limit_lo,
+ *        limit_hi and the value; IMCBF_RULE_ABOVE_LIMIT for rate_lag_min above rate_lag_max,
+ *        related "airframe.rate_lag_max", its value in limit_lo) and the unit.
+ * @param[in] af airframe to check (NULL: part "airframe", rule IMCBF_RULE_NULL_POINTER).
+ * @param[out] report first failure, or error IMCBF_OK; may be NULL.
+ * @return as imcbf_airframe_validate.
+ */
+imcbf_error_t imcbf_airframe_validate_report(const imcbf_airframe_t *af, imcbf_validation_t *report);
 
 /**
  * @brief Derive the whole filter configuration from an airframe: imcbf_default_config, then

@@ -83,9 +83,23 @@ void imcbf_fence_default(imcbf_fence_t *fence);
  * @param[out] fence fence to overwrite.
  * @param[in] lo lower corner [x, y, z] in W, m.
  * @param[in] hi upper corner [x, y, z] in W, m; hi_i > lo_i.
- * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_INVALID_FENCE (fence untouched then).
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_INVALID_FENCE (fence untouched then;
+ *         imcbf_fence_validate_box names the corner and the axis).
  */
 imcbf_error_t imcbf_fence_set_box(imcbf_fence_t *fence, const imcbf_real_t lo[3], const imcbf_real_t hi[3]);
+
+/**
+ * @brief The checks of imcbf_fence_set_box on its corners, with a report of the first failure:
+ *        part IMCBF_PART_FENCE, field "lo" or "hi" with index the axis (0 = x, 1 = y, 2 = z):
+ *        IMCBF_RULE_NOT_FINITE, IMCBF_RULE_OUT_OF_RANGE (|coordinate| <= IMCBF_FENCE_COORD_MAX m), or
+ *        IMCBF_RULE_NOT_ABOVE for hi_i <= lo_i (field "hi", related "lo", lo_i in limit_lo, m),
+ *        for example "fence.hi[2]: must be greater than lo".
+ * @param[in] lo lower corner [x, y, z] in W, m (NULL: field "lo", IMCBF_RULE_NULL_POINTER).
+ * @param[in] hi upper corner [x, y, z] in W, m (NULL: field "hi", IMCBF_RULE_NULL_POINTER).
+ * @param[out] report first failure, or error IMCBF_OK; may be NULL.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER or IMCBF_ERR_INVALID_FENCE.
+ */
+imcbf_error_t imcbf_fence_validate_box(const imcbf_real_t lo[3], const imcbf_real_t hi[3], imcbf_validation_t *report);
 
 /**
  * @brief Replace the fence with the paper's box, eq. (16), in squared form.

@@ -97,14 +97,28 @@ void imcbf_default_config(imcbf_config_t *cfg);
 imcbf_error_t imcbf_validate_config(const imcbf_config_t *cfg, imcbf_validation_t *report);
 
 /**
+ * @brief Every check of imcbf_filter_init on its configuration and buffer length: those of
+ *        imcbf_validate_config, then the length, reported as part IMCBF_PART_INIT, field
+ *        "plan_buffer_len", IMCBF_RULE_TOO_SHORT, value the length given and limit_lo the length
+ *        needed, IMCBF_PLAN_BUFFER_LEN(cfg->settings.steps, IMCBF_QUAD_INPUTS) reals
+ *        ("init.plan_buffer_len: is shorter than required").
+ * @param[in] cfg configuration to check.
+ * @param[in] plan_buffer_len length of the plan buffer the caller owns, reals.
+ * @param[out] report first failure, or error IMCBF_OK; may be NULL.
+ * @return IMCBF_OK, the error of imcbf_validate_config, or IMCBF_ERR_BUFFER_TOO_SMALL.
+ */
+imcbf_error_t imcbf_validate_init(const imcbf_config_t *cfg, uint32_t plan_buffer_len, imcbf_validation_t *report);
+
+/**
  * @brief Initialise a filter: validate, copy the config, precompute constants, clear the plan.
  * @param[out] filter instance to initialise (not written on error: an instance that was
  *             never initialised stays uninitialised, one that was keeps its old configuration).
  * @param[in] cfg configuration (copied; the caller may discard it).
  * @param[in] plan_buffer caller-owned storage for the certified plan, kept by the filter.
  * @param[in] plan_buffer_len length in reals, >= IMCBF_PLAN_BUFFER_LEN(cfg->settings.steps, IMCBF_QUAD_INPUTS).
- * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, the errors of imcbf_validate_config (which tells the
- *         field that failed) or IMCBF_ERR_BUFFER_TOO_SMALL.
+ * @return IMCBF_OK, IMCBF_ERR_NULL_POINTER, the errors of imcbf_validate_config or
+ *         IMCBF_ERR_BUFFER_TOO_SMALL (imcbf_validate_init tells the field that failed and, for the
+ *         buffer, the length needed).
  */
 imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cfg,
                                 imcbf_real_t *plan_buffer, uint32_t plan_buffer_len);

@@ -2,8 +2,9 @@
  * @file imcbf_validation.h
  * @brief Validation reports: which part, which field and which rule of a configuration failed.
  *
- * Every validator (imcbf_quad_validate_model, imcbf_fence_validate, imcbf_backup_validate_config,
- * imcbf_validate_settings, imcbf_validate_config, imcbf_generic_validate,
+ * Every validator (imcbf_quad_validate_model, imcbf_fence_validate, imcbf_fence_validate_box,
+ * imcbf_backup_validate_config, imcbf_validate_settings, imcbf_validate_config,
+ * imcbf_validate_init, imcbf_airframe_validate_report, imcbf_generic_validate,
  * imcbf_latency_validate_delays, imcbf_monitor_validate_config) takes an optional report. It
  * records the first check that failed, in the documented order of the checks, and the error code
  * the validator returns. The inits run the same validators: after a failed init, the validator of
@@ -34,7 +35,8 @@ typedef enum {
     IMCBF_PART_GENERIC_MODEL = 5, /**< imcbf_generic_model_t ("generic_model"). */
     IMCBF_PART_LATENCY = 6,  /**< Arguments of imcbf_latency_init ("latency"). */
     IMCBF_PART_INIT = 7,     /**< Other arguments of an init: pointers, buffer lengths ("init"). */
-    IMCBF_PART_COUNT = 8     /**< Number of parts (not a part). */
+    IMCBF_PART_AIRFRAME = 8, /**< imcbf_airframe_t ("airframe"). */
+    IMCBF_PART_COUNT = 9     /**< Number of parts (not a part). */
 } imcbf_part_t;
 
 /** @brief The rule a field broke (the text after the colon of the message). */

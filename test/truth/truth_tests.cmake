@@ -63,7 +63,10 @@ imcbf_cli_error(small_fence "bad-small-fence.json: fence: has no position as far
 imcbf_cli_error(bad_option "--mode: warp not in" sim paper-freefall --mode warp)
 imcbf_cli_error(bad_replay "bad-sticks.csv:3: expected 5 numbers" sim ${IMCBF_BAD}/replay-bad.json)
 imcbf_cli_error(bad_robust "filter.model_error_accel_mps2: must be >= 0" sim ${IMCBF_BAD}/bad-robust.json)
-imcbf_cli_error(bad_airframe "airframe: out of the ranges of imcbf_airframe.h" sim ${IMCBF_BAD}/bad-airframe.json)
+# the airframe's validation report: field, rule, limits and value
+imcbf_cli_error(bad_airframe "bad-airframe.json: airframe.rate_lag_min: must not exceed airframe.rate_lag_max \\(40 1/s\\)" sim ${IMCBF_BAD}/bad-airframe.json)
+imcbf_cli_error(bad_airframe_range "bad-airframe-range.json: airframe.thrust_error: is outside its documented range \\[0, 0.5\\], is 0.7"
+                sim ${IMCBF_BAD}/bad-airframe-range.json)
 imcbf_cli_error(unknown_airframe_field "airframe: unknown field 'latency_ms'" sim ${IMCBF_BAD}/unknown-airframe-field.json)
 # every option and field checked: finiteness, whole numbers, seeds, duplicate keys, physical range,
 # the start in the domain and inside the fence; every usage error is exit code 2

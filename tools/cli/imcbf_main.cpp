@@ -525,10 +525,10 @@ int main(int argc, char** argv)
             if (beta > 0.0) sc.filter.settings.beta = static_cast<imcbf_real_t>(beta);
             if (!mode.empty()) sc.filter.settings.mode = (mode == "paper") ? IMCBF_MODE_PAPER : IMCBF_MODE_CERTIFIED;
             if (mode == "paper") sc.filter.backup.slide_decel = 0.0;  // the paper mode needs the paper's backup
-            const imcbf_error_t cfg_err = imcbf_validate_config(&sc.filter, nullptr);
-            if (cfg_err != IMCBF_OK) {
-                throw std::invalid_argument(std::string("sim: the configuration with --beta/--mode is rejected by the library: ") +
-                                            imcbf_error_message(cfg_err));
+            imcbf_validation_t report;
+            if (imcbf_validate_config(&sc.filter, &report) != IMCBF_OK) {
+                throw std::invalid_argument("sim: the configuration with --beta/--mode is rejected by the library: " +
+                                            cli::validation_text(report));
             }
             const auto t0 = std::chrono::steady_clock::now();
             if (tty) std::cerr << "imcbf sim: " << sc.name << " (" << sc.duration_s << " s of flight)...\n";

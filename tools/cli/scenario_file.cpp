@@ -280,7 +280,8 @@ truth::Scenario load_scenario_file(const std::string& path)
         for (const auto& [name, field] : truth::airframe_fields()) {
             if (a.contains(name)) af.*field = static_cast<imcbf_real_t>(nonnegative(c, a[name], std::string("airframe.") + name));
         }
-        if (imcbf_airframe_validate(&af) != IMCBF_OK) c.fail("airframe", "out of the ranges of imcbf_airframe.h");
+        imcbf_validation_t report;
+        if (imcbf_airframe_validate_report(&af, &report) != IMCBF_OK) throw ScenarioError(path + ": " + validation_text(report));
         truth::apply_airframe(sc, af);
     }
     if (j.contains("filter")) {
@@ -345,19 +346,26 @@ truth::Scenario load_scenario_file(const std::string& path)
     imcbf_validation_t report;
     if (imcbf_validate_config(&sc.filter, &report) != IMCBF_OK) {
         // "file: settings.step_dt: must be an integer multiple of settings.control_period (0.0025 s)"
-        std::array<char, 160> msg{};
-        (void)imcbf_validation_message(&report, msg.data(), static_cast<uint32_t>(msg.size()));
-        std::ostringstream why;
-        why << msg.data();
-        const std::string unit = report.unit[0] != '\0' ? std::string(" ") + report.unit : std::string();
-        if (report.limits == IMCBF_LIMITS_RANGE)
-            why << " [" << report.limit_lo << ", " << report.limit_hi << "]" << unit << ", is " << report.value;
-        else if (report.limits == IMCBF_LIMITS_BOUND)
-            why << " (" << report.limit_lo << unit << ")";
-        throw ScenarioError(path + ": " + why.str() + " (" + imcbf_error_message(report.error) + ")");
+        throw ScenarioError(path + ": " + validation_text(report));
     }
     check_start(c, sc);
     return sc;
+}
+
+std::string validation_text(const imcbf_validation_t& report)
+{
+    std::array<char, 160> msg{};
+    (void)imcbf_validation_message(&report, msg.data(), static_cast<uint32_t>(msg.size()));
+    std::ostringstream why;
+    why << msg.data();
+    const std::string unit = report.unit[0] != '\0' ? std::string(" ") + report.unit : std::string();
+    if (report.limits == IMCBF_LIMITS_RANGE)
+        why << " [" << report.limit_lo << ", " << report.limit_hi << "]" << unit << ", is " << report.value;
+    else if (report.limits == IMCBF_LIMITS_BOUND)
+        why << " (" << report.limit_lo << unit << ")";
+    // the error code's text speaks of the filter's parts; an airframe's report is complete without it
+    if (report.part != IMCBF_PART_AIRFRAME) why << " (" << imcbf_error_message(report.error) << ")";
+    return why.str();
 }
 
 truth::Scenario resolve_scenario(const std::string& name_or_file)

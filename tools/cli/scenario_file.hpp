@@ -47,6 +47,11 @@ struct ScenarioError : std::runtime_error {
 // Load a scenario file; throws ScenarioError with "file: field: problem" messages.
 truth::Scenario load_scenario_file(const std::string& path);
 
+// A validation report as a message: "part.field[index]: rule related", then the limits and the
+// value the library reports, "[lo, hi] unit, is v" or "(bound unit)", then (but for an airframe's
+// report) the error code's text in parentheses.
+std::string validation_text(const imcbf_validation_t& report);
+
 // A built-in name or a path ending in .json.
 truth::Scenario resolve_scenario(const std::string& name_or_file);
 
