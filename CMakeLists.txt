@@ -141,6 +141,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   if(IMCBF_BUILD_TESTS)
     enable_testing()
     include(cmake/checked_test.cmake)  # imcbf_add_checked_test: exit code and output both checked
+    include(cmake/skip_or_fail.cmake)
     include(cmake/Doxygen.cmake)
     add_subdirectory(test)
     add_subdirectory(fuzz)
@@ -148,6 +149,11 @@ if(NOT CMAKE_CROSSCOMPILING)
       add_subdirectory(proofs)  # Frama-C gates, label "proofs" (proofs/CMakeLists.txt)
     endif()
   endif()
+endif()
+
+# The Python bindings (python/imcbf over a shared build of the library): host, uninstrumented.
+if(NOT CMAKE_CROSSCOMPILING AND NOT IMCBF_FIRMWARE AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
+  add_subdirectory(python)
 endif()
 
 # ---------------------------------------------------------------- firmware (app core, replay, images)
