@@ -7,6 +7,7 @@
 # ctest tests qemu and qemu_m4f) and the Teensy 4.1 image.
 # The benchmark in its short form (tools/bench/run-bench.sh --short).
 # The clang-tidy gate (tools/scripts/run-clang-tidy.sh, .clang-tidy; deviations T1.. in MISRA.md).
+# The Python bindings' pytest suite and example (python/).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 # A missing Frama-C, why3 prover, Arb, QEMU image or cross compiler fails its test here instead of
@@ -43,6 +44,13 @@ for preset in default float asan; do
   # and the CI campaigns: the default preset runs them)
   if [ "$preset" = default ]; then ctest --preset "$preset"; else ctest --preset "$preset" -LE slow; fi
 done
+echo "=== python: the bindings' pytest suite and the paper-horizontal example on the shared library of the default build"
+# run directly as well as in ctest (label python): a missing pytest or a suite that collects
+# nothing (pytest exit code 5) fails this stage
+IMCBF_LIBRARY=build/default/python/libimcbf_shared.so PYTHONPATH=python PYTHONDONTWRITEBYTECODE=1 \
+  /usr/bin/python3 -m pytest -q -p no:cacheprovider python/tests
+IMCBF_LIBRARY=build/default/python/libimcbf_shared.so PYTHONPATH=python PYTHONDONTWRITEBYTECODE=1 \
+  /usr/bin/python3 python/examples/paper_horizontal.py --latency
 echo "=== qemu: host vs QEMU on the recorded stream (ctest qemu of the default build, Cortex-M7; qemu_m4f of the float build, Cortex-M4F)"
 cat build/default/firmware/qemu-compare.txt build/float/firmware/qemu-compare.txt
 echo "=== benchmark, short form (BENCHMARKS.md): every figure is produced (their values are not checked)"
