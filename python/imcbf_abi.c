@@ -29,6 +29,9 @@ uint32_t imcbf_abi_layout(uint32_t what)
         (uint32_t)sizeof(imcbf_airframe_t),
         (uint32_t)offsetof(imcbf_settings_t, steps),
         (uint32_t)offsetof(imcbf_settings_t, control_period),
+        (uint32_t)offsetof(imcbf_settings_t, fine_steps),
+        (uint32_t)offsetof(imcbf_settings_t, fine_step_dt),
+        (uint32_t)offsetof(imcbf_settings_t, step_dt),
     };
     uint32_t value = 0U;
     if (what < (uint32_t)IMCBF_ABI_COUNT) {

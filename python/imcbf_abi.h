@@ -31,7 +31,10 @@ typedef enum {
     IMCBF_ABI_AIRFRAME_SIZE = 14,    /**< sizeof(imcbf_airframe_t). */
     IMCBF_ABI_SETTINGS_STEPS = 15,   /**< offsetof(imcbf_settings_t, steps). */
     IMCBF_ABI_SETTINGS_PERIOD = 16,  /**< offsetof(imcbf_settings_t, control_period). */
-    IMCBF_ABI_COUNT = 17             /**< Number of items (not an item). */
+    IMCBF_ABI_SETTINGS_FINE_STEPS = 17, /**< offsetof(imcbf_settings_t, fine_steps). */
+    IMCBF_ABI_SETTINGS_FINE_DT = 18, /**< offsetof(imcbf_settings_t, fine_step_dt). */
+    IMCBF_ABI_SETTINGS_STEP_DT = 19, /**< offsetof(imcbf_settings_t, step_dt). */
+    IMCBF_ABI_COUNT = 20             /**< Number of items (not an item). */
 } imcbf_abi_item_t;
 
 /**

@@ -234,11 +234,25 @@ class Config:
         """Integrator steps over the horizon."""
         return ctypes.c_uint32.from_buffer(self._buf, _lib.LAYOUT["config_settings"] + _lib.LAYOUT["settings_steps"]).value
 
+    def _setting(self, item, ctype):
+        return ctype.from_buffer(self._buf, _lib.LAYOUT["config_settings"] + _lib.LAYOUT[item]).value
+
     @property
     def control_period(self):
         """Period of the filter step, s."""
-        off = _lib.LAYOUT["config_settings"] + _lib.LAYOUT["settings_period"]
-        return float(_lib.real.from_buffer(self._buf, off).value)
+        return float(self._setting("settings_period", _lib.real))
+
+    @property
+    def horizon_s(self):
+        """The prediction horizon T = fine_steps fine_step_dt + (steps - fine_steps) step_dt, s."""
+        fine = self._setting("settings_fine_steps", ctypes.c_uint32)
+        return float(fine * self._setting("settings_fine_dt", _lib.real) +
+                     (self.steps - fine) * self._setting("settings_step_dt", _lib.real))
+
+    @property
+    def plan_len(self):
+        """Length of the plan buffer the filter needs, reals (IMCBF_PLAN_BUFFER_LEN(steps, 4))."""
+        return 2 * self.steps * INPUT_LEN
 
     @property
     def model(self):
@@ -287,8 +301,7 @@ class Filter:
     """The quadrotor safety filter (imcbf_filter_t) with its plan buffer, both owned by this object."""
 
     def __init__(self, config):
-        steps = config.steps
-        self._plan_len = 2 * steps * INPUT_LEN
+        self._plan_len = config.plan_len
         rep = config.validate(self._plan_len)
         if not rep.ok:
             raise ConfigError("filter", rep)

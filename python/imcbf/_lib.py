@@ -13,7 +13,8 @@ import os
 
 ABI_ITEMS = ("real_size", "config_size", "config_model", "config_fence", "config_backup", "config_settings",
              "model_size", "fence_size", "filter_size", "latency_size", "state_size", "input_size",
-             "diagnostics_size", "validation_size", "airframe_size", "settings_steps", "settings_period")
+             "diagnostics_size", "validation_size", "airframe_size", "settings_steps", "settings_period",
+             "settings_fine_steps", "settings_fine_dt", "settings_step_dt")
 
 
 class LibraryError(RuntimeError):

@@ -64,6 +64,7 @@ def test_config_from_airframe():
     assert delay == pytest.approx(0.025)
     assert cfg.validate().ok
     assert cfg.steps > 0 and cfg.control_period == pytest.approx(0.0025)
+    assert cfg.horizon_s == pytest.approx(cfg.steps * 0.03)  # the default schedule: no fine steps, 30 ms
     assert cfg.robust_margin(1.8) > imcbf.Config.default().robust_margin(1.8) >= 0.0
     with pytest.raises(imcbf.ConfigError, match="airframe.speed_max_mps") as e:
         imcbf.Config.from_airframe(imcbf.Airframe(speed_max_mps=-1))
@@ -135,7 +136,7 @@ def test_buffer_report_gives_the_length_needed():
     rep = cfg.validate(plan_len=1)
     assert rep.error == imcbf.Error.BUFFER_TOO_SMALL
     assert rep.message == "init.plan_buffer_len: is shorter than required"
-    assert rep.limits == (2 * cfg.steps * 4,)
+    assert rep.limits == (2 * cfg.steps * 4,) and cfg.plan_len == 2 * cfg.steps * 4
     assert cfg.validate(plan_len=2 * cfg.steps * 4).ok
 
 
