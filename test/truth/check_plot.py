@@ -54,6 +54,39 @@ def main(argv):
     if "nearest face" in texts:
         ok = False
         print("FAIL a legend still says 'nearest face'")
+    # a side view (height against the axis flown along), axes fitted to the flight, faces labelled
+    side = [a for a in axes if a.get_title() == "side view"]
+    if len(side) != 1 or side[0].get_xlabel() != "x (m)" or side[0].get_ylabel() != "z (m)":
+        ok = False
+        print("FAIL no side view with x and z labelled")
+    lo, hi = top.get_xlim()
+    if not (lo < 0.0 and 40.0 < hi < 80.0):
+        ok = False
+        print(f"FAIL the top-down view's x axis {lo:.0f}..{hi:.0f} is not fitted to the flight (0..24.5 m, face at 40 m)")
+    face_texts = [t.get_text() for t in top.texts]
+    if "x = 40 m" not in face_texts:
+        ok = False
+        print(f"FAIL the face x = 40 m is not labelled in the top-down view: {face_texts}")
+    if "inside the fence" not in fig._suptitle.get_text():
+        ok = False
+        print(f"FAIL the title of a run inside the fence does not say so: {fig._suptitle.get_text()!r}")
+    plot_sim.plt.close(fig)
+    # a run that crossed: the title names the violation, the samples outside are marked
+    far = dict(FENCE, halfspaces=FENCE["halfspaces"] + [{"normal": [1.0, 0.0, 0.0], "offset_m": 1000.0}])
+    bad = dict(d, h=[2.0 - 0.1 * k for k in range(n)])
+    fig = plot_sim.figure(bad, plot_sim.parse_fence(json.dumps(far)), "check")
+    title = fig._suptitle.get_text()
+    if "VIOLATED: 29 samples outside the fence" not in title:
+        ok = False
+        print(f"FAIL the title of a violating run does not name the violation: {title!r}")
+    marked = [ln for a in fig.get_axes() for ln in a.get_lines() if ln.get_label() == "outside the fence"]
+    if len(marked) < 2:
+        ok = False
+        print("FAIL the samples outside the fence are not marked in the views and the h panel")
+    if fig.get_axes()[0].get_xlim()[1] > 100.0:
+        ok = False
+        print("FAIL a face 1000 m away stretches the top-down view")
+    plot_sim.plt.close(fig)
     # the program: its stdout is the JSON alone, with the fence in it
     png = os.path.join(work, "plot.png")
     r = subprocess.run([imcbf, "sim", "paper-freefall", "--no-braking-optimum", "--plot", png], capture_output=True, text=True)
