@@ -31,6 +31,18 @@ if(IMCBF_PYTHON3)
            -P ${IMCBF_CHECK_RUN} -- ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_test_properties.py
            --json ${CMAKE_CURRENT_LIST_DIR}/gates/pass_regex_listing.json)
   set_tests_properties(test_properties test_properties_refuses_pass_regex PROPERTIES LABELS "gates")
+  # The figures the documents quote (tools/scripts/figures.py): each agrees with docs/figures.json,
+  # the file one command generates; a wrong figure and a figure of no key are refused, and so is
+  # each quoted figure changed in its last digit.
+  set(IMCBF_FIGURES_DOCS ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/user-guide.md)
+  add_test(NAME docs_figures COMMAND ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/scripts/figures.py check ${IMCBF_FIGURES_DOCS})
+  add_test(NAME docs_figures_refuses_wrong COMMAND ${CMAKE_COMMAND} -DRC=1
+           "-DREGEX=figure 'library.filter_sizeof_bytes' is quoted as -1.*figure 'no.such.figure' is not in"
+           -P ${IMCBF_CHECK_RUN} -- ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/scripts/figures.py check
+           ${CMAKE_CURRENT_LIST_DIR}/gates/figures_wrong.md)
+  add_test(NAME docs_figures_catches_changes COMMAND ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_figures_mutation.py
+           ${PROJECT_SOURCE_DIR}/tools/scripts/figures.py ${CMAKE_CURRENT_BINARY_DIR}/figures_mutation ${IMCBF_FIGURES_DOCS})
+  set_tests_properties(docs_figures docs_figures_refuses_wrong docs_figures_catches_changes PROPERTIES LABELS "gates;docs")
   # The MC/DC gate (tools/scripts/mcdc.sh --min): passes at its minimum with every uncovered
   # condition justified; fails below it, on an unjustified condition and on a stale justification.
   add_test(NAME mcdc_gate COMMAND ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_mcdc_report.py

@@ -10,7 +10,8 @@
       ("paper.paper-horizontal.top_speed_kmh") with numbers.
   figures.py check [--figures docs/figures.json] DOC.md...
       Every quoted figure of the documents is written as <!--fig:KEY-->TEXT<!--/fig--> (the
-      comments do not show when the Markdown is rendered). TEXT must be the figure of KEY rounded
+      comments do not show when the Markdown is rendered; a marker right after a backquote is an
+      example, not a figure). TEXT must be the figure of KEY rounded
       to as many decimals as TEXT has (thousands separators "," allowed). Exit 0 when all agree,
       1 with one line per figure that differs or names no key, 2 on bad usage.
   figures.py list [--figures docs/figures.json]
@@ -26,7 +27,7 @@ import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 FIGURES = os.path.join(ROOT, "docs", "figures.json")
-MARK = re.compile(r"<!--fig:([A-Za-z0-9_.+-]+)-->(.*?)<!--/fig-->", re.S)
+MARK = re.compile(r"(?<!`)<!--fig:([A-Za-z0-9_.+-]+)-->(.*?)<!--/fig-->", re.S)
 NUMBER = re.compile(r"^[-+]?[0-9][0-9,]*(\.[0-9]+)?$")
 PAPER_METRICS = ("top_speed_kmh", "peak_descent_kmh", "min_distance_m", "braking_efficiency", "braking_efficiency_nlopt",
                  "braking_start_distance_m", "held_at_face_s", "held_tangential_mps", "violations")
