@@ -16,8 +16,8 @@
 //             "gust_amplitude_mps": 0, "gust_period_s": 4, "motor_lag_s": 0, "rtol": 1e-8},
 //   "navigation": {"latency_s": 0, "noise_position_m": 0, "noise_velocity_mps": 0,
 //                  "noise_attitude_rad": 0, "noise_rate_radps": 0, "seed": 1},
-//   "filter": {"mode": "certified|paper", "regulation": "exp|exp-vperp", "integrator": "euler|rk4|lag-exact", "steps": 114,
-//              "fine_steps": 20, "fine_step_dt_s": 0.01, "step_dt_s": 0.03, "beta": 2,
+//   "filter": {"mode": "certified|paper", "regulation": "exp|exp-vperp", "integrator": "euler|rk4|lag-exact", "steps": 60,
+//              "fine_steps": 0, "fine_step_dt_s": 0.03, "step_dt_s": 0.03, "beta": 2,
 //              "integration_margin_m": 0.02, "position_uncertainty_m": 0, "velocity_uncertainty_mps": 0,
 //              "model_error_accel_mps2": 0, "latency_compensation_s": 0},
 //   "airframe": {"latency_s": 0.025, "latency_bound_s": 0.0025, "drag_linear_max": 0.06,
@@ -28,8 +28,10 @@
 //               The filter configuration and the latency compensation are derived from it by
 //               imcbf_airframe_config, the fence kept; "filter" and "backup" then override single
 //               settings)
-//   "backup": {"velocity_gain_per_s": 4, "attitude_gain": 12, "tilt_max_deg": 85, "push_distance_m": 1,
-//              "push_gain_per_s": 1, "push_speed_max_mps": 1, "eps_mps": 0.1, "backup_set_weight_s": 50}
+//   "backup": {"velocity_gain_per_s": 8, "attitude_gain": 18, "tilt_max_deg": 85, "push_distance_m": 1,
+//              "push_gain_per_s": 1, "push_speed_max_mps": 1, "eps_mps": 0.1, "backup_set_weight_s": 50,
+//              "slide_decel_mps2": 30, "slide_time_s": 1}
+//   (the values shown are the library's defaults, imcbf_defaults.h)
 // }
 #pragma once
 
