@@ -41,6 +41,10 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   set_tests_properties(campaign_model_small_check PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_small)
   imcbf_add_checked_test(campaign_replay_model "\"reproduced\": true" ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/small-worst.json)
   set_tests_properties(campaign_replay_model PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_small)
+  # a reproducer that does not reproduce its recorded min h, inside the fence: exit 3, not 1
+  add_test(NAME campaign_replay_mismatch_exit COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/truth/check_cli_contract.py
+           replay-mismatch ${IMCBF_CLI} ${IMCBF_CAMPAIGN_DIR}/small-worst.json ${IMCBF_CAMPAIGN_DIR}/replay-mismatch)
+  set_tests_properties(campaign_replay_mismatch_exit PROPERTIES LABELS "campaign;cli" FIXTURES_REQUIRED campaign_small)
   # Shards by run-index range (--first-run) merge exactly into the campaign above
   foreach(shard 0 1000)
     add_test(NAME campaign_model_shard_${shard} COMMAND ${IMCBF_CLI} campaign --runs 1000 --first-run ${shard} --seed 7

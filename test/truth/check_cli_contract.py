@@ -10,6 +10,9 @@
       (`imcbf <command> --help`), and every command named exists.
   check_cli_contract.py no-leftovers IMCBF OUTDIR
       `sim --plot` and `compare pendulum --plot` write the PNG and nothing else into its folder.
+  check_cli_contract.py replay-mismatch IMCBF REPRODUCER.json OUTDIR
+      a reproducer of a run inside the fence whose recorded min h is off by 1 mm replays inside
+      the fence but does not reproduce: exit 3 (a missed target), not 1 (a safety failure).
 Exit 0 when every check holds, 1 with one line per failed check otherwise.
 """
 import json
@@ -104,6 +107,26 @@ def check_no_leftovers(imcbf, out_dir):
     return fails
 
 
+def check_replay_mismatch(imcbf, reproducer, out_dir):
+    os.makedirs(out_dir, exist_ok=True)
+    j = json.load(open(reproducer))
+    j["min_robustness_m"] = j["min_robustness_m"] + 1e-3
+    path = os.path.join(out_dir, "off-by-1mm.json")
+    with open(path, "w") as f:
+        json.dump(j, f, indent=2)
+    rc, out, err = run([imcbf, "sim", "--replay", path])
+    try:
+        r = json.loads(out)
+    except ValueError:
+        return [f"sim --replay {path}: stdout is not JSON (exit {rc}; {err.strip()[-200:]})"]
+    fails = []
+    if r.get("reproduced") is not False or r.get("violations") != 0:
+        fails.append(f"sim --replay {path}: reproduced {r.get('reproduced')}, violations {r.get('violations')}")
+    if rc != EXIT_TARGET:
+        fails.append(f"sim --replay {path}: exit {rc}, a run inside the fence that does not reproduce asks for {EXIT_TARGET}")
+    return fails
+
+
 def main(argv):
     if len(argv) < 4:
         print(__doc__, file=sys.stderr)
@@ -115,6 +138,8 @@ def main(argv):
         fails = check_docs(imcbf, argv[3:])
     elif mode == "no-leftovers":
         fails = check_no_leftovers(imcbf, argv[3])
+    elif mode == "replay-mismatch" and len(argv) == 5:
+        fails = check_replay_mismatch(imcbf, argv[3], argv[4])
     else:
         print(f"unknown mode '{mode}'", file=sys.stderr)
         return 2
