@@ -321,6 +321,16 @@ class Filter:
         _lib.filter_step(self._buf, ctypes.byref(x), ctypes.byref(u), ctypes.byref(self._out), ctypes.byref(self._diag))
         return _input_array(self._out), Diagnostics(self._diag)
 
+    def evaluate(self, state):
+        """The tightened implicit CBF h_I at a state, without changing the filter (imcbf_filter_evaluate):
+        (h_I in units of h, Diagnostics with lambda_ = lambda(h_I)); h_I >= 0 exactly when a
+        certified plan exists from the state (certified mode)."""
+        x = _state(state)
+        h = _lib.real(0)
+        diag = _lib.Diagnostics()
+        _lib.filter_evaluate(self._buf, ctypes.byref(x), ctypes.byref(h), ctypes.byref(diag))
+        return float(h.value), Diagnostics(diag)
+
     def reset(self):
         """imcbf_filter_reset: forget the plan and the last output."""
         return Error(_lib.filter_reset(self._buf))

@@ -116,6 +116,7 @@ validate_config = _fn("imcbf_validate_config", enum, [vp, P(Validation)], suffix
 validate_init = _fn("imcbf_validate_init", enum, [vp, ctypes.c_uint32, P(Validation)])
 filter_init = _fn("imcbf_filter_init", enum, [vp, vp, vp, ctypes.c_uint32], suffixed=True)
 filter_reset = _fn("imcbf_filter_reset", enum, [vp])
+filter_evaluate = _fn("imcbf_filter_evaluate", enum, [vp, P(QuadState), P(real), P(Diagnostics)])
 filter_step = _fn("imcbf_filter_step", enum, [vp, P(QuadState), P(QuadInput), P(QuadInput), P(Diagnostics)])
 default_airframe = _fn("imcbf_default_airframe", None, [P(Airframe)])
 airframe_validate_report = _fn("imcbf_airframe_validate_report", enum, [P(Airframe), P(Validation)])

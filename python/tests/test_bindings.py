@@ -65,7 +65,9 @@ def test_config_from_airframe():
     assert cfg.validate().ok
     assert cfg.steps > 0 and cfg.control_period == pytest.approx(0.0025)
     assert cfg.horizon_s == pytest.approx(cfg.steps * 0.03)  # the default schedule: no fine steps, 30 ms
-    assert cfg.robust_margin(1.8) > imcbf.Config.default().robust_margin(1.8) >= 0.0
+    # the tube grows with the airframe's error bounds and along the horizon
+    wider, _ = imcbf.Config.from_airframe(imcbf.Airframe(position_3sigma_m=0.5))
+    assert wider.robust_margin(cfg.horizon_s) > cfg.robust_margin(cfg.horizon_s) > cfg.robust_margin(0.1) > 0.0
     with pytest.raises(imcbf.ConfigError, match="airframe.speed_max_mps") as e:
         imcbf.Config.from_airframe(imcbf.Airframe(speed_max_mps=-1))
     assert e.value.report.field == "speed_max_mps"
@@ -110,6 +112,17 @@ def test_filter_step_and_diagnostics():
     u, d = flt.step(hover_state(p=(95, 0, 20), v=(30, 0, 0)), pilot)
     assert d.status in (imcbf.Status.BACKUP, imcbf.Status.BLENDED) and d.lambda_ < 1.0
     assert not np.allclose(u, pilot)
+
+
+def test_filter_evaluate_is_the_membership_test():
+    cfg = imcbf.Config.default().set_box([-100, -100, 0.5], [100, 100, 100])
+    flt = imcbf.Filter(cfg)
+    h_far, d_far = flt.evaluate(hover_state(p=(0, 0, 20), v=(30, 0, 0)))
+    h_near, d_near = flt.evaluate(hover_state(p=(97, 0, 20), v=(30, 0, 0)))
+    assert h_far > 0.0 and d_far.lambda_ == 1.0
+    assert h_near < 0.0 and d_near.lambda_ == 0.0  # 3 m from the wall at 30 m/s: no plan stops in time
+    h_bad, d_bad = flt.evaluate(hover_state(v=(math.nan, 0, 0)))
+    assert h_bad == pytest.approx(-1e30) and d_bad.error == imcbf.Error.NONFINITE_STATE
 
 
 def test_filter_bad_values_give_defined_output():

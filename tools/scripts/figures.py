@@ -70,10 +70,29 @@ def generate(build, out):
             "  'default.robust_margin_at_horizon_m': d.robust_margin(d.horizon_s),\n"
             "  'airframe.robust_margin_at_horizon_m': a.robust_margin(a.horizon_s),\n"
             "  'airframe.latency_compensation_s': delay, 'airframe.horizon_s': a.horizon_s}))\n")
+        # where the filter starts to act and where h_I reaches 0, flying level at 30 m/s toward the
+        # wall x = 120 m of paper-horizontal's box (bisection on the distance, h_I decreases with it)
+        probe += (
+            "import numpy as np\n"
+            "def at(cfg, wanted):\n"
+            "    cfg.set_box([-250, -50, 0.5], [120, 50, 150])\n"
+            "    f = imcbf.Filter(cfg)\n"
+            "    def ok(dist):\n"
+            "        x = np.zeros(13); x[0] = 120.0 - dist; x[2] = 20.0; x[3] = 1.0; x[7] = 30.0\n"
+            "        h, diag = f.evaluate(x)\n"
+            "        return (diag.lambda_ < 1.0) if wanted == 'blend' else (h <= 0.0)\n"
+            "    lo, hi = 0.0, 200.0\n"
+            "    for _ in range(50):\n"
+            "        mid = 0.5 * (lo + hi)\n"
+            "        lo, hi = (lo, mid) if not ok(mid) else (mid, hi)\n"
+            "    return 0.5 * (lo + hi)\n"
+            "print(json.dumps({k + '.' + w + '_at_30mps_m': at(c, w) for k, c in (('default', imcbf.Config.default()),\n"
+            "  ('airframe', imcbf.Config.from_airframe(imcbf.Airframe())[0])) for w in ('blend', 'hI_zero')}))\n")
         rc, out_text, err = run(["/usr/bin/python3", "-c", probe], env=env)
         if rc != 0:
             sys.exit(f"figures.py: the bindings' probe failed: {err}")
-        fig.update(json.loads(out_text))
+        for line in out_text.splitlines():
+            fig.update(json.loads(line))
         # the paper's cases, plain and with the default airframe's margins
         for variant, flags in (("paper", []), ("paper_margins", ["--margins"])):
             d = os.path.join(tmp, variant)
