@@ -87,6 +87,12 @@ def main(argv):
         ok = False
         print("FAIL a face 1000 m away stretches the top-down view")
     plot_sim.plt.close(fig)
+    # the script itself refuses a name that is not .png with a message, not a traceback
+    r = subprocess.run(["/usr/bin/python3", script, os.path.join(work, "none.csv"), os.path.join(work, "x.txt")],
+                       capture_output=True, text=True)
+    if r.returncode != 2 or "is not a .png file name" not in r.stderr or "Traceback" in r.stderr:
+        ok = False
+        print(f"FAIL plot_sim.py x.txt: exit {r.returncode}, stderr {r.stderr.strip()[-200:]!r}")
     # the program: its stdout is the JSON alone, with the fence in it
     png = os.path.join(work, "plot.png")
     r = subprocess.run([imcbf, "sim", "paper-freefall", "--no-braking-optimum", "--plot", png], capture_output=True, text=True)

@@ -19,6 +19,9 @@ def main(argv):
     if len(argv) != 3:
         print("usage: plot_compare.py RUNS.csv OUT.png", file=sys.stderr)
         return 2
+    if not argv[2].lower().endswith(".png"):
+        print(f"plot_compare.py: '{argv[2]}' is not a .png file name (the plot is a PNG image)", file=sys.stderr)
+        return 2
     runs = defaultdict(lambda: defaultdict(list))
     try:
         with open(argv[1], newline="") as f:
@@ -62,7 +65,13 @@ def main(argv):
         a.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     fig.suptitle("Inverted pendulum, desired u = 2 rad/s^2: regulation filter vs backup-set CBF QP (paper Fig. 4)")
     fig.tight_layout(rect=(0.0, 0.0, 1.0, 0.98))
-    fig.savefig(argv[2], dpi=90)
+    try:
+        fig.savefig(argv[2], dpi=90)
+    except OSError as e:
+        print(f"plot_compare.py: cannot write '{argv[2]}': {e}", file=sys.stderr)
+        return 1
+    finally:
+        plt.close(fig)
     print(f"wrote {argv[2]}", file=sys.stderr)
     return 0
 

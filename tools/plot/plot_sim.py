@@ -203,6 +203,9 @@ def main(argv):
     if len(argv) not in (3, 4, 5):
         print("usage: plot_sim.py RUN.csv OUT.png [TITLE [FENCE_JSON]]", file=sys.stderr)
         return 2
+    if not argv[2].lower().endswith(".png"):
+        print(f"plot_sim.py: '{argv[2]}' is not a .png file name (the plot is a PNG image)", file=sys.stderr)
+        return 2
     try:
         d = load(argv[1])
         fence = parse_fence(argv[4] if len(argv) == 5 else "")
