@@ -11,7 +11,15 @@ add_test(NAME check_run_nonzero_exit_fails COMMAND ${CMAKE_COMMAND} -DRC=1 "-DRE
 add_test(NAME check_run_mismatch_fails COMMAND ${CMAKE_COMMAND} -DRC=1 "-DREGEX=the output does not match 'gate-marker: other'"
          -P ${IMCBF_CHECK_RUN} -- ${CMAKE_COMMAND} -DRC=0 "-DREGEX=gate-marker: other" -P ${IMCBF_CHECK_RUN} -- sh -c "echo gate-marker: ok")
 imcbf_add_checked_test(check_run_exit_0_and_match_passes "gate-marker: ok" sh -c "echo gate-marker: ok")
-set_tests_properties(check_run_nonzero_exit_fails check_run_mismatch_fails check_run_exit_0_and_match_passes PROPERTIES LABELS "gates")
+# FORBID: a forbidden match fails; ABSENT_FILE: a file left behind fails
+add_test(NAME check_run_forbid_fails COMMAND ${CMAKE_COMMAND} -DRC=1 "-DREGEX=matches 'gate-marker: bad', which it must not"
+         -P ${IMCBF_CHECK_RUN} -- ${CMAKE_COMMAND} -DRC=0 "-DREGEX=gate-marker: ok" "-DFORBID=gate-marker: bad" -P ${IMCBF_CHECK_RUN}
+         -- sh -c "echo gate-marker: ok && echo gate-marker: bad")
+add_test(NAME check_run_absent_file_fails COMMAND ${CMAKE_COMMAND} -DRC=1 "-DREGEX=gate-left.txt was left behind"
+         -P ${IMCBF_CHECK_RUN} -- ${CMAKE_COMMAND} -DRC=0 "-DREGEX=gate-marker: ok" -DABSENT_FILE=${CMAKE_CURRENT_BINARY_DIR}/gate-left.txt
+         -P ${IMCBF_CHECK_RUN} -- sh -c "echo gate-marker: ok > ${CMAKE_CURRENT_BINARY_DIR}/gate-left.txt && echo gate-marker: ok")
+set_tests_properties(check_run_nonzero_exit_fails check_run_mismatch_fails check_run_exit_0_and_match_passes
+                     check_run_forbid_fails check_run_absent_file_fails PROPERTIES LABELS "gates")
 
 # No registered test of this build uses PASS_REGULAR_EXPRESSION (ctest's listing, json-v1); the
 # self-test: a listing with one such test is refused and names it.
@@ -23,6 +31,18 @@ if(IMCBF_PYTHON3)
            -P ${IMCBF_CHECK_RUN} -- ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_test_properties.py
            --json ${CMAKE_CURRENT_LIST_DIR}/gates/pass_regex_listing.json)
   set_tests_properties(test_properties test_properties_refuses_pass_regex PROPERTIES LABELS "gates")
+  # The figures the documents quote (tools/scripts/figures.py): each agrees with docs/figures.json,
+  # the file one command generates; a wrong figure and a figure of no key are refused, and so is
+  # each quoted figure changed in its last digit.
+  set(IMCBF_FIGURES_DOCS ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/user-guide.md)
+  add_test(NAME docs_figures COMMAND ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/scripts/figures.py check ${IMCBF_FIGURES_DOCS})
+  add_test(NAME docs_figures_refuses_wrong COMMAND ${CMAKE_COMMAND} -DRC=1
+           "-DREGEX=figure 'library.filter_sizeof_bytes' is quoted as -1.*figure 'no.such.figure' is not in"
+           -P ${IMCBF_CHECK_RUN} -- ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/scripts/figures.py check
+           ${CMAKE_CURRENT_LIST_DIR}/gates/figures_wrong.md)
+  add_test(NAME docs_figures_catches_changes COMMAND ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_figures_mutation.py
+           ${PROJECT_SOURCE_DIR}/tools/scripts/figures.py ${CMAKE_CURRENT_BINARY_DIR}/figures_mutation ${IMCBF_FIGURES_DOCS})
+  set_tests_properties(docs_figures docs_figures_refuses_wrong docs_figures_catches_changes PROPERTIES LABELS "gates;docs")
   # The MC/DC gate (tools/scripts/mcdc.sh --min): passes at its minimum with every uncovered
   # condition justified; fails below it, on an unjustified condition and on a stale justification.
   add_test(NAME mcdc_gate COMMAND ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_mcdc_report.py
