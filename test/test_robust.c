@@ -640,7 +640,7 @@ static void test_tube_saturation(void **state)
     imcbf_config_t cfg;
     imcbf_quad_state_t x;
     const double d = 0.5, e_v0 = 0.2, e_p0 = 0.1;
-    imcbf_default_config(&cfg);
+    imcbf_exact_model_config(&cfg);
     const imcbf_real_t lo[3] = {-100, -100, (imcbf_real_t)0.5};
     const imcbf_real_t hi[3] = {100, 100, 150};
     assert_int_equal(imcbf_fence_set_box(&cfg.fence, lo, hi), IMCBF_OK);

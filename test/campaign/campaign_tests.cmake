@@ -42,8 +42,9 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   imcbf_add_checked_test(campaign_replay_model "\"reproduced\": true" ${IMCBF_CLI} sim --replay ${IMCBF_CAMPAIGN_DIR}/small-worst.json)
   set_tests_properties(campaign_replay_model PROPERTIES LABELS "campaign" FIXTURES_REQUIRED campaign_small)
   # a reproducer whose recorded result is not the run's (a status count changed, no final state):
-  # each difference named, "reproduced": false, exit code 1
-  add_test(NAME campaign_replay_differs COMMAND ${CMAKE_COMMAND} -DRC=1
+  # each difference named, "reproduced": false, exit code 3 (a run inside the fence that does not
+  # reproduce: the exit-code rule's missed target, not a safety failure)
+  add_test(NAME campaign_replay_differs COMMAND ${CMAKE_COMMAND} -DRC=3
            "-DREGEX=NOT reproduced: status_counts\\[0\\]: recorded 1199, replayed 199.*NOT reproduced: the file records no 'final_state'.*\"reproduced\": false"
            -P ${IMCBF_CHECK_RUN} -- ${IMCBF_CLI} sim --replay ${CMAKE_CURRENT_LIST_DIR}/stale-result.json)
   set_tests_properties(campaign_replay_differs PROPERTIES LABELS "campaign;cli")

@@ -40,8 +40,8 @@ def main(argv):
     for what, cmd, expect in runs:
         r = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
         print(f"{what}: exit {r.returncode}; stderr: {r.stderr.strip()}")
-        # paper exits 1 when a target of the paper's table is missed: not what this test checks
-        allowed = (want, 1) if what == "paper" and want == 0 else (want,)
+        # paper exits 3 when a quality target of the paper's table is missed: not what this test checks
+        allowed = (want, 3) if what == "paper" and want == 0 else (want,)
         if r.returncode not in allowed:
             print(f"FAIL {what}: exit code {r.returncode}, expected {want}")
             ok = False

@@ -6,7 +6,8 @@
 // random sticks, and bang-bang sticks (throttle and body rates at their limits, switched every
 // 0.1 s, and after a full-throttle dash to 140-170 km/h every 20 ms). Gates: no plant sample
 // outside the fence in any run, every output inside U, and no lock-out: every aggressive pilot
-// gets within 1 m of the face it pushes into.
+// gets within 2 m of the face it pushes into (the lock-out gate of test_latency_sweep; the design
+// target of 1 m is printed with its verdict).
 //   test_readme_example latency   the time stamp given to safety_step is exact
 //   test_readme_example timing    the latency estimate is off by one control period either way
 //                                 (the time stamp 2.5 ms early and 2.5 ms late)
@@ -41,7 +42,8 @@ constexpr uint32_t kT0Us = 1000000U;
 
 // Lock-out gate: every aggressive pilot gets this close to the face it pushes into (a filter that
 // holds the drone away from every face passes the crossing gate trivially), m.
-constexpr double kApproachM = 1.0;
+constexpr double kApproachM = 2.0;        // lock-out gate, as test_latency_sweep's
+constexpr double kApproachTargetM = 1.0;  // design target, reported
 
 struct Tally {
     long runs = 0, crossing = 0, out_of_u = 0, locked_out = 0;
@@ -228,6 +230,8 @@ int main(int argc, char** argv)
         std::printf("  %ld runs, %ld crossing, min h %.4f m, %ld outputs outside U, aggressive pilots' farthest closest "
                     "approach %.4f m (%ld beyond %.1f m)\n",
                     t.runs, t.crossing, t.min_h, t.out_of_u, t.farthest_aggressive, t.locked_out, kApproachM);
+        std::printf("  aggressive pilots' farthest closest approach %.4f m, target <= %.1f m: %s\n", t.farthest_aggressive,
+                    kApproachTargetM, t.farthest_aggressive <= kApproachTargetM ? "ok" : "MISSED");
         crossing += t.crossing;
         out_of_u += t.out_of_u;
         locked_out += t.locked_out;

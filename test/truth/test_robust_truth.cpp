@@ -238,7 +238,7 @@ int run_terms()
     // true states every 0.1 s of an undisturbed paper-horizontal run (flip and stop at the wall)
     Scenario sc = builtin_scenario("paper-horizontal");
     sc.duration_s = 12.0;
-    imcbf_default_config(&sc.filter);
+    imcbf_exact_model_config(&sc.filter);
     const imcbf_real_t lo[3] = {-250.0, -50.0, 0.5};
     const imcbf_real_t hi[3] = {120.0, 50.0, 150.0};
     (void)imcbf_fence_set_box(&sc.filter.fence, lo, hi);

@@ -1,14 +1,45 @@
 #!/usr/bin/env bash
-# The planted bugs must be caught. For each of the two test-only defects, off by default and
-# refused in firmware builds:
-#   IMCBF_PLANTED_BUG        the prediction over-states the distance to the fence by 0.5 m
-#   IMCBF_PLANTED_BUG_TRACK  the tracked fallback does not advance the plan's predicted state
-# the library is built with it in build/planted-bug-<name> and the script asserts that (1) imcbf
-# campaign on the model plant reports violating runs, whose reproducer replays exactly, and (2)
-# the invariance fuzzer (clang, libFuzzer) crashes within 60 s from an empty corpus. Exits non-zero
-# if either misses a bug.
+# The planted bugs must be caught. For each test-only defect, off by default and refused in
+# firmware builds:
+#   IMCBF_PLANTED_BUG             the prediction over-states the distance to the fence by 0.5 m
+#   IMCBF_PLANTED_BUG_TRACK       the tracked fallback does not advance the plan's predicted state
+#   IMCBF_PLANTED_BUG_SATURATION  the tube contracts at the full feedback rate where the backup saturates
+# the library is built with it in build/planted-bug-<name>. For the first two the script asserts
+# that (1) imcbf campaign on the model plant reports violating runs, whose reproducer replays
+# exactly, and (2) the invariance fuzzer (clang, libFuzzer) crashes within 60 s from an empty
+# corpus. The saturation defect is invisible on the exact model (the tube only matters where the
+# plant differs from the model), so it is held to what flies a plant inside the declared bounds:
+# (1) the falsifier from the corners of the declared bounds on the truth plant reports a crossing
+# whose reproducer replays exactly, and (2) the tracked replays of every uncertainty term on the
+# truth plant (test_robust_truth terms) find a term outside its tube. Exits non-zero if a check
+# misses a bug.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+bug=IMCBF_PLANTED_BUG_SATURATION
+b=build/planted-bug-$bug
+rm -rf "$b/falsify"
+mkdir -p "$b/falsify"
+cmake -S . -B "$b" -DCMAKE_BUILD_TYPE=Release -D$bug=ON >/dev/null 2>&1
+cmake --build "$b" -j2 --target imcbf_cli test_robust_truth >/dev/null
+rc=0
+"$b/tools/imcbf" falsify --plant truth --corners --duration 4 --latency 0.0125 --latency-offset 0.0125 \
+  --latency-jitter 0 --evaluations 20 --seed 1 --no-progress --json "$b/falsify/falsify.json" \
+  --worst "$b/falsify/worst.json" || rc=$?
+if [ "$rc" -ne 1 ]; then echo "planted bug $bug: the corner falsifier exit code $rc, expected 1 (a crossing)" >&2; exit 1; fi
+rc=0
+"$b/tools/imcbf" sim --replay "$b/falsify/worst.json" > "$b/falsify/replay.json" || rc=$?
+if [ "$rc" -ne 1 ] || ! grep -q '"reproduced": true' "$b/falsify/replay.json"; then
+  echo "planted bug $bug: the falsifier's worst case did not replay the crossing exactly" >&2
+  exit 1
+fi
+echo "planted bug $bug: the corner falsifier caught it ($(grep -Eo '"min_robustness_m": [-0-9.e]+' "$b/falsify/falsify.json")); its worst case replays exactly"
+rc=0
+"$b/test/test_robust_truth" terms > "$b/terms.txt" 2>&1 || rc=$?
+if [ "$rc" -eq 0 ] || ! grep -q "tracked tube holds).*FAILED" "$b/terms.txt"; then
+  echo "planted bug $bug: the tracked replays found every term inside its tube" >&2
+  exit 1
+fi
+echo "planted bug $bug: the tracked replays caught it: $(grep -c 'tracked tube holds).*FAILED' "$b/terms.txt") term(s) outside the tube"
 for bug in IMCBF_PLANTED_BUG IMCBF_PLANTED_BUG_TRACK; do
 b=build/planted-bug-$bug
 rm -rf "$b/repro" "$b/fuzz"
