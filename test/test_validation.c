@@ -412,8 +412,11 @@ static void test_fence_too_small(void **state)
     imcbf_quad_state_t x;
     imcbf_real_t h;
     imcbf_diagnostics_t d;
-    const double settings_margin[3][3] = {{0.0, 0.0, 0.0}, {0.3, 0.2, 0.5}, {0.3, 0.2, 0.5}};
-    for (int k = 0; k < 3; k++) {
+    /* the last case: a margin beyond twice push_distance, so no face is within the push-off's reach
+     * of the hover (the validator's first recursion); the position tube itself exceeds
+     * push_distance, so the push-off's cap bounds its deviation and the feedback is clipped */
+    const double settings_margin[4][3] = {{0.0, 0.0, 0.0}, {0.3, 0.2, 0.5}, {0.3, 0.2, 0.5}, {2.5, 0.2, 0.5}};
+    for (int k = 0; k < 4; k++) {
         imcbf_exact_model_config(&cfg);
         if (k < 2) { /* the open-loop tube with its three terms alone; the default tracked tube last */
             cfg.settings.fallback = IMCBF_FALLBACK_PLAN;
@@ -430,10 +433,11 @@ static void test_fence_too_small(void **state)
         assert_int_equal(r.limits, IMCBF_LIMITS_BOUND);
         if (k < 2) {
             /* the open-loop tube: the closed form exactly */
+            print_message("  case %d: stopping margin %.6f m, closed form %.6f m\n", k, (double)r.limit_lo, m_ref);
             assert_true(fabs((double)r.limit_lo - m_ref) < 1e-6 * (1.0 + m_ref) + TEST_TOL);
         } else {
-            /* the tracked tube in a cube this small: every face within reach of the push-off, so the
-             * hover's reserves may clip the feedback; between the full feedback and none */
+            /* the tracked tube: the hover's reserves may clip the feedback (case 2: in a cube this
+             * small every face is within reach of the push-off); between the full feedback and none */
             print_message("  stopping margin %.4f m (full feedback %.4f, open loop %.4f)\n", (double)r.limit_lo, m_ref,
                           stopping_margin_fb(&cfg, 0));
             assert_true((double)r.limit_lo >= m_ref - 1e-6 * (1.0 + m_ref) - TEST_TOL);
