@@ -117,14 +117,12 @@ static imcbf_real_t stopping_margin(const imcbf_config_t *cfg)
         const imcbf_real_t vb = accel * dt * IMCBF_REAL(0.5);
         dip = IMCBF_REAL(2.0) * ((vb * vb) + (r * accel)) * dt * dt * IMCBF_REAL(0.125);
     }
-    {
-        /* Where the margin exceeds twice push_distance, no constraint is within reach of the push-off
-         * at a hover that far from every constraint; else every constraint may be. */
-        const imcbf_real_t far = s->integration_margin + dip + hover_tube(cfg, t_first, IMCBF_REAL(0.0));
-        return (far >= (IMCBF_REAL(2.0) * cfg->backup.push_distance))
-                   ? far
-                   : (s->integration_margin + dip + hover_tube(cfg, t_first, push_reach_bound(&cfg->fence)));
-    }
+    /* Where the margin exceeds twice push_distance, no constraint is within reach of the push-off at
+     * a hover that far from every constraint; else every constraint may be. */
+    const imcbf_real_t far = s->integration_margin + dip + hover_tube(cfg, t_first, IMCBF_REAL(0.0));
+    return (far >= (IMCBF_REAL(2.0) * cfg->backup.push_distance))
+               ? far
+               : (s->integration_margin + dip + hover_tube(cfg, t_first, push_reach_bound(&cfg->fence)));
 }
 
 /** The rules between the parts of a configuration whose parts are valid each. */
