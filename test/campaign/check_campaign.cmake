@@ -3,8 +3,8 @@
 #   [-DSAME_AS=g.json]
 # zero (default): no violating run, min_robustness_m >= 0, the filter blended and backed up.
 # some: at least one violating run and min_robustness_m < 0 (the planted bug).
-# REACHED_PERCENT: at least this share (%) of the runs came within reached_face_within_m of the fence
-# (a campaign whose runs never approach a face tests nothing).
+# REACHED_PERCENT: at least this share (%) of the runs reached a face, the filter taking full
+# authority (a campaign whose runs never approach a face tests nothing).
 # SAME_AS: every field of the two summaries is identical except timing and rank count (the
 # MPI equivalence: N ranks merge to exactly the result of one rank).
 cmake_minimum_required(VERSION 3.25)

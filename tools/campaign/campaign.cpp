@@ -660,7 +660,7 @@ Summary run_shard(const Options& opts, int rank, int size,
         for (size_t k = 0; k < s.status.size(); ++k) s.status[k] += r.status[k];
         s.min_start_h = std::min(s.min_start_h, r.start_h);
         s.min_first_period_h = std::min(s.min_first_period_h, r.first_period_min_h);
-        s.reached_face += (r.min_h < kReachedFaceM) ? 1U : 0U;
+        s.reached_face += (r.status[IMCBF_STATUS_BACKUP] > 0U) ? 1U : 0U;
         if (r.min_h < s.min_h || (r.min_h == s.min_h && i < s.min_index)) {
             s.min_h = r.min_h;
             s.min_index = i;

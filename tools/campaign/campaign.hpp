@@ -186,8 +186,10 @@ void write_reproducer(const std::string& path, const RunSpec& spec, const RunRes
 // file does not record is a difference. Empty: reproduced.
 std::vector<std::string> reproducer_differences(const nlohmann::json& j, const RunResult& res);
 
-// A run "reached a face" when its closest approach came within this distance, m.
-constexpr double kReachedFaceM = 2.0;
+// A run "reached a face" when the filter took full authority at least once (status BACKUP): the
+// run pushed the drone to the edge of what the filter certifies, which
+// is where the guarantee is tested (how far from the face that edge lies is the filter's standoff,
+// reported by the closest approach).
 
 struct Summary {
     uint64_t runs = 0;
@@ -200,7 +202,7 @@ struct Summary {
     uint64_t min_index = UINT64_MAX;  // run attaining min_h (lowest index on ties)
     double min_start_h = 1e30;        // smallest start distance of the runs (the sampler's), m
     double min_first_period_h = 1e30; // smallest h over the runs' first control periods, m
-    uint64_t reached_face = 0;        // runs whose closest approach came within kReachedFaceM of the fence
+    uint64_t reached_face = 0;        // runs in which the filter took full authority (a BACKUP step)
     std::array<uint64_t, IMCBF_STATUS_COUNT> status{};
 };
 

@@ -208,7 +208,6 @@ int run_campaign(const CampaignArgs& a)
               {"min_start_h_m", s.min_start_h},
               {"min_first_period_h_m", s.min_first_period_h},
               {"reached_face_runs", s.reached_face},
-              {"reached_face_within_m", campaign::kReachedFaceM},
               {"first_run", a.opts.first_run},
               {"population", a.opts.plant == campaign::Plant::Truth ? campaign::population_json(a.opts.population) : json(nullptr)},
               {"ranks", size},
@@ -223,13 +222,13 @@ int run_campaign(const CampaignArgs& a)
                     StopOnSignal::name());
     }
     std::printf("campaign %s: %llu runs (seed %llu, %d rank%s), violations %llu, min robustness %.6f m (run %lld) "
-                "after the first period, closest start %.6f m, %llu runs within %.0f m of a face, "
+                "after the first period, closest start %.6f m, %llu runs reached a face (the filter took over), "
                 "%.1f runs/s (%.1f per rank), %.1f s\n",
                 campaign::plant_name(a.opts.plant), static_cast<unsigned long long>(s.runs),
                 static_cast<unsigned long long>(a.opts.seed), size, size == 1 ? "" : "s",
                 static_cast<unsigned long long>(s.violating_runs), s.min_h,
                 s.min_index == UINT64_MAX ? -1LL : static_cast<long long>(s.min_index), s.min_start_h,
-                static_cast<unsigned long long>(s.reached_face), campaign::kReachedFaceM, rps, rps / size, wall);
+                static_cast<unsigned long long>(s.reached_face), rps, rps / size, wall);
     std::fflush(stdout);
     if (!a.json_out.empty()) write_text(a.json_out, j.dump(2) + "\n");
     if (partial) return kExitInterrupted;
