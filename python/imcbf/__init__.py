@@ -184,8 +184,15 @@ class Config:
 
     @classmethod
     def default(cls):
-        """imcbf_default_config."""
+        """imcbf_default_config: the default airframe's configuration."""
         return cls()
+
+    @classmethod
+    def exact_model(cls):
+        """imcbf_exact_model_config: the settings for a drone that is exactly the model."""
+        c = cls()
+        _lib.exact_model_config(c._buf)
+        return c
 
     @classmethod
     def from_airframe(cls, airframe):

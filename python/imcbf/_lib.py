@@ -112,6 +112,7 @@ def _fn(name, restype, argtypes, suffixed=False):
 
 
 default_config = _fn("imcbf_default_config", None, [vp])
+exact_model_config = _fn("imcbf_exact_model_config", None, [vp])
 validate_config = _fn("imcbf_validate_config", enum, [vp, P(Validation)], suffixed=True)
 validate_init = _fn("imcbf_validate_init", enum, [vp, ctypes.c_uint32, P(Validation)])
 filter_init = _fn("imcbf_filter_init", enum, [vp, vp, vp, ctypes.c_uint32], suffixed=True)

@@ -67,7 +67,7 @@ def generate(build, out):
             "  'library.config_sizeof_bytes': _lib.LAYOUT['config_size'],\n"
             "  'default.steps': d.steps, 'default.plan_reals': d.plan_len, 'default.horizon_s': d.horizon_s,\n"
             "  'default.control_period_s': d.control_period,\n"
-            "  'default.robust_margin_at_horizon_m': d.robust_margin(d.horizon_s),\n"
+            "  'exact_model.robust_margin_at_horizon_m': imcbf.Config.exact_model().robust_margin(d.horizon_s),\n"
             "  'airframe.robust_margin_at_horizon_m': a.robust_margin(a.horizon_s),\n"
             "  'airframe.latency_compensation_s': delay, 'airframe.horizon_s': a.horizon_s}))\n")
         # where the filter starts to act and where h_I reaches 0, flying level at 30 m/s toward the
@@ -86,7 +86,7 @@ def generate(build, out):
             "        mid = 0.5 * (lo + hi)\n"
             "        lo, hi = (lo, mid) if not ok(mid) else (mid, hi)\n"
             "    return 0.5 * (lo + hi)\n"
-            "print(json.dumps({k + '.' + w + '_at_30mps_m': at(c, w) for k, c in (('default', imcbf.Config.default()),\n"
+            "print(json.dumps({k + '.' + w + '_at_30mps_m': at(c, w) for k, c in (('exact_model', imcbf.Config.exact_model()),\n"
             "  ('airframe', imcbf.Config.from_airframe(imcbf.Airframe())[0])) for w in ('blend', 'hI_zero')}))\n")
         rc, out_text, err = run(["/usr/bin/python3", "-c", probe], env=env)
         if rc != 0:
