@@ -36,62 +36,37 @@ void imcbf_exact_model_config(imcbf_config_t *cfg)
     }
 }
 
-/**
- * The robust tube (units of h) at the end of a prediction that starts at rest and hovers (speed 0,
- * thrust acceleration g), as the prediction advances it: the candidate's period t_first (s) held
- * with no feedback, then each step of the backup flow through the share of the feedback that the
- * hover's reserves leave (quad_tube_authority), with push_reach the slope of the push-off there;
- * 1e30 when the tube cannot be derived (no room then).
- */
-static imcbf_real_t hover_tube(const imcbf_config_t *cfg, imcbf_real_t t_first, imcbf_real_t push_reach)
+/** tan(tilt_max): tilt_max <= 89 deg (validated), so tan <= 57.29. The clamp is a no-op that gives
+ *  the bound to an analysis that only knows tan() returns a finite value (Frama-C's libc). */
+static imcbf_real_t tilt_tan(const imcbf_backup_config_t *b)
 {
-    const imcbf_settings_t *s = &cfg->settings;
-    imcbf_robust_tube_t tube;
-    imcbf_tube_state_t e;
-    imcbf_real_t tube_h = IMCBF_REAL(1.0e30);
-    if (imcbf_robust_tube_derive(&cfg->model, &cfg->backup, s, &tube) == IMCBF_OK) {
-        const imcbf_real_t a_max = quad_thrust(&cfg->model, cfg->model.throttle_max);
-        imcbf_step_coeffs_t c_step;
-        imcbf_step_coeffs_t c_fine;
-        imcbf_tube_coeffs_t tc;
-        quad_backup_consts_t k;
-        quad_backup_reserve_t reserve;
-        imcbf_quad_input_t u;
-        imcbf_quad_state_t x;
-        const imcbf_real_t v_d[3] = {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)};
-        uint32_t i;
-        (void)memset(&x, 0, sizeof(x));
-        x.q[0] = IMCBF_REAL(1.0);
-        quad_backup_consts(&cfg->model, a_max, IMCBF_TAN(cfg->backup.tilt_max), &k);
-        quad_backup(&cfg->model, &cfg->backup, &k, &x, v_d, &u, &reserve);
-        imcbf_quad_step_coeffs(&c_step, s->step_dt, cfg->model.rate_lag, a_max + cfg->model.gravity,
-                               tube.feedback_rate_per_s, tube.attitude_rate_per_s);
-        imcbf_quad_step_coeffs(&c_fine, s->fine_step_dt, cfg->model.rate_lag, a_max + cfg->model.gravity,
-                               tube.feedback_rate_per_s, tube.attitude_rate_per_s);
-        imcbf_tube_start(&tube, IMCBF_REAL(0.0), IMCBF_REAL(0.0), &e);
-        imcbf_tube_coeffs(IMCBF_REAL(0.0), t_first, &tc);
-        tube_h = imcbf_robust_tube_h(&cfg->fence, imcbf_tube_advance(&e, &tc, imcbf_tube_accel(&tube, &e, cfg->model.gravity),
-                                                                   IMCBF_REAL(1.0)));
-        for (i = 0U; i < imcbf_count_cap(s->steps, IMCBF_MAX_STEPS); i++) {
-            const imcbf_step_coeffs_t *c = (i < s->fine_steps) ? &c_fine : &c_step;
-            const imcbf_real_t a = imcbf_tube_accel(&tube, &e, cfg->model.gravity);
-            const imcbf_real_t sigma = quad_tube_authority(&cfg->backup, &cfg->fence, &tube, c, &e, a, &reserve, &reserve,
-                                                           push_reach, IMCBF_REAL(0.0), IMCBF_REAL(0.0));
-            tube_h = quad_tube_blend(&cfg->fence, c, &e, a, sigma);
-        }
-    }
-    return tube_h;
+    return imcbf_clamp(IMCBF_TAN(b->tilt_max), IMCBF_REAL(0.0), IMCBF_REAL(57.3));
 }
 
-/** Upper bound of the push-off's slope (quad_fence_scan_t's push_reach) anywhere in the fence:
- *  every constraint counted. */
-static imcbf_real_t push_reach_bound(const imcbf_fence_t *f)
+/**
+ * The robust tube (units of h) at the end of a prediction that starts at rest and hovers (speed 0,
+ * thrust acceleration g): the candidate's period t_first (s) held with no feedback, then the backup
+ * flow over `horizon` s through the full feedback. A necessary condition: where the hover's
+ * reserves clip the feedback (a fence within reach of the push-off on every side, a tube of metres)
+ * the prediction's tube is larger, and a fence that passes holds a hover the filter cannot certify
+ * (it then stays on its backup). 1e30 when the tube cannot be derived (no room then).
+ */
+static imcbf_real_t hover_tube(const imcbf_config_t *cfg, imcbf_real_t t_first, imcbf_real_t horizon)
 {
-    imcbf_real_t reach = (imcbf_real_t)f->n_halfspaces + (imcbf_real_t)f->n_cylinders;
-    if (f->form == IMCBF_FENCE_PAPER_BOX) {
-        reach = IMCBF_REAL(2.0) * (f->box_half_size[0] + f->box_half_size[1] + f->box_half_size[2]);
+    imcbf_robust_tube_t tube;
+    imcbf_tube_coeffs_t tc;
+    imcbf_tube_state_t e;
+    imcbf_real_t tube_h = IMCBF_REAL(1.0e30);
+    if (imcbf_robust_tube_derive(&cfg->model, &cfg->backup, &cfg->settings, &tube) == IMCBF_OK) {
+        imcbf_tube_start(&tube, IMCBF_REAL(0.0), IMCBF_REAL(0.0), &e);
+        imcbf_tube_coeffs(IMCBF_REAL(0.0), t_first, &tc);
+        (void)imcbf_tube_advance(&e, &tc, imcbf_tube_accel(&tube, &e, cfg->model.gravity), IMCBF_REAL(1.0));
+        imcbf_tube_coeffs(tube.feedback_rate_per_s, horizon, &tc);
+        tube_h = imcbf_robust_tube_h(&cfg->fence,
+                                     imcbf_tube_advance(&e, &tc, imcbf_tube_accel(&tube, &e, cfg->model.gravity),
+                                                        IMCBF_REAL(1.0)));
     }
-    return reach;
+    return tube_h;
 }
 
 /**
@@ -108,6 +83,8 @@ static imcbf_real_t stopping_margin(const imcbf_config_t *cfg)
 {
     const imcbf_settings_t *s = &cfg->settings;
     const imcbf_real_t dt = (s->fine_steps < s->steps) ? s->step_dt : s->fine_step_dt;
+    const imcbf_real_t horizon = ((imcbf_real_t)s->fine_steps * s->fine_step_dt) +
+                                 ((imcbf_real_t)(s->steps - s->fine_steps) * s->step_dt);
     const imcbf_real_t t_first = (s->mode == IMCBF_MODE_CERTIFIED) ? s->control_period : IMCBF_REAL(0.0);
     const imcbf_real_t accel = quad_thrust(&cfg->model, cfg->model.throttle_max) + cfg->model.gravity;
     imcbf_real_t dip = accel * dt * dt * IMCBF_REAL(0.125);
@@ -117,12 +94,7 @@ static imcbf_real_t stopping_margin(const imcbf_config_t *cfg)
         const imcbf_real_t vb = accel * dt * IMCBF_REAL(0.5);
         dip = IMCBF_REAL(2.0) * ((vb * vb) + (r * accel)) * dt * dt * IMCBF_REAL(0.125);
     }
-    /* Where the margin exceeds twice push_distance, no constraint is within reach of the push-off at
-     * a hover that far from every constraint; else every constraint may be. */
-    const imcbf_real_t far = s->integration_margin + dip + hover_tube(cfg, t_first, IMCBF_REAL(0.0));
-    return (far >= (IMCBF_REAL(2.0) * cfg->backup.push_distance))
-               ? far
-               : (s->integration_margin + dip + hover_tube(cfg, t_first, push_reach_bound(&cfg->fence)));
+    return s->integration_margin + dip + hover_tube(cfg, t_first, horizon);
 }
 
 /** The rules between the parts of a configuration whose parts are valid each. */
@@ -225,9 +197,7 @@ imcbf_error_t imcbf_filter_init(imcbf_filter_t *filter, const imcbf_config_t *cf
             filter->cfg = *cfg;
             err = imcbf_robust_tube_derive(&cfg->model, &cfg->backup, s, &filter->robust);
             filter->accel_bound = quad_thrust(&cfg->model, cfg->model.throttle_max) + cfg->model.gravity;
-            /* tilt_max <= 89 deg (validated): tan <= 57.29. The clamp is a no-op that gives the
-             * bound to an analysis that only knows tan() returns a finite value (Frama-C's libc). */
-            filter->tan_tilt = imcbf_clamp(IMCBF_TAN(cfg->backup.tilt_max), IMCBF_REAL(0.0), IMCBF_REAL(57.3));
+            filter->tan_tilt = tilt_tan(&cfg->backup);
             filter->hover_throttle = quad_throttle_for(&cfg->model, cfg->model.gravity);
             imcbf_quad_step_coeffs(&filter->coeff_step, s->step_dt, cfg->model.rate_lag, filter->accel_bound,
                                    filter->robust.feedback_rate_per_s, filter->robust.attitude_rate_per_s);

@@ -121,12 +121,26 @@ typedef struct {
     imcbf_real_t h;            /**< min over constraints (units of h). */
     imcbf_constraint_t active; /**< argmin. */
     imcbf_real_t v_push[3];    /**< Push-off velocity of (17), saturated, m/s. */
-    imcbf_real_t push_reach;   /**< Sum of the slopes in p of the constraints whose h is below twice
-                                    push_distance (1 for a distance-form constraint, 2 r_i for an axis of the
-                                    paper box): within push_distance of this position (in units of h) v_push is
-                                    (push_reach push_gain)-Lipschitz in p (the saturation at push_speed_max does
+    imcbf_real_t push_reach;   /**< Sum over the constraints of their slope in p (1 for a distance-form
+                                    constraint, 2 r_i for an axis of the paper box) times quad_push_reach_weight:
+                                    within push_distance of this position (in units of h) v_push moves by at most
+                                    push_reach push_gain times the distance (the saturation at push_speed_max does
                                     not expand), 1. */
 } quad_fence_scan_t;
+
+/**
+ * The weight in [0, 1] with which a constraint at h = hk from the plan counts in push_reach:
+ * (2 push_distance - hk) / push_distance clamped to [0, 1]. With a tube e_p <= push_distance, the
+ * constraint's push-off term push_gain max(0, push_distance - h) at the plant differs from the
+ * plan's by at most push_gain e_p where hk < push_distance, and by push_gain max(0, e_p - (hk -
+ * push_distance)) <= weight push_gain e_p beyond it (hk = push_distance + d, 0 <= d <= push_distance:
+ * e_p - d <= (1 - d / push_distance) e_p when e_p <= push_distance); 0 beyond 2 push_distance.
+ */
+static inline imcbf_real_t quad_push_reach_weight(const imcbf_backup_config_t *b, imcbf_real_t hk)
+{
+    return imcbf_clamp(((IMCBF_REAL(2.0) * b->push_distance) - hk) / b->push_distance, IMCBF_REAL(0.0),
+                       IMCBF_REAL(1.0));
+}
 
 /**
  * One pass over the fence: h and the active constraint (the fence's, lib/imcbf_fence_core.h) and
@@ -140,7 +154,6 @@ static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_co
     uint32_t i;
     imcbf_real_t push[3] = {IMCBF_REAL(0.0), IMCBF_REAL(0.0), IMCBF_REAL(0.0)};
     imcbf_real_t reach = IMCBF_REAL(0.0);
-    const imcbf_real_t reach_h = IMCBF_REAL(2.0) * b->push_distance;
     s->h = IMCBF_REAL(1.0e30);
     s->active.kind = IMCBF_CONSTRAINT_NONE;
     s->active.index = 0U;
@@ -150,7 +163,7 @@ static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_co
             const imcbf_real_t hk = fence_box_axis_h(f, i, p, &sgn);
             push[i] = -b->push_gain * imcbf_max(b->push_distance - hk, IMCBF_REAL(0.0)) * sgn;
             /* the axis' term r_i^2 - d^2 has the slope 2 |d| <= 2 r_i in p */
-            reach += (hk < reach_h) ? (IMCBF_REAL(2.0) * f->box_half_size[i]) : IMCBF_REAL(0.0);
+            reach += IMCBF_REAL(2.0) * f->box_half_size[i] * quad_push_reach_weight(b, hk);
             fence_scan_update(&s->h, &s->active, hk, IMCBF_CONSTRAINT_BOX_AXIS, i);
         }
     } else {
@@ -161,7 +174,7 @@ static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_co
             push[0] -= wgt * hs->normal[0];
             push[1] -= wgt * hs->normal[1];
             push[2] -= wgt * hs->normal[2];
-            reach += (hk < reach_h) ? IMCBF_REAL(1.0) : IMCBF_REAL(0.0);
+            reach += quad_push_reach_weight(b, hk);
             fence_scan_update(&s->h, &s->active, hk, IMCBF_CONSTRAINT_HALFSPACE, i);
         }
         for (i = 0U; i < imcbf_count_cap(f->n_cylinders, IMCBF_MAX_CYLINDERS); i++) {
@@ -171,7 +184,7 @@ static inline void quad_fence_scan(const imcbf_fence_t *f, const imcbf_backup_co
             const imcbf_real_t wgt = b->push_gain * imcbf_max(b->push_distance - hk, IMCBF_REAL(0.0));
             push[0] += wgt * nx;
             push[1] += wgt * ny;
-            reach += (hk < reach_h) ? IMCBF_REAL(1.0) : IMCBF_REAL(0.0);
+            reach += quad_push_reach_weight(b, hk);
             fence_scan_update(&s->h, &s->active, hk, IMCBF_CONSTRAINT_CYLINDER, i);
         }
     }

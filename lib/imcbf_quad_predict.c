@@ -310,9 +310,6 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
     imcbf_real_t backup_set_h;
     imcbf_constraint_t face_active;
     quad_slide_t slide;
-    imcbf_quad_input_t u;
-    quad_backup_reserve_t reserve;
-    imcbf_real_t v_d[3];
     uint32_t i;
 
     quad_state_copy(x, x0);
@@ -348,44 +345,31 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
     if (tube_out != NULL) {
         tube_out[0] = imcbf_robust_tube_h(&f->cfg.fence, tube.e_p);
     }
-    /* The backup's command at each sample is computed with the sample (for the next interval), so
-     * that the authority of an interval is known at both of its ends. */
-    quad_desired_velocity(s->v_push, &slide, v_d);
-    quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, v_d, &u, &reserve);
     for (i = 0U; i < imcbf_count_cap(set->steps, IMCBF_MAX_STEPS); i++) {
         const imcbf_step_coeffs_t *c = (i < set->fine_steps) ? &f->coeff_fine : &f->coeff_step;
-        imcbf_quad_input_t u_next;
-        quad_backup_reserve_t reserve_next;
+        imcbf_quad_input_t u;
+        quad_backup_reserve_t reserve;
+        imcbf_real_t v_d[3];
         imcbf_real_t a_err;
-        imcbf_real_t authority;
+        quad_desired_velocity(s->v_push, &slide, v_d);
+        quad_backup(&f->cfg.model, &f->cfg.backup, &k, x, v_d, &u, &reserve);
+        quad_slide_advance(&f->cfg.backup, c->dt, &slide);
         if (plan_out != NULL) {
             quad_input_to_array(&u, &plan_out[(size_t)i * IMCBF_QUAD_INPUTS]);
         }
         res->limit_hit |= quad_step(f, c, x, &u, xn);
         quad_fence_scan(&f->cfg.fence, &f->cfg.backup, xn->p, sn);
-        quad_slide_advance(&f->cfg.backup, c->dt, &slide);
-        quad_desired_velocity(sn->v_push, &slide, v_d);
-        quad_backup(&f->cfg.model, &f->cfg.backup, &k, xn, v_d, &u_next, &reserve_next);
         a_err = imcbf_tube_accel(&f->robust, &tube, quad_thrust(&f->cfg.model, u.throttle));
-        authority = quad_tube_authority(
-            &f->cfg.backup, &f->cfg.fence, &f->robust, c, &tube, a_err, &reserve, &reserve_next, imcbf_max(s->push_reach, sn->push_reach),
-            IMCBF_FABS(quad_thrust(&f->cfg.model, u_next.throttle) - quad_thrust(&f->cfg.model, u.throttle)),
-            imcbf_max(IMCBF_FABS(u_next.rate[0] - u.rate[0]), IMCBF_FABS(u_next.rate[1] - u.rate[1])));
-        imcbf_running_min_interval(&res->tail, s->h, sn->h, quad_dip(f, c, x, xn),
-                                   quad_margin(f, c, &tube, a_err, authority,
-                                               (tube_out != NULL) ? &tube_out[i + 1U] : NULL),
-                                   t, t + c->dt, s->active, sn->active);
+        imcbf_running_min_interval(
+            &res->tail, s->h, sn->h, quad_dip(f, c, x, xn),
+            quad_margin(f, c, &tube, a_err,
+                        quad_tube_authority(&f->cfg.backup, &f->cfg.fence, &f->robust, c, &tube, a_err, &reserve,
+                                            imcbf_max(s->push_reach, sn->push_reach)),
+                        (tube_out != NULL) ? &tube_out[i + 1U] : NULL),
+            t, t + c->dt, s->active, sn->active);
         t += c->dt;
         quad_state_copy(x, xn);
         quad_scan_copy(s, sn);
-        u.throttle = u_next.throttle;
-        u.rate[0] = u_next.rate[0];
-        u.rate[1] = u_next.rate[1];
-        u.rate[2] = u_next.rate[2];
-        reserve.accel_mps2 = reserve_next.accel_mps2;
-        reserve.thrust_mps2 = reserve_next.thrust_mps2;
-        reserve.demand_mps2 = reserve_next.demand_mps2;
-        reserve.rate_radps = reserve_next.rate_radps;
         if (traj != NULL) {
             traj[i + 1U] = *x;
         }

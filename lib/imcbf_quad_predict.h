@@ -35,24 +35,22 @@ void imcbf_quad_predict(const imcbf_filter_t *f, const imcbf_quad_state_t *x0, c
  * plant from the plan inside the tube changes the demanded acceleration by at most
  *   dev = kv (e_v + L_push e_p)                                         (m/s^2)
  * (L_push = push_reach push_gain, the push-off's slope near the plan) and tilts the thrust axis by
- * at most theta = tilt + theta_lag, so the thrust a . b3 moves by at most
- *   dev_thrust = dev + |a| theta + |delta a_T|                          (m/s^2)
- * (|delta a_T| the change of the plan's own thrust over the interval, which the fallback holds).
- * A limit at distance r from the plan's command (the reserves at both ends, r0 and r1) clips the
- * correction to at least the share r / dev of it (clamp and projection scale it, never reverse
- * it), so sigma = min(1, r_accel / dev, r_thrust / dev_thrust), 0 where a limit is active. The
- * plan's own roll and pitch commands must be off their limits by their change over the interval,
- * |delta w| (a plan that rotates at rate_max, as in a flip, leaves no rate to correct with: sigma
- * = 0); a correction that reaches rate_max is rate-limited, not removed (assumption A7). The tube
- * is taken at the interval's end with the open-loop growth (an upper bound either way); the
- * push-off's slope is local only while the tube is inside push_distance, beyond it the deviation
- * of v_push is bounded by its cap, 2 push_speed_max.
+ * at most theta = tilt + theta_p, so the thrust a . b3 moves by at most
+ *   dev_thrust = dev + |a| theta                                        (m/s^2).
+ * A limit at distance r from the plan's command (the reserve r at the interval's start, which the
+ * interval holds: assumption A8) clips the correction to at least the share r / dev of it (clamp
+ * and projection scale it, never reverse it), so sigma = min(1, r_accel / dev, r_thrust /
+ * dev_thrust), 0 where a limit is active. A plan whose own roll or pitch command is at rate_max (as
+ * in a flip) leaves no rate to correct with: sigma = 0; a correction that reaches rate_max while the
+ * plan's command is off it is rate-limited, not removed (assumption A7). The tube is taken at the
+ * interval's end with the open-loop growth (an upper bound either way); the push-off's slope is
+ * local only while the tube is inside push_distance, beyond it the deviation of v_push is bounded
+ * by its cap, 2 push_speed_max.
  */
 static inline imcbf_real_t quad_tube_authority(const imcbf_backup_config_t *b, const imcbf_fence_t *fence,
                                                const imcbf_robust_tube_t *tube, const imcbf_step_coeffs_t *c,
                                                const imcbf_tube_state_t *e, imcbf_real_t a,
-                                               const quad_backup_reserve_t *r0, const quad_backup_reserve_t *r1,
-                                               imcbf_real_t push_reach, imcbf_real_t d_thrust, imcbf_real_t d_rate)
+                                               const quad_backup_reserve_t *r, imcbf_real_t push_reach)
 {
     const imcbf_real_t e_v = e->e_v + (a * c->dt);
     const imcbf_real_t e_p = e->e_p + (e->e_v * c->dt) + (IMCBF_REAL(0.5) * a * c->dt * c->dt);
@@ -64,19 +62,16 @@ static inline imcbf_real_t quad_tube_authority(const imcbf_backup_config_t *b, c
                                       : push_cap;
     const imcbf_real_t dev = b->velocity_gain * (e_v + push_dev);
     const imcbf_real_t tilt = e->tilt + tube->attitude_persistent_rad;
-    const imcbf_real_t dev_thrust = dev + (imcbf_max(r0->demand_mps2, r1->demand_mps2) * tilt) + d_thrust;
-    const imcbf_real_t share = imcbf_min(imcbf_min(r0->accel_mps2, r1->accel_mps2) / imcbf_max(dev, IMCBF_TINY),
-                                         imcbf_min(r0->thrust_mps2, r1->thrust_mps2) /
-                                             imcbf_max(dev_thrust, IMCBF_TINY));
+    const imcbf_real_t dev_thrust = dev + (r->demand_mps2 * tilt);
+    const imcbf_real_t share = imcbf_min(r->accel_mps2 / imcbf_max(dev, IMCBF_TINY),
+                                         r->thrust_mps2 / imcbf_max(dev_thrust, IMCBF_TINY));
 #if !defined(IMCBF_PLANTED_BUG_SATURATION)
-    return (imcbf_min(r0->rate_radps, r1->rate_radps) > d_rate) ? imcbf_clamp(share, IMCBF_REAL(0.0), IMCBF_REAL(1.0))
-                                                                  : IMCBF_REAL(0.0);
+    return (r->rate_radps > IMCBF_REAL(0.0)) ? imcbf_clamp(share, IMCBF_REAL(0.0), IMCBF_REAL(1.0)) : IMCBF_REAL(0.0);
 #else
     /* TEST ONLY (CMake option IMCBF_PLANTED_BUG_SATURATION, off by default, refused in firmware
      * builds): the tube contracts at the full feedback rate whatever the backup's limits leave, so
-     * the corner campaign and the tracked replays must report it (tools/scripts/planted-bug.sh). */
+     * the corner falsifier and the tracked replays must report it (tools/scripts/planted-bug.sh). */
     (void)share;
-    (void)d_rate;
     return IMCBF_REAL(1.0);
 #endif
 }

@@ -412,9 +412,7 @@ static void test_fence_too_small(void **state)
     imcbf_quad_state_t x;
     imcbf_real_t h;
     imcbf_diagnostics_t d;
-    /* the last case: a margin beyond twice push_distance, so no face is within the push-off's reach
-     * of the hover (the validator's first recursion); the position tube itself exceeds
-     * push_distance, so the push-off's cap bounds its deviation and the feedback is clipped */
+    /* the last case: a tube of metres, whose hover the feedback cannot hold at the full rate */
     const double settings_margin[4][3] = {{0.0, 0.0, 0.0}, {0.3, 0.2, 0.5}, {0.3, 0.2, 0.5}, {2.5, 0.2, 0.5}};
     for (int k = 0; k < 4; k++) {
         imcbf_exact_model_config(&cfg);
@@ -431,23 +429,17 @@ static void test_fence_too_small(void **state)
         assert_int_equal(imcbf_validate_config(&cfg, &r), IMCBF_ERR_FENCE_TOO_SMALL);
         assert_int_equal(r.rule, IMCBF_RULE_TOO_SMALL);
         assert_int_equal(r.limits, IMCBF_LIMITS_BOUND);
-        if (k < 2) {
-            /* the open-loop tube: the closed form exactly */
-            print_message("  case %d: stopping margin %.6f m, closed form %.6f m\n", k, (double)r.limit_lo, m_ref);
-            assert_true(fabs((double)r.limit_lo - m_ref) < 1e-6 * (1.0 + m_ref) + TEST_TOL);
-        } else {
-            /* the tracked tube: the hover's reserves may clip the feedback (case 2: in a cube this
-             * small every face is within reach of the push-off); between the full feedback and none */
-            print_message("  stopping margin %.4f m (full feedback %.4f, open loop %.4f)\n", (double)r.limit_lo, m_ref,
-                          stopping_margin_fb(&cfg, 0));
-            assert_true((double)r.limit_lo >= m_ref - 1e-6 * (1.0 + m_ref) - TEST_TOL);
-            assert_true((double)r.limit_lo <= stopping_margin_fb(&cfg, 0) + TEST_TOL);
-        }
+        /* the validator's closed form: the candidate's period open loop, then the full feedback */
+        print_message("  case %d: stopping margin %.6f m, closed form %.6f m\n", k, (double)r.limit_lo, m_ref);
+        assert_true(fabs((double)r.limit_lo - m_ref) < 1e-6 * (1.0 + m_ref) + TEST_TOL);
         const double m = (double)r.limit_lo;
         cube(&cfg.fence, 0.95 * m);
         assert_int_equal(imcbf_validate_config(&cfg, &r), IMCBF_ERR_FENCE_TOO_SMALL);
         assert_string_equal(message(&r), "fence: has no position as far from every constraint as the stopping margin");
-        cube(&cfg.fence, 1.05 * m);
+        /* the margin is a necessary condition: where the hover's reserves clip the feedback (the
+         * tracked cases: every face of a cube this small within reach of the push-off) the
+         * prediction's tube is larger, at most the open loop's, and a cube beyond that certifies */
+        cube(&cfg.fence, 1.05 * ((k < 2) ? m : stopping_margin_fb(&cfg, 0)));
         assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
         cl_level_state(&x, 0.0, 0.0, 10.0);
         assert_int_equal(imcbf_filter_evaluate(&f, &x, &h, &d), IMCBF_OK);

@@ -62,7 +62,7 @@ imcbf_cli_error(unknown_field "plant: unknown field 'dragg_linear_per_s'" sim ${
 imcbf_cli_error(wrong_type "initial.position_m: must be an array of 3 numbers" sim ${IMCBF_BAD}/wrong-type.json)
 imcbf_cli_error(bad_value "bad-filter.json: settings.fine_steps: is outside its documented range \\[0, 7\\], is 9" sim ${IMCBF_BAD}/bad-filter.json)
 imcbf_cli_error(bad_step "bad-step.json: settings.step_dt: must be an integer multiple of settings.control_period \\(0.0025 s\\)" sim ${IMCBF_BAD}/bad-step.json)
-imcbf_cli_error(small_fence "bad-small-fence.json: fence: has no position as far from every constraint as the stopping margin \\(0.07[0-9]* m\\)" sim ${IMCBF_BAD}/bad-small-fence.json)
+imcbf_cli_error(small_fence "bad-small-fence.json: fence: has no position as far from every constraint as the stopping margin \\(0.08[0-9]* m\\)" sim ${IMCBF_BAD}/bad-small-fence.json)
 imcbf_cli_error(bad_option "--mode: warp not in" sim paper-freefall --mode warp)
 imcbf_cli_error(bad_replay "bad-sticks.csv:3: expected 5 numbers" sim ${IMCBF_BAD}/replay-bad.json)
 imcbf_cli_error(bad_robust "filter.model_error_accel_mps2: must be >= 0" sim ${IMCBF_BAD}/bad-robust.json)
