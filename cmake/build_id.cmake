@@ -20,6 +20,9 @@ if(GIT_EXECUTABLE)
     if(rc EQUAL 0 AND out STREQUAL "")
       set(clean "true")
     endif()
+    # the scratch index's folder does not exist yet on the first build of a fresh tree
+    get_filename_component(index_dir ${INDEX} DIRECTORY)
+    file(MAKE_DIRECTORY ${index_dir})
     file(REMOVE ${INDEX})
     execute_process(COMMAND ${CMAKE_COMMAND} -E env GIT_INDEX_FILE=${INDEX} ${GIT_EXECUTABLE} -C ${SRC} read-tree HEAD
                     RESULT_VARIABLE rc1 OUTPUT_QUIET ERROR_QUIET)
