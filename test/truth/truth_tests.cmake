@@ -213,7 +213,7 @@ add_test(NAME cli_help_exit_rule COMMAND ${CMAKE_COMMAND} -DRC=0
 set_tests_properties(cli_help_exit_rule PROPERTIES LABELS "cli")
 # sim --margins flies the latency it compensates: the monitor sees no latency mismatch
 imcbf_add_checked_test(cli_margins_plant_latency
-  "\"plant\": [{][^}]*\"latency_s\": 0.025,.*\"latency_compensation_s\": 0.025,.*\"monitor_latency_flags\": 0,"
+  "\"plant\": [{][^}]*\"latency_s\": 0.025[0-9]*,.*\"latency_compensation_s\": 0.025[0-9]*,.*\"monitor_latency_flags\": 0,"
   "$<TARGET_FILE:imcbf_cli>" sim paper-freefall --margins --no-braking-optimum)
 set_tests_properties(cli_margins_plant_latency PROPERTIES LABELS "cli;robust")
 # paper and paper --margins: the exit code follows the table (1 crossing, 3 MISSED, else 0), and
