@@ -44,24 +44,22 @@ static imcbf_real_t tilt_tan(const imcbf_backup_config_t *b)
 }
 
 /**
- * The robust tube (units of h) at the end of a prediction that starts at rest and hovers (speed 0,
- * thrust acceleration g): the candidate's period t_first (s) held with no feedback, then the backup
- * flow over `horizon` s through the full feedback. A necessary condition: where the hover's
- * reserves clip the feedback (a fence within reach of the push-off on every side, a tube of metres)
- * the prediction's tube is larger, and a fence that passes holds a hover the filter cannot certify
- * (it then stays on its backup). 1e30 when the tube cannot be derived (no room then).
+ * The robust tube (units of h) at t_end of a prediction that starts at rest and hovers (speed 0,
+ * thrust acceleration g) through the full feedback. A necessary condition: the candidate's period
+ * grows the prediction's tube open loop, and where the hover's reserves clip the feedback (a fence
+ * within reach of the push-off on every side, a tube of metres) the prediction's tube is larger, so
+ * a fence that passes may hold a hover the filter cannot certify (it then stays on its backup).
+ * 1e30 when the tube cannot be derived (no room then).
  */
-static imcbf_real_t hover_tube(const imcbf_config_t *cfg, imcbf_real_t t_first, imcbf_real_t horizon)
+static imcbf_real_t hover_tube(const imcbf_config_t *cfg, imcbf_real_t t_end)
 {
     imcbf_robust_tube_t tube;
     imcbf_tube_coeffs_t tc;
     imcbf_tube_state_t e;
     imcbf_real_t tube_h = IMCBF_REAL(1.0e30);
     if (imcbf_robust_tube_derive(&cfg->model, &cfg->backup, &cfg->settings, &tube) == IMCBF_OK) {
+        imcbf_tube_coeffs(tube.feedback_rate_per_s, t_end, &tc);
         imcbf_tube_start(&tube, IMCBF_REAL(0.0), IMCBF_REAL(0.0), &e);
-        imcbf_tube_coeffs(IMCBF_REAL(0.0), t_first, &tc);
-        (void)imcbf_tube_advance(&e, &tc, imcbf_tube_accel(&tube, &e, cfg->model.gravity), IMCBF_REAL(1.0));
-        imcbf_tube_coeffs(tube.feedback_rate_per_s, horizon, &tc);
         tube_h = imcbf_robust_tube_h(&cfg->fence,
                                      imcbf_tube_advance(&e, &tc, imcbf_tube_accel(&tube, &e, cfg->model.gravity),
                                                         IMCBF_REAL(1.0)));
@@ -94,7 +92,7 @@ static imcbf_real_t stopping_margin(const imcbf_config_t *cfg)
         const imcbf_real_t vb = accel * dt * IMCBF_REAL(0.5);
         dip = IMCBF_REAL(2.0) * ((vb * vb) + (r * accel)) * dt * dt * IMCBF_REAL(0.125);
     }
-    return s->integration_margin + dip + hover_tube(cfg, t_first, horizon);
+    return s->integration_margin + dip + hover_tube(cfg, horizon + t_first);
 }
 
 /** The rules between the parts of a configuration whose parts are valid each. */

@@ -92,8 +92,12 @@ static inline imcbf_real_t quad_tube_blend(const imcbf_fence_t *fence, const imc
     tc.rho = IMCBF_REAL(1.0) - (sigma * (IMCBF_REAL(1.0) - c->tube_rho));
     tc.g1 = c->dt - (sigma * (c->dt - c->tube_g1));
     tc.g2 = g2_open - (sigma * (g2_open - c->tube_g2));
-    return imcbf_robust_tube_h(fence, imcbf_tube_advance(e, &tc, a,
-                                                         IMCBF_REAL(1.0) - (sigma * (IMCBF_REAL(1.0) - c->tube_tilt_decay))));
+    const imcbf_real_t e_p = imcbf_tube_advance(e, &tc, a, IMCBF_REAL(1.0) - (sigma * (IMCBF_REAL(1.0) - c->tube_tilt_decay)));
+    /* A tube wider than the fence's domain fails every check whatever its value: held there, the
+     * recursion stays finite for an analysis that cannot bound its growth (IMCBF_FENCE_COORD_MAX m, m/s). */
+    e->e_p = imcbf_min(e_p, IMCBF_FENCE_COORD_MAX);
+    e->e_v = imcbf_min(e->e_v, IMCBF_FENCE_COORD_MAX);
+    return imcbf_robust_tube_h(fence, e->e_p);
 }
 
 /** Advance a state by one control period with u held (the configured integrator, re-bounded):

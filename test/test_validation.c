@@ -364,9 +364,7 @@ static double stopping_margin_fb(const imcbf_config_t *cfg, int feedback)
         /* the tracked tube at rest and hovering (proofs/theory.md 7.2), latency bound dL the only
          * other term: e_p0 = a dL^2 + a dL^2 / 2, e_v0 = e_v + a dL, and the transient tilt
          * theta_0 = sqrt(2) w_r (dL - (1 - e^{-C dL}) / C) as an acceleration error g theta_0, held
-         * over the horizon (the validator's upper bound); the candidate's control period T_c grows
-         * it open loop (no feedback while the candidate is held), the backup flow after it
-         * contracts it */
+         * over the horizon (the validator's upper bound) */
         const double dl = (double)s->latency_uncertainty_s;
         const double c = (double)cfg->model.rate_lag;
         const double k = 1.0 / (1.0 / (double)cfg->backup.velocity_gain + 1.0 / (double)cfg->backup.attitude_gain + 1.0 / c);
@@ -375,13 +373,9 @@ static double stopping_margin_fb(const imcbf_config_t *cfg, int feedback)
         const double e_p0 = (double)s->position_uncertainty + a * dl * dl + 0.5 * a * dl * dl;
         const double e_v0 = (double)s->velocity_uncertainty + a * dl;
         const double acc = (double)s->model_error_accel + (double)cfg->model.gravity * theta0;
-        const double tc = (double)s->control_period;
-        const double tr = t - tc;
-        const double e_p1 = e_p0 + e_v0 * tc + 0.5 * acc * tc * tc;
-        const double e_v1 = e_v0 + acc * tc;
-        const double g1 = (feedback != 0) ? (1.0 - exp(-k * tr)) / k : tr;
-        const double g2 = (feedback != 0) ? (tr - g1) / k : 0.5 * tr * tr;
-        tube = e_p1 + e_v1 * g1 + acc * g2;
+        const double g1 = (feedback != 0) ? (1.0 - exp(-k * t)) / k : t;
+        const double g2 = (feedback != 0) ? (t - g1) / k : 0.5 * t * t;
+        tube = e_p0 + e_v0 * g1 + acc * g2;
     }
     return (double)s->integration_margin + a * dt * dt / 8.0 + tube;
 }
@@ -429,7 +423,7 @@ static void test_fence_too_small(void **state)
         assert_int_equal(imcbf_validate_config(&cfg, &r), IMCBF_ERR_FENCE_TOO_SMALL);
         assert_int_equal(r.rule, IMCBF_RULE_TOO_SMALL);
         assert_int_equal(r.limits, IMCBF_LIMITS_BOUND);
-        /* the validator's closed form: the candidate's period open loop, then the full feedback */
+        /* the validator's closed form: the full feedback over the candidate's period and the flow */
         print_message("  case %d: stopping margin %.6f m, closed form %.6f m\n", k, (double)r.limit_lo, m_ref);
         assert_true(fabs((double)r.limit_lo - m_ref) < 1e-6 * (1.0 + m_ref) + TEST_TOL);
         const double m = (double)r.limit_lo;
