@@ -81,8 +81,9 @@ static imcbf_real_t stopping_margin(const imcbf_config_t *cfg)
 {
     const imcbf_settings_t *s = &cfg->settings;
     const imcbf_real_t dt = (s->fine_steps < s->steps) ? s->step_dt : s->fine_step_dt;
+    const uint32_t tail_steps = s->steps - s->fine_steps;
     const imcbf_real_t horizon = ((imcbf_real_t)s->fine_steps * s->fine_step_dt) +
-                                 ((imcbf_real_t)(s->steps - s->fine_steps) * s->step_dt);
+                                 ((imcbf_real_t)tail_steps * s->step_dt);
     const imcbf_real_t t_first = (s->mode == IMCBF_MODE_CERTIFIED) ? s->control_period : IMCBF_REAL(0.0);
     const imcbf_real_t accel = quad_thrust(&cfg->model, cfg->model.throttle_max) + cfg->model.gravity;
     imcbf_real_t dip = accel * dt * dt * IMCBF_REAL(0.125);
