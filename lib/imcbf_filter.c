@@ -428,10 +428,9 @@ imcbf_error_t imcbf_filter_step_timed(imcbf_filter_t *filter, const imcbf_quad_s
             time_err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
             h->head = 0U;
             h->count = 0U;
-        } else if (age_us >= FILTER_HALF_RANGE_US) {
-            time_err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE; /* a state from the future */
-        } else if (age_us > h->max_age_us) {
-            time_err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE; /* older than the declared latency bound */
+        } else if ((age_us >= FILTER_HALF_RANGE_US) || (age_us > h->max_age_us)) {
+            /* a state from the future, or older than the declared latency bound */
+            time_err = IMCBF_ERR_ARGUMENT_OUT_OF_RANGE;
         } else {
             /* accepted */
         }
