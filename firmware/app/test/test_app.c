@@ -1339,7 +1339,7 @@ static void test_nav_loss_closed_loop(void **state)
                 assert_int_equal(cap.tel.arm_refusal, 0U);
                 const uint32_t t_lost = sim_now - 2500U + 1000U; /* the last packet */
                 const uint32_t periods = (outage_ms[o] == 0xFFFFFFFFU) ? 4000U : outage_ms[o] * 2U / 5U;
-                uint32_t handover_us = 0, pilot_frames = 0, failsafe_frames = 0, other_frames = 0;
+                uint32_t handover_us = 0, pilot_frames = 0, failsafe_frames = 0;
                 uint32_t frames_before = drone.frames;
                 int handed = 0;
                 for (uint32_t k = 0; k < periods; k++) {
@@ -1359,7 +1359,6 @@ static void test_nav_loss_closed_loop(void **state)
                     if (new_frame) {
                         if (drone.last.failsafe) failsafe_frames++;
                         else if (lost && same_sticks(&drone.last, &pilot)) pilot_frames++;
-                        else other_frames++;
                     }
                 }
                 imcbf_app_counters_t k;
