@@ -333,7 +333,7 @@ static void test_bad_replies(void **state)
     uint32_t baud = 0;
     assert_int_equal(imcbf_vn_setup_init(&s, TARGET_BAUD, 1000000U, 0), IMCBF_OK);
     assert_true(imcbf_vn_setup_poll(&s, 0, cmd, sizeof cmd, &baud) > 0U); /* the probe */
-    const char *bad[] = {"$VNRRG,05,921600*00\r\n", "$VNRRG,05,9216\x01" "00*5C\r\n", "$VNRRG,05,921600\r\n",
+    const char *bad[] = {"$VNRRG,05,921600*00\r\n", "$VNRRG,05,9216\00100*5C\r\n" /* a control byte (octal: three digits at most) */, "$VNRRG,05,921600\r\n",
                          "$VNRRG,05,921600,0,0,0,0,0,0,0,0,0*11\r\n",
                          "$VNRRG,05,1234567890123456789012345678901234567890123456789012345678901234567890*00\r\n"};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
