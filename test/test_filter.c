@@ -250,6 +250,38 @@ static void test_domain_limit(void **state)
     assert_true(d.lambda == (imcbf_real_t)0.0);
 }
 
+/** An explicit Euler step whose rate lag overshoots (rate_lag x step_dt > 2: the body rate
+ *  oscillates with growing amplitude about the command) drives the body rate past
+ *  body_rate_limit while the position stays inside position_limit: the prediction marks the
+ *  limit and is not trusted (h_I <= -1), as at the position limit. The same state on the
+ *  lag-exact integrator is inside every limit. */
+static void test_body_rate_limit(void **state)
+{
+    (void)state;
+    static imcbf_filter_t f;
+    for (int k = 0; k < 2; k++) {
+        imcbf_config_t cfg;
+        imcbf_exact_model_config(&cfg);
+        cfg.settings.mode = IMCBF_MODE_PAPER;
+        cfg.model.rate_lag = (imcbf_real_t)100.0; /* x 30 ms = 3 */
+        cfg.settings.integrator = (k == 0) ? IMCBF_INTEGRATOR_EULER : IMCBF_INTEGRATOR_LAG_EXACT;
+        assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+        imcbf_quad_state_t x;
+        level_state(&x, 0.0, 0.0, 10.0, 8.0);
+        x.w[0] = (imcbf_real_t)2.0; /* the backup's attitude loop commands a rate against it */
+        imcbf_real_t h;
+        imcbf_diagnostics_t d;
+        assert_int_equal(imcbf_filter_evaluate(&f, &x, &h, &d), IMCBF_OK);
+        if (k == 0) {
+            assert_int_equal(d.limit_hit, 1U);
+            assert_true(h <= (imcbf_real_t)-1.0);
+        } else {
+            assert_int_equal(d.limit_hit, 0U);
+            assert_true(h > (imcbf_real_t)0.0);
+        }
+    }
+}
+
 /* ------------------------------------------------------------ decoder guards */
 
 /** The decoders' length guards: a decoder whose private length was corrupted by the caller
@@ -811,6 +843,7 @@ int main(void)
         cmocka_unit_test(test_speed_sharpening),
         cmocka_unit_test(test_cylinder_filter),
         cmocka_unit_test(test_domain_limit),
+        cmocka_unit_test(test_body_rate_limit),
         cmocka_unit_test(test_decoder_guards),
         cmocka_unit_test(test_generic_failures),
         cmocka_unit_test(test_validation_tables),

@@ -607,6 +607,39 @@ static void test_box_reports(void **state)
     assert_int_equal(imcbf_fence_validate_box(lo, NULL, NULL), IMCBF_ERR_NULL_POINTER);
 }
 
+/* imcbf_fence_set_paper_box and imcbf_fence_add_cylinder: a finite coordinate beyond the
+ * coordinate range is refused as a non-finite one is, and the fence is left untouched */
+static void test_fence_coordinate_range(void **state)
+{
+    (void)state;
+    const imcbf_real_t far = (imcbf_real_t)(2.0 * (double)IMCBF_FENCE_COORD_MAX);
+    const imcbf_real_t half[3] = {10, 10, 10};
+    imcbf_real_t center[3] = {0, 0, 10};
+    imcbf_fence_t f, before;
+    assert_int_equal(imcbf_fence_set_paper_box(&f, center, half), IMCBF_OK);
+    before = f;
+    center[0] = far;
+    assert_int_equal(imcbf_fence_set_paper_box(&f, center, half), IMCBF_ERR_INVALID_FENCE);
+    assert_memory_equal(&f, &before, sizeof f);
+    center[0] = IMCBF_FENCE_COORD_MAX; /* the range is closed */
+    assert_int_equal(imcbf_fence_set_paper_box(&f, center, half), IMCBF_OK);
+
+    imcbf_fence_default(&f);
+    before = f;
+    imcbf_real_t c2[2] = {far, 0};
+    assert_int_equal(imcbf_fence_add_cylinder(&f, c2, (imcbf_real_t)2.0), IMCBF_ERR_INVALID_FENCE);
+    assert_memory_equal(&f, &before, sizeof f);
+    c2[0] = 0;
+    c2[1] = -far;
+    assert_int_equal(imcbf_fence_add_cylinder(&f, c2, (imcbf_real_t)2.0), IMCBF_ERR_INVALID_FENCE);
+    assert_int_equal(imcbf_fence_add_cylinder(&f, c2, far), IMCBF_ERR_INVALID_FENCE);
+    c2[1] = 0;
+    assert_int_equal(imcbf_fence_add_cylinder(&f, c2, far), IMCBF_ERR_INVALID_FENCE); /* radius too */
+    assert_memory_equal(&f, &before, sizeof f);
+    assert_int_equal(imcbf_fence_add_cylinder(&f, c2, (imcbf_real_t)2.0), IMCBF_OK);
+    assert_int_equal(f.n_cylinders, before.n_cylinders + 1U);
+}
+
 /* imcbf_validate_init: after IMCBF_ERR_BUFFER_TOO_SMALL, the length needed */
 static void test_init_buffer_report(void **state)
 {
@@ -645,6 +678,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_box_reports),
+        cmocka_unit_test(test_fence_coordinate_range),
         cmocka_unit_test(test_init_buffer_report),
         cmocka_unit_test(test_settings_reports),
         cmocka_unit_test(test_model_backup_reports),

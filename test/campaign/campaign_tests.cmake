@@ -171,9 +171,9 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   # into it at full authority (bang-bang rates, full-throttle climbs, sinks, full tilt), drag,
   # latency, jitter, rate lag and thrust error at their ends or between, against the one
   # configuration of 12.5 +- 12.5 ms. Gated: no violating run, every start in S_I, at least 90 % of
-  # the runs within 2 m of a face. Cost measured: about 9 runs per CPU-second, so 4,000 runs are
-  # about 450 CPU-s, under 4 minutes on 2 idle cores.
-  set(IMCBF_CI_CORNER_RUNS 4000)
+  # the runs within 2 m of a face. Cost measured: about 9 runs per CPU-second, so 5,000 runs are
+  # about 560 CPU-s, under 5 minutes on 2 idle cores.
+  set(IMCBF_CI_CORNER_RUNS 5000)
   set(IMCBF_CORNER_POPULATION --plant truth --corners --duration 4 --latency 0.0125 --latency-offset 0.0125 --latency-jitter 0)
   add_test(NAME campaign_truth_corners COMMAND ${IMCBF_RUN_MPI} ${IMCBF_CLI} campaign ${IMCBF_CORNER_POPULATION}
            --runs ${IMCBF_CI_CORNER_RUNS} --seed 1 --no-progress --json ${IMCBF_CAMPAIGN_DIR}/truth-corners.json

@@ -513,6 +513,65 @@ class FuzzCheck(Scratch):
         self.assertEqual(self.check()[0], 0)
 
 
+def falsify(evaluations=10000, min_h=0.4, infeasible=0, wall=1250.0, partial=False, requested=None, build=None):
+    """The fields of an `imcbf falsify --json` output that evidence.py reads."""
+    return {"evaluations": evaluations, "evaluations_requested": evaluations if requested is None else requested,
+            "infeasible_evaluations": infeasible, "min_robustness_m": min_h, "seed": 1, "plant": "truth",
+            "duration_s": 4.0, "population": {"latency_s": 0.0125}, "corners": True, "wall_time_s": wall,
+            "partial": partial, "build": build or identity()}
+
+
+class FalsifyAppend(Scratch):
+    def append_falsify(self, c, *extra):
+        path = os.path.join(self.tmp.name, "f.json")
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(c, f)
+        return self.run_cli("append-falsify", path, "--file", self.file, "--repo", ROOT, "--command", "imcbf falsify",
+                            *extra)
+
+    def test_record_and_totals(self):
+        self.assertEqual(self.append_falsify(falsify(min_h=0.4))[0], 0)
+        self.assertEqual(self.append_falsify(falsify(evaluations=600, min_h=0.2, wall=60.0), "--id", "second")[0], 0)
+        (r, r2) = self.records()
+        self.assertEqual((r["kind"], r["evaluations"], r["cores"], r["evaluations_per_s_per_core"]),
+                         ("falsify", 10000, 1, 8.0))
+        (m,) = evidence.merge_falsify(self.records())
+        self.assertEqual((m["evaluations"], m["min_robustness_m"], m["records"]), (10600, 0.2, [r["id"], "second"]))
+        self.assertEqual(self.check()[0], 0)
+        # a crossing found is a record too (its worst case is the reproducer), and counted
+        self.assertEqual(self.append_falsify(falsify(min_h=-0.1), "--id", "third")[0], 0)
+        self.assertEqual(evidence.merge_falsify(self.records())[0]["min_robustness_m"], -0.1)
+
+    def test_refused(self):
+        for c, text in ((falsify(partial=True), "interrupted"), (falsify(evaluations=10, requested=20), "interrupted"),
+                        ({"evaluations": 3}, "not an imcbf falsify --json output")):
+            rc, msg = self.append_falsify(c)
+            self.assertEqual(rc, 1, msg)
+            self.assertIn(text, msg)
+        c = falsify()
+        del c["build"]
+        rc, msg = self.append_falsify(c)
+        self.assertEqual(rc, 1, msg)
+        self.assertIn("names no build identity", msg)
+        self.assertEqual(self.records(), [])
+
+    def test_inconsistent_record(self):
+        self.assertEqual(self.append_falsify(falsify())[0], 0)
+        recs = self.records()
+        for field, value, text in (("evaluations_per_s_per_core", 9.0, "evaluations/s"), ("cores", 2, "cores = 2"),
+                                   ("infeasible_evaluations", 20000, "infeasible"), ("evaluations", 0, "no evaluation")):
+            bad = copy.deepcopy(recs)
+            bad[0][field] = value
+            self.write_records(bad)
+            rc, msg = self.check()
+            self.assertEqual(rc, 1, msg)
+            self.assertIn(text, msg)
+
+    def test_other_library_superseded(self):
+        self.assertEqual(self.append_falsify(falsify(build=identity(lib="0" * 40)))[0], 0)
+        self.assertEqual(evidence.merge_falsify(evidence.split_current(self.records(), evidence.library_of(ROOT))[0]), [])
+
+
 class RealShards(Scratch):
     """The real --first-run shards of the ctest fixtures add up to the whole campaign."""
 
@@ -533,5 +592,5 @@ class RealShards(Scratch):
 
 if __name__ == "__main__":
     # no argument: every class but RealShards (it needs the fixtures' files)
-    argv = sys.argv if len(sys.argv) > 1 else sys.argv + ["Append", "Check", "Library", "Filter", "FuzzAppend", "FuzzCheck"]
+    argv = sys.argv if len(sys.argv) > 1 else sys.argv + ["Append", "Check", "Library", "Filter", "FuzzAppend", "FuzzCheck", "FalsifyAppend"]
     unittest.main(argv=argv, verbosity=2)

@@ -1,17 +1,23 @@
 #!/usr/bin/env python3
 """The evidence file of the long runs: docs/evidence.json, with its Markdown view docs/EVIDENCE.md.
 
-Each record is one long run, of one of two kinds. "campaign": a campaign, or one shard of it by
+Each record is one long run, of one of three kinds. "campaign": a campaign, or one shard of it by
 run-index range: the commit it ran at (full hash), the command, the run-index range, runs, wall
 time, ranks and cores, runs/s per core and the result (violating runs, min robustness h). "fuzz":
 one libFuzzer run of one target of fuzz/ (the list IMCBF_FUZZ_TARGETS of fuzz/CMakeLists.txt):
 the commit, the command, libFuzzer's seconds, executions and execs/s, cores, peak RSS and the
-findings (crash, leak, timeout and oom artifacts; 0 is a run without a finding).
+findings (crash, leak, timeout and oom artifacts; 0 is a run without a finding). "falsify": one
+`imcbf falsify` search: the commit, the command, plant, seed, configuration, evaluations, the
+infeasible ones, wall time, evaluations/s and the smallest robustness found (its worst case is a
+`sim --replay` reproducer).
 
   evidence.py append CAMPAIGN.json --command "imcbf campaign ..." [--commit HASH] [--cores N]
                      [--date YYYY-MM-DD] [--note TEXT] [--file docs/evidence.json]
       adds the record of a finished `imcbf campaign --json` output (a shard with --first-run, or
       rank 0's merged JSON of an MPI run), checks the whole file, then rewrites docs/EVIDENCE.md.
+  evidence.py append-falsify FALSIFY.json --command "imcbf falsify ..." [--commit HASH]
+                     [--date YYYY-MM-DD] [--note TEXT] [--file docs/evidence.json]
+      adds the record of a finished `imcbf falsify --json` output (refused if interrupted).
   evidence.py append-fuzz LOG --target T --command "..." --commit HASH [--artifacts DIR]
                      [--date YYYY-MM-DD] [--note TEXT] [--file docs/evidence.json]
       adds the record of a finished libFuzzer run (-print_final_stats=1) from its log: refused if
@@ -70,7 +76,13 @@ FUZZ_FIELDS = {
     "id": str, "kind": str, "date": str, "commit": str, "command": str, "target": str, "seconds": int,
     "executions": int, "execs_per_s": int, "cores": int, "findings": int, "peak_rss_mb": int, "note": str,
 }
-KIND_FIELDS = {"campaign": CAMPAIGN_FIELDS, "fuzz": FUZZ_FIELDS}
+FALSIFY_FIELDS = {
+    "id": str, "kind": str, "date": str, "commit": str, "command": str, "plant": str, "seed": int,
+    "config": dict, "evaluations": int, "infeasible_evaluations": int, "cores": int,
+    "wall_time_s": (int, float), "evaluations_per_s_per_core": (int, float), "min_robustness_m": (int, float),
+    "note": str,
+}
+KIND_FIELDS = {"campaign": CAMPAIGN_FIELDS, "fuzz": FUZZ_FIELDS, "falsify": FALSIFY_FIELDS}
 # optional in every kind (records written before the identity existed have none: superseded)
 OPTIONAL_FIELDS = {"build": dict}
 BUILD_FIELDS = {"commit": str, "clean": bool, "lib_tree": str, "include_tree": str, "source": str}
@@ -252,6 +264,34 @@ def check_fuzz(r, name):
     return errs
 
 
+def check_falsify(r, name):
+    errs = []
+    if r["plant"] not in ("model", "truth"):
+        errs.append("record {}: plant '{}'".format(name, r["plant"]))
+    if r["seed"] < 0:
+        errs.append("record {}: seed = {} is negative".format(name, r["seed"]))
+    if r["cores"] != 1:
+        errs.append("record {}: cores = {} (imcbf falsify is one process on one core)".format(name, r["cores"]))
+    if r["evaluations"] < 1:
+        errs.append("record {}: no evaluation".format(name))
+    if not 0 <= r["infeasible_evaluations"] <= r["evaluations"]:
+        errs.append("record {}: {} infeasible evaluations of {}".format(name, r["infeasible_evaluations"], r["evaluations"]))
+    wall, rate, h = r["wall_time_s"], r["evaluations_per_s_per_core"], r["min_robustness_m"]
+    if not (math.isfinite(wall) and wall > 0):
+        errs.append("record {}: wall time {}".format(name, wall))
+    elif not math.isfinite(rate) or abs(rate - per_core(r["evaluations"], wall, 1)) > RATE_RTOL * per_core(r["evaluations"], wall, 1):
+        errs.append("record {}: evaluations/s {} but evaluations / wall = {} / {} = {:.4g}".format(
+            name, rate, r["evaluations"], wall, per_core(r["evaluations"], wall, 1)))
+    if not math.isfinite(h):
+        errs.append("record {}: min robustness {}".format(name, h))
+    if "duration_s" not in r["config"]:
+        errs.append("record {}: config without duration_s".format(name))
+    return errs
+
+
+CHECK_KIND = {"campaign": check_campaign, "fuzz": check_fuzz, "falsify": check_falsify}
+
+
 def check_record(r):
     """Field types and the figures' consistency of one record; returns the problems found."""
     name = r.get("id", "?") if isinstance(r, dict) else "?"
@@ -281,7 +321,7 @@ def check_record(r):
         datetime.date.fromisoformat(r["date"])
     except ValueError:
         errs.append("record {}: date '{}' is not YYYY-MM-DD".format(name, r["date"]))
-    return errs + (check_campaign if r["kind"] == "campaign" else check_fuzz)(r, name)
+    return errs + CHECK_KIND[r["kind"]](r, name)
 
 
 def merge(records):
@@ -325,6 +365,20 @@ def merge_fuzz(records):
         "hours": sum(r["seconds"] for r in rs) / 3600.0, "executions": sum(r["executions"] for r in rs),
         "findings": sum(r["findings"] for r in rs), "commits": sorted({r["commit"] for r in rs}),
     } for t, rs in sorted(groups.items())]
+
+
+def merge_falsify(records):
+    """Per falsifier search (plant and configuration): evaluations summed, the smallest min h."""
+    groups = {}
+    for r in records:
+        if r["kind"] == "falsify":
+            groups.setdefault((r["plant"], json.dumps(r["config"], sort_keys=True)), []).append(r)
+    return [{
+        "search": "{} plant, {} s runs, population {}".format(plant, json.loads(cfg).get("duration_s"),
+                                                              json.dumps(json.loads(cfg).get("population"), sort_keys=True)),
+        "records": [r["id"] for r in rs], "evaluations": sum(r["evaluations"] for r in rs),
+        "min_robustness_m": min(r["min_robustness_m"] for r in rs), "commits": sorted({r["commit"] for r in rs}),
+    } for (plant, cfg), rs in sorted(groups.items())]
 
 
 def findings_text(n):
@@ -461,6 +515,30 @@ def render(doc, head_library):
     for m in fuzz:
         lines.append("- {}: {:.2f} h, {} executions, findings {}; records {}; {}".format(
             m["target"], m["hours"], fmt_int(m["executions"]), findings_text(m["findings"]), ", ".join(m["records"]),
+            commits_text(m["commits"])))
+    lines += [
+        "", "## Falsifier searches", "",
+        "`imcbf falsify`: the corner attacks, then a global and a local search (NLopt) over start states,",
+        "pilots and the population's parameters; min h is the smallest robustness found after the first",
+        "control period (a negative value is a crossing, and the search's worst case replays it).",
+        "",
+        "| id | date | commit | library | command | evaluations | infeasible | wall s | evaluations/s per core | min h, m | note |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in doc["records"]:
+        if r["kind"] != "falsify":
+            continue
+        lines.append("| {} | {} | `{}` | {} | `{}` | {} | {} | {:g} | {:g} | {:+.3f} | {} |".format(
+            r["id"], r["date"], r["commit"], library_text(r, head_library), r["command"], fmt_int(r["evaluations"]),
+            fmt_int(r["infeasible_evaluations"]), r["wall_time_s"], r["evaluations_per_s_per_core"],
+            r["min_robustness_m"], r["note"].replace("|", "\\|")))
+    lines += ["", "## Falsifier totals, current library only (`evidence.py merge`)", ""]
+    fals = merge_falsify(current)
+    if not fals:
+        lines.append("- No falsifier record of the current library.")
+    for m in fals:
+        lines.append("- {}: {} evaluations, min h {:+.3f} m; records {}; {}".format(
+            m["search"], fmt_int(m["evaluations"]), m["min_robustness_m"], ", ".join(m["records"]),
             commits_text(m["commits"])))
     lines += ["", "## Superseded", ""]
     n_runs = sum(r["runs"] for r, _ in old if r["kind"] == "campaign")
@@ -600,6 +678,48 @@ def record_from_campaign(c, args, repo):
     }
 
 
+def record_from_falsify(c, args, repo):
+    need = ("evaluations", "evaluations_requested", "infeasible_evaluations", "min_robustness_m", "seed", "plant",
+            "duration_s", "population", "wall_time_s", "partial")
+    missing = [k for k in need if k not in c]
+    if missing:
+        raise EvidenceError("{}: not an imcbf falsify --json output (missing {})".format(args.falsify, ", ".join(missing)))
+    if c["partial"] or c["evaluations"] < c["evaluations_requested"]:
+        raise EvidenceError("{}: an interrupted (partial) search is not evidence".format(args.falsify))
+    build = c.get("build")
+    if not isinstance(build, dict):
+        raise EvidenceError("{}: names no build identity (\"build\"): rebuild and run it again".format(args.falsify))
+    build = dict(build, source="embedded")
+    errs = check_build(build, build.get("commit"), args.falsify)
+    if errs:
+        raise EvidenceError("\n".join(errs))
+    if args.commit is not None and resolve_commit(args.commit, repo) != build["commit"]:
+        raise EvidenceError("--commit {}: the binary was built from {}".format(args.commit, build["commit"]))
+    if not build["clean"]:
+        print("evidence.py: warning: {} was built from a work tree with changes: its record is superseded "
+              "(not in the totals)".format(args.falsify), file=sys.stderr)
+    wall = round(c["wall_time_s"], 1)
+    return {
+        "id": args.id or "falsify-{}-s{}-{}".format(c["plant"], c["seed"], c["evaluations"]),
+        "kind": "falsify",
+        "date": args.date or datetime.datetime.now(datetime.timezone.utc).date().isoformat(),
+        "commit": resolve_commit(build["commit"], repo),
+        "command": args.command,
+        "plant": c["plant"],
+        "seed": c["seed"],
+        "config": dict({"duration_s": c["duration_s"], "population": c["population"]},
+                       **({"corners": True} if c.get("corners") else {})),
+        "evaluations": c["evaluations"],
+        "infeasible_evaluations": c["infeasible_evaluations"],
+        "cores": 1,
+        "wall_time_s": wall,
+        "evaluations_per_s_per_core": float("{:.3g}".format(per_core(c["evaluations"], wall, 1))),
+        "min_robustness_m": c["min_robustness_m"],
+        "note": args.note,
+        "build": build,
+    }
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -614,6 +734,13 @@ def main(argv):
     app.add_argument("--filter", default=FILTER_NOW,
                      help="the filter under test, part of the campaign's identity: runs of one range with a changed "
                           "filter are another campaign (default: '%(default)s')")
+    fa = sub.add_parser("append-falsify", help="add the record of an imcbf falsify --json output")
+    fa.add_argument("falsify", help="the JSON written by imcbf falsify --json")
+    fa.add_argument("--command", required=True, help="the command line that ran it")
+    fa.add_argument("--commit", help="the commit it ran at: must be the one its binary names (default: that one)")
+    fa.add_argument("--date", help="YYYY-MM-DD (default: today, UTC)")
+    fa.add_argument("--id", help="record id (default: falsify-<plant>-s<seed>-<evaluations>)")
+    fa.add_argument("--note", default="", help="free text: machine, load")
     fz = sub.add_parser("append-fuzz", help="add the record of a libFuzzer run from its log")
     fz.add_argument("log", help="the run's output (stdout and stderr), with -print_final_stats=1")
     fz.add_argument("--target", required=True, help="the target of fuzz/ that ran")
@@ -627,29 +754,30 @@ def main(argv):
     mrg = sub.add_parser("merge", help="exact sums per campaign, covered ranges; fuzz totals per target")
     chk = sub.add_parser("check", help="the checks of the ctest evidence_file")
     rnd = sub.add_parser("render", help="rewrite the Markdown view")
-    for p in (app, fz, mrg, chk, rnd):
+    for p in (app, fa, fz, mrg, chk, rnd):
         p.add_argument("--file", default=DEFAULT_FILE, help="the evidence file (default docs/evidence.json)")
         p.add_argument("--repo", help="the git checkout (default: the evidence file's directory)")
-    for p in (app, fz, chk, rnd):
+    for p in (app, fa, fz, chk, rnd):
         p.add_argument("--md", help="the Markdown view (append, append-fuzz, render: docs/EVIDENCE.md with the default file; check: checked only if given)")
     args = ap.parse_args(argv)
     repo = args.repo or os.path.dirname(os.path.abspath(args.file))
     head_library = library_of(repo)
     md_out = getattr(args, "md", None)
-    if md_out is None and args.cmd in ("append", "append-fuzz", "render") and os.path.abspath(args.file) == DEFAULT_FILE:
+    if md_out is None and args.cmd in ("append", "append-falsify", "append-fuzz", "render") and os.path.abspath(args.file) == DEFAULT_FILE:
         md_out = DEFAULT_MD
     try:
-        if args.cmd in ("append", "append-fuzz"):
+        if args.cmd in ("append", "append-falsify", "append-fuzz"):
             doc = load(args.file)
-            if args.cmd == "append":
+            if args.cmd in ("append", "append-falsify"):
+                path = args.campaign if args.cmd == "append" else args.falsify
                 try:
-                    with open(args.campaign, encoding="utf-8") as f:
+                    with open(path, encoding="utf-8") as f:
                         c = json.load(f)
                 except (OSError, json.JSONDecodeError) as e:
-                    raise EvidenceError("{}: {}".format(args.campaign, e))
+                    raise EvidenceError("{}: {}".format(path, e))
                 if not isinstance(c, dict):
-                    raise EvidenceError("{}: not a JSON object".format(args.campaign))
-                rec = record_from_campaign(c, args, repo)
+                    raise EvidenceError("{}: not a JSON object".format(path))
+                rec = (record_from_campaign if args.cmd == "append" else record_from_falsify)(c, args, repo)
             else:
                 try:
                     with open(args.log, encoding="utf-8", errors="replace") as f:
@@ -672,6 +800,7 @@ def main(argv):
             check_doc(doc)
             current, old = split_current(doc["records"], head_library)
             print(json.dumps({"campaigns": merge(current), "fuzz_targets": merge_fuzz(current),
+                              "falsifier": merge_falsify(current),
                               "superseded": [{"id": r["id"], "why": why} for r, why in old]}, indent=2))
         elif args.cmd == "render":
             if md_out is None:

@@ -10,7 +10,9 @@
 # corpus. The saturation defect is invisible on the exact model (the tube only matters where the
 # plant differs from the model), so it is held to what flies a plant inside the declared bounds:
 # (1) the falsifier from the corners of the declared bounds on the truth plant reports a crossing
-# whose reproducer replays exactly, and (2) the tracked replays of every uncertainty term on the
+# whose reproducer replays exactly, (2) the corner population of the truth plant (the first 300
+# runs of seed 1, the population of the ctest campaign_truth_corners) reports violating runs whose
+# first reproducer replays exactly, and (3) the tracked replays of every uncertainty term on the
 # truth plant (test_robust_truth terms) find a term outside its tube. Exits non-zero if a check
 # misses a bug.
 set -euo pipefail
@@ -33,6 +35,21 @@ if [ "$rc" -ne 1 ] || ! grep -q '"reproduced": true' "$b/falsify/replay.json"; t
   exit 1
 fi
 echo "planted bug $bug: the corner falsifier caught it ($(grep -Eo '"min_robustness_m": [-0-9.e]+' "$b/falsify/falsify.json")); its worst case replays exactly"
+rm -rf "$b/corners"
+rc=0
+"$b/tools/imcbf" campaign --plant truth --corners --duration 4 --latency 0.0125 --latency-offset 0.0125 \
+  --latency-jitter 0 --runs 300 --seed 1 --no-progress --json "$b/corners.json" --reproducers "$b/corners" \
+  --max-reproducers 1 || rc=$?
+cmake -DRUNS=300 -DSEED=1 -DPLANT=truth -DVIOLATIONS=some -DJSON="$b/corners.json" -P test/campaign/check_campaign.cmake
+if [ "$rc" -ne 1 ]; then echo "planted bug $bug: corner campaign exit code $rc, expected 1" >&2; exit 1; fi
+repro=$(ls "$b"/corners/*.json | head -n 1)
+rc=0
+"$b/tools/imcbf" sim --replay "$repro" > "$b/corners-replay.json" || rc=$?
+if [ "$rc" -ne 1 ] || ! grep -q '"reproduced": true' "$b/corners-replay.json"; then
+  echo "planted bug $bug: the corner campaign's reproducer $repro did not replay the violation exactly" >&2
+  exit 1
+fi
+echo "planted bug $bug: the corner campaign caught it; $repro replays exactly"
 rc=0
 "$b/test/test_robust_truth" terms > "$b/terms.txt" 2>&1 || rc=$?
 if [ "$rc" -eq 0 ] || ! grep -q "tracked tube holds).*FAILED" "$b/terms.txt"; then
