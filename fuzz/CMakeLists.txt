@@ -1,7 +1,8 @@
 # Fuzz targets. With gcc (the default build) each target is linked to a replay driver so that
 # ctest re-runs every committed corpus and crash input; fuzz/build.sh builds the libFuzzer
 # binaries with clang (-fsanitize=fuzzer,address,undefined) and fuzz/run.sh runs them.
-set(IMCBF_FUZZ_TARGETS fuzz_protocol fuzz_api fuzz_invariance)
+# The one list of the targets: fuzz/build.sh, fuzz/run.sh and tools/scripts/evidence.py read it here.
+set(IMCBF_FUZZ_TARGETS fuzz_protocol fuzz_api fuzz_invariance fuzz_invariance_bounds)
 foreach(t ${IMCBF_FUZZ_TARGETS})
   add_executable(${t}_replay ${t}.c replay_main.c)
   target_link_libraries(${t}_replay PRIVATE imcbf_closedloop m)

@@ -10,7 +10,9 @@ ENGINE="${LIB_FUZZING_ENGINE:--fsanitize=fuzzer}"
 CFLAGS="${CFLAGS:--O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all}"
 mkdir -p "$OUT"
 LIB_SRC=(lib/*.c testkit/closedloop.c testkit/imcbf_vn_encode.c)
-for t in ${FUZZ_TARGETS:-fuzz_protocol fuzz_api fuzz_invariance}; do
+# the targets: FUZZ_TARGETS, or the list IMCBF_FUZZ_TARGETS of fuzz/CMakeLists.txt
+all_targets=$(sed -n 's/^set(IMCBF_FUZZ_TARGETS \(.*\))$/\1/p' fuzz/CMakeLists.txt)
+for t in ${FUZZ_TARGETS:-$all_targets}; do
   # shellcheck disable=SC2086
   $CC $CFLAGS $ENGINE -std=c11 -D_GNU_SOURCE -Iinclude -Ilib -Itestkit "fuzz/$t.c" "${LIB_SRC[@]}" -lm -o "$OUT/$t"
 done

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Write the seed corpora of the fuzz targets (deterministic; rerun to regenerate):
 fuzz/corpus/fuzz_protocol: valid SBUS, CRSF (RC channels, link statistics) and VectorNav frames,
-alone, back to back and with garbage; fuzz/corpus/fuzz_api and fuzz/corpus/fuzz_invariance: seeded random inputs.
+alone, back to back and with garbage; fuzz/corpus/fuzz_api, fuzz/corpus/fuzz_invariance and fuzz/corpus/fuzz_invariance_bounds: seeded random
+inputs.
 """
 import os
 import random
@@ -85,6 +86,18 @@ def main():
         write("fuzz_invariance", f"seed-{i}", bytes(rnd.randrange(256) for _ in range(80)))
     # a head-on approach at full speed toward the +x wall (bytes map linearly to ranges)
     write("fuzz_invariance", "head-on", bytes([200, 128, 128, 0, 0, 0, 255, 128, 128, 128, 128, 128] + [255, 128, 255, 128] * 40))
+    # fuzz_invariance_bounds: plant bytes (thrust error, rate lag, linear and quadratic drag, state
+    # age), then the state and the pilot as fuzz_invariance's; its own generator, so that the
+    # corpora above do not change
+    rb = random.Random(2)
+    for i in range(8):
+        write("fuzz_invariance_bounds", f"seed-{i}", bytes(rb.randrange(256) for _ in range(120)))
+    # the corners: a full-throttle climb into the ceiling, thrust 5 % strong, slowest rate lag,
+    # no drag, the oldest state; and the same sinking to the floor at zero throttle, thrust 5 % weak
+    write("fuzz_invariance_bounds", "ceiling-climb",
+          bytes([255, 0, 0, 0, 255, 128, 128, 200, 0, 0, 0, 128, 128, 128, 128, 200, 128] + [255, 128, 128, 128] * 40))
+    write("fuzz_invariance_bounds", "floor-sink",
+          bytes([0, 0, 0, 0, 255, 128, 128, 60, 0, 0, 0, 128, 128, 128, 128, 60, 128] + [0, 128, 128, 128] * 40))
 
 
 if __name__ == "__main__":

@@ -7,7 +7,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 secs="${1:-60}"
 bash fuzz/build.sh >/dev/null
-for t in fuzz_protocol fuzz_api fuzz_invariance; do
+# every target of the list IMCBF_FUZZ_TARGETS of fuzz/CMakeLists.txt
+for t in $(sed -n 's/^set(IMCBF_FUZZ_TARGETS \(.*\))$/\1/p' fuzz/CMakeLists.txt); do
   work="build/fuzz/corpus-$t"
   mkdir -p "$work"
   dict=()
