@@ -14,13 +14,72 @@
 #define APP_THROTTLE_SPAN IMCBF_REAL(1639.0)
 #define APP_DEG_PER_RAD IMCBF_REAL(57.295779513082320876798)
 #define APP_IDLE_GAP_US (1000U)
+/* time differences at or above this are a time before the reference (modulo 2^32) */
+#define APP_HALF_RANGE_US (0x80000000UL)
+
+/* ------------------------------------------------------------------ the receiver protocols */
+
+/** Everything that differs between the receiver protocols (the output to the flight controller
+ *  uses the receiver's protocol): one row per protocol, so that decoding, encoding and the
+ *  failsafe behaviour are read from one description instead of being tested where they act. */
+typedef struct {
+    uint32_t default_decimation; /* one output frame every this many steps (imcbf_app_default_config) */
+    uint32_t frame_spacing_us;   /* least time between the starts of two output frames, us; 0: none */
+    uint32_t frame_len;          /* bytes of an output RC frame */
+    uint32_t failsafe_silent;    /* 1: the RC frame has no failsafe flag, so a failsafe stops the output
+                                    and the flight controller's receiver-loss failsafe fires; 0: frames
+                                    go on with the failsafe and frame-lost flags set */
+    imcbf_error_t (*encode)(const imcbf_rc_frame_t *frame, uint8_t *out); /* output RC frame */
+    uint32_t (*push)(imcbf_app_t *app, uint8_t byte, uint32_t now_us, imcbf_rc_frame_t *frame); /* 1: an RC frame completed */
+    void (*idle)(imcbf_app_t *app);       /* an idle line (a gap of more than APP_IDLE_GAP_US) */
+    void (*byte_error)(imcbf_app_t *app); /* a byte with a parity, framing or noise error */
+    uint32_t (*radio)(const imcbf_app_t *app, uint32_t now_us, uint8_t *out, uint32_t cap); /* telemetry
+                                    frame toward the radio, its length; 0: none */
+} app_protocol_t;
+
+static imcbf_error_t sbus_encode(const imcbf_rc_frame_t *frame, uint8_t *out);
+static uint32_t sbus_push(imcbf_app_t *app, uint8_t byte, uint32_t now_us, imcbf_rc_frame_t *frame);
+static void sbus_idle(imcbf_app_t *app);
+static void sbus_byte_error(imcbf_app_t *app);
+static uint32_t sbus_radio(const imcbf_app_t *app, uint32_t now_us, uint8_t *out, uint32_t cap);
+static imcbf_error_t crsf_encode(const imcbf_rc_frame_t *frame, uint8_t *out);
+static uint32_t crsf_push(imcbf_app_t *app, uint8_t byte, uint32_t now_us, imcbf_rc_frame_t *frame);
+static void crsf_idle(imcbf_app_t *app);
+static void crsf_byte_error(imcbf_app_t *app);
+static uint32_t crsf_radio(const imcbf_app_t *app, uint32_t now_us, uint8_t *out, uint32_t cap);
+
+/** The rows, indexed by imcbf_app_rx_protocol_t. */
+static const app_protocol_t app_protocols[IMCBF_APP_RX_PROTOCOLS] = {
+    /* SBUS: a frame takes 3 ms on the wire, so every second step, and IMCBF_APP_SBUS_SPACING_US
+     * between starts (Betaflight's parser starts a new frame only 3 ms after the last start);
+     * failsafe and frame-lost flags in the frame; no checksum, so a byte error drops the rest of
+     * the frame up to the idle gap; no telemetry direction toward the radio */
+    {2U, IMCBF_APP_SBUS_SPACING_US, IMCBF_SBUS_FRAME_LEN, 0U, sbus_encode, sbus_push, sbus_idle, sbus_byte_error,
+     sbus_radio},
+    /* CRSF: a frame every step, at once (it carries its length and a CRC); no failsafe flag, so
+     * a failsafe stops the output (as ExpressLRS does); a byte error restarts the decoder; flight
+     * mode frames toward the radio */
+    {1U, 0U, IMCBF_CRSF_RC_FRAME_LEN, 1U, crsf_encode, crsf_push, crsf_idle, crsf_byte_error, crsf_radio}};
+
+/** 1 for a protocol of the table. */
+static uint32_t app_protocol_known(imcbf_app_rx_protocol_t protocol)
+{
+    return ((uint32_t)protocol < IMCBF_APP_RX_PROTOCOLS) ? 1U : 0U;
+}
+
+/** The row of a configuration's protocol (validated by the callers; an unknown value reads SBUS's). */
+static const app_protocol_t *app_protocol(const imcbf_app_config_t *cfg)
+{
+    const uint32_t k = (app_protocol_known(cfg->rx_protocol) != 0U) ? (uint32_t)cfg->rx_protocol : 0U;
+    return &app_protocols[k];
+}
 
 void imcbf_app_default_config(imcbf_app_config_t *cfg, imcbf_app_rx_protocol_t protocol)
 {
     if (cfg != NULL) {
         uint32_t i;
         (void)memset(cfg, 0, sizeof(*cfg));
-        cfg->rx_protocol = (protocol == IMCBF_APP_RX_CRSF) ? IMCBF_APP_RX_CRSF : IMCBF_APP_RX_SBUS;
+        cfg->rx_protocol = (app_protocol_known(protocol) != 0U) ? protocol : IMCBF_APP_RX_SBUS;
         cfg->ch_roll = 0U;
         cfg->ch_pitch = 1U;
         cfg->ch_throttle = 2U;
@@ -39,11 +98,7 @@ void imcbf_app_default_config(imcbf_app_config_t *cfg, imcbf_app_rx_protocol_t p
         cfg->nav_recover_us = IMCBF_APP_NAV_RECOVER_DEFAULT_US;
         cfg->ground_allowance_m = IMCBF_APP_GROUND_ALLOWANCE_DEFAULT_M;
         cfg->nav_delay_s = IMCBF_REAL(0.0);
-        if (cfg->rx_protocol == IMCBF_APP_RX_SBUS) {
-            cfg->output_decimation = 2U; /* a frame takes 3 ms on the wire */
-        } else {
-            cfg->output_decimation = 1U;
-        }
+        cfg->output_decimation = app_protocol(cfg)->default_decimation;
         cfg->ins_mode_mask = 0x04U;
         cfg->origin_lla[0] = IMCBF_APP_ORIGIN_UNSET;
         cfg->origin_lla[1] = IMCBF_APP_ORIGIN_UNSET;
@@ -69,7 +124,7 @@ static const char *app_channels_problem(const imcbf_app_config_t *cfg)
     uint32_t ok = 1U;
     uint32_t i;
     const uint8_t sticks[4] = {cfg->ch_roll, cfg->ch_pitch, cfg->ch_throttle, cfg->ch_yaw};
-    if ((cfg->rx_protocol != IMCBF_APP_RX_SBUS) && (cfg->rx_protocol != IMCBF_APP_RX_CRSF)) {
+    if (app_protocol_known(cfg->rx_protocol) == 0U) {
         field = "rx_protocol";
     }
     for (i = 0U; i < 4U; i++) {
@@ -450,18 +505,11 @@ static uint32_t nav_stale(const imcbf_app_t *app, uint32_t now_us)
 static void send_frame(imcbf_app_t *app, const imcbf_rc_frame_t *f)
 {
     uint8_t buf[IMCBF_APP_MAX_FRAME];
-    imcbf_error_t e;
-    uint32_t len;
-    if (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF) {
-        e = imcbf_crsf_encode_rc(f, buf);
-        len = IMCBF_CRSF_RC_FRAME_LEN;
-    } else {
-        e = imcbf_sbus_encode(f, buf);
-        len = IMCBF_SBUS_FRAME_LEN;
-    }
-    /* channels come from a decoded frame or round_channel, so e is IMCBF_OK */
+    const app_protocol_t *pr = app_protocol(&app->cfg);
+    /* channels come from a decoded frame or round_channel, so the encoding succeeds */
+    const imcbf_error_t e = pr->encode(f, buf);
     if ((e == IMCBF_OK) && (app->io.frame != NULL)) {
-        app->io.frame(app->io.ctx, buf, len);
+        app->io.frame(app->io.ctx, buf, pr->frame_len);
         app->count.frames_out++;
     }
 }
@@ -479,6 +527,87 @@ static void forward_link(imcbf_app_t *app, const imcbf_crsf_link_statistics_t *l
     } else {
         /* no output callback */
     }
+}
+
+/* the rows of app_protocols */
+
+static imcbf_error_t sbus_encode(const imcbf_rc_frame_t *frame, uint8_t *out)
+{
+    return imcbf_sbus_encode(frame, out);
+}
+
+static uint32_t sbus_push(imcbf_app_t *app, uint8_t byte, uint32_t now_us, imcbf_rc_frame_t *frame)
+{
+    uint32_t ready = 0U;
+    (void)now_us;
+    if (app->rx_discard == 0U) {
+        (void)imcbf_sbus_push(&app->sbus, byte, frame, &ready);
+    } else {
+        /* after a byte error the rest of the frame is dropped up to the idle gap */
+    }
+    return ready;
+}
+
+static void sbus_idle(imcbf_app_t *app)
+{
+    imcbf_sbus_idle(&app->sbus);
+    app->rx_discard = 0U;
+}
+
+static void sbus_byte_error(imcbf_app_t *app)
+{
+    /* SBUS has no checksum, parity is its only check: the frame is dropped up to the idle gap */
+    imcbf_sbus_idle(&app->sbus);
+    app->rx_discard = 1U;
+}
+
+static uint32_t sbus_radio(const imcbf_app_t *app, uint32_t now_us, uint8_t *out, uint32_t cap)
+{
+    /* SBUS carries nothing toward the radio: the LED and the arm channel tell the pilot */
+    (void)app;
+    (void)now_us;
+    (void)out;
+    (void)cap;
+    return 0U;
+}
+
+static imcbf_error_t crsf_encode(const imcbf_rc_frame_t *frame, uint8_t *out)
+{
+    return imcbf_crsf_encode_rc(frame, out);
+}
+
+static uint32_t crsf_push(imcbf_app_t *app, uint8_t byte, uint32_t now_us, imcbf_rc_frame_t *frame)
+{
+    imcbf_crsf_link_statistics_t link;
+    uint32_t kind = IMCBF_CRSF_READY_NONE;
+    (void)imcbf_crsf_push(&app->crsf, byte, frame, &link, &kind);
+    if (kind == IMCBF_CRSF_READY_LINK_STATISTICS) {
+        app->link_lq = (uint32_t)link.uplink_lq;
+        if (link.active_antenna != 0U) {
+            app->link_rssi = (uint32_t)link.uplink_rssi_ant2;
+        } else {
+            app->link_rssi = (uint32_t)link.uplink_rssi_ant1;
+        }
+        forward_link(app, &link, now_us);
+    }
+    return (kind == IMCBF_CRSF_READY_RC) ? 1U : 0U;
+}
+
+static void crsf_idle(imcbf_app_t *app)
+{
+    /* frames carry their length and a CRC: an idle line needs no resynchronisation */
+    (void)app;
+}
+
+static void crsf_byte_error(imcbf_app_t *app)
+{
+    /* frames carry a CRC: restarting the decoder drops the frame in progress */
+    imcbf_crsf_decoder_init(&app->crsf);
+}
+
+static uint32_t crsf_radio(const imcbf_app_t *app, uint32_t now_us, uint8_t *out, uint32_t cap)
+{
+    return imcbf_app_crsf_flight_mode(imcbf_app_radio_text(app, now_us), out, cap);
 }
 
 /** 1 when a position is on the ground: outside the fence, but inside it when raised by the
@@ -562,13 +691,55 @@ static void nav_recover(imcbf_app_t *app, uint32_t now_us)
     }
 }
 
-/** 1 when an output frame may go out now (wire_us): SBUS frames start at least
- *  IMCBF_APP_SBUS_SPACING_US apart, so that late or bunched steps never send them back to back
- *  (a frame that is due earlier waits for the next step); CRSF frames carry a CRC and go at once. */
+/** 1 when an output frame may go out now (wire_us): frames start at least the protocol's spacing
+ *  apart, so that late or bunched steps never send them back to back (a frame that is due earlier
+ *  waits for the next step). */
 static uint32_t frame_spaced(const imcbf_app_t *app)
 {
-    return ((app->cfg.rx_protocol == IMCBF_APP_RX_CRSF) || (app->frame_sent == 0U) ||
-            ((app->wire_us - app->frame_wire_us) >= IMCBF_APP_SBUS_SPACING_US)) ? 1U : 0U;
+    return ((app->frame_sent == 0U) || ((app->wire_us - app->frame_wire_us) >= app_protocol(&app->cfg)->frame_spacing_us))
+               ? 1U : 0U;
+}
+
+/* ------------------------------------------------------------------ what the flight controller received */
+
+/** Clear the history of the inputs the flight controller received: what it flies now is its own
+ *  failsafe's choice, so no prediction may use the inputs before (states are rejected until the
+ *  history covers the navigation delay again). */
+static void sent_clear(imcbf_app_t *app)
+{
+    if ((app->sent.count != 0U) || (app->sent_next_have != 0U)) {
+        app->count.history_resets++;
+    }
+    /* nav_delay_s was validated at init: in [0, IMCBF_LATENCY_MAX_DELAY_S] */
+    (void)imcbf_latency_init(&app->sent, app->cfg.nav_delay_s, IMCBF_REAL(0.0));
+    app->sent_next_have = 0U;
+}
+
+/** The newest input sent enters the history once time has moved past it; until then a frame sent
+ *  at the same time (or stamped earlier) replaces it: the flight controller flies the last frame
+ *  it got. */
+static void sent_flush(imcbf_app_t *app, uint32_t now_us)
+{
+    const uint32_t since = now_us - app->sent_next_us;
+    if ((app->sent_next_have != 0U) && (since != 0U) && (since < APP_HALF_RANGE_US)) {
+        /* strictly after every entry pushed before, and finite: the push succeeds */
+        (void)imcbf_latency_push(&app->sent, app->sent_next_us, &app->sent_next);
+        app->sent_next_have = 0U;
+    }
+}
+
+/** A frame went out at app->wire_us: from then on the flight controller flies its channels (the
+ *  rate curve is Betaflight's, so decoding them gives the input it tracks). */
+static void sent_record(imcbf_app_t *app, const imcbf_rc_frame_t *f)
+{
+    imcbf_quad_input_t u;
+    (void)imcbf_app_channels_to_input(&app->cfg, f, &u);
+    sent_flush(app, app->wire_us);
+    if (app->sent_next_have == 0U) {
+        app->sent_next_us = app->wire_us;
+    }
+    app->sent_next = u;
+    app->sent_next_have = 1U;
 }
 
 /** One filter step at now_us; x is NULL when navigation is stale. */
@@ -586,14 +757,17 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
     const uint32_t lost = rx_lost(app, app->wire_us);
     const uint32_t repeat = (app->rx_have != 0U) ? rx_repeat(app) : 0U;
     const uint32_t flagged = ((app->rx_have != 0U) && (repeat == 0U)) ? rx_flagged(&app->rx) : 0U;
-    /* CRSF has no failsafe flag: after the receiver timeout the output stops */
-    uint32_t silent = ((lost != 0U) && (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF)) ? 1U : 0U;
+    /* a protocol without a failsafe flag stops the output after the receiver timeout */
+    const uint32_t no_flag = app_protocol(&app->cfg)->failsafe_silent;
+    uint32_t silent = ((lost != 0U) && (no_flag != 0U)) ? 1U : 0U;
     const uint32_t sticks_valid = ((app->rx_have != 0U) && (lost == 0U) && (flagged == 0U)) ? 1U : 0U;
     const uint32_t stale = (x == NULL) ? 1U : 0U;
     uint32_t armed_on;
     uint32_t enforcing;
     uint32_t nav_failsafe;
+    uint32_t sent = 0U;
     imcbf_error_t err;
+    imcbf_error_t pred_err = IMCBF_OK;
 
     nav_loss_update(app, now_us, x);
     arm_update(app, x);
@@ -603,8 +777,8 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
     enforcing = ((armed_on != 0U) && (app->nav_have != 0U) && (app->nav_lost == 0U) && (app->ground == 0U)) ? 1U : 0U;
     nav_failsafe = ((armed_on != 0U) && (app->nav_lost != 0U) &&
                     (app->cfg.nav_loss_action == IMCBF_APP_NAV_LOSS_FC_FAILSAFE)) ? 1U : 0U;
-    if ((nav_failsafe != 0U) && (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF)) {
-        silent = 1U; /* CRSF: the flight controller's receiver-loss failsafe */
+    if ((nav_failsafe != 0U) && (no_flag != 0U)) {
+        silent = 1U; /* the flight controller's receiver-loss failsafe */
     }
 
     if (sticks_valid != 0U) {
@@ -613,19 +787,27 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
         /* neutral pilot: throttle 0, zero rates (the paper's radio-loss free fall) */
         (void)memset(&pilot, 0, sizeof(pilot));
     }
-    if (x != NULL) {
-        xs = *x;
-    } else {
-        /* no navigation: a zero quaternion is outside the domain, the filter follows its plan */
-        (void)memset(&xs, 0, sizeof(xs));
-    }
     if (app->io.counter != NULL) {
         t0 = app->io.counter();
     }
-    /* the filter predicts the packet's state over its age with the inputs it sent (until its
-     * history covers the age, the first steps after init, it holds its plan or the hover input) */
-    err = imcbf_filter_step_timed(&app->filter, &xs, now_us - ((x != NULL) ? app->nav_delay_us : 0U), now_us, &pilot,
-                                  &out, &diag);
+    if (x != NULL) {
+        /* the packet's state predicted over its age with the inputs the flight controller
+         * received, decoded from the frames sent (the filter's own outputs are not what it got
+         * when a frame passed unchanged, was held for the spacing or decimation, or a failsafe
+         * decided) */
+        sent_flush(app, now_us);
+        pred_err = imcbf_latency_predict(&app->sent, &app->model, x, now_us, &xs);
+    }
+    if ((x == NULL) || (pred_err != IMCBF_OK)) {
+        /* no navigation, or a history that does not cover the packet's age (after init or a
+         * failsafe): a zero quaternion is outside the domain, the filter follows its plan (or
+         * holds its last output, the hover input after init) */
+        (void)memset(&xs, 0, sizeof(xs));
+    }
+    err = imcbf_filter_step(&app->filter, &xs, &pilot, &out, &diag);
+    if (pred_err != IMCBF_OK) {
+        err = pred_err; /* the first cause */
+    }
     if (app->io.counter != NULL) {
         t1 = app->io.counter();
     }
@@ -654,6 +836,18 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
         app->frame_due = 0U;
         app->frame_sent = 1U;
         app->frame_wire_us = app->wire_us;
+        sent = 1U;
+        if (nav_failsafe != 0U) {
+            sent_clear(app); /* the flight controller's own failsafe decides what it flies */
+        } else {
+            /* flags of the receiver pass through: the flight controller is configured to fly the
+             * channels it receives then (firmware/README.md), the only way the filter saves a
+             * drone on radio loss */
+            sent_record(app, &f);
+        }
+    }
+    if ((sent == 0U) && (silent != 0U)) {
+        sent_clear(app); /* the output stopped: the flight controller's receiver-loss failsafe */
     }
 
     tel.time_us = now_us;
@@ -683,9 +877,28 @@ static void run_step(imcbf_app_t *app, uint32_t now_us, const imcbf_quad_state_t
     if (x == NULL) {
         app->count.stale_steps++;
     }
+    app->last_status = (uint32_t)diag.status;
+    app->last_enforcing = enforcing;
     app->steps++;
     app->step_time_us = now_us;
     app->stepped = 1U;
+}
+
+/** The telemetry slot toward the radio: right after a receiver RC frame (a receiver on a
+ *  half-duplex line listens then), at most every IMCBF_APP_RADIO_PERIOD_US. */
+static void radio_slot(imcbf_app_t *app, uint32_t now_us)
+{
+    if ((app->io.radio != NULL) &&
+        ((app->radio_have == 0U) || ((now_us - app->radio_time_us) >= IMCBF_APP_RADIO_PERIOD_US))) {
+        uint8_t buf[IMCBF_APP_CRSF_FLIGHT_MODE_FRAME_MAX];
+        const uint32_t n = app_protocol(&app->cfg)->radio(app, now_us, buf, (uint32_t)sizeof(buf));
+        if (n != 0U) {
+            app->io.radio(app->io.ctx, buf, n);
+            app->count.radio_out++;
+            app->radio_have = 1U;
+            app->radio_time_us = now_us;
+        }
+    }
 }
 
 /* ------------------------------------------------------------------ API */
@@ -708,11 +921,11 @@ imcbf_error_t imcbf_app_init(imcbf_app_t *app, const imcbf_app_config_t *cfg, co
             err = imcbf_filter_init(&app->filter, filter_cfg, plan_buffer, plan_buffer_len);
         }
         if (err == IMCBF_OK) {
-            /* nav_delay_s was validated: in [0, IMCBF_LATENCY_MAX_DELAY_S] */
-            const imcbf_real_t delay_us = (cfg->nav_delay_s * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5);
             app->fence = filter_cfg->fence;
-            app->nav_delay_us = (uint32_t)delay_us;
             app->cfg = *cfg;
+            app->model = filter_cfg->model;
+            /* nav_delay_s was validated: in [0, IMCBF_LATENCY_MAX_DELAY_S] */
+            (void)imcbf_latency_init(&app->sent, cfg->nav_delay_s, IMCBF_REAL(0.0));
             /* control_period was validated by imcbf_filter_init (positive, at most 1 s) */
             const imcbf_real_t period_us = (filter_cfg->settings.control_period * IMCBF_REAL(1.0e6)) + IMCBF_REAL(0.5);
             app->period_us = (uint32_t)period_us;
@@ -787,39 +1000,21 @@ imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_
     }
     if ((app_ready(app) != 0U) && (bytes != NULL)) {
         uint32_t i;
+        const app_protocol_t *pr = app_protocol(&app->cfg);
         if ((app->rx_bytes_seen != 0U) && ((now_us - app->rx_byte_time_us) > APP_IDLE_GAP_US)) {
-            imcbf_sbus_idle(&app->sbus);
-            app->rx_discard = 0U;
+            pr->idle(app);
         }
         app->rx_bytes_seen = 1U;
         app->rx_byte_time_us = now_us;
         for (i = 0U; i < len; i++) {
             imcbf_rc_frame_t f;
-            uint32_t ready = 0U;
-            if (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF) {
-                imcbf_crsf_link_statistics_t link;
-                uint32_t kind = IMCBF_CRSF_READY_NONE;
-                (void)imcbf_crsf_push(&app->crsf, bytes[i], &f, &link, &kind);
-                if (kind == IMCBF_CRSF_READY_LINK_STATISTICS) {
-                    app->link_lq = (uint32_t)link.uplink_lq;
-                    if (link.active_antenna != 0U) {
-                        app->link_rssi = (uint32_t)link.uplink_rssi_ant2;
-                    } else {
-                        app->link_rssi = (uint32_t)link.uplink_rssi_ant1;
-                    }
-                    forward_link(app, &link, now_us);
-                }
-                ready = (kind == IMCBF_CRSF_READY_RC) ? 1U : 0U;
-            } else if (app->rx_discard == 0U) {
-                (void)imcbf_sbus_push(&app->sbus, bytes[i], &f, &ready);
-            } else {
-                /* after a byte error: the rest of the SBUS frame is dropped up to the idle gap */
-            }
+            const uint32_t ready = pr->push(app, bytes[i], now_us, &f);
             if ((ready != 0U) && (app->prearm_failure != 0U)) {
                 /* pre-arm failure: the frame passes at once with the arm channel disarmed */
                 f.channels[app->cfg.ch_arm] = (uint16_t)IMCBF_APP_DISARMED_VALUE;
                 app->count.rx_frames++;
                 send_frame(app, &f);
+                radio_slot(app, now_us);
             } else if (ready != 0U) {
                 app->rx_have = 1U;
                 app->rx_time_us = now_us;
@@ -840,6 +1035,7 @@ imcbf_error_t imcbf_app_rx_bytes(imcbf_app_t *app, const uint8_t *bytes, uint32_
                 } else {
                     app->rx = f;
                 }
+                radio_slot(app, now_us);
             } else {
                 /* no frame completed by this byte */
             }
@@ -857,13 +1053,7 @@ imcbf_error_t imcbf_app_rx_error(imcbf_app_t *app, uint32_t now_us)
     }
     if (app_ready(app) != 0U) {
         app->count.rx_errors++;
-        if (app->cfg.rx_protocol == IMCBF_APP_RX_CRSF) {
-            /* CRSF frames carry a CRC: restarting the decoder drops the frame in progress */
-            imcbf_crsf_decoder_init(&app->crsf);
-        } else {
-            imcbf_sbus_idle(&app->sbus);
-            app->rx_discard = 1U;
-        }
+        app_protocol(&app->cfg)->byte_error(app);
         app->rx_bytes_seen = 1U;
         app->rx_byte_time_us = now_us;
         err = IMCBF_OK;
@@ -1006,4 +1196,101 @@ uint32_t imcbf_app_led(const imcbf_app_t *app, uint32_t now_us)
         /* not initialised: off */
     }
     return on;
+}
+
+/* ------------------------------------------------------------------ what the pilot is told */
+
+uint32_t imcbf_app_crsf_flight_mode(const char *text, uint8_t *out, uint32_t cap)
+{
+    uint32_t len = 0U;
+    uint32_t n = 0U;
+    uint32_t ok = ((text != NULL) && (out != NULL)) ? 1U : 0U;
+    uint32_t end = 0U;
+    uint32_t i;
+    /* the text is read up to its NUL or one character past the longest */
+    for (i = 0U; (ok != 0U) && (end == 0U) && (i <= IMCBF_APP_CRSF_FLIGHT_MODE_MAX); i++) {
+        const uint8_t c = (uint8_t)text[i];
+        if (c == 0U) {
+            end = 1U;
+        } else if ((c < 0x20U) || (c > 0x7EU)) {
+            ok = 0U; /* the radio shows printable ASCII only */
+        } else {
+            n++;
+        }
+    }
+    if ((ok != 0U) && (end != 0U) && (n >= 1U) && (cap >= (n + 5U))) {
+        out[0] = (uint8_t)IMCBF_CRSF_ADDRESS_FLIGHT_CONTROLLER;
+        out[1] = (uint8_t)(n + 3U); /* type, text, NUL and CRC */
+        out[2] = (uint8_t)IMCBF_APP_CRSF_TYPE_FLIGHT_MODE;
+        for (i = 0U; i < n; i++) {
+            out[3U + i] = (uint8_t)text[i];
+        }
+        out[3U + n] = 0U;
+        out[4U + n] = imcbf_crc8_dvb_s2(&out[2], n + 2U);
+        len = n + 5U;
+    }
+    return len;
+}
+
+/** The text of a set of arming refusal reasons, the first in the LED's order: sensor, navigation, fence. */
+static const char *refusal_text(uint32_t why, uint32_t standing)
+{
+    static const char *const refused[3] = {"NO ARM SENSOR", "NO ARM NAV", "NO ARM FENCE"};
+    static const char *const waiting[3] = {"WAIT SENSOR", "WAIT NAV", "OUTSIDE"};
+    const char *const *texts = (standing != 0U) ? refused : waiting;
+    const char *text = texts[2];
+    if ((why & IMCBF_APP_REFUSE_SENSOR) != 0U) {
+        text = texts[0];
+    } else if ((why & IMCBF_APP_REFUSE_NO_NAV) != 0U) {
+        text = texts[1];
+    } else {
+        /* outside the fence */
+    }
+    return text;
+}
+
+/** The text of an armed drone whose arming passed its checks. */
+static const char *armed_text(const imcbf_app_t *app, uint32_t fresh)
+{
+    const char *text = "GUARD";
+    if (app->filter_on == 0U) {
+        text = "NO FILTER";
+    } else if (fresh == 0U) {
+        text = "NAV STALE";
+    } else if (app->ground != 0U) {
+        text = "GROUND";
+    } else if ((app->last_enforcing != 0U) && (app->last_status != (uint32_t)IMCBF_STATUS_PASSIVE)) {
+        text = "FENCE";
+    } else {
+        /* the filter passes the pilot through */
+    }
+    return text;
+}
+
+const char *imcbf_app_radio_text(const imcbf_app_t *app, uint32_t now_us)
+{
+    const char *text = "NO APP";
+    if ((app_ready(app) != 0U) && (app->prearm_failure != 0U)) {
+        text = "CFG ERROR";
+    } else if (app_ready(app) != 0U) {
+        const uint32_t fresh = (nav_stale(app, now_us) == 0U) ? 1U : 0U;
+        const uint32_t rx_fs = ((rx_lost(app, now_us) != 0U) || ((app->rx_have != 0U) && (app->rx.failsafe != 0U))) ? 1U : 0U;
+        const uint32_t why = arm_reasons(app, fresh);
+        if ((app->arm_allowed != 0U) && (app->filter_on != 0U) && (app->nav_lost != 0U)) {
+            text = "NAV LOST";
+        } else if (rx_fs != 0U) {
+            text = "RX FAILSAFE";
+        } else if (app->arm_refusal != 0U) {
+            text = refusal_text(app->arm_refusal, 1U);
+        } else if (app->arm_allowed != 0U) {
+            text = armed_text(app, fresh);
+        } else if (why != 0U) {
+            text = refusal_text(why, 0U);
+        } else {
+            text = "READY";
+        }
+    } else {
+        /* not initialised */
+    }
+    return text;
 }

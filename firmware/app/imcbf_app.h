@@ -82,6 +82,18 @@ extern "C" {
 #define IMCBF_APP_SBUS_SPACING_US (4000U)
 /** @brief Steps the app runs at most in one imcbf_app_poll() while navigation is stale. */
 #define IMCBF_APP_MAX_CATCHUP (8U)
+/** @brief Number of receiver protocols (imcbf_app_rx_protocol_t values 0..IMCBF_APP_RX_PROTOCOLS - 1). */
+#define IMCBF_APP_RX_PROTOCOLS (2U)
+/** @brief CRSF frame type of a flight mode text (telemetry toward the radio, shown as the flight
+ *         mode on its screen, as for Betaflight's "ACRO" or "!FS!"). */
+#define IMCBF_APP_CRSF_TYPE_FLIGHT_MODE (0x21U)
+/** @brief Longest flight mode text, characters, without the terminating NUL the frame carries. */
+#define IMCBF_APP_CRSF_FLIGHT_MODE_MAX (15U)
+/** @brief Largest CRSF flight mode frame, bytes: address, length, type, the text with its NUL, CRC. */
+#define IMCBF_APP_CRSF_FLIGHT_MODE_FRAME_MAX (IMCBF_APP_CRSF_FLIGHT_MODE_MAX + 5U)
+/** @brief Least time between two telemetry frames toward the radio, us (10 Hz: the radio link's
+ *         telemetry share is a few hundred bytes a second, and the text changes slowly). */
+#define IMCBF_APP_RADIO_PERIOD_US (100000U)
 
 /** @brief Receiver protocol; the output to the flight controller uses the same one. */
 typedef enum {
@@ -213,6 +225,9 @@ typedef struct {
     uint32_t arm_refusals;  /**< Arming attempts refused. */
     uint32_t nav_losses;    /**< Navigation losses (stale for more than nav_loss_us). */
     uint32_t deadline_misses; /**< Steps longer than step_budget_ticks. */
+    uint32_t radio_out;     /**< Telemetry frames sent toward the radio (imcbf_app_io_t::radio). */
+    uint32_t history_resets; /**< Times the latency compensation's history of the inputs the flight
+                                  controller received was cleared (its own failsafe decided them). */
 } imcbf_app_counters_t;
 
 /**
@@ -252,6 +267,9 @@ typedef struct {
     imcbf_app_counter_fn counter;     /**< Step timing counter. */
     void *ctx;                        /**< Passed to frame, telemetry and error. */
     imcbf_app_error_fn error;         /**< Configuration error report (pre-arm failure state). */
+    imcbf_app_frame_fn radio;         /**< Telemetry frame toward the receiver, for the radio's screen
+                                           (CRSF flight mode frames, imcbf_app_radio_text; SBUS has no
+                                           such direction and never calls it). */
 } imcbf_app_io_t;
 
 /** @brief Application state (caller-allocated; members private). */
@@ -259,7 +277,6 @@ typedef struct {
     imcbf_app_config_t cfg;       /**< Private: validated configuration. */
     imcbf_app_io_t io;            /**< Private: callbacks. */
     imcbf_filter_t filter;        /**< Private: the safety filter. */
-    uint32_t nav_delay_us;        /**< Private: cfg.nav_delay_s in us, the age of a packet's state (imcbf_filter_step_timed). */
     imcbf_sbus_decoder_t sbus;    /**< Private. */
     imcbf_crsf_decoder_t crsf;    /**< Private. */
     imcbf_vn_decoder_t vn;        /**< Private. */
@@ -301,6 +318,19 @@ typedef struct {
     uint32_t frame_wire_us;       /**< Private: when the last output frame went out. */
     uint32_t frame_sent;          /**< Private: 1 after the first output frame. */
     uint32_t frame_due;           /**< Private: 1 while an output frame waits for its spacing. */
+    imcbf_latency_t sent;         /**< Private: the inputs the flight controller received (decoded from the
+                                       frames sent) with the times they went out: the history of the
+                                       latency compensation. */
+    imcbf_quad_model_t model;     /**< Private: the filter's model, for the compensation. */
+    imcbf_quad_input_t sent_next; /**< Private: the newest input sent, not yet in the history (a frame sent
+                                       at the same time replaces it). */
+    uint32_t sent_next_us;        /**< Private: its time, us. */
+    uint32_t sent_next_have;      /**< Private: 1 while sent_next waits. */
+    uint32_t last_status;         /**< Private: imcbf_status_t of the last step. */
+    uint32_t last_enforcing;      /**< Private: 1 when the last step's output came from the filter. */
+    uint32_t last_rx_failsafe;    /**< Private: 1 when the last step had the receiver lost or flagged failsafe. */
+    uint32_t radio_time_us;       /**< Private: when the last telemetry frame toward the radio went out. */
+    uint32_t radio_have;          /**< Private: 1 after the first. */
     uint32_t magic;               /**< Private: set by init. */
 } imcbf_app_t;
 
@@ -478,6 +508,41 @@ imcbf_error_t imcbf_app_nav_to_state(const imcbf_app_config_t *cfg, const imcbf_
  */
 imcbf_error_t imcbf_app_state_to_nav(const imcbf_app_config_t *cfg, const imcbf_quad_state_t *x, uint64_t time_ns,
                                      uint16_t ins_status, imcbf_vn_common_t *nav);
+
+/**
+ * @brief Encode a CRSF flight mode frame (type 0x21) with a text, as Betaflight sends its flight
+ *        mode toward the receiver: [0xC8][length][0x21][text][0][CRC-8/DVB-S2 over type, text and
+ *        NUL], length = characters + 3. ExpressLRS relays it to the radio, which shows the text
+ *        as the flight mode.
+ * @param[in] text 1..IMCBF_APP_CRSF_FLIGHT_MODE_MAX printable ASCII characters (0x20..0x7E),
+ *            NUL-terminated.
+ * @param[out] out the frame.
+ * @param[in] cap size of out, bytes (IMCBF_APP_CRSF_FLIGHT_MODE_FRAME_MAX is enough).
+ * @return the frame's length, bytes; 0 (out untouched) for a NULL argument, an empty or longer
+ *         text, a character outside 0x20..0x7E or cap too small.
+ */
+uint32_t imcbf_app_crsf_flight_mode(const char *text, uint8_t *out, uint32_t cap);
+
+/**
+ * @brief What the pilot is told on the radio's screen (the CRSF flight mode text the app sends
+ *        after a receiver RC frame, every IMCBF_APP_RADIO_PERIOD_US), first match:
+ *        - "CFG ERROR": pre-arm failure, the configuration is invalid (no filter runs);
+ *        - "NAV LOST": navigation lost while armed with the filter on (the loss action runs);
+ *        - "RX FAILSAFE": the receiver is lost or flags failsafe;
+ *        - "NO ARM SENSOR", "NO ARM NAV", "NO ARM FENCE": arming refused, the first reason in
+ *          this order (the arm channel is held low);
+ *        - "FENCE": the filter changes the pilot's sticks (status other than PASSIVE);
+ *        - "NAV STALE": armed with the filter on, navigation stale (the certified plan is followed);
+ *        - "GROUND": armed on the ground below the fence floor (the frames pass unchanged);
+ *        - "GUARD": armed, the filter on and passing the pilot through;
+ *        - "NO FILTER": armed with the filter switch off;
+ *        - "WAIT SENSOR", "WAIT NAV", "OUTSIDE": disarmed, arming would be refused now;
+ *        - "READY": disarmed, ready to arm.
+ * @param[in] app instance.
+ * @param[in] now_us current time, us.
+ * @return a string constant; "NO APP" for NULL or an instance not initialised.
+ */
+const char *imcbf_app_radio_text(const imcbf_app_t *app, uint32_t now_us);
 
 /** @brief Cycle of the LED patterns of imcbf_app_led, us. */
 #define IMCBF_APP_LED_CYCLE_US (2000000U)

@@ -189,6 +189,7 @@ int32_t fw_replay_run(fw_read_fn rd, void *rctx, fw_write_fn wr, void *wctx, imc
         io.counter = counter;
         io.ctx = &o;
         io.error = NULL;
+        io.radio = NULL;
         fw_replay_config(origin, &acfg, &fcfg);
         if (imcbf_app_init(app, &acfg, &fcfg, plan, IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS), &io) !=
             IMCBF_OK) {

@@ -124,7 +124,7 @@ int main(int argc, char **argv)
     g.acfg = &acfg;
     g.min_h_i = 1e30;
     imcbf_sbus_decoder_init(&g.fc);
-    imcbf_app_io_t io = {on_frame, on_telemetry, NULL, &g, NULL};
+    imcbf_app_io_t io = {on_frame, on_telemetry, NULL, &g, NULL, NULL};
     if (imcbf_app_init(&app, &acfg, &fcfg, plan, sizeof plan / sizeof plan[0], &io) != IMCBF_OK) {
         fprintf(stderr, "gen_stream: app init failed\n");
         return 1;

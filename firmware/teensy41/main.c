@@ -252,6 +252,7 @@ static void setup(void)
     io.counter = clock_cycles;
     io.ctx = NULL;
     io.error = config_error;
+    io.radio = NULL;
     if (airframe_err != IMCBF_OK) {
         err = airframe_err;
         field = "airframe (FW_AIRFRAME_LATENCY_S, FW_AIRFRAME_LATENCY_BOUND_S)";

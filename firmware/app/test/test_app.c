@@ -71,7 +71,7 @@ static void setup_app_with(imcbf_app_rx_protocol_t proto, uint32_t decimation, i
     if (decimation != 0U) acfg.output_decimation = decimation;
     acfg.nav_loss_action = action;
     imcbf_default_config(&fcfg);
-    const imcbf_app_io_t io = {frame_fn, on_tel, counter, &cap, NULL};
+    const imcbf_app_io_t io = {frame_fn, on_tel, counter, &cap, NULL, NULL};
     assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
     assert_int_equal(imcbf_app_set_sensor_ready(&app, 1U), IMCBF_OK);
 }
@@ -349,7 +349,7 @@ static void test_prearm_failure(void **state)
         const imcbf_error_t e = imcbf_app_check_config(&c, &fcfg, &field);
         assert_int_not_equal(e, IMCBF_OK);
         assert_int_not_equal(imcbf_app_init(&app, &c, &fcfg, plan, TEST_PLAN_LEN, NULL), IMCBF_OK);
-        const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap, on_error};
+        const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap, on_error, NULL};
         assert_int_equal(imcbf_app_init_prearm_failure(&app, &c, &io, field, e), IMCBF_OK);
         site_config(&acfg, c.rx_protocol); /* for the encoding helpers */
         sticks(&f, 0.5, 0.1, 0.0, 0.0, 1, 1);
@@ -399,7 +399,7 @@ static void test_prearm_failure(void **state)
     c.ch_yaw = c.ch_roll;
     assert_int_equal(imcbf_app_init_prearm_failure(&app, &c, NULL, NULL, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE), IMCBF_OK);
     assert_int_equal(imcbf_app_poll(&app, 0), IMCBF_OK); /* no callbacks: nothing to report to */
-    const imcbf_app_io_t io = {on_frame, NULL, NULL, &cap, NULL};
+    const imcbf_app_io_t io = {on_frame, NULL, NULL, &cap, NULL, NULL};
     assert_int_equal(imcbf_app_init_prearm_failure(&app, &c, &io, NULL, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE), IMCBF_OK);
     site_config(&acfg, IMCBF_APP_RX_SBUS);
     sticks(&f, 0.5, 0.0, 0.0, 0.0, 1, 1);
@@ -628,7 +628,7 @@ static void test_deadline_miss(void **state)
         site_config(&acfg, IMCBF_APP_RX_SBUS);
         acfg.step_budget_ticks = budget; /* the fake counter gives 7 ticks a step */
         imcbf_default_config(&fcfg);
-        const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap, NULL};
+        const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap, NULL, NULL};
         assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
         for (uint32_t k = 0; k < 3; k++) send_nav(&x, 1000 + 2500 * k);
         imcbf_app_counters_t c;
@@ -878,7 +878,7 @@ static void test_latency_compensation(void **state)
         /* the exact model (h_I moves with the position alone) declaring the 25 ms it is given */
         imcbf_exact_model_config(&fcfg);
         fcfg.settings.latency_s = (imcbf_real_t)0.025;
-        const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap, NULL};
+        const imcbf_app_io_t io = {on_frame, on_tel, counter, &cap, NULL, NULL};
         assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
         imcbf_rc_frame_t f;
         imcbf_quad_state_t x;
@@ -1108,7 +1108,7 @@ static void test_crsf_link_statistics(void **state)
     /* no frame callback: counted as nothing forwarded, no crash */
     memset(&cap, 0, sizeof cap);
     site_config(&acfg, IMCBF_APP_RX_CRSF);
-    const imcbf_app_io_t io = {NULL, NULL, NULL, &cap, NULL};
+    const imcbf_app_io_t io = {NULL, NULL, NULL, &cap, NULL, NULL};
     assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
     assert_int_equal(imcbf_app_rx_bytes(&app, both, sizeof both, 500), IMCBF_OK);
     imcbf_app_counters(&app, &k);
