@@ -195,6 +195,10 @@ static void test_config(void **state)
     site_config(&c, IMCBF_APP_RX_CRSF);
     assert_int_equal(c.output_decimation, 1U);
     assert_int_equal(imcbf_app_validate_config(&c), IMCBF_OK);
+    /* a protocol outside the table gives SBUS's row */
+    site_config(&c, (imcbf_app_rx_protocol_t)IMCBF_APP_RX_PROTOCOLS);
+    assert_int_equal(c.rx_protocol, IMCBF_APP_RX_SBUS);
+    assert_int_equal(c.output_decimation, 2U);
     imcbf_app_default_config(NULL, IMCBF_APP_RX_SBUS);
     assert_int_equal(imcbf_app_validate_config(NULL), IMCBF_ERR_NULL_POINTER);
     struct { const char *what; void (*edit)(imcbf_app_config_t *); } bad[] = {
@@ -1615,6 +1619,318 @@ static void test_status_led(void **state)
     assert_int_equal(led_pattern(1000000U, NULL), 20U);
 }
 
+
+/* ------------------------------------------------------------------ telemetry toward the radio */
+
+/** The CRSF flight mode frame: known bytes (CRC-8/DVB-S2 computed apart), accepted by the CRSF
+ *  decoder (a valid frame of another type, no CRC error), and every bad input gives 0 with the
+ *  buffer untouched. */
+static void test_crsf_flight_mode(void **state)
+{
+    (void)state;
+    static const uint8_t fence[10] = {0xC8, 0x08, 0x21, 0x46, 0x45, 0x4E, 0x43, 0x45, 0x00, 0xA6};
+    uint8_t out[IMCBF_APP_CRSF_FLIGHT_MODE_FRAME_MAX + 4];
+    memset(out, 0x5A, sizeof out);
+    assert_int_equal(imcbf_app_crsf_flight_mode("FENCE", out, sizeof out), 10U);
+    assert_memory_equal(out, fence, sizeof fence);
+    assert_int_equal(out[10], 0x5A); /* nothing written past the frame */
+    imcbf_crsf_decoder_t d;
+    imcbf_crsf_decoder_init(&d);
+    for (uint32_t i = 0; i < 10U; i++) {
+        imcbf_rc_frame_t f;
+        imcbf_crsf_link_statistics_t link;
+        uint32_t kind = 99U;
+        assert_int_equal(imcbf_crsf_push(&d, out[i], &f, &link, &kind), IMCBF_OK);
+        assert_int_equal(kind, IMCBF_CRSF_READY_NONE);
+    }
+    assert_int_equal(d.other_frames, 1U);
+    assert_int_equal(d.crc_errors, 0U);
+    /* the longest text, in a buffer of exactly its frame's size */
+    const char *longest = "NO ARM SENSOR12";
+    assert_int_equal(strlen(longest), IMCBF_APP_CRSF_FLIGHT_MODE_MAX);
+    assert_int_equal(imcbf_app_crsf_flight_mode(longest, out, IMCBF_APP_CRSF_FLIGHT_MODE_FRAME_MAX),
+                     IMCBF_APP_CRSF_FLIGHT_MODE_FRAME_MAX);
+    assert_int_equal(out[1], IMCBF_APP_CRSF_FLIGHT_MODE_MAX + 3U);
+    assert_int_equal(out[IMCBF_APP_CRSF_FLIGHT_MODE_FRAME_MAX - 2U], 0U);
+    assert_int_equal(out[IMCBF_APP_CRSF_FLIGHT_MODE_FRAME_MAX - 1U],
+                     imcbf_crc8_dvb_s2(&out[2], IMCBF_APP_CRSF_FLIGHT_MODE_MAX + 2U));
+    /* bad input: 0, out untouched */
+    static const char *const bad[] = {"", "NO ARM SENSOR123", "TAB\there", "\x7F", "caf\xC3\xA9"};
+    for (uint32_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        memset(out, 0x5A, sizeof out);
+        assert_int_equal(imcbf_app_crsf_flight_mode(bad[k], out, sizeof out), 0U);
+        for (uint32_t i = 0; i < sizeof out; i++) assert_int_equal(out[i], 0x5A);
+    }
+    assert_int_equal(imcbf_app_crsf_flight_mode("FENCE", out, 9U), 0U); /* one byte short */
+    assert_int_equal(out[0], 0x5A);
+    assert_int_equal(imcbf_app_crsf_flight_mode(NULL, out, sizeof out), 0U);
+    assert_int_equal(imcbf_app_crsf_flight_mode("FENCE", NULL, sizeof out), 0U);
+}
+
+typedef struct {
+    uint32_t frames;
+    uint32_t bad;
+    uint32_t last_us;
+    char text[IMCBF_APP_CRSF_FLIGHT_MODE_MAX + 1];
+} radio_capture_t;
+
+static radio_capture_t radio;
+static uint32_t radio_now;
+
+/** The radio's side: every frame must be a flight mode frame with a good CRC; its text is kept. */
+static void on_radio(void *ctx, const uint8_t *b, uint32_t len)
+{
+    (void)ctx;
+    radio.frames++;
+    radio.last_us = radio_now;
+    if ((len < 6U) || (len > IMCBF_APP_CRSF_FLIGHT_MODE_FRAME_MAX) || (b[0] != 0xC8U) || (b[1] != len - 2U) ||
+        (b[2] != IMCBF_APP_CRSF_TYPE_FLIGHT_MODE) || (b[len - 2U] != 0U) || (b[len - 1U] != imcbf_crc8_dvb_s2(&b[2], len - 3U))) {
+        radio.bad++;
+        return;
+    }
+    memcpy(radio.text, &b[3], len - 4U);
+    radio.text[len - 4U] = '\0';
+}
+
+static void setup_radio(imcbf_app_rx_protocol_t proto)
+{
+    setup_app(proto, 0U);
+    app.io.radio = on_radio;
+    memset(&radio, 0, sizeof radio);
+}
+
+/** Receiver frames and navigation packets for `periods` periods of 2.5 ms from t0; nav 0 leaves
+ *  navigation out. */
+static void radio_fly(const imcbf_rc_frame_t *f, const imcbf_quad_state_t *x, uint32_t t0, uint32_t periods, int nav)
+{
+    for (uint32_t k = 0; k < periods; k++) {
+        radio_now = t0 + 2500U * k;
+        send_rx(f, radio_now);
+        if (nav) send_nav(x, radio_now + 500U);
+        assert_int_equal(imcbf_app_poll(&app, radio_now + 1000U), IMCBF_OK);
+    }
+}
+
+/** What the pilot is told on the radio (CRSF), state by state, at most every 100 ms, right after
+ *  a receiver frame; SBUS never sends toward the radio; a configuration error is told too. */
+static void test_radio_telemetry(void **state)
+{
+    (void)state;
+    imcbf_rc_frame_t f;
+    imcbf_quad_state_t x;
+    hover_state(&x);
+    setup_radio(IMCBF_APP_RX_CRSF);
+    assert_string_equal(imcbf_app_radio_text(&app, 0U), "WAIT NAV");
+    sticks(&f, 0.3, 0.0, 0.0, 0.0, 0, 1);
+    radio_fly(&f, &x, 1000U, 4U, 0);
+    assert_int_equal(radio.frames, 1U); /* the first frame at once, then not before 100 ms */
+    assert_string_equal(radio.text, "WAIT NAV");
+    radio_fly(&f, &x, 20000U, 60U, 1);
+    assert_string_equal(radio.text, "READY");
+    /* 10 Hz: frames 100 ms apart, each after a receiver frame */
+    const uint32_t before = radio.frames;
+    radio_fly(&f, &x, 200000U, 400U, 1); /* 1 s */
+    assert_int_equal(radio.frames - before, 10U);
+    assert_int_equal(radio.bad, 0U);
+    imcbf_app_counters_t c;
+    imcbf_app_counters(&app, &c);
+    assert_int_equal(c.radio_out, radio.frames);
+    /* armed over the fence, the filter passing the pilot through */
+    sticks(&f, 0.3, 0.0, 0.0, 0.0, 1, 1);
+    radio_fly(&f, &x, 1300000U, 60U, 1);
+    assert_string_equal(radio.text, "GUARD");
+    sticks(&f, 0.3, 0.0, 0.0, 0.0, 1, 0);
+    radio_fly(&f, &x, 1500000U, 60U, 1);
+    assert_string_equal(radio.text, "NO FILTER");
+    /* toward the wall, the pilot pushing on: the filter acts */
+    toward_wall_state(&x);
+    sticks(&f, 0.6, 0.0, 5.0, 0.0, 1, 1);
+    radio_fly(&f, &x, 1700000U, 60U, 1);
+    assert_true(cap.tel.status != IMCBF_STATUS_PASSIVE);
+    assert_string_equal(radio.text, "FENCE");
+    /* navigation stale, then lost (0.5 s) */
+    radio_fly(&f, &x, 1900000U, 60U, 0);
+    assert_string_equal(radio.text, "NAV STALE");
+    radio_fly(&f, &x, 2100000U, 240U, 0);
+    assert_string_equal(radio.text, "NAV LOST");
+    /* the receiver flags failsafe */
+    hover_state(&x);
+    setup_radio(IMCBF_APP_RX_CRSF);
+    sticks(&f, 0.3, 0.0, 0.0, 0.0, 0, 0);
+    radio_fly(&f, &x, 1000U, 60U, 1);
+    assert_string_equal(radio.text, "READY");
+    assert_int_equal(imcbf_app_set_sensor_ready(&app, 0U), IMCBF_OK);
+    radio_fly(&f, &x, 200000U, 60U, 1);
+    assert_string_equal(radio.text, "WAIT SENSOR");
+    sticks(&f, 0.3, 0.0, 0.0, 0.0, 1, 1);
+    radio_fly(&f, &x, 400000U, 60U, 1);
+    assert_string_equal(radio.text, "NO ARM SENSOR");
+    assert_int_equal(imcbf_app_set_sensor_ready(&app, 1U), IMCBF_OK);
+    radio_fly(&f, &x, 600000U, 60U, 1);
+    assert_string_equal(radio.text, "NO ARM SENSOR"); /* the refusal stands until the switch is off */
+    sticks(&f, 0.3, 0.0, 0.0, 0.0, 0, 1);
+    radio_fly(&f, &x, 800000U, 60U, 1);
+    assert_string_equal(radio.text, "READY");
+    /* outside the fence: told before arming, and as the refusal */
+    cl_level_state(&x, 60.0, 0.0, 20.0);
+    radio_fly(&f, &x, 1000000U, 60U, 1);
+    assert_string_equal(radio.text, "OUTSIDE");
+    sticks(&f, 0.3, 0.0, 0.0, 0.0, 1, 1);
+    radio_fly(&f, &x, 1200000U, 60U, 1);
+    assert_string_equal(radio.text, "NO ARM FENCE");
+    /* on the ground below the floor: arms, frames unchanged */
+    sticks(&f, 0.0, 0.0, 0.0, 0.0, 0, 1);
+    cl_level_state(&x, 0.0, 0.0, 0.0);
+    radio_fly(&f, &x, 1400000U, 60U, 1);
+    sticks(&f, 0.0, 0.0, 0.0, 0.0, 1, 1);
+    radio_fly(&f, &x, 1600000U, 60U, 1);
+    assert_string_equal(radio.text, "GROUND");
+    /* the receiver lost: no RC frame, so no slot toward the radio (the radio shows its own
+     * telemetry loss); the text says it for the wrapper's log */
+    const uint32_t told = radio.frames;
+    assert_int_equal(imcbf_app_poll(&app, 1900000U), IMCBF_OK);
+    assert_string_equal(imcbf_app_radio_text(&app, 1900000U), "RX FAILSAFE");
+    assert_int_equal(radio.frames, told);
+    /* arming without navigation */
+    setup_radio(IMCBF_APP_RX_CRSF);
+    sticks(&f, 0.3, 0.0, 0.0, 0.0, 1, 1);
+    radio_fly(&f, &x, 1000U, 60U, 0);
+    assert_string_equal(radio.text, "NO ARM NAV");
+    assert_int_equal(radio.bad, 0U);
+    /* SBUS has no direction toward the radio */
+    setup_radio(IMCBF_APP_RX_SBUS);
+    radio_fly(&f, &x, 1000U, 400U, 1);
+    assert_int_equal(radio.frames, 0U);
+    /* the pre-arm failure state tells the pilot the configuration is wrong */
+    site_config(&acfg, IMCBF_APP_RX_CRSF);
+    acfg.origin_lla[0] = IMCBF_APP_ORIGIN_UNSET;
+    const imcbf_app_io_t io = {on_frame, NULL, NULL, &cap, NULL, on_radio};
+    assert_int_equal(imcbf_app_init_prearm_failure(&app, &acfg, &io, "origin_lla[0]", IMCBF_ERR_ARGUMENT_OUT_OF_RANGE),
+                     IMCBF_OK);
+    memset(&radio, 0, sizeof radio);
+    radio_fly(&f, &x, 1000U, 10U, 0);
+    assert_int_equal(radio.frames, 1U);
+    assert_string_equal(radio.text, "CFG ERROR");
+    assert_string_equal(imcbf_app_radio_text(NULL, 0U), "NO APP");
+}
+
+/* ------------------------------------------------------------------ the latency history */
+
+typedef struct {
+    uint32_t t_us[8192];
+    imcbf_quad_input_t u[8192];
+    uint32_t n;
+} fc_log_t;
+
+static fc_log_t fc_log;
+
+/** The flight controller's side: the time and the decoded input of every RC frame. */
+static void on_frame_logged(void *ctx, const uint8_t *b, uint32_t len)
+{
+    on_frame(ctx, b, len);
+    if ((len == IMCBF_SBUS_FRAME_LEN) && (fc_log.n < 8192U)) {
+        imcbf_sbus_decoder_t d;
+        imcbf_rc_frame_t f;
+        uint32_t got = 0;
+        imcbf_sbus_decoder_init(&d);
+        for (uint32_t i = 0; i < len; i++) {
+            uint32_t r = 0;
+            assert_int_equal(imcbf_sbus_push(&d, b[i], &f, &r), IMCBF_OK);
+            got += r;
+        }
+        assert_int_equal(got, 1U);
+        assert_int_equal(imcbf_app_channels_to_input(&acfg, &f, &fc_log.u[fc_log.n]), IMCBF_OK);
+        fc_log.t_us[fc_log.n] = radio_now;
+        fc_log.n++;
+    }
+}
+
+static int same_input(const imcbf_quad_input_t *a, const imcbf_quad_input_t *b)
+{
+    return (a->throttle == b->throttle) && (a->rate[0] == b->rate[0]) && (a->rate[1] == b->rate[1]) &&
+           (a->rate[2] == b->rate[2]);
+}
+
+/** Every entry of the app's latency history is a frame the flight controller received, at the
+ *  time it went out; returns the entries checked. */
+static uint32_t check_history(void)
+{
+    const imcbf_latency_t *h = &app.sent;
+    for (uint32_t i = 0; i < h->count; i++) {
+        const uint32_t idx = (h->head + IMCBF_LATENCY_CAPACITY - h->count + i) % IMCBF_LATENCY_CAPACITY;
+        uint32_t found = 0;
+        for (uint32_t j = fc_log.n; j > 0U && !found; j--) {
+            found = (fc_log.t_us[j - 1U] == h->time_us[idx]) && same_input(&fc_log.u[j - 1U], &h->input[idx]);
+        }
+        assert_true(found);
+    }
+    return h->count;
+}
+
+/** The latency compensation predicts with what the flight controller received: SBUS sends every
+ *  second step (and keeps 4 ms between frames), so half the filter's outputs never reach it;
+ *  with the filter off the frames carry the pilot's sticks, not the filter's output; a failsafe
+ *  of the flight controller's own clears the history, after which states are rejected until it
+ *  covers the navigation delay again. */
+static void test_history_records_sent(void **state)
+{
+    (void)state;
+    memset(&cap, 0, sizeof cap);
+    memset(&fc_log, 0, sizeof fc_log);
+    site_config(&acfg, IMCBF_APP_RX_SBUS);
+    acfg.nav_delay_s = (imcbf_real_t)0.025;
+    imcbf_default_config(&fcfg); /* declares 25 +- 2.5 ms */
+    const imcbf_app_io_t io = {on_frame_logged, on_tel, counter, &cap, NULL, NULL};
+    assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
+    assert_int_equal(imcbf_app_set_sensor_ready(&app, 1U), IMCBF_OK);
+    imcbf_rc_frame_t f;
+    imcbf_quad_state_t x;
+    toward_wall_state(&x);
+    x.p[0] = (imcbf_real_t)40.0;
+    /* the filter on and acting: its output differs from the sticks */
+    sticks(&f, 0.6, 0.0, 5.0, 0.0, 1, 1);
+    uint32_t differ = 0;
+    for (uint32_t k = 0; k < 200U; k++) {
+        radio_now = 1000U + 2500U * k;
+        send_rx(&f, radio_now);
+        send_nav(&x, radio_now);
+        if (k == 5U) assert_int_equal(cap.tel.error, IMCBF_ERR_BUFFER_TOO_SMALL); /* 25 ms of history needed */
+    }
+    assert_int_equal(cap.tel.error, IMCBF_OK);
+    assert_int_equal(cap.frames, 100U);                 /* every second step */
+    assert_int_equal(check_history(), IMCBF_LATENCY_CAPACITY); /* full; the newest frame waits for a later time */
+    /* the filter off near the wall: the pilot's sticks go out, the filter still computes */
+    sticks(&f, 0.6, 0.0, 5.0, 0.0, 1, 0);
+    imcbf_quad_input_t pilot_u;
+    assert_int_equal(imcbf_app_channels_to_input(&acfg, &f, &pilot_u), IMCBF_OK);
+    for (uint32_t k = 200U; k < 300U; k++) {
+        radio_now = 1000U + 2500U * k;
+        send_rx(&f, radio_now);
+        send_nav(&x, radio_now);
+        differ += same_input(&cap.tel.applied, &pilot_u) ? 0U : 1U;
+    }
+    assert_true(differ > 50U); /* the filter's outputs are not what was sent */
+    assert_int_equal(check_history(), IMCBF_LATENCY_CAPACITY);
+    const uint32_t newest = (app.sent.head + IMCBF_LATENCY_CAPACITY - 1U) % IMCBF_LATENCY_CAPACITY;
+    assert_true(same_input(&app.sent.input[newest], &pilot_u));
+    /* navigation lost (FC failsafe): the frames flag the flight controller's own failsafe, the
+     * history is cleared */
+    sticks(&f, 0.6, 0.0, 5.0, 0.0, 1, 1);
+    uint32_t t = 1000U + 2500U * 300U;
+    for (uint32_t k = 0; k < 240U; k++) {
+        radio_now = t + 2500U * k;
+        send_rx(&f, radio_now);
+        assert_int_equal(imcbf_app_poll(&app, radio_now + 1000U), IMCBF_OK);
+    }
+    assert_int_not_equal(cap.tel.flags & IMCBF_APP_FLAG_NAV_LOST, 0U);
+    assert_int_equal(app.sent.count, 0U);
+    imcbf_app_counters_t c;
+    imcbf_app_counters(&app, &c);
+    assert_true(c.history_resets >= 1U);
+    print_message("  history: %u frames for %u steps, %u filter outputs not sent as computed, %u resets\n",
+                  fc_log.n, cap.tels, differ, c.history_resets);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1645,6 +1961,9 @@ int main(void)
         cmocka_unit_test(test_sbus_pacing),
         cmocka_unit_test(test_deadline_miss),
         cmocka_unit_test(test_status_led),
+        cmocka_unit_test(test_crsf_flight_mode),
+        cmocka_unit_test(test_radio_telemetry),
+        cmocka_unit_test(test_history_records_sent),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
