@@ -1,7 +1,7 @@
 # Teensy 4.1 image (i.MX RT1062): `cmake --preset teensy41 && cmake --build --preset teensy41`
 # builds imcbf_teensy41.elf and imcbf_teensy41.hex (for teensy_loader_cli) and prints flash and
 # RAM use. See firmware/README.md.
-add_executable(imcbf_teensy41 boot.c startup.c clock.c lpuart.c watchdog.c main.c
+add_executable(imcbf_teensy41 boot.c startup.c clock.c lpuart.c watchdog.c main.c mpu_map.c
                ${CMAKE_CURRENT_SOURCE_DIR}/../armv7m/mpu.c ${CMAKE_CURRENT_SOURCE_DIR}/../armv7m/mpu_enable.c)
 target_include_directories(imcbf_teensy41 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../armv7m)
 set_target_properties(imcbf_teensy41 PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/teensy41.ld)

@@ -9,6 +9,7 @@
 #include "imxrt1062.h"
 #include "lpuart.h"
 #include "mpu.h"
+#include "mpu_map.h"
 
 /* linker symbols (teensy41.ld): section bounds, as word arrays of unknown size */
 /* cppcheck-suppress misra-c2012-8.11 ; MISRA.md D8: a linker symbol has no size */
@@ -154,9 +155,10 @@ void reset_continue(void)
     }
     SCB_VTOR = (uint32_t)(uintptr_t)vectors;
     __asm__ volatile("dsb\n\tisb" ::: "memory");
-    /* null-pointer trap: ITCM 0x00000000..0x1F no access (the linker script keeps it empty),
-       the default memory map everywhere else; a fault there ends in Default_Handler */
-    (void)mpu_enable_null_trap();
+    /* the memory map (mpu_map.h): no access outside the memories the image uses, code and flash
+       read-only, data execute-never, and the null-pointer trap over ITCM 0x00000000..0x1F (the
+       linker script keeps it empty); a fault there ends in Default_Handler */
+    (void)mpu_enable_map(fw_mpu_map, FW_MPU_MAP_LEN);
     (void)main();
     for (;;) {
     }
