@@ -48,19 +48,6 @@ static void crsf_idle(imcbf_app_t *app);
 static void crsf_byte_error(imcbf_app_t *app);
 static uint32_t crsf_radio(const imcbf_app_t *app, uint32_t now_us, uint8_t *out, uint32_t cap);
 
-/** The rows, indexed by imcbf_app_rx_protocol_t. */
-static const app_protocol_t app_protocols[IMCBF_APP_RX_PROTOCOLS] = {
-    /* SBUS: a frame takes 3 ms on the wire, so every second step, and IMCBF_APP_SBUS_SPACING_US
-     * between starts (Betaflight's parser starts a new frame only 3 ms after the last start);
-     * failsafe and frame-lost flags in the frame; no checksum, so a byte error drops the rest of
-     * the frame up to the idle gap; no telemetry direction toward the radio */
-    {2U, IMCBF_APP_SBUS_SPACING_US, IMCBF_SBUS_FRAME_LEN, 0U, sbus_encode, sbus_push, sbus_idle, sbus_byte_error,
-     sbus_radio},
-    /* CRSF: a frame every step, at once (it carries its length and a CRC); no failsafe flag, so
-     * a failsafe stops the output (as ExpressLRS does); a byte error restarts the decoder; flight
-     * mode frames toward the radio */
-    {1U, 0U, IMCBF_CRSF_RC_FRAME_LEN, 1U, crsf_encode, crsf_push, crsf_idle, crsf_byte_error, crsf_radio}};
-
 /** 1 for a protocol of the table. */
 static uint32_t app_protocol_known(imcbf_app_rx_protocol_t protocol)
 {
@@ -70,6 +57,18 @@ static uint32_t app_protocol_known(imcbf_app_rx_protocol_t protocol)
 /** The row of a configuration's protocol (validated by the callers; an unknown value reads SBUS's). */
 static const app_protocol_t *app_protocol(const imcbf_app_config_t *cfg)
 {
+    /* the rows, indexed by imcbf_app_rx_protocol_t */
+    static const app_protocol_t app_protocols[IMCBF_APP_RX_PROTOCOLS] = {
+        /* SBUS: a frame takes 3 ms on the wire, so every second step, and IMCBF_APP_SBUS_SPACING_US
+         * between starts (Betaflight's parser starts a new frame only 3 ms after the last start);
+         * failsafe and frame-lost flags in the frame; no checksum, so a byte error drops the rest
+         * of the frame up to the idle gap; no telemetry direction toward the radio */
+        {2U, IMCBF_APP_SBUS_SPACING_US, IMCBF_SBUS_FRAME_LEN, 0U, sbus_encode, sbus_push, sbus_idle, sbus_byte_error,
+         sbus_radio},
+        /* CRSF: a frame every step, at once (it carries its length and a CRC); no failsafe flag, so
+         * a failsafe stops the output (as ExpressLRS does); a byte error restarts the decoder;
+         * flight mode frames toward the radio */
+        {1U, 0U, IMCBF_CRSF_RC_FRAME_LEN, 1U, crsf_encode, crsf_push, crsf_idle, crsf_byte_error, crsf_radio}};
     const uint32_t k = (app_protocol_known(cfg->rx_protocol) != 0U) ? (uint32_t)cfg->rx_protocol : 0U;
     return &app_protocols[k];
 }

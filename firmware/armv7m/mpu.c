@@ -46,8 +46,10 @@ int32_t mpu_map_check(const mpu_map_region_t *map, uint32_t n, uint32_t dregion)
     if ((map != NULL) && (n >= 1U) && (dregion >= 2U) && (dregion <= 255U) && (n < dregion)) {
         uint32_t i;
         mpu_region_t r;
-        rc = ((map[0].base == 0U) && (map[0].size_log2 == MPU_SIZE_LOG2_4G) &&
-              (map[0].attributes == (MPU_RASR_XN | MPU_RASR_AP_NONE | MPU_RASR_STRONGLY_ORDERED))) ? 0 : -1;
+        if ((map[0].base == 0U) && (map[0].size_log2 == MPU_SIZE_LOG2_4G) &&
+            (map[0].attributes == (MPU_RASR_XN | MPU_RASR_AP_NONE | MPU_RASR_STRONGLY_ORDERED))) {
+            rc = 0;
+        }
         /* n < dregion <= 255 */
         for (i = 0U; (i < n) && (rc == 0); i++) {
             rc = mpu_region_words(dregion, i, map[i].base, map[i].size_log2, map[i].attributes, &r);
@@ -87,11 +89,13 @@ int32_t mpu_map_lookup(const mpu_map_region_t *map, uint32_t n, uint32_t dregion
         for (i = dregion; (i > 0U) && (found < 0); i--) {
             mpu_region_t r;
             if ((mpu_map_words(map, n, dregion, i - 1U, &r) == 0) && ((r.rasr & MPU_RASR_ENABLE) != 0U)) {
+                const uint32_t one = 1U;
                 const uint32_t size_log2 = ((r.rasr >> 1) & 0x1FU) + 1U;
-                const uint32_t mask = (size_log2 < 32U) ? ~((1U << size_log2) - 1U) : 0U;
+                const uint32_t mask = (size_log2 < 32U) ? ~((one << size_log2) - 1U) : 0U;
                 if ((address & mask) == r.rbar) {
+                    const uint32_t region = i - 1U; /* below dregion <= 255 */
                     *attributes = r.rasr & 0xFFFFFF00U;
-                    found = (int32_t)(i - 1U);
+                    found = (int32_t)region;
                 }
             }
         }

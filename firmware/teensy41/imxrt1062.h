@@ -45,11 +45,13 @@
 #define IOMUXC_MUX_GPIO_AD_B0_02 REG32(0x401F80C4UL) /**< Teensy pin 1: ALT2 = LPUART6_TX. */
 #define IOMUXC_MUX_GPIO_AD_B0_03 REG32(0x401F80C8UL) /**< Teensy pin 0: ALT2 = LPUART6_RX. */
 #define IOMUXC_MUX_GPIO_AD_B1_02 REG32(0x401F8104UL) /**< Teensy pin 14: ALT2 = LPUART2_TX. */
+#define IOMUXC_MUX_GPIO_AD_B1_06 REG32(0x401F8114UL) /**< Teensy pin 17: ALT2 = LPUART3_TX. */
 #define IOMUXC_MUX_GPIO_B1_00 REG32(0x401F817CUL)    /**< Teensy pin 8: ALT2 = LPUART4_TX. */
 #define IOMUXC_MUX_GPIO_B1_01 REG32(0x401F8180UL)    /**< Teensy pin 7: ALT2 = LPUART4_RX. */
 #define IOMUXC_PAD_GPIO_AD_B0_02 REG32(0x401F82B4UL)
 #define IOMUXC_PAD_GPIO_AD_B0_03 REG32(0x401F82B8UL)
 #define IOMUXC_PAD_GPIO_AD_B1_02 REG32(0x401F82F4UL)
+#define IOMUXC_PAD_GPIO_AD_B1_06 REG32(0x401F8304UL)
 #define IOMUXC_PAD_GPIO_B1_00 REG32(0x401F836CUL)
 #define IOMUXC_PAD_GPIO_B1_01 REG32(0x401F8370UL)
 #define IOMUXC_LPUART4_RX_SELECT_INPUT REG32(0x401F8540UL) /**< 2: GPIO_B1_01. */
@@ -70,7 +72,7 @@
 #define CCM_CBCMR REG32(0x400FC018UL)  /**< PRE_PERIPH_CLK_SEL bits 19..18 (3: PLL1 / ARM_PODF), PERIPH_CLK2_SEL bits 13..12 (1: oscillator). */
 #define CCM_CSCDR1 REG32(0x400FC024UL) /**< UART_CLK_SEL bit 6 (1: 24 MHz oscillator), UART_CLK_PODF bits 5..0. */
 #define CCM_CDHIPR REG32(0x400FC048UL) /**< Handshake busy: PERIPH_CLK_SEL_BUSY bit 5, ARM_PODF_BUSY bit 16, AHB_PODF_BUSY bit 1. */
-#define CCM_CCGR0 REG32(0x400FC068UL)  /**< CG14 bits 29..28: LPUART2; CG15 bits 31..30: GPIO2. */
+#define CCM_CCGR0 REG32(0x400FC068UL)  /**< CG6 bits 13..12: LPUART3; CG14 bits 29..28: LPUART2; CG15 bits 31..30: GPIO2. */
 #define CCM_CCGR0_GPIO2 (3UL << 30)    /**< CCGR0 CG15: GPIO2. */
 
 /* ---- GPIO2 (RM chapter 12; IOMUXC_GPR_GPR27 at its reset value 0 gives the pads to GPIO2, not GPIO7) ---- */
@@ -116,9 +118,11 @@
 
 /* ---- LPUART (RM chapter 49): base addresses and register offsets ---- */
 #define LPUART2_BASE (0x40188000UL)
+#define LPUART3_BASE (0x4018C000UL)
 #define LPUART4_BASE (0x40190000UL)
 #define LPUART6_BASE (0x40198000UL)
 #define LPUART2_IRQ (21U) /**< NVIC interrupt numbers (RM chapter 4, interrupts table). */
+#define LPUART3_IRQ (22U)
 #define LPUART4_IRQ (23U)
 #define LPUART6_IRQ (25U)
 #define LPUART_GLOBAL(b) REG32((b) + 0x08UL) /**< RST bit 1: software reset. */

@@ -1,6 +1,6 @@
 /**
  * @file lpuart.c
- * @brief LPUART driver (RM chapter 49) for the three UARTs of the Teensy 4.1 image.
+ * @brief LPUART driver (RM chapter 49) for the four UARTs of the Teensy 4.1 image.
  */
 #include "lpuart.h"
 
@@ -29,6 +29,7 @@ static port_t ports[FW_UART_COUNT] = {
     {LPUART6_BASE, LPUART6_IRQ, 0U, 0U, 0U, 0U, {0}, {0}, 0U, 0U, 0U},
     {LPUART4_BASE, LPUART4_IRQ, 0U, 0U, 0U, 0U, {0}, {0}, 0U, 0U, 0U},
     {LPUART2_BASE, LPUART2_IRQ, 0U, 0U, 0U, 0U, {0}, {0}, 0U, 0U, 0U},
+    {LPUART3_BASE, LPUART3_IRQ, 0U, 0U, 0U, 0U, {0}, {0}, 0U, 0U, 0U},
 };
 /* the DWT cycle counter when the interrupt took each byte of a port's RX ring (zero-initialised,
  * apart from ports so that it takes no flash) */
@@ -75,10 +76,14 @@ static void pins(fw_uart_t u)
         IOMUXC_LPUART4_RX_SELECT_INPUT = 2U;
         IOMUXC_MUX_GPIO_B1_00 = IOMUXC_MUX_ALT2;
         IOMUXC_PAD_GPIO_B1_00 = IOMUXC_PAD_UART;
-    } else {
+    } else if (u == FW_UART_TEL) {
         CCM_CCGR0 |= (3UL << 28); /* LPUART2 */
         IOMUXC_MUX_GPIO_AD_B1_02 = IOMUXC_MUX_ALT2;
         IOMUXC_PAD_GPIO_AD_B1_02 = IOMUXC_PAD_UART;
+    } else {
+        CCM_CCGR0 |= (3UL << 12); /* LPUART3: transmit only, its RX pad is not routed */
+        IOMUXC_MUX_GPIO_AD_B1_06 = IOMUXC_MUX_ALT2;
+        IOMUXC_PAD_GPIO_AD_B1_06 = IOMUXC_PAD_UART;
     }
 }
 
@@ -165,6 +170,7 @@ static void service(port_t *p, uint32_t *stamp)
 }
 
 void lpuart2_irq(void) { service(&ports[FW_UART_TEL], rx_cycles[FW_UART_TEL]); }
+void lpuart3_irq(void) { service(&ports[FW_UART_RADIO], rx_cycles[FW_UART_RADIO]); }
 void lpuart4_irq(void) { service(&ports[FW_UART_NAV], rx_cycles[FW_UART_NAV]); }
 void lpuart6_irq(void) { service(&ports[FW_UART_RX], rx_cycles[FW_UART_RX]); }
 

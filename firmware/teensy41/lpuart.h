@@ -13,7 +13,8 @@ typedef enum {
     FW_UART_RX = 0,  /**< LPUART6 (Teensy Serial1): receiver in on pin 0, flight controller out on pin 1. */
     FW_UART_NAV = 1, /**< LPUART4 (Serial2): VN-200 TX1 on pin 7, VN-200 RX1 on pin 8. */
     FW_UART_TEL = 2, /**< LPUART2 (Serial3): telemetry out on pin 14. */
-    FW_UART_COUNT = 3
+    FW_UART_RADIO = 3, /**< LPUART3 (Serial4): CRSF telemetry toward the receiver (the radio's screen) on pin 17. */
+    FW_UART_COUNT = 4
 } fw_uart_t;
 
 /**
@@ -68,6 +69,8 @@ void lpuart_counters(fw_uart_t u, fw_uart_counters_t *c);
 
 /** @brief Interrupt handlers (vector table). */
 void lpuart2_irq(void);
+/** @brief Interrupt handler of LPUART3. */
+void lpuart3_irq(void);
 /** @brief Interrupt handler of LPUART4. */
 void lpuart4_irq(void);
 /** @brief Interrupt handler of LPUART6. */

@@ -30,6 +30,13 @@ static void to_flight_controller(void *ctx, const uint8_t *bytes, uint32_t len)
     (void)lpuart_write(FW_UART_RX, bytes, len);
 }
 
+/** CRSF telemetry toward the receiver (pin 17 to its RX): the radio shows why as its flight mode. */
+static void to_radio(void *ctx, const uint8_t *bytes, uint32_t len)
+{
+    (void)ctx;
+    (void)lpuart_write(FW_UART_RADIO, bytes, len);
+}
+
 static void telemetry(void *ctx, const imcbf_app_telemetry_t *tel)
 {
     char line[FW_LINE_MAX];
@@ -252,7 +259,7 @@ static void setup(void)
     io.counter = clock_cycles;
     io.ctx = NULL;
     io.error = config_error;
-    io.radio = NULL;
+    io.radio = to_radio; /* called with CRSF only: SBUS has no direction toward the radio */
     if (airframe_err != IMCBF_OK) {
         err = airframe_err;
         field = "airframe (FW_AIRFRAME_LATENCY_S, FW_AIRFRAME_LATENCY_BOUND_S)";
@@ -269,6 +276,7 @@ static void setup(void)
     }
     if (FW_RX_PROTOCOL == 1) {
         lpuart_init(FW_UART_RX, 420000U, 0U, 0U);
+        lpuart_init(FW_UART_RADIO, 420000U, 0U, 0U);
     } else {
         lpuart_init(FW_UART_RX, 100000U, 1U, 1U);
     }

@@ -73,11 +73,11 @@ __attribute__((naked, section(".startup"))) void Reset_Handler(void)
 #define D32 D16, D16
 #define D64 D32, D32
 
-_Static_assert((LPUART2_IRQ == 21U) && (LPUART4_IRQ == 23U) && (LPUART6_IRQ == 25U),
-               "the vector table below places the LPUART handlers at IRQs 21, 23 and 25");
+_Static_assert((LPUART2_IRQ == 21U) && (LPUART3_IRQ == 22U) && (LPUART4_IRQ == 23U) && (LPUART6_IRQ == 25U),
+               "the vector table below places the LPUART handlers at IRQs 21, 22, 23 and 25");
 
 /** Vector table in flash (1 KiB aligned at 0x60001400): initial SP, the 15 system exceptions and
- *  160 IRQs, every one with a handler (Default_Handler for all but the three UARTs). */
+ *  160 IRQs, every one with a handler (Default_Handler for all but the four UARTs). */
 /* cppcheck-suppress misra-c2012-8.9 ; MISRA.md D8: placed by the linker in .vectors, read by the core */
 __attribute__((used, section(".vectors"))) static const uintptr_t vectors[] = {
     (uintptr_t)_estack, HANDLER(Reset_Handler),
@@ -85,7 +85,7 @@ __attribute__((used, section(".vectors"))) static const uintptr_t vectors[] = {
     D4,         /* 7..10: reserved */
     D4, D,      /* 11..15: SVCall, DebugMonitor, reserved, PendSV, SysTick */
     D16, D4, D, /* IRQ 0..20 */
-    HANDLER(lpuart2_irq), D, HANDLER(lpuart4_irq), D, HANDLER(lpuart6_irq), /* IRQ 21..25 */
+    HANDLER(lpuart2_irq), HANDLER(lpuart3_irq), HANDLER(lpuart4_irq), D, HANDLER(lpuart6_irq), /* IRQ 21..25 */
     D64, D64, D4, D2, /* IRQ 26..159 */
 };
 _Static_assert(sizeof(vectors) == ((16U + IRQ_COUNT) * sizeof(uintptr_t)), "one vector for every exception and IRQ");
