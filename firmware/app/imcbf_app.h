@@ -21,6 +21,17 @@
  *   inverse x = rate / (200 R + s |rate|). Roll stick right = +w_x, pitch stick up (nose down)
  *   = +w_y (B is forward-left-up), yaw stick right (nose right) = -w_z.
  *
+ * Latency compensation: each navigation packet's state is predicted over its age (nav_delay_s)
+ * with the inputs the flight controller received, decoded from the frames the app sent at the
+ * times they went out (the app's own history, imcbf_latency.h), then filtered by
+ * imcbf_filter_step. A frame that carries the app's navigation-loss failsafe flags, or an output
+ * that stops (CRSF), leaves the flight controller's own failsafe in charge: the history is cleared
+ * and packets are refused (the certified plan is followed) until it covers the age again.
+ *
+ * Telemetry toward the radio: with CRSF, a flight mode frame (imcbf_app_crsf_flight_mode, text of
+ * imcbf_app_radio_text) through imcbf_app_io_t::radio right after a receiver RC frame, at most
+ * every IMCBF_APP_RADIO_PERIOD_US; SBUS has no such direction.
+ *
  * Failsafe table (each row is a test in firmware/app/test/test_app.c):
  * | condition | pilot input to the filter | arm / filter switch | output channels | output flags |
  * |---|---|---|---|---|
@@ -204,7 +215,9 @@ typedef struct {
     uint32_t flags;         /**< IMCBF_APP_FLAG_* bits. */
     uint32_t step_ticks;    /**< Duration of imcbf_filter_step in the wrapper's counter units
                                  (Teensy: CPU cycles; QEMU: instructions; 0 without a counter). */
-    imcbf_quad_input_t applied; /**< Filter output (throttle 1, rates rad/s in B). */
+    imcbf_quad_input_t applied; /**< The filter's output of the step (throttle 1, rates rad/s in B); the
+                                     frame sent carries it only while enforcing (imcbf_app.h, latency
+                                     compensation). */
     uint32_t arm_refusal;   /**< IMCBF_APP_REFUSE_* bits of the standing arming refusal, 0 if none. */
     uint32_t link_lq;       /**< Uplink link quality of the last CRSF link statistics frame, %;
                                  IMCBF_APP_LINK_NONE before the first one (and with SBUS). */
