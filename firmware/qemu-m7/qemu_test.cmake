@@ -22,10 +22,11 @@ if(IMCBF_USE_FLOAT)
   # Both builds are IEEE-754 single precision without contraction and the frames must be equal,
   # but the library's expf, sinf and tanf are newlib's on the image and glibc's on the host, which
   # differ in the last place. The tube's share of the feedback (min over the backup's reserves)
-  # carries such a difference into h_I where a reserve is small: on the recorded stream h_I differs
-  # by up to 1.1e-5 m and lambda by 3.5e-5 at 80 of the 2,783 steps, with every frame and status
-  # equal; within 1e-4.
-  set(qemu_tol 1e-4)
+  # can carry such a difference into h_I where a reserve is small. With the latency history made
+  # of the frames sent (11-bit channels, the same bits on both sides) rather than the filter's own
+  # outputs, the recorded stream shows h_I within 1.2e-7 m and lambda within 1.8e-7, every frame
+  # and status equal; within 1e-5.
+  set(qemu_tol 1e-5)
 else()
   set(qemu_preset qemu-m7)
   set(qemu_machine mps2-an500)
