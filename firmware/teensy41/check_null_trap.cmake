@@ -2,7 +2,8 @@
 # (firmware/armv7m/mpu.h) empty and sets it up at reset, over its memory map:
 # - no allocated section and no code or data symbol lies below 0x20 (the first 32 bytes of ITCM);
 # - mpu_enable_map is in the image and the reset path (.boot) calls it;
-# - the memory map it programs (fw_mpu_map) holds, word for word, the expected regions.
+# - the memory map it programs (fw_mpu_map) holds, word for word, the expected regions;
+# - the stack starts DTCM, so that an overflow runs below it into the map's closed background.
 #   cmake -DOBJCOPY=<arm-none-eabi-objcopy> -DELF=<imcbf_teensy41.elf> -P check_null_trap.cmake
 # Without the image (built by `cmake --preset teensy41 && cmake --build --preset teensy41`) or
 # the binutils the test is skipped with a message, except under CI=true, where it fails.
@@ -40,11 +41,18 @@ foreach(l IN LISTS lines)
     if(size GREATER 0 AND vma LESS trap_end)
       list(APPEND problems "section ${name} at ${vma}")
     endif()
+    if(name STREQUAL ".stack")
+      set(stack_vma ${vma})
+    endif()
     set(name "")
   else()
     set(name "")
   endif()
 endforeach()
+# the stack starts DTCM (0x20000000) and grows down: an overflow runs into the closed background
+if(NOT DEFINED stack_vma OR NOT stack_vma EQUAL 536870912)
+  message(FATAL_ERROR "teensy41_null_trap: the .stack section does not start DTCM at 0x20000000 (${stack_vma})")
+endif()
 if(alloc_sections LESS 3)
   message(FATAL_ERROR "teensy41_null_trap: could not read the section headers of ${ELF}")
 endif()
@@ -142,4 +150,4 @@ foreach(i RANGE ${last})
   endif()
 endforeach()
 math(EXPR regions "${n_expect} / 3")
-message("teensy41_null_trap: nothing below 0x20 (${alloc_sections} allocated sections, ${placed} symbols); the reset code calls mpu_enable_map; the image's memory map has the ${regions} expected regions (closed background, ITCM, DTCM, OCRAM, peripherals, flash) under the trap")
+message("teensy41_null_trap: nothing below 0x20 (${alloc_sections} allocated sections, ${placed} symbols); the reset code calls mpu_enable_map; the image's memory map has the ${regions} expected regions (closed background, ITCM, DTCM, OCRAM, peripherals, flash) under the trap; the stack starts DTCM")

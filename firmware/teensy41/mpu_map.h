@@ -19,7 +19,9 @@
  *        1 ITCM, 128 KiB from 0x00000000 (the startup's FlexRAM split): code and read-only data,
  *          read-only and executable (the startup copied them before the MPU is on; nothing
  *          writes code afterwards), normal, not cacheable;
- *        2 DTCM, 256 KiB from 0x20000000: data, bss and stack, read-write, execute-never;
+ *        2 DTCM, 256 KiB from 0x20000000: stack, data and bss, read-write, execute-never (the
+ *          linker script puts the stack first: it grows down, so an overflow runs below
+ *          0x20000000 into the background and faults instead of overwriting data);
  *        3 OCRAM, 1 MiB from 0x20200000 (OCRAM2 and FlexRAM's OCRAM part): read-write,
  *          execute-never, normal write-back (unused by the image today; PJRC's core opens it);
  *        4 peripherals, 64 MiB from 0x40000000 (AIPS-1..4, GPIO6..9): read-write,
