@@ -198,22 +198,24 @@ static void put_hex32(char *line, uint32_t *n, uint32_t v)
 }
 
 /** Once a second, the line `C <rx overflow> <rx overrun> <nav overflow> <nav overrun>
- *  <tel dropped> <deadline misses> <arm refusals> <nav losses> <rx errors>` (hexadecimal): what
- *  the UARTs and the app lost or refused since boot. */
+ *  <tel dropped> <deadline misses> <arm refusals> <nav losses> <rx errors> <radio dropped>
+ *  <history resets>` (hexadecimal): what the UARTs and the app lost or refused since boot. */
 static void counters_line(uint32_t now)
 {
     static uint32_t counters_us; /* time of the last line */
     if ((now - counters_us) >= 1000000U) {
-        char line[2U + (9U * 9U) + 2U];
+        char line[2U + (11U * 9U) + 2U];
         uint32_t n = 0U;
         fw_uart_counters_t rx;
         fw_uart_counters_t nav;
         fw_uart_counters_t tel;
+        fw_uart_counters_t radio;
         imcbf_app_counters_t c;
         counters_us = now;
         lpuart_counters(FW_UART_RX, &rx);
         lpuart_counters(FW_UART_NAV, &nav);
         lpuart_counters(FW_UART_TEL, &tel);
+        lpuart_counters(FW_UART_RADIO, &radio);
         imcbf_app_counters(&app, &c);
         line[0] = 'C';
         line[1] = ' ';
@@ -227,6 +229,8 @@ static void counters_line(uint32_t now)
         put_hex32(line, &n, c.arm_refusals);
         put_hex32(line, &n, c.nav_losses);
         put_hex32(line, &n, c.rx_errors);
+        put_hex32(line, &n, radio.tx_dropped);
+        put_hex32(line, &n, c.history_resets);
         line[n - 1U] = '\r';
         line[n] = '\n';
         n++;
