@@ -1931,6 +1931,100 @@ static void test_history_records_sent(void **state)
                   fc_log.n, cap.tels, differ, c.history_resets);
 }
 
+/** The navigation packet's state as the app decodes it (the VectorNav's float fields). */
+static void packet_state(const imcbf_quad_state_t *x, imcbf_quad_state_t *out)
+{
+    uint8_t b[IMCBF_VN_MAX_PACKET];
+    const uint32_t n = nav_bytes(x, 0x0006, b);
+    imcbf_vn_decoder_t d;
+    imcbf_vn_common_t pkt;
+    uint32_t got = 0;
+    imcbf_vn_decoder_init(&d);
+    for (uint32_t i = 0; i < n; i++) {
+        uint32_t r = 0;
+        assert_int_equal(imcbf_vn_push(&d, b[i], &pkt, &r), IMCBF_OK);
+        got += r;
+    }
+    assert_int_equal(got, 1U);
+    assert_int_equal(imcbf_app_nav_to_state(&acfg, &pkt, out), IMCBF_OK);
+}
+
+static double state_error(const imcbf_quad_state_t *a, const imcbf_quad_state_t *b, double *dv, double *dq)
+{
+    double dp = 0.0;
+    *dv = 0.0;
+    *dq = 0.0;
+    for (int i = 0; i < 3; i++) {
+        dp = fmax(dp, fabs((double)a->p[i] - (double)b->p[i]));
+        *dv = fmax(*dv, fabs((double)a->v[i] - (double)b->v[i]));
+    }
+    for (int i = 0; i < 4; i++) *dq = fmax(*dq, fabs((double)a->q[i] - (double)b->q[i]));
+    return dp;
+}
+
+/** The prediction the filter steps on, against a drone that flies the frames: 25 ms of
+ *  navigation latency, SBUS every second step, the filter switch off near the wall (the frames
+ *  carry the pilot's sticks, the filter computes a brake). Predicted with the app's history of
+ *  the frames sent, the state at the step is the drone's to integration error; predicted with
+ *  the filter's own outputs (what the library's history holds) it is off by the brake. */
+static void test_history_prediction_closed_loop(void **state)
+{
+    (void)state;
+    memset(&cap, 0, sizeof cap);
+    memset(&fc_log, 0, sizeof fc_log);
+    site_config(&acfg, IMCBF_APP_RX_SBUS);
+    acfg.nav_delay_s = (imcbf_real_t)0.025;
+    imcbf_default_config(&fcfg);
+    const imcbf_app_io_t io = {on_frame_logged, on_tel, counter, &cap, NULL, NULL};
+    assert_int_equal(imcbf_app_init(&app, &acfg, &fcfg, plan, TEST_PLAN_LEN, &io), IMCBF_OK);
+    assert_int_equal(imcbf_app_set_sensor_ready(&app, 1U), IMCBF_OK);
+    imcbf_latency_t own; /* the filter's outputs, as the library's history records them */
+    assert_int_equal(imcbf_latency_init(&own, acfg.nav_delay_s, (imcbf_real_t)0.0), IMCBF_OK);
+    imcbf_quad_state_t past[11];
+    imcbf_quad_state_t x;
+    toward_wall_state(&x);
+    x.p[0] = (imcbf_real_t)30.0;
+    for (int i = 0; i < 11; i++) past[i] = x;
+    imcbf_rc_frame_t f;
+    sticks(&f, 0.45, 0.3, 2.0, 0.0, 1, 0); /* armed, the filter off: the sticks go out */
+    double app_dp = 0.0, app_dv = 0.0, app_dq = 0.0, own_dp = 0.0, own_dv = 0.0, own_dq = 0.0;
+    imcbf_quad_input_t u = {(imcbf_real_t)0.0, {(imcbf_real_t)0.0, (imcbf_real_t)0.0, (imcbf_real_t)0.0}};
+    for (uint32_t k = 0; k < 120U; k++) {
+        const uint32_t t0 = 10000U + 2500U * k;
+        radio_now = t0;
+        send_rx(&f, t0);
+        imcbf_quad_state_t meas;
+        packet_state(&past[10], &meas); /* the drone 25 ms ago */
+        const uint32_t frames_before = fc_log.n;
+        send_nav(&past[10], t0);
+        if (k >= 20U) {
+            /* what the app stepped on: its history up to t0 (the frame sent at t0 holds from t0) */
+            imcbf_quad_state_t pa, po;
+            double dv, dq;
+            assert_int_equal(imcbf_latency_predict(&app.sent, &fcfg.model, &meas, t0, &pa), IMCBF_OK);
+            assert_int_equal(imcbf_latency_predict(&own, &fcfg.model, &meas, t0, &po), IMCBF_OK);
+            app_dp = fmax(app_dp, state_error(&pa, &x, &dv, &dq));
+            app_dv = fmax(app_dv, dv);
+            app_dq = fmax(app_dq, dq);
+            own_dp = fmax(own_dp, state_error(&po, &x, &dv, &dq));
+            own_dv = fmax(own_dv, dv);
+            own_dq = fmax(own_dq, dq);
+        }
+        assert_int_equal(imcbf_latency_push(&own, t0, &cap.tel.applied), IMCBF_OK);
+        if (fc_log.n != frames_before) u = fc_log.u[fc_log.n - 1U];
+        /* the drone flies the last frame for the period */
+        for (int i = 10; i > 0; i--) past[i] = past[i - 1];
+        double min_h = 1e30;
+        uint32_t viol = 0;
+        cl_plant_advance(&fcfg, &x, &u, 0.0025, &min_h, &viol);
+        past[0] = x;
+    }
+    print_message("  prediction over 25 ms vs the drone: frames sent %.2e m, %.2e m/s, %.2e (quaternion); "
+                  "the filter's outputs %.2e m, %.2e m/s, %.2e\n", app_dp, app_dv, app_dq, own_dp, own_dv, own_dq);
+    assert_true(app_dp < 1e-3 && app_dv < 1e-2 && app_dq < 1e-3);
+    assert_true(own_dq > 10.0 * app_dq && own_dv > 10.0 * app_dv);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1964,6 +2058,7 @@ int main(void)
         cmocka_unit_test(test_crsf_flight_mode),
         cmocka_unit_test(test_radio_telemetry),
         cmocka_unit_test(test_history_records_sent),
+        cmocka_unit_test(test_history_prediction_closed_loop),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
