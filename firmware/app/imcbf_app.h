@@ -541,14 +541,14 @@ uint32_t imcbf_app_crsf_flight_mode(const char *text, uint8_t *out, uint32_t cap
  *        after a receiver RC frame, every IMCBF_APP_RADIO_PERIOD_US), first match:
  *        - "CFG ERROR": pre-arm failure, the configuration is invalid (no filter runs);
  *        - "NAV LOST": navigation lost while armed with the filter on (the loss action runs);
- *        - "RX FAILSAFE": the receiver is lost or flags failsafe;
+ *        - "RX FAILSAFE": the receiver is lost or flags failsafe (a CRSF receiver then sends no RC
+ *          frame, so this text reaches the radio only while frames still come);
  *        - "NO ARM SENSOR", "NO ARM NAV", "NO ARM FENCE": arming refused, the first reason in
  *          this order (the arm channel is held low);
- *        - "FENCE": the filter changes the pilot's sticks (status other than PASSIVE);
- *        - "NAV STALE": armed with the filter on, navigation stale (the certified plan is followed);
- *        - "GROUND": armed on the ground below the fence floor (the frames pass unchanged);
- *        - "GUARD": armed, the filter on and passing the pilot through;
- *        - "NO FILTER": armed with the filter switch off;
+ *        - armed (arming passed its checks): "NO FILTER", the filter switch is off; "NAV STALE",
+ *          navigation stale (the certified plan is followed); "GROUND", on the ground below the
+ *          fence floor (the frames pass unchanged); "FENCE", the filter changes the pilot's
+ *          sticks (status other than PASSIVE); "GUARD", the filter passes the pilot through;
  *        - "WAIT SENSOR", "WAIT NAV", "OUTSIDE": disarmed, arming would be refused now;
  *        - "READY": disarmed, ready to arm.
  * @param[in] app instance.
