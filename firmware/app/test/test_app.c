@@ -146,19 +146,22 @@ static void send_nav(const imcbf_quad_state_t *x, uint32_t t_us)
     assert_int_equal(imcbf_app_nav_bytes(&app, b, n, t_us), IMCBF_OK);
 }
 
-static void decode_last(imcbf_rc_frame_t *out)
+/** Exactly one SBUS frame in b. */
+static void decode_sbus(const uint8_t *b, uint32_t len, imcbf_rc_frame_t *out)
 {
-    assert_int_equal(cap.last_len, IMCBF_SBUS_FRAME_LEN);
+    assert_int_equal(len, IMCBF_SBUS_FRAME_LEN);
     imcbf_sbus_decoder_t d;
     imcbf_sbus_decoder_init(&d);
     uint32_t got = 0;
-    for (uint32_t i = 0; i < cap.last_len; i++) {
+    for (uint32_t i = 0; i < len; i++) {
         uint32_t r = 0;
-        assert_int_equal(imcbf_sbus_push(&d, cap.last[i], out, &r), IMCBF_OK);
+        assert_int_equal(imcbf_sbus_push(&d, b[i], out, &r), IMCBF_OK);
         got += r;
     }
     assert_int_equal(got, 1U);
 }
+
+static void decode_last(imcbf_rc_frame_t *out) { decode_sbus(cap.last, cap.last_len, out); }
 
 /** A CRSF link statistics frame as an ExpressLRS receiver sends it, with uplink LQ lq (%) and
  *  its CRC. */
@@ -1828,17 +1831,9 @@ static fc_log_t fc_log;
 static void on_frame_logged(void *ctx, const uint8_t *b, uint32_t len)
 {
     on_frame(ctx, b, len);
-    if ((len == IMCBF_SBUS_FRAME_LEN) && (fc_log.n < 8192U)) {
-        imcbf_sbus_decoder_t d;
+    if (fc_log.n < 8192U) {
         imcbf_rc_frame_t f;
-        uint32_t got = 0;
-        imcbf_sbus_decoder_init(&d);
-        for (uint32_t i = 0; i < len; i++) {
-            uint32_t r = 0;
-            assert_int_equal(imcbf_sbus_push(&d, b[i], &f, &r), IMCBF_OK);
-            got += r;
-        }
-        assert_int_equal(got, 1U);
+        decode_sbus(b, len, &f);
         assert_int_equal(imcbf_app_channels_to_input(&acfg, &f, &fc_log.u[fc_log.n]), IMCBF_OK);
         fc_log.t_us[fc_log.n] = radio_now;
         fc_log.n++;
