@@ -30,6 +30,13 @@ static void to_flight_controller(void *ctx, const uint8_t *bytes, uint32_t len)
     (void)lpuart_write(FW_UART_RX, bytes, len);
 }
 
+/** CRSF telemetry toward the receiver (pin 17 to its RX): the radio shows why as its flight mode. */
+static void to_radio(void *ctx, const uint8_t *bytes, uint32_t len)
+{
+    (void)ctx;
+    (void)lpuart_write(FW_UART_RADIO, bytes, len);
+}
+
 static void telemetry(void *ctx, const imcbf_app_telemetry_t *tel)
 {
     char line[FW_LINE_MAX];
@@ -191,22 +198,24 @@ static void put_hex32(char *line, uint32_t *n, uint32_t v)
 }
 
 /** Once a second, the line `C <rx overflow> <rx overrun> <nav overflow> <nav overrun>
- *  <tel dropped> <deadline misses> <arm refusals> <nav losses> <rx errors>` (hexadecimal): what
- *  the UARTs and the app lost or refused since boot. */
+ *  <tel dropped> <deadline misses> <arm refusals> <nav losses> <rx errors> <radio dropped>
+ *  <history resets>` (hexadecimal): what the UARTs and the app lost or refused since boot. */
 static void counters_line(uint32_t now)
 {
     static uint32_t counters_us; /* time of the last line */
     if ((now - counters_us) >= 1000000U) {
-        char line[2U + (9U * 9U) + 2U];
+        char line[2U + (11U * 9U) + 2U];
         uint32_t n = 0U;
         fw_uart_counters_t rx;
         fw_uart_counters_t nav;
         fw_uart_counters_t tel;
+        fw_uart_counters_t radio;
         imcbf_app_counters_t c;
         counters_us = now;
         lpuart_counters(FW_UART_RX, &rx);
         lpuart_counters(FW_UART_NAV, &nav);
         lpuart_counters(FW_UART_TEL, &tel);
+        lpuart_counters(FW_UART_RADIO, &radio);
         imcbf_app_counters(&app, &c);
         line[0] = 'C';
         line[1] = ' ';
@@ -220,6 +229,8 @@ static void counters_line(uint32_t now)
         put_hex32(line, &n, c.arm_refusals);
         put_hex32(line, &n, c.nav_losses);
         put_hex32(line, &n, c.rx_errors);
+        put_hex32(line, &n, radio.tx_dropped);
+        put_hex32(line, &n, c.history_resets);
         line[n - 1U] = '\r';
         line[n] = '\n';
         n++;
@@ -252,6 +263,7 @@ static void setup(void)
     io.counter = clock_cycles;
     io.ctx = NULL;
     io.error = config_error;
+    io.radio = to_radio; /* called with CRSF only: SBUS has no direction toward the radio */
     if (airframe_err != IMCBF_OK) {
         err = airframe_err;
         field = "airframe (FW_AIRFRAME_LATENCY_S, FW_AIRFRAME_LATENCY_BOUND_S)";
@@ -268,6 +280,7 @@ static void setup(void)
     }
     if (FW_RX_PROTOCOL == 1) {
         lpuart_init(FW_UART_RX, 420000U, 0U, 0U);
+        lpuart_init(FW_UART_RADIO, 420000U, 0U, 0U);
     } else {
         lpuart_init(FW_UART_RX, 100000U, 1U, 1U);
     }
