@@ -8,6 +8,12 @@
  *          `K <config> <stack_bytes> <workspace_bytes>` per configuration (filter, with its output
  *                                                   history, and plan buffer)
  *          `N <config> <steps> <name>`               each configuration's horizon steps and name
+ *          `F <config> <faces> <cylinders> <mode> <fallback> <slide_decel_mm_s2> <delay_us>
+ *             <tube_ep_um> <tube_ev_um_s> <tube_d_um_s2>` what each configuration has on: its
+ *                                                   fence's constraints, the mode and fallback
+ *                                                   enums, the slide's deceleration, the age of
+ *                                                   the predicted state and the tube's coefficients
+ *                                                   (imcbf_robust_tube_derive), in micro-units
  *        Configurations 0 .. BENCH_CONFIG_COUNT - 1 are those of bench_states.h (the step alone).
  *        Two more measure what the firmware application (firmware/app) runs per control period:
  *          BENCH_CONFIG_COUNT      `airframe`: the step alone, with the configuration that
@@ -18,8 +24,14 @@
  *                                  at the 400 Hz control period: the prediction over the age,
  *                                  the step and the recording of the output.
  *        Both use the bench fence of bench_config. Run with -icount shift=0 (one instruction per
- *        virtual ns). Semihosting arguments: `<image> [samples [config]]`: the sample count
- *        (default 1000, at most 100000) and one configuration index to run alone (default: all).
+ *        virtual ns). Semihosting arguments: `<image> [samples [config [faces cylinders
+ *        [steps]]]]`: the sample count (default 1000, at most 100000), one configuration index to
+ *        run alone (default: all), and for the benchmark of how the cost grows with the work
+ *        (tools/bench/scaling.py) a fence of `faces` half-spaces (6..IMCBF_MAX_HALFSPACES: the
+ *        bench box and faces - 6 vertical faces cutting its corners) and `cylinders` keep-out poles
+ *        (0..IMCBF_MAX_CYLINDERS, radius 1 m on a circle of 30 m) in place of the configuration's,
+ *        and `steps` integrator steps over the horizon (1..IMCBF_MAX_STEPS, the configuration's
+ *        step length; no fine steps). 0 or absent keeps the configuration's own.
  *
  * Run: qemu-system-arm -M mps2-an500 -nographic -monitor none -serial none -icount shift=0
  *      -kernel imcbf_qemu_bench.elf -semihosting-config enable=on,target=native,arg=x,arg=1000
@@ -31,6 +43,7 @@
 #include "icount.h"
 #include "imcbf/imcbf_airframe.h"
 #include "imcbf/imcbf_latency.h"
+#include "imcbf/imcbf_robust.h"
 #include "semihost.h"
 
 #define OUT_BUF (4096U)
@@ -89,6 +102,21 @@ static void put_u(uint32_t v)
     }
     s[k] = '\0';
     put_text(s);
+}
+
+/** round(1e6 x) for x in [0, 4294]; 0 below, the largest uint32_t above (a figure to print). */
+static uint32_t micro(imcbf_real_t x)
+{
+    const imcbf_real_t v = x * IMCBF_REAL(1.0e6);
+    uint32_t r = 0U;
+    if (v >= IMCBF_REAL(4.0e9)) {
+        r = 0xFFFFFFFFUL;
+    } else if (v > IMCBF_REAL(0.0)) {
+        r = (uint32_t)(v + IMCBF_REAL(0.5));
+    } else {
+        /* negative or NaN: 0 */
+    }
+    return r;
 }
 
 /* Paint the stack from below the current frame down PAINT_BYTES, then find the deepest word
@@ -179,6 +207,47 @@ static imcbf_error_t setup_config(uint32_t c, imcbf_config_t *cfg, uint32_t *per
     return err;
 }
 
+/** The scaling fence: the bench box (imcbf_fence_set_box, kept from the configuration), then
+ *  faces - 6 vertical half-spaces 60 m from the centre at evenly spaced headings, each cutting a
+ *  corner of the box (every one of them bounds the safe set), then `cylinders` poles of radius
+ *  1 m evenly spaced on a circle of 30 m. */
+static imcbf_error_t scaling_fence(imcbf_fence_t *fence, uint32_t faces, uint32_t cylinders)
+{
+    /* cos and sin of 2 pi k / 16 + pi / 16 for k = 0..15, and 2 pi k / 8 for k = 0..7: the
+     * image has no need of libm's trigonometry */
+    static const imcbf_real_t c16[16] = {
+        IMCBF_REAL(0.98078528040323),  IMCBF_REAL(0.83146961230255),  IMCBF_REAL(0.55557023301960),
+        IMCBF_REAL(0.19509032201613),  IMCBF_REAL(-0.19509032201613), IMCBF_REAL(-0.55557023301960),
+        IMCBF_REAL(-0.83146961230255), IMCBF_REAL(-0.98078528040323), IMCBF_REAL(-0.98078528040323),
+        IMCBF_REAL(-0.83146961230255), IMCBF_REAL(-0.55557023301960), IMCBF_REAL(-0.19509032201613),
+        IMCBF_REAL(0.19509032201613),  IMCBF_REAL(0.55557023301960),  IMCBF_REAL(0.83146961230255),
+        IMCBF_REAL(0.98078528040323)};
+    static const imcbf_real_t c8[8] = {IMCBF_REAL(1.0),  IMCBF_REAL(0.70710678118655),  IMCBF_REAL(0.0),
+                                       IMCBF_REAL(-0.70710678118655), IMCBF_REAL(-1.0), IMCBF_REAL(-0.70710678118655),
+                                       IMCBF_REAL(0.0),  IMCBF_REAL(0.70710678118655)};
+    imcbf_error_t err = IMCBF_OK;
+    uint32_t k;
+    const uint32_t extra = (faces > 6U) ? (faces - 6U) : 0U;
+    fence->n_halfspaces = 6U;
+    fence->n_cylinders = 0U;
+    for (k = 0U; (k < extra) && ((6U + k) < IMCBF_MAX_HALFSPACES); k++) {
+        /* heading index spread over the 16 headings: k * 16 / extra */
+        const uint32_t j = (k * 16U) / extra;
+        imcbf_halfspace_t *h = &fence->halfspaces[6U + k];
+        h->normal[0] = c16[j];
+        h->normal[1] = c16[(j + 12U) % 16U]; /* sin(a) = cos(a - pi/2) */
+        h->normal[2] = IMCBF_REAL(0.0);
+        h->offset = IMCBF_REAL(60.0);
+        fence->n_halfspaces++;
+    }
+    for (k = 0U; (k < cylinders) && (err == IMCBF_OK); k++) {
+        const uint32_t j = (cylinders > 0U) ? ((k * 8U) / cylinders) : 0U;
+        const imcbf_real_t centre[2] = {IMCBF_REAL(30.0) * c8[j], IMCBF_REAL(30.0) * c8[(j + 6U) % 8U]};
+        err = imcbf_fence_add_cylinder(fence, centre, IMCBF_REAL(1.0));
+    }
+    return err;
+}
+
 /** Fill the filter's output history: IMCBF_FILTER_HISTORY_LEN timed steps on the first sample,
  *  one control period apart up to *now_us (the steady state of the app). */
 static void fill_history(uint32_t period_us, uint32_t *now_us)
@@ -198,6 +267,9 @@ int main(void)
     static char cmd[256];
     uint32_t n_samples = 1000U;
     uint32_t only = CONFIG_COUNT;
+    uint32_t faces = 0U;
+    uint32_t cylinders = 0U;
+    uint32_t steps = 0U;
     uint32_t c;
 
     console = semihost_open(":tt", 4U);
@@ -213,6 +285,9 @@ int main(void)
     if (semihost_cmdline(cmd, sizeof cmd) == 0) {
         n_samples = parse_arg(cmd, 1U, 1U, MAX_SAMPLES, 1000U);
         only = parse_arg(cmd, 2U, 0U, CONFIG_COUNT - 1U, CONFIG_COUNT);
+        faces = parse_arg(cmd, 3U, 6U, IMCBF_MAX_HALFSPACES, 0U);
+        cylinders = parse_arg(cmd, 4U, 0U, IMCBF_MAX_CYLINDERS, 0U);
+        steps = parse_arg(cmd, 5U, 1U, IMCBF_MAX_STEPS, 0U);
     }
     for (c = 0U; c < CONFIG_COUNT; c++) {
         imcbf_config_t cfg;
@@ -223,7 +298,16 @@ int main(void)
         if ((only != CONFIG_COUNT) && (c != only)) {
             continue;
         }
-        if ((setup_config(c, &cfg, &period_us, &now_us) != IMCBF_OK) ||
+        imcbf_robust_tube_t tube;
+        imcbf_error_t err = setup_config(c, &cfg, &period_us, &now_us);
+        if ((err == IMCBF_OK) && (faces != 0U)) {
+            err = scaling_fence(&cfg.fence, faces, cylinders);
+        }
+        if (steps != 0U) {
+            cfg.settings.steps = steps;
+            cfg.settings.fine_steps = 0U;
+        }
+        if ((err != IMCBF_OK) || (imcbf_robust_tube_derive(&cfg.model, &cfg.backup, &cfg.settings, &tube) != IMCBF_OK) ||
             (imcbf_filter_init(&filter, &cfg, plan, (uint32_t)(sizeof plan / sizeof plan[0])) != IMCBF_OK)) {
             flush();
             return 4;
@@ -237,6 +321,27 @@ int main(void)
         put_u(cfg.settings.steps);
         put_text(" ");
         put_text(config_name(c));
+        put_text("\n");
+        put_text("F ");
+        put_u(c);
+        put_text(" ");
+        put_u(cfg.fence.n_halfspaces);
+        put_text(" ");
+        put_u(cfg.fence.n_cylinders);
+        put_text(" ");
+        put_u((uint32_t)cfg.settings.mode);
+        put_text(" ");
+        put_u((uint32_t)cfg.settings.fallback);
+        put_text(" ");
+        put_u(micro(cfg.backup.slide_decel * IMCBF_REAL(1.0e-3)));
+        put_text(" ");
+        put_u((c == CONFIG_AIRFRAME_LATENCY) ? nav_delay_us : 0U);
+        put_text(" ");
+        put_u(micro(tube.position_m));
+        put_text(" ");
+        put_u(micro(tube.velocity_mps));
+        put_text(" ");
+        put_u(micro(tube.accel_mps2));
         put_text("\n");
         for (k = 0U; k < n_samples; k++) {
             bench_sample_t smp;

@@ -81,6 +81,32 @@ if(IMCBF_PYTHON3)
   set_tests_properties(${qemu_tests}_fixed_time PROPERTIES FIXTURES_SETUP ${qemu_tests}_fixed_time_counts)
   set_tests_properties(${qemu_tests}_fixed_time_gate_closes PROPERTIES LABELS "qemu"
                        FIXTURES_REQUIRED ${qemu_tests}_fixed_time_counts SKIP_REGULAR_EXPRESSION "${IMCBF_QEMU_SKIP}")
+  # The instruction budget (tools/bench/budget.json, BENCHMARKS.md): the medians of this board
+  # within their committed ceilings; and the gate closes: ceilings one instruction below the medians
+  # just measured fail, with exit code 1 and a message naming the configuration, the board, the
+  # median and the ceiling (both are required).
+  if(IMCBF_USE_FLOAT)
+    set(qemu_board m4f-float)
+  else()
+    set(qemu_board m7-double)
+  endif()
+  add_test(NAME ${qemu_tests}_budget COMMAND ${CMAKE_COMMAND} -DTEST=${qemu_tests}_budget ${qemu_args}
+    -DELF=${qemu_bench_elf} -DPYTHON=${IMCBF_PYTHON3} -DBOARD=${qemu_board}
+    -DCEILINGS=${PROJECT_SOURCE_DIR}/tools/bench/budget.json -DBENCH_DIR=${PROJECT_SOURCE_DIR}/tools/bench
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_LIST_DIR}/run_budget.cmake)
+  set_tests_properties(${qemu_tests}_budget PROPERTIES LABELS "qemu" TIMEOUT 300
+                       SKIP_REGULAR_EXPRESSION "${IMCBF_QEMU_SKIP}|${qemu_tests}_budget: SKIPPED"
+                       FIXTURES_SETUP ${qemu_tests}_budget_counts)
+  add_test(NAME ${qemu_tests}_budget_gate_closes COMMAND ${CMAKE_COMMAND}
+           -DTEST=${qemu_tests}_budget_gate_closes ${qemu_args} -DELF=${qemu_bench_elf} -DRC=1
+           "-DREGEX=FAIL: configuration default, board ${qemu_board} \\([^)]*\\): median [0-9]+ instructions per step exceeds its ceiling [0-9]+"
+           -P ${CMAKE_CURRENT_LIST_DIR}/run_gate.cmake --
+           ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/bench/check_budget.py
+           --ceilings ${CMAKE_CURRENT_BINARY_DIR}/budget-doctored.json --board ${qemu_board}
+           --qemu ${qemu_board}=${CMAKE_CURRENT_BINARY_DIR}/qemu-budget.txt)
+  set_tests_properties(${qemu_tests}_budget_gate_closes PROPERTIES LABELS "qemu"
+                       FIXTURES_REQUIRED ${qemu_tests}_budget_counts
+                       SKIP_REGULAR_EXPRESSION "${IMCBF_QEMU_SKIP}|${qemu_tests}_budget_gate_closes: SKIPPED")
 else()
   imcbf_add_missing_tool_test(${qemu_tests}_fixed_time "qemu" "python3 not found (Debian: python3)")
 endif()

@@ -4,10 +4,16 @@
 # Cortex-M4F instructions per step on QEMU mps2-an386 (float image), the h_I accuracy of each
 # configuration (`imcbf accuracy`), workspace, stack high-water mark and flash on both cores, the
 # ratio of the paper's measured cost to ours, and where the default step's instructions go. Prints
-# a table and writes JSON.
+# a table and writes JSON. Then the instruction budget: every median of the ceiling file
+# (tools/bench/budget.json) at or below its ceiling on the M7 (double) and the M4F (float), or the
+# script fails naming the configuration, the board, the median and the ceiling
+# (tools/bench/check_budget.py); and how the cost grows with the fence's constraints and the
+# horizon (tools/bench/scaling.py; FILE's name with -scaling.json).
 #
 # Usage: run-bench.sh [--json FILE] [--short]
-#   --short  CI form: few states, checks that every figure is produced (not their values).
+#   --short  CI form: few states for the host and accuracy figures (checks that every figure is
+#            produced, not their values); the QEMU counts on the ceiling file's 1,000 states all the
+#            same (seconds), so the budget is the same gate in both forms.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 json=out/bench.json
@@ -19,7 +25,9 @@ while [ $# -gt 0 ]; do
     *) echo "usage: run-bench.sh [--json FILE] [--short]" >&2; exit 2 ;;
   esac
 done
-if [ "$short" = 1 ]; then states=50; m7_states=50; acc_states=20; repeat=2; else states=2000; m7_states=1000; acc_states=1000; repeat=5; fi
+# the QEMU counts: the ceiling file's number of states in both forms (exact counts, a few seconds)
+m7_states=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["states"])' tools/bench/budget.json)
+if [ "$short" = 1 ]; then states=50; acc_states=20; repeat=2; scaling_states=100; else states=2000; acc_states=1000; repeat=5; scaling_states=1000; fi
 bash tools/scripts/install-deps.sh test
 command -v qemu-system-arm >/dev/null || { echo "run-bench.sh: qemu-system-arm not found (Debian: qemu-system-arm)" >&2; exit 1; }
 jobs=2
@@ -62,3 +70,8 @@ check=()
   --trace "$work/trace3.log" --trace-base "$work/trace1.log" --trace-steps 2 --json "$json" "${check[@]}"
 rm -f "$work/trace3.log" "$work/trace1.log"
 echo "wrote $json"
+echo "=== bench: instruction budget (tools/bench/budget.json): every median at or below its ceiling"
+/usr/bin/python3 tools/bench/check_budget.py --ceilings tools/bench/budget.json \
+  --qemu m7-double="$work/qemu-double.txt" --qemu m4f-float="$work/qemu-m4f.txt"
+echo "=== bench: how the cost grows with the fence's constraints and the horizon (everything on, ${scaling_states} states per point)"
+/usr/bin/python3 tools/bench/scaling.py --states "$scaling_states" --json "${json%.json}-scaling.json"

@@ -5,7 +5,8 @@
 # Eva and WP gates run in the default preset's ctest (label proofs). Exits non-zero on any failure.
 # Firmware: the QEMU images of the Cortex-M7 and the Cortex-M4F (their host comparisons are the
 # ctest tests qemu and qemu_m4f) and the Teensy 4.1 image.
-# The benchmark in its short form (tools/bench/run-bench.sh --short).
+# The benchmark in its short form (tools/bench/run-bench.sh --short), with the instruction budget
+# (tools/bench/budget.json): a median above its ceiling fails it.
 # The clang-tidy gate (tools/scripts/run-clang-tidy.sh, .clang-tidy; deviations T1.. in MISRA.md).
 # The Python bindings' pytest suite and example (python/).
 set -euo pipefail
@@ -53,7 +54,7 @@ IMCBF_LIBRARY=build/default/python/libimcbf_shared.so PYTHONPATH=python PYTHONDO
   /usr/bin/python3 python/examples/paper_horizontal.py --latency
 echo "=== qemu: host vs QEMU on the recorded stream (ctest qemu of the default build, Cortex-M7; qemu_m4f of the float build, Cortex-M4F)"
 cat build/default/firmware/qemu-compare.txt build/float/firmware/qemu-compare.txt
-echo "=== benchmark, short form (BENCHMARKS.md): every figure is produced (their values are not checked)"
+echo "=== benchmark, short form (BENCHMARKS.md): every figure is produced, and the instruction budget: every median of tools/bench/budget.json at or below its ceiling (M7 double, M4F float)"
 bash tools/bench/run-bench.sh --short --json build/bench-short.json
 echo "=== arm-m7: cross build of libimcbf.a and libimcbf_protocol.a with arm-none-eabi-gcc, warnings are errors"
 cmake --preset arm-m7 >/dev/null
