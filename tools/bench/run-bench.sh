@@ -8,7 +8,8 @@
 # (tools/bench/budget.json) at or below its ceiling on the M7 (double) and the M4F (float), or the
 # script fails naming the configuration, the board, the median and the ceiling
 # (tools/bench/check_budget.py); and how the cost grows with the fence's constraints and the
-# horizon (tools/bench/scaling.py; FILE's name with -scaling.json).
+# horizon (tools/bench/scaling.py; FILE's name with -scaling.json); the full form also the
+# everything-on period's instructions by phase (tools/bench/phases.py; -phases.json).
 #
 # Usage: run-bench.sh [--json FILE] [--short]
 #   --short  CI form: few states for the host and accuracy figures (checks that every figure is
@@ -74,4 +75,11 @@ echo "=== bench: instruction budget (tools/bench/budget.json): every median at o
 /usr/bin/python3 tools/bench/check_budget.py --ceilings tools/bench/budget.json \
   --qemu m7-double="$work/qemu-double.txt" --qemu m4f-float="$work/qemu-m4f.txt"
 echo "=== bench: how the cost grows with the fence's constraints and the horizon (everything on, ${scaling_states} states per point)"
-/usr/bin/python3 tools/bench/scaling.py --states "$scaling_states" --json "${json%.json}-scaling.json"
+scaling_wide=()
+# the full form also measures a scratch copy with the fence capacities raised to 64 (32 and 64 constraints)
+[ "$short" = 0 ] && scaling_wide=(--capacity 64 --jobs "$jobs")
+/usr/bin/python3 tools/bench/scaling.py --states "$scaling_states" "${scaling_wide[@]}" --json "${json%.json}-scaling.json"
+if [ "$short" = 0 ]; then
+  echo "=== bench: where the everything-on control period's instructions go, by phase (QEMU exec trace and DWARF lines, M7 double and M4F float)"
+  /usr/bin/python3 tools/bench/phases.py --jobs "$jobs" --json "${json%.json}-phases.json"
+fi
