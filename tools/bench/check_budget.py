@@ -10,7 +10,9 @@ the file's, or an entry marked everything_on has a feature off (the image's `F` 
 Usage:
   check_budget.py --ceilings FILE --qemu BOARD=OUTPUT [--qemu BOARD=OUTPUT ...] [--board BOARD]
   check_budget.py ... --update [--headroom H]   rewrite the ceilings from these medians
-  check_budget.py --ceilings FILE --markdown    the ceiling table for BENCHMARKS.md
+  check_budget.py --ceilings FILE --markdown [--benchmarks BENCHMARKS.md]
+                                                the ceiling table (written between that file's
+                                                budget markers with --benchmarks)
 BOARD is a key of the file's `boards` (m7-double, m4f-float). With --board only that board is
 checked (a ctest of one build); otherwise every board of the file must be given."""
 import argparse
@@ -26,6 +28,11 @@ from report import qemu_counts, qemu_names  # noqa: E402
 # fields of the image's `F <config> ...` line (bench_main.c)
 FEATURES = ("faces", "cylinders", "mode", "fallback", "slide_decel_mm_s2", "delay_us", "tube_ep_um", "tube_ev_um_s",
             "tube_d_um_s2")
+
+
+MARK_BEGIN = ("<!-- budget table: tools/bench/check_budget.py --ceilings tools/bench/budget.json --markdown "
+              "--benchmarks BENCHMARKS.md -->")
+MARK_END = "<!-- end of budget table -->"
 
 
 def qemu_features(path):
@@ -94,12 +101,21 @@ def main():
                     help="rewrite the file's ceilings from these medians plus --headroom, rounded up to --round")
     ap.add_argument("--headroom", type=float, help="with --update: the fraction above the median (default: the file's)")
     ap.add_argument("--markdown", action="store_true", help="print the ceiling table and exit")
+    ap.add_argument("--benchmarks", help="with --markdown: replace the table between this file's budget markers")
     a = ap.parse_args()
 
     with open(a.ceilings) as f:
         budget = json.load(f)
     if a.markdown:
-        print(markdown(budget))
+        text = markdown(budget)
+        print(text)
+        if a.benchmarks:
+            doc = open(a.benchmarks).read()
+            i, j = doc.find(MARK_BEGIN), doc.find(MARK_END)
+            if i < 0 or j < i:
+                sys.exit(f"check_budget: {a.benchmarks} has no budget markers")
+            with open(a.benchmarks, "w") as f:
+                f.write(doc[:i + len(MARK_BEGIN)] + "\n\n" + text + "\n\n" + doc[j:])
         return 0
     outputs = {}
     for spec in a.qemu:
