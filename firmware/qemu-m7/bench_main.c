@@ -28,7 +28,7 @@
  *        [steps]]]]`: the sample count (default 1000, at most 100000), one configuration index to
  *        run alone (default: all), and for the benchmark of how the cost grows with the work
  *        (tools/bench/scaling.py) a fence of `faces` half-spaces (6..IMCBF_MAX_HALFSPACES: the
- *        bench box and faces - 6 vertical faces cutting its corners) and `cylinders` keep-out poles
+ *        bench box and faces - 6 vertical faces around it) and `cylinders` keep-out poles
  *        (0..IMCBF_MAX_CYLINDERS, radius 1 m on a circle of 30 m) in place of the configuration's,
  *        and `steps` integrator steps over the horizon (1..IMCBF_MAX_STEPS, the configuration's
  *        step length; no fine steps). 0 or absent keeps the configuration's own.
@@ -208,9 +208,10 @@ static imcbf_error_t setup_config(uint32_t c, imcbf_config_t *cfg, uint32_t *per
 }
 
 /** The scaling fence: the bench box (imcbf_fence_set_box, kept from the configuration), then
- *  faces - 6 vertical half-spaces 60 m from the centre at evenly spaced headings, each cutting a
- *  corner of the box (every one of them bounds the safe set), then `cylinders` poles of radius
- *  1 m evenly spaced on a circle of 30 m. */
+ *  faces - 6 vertical half-spaces 60 m from the centre at evenly spaced headings (those within
+ *  about 32 deg of a diagonal cut a corner of the box, the others lie outside it: the step scans
+ *  every face the same way), then `cylinders` poles of radius 1 m evenly spaced on a circle of
+ *  30 m. */
 static imcbf_error_t scaling_fence(imcbf_fence_t *fence, uint32_t faces, uint32_t cylinders)
 {
     /* cos and sin of 2 pi k / 16 + pi / 16 for k = 0..15, and 2 pi k / 8 for k = 0..7: the

@@ -4,7 +4,7 @@ control period of the everything-on configuration (`airframe+latency` of
 firmware/qemu-m7/bench_main.c) against the fence's number of constraints and against the horizon's
 number of integrator steps, on the Cortex-M7 (double, QEMU mps2-an500) and the Cortex-M4F (float,
 QEMU mps2-an386), with -icount shift=0 (exact counts). The fence is the bench box plus vertical
-faces cutting its corners and keep-out poles (bench_main.c, `scaling_fence`).
+faces around it and keep-out poles (bench_main.c, `scaling_fence`).
 
 With --capacity N the same runs are made on a scratch copy of the source tree whose compile-time
 fence capacities (IMCBF_MAX_HALFSPACES, IMCBF_MAX_CYLINDERS) are N each, so that fences beyond the
