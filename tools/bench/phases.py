@@ -31,7 +31,7 @@ HELPERS = re.compile(r"^imcbf_(min|max|clamp|dot3|count_cap|fabs|sq|cross3|norm3
 # latency prediction integrates with the model's own RK4 step, the slide's passes scan the faces,
 # the tube's authority evaluates the backup.
 CONTEXT = [
-    ("latency prediction", re.compile(r"latency|predict_held|^hold$|^normalise_q$")),
+    ("latency prediction (its loop and input ring)", re.compile(r"latency|predict_held|^hold$|^normalise_q$")),
     ("slide", re.compile(r"slide|quad_desired_velocity")),
     ("robust tube", re.compile(r"tube|quad_margin")),
 ]
@@ -200,12 +200,12 @@ def main():
                                                for k, v in phases.most_common()],
                          "latency_prediction_phases": [{"phase": k, "instructions": round(v)} for k, v in
                                                        sorted(latency.items(), key=lambda kv: -kv[1])
-                                                       if abs(v) >= 1],
+                                                       if abs(v) >= 50],
                          "step_alone_functions": [{"function": k, "instructions": round(v)}
                                                   for k, v in functions.most_common(25)]}
     lines = []
     for board, r in result.items():
-        lines.append(f"{board}: everything on {r['median_per_period']:,.0f} per control period (median) = the step "
+        lines.append(f"{board}: everything on {r['median_per_period']:,.0f} per control period (median of 200 states) = the step "
                      f"alone (`airframe`) {r['median_step_alone']:,.0f} + the latency prediction and the output's "
                      f"recording {r['latency_prediction_by_medians']:,.0f}; the step alone's phases, over 2 traced "
                      f"steps ({r['step_alone_attributed']:,.0f} attributed per step):")
@@ -217,8 +217,8 @@ def main():
                          f"{p['of_which_saturation_helpers']:,} |")
         lines.append("")
         parts = ", ".join(f"{p['phase']} {p['instructions']:,}" for p in r["latency_prediction_phases"])
-        lines.append(f"The latency prediction's instructions by phase (everything on less the step alone, traced): "
-                     f"{parts}.")
+        lines.append(f"The latency prediction's instructions by phase (everything on less the step alone, traced; "
+                     f"differences below 50 left out): {parts}.")
         lines.append("")
     text = "\n".join(lines)
     print(text)
