@@ -107,6 +107,17 @@ if(IMCBF_PYTHON3)
   set_tests_properties(${qemu_tests}_budget_gate_closes PROPERTIES LABELS "qemu"
                        FIXTURES_REQUIRED ${qemu_tests}_budget_counts
                        SKIP_REGULAR_EXPRESSION "${IMCBF_QEMU_SKIP}|${qemu_tests}_budget_gate_closes: SKIPPED")
+  # an entry marked everything on whose configuration has a feature off fails too
+  add_test(NAME ${qemu_tests}_budget_everything_on_closes COMMAND ${CMAKE_COMMAND}
+           -DTEST=${qemu_tests}_budget_everything_on_closes ${qemu_args} -DELF=${qemu_bench_elf} -DRC=1
+           "-DREGEX=FAIL: configuration default, board ${qemu_board} \\([^)]*\\): marked everything_on but has off: latency prediction"
+           -P ${CMAKE_CURRENT_LIST_DIR}/run_gate.cmake --
+           ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/bench/check_budget.py
+           --ceilings ${CMAKE_CURRENT_BINARY_DIR}/budget-not-everything-on.json --board ${qemu_board}
+           --qemu ${qemu_board}=${CMAKE_CURRENT_BINARY_DIR}/qemu-budget.txt)
+  set_tests_properties(${qemu_tests}_budget_everything_on_closes PROPERTIES LABELS "qemu"
+                       FIXTURES_REQUIRED ${qemu_tests}_budget_counts
+                       SKIP_REGULAR_EXPRESSION "${IMCBF_QEMU_SKIP}|${qemu_tests}_budget_everything_on_closes: SKIPPED")
 else()
   imcbf_add_missing_tool_test(${qemu_tests}_fixed_time "qemu" "python3 not found (Debian: python3)")
 endif()

@@ -23,3 +23,16 @@ execute_process(COMMAND ${PYTHON} ${BENCH_DIR}/doctor_ceilings.py ${CEILINGS} ${
 if(NOT rc_doctor EQUAL 0)
   message(FATAL_ERROR "doctor_ceilings.py failed")
 endif()
+# and a copy whose `default` entry of BOARD claims everything on (it has no latency prediction),
+# for the test that the everything-on check closes
+string(JSON n LENGTH "${budget_json}" ceilings)
+math(EXPR last "${n} - 1")
+set(marked "${budget_json}")
+foreach(i RANGE ${last})
+  string(JSON name GET "${budget_json}" ceilings ${i} configuration)
+  string(JSON board GET "${budget_json}" ceilings ${i} board)
+  if(name STREQUAL "default" AND board STREQUAL "${BOARD}")
+    string(JSON marked SET "${marked}" ceilings ${i} everything_on true)
+  endif()
+endforeach()
+file(WRITE ${OUT}/budget-not-everything-on.json "${marked}")
