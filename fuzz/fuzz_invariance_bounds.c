@@ -4,14 +4,17 @@
  *        the default airframe with 12.5 +- 12.5 ms of latency) flown against a plant that
  *        differs from the filter's model anywhere inside the declared bounds. The bytes choose
  *        the plant (thrust error in [-5 %, +5 %], rate lag in [45, 55] 1/s, linear and quadratic
- *        drag up to the declared maxima, state age in [0, 25] ms in 0.25 ms steps), an
+ *        drag up to the declared maxima, a steady wind up to the declared speed, state age in
+ *        [0, 25] ms in 0.25 ms steps, a constant estimator error per axis up to the declared
+ *        3-sigma values of position, velocity, tilt and body rate), an
  *        initial state in a 40 x 40 x 29.5 m fence (kept only if the filter certifies it,
  *        h_I >= 0) and an adversarial pilot (a stick input per 50 ms segment). Each parameter
  *        byte falls on an end of its bound with probability 2/3 (the corners, where the
  *        backup's inputs saturate), between them otherwise. The filter runs through
  *        imcbf_filter_step_timed at 400 Hz on the plant's state as it was one age earlier,
- *        its output applied at once (RK4 plant at 0.25 ms substeps) for 2 s; traps if h drops
- *        below 0 after the first control period.
+ *        stamped with the nominal latency (the filter does not know the true age: that is the
+ *        latency uncertainty it declares), its output applied at once (RK4 plant at 0.25 ms
+ *        substeps) for 2 s; traps if h drops below 0 after the first control period.
  */
 #include "fuzz_fp_traps.h"
 #include <math.h>
@@ -58,15 +61,20 @@ typedef struct {
     imcbf_quad_model_t model;
     double drag_linear;    /* 1/s */
     double drag_quadratic; /* 1/m */
+    double wind[3];        /* world frame, m/s */
 } plant_t;
 
 static void plant_derivative(const plant_t *pl, const imcbf_quad_state_t *x, const imcbf_quad_input_t *u,
                              imcbf_quad_state_t *dx)
 {
     (void)imcbf_quad_derivative(&pl->model, x, u, dx);
-    const double speed = sqrt((double)(x->v[0] * x->v[0] + x->v[1] * x->v[1] + x->v[2] * x->v[2]));
+    double v_air[3];
     for (int i = 0; i < 3; i++) {
-        dx->v[i] -= (imcbf_real_t)((pl->drag_linear + pl->drag_quadratic * speed) * (double)x->v[i]);
+        v_air[i] = (double)x->v[i] - pl->wind[i];
+    }
+    const double air_speed = sqrt(v_air[0] * v_air[0] + v_air[1] * v_air[1] + v_air[2] * v_air[2]);
+    for (int i = 0; i < 3; i++) {
+        dx->v[i] -= (imcbf_real_t)((pl->drag_linear + pl->drag_quadratic * air_speed) * v_air[i]);
     }
 }
 
@@ -109,6 +117,30 @@ static void plant_substep(const plant_t *pl, imcbf_quad_state_t *x, const imcbf_
     }
 }
 
+/* What the estimator reports of the true state x: x with the biases added, the attitude tilted
+ * by the small rotation (tilt_x, tilt_y) about the world's horizontal axes. */
+static void estimate(imcbf_quad_state_t *x, const double bp[3], const double bv[3], const double bw[3],
+                     const double tilt[2])
+{
+    for (int i = 0; i < 3; i++) {
+        x->p[i] = (imcbf_real_t)((double)x->p[i] + bp[i]);
+        x->v[i] = (imcbf_real_t)((double)x->v[i] + bv[i]);
+        x->w[i] = (imcbf_real_t)((double)x->w[i] + bw[i]);
+    }
+    /* dq = [1, tilt_x / 2, tilt_y / 2, 0] (first order), q' = dq * q, renormalised */
+    const double d[4] = {1.0, 0.5 * tilt[0], 0.5 * tilt[1], 0.0};
+    const double q[4] = {(double)x->q[0], (double)x->q[1], (double)x->q[2], (double)x->q[3]};
+    double r[4];
+    r[0] = d[0] * q[0] - d[1] * q[1] - d[2] * q[2] - d[3] * q[3];
+    r[1] = d[0] * q[1] + d[1] * q[0] + d[2] * q[3] - d[3] * q[2];
+    r[2] = d[0] * q[2] - d[1] * q[3] + d[2] * q[0] + d[3] * q[1];
+    r[3] = d[0] * q[3] + d[1] * q[2] - d[2] * q[1] + d[3] * q[0];
+    const double n = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+    for (int i = 0; i < 4; i++) {
+        x->q[i] = (imcbf_real_t)(r[i] / n);
+    }
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     static imcbf_config_t cfg;
@@ -139,10 +171,29 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     pl.model.rate_lag = (imcbf_real_t)byte_corner(data, size, &pos, (double)af.rate_lag_min, (double)af.rate_lag_max);
     pl.drag_linear = byte_corner(data, size, &pos, 0.0, (double)af.drag_linear_max);
     pl.drag_quadratic = byte_corner(data, size, &pos, 0.0, (double)af.drag_quadratic_max);
+    {
+        /* wind: its speed biased to the ends, any horizontal direction, up or down by up to 30 deg */
+        const double speed = byte_corner(data, size, &pos, 0.0, (double)af.wind_max_mps);
+        const double az = byte_in(data, size, &pos, 0, 2 * M_PI), el = byte_in(data, size, &pos, -M_PI / 6, M_PI / 6);
+        pl.wind[0] = speed * cos(el) * cos(az);
+        pl.wind[1] = speed * cos(el) * sin(az);
+        pl.wind[2] = speed * sin(el);
+    }
+    /* the estimator's error, constant over the run: a bias per axis at or inside its 3 sigma */
+    double bias_p[3], bias_v[3], bias_w[3], bias_tilt[2];
+    for (int i = 0; i < 3; i++) {
+        bias_p[i] = byte_corner(data, size, &pos, -(double)af.position_3sigma_m, (double)af.position_3sigma_m);
+        bias_v[i] = byte_corner(data, size, &pos, -(double)af.velocity_3sigma_mps, (double)af.velocity_3sigma_mps);
+        bias_w[i] = byte_corner(data, size, &pos, -(double)af.rate_3sigma_radps, (double)af.rate_3sigma_radps);
+    }
+    for (int i = 0; i < 2; i++) {
+        bias_tilt[i] = byte_corner(data, size, &pos, -(double)af.attitude_3sigma_rad, (double)af.attitude_3sigma_rad);
+    }
     const double age_lo = (double)(af.latency_s - af.latency_bound_s) * 1e6 / (double)SUBSTEP_US;
     const double age_hi = (double)(af.latency_s + af.latency_bound_s) * 1e6 / (double)SUBSTEP_US;
     const uint32_t age = (uint32_t)lround(byte_corner(data, size, &pos, age_lo, age_hi)); /* substeps */
-    if (age > AGE_MAX_SUBSTEPS) abort();
+    const uint32_t nominal = (uint32_t)lround((double)af.latency_s * 1e6 / (double)SUBSTEP_US); /* substeps */
+    if (age > AGE_MAX_SUBSTEPS || nominal > AGE_MAX_SUBSTEPS) abort();
 
     imcbf_quad_state_t x;
     cl_level_state(&x, byte_in(data, size, &pos, -20, 20), byte_in(data, size, &pos, -20, 20),
@@ -184,12 +235,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                                                       (double)cfg.model.rate_max[i]);
             }
         }
-        /* the state one age old (the start state while the run is younger than that) */
+        /* the state one age old (the start state while the run is younger than that), stamped
+         * as the nominal latency old */
         const uint32_t back = (flown < age) ? flown : age;
-        const imcbf_quad_state_t seen = history[(head + HISTORY - back) % HISTORY];
+        const uint32_t stamp = (flown < nominal) ? flown : nominal;
+        imcbf_quad_state_t seen = history[(head + HISTORY - back) % HISTORY];
+        estimate(&seen, bias_p, bias_v, bias_w, bias_tilt);
         const uint32_t t_now = t0_us + flown * SUBSTEP_US;
         imcbf_quad_input_t out;
-        if (imcbf_filter_step_timed(&f, &seen, t_now - back * SUBSTEP_US, t_now, &u, &out, NULL) != IMCBF_OK) {
+        if (imcbf_filter_step_timed(&f, &seen, t_now - stamp * SUBSTEP_US, t_now, &u, &out, NULL) != IMCBF_OK) {
             abort(); /* every state is inside the declared latency bound: the step must accept it */
         }
         for (uint32_t s = 0U; s < substeps; s++) {

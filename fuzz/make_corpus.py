@@ -86,18 +86,20 @@ def main():
         write("fuzz_invariance", f"seed-{i}", bytes(rnd.randrange(256) for _ in range(80)))
     # a head-on approach at full speed toward the +x wall (bytes map linearly to ranges)
     write("fuzz_invariance", "head-on", bytes([200, 128, 128, 0, 0, 0, 255, 128, 128, 128, 128, 128] + [255, 128, 255, 128] * 40))
-    # fuzz_invariance_bounds: plant bytes (thrust error, rate lag, linear and quadratic drag, state
-    # age), then the state and the pilot as fuzz_invariance's; its own generator, so that the
+    # fuzz_invariance_bounds: plant bytes (thrust error, rate lag, linear and quadratic drag, wind
+    # speed, azimuth and elevation, the estimator's biases: position, velocity and rate per axis, two
+    # tilts; the state age), then the state and the pilot as fuzz_invariance's; its own generator, so that the
     # corpora above do not change
     rb = random.Random(2)
     for i in range(8):
         write("fuzz_invariance_bounds", f"seed-{i}", bytes(rb.randrange(256) for _ in range(120)))
     # the corners: a full-throttle climb into the ceiling, thrust 5 % strong, slowest rate lag,
-    # no drag, the oldest state; and the same sinking to the floor at zero throttle, thrust 5 % weak
+    # no drag or wind, the oldest state, the estimator's errors at their 3 sigma; and the same
+    # sinking to the floor at zero throttle, thrust 5 % weak
     write("fuzz_invariance_bounds", "ceiling-climb",
-          bytes([255, 0, 0, 0, 255, 128, 128, 200, 0, 0, 0, 128, 128, 128, 128, 200, 128] + [255, 128, 128, 128] * 40))
+          bytes([255, 0, 0, 0, 0, 0, 128] + [255, 0, 255] * 3 + [255, 255, 255] + [128, 128, 200, 0, 0, 0, 128, 128, 128, 128, 200, 128] + [255, 128, 128, 128] * 40))
     write("fuzz_invariance_bounds", "floor-sink",
-          bytes([0, 0, 0, 0, 255, 128, 128, 60, 0, 0, 0, 128, 128, 128, 128, 60, 128] + [0, 128, 128, 128] * 40))
+          bytes([0, 0, 0, 0, 0, 0, 128] + [0, 255, 0] * 3 + [0, 0, 255] + [128, 128, 60, 0, 0, 0, 128, 128, 128, 128, 60, 128] + [0, 128, 128, 128] * 40))
 
 
 if __name__ == "__main__":
