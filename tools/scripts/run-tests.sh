@@ -42,8 +42,14 @@ for preset in default float asan; do
   cmake --build --preset "$preset" -j"$jobs" >/dev/null
   # the asan preset builds the C library, its C tests and the firmware core (no C++ host tools);
   # the float and asan presets skip label "slow" (the NLopt braking optima, the truth-plant replays
-  # and the CI campaigns: the default preset runs them)
-  if [ "$preset" = default ]; then ctest --preset "$preset"; else ctest --preset "$preset" -LE slow; fi
+  # and the CI campaigns: the default preset runs them), except that the float build, the one the
+  # Cortex-M4F flies, runs the slow scenario (braking included) and truth-replay gates too
+  if [ "$preset" = default ]; then
+    ctest --preset "$preset"
+  else
+    ctest --preset "$preset" -LE slow
+    if [ "$preset" = float ]; then ctest --preset float -L slow -R '^(scenario_|robust_truth_)'; fi
+  fi
 done
 echo "=== python: the bindings' pytest suite and the paper-horizontal example on the shared library of the default build"
 # run directly as well as in ctest (label python): a missing pytest or a suite that collects
