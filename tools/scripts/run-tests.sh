@@ -48,7 +48,7 @@ for preset in default float asan; do
     ctest --preset "$preset"
   else
     ctest --preset "$preset" -LE slow
-    if [ "$preset" = float ]; then ctest --preset float -L slow -R '^(scenario_|robust_truth_)'; fi
+    if [ "$preset" = float ]; then ctest --preset float -L slow -R '^(scenario_|robust_truth_)' --no-tests=error; fi
   fi
 done
 echo "=== python: the bindings' pytest suite and the paper-horizontal example on the shared library of the default build"
