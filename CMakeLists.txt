@@ -2,13 +2,21 @@ cmake_minimum_required(VERSION 3.25)
 project(imcbf VERSION 0.1.0 LANGUAGES C DESCRIPTION "Implicit-CBF geofence safety filter for racing drones")
 
 # ---------------------------------------------------------------- options
+# The library and its install are always built. Everything else (the host programs, the tests,
+# the Python bindings, the documentation gate, the host firmware core) is on by default only when
+# imcbf is the top-level project: a firmware that takes imcbf with add_subdirectory() or
+# FetchContent gets the library alone and needs no host tool. The presets turn everything on.
 option(IMCBF_USE_FLOAT "Build the library with single-precision imcbf_real_t" OFF)
-option(IMCBF_BUILD_TESTS "Build the ctest suite (host only)" ON)
-option(IMCBF_BUILD_TOOLS "Build the host demo programs" ON)
-option(IMCBF_BUILD_SIM "Build the C++ truth simulator and the imcbf program (SUNDIALS, Eigen, NLopt)" ON)
-option(IMCBF_WERROR "Treat warnings as errors" ON)
+option(IMCBF_BUILD_TOOLS "Build the host support code (testkit/), the host programs (tools/) and the host firmware core (firmware/)" ${PROJECT_IS_TOP_LEVEL})
+option(IMCBF_BUILD_SIM "Build the C++ truth simulator and the imcbf program (needs SUNDIALS, Eigen, NLopt, CLI11, nlohmann-json)" ${PROJECT_IS_TOP_LEVEL})
+option(IMCBF_BUILD_TESTS "Build the ctest suite: unit, property, fuzz replay and proof tests (host only; needs IMCBF_BUILD_TOOLS)" ${PROJECT_IS_TOP_LEVEL})
+option(IMCBF_BUILD_PYTHON "Build the shared library of the Python bindings (python/) and, with the tests, their pytest suite" ${PROJECT_IS_TOP_LEVEL})
+option(IMCBF_BUILD_DOCS "With IMCBF_BUILD_TESTS: the Doxygen target imcbf_docs and its zero-warning test (needs doxygen)" ${PROJECT_IS_TOP_LEVEL})
+option(IMCBF_WERROR "Treat compiler warnings as errors (on in every preset and in CI)" OFF)
 option(IMCBF_SANITIZE "Build with ASan and UBSan" OFF)
 option(IMCBF_COVERAGE "Build with gcov instrumentation" OFF)
+set(IMCBF_FIRMWARE "" CACHE STRING "Firmware image to cross-build with an arm-none-eabi toolchain file: qemu-m7, qemu-m4f, teensy41, or empty for none")
+set_property(CACHE IMCBF_FIRMWARE PROPERTY STRINGS "" qemu-m7 qemu-m4f teensy41)
 option(IMCBF_PLANTED_BUG "TEST ONLY: compile a deliberate defect into the filter (proves the campaign and fuzzer can fail)" OFF)
 option(IMCBF_PLANTED_BUG_TRACK "TEST ONLY: a deliberate defect in the tracked fallback (its predicted state is not advanced)" OFF)
 option(IMCBF_PLANTED_BUG_SATURATION "TEST ONLY: a deliberate defect in the tube (it contracts at the full feedback rate where the backup saturates)" OFF)
@@ -16,8 +24,9 @@ option(IMCBF_PLANTED_BUG_SATURATION "TEST ONLY: a deliberate defect in the tube 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+# Release unless told otherwise, for this project only (never a parent project's build type).
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type: Debug, Release, RelWithDebInfo or MinSizeRel" FORCE)
 endif()
 
 include(GNUInstallDirs)
@@ -25,9 +34,9 @@ include(CMakePackageConfigHelpers)
 
 set(IMCBF_WARNINGS -Wall -Wextra -Wconversion -Wdouble-promotion -Wshadow -Wstrict-prototypes
                    -Wmissing-prototypes -Wcast-qual -Wundef -Wpedantic)
-if(IMCBF_WERROR)
-  list(APPEND IMCBF_WARNINGS -Werror)
-endif()
+# -Werror for every target of this project (C and C++), through CMake's own switch: a user build
+# can still lift it with `cmake --compile-no-warning-as-error`.
+set(CMAKE_COMPILE_WARNING_AS_ERROR ${IMCBF_WERROR})
 
 # ---------------------------------------------------------------- library
 add_library(imcbf STATIC
@@ -100,6 +109,8 @@ if(IMCBF_PLANTED_BUG_SATURATION)
 endif()
 
 # ---------------------------------------------------------------- install / export
+set(IMCBF_LICENSE "Apache-2.0")  # SPDX identifier: the package's imcbf_LICENSE and the .pc file's License
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(TARGETS imcbf imcbf_protocol EXPORT imcbfTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
@@ -123,7 +134,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/imcbf.pc DESTINATION ${CMAKE_INSTALL_L
 # ---------------------------------------------------------------- host programs and tests
 if(NOT CMAKE_CROSSCOMPILING)
   if(IMCBF_BUILD_TESTS AND NOT IMCBF_BUILD_TOOLS)
-    message(FATAL_ERROR "IMCBF_BUILD_TESTS=ON needs IMCBF_BUILD_TOOLS=ON (the tests use the closed-loop harness in tools/)")
+    message(FATAL_ERROR "IMCBF_BUILD_TESTS=ON needs IMCBF_BUILD_TOOLS=ON (the tests link the closed-loop harness in testkit/)")
   endif()
   if(IMCBF_BUILD_SIM)
     # Host C++17 for the truth simulator, the imcbf program and their tests (never the firmware).
@@ -147,7 +158,9 @@ if(NOT CMAKE_CROSSCOMPILING)
     enable_testing()
     include(cmake/checked_test.cmake)  # imcbf_add_checked_test: exit code and output both checked
     include(cmake/skip_or_fail.cmake)
-    include(cmake/Doxygen.cmake)
+    if(IMCBF_BUILD_DOCS)
+      include(cmake/Doxygen.cmake)
+    endif()
     add_subdirectory(test)
     add_subdirectory(fuzz)
     if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
@@ -157,11 +170,12 @@ if(NOT CMAKE_CROSSCOMPILING)
 endif()
 
 # The Python bindings (python/imcbf over a shared build of the library): host, uninstrumented.
-if(NOT CMAKE_CROSSCOMPILING AND NOT IMCBF_FIRMWARE AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
+if(IMCBF_BUILD_PYTHON AND NOT CMAKE_CROSSCOMPILING AND NOT IMCBF_FIRMWARE AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
   add_subdirectory(python)
 endif()
 
 # ---------------------------------------------------------------- firmware (app core, replay, images)
-if(NOT CMAKE_CROSSCOMPILING OR IMCBF_FIRMWARE)
+# On the host: the application core, the replay tools and their tests; cross: the image IMCBF_FIRMWARE.
+if((NOT CMAKE_CROSSCOMPILING AND IMCBF_BUILD_TOOLS) OR (CMAKE_CROSSCOMPILING AND IMCBF_FIRMWARE))
   add_subdirectory(firmware)
 endif()

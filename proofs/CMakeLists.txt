@@ -28,9 +28,9 @@ set_tests_properties(wp_contracts PROPERTIES LABELS "proofs" SKIP_RETURN_CODE 77
   ENVIRONMENT "WP_OUT=${CMAKE_BINARY_DIR}/proofs/wp")
 # Validated enclosure of the backup flow (proofs/enclosure/README.md): Arb ball arithmetic
 # (Debian libflint-arb-dev). Without Arb the tests are skipped with a message, failed under CI=true.
-find_path(IMCBF_ARB_INCLUDE_DIR arb.h)
-find_library(IMCBF_ARB_LIBRARY NAMES flint-arb arb)
-find_library(IMCBF_FLINT_LIBRARY NAMES flint)
+find_path(IMCBF_ARB_INCLUDE_DIR arb.h DOC "Folder of arb.h (Debian: libflint-arb-dev), for the enclosure proof")
+find_library(IMCBF_ARB_LIBRARY NAMES flint-arb arb DOC "The Arb library (Debian: libflint-arb-dev), for the enclosure proof")
+find_library(IMCBF_FLINT_LIBRARY NAMES flint DOC "The FLINT library (Debian: libflint-dev), for the enclosure proof")
 if(IMCBF_ARB_INCLUDE_DIR AND IMCBF_ARB_LIBRARY AND IMCBF_FLINT_LIBRARY AND TARGET imcbf_bench_states)
   if(NOT CMAKE_CXX_COMPILER_LOADED)
     enable_language(CXX)
@@ -39,7 +39,7 @@ if(IMCBF_ARB_INCLUDE_DIR AND IMCBF_ARB_LIBRARY AND IMCBF_FLINT_LIBRARY AND TARGE
   set_target_properties(imcbf_enclosure PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
   target_include_directories(imcbf_enclosure PRIVATE ${IMCBF_ARB_INCLUDE_DIR})
   target_link_libraries(imcbf_enclosure PRIVATE imcbf_bench_states ${IMCBF_ARB_LIBRARY} ${IMCBF_FLINT_LIBRARY})
-  target_compile_options(imcbf_enclosure PRIVATE -Wall -Wextra -Werror)
+  target_compile_options(imcbf_enclosure PRIVATE -Wall -Wextra)
   add_test(NAME enclosure_sample COMMAND imcbf_enclosure --states 20)
   # the other constraint kinds: keep-out cylinder, the paper's squared box
   add_test(NAME enclosure_sample_fences COMMAND sh -c "\"$0\" --states 4 --fence box+cylinder && \"$0\" --states 4 --fence paper-box" $<TARGET_FILE:imcbf_enclosure>)

@@ -2,7 +2,7 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
-set(IMCBF_TEST_WARNINGS -Wall -Wextra -Werror -Wdouble-promotion)
+set(IMCBF_TEST_WARNINGS -Wall -Wextra -Wdouble-promotion)
 
 function(imcbf_test_exe name)
   add_executable(${name} ${name}.c)

@@ -19,6 +19,19 @@ else()
     FAIL_REGULAR_EXPRESSION "CMake Error|CMake Warning")
 endif()
 
+# A consumer that takes the source tree with add_subdirectory(): the library alone, no host-tool
+# dependency searched (test/consumer/subdir).
+add_test(NAME consumer_subdirectory
+  COMMAND ${CMAKE_COMMAND}
+    -DIMCBF_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DIMCBF_BINARY_DIR=${PROJECT_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_subdir_work
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_subdir_consumer_test.cmake)
+set_tests_properties(consumer_subdirectory PROPERTIES
+  LABELS packaging
+  TIMEOUT 900
+  FAIL_REGULAR_EXPRESSION "CMake Error|CMake Warning")
+
 # The same against an installed Cortex-M7 package, cross-built with the toolchain file (a
 # firmware project's find_package(imcbf) must link, libm included). Skipped with a message
 # without arm-none-eabi-gcc, except under CI=true.

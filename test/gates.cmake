@@ -23,7 +23,7 @@ set_tests_properties(check_run_nonzero_exit_fails check_run_mismatch_fails check
 
 # No registered test of this build uses PASS_REGULAR_EXPRESSION (ctest's listing, json-v1); the
 # self-test: a listing with one such test is refused and names it.
-find_program(IMCBF_PYTHON3 python3)
+find_program(IMCBF_PYTHON3 python3 DOC "Python 3 interpreter of the gate and evidence tests")
 if(IMCBF_PYTHON3)
   add_test(NAME test_properties COMMAND ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_test_properties.py
            ${CMAKE_CTEST_COMMAND} ${CMAKE_BINARY_DIR})
@@ -63,8 +63,8 @@ set_tests_properties(missing_tool_skips_outside_ci missing_tool_fails_in_ci PROP
 
 # The Frama-C scripts on a PATH without frama-c, why3 or the provers (only dirname, which they
 # call before looking): exit 77 (ctest SKIP) outside CI, exit 1 under CI=true.
-find_program(IMCBF_BASH bash REQUIRED)
-find_program(IMCBF_DIRNAME dirname REQUIRED)
+find_program(IMCBF_BASH bash DOC "bash, for the gate self-tests" REQUIRED)
+find_program(IMCBF_DIRNAME dirname DOC "dirname, for the gate self-tests" REQUIRED)
 set(IMCBF_NO_TOOLS_PATH ${CMAKE_CURRENT_BINARY_DIR}/no-tools-path)
 file(MAKE_DIRECTORY ${IMCBF_NO_TOOLS_PATH})
 file(CREATE_LINK ${IMCBF_DIRNAME} ${IMCBF_NO_TOOLS_PATH}/dirname SYMBOLIC)

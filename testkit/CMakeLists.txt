@@ -7,12 +7,12 @@
 add_library(imcbf_testkit STATIC imcbf_vn_encode.c)
 target_include_directories(imcbf_testkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(imcbf_testkit PUBLIC imcbf::protocol)
-target_compile_options(imcbf_testkit PRIVATE -Wall -Wextra -Werror -Wdouble-promotion -Wconversion)
+target_compile_options(imcbf_testkit PRIVATE -Wall -Wextra -Wdouble-promotion -Wconversion)
 
 add_library(imcbf_closedloop STATIC closedloop.c)
 target_include_directories(imcbf_closedloop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(imcbf_closedloop PUBLIC imcbf::imcbf imcbf_testkit)
-target_compile_options(imcbf_closedloop PRIVATE -Wall -Wextra -Werror -Wdouble-promotion)
+target_compile_options(imcbf_closedloop PRIVATE -Wall -Wextra -Wdouble-promotion)
 
 add_library(imcbf_bench_states STATIC bench_states.c)
 target_include_directories(imcbf_bench_states PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

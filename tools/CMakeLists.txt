@@ -2,7 +2,7 @@
 
 # The truth simulator and the imcbf program (C++17, SUNDIALS, Eigen, NLopt, CLI11, nlohmann-json).
 if(IMCBF_BUILD_SIM)
-  set(IMCBF_CXX_WARNINGS -Wall -Wextra -Werror -Wno-deprecated-declarations)
+  set(IMCBF_CXX_WARNINGS -Wall -Wextra -Wno-deprecated-declarations)
 
   add_library(imcbf_truth STATIC truth/truth_plant.cpp truth/truth_sim.cpp truth/braking.cpp truth/accuracy.cpp)
   target_include_directories(imcbf_truth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/truth)
@@ -69,4 +69,4 @@ endif()
 # is shared with the Cortex-M7 benchmark image.
 add_executable(imcbf_bench_host bench/bench_host.c)
 target_link_libraries(imcbf_bench_host PRIVATE imcbf_bench_states)
-target_compile_options(imcbf_bench_host PRIVATE -Wall -Wextra -Werror -Wdouble-promotion)
+target_compile_options(imcbf_bench_host PRIVATE -Wall -Wextra -Wdouble-promotion)

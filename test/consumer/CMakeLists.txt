@@ -23,6 +23,9 @@ set(CONSUMER_WARNINGS -Wall -Wextra -Wconversion -Wdouble-promotion -Wshadow -Ws
 # ------------------------------------------------ 1. CMake package
 find_package(imcbf 0.1 REQUIRED CONFIG)
 message(STATUS "imcbf package: ${imcbf_DIR} (version ${imcbf_VERSION})")
+if(NOT imcbf_LICENSE STREQUAL "Apache-2.0")
+  message(FATAL_ERROR "the imcbf package states the license '${imcbf_LICENSE}', expected Apache-2.0")
+endif()
 add_executable(consumer_cmake main.c)
 target_link_libraries(consumer_cmake PRIVATE imcbf::imcbf)
 target_compile_definitions(consumer_cmake PRIVATE CONSUMER_EXPECT_FLOAT=${CONSUMER_EXPECT_FLOAT})

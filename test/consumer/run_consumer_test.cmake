@@ -6,9 +6,11 @@
 #
 # 1. cmake --install <IMCBF_BINARY_DIR> --prefix <WORK_DIR>/prefix
 # 2. configure test/consumer against that prefix only (CMake package and pkg-config)
+#    and check that it searched none of the repository's host-tool dependencies
 # 3. build it and run both executables (consumer_cmake, consumer_pkgconfig)
 # Any failure is a FATAL_ERROR.
 cmake_minimum_required(VERSION 3.25)
+include(${CMAKE_CURRENT_LIST_DIR}/no_host_deps.cmake)
 
 foreach(var IN ITEMS IMCBF_SOURCE_DIR IMCBF_BINARY_DIR WORK_DIR)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
@@ -103,6 +105,15 @@ endif()
 if(NOT EXISTS "${PREFIX}/include/imcbf/imcbf.h")
   message(FATAL_ERROR "consumer test: ${PREFIX}/include/imcbf/imcbf.h not installed")
 endif()
+# The license: its text beside the package, its SPDX identifier in the package and the .pc file.
+file(GLOB_RECURSE LICENSE_FILES LIST_DIRECTORIES false "${PREFIX}/*/doc/imcbf/LICENSE")
+if(LICENSE_FILES STREQUAL "")
+  message(FATAL_ERROR "consumer test: no share/doc/imcbf/LICENSE installed under ${PREFIX}")
+endif()
+file(STRINGS "${PC_FILES}" PC_LICENSE REGEX "^License: Apache-2.0$")
+if(PC_LICENSE STREQUAL "")
+  message(FATAL_ERROR "consumer test: ${PC_FILES} has no 'License: Apache-2.0' field")
+endif()
 
 # The installed .pc states the configure-time CMAKE_INSTALL_PREFIX, which an install with
 # --prefix does not change: relocate it with pkg-config's standard --define-variable.
@@ -135,6 +146,11 @@ consumer_run("configure of the consumer project (IMCBF_USE_FLOAT=${USE_FLOAT})"
   "-DPKG_CONFIG_ARGN=--define-variable=prefix=${PREFIX}"
   "-DIMCBF_USE_FLOAT=${USE_FLOAT}")
 
+consumer_host_deps("${CONSUMER_BINARY_DIR}" found)
+if(NOT found STREQUAL "")
+  message(FATAL_ERROR "consumer test: find_package(imcbf) searched host-tool dependencies: ${found}")
+endif()
+message(STATUS "consumer test: no host-tool dependency searched by the consumer")
 # The package must be the one just installed, not one found elsewhere on the system.
 load_cache("${CONSUMER_BINARY_DIR}" READ_WITH_PREFIX CONS_ imcbf_DIR)
 file(REAL_PATH "${CONS_imcbf_DIR}" CONS_imcbf_DIR)

@@ -175,7 +175,7 @@ add_executable(test_readme_example ${CMAKE_CURRENT_LIST_DIR}/test_readme_example
                ${CMAKE_CURRENT_LIST_DIR}/readme_example_access.c)
 set_source_files_properties(${IMCBF_README_EXAMPLE} PROPERTIES HEADER_FILE_ONLY TRUE)  # compiled through the accessor
 target_include_directories(test_readme_example PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_compile_options(test_readme_example PRIVATE $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Werror -Wdouble-promotion>)
+target_compile_options(test_readme_example PRIVATE $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Wdouble-promotion>)
 target_link_libraries(test_readme_example PRIVATE imcbf_truth)
 foreach(mode latency timing)
   add_test(NAME readme_example_${mode} COMMAND test_readme_example ${mode})

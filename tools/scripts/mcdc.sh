@@ -46,7 +46,7 @@ t_apt=$SECONDS
 build=build/mcdc
 flags="-O0 -fprofile-instr-generate -fcoverage-mapping -fcoverage-mcdc"
 cmake -S . -B "$build" -DCMAKE_C_COMPILER=clang-19 -DCMAKE_CXX_COMPILER=clang++-19 -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_FLAGS_DEBUG="$flags" \
-      -DCMAKE_EXE_LINKER_FLAGS="-fprofile-instr-generate" -DIMCBF_BUILD_SIM=OFF >/dev/null
+      -DCMAKE_EXE_LINKER_FLAGS="-fprofile-instr-generate" -DIMCBF_BUILD_SIM=OFF -DIMCBF_WERROR=ON >/dev/null
 # Clean rebuild of the library so that its compiler warnings (skipped decisions) are all seen.
 cmake --build "$build" --target clean >/dev/null
 cmake --build "$build" -j2 2>&1 | tee "$build/build.log" >/dev/null

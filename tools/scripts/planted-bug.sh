@@ -19,7 +19,7 @@ bug=IMCBF_PLANTED_BUG_SATURATION
 b=build/planted-bug-$bug
 rm -rf "$b/falsify"
 mkdir -p "$b/falsify"
-cmake -S . -B "$b" -DCMAKE_BUILD_TYPE=Release -D$bug=ON >/dev/null 2>&1
+cmake -S . -B "$b" -DCMAKE_BUILD_TYPE=Release -D$bug=ON -DIMCBF_WERROR=ON >/dev/null 2>&1
 cmake --build "$b" -j2 --target imcbf_cli test_robust_truth >/dev/null
 rc=0
 "$b/tools/imcbf" falsify --plant truth --corners --duration 4 --latency 0.0125 --latency-offset 0.0125 \
@@ -43,7 +43,7 @@ echo "planted bug $bug: the tracked replays caught it: $(grep -c 'tracked tube h
 for bug in IMCBF_PLANTED_BUG IMCBF_PLANTED_BUG_TRACK; do
 b=build/planted-bug-$bug
 rm -rf "$b/repro" "$b/fuzz"
-cmake -S . -B "$b" -DCMAKE_BUILD_TYPE=Release -D$bug=ON -DIMCBF_BUILD_TESTS=OFF >/dev/null 2>&1
+cmake -S . -B "$b" -DCMAKE_BUILD_TYPE=Release -D$bug=ON -DIMCBF_WERROR=ON -DIMCBF_BUILD_TESTS=OFF >/dev/null 2>&1
 cmake --build "$b" -j2 --target imcbf_cli >/dev/null
 rc=0
 "$b/tools/imcbf" campaign --runs 500 --seed 1 --duration 0.5 --no-progress --json "$b/campaign.json" \

@@ -44,7 +44,7 @@ declare -A pid
 for cfg in double float; do
   dir="build/tidy-$cfg"
   float=OFF; [ "$cfg" = float ] && float=ON
-  cmake -S . -B "$dir" -DIMCBF_BUILD_SIM=OFF -DIMCBF_BUILD_TESTS=OFF -DIMCBF_BUILD_TOOLS=OFF \
+  cmake -S . -B "$dir" -DIMCBF_BUILD_SIM=OFF -DIMCBF_BUILD_TESTS=OFF -DIMCBF_BUILD_TOOLS=OFF -DIMCBF_WERROR=ON \
         -DIMCBF_USE_FLOAT="$float" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >/dev/null
   "$tidy" -p "$dir" --config-file="$config" --quiet "${sources[@]}" >"$dir/findings.txt" 2>&1 &
   pid[$cfg]=$!
