@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Doxygen.cmake: API documentation of include/imcbf/ and the zero-warning gate.
 #
 # Include from the top-level CMakeLists.txt, after enable_testing():

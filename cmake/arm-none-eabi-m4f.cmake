@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Toolchain file: Cortex-M4F, single-precision FPU only (FPv4-SP-D16), hard float ABI. Every double
 # operation is a libgcc soft-float call here: build the library with IMCBF_USE_FLOAT (the qemu-m4f
 # preset does, and its images fail to link if a double-precision helper is pulled in).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Shared part of the arm-none-eabi toolchain files (arm-none-eabi-m7.cmake, arm-none-eabi-m4f.cmake):
 # the including file sets IMCBF_ARM_CPU_FLAGS (core, FPU, float ABI) first.
 set(CMAKE_SYSTEM_NAME Generic)

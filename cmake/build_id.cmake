@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The identity of the sources a host tool is built from, run at every build (tools/CMakeLists.txt,
 # target imcbf_build_id): writes OUT (C++) with the commit of HEAD, whether the work tree was
 # clean (git status --porcelain, untracked files included, is empty) and the git tree ids of lib/

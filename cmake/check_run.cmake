@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Run a program and require both its exit code and a message:
 #   cmake -DRC=<exit code> -DREGEX=<regular expression> [-DFORBID=<regular expression>] [-DEXPECT_FILE=<path>]
 #         [-DABSENT_FILE=<path>] -P check_run.cmake -- <program> <arguments...>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # imcbf_add_checked_test(<name> <regex> <command> <arguments>...): a ctest test that passes only if
 # the command exits 0 AND its output (stderr, then stdout) matches <regex> (cmake/check_run.cmake).
 # Use it instead of PASS_REGULAR_EXPRESSION, with which ctest ignores the exit code. Set labels,

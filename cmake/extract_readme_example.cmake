@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Write the README's firmware example (the first ```c block of README.md) to OUT, as written:
 # the ctest readme_example_* compiles and flies exactly that code, so a change of the README's
 # example changes what the test flies, and an example that no longer compiles fails the build.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # run_doxygen.cmake: run doxygen on docs/Doxyfile with the output redirected, and fail on
 # any warning. Script mode (cmake -P); used by the ctest test doxygen_zero_warnings and the
 # imcbf_docs target defined in cmake/Doxygen.cmake.

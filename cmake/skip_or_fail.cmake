@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # include()d by the test scripts run with cmake -P that need a tool or a cross-built image.
 # imcbf_skip_or_fail(<test> <what is missing>) ends the calling script: outside CI the test is
 # skipped with "<test>: SKIPPED: <what>" (the tests' SKIP_REGULAR_EXPRESSION matches it); under

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Firmware: the portable application core (app/), the stream replay shared by the host and the
 # QEMU image (replay/), and the target images (qemu-m7/, teensy41/, cross builds only, selected
 # with IMCBF_FIRMWARE; qemu-m4f builds the images of qemu-m7/ for the Cortex-M4F board). See

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Fuzz targets. With gcc (the default build) each target is linked to a replay driver so that
 # ctest re-runs every committed corpus and crash input; fuzz/build.sh builds the libFuzzer
 # binaries with clang (-fsanitize=fuzzer,address,undefined) and fuzz/run.sh runs them.

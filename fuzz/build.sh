@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Build the libFuzzer targets (OSS-Fuzz/ClusterFuzzLite style: honours CC, CFLAGS and
 # LIB_FUZZING_ENGINE when set, defaults to clang with ASan+UBSan). Output: $OUT (default
 # build/fuzz/).

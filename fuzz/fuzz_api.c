@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file fuzz_api.c
  * @brief libFuzzer target: bytes become settings, fence and model tweaks, states and pilot

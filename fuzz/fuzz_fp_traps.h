@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file fuzz_fp_traps.h
  * @brief The LLVMFuzzerInitialize of the targets that trap floating-point exceptions: an

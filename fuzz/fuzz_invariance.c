@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file fuzz_invariance.c
  * @brief libFuzzer target: bytes become an initial state in a 40 x 40 x 30 m fence (kept only

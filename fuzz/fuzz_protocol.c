@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file fuzz_protocol.c
  * @brief libFuzzer target: arbitrary bytes through the SBUS, CRSF and VectorNav decoders

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Write the seed corpora of the fuzz targets (deterministic; rerun to regenerate):
 fuzz/corpus/fuzz_protocol: valid SBUS, CRSF (RC channels, link statistics) and VectorNav frames,
 alone, back to back and with garbage; fuzz/corpus/fuzz_api and fuzz/corpus/fuzz_invariance: seeded random inputs.

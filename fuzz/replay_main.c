@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file replay_main.c
  * @brief Replays corpus and crash files through a fuzz target without libFuzzer (gcc build),

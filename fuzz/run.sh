@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Run every libFuzzer target for SECONDS (default 60) from its committed corpus; new inputs go
 # to build/fuzz/corpus-<target>/, crashes to build/fuzz/ (artifact_prefix). Non-zero on a crash.
 # A long run is recorded from its log build/fuzz/<target>.log with tools/scripts/evidence.py

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Proof gates (label "proofs"): Frama-C Eva and WP over the C library, the validated enclosure.
 # On a machine without frama-c, why3 and its provers, or Arb, each test is skipped with a message
 # (exit 77, or the "SKIPPED" message); under CI=true (run-tests.sh sets it) it fails instead.

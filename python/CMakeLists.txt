@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The Python bindings (python/imcbf): the C library as a shared library with the layout facts of
 # imcbf_abi.c, and their pytest suite and example under ctest (label "python"). Host builds
 # without sanitizers or coverage only (an instrumented .so cannot be loaded by /usr/bin/python3).

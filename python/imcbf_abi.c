@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file imcbf_abi.c
  * @brief The layout facts the Python bindings (python/imcbf) check before their first call: the

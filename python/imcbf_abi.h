@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file imcbf_abi.h
  * @brief Layout facts of the shared library for the Python bindings (python/imcbf/_lib.py holds

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # ctest suite. cmocka comes from Debian's libcmocka-dev (found through pkg-config).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)

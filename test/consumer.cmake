@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Out-of-tree consumer test: install this build into a scratch prefix, then build and run
 # test/consumer against it through find_package(imcbf) and through pkg-config.
 # Included from test/CMakeLists.txt.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Self-tests of the gates' own machinery (label "gates"), and the evidence file of the long runs.
 # Included from test/CMakeLists.txt.
 include(${PROJECT_SOURCE_DIR}/cmake/skip_or_fail.cmake)
@@ -48,6 +49,14 @@ if(IMCBF_PYTHON3)
   add_test(NAME mcdc_gate COMMAND ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_mcdc_report.py
            ${PROJECT_SOURCE_DIR}/tools/scripts/mcdc_report.py)
   set_tests_properties(mcdc_gate PROPERTIES LABELS "gates")
+  # The license: an SPDX identifier line in every source file git tracks (tools/scripts/spdx.py,
+  # whose EXCLUDED list names the folders left out); the self-test: a missing line fails check.
+  imcbf_add_checked_test(spdx "spdx: [0-9]+ of [0-9]+ source files carry the line"
+                         ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/scripts/spdx.py check)
+  imcbf_add_checked_test(spdx_refuses_missing "check fails on a missing line and passes after apply"
+                         ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_spdx.py
+                         ${PROJECT_SOURCE_DIR}/tools/scripts/spdx.py ${CMAKE_CURRENT_BINARY_DIR}/spdx_scratch)
+  set_tests_properties(spdx spdx_refuses_missing PROPERTIES LABELS "gates")
 else()
   imcbf_add_missing_tool_test(test_properties "gates" "python3 not found (Debian: python3)")
 endif()

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file test_airframe.c
  * @brief The airframe description and imcbf_airframe_config: the default airframe gives a valid

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file test_api.c
  * @brief Unit tests of every public function, happy and unhappy paths.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file test_engine.c
  * @brief The step shared by every model (lib/imcbf_engine.c): the quadrotor filter and the

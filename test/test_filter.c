@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file test_filter.c
  * @brief Unit tests of library paths the other suites do not reach (tools/scripts/coverage.sh

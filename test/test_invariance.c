@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file test_invariance.c
  * @brief Closed-loop invariance on the library's own model (exact model, zero-order hold at

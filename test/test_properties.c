@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file test_properties.c
  * @brief Property tests that cannot pass by accident: lambda in [0, 1]; bit-exact pass-through

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file test_protocol.c
  * @brief SBUS, CRSF (RC channels and link statistics) and VectorNav codecs: known vectors, round

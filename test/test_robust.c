@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file test_robust.c
  * @brief The robust margins on the library's own model: latency compensation against an exactly delayed

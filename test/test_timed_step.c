@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file test_timed_step.c
  * @brief The safe default and the step with the latency compensation inside:

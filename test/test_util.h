@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file test_util.h
  * @brief Shared helpers of the ctest executables (cmocka).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file test_validation.c
  * @brief Unit tests of validation: the reports (part, field, rule, numbers, message) of every

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # testkit/: what the tests, the fuzz targets, the firmware replay, the benchmarks and the proofs
 # link besides the library, host only and never part of a firmware build:
 #   closedloop.c    the C closed loop on the library's own model (RK4 plant, pilots, envelope)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file bench_states.c
  * @brief The benchmark's configurations and state set (see bench_states.h).

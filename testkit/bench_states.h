@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file bench_states.h
  * @brief The benchmark's state set and configurations, shared by the host benchmark and the

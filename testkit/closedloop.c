@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file closedloop.c
  * @brief Host closed loop on the library's own model (see closedloop.h).

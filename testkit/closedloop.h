@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file closedloop.h
  * @brief Host-only closed loop on the library's own quadrotor model: the plant integrates

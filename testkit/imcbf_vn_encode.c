@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file imcbf_vn_encode.c
  * @brief The VectorNav common-group encoder, the decoder's counterpart for tests, fuzzing and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file imcbf_vn_encode.h
  * @brief Test support (host only): the VectorNav common-group encoder, the counterpart of

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Host-only programs (never part of the firmware build); their support code is in testkit/.
 
 # The truth simulator and the imcbf program (C++17, SUNDIALS, Eigen, NLopt, CLI11, nlohmann-json).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file imcbf_app.c
  * @brief Portable application core (see imcbf_app.h for the failsafe table and the frames).

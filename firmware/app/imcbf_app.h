@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file imcbf_app.h
  * @brief Portable application core of the imcbf firmware (no hardware access): receiver

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file imcbf_vn_setup.c
  * @brief Bring-up of the VN-200 (sequence in imcbf_vn_setup.h).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file imcbf_vn_setup.h
  * @brief Bring-up of the VN-200 on its serial port 1 (portable, no hardware access): baud scan,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file mpu.c
  * @brief The region words of the ARMv7-M MPU (see mpu.h): pure functions, built for the images

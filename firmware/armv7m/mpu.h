@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file mpu.h
  * @brief The ARMv7-M MPU (ARMv7-M ARM B3.5) of the Cortex-M7 images (mpu.c: the region words,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file mpu_enable.c
  * @brief Programming the null-pointer trap into the MPU (see mpu.h); target images only.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # QEMU MPS2 images: mps2-an500 (Cortex-M7, FPv5-D16; `cmake --preset qemu-m7`, double, and
 # `qemu-m7-float`) and mps2-an386 (Cortex-M4F, FPv4-SP-D16; `cmake --preset qemu-m4f`, float
 # only). The application core replaying a recorded stream over semihosting, run by the ctest test

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file bench_main.c
  * @brief QEMU mps2-an500 benchmark image: instructions per imcbf_filter_step for

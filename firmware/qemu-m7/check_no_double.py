@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Double-precision check of a single-precision-FPU image (the qemu-m4f preset's post-build step).
 
 On a Cortex-M4F (FPv4-SP) every double operation is a libgcc soft-float call (`__aeabi_d*`,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file icount.c
  * @brief SysTick-based instruction counter for QEMU -icount shift=0,sleep=off (see icount.h).

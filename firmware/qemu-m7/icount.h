@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file icount.h
  * @brief Instruction counting on QEMU mps2-an500 run with `-icount shift=0,sleep=off`.

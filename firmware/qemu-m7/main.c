@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file main.c
  * @brief QEMU mps2-an500 image: replays a recorded stream (path given as the second semihosting

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Linker script of the QEMU MPS2 images, mps2-an500 (Cortex-M7) and mps2-an386 (Cortex-M4F), which
  * share this memory map: code in the 4 MiB at 0x0 (ZBT SSRAM1, loaded by QEMU from the ELF), data,
  * bss and stack in the RAM at 0x20000000 (1 MiB used). The

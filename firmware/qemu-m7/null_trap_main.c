@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file null_trap_main.c
  * @brief QEMU mps2-an500 image of the ctest test `qemu_null_trap`: the MPU null-pointer trap of

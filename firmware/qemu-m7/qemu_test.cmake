@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # ctest tests of the QEMU images (label qemu), registered in the uninstrumented host build of the
 # image's precision: the double build runs the Cortex-M7 images of the qemu-m7 preset (board
 # mps2-an500), the float build the Cortex-M4F images of the qemu-m4f preset (board mps2-an386).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # include()d by the qemu test scripts (run_compare.cmake, run_fixed_time.cmake, run_null_trap.cmake).
 # imcbf_require_qemu(<test>) stops the calling script when qemu-system-arm (${QEMU}) or the image
 # (${ELF}, built by the preset ${PRESET}) is missing: outside CI the test is skipped with a message saying how to get it (the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Run by the ctest tests `qemu` and `qemu_m4f` (qemu_test.cmake): host replay and QEMU replay
 # (board MACHINE) of the same stream, then fw_compare with tolerance TOL on h_I and lambda (the
 # test's reason for it is in qemu_test.cmake). Frames and integer telemetry must be equal. Writes

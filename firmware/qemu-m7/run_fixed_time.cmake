@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Run by the ctest tests `qemu_fixed_time` and `qemu_m4f_fixed_time` (qemu_test.cmake): the
 # benchmark image on board MACHINE over a small adversarial set (40 samples per configuration:
 # nominal, on the fence, at the speed limit, NaN input, rejected state), then

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # cmake -DTEST=<test> -DQEMU=<qemu-system-arm> -DELF=<image> -DPRESET=<preset> -DRC=<exit code>
 #       -DREGEX=<regular expression> -P run_gate.cmake -- <program> <arguments...>
 # A "gate closes" test of a QEMU image (qemu_test.cmake): skipped like the image's own tests when

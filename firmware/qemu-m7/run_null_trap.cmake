@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Run by the ctest test `qemu_null_trap` (qemu_test.cmake): the null-trap image (null_trap_main.c)
 # once per access. With the MPU trap of firmware/armv7m a read, a write and a call through a null
 # pointer must each end in the MemManage handler with the expected status (exit 0); the same read

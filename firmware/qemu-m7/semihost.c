@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file semihost.c
  * @brief Arm semihosting (operation number in r0, parameter block address in r1, BKPT 0xAB).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file semihost.h
  * @brief Arm semihosting calls used by the QEMU image (BKPT 0xAB on M-profile), run with

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file startup.c
  * @brief Reset and vector table of the QEMU mps2-an500 image: enable the FPU, copy .data,

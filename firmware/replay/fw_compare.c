@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file fw_compare.c
  * @brief Compares the host replay with the QEMU replay of the same stream and prints the

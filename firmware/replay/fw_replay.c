@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file fw_replay.c
  * @brief Replay of a recorded stream through the application core (see fw_replay.h).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file fw_replay.h
  * @brief Replay of a recorded receiver + navigation byte stream through the application core,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file gen_stream.c
  * @brief Host generator of the recorded receiver (SBUS) + VectorNav byte stream replayed by the

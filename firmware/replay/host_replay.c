@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file host_replay.c
  * @brief Host build of the replay: the application core on a recorded stream, output lines on

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Teensy 4.1 image (i.MX RT1062): `cmake --preset teensy41 && cmake --build --preset teensy41`
 # builds imcbf_teensy41.elf and imcbf_teensy41.hex (for teensy_loader_cli) and prints flash and
 # RAM use. See firmware/README.md.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file boot.c
  * @brief The boot image header the i.MX RT1062 boot ROM reads from FlexSPI NOR (RM chapter 9,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # ctest test `teensy41_null_trap`: the Teensy 4.1 image keeps the MPU's null-pointer trap
 # (firmware/armv7m/mpu.h) empty and sets it up at reset:
 # - no allocated section and no code or data symbol lies below 0x20 (the first 32 bytes of ITCM);

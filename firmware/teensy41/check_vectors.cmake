@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # ctest test `teensy41_vectors`: every entry of the Teensy 4.1 image's vector table (initial SP,
 # 15 system exceptions, 160 IRQs) is set, so that no exception or stray interrupt jumps to 0.
 #   cmake -DOBJCOPY=<arm-none-eabi-objcopy> -DELF=<imcbf_teensy41.elf> -DOUT=<dir> -P check_vectors.cmake

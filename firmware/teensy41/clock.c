@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file clock.c
  * @brief 600 MHz core clock (RM chapter 14, CCM, and chapter 13, CCM_ANALOG) and the DWT cycle

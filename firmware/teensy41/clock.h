@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file clock.h
  * @brief Core clock and time base of the Teensy 4.1 image.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file fw_config.h
  * @brief Compile-time configuration of the Teensy 4.1 image, all in this one file (override

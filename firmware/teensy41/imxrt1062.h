@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file imxrt1062.h
  * @brief The i.MX RT1062 registers the Teensy 4.1 image uses, with the reference-manual

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file lpuart.c
  * @brief LPUART driver (RM chapter 49) for the three UARTs of the Teensy 4.1 image.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file lpuart.h
  * @brief Interrupt-driven LPUART driver of the Teensy 4.1 image: RX and TX ring buffers,

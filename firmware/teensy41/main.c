@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file main.c
  * @brief Teensy 4.1 image: the application core between the receiver, the VN-200 and the flight

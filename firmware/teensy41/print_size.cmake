@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Prints the flash and RAM use of the Teensy image from `arm-none-eabi-size -A`:
 # flash = everything loaded from FlexSPI (boot header, code, read-only data, initial data);
 # ITCM = code and read-only data copied at reset (of the 128 KiB less the 32-byte null-pointer

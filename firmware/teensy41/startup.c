@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file startup.c
  * @brief Reset of the Teensy 4.1 image: FlexRAM banks, stack, FPU, watchdog, code and data

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Linker script of the Teensy 4.1 image (i.MX RT1062).
  * FLASH: FlexSPI NOR at 0x60000000 (8 MiB; the top 256 KiB are PJRC's EEPROM emulation and
  * the recovery image, so the program may use 7936 KiB). Boot header at 0x60000000 (configuration block), 0x60001000

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file watchdog.c
  * @brief Application watchdog (RTWDOG, RM chapter 57) of the Teensy 4.1 image.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file watchdog.h
  * @brief Application watchdog of the Teensy 4.1 image (RTWDOG, WDOG3, clocked by the 32 kHz LPO):

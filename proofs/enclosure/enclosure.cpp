@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // imcbf_enclosure: validated enclosure (Arb ball arithmetic) of the backup flow of the quadrotor
 // model under the onboard certified plan, for boxes of initial states around the standard state
 // set, and the check that the onboard double-precision h_I (tightened by the integration margin

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # run_grid.sh: the full grid of the validated-enclosure checker (proofs/enclosure/README.md):
 # boxes around the first N states (default 1000) of the standard state set (bench_sample, seed
 # 2022) for the library's default configuration and the default box fence, written to

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file eva_codecs.c
  * @brief Frama-C Eva entry point: the SBUS, CRSF and VectorNav codecs over every byte

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file eva_filter.c
  * @brief Frama-C Eva entry points for the quadrotor filter: configuration defaults,

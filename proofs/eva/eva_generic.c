@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file eva_generic.c
  * @brief Frama-C Eva entry point for the generic engine with the paper's pendulum model (the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file eva_nondet.h
  * @brief Non-deterministic reals for the Frama-C Eva entry points (proofs/eva/run_eva.sh); not

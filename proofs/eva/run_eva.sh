@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # run_eva.sh: Frama-C Eva gate of the imcbf C library (double build, or the float build with
 # --float; x86_64 machdep).
 #

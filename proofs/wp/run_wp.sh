@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # run_wp.sh: Frama-C WP proofs of the ACSL contracts in include/imcbf/*.h and of the filter step's
 # input functions (Frama-C 25, Why3 1.5, Z3 4.8.12, CVC4 1.8 from Debian 12; Alt-Ergo is not packaged there).
 #

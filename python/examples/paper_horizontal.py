@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """The paper's horizontal case on the library's own model, through the Python bindings.
 
 A pilot accelerates from rest at x = -200 m toward the wall x = 120 m of the box

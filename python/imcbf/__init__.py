@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Python bindings of the imcbf safety filter (the C library, through ctypes; numpy in and out).
 
 Arrays and units are those of the C API (include/imcbf/*.h):

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Loading the shared library and the ctypes mirrors of the structures the bindings read and write.
 
 The library is found from the environment variable IMCBF_LIBRARY (a path to libimcbf_shared.so),

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """pytest suite of the Python bindings (python/imcbf) against the shared build of the C library."""
 import math
 import os

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # expect_failure.cmake: run a compiler command that must fail for a stated reason, and a control
 # command that must succeed (so that the failure is not an unrelated breakage of the harness).
 #

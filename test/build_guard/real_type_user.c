@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file real_type_user.c
  * @brief A minimal program of the library: default configuration, init. The build_guard tests

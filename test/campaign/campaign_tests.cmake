@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # imcbf campaign / falsify / sim --replay (needs IMCBF_BUILD_SIM). The error paths run in every
 # build; the campaigns only in the double-precision, uninstrumented build (the default preset),
 # so the float, asan and coverage builds do not rerun them. The 10^5-run one is labelled slow.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Checks of a campaign's merged JSON (cmake -P, no extra tools):
 #   -DJSON=f.json -DRUNS=N -DSEED=S -DPLANT=model|truth [-DVIOLATIONS=zero|some] [-DREACHED_PERCENT=P]
 #   [-DSAME_AS=g.json]

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Long campaigns and falsifications: the progress line has an ETA and ends once, an estimated run
 time above an hour is warned about, and SIGINT/SIGTERM give a partial summary, a JSON file marked
 partial and exit code 130.

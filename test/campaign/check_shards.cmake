@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Shards by run-index range merge exactly (cmake -P, no extra tools):
 #   -DA=first.json -DB=second.json -DWHOLE=whole.json
 # A and B cover adjacent index ranges (--first-run) of the campaign WHOLE: every count of WHOLE is

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Out-of-tree consumer of an installed imcbf: checks the CMake package (imcbf::imcbf)
 # and the pkg-config file (imcbf.pc) both give a working compile and link.
 # Driven by run_consumer_test.cmake; not part of the main build.

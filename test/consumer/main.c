@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file main.c
  * @brief Out-of-tree consumer of an installed imcbf: one filter step from hover.

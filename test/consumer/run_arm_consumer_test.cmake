@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Out-of-tree firmware consumer of the installed Cortex-M7 package.
 #
 # Usage:

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Out-of-tree consumer test of the installed imcbf package.
 #
 # Usage:

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Tests of tools/scripts/evidence.py (append, append-fuzz, merge, check) on scratch evidence files.
 
   test_evidence.py            the unhappy and happy paths on campaign outputs and libFuzzer logs

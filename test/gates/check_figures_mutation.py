@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """The figures gate fails when a quoted figure is changed: every marked figure of the documents,
 changed in its last digit in a scratch copy, makes `figures.py check` exit 1 and name it.
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Self-test of the MC/DC gate (tools/scripts/mcdc_report.py, run by tools/scripts/mcdc.sh --min).
 
 A two-file tree in llvm-cov's `show --show-mcdc` format, one decision per file (the header's in

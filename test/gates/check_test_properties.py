@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """ctest test_properties: no registered test uses PASS_REGULAR_EXPRESSION, with which ctest ignores
 the exit code (cmake/checked_test.cmake checks both).
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // The backup-set CBF QP baseline: the small QP solver on problems with known solutions, the
 // sensitivity equation against finite differences, and the Fig. 4 comparison's regressions.
 #include <cmath>

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """The imcbf program against its own rules and its documentation.
 
   check_cli_contract.py paper IMCBF OUTDIR [--margins]

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Hostile names and paths reach the imcbf program's child processes and folders as data, never
 as shell text. Each string below holds commands that would create a PWNED* file in the working
 folder (or in the hostile folder) if any part of the program passed it through a shell.

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """The plot of `imcbf sim --plot`: a top-down view with the fence (faces and keep-out cylinders),
 h labelled as the distance to the fence, every panel's axes labelled, and nothing on stdout (the
 program's JSON stays parseable).

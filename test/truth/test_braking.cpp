@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // The braking reference (tools/truth/braking.cpp): the analytic lower bound of the stopping
 // distance against closed forms, and the NLopt multi-start, which can never stop in less.
 #include <cmath>

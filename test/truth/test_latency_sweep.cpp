@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // The latency sweep: the filter is configured ONCE, for a latency of 12.5 +- 12.5 ms (the default
 // airframe otherwise, imcbf_airframe_config, latency compensation over 12.5 ms), and flown on the
 // disturbed truth plant (drag, wind and gusts, navigation noise) whose true latency runs from 0 to

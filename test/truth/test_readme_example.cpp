@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // The README's firmware example, compiled exactly as written there (cmake/extract_readme_example.cmake
 // writes its ```c block to readme_example.c), flown on the truth plant against hostile pilots:
 // the paper's drone (the library's thrust curve and rate lag, an independent rigid-body plant) with

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // The robust layer on the truth plant.
 //   test_robust_truth terms    every model-mismatch term of the uncertainty model alone (attitude
 //                              error, body-rate error, latency, rate-lag range, thrust-curve

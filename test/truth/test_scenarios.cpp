@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // Scenario regressions on the truth plant: each built-in scenario's figures (violations, closest
 // approach, top speed, braking efficiency) against their targets, with tolerances. The braking
 // efficiency is the braking distance over the analytic lower bound of the stopping distance

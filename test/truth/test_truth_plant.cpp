@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // The CVODE truth plant against analytic solutions, against the C library's model, and the
 // accuracy study's default-configuration regression.
 #include <cmath>

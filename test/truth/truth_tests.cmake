@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of the truth simulator and the imcbf program (needs IMCBF_BUILD_SIM).
 add_executable(test_truth_plant ${CMAKE_CURRENT_LIST_DIR}/test_truth_plant.cpp)
 target_link_libraries(test_truth_plant PRIVATE imcbf_truth PkgConfig::CMOCKA)

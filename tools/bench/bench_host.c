@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file bench_host.c
  * @brief Host part of the benchmark: nanoseconds per imcbf_filter_step, per configuration,

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Fixed-time check (ctest qemu_fixed_time): every configuration's instructions per filter step on
 the QEMU image stay within a factor `limit` (default 1.05) over the samples, which include NaN
 inputs, rejected states, states on the fence and at the speed limit. A data-dependent path in a

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Merge the benchmark's parts into one JSON and print the summary (see BENCHMARKS.md).
 
 Inputs (all written by tools/bench/run-bench.sh): the host benchmark JSON of the double and the

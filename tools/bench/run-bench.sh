@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The benchmark (BENCHMARKS.md): host ns per filter step (double and float builds), Cortex-M7
 # instructions per step on QEMU mps2-an500 with -icount shift=0 (double and float images) and
 # Cortex-M4F instructions per step on QEMU mps2-an386 (float image), the h_I accuracy of each

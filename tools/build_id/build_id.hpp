@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // The identity of the sources this program was built from (cmake/build_id.cmake writes it at
 // every build): what an evidence record names (tools/scripts/evidence.py).
 #pragma once

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // Campaign engine: per-run sampling, the two plants, reproducers, shards (see campaign.hpp).
 #include "campaign.hpp"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // Invariance campaigns and falsification of the certified filter (host only, C++17).
 //
 // A campaign flies `runs` closed-loop runs on the library's own model (`Plant::Model`: the RK4

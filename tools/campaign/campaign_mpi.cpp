@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // MPI scale-out of the campaign: each rank flies the run indices = rank (mod size); the merge
 // is exact (integer sums, the minimum of min_h, the lowest run index attaining it), so N ranks
 // give the merged result of one rank. Without MPI (IMCBF_HAVE_MPI undefined) one rank.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // Falsification: NLopt minimises the closed-loop robustness min_t h(x(t)) over the initial state
 // (the 12 numbers of cl_state_from_unit), a piecewise-constant stick attack (throttle and three
 // rates per segment) and, on the truth plant, the population draw (population_draw), all scaled to

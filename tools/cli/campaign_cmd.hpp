@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // imcbf campaign, imcbf falsify and imcbf sim --replay (tools/campaign is the engine).
 #pragma once
 

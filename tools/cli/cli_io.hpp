@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // What the imcbf program does outside its own memory: output files, folders, child processes and
 // input JSON. No shell is ever involved: a child gets its argument vector as it is, so a name or
 // path holding quotes, ';', '$()', spaces or newlines stays one argument.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // imcbf compare pendulum|quadrotor: the paper's Fig. 4 experiment (regulation filter vs backup-set
 // CBF QP), and the same measures on the quadrotor.
 #pragma once

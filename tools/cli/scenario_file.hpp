@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // Scenario files: JSON, parsed with nlohmann-json. Format (every field optional except where
 // noted; units in the names; unknown fields are errors):
 // {

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # run_misra.sh: MISRA C:2012 check of the imcbf C library with cppcheck's MISRA addon.
 #
 # Usage (from anywhere):

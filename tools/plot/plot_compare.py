@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Plot `imcbf compare pendulum` (the paper's Fig. 4): angle and rate of the regulation filter and
 the backup-set CBF QP against the safe set, and the applied input of each in its own panel, the
 legends beside the panels.

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """Plot one `imcbf sim` run (the CSV written by --csv or --plot) in the spirit of the paper's
 Figs. 5 and 7: a top-down view and a side view (height against the horizontal axis the flight
 moves along most) of the path, each fitted to the flight with the faces near it drawn and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // The backup-set CBF QP (paper eq. (3) with the implicit constraints of its refs. [21], [22]):
 //   min |u - u_des|^2  s.t.  dh(phi_i)/dx Q_i (f(x) + g(x) u) >= -alpha h(phi_i)   (every sample)
 //                            dh_B(phi_N)/dx Q_N (f(x) + g(x) u) >= -alpha h_B(phi_N)

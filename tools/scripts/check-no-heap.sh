@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Fails if the static library references any heap function (malloc family or free).
 set -euo pipefail
 lib="${1:?usage: check-no-heap.sh LIB.a}"

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # coverage.sh: line and branch coverage of the C library (lib/) by the C test suite, with gates.
 #
 # Usage: tools/scripts/coverage.sh

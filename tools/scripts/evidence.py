@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """The evidence file of the long runs: docs/evidence.json, with its Markdown view docs/EVIDENCE.md.
 
 Each record is one long run, of one of two kinds. "campaign": a campaign, or one shard of it by

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # The falsifier from the corners of the declared bounds on the truth plant, against the one
 # configuration of 12.5 +- 12.5 ms latency (the default airframe otherwise): the corner attacks
 # first (full-throttle climbs into the ceiling, sinks, bang-bang rates, full tilt; latency, thrust

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """The figures the documents quote about the library's behaviour: one generated file, one check.
 
   figures.py generate [--build DIR] [--out docs/figures.json]

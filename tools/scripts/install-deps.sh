@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Install the Debian 12 packages a job needs (idempotent). Usage: install-deps.sh build|test|main|mcdc
 set -euo pipefail
 # the C library and its tests; the C++ truth simulator and the imcbf program

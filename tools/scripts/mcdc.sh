@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # mcdc.sh: MC/DC (modified condition/decision coverage) of the C library (lib/) by the C tests,
 # measured with clang 19 (-fcoverage-mcdc; Debian 12's clang-19 and llvm-19).
 #

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """MC/DC report of lib/ from `llvm-cov show --show-mcdc` (tools/scripts/mcdc.sh runs it).
 
 Union over the copies of each decision (a header's static inline functions have one copy per

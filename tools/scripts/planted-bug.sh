@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The planted bugs must be caught. For each test-only defect, off by default and refused in
 # firmware builds:
 #   IMCBF_PLANTED_BUG             the prediction over-states the distance to the fence by 0.5 m

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # run-clang-tidy.sh: the clang-tidy gate (bugprone-*, cert-*, clang-analyzer-*; .clang-tidy) on
 # the C library (lib/*.c and the headers of lib/ and include/imcbf/) and the portable firmware
 # core (firmware/app/), in the double and in the IMCBF_USE_FLOAT configuration.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The main job: the paper's two test cases (and horizontal-150) on the truth plant, a table side
 # by side with the paper's figures, and plots, JSON and CSV in out/paper/.
 set -euo pipefail

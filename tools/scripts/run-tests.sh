@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The whole test suite: double, float and ASan+UBSan builds under ctest, the Cortex-M7 cross
 # build with zero warnings, the heap check, 60 s of each fuzz target, the planted-bug check, the
 # MISRA check, the coverage gates and the MC/DC gate (tools/scripts/mcdc.sh --min 95); the Frama-C

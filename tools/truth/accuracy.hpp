@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // Accuracy of the onboard h_I against CVODE (rtol 1e-10) integrating the same backup policy:
 // pi evaluated by the library at the start of every step of the configuration's schedule, at
 // the reference state, and held over the step.

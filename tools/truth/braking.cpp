@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // The braking reference of the scenarios, from the state where the filter took authority:
 // (1) braking_lower_bound: an analytic lower bound of the stopping distance toward a face over
 //     every admissible input sequence of the same plant (proofs/theory.md, "Braking reference");

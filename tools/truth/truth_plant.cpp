@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 #include "truth_plant.hpp"
 
 #include <cvode/cvode.h>

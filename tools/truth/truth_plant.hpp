@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // Truth plant: the quadrotor with its flight controller as a rigid body in Eigen, integrated by
 // SUNDIALS CVODE. Written independently of the C library's model (lib/imcbf_quad_core.h) so
 // that the two cross-check each other; with drag, wind and motor lag off both are the same

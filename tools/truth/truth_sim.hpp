@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // Closed loop on the truth plant: the filter (through the library's public C API) runs at its
 // control period with zero-order hold; navigation is the plant state delayed by a latency and
 // corrupted by noise; the pilot sees the true state (the human sees the drone, not the estimate).

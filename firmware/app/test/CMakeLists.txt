@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Host tests of the application core (cmocka; the helpers of test/test_util.h).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file test_app.c
  * @brief Host tests of the application core: configuration, the rate curve and its inverse,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file test_vn_setup.c
  * @brief Host tests of the VN-200 bring-up (imcbf_vn_setup.h) against a scripted sensor: factory

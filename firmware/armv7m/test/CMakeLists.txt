@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Host test of the MPU region words shared by the Cortex-M7 images (cmocka).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file test_mpu.c
  * @brief Host tests of the MPU region words (firmware/armv7m/mpu.c) against the ARMv7-M rules:

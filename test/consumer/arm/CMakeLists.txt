@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Out-of-tree firmware consumer of an installed Cortex-M7 imcbf (cross-built with
 # cmake/arm-none-eabi-m7.cmake): find_package(imcbf) must give a program that links, libm
 # included. Driven by ../run_arm_consumer_test.cmake; not part of the main build.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* A firmware-shaped consumer: one filter step, which pulls in the library's use of libm. */
 #include <stddef.h>
 
