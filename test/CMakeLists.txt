@@ -12,41 +12,18 @@ function(imcbf_test_exe name)
   target_compile_definitions(${name} PRIVATE _GNU_SOURCE)
 endfunction()
 
-imcbf_test_exe(test_api)
-# test_api checks the contracts the proofs assume of two internal helpers (lib/imcbf_math.h)
-target_include_directories(test_api PRIVATE ${PROJECT_SOURCE_DIR}/lib)
-add_test(NAME api COMMAND test_api)
-set_tests_properties(api PROPERTIES LABELS "unit")
-
-imcbf_test_exe(test_engine)
-# test_engine calls the models' step operations (lib/imcbf_model_ops.h) to check their contracts
+# One test program per unit of the library, test_<unit>.c for lib/imcbf_<unit>.c (label "unit");
+# test_math, test_engine and test_validation reach internal headers of lib/ (the helpers whose
+# contracts the proofs assume, the models' step operations, the validators' rule recorder).
+foreach(unit error quad fence backup regulation math engine filter generic pendulum latency robust monitor
+        airframe validation protocol)
+  imcbf_test_exe(test_${unit})
+  add_test(NAME ${unit} COMMAND test_${unit})
+  set_tests_properties(${unit} PROPERTIES LABELS "unit")
+endforeach()
+target_include_directories(test_math PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 target_include_directories(test_engine PRIVATE ${PROJECT_SOURCE_DIR}/lib)
-add_test(NAME engine COMMAND test_engine)
-set_tests_properties(engine PROPERTIES LABELS "unit")
-
-imcbf_test_exe(test_protocol)
-add_test(NAME protocol COMMAND test_protocol)
-set_tests_properties(protocol PROPERTIES LABELS "unit")
-
-imcbf_test_exe(test_robust)
-add_test(NAME robust COMMAND test_robust)
-set_tests_properties(robust PROPERTIES LABELS "unit")
-
-imcbf_test_exe(test_airframe)
-add_test(NAME airframe COMMAND test_airframe)
-set_tests_properties(airframe PROPERTIES LABELS "unit")
-
-imcbf_test_exe(test_timed_step)
-add_test(NAME timed_step COMMAND test_timed_step)
-set_tests_properties(timed_step PROPERTIES LABELS "unit")
-
-imcbf_test_exe(test_filter)
-add_test(NAME filter COMMAND test_filter)
-set_tests_properties(filter PROPERTIES LABELS "unit")
-
-imcbf_test_exe(test_validation)
-add_test(NAME validation COMMAND test_validation)
-set_tests_properties(validation PROPERTIES LABELS "unit")
+target_include_directories(test_validation PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 
 imcbf_test_exe(test_properties)
 add_test(NAME properties COMMAND test_properties)

@@ -506,6 +506,50 @@ static void test_generic_predict_plan_length(void **state)
     assert_true(short_buffer.lambda == full_buffer.lambda);
 }
 
+/* ------------------------------------------------------------ settings, regulation */
+
+static void test_settings(void **state)
+{
+    (void)state;
+    imcbf_settings_t s;
+    imcbf_default_settings(&s);
+    imcbf_default_settings(NULL);
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_OK);
+    assert_int_equal(imcbf_validate_settings(NULL, NULL), IMCBF_ERR_NULL_POINTER);
+    /* 1.8 s horizon (60 x 30 ms) */
+    assert_true(fabs((double)s.fine_step_dt * s.fine_steps + (double)s.step_dt * (s.steps - s.fine_steps) - 1.8) < 1e-6);
+    assert_true(s.regulation == IMCBF_REGULATION_EXP);
+    s.fine_steps = s.steps + 1U;
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
+    imcbf_default_settings(&s);
+    s.fine_step_dt = (imcbf_real_t)0.004; /* not a multiple of 2.5 ms */
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
+    imcbf_default_settings(&s);
+    s.steps = 0U;
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
+    imcbf_default_settings(&s);
+    s.steps = IMCBF_MAX_STEPS + 1U;
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
+    imcbf_default_settings(&s);
+    s.step_dt = (imcbf_real_t)0.041; /* not a multiple of 2.5 ms */
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
+    imcbf_default_settings(&s);
+    s.beta = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
+    imcbf_default_settings(&s);
+    s.v_perp_min = (imcbf_real_t)100.0; /* above v_perp_max */
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
+    imcbf_default_settings(&s);
+    s.mode = (imcbf_mode_t)9;
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
+    imcbf_default_settings(&s);
+    s.integrator = (imcbf_integrator_t)9;
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
+    imcbf_default_settings(&s);
+    s.passthrough_tol = (imcbf_real_t)0.5;
+    assert_int_equal(imcbf_validate_settings(&s, NULL), IMCBF_ERR_INVALID_SETTINGS);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -517,6 +561,7 @@ int main(void)
         cmocka_unit_test(test_fallback_setting_validated),
         cmocka_unit_test(test_plan_runs_out),
         cmocka_unit_test(test_generic_predict_plan_length),
+        cmocka_unit_test(test_settings),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,14 +1,17 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file test_filter.c
- * @brief Unit tests of library paths the other suites do not reach (tools/scripts/coverage.sh
- *        measures them): the Euler and RK4 integrators of the quadrotor filter,
- *        the paper box and keep-out cylinder fences through the filter, the speed sharpening of
- *        the regulation, the domain-limit path of the prediction, the decoders' buffer guards, and the generic engine's failing
- *        callbacks and rejected states.
+ * @brief The quadrotor filter (lib/imcbf_filter.c and the prediction of lib/imcbf_quad_predict.c):
+ *        init and validation, the step on its happy and unhappy paths (non-finite bits, every NULL
+ *        argument), the timed step against the latency compensator, the Euler and RK4 integrators,
+ *        the paper box and keep-out cylinder fences through the filter, the speed sharpening of the
+ *        regulation, the domain-limit path of the prediction and the validation tables.
  */
+#include <errno.h>
+#include <fenv.h>
 #include "test_util.h"
 #include "imcbf_vn_encode.h"
+#include "test_toy_model.h"
 
 static imcbf_real_t plan[TEST_PLAN_LEN];
 static imcbf_real_t gplan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_GENERIC_MAX_INPUTS)];
@@ -249,138 +252,6 @@ static void test_domain_limit(void **state)
     assert_int_equal(d.limit_hit, 1U);
     assert_true(h <= (imcbf_real_t)-1.0);
     assert_true(d.lambda == (imcbf_real_t)0.0);
-}
-
-/* ------------------------------------------------------------ decoder guards */
-
-/** The decoders' length guards: a decoder whose private length was corrupted by the caller
- *  restarts its buffer instead of writing past it. */
-static void test_decoder_guards(void **state)
-{
-    (void)state;
-    imcbf_sbus_decoder_t sd;
-    imcbf_vn_decoder_t vd;
-    imcbf_crsf_decoder_t cd;
-    imcbf_rc_frame_t rc;
-    imcbf_vn_common_t pk;
-    uint32_t ready = 7U;
-    imcbf_sbus_decoder_init(&sd);
-    sd.len = 1000U;
-    assert_int_equal(imcbf_sbus_push(&sd, 0x0F, &rc, &ready), IMCBF_OK);
-    assert_int_equal(sd.len, 1U);
-    assert_int_equal(ready, 0U);
-    imcbf_vn_decoder_init(&vd);
-    vd.len = IMCBF_VN_MAX_PACKET;
-    assert_int_equal(imcbf_vn_push(&vd, 0xFA, &pk, &ready), IMCBF_OK);
-    assert_int_equal(vd.len, 1U);
-    imcbf_crsf_link_statistics_t ls;
-    imcbf_crsf_decoder_init(&cd);
-    cd.len = IMCBF_CRSF_MAX_FRAME;
-    assert_int_equal(imcbf_crsf_push(&cd, 0xC8, &rc, &ls, &ready), IMCBF_OK);
-    assert_int_equal(cd.len, 1U);
-}
-
-/* ------------------------------------------------------------ generic engine */
-
-typedef struct {
-    int fail_dynamics;
-    int fail_backup;
-} toy_ctx_t;
-
-/* double integrator x'' = u on a line, safe while x <= 10 */
-static int32_t toy_dyn(void *ctx, const imcbf_real_t *x, const imcbf_real_t *u, imcbf_real_t *xd)
-{
-    const toy_ctx_t *c = (const toy_ctx_t *)ctx;
-    xd[0] = x[1];
-    xd[1] = u[0];
-    return c->fail_dynamics;
-}
-static int32_t toy_backup(void *ctx, const imcbf_real_t *x, imcbf_real_t *u)
-{
-    const toy_ctx_t *c = (const toy_ctx_t *)ctx;
-    u[0] = (imcbf_real_t)(-2.0 * (double)x[1]);
-    return c->fail_backup;
-}
-static imcbf_real_t toy_h(void *ctx, const imcbf_real_t *x)
-{
-    (void)ctx;
-    return (imcbf_real_t)10.0 - x[0];
-}
-static imcbf_real_t toy_hb(void *ctx, const imcbf_real_t *x)
-{
-    (void)ctx;
-    return (imcbf_real_t)(0.5 - fabs((double)x[1]));
-}
-
-static void toy_model(imcbf_generic_model_t *m, toy_ctx_t *c)
-{
-    memset(m, 0, sizeof *m);
-    m->n_states = 2U;
-    m->n_inputs = 1U;
-    m->dynamics = toy_dyn;
-    m->backup = toy_backup;
-    m->safe_set = toy_h;
-    m->backup_set = toy_hb;
-    m->u_min[0] = (imcbf_real_t)-5.0;
-    m->u_max[0] = (imcbf_real_t)5.0;
-    m->h_accel_bound = (imcbf_real_t)5.0;
-    m->state_bound = (imcbf_real_t)100.0;
-    m->ctx = c;
-}
-
-static void test_generic_failures(void **state)
-{
-    (void)state;
-    static imcbf_generic_filter_t f;
-    toy_ctx_t c = {0, 0};
-    imcbf_generic_model_t m;
-    imcbf_settings_t s;
-    toy_model(&m, &c);
-    imcbf_generic_default_settings(&s);
-    s.integrator = IMCBF_INTEGRATOR_RK4;
-    const uint32_t len = IMCBF_PLAN_BUFFER_LEN(s.steps, 1U);
-    assert_int_equal(imcbf_generic_init(&f, &m, &s, gplan, len), IMCBF_OK);
-    const imcbf_real_t x_ok[2] = {(imcbf_real_t)0.0, (imcbf_real_t)0.0};
-    const imcbf_real_t x_far[2] = {(imcbf_real_t)500.0, (imcbf_real_t)0.0};
-    const imcbf_real_t u_des[1] = {(imcbf_real_t)1.0};
-    imcbf_real_t u[1];
-    imcbf_real_t h;
-    imcbf_diagnostics_t d;
-    /* a failing dynamics callback: integrate reports it and keeps x; the prediction fails */
-    c.fail_dynamics = 1;
-    imcbf_real_t xn[2];
-    assert_int_equal(imcbf_generic_integrate(&m, IMCBF_INTEGRATOR_RK4, x_ok, u_des, (imcbf_real_t)0.01, xn),
-                     IMCBF_ERR_INVALID_MODEL);
-    assert_true(xn[0] == x_ok[0] && xn[1] == x_ok[1]);
-    assert_int_equal(imcbf_generic_evaluate(&f, x_ok, &h, NULL), IMCBF_OK);
-    assert_true(h <= (imcbf_real_t)-1.0);
-    c.fail_dynamics = 0;
-    /* a failing backup callback: the middle of U is used instead */
-    c.fail_backup = 1;
-    assert_int_equal(imcbf_generic_evaluate(&f, x_ok, &h, NULL), IMCBF_OK);
-    assert_true(isfinite((double)h));
-    assert_int_equal(imcbf_generic_step(&f, x_ok, u_des, u, (uint32_t)(sizeof u / sizeof u[0]), &d), IMCBF_OK);
-    assert_true(u[0] >= (imcbf_real_t)-5.0 && u[0] <= (imcbf_real_t)5.0);
-    c.fail_backup = 0;
-    /* out-of-domain state: evaluate reports it; certified step with no plan holds the last output */
-    assert_int_equal(imcbf_generic_evaluate(&f, x_far, &h, NULL), IMCBF_ERR_STATE_OUT_OF_RANGE);
-    assert_true(h == (imcbf_real_t)-1.0e30);
-    assert_int_equal(imcbf_generic_init(&f, &m, &s, gplan, len), IMCBF_OK);
-    assert_int_equal(imcbf_generic_step(&f, x_far, u_des, u, (uint32_t)(sizeof u / sizeof u[0]), &d), IMCBF_ERR_STATE_OUT_OF_RANGE);
-    assert_int_equal(d.status, IMCBF_STATUS_REJECTED_HOLD);
-    assert_true(u[0] == f.core.last_output[0]);
-    /* paper mode: a rejected state holds the last output too */
-    s.mode = IMCBF_MODE_PAPER;
-    assert_int_equal(imcbf_generic_init(&f, &m, &s, gplan, len), IMCBF_OK);
-    assert_int_equal(imcbf_generic_step(&f, x_ok, u_des, u, (uint32_t)(sizeof u / sizeof u[0]), &d), IMCBF_OK);
-    const imcbf_real_t held = u[0];
-    assert_int_equal(imcbf_generic_step(&f, x_far, u_des, u, (uint32_t)(sizeof u / sizeof u[0]), &d), IMCBF_ERR_STATE_OUT_OF_RANGE);
-    assert_true(u[0] == held);
-    assert_true(d.lambda == (imcbf_real_t)0.0);
-    /* initialised filter, NULL state: the middle of U is written */
-    u[0] = (imcbf_real_t)3.0;
-    assert_int_equal(imcbf_generic_step(&f, NULL, u_des, u, (uint32_t)(sizeof u / sizeof u[0]), &d), IMCBF_ERR_NULL_POINTER);
-    assert_true(u[0] == (imcbf_real_t)0.0);
 }
 
 /* ------------------------------------------------------------ validation, one field at a time */
@@ -803,20 +674,471 @@ static void test_null_arguments_engines(void **state)
                      IMCBF_ERR_NULL_POINTER);
 }
 
+/* ------------------------------------------------------------ filter */
+
+/* Every state component and every pilot input component in turn a signalling NaN (and a
+ * quiet NaN, +Inf): the step rejects it with its error, puts out a finite input in U and
+ * raises no FE_INVALID (the values are classified by their bits before any is read). */
+static void test_filter_step_nonfinite_bits(void **state)
+{
+    (void)state;
+    static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_DEFAULT_STEPS, IMCBF_QUAD_INPUTS)];
+    static imcbf_filter_t f;
+    imcbf_config_t cfg;
+#ifdef IMCBF_USE_FLOAT
+    const uint32_t patterns[3] = {0x7F800001U, 0x7FC00000U, 0x7F800000U};
+#else
+    const uint64_t patterns[3] = {0x7FF0000000000001ULL, 0x7FF8000000000000ULL, 0x7FF0000000000000ULL};
+#endif
+    imcbf_exact_model_config(&cfg);
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, (uint32_t)(sizeof plan / sizeof plan[0])), IMCBF_OK);
+    for (uint32_t k = 0U; k < 3U; k++) {
+        for (uint32_t c = 0U; c < 17U; c++) {
+            imcbf_quad_state_t x = {{0.0, 0.0, 10.0}, {1.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+            imcbf_quad_input_t pilot = {0.5, {0.0, 0.0, 0.0}};
+            imcbf_quad_input_t out;
+            imcbf_diagnostics_t d;
+            imcbf_real_t *target = (c < 3U) ? &x.p[c] : (c < 7U) ? &x.q[c - 3U] : (c < 10U) ? &x.v[c - 7U]
+                                 : (c < 13U) ? &x.w[c - 10U] : (c == 13U) ? &pilot.throttle : &pilot.rate[c - 14U];
+            (void)memcpy(target, &patterns[k], sizeof(*target));
+            (void)feclearexcept(FE_ALL_EXCEPT);
+            const imcbf_error_t err = imcbf_filter_step(&f, &x, &pilot, &out, &d);
+            assert_int_equal(fetestexcept(FE_INVALID), 0);
+            assert_int_equal(err, (c < 13U) ? IMCBF_ERR_NONFINITE_STATE : IMCBF_ERR_NONFINITE_INPUT);
+            assert_int_equal(d.error, err);
+            assert_int_equal(d.status, (c < 13U) ? IMCBF_STATUS_REJECTED_HOLD : IMCBF_STATUS_REJECTED_BACKUP);
+            assert_true((out.throttle >= cfg.model.throttle_min) && (out.throttle <= cfg.model.throttle_max));
+            for (uint32_t i = 0U; i < 3U; i++) {
+                assert_true((out.rate[i] >= -cfg.model.rate_max[i]) && (out.rate[i] <= cfg.model.rate_max[i]));
+            }
+        }
+    }
+}
+
+static void test_filter_init(void **state)
+{
+    (void)state;
+    imcbf_config_t cfg;
+    imcbf_filter_t f;
+    imcbf_exact_model_config(&cfg);
+    imcbf_exact_model_config(NULL);
+    assert_int_equal(imcbf_validate_config(&cfg, NULL), IMCBF_OK);
+    assert_int_equal(imcbf_validate_config(NULL, NULL), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+    assert_int_equal(imcbf_filter_init(NULL, &cfg, plan, TEST_PLAN_LEN), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_filter_init(&f, NULL, plan, TEST_PLAN_LEN), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_filter_init(&f, &cfg, NULL, TEST_PLAN_LEN), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, IMCBF_PLAN_BUFFER_LEN(cfg.settings.steps, 4U) - 1U),
+                     IMCBF_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, IMCBF_PLAN_BUFFER_LEN(cfg.settings.steps, 4U)), IMCBF_OK);
+    cfg.model.gravity = (imcbf_real_t)NAN;
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_ERR_INVALID_MODEL);
+    imcbf_exact_model_config(&cfg);
+    cfg.fence.n_halfspaces = 0U;
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_ERR_INVALID_FENCE);
+    imcbf_exact_model_config(&cfg);
+    cfg.backup.velocity_gain = (imcbf_real_t)-1.0;
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_ERR_INVALID_BACKUP);
+    imcbf_exact_model_config(&cfg);
+    cfg.settings.steps = 0U;
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_ERR_INVALID_SETTINGS);
+    imcbf_exact_model_config(&cfg);
+    cfg.settings.step_dt = (imcbf_real_t)0.1; /* 40 rad/s x 0.1 s > 2 rad per step */
+    assert_int_equal(imcbf_validate_config(&cfg, NULL), IMCBF_ERR_INVALID_SETTINGS);
+    /* reset */
+    imcbf_exact_model_config(&cfg);
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+    assert_int_equal(imcbf_filter_reset(&f), IMCBF_OK);
+    assert_int_equal(imcbf_filter_reset(NULL), IMCBF_ERR_NULL_POINTER);
+    imcbf_filter_t raw;
+    memset(&raw, 0, sizeof raw);
+    assert_int_equal(imcbf_filter_reset(&raw), IMCBF_ERR_NOT_INITIALISED);
+}
+
+static void test_filter_step_happy(void **state)
+{
+    (void)state;
+    imcbf_config_t cfg;
+    imcbf_filter_t f;
+    imcbf_quad_state_t x;
+    imcbf_quad_input_t pilot = {(imcbf_real_t)0.4, {(imcbf_real_t)1.0, (imcbf_real_t)-2.0, (imcbf_real_t)0.5}};
+    imcbf_quad_input_t out;
+    imcbf_diagnostics_t d;
+    imcbf_exact_model_config(&cfg);
+    assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+    cl_level_state(&x, 0, 0, 50);
+    /* first step in certified mode: the candidate is the backup (no lambda certified yet) */
+    assert_int_equal(imcbf_filter_step(&f, &x, &pilot, &out, &d), IMCBF_OK);
+    assert_int_equal(d.status, IMCBF_STATUS_BACKUP);
+    assert_int_equal(d.certified, 1U);
+    assert_true(d.lambda == (imcbf_real_t)0.0);
+    assert_true(d.lambda_next == (imcbf_real_t)1.0);
+    assert_true(fabs((double)d.h - 49.5) < 1e-6);
+    assert_true(d.h_implicit > (imcbf_real_t)4.0);
+    assert_true(d.time_to_violation_s == (imcbf_real_t)-1.0);
+    /* second step: passive, bit for bit */
+    assert_int_equal(imcbf_filter_step(&f, &x, &pilot, &out, &d), IMCBF_OK);
+    assert_int_equal(d.status, IMCBF_STATUS_PASSIVE);
+    assert_memory_equal(&out, &pilot, sizeof out);
+    assert_int_equal(d.pilot_clamped, 0U);
+    /* diag may be NULL */
+    assert_int_equal(imcbf_filter_step(&f, &x, &pilot, &out, NULL), IMCBF_OK);
+    /* clamped pilot */
+    imcbf_quad_input_t wild = {(imcbf_real_t)3.0, {(imcbf_real_t)100.0, 0, 0}};
+    assert_int_equal(imcbf_filter_step(&f, &x, &wild, &out, &d), IMCBF_OK);
+    assert_int_equal(d.pilot_clamped, 1U);
+    assert_true(out.throttle == cfg.model.throttle_max && out.rate[0] == cfg.model.rate_max[0]);
+    /* evaluate and predict */
+    imcbf_real_t hi;
+    assert_int_equal(imcbf_filter_evaluate(&f, &x, &hi, &d), IMCBF_OK);
+    assert_true(hi > (imcbf_real_t)4.0 && d.lambda == (imcbf_real_t)1.0);
+    static imcbf_quad_state_t traj[IMCBF_MAX_STEPS + 1U];
+    assert_int_equal(imcbf_filter_predict(&f, &x, traj, IMCBF_MAX_STEPS + 1U), IMCBF_OK);
+    assert_true(fabs((double)traj[cfg.settings.steps].p[2] - 50.0) < 1e-3); /* hover stays put */
+    assert_int_equal(imcbf_filter_predict(&f, &x, traj, cfg.settings.steps), IMCBF_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(imcbf_filter_predict(NULL, &x, traj, 10U), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_filter_evaluate(&f, NULL, &hi, &d), IMCBF_ERR_NULL_POINTER);
+    hi = (imcbf_real_t)7.0;
+    assert_int_equal(imcbf_filter_evaluate(NULL, &x, &hi, &d), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(d.error, IMCBF_ERR_NULL_POINTER);
+    assert_true(hi == (imcbf_real_t)7.0); /* nothing written through the other arguments */
+    assert_int_equal(imcbf_filter_evaluate(&f, &x, NULL, &d), IMCBF_ERR_NULL_POINTER);
+}
+
+static void test_filter_step_unhappy(void **state)
+{
+    (void)state;
+    imcbf_config_t cfg;
+    imcbf_filter_t f;
+    imcbf_quad_state_t x;
+    imcbf_quad_input_t pilot = {(imcbf_real_t)0.4, {0, 0, 0}};
+    imcbf_quad_input_t out;
+    imcbf_diagnostics_t d;
+    for (int mode = 0; mode < 2; mode++) {
+        imcbf_exact_model_config(&cfg);
+        cfg.settings.mode = (imcbf_mode_t)mode;
+        assert_int_equal(imcbf_filter_init(&f, &cfg, plan, TEST_PLAN_LEN), IMCBF_OK);
+        cl_level_state(&x, 0, 0, 50);
+        /* NULLs */
+        assert_int_equal(imcbf_filter_step(NULL, &x, &pilot, &out, &d), IMCBF_ERR_NULL_POINTER);
+        assert_true(out.throttle == (imcbf_real_t)0.0);
+        assert_int_equal(imcbf_filter_step(&f, NULL, &pilot, &out, &d), IMCBF_ERR_NULL_POINTER);
+        assert_true(input_in_bounds(&cfg.model, &out) && out.throttle > (imcbf_real_t)0.3);
+        assert_int_equal(imcbf_filter_step(&f, &x, NULL, &out, &d), IMCBF_ERR_NULL_POINTER);
+        assert_int_equal(imcbf_filter_step(&f, &x, &pilot, NULL, &d), IMCBF_ERR_NULL_POINTER);
+        assert_int_equal(d.error, IMCBF_ERR_NULL_POINTER);
+        /* not initialised */
+        imcbf_filter_t raw;
+        memset(&raw, 0, sizeof raw);
+        assert_int_equal(imcbf_filter_step(&raw, &x, &pilot, &out, &d), IMCBF_ERR_NOT_INITIALISED);
+        assert_true(input_in_bounds(&cfg.model, &out));
+        /* two good steps so that a plan exists */
+        assert_int_equal(imcbf_filter_step(&f, &x, &pilot, &out, &d), IMCBF_OK);
+        assert_int_equal(imcbf_filter_step(&f, &x, &pilot, &out, &d), IMCBF_OK);
+        const imcbf_quad_input_t last = out;
+        /* NaN / Inf state: hold or follow the plan, finite output in U */
+        imcbf_real_t *vals = &x.p[0];
+        for (int i = 0; i < 13; i++) {
+            const imcbf_real_t bad[] = {(imcbf_real_t)NAN, (imcbf_real_t)INFINITY, (imcbf_real_t)-INFINITY};
+            for (int j = 0; j < 3; j++) {
+                cl_level_state(&x, 0, 0, 50);
+                vals[i] = bad[j];
+                assert_int_equal(imcbf_filter_step(&f, &x, &pilot, &out, &d), IMCBF_ERR_NONFINITE_STATE);
+                assert_int_equal(d.status, IMCBF_STATUS_REJECTED_HOLD);
+                assert_true(input_in_bounds(&cfg.model, &out));
+                assert_true(d.lambda == (imcbf_real_t)0.0);
+                assert_true(isfinite((double)d.h) && isfinite((double)d.h_implicit));
+            }
+        }
+        if (mode == (int)IMCBF_MODE_PAPER) {
+            assert_memory_equal(&out, &last, sizeof out); /* hold */
+        }
+        /* quaternion far from unit norm */
+        cl_level_state(&x, 0, 0, 50);
+        x.q[0] = (imcbf_real_t)3.0;
+        assert_int_equal(imcbf_filter_step(&f, &x, &pilot, &out, &d), IMCBF_ERR_STATE_OUT_OF_RANGE);
+        assert_int_equal(d.status, IMCBF_STATUS_REJECTED_HOLD);
+        assert_true(input_in_bounds(&cfg.model, &out));
+        /* NaN pilot: backup */
+        cl_level_state(&x, 0, 0, 50);
+        imcbf_quad_input_t badp = {(imcbf_real_t)NAN, {0, 0, 0}};
+        assert_int_equal(imcbf_filter_step(&f, &x, &badp, &out, &d), IMCBF_ERR_NONFINITE_INPUT);
+        assert_int_equal(d.status, IMCBF_STATUS_REJECTED_BACKUP);
+        assert_true(input_in_bounds(&cfg.model, &out));
+        assert_true(fabs((double)imcbf_quad_thrust_accel(&cfg.model, out.throttle) - 9.81) < 0.1);
+        badp.throttle = (imcbf_real_t)0.5;
+        badp.rate[2] = (imcbf_real_t)-INFINITY;
+        assert_int_equal(imcbf_filter_step(&f, &x, &badp, &out, &d), IMCBF_ERR_NONFINITE_INPUT);
+        assert_true(input_in_bounds(&cfg.model, &out));
+        /* recovery after bad input */
+        assert_int_equal(imcbf_filter_step(&f, &x, &pilot, &out, &d), IMCBF_OK);
+        assert_int_equal(imcbf_filter_step(&f, &x, &pilot, &out, &d), IMCBF_OK);
+        assert_int_equal(d.status, IMCBF_STATUS_PASSIVE);
+    }
+}
+
+static imcbf_real_t plan_a[TEST_PLAN_LEN];
+static imcbf_real_t plan_b[TEST_PLAN_LEN];
+static imcbf_filter_t fa;
+static imcbf_filter_t fb;
+
+#define PERIOD_US (2500U)
+#define AGE_US (25000U)
+
+/* a state inside the default fence moving at 12 m/s along x, climbing slowly, at tick k */
+static void flight_state(int k, imcbf_quad_state_t *x)
+{
+    memset(x, 0, sizeof(*x));
+    x->q[0] = 1;
+    x->p[0] = (imcbf_real_t)(-20.0 + 0.03 * k);
+    x->p[1] = (imcbf_real_t)(2.0 * sin(0.01 * k));
+    x->p[2] = (imcbf_real_t)(20.0 + 0.002 * k);
+    x->v[0] = (imcbf_real_t)12.0;
+    x->v[1] = (imcbf_real_t)(0.02 * cos(0.01 * k));
+    x->v[2] = (imcbf_real_t)0.8;
+    x->w[1] = (imcbf_real_t)(0.3 * sin(0.05 * k));
+}
+
+static void pilot_at(int k, imcbf_quad_input_t *u)
+{
+    u->throttle = (imcbf_real_t)(0.45 + 0.1 * sin(0.02 * k));
+    u->rate[0] = (imcbf_real_t)(0.5 * sin(0.03 * k));
+    u->rate[1] = (imcbf_real_t)(1.5 * cos(0.04 * k));
+    u->rate[2] = (imcbf_real_t)0.1;
+}
+
+static void test_default_is_the_airframe(void **state)
+{
+    (void)state;
+    imcbf_config_t def, af_cfg, exact;
+    imcbf_airframe_t af;
+    imcbf_real_t delay = 0;
+    memset(&def, 0x5A, sizeof def);
+    memset(&af_cfg, 0x5A, sizeof af_cfg);
+    imcbf_default_config(&def);
+    imcbf_default_airframe(&af);
+    assert_int_equal(imcbf_airframe_config(&af, &af_cfg, &delay), IMCBF_OK);
+    assert_memory_equal(&def, &af_cfg, sizeof def);
+    assert_int_equal(imcbf_validate_config(&def, NULL), IMCBF_OK);
+    /* the declared latency: 25 ms known to one control period either way */
+    assert_true(fabs((double)def.settings.latency_s - 0.025) < 1e-9);
+    assert_true(def.settings.latency_uncertainty_s >= def.settings.control_period);
+    assert_true(def.settings.thrust_uncertainty > 0 && def.settings.drag_quadratic_max > 0);
+    /* the exact-model settings have none of these margins */
+    imcbf_exact_model_config(&exact);
+    assert_int_equal(imcbf_validate_config(&exact, NULL), IMCBF_OK);
+    assert_true(exact.settings.latency_s == 0 && exact.settings.thrust_uncertainty == 0 &&
+                exact.settings.drag_quadratic_max == 0 && exact.settings.position_uncertainty == 0);
+    assert_true(memcmp(&def, &exact, sizeof def) != 0);
+    imcbf_default_config(NULL);
+    imcbf_exact_model_config(NULL);
+    print_message("  sizeof(imcbf_filter_t) %zu B (history %zu B)\n", sizeof(imcbf_filter_t),
+                  sizeof(imcbf_input_history_t));
+    /* filter RAM budget 4 KiB (the Cortex-M7 figure is in BENCHMARKS.md; host pointers are wider) */
+    assert_true(sizeof(imcbf_filter_t) <= 4096U);
+}
+
+/* The timed step is imcbf_latency_predict + imcbf_filter_step + imcbf_latency_push, bit for bit. */
+static void run_against_compensator(uint32_t t0_us, uint32_t age_us)
+{
+    imcbf_config_t cfg;
+    imcbf_latency_t lat;
+    imcbf_default_config(&cfg);
+    assert_int_equal(imcbf_filter_init(&fa, &cfg, plan_a, TEST_PLAN_LEN), IMCBF_OK);
+    assert_int_equal(imcbf_filter_init(&fb, &cfg, plan_b, TEST_PLAN_LEN), IMCBF_OK);
+    assert_int_equal(imcbf_latency_init(&lat, (imcbf_real_t)((double)age_us * 1e-6), 0), IMCBF_OK);
+    int ok_steps = 0, compensated = 0;
+    for (int k = 0; k < 400; k++) {
+        const uint32_t now = t0_us + (uint32_t)k * PERIOD_US;
+        imcbf_quad_state_t x, xc;
+        imcbf_quad_input_t pilot, out_a, out_b;
+        imcbf_diagnostics_t da, db;
+        flight_state(k, &x);
+        pilot_at(k, &pilot);
+        const imcbf_error_t ea = imcbf_filter_step_timed(&fa, &x, now - age_us, now, &pilot, &out_a, &da);
+        const imcbf_error_t el = imcbf_latency_predict(&lat, &cfg.model, &x, now, &xc);
+        imcbf_error_t eb;
+        if (el == IMCBF_OK) {
+            eb = imcbf_filter_step(&fb, &xc, &pilot, &out_b, &db);
+            compensated += (memcmp(&xc, &x, sizeof x) != 0) ? 1 : 0;
+        } else {
+            /* the documented answer while the history is short: the rejected state's output */
+            assert_int_equal(ea, el);
+            assert_int_equal(da.status, IMCBF_STATUS_REJECTED_HOLD);
+            imcbf_quad_state_t nan_state = x;
+            nan_state.p[0] = (imcbf_real_t)NAN;
+            eb = imcbf_filter_step(&fb, &nan_state, &pilot, &out_b, &db);
+            eb = (eb == IMCBF_ERR_NONFINITE_STATE) ? el : eb;
+        }
+        assert_int_equal(ea, eb);
+        assert_memory_equal(&out_a, &out_b, sizeof out_a);
+        assert_true(da.status == db.status && da.lambda == db.lambda);
+        assert_true(input_in_bounds(&cfg.model, &out_a));
+        assert_int_equal(imcbf_latency_push(&lat, now, &out_b), IMCBF_OK);
+        ok_steps += (ea == IMCBF_OK) ? 1 : 0;
+    }
+    /* the first age / period steps have no history that reaches back; every later one is compensated */
+    const int short_steps = (age_us == 0U) ? 0 : (int)(age_us / PERIOD_US);
+    assert_int_equal(ok_steps, 400 - short_steps);
+    if (age_us > 0U) {
+        assert_true(compensated == ok_steps);
+    }
+}
+
+static void test_timed_matches_the_compensator(void **state)
+{
+    (void)state;
+    run_against_compensator(1000000U, AGE_US);
+    run_against_compensator(1000000U, 10000U);
+    /* age 0: no compensation, the plain step */
+    run_against_compensator(1000000U, 0U);
+    /* the microsecond clock wraps during the run */
+    run_against_compensator(0xFFFFFFFFU - 300000U, AGE_US);
+}
+
+/* Fill the filter's history with n steps from t0; returns the time of the last step. */
+static uint32_t fly(imcbf_filter_t *f, uint32_t t0, int n, imcbf_error_t expect_last)
+{
+    imcbf_error_t e = IMCBF_OK;
+    uint32_t now = t0;
+    for (int k = 0; k < n; k++) {
+        imcbf_quad_state_t x;
+        imcbf_quad_input_t pilot, out;
+        now = t0 + (uint32_t)k * PERIOD_US;
+        flight_state(k, &x);
+        pilot_at(k, &pilot);
+        e = imcbf_filter_step_timed(f, &x, now - AGE_US, now, &pilot, &out, NULL);
+    }
+    assert_int_equal(e, expect_last);
+    return now;
+}
+
+static void expect_rejected(imcbf_filter_t *f, const imcbf_quad_state_t *x, uint32_t t_state, uint32_t t_now,
+                            imcbf_error_t expect)
+{
+    const imcbf_config_t *cfg = &f->cfg;
+    imcbf_quad_input_t pilot, out;
+    imcbf_diagnostics_t d;
+    pilot_at(3, &pilot);
+    memset(&out, 0x7F, sizeof out);
+    assert_int_equal(imcbf_filter_step_timed(f, x, t_state, t_now, &pilot, &out, &d), expect);
+    assert_int_equal(d.status, IMCBF_STATUS_REJECTED_HOLD);
+    assert_int_equal(d.error, expect);
+    assert_true(input_in_bounds(&cfg->model, &out));
+}
+
+static void test_timed_unhappy(void **state)
+{
+    (void)state;
+    imcbf_config_t cfg;
+    imcbf_quad_state_t x;
+    imcbf_quad_input_t pilot, out;
+    imcbf_diagnostics_t d;
+    imcbf_default_config(&cfg);
+    flight_state(0, &x);
+    pilot_at(0, &pilot);
+    /* NULL and not initialised: the plain step's answers */
+    memset(&fa, 0, sizeof fa);
+    assert_int_equal(imcbf_filter_step_timed(&fa, &x, 0U, AGE_US, &pilot, &out, &d), IMCBF_ERR_NOT_INITIALISED);
+    assert_true(out.throttle == 0 && out.rate[0] == 0 && out.rate[1] == 0 && out.rate[2] == 0);
+    assert_int_equal(imcbf_filter_init(&fa, &cfg, plan_a, TEST_PLAN_LEN), IMCBF_OK);
+    assert_int_equal(imcbf_filter_step_timed(NULL, &x, 0U, AGE_US, &pilot, &out, &d), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_filter_step_timed(&fa, NULL, 0U, AGE_US, &pilot, &out, &d), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_filter_step_timed(&fa, &x, 0U, AGE_US, NULL, &out, &d), IMCBF_ERR_NULL_POINTER);
+    assert_int_equal(imcbf_filter_step_timed(&fa, &x, 0U, AGE_US, &pilot, NULL, &d), IMCBF_ERR_NULL_POINTER);
+    /* history empty: the first step after init cannot compensate 25 ms; the level-hover input */
+    assert_int_equal(imcbf_filter_reset(&fa), IMCBF_OK);
+    memset(&out, 0x7F, sizeof out);
+    assert_int_equal(imcbf_filter_step_timed(&fa, &x, 1000000U - AGE_US, 1000000U, &pilot, &out, &d),
+                     IMCBF_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(d.status, IMCBF_STATUS_REJECTED_HOLD);
+    assert_true(out.throttle > 0 && out.rate[0] == 0 && out.rate[1] == 0 && out.rate[2] == 0);
+    /* a corrupted history index: the history is forgotten and restarts */
+    uint32_t now = fly(&fa, 1002500U, 40, IMCBF_OK);
+    fa.sent.head = IMCBF_FILTER_HISTORY_LEN;
+    now += PERIOD_US;
+    expect_rejected(&fa, &x, now - AGE_US, now, IMCBF_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(fa.sent.count, 1U);
+    fa.sent.count = IMCBF_FILTER_HISTORY_LEN + 1U;
+    now += PERIOD_US;
+    expect_rejected(&fa, &x, now - AGE_US, now, IMCBF_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(fa.sent.count, 1U);
+    /* a full history again: steps accepted */
+    now = fly(&fa, now + PERIOD_US, 40, IMCBF_OK);
+    /* a state from the future */
+    now += PERIOD_US;
+    expect_rejected(&fa, &x, now + 1U, now, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    /* too old: one microsecond beyond latency_s + latency_uncertainty_s (27.5 ms), and far beyond */
+    const uint32_t max_age = (uint32_t)lround(1e6 * ((double)cfg.settings.latency_s + (double)cfg.settings.latency_uncertainty_s));
+    assert_int_equal(fa.sent.max_age_us, max_age);
+    now += PERIOD_US;
+    expect_rejected(&fa, &x, now - max_age - 1U, now, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    now += PERIOD_US;
+    expect_rejected(&fa, &x, now - 2000000U, now, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    /* exactly the oldest accepted age */
+    now += PERIOD_US;
+    assert_int_equal(imcbf_filter_step_timed(&fa, &x, now - max_age, now, &pilot, &out, &d), IMCBF_OK);
+    /* non-finite and out-of-domain states */
+    imcbf_quad_state_t bad = x;
+    bad.v[1] = (imcbf_real_t)NAN;
+    now += PERIOD_US;
+    expect_rejected(&fa, &bad, now - AGE_US, now, IMCBF_ERR_NONFINITE_STATE);
+    bad = x;
+    bad.q[0] = (imcbf_real_t)INFINITY;
+    now += PERIOD_US;
+    expect_rejected(&fa, &bad, now - AGE_US, now, IMCBF_ERR_NONFINITE_STATE);
+    bad = x;
+    bad.q[0] = (imcbf_real_t)3.0;
+    now += PERIOD_US;
+    expect_rejected(&fa, &bad, now - AGE_US, now, IMCBF_ERR_STATE_OUT_OF_RANGE);
+    /* every rejected step's output was recorded: the history is still contiguous */
+    now += PERIOD_US;
+    assert_int_equal(imcbf_filter_step_timed(&fa, &x, now - AGE_US, now, &pilot, &out, &d), IMCBF_OK);
+    /* the clock stands still, then goes backwards: rejected, the history restarts with that output */
+    expect_rejected(&fa, &x, now - AGE_US, now, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(fa.sent.count, 1U);
+    now += PERIOD_US;
+    expect_rejected(&fa, &x, now - AGE_US, now, IMCBF_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(fa.sent.count, 2U);
+    expect_rejected(&fa, &x, now - 5000U - AGE_US, now - 5000U, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+    assert_int_equal(fa.sent.count, 1U);
+    now -= 5000U;
+    /* until the restarted history covers the age: too short, then accepted again */
+    for (int k = 1; k < (int)(AGE_US / PERIOD_US); k++) {
+        now += PERIOD_US;
+        expect_rejected(&fa, &x, now - AGE_US, now, IMCBF_ERR_BUFFER_TOO_SMALL);
+    }
+    now += PERIOD_US;
+    assert_int_equal(imcbf_filter_step_timed(&fa, &x, now - AGE_US, now, &pilot, &out, &d), IMCBF_OK);
+    /* a state of age 0 needs no history */
+    assert_int_equal(imcbf_filter_reset(&fa), IMCBF_OK);
+    assert_int_equal(fa.sent.count, 0U);
+    assert_int_equal(imcbf_filter_step_timed(&fa, &x, now, now, &pilot, &out, &d), IMCBF_OK);
+    /* the exact-model settings declare 0 +- 2.5 ms: a 25 ms old state is beyond their bound */
+    imcbf_exact_model_config(&cfg);
+    assert_int_equal(imcbf_filter_init(&fb, &cfg, plan_b, TEST_PLAN_LEN), IMCBF_OK);
+    fly(&fb, 1000000U, 40, IMCBF_ERR_ARGUMENT_OUT_OF_RANGE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_filter_step_nonfinite_bits),
+        cmocka_unit_test(test_filter_init),
+        cmocka_unit_test(test_filter_step_happy),
+        cmocka_unit_test(test_filter_step_unhappy),
         cmocka_unit_test(test_plan_follow_fine_schedule),
         cmocka_unit_test(test_integrators),
         cmocka_unit_test(test_paper_box_filter),
         cmocka_unit_test(test_speed_sharpening),
         cmocka_unit_test(test_cylinder_filter),
         cmocka_unit_test(test_domain_limit),
-        cmocka_unit_test(test_decoder_guards),
-        cmocka_unit_test(test_generic_failures),
         cmocka_unit_test(test_validation_tables),
         cmocka_unit_test(test_null_arguments),
         cmocka_unit_test(test_null_arguments_engines),
+        cmocka_unit_test(test_default_is_the_airframe),
+        cmocka_unit_test(test_timed_matches_the_compensator),
+        cmocka_unit_test(test_timed_unhappy),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

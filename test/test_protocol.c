@@ -492,6 +492,35 @@ static void test_vectornav(void **state)
     }
 }
 
+/* ------------------------------------------------------------ decoder guards */
+
+/** The decoders' length guards: a decoder whose private length was corrupted by the caller
+ *  restarts its buffer instead of writing past it. */
+static void test_decoder_guards(void **state)
+{
+    (void)state;
+    imcbf_sbus_decoder_t sd;
+    imcbf_vn_decoder_t vd;
+    imcbf_crsf_decoder_t cd;
+    imcbf_rc_frame_t rc;
+    imcbf_vn_common_t pk;
+    uint32_t ready = 7U;
+    imcbf_sbus_decoder_init(&sd);
+    sd.len = 1000U;
+    assert_int_equal(imcbf_sbus_push(&sd, 0x0F, &rc, &ready), IMCBF_OK);
+    assert_int_equal(sd.len, 1U);
+    assert_int_equal(ready, 0U);
+    imcbf_vn_decoder_init(&vd);
+    vd.len = IMCBF_VN_MAX_PACKET;
+    assert_int_equal(imcbf_vn_push(&vd, 0xFA, &pk, &ready), IMCBF_OK);
+    assert_int_equal(vd.len, 1U);
+    imcbf_crsf_link_statistics_t ls;
+    imcbf_crsf_decoder_init(&cd);
+    cd.len = IMCBF_CRSF_MAX_FRAME;
+    assert_int_equal(imcbf_crsf_push(&cd, 0xC8, &rc, &ls, &ready), IMCBF_OK);
+    assert_int_equal(cd.len, 1U);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -500,6 +529,7 @@ int main(void)
         cmocka_unit_test(test_crsf),
         cmocka_unit_test(test_crsf_link_statistics),
         cmocka_unit_test(test_vectornav),
+        cmocka_unit_test(test_decoder_guards),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -7,6 +7,7 @@
  */
 #include <stdio.h>
 #include "test_util.h"
+#include "imcbf_check.h" /* internal: the validators' rule recorder */
 
 static imcbf_real_t plan[TEST_PLAN_LEN];
 
@@ -642,6 +643,28 @@ static void test_init_buffer_report(void **state)
     assert_int_equal(imcbf_validate_init(NULL, needed, NULL), IMCBF_ERR_NULL_POINTER);
 }
 
+/* ------------------------------------------------------------ proof assumptions */
+
+/* A rule that names a bound reports it (IMCBF_LIMITS_BOUND, limit_lo); one that names none does not. */
+static void test_check_rule_bound(void **state)
+{
+    (void)state;
+    imcbf_check_t c;
+    imcbf_validation_t r;
+    imcbf_check_begin(&c, IMCBF_PART_SETTINGS, IMCBF_ERR_INVALID_SETTINGS);
+    imcbf_check_rule(&c, 0U, "plan_buffer_len", IMCBF_VALIDATION_NO_INDEX, IMCBF_RULE_TOO_SHORT, "", "",
+                     (imcbf_real_t)3.0, (imcbf_real_t)40.0);
+    assert_int_equal(imcbf_check_end(&c, &r), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(r.rule, IMCBF_RULE_TOO_SHORT);
+    assert_int_equal(r.limits, IMCBF_LIMITS_BOUND);
+    assert_true(r.value == (imcbf_real_t)3.0 && r.limit_lo == (imcbf_real_t)40.0);
+    imcbf_check_begin(&c, IMCBF_PART_SETTINGS, IMCBF_ERR_INVALID_SETTINGS);
+    imcbf_check_rule(&c, 0U, "mode", IMCBF_VALIDATION_NO_INDEX, IMCBF_RULE_UNSUPPORTED, "", "", (imcbf_real_t)1.0,
+                     (imcbf_real_t)2.0);
+    assert_int_equal(imcbf_check_end(&c, &r), IMCBF_ERR_INVALID_SETTINGS);
+    assert_int_equal(r.limits, IMCBF_LIMITS_NONE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -656,6 +679,7 @@ int main(void)
         cmocka_unit_test(test_fence_too_small),
         cmocka_unit_test(test_cross_generic_latency_monitor_reports),
         cmocka_unit_test(test_defaults_are_the_constants),
+        cmocka_unit_test(test_check_rule_bound),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -132,7 +132,7 @@ for entry in "$@"; do
     # gates or records them; Eva's own unknowns on them are listed, not counted.
     # The stated assumptions (proofs/theory.md section 6) are postconditions named libm_* and
     # ieee_* in lib/imcbf_math.h (the value bound of exp, the exponent-bit finiteness test): Eva
-    # cannot decide them, WP takes them as given, test_api checks them; listed, not counted.
+    # cannot decide them, WP takes them as given, test_math checks them; listed, not counted.
     is_assumption='$2 == "imcbf_math.h" && $5 == "postcondition" && $7 ~ /^(libm|ieee)_/'
     # the harness's Frama_C_show_each_* calls (Eva builtins that print their arguments) get a
     # generated specification that nothing proves: not counted
