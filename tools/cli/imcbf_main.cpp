@@ -347,6 +347,354 @@ int run_paper(const std::string& out_dir, bool disturbed, bool margins, bool exa
     return all_ok ? cli::kExitOk : cli::kExitTarget;
 }
 
+// ---------------------------------------------------------------- the subcommands
+// Each subcommand: its options (a struct), add_<name> declares them on the program, run_<name>
+// checks its output paths before any work and runs it.
+
+// --progress / --no-progress as two plain flags (a negated flag's help would show "{false}")
+void add_progress_flags(CLI::App* sub, bool& progress)
+{
+    sub->add_flag_callback("--progress", [&progress] { progress = true; },
+                           "progress bar on stderr (default: when stderr is a terminal)");
+    sub->add_flag_callback("--no-progress", [&progress] { progress = false; }, "no progress bar");
+}
+
+// The truth-plant population of campaign and falsify (campaign.hpp Population).
+void add_population_options(CLI::App* sub, campaign::Population& pop)
+{
+    sub->add_option("--latency", pop.latency_s, "truth plant: nominal navigation latency, s")->check(finite_in(0.0, 0.1));
+    sub->add_option("--latency-offset", pop.latency_offset_max_s, "truth plant: a run's mean latency within nominal +- this, s")
+        ->check(finite_in(0.0, 0.05));
+    sub->add_option("--latency-jitter", pop.latency_jitter_max_s, "truth plant: jitter amplitude drawn up to this, s")
+        ->check(finite_in(0.0, 0.05));
+    sub->add_option("--wind-max", pop.wind_max_mps, "truth plant: mean wind drawn up to this, m/s")->check(finite_in(0.0, 30.0));
+    sub->add_option("--gust-max", pop.gust_max_mps, "truth plant: gust amplitude drawn up to this, m/s")->check(finite_in(0.0, 30.0));
+    sub->add_option("--drag-linear-max", pop.drag_linear_max, "truth plant: k1 drawn up to this, 1/s")->check(finite_in(0.0, 10.0));
+    sub->add_option("--drag-quadratic-max", pop.drag_quadratic_max, "truth plant: k2 drawn up to this, 1/m")->check(finite_in(0.0, 1.0));
+    sub->add_option("--rate-lag-min", pop.rate_lag_min, "truth plant: rate lag C drawn from this, 1/s")->check(finite_in(0.1, 1000.0));
+    sub->add_option("--rate-lag-max", pop.rate_lag_max, "truth plant: ... up to this, 1/s")->check(finite_in(0.1, 1000.0));
+    sub->add_option("--thrust-error", pop.thrust_error_max, "truth plant: thrust scale drawn in 1 +- this")->check(finite_in(0.0, 0.49));
+    sub->add_option("--noise-scale", pop.noise_scale, "truth plant: factor on the navigation noise levels")->check(finite_in(0.0, 10.0));
+}
+
+// The --json, --csv and --plot paths of sim, accuracy and compare, checked before any work.
+void check_outputs(const std::string& json_out, const std::string& csv_out, const std::string& plot_out)
+{
+    if (!json_out.empty()) cli::check_output_file("--json", json_out);
+    if (!csv_out.empty()) cli::check_output_file("--csv", csv_out);
+    if (!plot_out.empty()) cli::check_plot_file("--plot", plot_out);
+}
+
+// ------------------------------------------------ imcbf sim
+struct SimCmd {
+    CLI::App* app = nullptr;
+    std::string scenario, replay_file, json_out, csv_out, plot_out, mode;
+    bool disturbed = false, margins = false, exact_model = false, no_opt = false;
+    double beta = 0.0;
+};
+
+void add_sim(CLI::App& app, SimCmd& c)
+{
+    auto* sim = c.app = app.add_subcommand("sim", "closed-loop run of a built-in scenario or a JSON scenario file");
+    sim->add_option("scenario", c.scenario, "paper-horizontal, horizontal-150, paper-freefall, wall-slide, or FILE.json");
+    sim->add_option("--replay", c.replay_file, "rerun a reproducer written by imcbf campaign or imcbf falsify (with --json; "
+                                               "--csv and --plot for truth-plant reproducers)")
+        ->excludes("scenario");
+    sim->add_option("--json", c.json_out, "write the summary as JSON");
+    sim->add_option("--csv", c.csv_out, "write the per-step log as CSV");
+    sim->add_option("--plot", c.plot_out, "write a PNG plot (needs /usr/bin/python3 with matplotlib)");
+    sim->add_flag("--disturbed", c.disturbed, "add drag, wind, 25 ms navigation latency and noise, flown with the safe default "
+                                               "(the default airframe and latency compensation)");
+    sim->add_flag("--margins", c.margins, "the default airframe (imcbf_airframe.h): the filter it derives and latency compensation");
+    sim->add_flag("--exact-model", c.exact_model, "fly the exact-model settings (imcbf_exact_model_config: no margins, no latency "
+                                                  "compensation), with --disturbed too")
+        ->excludes("--margins");
+    sim->add_option("--mode", c.mode, "override the filter mode (paper: with the paper's backup, no slide)")
+        ->check(CLI::IsMember({"certified", "paper"}));
+    sim->add_flag("--no-braking-optimum", c.no_opt, "skip the NLopt multi-start check of the braking reference (the analytic "
+                                                      "lower bound is always computed)");
+    sim->add_option("--beta", c.beta, "override the regulation gain beta: 1/m for (10) on a distance-form fence, 1/m^2 on the "
+                                      "paper form, 1/s for (19)")->default_str("the scenario's")->check(finite_in(1e-6, 1e6));
+}
+
+// imcbf sim --replay FILE: rerun a reproducer of imcbf campaign or imcbf falsify.
+int run_sim_replay(const SimCmd& c)
+{
+    if (c.disturbed || c.margins || c.exact_model || !c.mode.empty() || c.beta > 0.0) {
+        throw std::invalid_argument("sim --replay: only --json, --csv and --plot apply (a reproducer fixes the plant, "
+                                    "the margins and the filter)");
+    }
+    json file;
+    const campaign::RunSpec spec = cli::read_reproducer(c.replay_file, &file);
+    const bool logged = !c.csv_out.empty() || !c.plot_out.empty();
+    if (logged && spec.plant != campaign::Plant::Truth) {
+        throw std::invalid_argument("sim --replay: --csv and --plot need a truth-plant reproducer (the model plant "
+                                    "keeps no per-step log)");
+    }
+    const int rc = cli::run_replay(spec, file, c.replay_file, c.json_out);
+    if (logged) {
+        truth::Scenario sc = campaign::truth_scenario_of(spec);
+        sc.name = "replay-" + std::string(campaign::plant_name(spec.plant)) + "-s" + std::to_string(spec.seed) + "-i" +
+                  std::to_string(spec.index);
+        const truth::SimResult r = truth::simulate(sc, true);
+        const int plot_rc = write_log_and_plot(sc, r, c.csv_out, c.plot_out, "imcbf sim --replay");
+        if (plot_rc != 0) return plot_rc;
+    }
+    return rc;
+}
+
+int run_sim(const SimCmd& c, bool tty)
+{
+    check_outputs(c.json_out, c.csv_out, c.plot_out);
+    if (!c.replay_file.empty()) return run_sim_replay(c);
+    if (c.scenario.empty()) throw std::invalid_argument("sim: give a scenario or --replay FILE");
+    truth::Scenario sc = cli::resolve_scenario(c.scenario);
+    choose_filter(sc, c.disturbed, c.margins, c.exact_model);
+    if (c.beta > 0.0) sc.filter.settings.beta = static_cast<imcbf_real_t>(c.beta);
+    if (!c.mode.empty()) sc.filter.settings.mode = (c.mode == "paper") ? IMCBF_MODE_PAPER : IMCBF_MODE_CERTIFIED;
+    if (c.mode == "paper") sc.filter.backup.slide_decel = 0.0;  // the paper mode needs the paper's backup
+    imcbf_validation_t report;
+    if (imcbf_validate_config(&sc.filter, &report) != IMCBF_OK) {
+        throw std::invalid_argument("sim: the configuration with --beta/--mode is rejected by the library: " +
+                                    cli::validation_text(report));
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    if (tty) std::cerr << "imcbf sim: " << sc.name << " (" << sc.duration_s << " s of flight)...\n";
+    truth::SimResult r = truth::simulate(sc, !c.csv_out.empty() || !c.plot_out.empty());
+    if (tty && !c.no_opt) std::cerr << "imcbf sim: braking reference (lower bound, NLopt multi-start)...\n";
+    truth::compute_braking_efficiency(sc, r, c.no_opt ? 0 : 4);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const json j = sim_json(sc, r, wall);
+    std::cout << j.dump(2) << "\n";
+    if (!c.json_out.empty()) cli::write_text(c.json_out, j.dump(2) + "\n");
+    const int plot_rc = write_log_and_plot(sc, r, c.csv_out, c.plot_out, "imcbf sim");
+    if (plot_rc != 0) return plot_rc;
+    return r.violations == 0 ? cli::kExitOk : cli::kExitSafety;
+}
+
+// ------------------------------------------------ imcbf accuracy
+struct AccuracyCmd {
+    CLI::App* app = nullptr;
+    std::string json_out, only_config;
+    int n_states = 1000;
+    uint64_t seed = 2022;
+};
+
+void add_accuracy(CLI::App& app, AccuracyCmd& c)
+{
+    auto* acc = c.app = app.add_subcommand("accuracy", "h_I of each onboard integrator against CVODE (rtol 1e-10)");
+    acc->add_option("--json", c.json_out, "write the table as JSON");
+    acc->add_option("--states", c.n_states, "size of the standard state set")->check(whole_in(1, 1000000));
+    acc->add_option("--seed", c.seed, "seed of the standard state set")->check(whole_in(0, UINT64_MAX));
+    acc->add_option("--config", c.only_config, "measure only the configuration of this name (see the table)");
+}
+
+// One row of the accuracy table: printed, and returned as its JSON object.
+json accuracy_row(const truth::AccuracyRow& r, const truth::AccuracyConfig& cfg)
+{
+    const char* integ = cfg.settings.integrator == IMCBF_INTEGRATOR_EULER ? "euler"
+                      : cfg.settings.integrator == IMCBF_INTEGRATOR_RK4 ? "rk4" : "lag-exact";
+    std::printf("%-26s %5u %7.4f %13.5f %14.5f %12.5f %12.5f %10.5f %10ld\n", r.name.c_str(), r.settings.steps,
+                static_cast<double>(r.settings.step_dt), r.max_abs_err_m, r.mean_abs_err_m,
+                r.max_abs_err_in_si_m, r.max_face_err_m, r.max_between_samples_m, r.overstated);
+    return {{"name", r.name},
+            {"integrator", integ},
+            {"steps", r.settings.steps},
+            {"fine_steps", r.settings.fine_steps},
+            {"fine_step_dt_s", r.settings.fine_step_dt},
+            {"dt_s", r.settings.step_dt},
+            {"max_abs_err_m", r.max_abs_err_m},
+            {"mean_abs_err_m", r.mean_abs_err_m},
+            {"max_between_samples_m", r.max_between_samples_m},
+            {"max_face_err_m", r.max_face_err_m},
+            {"max_backup_set_err_m", r.max_backup_set_err_m},
+            {"max_abs_err_in_si_m", r.max_abs_err_in_si_m},
+            {"states_in_si", r.states_in_si},
+            {"overstated", r.overstated},
+            {"states", r.states}};
+}
+
+int run_accuracy(const AccuracyCmd& c, bool tty)
+{
+    check_outputs(c.json_out, "", "");
+    const auto configs = truth::accuracy_configs();
+    if (!c.only_config.empty() && std::none_of(configs.begin(), configs.end(), [&](const auto& cfg) {
+            return cfg.name == c.only_config;
+        })) {
+        std::string known;
+        for (const auto& cfg : configs) known += (known.empty() ? "" : ", ") + cfg.name;
+        std::cerr << "imcbf accuracy: --config: unknown configuration '" << c.only_config << "' (known: " << known << ")\n";
+        return cli::kExitUsage;
+    }
+    const auto states = truth::standard_states(c.n_states, c.seed);
+    json rows = json::array();
+    json def;
+    long overstated = 0;
+    std::printf("%-26s %5s %7s %13s %14s %12s %12s %10s %10s\n", "integrator", "steps", "dt_s", "max_abs_err_m",
+                "mean_abs_err_m", "max_err_S_I", "face_err_m", "dip_max_m", "overstated");
+    for (const auto& cfg : configs) {
+        if (!c.only_config.empty() && cfg.name != c.only_config) continue;
+        if (tty) std::cerr << "imcbf accuracy: " << cfg.name << " on " << c.n_states << " states...\n";
+        const truth::AccuracyRow r = truth::measure_accuracy(cfg, states);
+        const json jr = accuracy_row(r, cfg);
+        if (r.name == "default") {
+            def = jr;
+            overstated = r.overstated;
+        }
+        rows.push_back(jr);
+    }
+    const json j = {{"states", c.n_states}, {"seed", c.seed}, {"reference", "CVODE BDF rtol 1e-10 atol 1e-12"},
+                    {"integrators", rows}, {"default", def}};
+    if (!c.json_out.empty()) cli::write_text(c.json_out, j.dump(2) + "\n");
+    return overstated == 0 ? cli::kExitOk : cli::kExitSafety;
+}
+
+// ------------------------------------------------ imcbf compare
+struct CompareCmd {
+    CLI::App* app = nullptr;
+    std::string model, json_out, plot_out;
+};
+
+void add_compare(CLI::App& app, CompareCmd& c)
+{
+    auto* cmp = c.app = app.add_subcommand("compare", "regulation filter against the backup-set CBF QP (paper Fig. 4)");
+    cmp->add_option("model", c.model, "pendulum or quadrotor")->required()->check(CLI::IsMember({"pendulum", "quadrotor"}));
+    cmp->add_option("--json", c.json_out, "write the metrics as JSON");
+    cmp->add_option("--plot", c.plot_out, "write a PNG plot");
+}
+
+int run_compare(const CompareCmd& c)
+{
+    check_outputs(c.json_out, "", c.plot_out);
+    return (c.model == "quadrotor") ? cli::compare_quadrotor(c.json_out)
+                                    : cli::compare_pendulum(c.json_out, c.plot_out, cli::plot_script("plot_compare.py"));
+}
+
+// ------------------------------------------------ imcbf paper
+struct PaperCmd {
+    CLI::App* app = nullptr;
+    std::string out_dir = "out";
+    bool disturbed = false, margins = false, exact_model = false;
+};
+
+void add_paper(CLI::App& app, PaperCmd& c)
+{
+    auto* paper = c.app = app.add_subcommand("paper", "the paper's two test cases (and horizontal-150, wall-slide): table against the paper, plots");
+    paper->add_option("--out", c.out_dir, "directory for the JSON, CSV and PNG files");
+    paper->add_flag("--disturbed", c.disturbed, "add drag, wind, 25 ms navigation latency and noise, flown with the safe default "
+                                                 "(the default airframe and latency compensation)");
+    paper->add_flag("--margins", c.margins, "the default airframe (imcbf_airframe.h): the filter it derives and latency compensation");
+    paper->add_flag("--exact-model", c.exact_model, "fly the exact-model settings (imcbf_exact_model_config: no margins, no latency "
+                                                    "compensation), with --disturbed too")
+        ->excludes("--margins");
+}
+
+int run_paper_cmd(const PaperCmd& c, bool tty)
+{
+    cli::check_output_dir("--out", c.out_dir);
+    return run_paper(c.out_dir, c.disturbed, c.margins, c.exact_model, tty);
+}
+
+// ------------------------------------------------ imcbf campaign
+struct CampaignCmd {
+    CLI::App* app = nullptr;
+    cli::CampaignArgs args;
+    std::string plant = "model";
+};
+
+void add_campaign(CLI::App& app, CampaignCmd& c)
+{
+    auto* cam = c.app = app.add_subcommand("campaign", "invariance campaign: seeded runs over the envelope (mpirun -np N shards them)");
+    cli::CampaignArgs& a = c.args;
+    cam->add_option("--plant", c.plant, "model (the filter's own model) or truth (SUNDIALS plant with mismatch)")
+        ->check(CLI::IsMember({"model", "truth"}));
+    cam->add_option("--runs", a.opts.runs, "number of runs (run indices K..K+N-1, K of --first-run)")->check(whole_in(1, 1ULL << 40));
+    cam->add_option("--first-run", a.opts.first_run,
+                    "index of the first run (shards by run-index range merge exactly: a run is a pure function of seed and index)")
+        ->check(whole_in(0, 1000000000000000ULL));
+    cam->add_option("--seed", a.opts.seed, "campaign seed")->check(whole_in(0, UINT64_MAX));
+    cam->add_option("--duration", a.opts.duration_s, "flight per run, s")->check(finite_in(0.0025, 60.0));
+    add_population_options(cam, a.opts.population);
+    cam->add_flag("--corners", a.opts.corners,
+                  "starts 3-15 m from a face moving toward it, pilots pushing into it at full authority (bang-bang rates, "
+                  "full-throttle climbs, sinks, full tilt), drag, latency, jitter, rate lag and thrust error at the ends "
+                  "of their bounds or between");
+    cam->add_option("--json", a.json_out, "write the merged summary as JSON");
+    cam->add_option("--reproducers", a.reproducer_dir, "write each violating run as a reproducer into DIR");
+    cam->add_option("--max-reproducers", a.max_reproducers, "at most this many reproducers per rank")->check(whole_in(0, 1000000000));
+    cam->add_option("--worst", a.worst_out, "write the run with the smallest min h as a reproducer");
+    add_progress_flags(cam, a.progress);
+}
+
+int run_campaign_cmd(CampaignCmd& c, int& argc, char**& argv)
+{
+    cli::CampaignArgs& a = c.args;
+    if (!a.json_out.empty()) cli::check_output_file("--json", a.json_out);
+    if (!a.worst_out.empty()) cli::check_output_file("--worst", a.worst_out);
+    if (!a.reproducer_dir.empty()) cli::check_output_dir("--reproducers", a.reproducer_dir);
+    a.opts.plant = campaign::parse_plant(c.plant);
+    campaign::mpi_init(&argc, &argv);
+    int rc = 2;
+    try {
+        rc = cli::run_campaign(a);
+    } catch (...) {
+        campaign::mpi_finalize();
+        throw;
+    }
+    campaign::mpi_finalize();
+    return rc;
+}
+
+// ------------------------------------------------ imcbf falsify
+struct FalsifyCmd {
+    CLI::App* app = nullptr;
+    cli::FalsifyArgs args;
+    std::string plant = "model";
+};
+
+void add_falsify(CLI::App& app, FalsifyCmd& c)
+{
+    auto* fz = c.app = app.add_subcommand("falsify", "NLopt (GN_CRS2_LM then LN_BOBYQA) minimises min_t h over initial state and stick attack");
+    cli::FalsifyArgs& a = c.args;
+    fz->add_option("--plant", c.plant, "model or truth (with drag, wind, latency and noise)")->check(CLI::IsMember({"model", "truth"}));
+    fz->add_option("--evaluations", a.opts.evaluations, "closed-loop runs to spend")->check(whole_in(1, 100000000));
+    fz->add_option("--seed", a.opts.seed, "seed of NLopt's random search")->check(whole_in(0, UINT64_MAX));
+    fz->add_option("--segments", a.opts.segments, "stick segments of the attack")->check(whole_in(1, 64));
+    fz->add_option("--duration", a.opts.duration_s, "flight per evaluation, s")->check(finite_in(0.0025, 60.0));
+    add_population_options(fz, a.opts.population);
+    fz->add_flag("--corners", a.opts.corners,
+                 "search from the corners: first the corner attacks (climbs into the ceiling, sinks to the floor, bang-bang "
+                 "rates, full tilt into a side face) at every corner of latency, thrust error, drag and rate lag, then the "
+                 "global search from the worst");
+    fz->add_option("--json", a.json_out, "write the result as JSON");
+    fz->add_option("--worst", a.worst_out, "write the worst case as a reproducer (worst_case_file)");
+    add_progress_flags(fz, a.progress);
+}
+
+int run_falsify_cmd(FalsifyCmd& c)
+{
+    cli::FalsifyArgs& a = c.args;
+    if (!a.json_out.empty()) cli::check_output_file("--json", a.json_out);
+    if (!a.worst_out.empty()) cli::check_output_file("--worst", a.worst_out);
+    a.opts.plant = campaign::parse_plant(c.plant);
+    return cli::run_falsify(a);
+}
+
+// ------------------------------------------------ the program
+// A first argument that is no option must name a subcommand: say which ones there are.
+bool is_known_command(const CLI::App& app, int argc, char** argv)
+{
+    if (argc < 2 || argv[1][0] == '-') return true;
+    std::string known;
+    bool is_command = false;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+        known += (known.empty() ? "" : ", ") + sub->get_name();
+        is_command = is_command || sub->get_name() == argv[1];
+    }
+    if (!is_command) std::cerr << "imcbf: unknown command '" << argv[1] << "' (commands: " << known << "; imcbf --help)\n";
+    return is_command;
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
@@ -355,131 +703,21 @@ int main(int argc, char** argv)
     app.require_subcommand(1);
     app.option_defaults()->always_capture_default();
     app.footer(kExitCodes);
-
-    std::string scenario, json_out, csv_out, plot_out, mode;
-    bool disturbed = false, no_opt = false, margins = false, exact_model = false;
-    double beta = 0.0;
-    auto* sim = app.add_subcommand("sim", "closed-loop run of a built-in scenario or a JSON scenario file");
-    std::string replay_file;
-    sim->add_option("scenario", scenario, "paper-horizontal, horizontal-150, paper-freefall, wall-slide, or FILE.json");
-    sim->add_option("--replay", replay_file, "rerun a reproducer written by imcbf campaign or imcbf falsify (with --json; "
-                                             "--csv and --plot for truth-plant reproducers)")
-        ->excludes("scenario");
-    sim->add_option("--json", json_out, "write the summary as JSON");
-    sim->add_option("--csv", csv_out, "write the per-step log as CSV");
-    sim->add_option("--plot", plot_out, "write a PNG plot (needs /usr/bin/python3 with matplotlib)");
-    sim->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise, flown with the safe default "
-                                             "(the default airframe and latency compensation)");
-    sim->add_flag("--margins", margins, "the default airframe (imcbf_airframe.h): the filter it derives and latency compensation");
-    sim->add_flag("--exact-model", exact_model, "fly the exact-model settings (imcbf_exact_model_config: no margins, no latency "
-                                                "compensation), with --disturbed too")
-        ->excludes("--margins");
-    sim->add_option("--mode", mode, "override the filter mode (paper: with the paper's backup, no slide)")
-        ->check(CLI::IsMember({"certified", "paper"}));
-    sim->add_flag("--no-braking-optimum", no_opt, "skip the NLopt multi-start check of the braking reference (the analytic "
-                                                    "lower bound is always computed)");
-    sim->add_option("--beta", beta, "override the regulation gain beta: 1/m for (10) on a distance-form fence, 1/m^2 on the "
-                                    "paper form, 1/s for (19)")->default_str("the scenario's")->check(finite_in(1e-6, 1e6));
-
-    int n_states = 1000;
-    uint64_t seed = 2022;
-    auto* acc = app.add_subcommand("accuracy", "h_I of each onboard integrator against CVODE (rtol 1e-10)");
-    acc->add_option("--json", json_out, "write the table as JSON");
-    acc->add_option("--states", n_states, "size of the standard state set")->check(whole_in(1, 1000000));
-    acc->add_option("--seed", seed, "seed of the standard state set")->check(whole_in(0, UINT64_MAX));
-    std::string only_config;
-    acc->add_option("--config", only_config, "measure only the configuration of this name (see the table)");
-
+    SimCmd sim;
+    AccuracyCmd acc;
+    CompareCmd cmp;
+    PaperCmd paper;
+    CampaignCmd cam;
+    FalsifyCmd fz;
+    add_sim(app, sim);
+    add_accuracy(app, acc);
     auto* list = app.add_subcommand("scenarios", "list the built-in scenarios");
-
-    std::string compare_model;
-    auto* cmp = app.add_subcommand("compare", "regulation filter against the backup-set CBF QP (paper Fig. 4)");
-    cmp->add_option("model", compare_model, "pendulum or quadrotor")->required()->check(CLI::IsMember({"pendulum", "quadrotor"}));
-    cmp->add_option("--json", json_out, "write the metrics as JSON");
-    cmp->add_option("--plot", plot_out, "write a PNG plot");
-
-    std::string out_dir = "out";
-    auto* paper = app.add_subcommand("paper", "the paper's two test cases (and horizontal-150, wall-slide): table against the paper, plots");
-    paper->add_option("--out", out_dir, "directory for the JSON, CSV and PNG files");
-    paper->add_flag("--disturbed", disturbed, "add drag, wind, 25 ms navigation latency and noise, flown with the safe default "
-                                               "(the default airframe and latency compensation)");
-    paper->add_flag("--margins", margins, "the default airframe (imcbf_airframe.h): the filter it derives and latency compensation");
-    paper->add_flag("--exact-model", exact_model, "fly the exact-model settings (imcbf_exact_model_config: no margins, no latency "
-                                                  "compensation), with --disturbed too")
-        ->excludes("--margins");
-
-    // --progress / --no-progress as two plain flags (a negated flag's help would show "{false}")
-    auto progress_flags = [](CLI::App* sub, bool& progress) {
-        sub->add_flag_callback("--progress", [&progress] { progress = true; },
-                               "progress bar on stderr (default: when stderr is a terminal)");
-        sub->add_flag_callback("--no-progress", [&progress] { progress = false; }, "no progress bar");
-    };
-    cli::CampaignArgs camp;
-    std::string plant = "model";
-    auto* cam = app.add_subcommand("campaign", "invariance campaign: seeded runs over the envelope (mpirun -np N shards them)");
-    cam->add_option("--plant", plant, "model (the filter's own model) or truth (SUNDIALS plant with mismatch)")
-        ->check(CLI::IsMember({"model", "truth"}));
-    cam->add_option("--runs", camp.opts.runs, "number of runs (run indices K..K+N-1, K of --first-run)")->check(whole_in(1, 1ULL << 40));
-    cam->add_option("--first-run", camp.opts.first_run,
-                    "index of the first run (shards by run-index range merge exactly: a run is a pure function of seed and index)")
-        ->check(whole_in(0, 1000000000000000ULL));
-    cam->add_option("--seed", camp.opts.seed, "campaign seed")->check(whole_in(0, UINT64_MAX));
-    cam->add_option("--duration", camp.opts.duration_s, "flight per run, s")->check(finite_in(0.0025, 60.0));
-    auto population_options = [](CLI::App* sub, campaign::Population& pop) {
-        sub->add_option("--latency", pop.latency_s, "truth plant: nominal navigation latency, s")->check(finite_in(0.0, 0.1));
-        sub->add_option("--latency-offset", pop.latency_offset_max_s, "truth plant: a run's mean latency within nominal +- this, s")
-            ->check(finite_in(0.0, 0.05));
-        sub->add_option("--latency-jitter", pop.latency_jitter_max_s, "truth plant: jitter amplitude drawn up to this, s")
-            ->check(finite_in(0.0, 0.05));
-        sub->add_option("--wind-max", pop.wind_max_mps, "truth plant: mean wind drawn up to this, m/s")->check(finite_in(0.0, 30.0));
-        sub->add_option("--gust-max", pop.gust_max_mps, "truth plant: gust amplitude drawn up to this, m/s")->check(finite_in(0.0, 30.0));
-        sub->add_option("--drag-linear-max", pop.drag_linear_max, "truth plant: k1 drawn up to this, 1/s")->check(finite_in(0.0, 10.0));
-        sub->add_option("--drag-quadratic-max", pop.drag_quadratic_max, "truth plant: k2 drawn up to this, 1/m")->check(finite_in(0.0, 1.0));
-        sub->add_option("--rate-lag-min", pop.rate_lag_min, "truth plant: rate lag C drawn from this, 1/s")->check(finite_in(0.1, 1000.0));
-        sub->add_option("--rate-lag-max", pop.rate_lag_max, "truth plant: ... up to this, 1/s")->check(finite_in(0.1, 1000.0));
-        sub->add_option("--thrust-error", pop.thrust_error_max, "truth plant: thrust scale drawn in 1 +- this")->check(finite_in(0.0, 0.49));
-        sub->add_option("--noise-scale", pop.noise_scale, "truth plant: factor on the navigation noise levels")->check(finite_in(0.0, 10.0));
-    };
-    population_options(cam, camp.opts.population);
-    cam->add_flag("--corners", camp.opts.corners,
-                  "starts 3-15 m from a face moving toward it, pilots pushing into it at full authority (bang-bang rates, "
-                  "full-throttle climbs, sinks, full tilt), drag, latency, jitter, rate lag and thrust error at the ends "
-                  "of their bounds or between");
-    cam->add_option("--json", camp.json_out, "write the merged summary as JSON");
-    cam->add_option("--reproducers", camp.reproducer_dir, "write each violating run as a reproducer into DIR");
-    cam->add_option("--max-reproducers", camp.max_reproducers, "at most this many reproducers per rank")->check(whole_in(0, 1000000000));
-    cam->add_option("--worst", camp.worst_out, "write the run with the smallest min h as a reproducer");
-    progress_flags(cam, camp.progress);
-
-    cli::FalsifyArgs fal;
-    auto* fz = app.add_subcommand("falsify", "NLopt (GN_CRS2_LM then LN_BOBYQA) minimises min_t h over initial state and stick attack");
-    fz->add_option("--plant", plant, "model or truth (with drag, wind, latency and noise)")->check(CLI::IsMember({"model", "truth"}));
-    fz->add_option("--evaluations", fal.opts.evaluations, "closed-loop runs to spend")->check(whole_in(1, 100000000));
-    fz->add_option("--seed", fal.opts.seed, "seed of NLopt's random search")->check(whole_in(0, UINT64_MAX));
-    fz->add_option("--segments", fal.opts.segments, "stick segments of the attack")->check(whole_in(1, 64));
-    fz->add_option("--duration", fal.opts.duration_s, "flight per evaluation, s")->check(finite_in(0.0025, 60.0));
-    population_options(fz, fal.opts.population);
-    fz->add_flag("--corners", fal.opts.corners,
-                 "search from the corners: first the corner attacks (climbs into the ceiling, sinks to the floor, bang-bang "
-                 "rates, full tilt into a side face) at every corner of latency, thrust error, drag and rate lag, then the "
-                 "global search from the worst");
-    fz->add_option("--json", fal.json_out, "write the result as JSON");
-    fz->add_option("--worst", fal.worst_out, "write the worst case as a reproducer (worst_case_file)");
-    progress_flags(fz, fal.progress);
-
-    camp.progress = fal.progress = isatty(fileno(stderr)) != 0;
-    if (argc >= 2 && argv[1][0] != '-') {
-        std::string known;
-        bool is_command = false;
-        for (const CLI::App* sub : app.get_subcommands({})) {
-            known += (known.empty() ? "" : ", ") + sub->get_name();
-            is_command = is_command || sub->get_name() == argv[1];
-        }
-        if (!is_command) {
-            std::cerr << "imcbf: unknown command '" << argv[1] << "' (commands: " << known << "; imcbf --help)\n";
-            return cli::kExitUsage;
-        }
-    }
+    add_compare(app, cmp);
+    add_paper(app, paper);
+    add_campaign(app, cam);
+    add_falsify(app, fz);
+    cam.args.progress = fz.args.progress = isatty(fileno(stderr)) != 0;
+    if (!is_known_command(app, argc, argv)) return cli::kExitUsage;
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -492,145 +730,12 @@ int main(int argc, char** argv)
             list_scenarios();
             return cli::kExitOk;
         }
-        // every output path is checked before the work starts
-        if (*cam) {
-            if (!camp.json_out.empty()) cli::check_output_file("--json", camp.json_out);
-            if (!camp.worst_out.empty()) cli::check_output_file("--worst", camp.worst_out);
-            if (!camp.reproducer_dir.empty()) cli::check_output_dir("--reproducers", camp.reproducer_dir);
-        }
-        if (*fz) {
-            if (!fal.json_out.empty()) cli::check_output_file("--json", fal.json_out);
-            if (!fal.worst_out.empty()) cli::check_output_file("--worst", fal.worst_out);
-        }
-        if (*sim || *acc || *cmp) {
-            if (!json_out.empty()) cli::check_output_file("--json", json_out);
-            if (!csv_out.empty()) cli::check_output_file("--csv", csv_out);
-            if (!plot_out.empty()) cli::check_plot_file("--plot", plot_out);
-        }
-        if (*paper) cli::check_output_dir("--out", out_dir);
-        if (*cam) {
-            camp.opts.plant = campaign::parse_plant(plant);
-            campaign::mpi_init(&argc, &argv);
-            int rc = 2;
-            try {
-                rc = cli::run_campaign(camp);
-            } catch (...) {
-                campaign::mpi_finalize();
-                throw;
-            }
-            campaign::mpi_finalize();
-            return rc;
-        }
-        if (*fz) {
-            fal.opts.plant = campaign::parse_plant(plant);
-            return cli::run_falsify(fal);
-        }
-        if (*sim && !replay_file.empty()) {
-            if (disturbed || margins || exact_model || !mode.empty() || beta > 0.0) {
-                throw std::invalid_argument("sim --replay: only --json, --csv and --plot apply (a reproducer fixes the plant, "
-                                            "the margins and the filter)");
-            }
-            json file;
-            const campaign::RunSpec spec = cli::read_reproducer(replay_file, &file);
-            const bool logged = !csv_out.empty() || !plot_out.empty();
-            if (logged && spec.plant != campaign::Plant::Truth) {
-                throw std::invalid_argument("sim --replay: --csv and --plot need a truth-plant reproducer (the model plant "
-                                            "keeps no per-step log)");
-            }
-            const int rc = cli::run_replay(spec, file, replay_file, json_out);
-            if (logged) {
-                truth::Scenario sc = campaign::truth_scenario_of(spec);
-                sc.name = "replay-" + std::string(campaign::plant_name(spec.plant)) + "-s" + std::to_string(spec.seed) + "-i" +
-                          std::to_string(spec.index);
-                const truth::SimResult r = truth::simulate(sc, true);
-                const int plot_rc = write_log_and_plot(sc, r, csv_out, plot_out, "imcbf sim --replay");
-                if (plot_rc != 0) return plot_rc;
-            }
-            return rc;
-        }
-        if (*sim) {
-            if (scenario.empty()) throw std::invalid_argument("sim: give a scenario or --replay FILE");
-            truth::Scenario sc = cli::resolve_scenario(scenario);
-            choose_filter(sc, disturbed, margins, exact_model);
-            if (beta > 0.0) sc.filter.settings.beta = static_cast<imcbf_real_t>(beta);
-            if (!mode.empty()) sc.filter.settings.mode = (mode == "paper") ? IMCBF_MODE_PAPER : IMCBF_MODE_CERTIFIED;
-            if (mode == "paper") sc.filter.backup.slide_decel = 0.0;  // the paper mode needs the paper's backup
-            imcbf_validation_t report;
-            if (imcbf_validate_config(&sc.filter, &report) != IMCBF_OK) {
-                throw std::invalid_argument("sim: the configuration with --beta/--mode is rejected by the library: " +
-                                            cli::validation_text(report));
-            }
-            const auto t0 = std::chrono::steady_clock::now();
-            if (tty) std::cerr << "imcbf sim: " << sc.name << " (" << sc.duration_s << " s of flight)...\n";
-            truth::SimResult r = truth::simulate(sc, !csv_out.empty() || !plot_out.empty());
-            if (tty && !no_opt) std::cerr << "imcbf sim: braking reference (lower bound, NLopt multi-start)...\n";
-            truth::compute_braking_efficiency(sc, r, no_opt ? 0 : 4);
-            const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            const json j = sim_json(sc, r, wall);
-            std::cout << j.dump(2) << "\n";
-            if (!json_out.empty()) cli::write_text(json_out, j.dump(2) + "\n");
-            const int plot_rc = write_log_and_plot(sc, r, csv_out, plot_out, "imcbf sim");
-            if (plot_rc != 0) return plot_rc;
-            return r.violations == 0 ? cli::kExitOk : cli::kExitSafety;
-        }
-        if (*cmp) {
-            return (compare_model == "quadrotor") ? cli::compare_quadrotor(json_out)
-                                                  : cli::compare_pendulum(json_out, plot_out, cli::plot_script("plot_compare.py"));
-        }
-        if (*paper) {
-            return run_paper(out_dir, disturbed, margins, exact_model, tty);
-        }
-        if (*acc) {
-            const auto configs = truth::accuracy_configs();
-            if (!only_config.empty() && std::none_of(configs.begin(), configs.end(), [&](const auto& c) {
-                    return c.name == only_config;
-                })) {
-                std::string known;
-                for (const auto& c : configs) known += (known.empty() ? "" : ", ") + c.name;
-                std::cerr << "imcbf accuracy: --config: unknown configuration '" << only_config << "' (known: " << known << ")\n";
-                return cli::kExitUsage;
-            }
-            const auto states = truth::standard_states(n_states, seed);
-            json rows = json::array();
-            json def;
-            long overstated = 0;
-            std::printf("%-26s %5s %7s %13s %14s %12s %12s %10s %10s\n", "integrator", "steps", "dt_s", "max_abs_err_m",
-                        "mean_abs_err_m", "max_err_S_I", "face_err_m", "dip_max_m", "overstated");
-            for (const auto& cfg : configs) {
-                if (!only_config.empty() && cfg.name != only_config) continue;
-                if (tty) std::cerr << "imcbf accuracy: " << cfg.name << " on " << n_states << " states...\n";
-                const truth::AccuracyRow r = truth::measure_accuracy(cfg, states);
-                const char* integ = cfg.settings.integrator == IMCBF_INTEGRATOR_EULER ? "euler"
-                                  : cfg.settings.integrator == IMCBF_INTEGRATOR_RK4 ? "rk4" : "lag-exact";
-                json jr = {{"name", r.name},
-                           {"integrator", integ},
-                           {"steps", r.settings.steps},
-                           {"fine_steps", r.settings.fine_steps},
-                           {"fine_step_dt_s", r.settings.fine_step_dt},
-                           {"dt_s", r.settings.step_dt},
-                           {"max_abs_err_m", r.max_abs_err_m},
-                           {"mean_abs_err_m", r.mean_abs_err_m},
-                           {"max_between_samples_m", r.max_between_samples_m},
-                           {"max_face_err_m", r.max_face_err_m},
-                           {"max_backup_set_err_m", r.max_backup_set_err_m},
-                           {"max_abs_err_in_si_m", r.max_abs_err_in_si_m},
-                           {"states_in_si", r.states_in_si},
-                           {"overstated", r.overstated},
-                           {"states", r.states}};
-                std::printf("%-26s %5u %7.4f %13.5f %14.5f %12.5f %12.5f %10.5f %10ld\n", r.name.c_str(), r.settings.steps,
-                            static_cast<double>(r.settings.step_dt), r.max_abs_err_m, r.mean_abs_err_m,
-                            r.max_abs_err_in_si_m, r.max_face_err_m, r.max_between_samples_m, r.overstated);
-                if (r.name == "default") {
-                    def = jr;
-                    overstated = r.overstated;
-                }
-                rows.push_back(jr);
-            }
-            const json j = {{"states", n_states}, {"seed", seed}, {"reference", "CVODE BDF rtol 1e-10 atol 1e-12"},
-                            {"integrators", rows}, {"default", def}};
-            if (!json_out.empty()) cli::write_text(json_out, j.dump(2) + "\n");
-            return overstated == 0 ? cli::kExitOk : cli::kExitSafety;
-        }
+        if (*cam.app) return run_campaign_cmd(cam, argc, argv);
+        if (*fz.app) return run_falsify_cmd(fz);
+        if (*sim.app) return run_sim(sim, tty);
+        if (*cmp.app) return run_compare(cmp);
+        if (*paper.app) return run_paper_cmd(paper, tty);
+        if (*acc.app) return run_accuracy(acc, tty);
     } catch (const std::exception& e) {  // ScenarioError, invalid_argument, OutputError, ...
         std::cerr << "imcbf: " << e.what() << "\n";
         return cli::kExitUsage;
