@@ -136,6 +136,60 @@ const char* status_key(imcbf_status_t s)
     }
 }
 
+namespace {
+
+// The merged summary of a campaign as JSON (rank 0): wall is rank 0's wall time, rps its runs/s.
+json campaign_json(const CampaignArgs& a, const campaign::Summary& s, bool partial, int size, double wall, double rps,
+                   uint64_t local_runs, const std::string& worst_file)
+{
+    return {{"build", build::identity_json()},
+              {"runs", s.runs},
+              {"partial", partial},
+              {"interrupted_by", partial ? json(StopOnSignal::name()) : json(nullptr)},
+              {"violations", s.violating_runs},
+              {"violation_samples", s.violation_samples},
+              {"min_robustness_m", s.min_h},
+              {"min_robustness_index", s.min_index == UINT64_MAX ? json(nullptr) : json(s.min_index)},
+              {"runs_requested", a.opts.runs},
+              {"not_in_si", s.not_in_si},
+              {"initial_draws", s.draws},
+              {"step_errors", s.step_errors},
+              {"status_counts", status_counts_json(s.status)},
+              {"seed", a.opts.seed},
+              {"plant", campaign::plant_name(a.opts.plant)},
+              {"duration_s", a.opts.duration_s},
+              {"corners", a.opts.corners},
+              {"min_start_h_m", s.min_start_h},
+              {"min_first_period_h_m", s.min_first_period_h},
+              {"reached_face_runs", s.reached_face},
+              {"first_run", a.opts.first_run},
+              {"population", a.opts.plant == campaign::Plant::Truth ? campaign::population_json(a.opts.population) : json(nullptr)},
+              {"ranks", size},
+              {"wall_time_s", wall},
+              {"runs_per_s", rps},
+              {"runs_per_s_per_rank", size > 0 ? rps / size : rps},
+              {"rank0_runs", local_runs},
+              {"worst_case_file", worst_file.empty() ? json(nullptr) : json(worst_file)},
+              {"reproducer_dir", a.reproducer_dir.empty() ? json(nullptr) : json(a.reproducer_dir)}};
+}
+
+// The worst run: its owner flies it again (a determinism check) and writes the reproducer; the
+// name of the file, empty without --worst or without a run.
+std::string write_worst_run(const CampaignArgs& a, const campaign::Summary& s, int rank, int size)
+{
+    if (!a.worst_out.empty() && s.min_index != UINT64_MAX) {
+        if ((s.min_index - a.opts.first_run) % static_cast<uint64_t>(size) == static_cast<uint64_t>(rank)) {
+            const campaign::RunSpec spec = campaign::sample_run(a.opts, s.min_index, nullptr, nullptr);
+            const campaign::RunResult r = campaign::run(spec);
+            if (r.min_h != s.min_h) throw std::runtime_error("campaign: rerun of the worst run is not deterministic");
+            campaign::write_reproducer(a.worst_out, spec, r);
+        }
+    }
+    return (!a.worst_out.empty() && s.min_index != UINT64_MAX) ? a.worst_out : std::string();
+}
+
+}  // namespace
+
 int run_campaign(const CampaignArgs& a)
 {
     const int rank = campaign::mpi_rank(), size = campaign::mpi_size();
@@ -175,49 +229,11 @@ int run_campaign(const CampaignArgs& a)
     const double wall_local = std::chrono::duration<double>(Clock::now() - t0).count();
     const uint64_t local_runs = s.runs;
     campaign::merge_ranks(s);
-    // the worst run: its owner flies it again (a determinism check) and writes the reproducer
-    std::string worst_file;
-    if (!a.worst_out.empty() && s.min_index != UINT64_MAX) {
-        worst_file = a.worst_out;
-        if ((s.min_index - a.opts.first_run) % static_cast<uint64_t>(size) == static_cast<uint64_t>(rank)) {
-            const campaign::RunSpec spec = campaign::sample_run(a.opts, s.min_index, nullptr, nullptr);
-            const campaign::RunResult r = campaign::run(spec);
-            if (r.min_h != s.min_h) throw std::runtime_error("campaign: rerun of the worst run is not deterministic");
-            campaign::write_reproducer(a.worst_out, spec, r);
-        }
-    }
+    const std::string worst_file = write_worst_run(a, s, rank, size);
     if (rank != 0) return partial ? kExitInterrupted : (s.violating_runs == 0 ? kExitOk : kExitSafety);
     const double wall = wall_local;  // rank 0's wall time (the ranks run in parallel)
     const double rps = wall > 0 ? static_cast<double>(s.runs) / wall : 0.0;
-    json j = {{"build", build::identity_json()},
-              {"runs", s.runs},
-              {"partial", partial},
-              {"interrupted_by", partial ? json(StopOnSignal::name()) : json(nullptr)},
-              {"violations", s.violating_runs},
-              {"violation_samples", s.violation_samples},
-              {"min_robustness_m", s.min_h},
-              {"min_robustness_index", s.min_index == UINT64_MAX ? json(nullptr) : json(s.min_index)},
-              {"runs_requested", a.opts.runs},
-              {"not_in_si", s.not_in_si},
-              {"initial_draws", s.draws},
-              {"step_errors", s.step_errors},
-              {"status_counts", status_counts_json(s.status)},
-              {"seed", a.opts.seed},
-              {"plant", campaign::plant_name(a.opts.plant)},
-              {"duration_s", a.opts.duration_s},
-              {"corners", a.opts.corners},
-              {"min_start_h_m", s.min_start_h},
-              {"min_first_period_h_m", s.min_first_period_h},
-              {"reached_face_runs", s.reached_face},
-              {"first_run", a.opts.first_run},
-              {"population", a.opts.plant == campaign::Plant::Truth ? campaign::population_json(a.opts.population) : json(nullptr)},
-              {"ranks", size},
-              {"wall_time_s", wall},
-              {"runs_per_s", rps},
-              {"runs_per_s_per_rank", size > 0 ? rps / size : rps},
-              {"rank0_runs", local_runs},
-              {"worst_case_file", worst_file.empty() ? json(nullptr) : json(worst_file)},
-              {"reproducer_dir", a.reproducer_dir.empty() ? json(nullptr) : json(a.reproducer_dir)}};
+    const json j = campaign_json(a, s, partial, size, wall, rps, local_runs, worst_file);
     if (partial) {
         std::printf("campaign %s: interrupted by %s: partial summary of the runs completed\n", campaign::plant_name(a.opts.plant),
                     StopOnSignal::name());

@@ -190,6 +190,65 @@ int compare_pendulum(const std::string& json_path, const std::string& plot_path,
     return 0;
 }
 
+namespace {
+
+// One controller's run of the quadrotor comparison: its log and its step times.
+struct QuadRow {
+    std::string name, kind;
+    double gain;
+    truth::SimResult r;
+    std::vector<double> ns;
+    long infeasible = 0;
+};
+
+// The regulation filter with gain beta.
+QuadRow fly_regulation(const truth::Scenario& sc, double beta)
+{
+    QuadRow row{"regulation beta=" + std::to_string(static_cast<int>(beta)), "regulation", beta, {}, {}, 0};
+    truth::Scenario s = sc;
+    s.filter.settings.beta = static_cast<imcbf_real_t>(beta);
+    std::vector<imcbf_real_t> plan(IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS));
+    imcbf_filter_t f;
+    if (imcbf_filter_init(&f, &s.filter, plan.data(), static_cast<uint32_t>(plan.size())) != IMCBF_OK) {
+        throw std::runtime_error("filter rejected");
+    }
+    const truth::ExternalFilter ext = [&](const imcbf_quad_state_t& nav, const imcbf_quad_input_t& pilot) {
+        imcbf_quad_input_t out;
+        const auto t0 = std::chrono::steady_clock::now();
+        (void)imcbf_filter_step(&f, &nav, &pilot, &out, nullptr);
+        row.ns.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
+        return out;
+    };
+    row.r = truth::simulate(s, true, &ext);
+    return row;
+}
+
+// The backup-set CBF QP with class-K gain alpha.
+QuadRow fly_qp(const truth::Scenario& sc, const qp::AffineModel& qm, double alpha)
+{
+    QuadRow row{"cbf-qp alpha=" + std::to_string(static_cast<int>(alpha)), "qp", alpha, {}, {}, 0};
+    qp::QpSettings qs;
+    qs.alpha = alpha;
+    qs.steps = 100;
+    qs.dt = 0.03;  // 3 s; C dt = 1.5 keeps RK4 on the rate lag well inside its stability region
+    const truth::ExternalFilter ext = [&](const imcbf_quad_state_t& nav, const imcbf_quad_input_t& pilot) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const qp::Vec ud = (qp::Vec(4) << imcbf_quad_thrust_accel(&sc.filter.model, pilot.throttle), pilot.rate[0],
+                            pilot.rate[1], pilot.rate[2]).finished();
+        const qp::QpResult r = qp::backup_cbf_qp(qm, qs, qp::from_quad_state(nav), ud);
+        imcbf_quad_input_t out;
+        out.throttle = static_cast<imcbf_real_t>(qp::throttle_for(sc.filter.model, r.u[0]));
+        for (int i = 0; i < 3; ++i) out.rate[i] = static_cast<imcbf_real_t>(r.u[1 + i]);
+        row.infeasible += r.feasible ? 0 : 1;
+        row.ns.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
+        return out;
+    };
+    row.r = truth::simulate(sc, true, &ext);
+    return row;
+}
+
+}  // namespace
+
 int compare_quadrotor(const std::string& json_path)
 {
     // The approach of paper-horizontal: 60 m from the wall at 115 km/h, the pilot keeps pushing.
@@ -197,55 +256,10 @@ int compare_quadrotor(const std::string& json_path)
     sc.initial.p = Eigen::Vector3d(60.0, 0.0, 20.0);
     sc.initial.v = Eigen::Vector3d(32.0, 0.0, 0.0);
     sc.duration_s = 5.0;
-    struct Row {
-        std::string name, kind;
-        double gain;
-        truth::SimResult r;
-        std::vector<double> ns;
-        long infeasible = 0;
-    };
-    std::vector<Row> rows;
-    for (const double beta : {2.0, 10.0}) {
-        Row row{"regulation beta=" + std::to_string(static_cast<int>(beta)), "regulation", beta, {}, {}, 0};
-        truth::Scenario s = sc;
-        s.filter.settings.beta = static_cast<imcbf_real_t>(beta);
-        std::vector<imcbf_real_t> plan(IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS));
-        imcbf_filter_t f;
-        if (imcbf_filter_init(&f, &s.filter, plan.data(), static_cast<uint32_t>(plan.size())) != IMCBF_OK) {
-            throw std::runtime_error("filter rejected");
-        }
-        const truth::ExternalFilter ext = [&](const imcbf_quad_state_t& nav, const imcbf_quad_input_t& pilot) {
-            imcbf_quad_input_t out;
-            const auto t0 = std::chrono::steady_clock::now();
-            (void)imcbf_filter_step(&f, &nav, &pilot, &out, nullptr);
-            row.ns.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
-            return out;
-        };
-        row.r = truth::simulate(s, true, &ext);
-        rows.push_back(std::move(row));
-    }
+    std::vector<QuadRow> rows;
+    for (const double beta : {2.0, 10.0}) rows.push_back(fly_regulation(sc, beta));
     const qp::AffineModel qm = qp::quadrotor_model(sc.filter);
-    for (const double alpha : {1.0, 20.0}) {
-        Row row{"cbf-qp alpha=" + std::to_string(static_cast<int>(alpha)), "qp", alpha, {}, {}, 0};
-        qp::QpSettings qs;
-        qs.alpha = alpha;
-        qs.steps = 100;
-        qs.dt = 0.03;  // 3 s; C dt = 1.5 keeps RK4 on the rate lag well inside its stability region
-        const truth::ExternalFilter ext = [&](const imcbf_quad_state_t& nav, const imcbf_quad_input_t& pilot) {
-            const auto t0 = std::chrono::steady_clock::now();
-            const qp::Vec ud = (qp::Vec(4) << imcbf_quad_thrust_accel(&sc.filter.model, pilot.throttle), pilot.rate[0],
-                                pilot.rate[1], pilot.rate[2]).finished();
-            const qp::QpResult r = qp::backup_cbf_qp(qm, qs, qp::from_quad_state(nav), ud);
-            imcbf_quad_input_t out;
-            out.throttle = static_cast<imcbf_real_t>(qp::throttle_for(sc.filter.model, r.u[0]));
-            for (int i = 0; i < 3; ++i) out.rate[i] = static_cast<imcbf_real_t>(r.u[1 + i]);
-            row.infeasible += r.feasible ? 0 : 1;
-            row.ns.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
-            return out;
-        };
-        row.r = truth::simulate(sc, true, &ext);
-        rows.push_back(std::move(row));
-    }
+    for (const double alpha : {1.0, 20.0}) rows.push_back(fly_qp(sc, qm, alpha));
     json out = json::array();
     std::vector<double> reg_ns, qp_ns;
     std::printf("%-22s %14s %14s %12s %16s %12s %10s\n", "controller", "step_time_ns", "max_violation", "oscillation",
