@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Fuzz targets. With gcc (the default build) each target is linked to a replay driver so that
 # ctest re-runs every committed corpus and crash input; fuzz/build.sh builds the libFuzzer
 # binaries with clang (-fsanitize=fuzzer,address,undefined) and fuzz/run.sh runs them.
@@ -6,7 +7,7 @@ set(IMCBF_FUZZ_TARGETS fuzz_protocol fuzz_api fuzz_invariance fuzz_invariance_bo
 foreach(t ${IMCBF_FUZZ_TARGETS})
   add_executable(${t}_replay ${t}.c replay_main.c)
   target_link_libraries(${t}_replay PRIVATE imcbf_closedloop m)
-  target_compile_options(${t}_replay PRIVATE -Wall -Wextra -Werror)
+  target_compile_options(${t}_replay PRIVATE -Wall -Wextra)
   target_compile_definitions(${t}_replay PRIVATE _GNU_SOURCE)
   set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${t})

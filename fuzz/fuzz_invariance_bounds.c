@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file fuzz_invariance_bounds.c
  * @brief libFuzzer target: the configuration of the corner population (imcbf_airframe_config of

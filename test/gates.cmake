@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Self-tests of the gates' own machinery (label "gates"), and the evidence file of the long runs.
 # Included from test/CMakeLists.txt.
 include(${PROJECT_SOURCE_DIR}/cmake/skip_or_fail.cmake)
@@ -23,7 +24,7 @@ set_tests_properties(check_run_nonzero_exit_fails check_run_mismatch_fails check
 
 # No registered test of this build uses PASS_REGULAR_EXPRESSION (ctest's listing, json-v1); the
 # self-test: a listing with one such test is refused and names it.
-find_program(IMCBF_PYTHON3 python3)
+find_program(IMCBF_PYTHON3 python3 DOC "Python 3 interpreter of the gate and evidence tests")
 if(IMCBF_PYTHON3)
   add_test(NAME test_properties COMMAND ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_test_properties.py
            ${CMAKE_CTEST_COMMAND} ${CMAKE_BINARY_DIR})
@@ -48,6 +49,14 @@ if(IMCBF_PYTHON3)
   add_test(NAME mcdc_gate COMMAND ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_mcdc_report.py
            ${PROJECT_SOURCE_DIR}/tools/scripts/mcdc_report.py)
   set_tests_properties(mcdc_gate PROPERTIES LABELS "gates")
+  # The license: an SPDX identifier line in every source file git tracks (tools/scripts/spdx.py,
+  # whose EXCLUDED list names the folders left out); the self-test: a missing line fails check.
+  imcbf_add_checked_test(spdx "spdx: [0-9]+ of [0-9]+ source files carry the line"
+                         ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/scripts/spdx.py check)
+  imcbf_add_checked_test(spdx_refuses_missing "check fails on a missing line and passes after apply"
+                         ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_spdx.py
+                         ${PROJECT_SOURCE_DIR}/tools/scripts/spdx.py ${CMAKE_CURRENT_BINARY_DIR}/spdx_scratch)
+  set_tests_properties(spdx spdx_refuses_missing PROPERTIES LABELS "gates")
 else()
   imcbf_add_missing_tool_test(test_properties "gates" "python3 not found (Debian: python3)")
 endif()
@@ -63,8 +72,8 @@ set_tests_properties(missing_tool_skips_outside_ci missing_tool_fails_in_ci PROP
 
 # The Frama-C scripts on a PATH without frama-c, why3 or the provers (only dirname, which they
 # call before looking): exit 77 (ctest SKIP) outside CI, exit 1 under CI=true.
-find_program(IMCBF_BASH bash REQUIRED)
-find_program(IMCBF_DIRNAME dirname REQUIRED)
+find_program(IMCBF_BASH bash DOC "bash, for the gate self-tests" REQUIRED)
+find_program(IMCBF_DIRNAME dirname DOC "dirname, for the gate self-tests" REQUIRED)
 set(IMCBF_NO_TOOLS_PATH ${CMAKE_CURRENT_BINARY_DIR}/no-tools-path)
 file(MAKE_DIRECTORY ${IMCBF_NO_TOOLS_PATH})
 file(CREATE_LINK ${IMCBF_DIRNAME} ${IMCBF_NO_TOOLS_PATH}/dirname SYMBOLIC)

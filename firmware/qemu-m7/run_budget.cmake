@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Run by the ctest tests `qemu_budget` and `qemu_m4f_budget` (qemu_test.cmake): the benchmark
 # image on board MACHINE over the ceiling file's number of states, then
 # tools/bench/check_budget.py for BOARD against the committed ceilings (tools/bench/budget.json),

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file mpu_map.c
  * @brief The Teensy 4.1 image's memory map for the MPU (see mpu_map.h); pure data, also built

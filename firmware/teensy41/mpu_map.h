@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file mpu_map.h
  * @brief The Teensy 4.1 image's memory map for the MPU (firmware/armv7m/mpu.h, mpu_enable_map):

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """The instruction budget (BENCHMARKS.md, "Instruction budget"): every configuration and board of
 the ceiling file (tools/bench/budget.json) must have a median of instructions per filter step at or
 below its ceiling, over the file's number of states of the benchmark set, on the QEMU benchmark

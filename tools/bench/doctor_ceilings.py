@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Write a copy of the ceiling file whose every ceiling of BOARD is one instruction below the median
 that QEMU_OUTPUT measured, for the ctest tests that the budget gate (check_budget.py) closes. The
 medians are computed here from the `N` and `S` lines, not by check_budget.py.

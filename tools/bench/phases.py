@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Where the everything-on control period's instructions go, by phase (BENCHMARKS.md): the QEMU
 exec trace of the benchmark image's `airframe+latency` configuration (firmware/qemu-m7/bench_main.c)
 over 3 samples less the trace over 1 sample (initialisation and the harness cancel out), every

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """How the cost grows with the work (BENCHMARKS.md, "How the cost grows"): median instructions per
 control period of the everything-on configuration (`airframe+latency` of
 firmware/qemu-m7/bench_main.c) against the fence's number of constraints and against the horizon's

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Host test of the MPU region words shared by the Cortex-M7 images and of the Teensy 4.1 image's
 # memory map (cmocka).
 find_package(PkgConfig REQUIRED)
