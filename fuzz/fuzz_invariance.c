@@ -13,17 +13,11 @@
 #include <stdlib.h>
 #include <string.h>
 #include "closedloop.h"
+#include "fuzz_bytes.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
-
-/* A value in [lo, hi] from one byte. */
-static double byte_in(const uint8_t *data, size_t size, size_t *pos, double lo, double hi)
-{
-    const double b = (*pos < size) ? (double)data[(*pos)++] : 127.5;
-    return lo + (hi - lo) * b / 255.0;
-}
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -42,23 +36,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     size_t pos = 0U;
     imcbf_quad_state_t x;
-    cl_level_state(&x, byte_in(data, size, &pos, -20, 20), byte_in(data, size, &pos, -20, 20),
-                   byte_in(data, size, &pos, 0.5, 30));
-    {
-        /* attitude: tilt up to 60 deg about a horizontal axis, any yaw */
-        const double tilt = byte_in(data, size, &pos, 0, M_PI / 3.0), dir = byte_in(data, size, &pos, 0, 2 * M_PI);
-        const double yaw = byte_in(data, size, &pos, 0, 2 * M_PI);
-        const double cy = cos(0.5 * yaw), sy = sin(0.5 * yaw), ct = cos(0.5 * tilt), st = sin(0.5 * tilt);
-        const double tx = st * cos(dir), ty = st * sin(dir);
-        x.q[0] = (imcbf_real_t)(cy * ct);
-        x.q[1] = (imcbf_real_t)(cy * tx - sy * ty);
-        x.q[2] = (imcbf_real_t)(cy * ty + sy * tx);
-        x.q[3] = (imcbf_real_t)(sy * ct);
-    }
-    for (int i = 0; i < 3; i++) {
-        x.v[i] = (imcbf_real_t)byte_in(data, size, &pos, -25, 25);
-        x.w[i] = (imcbf_real_t)byte_in(data, size, &pos, -10, 10);
-    }
+    fuzz_state_from_bytes(data, size, &pos, &x);
     imcbf_real_t h0 = 0;
     if (imcbf_filter_evaluate(&f, &x, &h0, NULL) != IMCBF_OK || h0 < (imcbf_real_t)0.0) {
         return 0; /* not in the certified invariant set: nothing is claimed */
@@ -69,9 +47,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     imcbf_quad_input_t u = {0};
     for (uint32_t k = 0U; k < 800U; k++) {
         if ((k % 20U) == 0U) {
-            u.throttle = (imcbf_real_t)byte_in(data, size, &pos, 0, 1);
+            u.throttle = (imcbf_real_t)fuzz_byte_in(data, size, &pos, 0, 1);
             for (int i = 0; i < 3; i++) {
-                u.rate[i] = (imcbf_real_t)byte_in(data, size, &pos, -(double)cfg.model.rate_max[i], (double)cfg.model.rate_max[i]);
+                u.rate[i] = (imcbf_real_t)fuzz_byte_in(data, size, &pos, -(double)cfg.model.rate_max[i], (double)cfg.model.rate_max[i]);
             }
         }
         imcbf_quad_input_t out;

@@ -24,6 +24,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "closedloop.h"
+#include "fuzz_bytes.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -33,13 +34,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 #define HISTORY (AGE_MAX_SUBSTEPS + 1U)
 
 static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
-
-/* A value in [lo, hi] from one byte. */
-static double byte_in(const uint8_t *data, size_t size, size_t *pos, double lo, double hi)
-{
-    const double b = (*pos < size) ? (double)data[(*pos)++] : 127.5;
-    return lo + (hi - lo) * b / 255.0;
-}
 
 /* A value of [lo, hi] biased to its ends: lo for bytes 0..85, hi for 170..255, between them
  * linearly otherwise. */
@@ -175,7 +169,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     {
         /* wind: its speed biased to the ends, any horizontal direction, up or down by up to 30 deg */
         const double speed = byte_corner(data, size, &pos, 0.0, (double)af.wind_max_mps);
-        const double az = byte_in(data, size, &pos, 0, 2 * M_PI), el = byte_in(data, size, &pos, -M_PI / 6, M_PI / 6);
+        const double az = fuzz_byte_in(data, size, &pos, 0, 2 * M_PI), el = fuzz_byte_in(data, size, &pos, -M_PI / 6, M_PI / 6);
         pl.wind[0] = speed * cos(el) * cos(az);
         pl.wind[1] = speed * cos(el) * sin(az);
         pl.wind[2] = speed * sin(el);
@@ -197,23 +191,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (age > AGE_MAX_SUBSTEPS || nominal > AGE_MAX_SUBSTEPS) abort();
 
     imcbf_quad_state_t x;
-    cl_level_state(&x, byte_in(data, size, &pos, -20, 20), byte_in(data, size, &pos, -20, 20),
-                   byte_in(data, size, &pos, 0.5, 30));
-    {
-        /* attitude: tilt up to 60 deg about a horizontal axis, any yaw */
-        const double tilt = byte_in(data, size, &pos, 0, M_PI / 3.0), dir = byte_in(data, size, &pos, 0, 2 * M_PI);
-        const double yaw = byte_in(data, size, &pos, 0, 2 * M_PI);
-        const double cy = cos(0.5 * yaw), sy = sin(0.5 * yaw), ct = cos(0.5 * tilt), st = sin(0.5 * tilt);
-        const double tx = st * cos(dir), ty = st * sin(dir);
-        x.q[0] = (imcbf_real_t)(cy * ct);
-        x.q[1] = (imcbf_real_t)(cy * tx - sy * ty);
-        x.q[2] = (imcbf_real_t)(cy * ty + sy * tx);
-        x.q[3] = (imcbf_real_t)(sy * ct);
-    }
-    for (int i = 0; i < 3; i++) {
-        x.v[i] = (imcbf_real_t)byte_in(data, size, &pos, -25, 25);
-        x.w[i] = (imcbf_real_t)byte_in(data, size, &pos, -10, 10);
-    }
+    fuzz_state_from_bytes(data, size, &pos, &x);
     imcbf_real_t h0 = 0;
     if (imcbf_filter_evaluate(&f, &x, &h0, NULL) != IMCBF_OK || h0 < (imcbf_real_t)0.0) {
         return 0; /* not in the certified invariant set: nothing is claimed */

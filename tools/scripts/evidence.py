@@ -629,6 +629,25 @@ def record_from_fuzz_log(text, args, repo):
     }
 
 
+def embedded_build(c, path, commit_arg, repo):
+    """The build identity an imcbf --json output names (source "embedded") and its full commit;
+    raises if it names none, if it is malformed or if --commit names another commit."""
+    build = c.get("build")
+    if not isinstance(build, dict):
+        raise EvidenceError("{}: names no build identity (\"build\"): written by an imcbf older than the identity; "
+                            "rebuild and run it again".format(path))
+    build = dict(build, source="embedded")
+    errs = check_build(build, build.get("commit"), path)
+    if errs:
+        raise EvidenceError("\n".join(errs))
+    if commit_arg is not None and resolve_commit(commit_arg, repo) != build["commit"]:
+        raise EvidenceError("--commit {}: the binary was built from {}".format(commit_arg, build["commit"]))
+    if not build["clean"]:
+        print("evidence.py: warning: {} was built from a work tree with changes: its record is superseded "
+              "(not in the totals)".format(path), file=sys.stderr)
+    return build, resolve_commit(build["commit"], repo)
+
+
 def record_from_campaign(c, args, repo):
     need = ("runs", "runs_requested", "first_run", "not_in_si", "violations", "min_robustness_m",
             "min_robustness_index", "seed", "plant", "duration_s", "population", "ranks", "wall_time_s", "partial")
@@ -637,20 +656,7 @@ def record_from_campaign(c, args, repo):
         raise EvidenceError("{}: not an imcbf campaign --json output (missing {})".format(args.campaign, ", ".join(missing)))
     if c["partial"]:
         raise EvidenceError("{}: an interrupted (partial) campaign is not evidence".format(args.campaign))
-    build = c.get("build")
-    if not isinstance(build, dict):
-        raise EvidenceError("{}: names no build identity (\"build\"): written by an imcbf older than the identity; "
-                            "rebuild and run it again".format(args.campaign))
-    build = dict(build, source="embedded")
-    errs = check_build(build, build.get("commit"), args.campaign)
-    if errs:
-        raise EvidenceError("\n".join(errs))
-    if args.commit is not None and resolve_commit(args.commit, repo) != build["commit"]:
-        raise EvidenceError("--commit {}: the binary was built from {}".format(args.commit, build["commit"]))
-    commit = resolve_commit(build["commit"], repo)
-    if not build["clean"]:
-        print("evidence.py: warning: {} was built from a work tree with changes: its record is superseded "
-              "(not in the totals)".format(args.campaign), file=sys.stderr)
+    build, commit = embedded_build(c, args.campaign, args.commit, repo)
     cores = args.cores if args.cores is not None else c["ranks"]
     last = c["first_run"] + c["runs_requested"] - 1
     return {
@@ -687,24 +693,13 @@ def record_from_falsify(c, args, repo):
         raise EvidenceError("{}: not an imcbf falsify --json output (missing {})".format(args.falsify, ", ".join(missing)))
     if c["partial"] or c["evaluations"] < c["evaluations_requested"]:
         raise EvidenceError("{}: an interrupted (partial) search is not evidence".format(args.falsify))
-    build = c.get("build")
-    if not isinstance(build, dict):
-        raise EvidenceError("{}: names no build identity (\"build\"): rebuild and run it again".format(args.falsify))
-    build = dict(build, source="embedded")
-    errs = check_build(build, build.get("commit"), args.falsify)
-    if errs:
-        raise EvidenceError("\n".join(errs))
-    if args.commit is not None and resolve_commit(args.commit, repo) != build["commit"]:
-        raise EvidenceError("--commit {}: the binary was built from {}".format(args.commit, build["commit"]))
-    if not build["clean"]:
-        print("evidence.py: warning: {} was built from a work tree with changes: its record is superseded "
-              "(not in the totals)".format(args.falsify), file=sys.stderr)
+    build, commit = embedded_build(c, args.falsify, args.commit, repo)
     wall = round(c["wall_time_s"], 1)
     return {
         "id": args.id or "falsify-{}-s{}-{}".format(c["plant"], c["seed"], c["evaluations"]),
         "kind": "falsify",
         "date": args.date or datetime.datetime.now(datetime.timezone.utc).date().isoformat(),
-        "commit": resolve_commit(build["commit"], repo),
+        "commit": commit,
         "command": args.command,
         "plant": c["plant"],
         "seed": c["seed"],

@@ -18,6 +18,28 @@
 # misses a bug.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+# campaign_catches BUG DIR PLANT RUNS [CAMPAIGN OPTIONS...]: imcbf campaign (DIR/tools/imcbf, seed 1)
+# must report violating runs (exit code 1, checked field by field) whose first reproducer replays
+# the violation exactly
+campaign_catches() {
+  local bug=$1 dir=$2 plant=$3 runs=$4
+  shift 4
+  rm -rf "$dir/repro-$plant"
+  local rc=0
+  "$dir/tools/imcbf" campaign --plant "$plant" --runs "$runs" --seed 1 --no-progress "$@" --json "$dir/campaign-$plant.json" \
+    --reproducers "$dir/repro-$plant" --max-reproducers 1 || rc=$?
+  cmake -DRUNS="$runs" -DSEED=1 -DPLANT="$plant" -DVIOLATIONS=some -DJSON="$dir/campaign-$plant.json" -P test/campaign/check_campaign.cmake
+  if [ "$rc" -ne 1 ]; then echo "planted bug $bug: campaign ($plant plant) exit code $rc, expected 1" >&2; exit 1; fi
+  local repro
+  repro=$(ls "$dir/repro-$plant"/*.json | head -n 1)
+  rc=0
+  "$dir/tools/imcbf" sim --replay "$repro" > "$dir/replay-$plant.json" || rc=$?
+  if [ "$rc" -ne 1 ] || ! grep -q '"reproduced": true' "$dir/replay-$plant.json"; then
+    echo "planted bug $bug: the reproducer $repro did not replay the violation exactly" >&2
+    exit 1
+  fi
+  echo "planted bug $bug: the campaign ($plant plant, $runs runs) caught it; $repro replays exactly"
+}
 bug=IMCBF_PLANTED_BUG_SATURATION
 b=build/planted-bug-$bug
 rm -rf "$b/falsify"
@@ -36,21 +58,7 @@ if [ "$rc" -ne 1 ] || ! grep -q '"reproduced": true' "$b/falsify/replay.json"; t
   exit 1
 fi
 echo "planted bug $bug: the corner falsifier caught it ($(grep -Eo '"min_robustness_m": [-0-9.e]+' "$b/falsify/falsify.json")); its worst case replays exactly"
-rm -rf "$b/corners"
-rc=0
-"$b/tools/imcbf" campaign --plant truth --corners --duration 4 --latency 0.0125 --latency-offset 0.0125 \
-  --latency-jitter 0 --runs 300 --seed 1 --no-progress --json "$b/corners.json" --reproducers "$b/corners" \
-  --max-reproducers 1 || rc=$?
-cmake -DRUNS=300 -DSEED=1 -DPLANT=truth -DVIOLATIONS=some -DJSON="$b/corners.json" -P test/campaign/check_campaign.cmake
-if [ "$rc" -ne 1 ]; then echo "planted bug $bug: corner campaign exit code $rc, expected 1" >&2; exit 1; fi
-repro=$(ls "$b"/corners/*.json | head -n 1)
-rc=0
-"$b/tools/imcbf" sim --replay "$repro" > "$b/corners-replay.json" || rc=$?
-if [ "$rc" -ne 1 ] || ! grep -q '"reproduced": true' "$b/corners-replay.json"; then
-  echo "planted bug $bug: the corner campaign's reproducer $repro did not replay the violation exactly" >&2
-  exit 1
-fi
-echo "planted bug $bug: the corner campaign caught it; $repro replays exactly"
+campaign_catches "$bug" "$b" truth 300 --corners --duration 4 --latency 0.0125 --latency-offset 0.0125 --latency-jitter 0
 rc=0
 "$b/test/test_robust_truth" terms > "$b/terms.txt" 2>&1 || rc=$?
 if [ "$rc" -eq 0 ] || ! grep -q "tracked tube holds).*FAILED" "$b/terms.txt"; then
@@ -60,22 +68,10 @@ fi
 echo "planted bug $bug: the tracked replays caught it: $(grep -c 'tracked tube holds).*FAILED' "$b/terms.txt") term(s) outside the tube"
 for bug in IMCBF_PLANTED_BUG IMCBF_PLANTED_BUG_TRACK; do
 b=build/planted-bug-$bug
-rm -rf "$b/repro" "$b/fuzz"
+rm -rf "$b/fuzz"
 cmake -S . -B "$b" -DCMAKE_BUILD_TYPE=Release -D$bug=ON -DIMCBF_WERROR=ON -DIMCBF_BUILD_TESTS=OFF >/dev/null 2>&1
 cmake --build "$b" -j2 --target imcbf_cli >/dev/null
-rc=0
-"$b/tools/imcbf" campaign --runs 500 --seed 1 --duration 0.5 --no-progress --json "$b/campaign.json" \
-  --reproducers "$b/repro" --max-reproducers 1 || rc=$?
-cmake -DRUNS=500 -DSEED=1 -DPLANT=model -DVIOLATIONS=some -DJSON="$b/campaign.json" -P test/campaign/check_campaign.cmake
-if [ "$rc" -ne 1 ]; then echo "planted bug $bug: campaign exit code $rc, expected 1" >&2; exit 1; fi
-repro=$(ls "$b"/repro/*.json | head -n 1)
-rc=0
-"$b/tools/imcbf" sim --replay "$repro" > "$b/replay.json" || rc=$?
-if [ "$rc" -ne 1 ] || ! grep -q '"reproduced": true' "$b/replay.json"; then
-  echo "planted bug $bug: the reproducer $repro did not replay the violation exactly" >&2
-  exit 1
-fi
-echo "planted bug $bug: campaign caught it; $repro replays exactly"
+campaign_catches "$bug" "$b" model 500 --duration 0.5
 OUT="$b/fuzz" FUZZ_TARGETS=fuzz_invariance \
   CFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -D$bug" bash fuzz/build.sh >/dev/null
 mkdir -p "$b/fuzz/empty"
