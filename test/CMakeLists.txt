@@ -54,6 +54,9 @@ endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
 
+# golden outputs of the filter step, compared field by field (test/golden; uses IMCBF_PYTHON3)
+add_subdirectory(golden)
+
 # Build guards (test/build_guard): mixing the real types fails at link time on a type-named
 # symbol, and the test-only sabotage switches do not compile in a firmware build.
 if(IMCBF_USE_FLOAT)
