@@ -13,14 +13,15 @@
 Tolerances, |got - expected| <= abs + rel |expected| on every real (TOLERANCE below). The golden
 files are written on the CI's compiler, on which a run reproduces them bit for bit; the tolerance
 admits what a different compiler, libm or floating-point contraction (FMA) may legitimately move
-(rounding differences, amplified over the horizon's integration) and nothing a change of the
-algorithm moves. Status, error and kind must match exactly, except where a rounding difference
-may legitimately land on the other side of a decision threshold: passive <-> blended when the
-expected lambda is within the tolerance of 1, blended <-> backup when it is within the tolerance
-of 0 (each side's lambda on its side of the threshold; the blend is continuous in lambda, so
-every real is still compared and a real change of lambda still fails), and any of the three when the expected h_I is within the tolerance of 0,
-where the certified check may pass or fail and the output switches between the candidate and
-the backup: there only h_I is compared. Rejected states (statuses 3 and 4) never flip.
+(rounding differences, amplified over the horizon's integration) and stays far below the margins
+of the filter, so that a change of the algorithm fails. Status, error and kind must match
+exactly, except where a rounding difference may land on the other side of a decision threshold:
+passive <-> blended when the expected lambda is within the tolerance of 1, blended <-> backup
+when it is within the tolerance of 0 (each side's lambda on its side of the threshold; the blend
+is continuous in lambda, so every real is still compared and a real change of lambda still
+fails), and any of the three when the expected h_I is within the tolerance of 0, where the
+certified check may pass or fail and the output switches between the candidate and the backup:
+there only h_I is compared. Rejected states (statuses 3 and 4) never flip.
 
 Exit status of compare: 0 every line matches, 1 a mismatch (each is printed, naming the state,
 the configuration, the field, the expected and the got value), 2 a usage or run error.
@@ -35,14 +36,19 @@ DATA = ROOT / "test" / "golden" / "data"
 PRESETS = {"default": "double", "float": "float"}
 
 # abs is in the units of each field (m for h_I, 1 for throttle and lambda, rad/s for the rates).
-# double: ~1e5 times the rounding of a 100 m h_I (2e-14 m), so reordered or contracted arithmetic
-# passes, and 1e-9 m is still a million times below the smallest margin the filter works with
-# (the integration margin, mm) and any move an algorithm change makes.
-# float: the same headroom over float's rounding of 100 m (1.2e-5 m) is not available; 1e-4 m
-# (0.1 mm) is ~10 float ulps of 100 m, and still a tenth of a mm below every margin of the filter.
+# Measured against the committed files, on the same x86-64 host: gcc 12 and clang 19 at the
+# presets' flags reproduce them bit for bit; the same compilers with FMA contraction
+# (-march=haswell, clang's default -ffp-contract=on, gcc's -ffp-contract=fast) move double by at
+# most 3e-12 m (h_I) and float by at most 7.4e-4 m (h_I) and 5e-4 rad/s (rates), and no status.
+# double: 1e-9 m is 400 times the contracted build's largest move and 2e7 times below the
+# filter's smallest margin (integration_margin, 20 mm), so only a change of the algorithm fails.
+# float: 2e-3 m (2 mm, a tenth of integration_margin) with 1e-5 relative (~80 float ulps) is 4
+# times the contracted build's largest move; float's rounding at 100 m (1.2e-5 m per operation,
+# amplified over the horizon) leaves no room for the double tolerance. The double file is the
+# sharp test of the arithmetic, the float file that of the float build's own paths.
 TOLERANCE = {
     "double": {"abs": 1e-9, "rel": 1e-12},
-    "float": {"abs": 1e-4, "rel": 1e-6},
+    "float": {"abs": 2e-3, "rel": 1e-5},
 }
 
 KEY_FIELDS = ("config", "index", "step")
@@ -220,8 +226,9 @@ def cmd_doctor(args):
         if line.startswith("#") or len(words) != len(COLUMNS):
             continue
         if words[0] == args.config and int(words[1]) == args.index and int(words[2]) == args.step:
-            # 1 unit (1 m of h_I) is far beyond every tolerance and finite in both precisions
-            words[col] = repr(float(words[col]) + 1.0)
+            # 1 unit (1 m of h_I) plus 1 %: far beyond every tolerance, even on -1e30
+            value = float(words[col])
+            words[col] = repr(value + 1.0 + 0.01 * abs(value))
             lines[i] = " ".join(words) + "\n"
             changed += 1
     if changed != 1:
@@ -229,7 +236,7 @@ def cmd_doctor(args):
             args.config, args.index, args.step, changed, src), file=sys.stderr)
         return 2
     pathlib.Path(args.out).write_text("".join(lines), encoding="utf-8")
-    print("golden: wrote {} with {} of config {} state {} step {} changed by 1".format(
+    print("golden: wrote {} with {} of config {} state {} step {} changed by 1 + 1 %".format(
         args.out, args.field, args.config, args.index, args.step))
     return 0
 
