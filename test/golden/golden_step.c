@@ -32,7 +32,8 @@
  * step 2 (the same state again, the pilot's input weighted as in flight). The timed
  * configurations refuse a state older than their output history reaches back, so they first
  * fill it with IMCBF_FILTER_HISTORY_LEN timed steps on the same state one control period apart
- * (the first of them refused, as after any reset) and record the next step.
+ * (those before the history reaches back by the age refused, as after any reset) and record
+ * the next step.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -41,7 +42,7 @@
 #include "imcbf/imcbf.h"
 #include "imcbf/imcbf_airframe.h"
 
-/** States per configuration by default: every kind of bench_sample 20 times, a few seconds. */
+/** States per configuration by default: every kind of bench_sample 20 times, well under a second. */
 #define GOLDEN_STATES (200U)
 #define GOLDEN_MAX_STATES (1000U)
 /** The benchmark's seed, so that the golden states are the benchmark's states. */
