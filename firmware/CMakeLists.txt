@@ -3,7 +3,6 @@
 # QEMU image (replay/), and the target images (qemu-m7/, teensy41/, cross builds only, selected
 # with IMCBF_FIRMWARE; qemu-m4f builds the images of qemu-m7/ for the Cortex-M4F board). See
 # firmware/README.md.
-set(IMCBF_FIRMWARE "" CACHE STRING "Firmware image to cross-build: qemu-m7, qemu-m4f, teensy41 or empty")
 
 add_library(imcbf_app STATIC app/imcbf_app.c app/imcbf_vn_setup.c)
 target_include_directories(imcbf_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app PRIVATE ${PROJECT_SOURCE_DIR}/lib)
@@ -17,7 +16,8 @@ target_compile_options(imcbf_replay PRIVATE ${IMCBF_WARNINGS})
 
 if(NOT CMAKE_CROSSCOMPILING)
   if(IMCBF_BUILD_TOOLS)
-    set(IMCBF_FW_HOST_WARNINGS -Wall -Wextra -Werror -Wdouble-promotion)
+    # the host replay tools: warnings of the project, -Werror through IMCBF_WERROR like every target
+    set(IMCBF_FW_HOST_WARNINGS -Wall -Wextra -Wdouble-promotion)
     add_executable(gen_stream replay/gen_stream.c)
     target_link_libraries(gen_stream PRIVATE imcbf_replay imcbf_closedloop m)
     target_compile_options(gen_stream PRIVATE ${IMCBF_FW_HOST_WARNINGS})

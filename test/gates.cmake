@@ -57,6 +57,20 @@ if(IMCBF_PYTHON3)
                          ${IMCBF_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/gates/check_spdx.py
                          ${PROJECT_SOURCE_DIR}/tools/scripts/spdx.py ${CMAKE_CURRENT_BINARY_DIR}/spdx_scratch)
   set_tests_properties(spdx spdx_refuses_missing PROPERTIES LABELS "gates")
+  # Function length (tools/scripts/function_length.py, pmccabe's count): every function of the
+  # folders it lists within their limit; the self-test: a fixture's 86-line function over 80 fails.
+  find_program(IMCBF_PMCCABE pmccabe DOC "pmccabe, for the function length gate")
+  if(IMCBF_PMCCABE)
+    imcbf_add_checked_test(function_length "function_length: tools/cli: [1-9][0-9]* functions"
+                           ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/scripts/function_length.py check)
+    add_test(NAME function_length_refuses_long COMMAND ${CMAKE_COMMAND} -DRC=1
+             "-DREGEX=FAIL: [^ ]*long_function.c:5: long_function is 86 lines, over the limit 80"
+             -P ${IMCBF_CHECK_RUN} -- ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/scripts/function_length.py
+             check --limit 80 ${CMAKE_CURRENT_LIST_DIR}/gates/long_function.c)
+    set_tests_properties(function_length function_length_refuses_long PROPERTIES LABELS "gates")
+  else()
+    imcbf_add_missing_tool_test(function_length "gates" "pmccabe not found (Debian: pmccabe)")
+  endif()
 else()
   imcbf_add_missing_tool_test(test_properties "gates" "python3 not found (Debian: python3)")
 endif()

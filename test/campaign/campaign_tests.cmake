@@ -69,6 +69,8 @@ if(NOT IMCBF_USE_FLOAT AND NOT IMCBF_SANITIZE AND NOT IMCBF_COVERAGE)
              IMCBF_SHARD_B=${IMCBF_CAMPAIGN_DIR}/shard-1000.json IMCBF_WHOLE=${IMCBF_CAMPAIGN_DIR}/small-1.json
              ${IMCBF_PYTHON3} ${PROJECT_SOURCE_DIR}/test/evidence/test_evidence.py RealShards)
     set_tests_properties(evidence_real_shards PROPERTIES LABELS "campaign;evidence" FIXTURES_REQUIRED "campaign_small;campaign_shards")
+  else()
+    imcbf_add_missing_tool_test(evidence_real_shards "campaign;evidence" "python3 not found (Debian: python3)")
   endif()
 
   # The truth-plant population (campaign.hpp Population: drag, wind and gusts, latency with jitter,

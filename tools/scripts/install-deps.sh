@@ -12,6 +12,7 @@ case "${1:-build}" in
         need+=(libflint-arb-dev)  # proofs/enclosure/ (Arb ball arithmetic)
         need+=(frama-c-base why3 z3 cvc4 gcovr)  # proofs/ (Frama-C Eva, WP: Z3 and CVC4), tools/scripts/coverage.sh
         need+=(python3 git)  # tools/scripts/evidence.py (ctest evidence_file: commits are ancestors of HEAD), test/gates/
+        need+=(pmccabe)  # tools/scripts/function_length.py (ctest function_length)
         need+=(python3-numpy python3-pytest)  # python/: the bindings' pytest suite and example (ctest label python)
         need+=(clang-tidy) ;;  # tools/scripts/run-clang-tidy.sh (Debian 12: clang-tidy 14)
   main) need+=(python3-matplotlib python3-numpy) ;;  # python3-numpy: the Python bindings (python/)

@@ -1,0 +1,95 @@
+/* SPDX-License-Identifier: Apache-2.0 */
+/* Fixture of the function length gate's self-test: one function of 85 lines, one of 5. */
+int long_function(int x);
+int short_function(int x);
+int long_function(int x)
+{
+    x = x + 1;
+    x = x + 2;
+    x = x + 3;
+    x = x + 4;
+    x = x + 5;
+    x = x + 6;
+    x = x + 7;
+    x = x + 8;
+    x = x + 9;
+    x = x + 10;
+    x = x + 11;
+    x = x + 12;
+    x = x + 13;
+    x = x + 14;
+    x = x + 15;
+    x = x + 16;
+    x = x + 17;
+    x = x + 18;
+    x = x + 19;
+    x = x + 20;
+    x = x + 21;
+    x = x + 22;
+    x = x + 23;
+    x = x + 24;
+    x = x + 25;
+    x = x + 26;
+    x = x + 27;
+    x = x + 28;
+    x = x + 29;
+    x = x + 30;
+    x = x + 31;
+    x = x + 32;
+    x = x + 33;
+    x = x + 34;
+    x = x + 35;
+    x = x + 36;
+    x = x + 37;
+    x = x + 38;
+    x = x + 39;
+    x = x + 40;
+    x = x + 41;
+    x = x + 42;
+    x = x + 43;
+    x = x + 44;
+    x = x + 45;
+    x = x + 46;
+    x = x + 47;
+    x = x + 48;
+    x = x + 49;
+    x = x + 50;
+    x = x + 51;
+    x = x + 52;
+    x = x + 53;
+    x = x + 54;
+    x = x + 55;
+    x = x + 56;
+    x = x + 57;
+    x = x + 58;
+    x = x + 59;
+    x = x + 60;
+    x = x + 61;
+    x = x + 62;
+    x = x + 63;
+    x = x + 64;
+    x = x + 65;
+    x = x + 66;
+    x = x + 67;
+    x = x + 68;
+    x = x + 69;
+    x = x + 70;
+    x = x + 71;
+    x = x + 72;
+    x = x + 73;
+    x = x + 74;
+    x = x + 75;
+    x = x + 76;
+    x = x + 77;
+    x = x + 78;
+    x = x + 79;
+    x = x + 80;
+    x = x + 81;
+    x = x + 82;
+    return x;
+}
+int short_function(int x)
+{
+    x = x * 2;
+    return x;
+}
