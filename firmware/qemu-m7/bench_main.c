@@ -47,7 +47,6 @@
 #include "imcbf/imcbf_robust.h"
 #include "semihost.h"
 
-#define OUT_BUF (4096U)
 #define CAL_ITERATIONS (100000U)
 #define MAX_SAMPLES (100000U)
 /** Bytes of stack painted below the caller's frame before each configuration. */
@@ -62,26 +61,9 @@ static imcbf_filter_t filter;
 /** The age of the navigation state in `airframe+latency`, us. */
 static uint32_t nav_delay_us;
 static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
-static uint8_t out_buf[OUT_BUF];
-static uint32_t out_len;
-static int32_t console = -1;
-
-static void flush(void)
-{
-    if ((out_len > 0U) && (console >= 0)) {
-        (void)semihost_write(console, out_buf, out_len);
-    }
-    out_len = 0U;
-}
-
 static void put_text(const char *s)
 {
-    const uint32_t n = (uint32_t)strlen(s);
-    if ((out_len + n) > OUT_BUF) {
-        flush();
-    }
-    (void)memcpy(&out_buf[out_len], s, n);
-    out_len += n;
+    semihost_console_write(s, (uint32_t)strlen(s));
 }
 
 static void put_u(uint32_t v)
@@ -274,7 +256,7 @@ int main(void)
     uint32_t steps = 0U;
     uint32_t c;
 
-    console = semihost_open(":tt", 4U);
+    semihost_console_open();
     icount_init();
     {
         const uint32_t measured = icount_calibrate(CAL_ITERATIONS);
@@ -311,7 +293,7 @@ int main(void)
         }
         if ((err != IMCBF_OK) || (imcbf_robust_tube_derive(&cfg.model, &cfg.backup, &cfg.settings, &tube) != IMCBF_OK) ||
             (imcbf_filter_init(&filter, &cfg, plan, (uint32_t)(sizeof plan / sizeof plan[0])) != IMCBF_OK)) {
-            flush();
+            semihost_console_flush();
             return 4;
         }
         if (c == CONFIG_AIRFRAME_LATENCY) {
@@ -387,6 +369,6 @@ int main(void)
                          (sizeof(imcbf_real_t) * IMCBF_PLAN_BUFFER_LEN(cfg.settings.steps, IMCBF_QUAD_INPUTS))));
         put_text("\n");
     }
-    flush();
+    semihost_console_flush();
     return 0;
 }

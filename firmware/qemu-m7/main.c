@@ -9,38 +9,21 @@
  * Run: qemu-system-arm -M mps2-an500 -nographic -icount shift=0,sleep=off -kernel imcbf_qemu.elf
  *      -semihosting-config enable=on,target=native,arg=imcbf_qemu.elf,arg=<stream.bin>
  */
+#include <stddef.h>
 #include <stdint.h>
-#include <string.h>
 
 #include "fw_replay.h"
 #include "icount.h"
 #include "semihost.h"
 
-#define OUT_BUF (8192U)
 #define CAL_ITERATIONS (100000U)
 
 static imcbf_app_t app;
 static imcbf_real_t plan[IMCBF_PLAN_BUFFER_LEN(IMCBF_MAX_STEPS, IMCBF_QUAD_INPUTS)];
-static uint8_t out_buf[OUT_BUF];
-static uint32_t out_len;
-static int32_t console = -1;
-
-static void flush(void)
-{
-    if ((out_len > 0U) && (console >= 0)) {
-        (void)semihost_write(console, out_buf, out_len);
-    }
-    out_len = 0U;
-}
-
 static void wr(void *ctx, const char *text, uint32_t len)
 {
     (void)ctx;
-    if ((out_len + len) > OUT_BUF) {
-        flush();
-    }
-    (void)memcpy(&out_buf[out_len], text, len);
-    out_len += len;
+    semihost_console_write(text, len);
 }
 
 static int32_t rd(void *ctx, uint8_t *buf, uint32_t n)
@@ -75,7 +58,7 @@ int main(void)
     int32_t rc;
     uint32_t i;
 
-    console = semihost_open(":tt", 4U);
+    semihost_console_open();
     icount_init();
     const uint32_t measured = icount_calibrate(CAL_ITERATIONS);
     line[k++] = 'C';
@@ -103,6 +86,6 @@ int main(void)
         return 3;
     }
     rc = fw_replay_run(rd, &in, wr, NULL, icount_now, &app, plan);
-    flush();
+    semihost_console_flush();
     return (rc == 0) ? 0 : (10 - rc);
 }

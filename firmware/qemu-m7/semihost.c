@@ -5,6 +5,8 @@
  */
 #include "semihost.h"
 
+#include <string.h>
+
 #define SYS_OPEN (0x01U)
 #define SYS_WRITE (0x05U)
 #define SYS_READ (0x06U)
@@ -55,5 +57,38 @@ void semihost_exit(int32_t code)
     (void)call(SYS_EXIT_EXTENDED, block);
     for (;;) {
         /* not reached */
+    }
+}
+
+static uint8_t console_buf[SEMIHOST_CONSOLE_BUF];
+static uint32_t console_len;
+static int32_t console_handle = -1;
+
+void semihost_console_open(void)
+{
+    console_handle = semihost_open(":tt", 4U);
+    console_len = 0U;
+}
+
+void semihost_console_flush(void)
+{
+    if ((console_len > 0U) && (console_handle >= 0)) {
+        (void)semihost_write(console_handle, console_buf, console_len);
+    }
+    console_len = 0U;
+}
+
+void semihost_console_write(const char *text, uint32_t len)
+{
+    if ((console_len + len) > SEMIHOST_CONSOLE_BUF) {
+        semihost_console_flush();
+    }
+    if (len > SEMIHOST_CONSOLE_BUF) {
+        if (console_handle >= 0) {
+            (void)semihost_write(console_handle, (const uint8_t *)text, len);
+        }
+    } else {
+        (void)memcpy(&console_buf[console_len], text, len);
+        console_len += len;
     }
 }

@@ -39,4 +39,17 @@ int32_t semihost_cmdline(char *buf, uint32_t len);
  */
 void semihost_exit(int32_t code);
 
+/** The buffered console's buffer, bytes: one semihosting call per buffer, not per line. */
+#define SEMIHOST_CONSOLE_BUF (4096U)
+/** @brief Open the console (":tt", mode "w") for the buffered writes below. */
+void semihost_console_open(void);
+/**
+ * @brief Append len bytes to the console buffer, writing the buffer out first when they do not
+ *        fit; text longer than the buffer is written through. Nothing is written before
+ *        semihost_console_open().
+ */
+void semihost_console_write(const char *text, uint32_t len);
+/** @brief Write out what the console buffer holds. */
+void semihost_console_flush(void);
+
 #endif
