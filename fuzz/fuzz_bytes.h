@@ -40,4 +40,19 @@ static inline void fuzz_state_from_bytes(const uint8_t *data, size_t size, size_
     }
 }
 
+/** A start state from the next 12 bytes (fuzz_state_from_bytes) that the filter certifies:
+ *  1 with the filter reset and ready to fly from x, 0 when x is outside the certified invariant
+ *  set S_I (h_I < 0 or the state refused), where nothing is claimed. */
+static inline int fuzz_start_in_invariant(imcbf_filter_t *f, const uint8_t *data, size_t size, size_t *pos,
+                                          imcbf_quad_state_t *x)
+{
+    fuzz_state_from_bytes(data, size, pos, x);
+    imcbf_real_t h0 = 0;
+    if (imcbf_filter_evaluate(f, x, &h0, NULL) != IMCBF_OK || h0 < (imcbf_real_t)0.0) {
+        return 0;
+    }
+    (void)imcbf_filter_reset(f);
+    return 1;
+}
+
 #endif

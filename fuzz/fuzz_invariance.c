@@ -36,12 +36,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     size_t pos = 0U;
     imcbf_quad_state_t x;
-    fuzz_state_from_bytes(data, size, &pos, &x);
-    imcbf_real_t h0 = 0;
-    if (imcbf_filter_evaluate(&f, &x, &h0, NULL) != IMCBF_OK || h0 < (imcbf_real_t)0.0) {
+    if (fuzz_start_in_invariant(&f, data, size, &pos, &x) == 0) {
         return 0; /* not in the certified invariant set: nothing is claimed */
     }
-    (void)imcbf_filter_reset(&f);
     double min_h = 1e30;
     uint32_t violations = 0U;
     imcbf_quad_input_t u = {0};

@@ -191,12 +191,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (age > AGE_MAX_SUBSTEPS || nominal > AGE_MAX_SUBSTEPS) abort();
 
     imcbf_quad_state_t x;
-    fuzz_state_from_bytes(data, size, &pos, &x);
-    imcbf_real_t h0 = 0;
-    if (imcbf_filter_evaluate(&f, &x, &h0, NULL) != IMCBF_OK || h0 < (imcbf_real_t)0.0) {
+    if (fuzz_start_in_invariant(&f, data, size, &pos, &x) == 0) {
         return 0; /* not in the certified invariant set: nothing is claimed */
     }
-    (void)imcbf_filter_reset(&f);
     const uint32_t substeps = (uint32_t)(lround((double)cfg.settings.control_period * 1e6) / SUBSTEP_US);
     if (substeps * SUBSTEP_US != (uint32_t)lround((double)cfg.settings.control_period * 1e6)) abort();
     const uint32_t t0_us = 1000000U; /* the clock at the start (any value: the filter uses differences) */
