@@ -64,6 +64,7 @@ if(IMCBF_BUILD_SIM)
                                                IMCBF_PLOT_DIR_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/plot")
   install(TARGETS imcbf_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   install(PROGRAMS plot/plot_sim.py plot/plot_compare.py DESTINATION ${IMCBF_PLOT_INSTALL_DIR})
+  install(FILES plot/plot_save.py DESTINATION ${IMCBF_PLOT_INSTALL_DIR})
 endif()
 
 # bench/: the host half of the benchmark (BENCHMARKS.md); the state set (testkit/bench_states.c)

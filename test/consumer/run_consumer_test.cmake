@@ -81,7 +81,8 @@ foreach(f IN LISTS TARGET_FILES)
 endforeach()
 # With the imcbf program built: it and its plot scripts are installed, and it runs from the prefix.
 if(EXISTS "${IMCBF_BINARY_DIR}/tools/imcbf")
-  foreach(f IN ITEMS bin/imcbf share/imcbf/plot/plot_sim.py share/imcbf/plot/plot_compare.py)
+  foreach(f IN ITEMS bin/imcbf share/imcbf/plot/plot_sim.py share/imcbf/plot/plot_compare.py
+                  share/imcbf/plot/plot_save.py)
     if(NOT EXISTS "${PREFIX}/${f}")
       message(FATAL_ERROR "consumer test: ${PREFIX}/${f} not installed")
     endif()

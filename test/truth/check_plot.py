@@ -22,6 +22,7 @@ FENCE = {"form": "distance",
 def main(argv):
     imcbf, script, work = argv[1], argv[2], argv[3]
     os.makedirs(work, exist_ok=True)
+    sys.path.insert(0, os.path.dirname(os.path.abspath(script)))  # its sibling module plot_save
     spec = importlib.util.spec_from_file_location("plot_sim", script)
     plot_sim = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(plot_sim)

@@ -14,6 +14,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from plot_save import save_png  # noqa: E402
 
 
 def main(argv):
@@ -66,15 +67,7 @@ def main(argv):
         a.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     fig.suptitle("Inverted pendulum, desired u = 2 rad/s^2: regulation filter vs backup-set CBF QP (paper Fig. 4)")
     fig.tight_layout(rect=(0.0, 0.0, 1.0, 0.98))
-    try:
-        fig.savefig(argv[2], dpi=90)
-    except OSError as e:
-        print(f"plot_compare.py: cannot write '{argv[2]}': {e}", file=sys.stderr)
-        return 1
-    finally:
-        plt.close(fig)
-    print(f"wrote {argv[2]}", file=sys.stderr)
-    return 0
+    return save_png(fig, argv[2], "plot_compare.py")
 
 
 if __name__ == "__main__":

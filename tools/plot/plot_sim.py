@@ -20,6 +20,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from plot_save import save_png  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
 COLUMNS = ("t", "px", "py", "pz", "speed", "h", "lambda", "thr_pilot", "thr_out", "pitch_pilot", "pitch_out")
@@ -214,15 +215,7 @@ def main(argv):
         print(f"plot_sim.py: {e}", file=sys.stderr)
         return 1
     fig = figure(d, fence, argv[3] if len(argv) >= 4 else argv[1])
-    try:
-        fig.savefig(argv[2], dpi=90)
-    except OSError as e:
-        print(f"plot_sim.py: cannot write '{argv[2]}': {e}", file=sys.stderr)
-        return 1
-    finally:
-        plt.close(fig)
-    print(f"wrote {argv[2]}", file=sys.stderr)
-    return 0
+    return save_png(fig, argv[2], "plot_sim.py")
 
 
 if __name__ == "__main__":
