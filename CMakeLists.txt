@@ -16,6 +16,7 @@ option(IMCBF_BUILD_DOCS "With IMCBF_BUILD_TESTS: the Doxygen target imcbf_docs a
 option(IMCBF_WERROR "Treat compiler warnings as errors (on in every preset and in CI)" OFF)
 option(IMCBF_SANITIZE "Build with ASan and UBSan" OFF)
 option(IMCBF_COVERAGE "Build with gcov instrumentation" OFF)
+option(IMCBF_LIBFUZZER "Build the libFuzzer binaries of the C++ fuzz targets instead of their replay drivers (a clang build with -fsanitize=fuzzer-no-link in its flags; fuzz/build.sh configures it)" OFF)
 set(IMCBF_FIRMWARE "" CACHE STRING "Firmware image to cross-build with an arm-none-eabi toolchain file: qemu-m7, qemu-m4f, teensy41, or empty for none")
 set_property(CACHE IMCBF_FIRMWARE PROPERTY STRINGS "" qemu-m7 qemu-m4f teensy41)
 option(IMCBF_PLANTED_BUG "TEST ONLY: compile a deliberate defect into the filter (proves the campaign and fuzzer can fail)" OFF)

@@ -3,7 +3,8 @@
 """Write the seed corpora of the fuzz targets (deterministic; rerun to regenerate):
 fuzz/corpus/fuzz_protocol: valid SBUS, CRSF (RC channels, link statistics) and VectorNav frames,
 alone, back to back and with garbage; fuzz/corpus/fuzz_api, fuzz/corpus/fuzz_invariance and fuzz/corpus/fuzz_invariance_bounds: seeded random
-inputs.
+inputs; fuzz/corpus/fuzz_invariance_truth: the middle of every range, corner attacks picked
+whole, and seeded random inputs.
 """
 import os
 import random
@@ -101,6 +102,16 @@ def main():
           bytes([255, 0, 0, 0, 0, 0, 128] + [255, 0, 255] * 3 + [255, 255, 255] + [128, 128, 200, 0, 0, 0, 128, 128, 128, 128, 200, 128] + [255, 128, 128, 128] * 40))
     write("fuzz_invariance_bounds", "floor-sink",
           bytes([0, 0, 0, 0, 0, 0, 128] + [0, 255, 0] * 3 + [0, 0, 255] + [128, 128, 60, 0, 0, 0, 128, 128, 128, 128, 60, 128] + [0, 128, 128, 128] * 40))
+
+    # fuzz_invariance_truth: two bytes pick a base point (attack k of the falsifier's corner
+    # attacks, little-endian, modulo their count plus one; the empty input is the middle of every
+    # range), then a byte per parameter (0..127 keep the base's, 128..255 set it); its own generator
+    write("fuzz_invariance_truth", "middle", b"")
+    for k in (0, 3, 9, 50, 120, 200):
+        write("fuzz_invariance_truth", f"attack-{k}", bytes([k & 0xFF, k >> 8]))
+    rt = random.Random(3)
+    for i in range(4):
+        write("fuzz_invariance_truth", f"seed-{i}", bytes(rt.randrange(256) for _ in range(48)))
 
 
 if __name__ == "__main__":

@@ -15,9 +15,10 @@
 # (1) the falsifier from the corners of the declared bounds on the truth plant reports a crossing
 # whose reproducer replays exactly, (2) the corner population of the truth plant (the first 300
 # runs of seed 1, the population of the ctest campaign_truth_corners) reports violating runs whose
-# first reproducer replays exactly, and (3) the tracked replays of every uncertainty term on the
-# truth plant (test_robust_truth terms) find a term outside its tube. Exits non-zero if a check
-# misses a bug.
+# first reproducer replays exactly, (3) the tracked replays of every uncertainty term on the
+# truth plant (test_robust_truth terms) find a term outside its tube, and (4) the truth-plant
+# invariance fuzzer (fuzz_invariance_truth, the falsifier's parameter space) crashes within 60 s
+# from an empty corpus. Exits non-zero if a check misses a bug.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=build/planted-bug
@@ -48,6 +49,19 @@ campaign_catches() {
   fi
   echo "planted bug $bug: the campaign ($plant plant, $runs runs) caught it; $repro replays exactly"
 }
+# fuzz_catches BUG TARGET OUT: OUT/TARGET, built with the defect, crashes within 60 s from an empty
+# corpus (the target's own options)
+fuzz_catches() {
+  local bug=$1 target=$2 out=$3
+  mkdir -p "$out/empty"
+  "$out/$target" -max_total_time=60 -seed=1 $(cat "fuzz/$target.options") -artifact_prefix="$out/" "$out/empty" \
+    > "$out/log.txt" 2>&1 || true
+  if ! compgen -G "$out/crash-*" >/dev/null; then
+    echo "planted bug $bug: $target found no crash in 60 s" >&2
+    exit 1
+  fi
+  echo "planted bug $bug: $target crashed after $(grep -Eo '^#[0-9]+' "$out/log.txt" | tail -n 1 | tr -d '#') inputs"
+}
 bug=IMCBF_PLANTED_BUG_SATURATION
 b=$build/out-$bug
 rm -rf "$b"
@@ -74,6 +88,11 @@ if [ "$rc" -eq 0 ] || ! grep -q "tracked tube holds).*FAILED" "$b/terms.txt"; th
   exit 1
 fi
 echo "planted bug $bug: the tracked replays caught it: $(grep -c 'tracked tube holds).*FAILED' "$b/terms.txt") term(s) outside the tube"
+# fuzz_invariance_truth: built in the fuzz stage's clang tree (build/fuzz/cmake: the defect
+# switched on there rebuilds the library alone; fuzz/build.sh switches it off again)
+OUT="$b/fuzz" FUZZ_CMAKE_DIR=build/fuzz/cmake FUZZ_TARGETS=fuzz_invariance_truth CMAKE_ARGS="-D$bug=ON" \
+  bash fuzz/build.sh >/dev/null
+fuzz_catches "$bug" fuzz_invariance_truth "$b/fuzz"
 for bug in IMCBF_PLANTED_BUG IMCBF_PLANTED_BUG_TRACK; do
 b=$build/out-$bug
 rm -rf "$b"
@@ -83,12 +102,5 @@ cmake --build "$build" -j2 --target imcbf_cli >/dev/null
 campaign_catches "$bug" "$b" model 500 --duration 0.5
 OUT="$b/fuzz" FUZZ_TARGETS=fuzz_invariance \
   CFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -D$bug" bash fuzz/build.sh >/dev/null
-mkdir -p "$b/fuzz/empty"
-"$b/fuzz/fuzz_invariance" -max_total_time=60 -seed=1 -max_len=256 -artifact_prefix="$b/fuzz/" "$b/fuzz/empty" \
-  > "$b/fuzz/log.txt" 2>&1 || true
-if ! compgen -G "$b/fuzz/crash-*" >/dev/null; then
-  echo "planted bug $bug: the invariance fuzzer found no crash in 60 s" >&2
-  exit 1
-fi
-echo "planted bug $bug: fuzz_invariance crashed after $(grep -Eo '^#[0-9]+' "$b/fuzz/log.txt" | tail -n 1 | tr -d '#') inputs"
+fuzz_catches "$bug" fuzz_invariance "$b/fuzz"
 done
