@@ -439,7 +439,7 @@ class FuzzAppend(Scratch):
         self.assertIn("not one of fuzz/'s targets", msg)
 
     def test_targets_are_fuzz_cmake_list(self):
-        self.assertEqual(sorted(evidence.fuzz_targets()), ["fuzz_api", "fuzz_invariance", "fuzz_invariance_bounds", "fuzz_protocol"])
+        self.assertEqual(sorted(evidence.fuzz_targets()), ["fuzz_api", "fuzz_invariance", "fuzz_invariance_bounds", "fuzz_invariance_truth", "fuzz_protocol"])
 
     def test_bad_commit(self):
         path = os.path.join(self.tmp.name, "fuzz.log")
