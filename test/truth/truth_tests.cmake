@@ -38,12 +38,15 @@ foreach(mode tube monitor terms)
   endif()
 endforeach()
 # The saturation class's committed reproducer (test/campaign/ceiling-climb-corner.json): it holds
-# on the filter it names, and crosses with the exact-model settings (its negative control)
-add_executable(test_corner_reproducer ${CMAKE_CURRENT_LIST_DIR}/test_corner_reproducer.cpp)
-target_link_libraries(test_corner_reproducer PRIVATE imcbf_campaign)
-imcbf_add_checked_test(corner_reproducer "corner reproducer: default holds, negative control crosses"
-                       $<TARGET_FILE:test_corner_reproducer> ${PROJECT_SOURCE_DIR}/test/campaign/ceiling-climb-corner.json)
-set_tests_properties(corner_reproducer PROPERTIES LABELS "truth;robust")
+# on the filter it names, and crosses with the exact-model settings (its negative control). A
+# reproducer is bound to the real type that wrote it (double), so the float build does not read it.
+if(NOT IMCBF_USE_FLOAT)
+  add_executable(test_corner_reproducer ${CMAKE_CURRENT_LIST_DIR}/test_corner_reproducer.cpp)
+  target_link_libraries(test_corner_reproducer PRIVATE imcbf_campaign)
+  imcbf_add_checked_test(corner_reproducer "corner reproducer: default holds, negative control crosses"
+                         $<TARGET_FILE:test_corner_reproducer> ${PROJECT_SOURCE_DIR}/test/campaign/ceiling-climb-corner.json)
+  set_tests_properties(corner_reproducer PROPERTIES LABELS "truth;robust")
+endif()
 # The latency sweep: one configuration for 12.5 +- 12.5 ms against true latencies 0..25 ms
 # (aggressive and random pilots on the disturbed truth plant): no crossing.
 add_executable(test_latency_sweep ${CMAKE_CURRENT_LIST_DIR}/test_latency_sweep.cpp)
